@@ -1,0 +1,95 @@
+"""Force analysis of the platform (Eq. 6-10 and 21, with the corrected moment arms).
+
+Unknowns F = (F_A, F_B, F_Cy): the axial forces of bars 1 and 2 (tension positive) and the
+horizontal force of chain 3 on the platform (+y positive; F_Cz = 0 with friction neglected).
+A bar in tension pulls its platform corner towards its rail-side revolute, so the force on the
+platform at A is F_A u_A with u_A = (R1 - A) / b1 (likewise u_B = (R2 - B) / b2).  Equilibrium
+of the platform under the wrench W = (f_y, f_z, m_x) applied at P:
+
+    F_A u_A + F_B u_B + F_Cy e_y + f = 0
+    (A - P) x F_A u_A + (B - P) x F_B u_B + (C - P) x F_Cy e_y + m_x = 0
+
+so W = A F with A = -[[u_A, u_B, e_y], [(A-P) x u_A, (B-P) x u_B, (C-P) x e_y]] and F = B W,
+B = A^-1 (Eq. 8-10).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import SingularPoseError
+from .kinematics import Configuration
+
+DEFAULT_MAX_CONDITION = 1.0e6
+"""cond(A) above which a pose is refused as near-singular."""
+
+
+def _cross(r: NDArray, f: NDArray) -> NDArray:
+    """z component of the planar cross product r x f for (n, 2) arrays."""
+    return r[:, 0] * f[:, 1] - r[:, 1] * f[:, 0]
+
+
+def force_matrix(config: Configuration) -> NDArray[np.float64]:
+    """The matrix A of W = A F (Eq. 8-9, corrected), shape (n, 3, 3).
+
+    Rows: y force, z force (N), moment about x at P (N m); columns: F_A, F_B, F_Cy.
+    """
+    pts = config.points
+    P = pts["P"]
+    u_A = (pts["R1"] - pts["A"]) / config.bar_lengths[0]
+    u_B = (pts["R2"] - pts["B"]) / config.bar_lengths[1]
+    e_y = np.broadcast_to([1.0, 0.0], P.shape)
+    columns = []
+    for corner, direction in ((pts["A"], u_A), (pts["B"], u_B), (pts["C"], e_y)):
+        columns.append(
+            np.stack([direction[:, 0], direction[:, 1], _cross(corner - P, direction)], axis=1)
+        )
+    return -np.stack(columns, axis=2)
+
+
+def condition_numbers(A: NDArray[np.float64]) -> NDArray[np.float64]:
+    """cond(A) (2-norm) per pose; inf where A is exactly singular or holds NaN."""
+    A = np.asarray(A)
+    out = np.full(A.shape[0], np.inf)
+    finite = np.all(np.isfinite(A), axis=(1, 2))
+    if np.any(finite):
+        s = np.linalg.svd(A[finite], compute_uv=False)
+        with np.errstate(divide="ignore"):
+            out[finite] = s[:, 0] / s[:, -1]
+    return out
+
+
+def check_conditioning(
+    A: NDArray[np.float64], poses: NDArray[np.float64], max_condition: float = DEFAULT_MAX_CONDITION
+) -> NDArray[np.float64]:
+    """Return cond(A) per pose; raise :class:`SingularPoseError` at the first pose above the limit."""
+    cond = condition_numbers(A)
+    bad = np.flatnonzero(~(cond <= max_condition))
+    if bad.size:
+        i = int(bad[0])
+        y, z, phi = poses[i]
+        raise SingularPoseError(
+            f"singular pose y = {y:.6g} m, z = {z:.6g} m, phi = {np.degrees(phi):.6g} deg: "
+            f"the force matrix A (Eq. 8) has cond(A) = {cond[i]:.3e} > {max_condition:.1e}; "
+            "the platform is not held (a parallel singularity of the three chains)",
+            condition_number=float(cond[i]),
+        )
+    return cond
+
+
+def joint_forces(B: NDArray[np.float64], wrench: ArrayLike) -> NDArray[np.float64]:
+    """F = B W: (F_A, F_B, F_Cy) per pose, N, shape (n, 3).
+
+    ``wrench`` is (3,) or (n, 3): (f_y, f_z, m_x) in N, N, N m.
+    """
+    W = np.broadcast_to(np.asarray(wrench, dtype=float), (B.shape[0], 3))
+    return np.einsum("nij,nj->ni", B, W)
+
+
+def nut_forces(config: Configuration, F: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Axial force each ball screw exerts on its nut (Eq. 21), N, shape (n, 3).
+
+    f_N1 = F_A (q1 - z_A) / b1 and f_N2 = F_B (q2 - z_B) / b2 along +z; f_N3 = F_Cy along +y.
+    """
+    c = config.transmission
+    return np.stack([F[:, 0] * c[:, 0], F[:, 1] * c[:, 1], F[:, 2]], axis=1)

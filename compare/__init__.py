@@ -1,0 +1,1 @@
+"""Run a 2PRR-PPR case through the analytic and finite-element models and report the differences."""

@@ -1,0 +1,183 @@
+"""The report of a case: one JSON-ready dict, and its text, Markdown and CSV renderings.
+
+The dict is the interface scripts rely on (README "JSON output"); every rendering is made from
+it, so all formats show the same numbers.  SI throughout the dict (dphi in rad); the renderings
+show dphi in degrees and say so.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import math
+from typing import Any
+
+import numpy as np
+
+from analytic.compliance import COMPONENTS, StiffnessAnalysis
+
+from .run import CaseResult
+from .table import markdown_table, text_table
+
+QUANTITY_LABELS = {"dy": "dy (m)", "dz": "dz (m)", "dphi": "dphi (deg)"}
+PAPER_PAIRING = {"theoretical": "analytic", "fea": "fem"}
+"""Which of our models each paper column is set against."""
+
+
+def model_dict(analysis: StiffnessAnalysis, index: int = 0) -> dict[str, Any]:
+    """Report keys of one model at pose ``index``: SI units, dphi in rad."""
+    F = analysis.joint_forces[index]
+    return {
+        "displacement": analysis.displacement[index].tolist(),
+        "compliance": analysis.compliance[index].tolist(),
+        "stiffness": analysis.stiffness[index].tolist(),
+        "joint_forces": {"F_A": float(F[0]), "F_B": float(F[1]), "F_Cy": float(F[2])},
+        "nut_forces": dict(zip(("f_N1", "f_N2", "f_N3"), map(float, analysis.nut_forces[index]))),
+        "energies": dict(zip(COMPONENTS, map(float, analysis.energies[index]))),
+        "energy_shares": dict(zip(COMPONENTS, map(float, analysis.energy_shares[index]))),
+    }
+
+
+def build_report(result: CaseResult) -> dict[str, Any]:
+    """The JSON object of a case (README "JSON output")."""
+    case = result.case
+    y, z, phi = (float(v) for v in case.pose)
+    models = {"analytic": model_dict(result.analytic)}
+    models.update(result.models)
+    report: dict[str, Any] = {
+        "case": case.name,
+        "file": str(case.path) if case.path else None,
+        "pose": {"y": y, "z": z, "phi": phi},
+        "wrench": dict(zip(("fy", "fz", "mx"), map(float, case.wrench))),
+        "bar_model": case.params.bar_model,
+        "inverse_kinematics": {
+            "solutions": [{"branch": s.branch, "q": s.q[0].tolist()} for s in result.solutions],
+            "selected": case.branch,
+        },
+        "force_analysis": {"condition_number": float(result.analytic.condition[0])},
+        "models": models,
+        "reference": case.reference,
+    }
+    return report
+
+
+def _relative(value: float, reference: float) -> float:
+    return (value - reference) / abs(reference) if reference != 0 else math.nan
+
+
+def _show(quantity: str, value: float) -> float:
+    """Value as displayed: dphi in degrees."""
+    return math.degrees(value) if quantity == "dphi" else value
+
+
+def deflection_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """Table 3 style: one row per quantity; our models, then each paper column and our difference."""
+    models = report["models"]
+    header = ["quantity"] + list(models)
+    columns = [c for c in report["reference"] if c != "source"]
+    for column in columns:
+        ours = PAPER_PAIRING.get(column, "analytic")
+        ours = ours if ours in models else "analytic"
+        header += [f"paper {column}", f"{ours} - paper"]
+    rows = []
+    for i, q in enumerate(QUANTITY_LABELS):
+        row = [QUANTITY_LABELS[q]] + [f"{_show(q, m['displacement'][i]):.4e}" for m in models.values()]
+        for column in columns:
+            ref = report["reference"][column].get(q)
+            ours = PAPER_PAIRING.get(column, "analytic")
+            ours = ours if ours in models else "analytic"
+            if ref is None:
+                row += ["-", "-"]
+            else:
+                rel = _relative(models[ours]["displacement"][i], ref)
+                row += [f"{_show(q, ref):.4e}", f"{100 * rel:+.2f} %"]
+        rows.append(row)
+    return header, rows
+
+
+def ik_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """Table 2 style: the four solutions, the selected one marked with *."""
+    ik = report["inverse_kinematics"]
+    rows = []
+    for n, sol in enumerate(ik["solutions"], start=1):
+        mark = "*" if sol["branch"] == ik["selected"] else " "
+        rows.append([f"{mark} #{n}", sol["branch"]] + [f"{v:.4f}" for v in sol["q"]])
+    return ["solution", "branch", "q1 (m)", "q2 (m)", "q3 (m)"], rows
+
+
+def force_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    models = report["models"]
+    header = ["joint force (N)"] + list(models)
+    rows = [[k] + [f"{m['joint_forces'][k]:.4f}" for m in models.values()] for k in ("F_A", "F_B", "F_Cy")]
+    return header, rows
+
+
+def energy_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    models = report["models"]
+    header = ["energy share (%)"] + list(models)
+    rows = [[k] + [f"{100 * m['energy_shares'][k]:.2f}" for m in models.values()] for k in COMPONENTS]
+    return header, rows
+
+
+def matrix_text(name: str, matrix: list[list[float]]) -> str:
+    lines = [f"  {name}"]
+    lines += ["    [" + "  ".join(f"{v:+.6e}" for v in row) + "]" for row in matrix]
+    return "\n".join(lines)
+
+
+def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[list[str]]]]]:
+    y, z, phi = report["pose"].values()
+    w = report["wrench"]
+    cond = report["force_analysis"]["condition_number"]
+    return [
+        (f"Inverse kinematics (Table 2) at y = {y:g} m, z = {z:g} m, phi = {math.degrees(phi):g} deg",
+         ik_rows(report)),
+        (f"Deflection of P (Table 3) under fy = {w['fy']:g} N, fz = {w['fz']:g} N, mx = {w['mx']:g} N m"
+         f"  [bar model: {report['bar_model']}; cond(A) = {cond:.3g}]", deflection_rows(report)),
+        ("Joint forces (bars: axial, tension positive; F_Cy: chain 3 on the platform, +y)", force_rows(report)),
+        ("Strain-energy shares", energy_rows(report)),
+    ]
+
+
+def render_text(report: dict[str, Any]) -> str:
+    """The human-readable report."""
+    out = [report["case"] + (f"  ({report['file']})" if report.get("file") else "")]
+    if report["reference"].get("source"):
+        out.append(f"reference: {report['reference']['source']}")
+    for title, (header, rows) in _sections(report):
+        out += ["", title, text_table(header, rows)]
+    out += ["", "Compliance C and stiffness K = C^-1 at P (rows/columns y, z, phi: units mixed -- "
+            "m/N, rad/N, m/(N m), rad/(N m) in C)"]
+    for name, m in report["models"].items():
+        out += [matrix_text(f"C, {name}", m["compliance"]), matrix_text(f"K, {name}", m["stiffness"])]
+    return "\n".join(out) + "\n"
+
+
+def render_markdown(report: dict[str, Any]) -> str:
+    """The report as Markdown (for README files and issue threads)."""
+    out = [f"## {report['case']}"]
+    if report["reference"].get("source"):
+        out.append(f"Reference: {report['reference']['source']}")
+    for title, (header, rows) in _sections(report):
+        out += ["", f"**{title}**", "", markdown_table(header, rows)]
+    return "\n".join(out) + "\n"
+
+
+def render_csv(report: dict[str, Any]) -> str:
+    """Long-format CSV: one row per (model, quantity), SI units (dphi in rad)."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["case", "model", "quantity", "value", "unit"])
+    units = {"dy": "m", "dz": "m", "dphi": "rad", "F_A": "N", "F_B": "N", "F_Cy": "N"}
+    for name, m in report["models"].items():
+        for q, v in zip(("dy", "dz", "dphi"), m["displacement"]):
+            writer.writerow([report["case"], name, q, repr(v), units[q]])
+        for q, v in m["joint_forces"].items():
+            writer.writerow([report["case"], name, q, repr(v), units[q]])
+        for q, v in m["energy_shares"].items():
+            writer.writerow([report["case"], name, f"energy_share_{q}", repr(v), "1"])
+    for column, values in report["reference"].items():
+        if column == "source":
+            continue
+        for q, v in values.items():
+            writer.writerow([report["case"], f"paper_{column}", q, repr(v), units[q]])
+    return buffer.getvalue()

@@ -1,0 +1,109 @@
+"""Checked access to a nested mapping from a case file.
+
+Every read names the key path in its error (``robot.bars.E: must be > 0, got -1.0``); keys that
+nobody read are refused at ``close()`` with the nearest known key suggested.
+"""
+from __future__ import annotations
+
+import difflib
+import math
+from typing import Any, Iterable
+
+from .errors import CaseError
+
+REQUIRED = object()
+
+
+def _describe(value: Any) -> str:
+    if isinstance(value, str):
+        return f"the string {value!r}"
+    if value is None:
+        return "nothing (null)"
+    return f"{type(value).__name__} {value!r}"
+
+
+class Section:
+    """A mapping of a case file at key path ``path``, read field by field."""
+
+    def __init__(self, data: Any, path: str, known: Iterable[str] = ()):
+        if not isinstance(data, dict):
+            raise CaseError(f"{path or 'the case file'}: expected a mapping of keys, got {_describe(data)}")
+        self.data = data
+        self.path = path
+        self.known = set(known)
+        self.read: set[str] = set()
+
+    def key_path(self, key: str) -> str:
+        return f"{self.path}.{key}" if self.path else key
+
+    def has(self, key: str) -> bool:
+        self.known.add(key)
+        return key in self.data
+
+    def raw(self, key: str, default: Any = REQUIRED) -> Any:
+        self.known.add(key)
+        self.read.add(key)
+        if key not in self.data or self.data[key] is None:
+            if default is REQUIRED:
+                typo = difflib.get_close_matches(key, [str(k) for k in self.data], n=1, cutoff=0.6)
+                extra = f"; found {typo[0]!r} -- a misspelling?" if typo and typo[0] != key else ""
+                raise CaseError(f"{self.key_path(key)}: missing (required){extra}")
+            return default
+        return self.data[key]
+
+    def number(
+        self,
+        key: str,
+        default: Any = REQUIRED,
+        *,
+        positive: bool = False,
+        nonnegative: bool = False,
+        integer: bool = False,
+    ) -> float:
+        value = self.raw(key, default)
+        return check_number(value, self.key_path(key), positive=positive, nonnegative=nonnegative,
+                            integer=integer)
+
+    def string(self, key: str, default: Any = REQUIRED, choices: Iterable[str] | None = None) -> str:
+        value = self.raw(key, default)
+        if not isinstance(value, str):
+            raise CaseError(f"{self.key_path(key)}: must be text, got {_describe(value)}")
+        if choices is not None and value not in choices:
+            choices = list(choices)
+            hint = difflib.get_close_matches(value, choices, n=1)
+            extra = f" (did you mean {hint[0]!r}?)" if hint else ""
+            raise CaseError(f"{self.key_path(key)}: {value!r} is not one of {', '.join(map(repr, choices))}{extra}")
+        return value
+
+    def section(self, key: str, required: bool = True) -> "Section | None":
+        value = self.raw(key, REQUIRED if required else None)
+        if value is None:
+            return None
+        return Section(value, self.key_path(key))
+
+    def close(self) -> None:
+        """Refuse keys that were never read, suggesting the nearest known key."""
+        for key in self.data:
+            if key in self.read:
+                continue
+            name = str(key)
+            hint = difflib.get_close_matches(name, sorted(self.known), n=1, cutoff=0.6)
+            extra = f" (did you mean {hint[0]!r}?)" if hint else ""
+            known = f"; known keys: {', '.join(sorted(self.known))}" if self.known else ""
+            raise CaseError(f"{self.key_path(name)}: unknown key{extra}{known}")
+
+
+def check_number(value: Any, path: str, *, positive: bool = False, nonnegative: bool = False,
+                 integer: bool = False) -> float:
+    """Check that ``value`` is a finite number (not bool), optionally > 0, >= 0, integral."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise CaseError(f"{path}: must be a number, got {_describe(value)}")
+    if not math.isfinite(value):
+        raise CaseError(f"{path}: must be a finite number, got {value!r}")
+    if integer and int(value) != value:
+        raise CaseError(f"{path}: must be a whole number, got {value!r}")
+    if positive and not value > 0:
+        raise CaseError(f"{path}: must be > 0, got {value!r}")
+    if nonnegative and not value >= 0:
+        raise CaseError(f"{path}: must be >= 0, got {value!r}")
+    return int(value) if integer else float(value)
