@@ -136,7 +136,7 @@ def _robot(robot: Section) -> RobotParameters:
         b1 = b2 = bars.number("length", positive=True)
     else:
         if not (bars.has("b1") or bars.has("b2")):
-            raise CaseError(f"{bars.key_path('length')}: missing (required; or give b1 and b2)")
+            bars.raw("length", alternative="or give b1 and b2")
         b1, b2 = bars.number("b1", positive=True), bars.number("b2", positive=True)
     count = bars.number("count", 2, positive=True, integer=True)
     E = bars.number("E", positive=True)

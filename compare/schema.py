@@ -40,14 +40,15 @@ class Section:
         self.known.add(key)
         return key in self.data
 
-    def raw(self, key: str, default: Any = REQUIRED) -> Any:
+    def raw(self, key: str, default: Any = REQUIRED, alternative: str = "") -> Any:
         self.known.add(key)
         self.read.add(key)
         if key not in self.data or self.data[key] is None:
             if default is REQUIRED:
-                typo = difflib.get_close_matches(key, [str(k) for k in self.data], n=1, cutoff=0.6)
+                typo = difflib.get_close_matches(key, [str(k) for k in self.data], n=1, cutoff=0.5)
                 extra = f"; found {typo[0]!r} -- a misspelling?" if typo and typo[0] != key else ""
-                raise CaseError(f"{self.key_path(key)}: missing (required){extra}")
+                alternative = f"; {alternative}" if alternative else ""
+                raise CaseError(f"{self.key_path(key)}: missing (required{alternative}){extra}")
             return default
         return self.data[key]
 
@@ -87,7 +88,7 @@ class Section:
             if key in self.read:
                 continue
             name = str(key)
-            hint = difflib.get_close_matches(name, sorted(self.known), n=1, cutoff=0.6)
+            hint = difflib.get_close_matches(name, sorted(self.known), n=1, cutoff=0.5)
             extra = f" (did you mean {hint[0]!r}?)" if hint else ""
             known = f"; known keys: {', '.join(sorted(self.known))}" if self.known else ""
             raise CaseError(f"{self.key_path(name)}: unknown key{extra}{known}")

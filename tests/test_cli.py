@@ -1,0 +1,71 @@
+"""The command line: ``python -m compare CASE`` as a user runs it (a subprocess)."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import CASES, ROOT
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "compare", *args], cwd=ROOT, capture_output=True, text=True)
+
+
+def test_case1_json_contract():
+    """Table 2 to 1e-4 and the analytic deflection of paper.md (hand calculation) to 1e-6."""
+    proc = run_cli("cases/case1.yaml", "--format", "json")
+    assert proc.returncode == 0, proc.stderr
+    report = json.loads(proc.stdout)
+    assert report["case"] == "Example 1 - Table 3"
+    assert report["pose"] == pytest.approx({"y": 0.15, "z": 0.30, "phi": np.radians(20.0)})
+    assert report["wrench"] == {"fy": 500.0, "fz": 500.0, "mx": 0.0}
+    ik = report["inverse_kinematics"]
+    assert ik["selected"] == "++"
+    assert [s["branch"] for s in ik["solutions"]] == ["++", "--", "+-", "-+"]
+    assert ik["solutions"][1]["q"] == pytest.approx([-0.4587, -0.4235, 0.3092], abs=1e-4)
+    analytic = report["models"]["analytic"]
+    assert analytic["displacement"] == pytest.approx([4.799392e-7, 4.157188e-7, 2.170508e-6], rel=1e-6)
+    assert set(analytic) >= {"displacement", "compliance", "stiffness", "joint_forces", "energy_shares"}
+    assert set(analytic["joint_forces"]) == {"F_A", "F_B", "F_Cy"}
+    assert np.array(analytic["compliance"]).shape == (3, 3)
+    assert report["reference"]["source"].startswith("Rezaei")
+
+
+def test_case1_text_report_shows_tables():
+    proc = run_cli("cases/case1.yaml")
+    assert proc.returncode == 0, proc.stderr
+    for text in ("Example 1 - Table 3", "Inverse kinematics (Table 2)", "* #1", "1.1271", "dphi (deg)",
+                 "paper theoretical", "7.4000e-07"):
+        assert text in proc.stdout
+
+
+@pytest.mark.parametrize("fmt", ["markdown", "csv"])
+def test_other_formats(fmt):
+    proc = run_cli("cases/case1.yaml", "--format", fmt)
+    assert proc.returncode == 0, proc.stderr
+    assert ("4.7994e-07" if fmt == "markdown" else "4.79939") in proc.stdout
+
+
+def test_bad_case_exit_2_one_line(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text((CASES / "case1.yaml").read_text().replace("E: 200.0e9", "E: -1"))
+    proc = run_cli(str(bad))
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    assert "Traceback" not in proc.stderr
+    assert proc.stderr.strip().count("\n") == 0
+    assert "robot.bars.E: must be > 0" in proc.stderr
+
+
+def test_unreachable_pose_exit_2(tmp_path):
+    """y = -0.6, phi = 0: |y_R1 - y_A| = 0.35 + 0.5 = 0.85 m, 0.05 m beyond b1 = 0.8 m."""
+    bad = tmp_path / "far.yaml"
+    bad.write_text((CASES / "case1.yaml").read_text().replace("y: 0.15", "y: -0.6").replace("phi_deg: 20.0", "phi_deg: 0.0"))
+    proc = run_cli(str(bad))
+    assert proc.returncode == 2
+    assert "chain 1" in proc.stderr and "out of reach by 0.05 m" in proc.stderr
+    assert "Traceback" not in proc.stderr
