@@ -1,1 +1,14 @@
-"""A 2D Euler-Bernoulli frame finite-element solver (plane y-z, 3 DOF per node)."""
+"""A 2D Euler-Bernoulli frame finite-element solver (plane y-z, 3 DOF per node).
+
+Exact tapered beam elements (force method), linear springs, supports and exact multi-point
+constraints (rigid link, revolute, prismatic, general MPC) by master-slave elimination, sparse
+assembly and solve, reactions, joint forces, end forces, energies, stresses and VTK export.
+"""
+from .dofs import DOF_NAMES, dof_index
+from .errors import MechanismError, ModelError, SolveError
+from .model import FrameModel
+from .sections import Section
+from .solve import Solution, solve
+
+__all__ = ["DOF_NAMES", "FrameModel", "MechanismError", "ModelError", "Section", "Solution", "SolveError",
+           "dof_index", "solve"]

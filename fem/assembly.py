@@ -1,0 +1,120 @@
+"""Element matrices of a whole model at once, and their scatter into one sparse matrix."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from .dofs import DOFS_PER_NODE, element_dofs
+from .elements import beam_stiffness_global, beam_stiffness_local, geometry, rotation, spring_stiffness
+from .sections import flexibility_integrals
+
+
+@dataclass(frozen=True)
+class BeamArrays:
+    """Stacked data of the m beam elements of a model.
+
+    Attributes
+    ----------
+    connectivity : (m, 2) int ndarray
+    dofs : (m, 6) int ndarray
+    L : (m,) ndarray                       lengths, m
+    direction : (m, 2) ndarray             unit vectors i -> j
+    flexibility : (4, m) ndarray           (a0, b0, b1, b2)
+    K_local : (m, 6, 6) ndarray
+    R : (m, 6, 6) ndarray                  global-to-local rotations
+    K : (m, 6, 6) ndarray                  global element stiffness
+    """
+
+    connectivity: NDArray[np.int_]
+    dofs: NDArray[np.int_]
+    L: NDArray[np.float64]
+    direction: NDArray[np.float64]
+    flexibility: NDArray[np.float64]
+    K_local: NDArray[np.float64]
+    R: NDArray[np.float64]
+    K: NDArray[np.float64]
+
+
+def beam_arrays(model) -> BeamArrays:
+    """Element matrices of all beams of a :class:`fem.FrameModel`, vectorized per section."""
+    coords = np.asarray(model.nodes, dtype=float).reshape(-1, 2)
+    table = np.asarray(model.beams, dtype=float).reshape(-1, 6)
+    conn = table[:, :2].astype(int)
+    section_index = table[:, 2].astype(int)
+    L, direction = geometry(coords[conn[:, 0]], coords[conn[:, 1]])
+    flex = np.empty((4, len(conn)))
+    for k, section in enumerate(model.sections):
+        rows = np.flatnonzero(section_index == k)
+        if rows.size:
+            flex[:, rows] = flexibility_integrals(section, table[rows, 3], table[rows, 4], L[rows], model.taper)
+    K_local = beam_stiffness_local(L, flex)
+    R = rotation(direction)
+    return BeamArrays(conn, element_dofs(conn), L, direction, flex, K_local, R, beam_stiffness_global(R, K_local))
+
+
+@dataclass(frozen=True)
+class SpringArrays:
+    """Stacked springs: two-node ones (6x6) and those to ground (3x3)."""
+
+    two_node: NDArray[np.int_]          # indices into model.springs
+    ground: NDArray[np.int_]
+    K2: NDArray[np.float64]             # (n2, 6, 6)
+    dofs2: NDArray[np.int_]             # (n2, 6)
+    Kg: NDArray[np.float64]             # (ng, 3, 3)
+    dofsg: NDArray[np.int_]             # (ng, 3)
+
+
+def spring_arrays(model) -> SpringArrays:
+    """Element matrices of all springs of a model (translational and rotational)."""
+    springs = model.springs
+    conn = np.array([(i, j) for i, j, _, _ in springs], dtype=int).reshape(-1, 2)
+    k = np.array([s[2] for s in springs], dtype=float)
+    rotational = np.array([s[3] is None for s in springs], dtype=bool)
+    direction = np.array([s[3] if s[3] is not None else (0.0, 0.0) for s in springs], dtype=float).reshape(-1, 2)
+    K = np.where(rotational[:, None, None], spring_stiffness(k, None), spring_stiffness(k, direction))
+    ground = np.flatnonzero(conn[:, 1] < 0)
+    two = np.flatnonzero(conn[:, 1] >= 0)
+    return SpringArrays(
+        two_node=two,
+        ground=ground,
+        K2=K[two],
+        dofs2=element_dofs(conn[two]),
+        Kg=K[ground][:, :3, :3],
+        dofsg=element_dofs(conn[ground, :1]),
+    )
+
+
+def assemble(n_dof: int, *groups: tuple[NDArray, NDArray]) -> sp.csr_matrix:
+    """Scatter stacked element matrices into one sparse matrix.
+
+    Parameters
+    ----------
+    n_dof : int
+    *groups : ((m, p, p) ndarray, (m, p) int ndarray)
+        Element matrices and their global DOFs; duplicates are summed (COO -> CSR).
+    """
+    rows, cols, vals = [], [], []
+    for Ke, dofs in groups:
+        if len(dofs) == 0:
+            continue
+        p = dofs.shape[1]
+        rows.append(np.broadcast_to(dofs[:, :, None], (len(dofs), p, p)).ravel())
+        cols.append(np.broadcast_to(dofs[:, None, :], (len(dofs), p, p)).ravel())
+        vals.append(np.asarray(Ke).ravel())
+    if not rows:
+        return sp.csr_matrix((n_dof, n_dof))
+    return sp.coo_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n_dof, n_dof)
+    ).tocsr()
+
+
+def stiffness_matrix(model) -> tuple[sp.csr_matrix, BeamArrays, SpringArrays]:
+    """The global stiffness K (n_dof, n_dof) of a model, with its element arrays."""
+    beams = beam_arrays(model)
+    springs = spring_arrays(model)
+    n_dof = DOFS_PER_NODE * len(model.nodes)
+    K = assemble(n_dof, (beams.K, beams.dofs), (springs.K2, springs.dofs2), (springs.Kg, springs.dofsg))
+    return K, beams, springs

@@ -1,0 +1,144 @@
+"""Element matrices as pure functions, vectorized over leading axes (elements, or poses x elements).
+
+Local axes of a two-node element: x' from node i to node j, y' = x' turned +90 deg (towards +z
+when x' = +y).  Local DOFs (u', v', theta) per node; theta is the same in both frames.
+
+Beam end forces and section forces (sign convention)::
+
+            y'                                  on the face with outward normal +x':
+            ^                                     N  along +x'  (tension positive)
+     i o----|--------------o j  --> x'            V  along -y'
+                                                  M  counter-clockwise
+        N(s) = -Fx_i,  V(s) = Fy_i,  M(s) = s Fy_i - M_i    (so dM/ds = V)
+
+where (Fx_i, Fy_i, M_i, Fx_j, Fy_j, M_j) = K_local u_local are the forces the nodes exert on the
+element, in local axes.  A cantilever clamped at i with a tip load -P along y' has M(s) =
+-P (L - s): hogging is negative.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+
+def beam_stiffness_local(L: NDArray, flexibility: NDArray) -> NDArray[np.float64]:
+    """6x6 local stiffness of beam elements from their cantilever flexibility (force method).
+
+    The free end j of a cantilever clamped at i deforms by delta = F q_j under end forces
+    q_j = (N, V, M), with
+
+        F = [[a0, 0,  0 ],
+             [0,  b2, b1],
+             [0,  b1, b0]]       (a0, b0, b1, b2 from :func:`fem.sections.flexibility_integrals`).
+
+    Equilibrium gives q_i = Gamma q_j, Gamma = [[-1, 0, 0], [0, -1, 0], [0, -L, -1]], and
+    delta = D^T u with D = [Gamma; I], so K = D F^-1 D^T.  For a prismatic element this is the
+    textbook matrix (EA/L, 12EI/L^3, 6EI/L^2, 4EI/L, 2EI/L).
+
+    Parameters
+    ----------
+    L : (...,) array
+        Element lengths, m.
+    flexibility : (4, ...) array
+        (a0, b0, b1, b2).
+
+    Returns
+    -------
+    (..., 6, 6) ndarray
+
+    Examples
+    --------
+    >>> K = beam_stiffness_local(np.array([2.0]), np.array([[2.0], [2.0], [2.0], [8 / 3]]))  # EA = EI = 1
+    >>> np.round(K[0, 1, [1, 2, 4, 5]], 6).tolist()   # 12/L^3, 6/L^2, -12/L^3, 6/L^2
+    [1.5, 1.5, -1.5, 1.5]
+    """
+    L = np.asarray(L, dtype=float)
+    a0, b0, b1, b2 = np.asarray(flexibility, dtype=float)
+    det = b0 * b2 - b1**2
+    k = np.zeros(L.shape + (3, 3))
+    k[..., 0, 0] = 1.0 / a0
+    k[..., 1, 1] = b0 / det
+    k[..., 1, 2] = k[..., 2, 1] = -b1 / det
+    k[..., 2, 2] = b2 / det
+    D = np.zeros(L.shape + (6, 3))
+    D[..., 0, 0] = D[..., 1, 1] = D[..., 2, 2] = -1.0
+    D[..., 2, 1] = -L
+    D[..., 3, 0] = D[..., 4, 1] = D[..., 5, 2] = 1.0
+    return np.einsum("...ia,...ab,...jb->...ij", D, k, D)
+
+
+def rotation(direction: NDArray) -> NDArray[np.float64]:
+    """(..., 6, 6) global-to-local rotation for elements along unit vectors ``direction`` (..., 2)."""
+    c, s = direction[..., 0], direction[..., 1]
+    R = np.zeros(c.shape + (6, 6))
+    for o in (0, 3):
+        R[..., o, o] = R[..., o + 1, o + 1] = c
+        R[..., o, o + 1] = s
+        R[..., o + 1, o] = -s
+        R[..., o + 2, o + 2] = 1.0
+    return R
+
+
+def geometry(coords_i: NDArray, coords_j: NDArray) -> tuple[NDArray, NDArray]:
+    """Lengths (...,) and unit directions (..., 2) of elements from end coordinates (..., 2)."""
+    delta = np.asarray(coords_j, float) - np.asarray(coords_i, float)
+    L = np.linalg.norm(delta, axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return L, delta / L[..., None]
+
+
+def beam_stiffness_global(R: NDArray, K_local: NDArray) -> NDArray[np.float64]:
+    """K = R^T K_local R, (..., 6, 6)."""
+    return np.einsum("...ai,...ab,...bj->...ij", R, K_local, R)
+
+
+def spring_stiffness(k: NDArray, direction: NDArray | None) -> NDArray[np.float64]:
+    """(..., 6, 6) stiffness of two-node springs (COMBIN14-like).
+
+    With a unit ``direction`` d (..., 2): a translational spring along d between the nodes'
+    translations, k [[d d^T, -d d^T], [-d d^T, d d^T]].  With None: a rotational spring
+    between the nodes' rotations.
+    """
+    k = np.asarray(k, dtype=float)
+    K = np.zeros(k.shape + (6, 6))
+    if direction is None:
+        block = np.zeros(k.shape + (3, 3))
+        block[..., 2, 2] = k
+    else:
+        d = np.zeros(k.shape + (3,))
+        d[..., :2] = direction
+        block = k[..., None, None] * d[..., :, None] * d[..., None, :]
+    K[..., :3, :3] = K[..., 3:, 3:] = block
+    K[..., :3, 3:] = K[..., 3:, :3] = -block
+    return K
+
+
+def section_forces(q_local: NDArray, L: NDArray, s: NDArray) -> tuple[NDArray, NDArray, NDArray]:
+    """N, V, M at stations ``s`` (m, from node i) from local end forces q_local (..., 6).
+
+    ``s`` broadcasts against the leading axes with one extra trailing axis of stations.
+    """
+    Fx_i, Fy_i, M_i = q_local[..., 0], q_local[..., 1], q_local[..., 2]
+    N = -Fx_i[..., None] + 0.0 * s
+    V = Fy_i[..., None] + 0.0 * s
+    M = s * Fy_i[..., None] - M_i[..., None]
+    return N, V, M
+
+
+def hermite_displacements(u_local: NDArray, L: NDArray, t: NDArray) -> tuple[NDArray, NDArray]:
+    """Local displacements (u', v') and rotation along elements at fractions ``t`` in [0, 1].
+
+    Axial u' linear; transverse v' by the cubic Hermite functions (exact for a prismatic
+    Euler-Bernoulli element without span load).  Returns ((..., n_t, 2), (..., n_t)).
+    """
+    u = np.asarray(u_local, dtype=float)
+    t = np.asarray(t, dtype=float)
+    Lb = np.asarray(L, dtype=float)[..., None]
+    ax = (1 - t) * u[..., 0, None] + t * u[..., 3, None]
+    h1, h2 = 1 - 3 * t**2 + 2 * t**3, Lb * (t - 2 * t**2 + t**3)
+    h3, h4 = 3 * t**2 - 2 * t**3, Lb * (-(t**2) + t**3)
+    v = h1 * u[..., 1, None] + h2 * u[..., 2, None] + h3 * u[..., 4, None] + h4 * u[..., 5, None]
+    dh1, dh2 = (-6 * t + 6 * t**2) / Lb, 1 - 4 * t + 3 * t**2
+    dh3, dh4 = (6 * t - 6 * t**2) / Lb, -2 * t + 3 * t**2
+    theta = dh1 * u[..., 1, None] + dh2 * u[..., 2, None] + dh3 * u[..., 4, None] + dh4 * u[..., 5, None]
+    return np.stack([ax, v], axis=-1), theta

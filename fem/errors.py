@@ -1,0 +1,28 @@
+"""Errors of the frame solver: bad models and models that are mechanisms."""
+from __future__ import annotations
+
+
+class ModelError(ValueError):
+    """A model that cannot be built: unknown node, zero-length element, bad section, conflicting
+    constraints.  The message names the node, element or DOF."""
+
+
+class MechanismError(RuntimeError):
+    """The reduced stiffness matrix is singular: the model (or part of it) can move freely.
+
+    Attributes
+    ----------
+    free : list of (node, dof name)
+        The nodes and DOFs that take part in the zero-energy modes.
+    condition : float
+        Estimated condition number of the (diagonally scaled) reduced stiffness matrix.
+    """
+
+    def __init__(self, message: str, free: list[tuple[int, str]], condition: float):
+        super().__init__(message)
+        self.free = free
+        self.condition = condition
+
+
+class SolveError(RuntimeError):
+    """The solve did not satisfy K u = f to working accuracy (residual in the message)."""

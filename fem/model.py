@@ -1,0 +1,236 @@
+"""The frame model: a thin builder over plain arrays.
+
+>>> from fem import FrameModel, Section
+>>> m = FrameModel()
+>>> a, b = m.add_node(0.0, 0.0), m.add_node(2.0, 0.0)
+>>> _ = m.add_beam(a, b, Section(E=200e9, A=1e-3, I=1e-6))
+>>> _ = m.fix(a)
+>>> m.add_load(b, fz=-1000.0)
+>>> round(float(m.solve().displacement(b)[1]) * 1e3, 4)   # -P L^3 / (3 E I), mm
+-13.3333
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Iterable, Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import constraints as cons
+from .dofs import DOF_NAMES, DOFS_PER_NODE, dof_index
+from .errors import ModelError
+from .sections import Section, Taper
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """A named joint or support and its equations (see :mod:`fem.constraints`)."""
+
+    name: str
+    kind: str
+    nodes: tuple[int, ...]
+    equations: tuple[cons.Equation, ...]
+
+
+@dataclass
+class FrameModel:
+    """A 2D frame: nodes, beams, springs, constraints and load cases.
+
+    Build it with the ``add_*`` methods and the joint/support methods, then :meth:`solve`.
+    Node coordinates are (y, z) in m; loads (f_y, f_z, m_x) in N, N, N m.
+
+    Parameters
+    ----------
+    taper : {"exact", "stepped"}
+        Element formulation for non-uniform sections: ``exact`` integrates the section laws
+        (force method); ``stepped`` uses each element's mid-element section (uniform element).
+    """
+
+    taper: Taper = "exact"
+    nodes: list[tuple[float, float]] = field(default_factory=list)
+    node_names: list[str] = field(default_factory=list)
+    sections: list[Section] = field(default_factory=list)
+    beams: list[tuple[int, int, int, float, float, int]] = field(default_factory=list)
+    beam_names: list[str] = field(default_factory=list)
+    springs: list[tuple[int, int, float, tuple[float, float] | None]] = field(default_factory=list)
+    spring_names: list[str] = field(default_factory=list)
+    constraints: list[Constraint] = field(default_factory=list)
+    loads: dict[int, dict[int, NDArray[np.float64]]] = field(default_factory=dict)
+    _members: int = 0
+
+    # ----------------------------------------------------------------- nodes and elements
+    @property
+    def n_nodes(self) -> int:
+        return len(self.nodes)
+
+    @property
+    def n_dof(self) -> int:
+        return DOFS_PER_NODE * self.n_nodes
+
+    def add_node(self, y: float, z: float, name: str | None = None) -> int:
+        """Add a node at (y, z), m; returns its index."""
+        if not (np.isfinite(y) and np.isfinite(z)):
+            raise ModelError(f"node coordinates must be finite, got ({y!r}, {z!r})")
+        self.nodes.append((float(y), float(z)))
+        self.node_names.append(name or f"node {len(self.nodes) - 1}")
+        return len(self.nodes) - 1
+
+    def node_label(self, node: int) -> str:
+        name = self.node_names[node]
+        return name if name == f"node {node}" else f"node {node} ({name})"
+
+    def _check_node(self, node: int) -> int:
+        if not (isinstance(node, (int, np.integer)) and 0 <= node < self.n_nodes):
+            raise ModelError(f"node {node!r} does not exist (the model has {self.n_nodes} nodes)")
+        return int(node)
+
+    def _section_index(self, section: Section) -> int:
+        for k, s in enumerate(self.sections):
+            if s is section:
+                return k
+        self.sections.append(section)
+        return len(self.sections) - 1
+
+    def add_beam(self, i: int, j: int, section: Section, name: str | None = None,
+                 xi: tuple[float, float] = (0.0, 1.0), member: int | None = None) -> int:
+        """Add one beam element i -> j.
+
+        ``xi`` is the range of the section laws the element covers and ``member`` the member
+        it belongs to (a new one by default); :meth:`add_member` sets both.
+        """
+        i, j = self._check_node(i), self._check_node(j)
+        if np.hypot(*np.subtract(self.nodes[j], self.nodes[i])) <= 0:
+            raise ModelError(f"beam {name or len(self.beams)}: {self.node_label(i)} and {self.node_label(j)} coincide")
+        if member is None:
+            member, self._members = self._members, self._members + 1
+        self.beams.append((i, j, self._section_index(section), float(xi[0]), float(xi[1]), member))
+        self.beam_names.append(name or f"beam {len(self.beams) - 1}")
+        return len(self.beams) - 1
+
+    def add_member(self, i: int, j: int, section: Section, n_elements: int = 1,
+                   name: str | None = None) -> list[int]:
+        """A straight member i -> j meshed into ``n_elements`` beams; the section laws run over
+        the whole member (xi = 0 at i, 1 at j).  Returns the member's node indices, i to j."""
+        i, j = self._check_node(i), self._check_node(j)
+        if int(n_elements) != n_elements or n_elements < 1:
+            raise ModelError(f"n_elements must be a positive integer, got {n_elements!r}")
+        n = int(n_elements)
+        p0, p1 = np.array(self.nodes[i]), np.array(self.nodes[j])
+        label = name or f"member {self._members}"
+        chain = [i] + [self.add_node(*(p0 + (p1 - p0) * k / n), name=f"{label} node {k}") for k in range(1, n)] + [j]
+        member, self._members = self._members, self._members + 1
+        for k in range(n):
+            self.add_beam(chain[k], chain[k + 1], section, name=f"{label} element {k}",
+                          xi=(k / n, (k + 1) / n), member=member)
+        return chain
+
+    def add_spring(self, i: int, j: int, k: float, direction: ArrayLike | None = None,
+                   name: str | None = None) -> int:
+        """A two-node spring of stiffness ``k`` (N/m along unit ``direction``; N m/rad if None)."""
+        i, j = self._check_node(i), self._check_node(j)
+        return self._spring(i, j, k, direction, name)
+
+    def add_ground_spring(self, node: int, k: float, direction: ArrayLike | None = None,
+                          name: str | None = None) -> int:
+        """A spring from ``node`` to the ground, along ``direction`` (translation) or rotational."""
+        return self._spring(self._check_node(node), -1, k, direction, name)
+
+    def _spring(self, i: int, j: int, k: float, direction, name) -> int:
+        label = name or f"spring {len(self.springs)}"
+        if not np.isfinite(k) or k <= 0:
+            raise ModelError(f"{label}: stiffness must be > 0, got {k!r}")
+        d = None
+        if direction is not None:
+            d = np.asarray(direction, dtype=float)
+            if d.shape != (2,) or not np.linalg.norm(d) > 0:
+                raise ModelError(f"{label}: direction must be a non-zero (y, z) vector, got {direction!r}")
+            d = tuple(d / np.linalg.norm(d))
+        self.springs.append((i, j, float(k), d))
+        self.spring_names.append(label)
+        return len(self.springs) - 1
+
+    # ---------------------------------------------------------------------- constraints
+    def _add(self, name: str, kind: str, nodes: Sequence[int], equations: Iterable[cons.Equation]) -> str:
+        if any(c.name == name for c in self.constraints):
+            raise ModelError(f"a constraint named {name!r} exists already")
+        self.constraints.append(Constraint(name, kind, tuple(nodes), tuple(equations)))
+        return name
+
+    def fix(self, node: int, dofs: Sequence[str] = DOF_NAMES, values: Sequence[float] | None = None,
+            name: str | None = None) -> str:
+        """Prescribe DOFs of ``node`` ("uy", "uz", "rx"; all by default) to ``values`` (0)."""
+        node = self._check_node(node)
+        values = [0.0] * len(dofs) if values is None else list(values)
+        eqs = [cons.Equation(dof_index(node, d), (), float(v)) for d, v in zip(dofs, values)]
+        return self._add(name or f"support {len(self.constraints)}", "support", [node], eqs)
+
+    def roller(self, node: int, direction: ArrayLike, name: str | None = None) -> str:
+        """Support free to slide along ``direction`` (held along its normal), rotation free."""
+        node = self._check_node(node)
+        return self._add(name or f"roller {len(self.constraints)}", "roller", [node],
+                         cons.roller_equations(node, self._direction(direction, name)))
+
+    def rigid_link(self, master: int, slave: int, name: str | None = None) -> str:
+        """``slave`` follows the rigid-body motion of ``master`` (offset from the coordinates)."""
+        master, slave = self._check_node(master), self._check_node(slave)
+        offset = np.subtract(self.nodes[slave], self.nodes[master])
+        return self._add(name or f"rigid link {len(self.constraints)}", "rigid_link", [master, slave],
+                         cons.rigid_link_equations(master, slave, offset))
+
+    def revolute(self, master: int, slave: int, name: str | None = None) -> str:
+        """A pin between two coincident nodes: translations shared, rotations free."""
+        master, slave = self._check_node(master), self._check_node(slave)
+        label = name or f"revolute {len(self.constraints)}"
+        self._check_coincident(master, slave, label)
+        return self._add(label, "revolute", [master, slave], cons.revolute_equations(master, slave))
+
+    def prismatic(self, master: int, slave: int, direction: ArrayLike, name: str | None = None) -> str:
+        """A slider between two coincident nodes: free along ``direction``, the rest shared."""
+        master, slave = self._check_node(master), self._check_node(slave)
+        label = name or f"prismatic {len(self.constraints)}"
+        self._check_coincident(master, slave, label)
+        return self._add(label, "prismatic", [master, slave],
+                         cons.prismatic_equations(master, slave, self._direction(direction, label)))
+
+    def mpc(self, slave: tuple[int, str], masters: Sequence[tuple[tuple[int, str], float]] = (),
+            g: float = 0.0, name: str | None = None) -> str:
+        """General linear constraint u[slave] = sum c_k u[master_k] + g, DOFs as (node, "uy"|"uz"|"rx")."""
+        s = dof_index(self._check_node(slave[0]), slave[1])
+        ms = tuple((dof_index(self._check_node(n), d), float(c)) for (n, d), c in masters)
+        nodes = [slave[0]] + [n for (n, _), _ in masters]
+        return self._add(name or f"mpc {len(self.constraints)}", "mpc", nodes, [cons.Equation(s, ms, float(g))])
+
+    def _direction(self, direction: ArrayLike, label) -> NDArray:
+        d = np.asarray(direction, dtype=float)
+        if d.shape != (2,) or not np.linalg.norm(d) > 0:
+            raise ModelError(f"{label}: direction must be a non-zero (y, z) vector, got {direction!r}")
+        return d / np.linalg.norm(d)
+
+    def _check_coincident(self, a: int, b: int, label: str) -> None:
+        gap = float(np.hypot(*np.subtract(self.nodes[a], self.nodes[b])))
+        scale = max(1.0, float(np.max(np.abs(self.nodes))))
+        if gap > 1e-9 * scale:
+            raise ModelError(f"{label}: {self.node_label(a)} and {self.node_label(b)} must coincide (they are {gap:.3g} m apart)")
+
+    # --------------------------------------------------------------------------- loads
+    def add_load(self, node: int, fy: float = 0.0, fz: float = 0.0, mx: float = 0.0, case: int = 0) -> None:
+        """Add a nodal force (N) and moment (N m) to load case ``case``."""
+        node = self._check_node(node)
+        loads = self.loads.setdefault(int(case), {})
+        loads[node] = loads.get(node, np.zeros(3)) + np.array([fy, fz, mx], dtype=float)
+
+    def load_matrix(self) -> NDArray[np.float64]:
+        """(n_dof, n_cases) nodal loads; cases 0..max (a missing case is all zero)."""
+        n_cases = max(self.loads, default=0) + 1
+        F = np.zeros((self.n_dof, n_cases))
+        for case, loads in self.loads.items():
+            for node, f in loads.items():
+                F[DOFS_PER_NODE * node: DOFS_PER_NODE * node + 3, case] += f
+        return F
+
+    def solve(self, loads: NDArray | None = None, check: bool = True):
+        """Assemble and solve all load cases on one factorization; see :func:`fem.solve.solve`."""
+        from .solve import solve
+
+        return solve(self, loads, check=check)
