@@ -7,6 +7,7 @@ import sys
 from typing import Sequence
 
 from analytic.errors import PoseError
+from fem.errors import MechanismError, ModelError
 
 from .errors import CaseError
 
@@ -21,12 +22,24 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("case", help="case file (YAML, SI units; see README 'Case files')")
     parser.add_argument("--format", choices=FORMATS, default="text", help="report format on stdout (default: text)")
+    parser.add_argument("--out", metavar="DIR", help="also write the report files, VTK files (ParaView) and a PNG "
+                        "of the deformed machine to DIR")
+    parser.add_argument("--check", metavar="TOL", type=float,
+                        help="exit 1 when FE and analytic differ by more than TOL (relative) in any of dy, dz, "
+                        "dphi, the joint forces, C or K")
+    parser.add_argument("--scale", metavar="FACTOR", type=float,
+                        help="magnification of the displacements in the PNG (default: automatic, stated on it)")
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit code (0 ok, 2 bad input)."""
-    args = build_parser().parse_args(argv)
+    """Entry point; returns the exit code (0 ok, 1 ``--check`` failed, 2 bad input)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.check is not None and not args.check >= 0:
+        parser.error(f"--check: TOL must be >= 0, got {args.check}")
+    if args.scale is not None and not args.scale > 0:
+        parser.error(f"--scale: FACTOR must be > 0, got {args.scale}")
     from . import report as reports
     from .cases import load_case
     from .run import run_case
@@ -34,8 +47,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         case = load_case(args.case)
         result = run_case(case)
-    except (CaseError, PoseError) as exc:
+    except (CaseError, PoseError, ModelError) as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except MechanismError as exc:
+        print(f"error: the finite-element model of {args.case} is not stable: {exc}", file=sys.stderr)
         return 2
     report = reports.build_report(result)
     if args.format == "json":
@@ -45,6 +61,20 @@ def main(argv: Sequence[str] | None = None) -> int:
             args.format
         ](report)
     sys.stdout.write(text)
+    if args.out:
+        from .output import write_outputs
+
+        try:
+            written = write_outputs(args.out, result, report, args.scale)
+        except OSError as exc:
+            print(f"error: cannot write to {args.out}: {exc}", file=sys.stderr)
+            return 2
+        print(f"wrote {len(written)} files to {args.out}: " + ", ".join(p.name for p in written), file=sys.stderr)
+    if args.check is not None:
+        worst = report["difference"]["max_relative"]
+        if not worst <= args.check:
+            print(f"check failed: FE and analytic differ by {worst:.3e} (relative) > {args.check:g}", file=sys.stderr)
+            return 1
     return 0
 
 

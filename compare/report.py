@@ -13,8 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from analytic.compliance import COMPONENTS, StiffnessAnalysis
+from analytic.compliance import COMPONENTS
 
+from .difference import difference
 from .run import CaseResult
 from .table import markdown_table, text_table
 
@@ -23,13 +24,15 @@ PAPER_PAIRING = {"theoretical": "analytic", "fea": "fem"}
 """Which of our models each paper column is set against."""
 
 
-def model_dict(analysis: StiffnessAnalysis, index: int = 0) -> dict[str, Any]:
-    """Report keys of one model at pose ``index``: SI units, dphi in rad."""
+def model_dict(analysis, index: int = 0) -> dict[str, Any]:
+    """Report keys of one model (analytic or FE analysis) at pose ``index``: SI, dphi in rad."""
     F = analysis.joint_forces[index]
+    K = analysis.stiffness[index]
     return {
         "displacement": analysis.displacement[index].tolist(),
         "compliance": analysis.compliance[index].tolist(),
-        "stiffness": analysis.stiffness[index].tolist(),
+        "stiffness": K.tolist(),
+        "translational_stiffness_eigenvalues": np.linalg.eigvalsh(0.5 * (K[:2, :2] + K[:2, :2].T)).tolist(),
         "joint_forces": {"F_A": float(F[0]), "F_B": float(F[1]), "F_Cy": float(F[2])},
         "nut_forces": dict(zip(("f_N1", "f_N2", "f_N3"), map(float, analysis.nut_forces[index]))),
         "energies": dict(zip(COMPONENTS, map(float, analysis.energies[index]))),
@@ -41,8 +44,7 @@ def build_report(result: CaseResult) -> dict[str, Any]:
     """The JSON object of a case (README "JSON output")."""
     case = result.case
     y, z, phi = (float(v) for v in case.pose)
-    models = {"analytic": model_dict(result.analytic)}
-    models.update(result.models)
+    models = {"analytic": model_dict(result.analytic), "fem": model_dict(result.fem)}
     report: dict[str, Any] = {
         "case": case.name,
         "file": str(case.path) if case.path else None,
@@ -54,7 +56,9 @@ def build_report(result: CaseResult) -> dict[str, Any]:
             "selected": case.branch,
         },
         "force_analysis": {"condition_number": float(result.analytic.condition[0])},
+        "fem_options": {"elements_per_bar": case.fem.elements_per_bar, "taper": case.fem.taper},
         "models": models,
+        "difference": difference(models["analytic"], models["fem"]),
         "reference": case.reference,
     }
     return report
@@ -69,22 +73,30 @@ def _show(quantity: str, value: float) -> float:
     return math.degrees(value) if quantity == "dphi" else value
 
 
-def deflection_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
-    """Table 3 style: one row per quantity; our models, then each paper column and our difference."""
+def _paper_columns(report: dict[str, Any]) -> list[tuple[str, str]]:
+    """(paper column, our model set against it) for each reference column."""
     models = report["models"]
-    header = ["quantity"] + list(models)
-    columns = [c for c in report["reference"] if c != "source"]
-    for column in columns:
-        ours = PAPER_PAIRING.get(column, "analytic")
-        ours = ours if ours in models else "analytic"
+    out = []
+    for column in report["reference"]:
+        if column != "source":
+            ours = PAPER_PAIRING.get(column, "analytic")
+            out.append((column, ours if ours in models else "analytic"))
+    return out
+
+
+def deflection_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """Table 3 style: our models, their difference, then each paper column and our difference."""
+    models = report["models"]
+    diff = report["difference"]
+    header = ["quantity", *models, "|fem - analytic|", "relative"]
+    for column, ours in _paper_columns(report):
         header += [f"paper {column}", f"{ours} - paper"]
     rows = []
     for i, q in enumerate(QUANTITY_LABELS):
-        row = [QUANTITY_LABELS[q]] + [f"{_show(q, m['displacement'][i]):.4e}" for m in models.values()]
-        for column in columns:
+        row = [QUANTITY_LABELS[q]] + [f"{_show(q, m['displacement'][i]):.6e}" for m in models.values()]
+        row += [f"{_show(q, diff['absolute']['displacement'][i]):.2e}", f"{diff['relative']['displacement'][i]:.2e}"]
+        for column, ours in _paper_columns(report):
             ref = report["reference"][column].get(q)
-            ours = PAPER_PAIRING.get(column, "analytic")
-            ours = ours if ours in models else "analytic"
             if ref is None:
                 row += ["-", "-"]
             else:
@@ -106,15 +118,30 @@ def ik_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
 
 def force_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     models = report["models"]
-    header = ["joint force (N)"] + list(models)
-    rows = [[k] + [f"{m['joint_forces'][k]:.4f}" for m in models.values()] for k in ("F_A", "F_B", "F_Cy")]
+    rel = report["difference"]["relative"]["joint_forces"]
+    header = ["joint force (N)", *models, "relative"]
+    rows = [[k] + [f"{m['joint_forces'][k]:.6f}" for m in models.values()] + [f"{rel[k]:.2e}"]
+            for k in ("F_A", "F_B", "F_Cy")]
     return header, rows
 
 
 def energy_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     models = report["models"]
-    header = ["energy share (%)"] + list(models)
-    rows = [[k] + [f"{100 * m['energy_shares'][k]:.2f}" for m in models.values()] for k in COMPONENTS]
+    header = ["energy share (%)", *models, "energy (J), analytic"]
+    rows = [[k] + [f"{100 * m['energy_shares'][k]:.4f}" for m in models.values()]
+            + [f"{models['analytic']['energies'][k]:.4e}"] for k in COMPONENTS]
+    return header, rows
+
+
+def stiffness_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """Eigenvalues of the translational 2x2 block of K (N/m), and the largest entry differences."""
+    models = report["models"]
+    rel = report["difference"]["relative"]
+    header = ["stiffness", *models]
+    rows = [[f"eigenvalue {k + 1} of K_yz (N/m)"] + [f"{m['translational_stiffness_eigenvalues'][k]:.6e}"
+                                                    for m in models.values()] for k in range(2)]
+    rows.append(["max |dC| / max |C|", "", f"{rel['compliance']:.2e}"])
+    rows.append(["max |dK| / max |K|", "", f"{rel['stiffness']:.2e}"])
     return header, rows
 
 
@@ -128,13 +155,17 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
     y, z, phi = report["pose"].values()
     w = report["wrench"]
     cond = report["force_analysis"]["condition_number"]
+    fem = report["fem_options"]
     return [
         (f"Inverse kinematics (Table 2) at y = {y:g} m, z = {z:g} m, phi = {math.degrees(phi):g} deg",
          ik_rows(report)),
         (f"Deflection of P (Table 3) under fy = {w['fy']:g} N, fz = {w['fz']:g} N, mx = {w['mx']:g} N m"
-         f"  [bar model: {report['bar_model']}; cond(A) = {cond:.3g}]", deflection_rows(report)),
+         f"  [bars: {report['bar_model']}; FE: {fem['elements_per_bar']} {fem['taper']} elements per bar; "
+         f"cond(A) = {cond:.3g}]", deflection_rows(report)),
         ("Joint forces (bars: axial, tension positive; F_Cy: chain 3 on the platform, +y)", force_rows(report)),
         ("Strain-energy shares", energy_rows(report)),
+        ("Stiffness at P (full K mixes N/m, N/rad and N m/rad: only its y-z block has eigenvalues in N/m)",
+         stiffness_rows(report)),
     ]
 
 

@@ -1,12 +1,13 @@
 """Run the models of a case at its pose."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from analytic.compliance import StiffnessAnalysis, analyze
 from analytic.kinematics import Configuration, all_solutions
 
 from .cases import Case
+from .robot_model import FemAnalysis, analyze_fem
 
 
 @dataclass(frozen=True)
@@ -20,24 +21,27 @@ class CaseResult:
         The four inverse-kinematics solutions at the pose, Table 2's order.
     analytic : StiffnessAnalysis
         The Castigliano model on the case's branch.
-    models : dict
-        Other models by name (e.g. "fem"), each with the same report keys.
+    fem : FemAnalysis
+        The finite-element model of the same machine at the same pose.
     """
 
     case: Case
     solutions: list[Configuration]
     analytic: StiffnessAnalysis
-    models: dict = field(default_factory=dict)
+    fem: FemAnalysis
 
 
 def run_case(case: Case) -> CaseResult:
-    """Solve the inverse kinematics and the analytic model of ``case``.
+    """Solve the inverse kinematics, the analytic model and the FE model of ``case``.
 
     Raises
     ------
     analytic.PoseError
         The pose is out of reach (naming the chain) or singular (giving cond(A)).
+    fem.MechanismError
+        The FE model is a mechanism (naming the free nodes and DOFs).
     """
     solutions = all_solutions(case.params, case.pose)
     analytic = analyze(case.params, case.pose, case.wrench, case.branch, case.max_condition)
-    return CaseResult(case=case, solutions=solutions, analytic=analytic)
+    fem = analyze_fem(case.params, analytic.config, case.wrench, case.fem)
+    return CaseResult(case=case, solutions=solutions, analytic=analytic, fem=fem)

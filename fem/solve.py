@@ -25,7 +25,8 @@ MECHANISM_TOL = 1e-11
 """Eigenvalues of the diagonally scaled reduced stiffness below this times the largest are zero."""
 DENSE_CHECK_MAX = 2000
 """Reduced systems up to this size get a dense eigenvalue check (null space, condition number)."""
-RESIDUAL_TOL = 1e-8
+RESIDUAL_TOL = 1e-10
+"""Largest accepted normwise backward error of the solve."""
 
 
 @dataclass(frozen=True)
@@ -45,7 +46,7 @@ class Solution:
     condition : float
         Condition number of the diagonally scaled reduced stiffness (an estimate for large models).
     residual : (n_cases,) ndarray
-        ||K_r u_M - f_r|| / ||f_r|| per load case.
+        Normwise backward error ||K_r u_M - f_r|| / (||K_r|| ||u_M|| + ||f_r||) per load case.
     """
 
     model: object
@@ -194,6 +195,16 @@ def check_mechanism(model, Kr: sp.csr_matrix, masters: NDArray) -> float:
     return float(w_max / w[0])
 
 
+def backward_error(K: sp.spmatrix, u: NDArray, f: NDArray) -> NDArray[np.float64]:
+    """Normwise backward error per load case, ||K u - f|| / (||K|| ||u|| + ||f||) (infinity norms).
+
+    A backward-stable solve gives ~1e-16 however ill-conditioned K is.
+    """
+    r = np.abs(K @ u - f).max(axis=0)
+    scale = spla.norm(K, np.inf) * np.abs(u).max(axis=0) + np.abs(f).max(axis=0)
+    return np.where(scale > 0, r / np.where(scale > 0, scale, 1.0), 0.0)
+
+
 def solve(model, loads: NDArray | None = None, check: bool = True) -> Solution:
     """Assemble, eliminate the constraints, solve every load case on one factorization.
 
@@ -211,7 +222,7 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> Solution:
     MechanismError
         The model can move without deforming; the message names the free nodes and DOFs.
     SolveError
-        The residual ||K_r u - f_r|| / ||f_r|| exceeds 1e-8.
+        The backward error of the solve exceeds ``RESIDUAL_TOL``.
     """
     if model.n_nodes == 0:
         raise ModelError("the model has no nodes")
@@ -234,12 +245,12 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> Solution:
             raise MechanismError(f"the model is a mechanism (LU pivot ratio {pivots.min() / pivots.max():.3g}); "
                                  f"free: {_free_text(model, free)}", free, np.inf)
         condition = float(pivots.max() / pivots.min())
-    uM = lu.solve(np.ascontiguousarray(fr))
-    norm = np.maximum(np.linalg.norm(fr, axis=0), 1e-300)
-    residual = np.linalg.norm(Kr @ uM - fr, axis=0) / norm
-    residual[np.linalg.norm(fr, axis=0) == 0] = 0.0
+    fr = np.ascontiguousarray(fr)
+    uM = lu.solve(fr)
+    uM += lu.solve(np.ascontiguousarray(fr - Kr @ uM))  # one step of iterative refinement
+    residual = backward_error(Kr, uM, fr)
     if np.any(residual > RESIDUAL_TOL):
-        raise SolveError(f"the solve is inaccurate: relative residual {residual.max():.3g} > {RESIDUAL_TOL:g} "
+        raise SolveError(f"the solve is inaccurate: backward error {residual.max():.3g} > {RESIDUAL_TOL:g} "
                          f"(scaled condition number {condition:.3g})")
     U = T @ uM + g[:, None]
     G = cons.constraint_matrix(model.n_dof, equations)

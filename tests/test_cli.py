@@ -47,7 +47,7 @@ def test_case1_text_report_shows_tables():
 def test_other_formats(fmt):
     proc = run_cli("cases/case1.yaml", "--format", fmt)
     assert proc.returncode == 0, proc.stderr
-    assert ("4.7994e-07" if fmt == "markdown" else "4.79939") in proc.stdout
+    assert ("4.799392e-07" if fmt == "markdown" else "4.79939") in proc.stdout
 
 
 def test_bad_case_exit_2_one_line(tmp_path):
@@ -69,3 +69,56 @@ def test_unreachable_pose_exit_2(tmp_path):
     assert proc.returncode == 2
     assert "chain 1" in proc.stderr and "out of reach by 0.05 m" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_case1_fem_beside_analytic_in_json():
+    """models.fem has the analytic keys and agrees to 1e-6; the difference object says so."""
+    report = json.loads(run_cli("cases/case1.yaml", "--format", "json").stdout)
+    fem, analytic = report["models"]["fem"], report["models"]["analytic"]
+    assert set(fem) == set(analytic)
+    assert fem["displacement"] == pytest.approx([4.799392e-7, 4.157188e-7, 2.170508e-6], rel=1e-6)
+    assert fem["joint_forces"]["F_A"] == pytest.approx(-585.496, abs=1e-3)
+    diff = report["difference"]
+    assert set(diff) == {"absolute", "relative", "max_relative"}
+    assert diff["max_relative"] < 1e-6
+    assert len(diff["relative"]["displacement"]) == 3
+
+
+def test_paper_table3_case_within_half_a_percent():
+    """cases/paper_table3.yaml (mean-area bars) against Rezaei & Akbarzadeh 2013, Table 3, theoretical."""
+    proc = run_cli("cases/paper_table3.yaml", "--format", "json", "--check", "1e-6")
+    assert proc.returncode == 0, proc.stderr
+    report = json.loads(proc.stdout)
+    paper = report["reference"]["theoretical"]
+    for model in ("analytic", "fem"):
+        d = report["models"][model]["displacement"]
+        assert d == pytest.approx([paper["dy"], paper["dz"], paper["dphi"]], rel=5e-3)
+
+
+def test_check_fails_when_the_models_differ(tmp_path):
+    """One stepped element per bar is 2-3 % off the exact bar: --check 1e-6 exits 1, --check 0.1 exits 0."""
+    case = tmp_path / "coarse.yaml"
+    case.write_text((CASES / "case1.yaml").read_text() + "fem: {elements_per_bar: 1, taper: stepped}\n")
+    failed = run_cli(str(case), "--check", "1e-6")
+    assert failed.returncode == 1
+    assert "check failed: FE and analytic differ by" in failed.stderr
+    assert run_cli(str(case), "--check", "0.1").returncode == 0
+
+
+def test_out_writes_vtk_png_and_reports(tmp_path):
+    import meshio
+
+    proc = run_cli("cases/case1.yaml", "--out", str(tmp_path / "out"), "--format", "json")
+    assert proc.returncode == 0, proc.stderr
+    json.loads(proc.stdout)  # stdout stays pure JSON; the file list goes to stderr
+    out = tmp_path / "out"
+    names = {p.name for p in out.iterdir()}
+    assert {"case1.vtu", "case1.pvd", "case1.png", "case1.json", "case1.txt", "case1.csv", "case1.md"} <= names
+    assert not [n for n in names if n.endswith(".part")]
+    mesh = meshio.read(out / "case1.vtu")
+    assert mesh.point_data["displacement"].shape == (len(mesh.points), 3)
+    assert np.all(mesh.points[:, 0] == 0.0)
+    kinds = sorted({int(k[0]) for k in mesh.cell_data["kind"]})
+    assert kinds == [0, 2, 3, 4]  # bars, motor springs, joints and rigid links, supports
+    assert {"N", "V", "M"} <= set(mesh.cell_data)
+    assert (out / "case1.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
