@@ -96,7 +96,7 @@ def test_paper_table3_case_within_half_a_percent():
 
 
 def test_check_fails_when_the_models_differ(tmp_path):
-    """One stepped element per bar is 2-3 % off the exact bar: --check 1e-6 exits 1, --check 0.1 exits 0."""
+    """One stepped element per bar is 3-4 % off the exact bar: --check 1e-6 exits 1, --check 0.1 exits 0."""
     case = tmp_path / "coarse.yaml"
     case.write_text((CASES / "case1.yaml").read_text() + "fem: {elements_per_bar: 1, taper: stepped}\n")
     failed = run_cli(str(case), "--check", "1e-6")
