@@ -152,19 +152,29 @@ _CHAIN_TEXT = {
 }
 
 
+def unreachable_reason(shortfall: NDArray, params: RobotParameters) -> str:
+    """One line naming the first chain of a pose that is out of reach, from its shortfall row (3,)."""
+    chains = np.flatnonzero(np.asarray(shortfall) >= 0.0)
+    if chains.size == 0:
+        return ""
+    chain = int(chains[0])
+    limit = (params.b1, params.b2, params.a)[chain]
+    text = _CHAIN_TEXT[chain].format(run=shortfall[chain] + limit, limit=limit)
+    return f"unreachable: {text} -- out of reach by {shortfall[chain]:.6g} m"
+
+
 def _raise_unreachable(poses: NDArray, shortfall: NDArray, params: RobotParameters) -> None:
     bad = np.argwhere(shortfall >= 0.0)
     if bad.size == 0:
         return
     index, chain = (int(v) for v in bad[0])
-    limit = (params.b1, params.b2, params.a)[chain]
     y, z, phi = poses[index]
     where = f"pose y = {y:.6g} m, z = {z:.6g} m, phi = {np.degrees(phi):.6g} deg"
     if len(poses) > 1:
         where = f"pose #{index} ({where})"
-    text = _CHAIN_TEXT[chain].format(run=shortfall[index, chain] + limit, limit=limit)
+    reason = unreachable_reason(shortfall[index], params).removeprefix("unreachable: ")
     raise UnreachablePoseError(
-        f"unreachable {where}: {text} -- out of reach by {shortfall[index, chain]:.6g} m",
+        f"unreachable {where}: {reason}",
         chain=chain + 1,
         shortfall=float(shortfall[index, chain]),
     )

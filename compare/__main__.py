@@ -12,6 +12,7 @@ from fem.errors import MechanismError, ModelError
 from .errors import CaseError
 
 FORMATS = ("text", "json", "csv", "markdown")
+PLOT_FORMATS = ("png", "svg", "pdf")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -28,7 +29,11 @@ def build_parser() -> argparse.ArgumentParser:
                         help="exit 1 when FE and analytic differ by more than TOL (relative) in any of dy, dz, "
                         "dphi, the joint forces, C or K")
     parser.add_argument("--scale", metavar="FACTOR", type=float,
-                        help="magnification of the displacements in the PNG (default: automatic, stated on it)")
+                        help="magnification of the displacements in the plots (default: the case's "
+                        "trajectory.magnification, else automatic; stated on the figure)")
+    parser.add_argument("--plot-format", choices=PLOT_FORMATS, default="png",
+                        help="format of the trajectory and workspace plots (default: png)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
     return parser
 
 
@@ -40,12 +45,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.error(f"--check: TOL must be >= 0, got {args.check}")
     if args.scale is not None and not args.scale > 0:
         parser.error(f"--scale: FACTOR must be > 0, got {args.scale}")
+    try:
+        return _run(args)
+    except KeyboardInterrupt:
+        print("interrupted: no partial output was left behind", file=sys.stderr)
+        return 130
+
+
+def _run(args) -> int:
     from . import report as reports
     from .cases import load_case
     from .run import run_case
 
     try:
         case = load_case(args.case)
+        if case.study.kind != "pose":
+            return _run_study(args, case)
         result = run_case(case)
     except (CaseError, PoseError, ModelError) as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -64,17 +79,52 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.out:
         from .output import write_outputs
 
-        try:
-            written = write_outputs(args.out, result, report, args.scale)
-        except OSError as exc:
-            print(f"error: cannot write to {args.out}: {exc}", file=sys.stderr)
+        if not _write(lambda: write_outputs(args.out, result, report, args.scale), args.out):
             return 2
-        print(f"wrote {len(written)} files to {args.out}: " + ", ".join(p.name for p in written), file=sys.stderr)
-    if args.check is not None:
-        worst = report["difference"]["max_relative"]
-        if not worst <= args.check:
-            print(f"check failed: FE and analytic differ by {worst:.3e} (relative) > {args.check:g}", file=sys.stderr)
-            return 1
+    return _check(args, report["difference"]["max_relative"])
+
+
+def _run_study(args, case) -> int:
+    """A trajectory or workspace case."""
+    from . import trajectory, workspace
+    from .sweep import run_sweep
+
+    sweep = run_sweep(case, progress=False if args.quiet else None)
+    module = trajectory if case.study.kind == "trajectory" else workspace
+    summary = module.summary(sweep)
+    if args.format == "json":
+        sys.stdout.write(json.dumps(summary, indent=2) + "\n")
+    elif args.format == "csv":
+        sys.stdout.write(module.points_csv(sweep))
+    elif args.format == "markdown":
+        sys.stdout.write("```\n" + module.render_text(summary) + "```\n")
+    else:
+        sys.stdout.write(module.render_text(summary))
+    if args.out:
+        from .output import write_study_outputs
+
+        if not _write(lambda: write_study_outputs(args.out, sweep, summary, args.scale, args.plot_format), args.out):
+            return 2
+    worst = summary.get("max_difference", {}).get("relative")
+    if worst is None and summary.get("max_difference_relative"):
+        worst = summary["max_difference_relative"]["value"]
+    return _check(args, worst if worst is not None else 0.0)
+
+
+def _write(job, out) -> bool:
+    try:
+        written = job()
+    except OSError as exc:
+        print(f"error: cannot write to {out}: {exc}", file=sys.stderr)
+        return False
+    print(f"wrote {len(written)} files to {out}: " + ", ".join(p.name for p in written), file=sys.stderr)
+    return True
+
+
+def _check(args, worst: float) -> int:
+    if args.check is not None and not worst <= args.check:
+        print(f"check failed: FE and analytic differ by {worst:.3e} (relative) > {args.check:g}", file=sys.stderr)
+        return 1
     return 0
 
 

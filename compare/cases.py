@@ -40,6 +40,42 @@ class FemOptions:
     taper: str = "exact"
 
 
+STUDIES = ("pose", "trajectory", "workspace")
+
+
+@dataclass(frozen=True)
+class Study:
+    """The poses a case asks for.
+
+    Attributes
+    ----------
+    kind : {"pose", "trajectory", "workspace"}
+    poses : (n, 3) ndarray
+        (y, z, phi), m, m, rad; a workspace grid is flattened with z varying fastest.
+    parameter : (n,) ndarray
+        Abscissa for plots along a trajectory (circle: angle in deg; line: arc length in m;
+        a list: the point index).
+    parameter_label : str
+    description : str
+        One line saying what the poses are, for reports.
+    magnification : float or None
+        Factor for the deformed path in plots; None: automatic.
+    grid : tuple of (ny,) and (nz,) ndarrays, or None
+        The workspace axes, m.
+    near_singular_condition : float
+        cond(A) above which a workspace point is drawn as near-singular.
+    """
+
+    kind: str
+    poses: NDArray[np.float64]
+    parameter: NDArray[np.float64]
+    parameter_label: str = "point"
+    description: str = ""
+    magnification: float | None = None
+    grid: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+    near_singular_condition: float = 100.0
+
+
 @dataclass(frozen=True)
 class Case:
     """One analysis: the machine, a pose, a wrench, optional paper references.
@@ -48,8 +84,9 @@ class Case:
     ----------
     name : str
     params : RobotParameters
-    pose : (3,) ndarray
-        (y, z, phi) of the tool point P, m, m, rad.
+    pose : (3,) ndarray or None
+        (y, z, phi) of the tool point P, m, m, rad, for a single-pose case; None for a
+        trajectory or workspace case.
     branch : str
         Inverse-kinematics branch used for the analysis.
     wrench : (3,) ndarray
@@ -60,6 +97,8 @@ class Case:
     fem : FemOptions
     max_condition : float
         cond(A) above which the pose is refused as singular.
+    study : Study
+        The poses to analyse (one for a single-pose case).
     path : Path or None
         The file the case was read from.
     raw : dict
@@ -68,12 +107,13 @@ class Case:
 
     name: str
     params: RobotParameters
-    pose: NDArray[np.float64]
+    pose: NDArray[np.float64] | None
     branch: str
     wrench: NDArray[np.float64]
     reference: dict[str, Any] = field(default_factory=dict)
     fem: FemOptions = FemOptions()
     max_condition: float = DEFAULT_MAX_CONDITION
+    study: Study | None = None
     path: Path | None = None
     raw: dict[str, Any] = field(default_factory=dict)
 
@@ -106,7 +146,18 @@ def parse_case(data: Any, path: Path | None = None) -> Case:
     name = root.string("name")
     root.string("description", default="")
     params = _robot(root.section("robot"))
-    pose, branch = _pose(root.section("pose"))
+    given = [key for key in STUDIES if root.has(key)]
+    if len(given) != 1:
+        what = "none" if not given else " and ".join(given)
+        raise CaseError(f"give exactly one of pose, trajectory or workspace (found {what})")
+    base = path.parent if path is not None else Path(".")
+    if given[0] == "pose":
+        pose, branch = _pose(root.section("pose"))
+        study = Study("pose", pose[None, :], np.zeros(1), description="single pose")
+    elif given[0] == "trajectory":
+        pose, (study, branch) = None, _trajectory(root.section("trajectory"), base)
+    else:
+        pose, (study, branch) = None, _workspace(root.section("workspace"))
     wrench = _wrench(root.section("wrench"))
     reference = _reference(root.section("reference", required=False))
     fem = _fem(root.section("fem", required=False))
@@ -116,8 +167,8 @@ def parse_case(data: Any, path: Path | None = None) -> Case:
         max_condition = analysis.number("max_condition", DEFAULT_MAX_CONDITION, positive=True)
         analysis.close()
     root.close()
-    return Case(name=name, params=params, pose=pose, branch=branch, wrench=wrench,
-                reference=reference, fem=fem, max_condition=max_condition, path=path, raw=data)
+    return Case(name=name, params=params, pose=pose, branch=branch, wrench=wrench, reference=reference,
+                fem=fem, max_condition=max_condition, study=study, path=path, raw=data)
 
 
 def _robot(robot: Section) -> RobotParameters:
@@ -192,12 +243,126 @@ def _k_tor(drives: Section) -> tuple[float, float, float]:
 def _pose(pose: Section) -> tuple[NDArray[np.float64], str]:
     y = pose.number("y")
     z = pose.number("z")
-    if pose.has("phi") and pose.has("phi_deg"):
-        raise CaseError(f"{pose.path}: give phi (rad) or phi_deg, not both")
-    phi = pose.number("phi") if pose.has("phi") else np.radians(pose.number("phi_deg"))
+    phi = _phi(pose)
     branch = pose.string("branch", "++", choices=BRANCHES)
     pose.close()
     return np.array([y, z, phi]), branch
+
+
+def _phi(section: Section) -> float:
+    """phi (rad) or phi_deg (deg) of a section, in rad; one of them is required."""
+    if section.has("phi") and section.has("phi_deg"):
+        raise CaseError(f"{section.path}: give phi (rad) or phi_deg, not both")
+    if section.has("phi"):
+        return section.number("phi")
+    return float(np.radians(section.number("phi_deg")))
+
+
+def _point(value: Any, path: str) -> NDArray[np.float64]:
+    if not isinstance(value, (list, tuple)) or len(value) != 2:
+        raise CaseError(f"{path}: must be a point [y, z] in m, got {value!r}")
+    return np.array([check_number(v, f"{path}[{i}]") for i, v in enumerate(value)])
+
+
+def _trajectory(traj: Section, base: Path) -> tuple[Study, str]:
+    """circle | line | poses | csv, with phi, branch and the plot magnification."""
+    shapes = [k for k in ("circle", "line", "poses", "csv") if traj.has(k)]
+    if len(shapes) != 1:
+        raise CaseError(f"{traj.path}: give exactly one of circle, line, poses or csv (found {', '.join(shapes) or 'none'})")
+    shape = shapes[0]
+    branch = traj.string("branch", "++", choices=BRANCHES)
+    magnification = traj.number("magnification", None, positive=True) if traj.has("magnification") else None
+    if shape in ("circle", "line"):
+        phi = _phi(traj)
+        spec = traj.section(shape)
+        n = spec.number("points", positive=True, integer=True)
+        if n < 2:
+            raise CaseError(f"{spec.key_path('points')}: a {shape} needs at least 2 points, got {n}")
+        if shape == "circle":
+            centre = _point(spec.raw("centre"), spec.key_path("centre"))
+            radius = spec.number("radius", positive=True)
+            start = spec.number("start_deg", 0.0)
+            angle = start + np.linspace(0.0, 360.0, n, endpoint=False)
+            yz = centre + radius * np.column_stack([np.cos(np.radians(angle)), np.sin(np.radians(angle))])
+            parameter, label = angle, "angle on the circle (deg)"
+            text = (f"circle, centre ({centre[0]:g}, {centre[1]:g}) m, radius {radius:g} m, {n} points, "
+                    f"phi = {np.degrees(phi):g} deg")
+        else:
+            a, b = _point(spec.raw("start"), spec.key_path("start")), _point(spec.raw("end"), spec.key_path("end"))
+            t = np.linspace(0.0, 1.0, n)
+            yz = a + t[:, None] * (b - a)
+            parameter, label = t * np.linalg.norm(b - a), "distance along the line (m)"
+            text = f"line from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) m, {n} points, phi = {np.degrees(phi):g} deg"
+        spec.close()
+        poses = np.column_stack([yz, np.full(n, phi)])
+    elif shape == "poses":
+        items = traj.raw("poses")
+        if not isinstance(items, list) or not items:
+            raise CaseError(f"{traj.key_path('poses')}: must be a non-empty list of {{y, z, phi_deg}}")
+        rows = []
+        for i, item in enumerate(items):
+            pose = Section(item, f"{traj.key_path('poses')}[{i}]")
+            rows.append([pose.number("y"), pose.number("z"), _phi(pose)])
+            pose.close()
+        poses, parameter, label = np.array(rows), np.arange(len(rows), dtype=float), "point"
+        text = f"{len(rows)} poses listed in the case"
+    else:
+        poses = _read_pose_csv(base / traj.string("csv"), traj.key_path("csv"))
+        parameter, label = np.arange(len(poses), dtype=float), "point"
+        text = f"{len(poses)} poses from {traj.data['csv']}"
+    traj.close()
+    return Study("trajectory", poses, parameter, label, text, magnification), branch
+
+
+def _read_pose_csv(file: Path, key: str) -> NDArray[np.float64]:
+    """A CSV with a header naming y, z and phi_deg (or phi), one pose per row."""
+    import csv
+
+    try:
+        with open(file, newline="", encoding="utf-8") as handle:
+            rows = list(csv.DictReader(handle))
+    except OSError as exc:
+        raise CaseError(f"{key}: cannot read {file} ({exc.strerror or exc})") from None
+    if not rows:
+        raise CaseError(f"{key}: {file} holds no poses")
+    columns = set(rows[0])
+    angle = "phi_deg" if "phi_deg" in columns else "phi"
+    if not {"y", "z", angle} <= columns:
+        raise CaseError(f"{key}: {file} needs the columns y, z and phi_deg (or phi); it has {', '.join(rows[0])}")
+    poses = []
+    for line, row in enumerate(rows, start=2):
+        try:
+            values = [float(row["y"]), float(row["z"]), float(row[angle])]
+        except (TypeError, ValueError):
+            raise CaseError(f"{key}: {file} line {line}: not a number in {row}") from None
+        if not np.all(np.isfinite(values)):
+            raise CaseError(f"{key}: {file} line {line}: values must be finite, got {values}")
+        poses.append(values[:2] + [np.radians(values[2]) if angle == "phi_deg" else values[2]])
+    return np.array(poses)
+
+
+def _axis(section: Section, key: str) -> NDArray[np.float64]:
+    axis = section.section(key)
+    start, stop = axis.number("start"), axis.number("stop")
+    n = axis.number("points", positive=True, integer=True)
+    axis.close()
+    if n < 2 or not stop > start:
+        raise CaseError(f"{axis.path}: needs stop > start and points >= 2, got {start!r}..{stop!r} with {n}")
+    return np.linspace(start, stop, n)
+
+
+def _workspace(ws: Section) -> tuple[Study, str]:
+    """A (y, z) grid at a fixed phi."""
+    y, z = _axis(ws, "y"), _axis(ws, "z")
+    phi = _phi(ws)
+    branch = ws.string("branch", "++", choices=BRANCHES)
+    near = ws.number("near_singular_condition", 100.0, positive=True)
+    ws.close()
+    Y, Z = np.meshgrid(y, z, indexing="ij")
+    poses = np.column_stack([Y.ravel(), Z.ravel(), np.full(Y.size, phi)])
+    text = (f"grid y {y[0]:g}..{y[-1]:g} m ({len(y)}), z {z[0]:g}..{z[-1]:g} m ({len(z)}), "
+            f"phi = {np.degrees(phi):g} deg")
+    return Study("workspace", poses, np.arange(len(poses), dtype=float), "point", text, None, (y, z), near), branch
 
 
 def _wrench(wrench: Section) -> NDArray[np.float64]:

@@ -40,3 +40,61 @@ def write_outputs(out_dir: str | Path, result, report: dict, scale: float | None
     png, _ = plot_machine(out / f"{stem}.png", result, scale)
     written.append(png)
     return written
+
+
+def write_series(out_dir: Path, stem: str, fem, labels: list[int]) -> list[Path]:
+    """One .vtu per FE pose (the wrench load case) in ``<stem>_series/`` and the ``<stem>.pvd``
+    that plays them.  The folder is filled under a temporary name and renamed when complete."""
+    import shutil
+    import tempfile
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    final = out_dir / f"{stem}_series"
+    tmp = Path(tempfile.mkdtemp(prefix=f".{stem}_series.", dir=out_dir))
+    try:
+        steps = []
+        for solution, label in zip(fem.solutions, labels):
+            name = f"{stem}_{label:05d}.vtu"
+            write_vtu(tmp / name, solution, case=LOAD_CASES.index("wrench"))
+            steps.append((label, f"{final.name}/{name}"))
+        if final.exists():
+            shutil.rmtree(final)
+        tmp.rename(final)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return [final, write_pvd(out_dir / f"{stem}.pvd", steps)]
+
+
+def _write_text(path: Path, text: str) -> Path:
+    with atomic_path(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+    return path
+
+
+def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float | None = None,
+                        plot_format: str = "png") -> list[Path]:
+    """Files of a trajectory or workspace study (README "Trajectories and workspace maps")."""
+    import numpy as np
+
+    from . import trajectory, workspace
+
+    out = Path(out_dir)
+    case = sweep.case
+    stem = case.path.stem if case.path else "study"
+    module = trajectory if case.study.kind == "trajectory" else workspace
+    written = [
+        _write_text(out / f"{stem}.json", json.dumps(summary, indent=2) + "\n"),
+        _write_text(out / f"{stem}.txt", module.render_text(summary)),
+        _write_text(out / f"{stem}_points.csv", module.points_csv(sweep)),
+    ]
+    if case.study.kind == "trajectory":
+        path, _ = trajectory.plot_path(out / f"{stem}_path.{plot_format}", sweep, scale or case.study.magnification,
+                                       plot_format)
+        written.append(path)
+        written.append(trajectory.plot_deflections(out / f"{stem}_deflections.{plot_format}", sweep, plot_format))
+        if sweep.fem is not None:
+            written += write_series(out, stem, sweep.fem, [int(i) for i in np.flatnonzero(sweep.valid)])
+    else:
+        written.append(workspace.plot_maps(out / f"{stem}_maps.{plot_format}", sweep, plot_format))
+    return written

@@ -137,8 +137,12 @@ def _loads(frame: RobotFrame, wrench: NDArray) -> NDArray[np.float64]:
     return F
 
 
-def analyze_fem(params: RobotParameters, config: Configuration, wrench, options: FemOptions) -> FemAnalysis:
-    """Build and solve the frame model at every pose of ``config``."""
+def analyze_fem(params: RobotParameters, config: Configuration, wrench, options: FemOptions,
+                progress=None) -> FemAnalysis:
+    """Build and solve the frame model at every pose of ``config``.
+
+    ``progress``, if given, is called once per pose solved (for a progress bar).
+    """
     W = np.broadcast_to(np.asarray(wrench, dtype=float), (len(config.poses), 3))
     out = {k: [] for k in ("d", "C", "F", "fN", "U")}
     frames, solutions = [], []
@@ -160,6 +164,8 @@ def analyze_fem(params: RobotParameters, config: Configuration, wrench, options:
                          *sol.spring_energy[3, spring_index]])
         frames.append(frame)
         solutions.append(sol)
+        if progress is not None:
+            progress()
     C = np.array(out["C"])
     return FemAnalysis(displacement=np.array(out["d"]), compliance=C, stiffness=np.linalg.inv(C),
                        joint_forces=np.array(out["F"]), nut_forces=np.array(out["fN"]),

@@ -1,0 +1,73 @@
+"""Many poses of one case (a trajectory or a workspace grid): both models at every valid pose,
+and every invalid pose reported with its reason, not dropped."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from analytic.compliance import StiffnessAnalysis, analyze
+from analytic.kinematics import inverse_kinematics, unreachable_reason
+from analytic.statics import condition_numbers, force_matrix
+
+from .cases import Case
+from .progress import Progress
+from .robot_model import FemAnalysis, analyze_fem
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Both models over the poses of a case's study.
+
+    Attributes
+    ----------
+    case : Case
+    poses : (n, 3) ndarray
+    valid : (n,) bool ndarray        reachable and cond(A) <= case.max_condition
+    reasons : list of str            why a pose is invalid ("" where valid)
+    condition : (n,) ndarray         cond(A); NaN where out of reach
+    analytic : StiffnessAnalysis     at the valid poses, in order
+    fem : FemAnalysis or None        at the valid poses, in order
+    """
+
+    case: Case
+    poses: NDArray[np.float64]
+    valid: NDArray[np.bool_]
+    reasons: list[str]
+    condition: NDArray[np.float64]
+    analytic: StiffnessAnalysis
+    fem: FemAnalysis | None
+
+    def full(self, values: NDArray) -> NDArray[np.float64]:
+        """Spread per-valid-pose ``values`` (n_valid, ...) to all poses, NaN where invalid."""
+        values = np.asarray(values, dtype=float)
+        out = np.full((len(self.poses),) + values.shape[1:], np.nan)
+        out[self.valid] = values
+        return out
+
+
+def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None) -> SweepResult:
+    """Inverse kinematics, conditioning, analytic and FE models at every pose of ``case.study``."""
+    params, poses = case.params, case.study.poses
+    config = inverse_kinematics(params, poses, case.branch, strict=False)
+    reachable = config.reachable
+    condition = np.full(len(poses), np.nan)
+    if np.any(reachable):
+        sub = inverse_kinematics(params, poses[reachable], case.branch)
+        condition[reachable] = condition_numbers(force_matrix(sub))
+    valid = reachable & (condition <= case.max_condition)
+    reasons = []
+    for i in range(len(poses)):
+        if not reachable[i]:
+            reasons.append(unreachable_reason(config.shortfall[i], params))
+        elif not valid[i]:
+            reasons.append(f"singular: cond(A) = {condition[i]:.3e} > {case.max_condition:.1e}")
+        else:
+            reasons.append("")
+    analytic = analyze(params, poses[valid], case.wrench, case.branch, case.max_condition)
+    fem = None
+    if with_fem:
+        with Progress(int(valid.sum()), "FE model", enabled=progress) as bar:
+            fem = analyze_fem(params, analytic.config, case.wrench, case.fem, progress=bar.advance)
+    return SweepResult(case, poses, valid, reasons, condition, analytic, fem)

@@ -1,0 +1,188 @@
+"""Trajectory studies (the paper's Examples 2-4): per-point table, summary, plots, VTK series."""
+from __future__ import annotations
+
+import csv
+import io
+import math
+from typing import Any
+
+import numpy as np
+
+from .difference import relative_displacement_difference
+from .sweep import SweepResult
+from .table import text_table
+
+QUANTITIES = ("dy", "dz", "dphi")
+
+
+def _largest(values: np.ndarray) -> float:
+    """max |value| (NaN for none)."""
+    values = values[np.isfinite(values)]
+    return float(np.abs(values).max()) if values.size else math.nan
+
+
+def _range(values: np.ndarray) -> list[float]:
+    values = values[np.isfinite(values)]
+    return [float(values.min()), float(values.max())] if values.size else [math.nan, math.nan]
+
+
+def summary(result: SweepResult) -> dict[str, Any]:
+    """The JSON summary of a trajectory (README "Trajectories")."""
+    case, study = result.case, result.case.study
+    models = {"analytic": result.analytic.displacement}
+    if result.fem is not None:
+        models["fem"] = result.fem.displacement
+    maxima = {name: {q: _largest(d[:, k]) for k, q in enumerate(QUANTITIES)} for name, d in models.items()}
+    ranges = {name: {q: _range(d[:, k]) for k, q in enumerate(QUANTITIES)} for name, d in models.items()}
+    out: dict[str, Any] = {
+        "case": case.name,
+        "file": str(case.path) if case.path else None,
+        "study": study.kind,
+        "description": study.description,
+        "wrench": dict(zip(("fy", "fz", "mx"), map(float, case.wrench))),
+        "bar_model": case.params.bar_model,
+        "points": int(len(result.poses)),
+        "valid": int(result.valid.sum()),
+        "invalid": [
+            {"index": int(i), "pose": dict(zip(("y", "z", "phi"), map(float, result.poses[i]))), "reason": result.reasons[i]}
+            for i in np.flatnonzero(~result.valid)
+        ],
+        "maxima": maxima,
+        "ranges": ranges,
+    }
+    if result.fem is not None and result.valid.any():
+        delta = np.abs(result.fem.displacement - result.analytic.displacement)
+        rel = relative_displacement_difference(result.analytic.displacement, result.fem.displacement)
+        out["max_difference"] = {"absolute": dict(zip(QUANTITIES, delta.max(axis=0).tolist())),
+                                 "relative": float(rel.max())}
+    out["reference"] = case.reference
+    return out
+
+
+def render_text(summary_: dict[str, Any]) -> str:
+    """The human-readable trajectory summary."""
+    out = [summary_["case"] + (f"  ({summary_['file']})" if summary_.get("file") else ""),
+           f"trajectory: {summary_['description']}",
+           f"wrench: fy = {summary_['wrench']['fy']:g} N, fz = {summary_['wrench']['fz']:g} N, "
+           f"mx = {summary_['wrench']['mx']:g} N m; bars: {summary_['bar_model']}",
+           f"points: {summary_['points']}, valid: {summary_['valid']}"]
+    for bad in summary_["invalid"][:10]:
+        p = bad["pose"]
+        out.append(f"  point {bad['index']} (y = {p['y']:.4g} m, z = {p['z']:.4g} m): {bad['reason']}")
+    if len(summary_["invalid"]) > 10:
+        out.append(f"  ... and {len(summary_['invalid']) - 10} more invalid points")
+    paper = summary_["reference"].get("maxima", {})
+    header = ["largest |deflection|", *summary_["maxima"]]
+    if paper:
+        header += ["paper", "analytic / |paper|"]
+    rows = []
+    for q in QUANTITIES:
+        show = (lambda v: math.degrees(v)) if q == "dphi" else (lambda v: v)
+        row = [f"{q} ({'deg' if q == 'dphi' else 'm'})"] + [f"{show(m[q]):.4e}" for m in summary_["maxima"].values()]
+        if paper:
+            ref = paper.get(q)
+            ratio = summary_["maxima"]["analytic"][q] / abs(ref) if ref else math.nan
+            row += ["-" if ref is None else f"{show(ref):.4e}", f"{ratio:.3f}"]
+        rows.append(row)
+    out += ["", text_table(header, rows)]
+    if "max_difference" in summary_:
+        out.append(f"\nlargest FE - analytic difference along the path: {summary_['max_difference']['relative']:.2e} (relative)")
+    return "\n".join(out) + "\n"
+
+
+def points_csv(result: SweepResult) -> str:
+    """One row per trajectory point, SI units (phi and dphi in rad, phi also in deg)."""
+    study = result.case.study
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    header = ["index", study.parameter_label, "y_m", "z_m", "phi_rad", "phi_deg", "status", "cond_A",
+              "dy_analytic_m", "dz_analytic_m", "dphi_analytic_rad", "F_A_N", "F_B_N", "F_Cy_N"]
+    if result.fem is not None:
+        header += ["dy_fem_m", "dz_fem_m", "dphi_fem_rad"]
+    writer.writerow(header)
+    d_an = result.full(result.analytic.displacement)
+    forces = result.full(result.analytic.joint_forces)
+    d_fe = result.full(result.fem.displacement) if result.fem is not None else None
+    for i, pose in enumerate(result.poses):
+        status = "ok" if result.valid[i] else result.reasons[i]
+        row = [i, repr(float(study.parameter[i])), *map(repr, map(float, pose)), repr(math.degrees(pose[2])), status,
+               repr(float(result.condition[i])), *map(repr, map(float, d_an[i])), *map(repr, map(float, forces[i]))]
+        if d_fe is not None:
+            row += list(map(repr, map(float, d_fe[i])))
+        writer.writerow(row)
+    return buffer.getvalue()
+
+
+def plot_path(path, result: SweepResult, scale: float | None, fmt: str):
+    """Desired vs deformed path, the difference magnified (the paper's Figures 12, 14, 16)."""
+    plt = _pyplot()
+    poses = result.poses
+    d_an = result.full(result.analytic.displacement)
+    span = float(np.ptp(poses[:, :2], axis=0).max()) or 1.0
+    if scale is None:
+        from .plots import auto_scale
+
+        scale = auto_scale(np.nan_to_num(d_an[:, :2]), span)
+    fig, ax = plt.subplots(figsize=(7, 6.5), dpi=120)
+    closed = result.case.study.parameter_label.startswith("angle")
+    loop = (lambda a: np.vstack([a, a[:1]])) if closed else (lambda a: a)
+    ax.plot(*loop(poses[:, :2]).T, "k-", lw=1.2, label="desired (rigid machine)")
+    ax.plot(*loop(poses[:, :2] + scale * d_an[:, :2]).T, "-", color="tab:blue", lw=2, label="deformed, analytic")
+    if result.fem is not None:
+        d_fe = result.full(result.fem.displacement)
+        ax.plot(*(poses[:, :2] + scale * d_fe[:, :2]).T, "o", mfc="none", color="tab:orange", ms=5,
+                label="deformed, FE")
+    bad = ~result.valid
+    if np.any(bad):
+        ax.plot(*poses[bad, :2].T, "rx", ms=8, label=f"invalid ({bad.sum()}: unreachable or singular)")
+    ax.set_xlabel("y (m)")
+    ax.set_ylabel("z (m)")
+    ax.set_aspect("equal")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"{result.case.name}\ndeformed - desired magnified x {scale:.4g} (10^{math.log10(scale):.2f})", fontsize=10)
+    return _save(fig, path, fmt), scale
+
+
+def plot_deflections(path, result: SweepResult, fmt: str):
+    """dy, dz, dphi along the path, both models overlaid (the paper's Figures 13, 15, 17)."""
+    plt = _pyplot()
+    study = result.case.study
+    x = study.parameter
+    d_an = result.full(result.analytic.displacement)
+    d_fe = result.full(result.fem.displacement) if result.fem is not None else None
+    paper = result.case.reference.get("maxima", {})
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8), dpi=120, sharex=True)
+    for k, (ax, q) in enumerate(zip(axes, QUANTITIES)):
+        factor, unit = (math.degrees(1.0), "deg") if q == "dphi" else (1.0, "m")
+        ax.plot(x, factor * d_an[:, k], "-", color="tab:blue", lw=2, label="analytic (Castigliano)")
+        if d_fe is not None:
+            ax.plot(x, factor * d_fe[:, k], "o", mfc="none", color="tab:orange", ms=4, label="FE")
+        if q in paper:
+            ax.axhline(factor * paper[q], color="k", ls="--", lw=1, label=f"paper's printed maximum ({factor * paper[q]:.4g})")
+        ax.set_ylabel(f"{q} ({unit})")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    axes[-1].set_xlabel(study.parameter_label)
+    W = result.case.wrench
+    axes[0].set_title(f"{result.case.name}\nW = ({W[0]:g} N, {W[1]:g} N, {W[2]:g} N m)", fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path, fmt)
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path, fmt):
+    from fem.files import atomic_path
+
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format=fmt)
+    _pyplot().close(fig)
+    return path
