@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from typing import Sequence
@@ -33,6 +34,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "trajectory.magnification, else automatic; stated on the figure)")
     parser.add_argument("--plot-format", choices=PLOT_FORMATS, default="png",
                         help="format of the trajectory and workspace plots (default: png)")
+    parser.add_argument("--bar-model", choices=("tapered", "mean"),
+                        help="override the case's robot.bars.model (tapered: Eq. 15-17 as printed; mean: one "
+                        "uniform bar of the mean area, as the paper's tables imply)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     return parser
 
@@ -59,6 +63,8 @@ def _run(args) -> int:
 
     try:
         case = load_case(args.case)
+        if args.bar_model:
+            case = dataclasses.replace(case, params=dataclasses.replace(case.params, bar_model=args.bar_model))
         if case.study.kind != "pose":
             return _run_study(args, case)
         result = run_case(case)

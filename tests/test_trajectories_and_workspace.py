@@ -1,7 +1,6 @@
 """Trajectories and workspace maps (the paper's Examples 2-4, Section 6.2-6.4) and every case file."""
 from __future__ import annotations
 
-import copy
 import csv
 import io
 import json
@@ -145,3 +144,15 @@ def test_workspace_is_invariant_in_z():
     C = sweep.full(sweep.analytic.compliance.reshape(-1, 9)).reshape(len(y), len(z), 9)
     ok = np.isfinite(C[:, 0, 0])
     np.testing.assert_allclose(C[ok], np.broadcast_to(C[ok][:, :1], C[ok].shape), rtol=1e-10)
+
+
+def test_mean_bar_model_reproduces_example3_maxima():
+    """Section 6.3 prints max dy = 6.9223e-7 m and |dphi| = 1.9336e-4 deg for f_y = 500 N.  On our
+    circle (centre (0, 0.30) m, radius 0.15 m -- the paper gives none) the mean-area bar model
+    (--bar-model mean) comes within 1 % of both; the bars as printed (tapered) give 36-42 % less."""
+    proc = run_cli("cases/example3.yaml", "--bar-model", "mean", "--format", "json", "--quiet")
+    s = json.loads(proc.stdout)
+    paper = s["reference"]["maxima"]
+    assert s["bar_model"] == "mean"
+    assert s["maxima"]["analytic"]["dy"] == pytest.approx(paper["dy"], rel=0.01)
+    assert s["maxima"]["analytic"]["dphi"] == pytest.approx(abs(paper["dphi"]), rel=0.01)
