@@ -16,8 +16,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .errors import PoseError
 from .geometry import LinearLaw, RobotParameters
-from .kinematics import BRANCHES, Configuration, inverse_kinematics
+from .kinematics import BRANCHES, Configuration, as_poses, inverse_kinematics
+from .linalg3 import inv3, inv3_and_condition
 from .statics import DEFAULT_MAX_CONDITION, check_conditioning, force_matrix, joint_forces, nut_forces
 
 COMPONENTS: tuple[str, ...] = ("bar_1", "bar_2", "motor_1", "motor_2", "motor_3")
@@ -75,12 +77,18 @@ def component_compliances(params: RobotParameters) -> NDArray[np.float64]:
 def component_gradients(config: Configuration, B: NDArray[np.float64]) -> NDArray[np.float64]:
     """g_k per pose: the force in component k is g_k . W; shape (n, 5, 3)."""
     c = config.transmission
-    return np.stack([B[:, 0], B[:, 1], c[:, :1] * B[:, 0], c[:, 1:] * B[:, 1], B[:, 2]], axis=1)
+    G = np.empty((len(B), 5, 3))
+    G[:, 0] = B[:, 0]
+    G[:, 1] = B[:, 1]
+    G[:, 2] = c[:, :1] * B[:, 0]
+    G[:, 3] = c[:, 1:] * B[:, 1]
+    G[:, 4] = B[:, 2]
+    return G
 
 
 def compliance_matrix(s: NDArray[np.float64], G: NDArray[np.float64]) -> NDArray[np.float64]:
     """C = sum_k s_k g_k g_k^T, shape (n, 3, 3); units m/N, m/(N m), rad/(N m)."""
-    return np.einsum("k,nki,nkj->nij", s, G, G)
+    return np.matmul(np.swapaxes(G, 1, 2) * s, G)
 
 
 @dataclass(frozen=True)
@@ -147,16 +155,27 @@ def analyze(
     """
     if branch not in BRANCHES:
         raise ValueError(f"unknown branch {branch!r}: use one of {', '.join(BRANCHES)}")
-    config = inverse_kinematics(params, pose, branch)
+    poses = as_poses(pose)
+    W = np.array(np.broadcast_to(np.asarray(wrench, dtype=float), (len(poses), 3)))
+    if len(poses) <= CHUNK:
+        return _analyze(params, poses, W, branch, max_condition)
+    return _concatenate([part for _, part in iter_analyze(params, poses, W, branch, max_condition)])
+
+
+CHUNK = 16384
+"""Poses per block in :func:`analyze`: temporaries stay in cache and memory is reused."""
+
+
+def _analyze(params, poses, W, branch, max_condition) -> StiffnessAnalysis:
+    config = inverse_kinematics(params, poses, branch)
     A = force_matrix(config)
-    cond = check_conditioning(A, config.poses, max_condition)
-    B = np.linalg.inv(A)
-    W = np.array(np.broadcast_to(np.asarray(wrench, dtype=float), (len(config.poses), 3)))
+    B, cond = inv3_and_condition(A)
+    check_conditioning(cond, config.poses, max_condition)
     F = joint_forces(B, W)
     s = component_compliances(params)
     G = component_gradients(config, B)
     C = compliance_matrix(s, G)
-    forces = np.einsum("nkj,nj->nk", G, W)
+    forces = np.matmul(G, W[:, :, None])[:, :, 0]
     return StiffnessAnalysis(
         config=config,
         force_matrix=A,
@@ -165,7 +184,63 @@ def analyze(
         joint_forces=F,
         nut_forces=nut_forces(config, F),
         compliance=C,
-        stiffness=np.linalg.inv(C),
-        displacement=np.einsum("nij,nj->ni", C, W),
+        stiffness=inv3(C),
+        displacement=np.matmul(C, W[:, :, None])[:, :, 0],
         energies=0.5 * s * forces**2,
     )
+
+
+BATCH_FIELDS = ("condition", "joint_forces", "nut_forces", "compliance", "stiffness", "displacement", "energies")
+
+
+def iter_analyze(params: RobotParameters, pose: ArrayLike, wrench: ArrayLike, branch: str = "++",
+                 max_condition: float = DEFAULT_MAX_CONDITION, chunk: int = CHUNK):
+    """Yield ``(start, StiffnessAnalysis)`` for consecutive blocks of ``chunk`` poses.
+
+    Memory stays bounded by the block whatever the number of poses; ``start`` is the index of
+    the block's first pose.
+    """
+    poses = as_poses(pose)
+    W = np.broadcast_to(np.asarray(wrench, dtype=float), (len(poses), 3))
+    for start in range(0, len(poses), chunk):
+        try:
+            yield start, _analyze(params, poses[start:start + chunk], np.array(W[start:start + chunk]), branch,
+                                  max_condition)
+        except PoseError as exc:
+            raise type(exc)(f"{exc} [in the block of poses from #{start}]", *exc.args[1:]) from None
+
+
+def analyze_many(params: RobotParameters, pose: ArrayLike, wrench: ArrayLike, branch: str = "++",
+                 max_condition: float = DEFAULT_MAX_CONDITION, fields: tuple[str, ...] = BATCH_FIELDS,
+                 chunk: int = CHUNK) -> dict[str, NDArray[np.float64]]:
+    """The ``fields`` of :class:`StiffnessAnalysis` for many poses, block by block.
+
+    Only the requested arrays are kept (for a million poses C, K and dS take 170 MB, the full
+    analysis with every point of the machine 650 MB).
+    """
+    poses = as_poses(pose)
+    out: dict[str, NDArray[np.float64]] = {}
+    for start, part in iter_analyze(params, poses, wrench, branch, max_condition, chunk):
+        for name in fields:
+            value = getattr(part, name)
+            if name not in out:
+                out[name] = np.empty((len(poses),) + value.shape[1:])
+            out[name][start:start + len(value)] = value
+    return out
+
+
+def _concatenate(parts: list[StiffnessAnalysis]) -> StiffnessAnalysis:
+    """One analysis from consecutive blocks of poses."""
+    first = parts[0].config
+    config = Configuration(
+        branch=first.branch,
+        poses=np.concatenate([p.config.poses for p in parts]),
+        q=np.concatenate([p.config.q for p in parts]),
+        points={k: np.concatenate([p.config.points[k] for p in parts]) for k in first.points},
+        shortfall=np.concatenate([p.config.shortfall for p in parts]),
+        bar_lengths=first.bar_lengths,
+    )
+    fields = {name: np.concatenate([getattr(p, name) for p in parts])
+              for name in ("force_matrix", "condition", "wrench", "joint_forces", "nut_forces", "compliance",
+                           "stiffness", "displacement", "energies")}
+    return StiffnessAnalysis(config=config, **fields)

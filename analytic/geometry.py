@@ -176,7 +176,10 @@ def platform_points(
     """
     y, z, phi = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (y, z, phi))
     y, z, phi = np.broadcast_arrays(y, z, phi)
-    axis = np.stack([np.cos(phi), np.sin(phi)], axis=-1)
-    normal = np.stack([-np.sin(phi), np.cos(phi)], axis=-1)
-    P = np.stack([y, z], axis=-1)
-    return {"P": P, "A": P + params.h1 * axis, "B": P - params.h2 * axis, "C": P + params.h3 * normal}
+    c, s = np.cos(phi), np.sin(phi)
+    out = np.empty((4,) + y.shape + (2,))
+    out[0, ..., 0], out[0, ..., 1] = y, z
+    out[1, ..., 0], out[1, ..., 1] = y + params.h1 * c, z + params.h1 * s
+    out[2, ..., 0], out[2, ..., 1] = y - params.h2 * c, z - params.h2 * s
+    out[3, ..., 0], out[3, ..., 1] = y - params.h3 * s, z + params.h3 * c
+    return {"P": out[0], "A": out[1], "B": out[2], "C": out[3]}

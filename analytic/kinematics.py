@@ -62,6 +62,11 @@ class Configuration:
     shortfall: NDArray[np.float64]
     bar_lengths: NDArray[np.float64]
 
+    def take(self, index) -> "Configuration":
+        """The configuration of a subset of the poses (a slice, an index array or a mask)."""
+        return Configuration(self.branch, self.poses[index], self.q[index],
+                             {k: v[index] for k, v in self.points.items()}, self.shortfall[index], self.bar_lengths)
+
     @property
     def reachable(self) -> NDArray[np.bool_]:
         """(n,) bool: every chain reaches the pose."""
@@ -123,17 +128,15 @@ def inverse_kinematics(
     q3 = params.a - params.d3 - C[:, 0]
     q = np.stack([q1, q2, q3], axis=1)
     q[np.any(shortfall >= 0.0, axis=1)] = np.nan
-    ones = np.ones_like(q1)
     points = dict(pts)
-    points.update(
-        N1=np.stack([params.a * ones, q[:, 0]], axis=1),
-        R1=np.stack([y_R1 * ones, q[:, 0]], axis=1),
-        N2=np.stack([-params.a * ones, q[:, 1]], axis=1),
-        R2=np.stack([y_R2 * ones, q[:, 1]], axis=1),
-        N3=C.copy(),
-        N31=np.stack([params.a * ones, C[:, 1]], axis=1),
-        N32=np.stack([-params.a * ones, C[:, 1]], axis=1),
-    )
+    fixed_y = {"N1": params.a, "R1": y_R1, "N2": -params.a, "R2": y_R2, "N31": params.a, "N32": -params.a}
+    heights = {"N1": q[:, 0], "R1": q[:, 0], "N2": q[:, 1], "R2": q[:, 1], "N31": C[:, 1], "N32": C[:, 1]}
+    block = np.empty((len(fixed_y), len(poses), 2))
+    for k, (name, y) in enumerate(fixed_y.items()):
+        block[k, :, 0] = y
+        block[k, :, 1] = heights[name]
+        points[name] = block[k]
+    points["N3"] = C.copy()
     return Configuration(
         branch=branch, poses=poses, q=q, points=points, shortfall=shortfall,
         bar_lengths=np.array([params.b1, params.b2]),

@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import SingularPoseError
 from .kinematics import Configuration
+from .linalg3 import inv3_and_condition
 
 DEFAULT_MAX_CONDITION = 1.0e6
 """cond(A) above which a pose is refused as near-singular."""
@@ -38,32 +39,26 @@ def force_matrix(config: Configuration) -> NDArray[np.float64]:
     P = pts["P"]
     u_A = (pts["R1"] - pts["A"]) / config.bar_lengths[0]
     u_B = (pts["R2"] - pts["B"]) / config.bar_lengths[1]
-    e_y = np.broadcast_to([1.0, 0.0], P.shape)
-    columns = []
-    for corner, direction in ((pts["A"], u_A), (pts["B"], u_B), (pts["C"], e_y)):
-        columns.append(
-            np.stack([direction[:, 0], direction[:, 1], _cross(corner - P, direction)], axis=1)
-        )
-    return -np.stack(columns, axis=2)
+    A = np.empty((len(P), 3, 3))
+    for column, (corner, u) in enumerate(((pts["A"], u_A), (pts["B"], u_B))):
+        A[:, 0, column] = -u[:, 0]
+        A[:, 1, column] = -u[:, 1]
+        A[:, 2, column] = -_cross(corner - P, u)
+    A[:, 0, 2] = -1.0
+    A[:, 1, 2] = 0.0
+    A[:, 2, 2] = pts["C"][:, 1] - P[:, 1]  # -(C - P) x e_y
+    return A
 
 
 def condition_numbers(A: NDArray[np.float64]) -> NDArray[np.float64]:
     """cond(A) (2-norm) per pose; inf where A is exactly singular or holds NaN."""
-    A = np.asarray(A)
-    out = np.full(A.shape[0], np.inf)
-    finite = np.all(np.isfinite(A), axis=(1, 2))
-    if np.any(finite):
-        s = np.linalg.svd(A[finite], compute_uv=False)
-        with np.errstate(divide="ignore"):
-            out[finite] = s[:, 0] / s[:, -1]
-    return out
+    return inv3_and_condition(np.asarray(A, dtype=float))[1]
 
 
 def check_conditioning(
-    A: NDArray[np.float64], poses: NDArray[np.float64], max_condition: float = DEFAULT_MAX_CONDITION
+    cond: NDArray[np.float64], poses: NDArray[np.float64], max_condition: float = DEFAULT_MAX_CONDITION
 ) -> NDArray[np.float64]:
-    """Return cond(A) per pose; raise :class:`SingularPoseError` at the first pose above the limit."""
-    cond = condition_numbers(A)
+    """Raise :class:`SingularPoseError` at the first pose whose cond(A) exceeds the limit."""
     bad = np.flatnonzero(~(cond <= max_condition))
     if bad.size:
         i = int(bad[0])
@@ -83,7 +78,7 @@ def joint_forces(B: NDArray[np.float64], wrench: ArrayLike) -> NDArray[np.float6
     ``wrench`` is (3,) or (n, 3): (f_y, f_z, m_x) in N, N, N m.
     """
     W = np.broadcast_to(np.asarray(wrench, dtype=float), (B.shape[0], 3))
-    return np.einsum("nij,nj->ni", B, W)
+    return np.matmul(B, W[:, :, None])[:, :, 0]
 
 
 def nut_forces(config: Configuration, F: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -92,4 +87,6 @@ def nut_forces(config: Configuration, F: NDArray[np.float64]) -> NDArray[np.floa
     f_N1 = F_A (q1 - z_A) / b1 and f_N2 = F_B (q2 - z_B) / b2 along +z; f_N3 = F_Cy along +y.
     """
     c = config.transmission
-    return np.stack([F[:, 0] * c[:, 0], F[:, 1] * c[:, 1], F[:, 2]], axis=1)
+    out = F.copy()
+    out[:, :2] *= c
+    return out

@@ -94,7 +94,14 @@ def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float 
         written.append(path)
         written.append(trajectory.plot_deflections(out / f"{stem}_deflections.{plot_format}", sweep, plot_format))
         if sweep.fem is not None:
-            written += write_series(out, stem, sweep.fem, [int(i) for i in np.flatnonzero(sweep.valid)])
+            from .progress import Progress
+            from .robot_model import analyze_fem
+
+            # the batched path keeps numbers only: rebuild each pose's model for its VTK file
+            with Progress(int(sweep.valid.sum()), "VTK series") as bar:
+                fem = analyze_fem(case.params, sweep.analytic.config, case.wrench, case.fem,
+                                  progress=bar.advance)
+            written += write_series(out, stem, fem, [int(i) for i in np.flatnonzero(sweep.valid)])
     else:
         written.append(workspace.plot_maps(out / f"{stem}_maps.{plot_format}", sweep, plot_format))
     return written

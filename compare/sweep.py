@@ -13,7 +13,7 @@ from analytic.statics import condition_numbers, force_matrix
 
 from .cases import Case
 from .progress import Progress
-from .robot_model import FemAnalysis, analyze_fem
+from .robot_model import FemAnalysis, analyze_fem_batch
 
 
 @dataclass(frozen=True)
@@ -68,6 +68,6 @@ def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None) -
     analytic = analyze(params, poses[valid], case.wrench, case.branch, case.max_condition)
     fem = None
     if with_fem:
-        with Progress(int(valid.sum()), "FE model", enabled=progress) as bar:
-            fem = analyze_fem(params, analytic.config, case.wrench, case.fem, progress=bar.advance)
+        with Progress(int(valid.sum()), "FE model (batched)", enabled=progress) as bar:
+            fem = analyze_fem_batch(params, analytic.config, case.wrench, case.fem, progress=bar.advance)
     return SweepResult(case, poses, valid, reasons, condition, analytic, fem)

@@ -91,8 +91,8 @@ class Section:
         return "constant" if v.size == 1 or v[0] == v[-1] else "linear"
 
 
-def _gauss_integrals(section: Section, xi0, xi1, L, name: str, powers: tuple[int, ...]) -> NDArray:
-    """int_0^L (L - s)^k / (E law(s)) ds for each k in ``powers``, shape (len(powers), m)."""
+def _gauss_integrals(section: Section, xi0, xi1, name: str, powers: tuple[int, ...]) -> NDArray:
+    """int_0^1 (1 - t)^k / (E law(t)) dt over each element for each k in ``powers``: (len(powers), m)."""
     previous = None
     n = 8
     while True:
@@ -100,13 +100,49 @@ def _gauss_integrals(section: Section, xi0, xi1, L, name: str, powers: tuple[int
         t, w = 0.5 * (t + 1.0), 0.5 * w  # on [0, 1]
         xi = xi0[:, None] + (xi1 - xi0)[:, None] * t[None, :]
         inv = 1.0 / (section.E * section.values(name, xi))
-        lever = (L[:, None] * (1.0 - t[None, :]))
-        value = np.stack([L * np.sum(w * lever**k * inv, axis=1) for k in powers])
+        value = np.stack([np.sum(w * (1.0 - t) ** k * inv, axis=1) for k in powers])
         if previous is not None and np.all(np.abs(value - previous) <= QUADRATURE_RTOL * np.abs(value)):
             return value
         if n >= 1024:
             raise ModelError(f"the {name} law of a section did not converge with {n} Gauss points")
         previous, n = value, 2 * n
+
+
+def unit_flexibility(section: Section, xi0: NDArray, xi1: NDArray, taper: Taper = "exact") -> NDArray[np.float64]:
+    """Flexibility integrals of elements per unit length, (4, m): with s = L t,
+
+        a0 = L int_0^1 dt / (E A),  b_k = L^(k+1) int_0^1 (1 - t)^k dt / (E I),
+
+    so this returns the four integrals over t; they do not depend on L, and elements that keep
+    their section range but change length (a machine at another pose) reuse them.
+    """
+    xi0, xi1 = np.asarray(xi0, dtype=float), np.asarray(xi1, dtype=float)
+    E = section.E
+    if taper == "stepped":
+        mid = 0.5 * (xi0 + xi1)
+        EA, EI = E * section.values("A", mid), E * section.values("I", mid)
+        return np.stack([1.0 / EA, 1.0 / EI, 1.0 / (2 * EI), 1.0 / (3 * EI)])
+    if taper != "exact":
+        raise ModelError(f"taper must be 'exact' or 'stepped', got {taper!r}")
+    if section.kind("A") == "general":
+        a0 = _gauss_integrals(section, xi0, xi1, "A", (0,))[0]
+    else:
+        A0, A1 = section.values("A", xi0), section.values("A", xi1)
+        same = np.isclose(A0, A1, rtol=1e-12, atol=0.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            a0 = np.where(same, 1.0 / (E * A0), np.log(A1 / A0) / (E * (A1 - A0)))
+    if section.kind("I") == "constant":
+        EI = E * section.values("I", xi0)
+        b = np.stack([1.0 / EI, 1.0 / (2 * EI), 1.0 / (3 * EI)])
+    else:
+        b = _gauss_integrals(section, xi0, xi1, "I", (0, 1, 2))
+    return np.vstack([a0[None, :], b])
+
+
+def scale_flexibility(unit: NDArray, L: NDArray) -> NDArray[np.float64]:
+    """(a0, b0, b1, b2) from :func:`unit_flexibility` and lengths L (broadcast), m/N, 1/(N m), 1/N, m/N."""
+    L = np.asarray(L, dtype=float)
+    return np.stack([unit[0] * L, unit[1] * L, unit[2] * L**2, unit[3] * L**3])
 
 
 def flexibility_integrals(
@@ -116,25 +152,4 @@ def flexibility_integrals(
 
     ``taper="stepped"`` replaces the law by its value at mid-element (a uniform element).
     """
-    xi0, xi1, L = (np.asarray(v, dtype=float) for v in (xi0, xi1, L))
-    E = section.E
-    if taper == "stepped":
-        mid = 0.5 * (xi0 + xi1)
-        EA, EI = E * section.values("A", mid), E * section.values("I", mid)
-        return np.stack([L / EA, L / EI, L**2 / (2 * EI), L**3 / (3 * EI)])
-    if taper != "exact":
-        raise ModelError(f"taper must be 'exact' or 'stepped', got {taper!r}")
-    kind_A, kind_I = section.kind("A"), section.kind("I")
-    if kind_A == "general":
-        a0 = _gauss_integrals(section, xi0, xi1, L, "A", (0,))[0]
-    else:
-        A0, A1 = section.values("A", xi0), section.values("A", xi1)
-        same = np.isclose(A0, A1, rtol=1e-12, atol=0.0)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            a0 = np.where(same, L / (E * A0), L * np.log(A1 / A0) / (E * (A1 - A0)))
-    if kind_I == "constant":
-        EI = E * section.values("I", xi0)
-        b = np.stack([L / EI, L**2 / (2 * EI), L**3 / (3 * EI)])
-    else:
-        b = _gauss_integrals(section, xi0, xi1, L, "I", (0, 1, 2))
-    return np.vstack([a0[None, :], b])
+    return scale_flexibility(unit_flexibility(section, xi0, xi1, taper), L)

@@ -1,0 +1,78 @@
+"""Closed-form 3x3 linear algebra vectorized over a leading axis.
+
+numpy's batched ``inv`` and ``svd`` call LAPACK once per 3x3 matrix; for a million poses the
+closed forms below, computed entry by entry on contiguous arrays, are several times faster and
+as accurate for the well-conditioned matrices the model accepts (cond(A) <= 1e6).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+
+def _entries(M: NDArray) -> NDArray[np.float64]:
+    """(3, 3, n) contiguous copy of (n, 3, 3) matrices: each entry a contiguous vector."""
+    return np.ascontiguousarray(np.moveaxis(np.asarray(M, dtype=float), 0, -1))
+
+
+def _inv(m: NDArray) -> NDArray[np.float64]:
+    a, b, c = m[0]
+    d, e, f = m[1]
+    g, h, i = m[2]
+    out = np.empty_like(m)
+    out[0, 0] = e * i - f * h
+    out[0, 1] = c * h - b * i
+    out[0, 2] = b * f - c * e
+    out[1, 0] = f * g - d * i
+    out[1, 1] = a * i - c * g
+    out[1, 2] = c * d - a * f
+    out[2, 0] = d * h - e * g
+    out[2, 1] = b * g - a * h
+    out[2, 2] = a * e - b * d
+    det = a * out[0, 0] + b * out[1, 0] + c * out[2, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out /= det
+    return out
+
+
+def inv3(M: NDArray) -> NDArray[np.float64]:
+    """Inverses of (n, 3, 3) matrices by the adjugate (inf/nan where singular).
+
+    Examples
+    --------
+    >>> A = np.array([[[2.0, 0, 0], [0, 4, 0], [1, 0, 1]]])
+    >>> bool(np.allclose(inv3(A) @ A, np.eye(3)))
+    True
+    """
+    return np.moveaxis(_inv(_entries(M)), -1, 0)
+
+
+def _largest_eigenvalue_gram(m: NDArray) -> NDArray[np.float64]:
+    """Largest eigenvalue of m^T m for (3, 3, n) entries (trigonometric closed form, Smith 1961)."""
+    c0, c1, c2 = m[:, 0], m[:, 1], m[:, 2]  # columns, each (3, n)
+    s00, s11, s22 = (c0 * c0).sum(0), (c1 * c1).sum(0), (c2 * c2).sum(0)
+    s01, s02, s12 = (c0 * c1).sum(0), (c0 * c2).sum(0), (c1 * c2).sum(0)
+    q = (s00 + s11 + s22) / 3.0
+    d0, d1, d2 = s00 - q, s11 - q, s22 - q
+    off = s01 * s01 + s02 * s02 + s12 * s12
+    p = np.sqrt((d0 * d0 + d1 * d1 + d2 * d2 + 2.0 * off) / 6.0)
+    det = d0 * (d1 * d2 - s12 * s12) - s01 * (s01 * d2 - s12 * s02) + s02 * (s01 * s12 - d1 * s02)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = np.clip(det / (2.0 * p**3), -1.0, 1.0)
+    return np.where(p > 0, q + 2.0 * p * np.cos(np.arccos(r) / 3.0), q)
+
+
+def inv3_and_condition(M: NDArray) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Inverses and 2-norm condition numbers ||M|| ||M^-1|| of (n, 3, 3) matrices.
+
+    The norms come from the largest eigenvalues of M^T M and M^-T M^-1, both well determined;
+    the condition number is inf where M is singular.
+    """
+    m = _entries(M)
+    m_inv = _inv(m)
+    cond = np.full(m.shape[-1], np.inf)
+    finite = np.all(np.isfinite(m_inv), axis=(0, 1))
+    if np.any(finite):
+        sub, sub_inv = (m, m_inv) if finite.all() else (m[..., finite], m_inv[..., finite])
+        cond[finite] = np.sqrt(_largest_eigenvalue_gram(sub) * _largest_eigenvalue_gram(sub_inv))
+    return np.moveaxis(m_inv, -1, 0), cond

@@ -1,0 +1,1 @@
+"""Benchmarks (``python -m benchmarks``): batched FE and analytic models against OpenSeesPy."""

@@ -1,0 +1,93 @@
+"""The paper-equivalent machine model built in OpenSeesPy, pose by pose -- the FE code a user
+would otherwise script.  Same nodes, same (uniform, mid-element) bar sections, same springs:
+
+- bars: ``elasticBeamColumn`` elements with moment releases at the pins (R_i and A/B);
+- platform and nut offsets: ``rigidLink beam`` from P to A, B, C and from N_i to R_i;
+- nuts: fixed in y and rotation, on ``zeroLength`` motor springs along z to fixed ground nodes;
+- chain 3: the carriage shares C's translations and only adds the motor-3 spring along y, so
+  the spring goes on C itself (a ``zeroLength`` to ground along y);
+- ``Transformation`` constraint handler, three unit load patterns at P, one linear static
+  analysis each.
+"""
+from __future__ import annotations
+
+import importlib.util
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+
+
+def import_opensees():
+    """Import openseespy; if its bundled shared libraries are not found, re-run this process
+    with their folder on LD_LIBRARY_PATH (the Linux wheel needs it on some machines)."""
+    try:
+        import openseespy.opensees as ops  # noqa: F401
+
+        return ops
+    except ImportError as exc:
+        if os.environ.get("_PKM_OPENSEES_RETRY"):
+            raise SystemExit(f"openseespy cannot be imported even with its libraries on LD_LIBRARY_PATH: {exc}")
+        spec = importlib.util.find_spec("openseespy")
+        if spec is None or not spec.submodule_search_locations:
+            raise SystemExit("openseespy is not installed: pip install -e '.[bench]'") from None
+        root = Path(next(iter(spec.submodule_search_locations)))
+        libs = sorted({str(p.parent) for p in root.rglob("*.so*")})
+        env = dict(os.environ, _PKM_OPENSEES_RETRY="1",
+                   LD_LIBRARY_PATH=os.pathsep.join(libs + [os.environ.get("LD_LIBRARY_PATH", "")]))
+        os.execve(sys.executable, [sys.executable, "-m", "benchmarks", *sys.argv[1:]], env)
+
+
+def compliance_opensees(ops, frame, coords: np.ndarray, section_values) -> np.ndarray:
+    """C (3, 3) of one pose: build the model of ``frame`` (a compare.robot_model.RobotFrame, its
+    topology) at node coordinates ``coords`` (n_nodes, 2) with the uniform sections
+    ``section_values`` [(A, I) per beam], and solve three unit load cases at P."""
+    model, nodes = frame.model, frame.nodes
+    ops.wipe()
+    ops.model("basic", "-ndm", 2, "-ndf", 3)
+    # pins: the bar end nodes become the platform / nut-side nodes themselves, with releases
+    alias = {nodes["bar1_R"]: nodes["R1"], nodes["bar1_A"]: nodes["A"],
+             nodes["bar2_R"]: nodes["R2"], nodes["bar2_B"]: nodes["B"]}
+    for k, (y, z) in enumerate(coords.tolist()):
+        if k not in alias and k != nodes["N3"]:
+            ops.node(k + 1, y, z)
+    ops.geomTransf("Linear", 1)
+    for e, (i, j, *_rest) in enumerate(model.beams):
+        release = (1 if i in alias else 0) + (2 if j in alias else 0)
+        A, I = section_values[e]
+        ops.element("elasticBeamColumn", e + 1, alias.get(i, i) + 1, alias.get(j, j) + 1, A, model.sections[0].E,
+                    I, 1, "-release", release)
+    for name in ("A", "B", "C"):
+        ops.rigidLink("beam", nodes["P"] + 1, nodes[name] + 1)
+    for chain in (1, 2):
+        ops.rigidLink("beam", nodes[f"N{chain}"] + 1, nodes[f"R{chain}"] + 1)
+        ops.fix(nodes[f"N{chain}"] + 1, 1, 0, 1)
+    tag = model.n_nodes + 1
+    for (node, k, direction) in ((nodes["N1"], model.springs[frame.springs["motor_1"]][2], 2),
+                                 (nodes["N2"], model.springs[frame.springs["motor_2"]][2], 2),
+                                 (nodes["C"], model.springs[frame.springs["motor_3"]][2], 1)):
+        ops.node(tag, *coords[node].tolist())
+        ops.fix(tag, 1, 1, 1)
+        ops.uniaxialMaterial("Elastic", tag, k)
+        ops.element("zeroLength", tag, tag, node + 1, "-mat", tag, "-dir", direction)
+        tag += 1
+    P = nodes["P"] + 1
+    C = np.empty((3, 3))
+    ops.timeSeries("Constant", 1)
+    for case in range(3):
+        ops.pattern("Plain", case + 1, 1)
+        ops.load(P, *np.eye(3)[case])
+        ops.constraints("Transformation")
+        ops.numberer("RCM")
+        ops.system("BandGeneral")
+        ops.algorithm("Linear")
+        ops.integrator("LoadControl", 1.0)
+        ops.analysis("Static")
+        if ops.analyze(1) != 0:
+            raise RuntimeError("OpenSees analysis failed")
+        C[:, case] = ops.nodeDisp(P)
+        ops.remove("loadPattern", case + 1)
+        ops.wipeAnalysis()
+        ops.reset()
+    return C

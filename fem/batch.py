@@ -1,0 +1,518 @@
+"""Many models of one topology solved at once: the same frame at thousands of poses.
+
+A :class:`BatchPlan` is made once from a template :class:`fem.FrameModel`; then
+:func:`solve_batch` takes node coordinates for every model, ``(n_models, n_nodes, 2)``, and solves
+all of them with array operations -- no Python loop over models.  The numbers equal the
+single-model path (:func:`fem.solve`) to rounding.
+
+How:
+
+1. **Chains.**  Beams are grouped into chains: paths through nodes that carry exactly two beams
+   and nothing else (no constraint, spring or load).  Each chain is condensed to a 6x6
+   super-element between its end nodes by eliminating its interior nodes one after the other
+   (block-tridiagonal elimination, O(n) per chain, vectorized over models and chains).  A beam
+   between two retained nodes is a chain of one element.
+2. **Constraints.**  The equations u_S = C u + g keep their structure for every model; only the
+   rigid-link coefficients (the offsets) change with the coordinates.  Chains of constraints are
+   resolved by substitution, level by level of the dependency graph, to u = T u_M + g.
+3. **Solve.**  K_r = sum_e T_e^T K_e T_e over the retained elements, f_r = T^T (f - K g), a
+   batched dense solve of the small reduced systems (a Cholesky test on the scaled K_r catches
+   mechanisms and names the model, nodes and DOFs).
+
+Condensed interior nodes get no displacement in the batch results (NaN); the end forces,
+energies and strains of every chain are exact.  Element matrices of the chains' elements are
+built for ``chunk`` models at a time, which bounds the memory.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .dofs import DOF_NAMES, DOFS_PER_NODE
+from .elements import spring_stiffness
+from .errors import MechanismError, ModelError
+from .sections import unit_flexibility
+from .solve import MECHANISM_TOL
+
+@dataclass(frozen=True)
+class Chain:
+    """Beams in series from node ``nodes[0]`` to ``nodes[-1]``; ``flip[k]``: beam k runs j -> i."""
+
+    nodes: tuple[int, ...]
+    beams: tuple[int, ...]
+    flip: tuple[bool, ...]
+
+
+@dataclass(frozen=True)
+class BatchPlan:
+    """The topology of a template model, prepared for :func:`solve_batch`.
+
+    Attributes
+    ----------
+    template : FrameModel
+    chains : list of Chain
+    retained : (n_r,) int ndarray            nodes kept in the reduced system
+    node_position : (n_nodes,) int ndarray   position of a node among the retained (-1: condensed)
+    unit_flexibility : (4, m) ndarray        per-length flexibility of every beam
+    slaves, masters : int ndarrays           retained-DOF indices of slave and independent DOFs
+    terms : list of lists of (column, coefficient)
+                                             u[slave_e] = sum coefficient u[column] + g_e; coefficient
+                                             None for a rigid-link lever, taken from the coordinates
+    equation_order : list of int             equations by dependency level (masters of an
+                                             equation are resolved before it)
+    link_terms : (k, 6) int ndarray          rigid-link levers: (equation, column, master, slave, comp, sign)
+    g : (n_eq,) ndarray                      prescribed values
+    """
+
+    template: object
+    chains: list[Chain]
+    retained: NDArray[np.int_]
+    node_position: NDArray[np.int_]
+    unit_flexibility: NDArray[np.float64]
+    slaves: NDArray[np.int_]
+    masters: NDArray[np.int_]
+    terms: list[list[tuple[int, float | None]]]
+    equation_order: list[int]
+    link_terms: NDArray[np.int_]
+    g: NDArray[np.float64]
+    equation_owner: list[str]
+
+    @property
+    def n_retained_dof(self) -> int:
+        return DOFS_PER_NODE * len(self.retained)
+
+    def retained_dofs(self, nodes: NDArray) -> NDArray[np.int_]:
+        """Retained-DOF indices (..., 3) of template nodes."""
+        pos = self.node_position[np.asarray(nodes)]
+        if np.any(pos < 0):
+            raise ModelError(f"node(s) {np.asarray(nodes)[pos < 0].tolist()} are condensed inside a chain")
+        return DOFS_PER_NODE * pos[..., None] + np.arange(DOFS_PER_NODE)
+
+
+def _chains(model, keep: set[int]) -> list[Chain]:
+    beams = [(int(b[0]), int(b[1])) for b in model.beams]
+    incident: dict[int, list[int]] = {}
+    for k, (i, j) in enumerate(beams):
+        incident.setdefault(i, []).append(k)
+        incident.setdefault(j, []).append(k)
+    interior = {n for n, ks in incident.items() if len(ks) == 2 and n not in keep}
+    used: set[int] = set()
+    chains = []
+    for start_beam in range(len(beams)):
+        if start_beam in used:
+            continue
+        # walk back from start_beam to the chain's first node
+        k, node = start_beam, beams[start_beam][0]
+        while node in interior:
+            other = [b for b in incident[node] if b != k][0]
+            if other == start_beam:
+                break  # a closed ring of interior nodes: start anywhere
+            k = other
+            node = beams[k][0] if beams[k][1] == node else beams[k][1]
+        nodes, members, flips = [node], [], []
+        while True:
+            i, j = beams[k]
+            flip = i != node
+            node = i if flip else j
+            nodes.append(node)
+            members.append(k)
+            flips.append(flip)
+            used.add(k)
+            if node not in interior:
+                break
+            k = [b for b in incident[node] if b != k][0]
+            if k in used:
+                raise ModelError(f"beams form a closed ring through node {node} with nothing else attached: "
+                                 "a ring of beams needs a support, spring or constraint on one of its nodes")
+        chains.append(Chain(tuple(nodes), tuple(members), tuple(flips)))
+    return chains
+
+
+def plan_batch(model, loaded_nodes=()) -> BatchPlan:
+    """Prepare a template model for batched solves; ``loaded_nodes`` must stay retained."""
+    keep = set(int(n) for n in loaded_nodes)
+    for c in model.constraints:
+        keep.update(c.nodes)
+    for i, j, _, _ in model.springs:
+        keep.add(i)
+        if j >= 0:
+            keep.add(j)
+    chains = _chains(model, keep)
+    interior = {n for ch in chains for n in ch.nodes[1:-1]}
+    retained = np.array([n for n in range(model.n_nodes) if n not in interior], dtype=int)
+    position = np.full(model.n_nodes, -1)
+    position[retained] = np.arange(len(retained))
+    table = np.asarray(model.beams, dtype=float).reshape(-1, 6)
+    unit = np.empty((4, len(table)))
+    for k, section in enumerate(model.sections):
+        rows = np.flatnonzero(table[:, 2].astype(int) == k)
+        if rows.size:
+            unit[:, rows] = unit_flexibility(section, table[rows, 3], table[rows, 4], model.taper)
+
+    def rdof(dof: int) -> int:
+        node, k = divmod(dof, DOFS_PER_NODE)
+        return DOFS_PER_NODE * int(position[node]) + k
+
+    equations, owners, link_terms = [], [], []
+    rows, cols, vals = [], [], []
+    for c in model.constraints:
+        for e in c.equations:
+            index = len(equations)
+            equations.append(e)
+            owners.append(c.name)
+            for dof, coeff in e.masters:
+                master_node, comp = divmod(dof, DOFS_PER_NODE)
+                if c.kind == "rigid_link" and comp == 2 and e.slave % DOFS_PER_NODE < 2:
+                    # u_s = u_m - r_z theta_m  or  w_s = w_m + r_y theta_m, r = x_slave - x_master
+                    k_slave = e.slave % DOFS_PER_NODE
+                    link_terms.append((index, rdof(dof), c.nodes[0], c.nodes[1], 1 if k_slave == 0 else 0,
+                                       -1 if k_slave == 0 else 1))
+                    continue
+                rows.append(index)
+                cols.append(rdof(dof))
+                vals.append(coeff)
+    slaves = np.array([rdof(e.slave) for e in equations], dtype=int)
+    if len(np.unique(slaves)) != len(slaves):
+        raise ModelError("a DOF is constrained twice; solve the template once with fem.solve for the details")
+    n_r = DOFS_PER_NODE * len(retained)
+    masters = np.setdiff1d(np.arange(n_r), slaves)
+    # depth of the dependency graph of slaves on slaves
+    slave_set = {int(s): i for i, s in enumerate(slaves)}
+    depends = [set() for _ in equations]
+    for r, c_ in zip(rows, cols):
+        if c_ in slave_set:
+            depends[r].add(slave_set[c_])
+    for term in link_terms:
+        if term[1] in slave_set:
+            depends[term[0]].add(slave_set[term[1]])
+    level = [0] * len(equations)
+    for _ in range(len(equations) + 1):
+        changed = False
+        for i, deps in enumerate(depends):
+            new = 1 + max((level[d] for d in deps), default=-1)
+            if new != level[i]:
+                level[i], changed = new, True
+        if not changed:
+            break
+    else:
+        raise ModelError("the constraints are circular: some slave DOFs depend on each other")
+    terms: list[list[tuple[int, float | None]]] = [[] for _ in equations]
+    for r, c_, v in zip(rows, cols, vals):
+        terms[r].append((c_, v))
+    for term in link_terms:
+        terms[term[0]].append((term[1], None))
+    return BatchPlan(
+        template=model, chains=chains, retained=retained, node_position=position, unit_flexibility=unit,
+        slaves=slaves, masters=masters, terms=terms, equation_order=sorted(range(len(equations)), key=level.__getitem__),
+        link_terms=np.array(link_terms, dtype=int).reshape(-1, 6), g=np.array([e.g for e in equations]),
+        equation_owner=owners,
+    )
+
+
+def _chain_groups(chains: list[Chain]) -> list[tuple[list[int], NDArray, NDArray, NDArray]]:
+    """Chains grouped by length: (chain indices, beams (k, length), flips (k, length), nodes (k, length + 1))."""
+    groups: dict[int, list[int]] = {}
+    for c, chain in enumerate(chains):
+        groups.setdefault(len(chain.beams), []).append(c)
+    return [(members, np.array([chains[c].beams for c in members]), np.array([chains[c].flip for c in members]),
+             np.array([chains[c].nodes for c in members])) for members in groups.values()]
+
+
+def chain_flexibility(flex: NDArray, direction: NDArray, lever: NDArray) -> NDArray[np.float64]:
+    """Flexibility (3x3, global axes) of chains of beams clamped at their first node and loaded
+    at their last, by the force method; entries as an array (3, 3, ...).
+
+    For an end load Q = (F_y, F_z, M) at the last node, element k carries at its end towards
+    the load q_k = H_k Q in its local axes, with rows h0 = (c, s, 0), h1 = (-s, c, 0),
+    h2 = (-r_z, r_y, 1) (c, s: the element's direction; r: from the element's end to the last
+    node).  The complementary energy is Q^T (sum_k H_k^T F_k H_k) Q / 2, so (Engesser) the chain
+    flexibility is sum_k H_k^T F_k H_k with F_k = [[a0, 0, 0], [0, b2, b1], [0, b1, b0]].
+
+    Parameters
+    ----------
+    flex : (4, ..., length)         (a0, b0, b1, b2) of each element, clamped at its end away from the load
+    direction : (2, ..., length)    (c, s) of each element, pointing towards the load
+    lever : (2, ..., length)        r = x_last - x_(element end towards the load)
+    """
+    a0, b0, b1, b2 = flex
+    c, s = direction
+    h0 = (c, s, 0.0)
+    h1 = (-s, c, 0.0)
+    h2 = (-lever[1], lever[0], 1.0)
+    F = np.empty((3, 3) + np.shape(c)[:-1])
+    for i in range(3):
+        for j in range(i, 3):
+            term = (a0 * h0[i] * h0[j] + b2 * h1[i] * h1[j] + b1 * (h1[i] * h2[j] + h2[i] * h1[j])
+                    + b0 * h2[i] * h2[j])
+            F[i, j] = F[j, i] = np.sum(term, axis=-1)
+    return F
+
+
+def _inverse_sym3(F: NDArray) -> NDArray[np.float64]:
+    """Inverse of symmetric 3x3 matrices given as entries (3, 3, ...)."""
+    a, b, c, d, e, f = F[0, 0], F[0, 1], F[0, 2], F[1, 1], F[1, 2], F[2, 2]
+    A, B, C = d * f - e * e, c * e - b * f, b * e - c * d
+    D, E, G = a * f - c * c, b * c - a * e, a * d - b * b
+    det = a * A + b * B + c * C
+    K = np.empty_like(F)
+    K[0, 0], K[0, 1], K[0, 2] = A, B, C
+    K[1, 0], K[1, 1], K[1, 2] = B, D, E
+    K[2, 0], K[2, 1], K[2, 2] = C, E, G
+    return K / det
+
+
+def _chain_matrices(plan: BatchPlan, coords: NDArray) -> list[tuple[int, NDArray]]:
+    """Condensed 6x6 global stiffness of every chain, (n_models, 6, 6), with the chain index.
+
+    The chain is a cantilever from its first node: K_nn = F_chain^-1 at the last node, and
+    equilibrium gives the rest, K = D K_nn D^T with D = [Gamma; I],
+    Gamma = [[-1, 0, 0], [0, -1, 0], [r_z, -r_y, -1]], r = x_last - x_first.  This equals
+    eliminating the interior nodes, exactly, in O(length) per chain.
+    """
+    unit = plan.unit_flexibility
+    out = []
+    for members, beams, flips, nodes in _chain_groups(plan.chains):
+        x = coords[:, nodes]                                   # (n, k, length + 1, 2)
+        delta = x[:, :, 1:] - x[:, :, :-1]                     # element vectors towards the load
+        L = np.hypot(delta[..., 0], delta[..., 1])
+        direction = np.moveaxis(delta / L[..., None], -1, 0)
+        lever = np.moveaxis(x[:, :, -1:] - x[:, :, 1:], -1, 0)
+        u = unit[:, beams]                                     # (4, k, length), element i -> j
+        a0, b0, b1, b2 = u[0] * L, u[1] * L, u[2] * L**2, u[3] * L**3
+        # a flipped element is loaded at its i end: (L - s)^k integrals become s^k integrals
+        b1, b2 = np.where(flips, L * b0 - b1, b1), np.where(flips, L * L * b0 - 2 * L * b1 + b2, b2)
+        K_nn = _inverse_sym3(chain_flexibility(np.stack([a0, b0, b1, b2]), direction, lever))
+        r = x[:, :, -1] - x[:, :, 0]                          # (n, k, 2)
+        gamma = np.zeros((3, 3) + r.shape[:2])
+        gamma[0, 0] = gamma[1, 1] = gamma[2, 2] = -1.0
+        gamma[2, 0], gamma[2, 1] = r[..., 1], -r[..., 0]
+        K = np.empty((6, 6) + r.shape[:2])
+        GK = np.einsum("ia...,ab...->ib...", gamma, K_nn)
+        K[:3, :3] = np.einsum("ia...,ja...->ij...", GK, gamma)
+        K[:3, 3:] = GK
+        K[3:, :3] = np.swapaxes(GK, 0, 1)
+        K[3:, 3:] = K_nn
+        K = np.moveaxis(K, (0, 1), (-2, -1))                   # (n, k, 6, 6)
+        out += [(c, K[:, m]) for m, c in enumerate(members)]
+    return sorted(out, key=lambda item: item[0])
+
+
+def _constraint_matrices(plan: BatchPlan, coords: NDArray) -> tuple[NDArray, NDArray]:
+    """T (n, n_r, n_m) and g (n, n_r) with u = T u_M + g, for every model.
+
+    Slave rows are filled in the order of the dependency levels: each is a combination of rows
+    already known (masters are unit rows), so the substitution is exact and costs one
+    (n, n_m) update per equation term.
+    """
+    n = coords.shape[0]
+    n_r, n_m = plan.n_retained_dof, len(plan.masters)
+    T = np.zeros((n, n_r, n_m))
+    T[:, plan.masters, np.arange(n_m)] = 1.0
+    g = np.zeros((n, n_r))
+    lever = {}
+    for eq, col, master, slave, comp, sign in plan.link_terms:
+        lever[(eq, col)] = sign * (coords[:, slave, comp] - coords[:, master, comp])
+    for eq in plan.equation_order:
+        s = plan.slaves[eq]
+        g[:, s] = plan.g[eq]
+        for col, coeff in plan.terms[eq]:
+            c = lever[(eq, col)] if coeff is None else coeff
+            if np.ndim(c):
+                T[:, s] += c[:, None] * T[:, col]
+                g[:, s] += c * g[:, col]
+            else:
+                T[:, s] += c * T[:, col]
+                g[:, s] += c * g[:, col]
+    return T, g
+
+
+@dataclass(frozen=True)
+class BatchSolution:
+    """Results of :func:`solve_batch` for n models and c load cases.
+
+    Attributes
+    ----------
+    plan : BatchPlan
+    u : (n, c, n_r, 3) ndarray           displacements of the retained nodes (plan.retained order);
+                                         :meth:`displacement` picks a node
+    chain_end_forces : list of (n, c, 6) forces of the end nodes on each chain (global axes,
+                                         first node then last node), plan.chains order
+    chain_energy : (n, c, n_chains)      strain energy of each chain, J
+    spring_forces : (n, c, n_springs)    as :attr:`fem.Solution.spring_forces`
+    spring_energy : (n, c, n_springs)
+    nodal_reactions : (n, c, n_r, 3)     K u - f at the retained nodes: the forces all constraints
+                                         exert on each node
+    chain_directions : list of (n, 2, 2) unit vectors of each chain's first and last element
+    """
+
+    plan: BatchPlan
+    u: NDArray[np.float64]
+    chain_end_forces: list[NDArray[np.float64]]
+    chain_energy: NDArray[np.float64]
+    spring_forces: NDArray[np.float64]
+    spring_energy: NDArray[np.float64]
+    nodal_reactions: NDArray[np.float64]
+    chain_directions: list[NDArray[np.float64]]
+
+    def displacement(self, node: int) -> NDArray[np.float64]:
+        """(n, c, 3) displacements of template node ``node`` (a retained node)."""
+        return self.u[:, :, self._position(node)]
+
+    def reaction(self, node: int) -> NDArray[np.float64]:
+        """(n, c, 3) force of all constraints on template node ``node``."""
+        return self.nodal_reactions[:, :, self._position(node)]
+
+    def _position(self, node: int) -> int:
+        position = int(self.plan.node_position[node])
+        if position < 0:
+            raise ModelError(f"{self.plan.template.node_label(node)} is condensed inside a chain; "
+                             "the batched solve does not return its displacement")
+        return position
+
+    def chain_axial_force(self, chain: int, end: int = -1) -> NDArray[np.float64]:
+        """(n, c) axial force (tension positive) at the first (0) or last (-1) end of a chain."""
+        f = self.chain_end_forces[chain]
+        d = self.chain_directions[chain][:, 0 if end == 0 else 1]
+        if end == 0:
+            return -np.einsum("ncj,nj->nc", f[..., :2], d)
+        return np.einsum("ncj,nj->nc", f[..., 3:5], d)
+
+
+def _check(plan: BatchPlan, Kr: NDArray, offset: int) -> None:
+    """Raise MechanismError for the first model whose reduced stiffness is singular."""
+    d = np.einsum("nii->ni", Kr)
+    bad_diag = ~(d > 0)
+    scale = 1.0 / np.sqrt(np.where(bad_diag, 1.0, d))
+    S = Kr * scale[:, :, None] * scale[:, None, :]
+    try:
+        L = np.linalg.cholesky(S)
+        pivots = np.einsum("nii->ni", L) ** 2
+        ok = (pivots.min(axis=1) > MECHANISM_TOL * pivots.max(axis=1)) & ~bad_diag.any(axis=1)
+    except np.linalg.LinAlgError:
+        ok = np.zeros(len(S), dtype=bool)
+        for i in range(len(S)):  # only on failure: find the models that are mechanisms
+            w = np.linalg.eigvalsh(S[i])
+            ok[i] = not bad_diag[i].any() and w[0] > MECHANISM_TOL * w[-1]
+    if ok.all():
+        return
+    i = int(np.flatnonzero(~ok)[0])
+    w, v = np.linalg.eigh(S[i])
+    null = np.flatnonzero(w < MECHANISM_TOL * max(w[-1], 1e-300)) if not bad_diag[i].any() else np.flatnonzero(bad_diag[i])
+    vec = np.abs(v[:, null]).max(axis=1) if not bad_diag[i].any() else bad_diag[i].astype(float)
+    involved = plan.masters[np.flatnonzero(vec > 1e-3 * vec.max())]
+    model = plan.template
+    free = [(int(plan.retained[dof // 3]), DOF_NAMES[dof % 3]) for dof in involved]
+    text = ", ".join(f"{model.node_label(nd)} {name}" for nd, name in free[:12])
+    raise MechanismError(f"model #{offset + i} of the batch is a mechanism; free: {text}", free, np.inf)
+
+
+def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int = 1024,
+                forces: bool = True) -> BatchSolution:
+    """Solve every model of a batch for every load case.
+
+    Parameters
+    ----------
+    plan : BatchPlan
+    coords : (n, n_nodes, 2) ndarray
+        Node coordinates of each model, m (the template's node order).
+    loads : (c, n_nodes, 3) or (n, c, n_nodes, 3) ndarray
+        Nodal loads (f_y, f_z, m_x) per load case, the same for all models or per model; only
+        retained nodes may be loaded.
+    chunk : int
+        Models solved together; bounds the memory (a few kB per model).
+    forces : bool
+        Also compute chain end forces and energies, spring forces and energies and the nodal
+        reactions; with False only ``u`` is filled (the others are empty arrays).
+
+    Raises
+    ------
+    MechanismError
+        For the first model that is a mechanism, naming it and its free nodes and DOFs.
+    """
+    coords = np.asarray(coords, dtype=float)
+    n, n_nodes = coords.shape[0], plan.template.n_nodes
+    if coords.shape[1:] != (n_nodes, 2):
+        raise ModelError(f"coords must have shape (n_models, {n_nodes}, 2), got {coords.shape}")
+    loads = np.asarray(loads, dtype=float)
+    loads = np.broadcast_to(loads, (n,) + loads.shape[-3:]) if loads.ndim == 3 else loads
+    interior = plan.node_position < 0
+    if np.any(loads[:, :, interior]):
+        raise ModelError("loads on nodes inside a chain: name them in plan_batch(loaded_nodes=...)")
+    parts = [_solve_chunk(plan, coords[k:k + chunk], loads[k:k + chunk], k, forces) for k in range(0, n, chunk)]
+    if len(parts) == 1:
+        return parts[0]
+    cat = lambda name: np.concatenate([getattr(p, name) for p in parts])  # noqa: E731
+    return BatchSolution(
+        plan=plan, u=cat("u"),
+        chain_end_forces=[np.concatenate([p.chain_end_forces[c] for p in parts])
+                          for c in range(len(parts[0].chain_end_forces))],
+        chain_energy=cat("chain_energy"), spring_forces=cat("spring_forces"), spring_energy=cat("spring_energy"),
+        nodal_reactions=cat("nodal_reactions"),
+        chain_directions=[np.concatenate([p.chain_directions[c] for p in parts])
+                          for c in range(len(parts[0].chain_directions))],
+    )
+
+
+def _solve_chunk(plan: BatchPlan, coords: NDArray, loads: NDArray, offset: int, forces: bool) -> BatchSolution:
+    model = plan.template
+    n, n_cases = coords.shape[0], loads.shape[1]
+    n_r = plan.n_retained_dof
+    chains = [(plan.chains[c], K) for c, K in _chain_matrices(plan, coords)]
+    elements = [(plan.retained_dofs(np.array([ch.nodes[0], ch.nodes[-1]])).ravel(), K) for ch, K in chains]
+    k_spring, spring_dofs = [], []
+    for i, j, k, d in model.springs:
+        K6 = spring_stiffness(np.array([k]), None if d is None else np.array([d]))[0]
+        if j < 0:
+            elements.append((plan.retained_dofs(np.array([i])).ravel(), np.broadcast_to(K6[:3, :3], (n, 3, 3))))
+        else:
+            elements.append((plan.retained_dofs(np.array([i, j])).ravel(), np.broadcast_to(K6, (n, 6, 6))))
+        k_spring.append(k)
+        spring_dofs.append((i, j, d))
+    T, g = _constraint_matrices(plan, coords)
+    f = np.zeros((n, n_r, n_cases))
+    f[:] = np.moveaxis(loads[:, :, plan.retained].reshape(n, n_cases, n_r), 1, 2)
+    n_m = len(plan.masters)
+    Kr = np.zeros((n, n_m, n_m))
+    Kg = np.zeros((n, n_r)) if np.any(g) else None
+    for dofs, Ke in elements:
+        Te = T[:, dofs]
+        Kr += np.matmul(np.swapaxes(Te, 1, 2), np.matmul(Ke, Te))
+        if Kg is not None:
+            Kg[:, dofs] += np.einsum("nij,nj->ni", Ke, g[:, dofs])
+    rhs = f - (Kg[:, :, None] if Kg is not None else 0.0)
+    fr = np.matmul(np.swapaxes(T, 1, 2), rhs)
+    _check(plan, Kr, offset)
+    uM = np.linalg.solve(Kr, fr)
+    ur = np.matmul(T, uM) + g[:, :, None]                      # (n, n_r, c)
+    u = np.moveaxis(ur, 2, 1).reshape(n, n_cases, -1, 3)
+    if not forces:
+        none = np.zeros((n, n_cases, 0))
+        return BatchSolution(plan=plan, u=u, chain_end_forces=[], chain_energy=none, spring_forces=none,
+                             spring_energy=none, nodal_reactions=np.zeros((n, n_cases, 0, 3)), chain_directions=[])
+    r = -f.copy()
+    for dofs, Ke in elements:
+        r[:, dofs] += np.matmul(Ke, ur[:, dofs])
+    reactions = np.moveaxis(r, 2, 1).reshape(n, n_cases, -1, 3)
+    end_forces, energies, directions = [], [], []
+    for (dofs, K), (chain, _) in zip(elements, chains):
+        ue = ur[:, dofs]                                        # (n, 6, c)
+        fe = np.matmul(K, ue)
+        end_forces.append(np.moveaxis(fe, 2, 1))
+        energies.append(0.5 * np.einsum("nic,nic->nc", ue, fe))
+        d0 = coords[:, chain.nodes[1]] - coords[:, chain.nodes[0]]
+        d1 = coords[:, chain.nodes[-1]] - coords[:, chain.nodes[-2]]
+        directions.append(np.stack([d0 / np.linalg.norm(d0, axis=1, keepdims=True),
+                                    d1 / np.linalg.norm(d1, axis=1, keepdims=True)], axis=1))
+    forces = np.zeros((n, n_cases, len(model.springs)))
+    position = plan.node_position
+    for s, (i, j, d) in enumerate(spring_dofs):
+        ui = u[:, :, position[i]]
+        rel = ui if j < 0 else u[:, :, position[j]] - ui
+        forces[:, :, s] = k_spring[s] * (rel[..., 2] if d is None else rel[..., :2] @ np.asarray(d))
+    spring_energy = 0.5 * forces**2 / np.maximum(np.array(k_spring), 1e-300) if k_spring else forces
+    return BatchSolution(plan=plan, u=u, chain_end_forces=end_forces,
+                         chain_energy=np.stack(energies, axis=2) if energies else np.zeros((n, n_cases, 0)),
+                         spring_forces=forces, spring_energy=spring_energy, nodal_reactions=reactions,
+                         chain_directions=directions)
