@@ -20,6 +20,7 @@ from .errors import PoseError
 from .geometry import LinearLaw, RobotParameters
 from .kinematics import BRANCHES, Configuration, as_poses, inverse_kinematics
 from .linalg3 import inv3, inv3_and_condition
+from .structure import structure_compliances, structure_components
 from .statics import DEFAULT_MAX_CONDITION, check_conditioning, force_matrix, joint_forces, nut_forces
 
 COMPONENTS: tuple[str, ...] = ("bar_1", "bar_2", "motor_1", "motor_2", "motor_3")
@@ -87,8 +88,12 @@ def component_gradients(config: Configuration, B: NDArray[np.float64]) -> NDArra
 
 
 def compliance_matrix(s: NDArray[np.float64], G: NDArray[np.float64]) -> NDArray[np.float64]:
-    """C = sum_k s_k g_k g_k^T, shape (n, 3, 3); units m/N, m/(N m), rad/(N m)."""
-    return np.matmul(np.swapaxes(G, 1, 2) * s, G)
+    """C = sum_k s_k g_k g_k^T, shape (n, 3, 3); units m/N, m/(N m), rad/(N m).
+
+    ``s`` is (k,) or, for compliances that change with the pose, (n, k).
+    """
+    s = np.asarray(s)
+    return np.matmul(np.swapaxes(G, 1, 2) * (s[:, None, :] if s.ndim == 2 else s), G)
 
 
 @dataclass(frozen=True)
@@ -106,7 +111,9 @@ class StiffnessAnalysis:
     compliance : (n, 3, 3) ndarray          C.
     stiffness : (n, 3, 3) ndarray           K = C^-1.
     displacement : (n, 3) ndarray           dS = C W: (dy, dz, dphi), m, m, rad.
-    energies : (n, 5) ndarray               strain energy of each of :data:`COMPONENTS`, J.
+    energies : (n, k) ndarray               strain energy of each of ``components``, J.
+    components : tuple of str               :data:`COMPONENTS`, then the parts a
+                                            :class:`analytic.structure.Detail` makes compliant.
     """
 
     config: Configuration
@@ -119,10 +126,11 @@ class StiffnessAnalysis:
     stiffness: NDArray[np.float64]
     displacement: NDArray[np.float64]
     energies: NDArray[np.float64]
+    components: tuple[str, ...] = COMPONENTS
 
     @property
     def energy_shares(self) -> NDArray[np.float64]:
-        """(n, 5) share of each component in the total strain energy (sums to 1)."""
+        """(n, k) share of each component in the total strain energy (sums to 1)."""
         total = self.energies.sum(axis=1, keepdims=True)
         with np.errstate(invalid="ignore", divide="ignore"):
             return self.energies / total
@@ -134,6 +142,7 @@ def analyze(
     wrench: ArrayLike,
     branch: str = "++",
     max_condition: float = DEFAULT_MAX_CONDITION,
+    detail=None,
 ) -> StiffnessAnalysis:
     """Inverse kinematics, force analysis and Castigliano compliance at one or many poses.
 
@@ -148,6 +157,9 @@ def analyze(
         Inverse-kinematics branch, one of "++", "--", "+-", "-+".
     max_condition : float
         Poses with cond(A) above this raise :class:`SingularPoseError`.
+    detail : analytic.structure.Detail, optional
+        Parts the paper takes as rigid, made compliant where a closed form exists (offsets,
+        columns, guide rods); ValueError for the others.
 
     Raises
     ------
@@ -158,15 +170,15 @@ def analyze(
     poses = as_poses(pose)
     W = np.array(np.broadcast_to(np.asarray(wrench, dtype=float), (len(poses), 3)))
     if len(poses) <= CHUNK:
-        return _analyze(params, poses, W, branch, max_condition)
-    return _concatenate([part for _, part in iter_analyze(params, poses, W, branch, max_condition)])
+        return _analyze(params, poses, W, branch, max_condition, detail)
+    return _concatenate([part for _, part in iter_analyze(params, poses, W, branch, max_condition, detail=detail)])
 
 
 CHUNK = 16384
 """Poses per block in :func:`analyze`: temporaries stay in cache and memory is reused."""
 
 
-def _analyze(params, poses, W, branch, max_condition) -> StiffnessAnalysis:
+def _analyze(params, poses, W, branch, max_condition, detail=None) -> StiffnessAnalysis:
     config = inverse_kinematics(params, poses, branch)
     A = force_matrix(config)
     B, cond = inv3_and_condition(A)
@@ -174,6 +186,14 @@ def _analyze(params, poses, W, branch, max_condition) -> StiffnessAnalysis:
     F = joint_forces(B, W)
     s = component_compliances(params)
     G = component_gradients(config, B)
+    components = COMPONENTS
+    extra = structure_components(detail)
+    if extra:
+        per_pose = structure_compliances(params, config, detail)
+        row = {"offset_1": 0, "column_1": 0, "offset_2": 1, "column_2": 1, "guide_rod": 2}
+        s = np.hstack([np.broadcast_to(s, (len(B), len(s))), np.column_stack([per_pose[k] for k in extra])])
+        G = np.concatenate([G, B[:, [row[k] for k in extra]]], axis=1)
+        components = COMPONENTS + extra
     C = compliance_matrix(s, G)
     forces = np.matmul(G, W[:, :, None])[:, :, 0]
     return StiffnessAnalysis(
@@ -187,6 +207,7 @@ def _analyze(params, poses, W, branch, max_condition) -> StiffnessAnalysis:
         stiffness=inv3(C),
         displacement=np.matmul(C, W[:, :, None])[:, :, 0],
         energies=0.5 * s * forces**2,
+        components=components,
     )
 
 
@@ -194,7 +215,7 @@ BATCH_FIELDS = ("condition", "joint_forces", "nut_forces", "compliance", "stiffn
 
 
 def iter_analyze(params: RobotParameters, pose: ArrayLike, wrench: ArrayLike, branch: str = "++",
-                 max_condition: float = DEFAULT_MAX_CONDITION, chunk: int = CHUNK):
+                 max_condition: float = DEFAULT_MAX_CONDITION, chunk: int = CHUNK, detail=None):
     """Yield ``(start, StiffnessAnalysis)`` for consecutive blocks of ``chunk`` poses.
 
     Memory stays bounded by the block whatever the number of poses; ``start`` is the index of
@@ -205,7 +226,7 @@ def iter_analyze(params: RobotParameters, pose: ArrayLike, wrench: ArrayLike, br
     for start in range(0, len(poses), chunk):
         try:
             yield start, _analyze(params, poses[start:start + chunk], np.array(W[start:start + chunk]), branch,
-                                  max_condition)
+                                  max_condition, detail)
         except PoseError as exc:
             raise type(exc)(f"{exc} [in the block of poses from #{start}]", *exc.args[1:]) from None
 
@@ -243,4 +264,4 @@ def _concatenate(parts: list[StiffnessAnalysis]) -> StiffnessAnalysis:
     fields = {name: np.concatenate([getattr(p, name) for p in parts])
               for name in ("force_matrix", "condition", "wrench", "joint_forces", "nut_forces", "compliance",
                            "stiffness", "displacement", "energies")}
-    return StiffnessAnalysis(config=config, **fields)
+    return StiffnessAnalysis(config=config, components=parts[0].components, **fields)

@@ -38,6 +38,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="override the case's robot.bars.model (tapered: Eq. 15-17 as printed; mean: one "
                         "uniform bar of the mean area, as the paper's tables imply)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--convergence", action="store_true",
+                        help="mesh convergence of the FE result (stepped and exact taper, paper-equivalent and "
+                        "the case's detailed model) instead of the report")
     return parser
 
 
@@ -65,10 +68,14 @@ def _run(args) -> int:
         case = load_case(args.case)
         if args.bar_model:
             case = dataclasses.replace(case, params=dataclasses.replace(case.params, bar_model=args.bar_model))
+        if args.convergence:
+            return _run_convergence(args, case)
+        if case.detail is not None:
+            return _run_assumptions(args, case)
         if case.study.kind != "pose":
             return _run_study(args, case)
         result = run_case(case)
-    except (CaseError, PoseError, ModelError) as exc:
+    except (CaseError, PoseError, ModelError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except MechanismError as exc:
@@ -115,6 +122,43 @@ def _run_study(args, case) -> int:
     if worst is None and summary.get("max_difference_relative"):
         worst = summary["max_difference_relative"]["value"]
     return _check(args, worst if worst is not None else 0.0)
+
+
+def _run_assumptions(args, case) -> int:
+    """A case with a ``detail`` block: the assumption report."""
+    from . import assumptions
+
+    report = assumptions.run_assumptions(case)
+    if args.format == "json":
+        sys.stdout.write(json.dumps(report, indent=2) + "\n")
+    elif args.format == "csv":
+        sys.stdout.write(assumptions.render_csv(report))
+    elif args.format == "markdown":
+        sys.stdout.write("```\n" + assumptions.render_text(report) + "```\n")
+    else:
+        sys.stdout.write(assumptions.render_text(report))
+    if args.out:
+        from .output import write_assumption_outputs
+
+        if not _write(lambda: write_assumption_outputs(args.out, case, report, args.plot_format), args.out):
+            return 2
+    gaps = [v["fem_vs_analytic"] for v in report["variants"] if v["fem_vs_analytic"] is not None]
+    return _check(args, max(gaps, default=0.0))
+
+
+def _run_convergence(args, case) -> int:
+    """``--convergence``: FE results against elements per bar/member, with the observed order."""
+    from . import convergence
+
+    study = convergence.run_convergence(case)
+    text = json.dumps(study, indent=2) + "\n" if args.format == "json" else convergence.render_text(study)
+    sys.stdout.write(text)
+    if args.out:
+        from .output import write_convergence_outputs
+
+        if not _write(lambda: write_convergence_outputs(args.out, case, study, args.plot_format), args.out):
+            return 2
+    return 0
 
 
 def _write(job, out) -> bool:

@@ -14,6 +14,7 @@ from numpy.typing import NDArray
 from analytic.geometry import BAR_MODELS, LinearLaw, RobotParameters
 from analytic.kinematics import BRANCHES
 from analytic.statics import DEFAULT_MAX_CONDITION
+from analytic.structure import DEFAULT_JOINT_STIFFNESS, DEFAULT_SECTIONS, Detail, MemberSection
 
 from . import yaml12
 from .errors import CaseError
@@ -34,10 +35,14 @@ class FemOptions:
     taper : {"exact", "stepped"}
         ``exact``: the force-method tapered element; ``stepped``: uniform elements with the
         section at mid-element, as an ANSYS user would mesh a tapered bar.
+    elements_per_member : int
+        Beam elements along each member of the detailed model (platform, offsets, guide rod,
+        columns); uniform members are exact with one.
     """
 
     elements_per_bar: int = 8
     taper: str = "exact"
+    elements_per_member: int = 1
 
 
 STUDIES = ("pose", "trajectory", "workspace")
@@ -95,6 +100,9 @@ class Case:
         ``{"source": str, column: {"dy": m, "dz": m, "dphi": rad}}``, converted to SI; empty
         when the case gives none.
     fem : FemOptions
+    detail : analytic.structure.Detail or None
+        The assumptions to relax (case key ``detail``); a case with one prints the assumption
+        report.
     max_condition : float
         cond(A) above which the pose is refused as singular.
     study : Study
@@ -112,6 +120,7 @@ class Case:
     wrench: NDArray[np.float64]
     reference: dict[str, Any] = field(default_factory=dict)
     fem: FemOptions = FemOptions()
+    detail: Detail | None = None
     max_condition: float = DEFAULT_MAX_CONDITION
     study: Study | None = None
     path: Path | None = None
@@ -161,6 +170,7 @@ def parse_case(data: Any, path: Path | None = None) -> Case:
     wrench = _wrench(root.section("wrench"))
     reference = _reference(root.section("reference", required=False))
     fem = _fem(root.section("fem", required=False))
+    detail = _detail(root.section("detail", required=False))
     analysis = root.section("analysis", required=False)
     max_condition = DEFAULT_MAX_CONDITION
     if analysis is not None:
@@ -168,7 +178,7 @@ def parse_case(data: Any, path: Path | None = None) -> Case:
         analysis.close()
     root.close()
     return Case(name=name, params=params, pose=pose, branch=branch, wrench=wrench, reference=reference,
-                fem=fem, max_condition=max_condition, study=study, path=path, raw=data)
+                fem=fem, detail=detail, max_condition=max_condition, study=study, path=path, raw=data)
 
 
 def _robot(robot: Section) -> RobotParameters:
@@ -396,10 +406,50 @@ def _reference(reference: Section | None) -> dict[str, Any]:
     return out
 
 
+def _detail(detail: Section | None) -> Detail | None:
+    """``detail``: each switch false (default), true (the documented default section) or a
+    mapping {E, A, I} overriding the default's values; joints: a stiffness in N m/rad,
+    "clamped", true (the default stiffness) or false."""
+    if detail is None:
+        return None
+    values: dict[str, Any] = {}
+    for name in ("platform", "offsets", "guide_rods", "columns"):
+        raw = detail.raw(name, False)
+        path = detail.key_path(name)
+        if raw is False:
+            continue
+        default = DEFAULT_SECTIONS[name]
+        if raw is True:
+            values[name] = default
+        elif isinstance(raw, dict):
+            part = Section(raw, path)
+            E, A, I = (part.number(k, getattr(default, k), positive=True) for k in ("E", "A", "I"))
+            source = part.string("source", "given in the case")
+            part.close()
+            values[name] = MemberSection(E, A, I, source)
+        else:
+            raise CaseError(f"{path}: true, false or a mapping {{E, A, I}}, got {raw!r}")
+    joints = detail.raw("joints", False)
+    if joints is True:
+        values["joints"] = DEFAULT_JOINT_STIFFNESS
+    elif joints == "clamped":
+        values["joints"] = "clamped"
+    elif joints is not False:
+        values["joints"] = check_number(joints, detail.key_path("joints"), positive=True)
+    values["column_base_z"] = detail.number("column_base_z", 0.0)
+    detail.close()
+    result = Detail(**values)
+    if not result.relaxed:
+        raise CaseError(f"{detail.path}: switches nothing on; give at least one of "
+                        "platform, offsets, guide_rods, columns, joints")
+    return result
+
+
 def _fem(fem: Section | None) -> FemOptions:
     if fem is None:
         return FemOptions()
     n = fem.number("elements_per_bar", FemOptions.elements_per_bar, positive=True, integer=True)
     taper = fem.string("taper", FemOptions.taper, choices=TAPERS)
+    per_member = fem.number("elements_per_member", FemOptions.elements_per_member, positive=True, integer=True)
     fem.close()
-    return FemOptions(elements_per_bar=n, taper=taper)
+    return FemOptions(elements_per_bar=n, taper=taper, elements_per_member=per_member)

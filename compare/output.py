@@ -105,3 +105,33 @@ def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float 
     else:
         written.append(workspace.plot_maps(out / f"{stem}_maps.{plot_format}", sweep, plot_format))
     return written
+
+
+def _stem(case, default: str) -> str:
+    return case.path.stem if case.path else default
+
+
+def write_assumption_outputs(out_dir: str | Path, case, report: dict, plot_format: str = "png") -> list[Path]:
+    """``<stem>.json/.txt/.csv`` and the tornado chart ``<stem>_tornado.<fmt>``."""
+    from . import assumptions
+
+    out, stem = Path(out_dir), _stem(case, "assumptions")
+    return [
+        _write_text(out / f"{stem}.json", json.dumps(report, indent=2) + "\n"),
+        _write_text(out / f"{stem}.txt", assumptions.render_text(report)),
+        _write_text(out / f"{stem}.csv", assumptions.render_csv(report)),
+        assumptions.plot_tornado(out / f"{stem}_tornado.{plot_format}", report, plot_format),
+    ]
+
+
+def write_convergence_outputs(out_dir: str | Path, case, study: dict, plot_format: str = "png") -> list[Path]:
+    """``<stem>_convergence.json/.txt/.csv`` and the log-log plot ``<stem>_convergence.<fmt>``."""
+    from . import convergence
+
+    out, stem = Path(out_dir), _stem(case, "case") + "_convergence"
+    return [
+        _write_text(out / f"{stem}.json", json.dumps(study, indent=2) + "\n"),
+        _write_text(out / f"{stem}.txt", convergence.render_text(study)),
+        _write_text(out / f"{stem}.csv", convergence.render_csv(study)),
+        convergence.plot_convergence(out / f"{stem}.{plot_format}", study, plot_format),
+    ]

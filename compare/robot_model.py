@@ -20,9 +20,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from analytic.compliance import COMPONENTS
 from analytic.geometry import LinearLaw, RobotParameters
 from analytic.kinematics import Configuration
-from fem import FrameModel, Section
+from analytic.structure import Detail, MemberSection
+from fem import FrameModel, ModelError, Section
 from fem.solve import Solution
 
 from .cases import FemOptions
@@ -44,25 +46,50 @@ class RobotFrame:
         Beam elements of "bar_1" and "bar_2", from R to the platform.
     springs : dict of str to int
         "motor_1".."motor_3": indices into model.springs.
-    recipes : list of (str, str, float)
-        How to place each node at any pose: between the configuration points named by the
-        first two entries, at the fraction given by the third.
+    recipes : list of (str, str, float, (float, float))
+        How to place each node at any pose: ``a + t (b - a) + const`` with a, b configuration
+        points by name ("O" is the origin).
+    groups : dict of str to list of int
+        Beam elements of each compliant component (bar_1, bar_2, platform, offset_1, ...).
+    spring_groups : dict of str to list of int
+        Springs of each component (motor_1..3, joints).
     """
 
     model: FrameModel
     nodes: dict[str, int]
     bar_elements: dict[str, NDArray[np.int_]]
     springs: dict[str, int]
-    recipes: list[tuple[str, str, float]]
+    recipes: list[tuple[str, str, float, tuple[float, float]]]
+    groups: dict[str, list[int]] = field(default_factory=dict)
+    spring_groups: dict[str, list[int]] = field(default_factory=dict)
+
+    @property
+    def components(self) -> tuple[str, ...]:
+        """Component names in report order: the analytic ones first, then the others."""
+        present = set(self.groups) | set(self.spring_groups)
+        return tuple(name for name in COMPONENT_ORDER if name in present)
 
     def coordinates(self, config: Configuration) -> NDArray[np.float64]:
         """(n_poses, n_nodes, 2) node coordinates of this frame at every pose of ``config``."""
-        names = sorted({name for a, b, _ in self.recipes for name in (a, b)})
-        points = {name: config.points[name] for name in names}
+        points = dict(config.points)
+        points["O"] = np.zeros_like(config.points["P"])
         a = np.stack([points[r[0]] for r in self.recipes], axis=1)
         b = np.stack([points[r[1]] for r in self.recipes], axis=1)
         t = np.array([r[2] for r in self.recipes])[None, :, None]
-        return a + t * (b - a)
+        const = np.array([r[3] for r in self.recipes])[None]
+        return a + t * (b - a) + const
+
+
+COMPONENT_ORDER = COMPONENTS + ("offset_1", "offset_2", "column_1", "column_2", "guide_rod", "platform", "joints")
+
+
+def frame_components(detail: Detail | None) -> tuple[str, ...]:
+    """The compliant components of the frame a ``detail`` builds, in report order."""
+    detail = detail or Detail()
+    on = {"offset_1": detail.offsets, "offset_2": detail.offsets, "column_1": detail.columns,
+          "column_2": detail.columns, "guide_rod": detail.guide_rods, "platform": detail.platform,
+          "joints": detail.joints if detail.joints not in (None, "clamped") else None}
+    return tuple(c for c in COMPONENT_ORDER if c in COMPONENTS or on.get(c) is not None)
 
 
 def bar_section(params: RobotParameters) -> Section:
@@ -77,48 +104,139 @@ def bar_section(params: RobotParameters) -> Section:
     return Section(E=params.E, A=A, I=params.bar_section_inertia)
 
 
-def build_frame(params: RobotParameters, config: Configuration, options: FemOptions, index: int = 0) -> RobotFrame:
-    """The frame model of pose ``index`` of an inverse-kinematics ``config``."""
+def _section(member: MemberSection) -> Section:
+    return Section(E=member.E, A=member.A, I=member.I)
+
+
+class _Builder:
+    """Adds nodes and members to a FrameModel while recording how to place them at any pose."""
+
+    def __init__(self, pts: dict[str, NDArray], taper: str):
+        self.pts, self.m = pts, FrameModel(taper=taper)
+        self.recipes: list[tuple[str, str, float, tuple[float, float]]] = []
+        self.groups: dict[str, list[int]] = {}
+
+    def node(self, point: str, name: str) -> int:
+        self.recipes.append((point, point, 0.0, (0.0, 0.0)))
+        return self.m.add_node(*self.pts[point], name=name)
+
+    def fixed_node(self, y: float, z: float, name: str) -> int:
+        self.recipes.append(("O", "O", 0.0, (y, z)))
+        return self.m.add_node(y, z, name=name)
+
+    def member(self, i: int, j: int, section: Section, n: int, name: str, group: str) -> None:
+        first = len(self.m.beams)
+        chain = self.m.add_member(i, j, section, n, name=name)
+        ri, rj = self.recipes[i], self.recipes[j]
+        for k, node in enumerate(chain[1:-1], start=1):  # interior nodes between the two ends
+            t = k / n
+            if ri[0] == ri[1] and rj[0] == rj[1]:
+                const = tuple((1 - t) * np.array(ri[3]) + t * np.array(rj[3]))
+                self.recipes.append((ri[0], rj[0], t, const))
+            else:
+                raise ModelError(f"{name}: members must run between nodes placed at configuration points")
+        self.groups.setdefault(group, []).extend(range(first, len(self.m.beams)))
+
+
+def build_frame(params: RobotParameters, config: Configuration, options: FemOptions, index: int = 0,
+                detail: Detail | None = None) -> RobotFrame:
+    """The frame model of pose ``index`` of an inverse-kinematics ``config``.
+
+    Without ``detail`` it is the paper-equivalent model of the module docstring; a
+    :class:`analytic.structure.Detail` replaces the rigid or ideal parts it names.
+    """
+    detail = detail or Detail()
     pts = {name: xy[index] for name, xy in config.points.items()}
-    m = FrameModel(taper=options.taper)
+    pts["O"] = np.zeros(2)
+    bld = _Builder(pts, options.taper)
+    m = bld.m
+    n_member = options.elements_per_member
     nodes: dict[str, int] = {}
-    recipes: list[tuple[str, str, float]] = []
-
-    def add_node(point: str, name: str) -> int:
-        recipes.append((point, point, 0.0))
-        return m.add_node(*pts[point], name=name)
-
     for name in ("P", "A", "B", "C"):
-        nodes[name] = add_node(name, f"platform {name}")
-    for name in ("A", "B", "C"):
-        m.rigid_link(nodes["P"], nodes[name], name=f"platform P-{name}")
+        nodes[name] = bld.node(name, f"platform {name}")
+    if detail.platform is None:
+        for name in ("A", "B", "C"):
+            m.rigid_link(nodes["P"], nodes[name], name=f"platform P-{name}")
+    else:
+        plate = _section(detail.platform)
+        for i, j in (("P", "A"), ("P", "B"), ("B", "C"), ("C", "A")):
+            bld.member(nodes[i], nodes[j], plate, n_member, f"platform {i}-{j}", "platform")
     k_m = params.motor_stiffness
     section = bar_section(params)
     springs: dict[str, int] = {}
+    spring_groups: dict[str, list[int]] = {}
     bar_elements: dict[str, NDArray[np.int_]] = {}
+    columns: dict[int, list[tuple[float, str, int]]] = {1: [], 2: []}  # chain -> (height, what, node)
     for chain, corner in ((1, "A"), (2, "B")):
         N, R = f"N{chain}", f"R{chain}"
-        nodes[N] = add_node(N, f"nut {chain}")
-        nodes[R] = add_node(R, f"revolute R{chain} (nut side)")
-        m.roller(nodes[N], (0.0, 1.0), name=f"rail {chain}")
-        m.fix(nodes[N], ("rx",), name=f"rail {chain} rotation")
-        springs[f"motor_{chain}"] = m.add_ground_spring(nodes[N], k_m[chain - 1], (0.0, 1.0), name=f"motor {chain}")
-        m.rigid_link(nodes[N], nodes[R], name=f"offset {chain}")
-        start = add_node(R, f"bar {chain} at R{chain}")
-        end = add_node(corner, f"bar {chain} at {corner}")
+        nodes[N] = bld.node(N, f"nut {chain}")
+        nodes[R] = bld.node(R, f"revolute R{chain} (nut side)")
+        if detail.columns is None:
+            m.roller(nodes[N], (0.0, 1.0), name=f"rail {chain}")
+            m.fix(nodes[N], ("rx",), name=f"rail {chain} rotation")
+            springs[f"motor_{chain}"] = m.add_ground_spring(nodes[N], k_m[chain - 1], (0.0, 1.0),
+                                                            name=f"motor {chain}")
+        else:
+            at = bld.node(N, f"column {chain} at nut {chain}")
+            m.prismatic(at, nodes[N], (0.0, 1.0), name=f"rail {chain}")
+            springs[f"motor_{chain}"] = m.add_spring(at, nodes[N], k_m[chain - 1], (0.0, 1.0), name=f"motor {chain}")
+            columns[chain].append((pts[N][1], N, at))
+        spring_groups[f"motor_{chain}"] = [springs[f"motor_{chain}"]]
+        if detail.offsets is None:
+            m.rigid_link(nodes[N], nodes[R], name=f"offset {chain}")
+        else:
+            bld.member(nodes[N], nodes[R], _section(detail.offsets), n_member, f"offset {chain}", f"offset_{chain}")
+        start = bld.node(R, f"bar {chain} at R{chain}")
+        end = bld.node(corner, f"bar {chain} at {corner}")
         first = len(m.beams)
-        n = options.elements_per_bar
-        m.add_member(start, end, section, n, name=f"bar {chain}")
-        recipes += [(R, corner, k / n) for k in range(1, n)]
+        bld.member(start, end, section, options.elements_per_bar, f"bar {chain}", f"bar_{chain}")
         bar_elements[f"bar_{chain}"] = np.arange(first, len(m.beams))
-        m.revolute(nodes[R], start, name=f"revolute R{chain}")
-        m.revolute(nodes[corner], end, name=f"revolute {corner}")
+        for joint, (master, slave) in ((f"R{chain}", (nodes[R], start)), (corner, (nodes[corner], end))):
+            if detail.joints == "clamped":
+                m.rigid_link(master, slave, name=f"revolute {joint}")
+            else:
+                m.revolute(master, slave, name=f"revolute {joint}")
+                if detail.joints is not None:
+                    k = m.add_spring(master, slave, float(detail.joints), None, name=f"joint {joint} stiffness")
+                    spring_groups.setdefault("joints", []).append(k)
         nodes[f"bar{chain}_R"], nodes[f"bar{chain}_{corner}"] = start, end
-    nodes["N3"] = add_node("N3", "carriage 3")
+    nodes["N3"] = bld.node("N3", "carriage 3")
     m.revolute(nodes["C"], nodes["N3"], name="revolute C")
-    m.fix(nodes["N3"], ("rx",), name="guide rod rotation")
-    springs["motor_3"] = m.add_ground_spring(nodes["N3"], k_m[2], (1.0, 0.0), name="motor 3")
-    return RobotFrame(model=m, nodes=nodes, bar_elements=bar_elements, springs=springs, recipes=recipes)
+    if detail.guide_rods is None:
+        m.fix(nodes["N3"], ("rx",), name="guide rod rotation")
+        springs["motor_3"] = m.add_ground_spring(nodes["N3"], k_m[2], (1.0, 0.0), name="motor 3")
+    else:
+        rod = _section(detail.guide_rods)
+        right, left = bld.node("N31", "guide rod block 1 (right)"), bld.node("N32", "guide rod block 2 (left)")
+        at_carriage = bld.node("N3", "guide rod at the carriage")
+        bld.member(left, at_carriage, rod, n_member, "guide rod (left part)", "guide_rod")
+        bld.member(at_carriage, right, rod, n_member, "guide rod (right part)", "guide_rod")
+        m.prismatic(nodes["N3"], at_carriage, (1.0, 0.0), name="carriage on the guide rod")
+        springs["motor_3"] = m.add_spring(at_carriage, nodes["N3"], k_m[2], (1.0, 0.0), name="motor 3")
+        for chain, block, name in ((1, right, "N31"), (2, left, "N32")):
+            if detail.columns is None:
+                m.roller(block, (0.0, 1.0), name=f"guide block {chain} on rail")
+                m.fix(block, ("rx",), name=f"guide block {chain} rotation")
+            else:
+                at = bld.node(name, f"column {chain} at guide block {chain}")
+                m.prismatic(at, block, (0.0, 1.0), name=f"guide block {chain} on column")
+                columns[chain].append((pts["C"][1], name, at))
+    spring_groups["motor_3"] = [springs["motor_3"]]
+    if detail.columns is not None:
+        for chain, loads in columns.items():
+            y = params.a if chain == 1 else -params.a
+            base = bld.fixed_node(y, detail.column_base_z, f"column {chain} base")
+            m.fix(base, name=f"column {chain} clamp")
+            below = base
+            for height, what, node in sorted(loads):
+                if height <= detail.column_base_z:
+                    raise ModelError(f"{what} at z = {height:.6g} m is below the base of column {chain} "
+                                     f"(z = {detail.column_base_z:g} m)")
+                bld.member(below, node, _section(detail.columns), n_member, f"column {chain} to {what}",
+                           f"column_{chain}")
+                below = node
+    return RobotFrame(model=m, nodes=nodes, bar_elements=bar_elements, springs=springs, recipes=bld.recipes,
+                      groups=bld.groups, spring_groups=spring_groups)
 
 
 @dataclass(frozen=True)
@@ -132,7 +250,8 @@ class FemAnalysis:
     stiffness : (n, 3, 3)       K = C^-1.
     joint_forces : (n, 3)       F_A, F_B (bar axial force at the platform end, tension +), F_Cy.
     nut_forces : (n, 3)         force of each motor spring on its nut, along +z (1, 2) or +y (3).
-    energies : (n, 5)           strain energy of bar 1, bar 2, motor 1..3, J.
+    energies : (n, k)           strain energy of each of ``components``, J.
+    components : tuple of str   bar_1, bar_2, motor_1..3, then the detailed model's parts.
     frames, solutions : lists   the models and their solutions, for VTK and plots (empty
                                 from the batched path, which keeps only the numbers).
     """
@@ -143,6 +262,7 @@ class FemAnalysis:
     joint_forces: NDArray[np.float64]
     nut_forces: NDArray[np.float64]
     energies: NDArray[np.float64]
+    components: tuple[str, ...] = COMPONENTS
     frames: list[RobotFrame] = field(default_factory=list)
     solutions: list[Solution] = field(default_factory=list)
 
@@ -159,45 +279,67 @@ def _loads(frame: RobotFrame, wrench: NDArray) -> NDArray[np.float64]:
     return F
 
 
+def _bar_force(frame: RobotFrame, N_end: NDArray, name: str) -> NDArray:
+    """Axial force of a bar at its platform end from the section forces of its last element."""
+    return N_end[..., frame.bar_elements[name][-1], 1]
+
+
 def analyze_fem(params: RobotParameters, config: Configuration, wrench, options: FemOptions,
-                progress=None) -> FemAnalysis:
-    """Build and solve the frame model at every pose of ``config``.
+                progress=None, detail: Detail | None = None) -> FemAnalysis:
+    """Build and solve the frame model at every pose of ``config``, one model per pose.
 
     ``progress``, if given, is called once per pose solved (for a progress bar).
     """
     W = np.broadcast_to(np.asarray(wrench, dtype=float), (len(config.poses), 3))
     out = {k: [] for k in ("d", "C", "F", "fN", "U")}
     frames, solutions = [], []
+    components = None
     for index in range(len(config.poses)):
-        frame = build_frame(params, config, options, index)
+        frame = build_frame(params, config, options, index, detail)
+        components = frame.components
         sol = frame.model.solve(_loads(frame, W[index]))
         P = frame.nodes["P"]
         out["C"].append(sol.u[:3, P, :].T)
         out["d"].append(sol.u[3, P, :])
         N = sol.section_forces(stations=2)[0][3]
-        F_A = N[frame.bar_elements["bar_1"][-1], 1]
-        F_B = N[frame.bar_elements["bar_2"][-1], 1]
         F_Cy = -sol.constraint_force("revolute C", case=3)[0]
-        out["F"].append([F_A, F_B, F_Cy])
+        out["F"].append([_bar_force(frame, N, "bar_1"), _bar_force(frame, N, "bar_2"), F_Cy])
         spring_index = [frame.springs[f"motor_{k}"] for k in (1, 2, 3)]
         out["fN"].append(-sol.spring_forces[3, spring_index])
-        U_beam = sol.beam_energy[3]
-        out["U"].append([U_beam[frame.bar_elements["bar_1"]].sum(), U_beam[frame.bar_elements["bar_2"]].sum(),
-                         *sol.spring_energy[3, spring_index]])
+        U_beam, U_spring = sol.beam_energy[3], sol.spring_energy[3]
+        out["U"].append([U_beam[frame.groups[c]].sum() if c in frame.groups else U_spring[frame.spring_groups[c]].sum()
+                         for c in components])
         frames.append(frame)
         solutions.append(sol)
         if progress is not None:
             progress()
+    if components is None:
+        return _empty(frame_components(detail))
     C = np.array(out["C"])
     return FemAnalysis(displacement=np.array(out["d"]), compliance=C, stiffness=np.linalg.inv(C),
                        joint_forces=np.array(out["F"]), nut_forces=np.array(out["fN"]),
-                       energies=np.array(out["U"]), frames=frames, solutions=solutions)
+                       energies=np.array(out["U"]), components=components, frames=frames, solutions=solutions)
+
+
+def _empty(components: tuple[str, ...]) -> FemAnalysis:
+    three = np.zeros((0, 3))
+    return FemAnalysis(three, np.zeros((0, 3, 3)), np.zeros((0, 3, 3)), three, three,
+                       np.zeros((0, len(components))), components)
+
+
+def topology_signature(config: Configuration, detail: Detail | None) -> NDArray[np.int_]:
+    """(n,) label of the frame topology at each pose: with columns and guide rods both relaxed,
+    the order of a column's loads (nut above or below the guide block) decides the mesh."""
+    if detail is None or detail.columns is None or detail.guide_rods is None:
+        return np.zeros(len(config.poses), dtype=int)
+    zC = config.points["C"][:, 1]
+    return (config.q[:, 0] > zC).astype(int) + 2 * (config.q[:, 1] > zC).astype(int)
 
 
 def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, options: FemOptions,
-                      chunk: int = 1024, progress=None) -> FemAnalysis:
+                      chunk: int = 1024, progress=None, detail: Detail | None = None) -> FemAnalysis:
     """The same results as :func:`analyze_fem` from the batched solver (:mod:`fem.batch`): one
-    template frame, node coordinates for every pose, array operations over poses.
+    template frame per topology, node coordinates for every pose, array operations over poses.
 
     ``progress``, if given, is called with the number of poses solved after every chunk.
     """
@@ -206,50 +348,66 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
     n = len(config.poses)
     W = np.broadcast_to(np.asarray(wrench, dtype=float), (n, 3))
     if n == 0:
-        empty = np.zeros((0, 3))
-        return FemAnalysis(empty, np.zeros((0, 3, 3)), np.zeros((0, 3, 3)), empty, empty, np.zeros((0, 5)))
-    frame = build_frame(params, config, options, 0)
-    P, N3 = frame.nodes["P"], frame.nodes["N3"]
-    plan = plan_batch(frame.model, loaded_nodes=[P])
-    chain_of = {}
-    for c, chain in enumerate(plan.chains):
+        return _empty(frame_components(detail))
+    signature = topology_signature(config, detail)
+    parts: dict[str, NDArray] = {}
+    components = None
+    for label in np.unique(signature):
+        where = np.flatnonzero(signature == label)
+        sub = config.take(where)
+        frame = build_frame(params, sub, options, 0, detail)
+        components = frame.components
+        P, N3 = frame.nodes["P"], frame.nodes["N3"]
+        plan = plan_batch(frame.model, loaded_nodes=[P])
+        chain_of = {}
+        for c, chain in enumerate(plan.chains):
+            for group, beams in frame.groups.items():
+                if set(chain.beams) <= set(beams):
+                    chain_of.setdefault(group, []).append(c)
+        bar_chain = {}
         for name in ("bar_1", "bar_2"):
-            if set(chain.beams) == set(frame.bar_elements[name].tolist()):
-                chain_of[name] = (c, chain.nodes[-1] in (frame.nodes["bar1_A"], frame.nodes["bar2_B"]))
-    springs = [frame.springs[f"motor_{k}"] for k in (1, 2, 3)]
-    out = {k: [] for k in ("d", "C", "F", "fN", "U")}
-    for start in range(0, n, chunk):
-        stop = min(start + chunk, n)
-        loads = np.zeros((stop - start, len(LOAD_CASES), frame.model.n_nodes, 3))
-        loads[:, :3, P] = np.eye(3)
-        loads[:, 3, P] = W[start:stop]
-        sol = solve_batch(plan, frame.coordinates(config.take(slice(start, stop))), loads, chunk=chunk)
-        uP = sol.displacement(P)
-        out["C"].append(np.swapaxes(uP[:, :3], 1, 2))
-        out["d"].append(uP[:, 3])
-        axial = []
-        for name in ("bar_1", "bar_2"):
-            c, platform_last = chain_of[name]
-            axial.append(sol.chain_axial_force(c, -1 if platform_last else 0)[:, 3])
-        out["F"].append(np.stack(axial + [-sol.reaction(N3)[:, 3, 0]], axis=1))  # N3 holds only rx otherwise
-        out["fN"].append(-sol.spring_forces[:, 3, springs])
-        U_bars = np.stack([sol.chain_energy[:, 3, chain_of[name][0]] for name in ("bar_1", "bar_2")], axis=1)
-        out["U"].append(np.hstack([U_bars, sol.spring_energy[:, 3, springs]]))
-        if progress is not None:
-            progress(stop - start)
-    C = np.concatenate(out["C"])
-    return FemAnalysis(displacement=np.concatenate(out["d"]), compliance=C, stiffness=np.linalg.inv(C),
-                       joint_forces=np.concatenate(out["F"]), nut_forces=np.concatenate(out["fN"]),
-                       energies=np.concatenate(out["U"]))
+            (c,) = chain_of[name]
+            platform_end = frame.nodes["bar1_A"] if name == "bar_1" else frame.nodes["bar2_B"]
+            bar_chain[name] = (c, plan.chains[c].nodes[-1] == platform_end)
+        springs = [frame.springs[f"motor_{k}"] for k in (1, 2, 3)]
+        for start in range(0, len(where), chunk):
+            stop = min(start + chunk, len(where))
+            loads = np.zeros((stop - start, len(LOAD_CASES), frame.model.n_nodes, 3))
+            loads[:, :3, P] = np.eye(3)
+            loads[:, 3, P] = W[where[start:stop]]
+            sol = solve_batch(plan, frame.coordinates(sub.take(slice(start, stop))), loads, chunk=chunk)
+            uP = sol.displacement(P)
+            axial = [sol.chain_axial_force(c, -1 if last else 0)[:, 3] for c, last in bar_chain.values()]
+            # K u - f at the carriage: the force of its constraints; in y only the revolute at C acts
+            F_Cy = -sol.reaction(N3)[:, 3, 0]
+            energy = []
+            for comp in components:
+                if comp in frame.groups:
+                    energy.append(sol.chain_energy[:, 3, chain_of[comp]].sum(axis=1))
+                else:
+                    energy.append(sol.spring_energy[:, 3, frame.spring_groups[comp]].sum(axis=1))
+            block = {"C": np.swapaxes(uP[:, :3], 1, 2), "d": uP[:, 3], "F": np.stack(axial + [F_Cy], axis=1),
+                     "fN": -sol.spring_forces[:, 3, springs], "U": np.stack(energy, axis=1)}
+            for key, value in block.items():
+                if key not in parts:
+                    parts[key] = np.empty((n,) + value.shape[1:])
+                parts[key][where[start:stop]] = value
+            if progress is not None:
+                progress(stop - start)
+    C = parts["C"]
+    return FemAnalysis(displacement=parts["d"], compliance=C, stiffness=np.linalg.inv(C), joint_forces=parts["F"],
+                       nut_forces=parts["fN"], energies=parts["U"], components=components)
 
 
 def compliance_fem_batch(params: RobotParameters, config: Configuration, options: FemOptions,
-                         chunk: int = 1024) -> NDArray[np.float64]:
+                         chunk: int = 1024, detail: Detail | None = None) -> NDArray[np.float64]:
     """The FE compliance matrix at every pose, (n, 3, 3): three unit-wrench load cases per pose
     on the batched solver, chunk by chunk (memory bounded by ``chunk``, not by the poses)."""
     from fem.batch import plan_batch, solve_batch
 
-    frame = build_frame(params, config, options, 0)
+    if len(np.unique(topology_signature(config, detail))) > 1:
+        return analyze_fem_batch(params, config, np.zeros(3), options, chunk, detail=detail).compliance
+    frame = build_frame(params, config, options, 0, detail)
     P = frame.nodes["P"]
     plan = plan_batch(frame.model, loaded_nodes=[P])
     loads = np.zeros((3, frame.model.n_nodes, 3))

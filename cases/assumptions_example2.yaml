@@ -1,0 +1,39 @@
+# The assumption report along Example 2's trajectory (fz = 500 N on the circle of example2.yaml):
+# the largest |dy|, |dz|, |dphi| along the path of each variant.
+# Example 2 of Rezaei & Akbarzadeh (2013), Section 6.2: stiffness in z along a circle, phi = 0.
+# Figure 13's caption loads the tool with fz = 500 N only (fy = mx = 0); the text says
+# [500, 500, 0], but the printed maxima fit fz only.
+# The paper prints no centre or radius for its circle (Figure 11).  We take the circle through
+# Example 1's tool position (y = 0.15 m, z = 0.30 m) that is symmetric about the z axis:
+# centre (0, 0.30) m, radius 0.15 m.  All of it is reachable with margin (the nearest bar comes
+# within 0.4 m of its reach limit) and far from singular (cond(A) < 10).
+name: Example 2 - what each assumption costs along the circle
+robot:
+  a: 0.5
+  platform: {h1: 0.1, h2: 0.1, h3: 0.1732}
+  offsets: {d1: 0.15, d2: 0.15, d3: 0.1}
+  bars:
+    length: 0.8
+    count: 2
+    E: 200.0e9
+    area: {start: 0.00356, end: 0.001632}   # per bar, m^2, linear from R to A/B (Eq. 16-17)
+    model: tapered
+  drives: {lead: 0.01, gear_ratio: 2, k_tor: 3.0e4}
+trajectory:
+  circle: {centre: [0.0, 0.30], radius: 0.15, points: 72}
+  phi_deg: 0.0
+  magnification: 6309.5734   # 10^3.8, the factor of the paper's Figures 12, 14, 16
+wrench: {fy: 0.0, fz: 500.0, mx: 0.0}
+reference:
+  source: "Rezaei & Akbarzadeh 2013, Section 6.2 (maxima printed in the text)"
+  maxima: {dy: 0.3e-7, dz: 5.157e-7, dphi_deg: 7.332e-6}
+# Relax every assumption of the paper's model (true: the documented default section, a guess
+# the paper does not give; override with {E, A, I}).  The report relaxes them one at a time and
+# cumulatively in the order platform, offsets, guide_rods, columns, joints.
+detail:
+  platform: true        # steel plate 30 mm thick, members 100 mm deep
+  offsets: true         # solid steel nut blocks 100 x 100 mm
+  guide_rods: true      # two 40 mm steel shafts
+  columns: true         # steel box columns 300 x 300 x 20 mm, clamped at z = 0
+  joints: 1.0e5         # N m/rad at R1, A, R2, B (or "clamped")
+  column_base_z: 0.0

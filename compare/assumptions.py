@@ -1,0 +1,215 @@
+"""What each modelling assumption costs: the detailed FE model with the paper's assumptions
+relaxed one at a time and cumulatively, against the paper-equivalent model.
+
+For a single pose the report gives dy, dz, dphi of each variant; for a trajectory the largest
+|dy|, |dz|, |dphi| along it.  Where the analytic model has a closed form for the relaxed parts
+(offsets, columns, guide rods; see :mod:`analytic.structure`) it runs beside the FE model.
+Every combination of the relaxed assumptions is also solved, to state which one comes nearest
+the paper's FEA column -- with the sections as given, nothing tuned.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from analytic.compliance import analyze
+from analytic.structure import Detail
+from analytic.kinematics import inverse_kinematics
+
+from .cases import Case
+from .difference import relative_displacement_difference
+from .robot_model import analyze_fem_batch
+from .table import text_table
+
+QUANTITIES = ("dy", "dz", "dphi")
+
+
+@dataclass(frozen=True)
+class Variant:
+    label: str
+    kind: str            # "baseline", "one at a time", "cumulative"
+    detail: Detail
+
+
+def variants(detail: Detail) -> list[Variant]:
+    """Baseline, each relaxed assumption alone, then cumulatively in :data:`SWITCHES` order."""
+    on = detail.relaxed
+    out = [Variant("paper-equivalent", "baseline", detail.only(()))]
+    out += [Variant(name, "one at a time", detail.only((name,))) for name in on]
+    out += [Variant(" + ".join(on[:k]), "cumulative", detail.only(on[:k])) for k in range(2, len(on) + 1)]
+    return out
+
+
+def _measure(case: Case, config, detail: Detail) -> dict[str, Any]:
+    """FE (and, where it exists, analytic) deflection of one variant: at the pose, or the largest
+    magnitudes along a trajectory."""
+    fem = analyze_fem_batch(case.params, config, case.wrench, case.fem, detail=detail)
+    single = len(config.poses) == 1
+    summary = (lambda d: d[0]) if single else (lambda d: np.abs(d).max(axis=0))
+    out = {"fem": dict(zip(QUANTITIES, map(float, summary(fem.displacement)))),
+           "energy_shares": dict(zip(fem.components, map(float, fem.energy_shares.mean(axis=0)))),
+           "analytic": None, "fem_vs_analytic": None}
+    if detail.closed_form:
+        ana = analyze(case.params, config.poses, case.wrench, case.branch, case.max_condition, detail)
+        out["analytic"] = dict(zip(QUANTITIES, map(float, summary(ana.displacement))))
+        out["fem_vs_analytic"] = float(relative_displacement_difference(ana.displacement, fem.displacement).max())
+    return out
+
+
+def run_assumptions(case: Case) -> dict[str, Any]:
+    """The assumption report of a case with a ``detail`` block (README "Assumptions")."""
+    detail = case.detail
+    poses = case.study.poses
+    config = inverse_kinematics(case.params, poses, case.branch, strict=False)
+    config = config.take(config.reachable)
+    if len(config.poses) == 0:
+        raise ValueError("no reachable pose to study")
+    analyze(case.params, config.poses, case.wrench, case.branch, case.max_condition)  # singular poses raise here
+    rows = []
+    baseline = None
+    for v in variants(detail):
+        m = _measure(case, config, v.detail)
+        if baseline is None:
+            baseline = m["fem"]
+        m["change_percent"] = {q: 100 * (m["fem"][q] / baseline[q] - 1) if baseline[q] else math.nan
+                               for q in QUANTITIES}
+        rows.append({"label": v.label, "kind": v.kind, "relaxed": list(v.detail.relaxed), **m})
+    report: dict[str, Any] = {
+        "case": case.name,
+        "file": str(case.path) if case.path else None,
+        "study": "assumptions",
+        "over": "pose" if case.study.kind == "pose" else f"trajectory: {case.study.description}",
+        "measure": "deflection at the pose" if case.study.kind == "pose" else "largest |deflection| along the path",
+        "bar_model": case.params.bar_model,
+        "order": list(detail.relaxed),
+        "sections": {name: {"E": s.E, "A": s.A, "I": s.I, "source": s.source}
+                     for name in ("platform", "offsets", "guide_rods", "columns")
+                     if (s := getattr(detail, name)) is not None},
+        "joints": detail.joints,
+        "column_base_z": detail.column_base_z,
+        "variants": rows,
+        "reference": case.reference,
+    }
+    fea = case.reference.get("fea")
+    if fea and case.study.kind == "pose":
+        report["nearest_to_paper_fea"] = _nearest(case, config, detail, fea)
+    return report
+
+
+def _nearest(case: Case, config, detail: Detail, fea: dict[str, float]) -> dict[str, Any]:
+    """The combination of relaxed assumptions whose FE deflection is nearest the paper's FEA
+    column (smallest largest |relative difference| over dy, dz, dphi)."""
+    best = None
+    on = detail.relaxed
+    for k in range(len(on) + 1):
+        for names in itertools.combinations(on, k):
+            fem = analyze_fem_batch(case.params, config, case.wrench, case.fem, detail=detail.only(names))
+            d = fem.displacement[0]
+            diff = {q: 100 * (d[i] / fea[q] - 1) for i, q in enumerate(QUANTITIES) if q in fea}
+            worst = max(abs(v) for v in diff.values())
+            if best is None or worst < best["max_abs_percent"]:
+                best = {"relaxed": list(names), "fem": dict(zip(QUANTITIES, map(float, d))),
+                        "paper": fea, "difference_percent": diff, "max_abs_percent": worst}
+    best["combinations_tried"] = 2 ** len(on)
+    return best
+
+
+def _show(q: str, value: float | None) -> str:
+    if value is None:
+        return "-"
+    return f"{math.degrees(value):.4e}" if q == "dphi" else f"{value:.4e}"
+
+
+def render_text(report: dict[str, Any]) -> str:
+    out = [report["case"] + (f"  ({report['file']})" if report.get("file") else ""),
+           f"assumption report over the {report['over']}; bars: {report['bar_model']}",
+           f"{report['measure']} (dphi in deg); change against the paper-equivalent model", ""]
+    header = ["variant", "kind", "dy (m)", "dz (m)", "dphi (deg)", "dy %", "dz %", "dphi %", "analytic", "FE-an."]
+    rows = []
+    for v in report["variants"]:
+        ana = v["analytic"]
+        rows.append([v["label"], v["kind"], *(_show(q, v["fem"][q]) for q in QUANTITIES),
+                     *(f"{v['change_percent'][q]:+.1f}" for q in QUANTITIES),
+                     "closed form" if ana else "-", "-" if v["fem_vs_analytic"] is None else f"{v['fem_vs_analytic']:.1e}"])
+    out.append(text_table(header, rows))
+    out += ["", "Strain-energy shares (%) per variant:"]
+    names = []
+    for v in report["variants"]:
+        names += [n for n in v["energy_shares"] if n not in names]
+    share_rows = [[v["label"]] + [f"{100 * v['energy_shares'][n]:.1f}" if n in v["energy_shares"] else "-" for n in names]
+                  for v in report["variants"]]
+    out.append(text_table(["variant", *names], share_rows))
+    out += ["", "Sections used (SI):"]
+    for name, s in report["sections"].items():
+        out.append(f"  {name}: E = {s['E']:.3g} Pa, A = {s['A']:.4g} m^2, I = {s['I']:.4g} m^4 -- {s['source']}")
+    if report["joints"] is not None:
+        joints = report["joints"]
+        out.append(f"  joints: {'clamped' if joints == 'clamped' else f'{joints:.3g} N m/rad at R1, A, R2, B'}")
+    if "columns" in report["sections"]:
+        out.append(f"  columns clamped at z = {report['column_base_z']:g} m")
+    near = report.get("nearest_to_paper_fea")
+    if near:
+        which = " + ".join(near["relaxed"]) or "paper-equivalent (nothing relaxed)"
+        diffs = ", ".join(f"{q} {v:+.1f} %" for q, v in near["difference_percent"].items())
+        out += ["", f"Nearest the paper's FEA column of the {near['combinations_tried']} combinations: {which}",
+                f"  {diffs} (largest {near['max_abs_percent']:.1f} %; sections as given, nothing tuned)"]
+    return "\n".join(out) + "\n"
+
+
+def render_csv(report: dict[str, Any]) -> str:
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["variant", "kind", "relaxed", "model", "dy_m", "dz_m", "dphi_rad", "dy_change_percent",
+                     "dz_change_percent", "dphi_change_percent"])
+    for v in report["variants"]:
+        for model in ("fem", "analytic"):
+            if v[model] is None:
+                continue
+            change = [repr(v["change_percent"][q]) if model == "fem" else "" for q in QUANTITIES]
+            writer.writerow([v["label"], v["kind"], "+".join(v["relaxed"]), model,
+                             *(repr(v[model][q]) for q in QUANTITIES), *change])
+    return buffer.getvalue()
+
+
+def plot_tornado(path, report: dict[str, Any], fmt: str = "png"):
+    """Horizontal bars: % change of dy, dz, dphi for each assumption alone and cumulatively."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from fem.files import atomic_path
+
+    rows = [v for v in report["variants"] if v["kind"] != "baseline"]
+    rows = sorted([v for v in rows if v["kind"] == "one at a time"],
+                  key=lambda v: max(abs(c) for c in v["change_percent"].values())) + \
+        [v for v in rows if v["kind"] == "cumulative"]
+    fig, ax = plt.subplots(figsize=(9, 0.6 * len(rows) * 1.6 + 1.8), dpi=120)
+    height = 0.25
+    colors = {"dy": "tab:blue", "dz": "tab:orange", "dphi": "tab:green"}
+    for k, q in enumerate(QUANTITIES):
+        y = np.arange(len(rows)) + (k - 1) * height
+        ax.barh(y, [v["change_percent"][q] for v in rows], height, color=colors[q], label=q)
+    ax.set_yticks(np.arange(len(rows)))
+    ax.set_yticklabels([("alone: " if v["kind"] == "one at a time" else "cumulative: ") + v["label"] for v in rows],
+                       fontsize=8)
+    ax.axvline(0, color="k", lw=0.8)
+    n_one = sum(v["kind"] == "one at a time" for v in rows)
+    if 0 < n_one < len(rows):
+        ax.axhline(n_one - 0.5, color="0.5", ls="--", lw=0.8)
+    ax.set_xlabel(f"change of the {report['measure']} against the paper-equivalent model (%)")
+    ax.set_title(f"{report['case']}\nchange per relaxed assumption, alone and cumulative (bars: {report['bar_model']})",
+                 fontsize=10)
+    ax.grid(axis="x", alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format=fmt)
+    plt.close(fig)
+    return path

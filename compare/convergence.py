@@ -1,0 +1,101 @@
+"""Mesh convergence of the FE model: the deflection against elements per bar (and per member of
+the detailed model), for the exact and the stepped taper, with the observed order of the error."""
+from __future__ import annotations
+
+import csv
+import io
+import math
+from typing import Any
+
+import numpy as np
+
+from analytic.kinematics import inverse_kinematics
+
+from .cases import Case, FemOptions
+from .robot_model import analyze_fem_batch
+from .table import text_table
+
+MESHES = (1, 2, 4, 8, 16, 32, 64)
+
+
+def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
+    """Errors against the exact-taper result on the finest mesh (the exact element does not need
+    one: for it the table shows rounding), at the case's pose (or the first of its study)."""
+    config = inverse_kinematics(case.params, case.study.poses[:1], case.branch)
+    models = [("paper-equivalent", None)]
+    if case.detail is not None:
+        models.append((case.detail.describe(), case.detail))
+    series = []
+    for label, detail in models:
+        reference = analyze_fem_batch(case.params, config, case.wrench, FemOptions(meshes[-1], "exact", meshes[-1]),
+                                      detail=detail).displacement[0]
+        for taper in ("stepped", "exact"):
+            rows = []
+            for n in meshes:
+                d = analyze_fem_batch(case.params, config, case.wrench, FemOptions(n, taper, n),
+                                      detail=detail).displacement[0]
+                error = float(np.max(np.abs(d - reference) / np.abs(reference)))
+                rows.append({"elements": n, "dy": float(d[0]), "dz": float(d[1]), "dphi": float(d[2]), "error": error})
+            for prev, row in zip(rows, rows[1:]):
+                resolved = row["error"] > 1e-12 and prev["error"] > 1e-12  # above rounding
+                row["order"] = math.log2(prev["error"] / row["error"]) if resolved else math.nan
+            orders = [r["order"] for r in rows[-3:] if np.isfinite(r.get("order", math.nan))]
+            series.append({"model": label, "taper": taper, "rows": rows,
+                           "observed_order": float(np.mean(orders)) if orders and rows[-1]["error"] > 1e-12 else None})
+    return {"case": case.name, "pose": dict(zip(("y", "z", "phi"), map(float, config.poses[0]))),
+            "reference": f"exact taper, {meshes[-1]} elements per bar and per member", "series": series}
+
+
+def render_text(study: dict[str, Any]) -> str:
+    out = [f"{study['case']}: mesh convergence of the FE deflection (error: largest relative difference of "
+           f"dy, dz, dphi against the {study['reference']})"]
+    for s in study["series"]:
+        order = "mesh-independent (rounding)" if s["observed_order"] is None else f"observed order {s['observed_order']:.2f}"
+        out += ["", f"{s['model']}, {s['taper']} taper: {order}"]
+        rows = [[str(r["elements"]), f"{r['dy']:.6e}", f"{r['dz']:.6e}", f"{math.degrees(r['dphi']):.6e}",
+                 f"{r['error']:.2e}", "-" if "order" not in r or not np.isfinite(r["order"]) else f"{r['order']:.2f}"]
+                for r in s["rows"]]
+        out.append(text_table(["elements", "dy (m)", "dz (m)", "dphi (deg)", "error", "order"], rows))
+    return "\n".join(out) + "\n"
+
+
+def render_csv(study: dict[str, Any]) -> str:
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["model", "taper", "elements", "dy_m", "dz_m", "dphi_rad", "error", "order"])
+    for s in study["series"]:
+        for r in s["rows"]:
+            writer.writerow([s["model"], s["taper"], r["elements"], repr(r["dy"]), repr(r["dz"]), repr(r["dphi"]),
+                             repr(r["error"]), repr(r.get("order", ""))])
+    return buffer.getvalue()
+
+
+def plot_convergence(path, study: dict[str, Any], fmt: str = "png"):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from fem.files import atomic_path
+
+    fig, ax = plt.subplots(figsize=(7, 5), dpi=120)
+    for s in study["series"]:
+        rows = [r for r in s["rows"] if r["error"] > 0]  # the reference mesh itself has no error
+        n = np.array([r["elements"] for r in rows])
+        e = np.array([r["error"] for r in rows])
+        label = f"{s['model']}, {s['taper']}"
+        label += f" (order {s['observed_order']:.2f})" if s["observed_order"] is not None else " (exact element)"
+        ax.loglog(n, e, "o-" if s["taper"] == "stepped" else "s--", label=label)
+    n = np.array(MESHES, dtype=float)
+    first = study["series"][0]["rows"][0]["error"]
+    ax.loglog(n, first * n**-2.0, "k:", lw=1, label="slope -2")
+    ax.set_xlabel("elements per bar and per member")
+    ax.set_ylabel("largest relative error of dy, dz, dphi")
+    ax.set_title(f"{study['case']}\nmesh convergence against the {study['reference']}", fontsize=9)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format=fmt)
+    plt.close(fig)
+    return path
