@@ -179,6 +179,9 @@ CHUNK = 16384
 
 
 def _analyze(params, poses, W, branch, max_condition, detail=None) -> StiffnessAnalysis:
+    if detail is not None and not detail.closed_form:
+        raise ValueError(f"no closed form for {detail.describe()}: the analytic model covers offsets, columns "
+                         "or guide rods (columns and guide rods not together)")
     config = inverse_kinematics(params, poses, branch)
     A = force_matrix(config)
     B, cond = inv3_and_condition(A)
