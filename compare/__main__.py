@@ -97,6 +97,18 @@ def _run(args) -> int:
     return _check(args, report["difference"]["max_relative"])
 
 
+def _emit(fmt: str, summary: dict, render_text, render_csv) -> None:
+    """Print a study's summary: JSON, CSV (``render_csv()``), or its text (fenced for Markdown)."""
+    if fmt == "json":
+        text = json.dumps(summary, indent=2) + "\n"
+    elif fmt == "csv":
+        text = render_csv()
+    else:
+        text = render_text(summary)
+        text = f"```\n{text}```\n" if fmt == "markdown" else text
+    sys.stdout.write(text)
+
+
 def _run_study(args, case) -> int:
     """A trajectory or workspace case."""
     from . import trajectory, workspace
@@ -105,14 +117,7 @@ def _run_study(args, case) -> int:
     sweep = run_sweep(case, progress=False if args.quiet else None)
     module = trajectory if case.study.kind == "trajectory" else workspace
     summary = module.summary(sweep)
-    if args.format == "json":
-        sys.stdout.write(json.dumps(summary, indent=2) + "\n")
-    elif args.format == "csv":
-        sys.stdout.write(module.points_csv(sweep))
-    elif args.format == "markdown":
-        sys.stdout.write("```\n" + module.render_text(summary) + "```\n")
-    else:
-        sys.stdout.write(module.render_text(summary))
+    _emit(args.format, summary, module.render_text, lambda: module.points_csv(sweep))
     if args.out:
         from .output import write_study_outputs
 
@@ -129,14 +134,7 @@ def _run_assumptions(args, case) -> int:
     from . import assumptions
 
     report = assumptions.run_assumptions(case)
-    if args.format == "json":
-        sys.stdout.write(json.dumps(report, indent=2) + "\n")
-    elif args.format == "csv":
-        sys.stdout.write(assumptions.render_csv(report))
-    elif args.format == "markdown":
-        sys.stdout.write("```\n" + assumptions.render_text(report) + "```\n")
-    else:
-        sys.stdout.write(assumptions.render_text(report))
+    _emit(args.format, report, assumptions.render_text, lambda: assumptions.render_csv(report))
     if args.out:
         from .output import write_assumption_outputs
 
