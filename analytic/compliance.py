@@ -231,7 +231,9 @@ def iter_analyze(params: RobotParameters, pose: ArrayLike, wrench: ArrayLike, br
             yield start, _analyze(params, poses[start:start + chunk], np.array(W[start:start + chunk]), branch,
                                   max_condition, detail)
         except PoseError as exc:
-            raise type(exc)(f"{exc} [in the block of poses from #{start}]", *exc.args[1:]) from None
+            if start:
+                exc.args = (f"{exc} [pose numbers count from #{start}, the start of this block]",)
+            raise
 
 
 def analyze_many(params: RobotParameters, pose: ArrayLike, wrench: ArrayLike, branch: str = "++",

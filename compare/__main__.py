@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import sys
 from typing import Sequence
 
@@ -11,6 +10,7 @@ from analytic.errors import PoseError
 from fem.errors import MechanismError, ModelError
 
 from .errors import CaseError
+from .jsonout import dumps
 
 FORMATS = ("text", "json", "csv", "markdown")
 PLOT_FORMATS = ("png", "svg", "pdf")
@@ -83,7 +83,7 @@ def _run(args) -> int:
         return 2
     report = reports.build_report(result)
     if args.format == "json":
-        text = json.dumps(report, indent=2) + "\n"
+        text = dumps(report)
     else:
         text = {"text": reports.render_text, "csv": reports.render_csv, "markdown": reports.render_markdown}[
             args.format
@@ -100,7 +100,7 @@ def _run(args) -> int:
 def _emit(fmt: str, summary: dict, render_text, render_csv) -> None:
     """Print a study's summary: JSON, CSV (``render_csv()``), or its text (fenced for Markdown)."""
     if fmt == "json":
-        text = json.dumps(summary, indent=2) + "\n"
+        text = dumps(summary)
     elif fmt == "csv":
         text = render_csv()
     else:
@@ -149,7 +149,7 @@ def _run_convergence(args, case) -> int:
     from . import convergence
 
     study = convergence.run_convergence(case)
-    text = json.dumps(study, indent=2) + "\n" if args.format == "json" else convergence.render_text(study)
+    text = dumps(study) if args.format == "json" else convergence.render_text(study)
     sys.stdout.write(text)
     if args.out:
         from .output import write_convergence_outputs

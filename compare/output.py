@@ -1,13 +1,13 @@
 """``--out DIR``: the report files, the VTK files and the PNG of a case, each written atomically."""
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 from fem.files import atomic_path
 from fem.vtk import write_pvd, write_vtu
 
 from . import report as reports
+from .jsonout import dumps
 from .robot_model import LOAD_CASES
 
 
@@ -19,7 +19,7 @@ def write_outputs(out_dir: str | Path, result, report: dict, scale: float | None
     written = []
     texts = {
         ".txt": reports.render_text(report),
-        ".json": json.dumps(report, indent=2) + "\n",
+        ".json": dumps(report),
         ".csv": reports.render_csv(report),
         ".md": reports.render_markdown(report),
     }
@@ -84,7 +84,7 @@ def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float 
     stem = case.path.stem if case.path else "study"
     module = trajectory if case.study.kind == "trajectory" else workspace
     written = [
-        _write_text(out / f"{stem}.json", json.dumps(summary, indent=2) + "\n"),
+        _write_text(out / f"{stem}.json", dumps(summary)),
         _write_text(out / f"{stem}.txt", module.render_text(summary)),
         _write_text(out / f"{stem}_points.csv", module.points_csv(sweep)),
     ]
@@ -117,7 +117,7 @@ def write_assumption_outputs(out_dir: str | Path, case, report: dict, plot_forma
 
     out, stem = Path(out_dir), _stem(case, "assumptions")
     return [
-        _write_text(out / f"{stem}.json", json.dumps(report, indent=2) + "\n"),
+        _write_text(out / f"{stem}.json", dumps(report)),
         _write_text(out / f"{stem}.txt", assumptions.render_text(report)),
         _write_text(out / f"{stem}.csv", assumptions.render_csv(report)),
         assumptions.plot_tornado(out / f"{stem}_tornado.{plot_format}", report, plot_format),
@@ -130,7 +130,7 @@ def write_convergence_outputs(out_dir: str | Path, case, study: dict, plot_forma
 
     out, stem = Path(out_dir), _stem(case, "case") + "_convergence"
     return [
-        _write_text(out / f"{stem}.json", json.dumps(study, indent=2) + "\n"),
+        _write_text(out / f"{stem}.json", dumps(study)),
         _write_text(out / f"{stem}.txt", convergence.render_text(study)),
         _write_text(out / f"{stem}.csv", convergence.render_csv(study)),
         convergence.plot_convergence(out / f"{stem}.{plot_format}", study, plot_format),
