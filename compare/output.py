@@ -116,12 +116,21 @@ def write_assumption_outputs(out_dir: str | Path, case, report: dict, plot_forma
     from . import assumptions
 
     out, stem = Path(out_dir), _stem(case, "assumptions")
-    return [
+    written = [
         _write_text(out / f"{stem}.json", dumps(report)),
         _write_text(out / f"{stem}.txt", assumptions.render_text(report)),
         _write_text(out / f"{stem}.csv", assumptions.render_csv(report)),
         assumptions.plot_tornado(out / f"{stem}_tornado.{plot_format}", report, plot_format),
     ]
+    if case.study.kind == "pose":  # the detailed machine itself, for ParaView
+        from analytic.kinematics import inverse_kinematics
+
+        from .robot_model import analyze_fem
+
+        config = inverse_kinematics(case.params, case.study.poses, case.branch)
+        solution = analyze_fem(case.params, config, case.wrench, case.fem, detail=case.detail).solutions[0]
+        written.append(write_vtu(out / f"{stem}_detailed.vtu", solution, case=LOAD_CASES.index("wrench")))
+    return written
 
 
 def write_convergence_outputs(out_dir: str | Path, case, study: dict, plot_format: str = "png") -> list[Path]:
