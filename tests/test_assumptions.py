@@ -147,7 +147,8 @@ def test_assumption_cli_json_and_files(tmp_path):
     assert proc.returncode == 0, proc.stderr
     report = json.loads(proc.stdout)
     assert report["order"] == list(SWITCHES)
-    assert {p.name for p in tmp_path.iterdir()} >= {"assumptions.json", "assumptions.csv", "assumptions_tornado.png"}
+    assert {p.name for p in tmp_path.iterdir()} >= {"assumptions.json", "assumptions.csv", "assumptions_tornado.png",
+                                                 "assumptions_detailed.vtu"}
 
 
 def test_stepped_taper_converges_at_order_two_in_the_detailed_model():
