@@ -26,7 +26,7 @@ columns and guide rods together (the rod ends load the columns: indeterminate to
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -138,7 +138,3 @@ def structure_compliances(params: RobotParameters, config: Configuration, detail
         yC = pts["C"][:, 0]
         out["guide_rod"] = 1.0 / (s.E * s.A * (1.0 / (params.a - yC) + 1.0 / (params.a + yC)))
     return out
-
-
-def section_fields() -> tuple[str, ...]:
-    return tuple(f.name for f in fields(MemberSection) if f.name != "source")

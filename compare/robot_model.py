@@ -53,6 +53,8 @@ class RobotFrame:
         Beam elements of each compliant component (bar_1, bar_2, platform, offset_1, ...).
     spring_groups : dict of str to list of int
         Springs of each component (motor_1..3, joints).
+    detail : Detail or None
+        The relaxed assumptions the frame was built with.
     """
 
     model: FrameModel
@@ -62,12 +64,12 @@ class RobotFrame:
     recipes: list[tuple[str, str, float, tuple[float, float]]]
     groups: dict[str, list[int]] = field(default_factory=dict)
     spring_groups: dict[str, list[int]] = field(default_factory=dict)
+    detail: Detail | None = None
 
     @property
     def components(self) -> tuple[str, ...]:
         """Component names in report order: the analytic ones first, then the others."""
-        present = set(self.groups) | set(self.spring_groups)
-        return tuple(name for name in COMPONENT_ORDER if name in present)
+        return frame_components(self.detail)
 
     def coordinates(self, config: Configuration) -> NDArray[np.float64]:
         """(n_poses, n_nodes, 2) node coordinates of this frame at every pose of ``config``."""
@@ -236,7 +238,7 @@ def build_frame(params: RobotParameters, config: Configuration, options: FemOpti
                            f"column_{chain}")
                 below = node
     return RobotFrame(model=m, nodes=nodes, bar_elements=bar_elements, springs=springs, recipes=bld.recipes,
-                      groups=bld.groups, spring_groups=spring_groups)
+                      groups=bld.groups, spring_groups=spring_groups, detail=detail)
 
 
 @dataclass(frozen=True)

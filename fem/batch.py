@@ -64,6 +64,7 @@ class BatchPlan:
                                              equation are resolved before it)
     link_terms : (k, 6) int ndarray          rigid-link levers: (equation, column, master, slave, comp, sign)
     g : (n_eq,) ndarray                      prescribed values
+    equation_owner : list of str             the constraint each equation comes from
     """
 
     template: object
@@ -151,6 +152,8 @@ def plan_batch(model, loaded_nodes=()) -> BatchPlan:
         if rows.size:
             unit[:, rows] = unit_flexibility(section, table[rows, 3], table[rows, 4], model.taper)
 
+    plan_nodes = retained
+
     def rdof(dof: int) -> int:
         node, k = divmod(dof, DOFS_PER_NODE)
         return DOFS_PER_NODE * int(position[node]) + k
@@ -174,8 +177,13 @@ def plan_batch(model, loaded_nodes=()) -> BatchPlan:
                 cols.append(rdof(dof))
                 vals.append(coeff)
     slaves = np.array([rdof(e.slave) for e in equations], dtype=int)
-    if len(np.unique(slaves)) != len(slaves):
-        raise ModelError("a DOF is constrained twice; solve the template once with fem.solve for the details")
+    first_owner: dict[int, str] = {}
+    for dof, owner in zip(slaves.tolist(), owners):
+        if dof in first_owner:
+            node = int(plan_nodes[dof // DOFS_PER_NODE])
+            raise ModelError(f"{model.node_label(node)} DOF {DOF_NAMES[dof % DOFS_PER_NODE]} is constrained twice "
+                             f"(by {first_owner[dof]} and {owner})")
+        first_owner[dof] = owner
     n_r = DOFS_PER_NODE * len(retained)
     masters = np.setdiff1d(np.arange(n_r), slaves)
     # depth of the dependency graph of slaves on slaves

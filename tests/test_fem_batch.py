@@ -111,3 +111,11 @@ def test_robot_batch_equals_single_path(branch, options):
     if options.taper == "exact":
         gap = np.abs(batch.displacement - ana.displacement) / np.abs(ana.displacement).max(axis=1, keepdims=True)
         assert gap.max() < 1e-6
+
+
+def test_conflicting_constraints_are_named_by_the_plan():
+    template = frame(np.zeros((4, 2)))
+    template.fix(2, ("uy",), name="extra support")  # the tip's uy is a rigid-link master: fine
+    template.fix(8, ("uz",), name="arm support")     # the arm's uz is the rigid link's slave: twice
+    with pytest.raises(ModelError, match=r"node 8 \(arm\) DOF uz is constrained twice \(by arm and arm support\)"):
+        plan_batch(template)
