@@ -98,17 +98,21 @@ def points_csv(result: SweepResult) -> str:
     header = ["index", study.parameter_label, "y_m", "z_m", "phi_rad", "phi_deg", "status", "cond_A",
               "dy_analytic_m", "dz_analytic_m", "dphi_analytic_rad", "F_A_N", "F_B_N", "F_Cy_N"]
     if result.fem is not None:
-        header += ["dy_fem_m", "dz_fem_m", "dphi_fem_rad"]
+        header += ["dy_fem_m", "dz_fem_m", "dphi_fem_rad", "fem_vs_analytic_relative"]
     writer.writerow(header)
     d_an = result.full(result.analytic.displacement)
     forces = result.full(result.analytic.joint_forces)
     d_fe = result.full(result.fem.displacement) if result.fem is not None else None
+    if d_fe is not None:
+        gap = result.full(relative_displacement_difference(result.analytic.displacement,
+                                                           result.fem.displacement).max(axis=1)
+                          if result.valid.any() else np.zeros(0))
     for i, pose in enumerate(result.poses):
         status = "ok" if result.valid[i] else result.reasons[i]
         row = [i, repr(float(study.parameter[i])), *map(repr, map(float, pose)), repr(math.degrees(pose[2])), status,
                repr(float(result.condition[i])), *map(repr, map(float, d_an[i])), *map(repr, map(float, forces[i]))]
         if d_fe is not None:
-            row += list(map(repr, map(float, d_fe[i])))
+            row += list(map(repr, map(float, d_fe[i]))) + [repr(float(gap[i]))]
         writer.writerow(row)
     return buffer.getvalue()
 
