@@ -84,8 +84,9 @@ def run_assumptions(case: Case) -> dict[str, Any]:
         "case": case.name,
         "file": str(case.path) if case.path else None,
         "study": "assumptions",
-        "over": "pose" if case.study.kind == "pose" else f"trajectory: {case.study.description}",
-        "measure": "deflection at the pose" if case.study.kind == "pose" else "largest |deflection| along the path",
+        "over": "pose" if case.study.kind == "pose" else f"{case.study.kind}: {case.study.description}",
+        "measure": "deflection at the pose" if case.study.kind == "pose"
+        else f"largest |deflection| over the {case.study.kind} (reachable points)",
         "bar_model": case.params.bar_model,
         "order": list(detail.relaxed),
         "sections": {name: {"E": s.E, "A": s.A, "I": s.I, "source": s.source}
