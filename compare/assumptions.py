@@ -21,6 +21,7 @@ import numpy as np
 from analytic.compliance import analyze
 from analytic.structure import Detail
 from analytic.kinematics import inverse_kinematics
+from analytic.statics import condition_numbers, force_matrix
 
 from .cases import Case
 from .difference import relative_displacement_difference
@@ -67,10 +68,12 @@ def run_assumptions(case: Case) -> dict[str, Any]:
     detail = case.detail
     poses = case.study.poses
     config = inverse_kinematics(case.params, poses, case.branch, strict=False)
+    if case.study.kind == "pose":
+        analyze(case.params, poses, case.wrench, case.branch, case.max_condition)  # names the chain or cond(A)
     config = config.take(config.reachable)
+    config = config.take(condition_numbers(force_matrix(config)) <= case.max_condition)
     if len(config.poses) == 0:
-        raise ValueError("no reachable pose to study")
-    analyze(case.params, config.poses, case.wrench, case.branch, case.max_condition)  # singular poses raise here
+        raise ValueError("no reachable, non-singular pose to study")
     rows = []
     baseline = None
     for v in variants(detail):
