@@ -95,3 +95,31 @@ def test_unequal_chains_and_per_motor_stiffness():
     case = parse_case(data)
     assert (case.params.b1, case.params.b2) == (0.8, 0.7)
     assert case.params.k_tor == (3e4, 2e4, 1e4)
+
+
+@pytest.mark.parametrize(
+    "detail, message",
+    [
+        ({"colums": True}, r"detail\.colums: unknown key \(did you mean 'columns'\?\)"),
+        ({"columns": {"E": -1.0}}, r"detail\.columns\.E: must be > 0"),
+        ({"joints": "welded"}, r"detail\.joints: must be a number, got the string 'welded'"),
+        ({"platform": 3}, r"detail\.platform: true, false or a mapping \{E, A, I\}"),
+        ({"platform": False}, r"detail: switches nothing on"),
+    ],
+)
+def test_bad_detail_block(detail, message):
+    data = copy.deepcopy(BASE)
+    data["detail"] = detail
+    with pytest.raises(CaseError, match=message):
+        parse_case(data)
+
+
+def test_detail_sections_default_and_override():
+    from analytic.structure import DEFAULT_SECTIONS
+
+    data = copy.deepcopy(BASE)
+    data["detail"] = {"columns": {"I": 1e-3}, "offsets": True, "joints": "clamped"}
+    detail = parse_case(data).detail
+    assert detail.offsets == DEFAULT_SECTIONS["offsets"]
+    assert detail.columns.I == 1e-3 and detail.columns.A == DEFAULT_SECTIONS["columns"].A
+    assert detail.joints == "clamped" and detail.relaxed == ("offsets", "columns", "joints")
