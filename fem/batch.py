@@ -137,86 +137,81 @@ def plan_batch(model, loaded_nodes=()) -> BatchPlan:
     for c in model.constraints:
         keep.update(c.nodes)
     for i, j, _, _ in model.springs:
-        keep.add(i)
-        if j >= 0:
-            keep.add(j)
+        keep.update((i, j) if j >= 0 else (i,))
     chains = _chains(model, keep)
     interior = {n for ch in chains for n in ch.nodes[1:-1]}
     retained = np.array([n for n in range(model.n_nodes) if n not in interior], dtype=int)
     position = np.full(model.n_nodes, -1)
     position[retained] = np.arange(len(retained))
+    slaves, terms, link_terms, owners, g = _constraint_terms(model, position)
+    masters = np.setdiff1d(np.arange(DOFS_PER_NODE * len(retained)), slaves)
+    return BatchPlan(
+        template=model, chains=chains, retained=retained, node_position=position,
+        unit_flexibility=_unit_flexibilities(model), slaves=slaves, masters=masters, terms=terms,
+        equation_order=_dependency_order(slaves, terms), link_terms=link_terms, g=g, equation_owner=owners,
+    )
+
+
+def _unit_flexibilities(model) -> NDArray[np.float64]:
+    """(4, m) per-length flexibility integrals of every beam (they do not change with the pose)."""
     table = np.asarray(model.beams, dtype=float).reshape(-1, 6)
     unit = np.empty((4, len(table)))
     for k, section in enumerate(model.sections):
         rows = np.flatnonzero(table[:, 2].astype(int) == k)
         if rows.size:
             unit[:, rows] = unit_flexibility(section, table[rows, 3], table[rows, 4], model.taper)
+    return unit
 
-    plan_nodes = retained
+
+def _constraint_terms(model, position: NDArray):
+    """The constraint equations over retained DOFs: slaves, terms (column, coefficient or None
+    for a rigid-link lever), the levers, the owning constraint of each equation, and g."""
 
     def rdof(dof: int) -> int:
         node, k = divmod(dof, DOFS_PER_NODE)
         return DOFS_PER_NODE * int(position[node]) + k
 
-    equations, owners, link_terms = [], [], []
-    rows, cols, vals = [], [], []
+    slaves, terms, link_terms, owners, g = [], [], [], [], []
     for c in model.constraints:
         for e in c.equations:
-            index = len(equations)
-            equations.append(e)
+            index = len(slaves)
+            slaves.append(rdof(e.slave))
             owners.append(c.name)
+            g.append(e.g)
+            terms.append([])
+            k_slave = e.slave % DOFS_PER_NODE
             for dof, coeff in e.masters:
-                master_node, comp = divmod(dof, DOFS_PER_NODE)
-                if c.kind == "rigid_link" and comp == 2 and e.slave % DOFS_PER_NODE < 2:
+                if c.kind == "rigid_link" and dof % DOFS_PER_NODE == 2 and k_slave < 2:
                     # u_s = u_m - r_z theta_m  or  w_s = w_m + r_y theta_m, r = x_slave - x_master
-                    k_slave = e.slave % DOFS_PER_NODE
-                    link_terms.append((index, rdof(dof), c.nodes[0], c.nodes[1], 1 if k_slave == 0 else 0,
-                                       -1 if k_slave == 0 else 1))
-                    continue
-                rows.append(index)
-                cols.append(rdof(dof))
-                vals.append(coeff)
-    slaves = np.array([rdof(e.slave) for e in equations], dtype=int)
+                    link_terms.append((index, rdof(dof), c.nodes[0], c.nodes[1], 1 - k_slave, 2 * k_slave - 1))
+                    terms[index].append((rdof(dof), None))
+                else:
+                    terms[index].append((rdof(dof), coeff))
     first_owner: dict[int, str] = {}
-    for dof, owner in zip(slaves.tolist(), owners):
+    for dof, owner in zip(slaves, owners):
         if dof in first_owner:
-            node = int(plan_nodes[dof // DOFS_PER_NODE])
+            node = int(np.flatnonzero(position == dof // DOFS_PER_NODE)[0])
             raise ModelError(f"{model.node_label(node)} DOF {DOF_NAMES[dof % DOFS_PER_NODE]} is constrained twice "
                              f"(by {first_owner[dof]} and {owner})")
         first_owner[dof] = owner
-    n_r = DOFS_PER_NODE * len(retained)
-    masters = np.setdiff1d(np.arange(n_r), slaves)
-    # depth of the dependency graph of slaves on slaves
-    slave_set = {int(s): i for i, s in enumerate(slaves)}
-    depends = [set() for _ in equations]
-    for r, c_ in zip(rows, cols):
-        if c_ in slave_set:
-            depends[r].add(slave_set[c_])
-    for term in link_terms:
-        if term[1] in slave_set:
-            depends[term[0]].add(slave_set[term[1]])
-    level = [0] * len(equations)
-    for _ in range(len(equations) + 1):
+    return (np.array(slaves, dtype=int), terms, np.array(link_terms, dtype=int).reshape(-1, 6), owners,
+            np.array(g, dtype=float))
+
+
+def _dependency_order(slaves: NDArray, terms: list) -> list[int]:
+    """Equations sorted so that every slave a term refers to is resolved before it."""
+    slave_index = {int(s): i for i, s in enumerate(slaves)}
+    depends = [{slave_index[col] for col, _ in eq if col in slave_index} for eq in terms]
+    level = [0] * len(terms)
+    for _ in range(len(terms) + 1):
         changed = False
         for i, deps in enumerate(depends):
             new = 1 + max((level[d] for d in deps), default=-1)
             if new != level[i]:
                 level[i], changed = new, True
         if not changed:
-            break
-    else:
-        raise ModelError("the constraints are circular: some slave DOFs depend on each other")
-    terms: list[list[tuple[int, float | None]]] = [[] for _ in equations]
-    for r, c_, v in zip(rows, cols, vals):
-        terms[r].append((c_, v))
-    for term in link_terms:
-        terms[term[0]].append((term[1], None))
-    return BatchPlan(
-        template=model, chains=chains, retained=retained, node_position=position, unit_flexibility=unit,
-        slaves=slaves, masters=masters, terms=terms, equation_order=sorted(range(len(equations)), key=level.__getitem__),
-        link_terms=np.array(link_terms, dtype=int).reshape(-1, 6), g=np.array([e.g for e in equations]),
-        equation_owner=owners,
-    )
+            return sorted(range(len(terms)), key=level.__getitem__)
+    raise ModelError("the constraints are circular: some slave DOFs depend on each other")
 
 
 def _chain_groups(chains: list[Chain]) -> list[tuple[list[int], NDArray, NDArray, NDArray]]:
