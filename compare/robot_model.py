@@ -147,98 +147,129 @@ def build_frame(params: RobotParameters, config: Configuration, options: FemOpti
     Without ``detail`` it is the paper-equivalent model of the module docstring; a
     :class:`analytic.structure.Detail` replaces the rigid or ideal parts it names.
     """
-    detail = detail or Detail()
     pts = {name: xy[index] for name, xy in config.points.items()}
     pts["O"] = np.zeros(2)
-    bld = _Builder(pts, options.taper)
-    m = bld.m
-    n_member = options.elements_per_member
-    nodes: dict[str, int] = {}
-    for name in ("P", "A", "B", "C"):
-        nodes[name] = bld.node(name, f"platform {name}")
-    if detail.platform is None:
-        for name in ("A", "B", "C"):
-            m.rigid_link(nodes["P"], nodes[name], name=f"platform P-{name}")
-    else:
-        plate = _section(detail.platform)
-        for i, j in (("P", "A"), ("P", "B"), ("B", "C"), ("C", "A")):
-            bld.member(nodes[i], nodes[j], plate, n_member, f"platform {i}-{j}", "platform")
-    k_m = params.motor_stiffness
-    section = bar_section(params)
-    springs: dict[str, int] = {}
-    spring_groups: dict[str, list[int]] = {}
-    bar_elements: dict[str, NDArray[np.int_]] = {}
-    columns: dict[int, list[tuple[float, str, int]]] = {1: [], 2: []}  # chain -> (height, what, node)
+    machine = _Machine(params, pts, options, detail or Detail())
+    machine.platform()
     for chain, corner in ((1, "A"), (2, "B")):
+        machine.bar_chain(chain, corner)
+    machine.chain_3()
+    machine.columns()
+    return RobotFrame(model=machine.m, nodes=machine.nodes, bar_elements=machine.bar_elements,
+                      springs=machine.springs, recipes=machine.recipes, groups=machine.groups,
+                      spring_groups=machine.spring_groups, detail=machine.detail)
+
+
+class _Machine(_Builder):
+    """The parts of the machine, each rigid/ideal as in the paper or relaxed by ``detail``."""
+
+    def __init__(self, params: RobotParameters, pts: dict[str, NDArray], options: FemOptions, detail: Detail):
+        super().__init__(pts, options.taper)
+        self.params, self.options, self.detail = params, options, detail
+        self.k_m = params.motor_stiffness
+        self.nodes: dict[str, int] = {}
+        self.springs: dict[str, int] = {}
+        self.spring_groups: dict[str, list[int]] = {}
+        self.bar_elements: dict[str, NDArray[np.int_]] = {}
+        self.column_loads: dict[int, list[tuple[float, str, int]]] = {1: [], 2: []}  # (height, what, node)
+
+    def _motor(self, chain: int, node: int, direction, carrier: int | None = None) -> None:
+        """Motor spring K_m of ``chain`` at ``node``: to the ground, or to the ``carrier`` it rides on."""
+        name, k = f"motor {chain}", self.k_m[chain - 1]
+        index = (self.m.add_ground_spring(node, k, direction, name=name) if carrier is None
+                 else self.m.add_spring(carrier, node, k, direction, name=name))
+        self.springs[f"motor_{chain}"] = index
+        self.spring_groups[f"motor_{chain}"] = [index]
+
+    def _slide_on_rail(self, chain: int, node: int, point: str, what: str) -> int | None:
+        """``node`` slides along z on rail ``chain`` (rigid) or on its column; returns the column node."""
+        if self.detail.columns is None:
+            self.m.roller(node, (0.0, 1.0), name=f"{what} on rail {chain}")
+            self.m.fix(node, ("rx",), name=f"{what} on rail {chain}: rotation")
+            return None
+        at = self.node(point, f"column {chain} at {what}")
+        self.m.prismatic(at, node, (0.0, 1.0), name=f"{what} on column {chain}")
+        self.column_loads[chain].append((self.pts[point][1], what, at))
+        return at
+
+    def platform(self) -> None:
+        for name in ("P", "A", "B", "C"):
+            self.nodes[name] = self.node(name, f"platform {name}")
+        if self.detail.platform is None:
+            for name in ("A", "B", "C"):
+                self.m.rigid_link(self.nodes["P"], self.nodes[name], name=f"platform P-{name}")
+            return
+        plate = _section(self.detail.platform)
+        for i, j in (("P", "A"), ("P", "B"), ("B", "C"), ("C", "A")):
+            self.member(self.nodes[i], self.nodes[j], plate, self.options.elements_per_member,
+                        f"platform {i}-{j}", "platform")
+
+    def bar_chain(self, chain: int, corner: str) -> None:
+        """Nut on its rail with the motor spring, the offset, the double bar and its two joints."""
+        nodes, detail = self.nodes, self.detail
         N, R = f"N{chain}", f"R{chain}"
-        nodes[N] = bld.node(N, f"nut {chain}")
-        nodes[R] = bld.node(R, f"revolute R{chain} (nut side)")
-        if detail.columns is None:
-            m.roller(nodes[N], (0.0, 1.0), name=f"rail {chain}")
-            m.fix(nodes[N], ("rx",), name=f"rail {chain} rotation")
-            springs[f"motor_{chain}"] = m.add_ground_spring(nodes[N], k_m[chain - 1], (0.0, 1.0),
-                                                            name=f"motor {chain}")
-        else:
-            at = bld.node(N, f"column {chain} at nut {chain}")
-            m.prismatic(at, nodes[N], (0.0, 1.0), name=f"rail {chain}")
-            springs[f"motor_{chain}"] = m.add_spring(at, nodes[N], k_m[chain - 1], (0.0, 1.0), name=f"motor {chain}")
-            columns[chain].append((pts[N][1], N, at))
-        spring_groups[f"motor_{chain}"] = [springs[f"motor_{chain}"]]
+        nodes[N] = self.node(N, f"nut {chain}")
+        nodes[R] = self.node(R, f"revolute R{chain} (nut side)")
+        self._motor(chain, nodes[N], (0.0, 1.0), self._slide_on_rail(chain, nodes[N], N, f"nut {chain}"))
         if detail.offsets is None:
-            m.rigid_link(nodes[N], nodes[R], name=f"offset {chain}")
+            self.m.rigid_link(nodes[N], nodes[R], name=f"offset {chain}")
         else:
-            bld.member(nodes[N], nodes[R], _section(detail.offsets), n_member, f"offset {chain}", f"offset_{chain}")
-        start = bld.node(R, f"bar {chain} at R{chain}")
-        end = bld.node(corner, f"bar {chain} at {corner}")
-        first = len(m.beams)
-        bld.member(start, end, section, options.elements_per_bar, f"bar {chain}", f"bar_{chain}")
-        bar_elements[f"bar_{chain}"] = np.arange(first, len(m.beams))
-        for joint, (master, slave) in ((f"R{chain}", (nodes[R], start)), (corner, (nodes[corner], end))):
-            if detail.joints == "clamped":
-                m.rigid_link(master, slave, name=f"revolute {joint}")
-            else:
-                m.revolute(master, slave, name=f"revolute {joint}")
-                if detail.joints is not None:
-                    k = m.add_spring(master, slave, float(detail.joints), None, name=f"joint {joint} stiffness")
-                    spring_groups.setdefault("joints", []).append(k)
+            self.member(nodes[N], nodes[R], _section(detail.offsets), self.options.elements_per_member,
+                        f"offset {chain}", f"offset_{chain}")
+        start, end = self.node(R, f"bar {chain} at R{chain}"), self.node(corner, f"bar {chain} at {corner}")
+        first = len(self.m.beams)
+        self.member(start, end, bar_section(self.params), self.options.elements_per_bar, f"bar {chain}",
+                    f"bar_{chain}")
+        self.bar_elements[f"bar_{chain}"] = np.arange(first, len(self.m.beams))
+        for joint, master, slave in ((f"R{chain}", nodes[R], start), (corner, nodes[corner], end)):
+            self._joint(joint, master, slave)
         nodes[f"bar{chain}_R"], nodes[f"bar{chain}_{corner}"] = start, end
-    nodes["N3"] = bld.node("N3", "carriage 3")
-    m.revolute(nodes["C"], nodes["N3"], name="revolute C")
-    if detail.guide_rods is None:
-        m.fix(nodes["N3"], ("rx",), name="guide rod rotation")
-        springs["motor_3"] = m.add_ground_spring(nodes["N3"], k_m[2], (1.0, 0.0), name="motor 3")
-    else:
-        rod = _section(detail.guide_rods)
-        right, left = bld.node("N31", "guide rod block 1 (right)"), bld.node("N32", "guide rod block 2 (left)")
-        at_carriage = bld.node("N3", "guide rod at the carriage")
-        bld.member(left, at_carriage, rod, n_member, "guide rod (left part)", "guide_rod")
-        bld.member(at_carriage, right, rod, n_member, "guide rod (right part)", "guide_rod")
-        m.prismatic(nodes["N3"], at_carriage, (1.0, 0.0), name="carriage on the guide rod")
-        springs["motor_3"] = m.add_spring(at_carriage, nodes["N3"], k_m[2], (1.0, 0.0), name="motor 3")
-        for chain, block, name in ((1, right, "N31"), (2, left, "N32")):
-            if detail.columns is None:
-                m.roller(block, (0.0, 1.0), name=f"guide block {chain} on rail")
-                m.fix(block, ("rx",), name=f"guide block {chain} rotation")
-            else:
-                at = bld.node(name, f"column {chain} at guide block {chain}")
-                m.prismatic(at, block, (0.0, 1.0), name=f"guide block {chain} on column")
-                columns[chain].append((pts["C"][1], name, at))
-    spring_groups["motor_3"] = [springs["motor_3"]]
-    if detail.columns is not None:
-        for chain, loads in columns.items():
-            y = params.a if chain == 1 else -params.a
-            base = bld.fixed_node(y, detail.column_base_z, f"column {chain} base")
-            m.fix(base, name=f"column {chain} clamp")
-            below = base
+
+    def _joint(self, joint: str, master: int, slave: int) -> None:
+        """A bar-end revolute: ideal, with a rotational stiffness, or clamped."""
+        if self.detail.joints == "clamped":
+            self.m.rigid_link(master, slave, name=f"revolute {joint}")
+            return
+        self.m.revolute(master, slave, name=f"revolute {joint}")
+        if self.detail.joints is not None:
+            k = self.m.add_spring(master, slave, float(self.detail.joints), None, name=f"joint {joint} stiffness")
+            self.spring_groups.setdefault("joints", []).append(k)
+
+    def chain_3(self) -> None:
+        """The carriage at C: on a rigid guide, or riding on the guide rod between its blocks."""
+        nodes, m = self.nodes, self.m
+        nodes["N3"] = self.node("N3", "carriage 3")
+        m.revolute(nodes["C"], nodes["N3"], name="revolute C")
+        if self.detail.guide_rods is None:
+            m.fix(nodes["N3"], ("rx",), name="guide rod rotation")
+            self._motor(3, nodes["N3"], (1.0, 0.0))
+            return
+        rod, n = _section(self.detail.guide_rods), self.options.elements_per_member
+        right, left = self.node("N31", "guide rod block 1 (right)"), self.node("N32", "guide rod block 2 (left)")
+        on_rod = self.node("N3", "guide rod at the carriage")
+        self.member(left, on_rod, rod, n, "guide rod (left part)", "guide_rod")
+        self.member(on_rod, right, rod, n, "guide rod (right part)", "guide_rod")
+        m.prismatic(nodes["N3"], on_rod, (1.0, 0.0), name="carriage on the guide rod")
+        self._motor(3, nodes["N3"], (1.0, 0.0), on_rod)
+        for chain, block, point in ((1, right, "N31"), (2, left, "N32")):
+            self._slide_on_rail(chain, block, point, f"guide block {chain}")
+
+    def columns(self) -> None:
+        """Columns clamped at their base, meshed up through the nodes that load them."""
+        detail = self.detail
+        if detail.columns is None:
+            return
+        for chain, loads in self.column_loads.items():
+            y = self.params.a if chain == 1 else -self.params.a
+            below = self.fixed_node(y, detail.column_base_z, f"column {chain} base")
+            self.m.fix(below, name=f"column {chain} clamp")
             for height, what, node in sorted(loads):
                 if height <= detail.column_base_z:
                     raise ModelError(f"{what} at z = {height:.6g} m is below the base of column {chain} "
                                      f"(z = {detail.column_base_z:g} m)")
-                bld.member(below, node, _section(detail.columns), n_member, f"column {chain} to {what}",
-                           f"column_{chain}")
+                self.member(below, node, _section(detail.columns), self.options.elements_per_member,
+                            f"column {chain} to {what}", f"column_{chain}")
                 below = node
-    return RobotFrame(model=m, nodes=nodes, bar_elements=bar_elements, springs=springs, recipes=bld.recipes,
-                      groups=bld.groups, spring_groups=spring_groups, detail=detail)
 
 
 @dataclass(frozen=True)
