@@ -25,6 +25,7 @@ from analytic.statics import condition_numbers, force_matrix
 
 from .cases import Case
 from .difference import relative_displacement_difference
+from .figures import pyplot, save
 from .robot_model import analyze_fem_batch
 from .table import text_table
 
@@ -183,12 +184,7 @@ def render_csv(report: dict[str, Any]) -> str:
 
 def plot_tornado(path, report: dict[str, Any], fmt: str = "png"):
     """Horizontal bars: % change of dy, dz, dphi for each assumption alone and cumulatively."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from fem.files import atomic_path
+    plt = pyplot()
 
     rows = [v for v in report["variants"] if v["kind"] != "baseline"]
     rows = sorted([v for v in rows if v["kind"] == "one at a time"],
@@ -213,7 +209,5 @@ def plot_tornado(path, report: dict[str, Any], fmt: str = "png"):
     ax.grid(axis="x", alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format=fmt)
-    plt.close(fig)
+    save(fig, path, fmt)
     return path

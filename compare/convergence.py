@@ -12,6 +12,7 @@ import numpy as np
 from analytic.kinematics import inverse_kinematics
 
 from .cases import Case, FemOptions
+from .figures import pyplot, save
 from .robot_model import analyze_fem_batch
 from .table import text_table
 
@@ -71,12 +72,7 @@ def render_csv(study: dict[str, Any]) -> str:
 
 
 def plot_convergence(path, study: dict[str, Any], fmt: str = "png"):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from fem.files import atomic_path
+    plt = pyplot()
 
     fig, ax = plt.subplots(figsize=(7, 5), dpi=120)
     for s in study["series"]:
@@ -95,7 +91,5 @@ def plot_convergence(path, study: dict[str, Any], fmt: str = "png"):
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format=fmt)
-    plt.close(fig)
+    save(fig, path, fmt)
     return path

@@ -6,8 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-from fem.files import atomic_path
 from fem.vtk import KIND, to_mesh
+
+from .figures import pyplot, save
 
 
 def auto_scale(displacement: np.ndarray, size: float) -> float:
@@ -23,10 +24,7 @@ def plot_machine(path: str | Path, result, scale: float | None = None, fmt: str 
 
     Returns the path written and the magnification used.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     case, fem = result.case, result.fem
     frame, solution = fem.frames[0], fem.solutions[0]
@@ -94,8 +92,4 @@ def plot_machine(path: str | Path, result, scale: float | None = None, fmt: str 
     ax.grid(alpha=0.3)
     ax.legend(loc="lower center", fontsize=8, ncol=2, bbox_to_anchor=(0.5, -0.25))
     fig.tight_layout()
-    path = Path(path)
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format=fmt)
-    plt.close(fig)
-    return path, scale
+    return save(fig, path, fmt), scale

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from .difference import relative_displacement_difference
+from .figures import pyplot, save
 from .sweep import SweepResult
 from .table import text_table
 
@@ -119,7 +120,7 @@ def points_csv(result: SweepResult) -> str:
 
 def plot_path(path, result: SweepResult, scale: float | None, fmt: str):
     """Desired vs deformed path, the difference magnified (the paper's Figures 12, 14, 16)."""
-    plt = _pyplot()
+    plt = pyplot()
     poses = result.poses
     d_an = result.full(result.analytic.displacement)
     span = float(np.ptp(poses[:, :2], axis=0).max()) or 1.0
@@ -145,12 +146,12 @@ def plot_path(path, result: SweepResult, scale: float | None, fmt: str):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title(f"{result.case.name}\ndeformed - desired magnified x {scale:.4g} (10^{math.log10(scale):.2f})", fontsize=10)
-    return _save(fig, path, fmt), scale
+    return save(fig, path, fmt), scale
 
 
 def plot_deflections(path, result: SweepResult, fmt: str):
     """dy, dz, dphi along the path, both models overlaid (the paper's Figures 13, 15, 17)."""
-    plt = _pyplot()
+    plt = pyplot()
     study = result.case.study
     x = study.parameter
     d_an = result.full(result.analytic.displacement)
@@ -171,22 +172,4 @@ def plot_deflections(path, result: SweepResult, fmt: str):
     W = result.case.wrench
     axes[0].set_title(f"{result.case.name}\nW = ({W[0]:g} N, {W[1]:g} N, {W[2]:g} N m)", fontsize=10)
     fig.tight_layout()
-    return _save(fig, path, fmt)
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig, path, fmt):
-    from fem.files import atomic_path
-
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format=fmt)
-    _pyplot().close(fig)
-    return path
+    return save(fig, path, fmt)

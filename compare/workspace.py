@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from .difference import relative_displacement_difference
+from .figures import pyplot, save
 from .sweep import SweepResult
 from .table import text_table
 
@@ -96,12 +97,7 @@ def points_csv(result: SweepResult) -> str:
 
 def plot_maps(path, result: SweepResult, fmt: str):
     """Heatmaps of the workspace fields with the reachable boundary and the near-singular region."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from fem.files import atomic_path
+    plt = pyplot()
 
     study = result.case.study
     y, z = study.grid
@@ -143,7 +139,5 @@ def plot_maps(path, result: SweepResult, fmt: str):
                  f"black: reachable boundary; red hatched: near-singular, cond(A) > {study.near_singular_condition:g}; "
                  "blank: unreachable", fontsize=10)
     fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format=fmt)
-    plt.close(fig)
+    save(fig, path, fmt)
     return path
