@@ -209,5 +209,4 @@ def plot_tornado(path, report: dict[str, Any], fmt: str = "png"):
     ax.grid(axis="x", alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
-    save(fig, path, fmt)
-    return path
+    return save(fig, path, fmt)

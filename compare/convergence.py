@@ -91,5 +91,4 @@ def plot_convergence(path, study: dict[str, Any], fmt: str = "png"):
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    save(fig, path, fmt)
-    return path
+    return save(fig, path, fmt)

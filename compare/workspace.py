@@ -139,5 +139,4 @@ def plot_maps(path, result: SweepResult, fmt: str):
                  f"black: reachable boundary; red hatched: near-singular, cond(A) > {study.near_singular_condition:g}; "
                  "blank: unreachable", fontsize=10)
     fig.tight_layout()
-    save(fig, path, fmt)
-    return path
+    return save(fig, path, fmt)
