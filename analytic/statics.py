@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import SingularPoseError
-from .kinematics import Configuration
+from .kinematics import Configuration, inverse_kinematics
 from .linalg3 import inv3_and_condition
 
 DEFAULT_MAX_CONDITION = 1.0e6
@@ -53,6 +53,15 @@ def force_matrix(config: Configuration) -> NDArray[np.float64]:
 def condition_numbers(A: NDArray[np.float64]) -> NDArray[np.float64]:
     """cond(A) (2-norm) per pose; inf where A is exactly singular or holds NaN."""
     return inv3_and_condition(np.asarray(A, dtype=float))[1]
+
+
+def pose_conditions(params, poses: ArrayLike, branch: str = "++") -> tuple[Configuration, NDArray[np.float64]]:
+    """Inverse kinematics of every pose (out-of-reach poses kept, see ``shortfall``) and cond(A)
+    per pose: NaN where out of reach, inf where exactly singular."""
+    config = inverse_kinematics(params, poses, branch, strict=False)
+    condition = condition_numbers(force_matrix(config))
+    condition[~config.reachable] = np.nan
+    return config, condition
 
 
 def check_conditioning(

@@ -25,7 +25,7 @@ import numpy as np
 
 from analytic import RobotParameters, inverse_kinematics
 from analytic.compliance import analyze_many
-from analytic.statics import condition_numbers, force_matrix
+from analytic.statics import pose_conditions
 from compare.cases import FemOptions
 from compare.robot_model import build_frame, compliance_fem_batch
 
@@ -40,10 +40,8 @@ def workspace_poses(params: RobotParameters, n: int) -> np.ndarray:
     y, z = np.linspace(-0.45, 0.5, side), np.linspace(-0.2, 0.6, side)
     phi = np.radians(np.linspace(-25.0, 25.0, side))
     grid = np.stack(np.meshgrid(y, z, phi, indexing="ij"), axis=-1).reshape(-1, 3)
-    conf = inverse_kinematics(params, grid, strict=False)
-    grid = grid[conf.reachable]
-    cond = condition_numbers(force_matrix(inverse_kinematics(params, grid)))
-    grid = grid[cond < 1e3]
+    _, cond = pose_conditions(params, grid)
+    grid = grid[cond < 1e3]  # reachable (not NaN) and well conditioned
     if len(grid) < n:
         raise RuntimeError(f"the grid holds only {len(grid)} valid poses, {n} wanted")
     return grid[np.linspace(0, len(grid) - 1, n).astype(int)]

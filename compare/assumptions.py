@@ -20,8 +20,7 @@ import numpy as np
 
 from analytic.compliance import analyze
 from analytic.structure import Detail
-from analytic.kinematics import inverse_kinematics
-from analytic.statics import condition_numbers, force_matrix
+from analytic.statics import pose_conditions
 
 from .cases import Case
 from .difference import relative_displacement_difference
@@ -68,11 +67,10 @@ def run_assumptions(case: Case) -> dict[str, Any]:
     """The assumption report of a case with a ``detail`` block (README "Assumptions")."""
     detail = case.detail
     poses = case.study.poses
-    config = inverse_kinematics(case.params, poses, case.branch, strict=False)
     if case.study.kind == "pose":
         analyze(case.params, poses, case.wrench, case.branch, case.max_condition)  # names the chain or cond(A)
-    config = config.take(config.reachable)
-    config = config.take(condition_numbers(force_matrix(config)) <= case.max_condition)
+    config, condition = pose_conditions(case.params, poses, case.branch)
+    config = config.take(condition <= case.max_condition)  # NaN (out of reach) compares False
     if len(config.poses) == 0:
         raise ValueError("no reachable, non-singular pose to study")
     rows = []

@@ -8,8 +8,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from analytic.compliance import StiffnessAnalysis, analyze
-from analytic.kinematics import inverse_kinematics, unreachable_reason
-from analytic.statics import condition_numbers, force_matrix
+from analytic.kinematics import unreachable_reason
+from analytic.statics import pose_conditions
 
 from .cases import Case
 from .progress import Progress
@@ -50,12 +50,8 @@ class SweepResult:
 def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None) -> SweepResult:
     """Inverse kinematics, conditioning, analytic and FE models at every pose of ``case.study``."""
     params, poses = case.params, case.study.poses
-    config = inverse_kinematics(params, poses, case.branch, strict=False)
+    config, condition = pose_conditions(params, poses, case.branch)
     reachable = config.reachable
-    condition = np.full(len(poses), np.nan)
-    if np.any(reachable):
-        sub = inverse_kinematics(params, poses[reachable], case.branch)
-        condition[reachable] = condition_numbers(force_matrix(sub))
     valid = reachable & (condition <= case.max_condition)
     reasons = []
     for i in range(len(poses)):
