@@ -26,10 +26,7 @@ from .cases import Case
 from .difference import relative_displacement_difference
 from .figures import pyplot, save
 from .robot_model import analyze_fem_batch
-from .table import text_table
-
-QUANTITIES = ("dy", "dz", "dphi")
-
+from .table import QUANTITIES, shown, text_table
 
 @dataclass(frozen=True)
 class Variant:
@@ -124,9 +121,7 @@ def _nearest(case: Case, config, detail: Detail, fea: dict[str, float]) -> dict[
 
 
 def _show(q: str, value: float | None) -> str:
-    if value is None:
-        return "-"
-    return f"{math.degrees(value):.4e}" if q == "dphi" else f"{value:.4e}"
+    return "-" if value is None else f"{shown(q, value):.4e}"
 
 
 def render_text(report: dict[str, Any]) -> str:

@@ -20,7 +20,6 @@ from . import yaml12
 from .errors import CaseError
 from .schema import Section, check_number
 
-QUANTITIES = ("dy", "dz", "dphi")
 TAPERS = ("exact", "stepped")
 
 

@@ -17,7 +17,7 @@ from analytic.compliance import COMPONENTS
 
 from .difference import difference
 from .run import CaseResult
-from .table import markdown_table, text_table
+from .table import markdown_table, shown, text_table
 
 QUANTITY_LABELS = {"dy": "dy (m)", "dz": "dz (m)", "dphi": "dphi (deg)"}
 PAPER_PAIRING = {"theoretical": "analytic", "fea": "fem"}
@@ -68,10 +68,6 @@ def _relative(value: float, reference: float) -> float:
     return (value - reference) / abs(reference) if reference != 0 else math.nan
 
 
-def _show(quantity: str, value: float) -> float:
-    """Value as displayed: dphi in degrees."""
-    return math.degrees(value) if quantity == "dphi" else value
-
 
 def _paper_columns(report: dict[str, Any]) -> list[tuple[str, str]]:
     """(paper column, our model set against it) for each reference column."""
@@ -93,15 +89,15 @@ def deflection_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]
         header += [f"paper {column}", f"{ours} - paper"]
     rows = []
     for i, q in enumerate(QUANTITY_LABELS):
-        row = [QUANTITY_LABELS[q]] + [f"{_show(q, m['displacement'][i]):.6e}" for m in models.values()]
-        row += [f"{_show(q, diff['absolute']['displacement'][i]):.2e}", f"{diff['relative']['displacement'][i]:.2e}"]
+        row = [QUANTITY_LABELS[q]] + [f"{shown(q, m['displacement'][i]):.6e}" for m in models.values()]
+        row += [f"{shown(q, diff['absolute']['displacement'][i]):.2e}", f"{diff['relative']['displacement'][i]:.2e}"]
         for column, ours in _paper_columns(report):
             ref = report["reference"][column].get(q)
             if ref is None:
                 row += ["-", "-"]
             else:
                 rel = _relative(models[ours]["displacement"][i], ref)
-                row += [f"{_show(q, ref):.4e}", f"{100 * rel:+.2f} %"]
+                row += [f"{shown(q, ref):.4e}", f"{100 * rel:+.2f} %"]
         rows.append(row)
     return header, rows
 

@@ -1,7 +1,17 @@
 """Plain-text and Markdown tables from rows of cells."""
 from __future__ import annotations
 
+import math
 from typing import Sequence
+
+QUANTITIES = ("dy", "dz", "dphi")
+"""The deflection of P: dy, dz in m and dphi in rad everywhere but on display."""
+UNITS_SHOWN = {"dy": "m", "dz": "m", "dphi": "deg"}
+
+
+def shown(quantity: str, value: float) -> float:
+    """A deflection as reports display it: dphi in degrees, dy and dz in m."""
+    return math.degrees(value) if quantity == "dphi" else value
 
 
 def text_table(header: Sequence[str], rows: Sequence[Sequence[str]], indent: str = "  ") -> str:

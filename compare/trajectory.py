@@ -11,10 +11,7 @@ import numpy as np
 from .difference import relative_displacement_difference
 from .figures import pyplot, save
 from .sweep import SweepResult
-from .table import text_table
-
-QUANTITIES = ("dy", "dz", "dphi")
-
+from .table import QUANTITIES, UNITS_SHOWN, shown, text_table
 
 def _largest(values: np.ndarray) -> float:
     """max |value| (NaN for none)."""
@@ -78,12 +75,11 @@ def render_text(summary_: dict[str, Any]) -> str:
         header += ["paper", "analytic / |paper|"]
     rows = []
     for q in QUANTITIES:
-        show = (lambda v: math.degrees(v)) if q == "dphi" else (lambda v: v)
-        row = [f"{q} ({'deg' if q == 'dphi' else 'm'})"] + [f"{show(m[q]):.4e}" for m in summary_["maxima"].values()]
+        row = [f"{q} ({UNITS_SHOWN[q]})"] + [f"{shown(q, m[q]):.4e}" for m in summary_["maxima"].values()]
         if paper:
             ref = paper.get(q)
             ratio = summary_["maxima"]["analytic"][q] / abs(ref) if ref else math.nan
-            row += ["-" if ref is None else f"{show(ref):.4e}", f"{ratio:.3f}"]
+            row += ["-" if ref is None else f"{shown(q, ref):.4e}", f"{ratio:.3f}"]
         rows.append(row)
     out += ["", text_table(header, rows)]
     if "max_difference" in summary_:
@@ -159,7 +155,7 @@ def plot_deflections(path, result: SweepResult, fmt: str):
     paper = result.case.reference.get("maxima", {})
     fig, axes = plt.subplots(3, 1, figsize=(7, 8), dpi=120, sharex=True)
     for k, (ax, q) in enumerate(zip(axes, QUANTITIES)):
-        factor, unit = (math.degrees(1.0), "deg") if q == "dphi" else (1.0, "m")
+        factor, unit = shown(q, 1.0), UNITS_SHOWN[q]
         ax.plot(x, factor * d_an[:, k], "-", color="tab:blue", lw=2, label="analytic (Castigliano)")
         if d_fe is not None:
             ax.plot(x, factor * d_fe[:, k], "o", mfc="none", color="tab:orange", ms=4, label="FE")
