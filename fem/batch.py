@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .dofs import DOF_NAMES, DOFS_PER_NODE
-from .elements import spring_stiffness
+from .elements import spring_energies, spring_forces, spring_stiffness
 from .errors import MechanismError, ModelError
 from .sections import unit_flexibility
 from .solve import MECHANISM_TOL
@@ -464,15 +464,12 @@ def _solve_chunk(plan: BatchPlan, coords: NDArray, loads: NDArray, offset: int, 
     n_r = plan.n_retained_dof
     chains = [(plan.chains[c], K) for c, K in _chain_matrices(plan, coords)]
     elements = [(plan.retained_dofs(np.array([ch.nodes[0], ch.nodes[-1]])).ravel(), K) for ch, K in chains]
-    k_spring, spring_dofs = [], []
     for i, j, k, d in model.springs:
         K6 = spring_stiffness(np.array([k]), None if d is None else np.array([d]))[0]
         if j < 0:
             elements.append((plan.retained_dofs(np.array([i])).ravel(), np.broadcast_to(K6[:3, :3], (n, 3, 3))))
         else:
             elements.append((plan.retained_dofs(np.array([i, j])).ravel(), np.broadcast_to(K6, (n, 6, 6))))
-        k_spring.append(k)
-        spring_dofs.append((i, j, d))
     T, g = _constraint_matrices(plan, coords)
     f = np.zeros((n, n_r, n_cases))
     f[:] = np.moveaxis(loads[:, :, plan.retained].reshape(n, n_cases, n_r), 1, 2)
@@ -508,13 +505,8 @@ def _solve_chunk(plan: BatchPlan, coords: NDArray, loads: NDArray, offset: int, 
         d1 = coords[:, chain.nodes[-1]] - coords[:, chain.nodes[-2]]
         directions.append(np.stack([d0 / np.linalg.norm(d0, axis=1, keepdims=True),
                                     d1 / np.linalg.norm(d1, axis=1, keepdims=True)], axis=1))
-    forces = np.zeros((n, n_cases, len(model.springs)))
-    position = plan.node_position
-    for s, (i, j, d) in enumerate(spring_dofs):
-        ui = u[:, :, position[i]]
-        rel = ui if j < 0 else u[:, :, position[j]] - ui
-        forces[:, :, s] = k_spring[s] * (rel[..., 2] if d is None else rel[..., :2] @ np.asarray(d))
-    spring_energy = 0.5 * forces**2 / np.maximum(np.array(k_spring), 1e-300) if k_spring else forces
+    forces = spring_forces(u, model.springs, plan.node_position)
+    spring_energy = spring_energies(forces, model.springs)
     return BatchSolution(plan=plan, u=u, chain_end_forces=end_forces,
                          chain_energy=np.stack(energies, axis=2) if energies else np.zeros((n, n_cases, 0)),
                          spring_forces=forces, spring_energy=spring_energy, nodal_reactions=reactions,

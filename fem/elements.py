@@ -113,6 +113,29 @@ def spring_stiffness(k: NDArray, direction: NDArray | None) -> NDArray[np.float6
     return K
 
 
+def spring_forces(u: NDArray, springs, rows: NDArray | None = None) -> NDArray[np.float64]:
+    """Spring forces (..., n_springs) from nodal displacements ``u`` (..., n_rows, 3).
+
+    ``springs`` are (i, j, k, direction) as in :attr:`fem.FrameModel.springs` (j = -1: to the
+    ground; direction None: rotational); ``rows`` maps a node to its row of ``u`` (identity by
+    default).  The force is k times the elongation along the direction, u_j - u_i (u_i for a
+    spring to ground): positive when stretched.
+    """
+    rows = np.arange(u.shape[-2]) if rows is None else np.asarray(rows)
+    out = np.zeros(u.shape[:-2] + (len(springs),))
+    for index, (i, j, k, d) in enumerate(springs):
+        ui = u[..., rows[i], :]
+        rel = ui if j < 0 else u[..., rows[j], :] - ui
+        out[..., index] = k * (rel[..., 2] if d is None else rel[..., :2] @ np.asarray(d))
+    return out
+
+
+def spring_energies(forces: NDArray, springs) -> NDArray[np.float64]:
+    """Strain energy F^2 / (2 k) of each spring, from :func:`spring_forces`, J."""
+    k = np.array([spring[2] for spring in springs], dtype=float)
+    return 0.5 * forces**2 / k if len(k) else np.zeros_like(forces)
+
+
 def section_forces(q_local: NDArray, L: NDArray, s: NDArray) -> tuple[NDArray, NDArray, NDArray]:
     """N, V, M at stations ``s`` (m, from node i) from local end forces q_local (..., 6).
 

@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from . import constraints as cons
 from .assembly import BeamArrays, SpringArrays, stiffness_matrix
 from .dofs import DOF_NAMES, DOFS_PER_NODE, describe_dof
-from .elements import section_forces
+from .elements import section_forces, spring_energies, spring_forces
 from .errors import MechanismError, ModelError, SolveError
 
 MECHANISM_TOL = 1e-11
@@ -123,20 +123,13 @@ class Solution:
     @property
     def spring_energy(self) -> NDArray[np.float64]:
         """(n_cases, n_springs) strain energy of each spring, J (model.springs order)."""
-        return 0.5 * self.spring_forces**2 / np.array([s[2] for s in self.model.springs]).reshape(1, -1)
+        return spring_energies(self.spring_forces, self.model.springs)
 
     @property
     def spring_forces(self) -> NDArray[np.float64]:
         """(n_cases, n_springs) spring force (N or N m): k times elongation along the direction
         (u_j - u_i, or u_i for a spring to ground); positive when stretched."""
-        flat = self.u.reshape(self.n_cases, -1)
-        out = np.zeros((self.n_cases, len(self.model.springs)))
-        for index, (i, j, k, d) in enumerate(self.model.springs):
-            ui = flat[:, DOFS_PER_NODE * i: DOFS_PER_NODE * i + 3]
-            uj = flat[:, DOFS_PER_NODE * j: DOFS_PER_NODE * j + 3] if j >= 0 else np.zeros_like(ui)
-            rel = ui if j < 0 else uj - ui
-            out[:, index] = k * (rel[:, 2] if d is None else rel[:, :2] @ np.asarray(d))
-        return out
+        return spring_forces(self.u, self.model.springs)
 
     def sigma_max(self, stations: int = 21) -> NDArray[np.float64]:
         """(n_cases, m) max over the element of |N|/A + |M| c / I, Pa; NaN where c is not given."""
