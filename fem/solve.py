@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from . import constraints as cons
 from .assembly import BeamArrays, SpringArrays, stiffness_matrix
-from .dofs import DOF_NAMES, DOFS_PER_NODE, describe_dof
+from .dofs import DOFS_PER_NODE, describe_dof
 from .elements import section_forces, spring_energies, spring_forces
 from .errors import MechanismError, ModelError, SolveError
 
