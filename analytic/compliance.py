@@ -7,7 +7,11 @@ the wrench, and stores U_k = s_k (g_k . W)^2 / 2 with s_k its compliance:
     motor 1:  g = c1 B_1, motor 2: g = c2 B_2, motor 3: g = B_3,   s = 1 / K_m
 
 with c_i the rail-wise share of the bar force and K_m = (2 pi / (N l_b))^2 k_tor (Eq. 27).
-Castigliano (dS = dU/dW) then gives C = sum_k s_k g_k g_k^T, K = C^-1 and dS = C W.
+Castigliano (dS = dU/dW) then gives C = sum_k s_k g_k g_k^T and dS = C W.  Every g_k is a row
+of B scaled, so C = B^T S B with S = diag(d) the compliance on each joint force, and the
+stiffness is computed as K = C^-1 = A S^-1 A^T -- without inverting C, whose condition number
+is about cond(A)^2.  Near a singularity B and C are evaluated again in extended precision
+(:mod:`analytic.precision`).
 """
 from __future__ import annotations
 
@@ -19,9 +23,8 @@ from numpy.typing import ArrayLike, NDArray
 from .errors import PoseError
 from .geometry import LinearLaw, RobotParameters
 from .kinematics import BRANCHES, Configuration, as_poses, inverse_kinematics
-from .linalg3 import inv3, inv3_and_condition
 from .structure import structure_compliances, structure_components
-from .statics import DEFAULT_MAX_CONDITION, check_conditioning, force_matrix, joint_forces, nut_forces
+from .statics import DEFAULT_MAX_CONDITION, check_conditioning, force_analysis, joint_forces, nut_forces
 
 COMPONENTS: tuple[str, ...] = ("bar_1", "bar_2", "motor_1", "motor_2", "motor_3")
 
@@ -75,25 +78,61 @@ def component_compliances(params: RobotParameters) -> NDArray[np.float64]:
     )
 
 
-def component_gradients(config: Configuration, B: NDArray[np.float64]) -> NDArray[np.float64]:
-    """g_k per pose: the force in component k is g_k . W; shape (n, 5, 3)."""
-    c = config.transmission
-    G = np.empty((len(B), 5, 3))
-    G[:, 0] = B[:, 0]
-    G[:, 1] = B[:, 1]
-    G[:, 2] = c[:, :1] * B[:, 0]
-    G[:, 3] = c[:, 1:] * B[:, 1]
-    G[:, 4] = B[:, 2]
-    return G
+ROW = {"bar_1": 0, "motor_1": 0, "offset_1": 0, "column_1": 0,
+       "bar_2": 1, "motor_2": 1, "offset_2": 1, "column_2": 1,
+       "motor_3": 2, "guide_rod": 2}
+"""The joint force (row of B: F_A, F_B, F_Cy) each compliant component carries a share of."""
 
 
-def compliance_matrix(s: NDArray[np.float64], G: NDArray[np.float64]) -> NDArray[np.float64]:
-    """C = sum_k s_k g_k g_k^T, shape (n, 3, 3); units m/N, m/(N m), rad/(N m).
+def component_table(params: RobotParameters, config: Configuration, detail=None):
+    """The compliant components at every pose: names, the joint force each carries, s_k and c_k.
 
-    ``s`` is (k,) or, for compliances that change with the pose, (n, k).
+    Component k carries the force c_k F_row(k), F = B W the joint forces, and stores
+    U_k = s_k (c_k F_row(k))^2 / 2: bars c = 1; motors 1, 2 the rail-wise share c1, c2; motor 3
+    and the structure's parts (:mod:`analytic.structure`) c = 1.
+
+    Returns
+    -------
+    components : tuple of str
+    rows : (k,) int ndarray          row of B (0: F_A, 1: F_B, 2: F_Cy)
+    s : (n, k) ndarray               compliance, m/N
+    c : (n, k) ndarray               force share, dimensionless
     """
-    s = np.asarray(s)
-    return np.matmul(np.swapaxes(G, 1, 2) * (s[:, None, :] if s.ndim == 2 else s), G)
+    n = len(config.poses)
+    c12 = config.transmission
+    components = COMPONENTS + structure_components(detail)
+    s = np.empty((n, len(components)), dtype=c12.dtype)
+    c = np.ones_like(s)
+    s[:, :5] = component_compliances(params)
+    c[:, 2:4] = c12
+    if len(components) > 5:
+        per_pose = structure_compliances(params, config, detail)
+        for k, name in enumerate(components[5:], start=5):
+            s[:, k] = per_pose[name]
+    return components, np.array([ROW[name] for name in components]), s, c
+
+
+def row_compliances(rows: NDArray, s: NDArray, c: NDArray) -> NDArray:
+    """S = diag(d) of C = B^T S B: d_r = sum over the components on joint force r of s_k c_k^2, (n, 3)."""
+    d = np.zeros((len(s), 3), dtype=s.dtype)
+    for r in range(3):
+        d[:, r] = np.sum(s[:, rows == r] * c[:, rows == r] ** 2, axis=1)
+    return d
+
+
+def compliance_matrix(B: NDArray, d: NDArray) -> NDArray:
+    """C = B^T diag(d) B = sum_k s_k g_k g_k^T (g_k = c_k B_row(k)), (n, 3, 3); units m/N, m/(N m),
+    rad/N, rad/(N m)."""
+    return np.matmul(np.swapaxes(B, 1, 2) * d[:, None, :], B)
+
+
+def stiffness_matrix(A: NDArray, d: NDArray) -> NDArray:
+    """K = C^-1 = A diag(1/d) A^T, (n, 3, 3), without inverting C.
+
+    cond(C) ~ cond(A)^2, so inverting C loses twice the digits that A does; this product of
+    well-conditioned factors is exact to rounding of its largest entry at every pose.
+    """
+    return np.matmul(A / d[:, None, :], np.swapaxes(A, 1, 2))
 
 
 @dataclass(frozen=True)
@@ -130,10 +169,18 @@ class StiffnessAnalysis:
 
     @property
     def energy_shares(self) -> NDArray[np.float64]:
-        """(n, k) share of each component in the total strain energy (sums to 1)."""
-        total = self.energies.sum(axis=1, keepdims=True)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return self.energies / total
+        """(n, k) share of each component in the total strain energy (sums to 1); NaN
+        (undefined) where the total is zero, under a zero wrench."""
+        return energy_shares(self.energies)
+
+
+def energy_shares(energies: NDArray) -> NDArray[np.float64]:
+    """Shares of the total strain energy per row of ``energies`` (n, k); NaN where the total is
+    zero or not finite (a share of nothing is undefined, not 0/0 noise)."""
+    total = energies.sum(axis=1, keepdims=True)
+    ok = np.isfinite(total) & (total > 0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(ok, energies / np.where(ok, total, 1.0), np.nan)
 
 
 def analyze(
@@ -183,35 +230,34 @@ def _analyze(params, poses, W, branch, max_condition, detail=None) -> StiffnessA
         raise ValueError(f"no closed form for {detail.describe()}: the analytic model covers offsets, columns "
                          "or guide rods (columns and guide rods not together)")
     config = inverse_kinematics(params, poses, branch)
-    A = force_matrix(config)
-    B, cond = inv3_and_condition(A)
-    check_conditioning(cond, config.poses, max_condition)
+    statics = force_analysis(params, config)
+    check_conditioning(statics.condition, config.poses, max_condition)
+    components, fields = _castigliano(params, config, statics.A, statics.B, W, detail)
+    if statics.extended is not None:  # near a singularity: B, F and C again in extended precision
+        index, config_x, A_x, B_x = statics.extended
+        for name, value in _castigliano(params, config_x, A_x, B_x, W[index], detail)[1].items():
+            if name != "stiffness":  # K = A S^-1 A^T is exact in double already
+                fields[name][index] = value
+    return StiffnessAnalysis(config=config, force_matrix=statics.A, condition=statics.condition, wrench=W,
+                             components=components, **fields)
+
+
+def _castigliano(params, config, A, B, W, detail) -> tuple[tuple[str, ...], dict[str, NDArray]]:
+    """Joint forces, C, K, dS and energies from A, B = A^-1 (any float dtype) and the wrenches."""
+    components, rows, s, c = component_table(params, config, detail)
+    d = row_compliances(rows, s, c)
     F = joint_forces(B, W)
-    s = component_compliances(params)
-    G = component_gradients(config, B)
-    components = COMPONENTS
-    extra = structure_components(detail)
-    if extra:
-        per_pose = structure_compliances(params, config, detail)
-        row = {"offset_1": 0, "column_1": 0, "offset_2": 1, "column_2": 1, "guide_rod": 2}
-        s = np.hstack([np.broadcast_to(s, (len(B), len(s))), np.column_stack([per_pose[k] for k in extra])])
-        G = np.concatenate([G, B[:, [row[k] for k in extra]]], axis=1)
-        components = COMPONENTS + extra
-    C = compliance_matrix(s, G)
-    forces = np.matmul(G, W[:, :, None])[:, :, 0]
-    return StiffnessAnalysis(
-        config=config,
-        force_matrix=A,
-        condition=cond,
-        wrench=W,
-        joint_forces=F,
-        nut_forces=nut_forces(config, F),
-        compliance=C,
-        stiffness=inv3(C),
-        displacement=np.matmul(C, W[:, :, None])[:, :, 0],
-        energies=0.5 * s * forces**2,
-        components=components,
-    )
+    C = compliance_matrix(B, d)
+    with np.errstate(over="ignore", invalid="ignore"):  # a wrench too large to square: see compare.report
+        energies = 0.5 * s * (c * F[:, rows]) ** 2
+    return components, {
+        "joint_forces": F,
+        "nut_forces": nut_forces(config, F),
+        "compliance": C,
+        "stiffness": stiffness_matrix(A, d),
+        "displacement": np.matmul(C, W[:, :, None].astype(C.dtype))[:, :, 0],
+        "energies": energies,
+    }
 
 
 BATCH_FIELDS = ("condition", "joint_forces", "nut_forces", "compliance", "stiffness", "displacement", "energies")

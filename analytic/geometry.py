@@ -11,6 +11,8 @@ from typing import Callable, Literal, Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .precision import real_array
+
 BarModel = Literal["tapered", "mean"]
 BAR_MODELS: tuple[str, ...] = ("tapered", "mean")
 
@@ -166,7 +168,8 @@ def platform_points(
 
     Returns
     -------
-    dict of str to (n, 2) arrays, m.
+    dict of str to (n, 2) arrays, m (in extended precision where the inputs are, see
+    :mod:`analytic.precision`).
 
     Examples
     --------
@@ -174,10 +177,10 @@ def platform_points(
     >>> pts["A"].round(3).tolist()
     [[0.25, 0.3]]
     """
-    y, z, phi = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (y, z, phi))
+    y, z, phi = (np.atleast_1d(real_array(v)) for v in (y, z, phi))
     y, z, phi = np.broadcast_arrays(y, z, phi)
     c, s = np.cos(phi), np.sin(phi)
-    out = np.empty((4,) + y.shape + (2,))
+    out = np.empty((4,) + y.shape + (2,), dtype=np.result_type(y, z, phi))
     out[0, ..., 0], out[0, ..., 1] = y, z
     out[1, ..., 0], out[1, ..., 1] = y + params.h1 * c, z + params.h1 * s
     out[2, ..., 0], out[2, ..., 1] = y - params.h2 * c, z - params.h2 * s

@@ -19,14 +19,15 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import UnreachablePoseError
 from .geometry import RobotParameters, platform_points
+from .precision import real_array
 
 BRANCHES: tuple[str, ...] = ("++", "--", "+-", "-+")
 """Branch labels: signs of the square roots in q1 and q2, in Table 2's order #1..#4."""
 
 
 def as_poses(pose: ArrayLike) -> NDArray[np.float64]:
-    """Poses as an (n, 3) float array of (y, z, phi), m, m, rad."""
-    poses = np.atleast_2d(np.asarray(pose, dtype=float))
+    """Poses as an (n, 3) float array of (y, z, phi), m, m, rad (long double stays long double)."""
+    poses = np.atleast_2d(real_array(pose))
     if poses.ndim != 2 or poses.shape[1] != 3:
         raise ValueError(f"a pose array must have shape (n, 3) of (y, z, phi), got {np.shape(pose)}")
     return poses
@@ -111,27 +112,27 @@ def inverse_kinematics(
     poses = as_poses(pose)
     pts = platform_points(params, poses[:, 0], poses[:, 1], poses[:, 2])
     A, B, C = pts["A"], pts["B"], pts["C"]
-    y_R1, y_R2 = params.a - params.d1, -(params.a - params.d2)
+    real = poses.dtype.type  # the parameters in the working precision, before any arithmetic
+    a, d1, d2, d3, b1, b2 = (real(getattr(params, k)) for k in ("a", "d1", "d2", "d3", "b1", "b2"))
+    y_R1, y_R2 = a - d1, -(a - d2)
     run1, run2 = y_R1 - A[:, 0], B[:, 0] - y_R2
-    shortfall = np.stack(
-        [np.abs(run1) - params.b1, np.abs(run2) - params.b2, np.abs(C[:, 0]) - params.a], axis=1
-    )
+    shortfall = np.stack([np.abs(run1) - b1, np.abs(run2) - b2, np.abs(C[:, 0]) - a], axis=1)
     if strict:
         _raise_unreachable(poses, shortfall, params)
     with np.errstate(invalid="ignore"):
-        rise1 = np.sqrt(params.b1**2 - run1**2)
-        rise2 = np.sqrt(params.b2**2 - run2**2)
+        rise1 = np.sqrt(b1 * b1 - run1 * run1)
+        rise2 = np.sqrt(b2 * b2 - run2 * run2)
     sign1 = 1.0 if branch[0] == "+" else -1.0
     sign2 = 1.0 if branch[1] == "+" else -1.0
     q1 = A[:, 1] + sign1 * rise1
     q2 = B[:, 1] + sign2 * rise2
-    q3 = params.a - params.d3 - C[:, 0]
+    q3 = a - d3 - C[:, 0]
     q = np.stack([q1, q2, q3], axis=1)
     q[np.any(shortfall >= 0.0, axis=1)] = np.nan
     points = dict(pts)
-    fixed_y = {"N1": params.a, "R1": y_R1, "N2": -params.a, "R2": y_R2, "N31": params.a, "N32": -params.a}
+    fixed_y = {"N1": a, "R1": y_R1, "N2": -a, "R2": y_R2, "N31": a, "N32": -a}
     heights = {"N1": q[:, 0], "R1": q[:, 0], "N2": q[:, 1], "R2": q[:, 1], "N31": C[:, 1], "N32": C[:, 1]}
-    block = np.empty((len(fixed_y), len(poses), 2))
+    block = np.empty((len(fixed_y), len(poses), 2), dtype=poses.dtype)
     for k, (name, y) in enumerate(fixed_y.items()):
         block[k, :, 0] = y
         block[k, :, 1] = heights[name]

@@ -9,10 +9,13 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from .precision import real_array
+
 
 def _entries(M: NDArray) -> NDArray[np.float64]:
-    """(3, 3, n) contiguous copy of (n, 3, 3) matrices: each entry a contiguous vector."""
-    return np.ascontiguousarray(np.moveaxis(np.asarray(M, dtype=float), 0, -1))
+    """(3, 3, n) contiguous copy of (n, 3, 3) matrices: each entry a contiguous vector (float64, or
+    long double where ``M`` is)."""
+    return np.ascontiguousarray(np.moveaxis(real_array(M), 0, -1))
 
 
 def _inv(m: NDArray) -> NDArray[np.float64]:

@@ -14,12 +14,15 @@ B = A^-1 (Eq. 8-10).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import SingularPoseError
 from .kinematics import Configuration, inverse_kinematics
 from .linalg3 import inv3_and_condition
+from .precision import EXTENDED, REFINE_CONDITION
 
 DEFAULT_MAX_CONDITION = 1.0e6
 """cond(A) above which a pose is refused as near-singular."""
@@ -39,7 +42,7 @@ def force_matrix(config: Configuration) -> NDArray[np.float64]:
     P = pts["P"]
     u_A = (pts["R1"] - pts["A"]) / config.bar_lengths[0]
     u_B = (pts["R2"] - pts["B"]) / config.bar_lengths[1]
-    A = np.empty((len(P), 3, 3))
+    A = np.empty((len(P), 3, 3), dtype=P.dtype)
     for column, (corner, u) in enumerate(((pts["A"], u_A), (pts["B"], u_B))):
         A[:, 0, column] = -u[:, 0]
         A[:, 1, column] = -u[:, 1]
@@ -50,16 +53,59 @@ def force_matrix(config: Configuration) -> NDArray[np.float64]:
     return A
 
 
+@dataclass(frozen=True)
+class ForceAnalysis:
+    """The force matrix, its inverse and its condition number at n poses of one configuration.
+
+    Attributes
+    ----------
+    A, B : (n, 3, 3) ndarray
+        A of Eq. 8 and B = A^-1 (Eq. 10), float64.
+    condition : (n,) ndarray
+        cond(A) (2-norm); inf where A is exactly singular or out of reach (NaN entries).
+    extended : tuple or None
+        ``(index, config, A, B)`` of the poses evaluated again in extended precision
+        (cond(A) > :data:`analytic.precision.REFINE_CONDITION`): their indices, and their
+        configuration, A and B in ``numpy.longdouble``.  ``B`` and ``condition`` above hold
+        these values rounded to float64.
+    """
+
+    A: NDArray[np.float64]
+    B: NDArray[np.float64]
+    condition: NDArray[np.float64]
+    extended: tuple | None = None
+
+
+def force_analysis(params, config: Configuration) -> ForceAnalysis:
+    """A, B = A^-1 and cond(A) at every pose of ``config``, in extended precision near a singularity.
+
+    Poses out of reach (NaN in ``config.q``) get cond(A) = inf.
+    """
+    A = force_matrix(config)
+    B, cond = inv3_and_condition(A)
+    near = np.flatnonzero(np.isfinite(np.sum(A, axis=(1, 2))) & ~(cond <= REFINE_CONDITION))
+    extended = None
+    if near.size and EXTENDED:
+        config_x = inverse_kinematics(params, config.poses[near].astype(np.longdouble), config.branch, strict=False)
+        A_x = force_matrix(config_x)
+        B_x, cond_x = inv3_and_condition(A_x)
+        B[near], cond[near] = B_x, cond_x
+        extended = (near, config_x, A_x, B_x)
+    return ForceAnalysis(A, B, cond, extended)
+
+
 def condition_numbers(A: NDArray[np.float64]) -> NDArray[np.float64]:
-    """cond(A) (2-norm) per pose; inf where A is exactly singular or holds NaN."""
-    return inv3_and_condition(np.asarray(A, dtype=float))[1]
+    """cond(A) (2-norm) per pose in working precision; inf where A is exactly singular or holds NaN."""
+    return inv3_and_condition(A)[1]
 
 
 def pose_conditions(params, poses: ArrayLike, branch: str = "++") -> tuple[Configuration, NDArray[np.float64]]:
     """Inverse kinematics of every pose (out-of-reach poses kept, see ``shortfall``) and cond(A)
-    per pose: NaN where out of reach, inf where exactly singular."""
+    per pose: NaN where out of reach, inf where exactly singular.  cond(A) is the value the
+    analytic model judges a pose by (extended precision near a singularity), so a sweep and
+    :func:`analytic.analyze` give every pose the same verdict."""
     config = inverse_kinematics(params, poses, branch, strict=False)
-    condition = condition_numbers(force_matrix(config))
+    condition = force_analysis(params, config).condition
     condition[~config.reachable] = np.nan
     return config, condition
 
@@ -86,7 +132,7 @@ def joint_forces(B: NDArray[np.float64], wrench: ArrayLike) -> NDArray[np.float6
 
     ``wrench`` is (3,) or (n, 3): (f_y, f_z, m_x) in N, N, N m.
     """
-    W = np.broadcast_to(np.asarray(wrench, dtype=float), (B.shape[0], 3))
+    W = np.broadcast_to(np.asarray(wrench, dtype=float), (B.shape[0], 3)).astype(B.dtype, copy=False)
     return np.matmul(B, W[:, :, None])[:, :, 0]
 
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from analytic.compliance import COMPONENTS
+from analytic.compliance import COMPONENTS, energy_shares
 from analytic.geometry import LinearLaw, RobotParameters
 from analytic.kinematics import Configuration
 from analytic.structure import Detail, MemberSection
@@ -287,6 +287,11 @@ class FemAnalysis:
     components : tuple of str   bar_1, bar_2, motor_1..3, then the detailed model's parts.
     frames, solutions : lists   the models and their solutions, for VTK and plots (empty
                                 from the batched path, which keeps only the numbers).
+    stiffness_ratio : (n,)      of each pose's reduced stiffness (:mod:`fem.stability`): the FE
+                                results carry rounding errors of about 1e-16 times it.
+    status : (n,) int           :data:`fem.batch.OK`, ``MECHANISM`` or ``ILL_CONDITIONED`` per
+                                pose (the batched path with ``on_failure="mask"``); NaN results
+                                where not OK, the reason in ``messages`` (pose index -> text).
     """
 
     displacement: NDArray[np.float64]
@@ -298,10 +303,15 @@ class FemAnalysis:
     components: tuple[str, ...] = COMPONENTS
     frames: list[RobotFrame] = field(default_factory=list)
     solutions: list[Solution] = field(default_factory=list)
+    stiffness_ratio: NDArray[np.float64] | None = None
+    status: NDArray[np.int_] | None = None
+    messages: dict[int, str] = field(default_factory=dict)
 
     @property
     def energy_shares(self) -> NDArray[np.float64]:
-        return self.energies / self.energies.sum(axis=1, keepdims=True)
+        """(n, k) share of each component in the total strain energy; NaN (undefined) where the
+        total is zero (no load)."""
+        return energy_shares(self.energies)
 
 
 def _loads(frame: RobotFrame, wrench: NDArray) -> NDArray[np.float64]:
@@ -318,21 +328,25 @@ def _bar_force(frame: RobotFrame, N_end: NDArray, name: str) -> NDArray:
 
 
 def analyze_fem(params: RobotParameters, config: Configuration, wrench, options: FemOptions,
-                progress=None, detail: Detail | None = None) -> FemAnalysis:
+                progress=None, detail: Detail | None = None, check: bool = True) -> FemAnalysis:
     """Build and solve the frame model at every pose of ``config``, one model per pose.
 
-    ``progress``, if given, is called once per pose solved (for a progress bar).
+    ``progress``, if given, is called once per pose solved (for a progress bar).  ``check=False``
+    trusts a verdict made elsewhere (the batched solve of the same poses) and only solves; the
+    stiffness at P is then still the condensed one.
     """
     W = np.broadcast_to(np.asarray(wrench, dtype=float), (len(config.poses), 3))
-    out = {k: [] for k in ("d", "C", "F", "fN", "U")}
+    out = {k: [] for k in ("d", "C", "K", "F", "fN", "U", "ratio")}
     frames, solutions = [], []
     components = None
     for index in range(len(config.poses)):
         frame = build_frame(params, config, options, index, detail)
         components = frame.components
-        sol = frame.model.solve(_loads(frame, W[index]))
+        sol = frame.model.solve(_loads(frame, W[index]), check=check)
         P = frame.nodes["P"]
         out["C"].append(sol.u[:3, P, :].T)
+        out["K"].append(sol.condensed_stiffness(P))
+        out["ratio"].append(sol.condition)
         out["d"].append(sol.u[3, P, :])
         N = sol.section_forces(stations=2)[0][3]
         F_Cy = -sol.constraint_force("revolute C", case=3)[0]
@@ -348,16 +362,17 @@ def analyze_fem(params: RobotParameters, config: Configuration, wrench, options:
             progress()
     if components is None:
         return _empty(frame_components(detail))
-    C = np.array(out["C"])
-    return FemAnalysis(displacement=np.array(out["d"]), compliance=C, stiffness=np.linalg.inv(C),
+    return FemAnalysis(displacement=np.array(out["d"]), compliance=np.array(out["C"]), stiffness=np.array(out["K"]),
                        joint_forces=np.array(out["F"]), nut_forces=np.array(out["fN"]),
-                       energies=np.array(out["U"]), components=components, frames=frames, solutions=solutions)
+                       energies=np.array(out["U"]), components=components, frames=frames, solutions=solutions,
+                       stiffness_ratio=np.array(out["ratio"]), status=np.zeros(len(config.poses), dtype=int))
 
 
 def _empty(components: tuple[str, ...]) -> FemAnalysis:
     three = np.zeros((0, 3))
     return FemAnalysis(three, np.zeros((0, 3, 3)), np.zeros((0, 3, 3)), three, three,
-                       np.zeros((0, len(components))), components)
+                       np.zeros((0, len(components))), components, stiffness_ratio=np.zeros(0),
+                       status=np.zeros(0, dtype=int))
 
 
 def topology_signature(config: Configuration, detail: Detail | None) -> NDArray[np.int_]:
@@ -370,11 +385,14 @@ def topology_signature(config: Configuration, detail: Detail | None) -> NDArray[
 
 
 def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, options: FemOptions,
-                      chunk: int = 1024, progress=None, detail: Detail | None = None) -> FemAnalysis:
+                      chunk: int = 1024, progress=None, detail: Detail | None = None,
+                      on_failure: str = "raise") -> FemAnalysis:
     """The same results as :func:`analyze_fem` from the batched solver (:mod:`fem.batch`): one
     template frame per topology, node coordinates for every pose, array operations over poses.
 
     ``progress``, if given, is called with the number of poses solved after every chunk.
+    ``on_failure``: "raise" for the first pose whose FE model is a mechanism or ill-conditioned,
+    or "mask" to give such poses NaN results and their verdict in ``status`` and ``messages``.
     """
     from fem.batch import plan_batch, solve_batch
 
@@ -384,6 +402,7 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
         return _empty(frame_components(detail))
     signature = topology_signature(config, detail)
     parts: dict[str, NDArray] = {}
+    messages: dict[int, str] = {}
     components = None
     for label in np.unique(signature):
         where = np.flatnonzero(signature == label)
@@ -408,7 +427,8 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
             loads = np.zeros((stop - start, len(LOAD_CASES), frame.model.n_nodes, 3))
             loads[:, :3, P] = np.eye(3)
             loads[:, 3, P] = W[where[start:stop]]
-            sol = solve_batch(plan, frame.coordinates(sub.take(slice(start, stop))), loads, chunk=chunk)
+            sol = solve_batch(plan, frame.coordinates(sub.take(slice(start, stop))), loads, chunk=chunk,
+                              on_failure=on_failure, condense=[P])
             uP = sol.displacement(P)
             axial = [sol.chain_axial_force(c, -1 if last else 0)[:, 3] for c, last in bar_chain.values()]
             # K u - f at the carriage: the force of its constraints; in y only the revolute at C acts
@@ -420,16 +440,18 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
                 else:
                     energy.append(sol.spring_energy[:, 3, frame.spring_groups[comp]].sum(axis=1))
             block = {"C": np.swapaxes(uP[:, :3], 1, 2), "d": uP[:, 3], "F": np.stack(axial + [F_Cy], axis=1),
-                     "fN": -sol.spring_forces[:, 3, springs], "U": np.stack(energy, axis=1)}
+                     "fN": -sol.spring_forces[:, 3, springs], "U": np.stack(energy, axis=1),
+                     "K": sol.condensed, "ratio": sol.stiffness_ratio, "status": sol.status}
+            messages.update({int(where[start + i]): text for i, text in sol.messages.items()})
             for key, value in block.items():
                 if key not in parts:
                     parts[key] = np.empty((n,) + value.shape[1:])
                 parts[key][where[start:stop]] = value
             if progress is not None:
                 progress(stop - start)
-    C = parts["C"]
-    return FemAnalysis(displacement=parts["d"], compliance=C, stiffness=np.linalg.inv(C), joint_forces=parts["F"],
-                       nut_forces=parts["fN"], energies=parts["U"], components=components)
+    return FemAnalysis(displacement=parts["d"], compliance=parts["C"], stiffness=parts["K"], joint_forces=parts["F"],
+                       nut_forces=parts["fN"], energies=parts["U"], components=components,
+                       stiffness_ratio=parts["ratio"], status=parts["status"].astype(int), messages=messages)
 
 
 def compliance_fem_batch(params: RobotParameters, config: Configuration, options: FemOptions,

@@ -5,10 +5,10 @@ constraints (rigid link, revolute, prismatic, general MPC) by master-slave elimi
 assembly and solve, reactions, joint forces, end forces, energies, stresses and VTK export.
 """
 from .dofs import DOF_NAMES, dof_index
-from .errors import MechanismError, ModelError, SolveError
+from .errors import IllConditionedError, MechanismError, ModelError, SolveError
 from .model import FrameModel
 from .sections import Section
 from .solve import Solution, solve
 
-__all__ = ["DOF_NAMES", "FrameModel", "MechanismError", "ModelError", "Section", "Solution", "SolveError",
+__all__ = ["DOF_NAMES", "FrameModel", "IllConditionedError", "MechanismError", "ModelError", "Section", "Solution", "SolveError",
            "dof_index", "solve"]

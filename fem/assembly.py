@@ -67,12 +67,17 @@ class SpringArrays:
     dofsg: NDArray[np.int_]             # (ng, 3)
 
 
-def spring_arrays(model) -> SpringArrays:
-    """Element matrices of all springs of a model (translational and rotational)."""
+def spring_arrays(model, stiffness=None) -> SpringArrays:
+    """Element matrices of all springs of a model (translational and rotational).
+
+    ``stiffness(k, rotational)``, if given, replaces the stiffnesses (arrays in, array out).
+    """
     springs = model.springs
     conn = np.array([(i, j) for i, j, _, _ in springs], dtype=int).reshape(-1, 2)
     k = np.array([s[2] for s in springs], dtype=float)
     rotational = np.array([s[3] is None for s in springs], dtype=bool)
+    if stiffness is not None:
+        k = np.asarray(stiffness(k, rotational), dtype=float) * np.ones_like(k)
     direction = np.array([s[3] if s[3] is not None else (0.0, 0.0) for s in springs], dtype=float).reshape(-1, 2)
     K = np.where(rotational[:, None, None], spring_stiffness(k, None), spring_stiffness(k, direction))
     ground = np.flatnonzero(conn[:, 1] < 0)
@@ -118,3 +123,26 @@ def stiffness_matrix(model) -> tuple[sp.csr_matrix, BeamArrays, SpringArrays]:
     n_dof = DOFS_PER_NODE * len(model.nodes)
     K = assemble(n_dof, (beams.K, beams.dofs), (springs.K2, springs.dofs2), (springs.Kg, springs.dofsg))
     return K, beams, springs
+
+
+def balanced_stiffness_matrix(model) -> sp.csr_matrix:
+    """K of the model with every stiffness replaced by a balanced one: each beam a prismatic
+    element with EA / L = 12 EI / L^3 = 1, each translational spring 1, each rotational spring
+    l^2 / 3 (l the median beam length, else 1).  Its null space -- the mechanisms -- is the
+    model's own (the null space of sum B_e^T k_e B_e does not depend on the positive k_e);
+    :mod:`fem.stability` uses it to tell a mechanism from an ill-conditioned model."""
+    coords = np.asarray(model.nodes, dtype=float).reshape(-1, 2)
+    conn = np.asarray(model.beams, dtype=float).reshape(-1, 6)[:, :2].astype(int)
+    L, direction = geometry(coords[conn[:, 0]], coords[conn[:, 1]])
+    flex = balanced_flexibility(L)
+    K_beams = beam_stiffness_global(rotation(direction), beam_stiffness_local(L, flex))
+    l_ref = float(np.median(L)) if len(L) else 1.0
+    springs = spring_arrays(model, stiffness=lambda k, rotational: np.where(rotational, l_ref**2 / 3.0, 1.0))
+    return assemble(DOFS_PER_NODE * len(model.nodes), (K_beams, element_dofs(conn)),
+                    (springs.K2, springs.dofs2), (springs.Kg, springs.dofsg))
+
+
+def balanced_flexibility(L: NDArray) -> NDArray[np.float64]:
+    """(a0, b0, b1, b2) of prismatic elements with EA / L = 1 and EI = L^3 / 12, (4, ...)."""
+    L = np.asarray(L, dtype=float)
+    return np.stack([np.ones_like(L), 12.0 / L**2, 6.0 / L, np.full_like(L, 4.0)])

@@ -32,9 +32,10 @@ from numpy.typing import NDArray
 
 from .dofs import DOF_NAMES, DOFS_PER_NODE
 from .elements import spring_energies, spring_forces, spring_stiffness
-from .errors import MechanismError, ModelError
+from .assembly import balanced_flexibility
+from .errors import IllConditionedError, MechanismError, ModelError
 from .sections import unit_flexibility
-from .solve import MECHANISM_TOL
+from .stability import MODE_WEIGHT, PIVOT_TOL, ldl, ldl_solve, pivot_ratios_dense, zero_energy_modes
 
 @dataclass(frozen=True)
 class Chain:
@@ -266,38 +267,64 @@ def _inverse_sym3(F: NDArray) -> NDArray[np.float64]:
     return K / det
 
 
-def _chain_matrices(plan: BatchPlan, coords: NDArray) -> list[tuple[int, NDArray]]:
+STRAIGHT_TOL = 1.0e-12
+"""A chain whose elements all deviate from its end-to-end line by less than this (sine of the
+angle) is straight: its axial and bending flexibilities are then kept apart exactly."""
+
+
+def _chain_matrices(plan: BatchPlan, coords: NDArray, balanced: bool = False) -> list[tuple[int, NDArray]]:
     """Condensed 6x6 global stiffness of every chain, (n_models, 6, 6), with the chain index.
 
     The chain is a cantilever from its first node: K_nn = F_chain^-1 at the last node, and
     equilibrium gives the rest, K = D K_nn D^T with D = [Gamma; I],
     Gamma = [[-1, 0, 0], [0, -1, 0], [r_z, -r_y, -1]], r = x_last - x_first.  This equals
-    eliminating the interior nodes, exactly, in O(length) per chain.
+    eliminating the interior nodes, exactly, in O(length) per chain.  F_chain is summed in the
+    chain's own axes (x' from its first node to its last), where a straight chain's axial and
+    bending parts do not mix: a bar whose EA / L and EI / L^3 are 25 orders apart keeps both.
+
+    ``balanced``: every element with EA / L = 12 EI / L^3 = 1 (:func:`fem.assembly.balanced_flexibility`).
     """
     unit = plan.unit_flexibility
     out = []
     for members, beams, flips, nodes in _chain_groups(plan.chains):
         x = coords[:, nodes]                                   # (n, k, length + 1, 2)
+        span = x[:, :, -1] - x[:, :, 0]                        # (n, k, 2)
+        e = span / np.hypot(span[..., 0], span[..., 1])[..., None]
+        e0, e1 = e[..., 0, None], e[..., 1, None]              # the chain's axis, (n, k, 1)
         delta = x[:, :, 1:] - x[:, :, :-1]                     # element vectors towards the load
         L = np.hypot(delta[..., 0], delta[..., 1])
-        direction = np.moveaxis(delta / L[..., None], -1, 0)
-        lever = np.moveaxis(x[:, :, -1:] - x[:, :, 1:], -1, 0)
-        u = unit[:, beams]                                     # (4, k, length), element i -> j
-        a0, b0, b1, b2 = u[0] * L, u[1] * L, u[2] * L**2, u[3] * L**3
+        d = delta / L[..., None]
+        lever = x[:, :, -1:] - x[:, :, 1:]                     # to the last node, (n, k, length, 2)
+        sine = e0 * d[..., 1] - e1 * d[..., 0]                 # element directions in the chain's axes
+        straight = np.all(np.abs(sine) < STRAIGHT_TOL, axis=-1, keepdims=True)
+        direction = np.stack([e0 * d[..., 0] + e1 * d[..., 1], np.where(straight, 0.0, sine)])
+        across = np.where(straight, 0.0, e0 * lever[..., 1] - e1 * lever[..., 0])
+        lever_local = np.stack([e0 * lever[..., 0] + e1 * lever[..., 1], across])
+        if balanced:
+            a0, b0, b1, b2 = balanced_flexibility(L)
+        else:
+            u = unit[:, beams]                                 # (4, k, length), element i -> j
+            a0, b0, b1, b2 = u[0] * L, u[1] * L, u[2] * L**2, u[3] * L**3
         # a flipped element is loaded at its i end: (L - s)^k integrals become s^k integrals
         b1, b2 = np.where(flips, L * b0 - b1, b1), np.where(flips, L * L * b0 - 2 * L * b1 + b2, b2)
-        K_nn = _inverse_sym3(chain_flexibility(np.stack([a0, b0, b1, b2]), direction, lever))
-        r = x[:, :, -1] - x[:, :, 0]                          # (n, k, 2)
-        gamma = np.zeros((3, 3) + r.shape[:2])
+        K_nn = _inverse_sym3(chain_flexibility(np.stack([a0, b0, b1, b2]), direction, lever_local))
+        gamma = np.zeros((3, 3) + span.shape[:2])              # in the chain's axes: r = (|span|, 0)
         gamma[0, 0] = gamma[1, 1] = gamma[2, 2] = -1.0
-        gamma[2, 0], gamma[2, 1] = r[..., 1], -r[..., 0]
-        K = np.empty((6, 6) + r.shape[:2])
+        gamma[2, 1] = -np.hypot(span[..., 0], span[..., 1])
+        K_local = np.empty((6, 6) + span.shape[:2])
         GK = np.einsum("ia...,ab...->ib...", gamma, K_nn)
-        K[:3, :3] = np.einsum("ia...,ja...->ij...", GK, gamma)
-        K[:3, 3:] = GK
-        K[3:, :3] = np.swapaxes(GK, 0, 1)
-        K[3:, 3:] = K_nn
-        K = np.moveaxis(K, (0, 1), (-2, -1))                   # (n, k, 6, 6)
+        K_local[:3, :3] = np.einsum("ia...,ja...->ij...", GK, gamma)
+        K_local[:3, 3:] = GK
+        K_local[3:, :3] = np.swapaxes(GK, 0, 1)
+        K_local[3:, 3:] = K_nn
+        # to global axes: translations rotate, rotations stay (so no rounding of the axial
+        # stiffness reaches a rotational entry)
+        R = np.zeros((6, 6) + span.shape[:2])
+        for o in (0, 3):
+            R[o, o] = R[o + 1, o + 1] = e[..., 0]
+            R[o, o + 1], R[o + 1, o] = e[..., 1], -e[..., 1]
+            R[o + 2, o + 2] = 1.0
+        K = np.einsum("ai...,ab...,bj...->...ij", R, K_local, R)   # (n, k, 6, 6)
         out += [(c, K[:, m]) for m, c in enumerate(members)]
     return sorted(out, key=lambda item: item[0])
 
@@ -331,6 +358,10 @@ def _constraint_matrices(plan: BatchPlan, coords: NDArray) -> tuple[NDArray, NDA
     return T, g
 
 
+OK, MECHANISM, ILL_CONDITIONED = 0, 1, 2
+"""Verdicts of a model in a batch (:attr:`BatchSolution.status`)."""
+
+
 @dataclass(frozen=True)
 class BatchSolution:
     """Results of :func:`solve_batch` for n models and c load cases.
@@ -348,6 +379,15 @@ class BatchSolution:
     nodal_reactions : (n, c, n_r, 3)     K u - f at the retained nodes: the forces all constraints
                                          exert on each node
     chain_directions : list of (n, 2, 2) unit vectors of each chain's first and last element
+    status : (n,) int ndarray            OK (0), MECHANISM (1) or ILL_CONDITIONED (2), judged once
+                                         per model on the factorization that solves it
+                                         (:mod:`fem.stability`); the results of a model that is not
+                                         OK are NaN
+    messages : dict of int to str        why each model that is not OK failed, by model index
+    stiffness_ratio : (n,) ndarray       1 / (smallest pivot over its own diagonal) per model
+    condensed : (n, 3 k, 3 k) ndarray or None
+                                         the stiffness at the ``condense`` nodes with every other DOF
+                                         free (static condensation), without inverting a compliance
     """
 
     plan: BatchPlan
@@ -358,6 +398,10 @@ class BatchSolution:
     spring_energy: NDArray[np.float64]
     nodal_reactions: NDArray[np.float64]
     chain_directions: list[NDArray[np.float64]]
+    status: NDArray[np.int_] | None = None
+    messages: dict[int, str] | None = None
+    stiffness_ratio: NDArray[np.float64] | None = None
+    condensed: NDArray[np.float64] | None = None
 
     def displacement(self, node: int) -> NDArray[np.float64]:
         """(n, c, 3) displacements of template node ``node`` (a retained node)."""
@@ -383,36 +427,80 @@ class BatchSolution:
         return np.einsum("ncj,nj->nc", f[..., 3:5], d)
 
 
-def _check(plan: BatchPlan, Kr: NDArray, offset: int) -> None:
-    """Raise MechanismError for the first model whose reduced stiffness is singular."""
-    d = np.einsum("nii->ni", Kr)
-    bad_diag = ~(d > 0)
-    scale = 1.0 / np.sqrt(np.where(bad_diag, 1.0, d))
-    S = Kr * scale[:, :, None] * scale[:, None, :]
-    try:
-        L = np.linalg.cholesky(S)
-        pivots = np.einsum("nii->ni", L) ** 2
-        ok = (pivots.min(axis=1) > MECHANISM_TOL * pivots.max(axis=1)) & ~bad_diag.any(axis=1)
-    except np.linalg.LinAlgError:
-        ok = np.zeros(len(S), dtype=bool)
-        for i in range(len(S)):  # only on failure: find the models that are mechanisms
-            w = np.linalg.eigvalsh(S[i])
-            ok[i] = not bad_diag[i].any() and w[0] > MECHANISM_TOL * w[-1]
-    if ok.all():
-        return
-    i = int(np.flatnonzero(~ok)[0])
-    w, v = np.linalg.eigh(S[i])
-    null = np.flatnonzero(w < MECHANISM_TOL * max(w[-1], 1e-300)) if not bad_diag[i].any() else np.flatnonzero(bad_diag[i])
-    vec = np.abs(v[:, null]).max(axis=1) if not bad_diag[i].any() else bad_diag[i].astype(float)
-    involved = plan.masters[np.flatnonzero(vec > 1e-3 * vec.max())]
+def _elements(plan: BatchPlan, coords: NDArray, balanced: bool = False) -> tuple[list, list]:
+    """(chains, elements): the chains with their condensed 6x6 matrices, and every retained
+    element as (retained DOFs, (n, p, p) stiffness) -- chains first, then the springs."""
+    n = len(coords)
+    chains = [(plan.chains[c], K) for c, K in _chain_matrices(plan, coords, balanced)]
+    elements = [(plan.retained_dofs(np.array([ch.nodes[0], ch.nodes[-1]])).ravel(), K) for ch, K in chains]
+    springs = plan.template.springs
+    lengths = [np.hypot(*np.subtract(plan.template.nodes[b[1]], plan.template.nodes[b[0]])) for b in plan.template.beams]
+    l_ref = float(np.median(lengths)) if lengths else 1.0
+    for i, j, k, d in springs:
+        if balanced:
+            k = l_ref**2 / 3.0 if d is None else 1.0
+        K6 = spring_stiffness(np.array([k]), None if d is None else np.array([d]))[0]
+        if j < 0:
+            elements.append((plan.retained_dofs(np.array([i])).ravel(), np.broadcast_to(K6[:3, :3], (n, 3, 3))))
+        else:
+            elements.append((plan.retained_dofs(np.array([i, j])).ravel(), np.broadcast_to(K6, (n, 6, 6))))
+    return chains, elements
+
+
+def _reduced_stiffness(T: NDArray, elements: list) -> NDArray[np.float64]:
+    """K_r = sum_e T_e^T K_e T_e, (n, n_m, n_m)."""
+    n, _, n_m = T.shape
+    Kr = np.zeros((n, n_m, n_m))
+    for dofs, Ke in elements:
+        Te = T[:, dofs]
+        Kr += np.matmul(np.swapaxes(Te, 1, 2), np.matmul(Ke, Te))
+    return Kr
+
+
+def _verdicts(plan: BatchPlan, coords: NDArray, T: NDArray, ratio: NDArray, offset: int):
+    """Status and message of every model whose smallest pivot ratio is below PIVOT_TOL: a
+    mechanism where the balanced model is singular too, else ill-conditioned."""
+    status = np.zeros(len(ratio), dtype=int)
+    messages: dict[int, str] = {}
+    bad = np.flatnonzero(~(ratio.min(axis=1) >= PIVOT_TOL))
+    if bad.size == 0:
+        return status, messages
+    Kb = _reduced_stiffness(T[bad], _elements(plan, coords[bad], balanced=True)[1])
+    _, _, ratio_b = pivot_ratios_dense(Kb)
     model = plan.template
-    free = [(int(plan.retained[dof // 3]), DOF_NAMES[dof % 3]) for dof in involved]
-    text = ", ".join(f"{model.node_label(nd)} {name}" for nd, name in free[:12])
-    raise MechanismError(f"model #{offset + i} of the batch is a mechanism; free: {text}", free, np.inf)
+    for k, i in enumerate(bad):
+        if ratio_b[k].min() < PIVOT_TOL:
+            status[i] = MECHANISM
+            weight = zero_energy_modes(Kb[k], ratio_b[k])
+            free = [(int(plan.retained[dof // 3]), DOF_NAMES[dof % 3])
+                    for dof in plan.masters[np.flatnonzero(weight > MODE_WEIGHT)]]
+            text = ", ".join(f"{model.node_label(nd)} {name}" for nd, name in free[:12])
+            more = f" and {len(free) - 12} more" if len(free) > 12 else ""
+            messages[int(i)] = (f"model #{offset + i} of the batch is a mechanism "
+                                f"({int(np.sum(ratio_b[k] < PIVOT_TOL))} zero-energy mode(s)); free: {text}{more}")
+        else:
+            status[i] = ILL_CONDITIONED
+            worst = int(np.argmin(ratio[i]))
+            dof = plan.masters[worst]
+            where = f"{model.node_label(int(plan.retained[dof // 3]))} {DOF_NAMES[dof % 3]}"
+            value = f"{1.0 / ratio[i, worst]:.3g}" if ratio[i, worst] > 0 else "beyond 1e16"
+            messages[int(i)] = (f"model #{offset + i} of the batch is ill-conditioned: stiffness ratio {value} at "
+                                f"{where}: stable (no mechanism), but its stiffnesses span more than double "
+                                "precision resolves")
+    return status, messages
+
+
+def _raise_first(status: NDArray, messages: dict[int, str]) -> None:
+    bad = np.flatnonzero(status != OK)
+    if bad.size:
+        i = int(bad[0])
+        if status[i] == MECHANISM:
+            raise MechanismError(messages[i], [], np.inf)
+        raise IllConditionedError(messages[i], np.inf)
 
 
 def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int = 1024,
-                forces: bool = True) -> BatchSolution:
+                forces: bool = True, on_failure: str = "raise", condense=()) -> BatchSolution:
     """Solve every model of a batch for every load case.
 
     Parameters
@@ -428,22 +516,40 @@ def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int = 1
     forces : bool
         Also compute chain end forces and energies, spring forces and energies and the nodal
         reactions; with False only ``u`` is filled (the others are empty arrays).
+    on_failure : {"raise", "mask"}
+        A model that is a mechanism or ill-conditioned (:mod:`fem.stability`): raise for the
+        first one, or give it NaN results and record its verdict in ``status`` and ``messages``.
+    condense : sequence of int
+        Retained nodes whose DOFs are all independent: ``condensed`` holds the stiffness at
+        them with every other DOF free, (n, 3 k, 3 k).
 
     Raises
     ------
-    MechanismError
-        For the first model that is a mechanism, naming it and its free nodes and DOFs.
+    MechanismError, IllConditionedError
+        With ``on_failure="raise"``, for the first such model, naming it and its free DOFs.
     """
+    if on_failure not in ("raise", "mask"):
+        raise ModelError(f"on_failure must be 'raise' or 'mask', got {on_failure!r}")
     coords = np.asarray(coords, dtype=float)
     n, n_nodes = coords.shape[0], plan.template.n_nodes
-    if coords.shape[1:] != (n_nodes, 2):
+    if coords.ndim != 3 or coords.shape[1:] != (n_nodes, 2):
         raise ModelError(f"coords must have shape (n_models, {n_nodes}, 2), got {coords.shape}")
+    if not np.all(np.isfinite(coords)):
+        raise ModelError("coords must be finite")
     loads = np.asarray(loads, dtype=float)
     loads = np.broadcast_to(loads, (n,) + loads.shape[-3:]) if loads.ndim == 3 else loads
+    if not np.all(np.isfinite(loads)):
+        raise ModelError("loads must be finite")
     interior = plan.node_position < 0
     if np.any(loads[:, :, interior]):
         raise ModelError("loads on nodes inside a chain: name them in plan_batch(loaded_nodes=...)")
-    parts = [_solve_chunk(plan, coords[k:k + chunk], loads[k:k + chunk], k, forces) for k in range(0, n, chunk)]
+    condensed_dofs = _condensed_positions(plan, condense)
+    parts = [_solve_chunk(plan, coords[k:k + chunk], loads[k:k + chunk], k, forces, condensed_dofs)
+             for k in range(0, n, chunk)]
+    status = np.concatenate([p.status for p in parts]) if parts else np.zeros(0, dtype=int)
+    messages = {i: text for p in parts for i, text in p.messages.items()}
+    if on_failure == "raise":
+        _raise_first(status, messages)
     if len(parts) == 1:
         return parts[0]
     cat = lambda name: np.concatenate([getattr(p, name) for p in parts])  # noqa: E731
@@ -455,42 +561,58 @@ def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int = 1
         nodal_reactions=cat("nodal_reactions"),
         chain_directions=[np.concatenate([p.chain_directions[c] for p in parts])
                           for c in range(len(parts[0].chain_directions))],
+        status=status, messages=messages, stiffness_ratio=cat("stiffness_ratio"),
+        condensed=cat("condensed") if condensed_dofs is not None else None,
     )
 
 
-def _solve_chunk(plan: BatchPlan, coords: NDArray, loads: NDArray, offset: int, forces: bool) -> BatchSolution:
+def _condensed_positions(plan: BatchPlan, nodes) -> NDArray[np.int_] | None:
+    """Positions among the masters of the DOFs of ``nodes`` (all must be independent)."""
+    nodes = list(nodes)
+    if not nodes:
+        return None
+    dofs = plan.retained_dofs(np.array(nodes, dtype=int)).ravel()
+    where = np.searchsorted(plan.masters, dofs)
+    if np.any(where >= len(plan.masters)) or np.any(plan.masters[np.minimum(where, len(plan.masters) - 1)] != dofs):
+        raise ModelError(f"condense: node(s) {nodes} must have all three DOFs independent (not slaves of a constraint)")
+    return where
+
+
+def _solve_chunk(plan: BatchPlan, coords: NDArray, loads: NDArray, offset: int, forces: bool,
+                 condensed_dofs: NDArray | None = None) -> BatchSolution:
     model = plan.template
     n, n_cases = coords.shape[0], loads.shape[1]
     n_r = plan.n_retained_dof
-    chains = [(plan.chains[c], K) for c, K in _chain_matrices(plan, coords)]
-    elements = [(plan.retained_dofs(np.array([ch.nodes[0], ch.nodes[-1]])).ravel(), K) for ch, K in chains]
-    for i, j, k, d in model.springs:
-        K6 = spring_stiffness(np.array([k]), None if d is None else np.array([d]))[0]
-        if j < 0:
-            elements.append((plan.retained_dofs(np.array([i])).ravel(), np.broadcast_to(K6[:3, :3], (n, 3, 3))))
-        else:
-            elements.append((plan.retained_dofs(np.array([i, j])).ravel(), np.broadcast_to(K6, (n, 6, 6))))
+    chains, elements = _elements(plan, coords)
     T, g = _constraint_matrices(plan, coords)
     f = np.zeros((n, n_r, n_cases))
     f[:] = np.moveaxis(loads[:, :, plan.retained].reshape(n, n_cases, n_r), 1, 2)
-    n_m = len(plan.masters)
-    Kr = np.zeros((n, n_m, n_m))
+    Kr = _reduced_stiffness(T, elements)
     Kg = np.zeros((n, n_r)) if np.any(g) else None
-    for dofs, Ke in elements:
-        Te = T[:, dofs]
-        Kr += np.matmul(np.swapaxes(Te, 1, 2), np.matmul(Ke, Te))
-        if Kg is not None:
+    if Kg is not None:
+        for dofs, Ke in elements:
             Kg[:, dofs] += np.einsum("nij,nj->ni", Ke, g[:, dofs])
     rhs = f - (Kg[:, :, None] if Kg is not None else 0.0)
     fr = np.matmul(np.swapaxes(T, 1, 2), rhs)
-    _check(plan, Kr, offset)
-    uM = np.linalg.solve(Kr, fr)
+    # one factorization per model: the verdict and the solve
+    L, D, ratio = pivot_ratios_dense(Kr)
+    status, messages = _verdicts(plan, coords, T, ratio, offset)
+    failed = status != OK
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        uM = ldl_solve(L, D, fr)
+        uM += ldl_solve(L, D, fr - np.matmul(Kr, uM))  # one step of iterative refinement
+    uM[failed] = np.nan
+    with np.errstate(divide="ignore", invalid="ignore"):
+        stiffness_ratio = np.where(ratio.min(axis=1) > 0, 1.0 / ratio.min(axis=1), np.inf)
+    condensed = None if condensed_dofs is None else _condense(Kr, condensed_dofs, failed)
     ur = np.matmul(T, uM) + g[:, :, None]                      # (n, n_r, c)
     u = np.moveaxis(ur, 2, 1).reshape(n, n_cases, -1, 3)
+    verdict = {"status": status, "messages": messages, "stiffness_ratio": stiffness_ratio, "condensed": condensed}
     if not forces:
         none = np.zeros((n, n_cases, 0))
         return BatchSolution(plan=plan, u=u, chain_end_forces=[], chain_energy=none, spring_forces=none,
-                             spring_energy=none, nodal_reactions=np.zeros((n, n_cases, 0, 3)), chain_directions=[])
+                             spring_energy=none, nodal_reactions=np.zeros((n, n_cases, 0, 3)), chain_directions=[],
+                             **verdict)
     r = -f.copy()
     for dofs, Ke in elements:
         r[:, dofs] += np.matmul(Ke, ur[:, dofs])
@@ -510,4 +632,24 @@ def _solve_chunk(plan: BatchPlan, coords: NDArray, loads: NDArray, offset: int, 
     return BatchSolution(plan=plan, u=u, chain_end_forces=end_forces,
                          chain_energy=np.stack(energies, axis=2) if energies else np.zeros((n, n_cases, 0)),
                          spring_forces=forces, spring_energy=spring_energy, nodal_reactions=reactions,
-                         chain_directions=directions)
+                         chain_directions=directions, **verdict)
+
+
+def _condense(Kr: NDArray, keep: NDArray, failed: NDArray) -> NDArray[np.float64]:
+    """Schur complement K_kk - K_kr K_rr^-1 K_rk of every model onto the positions ``keep``.
+
+    K_rr (the ``keep`` DOFs held) is regular for a stable model and far better conditioned than
+    K_r near a singularity of the mechanism it holds, so the result is exact to rounding of its
+    largest entries -- unlike the inverse of a compliance.
+    """
+    rest = np.setdiff1d(np.arange(Kr.shape[1]), keep)
+    K_kk = Kr[:, keep][:, :, keep]
+    if rest.size == 0:
+        out = K_kk.copy()
+    else:
+        K_rr, K_rk = Kr[:, rest][:, :, rest], Kr[:, rest][:, :, keep]
+        L, D = ldl(K_rr)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            out = K_kk - np.matmul(np.swapaxes(K_rk, 1, 2), ldl_solve(L, D, K_rk))
+    out[failed] = np.nan
+    return 0.5 * (out + np.swapaxes(out, 1, 2))

@@ -26,3 +26,21 @@ class MechanismError(RuntimeError):
 
 class SolveError(RuntimeError):
     """The solve did not satisfy K u = f to working accuracy (residual in the message)."""
+
+
+class IllConditionedError(RuntimeError):
+    """The model is stable (no mechanism), but its stiffnesses span more than double precision
+    resolves: a solve would return noise.
+
+    Attributes
+    ----------
+    stiffness_ratio : float
+        1 / (smallest pivot over its own diagonal) of the reduced stiffness matrix.
+    dof : (node, dof name) or None
+        Where the smallest pivot sits.
+    """
+
+    def __init__(self, message: str, stiffness_ratio: float, dof=None):
+        super().__init__(message)
+        self.stiffness_ratio = stiffness_ratio
+        self.dof = dof

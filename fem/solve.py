@@ -10,21 +10,19 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
 from . import constraints as cons
-from .assembly import BeamArrays, SpringArrays, stiffness_matrix
+from .assembly import BeamArrays, SpringArrays, balanced_stiffness_matrix, stiffness_matrix
 from .dofs import DOFS_PER_NODE, describe_dof
 from .elements import section_forces, spring_energies, spring_forces
-from .errors import MechanismError, ModelError, SolveError
+from .errors import IllConditionedError, MechanismError, ModelError, SolveError
+from .stability import MODE_WEIGHT, PIVOT_TOL, sparse_factor, zero_energy_modes
 
-MECHANISM_TOL = 1e-11
-"""Eigenvalues of the diagonally scaled reduced stiffness below this times the largest are zero."""
-DENSE_CHECK_MAX = 2000
-"""Reduced systems up to this size get a dense eigenvalue check (null space, condition number)."""
+MECHANISM_TOL = PIVOT_TOL
+"""A pivot below this fraction of its own diagonal is numerically zero (see :mod:`fem.stability`)."""
 RESIDUAL_TOL = 1e-10
 """Largest accepted normwise backward error of the solve."""
 
@@ -44,9 +42,12 @@ class Solution:
     multipliers : (n_cases, n_equations) ndarray
         Lagrange multiplier of each constraint equation, in model.constraints order.
     condition : float
-        Condition number of the diagonally scaled reduced stiffness (an estimate for large models).
+        Stiffness ratio of the reduced stiffness: 1 / (smallest pivot over its own diagonal), see
+        :mod:`fem.stability`; a solve loses about log10 of it in digits (NaN with check=False).
     residual : (n_cases,) ndarray
         Normwise backward error ||K_r u_M - f_r|| / (||K_r|| ||u_M|| + ||f_r||) per load case.
+    reduced : (n_master, n_master) csc_matrix
+        The reduced stiffness K_r = T^T K T over the independent DOFs ``masters``.
     """
 
     model: object
@@ -58,6 +59,8 @@ class Solution:
     multipliers: NDArray[np.float64]
     condition: float
     residual: NDArray[np.float64]
+    reduced: sp.csc_matrix | None = None
+    masters: NDArray[np.int_] | None = None
 
     @property
     def n_cases(self) -> int:
@@ -66,6 +69,29 @@ class Solution:
     def displacement(self, node: int, case: int = 0) -> NDArray[np.float64]:
         """(u_y, u_z, theta_x) of ``node`` in load case ``case``."""
         return self.u[case, node]
+
+    def condensed_stiffness(self, node: int) -> NDArray[np.float64]:
+        """(3, 3) stiffness at ``node`` with every other DOF free (static condensation of K_r).
+
+        K_nn - K_nr K_rr^-1 K_rn: K_rr (the node held) is regular for a stable model and, near a
+        singularity of the mechanism it holds, far better conditioned than K_r, so this is exact
+        to rounding where the inverse of the node's compliance would not be.  The node's three
+        DOFs must be independent (not slaves of a constraint).
+        """
+        dofs = DOFS_PER_NODE * int(node) + np.arange(DOFS_PER_NODE)
+        where = np.searchsorted(self.masters, dofs)
+        if np.any(where >= len(self.masters)) or np.any(self.masters[np.minimum(where, len(self.masters) - 1)] != dofs):
+            raise ModelError(f"{self.model.node_label(int(node))}: its DOFs are not all independent, "
+                             "so there is no condensed stiffness at it")
+        Kr = sp.csc_matrix(self.reduced)
+        rest = np.setdiff1d(np.arange(Kr.shape[0]), where)
+        K_nn = Kr[where][:, where].toarray()
+        if rest.size == 0:
+            return K_nn
+        K_rn = Kr[rest][:, where].toarray()
+        X = spla.splu(sp.csc_matrix(Kr[rest][:, rest])).solve(K_rn)
+        out = K_nn - K_rn.T @ X
+        return 0.5 * (out + out.T)
 
     # ------------------------------------------------------------------ constraint forces
     def _equation_slices(self) -> dict[str, slice]:
@@ -158,34 +184,48 @@ def _free_text(model, free: list[tuple[int, str]], limit: int = 12) -> str:
     return text + (f" and {len(free) - limit} more" if len(free) > limit else "")
 
 
-def check_mechanism(model, Kr: sp.csr_matrix, masters: NDArray) -> float:
-    """Raise :class:`MechanismError` naming the free nodes/DOFs if K_r is singular; return cond."""
-    n = Kr.shape[0]
+def check_mechanism(model, Kr: sp.spmatrix, masters: NDArray, T: sp.spmatrix | None = None):
+    """Factor K_r and judge it (:mod:`fem.stability`); return (factor, stiffness ratio).
+
+    Raises
+    ------
+    MechanismError
+        The balanced model is singular too: the message names the DOFs of the zero-energy modes.
+    IllConditionedError
+        The model is stable but a pivot vanished in double precision.
+    """
+    lu, ratio = sparse_factor(Kr)
+    if Kr.shape[0] == 0:
+        return lu, 1.0
+    if lu is not None and ratio.min() >= MECHANISM_TOL:
+        return lu, float(1.0 / ratio.min())
     d = Kr.diagonal()
-    zero = np.flatnonzero(~(d > 0))
-    if zero.size:
-        free = _describe(model, masters[zero])
+    if not np.all(d > 0) and T is None:
+        T = sp.identity(Kr.shape[0], format="csr")
+    Kb = T.T @ balanced_stiffness_matrix(model) @ T if T is not None else Kr
+    _, ratio_b = sparse_factor(Kb)
+    if ratio_b.min() < MECHANISM_TOL:
+        zero = np.flatnonzero(~(Kb.diagonal() > 0))
+        if zero.size:
+            free = _describe(model, masters[zero])
+            raise MechanismError(
+                f"the model is a mechanism: {len(free)} DOF(s) have no stiffness at all: {_free_text(model, free)}",
+                free, np.inf)
+        weight = zero_energy_modes(Kb, ratio_b)
+        involved = np.flatnonzero(weight > MODE_WEIGHT)
+        free = sorted(_describe(model, masters[involved]))
+        n_modes = int(np.sum(ratio_b < MECHANISM_TOL))
         raise MechanismError(
-            f"the model is a mechanism: {len(free)} DOF(s) have no stiffness at all: {_free_text(model, free)}",
+            f"the model is a mechanism: {n_modes} zero-energy mode(s) (smallest pivot over its diagonal "
+            f"{max(ratio_b.min(), 0.0):.3g}, also with balanced stiffnesses); free: {_free_text(model, free)}",
             free, np.inf)
-    if n == 0:
-        return 1.0
-    scale = 1.0 / np.sqrt(d)
-    S = sp.diags(scale) @ Kr @ sp.diags(scale)
-    if n > DENSE_CHECK_MAX:
-        return np.nan
-    w, v = la.eigh(S.toarray())
-    w_max = max(w[-1], 0.0)
-    null = np.flatnonzero(w < MECHANISM_TOL * w_max)
-    if null.size:
-        weight = np.max(np.abs(v[:, null]), axis=1)
-        involved = np.flatnonzero(weight > 1e-3 * weight.max())
-        free = _describe(model, masters[involved[np.argsort(-weight[involved])]])
-        raise MechanismError(
-            f"the model is a mechanism: {null.size} zero-energy mode(s) (scaled cond = "
-            f"{w_max / max(w[0], 1e-300):.3g}); free: {_free_text(model, sorted(free))}",
-            sorted(free), np.inf)
-    return float(w_max / w[0])
+    worst = int(np.argmin(ratio))
+    node, dof = describe_dof(masters[worst])
+    ratio_text = f"{1.0 / ratio[worst]:.3g}" if ratio[worst] > 0 else "beyond 1e16"
+    raise IllConditionedError(
+        f"ill-conditioned: stiffness ratio {ratio_text} at {model.node_label(node)} {dof}: the model is stable "
+        "(no mechanism), but its stiffnesses span more than double precision resolves; bring the sections, "
+        "springs and element lengths closer together", 1.0 / max(ratio[worst], 1e-300), (node, dof))
 
 
 def backward_error(K: sp.spmatrix, u: NDArray, f: NDArray) -> NDArray[np.float64]:
@@ -207,13 +247,16 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> Solution:
     loads : (n_dof, n_cases) ndarray, optional
         Nodal loads; default: the model's own load cases (:meth:`FrameModel.load_matrix`).
     check : bool
-        Run the mechanism check before the solve (a dense eigenvalue check up to
-        ``DENSE_CHECK_MAX`` independent DOFs, LU pivots beyond).
+        Judge the reduced stiffness (mechanism, ill-conditioned or fine, :mod:`fem.stability`)
+        on the factorization that solves it, and check the backward error of the solve.  False:
+        trust a verdict made elsewhere (a batched solve of the same model) and only solve.
 
     Raises
     ------
     MechanismError
         The model can move without deforming; the message names the free nodes and DOFs.
+    IllConditionedError
+        The model is stable, but its stiffnesses span more than double precision resolves.
     SolveError
         The backward error of the solve exceeds ``RESIDUAL_TOL``.
     """
@@ -228,23 +271,20 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> Solution:
     T, g, masters = cons.reduction(model.n_dof, equations, owners)
     Kr = (T.T @ K @ T).tocsc()
     fr = T.T @ (F - (K @ g)[:, None])
-    condition = check_mechanism(model, Kr, masters) if check else np.nan
-    lu = spla.splu(Kr)
-    if model.n_dof and np.isnan(condition):
-        pivots = np.abs(lu.U.diagonal())
-        if pivots.min() < MECHANISM_TOL * pivots.max():
-            bad = lu.perm_c[np.flatnonzero(pivots < MECHANISM_TOL * pivots.max())]
-            free = sorted(_describe(model, masters[bad]))
-            raise MechanismError(f"the model is a mechanism (LU pivot ratio {pivots.min() / pivots.max():.3g}); "
-                                 f"free: {_free_text(model, free)}", free, np.inf)
-        condition = float(pivots.max() / pivots.min())
+    if check:
+        lu, condition = check_mechanism(model, Kr, masters, T)
+    else:
+        lu, condition = (spla.splu(Kr) if Kr.shape[0] else None), np.nan
     fr = np.ascontiguousarray(fr)
-    uM = lu.solve(fr)
-    uM += lu.solve(np.ascontiguousarray(fr - Kr @ uM))  # one step of iterative refinement
+    if lu is None:  # no free DOF
+        uM = np.zeros_like(fr)
+    else:
+        uM = lu.solve(fr)
+        uM += lu.solve(np.ascontiguousarray(fr - Kr @ uM))  # one step of iterative refinement
     residual = backward_error(Kr, uM, fr)
-    if np.any(residual > RESIDUAL_TOL):
+    if check and np.any(residual > RESIDUAL_TOL):
         raise SolveError(f"the solve is inaccurate: backward error {residual.max():.3g} > {RESIDUAL_TOL:g} "
-                         f"(scaled condition number {condition:.3g})")
+                         f"(stiffness ratio {condition:.3g})")
     U = T @ uM + g[:, None]
     G = cons.constraint_matrix(model.n_dof, equations)
     if G.shape[0]:
@@ -254,4 +294,5 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> Solution:
     else:
         lam = np.zeros((0, F.shape[1]))
     return Solution(model=model, u=U.T.reshape(F.shape[1], model.n_nodes, 3), loads=F, beams=beams,
-                    springs=springs, G=G, multipliers=lam.T, condition=condition, residual=residual)
+                    springs=springs, G=G, multipliers=lam.T, condition=condition, residual=residual,
+                    reduced=Kr, masters=masters)

@@ -79,7 +79,7 @@ def test_mechanism_is_named():
     models = [frame(sh, pinned=True) for sh in shifts(3)]
     plan = plan_batch(models[0])
     coords = np.stack([np.asarray(m.nodes) for m in models])
-    with pytest.raises(MechanismError, match=r"model #0 of the batch is a mechanism; free: .*root.* rx"):
+    with pytest.raises(MechanismError, match=r"model #0 of the batch is a mechanism \(1 zero-energy mode\(s\)\); free: .*root.* rx"):
         solve_batch(plan, coords, np.zeros((1, models[0].n_nodes, 3)))
 
 
