@@ -26,7 +26,7 @@ from .cases import Case
 from .difference import relative_displacement_difference
 from .figures import pyplot, save
 from .robot_model import analyze_fem_batch
-from .table import QUANTITIES, shown, text_table
+from .table import QUANTITIES, csv_number, num, shown, text_table
 
 @dataclass(frozen=True)
 class Variant:
@@ -121,7 +121,7 @@ def _nearest(case: Case, config, detail: Detail, fea: dict[str, float]) -> dict[
 
 
 def _show(q: str, value: float | None) -> str:
-    return "-" if value is None else f"{shown(q, value):.4e}"
+    return num(None if value is None else shown(q, value), ".4e")
 
 
 def render_text(report: dict[str, Any]) -> str:
@@ -133,14 +133,14 @@ def render_text(report: dict[str, Any]) -> str:
     for v in report["variants"]:
         ana = v["analytic"]
         rows.append([v["label"], v["kind"], *(_show(q, v["fem"][q]) for q in QUANTITIES),
-                     *(f"{v['change_percent'][q]:+.1f}" for q in QUANTITIES),
-                     "closed form" if ana else "-", "-" if v["fem_vs_analytic"] is None else f"{v['fem_vs_analytic']:.1e}"])
+                     *(num(v["change_percent"][q], "+.1f") for q in QUANTITIES),
+                     "closed form" if ana else "-", num(v["fem_vs_analytic"], ".1e")])
     out.append(text_table(header, rows))
     out += ["", "Strain-energy shares (%) per variant:"]
     names = []
     for v in report["variants"]:
         names += [n for n in v["energy_shares"] if n not in names]
-    share_rows = [[v["label"]] + [f"{100 * v['energy_shares'][n]:.1f}" if n in v["energy_shares"] else "-" for n in names]
+    share_rows = [[v["label"]] + [num(100 * v["energy_shares"][n], ".1f") if n in v["energy_shares"] else "-" for n in names]
                   for v in report["variants"]]
     out.append(text_table(["variant", *names], share_rows))
     out += ["", "Sections used (SI):"]
@@ -154,7 +154,7 @@ def render_text(report: dict[str, Any]) -> str:
     near = report.get("nearest_to_paper_fea")
     if near:
         which = " + ".join(near["relaxed"]) or "paper-equivalent (nothing relaxed)"
-        diffs = ", ".join(f"{q} {v:+.1f} %" for q, v in near["difference_percent"].items())
+        diffs = ", ".join(f"{q} {num(v, '+.1f', ' %')}" for q, v in near["difference_percent"].items())
         out += ["", f"Nearest the paper's FEA column of the {near['combinations_tried']} combinations: {which}",
                 f"  {diffs} (largest {near['max_abs_percent']:.1f} %; sections as given, nothing tuned)"]
     return "\n".join(out) + "\n"
@@ -169,9 +169,9 @@ def render_csv(report: dict[str, Any]) -> str:
         for model in ("fem", "analytic"):
             if v[model] is None:
                 continue
-            change = [repr(v["change_percent"][q]) if model == "fem" else "" for q in QUANTITIES]
+            change = [csv_number(v["change_percent"][q]) if model == "fem" else "" for q in QUANTITIES]
             writer.writerow([v["label"], v["kind"], "+".join(v["relaxed"]), model,
-                             *(repr(v[model][q]) for q in QUANTITIES), *change])
+                             *(csv_number(v[model][q]) for q in QUANTITIES), *change])
     return buffer.getvalue()
 
 

@@ -4,6 +4,7 @@ The format is documented key by key in README.md ("Case files").
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -18,7 +19,10 @@ from analytic.structure import DEFAULT_JOINT_STIFFNESS, DEFAULT_SECTIONS, Detail
 
 from . import yaml12
 from .errors import CaseError
+from .inputs import read_text
+from .limits import Limits
 from .schema import Section, check_number
+from .yaml12 import short
 
 TAPERS = ("exact", "stepped")
 
@@ -110,6 +114,11 @@ class Case:
         The file the case was read from.
     raw : dict
         The parsed YAML, for reports that echo the case.
+    limits : Limits
+        The caps the case was checked against (README "Limits").
+    inputs : tuple of Path
+        Every file the case was read from (the case file, a trajectory CSV): ``--out`` never
+        writes over them.
     """
 
     name: str
@@ -124,51 +133,69 @@ class Case:
     study: Study | None = None
     path: Path | None = None
     raw: dict[str, Any] = field(default_factory=dict)
+    limits: Limits = Limits()
+    inputs: tuple[Path, ...] = ()
 
 
-def load_case(path: str | Path) -> Case:
-    """Read and check a case file; raise :class:`CaseError` naming the file and key path."""
+def load_case(path: str | Path, limits: Limits | None = None) -> Case:
+    """Read and check a case file; raise :class:`CaseError` naming the file, ``line:column`` and
+    key path.
+
+    ``limits`` (from ``--limit`` flags) override the defaults and the case's own ``limits`` key.
+    """
     path = Path(path)
+    flags = limits or Limits()
+    text = read_text(path, flags.case_bytes, "case file", "case_bytes")
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise CaseError(f"{path}: no such case file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise CaseError(f"{path}: cannot read the case file ({exc})") from None
+        doc = yaml12.load(text)
+    except yaml12.YamlError as exc:
+        where = f":{exc.line}:{exc.column}" if exc.line else ""
+        raise CaseError(f"{path}{where}: {exc}") from None
     try:
-        data = yaml12.load(text)
-    except Exception as exc:  # yaml.YAMLError and its marks
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise CaseError(f"{path}: not valid YAML{where}: {problem}") from None
-    try:
-        return parse_case(data, path)
+        return parse_case(doc.data, path, limits)
     except CaseError as exc:
-        raise CaseError(f"{path}: {exc}") from None
+        raise CaseError(f"{_locate(path, doc, exc)}: {exc}") from None
 
 
-def parse_case(data: Any, path: Path | None = None) -> Case:
-    """Build a :class:`Case` from parsed YAML; raise :class:`CaseError` naming the key path."""
+def _locate(path: Path, doc, exc: CaseError) -> str:
+    """``file:line:column`` of the key path an error names (its key for an unknown key), or of
+    the nearest enclosing section the file has."""
+    key = exc.path
+    while key:
+        mark = (doc.key_marks if exc.at_key else doc.marks).get(key) or doc.marks.get(key)
+        if mark is not None:
+            return f"{path}:{mark}"
+        key = key.rsplit(".", 1)[0] if "." in key else (key.rsplit("[", 1)[0] if "[" in key else "")
+    return str(path)
+
+
+def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None) -> Case:
+    """Build a :class:`Case` from parsed YAML; raise :class:`CaseError` naming the key path.
+
+    ``limits`` (flags) take precedence over the case's ``limits`` key, which takes precedence
+    over the defaults.
+    """
     root = Section(data, "")
     name = root.string("name")
     root.string("description", default="")
+    case_limits = _limits(root.section("limits", required=False), limits)
     params = _robot(root.section("robot"))
     given = [key for key in STUDIES if root.has(key)]
     if len(given) != 1:
         what = "none" if not given else " and ".join(given)
         raise CaseError(f"give exactly one of pose, trajectory or workspace (found {what})")
     base = path.parent if path is not None else Path(".")
+    inputs = [path] if path is not None else []
     if given[0] == "pose":
         pose, branch = _pose(root.section("pose"))
         study = Study("pose", pose[None, :], np.zeros(1), description="single pose")
     elif given[0] == "trajectory":
-        pose, (study, branch) = None, _trajectory(root.section("trajectory"), base)
+        pose, (study, branch) = None, _trajectory(root.section("trajectory"), base, case_limits, inputs)
     else:
-        pose, (study, branch) = None, _workspace(root.section("workspace"))
+        pose, (study, branch) = None, _workspace(root.section("workspace"), case_limits)
     wrench = _wrench(root.section("wrench"))
     reference = _reference(root.section("reference", required=False))
-    fem = _fem(root.section("fem", required=False))
+    fem = _fem(root.section("fem", required=False), case_limits)
     detail = _detail(root.section("detail", required=False))
     analysis = root.section("analysis", required=False)
     max_condition = DEFAULT_MAX_CONDITION
@@ -176,8 +203,28 @@ def parse_case(data: Any, path: Path | None = None) -> Case:
         max_condition = analysis.number("max_condition", DEFAULT_MAX_CONDITION, positive=True)
         analysis.close()
     root.close()
+    elements = len(study.poses) * (2 * fem.elements_per_bar + (8 * fem.elements_per_member if detail else 0))
+    case_limits.refuse("element_poses", elements, "points x beam elements per pose",
+                       "fem" if study.kind == "pose" else study.kind)
     return Case(name=name, params=params, pose=pose, branch=branch, wrench=wrench, reference=reference,
-                fem=fem, detail=detail, max_condition=max_condition, study=study, path=path, raw=data)
+                fem=fem, detail=detail, max_condition=max_condition, study=study, path=path, raw=data,
+                limits=case_limits, inputs=tuple(inputs))
+
+
+def _limits(section: Section | None, flags: Limits | None) -> Limits:
+    """The case's ``limits`` key over the defaults, then the ``--limit`` flags over both."""
+    limits = Limits()
+    if section is not None:
+        changes = {str(k): section.raw(str(k)) for k in list(section.data)}
+        if "case_bytes" in changes:
+            raise CaseError("limits.case_bytes: the case file is read before its keys; use --limit case_bytes=N",
+                            "limits.case_bytes")
+        limits = limits.replace(changes, "limits")
+    if flags is not None:
+        given = {f.name: getattr(flags, f.name) for f in dataclasses.fields(flags)
+                 if getattr(flags, f.name) != getattr(Limits(), f.name)}
+        limits = limits.replace(given, "--limit")
+    return limits
 
 
 def _robot(robot: Section) -> RobotParameters:
@@ -192,7 +239,7 @@ def _robot(robot: Section) -> RobotParameters:
     bars = robot.section("bars")
     if bars.has("length"):
         if bars.has("b1") or bars.has("b2"):
-            raise CaseError(f"{bars.path}: give either length or b1 and b2, not both")
+            raise CaseError(f"{bars.path}: give either length or b1 and b2, not both", bars.path)
         b1 = b2 = bars.number("length", positive=True)
     else:
         if not (bars.has("b1") or bars.has("b2")):
@@ -216,7 +263,7 @@ def _robot(robot: Section) -> RobotParameters:
                                E=E, area=area, bar_count=count, bar_model=model, bar_inertia=inertia,
                                lead=lead, gear_ratio=gear_ratio, k_tor=k_tor)
     except ValueError as exc:
-        raise CaseError(f"robot: {exc}") from None
+        raise CaseError(f"robot: {exc}", "robot") from None
 
 
 def _law(value: Any, path: str, unit: str) -> LinearLaw:
@@ -224,7 +271,7 @@ def _law(value: Any, path: str, unit: str) -> LinearLaw:
     if not isinstance(value, dict):
         v = check_number(value, path)
         if v <= 0:
-            raise CaseError(f"{path}: must be > 0, got {v!r} {unit}")
+            raise CaseError(f"{path}: must be > 0, got {v!r} {unit}", path)
         return LinearLaw(v, v)
     law = Section(value, path)
     start, end = law.number("start"), law.number("end")
@@ -233,7 +280,7 @@ def _law(value: Any, path: str, unit: str) -> LinearLaw:
         if v <= 0:
             raise CaseError(
                 f"{law.key_path(key)}: the law must stay > 0 along the whole bar, "
-                f"got {v!r} {unit} at the {'R' if key == 'start' else 'platform'} end"
+                f"got {v!r} {unit} at the {'R' if key == 'start' else 'platform'} end", law.key_path(key)
             )
     return LinearLaw(start, end)
 
@@ -243,7 +290,7 @@ def _k_tor(drives: Section) -> tuple[float, float, float]:
     path = drives.key_path("k_tor")
     if isinstance(value, list):
         if len(value) != 3:
-            raise CaseError(f"{path}: give one value or a list of 3 (motors 1, 2, 3), got {len(value)} values")
+            raise CaseError(f"{path}: give one value or a list of 3 (motors 1, 2, 3), got {len(value)} values", path)
         return tuple(check_number(v, f"{path}[{i}]", positive=True) for i, v in enumerate(value))
     k = check_number(value, path, positive=True)
     return (k, k, k)
@@ -261,7 +308,7 @@ def _pose(pose: Section) -> tuple[NDArray[np.float64], str]:
 def _phi(section: Section) -> float:
     """phi (rad) or phi_deg (deg) of a section, in rad; one of them is required."""
     if section.has("phi") and section.has("phi_deg"):
-        raise CaseError(f"{section.path}: give phi (rad) or phi_deg, not both")
+        raise CaseError(f"{section.path}: give phi (rad) or phi_deg, not both", section.key_path("phi"))
     if section.has("phi"):
         return section.number("phi")
     return float(np.radians(section.number("phi_deg")))
@@ -269,15 +316,16 @@ def _phi(section: Section) -> float:
 
 def _point(value: Any, path: str) -> NDArray[np.float64]:
     if not isinstance(value, (list, tuple)) or len(value) != 2:
-        raise CaseError(f"{path}: must be a point [y, z] in m, got {value!r}")
+        raise CaseError(f"{path}: must be a point [y, z] in m, got {short(value)}", path)
     return np.array([check_number(v, f"{path}[{i}]") for i, v in enumerate(value)])
 
 
-def _trajectory(traj: Section, base: Path) -> tuple[Study, str]:
+def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path]) -> tuple[Study, str]:
     """circle | line | poses | csv, with phi, branch and the plot magnification."""
     shapes = [k for k in ("circle", "line", "poses", "csv") if traj.has(k)]
     if len(shapes) != 1:
-        raise CaseError(f"{traj.path}: give exactly one of circle, line, poses or csv (found {', '.join(shapes) or 'none'})")
+        raise CaseError(f"{traj.path}: give exactly one of circle, line, poses or csv (found "
+                        f"{', '.join(shapes) or 'none'})", traj.path)
     shape = shapes[0]
     branch = traj.string("branch", "++", choices=BRANCHES)
     magnification = traj.number("magnification", None, positive=True) if traj.has("magnification") else None
@@ -286,83 +334,138 @@ def _trajectory(traj: Section, base: Path) -> tuple[Study, str]:
         spec = traj.section(shape)
         n = spec.number("points", positive=True, integer=True)
         if n < 2:
-            raise CaseError(f"{spec.key_path('points')}: a {shape} needs at least 2 points, got {n}")
+            raise CaseError(f"{spec.key_path('points')}: a {shape} needs at least 2 points, got {n}",
+                            spec.key_path("points"))
+        limits.refuse("points", n, f"the number of {shape} points", spec.key_path("points"))
         if shape == "circle":
             centre = _point(spec.raw("centre"), spec.key_path("centre"))
             radius = spec.number("radius", positive=True)
             start = spec.number("start_deg", 0.0)
-            angle = start + np.linspace(0.0, 360.0, n, endpoint=False)
+            angle = start + 360.0 * np.arange(n) / n
             yz = centre + radius * np.column_stack([np.cos(np.radians(angle)), np.sin(np.radians(angle))])
             parameter, label = angle, "angle on the circle (deg)"
             text = (f"circle, centre ({centre[0]:g}, {centre[1]:g}) m, radius {radius:g} m, {n} points, "
                     f"phi = {np.degrees(phi):g} deg")
         else:
             a, b = _point(spec.raw("start"), spec.key_path("start")), _point(spec.raw("end"), spec.key_path("end"))
-            t = np.linspace(0.0, 1.0, n)
+            t = np.arange(n) / (n - 1)
             yz = a + t[:, None] * (b - a)
             parameter, label = t * np.linalg.norm(b - a), "distance along the line (m)"
             text = f"line from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) m, {n} points, phi = {np.degrees(phi):g} deg"
         spec.close()
         poses = np.column_stack([yz, np.full(n, phi)])
+        if not np.all(np.isfinite(poses)):
+            raise CaseError(f"{spec.path}: the {shape} leaves the range of double precision", spec.path)
     elif shape == "poses":
         items = traj.raw("poses")
+        key = traj.key_path("poses")
         if not isinstance(items, list) or not items:
-            raise CaseError(f"{traj.key_path('poses')}: must be a non-empty list of {{y, z, phi_deg}}")
+            raise CaseError(f"{key}: must be a non-empty list of {{y, z, phi_deg}}", key)
+        limits.refuse("points", len(items), "the number of poses", key)
         rows = []
         for i, item in enumerate(items):
-            pose = Section(item, f"{traj.key_path('poses')}[{i}]")
+            pose = Section(item, f"{key}[{i}]")
             rows.append([pose.number("y"), pose.number("z"), _phi(pose)])
             pose.close()
         poses, parameter, label = np.array(rows), np.arange(len(rows), dtype=float), "point"
         text = f"{len(rows)} poses listed in the case"
     else:
-        poses = _read_pose_csv(base / traj.string("csv"), traj.key_path("csv"))
+        name = traj.string("csv")
+        file = Path(name) if Path(name).is_absolute() else base / name
+        poses = read_pose_csv(file, traj.key_path("csv"), limits)
+        inputs.append(file)
         parameter, label = np.arange(len(poses), dtype=float), "point"
-        text = f"{len(poses)} poses from {traj.data['csv']}"
+        text = f"{len(poses)} poses from {short(name, 80)}"
     traj.close()
     return Study("trajectory", poses, parameter, label, text, magnification), branch
 
 
-def _read_pose_csv(file: Path, key: str) -> NDArray[np.float64]:
-    """A CSV with a header naming y, z and phi_deg (or phi), one pose per row."""
+def read_pose_csv(file: Path, key: str, limits: Limits | None = None) -> NDArray[np.float64]:
+    """A CSV with a header naming y, z and phi_deg (or phi), one pose per row.
+
+    A relative path is resolved by the caller against the case file's folder.  Only a regular
+    file of at most ``limits.csv_bytes`` is read; a UTF-8 BOM (Excel writes one) is dropped.
+    Errors name the file, row and column -- never the file's content.
+    """
     import csv
 
+    limits = limits or Limits()
     try:
-        with open(file, newline="", encoding="utf-8") as handle:
-            rows = list(csv.DictReader(handle))
-    except OSError as exc:
-        raise CaseError(f"{key}: cannot read {file} ({exc.strerror or exc})") from None
+        text = read_text(file, limits.csv_bytes, "trajectory CSV file", "csv_bytes")
+    except CaseError as exc:
+        raise CaseError(f"{key}: {exc}", key) from None
+    try:
+        rows = list(csv.reader(text.splitlines()))
+    except csv.Error as exc:
+        raise CaseError(f"{key}: {file}: not a CSV file ({exc})", key) from None
+    rows = [r for r in rows if any(cell.strip() for cell in r)]
     if not rows:
-        raise CaseError(f"{key}: {file} holds no poses")
-    columns = set(rows[0])
-    angle = "phi_deg" if "phi_deg" in columns else "phi"
-    if not {"y", "z", angle} <= columns:
-        raise CaseError(f"{key}: {file} needs the columns y, z and phi_deg (or phi); it has {', '.join(rows[0])}")
-    poses = []
-    for line, row in enumerate(rows, start=2):
-        try:
-            values = [float(row["y"]), float(row["z"]), float(row[angle])]
-        except (TypeError, ValueError):
-            raise CaseError(f"{key}: {file} line {line}: not a number in {row}") from None
-        if not np.all(np.isfinite(values)):
-            raise CaseError(f"{key}: {file} line {line}: values must be finite, got {values}")
-        poses.append(values[:2] + [np.radians(values[2]) if angle == "phi_deg" else values[2]])
-    return np.array(poses)
+        raise CaseError(f"{key}: {file} is empty: it needs a header row with y, z and phi_deg (or phi)", key)
+    header = [cell.strip() for cell in rows[0]]
+    seen: dict[str, int] = {}
+    for column, name in enumerate(header, start=1):
+        if name in seen:
+            raise CaseError(f"{key}: {file} row 1: column {column} repeats the column name of column {seen[name]}",
+                            key)
+        seen[name] = column
+    if "phi" in seen and "phi_deg" in seen:
+        raise CaseError(f"{key}: {file} row 1: give phi (rad) or phi_deg, not both (columns {seen['phi']} and "
+                        f"{seen['phi_deg']})", key)
+    angle = "phi_deg" if "phi_deg" in seen else "phi"
+    missing = [c for c in ("y", "z", angle) if c not in seen]
+    if missing:
+        raise CaseError(f"{key}: {file} row 1: the header has no column {' or '.join(missing)} (it needs y, z and "
+                        f"phi_deg or phi, in any order; {len(header)} columns found)", key)
+    data = rows[1:]
+    if not data:
+        raise CaseError(f"{key}: {file} holds a header but no poses", key)
+    limits.refuse("points", len(data), "the number of CSV rows", key)
+    index = [seen["y"] - 1, seen["z"] - 1, seen[angle] - 1]
+    poses = np.empty((len(data), 3))
+    for r, row in enumerate(data, start=2):
+        for k, (column, name) in enumerate(zip(index, ("y", "z", angle))):
+            cell = row[column].strip() if column < len(row) else ""
+            try:
+                value = float(cell)
+            except ValueError:
+                raise CaseError(f"{key}: {file} row {r}, column {column + 1} ({name}): not a number"
+                                + (" (empty)" if not cell else ""), key) from None
+            if not np.isfinite(value):
+                raise CaseError(f"{key}: {file} row {r}, column {column + 1} ({name}): must be finite", key)
+            poses[r - 2, k] = value
+    if angle == "phi_deg":
+        poses[:, 2] = np.radians(poses[:, 2])
+    return poses
 
 
-def _axis(section: Section, key: str) -> NDArray[np.float64]:
+def _axis(section: Section, key: str) -> tuple[float, float, int, str]:
     axis = section.section(key)
     start, stop = axis.number("start"), axis.number("stop")
     n = axis.number("points", positive=True, integer=True)
     axis.close()
     if n < 2 or not stop > start:
-        raise CaseError(f"{axis.path}: needs stop > start and points >= 2, got {start!r}..{stop!r} with {n}")
-    return np.linspace(start, stop, n)
+        raise CaseError(f"{axis.path}: needs stop > start and points >= 2, got {start!r}..{stop!r} with {n}",
+                        axis.path)
+    return start, stop, n, axis.path
 
 
-def _workspace(ws: Section) -> tuple[Study, str]:
+def grid_axis(start: float, stop: float, n: int) -> NDArray[np.float64]:
+    """n points from start to stop, each the nearest double to its exact decimal value where the
+    ends are decimal (start + k (stop - start) / (n - 1), evaluated as (start (n-1-k) + stop k) / (n-1)).
+
+    >>> grid_axis(-0.55, 0.55, 12)[0:2].tolist()
+    [-0.55, -0.45]
+    """
+    k = np.arange(n)
+    return (start * (n - 1 - k) + stop * k) / (n - 1)
+
+
+def _workspace(ws: Section, limits: Limits) -> tuple[Study, str]:
     """A (y, z) grid at a fixed phi."""
-    y, z = _axis(ws, "y"), _axis(ws, "z")
+    y_axis, z_axis = _axis(ws, "y"), _axis(ws, "z")
+    limits.refuse("points", y_axis[2] * z_axis[2], f"the grid's {y_axis[2]:,} x {z_axis[2]:,} points",
+                  ws.path)
+    y, z = grid_axis(*y_axis[:3]), grid_axis(*z_axis[:3])
     phi = _phi(ws)
     branch = ws.string("branch", "++", choices=BRANCHES)
     near = ws.number("near_singular_condition", 100.0, positive=True)
@@ -394,7 +497,7 @@ def _reference(reference: Section | None) -> dict[str, Any]:
             if column.has(q):
                 values[q] = column.number(q)
         if column.has("dphi") and column.has("dphi_deg"):
-            raise CaseError(f"{column.path}: give dphi (rad) or dphi_deg, not both")
+            raise CaseError(f"{column.path}: give dphi (rad) or dphi_deg, not both", column.path)
         if column.has("dphi"):
             values["dphi"] = column.number("dphi")
         elif column.has("dphi_deg"):
@@ -427,7 +530,7 @@ def _detail(detail: Section | None) -> Detail | None:
             part.close()
             values[name] = MemberSection(E, A, I, source)
         else:
-            raise CaseError(f"{path}: true, false or a mapping {{E, A, I}}, got {raw!r}")
+            raise CaseError(f"{path}: true, false or a mapping {{E, A, I}}, got {short(raw)}", path)
     joints = detail.raw("joints", False)
     if joints is True:
         values["joints"] = DEFAULT_JOINT_STIFFNESS
@@ -444,11 +547,13 @@ def _detail(detail: Section | None) -> Detail | None:
     return result
 
 
-def _fem(fem: Section | None) -> FemOptions:
+def _fem(fem: Section | None, limits: Limits) -> FemOptions:
     if fem is None:
         return FemOptions()
     n = fem.number("elements_per_bar", FemOptions.elements_per_bar, positive=True, integer=True)
+    limits.refuse("elements_per_bar", n, "fem.elements_per_bar", fem.key_path("elements_per_bar"))
     taper = fem.string("taper", FemOptions.taper, choices=TAPERS)
     per_member = fem.number("elements_per_member", FemOptions.elements_per_member, positive=True, integer=True)
+    limits.refuse("elements_per_member", per_member, "fem.elements_per_member", fem.key_path("elements_per_member"))
     fem.close()
     return FemOptions(elements_per_bar=n, taper=taper, elements_per_member=per_member)

@@ -12,9 +12,11 @@ import numpy as np
 from analytic.kinematics import inverse_kinematics
 
 from .cases import Case, FemOptions
+from .difference import relative_displacement_difference
+from .errors import CaseError
 from .figures import pyplot, save
 from .robot_model import analyze_fem_batch
-from .table import text_table
+from .table import csv_number, num, text_table
 
 MESHES = (1, 2, 4, 8, 16, 32, 64)
 
@@ -22,6 +24,8 @@ MESHES = (1, 2, 4, 8, 16, 32, 64)
 def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
     """Errors against the exact-taper result on the finest mesh (the exact element does not need
     one: for it the table shows rounding), at the case's pose (or the first of its study)."""
+    if not np.any(case.wrench):
+        raise CaseError("wrench: the convergence study compares deflections, so it needs a non-zero wrench")
     config = inverse_kinematics(case.params, case.study.poses[:1], case.branch)
     models = [("paper-equivalent", None)]
     if case.detail is not None:
@@ -35,7 +39,7 @@ def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
             for n in meshes:
                 d = analyze_fem_batch(case.params, config, case.wrench, FemOptions(n, taper, n),
                                       detail=detail).displacement[0]
-                error = float(np.max(np.abs(d - reference) / np.abs(reference)))
+                error = float(relative_displacement_difference(reference, d).max())
                 rows.append({"elements": n, "dy": float(d[0]), "dz": float(d[1]), "dphi": float(d[2]), "error": error})
             for prev, row in zip(rows, rows[1:]):
                 resolved = row["error"] > 1e-12 and prev["error"] > 1e-12  # above rounding
@@ -53,8 +57,8 @@ def render_text(study: dict[str, Any]) -> str:
     for s in study["series"]:
         order = "mesh-independent (rounding)" if s["observed_order"] is None else f"observed order {s['observed_order']:.2f}"
         out += ["", f"{s['model']}, {s['taper']} taper: {order}"]
-        rows = [[str(r["elements"]), f"{r['dy']:.6e}", f"{r['dz']:.6e}", f"{math.degrees(r['dphi']):.6e}",
-                 f"{r['error']:.2e}", "-" if "order" not in r or not np.isfinite(r["order"]) else f"{r['order']:.2f}"]
+        rows = [[str(r["elements"]), num(r["dy"], ".6e"), num(r["dz"], ".6e"), num(math.degrees(r["dphi"]), ".6e"),
+                 num(r["error"], ".2e"), num(r.get("order"), ".2f")]
                 for r in s["rows"]]
         out.append(text_table(["elements", "dy (m)", "dz (m)", "dphi (deg)", "error", "order"], rows))
     return "\n".join(out) + "\n"
@@ -66,8 +70,8 @@ def render_csv(study: dict[str, Any]) -> str:
     writer.writerow(["model", "taper", "elements", "dy_m", "dz_m", "dphi_rad", "error", "order"])
     for s in study["series"]:
         for r in s["rows"]:
-            writer.writerow([s["model"], s["taper"], r["elements"], repr(r["dy"]), repr(r["dz"]), repr(r["dphi"]),
-                             repr(r["error"]), repr(r.get("order", ""))])
+            writer.writerow([s["model"], s["taper"], r["elements"], csv_number(r["dy"]), csv_number(r["dz"]),
+                             csv_number(r["dphi"]), csv_number(r["error"]), csv_number(r.get("order"))])
     return buffer.getvalue()
 
 

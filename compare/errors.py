@@ -1,5 +1,19 @@
 """Errors a user can cause from a case file; the CLI turns them into one line and exit code 2."""
+from __future__ import annotations
 
 
 class CaseError(ValueError):
-    """A case file that cannot be read or holds a bad value; the message names the key path."""
+    """A case file that cannot be read or holds a bad value; the message names the key path.
+
+    Attributes
+    ----------
+    path : str or None
+        The key path the error is about (``robot.bars.E``), for the loader to add
+        ``file:line:column``.
+    at_key : bool
+        The position of the key itself (an unknown key) rather than of its value.
+    """
+
+    def __init__(self, message: str, path: str | None = None, at_key: bool = False):
+        super().__init__(message)
+        self.path, self.at_key = path, at_key

@@ -97,10 +97,11 @@ def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float 
             from .progress import Progress
             from .robot_model import analyze_fem
 
-            # the batched path keeps numbers only: rebuild each pose's model for its VTK file
+            # the batched path keeps numbers only: rebuild each pose's model for its VTK file,
+            # trusting the batch's verdict on each pose (decided once, in the sweep)
             with Progress(int(sweep.valid.sum()), "VTK series") as bar:
                 fem = analyze_fem(case.params, sweep.analytic.config, case.wrench, case.fem,
-                                  progress=bar.advance)
+                                  progress=bar.advance, check=False)
             written += write_series(out, stem, fem, [int(i) for i in np.flatnonzero(sweep.valid)])
     else:
         written.append(workspace.plot_maps(out / f"{stem}_maps.{plot_format}", sweep, plot_format))

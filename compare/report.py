@@ -17,7 +17,7 @@ from analytic.compliance import COMPONENTS
 
 from .difference import difference
 from .run import CaseResult
-from .table import markdown_table, shown, text_table
+from .table import csv_number, markdown_table, num, shown, text_table
 
 QUANTITY_LABELS = {"dy": "dy (m)", "dz": "dz (m)", "dphi": "dphi (deg)"}
 PAPER_PAIRING = {"theoretical": "analytic", "fea": "fem"}
@@ -65,7 +65,12 @@ def build_report(result: CaseResult) -> dict[str, Any]:
 
 
 def _relative(value: float, reference: float) -> float:
+    """(value - reference) / |reference|; NaN (shown "-") against a zero reference."""
     return (value - reference) / abs(reference) if reference != 0 else math.nan
+
+
+def _percent(share):
+    return None if share is None else 100.0 * share
 
 
 
@@ -89,15 +94,15 @@ def deflection_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]
         header += [f"paper {column}", f"{ours} - paper"]
     rows = []
     for i, q in enumerate(QUANTITY_LABELS):
-        row = [QUANTITY_LABELS[q]] + [f"{shown(q, m['displacement'][i]):.6e}" for m in models.values()]
-        row += [f"{shown(q, diff['absolute']['displacement'][i]):.2e}", f"{diff['relative']['displacement'][i]:.2e}"]
+        row = [QUANTITY_LABELS[q]] + [num(shown(q, m["displacement"][i]), ".6e") for m in models.values()]
+        row += [num(shown(q, diff["absolute"]["displacement"][i]), ".2e"), num(diff["relative"]["displacement"][i], ".2e")]
         for column, ours in _paper_columns(report):
             ref = report["reference"][column].get(q)
             if ref is None:
                 row += ["-", "-"]
             else:
                 rel = _relative(models[ours]["displacement"][i], ref)
-                row += [f"{shown(q, ref):.4e}", f"{100 * rel:+.2f} %"]
+                row += [num(shown(q, ref), ".4e"), num(100 * rel, "+.2f", " %")]
         rows.append(row)
     return header, rows
 
@@ -108,7 +113,7 @@ def ik_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     rows = []
     for n, sol in enumerate(ik["solutions"], start=1):
         mark = "*" if sol["branch"] == ik["selected"] else " "
-        rows.append([f"{mark} #{n}", sol["branch"]] + [f"{v:.4f}" for v in sol["q"]])
+        rows.append([f"{mark} #{n}", sol["branch"]] + [num(v, ".4f") for v in sol["q"]])
     return ["solution", "branch", "q1 (m)", "q2 (m)", "q3 (m)"], rows
 
 
@@ -116,7 +121,7 @@ def force_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     models = report["models"]
     rel = report["difference"]["relative"]["joint_forces"]
     header = ["joint force (N)", *models, "relative"]
-    rows = [[k] + [f"{m['joint_forces'][k]:.6f}" for m in models.values()] + [f"{rel[k]:.2e}"]
+    rows = [[k] + [num(m["joint_forces"][k], ".6f") for m in models.values()] + [num(rel[k], ".2e")]
             for k in ("F_A", "F_B", "F_Cy")]
     return header, rows
 
@@ -124,8 +129,8 @@ def force_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
 def energy_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     models = report["models"]
     header = ["energy share (%)", *models, "energy (J), analytic"]
-    rows = [[k] + [f"{100 * m['energy_shares'][k]:.4f}" for m in models.values()]
-            + [f"{models['analytic']['energies'][k]:.4e}"] for k in COMPONENTS]
+    rows = [[k] + [num(_percent(m["energy_shares"][k]), ".4f") for m in models.values()]
+            + [num(models["analytic"]["energies"][k], ".4e")] for k in COMPONENTS]
     return header, rows
 
 
@@ -134,16 +139,16 @@ def stiffness_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     models = report["models"]
     rel = report["difference"]["relative"]
     header = ["stiffness", *models]
-    rows = [[f"eigenvalue {k + 1} of K_yz (N/m)"] + [f"{m['translational_stiffness_eigenvalues'][k]:.6e}"
+    rows = [[f"eigenvalue {k + 1} of K_yz (N/m)"] + [num(m["translational_stiffness_eigenvalues"][k], ".6e")
                                                     for m in models.values()] for k in range(2)]
-    rows.append(["max |dC| / max |C|", "", f"{rel['compliance']:.2e}"])
-    rows.append(["max |dK| / max |K|", "", f"{rel['stiffness']:.2e}"])
+    rows.append(["max |dC| / max |C|", "", num(rel["compliance"], ".2e")])
+    rows.append(["max |dK| / max |K|", "", num(rel["stiffness"], ".2e")])
     return header, rows
 
 
 def matrix_text(name: str, matrix: list[list[float]]) -> str:
     lines = [f"  {name}"]
-    lines += ["    [" + "  ".join(f"{v:+.6e}" for v in row) + "]" for row in matrix]
+    lines += ["    [" + "  ".join(num(v, "+.6e") for v in row) + "]" for row in matrix]
     return "\n".join(lines)
 
 
@@ -197,14 +202,14 @@ def render_csv(report: dict[str, Any]) -> str:
     units = {"dy": "m", "dz": "m", "dphi": "rad", "F_A": "N", "F_B": "N", "F_Cy": "N"}
     for name, m in report["models"].items():
         for q, v in zip(("dy", "dz", "dphi"), m["displacement"]):
-            writer.writerow([report["case"], name, q, repr(v), units[q]])
+            writer.writerow([report["case"], name, q, csv_number(v), units[q]])
         for q, v in m["joint_forces"].items():
-            writer.writerow([report["case"], name, q, repr(v), units[q]])
+            writer.writerow([report["case"], name, q, csv_number(v), units[q]])
         for q, v in m["energy_shares"].items():
-            writer.writerow([report["case"], name, f"energy_share_{q}", repr(v), "1"])
+            writer.writerow([report["case"], name, f"energy_share_{q}", csv_number(v), "1"])
     for column, values in report["reference"].items():
         if column == "source":
             continue
         for q, v in values.items():
-            writer.writerow([report["case"], f"paper_{column}", q, repr(v), units[q]])
+            writer.writerow([report["case"], f"paper_{column}", q, csv_number(v), units[q]])
     return buffer.getvalue()

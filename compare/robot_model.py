@@ -313,6 +313,17 @@ class FemAnalysis:
         total is zero (no load)."""
         return energy_shares(self.energies)
 
+    def take(self, keep: NDArray[np.bool_]) -> "FemAnalysis":
+        """The results at the poses where ``keep`` (n,) is True (numbers only)."""
+        index = np.flatnonzero(keep)
+        renumber = {int(old): new for new, old in enumerate(index)}
+        arrays = {name: getattr(self, name)[index] for name in
+                  ("displacement", "compliance", "stiffness", "joint_forces", "nut_forces", "energies")}
+        return FemAnalysis(**arrays, components=self.components,
+                           stiffness_ratio=None if self.stiffness_ratio is None else self.stiffness_ratio[index],
+                           status=None if self.status is None else self.status[index],
+                           messages={renumber[i]: t for i, t in self.messages.items() if i in renumber})
+
 
 def _loads(frame: RobotFrame, wrench: NDArray) -> NDArray[np.float64]:
     F = np.zeros((frame.model.n_dof, len(LOAD_CASES)))

@@ -3,10 +3,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from analytic.compliance import StiffnessAnalysis, analyze
 from analytic.kinematics import Configuration, all_solutions
 
 from .cases import Case
+from .errors import CaseError
 from .robot_model import FemAnalysis, analyze_fem
 
 
@@ -31,6 +34,23 @@ class CaseResult:
     fem: FemAnalysis
 
 
+def check_finite(analyses: dict) -> None:
+    """Refuse results that overflowed double precision (a wrench of 1e200 N squares to an
+    infinite strain energy): :class:`CaseError` naming the quantity, instead of inf or NaN in a
+    report.  ``analyses`` maps a model name to an analysis (StiffnessAnalysis or FemAnalysis)."""
+    fields = {"displacement": "deflection", "joint_forces": "joint force", "energies": "strain energy",
+              "compliance": "compliance", "stiffness": "stiffness"}
+    for model, analysis in analyses.items():
+        if analysis is None:
+            continue
+        for name, what in fields.items():
+            values = np.asarray(getattr(analysis, name))
+            if values.size and not np.all(np.isfinite(values)):
+                raise CaseError(f"the {model} {what} overflows double precision (beyond 1.8e308) for this "
+                                "wrench and machine: the models are linear, so scale the wrench down (or the "
+                                "compliances up) and the results by the same factor")
+
+
 def run_case(case: Case) -> CaseResult:
     """Solve the inverse kinematics, the analytic model and the FE model of ``case``.
 
@@ -44,4 +64,5 @@ def run_case(case: Case) -> CaseResult:
     solutions = all_solutions(case.params, case.pose)
     analytic = analyze(case.params, case.pose, case.wrench, case.branch, case.max_condition)
     fem = analyze_fem(case.params, analytic.config, case.wrench, case.fem)
+    check_finite({"analytic": analytic, "FE": fem})
     return CaseResult(case=case, solutions=solutions, analytic=analytic, fem=fem)

@@ -10,16 +10,22 @@ import math
 from typing import Any, Iterable
 
 from .errors import CaseError
+from .yaml12 import short
 
 REQUIRED = object()
 
 
 def _describe(value: Any) -> str:
+    """What a value is, cut short (a hostile value is never echoed whole)."""
     if isinstance(value, str):
-        return f"the string {value!r}"
+        return f"the string {short(value)}"
     if value is None:
         return "nothing (null)"
-    return f"{type(value).__name__} {value!r}"
+    if isinstance(value, dict):
+        return short(value)
+    if isinstance(value, list):
+        return short(value)
+    return f"{type(value).__name__} {short(value)}"
 
 
 class Section:
@@ -27,7 +33,7 @@ class Section:
 
     def __init__(self, data: Any, path: str, known: Iterable[str] = ()):
         if not isinstance(data, dict):
-            raise CaseError(f"{path or 'the case file'}: expected a mapping of keys, got {_describe(data)}")
+            raise CaseError(f"{path or 'the case file'}: expected a mapping of keys, got {_describe(data)}", path)
         self.data = data
         self.path = path
         self.known = set(known)
@@ -41,15 +47,20 @@ class Section:
         return key in self.data
 
     def raw(self, key: str, default: Any = REQUIRED, alternative: str = "") -> Any:
+        """The value of ``key``; ``default`` when the key is absent.  A key that is present but
+        empty (``key:`` or ``key: ~``) is refused: a null is never read as the default."""
         self.known.add(key)
         self.read.add(key)
-        if key not in self.data or self.data[key] is None:
+        if key not in self.data:
             if default is REQUIRED:
                 typo = difflib.get_close_matches(key, [str(k) for k in self.data], n=1, cutoff=0.5)
-                extra = f"; found {typo[0]!r} -- a misspelling?" if typo and typo[0] != key else ""
+                extra = f"; found {short(typo[0], 40)} -- a misspelling?" if typo and typo[0] != key else ""
                 alternative = f"; {alternative}" if alternative else ""
-                raise CaseError(f"{self.key_path(key)}: missing (required{alternative}){extra}")
+                raise CaseError(f"{self.key_path(key)}: missing (required{alternative}){extra}", self.path or None)
             return default
+        if self.data[key] is None:
+            raise CaseError(f"{self.key_path(key)}: is empty (null); give a value, or leave the key out "
+                            "for its default", self.key_path(key))
         return self.data[key]
 
     def number(
@@ -62,18 +73,21 @@ class Section:
         integer: bool = False,
     ) -> float:
         value = self.raw(key, default)
+        if value is None:  # the default itself
+            return None
         return check_number(value, self.key_path(key), positive=positive, nonnegative=nonnegative,
                             integer=integer)
 
     def string(self, key: str, default: Any = REQUIRED, choices: Iterable[str] | None = None) -> str:
         value = self.raw(key, default)
+        path = self.key_path(key)
         if not isinstance(value, str):
-            raise CaseError(f"{self.key_path(key)}: must be text, got {_describe(value)}")
+            raise CaseError(f"{path}: must be text, got {_describe(value)}", path)
         if choices is not None and value not in choices:
             choices = list(choices)
-            hint = difflib.get_close_matches(value, choices, n=1)
+            hint = difflib.get_close_matches(value[:100], choices, n=1)
             extra = f" (did you mean {hint[0]!r}?)" if hint else ""
-            raise CaseError(f"{self.key_path(key)}: {value!r} is not one of {', '.join(map(repr, choices))}{extra}")
+            raise CaseError(f"{path}: {short(value)} is not one of {', '.join(map(repr, choices))}{extra}", path)
         return value
 
     def section(self, key: str, required: bool = True) -> "Section | None":
@@ -88,23 +102,29 @@ class Section:
             if key in self.read:
                 continue
             name = str(key)
-            hint = difflib.get_close_matches(name, sorted(self.known), n=1, cutoff=0.5)
+            hint = difflib.get_close_matches(name[:100], sorted(self.known), n=1, cutoff=0.5)
             extra = f" (did you mean {hint[0]!r}?)" if hint else ""
             known = f"; known keys: {', '.join(sorted(self.known))}" if self.known else ""
-            raise CaseError(f"{self.key_path(name)}: unknown key{extra}{known}")
+            shown = name if len(name) <= 60 else short(name)
+            raise CaseError(f"{self.path + '.' if self.path else ''}{shown}: unknown key{extra}{known}",
+                            self.key_path(name), at_key=True)
 
 
 def check_number(value: Any, path: str, *, positive: bool = False, nonnegative: bool = False,
                  integer: bool = False) -> float:
     """Check that ``value`` is a finite number (not bool), optionally > 0, >= 0, integral."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise CaseError(f"{path}: must be a number, got {_describe(value)}")
+        raise CaseError(f"{path}: must be a number, got {_describe(value)}", path)
+    try:
+        value = float(value) if not integer else value
+    except OverflowError:  # an integer beyond the float range
+        raise CaseError(f"{path}: must be a finite number, got {short(value)}", path) from None
     if not math.isfinite(value):
-        raise CaseError(f"{path}: must be a finite number, got {value!r}")
+        raise CaseError(f"{path}: must be a finite number, got {short(value)}", path)
     if integer and int(value) != value:
-        raise CaseError(f"{path}: must be a whole number, got {value!r}")
+        raise CaseError(f"{path}: must be a whole number, got {short(value)}", path)
     if positive and not value > 0:
-        raise CaseError(f"{path}: must be > 0, got {value!r}")
+        raise CaseError(f"{path}: must be > 0, got {short(value)}", path)
     if nonnegative and not value >= 0:
-        raise CaseError(f"{path}: must be >= 0, got {value!r}")
+        raise CaseError(f"{path}: must be >= 0, got {short(value)}", path)
     return int(value) if integer else float(value)

@@ -10,10 +10,12 @@ from numpy.typing import NDArray
 from analytic.compliance import StiffnessAnalysis, analyze
 from analytic.kinematics import unreachable_reason
 from analytic.statics import pose_conditions
+from fem.batch import OK
 
 from .cases import Case
 from .progress import Progress
 from .robot_model import FemAnalysis, analyze_fem_batch
+from .run import check_finite
 
 
 @dataclass(frozen=True)
@@ -48,7 +50,12 @@ class SweepResult:
 
 
 def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None) -> SweepResult:
-    """Inverse kinematics, conditioning, analytic and FE models at every pose of ``case.study``."""
+    """Inverse kinematics, conditioning, analytic and FE models at every pose of ``case.study``.
+
+    Every pose gets one verdict, decided here and used by every output: out of reach (which
+    chain, by how much), singular (cond(A) above the case's limit), an FE model that is a
+    mechanism or ill-conditioned (:mod:`fem.stability`), or valid.
+    """
     params, poses = case.params, case.study.poses
     config, condition = pose_conditions(params, poses, case.branch)
     reachable = config.reachable
@@ -65,5 +72,15 @@ def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None) -
     fem = None
     if with_fem:
         with Progress(int(valid.sum()), "FE model (batched)", enabled=progress) as bar:
-            fem = analyze_fem_batch(params, analytic.config, case.wrench, case.fem, progress=bar.advance)
+            fem = analyze_fem_batch(params, analytic.config, case.wrench, case.fem, progress=bar.advance,
+                                    on_failure="mask")
+        fe_ok = fem.status == OK
+        if not fe_ok.all():
+            index = np.flatnonzero(valid)
+            for k in np.flatnonzero(~fe_ok):
+                reasons[index[k]] = f"FE model {fem.messages.get(int(k), 'failed')}"
+            valid[index[~fe_ok]] = False
+            fem = fem.take(fe_ok)
+            analytic = analyze(params, poses[valid], case.wrench, case.branch, case.max_condition)
+    check_finite({"analytic": analytic, "FE": fem})
     return SweepResult(case, poses, valid, reasons, condition, analytic, fem)

@@ -14,6 +14,30 @@ def shown(quantity: str, value: float) -> float:
     return math.degrees(value) if quantity == "dphi" else value
 
 
+def num(value, spec: str, suffix: str = "") -> str:
+    """``value`` formatted with ``spec`` (and ``suffix``); "-" where it is undefined (None, NaN, inf).
+
+    >>> num(0.5, ".2f", " %"), num(float("nan"), ".2f"), num(None, "g")
+    ('0.50 %', '-', '-')
+    """
+    if value is None:
+        return "-"
+    value = float(value)
+    return format(value, spec) + suffix if math.isfinite(value) else "-"
+
+
+def csv_number(value) -> str:
+    """A CSV cell: the shortest exact repr of a float, empty where it is undefined (NaN, inf, None).
+
+    >>> csv_number(0.1), csv_number(float("inf"))
+    ('0.1', '')
+    """
+    if value is None:
+        return ""
+    value = float(value)
+    return repr(value) if math.isfinite(value) else ""
+
+
 def text_table(header: Sequence[str], rows: Sequence[Sequence[str]], indent: str = "  ") -> str:
     """Columns padded to their widest cell; the first column left-aligned, the rest right."""
     widths = [max(len(str(r[i])) for r in [header, *rows]) for i in range(len(header))]

@@ -11,7 +11,7 @@ import numpy as np
 from .difference import relative_displacement_difference
 from .figures import pyplot, save
 from .sweep import SweepResult
-from .table import QUANTITIES, UNITS_SHOWN, shown, text_table
+from .table import QUANTITIES, UNITS_SHOWN, csv_number, num, shown, text_table
 
 def _largest(values: np.ndarray) -> float:
     """max |value| (NaN for none)."""
@@ -75,15 +75,16 @@ def render_text(summary_: dict[str, Any]) -> str:
         header += ["paper", "analytic / |paper|"]
     rows = []
     for q in QUANTITIES:
-        row = [f"{q} ({UNITS_SHOWN[q]})"] + [f"{shown(q, m[q]):.4e}" for m in summary_["maxima"].values()]
+        row = [f"{q} ({UNITS_SHOWN[q]})"] + [num(shown(q, m[q]), ".4e") for m in summary_["maxima"].values()]
         if paper:
             ref = paper.get(q)
             ratio = summary_["maxima"]["analytic"][q] / abs(ref) if ref else math.nan
-            row += ["-" if ref is None else f"{shown(q, ref):.4e}", f"{ratio:.3f}"]
+            row += [num(None if ref is None else shown(q, ref), ".4e"), num(ratio, ".3f")]
         rows.append(row)
     out += ["", text_table(header, rows)]
     if "max_difference" in summary_:
-        out.append(f"\nlargest FE - analytic difference along the path: {summary_['max_difference']['relative']:.2e} (relative)")
+        out.append("\nlargest FE - analytic difference along the path: "
+                   f"{num(summary_['max_difference']['relative'], '.2e')} (relative)")
     return "\n".join(out) + "\n"
 
 
@@ -106,10 +107,10 @@ def points_csv(result: SweepResult) -> str:
                           if result.valid.any() else np.zeros(0))
     for i, pose in enumerate(result.poses):
         status = "ok" if result.valid[i] else result.reasons[i]
-        row = [i, repr(float(study.parameter[i])), *map(repr, map(float, pose)), repr(math.degrees(pose[2])), status,
-               repr(float(result.condition[i])), *map(repr, map(float, d_an[i])), *map(repr, map(float, forces[i]))]
+        row = [i, csv_number(study.parameter[i]), *map(csv_number, pose), csv_number(math.degrees(pose[2])), status,
+               csv_number(result.condition[i]), *map(csv_number, d_an[i]), *map(csv_number, forces[i])]
         if d_fe is not None:
-            row += list(map(repr, map(float, d_fe[i]))) + [repr(float(gap[i]))]
+            row += list(map(csv_number, d_fe[i])) + [csv_number(gap[i])]
         writer.writerow(row)
     return buffer.getvalue()
 

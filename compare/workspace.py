@@ -11,7 +11,7 @@ import numpy as np
 from .difference import relative_displacement_difference
 from .figures import pyplot, save
 from .sweep import SweepResult
-from .table import text_table
+from .table import csv_number, num, text_table
 
 
 def grid_fields(result: SweepResult) -> dict[str, np.ndarray]:
@@ -78,7 +78,7 @@ def render_text(s: dict[str, Any]) -> str:
     for key, label in labels.items():
         item = s.get(key)
         if item:
-            rows.append([label, f"{item['value']:.4e}", f"{item['y']:.4g}", f"{item['z']:.4g}"])
+            rows.append([label, num(item["value"], ".4e"), num(item["y"], ".4g"), num(item["z"], ".4g")])
     out.append(text_table(["quantity", "value", "at y (m)", "at z (m)"], rows))
     return "\n".join(out) + "\n"
 
@@ -89,8 +89,8 @@ def points_csv(result: SweepResult) -> str:
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["index", "y_m", "z_m", "phi_rad", "status", *fields])
     for i, pose in enumerate(result.poses):
-        writer.writerow([i, *map(repr, map(float, pose)), "ok" if result.valid[i] else result.reasons[i],
-                         *(repr(float(v[i])) for v in fields.values())])
+        writer.writerow([i, *map(csv_number, pose), "ok" if result.valid[i] else result.reasons[i],
+                         *(csv_number(v[i]) for v in fields.values())])
     return buffer.getvalue()
 
 

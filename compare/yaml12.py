@@ -1,35 +1,153 @@
-"""A YAML loader that reads numbers the way YAML 1.2 (and every user) does.
+"""Case files as YAML 1.2 (core schema), with the line and column of every value.
 
-PyYAML follows YAML 1.1, whose float pattern needs a dot and a signed exponent, so ``200.0e9``,
-``3.0e4`` and ``1e-6`` load as strings.  This loader adds the YAML 1.2 core-schema float pattern.
+ruamel.yaml's safe loader implements YAML 1.2: ``010`` is the integer 10, ``1:30`` is text,
+``yes``/``on`` are text, ``2e11`` and ``200.0e9`` are numbers.  On top of it this loader refuses
+what a case file never needs and a hostile one uses:
+
+- aliases (``*name``, also ``<<: *name``): a few hundred bytes of them expand to gigabytes;
+- tags other than the core schema's (``!!python/object``, ``!custom``);
+- duplicate keys in a mapping (the later one would silently win);
+- keys that are not plain scalars, and nesting deeper than :data:`MAX_DEPTH`;
+- more than one document.
+
+Every value's position is kept by its key path (``robot.bars.E``, ``trajectory.poses[3].y``)
+in :attr:`Document.marks`, so errors can say ``case.yaml:12:7``.
 """
 from __future__ import annotations
 
-import re
+from dataclasses import dataclass, field
+from typing import Any
 
-import yaml
-
-_FLOAT_12 = re.compile(
-    r"""^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?
-    |[-+]?\.(?:inf|Inf|INF)
-    |\.(?:nan|NaN|NAN))$""",
-    re.X,
-)
+MAX_DEPTH = 32
+"""Deepest nesting of mappings and lists accepted (a case needs 4)."""
+CORE_TAGS = {f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "map", "seq")}
 
 
-class Yaml12Loader(yaml.SafeLoader):
-    """SafeLoader with YAML 1.2 floats (``2e11``, ``200.0e9``, ``1E-6``)."""
+class YamlError(ValueError):
+    """Text that is not an acceptable case document; ``line`` and ``column`` are 1-based (0: unknown)."""
+
+    def __init__(self, message: str, line: int = 0, column: int = 0):
+        super().__init__(message)
+        self.line, self.column = line, column
 
 
-Yaml12Loader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT_12, list("-+0123456789."))
+@dataclass(frozen=True)
+class Mark:
+    line: int
+    column: int
+
+    def __str__(self) -> str:
+        return f"{self.line}:{self.column}"
 
 
-def load(text: str):
-    """Parse YAML text with :class:`Yaml12Loader`.
+@dataclass
+class Document:
+    """Parsed YAML: plain dicts, lists, str, int, float, bool and None, and the positions.
 
-    Examples
-    --------
-    >>> load("E: 200.0e9\\nk: 3.0e4\\nn: 2")
-    {'E': 200000000000.0, 'k': 30000.0, 'n': 2}
+    ``marks[path]`` is where the value at key path ``path`` starts; ``key_marks[path]`` where
+    its key does (for mapping entries).
     """
-    return yaml.load(text, Loader=Yaml12Loader)
+
+    data: Any
+    marks: dict[str, Mark] = field(default_factory=dict)
+    key_marks: dict[str, Mark] = field(default_factory=dict)
+
+
+def short(value: Any, limit: int = 60) -> str:
+    """repr of ``value`` cut to about ``limit`` characters (a value is never echoed whole).
+
+    >>> short("x" * 1000)[:12], len(short("x" * 1000)) < 80
+    ("'xxxxxxxxxxx", True)
+    """
+    try:
+        text = repr(value) if not isinstance(value, (dict, list)) else _outline(value)
+    except RecursionError:
+        text = "<nested too deep>"
+    return text if len(text) <= limit else text[:limit] + f"... ({len(text):,} characters)"
+
+
+def _outline(value) -> str:
+    if isinstance(value, dict):
+        keys = ", ".join(str(k)[:20] for k in list(value)[:5])
+        return "{" + keys + (", ..." if len(value) > 5 else "") + "} (a mapping)"
+    return f"a list of {len(value)} items"
+
+
+def _mark(node) -> Mark:
+    m = node.start_mark
+    return Mark(m.line + 1, m.column + 1)
+
+
+def load(text: str) -> Document:
+    """Parse one YAML 1.2 document; raise :class:`YamlError` with the line and column."""
+    from ruamel.yaml import YAML
+    from ruamel.yaml.error import MarkedYAMLError, YAMLError
+    from ruamel.yaml.events import AliasEvent
+
+    try:
+        for event in YAML(typ="safe", pure=True).parse(text):
+            if isinstance(event, AliasEvent):
+                m = event.start_mark
+                raise YamlError(f"alias *{short(event.anchor, 30)} -- aliases are not accepted in a case file "
+                                "(they can expand without bound); write the value out", m.line + 1, m.column + 1)
+        yaml = YAML(typ="safe", pure=True)
+        node = yaml.compose(text)
+    except YamlError:
+        raise
+    except MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        problem = (exc.problem or exc.context or "not valid YAML").strip()
+        problem = problem if len(problem) <= 120 else problem[:120] + "..."
+        raise YamlError(f"not valid YAML: {problem}",
+                        *((mark.line + 1, mark.column + 1) if mark is not None else (0, 0))) from None
+    except RecursionError:
+        raise YamlError(f"nested deeper than {MAX_DEPTH} levels") from None
+    except YAMLError as exc:
+        raise YamlError(f"not valid YAML: {short(str(exc).splitlines()[0] if str(exc) else exc, 120)}") from None
+    if node is None:
+        raise YamlError("the file holds no YAML document (it is empty or only comments)")
+    doc = Document(None)
+    doc.data = _build(node, "", doc, yaml.constructor, 0)
+    return doc
+
+
+def _build(node, path: str, doc: Document, constructor, depth: int) -> Any:
+    from ruamel.yaml.nodes import MappingNode, ScalarNode, SequenceNode
+
+    mark = _mark(node)
+    doc.marks[path] = mark
+    if depth > MAX_DEPTH:
+        raise YamlError(f"nested deeper than {MAX_DEPTH} levels", mark.line, mark.column)
+    tag = str(node.tag)
+    if tag not in CORE_TAGS:
+        raise YamlError(f"tag {short(tag, 60)} is not accepted (only the YAML 1.2 core types: text, numbers, "
+                        "true/false, null, mappings, lists)", mark.line, mark.column)
+    if isinstance(node, ScalarNode):
+        try:
+            return constructor.construct_object(node, deep=True)
+        except Exception as exc:  # a malformed scalar of a core tag (!!int "x")
+            raise YamlError(f"cannot read {short(node.value)} as {tag.rsplit(':', 1)[-1]}: "
+                            f"{short(str(exc).splitlines()[0], 80)}", mark.line, mark.column) from None
+    if isinstance(node, SequenceNode):
+        return [_build(item, f"{path}[{i}]", doc, constructor, depth + 1) for i, item in enumerate(node.value)]
+    if isinstance(node, MappingNode):
+        out: dict = {}
+        for key_node, value_node in node.value:
+            key_mark = _mark(key_node)
+            if not isinstance(key_node, ScalarNode) or str(key_node.tag) not in CORE_TAGS:
+                raise YamlError("a key must be plain text", key_mark.line, key_mark.column)
+            key = constructor.construct_object(key_node, deep=True)
+            if key in out:
+                first = doc.key_marks[_join(path, key)]
+                raise YamlError(f"duplicate key {short(str(key), 40)} in {path or 'the top level'} "
+                                f"(first at line {first.line}): each key may appear once",
+                                key_mark.line, key_mark.column)
+            child = _join(path, key)
+            doc.key_marks[child] = key_mark
+            out[key] = _build(value_node, child, doc, constructor, depth + 1)
+        return out
+    raise YamlError("unexpected YAML node", mark.line, mark.column)
+
+
+def _join(path: str, key) -> str:
+    return f"{path}.{key}" if path else str(key)

@@ -8,6 +8,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from .dofs import DOFS_PER_NODE, element_dofs
+from .errors import ModelError
 from .elements import beam_stiffness_global, beam_stiffness_local, geometry, rotation, spring_stiffness
 from .sections import flexibility_integrals
 
@@ -50,7 +51,13 @@ def beam_arrays(model) -> BeamArrays:
         rows = np.flatnonzero(section_index == k)
         if rows.size:
             flex[:, rows] = flexibility_integrals(section, table[rows, 3], table[rows, 4], L[rows], model.taper)
-    K_local = beam_stiffness_local(L, flex)
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        K_local = beam_stiffness_local(L, flex)
+    bad = np.flatnonzero(~np.all(np.isfinite(K_local), axis=(1, 2)))
+    if bad.size:
+        k = int(bad[0])
+        raise ModelError(f"{model.beam_names[k]}: its stiffness overflows double precision (length {L[k]:.3g} m, "
+                         f"EA/L and 12 EI/L^3 beyond 1e308 or its flexibility zero): check its length and section")
     R = rotation(direction)
     return BeamArrays(conn, element_dofs(conn), L, direction, flex, K_local, R, beam_stiffness_global(R, K_local))
 

@@ -383,7 +383,8 @@ class BatchSolution:
                                          per model on the factorization that solves it
                                          (:mod:`fem.stability`); the results of a model that is not
                                          OK are NaN
-    messages : dict of int to str        why each model that is not OK failed, by model index
+    messages : dict of int to str        why each model that is not OK failed ("a mechanism ...",
+                                         "ill-conditioned: ..."), by model index
     stiffness_ratio : (n,) ndarray       1 / (smallest pivot over its own diagonal) per model
     condensed : (n, 3 k, 3 k) ndarray or None
                                          the stiffness at the ``condense`` nodes with every other DOF
@@ -457,7 +458,7 @@ def _reduced_stiffness(T: NDArray, elements: list) -> NDArray[np.float64]:
     return Kr
 
 
-def _verdicts(plan: BatchPlan, coords: NDArray, T: NDArray, ratio: NDArray, offset: int):
+def _verdicts(plan: BatchPlan, coords: NDArray, T: NDArray, ratio: NDArray):
     """Status and message of every model whose smallest pivot ratio is below PIVOT_TOL: a
     mechanism where the balanced model is singular too, else ill-conditioned."""
     status = np.zeros(len(ratio), dtype=int)
@@ -476,17 +477,16 @@ def _verdicts(plan: BatchPlan, coords: NDArray, T: NDArray, ratio: NDArray, offs
                     for dof in plan.masters[np.flatnonzero(weight > MODE_WEIGHT)]]
             text = ", ".join(f"{model.node_label(nd)} {name}" for nd, name in free[:12])
             more = f" and {len(free) - 12} more" if len(free) > 12 else ""
-            messages[int(i)] = (f"model #{offset + i} of the batch is a mechanism "
-                                f"({int(np.sum(ratio_b[k] < PIVOT_TOL))} zero-energy mode(s)); free: {text}{more}")
+            messages[int(i)] = (f"a mechanism ({int(np.sum(ratio_b[k] < PIVOT_TOL))} zero-energy mode(s)); "
+                                f"free: {text}{more}")
         else:
             status[i] = ILL_CONDITIONED
             worst = int(np.argmin(ratio[i]))
             dof = plan.masters[worst]
             where = f"{model.node_label(int(plan.retained[dof // 3]))} {DOF_NAMES[dof % 3]}"
             value = f"{1.0 / ratio[i, worst]:.3g}" if ratio[i, worst] > 0 else "beyond 1e16"
-            messages[int(i)] = (f"model #{offset + i} of the batch is ill-conditioned: stiffness ratio {value} at "
-                                f"{where}: stable (no mechanism), but its stiffnesses span more than double "
-                                "precision resolves")
+            messages[int(i)] = (f"ill-conditioned: stiffness ratio {value} at {where}: stable (no mechanism), "
+                                "but its stiffnesses span more than double precision resolves")
     return status, messages
 
 
@@ -494,9 +494,10 @@ def _raise_first(status: NDArray, messages: dict[int, str]) -> None:
     bad = np.flatnonzero(status != OK)
     if bad.size:
         i = int(bad[0])
+        text = f"model #{i} of the batch is {messages[i]}"
         if status[i] == MECHANISM:
-            raise MechanismError(messages[i], [], np.inf)
-        raise IllConditionedError(messages[i], np.inf)
+            raise MechanismError(text, [], np.inf)
+        raise IllConditionedError(text, np.inf)
 
 
 def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int = 1024,
@@ -547,7 +548,7 @@ def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int = 1
     parts = [_solve_chunk(plan, coords[k:k + chunk], loads[k:k + chunk], k, forces, condensed_dofs)
              for k in range(0, n, chunk)]
     status = np.concatenate([p.status for p in parts]) if parts else np.zeros(0, dtype=int)
-    messages = {i: text for p in parts for i, text in p.messages.items()}
+    messages = {k + i: text for k, p in zip(range(0, n, chunk), parts) for i, text in p.messages.items()}
     if on_failure == "raise":
         _raise_first(status, messages)
     if len(parts) == 1:
@@ -596,7 +597,7 @@ def _solve_chunk(plan: BatchPlan, coords: NDArray, loads: NDArray, offset: int, 
     fr = np.matmul(np.swapaxes(T, 1, 2), rhs)
     # one factorization per model: the verdict and the solve
     L, D, ratio = pivot_ratios_dense(Kr)
-    status, messages = _verdicts(plan, coords, T, ratio, offset)
+    status, messages = _verdicts(plan, coords, T, ratio)
     failed = status != OK
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         uM = ldl_solve(L, D, fr)

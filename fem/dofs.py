@@ -13,10 +13,19 @@ DOF_NAMES: tuple[str, ...] = ("uy", "uz", "rx")
 
 
 def dof_index(node: int, dof: str | int) -> int:
-    """Global index of ``dof`` ("uy", "uz", "rx" or 0-2) at ``node``."""
-    k = DOF_NAMES.index(dof) if isinstance(dof, str) else int(dof)
-    if not 0 <= k < DOFS_PER_NODE:
-        raise ValueError(f"a DOF is one of {DOF_NAMES}, got {dof!r}")
+    """Global index of ``dof`` ("uy", "uz", "rx" or 0-2) at ``node``.
+
+    >>> dof_index(2, "rx")
+    8
+    """
+    from .errors import ModelError
+
+    if isinstance(dof, str) and dof in DOF_NAMES:
+        k = DOF_NAMES.index(dof)
+    elif isinstance(dof, (int, np.integer)) and not isinstance(dof, bool) and 0 <= dof < DOFS_PER_NODE:
+        k = int(dof)
+    else:
+        raise ModelError(f"a DOF is one of {', '.join(DOF_NAMES)} (or 0-2), got {str(dof)[:40]!r}")
     return DOFS_PER_NODE * int(node) + k
 
 

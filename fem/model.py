@@ -19,8 +19,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import constraints as cons
 from .dofs import DOF_NAMES, DOFS_PER_NODE, dof_index
+from .checks import real, vector2, whole
 from .errors import ModelError
 from .sections import Section, Taper
+
+MIN_RELATIVE_LENGTH = 1.0e-9
+"""A beam shorter than this fraction of the model's extent is refused (its stiffness would
+swamp the model's in double precision)."""
 
 
 @dataclass(frozen=True)
@@ -70,9 +75,8 @@ class FrameModel:
 
     def add_node(self, y: float, z: float, name: str | None = None) -> int:
         """Add a node at (y, z), m; returns its index."""
-        if not (np.isfinite(y) and np.isfinite(z)):
-            raise ModelError(f"node coordinates must be finite, got ({y!r}, {z!r})")
-        self.nodes.append((float(y), float(z)))
+        y, z = real(y, "node coordinate y"), real(z, "node coordinate z")
+        self.nodes.append((y, z))
         self.node_names.append(name or f"node {len(self.nodes) - 1}")
         return len(self.nodes) - 1
 
@@ -81,9 +85,16 @@ class FrameModel:
         return name if name == f"node {node}" else f"node {node} ({name})"
 
     def _check_node(self, node: int) -> int:
-        if not (isinstance(node, (int, np.integer)) and 0 <= node < self.n_nodes):
-            raise ModelError(f"node {node!r} does not exist (the model has {self.n_nodes} nodes)")
+        if isinstance(node, (bool, np.bool_)) or not (isinstance(node, (int, np.integer)) and 0 <= node < self.n_nodes):
+            raise ModelError(f"node {str(node)[:40]} does not exist (the model has {self.n_nodes} nodes, "
+                             "numbered from 0)")
         return int(node)
+
+    def _size(self) -> float:
+        """The extent of the model's nodes, m (1 for a model of one point)."""
+        xy = np.asarray(self.nodes, dtype=float).reshape(-1, 2)
+        extent = float(np.max(np.ptp(xy, axis=0))) if len(xy) else 0.0
+        return extent if extent > 0 else 1.0
 
     def _section_index(self, section: Section) -> int:
         for k, s in enumerate(self.sections):
@@ -100,8 +111,15 @@ class FrameModel:
         it belongs to (a new one by default); :meth:`add_member` sets both.
         """
         i, j = self._check_node(i), self._check_node(j)
-        if np.hypot(*np.subtract(self.nodes[j], self.nodes[i])) <= 0:
+        if not isinstance(section, Section):
+            raise ModelError(f"beam {name or len(self.beams)}: section must be a fem.Section, got {str(section)[:40]!r}")
+        length = float(np.hypot(*np.subtract(self.nodes[j], self.nodes[i])))
+        if length <= 0:
             raise ModelError(f"beam {name or len(self.beams)}: {self.node_label(i)} and {self.node_label(j)} coincide")
+        if length < MIN_RELATIVE_LENGTH * self._size():
+            raise ModelError(f"beam {name or len(self.beams)}: its length {length:.3g} m is below {MIN_RELATIVE_LENGTH:g} "
+                             f"of the model's size ({self._size():.3g} m): merge the nodes, or join them by a "
+                             "rigid link or a revolute")
         if member is None:
             member, self._members = self._members, self._members + 1
         self.beams.append((i, j, self._section_index(section), float(xi[0]), float(xi[1]), member))
@@ -113,9 +131,7 @@ class FrameModel:
         """A straight member i -> j meshed into ``n_elements`` beams; the section laws run over
         the whole member (xi = 0 at i, 1 at j).  Returns the member's node indices, i to j."""
         i, j = self._check_node(i), self._check_node(j)
-        if int(n_elements) != n_elements or n_elements < 1:
-            raise ModelError(f"n_elements must be a positive integer, got {n_elements!r}")
-        n = int(n_elements)
+        n = whole(n_elements, "n_elements", minimum=1)
         p0, p1 = np.array(self.nodes[i]), np.array(self.nodes[j])
         label = name or f"member {self._members}"
         chain = [i] + [self.add_node(*(p0 + (p1 - p0) * k / n), name=f"{label} node {k}") for k in range(1, n)] + [j]
@@ -138,17 +154,30 @@ class FrameModel:
 
     def _spring(self, i: int, j: int, k: float, direction, name) -> int:
         label = name or f"spring {len(self.springs)}"
-        if not np.isfinite(k) or k <= 0:
-            raise ModelError(f"{label}: stiffness must be > 0, got {k!r}")
+        k = real(k, f"{label}: stiffness", positive=True)
         d = None
         if direction is not None:
-            d = np.asarray(direction, dtype=float)
-            if d.shape != (2,) or not np.linalg.norm(d) > 0:
-                raise ModelError(f"{label}: direction must be a non-zero (y, z) vector, got {direction!r}")
-            d = tuple(d / np.linalg.norm(d))
+            d = vector2(direction, f"{label}: direction")
+            d = d / np.linalg.norm(d)
+            if j >= 0:
+                self._check_spring_line(i, j, d, label)
+            d = tuple(d)
         self.springs.append((i, j, float(k), d))
         self.spring_names.append(label)
         return len(self.springs) - 1
+
+    def _check_spring_line(self, i: int, j: int, d: NDArray, label: str) -> None:
+        """A two-node spring between distinct nodes acts along the line joining them: a force
+        off that line would be a couple nobody carries (moment equilibrium would break)."""
+        gap = np.subtract(self.nodes[j], self.nodes[i])
+        length = float(np.hypot(*gap))
+        if length <= 1e-12 * self._size():
+            return  # coincident nodes: any direction
+        sine = abs(float(d[0] * gap[1] - d[1] * gap[0])) / length
+        if sine > 1e-9:
+            raise ModelError(f"{label}: direction {tuple(np.round(d, 6))} is not along the line from "
+                             f"{self.node_label(i)} to {self.node_label(j)} ({np.degrees(np.arcsin(min(sine, 1.0))):.3g} "
+                             "deg off): a spring between distinct nodes acts along the line that joins them")
 
     # ---------------------------------------------------------------------- constraints
     def _add(self, name: str, kind: str, nodes: Sequence[int], equations: Iterable[cons.Equation]) -> str:
@@ -161,8 +190,14 @@ class FrameModel:
             name: str | None = None) -> str:
         """Prescribe DOFs of ``node`` ("uy", "uz", "rx"; all by default) to ``values`` (0)."""
         node = self._check_node(node)
+        dofs = (dofs,) if isinstance(dofs, str) else tuple(dofs)
         values = [0.0] * len(dofs) if values is None else list(values)
-        eqs = [cons.Equation(dof_index(node, d), (), float(v)) for d, v in zip(dofs, values)]
+        if len(values) != len(dofs):
+            raise ModelError(f"fix {self.node_label(node)}: {len(dofs)} DOF(s) {dofs} but {len(values)} value(s)")
+        if len(set(dofs)) != len(dofs):
+            raise ModelError(f"fix {self.node_label(node)}: a DOF is named twice in {dofs}")
+        eqs = [cons.Equation(dof_index(node, d), (), real(v, f"fix {self.node_label(node)}: value of {d}"))
+               for d, v in zip(dofs, values)]
         return self._add(name or f"support {len(self.constraints)}", "support", [node], eqs)
 
     def roller(self, node: int, direction: ArrayLike, name: str | None = None) -> str:
@@ -171,24 +206,30 @@ class FrameModel:
         return self._add(name or f"roller {len(self.constraints)}", "roller", [node],
                          cons.roller_equations(node, self._direction(direction, name)))
 
+    def _pair(self, master: int, slave: int, label: str) -> tuple[int, int]:
+        master, slave = self._check_node(master), self._check_node(slave)
+        if master == slave:
+            raise ModelError(f"{label}: master and slave are the same node ({self.node_label(master)})")
+        return master, slave
+
     def rigid_link(self, master: int, slave: int, name: str | None = None) -> str:
         """``slave`` follows the rigid-body motion of ``master`` (offset from the coordinates)."""
-        master, slave = self._check_node(master), self._check_node(slave)
+        master, slave = self._pair(master, slave, name or f"rigid link {len(self.constraints)}")
         offset = np.subtract(self.nodes[slave], self.nodes[master])
         return self._add(name or f"rigid link {len(self.constraints)}", "rigid_link", [master, slave],
                          cons.rigid_link_equations(master, slave, offset))
 
     def revolute(self, master: int, slave: int, name: str | None = None) -> str:
         """A pin between two coincident nodes: translations shared, rotations free."""
-        master, slave = self._check_node(master), self._check_node(slave)
         label = name or f"revolute {len(self.constraints)}"
+        master, slave = self._pair(master, slave, label)
         self._check_coincident(master, slave, label)
         return self._add(label, "revolute", [master, slave], cons.revolute_equations(master, slave))
 
     def prismatic(self, master: int, slave: int, direction: ArrayLike, name: str | None = None) -> str:
         """A slider between two coincident nodes: free along ``direction``, the rest shared."""
-        master, slave = self._check_node(master), self._check_node(slave)
         label = name or f"prismatic {len(self.constraints)}"
+        master, slave = self._pair(master, slave, label)
         self._check_coincident(master, slave, label)
         return self._add(label, "prismatic", [master, slave],
                          cons.prismatic_equations(master, slave, self._direction(direction, label)))
@@ -196,15 +237,17 @@ class FrameModel:
     def mpc(self, slave: tuple[int, str], masters: Sequence[tuple[tuple[int, str], float]] = (),
             g: float = 0.0, name: str | None = None) -> str:
         """General linear constraint u[slave] = sum c_k u[master_k] + g, DOFs as (node, "uy"|"uz"|"rx")."""
+        label = name or f"mpc {len(self.constraints)}"
         s = dof_index(self._check_node(slave[0]), slave[1])
-        ms = tuple((dof_index(self._check_node(n), d), float(c)) for (n, d), c in masters)
+        ms = tuple((dof_index(self._check_node(n), d), real(c, f"{label}: coefficient")) for (n, d), c in masters)
+        if any(m == s for m, _ in ms):
+            raise ModelError(f"{label}: the slave DOF {slave} appears among its own masters")
         nodes = [slave[0]] + [n for (n, _), _ in masters]
-        return self._add(name or f"mpc {len(self.constraints)}", "mpc", nodes, [cons.Equation(s, ms, float(g))])
+        g = real(g, f"{label}: g")
+        return self._add(label, "mpc", nodes, [cons.Equation(s, ms, g)])
 
     def _direction(self, direction: ArrayLike, label) -> NDArray:
-        d = np.asarray(direction, dtype=float)
-        if d.shape != (2,) or not np.linalg.norm(d) > 0:
-            raise ModelError(f"{label}: direction must be a non-zero (y, z) vector, got {direction!r}")
+        d = vector2(direction, f"{label}: direction")
         return d / np.linalg.norm(d)
 
     def _check_coincident(self, a: int, b: int, label: str) -> None:
@@ -217,8 +260,10 @@ class FrameModel:
     def add_load(self, node: int, fy: float = 0.0, fz: float = 0.0, mx: float = 0.0, case: int = 0) -> None:
         """Add a nodal force (N) and moment (N m) to load case ``case``."""
         node = self._check_node(node)
-        loads = self.loads.setdefault(int(case), {})
-        loads[node] = loads.get(node, np.zeros(3)) + np.array([fy, fz, mx], dtype=float)
+        case = whole(case, "load case", minimum=0)
+        f = np.array([real(fy, "fy"), real(fz, "fz"), real(mx, "mx")])
+        loads = self.loads.setdefault(case, {})
+        loads[node] = loads.get(node, np.zeros(3)) + f
 
     def load_matrix(self) -> NDArray[np.float64]:
         """(n_dof, n_cases) nodal loads; cases 0..max (a missing case is all zero)."""

@@ -23,6 +23,7 @@ from typing import Callable, Literal, Union
 import numpy as np
 from numpy.typing import NDArray
 
+from .checks import real
 from .errors import ModelError
 
 Law = Union[float, tuple[float, float], Callable[[NDArray[np.float64]], NDArray[np.float64]]]
@@ -53,15 +54,19 @@ class Section:
     c: Law | None = None
 
     def __post_init__(self) -> None:
-        if not np.isfinite(self.E) or self.E <= 0:
-            raise ModelError(f"Section.E must be > 0, got {self.E!r}")
+        real(self.E, "Section.E", positive=True)
         for name in ("A", "I", "c"):
             law = getattr(self, name)
-            if law is None or callable(law):
+            if (law is None and name == "c") or callable(law):
                 continue
-            values = np.atleast_1d(np.asarray(law, dtype=float))
-            if values.size not in (1, 2) or np.any(~np.isfinite(values)) or np.any(values <= 0):
-                raise ModelError(f"Section.{name} must be > 0 (a number or (start, end)), got {law!r}")
+            try:
+                values = np.atleast_1d(np.asarray(law, dtype=float))
+            except (TypeError, ValueError):
+                values = None
+            if law is None or isinstance(law, (str, bool)) or values is None or values.size not in (1, 2) \
+                    or np.any(~np.isfinite(values)) or np.any(values <= 0):
+                raise ModelError(f"Section.{name} must be > 0 (a number, (start, end) or a callable law), "
+                                 f"got {str(law)[:60]!r}")
 
     def values(self, name: str, xi: NDArray[np.float64]) -> NDArray[np.float64]:
         """Evaluate law ``name`` ("A", "I" or "c") at member coordinates ``xi`` (any shape)."""

@@ -238,6 +238,22 @@ def backward_error(K: sp.spmatrix, u: NDArray, f: NDArray) -> NDArray[np.float64
     return np.where(scale > 0, r / np.where(scale > 0, scale, 1.0), 0.0)
 
 
+def _load_array(loads, n_dof: int) -> NDArray[np.float64]:
+    """``loads`` as (n_dof, n_cases) finite floats, or a ModelError saying what is wrong."""
+    try:
+        F = np.asarray(loads, dtype=float)
+    except (TypeError, ValueError):
+        raise ModelError(f"loads must be an array of numbers, (n_dof, n_cases) = ({n_dof}, ...)") from None
+    if F.ndim not in (1, 2) or F.shape[0] != n_dof:
+        raise ModelError(f"loads must have shape (n_dof, n_cases) = ({n_dof}, ...), got {F.shape}")
+    if not np.all(np.isfinite(F)):
+        bad = np.argwhere(~np.isfinite(F.reshape(n_dof, -1)))[0]
+        node, dof = describe_dof(bad[0])
+        raise ModelError(f"loads must be finite: load case {bad[1]} has {F.reshape(n_dof, -1)[tuple(bad)]} "
+                         f"at node {node} {dof}")
+    return F.reshape(n_dof, -1)
+
+
 def solve(model, loads: NDArray | None = None, check: bool = True) -> Solution:
     """Assemble, eliminate the constraints, solve every load case on one factorization.
 
@@ -263,7 +279,7 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> Solution:
     if model.n_nodes == 0:
         raise ModelError("the model has no nodes")
     K, beams, springs = stiffness_matrix(model)
-    F = model.load_matrix() if loads is None else np.asarray(loads, dtype=float).reshape(model.n_dof, -1)
+    F = model.load_matrix() if loads is None else _load_array(loads, model.n_dof)
     equations, owners = [], []
     for c in model.constraints:
         equations += c.equations

@@ -11,7 +11,7 @@ from compare.errors import CaseError
 from compare import yaml12
 from conftest import CASES
 
-BASE = yaml12.load((CASES / "case1.yaml").read_text())
+BASE = yaml12.load((CASES / "case1.yaml").read_text()).data
 
 
 def with_change(path: str, value=None, delete: bool = False) -> dict:
@@ -39,7 +39,7 @@ def test_case1_loads_in_si_units():
 
 def test_yaml12_numbers():
     """PyYAML alone reads 200.0e9 and 1e-6 as strings (YAML 1.1); ours reads them as floats."""
-    assert yaml12.load("[200.0e9, 3.0e4, 1e-6, 2E+3, .5, -7, '2e3']") == [2e11, 3e4, 1e-6, 2e3, 0.5, -7, "2e3"]
+    assert yaml12.load("[200.0e9, 3.0e4, 1e-6, 2E+3, .5, -7, '2e3']").data == [2e11, 3e4, 1e-6, 2e3, 0.5, -7, "2e3"]
 
 
 @pytest.mark.parametrize(
@@ -84,7 +84,7 @@ def test_file_errors_name_the_file(tmp_path):
         load_case(tmp_path / "absent.yaml")
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: x\nrobot: [1, 2\n")
-    with pytest.raises(CaseError, match=r"bad\.yaml: not valid YAML at line \d+"):
+    with pytest.raises(CaseError, match=r"bad\.yaml:3:1: not valid YAML"):
         load_case(bad)
 
 

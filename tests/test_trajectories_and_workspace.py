@@ -29,7 +29,7 @@ def test_every_case_file_runs_and_the_models_agree(name):
 
 
 def example2_data() -> dict:
-    return yaml12.load((CASES / "example2.yaml").read_text())
+    return yaml12.load((CASES / "example2.yaml").read_text()).data
 
 
 def test_trajectory_points_equal_single_pose_results():
@@ -87,7 +87,7 @@ def test_poses_from_csv_and_inline(tmp_path):
         ({"circle": {"centre": [0, 0.3], "radius": 0.1, "points": 1}, "phi_deg": 0}, r"at least 2 points"),
         ({"circle": {"centre": 0.3, "radius": 0.1, "points": 9}, "phi_deg": 0}, r"centre: must be a point \[y, z\]"),
         ({"phi_deg": 0}, r"give exactly one of circle, line, poses or csv"),
-        ({"csv": "missing.csv"}, r"trajectory\.csv: cannot read"),
+        ({"csv": "missing.csv"}, r"trajectory\.csv: .*missing\.csv: no such trajectory CSV file"),
     ],
 )
 def test_bad_trajectory_is_refused(trajectory, message):

@@ -1,0 +1,262 @@
+"""The command line of ``python -m compare`` (entry point: :func:`compare.__main__.main`).
+
+What it guarantees: bad input is one line on stderr and exit code 2 (no traceback); standard
+output closed by its reader (``| head -1``) ends quietly with 141; a failing standard output
+(closed, ``/dev/full``) is one line and 2; the ``--out`` files are written whatever standard
+output does, as one set or not at all (:mod:`compare.outdir`).
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import os
+import sys
+import warnings
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+FORMATS = ("text", "json", "csv", "markdown")
+PLOT_FORMATS = ("png", "svg", "pdf")
+BROKEN_PIPE = 141
+"""Exit code when the reader of standard output went away (128 + SIGPIPE, as a tool stopped by it)."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m compare",
+        description="Run the finite-element and Castigliano stiffness models of a 2PRR-PPR case "
+        "side by side and report their differences (Table 3 style).",
+    )
+    parser.add_argument("case", help="case file (YAML, SI units; see README 'Case files')")
+    parser.add_argument("--format", choices=FORMATS, default="text", help="report format on stdout (default: text)")
+    parser.add_argument("--out", metavar="DIR", help="also write the report files, VTK files (ParaView) and a PNG "
+                        "of the deformed machine to DIR")
+    parser.add_argument("--check", metavar="TOL", type=float,
+                        help="exit 1 when FE and analytic differ by more than TOL (relative) in any of dy, dz, "
+                        "dphi, the joint forces, C or K")
+    parser.add_argument("--scale", metavar="FACTOR", type=float,
+                        help="magnification of the displacements in the plots (default: the case's "
+                        "trajectory.magnification, else automatic; stated on the figure)")
+    parser.add_argument("--plot-format", choices=PLOT_FORMATS, default="png",
+                        help="format of the trajectory and workspace plots (default: png)")
+    parser.add_argument("--bar-model", choices=("tapered", "mean"),
+                        help="override the case's robot.bars.model (tapered: Eq. 15-17 as printed; mean: one "
+                        "uniform bar of the mean area, as the paper's tables imply)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--convergence", action="store_true",
+                        help="mesh convergence of the FE result (stepped and exact taper, paper-equivalent and "
+                        "the case's detailed model) instead of the report")
+    parser.add_argument("--limit", metavar="NAME=N", action="append", default=[],
+                        help="raise (or lower) one of the work limits (README 'Limits'), e.g. --limit points=1e6; "
+                        "repeatable")
+    return parser
+
+
+def _check_args(parser: argparse.ArgumentParser, args) -> None:
+    if args.check is not None and not (math.isfinite(args.check) and args.check >= 0):
+        parser.error(f"--check: TOL must be a finite number >= 0, got {args.check}")
+    if args.check is not None and args.convergence:
+        parser.error("--check does not apply to --convergence (it compares FE with analytic; the "
+                     "convergence study compares meshes)")
+    if args.scale is not None and not (math.isfinite(args.scale) and args.scale > 0):
+        parser.error(f"--scale: FACTOR must be a finite number > 0, got {args.scale}")
+    if args.out is not None and not args.out.strip():
+        parser.error("--out: give a folder name (an empty one would write into the current folder)")
+
+
+def say(text: str) -> None:
+    """One line on stderr; nothing if stderr itself is closed."""
+    try:
+        print(text, file=sys.stderr, flush=True)
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+class Stdout:
+    """Standard output that records its failures instead of raising: ``broken`` when the reader
+    left (a pipe), ``error`` when a write failed otherwise."""
+
+    def __init__(self):
+        self.broken, self.error = False, None
+
+    def write(self, text: str) -> None:
+        stream = sys.stdout
+        if stream is None:
+            self.error = "it is closed"
+            return
+        try:
+            stream.write(text)
+            stream.flush()
+        except BrokenPipeError:
+            self.broken = True
+            self._silence()
+        except (OSError, ValueError) as exc:
+            self.error = getattr(exc, "strerror", None) or str(exc)
+            self._silence()
+
+    @staticmethod
+    def _silence() -> None:
+        """Point fd 1 at /dev/null so the interpreter's final flush cannot fail loudly."""
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, 1)
+            os.close(devnull)
+        except OSError:
+            pass
+        try:
+            sys.stdout = open(os.devnull, "w")
+        except OSError:
+            sys.stdout = None
+
+
+@dataclass
+class Job:
+    """What a run produced: the text for stdout, the writer of its --out files (into a folder,
+    returning the paths), and the FE - analytic difference ``--check`` judges (None: nothing to
+    compare, with ``why``)."""
+
+    text: str
+    write: Callable | None
+    worst: float | None
+    why: str = ""
+
+
+def run(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    _check_args(parser, args)
+    warnings.simplefilter("ignore", RuntimeWarning)  # every undefined value is reported as such
+    import numpy as np
+
+    from analytic.errors import PoseError
+    from fem.errors import IllConditionedError, MechanismError, ModelError, SolveError
+
+    from .errors import CaseError
+
+    np.seterr(all="ignore")
+    try:
+        return _run(args)
+    except (CaseError, PoseError, ModelError, ValueError) as exc:
+        say(f"error: {exc}")
+    except MechanismError as exc:
+        say(f"error: the finite-element model of {args.case} is not stable: {exc}")
+    except IllConditionedError as exc:
+        say(f"error: the finite-element model of {args.case} is {exc}")
+    except SolveError as exc:
+        say(f"error: the finite-element solve of {args.case} failed: {exc}")
+    except MemoryError:
+        say(f"error: {args.case} asks for more memory than this machine has: lower the points or elements "
+            "(README 'Limits')")
+    return 2
+
+
+def _run(args) -> int:
+    from . import interrupts
+    from .cases import load_case
+    from .limits import parse_limit_flags
+    from .outdir import OutputSet
+
+    limits = parse_limit_flags(args.limit)
+    case = load_case(args.case, limits=limits)
+    if args.bar_model:
+        case = dataclasses.replace(case, params=dataclasses.replace(case.params, bar_model=args.bar_model))
+    if args.convergence:
+        job = _convergence(args, case)
+    elif case.detail is not None:
+        job = _assumptions(args, case)
+    elif case.study.kind != "pose":
+        job = _study(args, case)
+    else:
+        job = _pose(args, case)
+    stdout = Stdout()
+    stdout.write(job.text)
+    if args.out:
+        interrupts.outputs["folder"] = args.out
+        with OutputSet(args.out, inputs=case.inputs) as staged:
+            job.write(staged.folder)
+        interrupts.outputs["committed"] = staged.committed
+        say(f"wrote {len(staged.committed)} files to {args.out}: " + ", ".join(p.name for p in staged.committed))
+    if stdout.error:
+        say(f"error: cannot write the report to standard output: {stdout.error}")
+        return 2
+    code = _check(args, job)
+    return BROKEN_PIPE if code == 0 and stdout.broken else code
+
+
+def _render(fmt: str, summary: dict, render_text, render_csv, render_markdown=None) -> str:
+    """A study's summary as JSON, CSV (``render_csv()``), Markdown or text."""
+    from .jsonout import dumps
+
+    if fmt == "json":
+        return dumps(summary)
+    if fmt == "csv":
+        return render_csv()
+    if fmt == "markdown":
+        return render_markdown(summary) if render_markdown else f"```\n{render_text(summary)}```\n"
+    return render_text(summary)
+
+
+def _pose(args, case) -> Job:
+    from . import report as reports
+    from .output import write_outputs
+    from .run import run_case
+
+    result = run_case(case)
+    report = reports.build_report(result)
+    text = _render(args.format, report, reports.render_text, lambda: reports.render_csv(report),
+                   reports.render_markdown)
+    return Job(text, lambda folder: write_outputs(folder, result, report, args.scale),
+               report["difference"]["max_relative"])
+
+
+def _study(args, case) -> Job:
+    """A trajectory or workspace case."""
+    from . import trajectory, workspace
+    from .output import write_study_outputs
+    from .sweep import run_sweep
+
+    sweep = run_sweep(case, progress=False if args.quiet else None)
+    module = trajectory if case.study.kind == "trajectory" else workspace
+    summary = module.summary(sweep)
+    text = _render(args.format, summary, module.render_text, lambda: module.points_csv(sweep))
+    worst = summary.get("max_difference", {}).get("relative")
+    if worst is None and summary.get("max_difference_relative"):
+        worst = summary["max_difference_relative"]["value"]
+    return Job(text, lambda folder: write_study_outputs(folder, sweep, summary, args.scale, args.plot_format),
+               worst, "no valid point to compare FE and analytic on (every point is out of reach or singular)")
+
+
+def _assumptions(args, case) -> Job:
+    """A case with a ``detail`` block: the assumption report."""
+    from . import assumptions
+    from .output import write_assumption_outputs
+
+    report = assumptions.run_assumptions(case)
+    text = _render(args.format, report, assumptions.render_text, lambda: assumptions.render_csv(report))
+    gaps = [v["fem_vs_analytic"] for v in report["variants"] if v["fem_vs_analytic"] is not None]
+    return Job(text, lambda folder: write_assumption_outputs(folder, case, report, args.plot_format),
+               max(gaps) if gaps else None, "no variant of the assumption report has an analytic counterpart")
+
+
+def _convergence(args, case) -> Job:
+    """``--convergence``: FE results against elements per bar/member, with the observed order."""
+    from . import convergence
+    from .jsonout import dumps
+    from .output import write_convergence_outputs
+
+    study = convergence.run_convergence(case)
+    text = dumps(study) if args.format == "json" else convergence.render_text(study)
+    return Job(text, lambda folder: write_convergence_outputs(folder, case, study, args.plot_format), None)
+
+
+def _check(args, job: Job) -> int:
+    if args.check is None:
+        return 0
+    if job.worst is None or not math.isfinite(job.worst):
+        say(f"check failed: {job.why or 'nothing to compare'}")
+        return 1
+    if not job.worst <= args.check:
+        say(f"check failed: FE and analytic differ by {job.worst:.3e} (relative) > {args.check:g}")
+        return 1
+    return 0

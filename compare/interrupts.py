@@ -1,0 +1,66 @@
+"""Ctrl-C and SIGTERM: stop once, clean up undisturbed.
+
+The first SIGINT or SIGTERM raises :class:`KeyboardInterrupt` where the program is; any further
+one is recorded and ignored, so the cleanup it triggers (removing temporary files and folders)
+runs to the end even under a double Ctrl-C.  :func:`deferred` holds both signals off while a
+set of outputs is moved into place, so a run is either committed whole or not at all.
+"""
+from __future__ import annotations
+
+import contextlib
+import signal
+import sys
+from typing import Iterator
+
+_received: list[int] = []
+outputs: dict = {"folder": None, "committed": []}
+"""What the run has written so far: the --out folder and the files already moved into it."""
+
+
+def _handler(signum, frame) -> None:
+    if _received:  # already stopping: let the cleanup finish
+        _received.append(signum)
+        return
+    _received.append(signum)
+    raise KeyboardInterrupt
+
+
+def install() -> None:
+    """Route SIGINT and SIGTERM to :func:`_handler` (call once, early, in the main thread)."""
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, _handler)
+
+
+def first_signal() -> int:
+    """The signal that stopped the run (SIGINT where none was recorded: a plain KeyboardInterrupt)."""
+    return _received[0] if _received else int(signal.SIGINT)
+
+
+@contextlib.contextmanager
+def deferred() -> Iterator[None]:
+    """Block SIGINT and SIGTERM inside the block; a signal that arrived meanwhile is delivered
+    (and raises) when the block ends."""
+    blocked = {signal.SIGINT, signal.SIGTERM}
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, blocked)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+def report_stop() -> int:
+    """One line on stderr saying what the interrupted run left, and the exit code 128 + signal."""
+    signum = first_signal()
+    name = "SIGTERM" if signum == signal.SIGTERM else "Ctrl-C"
+    folder, done = outputs["folder"], outputs["committed"]
+    if folder is None:
+        what = "no output file was written"
+    elif not done:
+        what = f"nothing was written to {folder} (it is as it was)"
+    else:
+        what = f"the outputs in {folder} are complete ({len(done)} files)"
+    try:
+        print(f"interrupted ({name}): {what}", file=sys.stderr)
+    except (OSError, ValueError, AttributeError):
+        pass
+    return 128 + int(signum)

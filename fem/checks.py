@@ -1,0 +1,50 @@
+"""Argument checks of the public API: a bad value is a ModelError naming the argument and value."""
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+from .errors import ModelError
+
+
+def _shown(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:60] + "..."
+
+
+def real(value, what: str, positive: bool = False) -> float:
+    """``value`` as a finite float (not a bool, not text); > 0 with ``positive``.
+
+    >>> real(2, "E"), real(np.float32(1.5), "y")
+    (2.0, 1.5)
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise ModelError(f"{what} must be a number, got {_shown(value)}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ModelError(f"{what} must be finite, got {value!r}")
+    if positive and not value > 0:
+        raise ModelError(f"{what} must be > 0, got {value!r}")
+    return value
+
+
+def whole(value, what: str, minimum: int = 0) -> int:
+    """``value`` as an int >= ``minimum`` (not a bool, not a float)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+        raise ModelError(f"{what} must be a whole number, got {_shown(value)}")
+    if value < minimum:
+        raise ModelError(f"{what} must be >= {minimum}, got {int(value)}")
+    return int(value)
+
+
+def vector2(value, what: str) -> np.ndarray:
+    """A finite, non-zero (y, z) vector."""
+    try:
+        d = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ModelError(f"{what} must be a non-zero (y, z) vector, got {_shown(value)}") from None
+    if d.shape != (2,) or not np.all(np.isfinite(d)) or not np.linalg.norm(d) > 0:
+        raise ModelError(f"{what} must be a non-zero (y, z) vector, got {_shown(value)}")
+    return d
