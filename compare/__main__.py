@@ -10,19 +10,44 @@ import sys
 from typing import Sequence
 
 
-def main(argv: Sequence[str] | None = None) -> int:
+def main(argv: Sequence[str] | None = None, keep_handlers: bool = False) -> int:
     """Entry point; returns the exit code (0 ok, 1 ``--check`` failed, 2 bad input, 130/143
-    interrupted, 141 standard output closed by its reader)."""
+    interrupted, 141 standard output closed by its reader).
+
+    The SIGINT/SIGTERM handlers are put back on return, unless ``keep_handlers`` (the
+    command line keeps them to its exit, so a late second Ctrl-C stays quiet).
+    """
     from . import interrupts
 
-    interrupts.install()
+    previous = interrupts.install()
     try:
         from .cli import run
 
         return run(argv)
     except KeyboardInterrupt:
         return interrupts.report_stop()
+    finally:
+        if keep_handlers:
+            interrupts.quiet()
+        else:
+            interrupts.restore(previous)
+
+
+def _exit(code: int) -> None:
+    """Exit with ``code``.  After an interrupt, exit at once: a KeyboardInterrupt that landed
+    inside an extension's import can leave CPython believing it went unhandled, and it would
+    then end the process by SIGINT instead of with 130 (everything was cleaned up already)."""
+    if code in (130, 143):
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError, AttributeError):
+                pass
+        import os
+
+        os._exit(code)
+    sys.exit(code)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    _exit(main(keep_handlers=True))

@@ -412,9 +412,9 @@ def read_pose_csv(file: Path, key: str, limits: Limits | None = None) -> NDArray
         raise CaseError(f"{key}: {file} row 1: give phi (rad) or phi_deg, not both (columns {seen['phi']} and "
                         f"{seen['phi_deg']})", key)
     angle = "phi_deg" if "phi_deg" in seen else "phi"
-    missing = [c for c in ("y", "z", angle) if c not in seen]
+    missing = [c if c != "phi" else "phi_deg (or phi)" for c in ("y", "z", angle) if c not in seen]
     if missing:
-        raise CaseError(f"{key}: {file} row 1: the header has no column {' or '.join(missing)} (it needs y, z and "
+        raise CaseError(f"{key}: {file} row 1: the header has no column {', '.join(missing)} (it needs y, z and "
                         f"phi_deg or phi, in any order; {len(header)} columns found)", key)
     data = rows[1:]
     if not data:

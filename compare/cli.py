@@ -22,8 +22,16 @@ BROKEN_PIPE = 141
 """Exit code when the reader of standard output went away (128 + SIGPIPE, as a tool stopped by it)."""
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors on one line (usage only on --help), exit code 2."""
+
+    def error(self, message: str):
+        say(f"{self.prog}: error: {message} (python -m compare --help for the options)")
+        raise SystemExit(2)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="python -m compare",
         description="Run the finite-element and Castigliano stiffness models of a 2PRR-PPR case "
         "side by side and report their differences (Table 3 style).",
@@ -81,13 +89,26 @@ class Stdout:
         self.broken, self.error = False, None
 
     def write(self, text: str) -> None:
+        """Write all of ``text``.  To a real file descriptor it goes by ``os.write`` in a loop:
+        Python's buffered writer reports a short write into a pipe whose reader left as a
+        success, and the broken pipe would go unseen."""
         stream = sys.stdout
         if stream is None:
             self.error = "it is closed"
             return
         try:
-            stream.write(text)
-            stream.flush()
+            fd = stream.fileno()
+        except (AttributeError, OSError, ValueError):
+            fd = None
+        try:
+            if fd is None:
+                stream.write(text)
+                stream.flush()
+            else:
+                stream.flush()
+                data = memoryview(text.encode(getattr(stream, "encoding", None) or "utf-8", errors="replace"))
+                while data:
+                    data = data[os.write(fd, data):]
         except BrokenPipeError:
             self.broken = True
             self._silence()
@@ -216,6 +237,9 @@ def _study(args, case) -> Job:
     from .output import write_study_outputs
     from .sweep import run_sweep
 
+    if args.out and case.study.kind == "trajectory":
+        case.limits.refuse("vtk_frames", len(case.study.poses), "the VTK series --out writes (one frame per point)",
+                           "trajectory")
     sweep = run_sweep(case, progress=False if args.quiet else None)
     module = trajectory if case.study.kind == "trajectory" else workspace
     summary = module.summary(sweep)

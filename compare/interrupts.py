@@ -17,18 +17,35 @@ outputs: dict = {"folder": None, "committed": []}
 """What the run has written so far: the --out folder and the files already moved into it."""
 
 
+_quiet: list[bool] = []
+
+
 def _handler(signum, frame) -> None:
-    if _received:  # already stopping: let the cleanup finish
+    if _received or _quiet:  # already stopping, or done: let the cleanup or the exit finish
         _received.append(signum)
         return
     _received.append(signum)
     raise KeyboardInterrupt
 
 
-def install() -> None:
-    """Route SIGINT and SIGTERM to :func:`_handler` (call once, early, in the main thread)."""
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, _handler)
+def install() -> dict:
+    """Route SIGINT and SIGTERM to :func:`_handler` (early, in the main thread); returns the
+    handlers it replaced, for :func:`restore`."""
+    _received.clear()
+    _quiet.clear()
+    outputs.update(folder=None, committed=[])
+    return {sig: signal.signal(sig, _handler) for sig in (signal.SIGINT, signal.SIGTERM)}
+
+
+def quiet() -> None:
+    """From now on a signal is recorded, not raised: the run is over and only exits."""
+    _quiet.append(True)
+
+
+def restore(previous: dict) -> None:
+    """Put back the handlers :func:`install` replaced (a caller running main() in-process)."""
+    for sig, handler in previous.items():
+        signal.signal(sig, handler)
 
 
 def first_signal() -> int:

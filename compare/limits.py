@@ -57,7 +57,7 @@ class Limits:
         cap = getattr(self, name)
         if asked > cap:
             raise CaseError(f"{key}: {what} is {asked:,}, above the limit of {cap:,} ({name}); raise it with "
-                            f"--limit {name}={asked} or the case key limits.{name} if the machine can take it")
+                            f"--limit {name}={asked} or the case key limits.{name} if the machine can take it", key)
 
 
 def parse_limit_flags(items: list[str]) -> Limits:

@@ -42,9 +42,10 @@ def write_outputs(out_dir: str | Path, result, report: dict, scale: float | None
     return written
 
 
-def write_series(out_dir: Path, stem: str, fem, labels: list[int]) -> list[Path]:
+def write_series(out_dir: Path, stem: str, solutions, labels: list[int]) -> list[Path]:
     """One .vtu per FE pose (the wrench load case) in ``<stem>_series/`` and the ``<stem>.pvd``
-    that plays them.  The folder is filled under a temporary name and renamed when complete."""
+    that plays them; ``solutions`` is an iterable of :class:`fem.Solution` (consumed one by
+    one).  The folder is filled under a temporary name and renamed when complete."""
     import shutil
     import tempfile
 
@@ -53,7 +54,7 @@ def write_series(out_dir: Path, stem: str, fem, labels: list[int]) -> list[Path]
     tmp = Path(tempfile.mkdtemp(prefix=f".{stem}_series.", dir=out_dir))
     try:
         steps = []
-        for solution, label in zip(fem.solutions, labels):
+        for solution, label in zip(solutions, labels):
             name = f"{stem}_{label:05d}.vtu"
             write_vtu(tmp / name, solution, case=LOAD_CASES.index("wrench"))
             steps.append((label, f"{final.name}/{name}"))
@@ -95,14 +96,17 @@ def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float 
         written.append(trajectory.plot_deflections(out / f"{stem}_deflections.{plot_format}", sweep, plot_format))
         if sweep.fem is not None:
             from .progress import Progress
-            from .robot_model import analyze_fem
+            from .robot_model import iter_fem_solutions
 
             # the batched path keeps numbers only: rebuild each pose's model for its VTK file,
-            # trusting the batch's verdict on each pose (decided once, in the sweep)
+            # one at a time, trusting the batch's verdict on each pose (decided once, in the sweep)
             with Progress(int(sweep.valid.sum()), "VTK series") as bar:
-                fem = analyze_fem(case.params, sweep.analytic.config, case.wrench, case.fem,
-                                  progress=bar.advance, check=False)
-            written += write_series(out, stem, fem, [int(i) for i in np.flatnonzero(sweep.valid)])
+                def solutions():
+                    for _, solution in iter_fem_solutions(case.params, sweep.analytic.config, case.wrench,
+                                                          case.fem, check=False):
+                        bar.advance()
+                        yield solution
+                written += write_series(out, stem, solutions(), [int(i) for i in np.flatnonzero(sweep.valid)])
     else:
         written.append(workspace.plot_maps(out / f"{stem}_maps.{plot_format}", sweep, plot_format))
     return written

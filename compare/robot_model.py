@@ -25,6 +25,7 @@ from analytic.geometry import LinearLaw, RobotParameters
 from analytic.kinematics import Configuration
 from analytic.structure import Detail, MemberSection
 from fem import FrameModel, ModelError, Section
+from fem.sections import SquaredLinear
 from fem.solve import Solution
 
 from .cases import FemOptions
@@ -103,7 +104,16 @@ def bar_section(params: RobotParameters) -> Section:
         A = (count * params.area.start, count * params.area.end)
     else:
         A = lambda xi: count * np.asarray(one_bar(xi), dtype=float)  # noqa: E731
-    return Section(E=params.E, A=A, I=params.bar_section_inertia)
+    inertia = params.bar_inertia
+    if isinstance(inertia, LinearLaw):
+        I = (count * inertia.start, count * inertia.end)  # closed-form flexibility integrals
+    elif inertia is None and params.bar_model == "mean":
+        I = float(params.bar_section_inertia(np.array(0.0)))
+    elif inertia is None and isinstance(params.area, LinearLaw):  # square bars: I = A^2 / 12, closed form
+        I = SquaredLinear(count * params.area.start**2 / 12.0, count * params.area.end**2 / 12.0)
+    else:
+        I = params.bar_section_inertia
+    return Section(E=params.E, A=A, I=I)
 
 
 def _section(member: MemberSection) -> Section:
@@ -338,6 +348,16 @@ def _bar_force(frame: RobotFrame, N_end: NDArray, name: str) -> NDArray:
     return N_end[..., frame.bar_elements[name][-1], 1]
 
 
+def iter_fem_solutions(params: RobotParameters, config: Configuration, wrench, options: FemOptions,
+                       detail: Detail | None = None, check: bool = True):
+    """Yield ``(frame, solution)`` pose by pose: the frame model of each pose of ``config`` solved
+    for the four load cases (memory: one model at a time)."""
+    W = np.broadcast_to(np.asarray(wrench, dtype=float), (len(config.poses), 3))
+    for index in range(len(config.poses)):
+        frame = build_frame(params, config, options, index, detail)
+        yield frame, frame.model.solve(_loads(frame, W[index]), check=check)
+
+
 def analyze_fem(params: RobotParameters, config: Configuration, wrench, options: FemOptions,
                 progress=None, detail: Detail | None = None, check: bool = True) -> FemAnalysis:
     """Build and solve the frame model at every pose of ``config``, one model per pose.
@@ -346,14 +366,11 @@ def analyze_fem(params: RobotParameters, config: Configuration, wrench, options:
     trusts a verdict made elsewhere (the batched solve of the same poses) and only solves; the
     stiffness at P is then still the condensed one.
     """
-    W = np.broadcast_to(np.asarray(wrench, dtype=float), (len(config.poses), 3))
     out = {k: [] for k in ("d", "C", "K", "F", "fN", "U", "ratio")}
     frames, solutions = [], []
     components = None
-    for index in range(len(config.poses)):
-        frame = build_frame(params, config, options, index, detail)
+    for frame, sol in iter_fem_solutions(params, config, wrench, options, detail, check):
         components = frame.components
-        sol = frame.model.solve(_loads(frame, W[index]), check=check)
         P = frame.nodes["P"]
         out["C"].append(sol.u[:3, P, :].T)
         out["K"].append(sol.condensed_stiffness(P))

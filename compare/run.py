@@ -1,6 +1,7 @@
 """Run the models of a case at its pose."""
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -10,7 +11,7 @@ from analytic.kinematics import Configuration, all_solutions
 
 from .cases import Case
 from .errors import CaseError
-from .robot_model import FemAnalysis, analyze_fem
+from .robot_model import FemAnalysis, analyze_fem, analyze_fem_batch
 
 
 @dataclass(frozen=True)
@@ -25,7 +26,9 @@ class CaseResult:
     analytic : StiffnessAnalysis
         The Castigliano model on the case's branch.
     fem : FemAnalysis
-        The finite-element model of the same machine at the same pose.
+        The finite-element model of the same machine at the same pose: its numbers from the
+        batched solver, its model and element fields (``frames``, ``solutions``) from the
+        single-model solver.
     """
 
     case: Case
@@ -63,6 +66,11 @@ def run_case(case: Case) -> CaseResult:
     """
     solutions = all_solutions(case.params, case.pose)
     analytic = analyze(case.params, case.pose, case.wrench, case.branch, case.max_condition)
-    fem = analyze_fem(case.params, analytic.config, case.wrench, case.fem)
+    # the numbers and the verdict (mechanism, ill-conditioned) from the batched solver, as for a
+    # trajectory; the element fields for the VTK file and the figure from the single-model
+    # solver, trusting that verdict
+    fem = analyze_fem_batch(case.params, analytic.config, case.wrench, case.fem)
+    views = analyze_fem(case.params, analytic.config, case.wrench, case.fem, check=False)
+    fem = dataclasses.replace(fem, frames=views.frames, solutions=views.solutions)
     check_finite({"analytic": analytic, "FE": fem})
     return CaseResult(case=case, solutions=solutions, analytic=analytic, fem=fem)

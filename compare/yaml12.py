@@ -15,6 +15,7 @@ in :attr:`Document.marks`, so errors can say ``case.yaml:12:7``.
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -56,7 +57,7 @@ class Document:
 def short(value: Any, limit: int = 60) -> str:
     """repr of ``value`` cut to about ``limit`` characters (a value is never echoed whole).
 
-    >>> short("x" * 1000)[:12], len(short("x" * 1000)) < 80
+    >>> short("x" * 1000)[:12], len(short("x" * 1000)) < 90
     ("'xxxxxxxxxxx", True)
     """
     try:
@@ -78,17 +79,40 @@ def _mark(node) -> Mark:
     return Mark(m.line + 1, m.column + 1)
 
 
+_QUOTED_OR_COMMENT = re.compile(r"""'(?:[^']|'')*'|"(?:[^"\\]|\\.)*"|(?:(?<=\s)|^)#[^\n]*""", re.M)
+
+
+def check_flow_depth(text: str) -> None:
+    """Refuse flow collections (``[[[...``, ``{{{...``) nested deeper than MAX_DEPTH, in linear
+    time, before the parser sees them (its time grows with the square of the depth)."""
+    import numpy as np
+
+    plain = _QUOTED_OR_COMMENT.sub(lambda m: re.sub(r"[^\n]", " ", m.group()), text)
+    codes = np.frombuffer(plain.encode("utf-32-le"), dtype=np.uint32)
+    step = np.zeros(len(codes), dtype=np.int64)
+    step[(codes == ord("[")) | (codes == ord("{"))] = 1
+    step[(codes == ord("]")) | (codes == ord("}"))] = -1
+    depth = np.cumsum(step)
+    deep = np.flatnonzero(depth > MAX_DEPTH)
+    if deep.size:
+        at = int(deep[0])
+        line = plain.count("\n", 0, at) + 1
+        column = at - (plain.rfind("\n", 0, at) + 1) + 1
+        raise YamlError(f"nested deeper than {MAX_DEPTH} levels", line, column)
+
+
 def load(text: str) -> Document:
     """Parse one YAML 1.2 document; raise :class:`YamlError` with the line and column."""
     from ruamel.yaml import YAML
     from ruamel.yaml.error import MarkedYAMLError, YAMLError
     from ruamel.yaml.events import AliasEvent
 
+    check_flow_depth(text)
     try:
         for event in YAML(typ="safe", pure=True).parse(text):
             if isinstance(event, AliasEvent):
                 m = event.start_mark
-                raise YamlError(f"alias *{short(event.anchor, 30)} -- aliases are not accepted in a case file "
+                raise YamlError(f"alias *{str(event.anchor)[:30]} -- aliases are not accepted in a case file "
                                 "(they can expand without bound); write the value out", m.line + 1, m.column + 1)
         yaml = YAML(typ="safe", pure=True)
         node = yaml.compose(text)

@@ -63,6 +63,7 @@ class FrameModel:
     constraints: list[Constraint] = field(default_factory=list)
     loads: dict[int, dict[int, NDArray[np.float64]]] = field(default_factory=dict)
     _members: int = 0
+    _box: list = field(default_factory=lambda: [0, np.inf, -np.inf, np.inf, -np.inf], repr=False)
 
     # ----------------------------------------------------------------- nodes and elements
     @property
@@ -91,9 +92,14 @@ class FrameModel:
         return int(node)
 
     def _size(self) -> float:
-        """The extent of the model's nodes, m (1 for a model of one point)."""
-        xy = np.asarray(self.nodes, dtype=float).reshape(-1, 2)
-        extent = float(np.max(np.ptp(xy, axis=0))) if len(xy) else 0.0
+        """The extent of the model's nodes, m (1 for a model of one point); kept up to date as
+        nodes are added, so building a model stays linear in its size."""
+        box = self._box
+        if box[0] != len(self.nodes):  # nodes added another way: scan the new ones
+            for y, z in self.nodes[box[0]:]:
+                box[1:] = [min(box[1], y), max(box[2], y), min(box[3], z), max(box[4], z)]
+            box[0] = len(self.nodes)
+        extent = max(box[2] - box[1], box[4] - box[3])
         return extent if extent > 0 else 1.0
 
     def _section_index(self, section: Section) -> int:
@@ -175,7 +181,7 @@ class FrameModel:
             return  # coincident nodes: any direction
         sine = abs(float(d[0] * gap[1] - d[1] * gap[0])) / length
         if sine > 1e-9:
-            raise ModelError(f"{label}: direction {tuple(np.round(d, 6))} is not along the line from "
+            raise ModelError(f"{label}: direction {tuple(round(float(v), 6) for v in d)} is not along the line from "
                              f"{self.node_label(i)} to {self.node_label(j)} ({np.degrees(np.arcsin(min(sine, 1.0))):.3g} "
                              "deg off): a spring between distinct nodes acts along the line that joins them")
 

@@ -12,8 +12,9 @@ xi0 = k / n).  Its flexibility as a cantilever clamped at node i and loaded at n
 
     a0 = int_0^L ds / (E A(s)),   b_k = int_0^L (L - s)^k ds / (E I(s)),  k = 0, 1, 2,
 
-taken in closed form where the law allows (constant A or I; linear A in a0), by Gauss-Legendre
-quadrature otherwise (points doubled until two results agree to 1e-13).
+taken in closed form where the law allows (constant or linear A and I), by Gauss-Legendre
+quadrature otherwise (points doubled until two results agree to 1e-13, then adaptive bisection
+where a law nearly vanishes).
 """
 from __future__ import annotations
 
@@ -26,7 +27,27 @@ from numpy.typing import NDArray
 from .checks import real
 from .errors import ModelError
 
-Law = Union[float, tuple[float, float], Callable[[NDArray[np.float64]], NDArray[np.float64]]]
+@dataclass(frozen=True)
+class SquaredLinear:
+    """A law that is the square of a linear one: ``(sqrt(start) + (sqrt(end) - sqrt(start)) xi)^2``.
+
+    The second moment of a section whose every dimension tapers linearly in one direction (a
+    solid square bar of linearly varying area A has I = A^2 / 12); its flexibility integrals
+    are taken in closed form, whatever the taper.
+
+    >>> SquaredLinear(1.0, 4.0)(np.array([0.0, 0.5, 1.0])).tolist()
+    [1.0, 2.25, 4.0]
+    """
+
+    start: float
+    end: float
+
+    def __call__(self, xi):
+        a, b = np.sqrt(self.start), np.sqrt(self.end)
+        return (a + (b - a) * np.asarray(xi, dtype=float)) ** 2
+
+
+Law = Union[float, tuple[float, float], SquaredLinear, Callable[[NDArray[np.float64]], NDArray[np.float64]]]
 Taper = Literal["exact", "stepped"]
 QUADRATURE_RTOL = 1e-13
 
@@ -82,14 +103,16 @@ class Section:
         bad = ~(np.isfinite(out) & (out > 0))
         if np.any(bad):
             raise ModelError(
-                f"Section.{name} law must stay > 0 along the member; it is {out[bad].flat[0]!r} "
-                f"at xi = {xi[bad].flat[0]:.6g}"
+                f"Section.{name} law must stay > 0 along the member; it is {float(out[bad].flat[0])!r} "
+                f"at xi = {float(xi[bad].flat[0]):.6g}"
             )
         return out
 
     def kind(self, name: str) -> str:
-        """"constant", "linear" or "general" for law ``name``."""
+        """"constant", "linear", "squared" (:class:`SquaredLinear`) or "general" for law ``name``."""
         law = getattr(self, name)
+        if isinstance(law, SquaredLinear):
+            return "constant" if law.start == law.end else "squared"
         if callable(law):
             return "general"
         v = np.atleast_1d(np.asarray(law, dtype=float))
@@ -97,20 +120,128 @@ class Section:
 
 
 def _gauss_integrals(section: Section, xi0, xi1, name: str, powers: tuple[int, ...]) -> NDArray:
-    """int_0^1 (1 - t)^k / (E law(t)) dt over each element for each k in ``powers``: (len(powers), m)."""
+    """int_0^1 (1 - t)^k / (E law(t)) dt over each element for each k in ``powers``: (len(powers), m).
+
+    Gauss-Legendre with the points doubled from 8 to 256 until two results agree to
+    QUADRATURE_RTOL; an element where that is not enough (a law that nearly vanishes somewhere)
+    is integrated by adaptive bisection instead.
+    """
     previous = None
     n = 8
-    while True:
-        t, w = np.polynomial.legendre.leggauss(n)
-        t, w = 0.5 * (t + 1.0), 0.5 * w  # on [0, 1]
-        xi = xi0[:, None] + (xi1 - xi0)[:, None] * t[None, :]
-        inv = 1.0 / (section.E * section.values(name, xi))
-        value = np.stack([np.sum(w * (1.0 - t) ** k * inv, axis=1) for k in powers])
-        if previous is not None and np.all(np.abs(value - previous) <= QUADRATURE_RTOL * np.abs(value)):
-            return value
-        if n >= 1024:
-            raise ModelError(f"the {name} law of a section did not converge with {n} Gauss points")
+    while n <= 256:
+        value = _gauss(section, xi0, xi1, name, powers, 0.0, 1.0, n)
+        if previous is not None:
+            done = np.all(np.abs(value - previous) <= QUADRATURE_RTOL * np.abs(value), axis=0)
+            if done.all():
+                return value
         previous, n = value, 2 * n
+    for e in np.flatnonzero(~done):
+        scale = np.abs(value[:, e:e + 1])
+        budget = [ADAPTIVE_PANELS]
+        value[:, e] = _adaptive(section, xi0[e:e + 1], xi1[e:e + 1], name, powers, 0.0, 1.0, 0, scale, budget)[:, 0]
+    return value
+
+
+def _gauss(section, xi0, xi1, name, powers, lo: float, hi: float, n: int) -> NDArray:
+    """The integrals over t in [lo, hi] with n Gauss points, (len(powers), m)."""
+    t, w = np.polynomial.legendre.leggauss(n)
+    t, w = lo + (hi - lo) * 0.5 * (t + 1.0), (hi - lo) * 0.5 * w
+    xi = xi0[:, None] + (xi1 - xi0)[:, None] * t[None, :]
+    inv = 1.0 / (section.E * section.values(name, xi))
+    return np.stack([np.sum(w * (1.0 - t) ** k * inv, axis=1) for k in powers])
+
+
+ADAPTIVE_DEPTH = 50
+"""Bisections of one element at most (panels down to 2^-50 of it)."""
+ADAPTIVE_PANELS = 4000
+"""Panels of one element at most (bounds the time a pathological law can take)."""
+
+
+def _adaptive(section, xi0, xi1, name, powers, lo: float, hi: float, depth: int, scale: NDArray,
+              budget: list[int]) -> NDArray:
+    """Adaptive bisection of [lo, hi]: 20 Gauss points per half against 20 on the whole, to
+    QUADRATURE_RTOL of ``scale`` (the element's integrals: a panel that adds nothing is done).
+
+    At the depth limit a panel within 1e-8 of ``scale`` is accepted (the law's own rounding
+    near a vanishing end limits it); otherwise the integral diverges: the law reaches zero.
+    """
+    budget[0] -= 1
+    if budget[0] < 0:
+        raise ModelError(f"the {name} law of a section cannot be integrated to {QUADRATURE_RTOL:g} within "
+                         f"{ADAPTIVE_PANELS} panels on xi = {float(xi0[0]):.6g}..{float(xi1[0]):.6g}: give it as a "
+                         "number, (start, end) or SquaredLinear for a closed form")
+    whole = _gauss(section, xi0, xi1, name, powers, lo, hi, 20)
+    mid = 0.5 * (lo + hi)
+    halves = (_gauss(section, xi0, xi1, name, powers, lo, mid, 20)
+              + _gauss(section, xi0, xi1, name, powers, mid, hi, 20))
+    scale = np.maximum(scale, np.abs(halves))
+    gap = np.abs(halves - whole)
+    if np.all(gap <= QUADRATURE_RTOL * scale):
+        return halves
+    if depth >= ADAPTIVE_DEPTH:
+        if np.all(gap <= 1e-8 * scale):
+            return halves
+        raise ModelError(f"the {name} law of a section (nearly) vanishes near xi = "
+                         f"{float(xi0[0] + (xi1[0] - xi0[0]) * mid):.6g}: its flexibility integral diverges")
+    return (_adaptive(section, xi0, xi1, name, powers, lo, mid, depth + 1, scale, budget)
+            + _adaptive(section, xi0, xi1, name, powers, mid, hi, depth + 1, scale, budget))
+
+
+def squared_law_integrals(start: NDArray, end: NDArray, powers: tuple[int, ...] = (0, 1, 2)) -> NDArray:
+    """int_0^1 (1 - t)^k / v(t)^2 dt for v linear from ``start`` to ``end`` (both > 0), closed form.
+
+    With u = 1 - t, r = (end - start) / end and w = 1 - r u: (1 / end^2) G_k(r),
+    G_0 = 1 / (1 - r), G_1 = (r / (1 - r) + ln(1 - r)) / r^2,
+    G_2 = (1 / (1 - r) + 2 ln(1 - r) - 1 + r) / r^3; for |r| < 1/2 the series
+    G_k = sum_n (n + 1) r^n / (n + k + 1).
+
+    >>> v = squared_law_integrals(np.array([1.0]), np.array([2.0]))[0, 0]   # int dt / (1 + t)^2
+    >>> bool(abs(v - 0.5) < 1e-15)
+    True
+    """
+    start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    r = (end - start) / end
+    small = np.abs(r) < 0.5
+    rs, rb = np.where(small, r, 0.0), np.where(small, -1.0, r)
+    ratio = np.where(small, 2.0, start / end)  # 1 - r, exactly
+    log = np.log(ratio)
+    big = {0: 1.0 / ratio, 1: (rb / ratio + log) / rb**2, 2: (1.0 / ratio + 2.0 * log - 1.0 + rb) / rb**3}
+    n = np.arange(64)
+    out = [np.where(small, np.sum((n + 1.0) * rs[..., None] ** n / (n + k + 1.0), axis=-1), big[k]) / end**2
+           for k in powers]
+    return np.stack(out)
+
+
+def linear_law_integrals(start: NDArray, end: NDArray, powers: tuple[int, ...] = (0, 1, 2)) -> NDArray:
+    """int_0^1 (1 - t)^k / v(t) dt for a law linear from ``start`` (t = 0) to ``end`` (t = 1),
+    both > 0, in closed form, (len(powers), m).
+
+    With u = 1 - t and r = (end - start) / end: (1 / end) F_k(r), F_k(r) = int_0^1 u^k / (1 - r u) du,
+    F_0 = ln(end / start) / r, F_1 = (F_0 - 1) / r, F_2 = (F_1 - 1/2) / r; for |r| < 1/2 the series
+    F_k = sum_n r^n / (n + k + 1) (no cancellation).  Exact to rounding for any ratio of the ends
+    (a section tapering to 1e-6 of its root, ANSYS VM34).
+
+    Examples
+    --------
+    >>> v = linear_law_integrals(np.array([1.0]), np.array([2.0]))[:, 0]
+    >>> bool(abs(v[0] - np.log(2.0)) < 1e-15)
+    True
+    """
+    start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    r = (end - start) / end
+    small = np.abs(r) < 0.5
+    rs = np.where(small, r, 0.0)
+    rb = np.where(small, -1.0, r)  # a harmless stand-in where the series is used
+    ratio = np.where(small, 2.0, end / start)  # 1 - r, exactly: no rounding of r near 1
+    out = []
+    big = {0: np.log(ratio) / rb}
+    for k in (1, 2):
+        big[k] = (big[k - 1] - 1.0 / k) / rb
+    for k in powers:
+        n = np.arange(64)
+        series = np.sum(rs[..., None] ** n / (n + k + 1.0), axis=-1)
+        out.append(np.where(small, series, big[k]) / end)
+    return np.stack(out)
 
 
 def unit_flexibility(section: Section, xi0: NDArray, xi1: NDArray, taper: Taper = "exact") -> NDArray[np.float64]:
@@ -139,6 +270,10 @@ def unit_flexibility(section: Section, xi0: NDArray, xi1: NDArray, taper: Taper 
     if section.kind("I") == "constant":
         EI = E * section.values("I", xi0)
         b = np.stack([1.0 / EI, 1.0 / (2 * EI), 1.0 / (3 * EI)])
+    elif section.kind("I") == "linear":
+        b = linear_law_integrals(section.values("I", xi0), section.values("I", xi1)) / E
+    elif section.kind("I") == "squared":
+        b = squared_law_integrals(np.sqrt(section.values("I", xi0)), np.sqrt(section.values("I", xi1))) / E
     else:
         b = _gauss_integrals(section, xi0, xi1, "I", (0, 1, 2))
     return np.vstack([a0[None, :], b])

@@ -238,6 +238,17 @@ def backward_error(K: sp.spmatrix, u: NDArray, f: NDArray) -> NDArray[np.float64
     return np.where(scale > 0, r / np.where(scale > 0, scale, 1.0), 0.0)
 
 
+def _plain_factor(Kr: sp.csc_matrix):
+    """SuperLU of K_r without a verdict; an exactly singular one gets its diagonal raised by
+    1e-15 of itself (check=False: the model was judged stable elsewhere)."""
+    if Kr.shape[0] == 0:
+        return None
+    try:
+        return spla.splu(Kr)
+    except RuntimeError:
+        return spla.splu(sp.csc_matrix(Kr + sp.diags(1e-15 * np.abs(Kr.diagonal()))))
+
+
 def _load_array(loads, n_dof: int) -> NDArray[np.float64]:
     """``loads`` as (n_dof, n_cases) finite floats, or a ModelError saying what is wrong."""
     try:
@@ -289,8 +300,8 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> Solution:
     fr = T.T @ (F - (K @ g)[:, None])
     if check:
         lu, condition = check_mechanism(model, Kr, masters, T)
-    else:
-        lu, condition = (spla.splu(Kr) if Kr.shape[0] else None), np.nan
+    else:  # trust a verdict made elsewhere; a factor that fails here is regularized, not judged
+        lu, condition = _plain_factor(Kr), np.nan
     fr = np.ascontiguousarray(fr)
     if lu is None:  # no free DOF
         uM = np.zeros_like(fr)

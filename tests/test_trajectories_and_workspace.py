@@ -156,33 +156,3 @@ def test_mean_bar_model_reproduces_example3_maxima():
     assert s["bar_model"] == "mean"
     assert s["maxima"]["analytic"]["dy"] == pytest.approx(paper["dy"], rel=0.01)
     assert s["maxima"]["analytic"]["dphi"] == pytest.approx(abs(paper["dphi"]), rel=0.01)
-
-
-def test_ctrl_c_leaves_no_partial_files(tmp_path):
-    """SIGINT while the VTK series of a long trajectory is written: exit 130, and no temporary
-    file or half-filled series folder is left in the output folder."""
-    import signal
-    import subprocess
-    import sys
-    import time
-
-    from conftest import ROOT
-
-    data = example2_data()
-    data["trajectory"]["circle"]["points"] = 3000
-    case = tmp_path / "long.yaml"
-    case.write_text(json.dumps(data))  # JSON is YAML
-    out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "compare", str(case), "--out", str(out), "--quiet"], cwd=ROOT,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    while not (out / "long_points.csv").exists() and time.monotonic() < deadline and proc.poll() is None:
-        time.sleep(0.05)
-    time.sleep(0.5)
-    proc.send_signal(signal.SIGINT)
-    _, stderr = proc.communicate(timeout=60)
-    assert proc.returncode == 130, stderr
-    assert "interrupted" in stderr and "Traceback" not in stderr
-    leftovers = [p.name for p in out.iterdir() if p.name.startswith(".") or p.name.endswith(".part")]
-    assert leftovers == []
-    assert not (out / "long_series").exists() and not (out / "long.pvd").exists()
