@@ -147,7 +147,6 @@ def run(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     _check_args(parser, args)
-    warnings.simplefilter("ignore", RuntimeWarning)  # every undefined value is reported as such
     import numpy as np
 
     from analytic.errors import PoseError
@@ -155,9 +154,10 @@ def run(argv: Sequence[str] | None = None) -> int:
 
     from .errors import CaseError
 
-    np.seterr(all="ignore")
     try:
-        return _run(args)
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)  # every undefined value is reported as such
+            return _run(args)
     except (CaseError, PoseError, ModelError, ValueError) as exc:
         say(f"error: {exc}")
     except MechanismError as exc:
