@@ -57,6 +57,7 @@ def build_report(result: CaseResult) -> dict[str, Any]:
         },
         "force_analysis": {"condition_number": float(result.analytic.condition[0])},
         "fem_options": {"elements_per_bar": case.fem.elements_per_bar, "taper": case.fem.taper},
+        "fem_stiffness_ratio": float(result.fem.stiffness_ratio[0]),
         "models": models,
         "difference": difference(models["analytic"], models["fem"]),
         "reference": case.reference,
@@ -161,8 +162,9 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
         (f"Inverse kinematics (Table 2) at y = {y:g} m, z = {z:g} m, phi = {math.degrees(phi):g} deg",
          ik_rows(report)),
         (f"Deflection of P (Table 3) under fy = {w['fy']:g} N, fz = {w['fz']:g} N, mx = {w['mx']:g} N m"
-         f"  [bars: {report['bar_model']}; FE: {fem['elements_per_bar']} {fem['taper']} elements per bar; "
-         f"cond(A) = {cond:.3g}]", deflection_rows(report)),
+         f"  [bars: {report['bar_model']}; FE: {fem['elements_per_bar']} {fem['taper']} elements per bar, "
+         f"stiffness ratio {report.get('fem_stiffness_ratio', math.nan):.2g}; cond(A) = {cond:.3g}]",
+         deflection_rows(report)),
         ("Joint forces (bars: axial, tension positive; F_Cy: chain 3 on the platform, +y)", force_rows(report)),
         ("Strain-energy shares", energy_rows(report)),
         ("Stiffness at P (full K mixes N/m, N/rad and N m/rad: only its y-z block has eigenvalues in N/m)",
