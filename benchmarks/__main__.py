@@ -155,9 +155,19 @@ def main(argv=None) -> int:
         fem_sizes, elements, analytic_sizes = [100, 1000], [1, 10], [10**4]
     else:
         fem_sizes, elements, analytic_sizes = [10**2, 10**3, 10**4, 10**5], [1, 10, 100], [10**4, 10**5, 10**6]
+    with_opensees, skipped = not args.no_opensees, "--no-opensees"
+    if with_opensees:
+        from .opensees_model import OpenSeesUnavailable, import_opensees
+
+        try:
+            import_opensees()
+        except OpenSeesUnavailable as exc:
+            with_opensees, skipped = False, str(exc)
+    if not with_opensees:
+        print(f"OpenSees column skipped: {skipped}", file=sys.stderr)
     print(f"{'model':>8} {'poses':>8} {'el/bar':>6} {'seconds':>9} {'us/pose':>9} {'OpenSees us':>11} "
           f"{'ratio':>7} {'peak MB':>8} {'max diff':>9}", file=sys.stderr)
-    rows = fem_rows(params, fem_sizes, elements, args.repeat, args.sample, not args.no_opensees)
+    rows = fem_rows(params, fem_sizes, elements, args.repeat, args.sample, with_opensees)
     rows += analytic_rows(params, analytic_sizes, args.repeat)
     cli = cli_seconds(args.repeat)
     machine = {"python": platform.python_version(), "numpy": np.__version__, "machine": platform.machine(),

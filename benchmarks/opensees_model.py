@@ -19,24 +19,40 @@ from pathlib import Path
 import numpy as np
 
 
+OPENSEES_ADVICE = ("the openseespy wheel needs the system BLAS/LAPACK (Debian/Ubuntu: apt-get install libblas3 "
+                   "liblapack3)")
+
+
+class OpenSeesUnavailable(RuntimeError):
+    """openseespy cannot be used here; the message says why and what to do."""
+
+
 def import_opensees():
     """Import openseespy; if its bundled shared libraries are not found, re-run this process
-    with their folder on LD_LIBRARY_PATH (the Linux wheel needs it on some machines)."""
+    with their folder on LD_LIBRARY_PATH (the Linux wheel needs it on some machines).
+
+    Raises :class:`OpenSeesUnavailable` saying why: not installed, or its shared library failed
+    to load (with the system packages it needs).
+    """
     try:
         import openseespy.opensees as ops  # noqa: F401
 
         return ops
     except ImportError as exc:
-        if os.environ.get("_PKM_OPENSEES_RETRY"):
-            raise SystemExit(f"openseespy cannot be imported even with its libraries on LD_LIBRARY_PATH: {exc}")
         spec = importlib.util.find_spec("openseespy")
         if spec is None or not spec.submodule_search_locations:
-            raise SystemExit("openseespy is not installed: pip install -e '.[bench]'") from None
+            raise OpenSeesUnavailable("openseespy is not installed (pip install -e '.[bench]')") from None
+        if os.environ.get("_PKM_OPENSEES_RETRY"):
+            raise OpenSeesUnavailable(f"openseespy's shared library failed to load ({str(exc)[:120]}); "
+                                      f"{OPENSEES_ADVICE}") from None
         root = Path(next(iter(spec.submodule_search_locations)))
         libs = sorted({str(p.parent) for p in root.rglob("*.so*")})
         env = dict(os.environ, _PKM_OPENSEES_RETRY="1",
                    LD_LIBRARY_PATH=os.pathsep.join(libs + [os.environ.get("LD_LIBRARY_PATH", "")]))
         os.execve(sys.executable, [sys.executable, "-m", "benchmarks", *sys.argv[1:]], env)
+    except OSError as exc:  # a library found but unusable
+        raise OpenSeesUnavailable(f"openseespy's shared library failed to load ({str(exc)[:120]}); "
+                                  f"{OPENSEES_ADVICE}") from None
 
 
 def compliance_opensees(ops, frame, coords: np.ndarray, section_values) -> np.ndarray:

@@ -30,13 +30,30 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
+EPILOG = """\
+examples:
+  python -m compare case1.yaml                  Example 1 (a bundled case), Table 3 style
+  python -m compare cases/example2.yaml --out out/ --check 1e-9
+                                                a trajectory, with its files, checked
+
+exit codes:
+  0  done                  1  --check failed (or nothing to compare)
+  2  bad input: the case, a flag, an unreachable or singular pose, an FE model that is a
+     mechanism or ill-conditioned, a failing stdout -- one line on stderr
+  130, 143  stopped by Ctrl-C, SIGTERM      141  stdout closed by its reader (| head)
+"""
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="python -m compare",
         description="Run the finite-element and Castigliano stiffness models of a 2PRR-PPR case "
         "side by side and report their differences (Table 3 style).",
+        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("case", help="case file (YAML, SI units; see README 'Case files')")
+    parser.add_argument("case", nargs="?", help="case file (YAML, SI units; see README 'Case files'), or the name "
+                        "of a bundled case (python -m compare --list)")
+    parser.add_argument("--list", action="store_true", help="list the bundled cases with their names and exit")
     parser.add_argument("--format", choices=FORMATS, default="text", help="report format on stdout (default: text)")
     parser.add_argument("--out", metavar="DIR", help="also write the report files, VTK files (ParaView) and a PNG "
                         "of the deformed machine to DIR")
@@ -62,6 +79,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _check_args(parser: argparse.ArgumentParser, args) -> None:
+    if args.case is None and not args.list:
+        parser.error("give a case file (or --list for the bundled cases)")
     if args.check is not None and not (math.isfinite(args.check) and args.check >= 0):
         parser.error(f"--check: TOL must be a finite number >= 0, got {args.check}")
     if args.check is not None and args.convergence:
@@ -154,6 +173,11 @@ def run(argv: Sequence[str] | None = None) -> int:
 
     from .errors import CaseError
 
+    if args.list:
+        from .bundled import listing
+
+        Stdout().write(listing())
+        return 0
     try:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore", RuntimeWarning)  # every undefined value is reported as such
@@ -178,8 +202,10 @@ def _run(args) -> int:
     from .limits import parse_limit_flags
     from .outdir import OutputSet
 
+    from .bundled import resolve
+
     limits = parse_limit_flags(args.limit)
-    case = load_case(args.case, limits=limits)
+    case = load_case(resolve(args.case), limits=limits)
     if args.bar_model:
         case = dataclasses.replace(case, params=dataclasses.replace(case.params, bar_model=args.bar_model))
     if args.convergence:
