@@ -23,7 +23,7 @@ from analytic.structure import Detail
 from analytic.statics import pose_conditions
 
 from .cases import Case
-from .difference import relative_displacement_difference
+from .difference import characteristic_length, relative_displacement_difference
 from .figures import pyplot, save
 from .robot_model import analyze_fem_batch
 from .table import QUANTITIES, csv_number, num, shown, text_table
@@ -56,7 +56,8 @@ def _measure(case: Case, config, detail: Detail) -> dict[str, Any]:
     if detail.closed_form:
         ana = analyze(case.params, config.poses, case.wrench, case.branch, case.max_condition, detail)
         out["analytic"] = dict(zip(QUANTITIES, map(float, summary(ana.displacement))))
-        out["fem_vs_analytic"] = float(relative_displacement_difference(ana.displacement, fem.displacement).max())
+        out["fem_vs_analytic"] = float(relative_displacement_difference(ana.displacement, fem.displacement,
+                                                                        characteristic_length(case.params)).max())
     return out
 
 

@@ -12,7 +12,7 @@ import numpy as np
 from analytic.kinematics import inverse_kinematics
 
 from .cases import Case, FemOptions
-from .difference import relative_displacement_difference
+from .difference import characteristic_length, relative_displacement_difference
 from .errors import CaseError
 from .figures import pyplot, save
 from .robot_model import analyze_fem_batch
@@ -39,7 +39,7 @@ def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
             for n in meshes:
                 d = analyze_fem_batch(case.params, config, case.wrench, FemOptions(n, taper, n),
                                       detail=detail).displacement[0]
-                error = float(relative_displacement_difference(reference, d).max())
+                error = float(relative_displacement_difference(reference, d, characteristic_length(case.params)).max())
                 rows.append({"elements": n, "dy": float(d[0]), "dz": float(d[1]), "dphi": float(d[2]), "error": error})
             for prev, row in zip(rows, rows[1:]):
                 resolved = row["error"] > 1e-12 and prev["error"] > 1e-12  # above rounding

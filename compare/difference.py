@@ -1,11 +1,19 @@
 """FE-analytic differences (absolute and relative, per quantity).
 
-A relative difference is |FE - analytic| / |analytic|, with the denominator floored so that a
-quantity that is zero by symmetry does not divide rounding noise by zero: translations are
-floored at ``FLOOR`` times the translation magnitude hypot(dy, dz) of the same pose, the rotation
-at ``FLOOR`` times that magnitude per metre of lever (rad), joint forces at ``FLOOR`` times the
-largest joint force of the pose.  Matrices use the largest entry difference over the largest
-entry.  Energy shares are fractions already: only their absolute difference is given.
+A relative difference divides |FE - analytic| by the *scale of the quantity over the study*
+(one pose, a trajectory or a workspace map), so a value that is zero by symmetry at some point
+does not divide rounding noise by (almost) zero:
+
+- dy, dz: by the largest translation of P over the study, max sqrt(dy^2 + dz^2) (m);
+- dphi: by the largest of max |dphi| and that translation scale over the platform size
+  L = max(h1 + h2, h3) (rad) -- a rotation that is zero everywhere is judged in the units the
+  translations give it;
+- joint forces F_A, F_B, F_Cy: by the largest |F| over the study (N);
+- C and K: at each pose, the largest entry difference over the largest entry.
+
+Where a scale is zero (no load at all) a zero difference is 0 and any other is inf (shown as
+"-", and ``--check`` fails).  Energy shares are fractions already: only their absolute
+difference is given.
 """
 from __future__ import annotations
 
@@ -14,37 +22,80 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-FLOOR = 1e-6
 FORCES = ("F_A", "F_B", "F_Cy")
 
 
-def relative_displacement_difference(analytic: NDArray, fem: NDArray) -> NDArray[np.float64]:
-    """(n, 3) relative differences of (dy, dz, dphi) arrays of shape (n, 3)."""
+def characteristic_length(params) -> float:
+    """The platform size L = max(h1 + h2, h3), m: it turns a translation scale into a rotation one."""
+    return float(max(params.h1 + params.h2, params.h3))
+
+
+def _divide(delta: NDArray, scale) -> NDArray[np.float64]:
+    scale = np.asarray(scale, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = delta / np.where(scale > 0, scale, 1.0)
+    return np.where(scale > 0, out, np.where(delta == 0, 0.0, np.inf))
+
+
+def displacement_scales(analytic: NDArray, length: float) -> NDArray[np.float64]:
+    """(3,) scales of (dy, dz, dphi) over the rows of ``analytic`` (n, 3): m, m, rad."""
+    a = np.atleast_2d(np.asarray(analytic, dtype=float))
+    translation = float(np.max(np.hypot(a[:, 0], a[:, 1]), initial=0.0))
+    rotation = max(float(np.max(np.abs(a[:, 2]), initial=0.0)), translation / length)
+    return np.array([translation, translation, rotation])
+
+
+def relative_displacement_difference(analytic: NDArray, fem: NDArray, length: float) -> NDArray[np.float64]:
+    """(n, 3) relative differences of (dy, dz, dphi) arrays of shape (n, 3), against the study's
+    scales (:func:`displacement_scales`)."""
     a, f = np.atleast_2d(analytic), np.atleast_2d(fem)
-    floor = FLOOR * np.hypot(a[:, 0], a[:, 1])[:, None]  # m, and rad per metre of lever
-    return np.abs(f - a) / np.maximum(np.maximum(np.abs(a), floor), 1e-300)
+    return _divide(np.abs(f - a), displacement_scales(a, length))
 
 
 def relative_force_difference(analytic: NDArray, fem: NDArray) -> NDArray[np.float64]:
-    """(n, 3) relative differences of (F_A, F_B, F_Cy) arrays of shape (n, 3)."""
+    """(n, 3) relative differences of (F_A, F_B, F_Cy) arrays of shape (n, 3), against the
+    largest |F| over the study."""
     a, f = np.atleast_2d(analytic), np.atleast_2d(fem)
-    floor = FLOOR * np.abs(a).max(axis=1, keepdims=True)
-    return np.abs(f - a) / np.maximum(np.maximum(np.abs(a), floor), 1e-300)
+    return _divide(np.abs(f - a), np.max(np.abs(a), initial=0.0))
 
 
-def difference(analytic: dict[str, Any], fem: dict[str, Any]) -> dict[str, Any]:
-    """``{"absolute": {...}, "relative": {...}, "max_relative": float}`` of two report model dicts."""
+def relative_matrix_difference(analytic: NDArray, fem: NDArray) -> NDArray[np.float64]:
+    """(n,) largest entry difference over the largest entry, per pose, of (n, 3, 3) matrices."""
+    a, f = np.asarray(analytic, dtype=float), np.asarray(fem, dtype=float)
+    if a.ndim == 2:
+        a, f = a[None], f[None]
+    return _divide(np.abs(f - a).max(axis=(1, 2)), np.abs(a).max(axis=(1, 2)))
+
+
+def study_differences(analytic, fem, length: float) -> dict[str, NDArray[np.float64]]:
+    """Every relative difference at every pose of two analyses (StiffnessAnalysis and
+    FemAnalysis of the same poses): displacement (n, 3), joint_forces (n, 3), compliance (n,),
+    stiffness (n,), and their largest per pose, worst (n,)."""
+    out = {
+        "displacement": relative_displacement_difference(analytic.displacement, fem.displacement, length),
+        "joint_forces": relative_force_difference(analytic.joint_forces, fem.joint_forces),
+        "compliance": relative_matrix_difference(analytic.compliance, fem.compliance),
+        "stiffness": relative_matrix_difference(analytic.stiffness, fem.stiffness),
+    }
+    out["worst"] = np.max(np.column_stack([out["displacement"], out["joint_forces"], out["compliance"],
+                                           out["stiffness"]]), axis=1) if len(out["compliance"]) else np.zeros(0)
+    return out
+
+
+def difference(analytic: dict[str, Any], fem: dict[str, Any], length: float) -> dict[str, Any]:
+    """``{"absolute": {...}, "relative": {...}, "max_relative": float}`` of two report model dicts
+    at one pose (the study is that pose)."""
     d_an, d_fe = np.array(analytic["displacement"]), np.array(fem["displacement"])
     f_an = np.array([analytic["joint_forces"][k] for k in FORCES])
     f_fe = np.array([fem["joint_forces"][k] for k in FORCES])
-    rel_d = relative_displacement_difference(d_an, d_fe)[0]
+    rel_d = relative_displacement_difference(d_an, d_fe, length)[0]
     rel_f = relative_force_difference(f_an, f_fe)[0]
     out_abs: dict[str, Any] = {"displacement": np.abs(d_fe - d_an).tolist()}
     out_rel: dict[str, Any] = {"displacement": rel_d.tolist()}
     for key in ("compliance", "stiffness"):
         a, f = np.array(analytic[key]), np.array(fem[key])
         out_abs[key] = float(np.max(np.abs(f - a)))
-        out_rel[key] = float(np.max(np.abs(f - a)) / np.max(np.abs(a)))
+        out_rel[key] = float(relative_matrix_difference(a, f)[0])
     out_abs["joint_forces"] = dict(zip(FORCES, np.abs(f_fe - f_an).tolist()))
     out_rel["joint_forces"] = dict(zip(FORCES, rel_f.tolist()))
     out_abs["energy_shares"] = {k: abs(fem["energy_shares"][k] - v) for k, v in analytic["energy_shares"].items()}

@@ -15,7 +15,7 @@ import numpy as np
 
 from analytic.compliance import COMPONENTS
 
-from .difference import difference
+from .difference import characteristic_length, difference
 from .run import CaseResult
 from .table import csv_number, markdown_table, num, shown, text_table
 
@@ -59,7 +59,7 @@ def build_report(result: CaseResult) -> dict[str, Any]:
         "fem_options": {"elements_per_bar": case.fem.elements_per_bar, "taper": case.fem.taper},
         "fem_stiffness_ratio": float(result.fem.stiffness_ratio[0]),
         "models": models,
-        "difference": difference(models["analytic"], models["fem"]),
+        "difference": difference(models["analytic"], models["fem"], characteristic_length(case.params)),
         "reference": case.reference,
     }
     return report

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from .difference import relative_displacement_difference
+from .difference import characteristic_length, study_differences
 from .figures import pyplot, save
 from .sweep import SweepResult
 from .table import QUANTITIES, UNITS_SHOWN, csv_number, num, shown, text_table
@@ -50,9 +50,10 @@ def summary(result: SweepResult) -> dict[str, Any]:
     }
     if result.fem is not None and result.valid.any():
         delta = np.abs(result.fem.displacement - result.analytic.displacement)
-        rel = relative_displacement_difference(result.analytic.displacement, result.fem.displacement)
+        rel = study_differences(result.analytic, result.fem, characteristic_length(case.params))
         out["max_difference"] = {"absolute": dict(zip(QUANTITIES, delta.max(axis=0).tolist())),
-                                 "relative": float(rel.max())}
+                                 "relative": float(rel["worst"].max()),
+                                 "relative_by_quantity": {k: float(np.max(v)) for k, v in rel.items() if k != "worst"}}
     out["reference"] = case.reference
     return out
 
@@ -102,9 +103,8 @@ def points_csv(result: SweepResult) -> str:
     forces = result.full(result.analytic.joint_forces)
     d_fe = result.full(result.fem.displacement) if result.fem is not None else None
     if d_fe is not None:
-        gap = result.full(relative_displacement_difference(result.analytic.displacement,
-                                                           result.fem.displacement).max(axis=1)
-                          if result.valid.any() else np.zeros(0))
+        gap = result.full(study_differences(result.analytic, result.fem, characteristic_length(result.case.params))
+                          ["worst"])
     for i, pose in enumerate(result.poses):
         status = "ok" if result.valid[i] else result.reasons[i]
         row = [i, csv_number(study.parameter[i]), *map(csv_number, pose), csv_number(math.degrees(pose[2])), status,

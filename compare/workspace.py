@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from .difference import relative_displacement_difference
+from .difference import characteristic_length, study_differences
 from .figures import pyplot, save
 from .sweep import SweepResult
 from .table import csv_number, num, text_table
@@ -29,8 +29,8 @@ def grid_fields(result: SweepResult) -> dict[str, np.ndarray]:
         "k_max_N_per_m": eig[:, 1],
     }
     if result.fem is not None:
-        rel = relative_displacement_difference(result.analytic.displacement, result.fem.displacement)
-        fields["fem_vs_analytic"] = result.full(rel.max(axis=1) if len(rel) else np.zeros(0))
+        rel = study_differences(result.analytic, result.fem, characteristic_length(result.case.params))
+        fields["fem_vs_analytic"] = result.full(rel["worst"])
     return fields
 
 

@@ -35,7 +35,7 @@ from .elements import spring_energies, spring_forces, spring_stiffness
 from .assembly import balanced_flexibility
 from .errors import IllConditionedError, MechanismError, ModelError
 from .sections import unit_flexibility
-from .stability import MODE_WEIGHT, PIVOT_TOL, ldl, ldl_solve, pivot_ratios_dense, zero_energy_modes
+from .stability import EXTENDED, MODE_WEIGHT, PIVOT_TOL, ldl, ldl_solve, pivot_ratios_dense, zero_energy_modes
 
 @dataclass(frozen=True)
 class Chain:
@@ -245,7 +245,7 @@ def chain_flexibility(flex: NDArray, direction: NDArray, lever: NDArray) -> NDAr
     h0 = (c, s, 0.0)
     h1 = (-s, c, 0.0)
     h2 = (-lever[1], lever[0], 1.0)
-    F = np.empty((3, 3) + np.shape(c)[:-1])
+    F = np.empty((3, 3) + np.shape(c)[:-1], dtype=np.result_type(a0, c))
     for i in range(3):
         for j in range(i, 3):
             term = (a0 * h0[i] * h0[j] + b2 * h1[i] * h1[j] + b1 * (h1[i] * h2[j] + h2[i] * h1[j])
@@ -308,10 +308,10 @@ def _chain_matrices(plan: BatchPlan, coords: NDArray, balanced: bool = False) ->
         # a flipped element is loaded at its i end: (L - s)^k integrals become s^k integrals
         b1, b2 = np.where(flips, L * b0 - b1, b1), np.where(flips, L * L * b0 - 2 * L * b1 + b2, b2)
         K_nn = _inverse_sym3(chain_flexibility(np.stack([a0, b0, b1, b2]), direction, lever_local))
-        gamma = np.zeros((3, 3) + span.shape[:2])              # in the chain's axes: r = (|span|, 0)
+        gamma = np.zeros((3, 3) + span.shape[:2], dtype=x.dtype)  # in the chain's axes: r = (|span|, 0)
         gamma[0, 0] = gamma[1, 1] = gamma[2, 2] = -1.0
         gamma[2, 1] = -np.hypot(span[..., 0], span[..., 1])
-        K_local = np.empty((6, 6) + span.shape[:2])
+        K_local = np.empty((6, 6) + span.shape[:2], dtype=x.dtype)
         GK = np.einsum("ia...,ab...->ib...", gamma, K_nn)
         K_local[:3, :3] = np.einsum("ia...,ja...->ij...", GK, gamma)
         K_local[:3, 3:] = GK
@@ -319,7 +319,7 @@ def _chain_matrices(plan: BatchPlan, coords: NDArray, balanced: bool = False) ->
         K_local[3:, 3:] = K_nn
         # to global axes: translations rotate, rotations stay (so no rounding of the axial
         # stiffness reaches a rotational entry)
-        R = np.zeros((6, 6) + span.shape[:2])
+        R = np.zeros((6, 6) + span.shape[:2], dtype=x.dtype)
         for o in (0, 3):
             R[o, o] = R[o + 1, o + 1] = e[..., 0]
             R[o, o + 1], R[o + 1, o] = e[..., 1], -e[..., 1]
@@ -338,9 +338,9 @@ def _constraint_matrices(plan: BatchPlan, coords: NDArray) -> tuple[NDArray, NDA
     """
     n = coords.shape[0]
     n_r, n_m = plan.n_retained_dof, len(plan.masters)
-    T = np.zeros((n, n_r, n_m))
+    T = np.zeros((n, n_r, n_m), dtype=coords.dtype)
     T[:, plan.masters, np.arange(n_m)] = 1.0
-    g = np.zeros((n, n_r))
+    g = np.zeros((n, n_r), dtype=coords.dtype)
     lever = {}
     for eq, col, master, slave, comp, sign in plan.link_terms:
         lever[(eq, col)] = sign * (coords[:, slave, comp] - coords[:, master, comp])
@@ -451,7 +451,7 @@ def _elements(plan: BatchPlan, coords: NDArray, balanced: bool = False) -> tuple
 def _reduced_stiffness(T: NDArray, elements: list) -> NDArray[np.float64]:
     """K_r = sum_e T_e^T K_e T_e, (n, n_m, n_m)."""
     n, _, n_m = T.shape
-    Kr = np.zeros((n, n_m, n_m))
+    Kr = np.zeros((n, n_m, n_m), dtype=T.dtype)
     for dofs, Ke in elements:
         Te = T[:, dofs]
         Kr += np.matmul(np.swapaxes(Te, 1, 2), np.matmul(Ke, Te))
@@ -579,17 +579,26 @@ def _condensed_positions(plan: BatchPlan, nodes) -> NDArray[np.int_] | None:
     return where
 
 
+REFINE_RATIO = 100.0
+"""Models whose stiffness ratio exceeds this are solved again in long double (fem.stability.EXTENDED)."""
+
+
 def _solve_chunk(plan: BatchPlan, coords: NDArray, loads: NDArray, offset: int, forces: bool,
-                 condensed_dofs: NDArray | None = None) -> BatchSolution:
+                 condensed_dofs: NDArray | None = None, extended: bool = False) -> BatchSolution:
+    """Solve one chunk.  The verdict comes from the double-precision factorization; a model that
+    passes it with a stiffness ratio above REFINE_RATIO (near a singularity of the mechanism it
+    holds, or with stiffnesses far apart) is then assembled and solved again from its
+    coordinates in long double (``extended``), which keeps its results to ~1e-16 x its
+    condition number instead of the double's ~1e-16 x (condition number)^2."""
     model = plan.template
     n, n_cases = coords.shape[0], loads.shape[1]
     n_r = plan.n_retained_dof
     chains, elements = _elements(plan, coords)
     T, g = _constraint_matrices(plan, coords)
-    f = np.zeros((n, n_r, n_cases))
+    f = np.zeros((n, n_r, n_cases), dtype=coords.dtype)
     f[:] = np.moveaxis(loads[:, :, plan.retained].reshape(n, n_cases, n_r), 1, 2)
     Kr = _reduced_stiffness(T, elements)
-    Kg = np.zeros((n, n_r)) if np.any(g) else None
+    Kg = np.zeros((n, n_r), dtype=coords.dtype) if np.any(g) else None
     if Kg is not None:
         for dofs, Ke in elements:
             Kg[:, dofs] += np.einsum("nij,nj->ni", Ke, g[:, dofs])
@@ -597,7 +606,10 @@ def _solve_chunk(plan: BatchPlan, coords: NDArray, loads: NDArray, offset: int, 
     fr = np.matmul(np.swapaxes(T, 1, 2), rhs)
     # one factorization per model: the verdict and the solve
     L, D, ratio = pivot_ratios_dense(Kr)
-    status, messages = _verdicts(plan, coords, T, ratio)
+    if extended:  # the verdict was made in double precision
+        status, messages = np.zeros(n, dtype=int), {}
+    else:
+        status, messages = _verdicts(plan, coords, T, ratio)
     failed = status != OK
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         uM = ldl_solve(L, D, fr)
@@ -611,9 +623,10 @@ def _solve_chunk(plan: BatchPlan, coords: NDArray, loads: NDArray, offset: int, 
     verdict = {"status": status, "messages": messages, "stiffness_ratio": stiffness_ratio, "condensed": condensed}
     if not forces:
         none = np.zeros((n, n_cases, 0))
-        return BatchSolution(plan=plan, u=u, chain_end_forces=[], chain_energy=none, spring_forces=none,
-                             spring_energy=none, nodal_reactions=np.zeros((n, n_cases, 0, 3)), chain_directions=[],
-                             **verdict)
+        solution = BatchSolution(plan=plan, u=u, chain_end_forces=[], chain_energy=none, spring_forces=none,
+                                 spring_energy=none, nodal_reactions=np.zeros((n, n_cases, 0, 3)), chain_directions=[],
+                                 **verdict)
+        return _refined(plan, coords, loads, offset, forces, condensed_dofs, solution, extended)
     r = -f.copy()
     for dofs, Ke in elements:
         r[:, dofs] += np.matmul(Ke, ur[:, dofs])
@@ -628,12 +641,31 @@ def _solve_chunk(plan: BatchPlan, coords: NDArray, loads: NDArray, offset: int, 
         d1 = coords[:, chain.nodes[-1]] - coords[:, chain.nodes[-2]]
         directions.append(np.stack([d0 / np.linalg.norm(d0, axis=1, keepdims=True),
                                     d1 / np.linalg.norm(d1, axis=1, keepdims=True)], axis=1))
-    forces = spring_forces(u, model.springs, plan.node_position)
-    spring_energy = spring_energies(forces, model.springs)
-    return BatchSolution(plan=plan, u=u, chain_end_forces=end_forces,
-                         chain_energy=np.stack(energies, axis=2) if energies else np.zeros((n, n_cases, 0)),
-                         spring_forces=forces, spring_energy=spring_energy, nodal_reactions=reactions,
-                         chain_directions=directions, **verdict)
+    spring_force = spring_forces(u, model.springs, plan.node_position)
+    solution = BatchSolution(plan=plan, u=u, chain_end_forces=end_forces,
+                             chain_energy=np.stack(energies, axis=2) if energies else np.zeros((n, n_cases, 0)),
+                             spring_forces=spring_force, spring_energy=spring_energies(spring_force, model.springs),
+                             nodal_reactions=reactions, chain_directions=directions, **verdict)
+    return _refined(plan, coords, loads, offset, forces, condensed_dofs, solution, extended)
+
+
+def _refined(plan, coords, loads, offset, forces, condensed_dofs, solution: BatchSolution, extended: bool):
+    """``solution`` with its ill-conditioned but stable models solved again in long double."""
+    refine = np.flatnonzero((solution.status == OK) & (solution.stiffness_ratio > REFINE_RATIO))
+    if extended or not EXTENDED or refine.size == 0:
+        return solution
+    again = _solve_chunk(plan, coords[refine].astype(np.longdouble), loads[refine], offset, forces, condensed_dofs,
+                         extended=True)
+    solution.u[refine] = again.u
+    if solution.condensed is not None:
+        solution.condensed[refine] = again.condensed
+    if forces:
+        for ours, theirs in zip(solution.chain_end_forces + solution.chain_directions,
+                                again.chain_end_forces + again.chain_directions):
+            ours[refine] = theirs
+        for name in ("chain_energy", "spring_forces", "spring_energy", "nodal_reactions"):
+            getattr(solution, name)[refine] = getattr(again, name)
+    return solution
 
 
 def _condense(Kr: NDArray, keep: NDArray, failed: NDArray) -> NDArray[np.float64]:

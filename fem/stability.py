@@ -29,6 +29,15 @@ MODE_WEIGHT = 1.0e-3
 """A DOF takes part in a zero-energy mode where the scaled mode moves it by more than this."""
 
 
+EXTENDED = float(np.finfo(np.longdouble).eps) < 1e-18
+"""True where numpy.longdouble carries more digits than double (x86-64 Linux: 64-bit mantissa)."""
+
+
+def _real(values) -> type:
+    """long double stays long double, anything else is float64."""
+    return np.longdouble if np.asarray(values).dtype == np.longdouble else np.float64
+
+
 # ---------------------------------------------------------------- dense, batched over models
 def ldl(K: NDArray) -> tuple[NDArray, NDArray]:
     """LDL^T of symmetric matrices (n, m, m) without pivoting: unit lower L (n, m, m), D (n, m).
@@ -45,10 +54,10 @@ def ldl(K: NDArray) -> tuple[NDArray, NDArray]:
     >>> D.tolist(), float(L[0, 1, 0])
     ([[4.0, 2.0]], 0.5)
     """
-    A = np.array(K, dtype=float)
+    A = np.array(K, dtype=_real(K))
     n, m, _ = A.shape
     diag = np.einsum("nii->ni", A).copy()
-    D = np.empty((n, m))
+    D = np.empty((n, m), dtype=A.dtype)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for k in range(m):
             D[:, k] = A[:, k, k]
@@ -64,7 +73,7 @@ def ldl(K: NDArray) -> tuple[NDArray, NDArray]:
 
 def ldl_solve(L: NDArray, D: NDArray, b: NDArray) -> NDArray:
     """Solve (L D L^T) x = b for (n, m, c) right-hand sides."""
-    x = np.array(b, dtype=float)
+    x = np.array(b, dtype=np.result_type(_real(b), L.dtype))
     m = L.shape[1]
     for k in range(m):  # L y = b
         x[:, k + 1:] -= L[:, k + 1:, k, None] * x[:, k, None]

@@ -97,13 +97,21 @@ def test_K_is_exact_even_without_extended_precision():
     assert relative_to_largest(result.stiffness[0], to_float_matrix(K_ref)) < 1e-14
 
 
+# C tolerances: the single-model solver in double precision (cond(K_r) ~ cond(A)^2), the batch
+# with its long-double second pass
+C_TOLERANCES = {analyze_fem: ((1e-3, 1e-8), (1e-4, 1e-6), (1e-5, 1e-4)),
+                analyze_fem_batch: ((1e-3, 1e-12), (1e-4, 1e-10), (1e-5, 1e-9)) if EXTENDED
+                else ((1e-3, 1e-8), (1e-4, 1e-6), (1e-5, 1e-4))}
+
+
 @pytest.mark.parametrize("solver", [analyze_fem, analyze_fem_batch])
 def test_fem_stiffness_at_P_is_condensed_not_inverted(solver):
     """The FE K at P is the static condensation of the reduced stiffness: 60-digit agreement
-    where inv(C_FE) would carry cond(A)^2 eps; C_FE itself is as good as a double solve can be."""
+    where inv(C_FE) would carry cond(A)^2 eps.  C_FE of the batch, solved again in long double
+    near the singularity, keeps ~1e-19 cond(A)^2."""
     params = RobotParameters()
     y0 = singular_y(params, 0.30, 0.0, "--", -0.395, -0.385)
-    for offset, c_tol in ((1e-3, 1e-8), (1e-4, 1e-6), (1e-5, 1e-4)):
+    for offset, c_tol in C_TOLERANCES[solver]:
         pose = [y0 + offset, 0.30, 0.0]
         config = inverse_kinematics(params, pose, "--")
         fe = solver(params, config, [500.0, 500.0, 0.0], FemOptions())

@@ -23,7 +23,7 @@ CASE_FILES = sorted(p.name for p in CASES.glob("*.yaml"))
 
 @pytest.mark.parametrize("name", CASE_FILES)
 def test_every_case_file_runs_and_the_models_agree(name):
-    proc = run_cli(f"cases/{name}", "--format", "json", "--quiet", "--check", "1e-6")
+    proc = run_cli(f"cases/{name}", "--format", "json", "--quiet", "--check", "1e-9")
     assert proc.returncode == 0, proc.stderr
     assert json.loads(proc.stdout)["case"]
 
