@@ -18,5 +18,7 @@ pose: {y: 0.15, z: 0.30, phi_deg: 20.0, branch: "++"}
 wrench: {fy: 500.0, fz: 500.0, mx: 0.0}
 reference:
   source: "Rezaei & Akbarzadeh 2013, Table 3"
+  pose: {y: 0.15, z: 0.30, phi_deg: 20.0}
+  wrench: {fy: 500.0, fz: 500.0, mx: 0.0}
   theoretical: {dy: 0.740e-6, dz: 0.672e-6, dphi_deg: 216.05e-6}
   fea: {dy: 0.658e-6, dz: 0.596e-6, dphi_deg: 192.28e-6}

@@ -483,29 +483,66 @@ def _wrench(wrench: Section) -> NDArray[np.float64]:
     return values
 
 
+REFERENCE_META = ("source", "note", "pose", "wrench")
+"""Keys of a ``reference`` block that are not columns of reference values."""
+
+
 def _reference(reference: Section | None) -> dict[str, Any]:
+    """``reference``: ``source`` and ``note`` (text), the ``pose`` and ``wrench`` the values
+    belong to (optional), and columns of reference deflections ``{dy, dz, dphi_deg or dphi}``."""
     if reference is None:
         return {}
     out: dict[str, Any] = {}
     for key in list(reference.data):
-        if key == "source":
-            out["source"] = reference.string("source")
-            continue
-        column = reference.section(str(key))
-        values: dict[str, float] = {}
-        for q in ("dy", "dz"):
-            if column.has(q):
-                values[q] = column.number(q)
-        if column.has("dphi") and column.has("dphi_deg"):
-            raise CaseError(f"{column.path}: give dphi (rad) or dphi_deg, not both", column.path)
-        if column.has("dphi"):
-            values["dphi"] = column.number("dphi")
-        elif column.has("dphi_deg"):
-            values["dphi"] = float(np.radians(column.number("dphi_deg")))
-        column.close()
-        out[str(key)] = values
+        key = str(key)
+        if key in ("source", "note"):
+            out[key] = reference.string(key)
+        elif key == "pose":
+            pose = reference.section("pose")
+            out["pose"] = {"y": pose.number("y"), "z": pose.number("z"), "phi": _phi(pose)}
+            pose.close()
+        elif key == "wrench":
+            out["wrench"] = dict(zip(("fy", "fz", "mx"), map(float, _wrench(reference.section("wrench")))))
+        else:
+            out[key] = _reference_column(reference.section(key))
     reference.close()
     return out
+
+
+def _reference_column(column: Section) -> dict[str, float]:
+    values: dict[str, float] = {}
+    for q in ("dy", "dz"):
+        if column.has(q):
+            values[q] = column.number(q)
+    if column.has("dphi") and column.has("dphi_deg"):
+        raise CaseError(f"{column.path}: give dphi (rad) or dphi_deg, not both", column.path)
+    if column.has("dphi"):
+        values["dphi"] = column.number("dphi")
+    elif column.has("dphi_deg"):
+        values["dphi"] = float(np.radians(column.number("dphi_deg")))
+    column.close()
+    return values
+
+
+def reference_columns(reference: dict[str, Any]) -> dict[str, dict[str, float]]:
+    """The columns of reference values of a parsed ``reference`` block."""
+    return {k: v for k, v in reference.items() if k not in REFERENCE_META}
+
+
+def reference_mismatch(case: "Case") -> str:
+    """Why the case's reference values do not belong to its own pose or wrench ("" where they do,
+    or where the reference does not say)."""
+    ref = case.reference
+    out = []
+    if "pose" in ref and case.pose is not None:
+        p = ref["pose"]
+        if not np.allclose([p["y"], p["z"], p["phi"]], case.pose, rtol=1e-9, atol=1e-12):
+            out.append(f"pose y = {p['y']:g} m, z = {p['z']:g} m, phi = {np.degrees(p['phi']):g} deg")
+    if "wrench" in ref:
+        w = ref["wrench"]
+        if not np.allclose([w["fy"], w["fz"], w["mx"]], case.wrench, rtol=1e-9, atol=1e-12):
+            out.append(f"wrench fy = {w['fy']:g} N, fz = {w['fz']:g} N, mx = {w['mx']:g} N m")
+    return " and ".join(out)
 
 
 def _detail(detail: Section | None) -> Detail | None:

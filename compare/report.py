@@ -17,7 +17,8 @@ from analytic.compliance import COMPONENTS
 
 from .difference import characteristic_length, difference
 from .run import CaseResult
-from .table import csv_number, markdown_table, num, shown, text_table
+from .cases import reference_columns, reference_mismatch
+from .table import csv_number, markdown_table, md_escape, num, shown, text_table
 
 QUANTITY_LABELS = {"dy": "dy (m)", "dz": "dz (m)", "dphi": "dphi (deg)"}
 PAPER_PAIRING = {"theoretical": "analytic", "fea": "fem"}
@@ -61,7 +62,9 @@ def build_report(result: CaseResult) -> dict[str, Any]:
         "models": models,
         "difference": difference(models["analytic"], models["fem"], characteristic_length(case.params)),
         "reference": case.reference,
+        "reference_mismatch": reference_mismatch(case),
     }
+    report["summary"] = summary_lines(report)
     return report
 
 
@@ -74,36 +77,93 @@ def _percent(share):
     return None if share is None else 100.0 * share
 
 
-
 def _paper_columns(report: dict[str, Any]) -> list[tuple[str, str]]:
     """(paper column, our model set against it) for each reference column."""
     models = report["models"]
     out = []
-    for column in report["reference"]:
-        if column != "source":
-            ours = PAPER_PAIRING.get(column, "analytic")
-            out.append((column, ours if ours in models else "analytic"))
+    for column in reference_columns(report["reference"]):
+        ours = PAPER_PAIRING.get(column, "analytic")
+        out.append((column, ours if ours in models else "analytic"))
     return out
 
 
-def deflection_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
-    """Table 3 style: our models, their difference, then each paper column and our difference."""
+def _paper_name(report: dict[str, Any]) -> str:
+    return report["reference"].get("source") or "the reference"
+
+
+COLUMN_NAMES = {"theoretical": "theoretical", "fea": "FEA"}
+
+
+def _side(lo: float, hi: float) -> str:
+    """How a range of percentages stands: "35-42 % below", "0.1-0.2 % below", "-1.2 % to +0.4 % from"."""
+    def show(a: float, b: float) -> str:
+        digits = 0 if min(a, b) >= 10 else 1
+        a_text, b_text = f"{a:.{digits}f}", f"{b:.{digits}f}"
+        return a_text if a_text == b_text else f"{a_text}-{b_text}"
+    if hi < 0:
+        return f"{show(-hi, -lo)} % below"
+    if lo > 0:
+        return f"{show(lo, hi)} % above"
+    return f"{lo:+.1f} % to {hi:+.1f} % from"
+
+
+def summary_lines(report: dict[str, Any]) -> list[str]:
+    """The answer first: how far FE is from analytic, and how both stand against the paper."""
+    worst = report["difference"]["max_relative"]
+    lines = [f"FE = analytic to {num(worst, '.1e')} (largest relative difference over dy, dz, dphi, the joint "
+             "forces, C and K)."]
+    if report["reference_mismatch"]:
+        lines.append(f"The reference columns belong to another {report['reference_mismatch']}: shown, not compared.")
+    else:
+        parts = []
+        for column, ours in _paper_columns(report):
+            ref = report["reference"][column]
+            names = ("analytic", "fem") if worst < 1e-6 else (ours,)
+            rel = [100 * _relative(report["models"][name]["displacement"][i], ref[q])
+                   for i, q in enumerate(QUANTITY_LABELS) if q in ref for name in names]
+            rel = [r for r in rel if math.isfinite(r)]
+            if rel:
+                label = COLUMN_NAMES.get(column, column)
+                parts.append(f"{_side(min(rel), max(rel))} {'the paper' + chr(39) + 's' if not parts else 'its'} "
+                             f"{label} column")
+        if parts:
+            who = "Both are" if worst < 1e-6 else "The paired model is"
+            lines.append(f"{who} {' and '.join(parts)} ({_paper_name(report)}).")
+    if report["reference"].get("note"):
+        lines.append(report["reference"]["note"].strip())
+    return lines
+
+
+def model_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """The deflection of P by both models and their difference."""
     models = report["models"]
     diff = report["difference"]
     header = ["quantity", *models, "|fem - analytic|", "relative"]
-    for column, ours in _paper_columns(report):
-        header += [f"paper {column}", f"{ours} - paper"]
     rows = []
     for i, q in enumerate(QUANTITY_LABELS):
         row = [QUANTITY_LABELS[q]] + [num(shown(q, m["displacement"][i]), ".6e") for m in models.values()]
         row += [num(shown(q, diff["absolute"]["displacement"][i]), ".2e"), num(diff["relative"]["displacement"][i], ".2e")]
+        rows.append(row)
+    return header, rows
+
+
+def paper_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """Each paper column and the difference of the model set against it (Table 3 style); only
+    the columns where the reference belongs to the case's pose and wrench are differenced."""
+    models = report["models"]
+    compare = not report["reference_mismatch"]
+    header = ["quantity"]
+    for column, ours in _paper_columns(report):
+        header += [f"paper {column}"] + ([f"{ours} - {column}"] if compare else [])
+    rows = []
+    for i, q in enumerate(QUANTITY_LABELS):
+        row = [QUANTITY_LABELS[q]]
         for column, ours in _paper_columns(report):
             ref = report["reference"][column].get(q)
-            if ref is None:
-                row += ["-", "-"]
-            else:
-                rel = _relative(models[ours]["displacement"][i], ref)
-                row += [num(shown(q, ref), ".4e"), num(100 * rel, "+.2f", " %")]
+            row.append(num(None if ref is None else shown(q, ref), ".4e"))
+            if compare:
+                row.append("-" if ref is None else num(100 * _relative(models[ours]["displacement"][i], ref),
+                                                       "+.2f", " %"))
         rows.append(row)
     return header, rows
 
@@ -147,10 +207,9 @@ def stiffness_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     return header, rows
 
 
-def matrix_text(name: str, matrix: list[list[float]]) -> str:
-    lines = [f"  {name}"]
-    lines += ["    [" + "  ".join(num(v, "+.6e") for v in row) + "]" for row in matrix]
-    return "\n".join(lines)
+def matrix_rows(name: str, matrix: list[list[float]]) -> tuple[list[str], list[list[str]]]:
+    return [name, "y", "z", "phi"], [[row_name] + [num(v, "+.6e") for v in row]
+                                      for row_name, row in zip(("y", "z", "phi"), matrix)]
 
 
 def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[list[str]]]]]:
@@ -158,41 +217,58 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
     w = report["wrench"]
     cond = report["force_analysis"]["condition_number"]
     fem = report["fem_options"]
-    return [
+    sections = [
         (f"Inverse kinematics (Table 2) at y = {y:g} m, z = {z:g} m, phi = {math.degrees(phi):g} deg",
          ik_rows(report)),
-        (f"Deflection of P (Table 3) under fy = {w['fy']:g} N, fz = {w['fz']:g} N, mx = {w['mx']:g} N m"
-         f"  [bars: {report['bar_model']}; FE: {fem['elements_per_bar']} {fem['taper']} elements per bar, "
-         f"stiffness ratio {report.get('fem_stiffness_ratio', math.nan):.2g}; cond(A) = {cond:.3g}]",
-         deflection_rows(report)),
+        (f"Deflection of P under fy = {w['fy']:g} N, fz = {w['fz']:g} N, mx = {w['mx']:g} N m\n"
+         f"bars: {report['bar_model']}; FE: {fem['elements_per_bar']} {fem['taper']} elements per bar, "
+         f"stiffness ratio {num(report.get('fem_stiffness_ratio'), '.2g')}; cond(A) = {num(cond, '.3g')}",
+         model_rows(report)),
+    ]
+    if _paper_columns(report):
+        mismatch = report["reference_mismatch"]
+        title = f"Against the paper ({_paper_name(report)})"
+        if mismatch:
+            title += f"\nat another {mismatch}: not compared"
+        sections.append((title, paper_rows(report)))
+    sections += [
         ("Joint forces (bars: axial, tension positive; F_Cy: chain 3 on the platform, +y)", force_rows(report)),
         ("Strain-energy shares", energy_rows(report)),
-        ("Stiffness at P (full K mixes N/m, N/rad and N m/rad: only its y-z block has eigenvalues in N/m)",
+        ("Stiffness at P (full K mixes N/m, N/rad and N m/rad; only its y-z block has eigenvalues in N/m)",
          stiffness_rows(report)),
     ]
+    return sections
+
+
+def _matrices(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[list[str]]]]]:
+    out = []
+    for name, m in report["models"].items():
+        out += [(f"C, {name} (m/N, m/(N m); rad/N, rad/(N m))", matrix_rows("C", m["compliance"])),
+                (f"K = C^-1, {name}", matrix_rows("K", m["stiffness"]))]
+    return out
 
 
 def render_text(report: dict[str, Any]) -> str:
-    """The human-readable report."""
-    out = [report["case"] + (f"  ({report['file']})" if report.get("file") else "")]
-    if report["reference"].get("source"):
-        out.append(f"reference: {report['reference']['source']}")
-    for title, (header, rows) in _sections(report):
-        out += ["", title, text_table(header, rows)]
-    out += ["", "Compliance C and stiffness K = C^-1 at P (rows/columns y, z, phi: units mixed -- "
-            "m/N, rad/N, m/(N m), rad/(N m) in C)"]
-    for name, m in report["models"].items():
-        out += [matrix_text(f"C, {name}", m["compliance"]), matrix_text(f"K, {name}", m["stiffness"])]
+    """The human-readable report: the answer in its first lines, every line within 100 columns."""
+    head = report["case"] + (f"  ({report['file']})" if report.get("file") else "")
+    out = ([head] if len(head) <= 100 else [report["case"], f"  ({report['file']})"]) + [""] + wrap(report["summary"])
+    for title, (header, rows) in _sections(report) + _matrices(report):
+        out += ["", *title.split("\n"), text_table(header, rows)]
     return "\n".join(out) + "\n"
 
 
+def wrap(sentences: list[str], width: int = 100) -> list[str]:
+    """Sentences wrapped to ``width`` columns, one paragraph."""
+    import textwrap
+
+    return textwrap.wrap(" ".join(sentences), width=width, break_on_hyphens=False)
+
+
 def render_markdown(report: dict[str, Any]) -> str:
-    """The report as Markdown (for README files and issue threads)."""
-    out = [f"## {report['case']}"]
-    if report["reference"].get("source"):
-        out.append(f"Reference: {report['reference']['source']}")
-    for title, (header, rows) in _sections(report):
-        out += ["", f"**{title}**", "", markdown_table(header, rows)]
+    """The report as GitHub-flavoured Markdown (for README files and issue threads)."""
+    out = [f"## {md_escape(report['case'])}", "", md_escape(" ".join(report["summary"]))]
+    for title, (header, rows) in _sections(report) + _matrices(report):
+        out += ["", f"**{md_escape(title.replace(chr(10), '; '))}**", "", markdown_table(header, rows)]
     return "\n".join(out) + "\n"
 
 
@@ -209,9 +285,7 @@ def render_csv(report: dict[str, Any]) -> str:
             writer.writerow([report["case"], name, q, csv_number(v), units[q]])
         for q, v in m["energy_shares"].items():
             writer.writerow([report["case"], name, f"energy_share_{q}", csv_number(v), "1"])
-    for column, values in report["reference"].items():
-        if column == "source":
-            continue
+    for column, values in reference_columns(report["reference"]).items():
         for q, v in values.items():
             writer.writerow([report["case"], f"paper_{column}", q, csv_number(v), units[q]])
     return buffer.getvalue()

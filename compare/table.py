@@ -50,8 +50,18 @@ def text_table(header: Sequence[str], rows: Sequence[Sequence[str]], indent: str
     return "\n".join([line(header), rule, *(line(r) for r in rows)])
 
 
+def md_escape(text: str) -> str:
+    """Text safe inside a GFM table cell or paragraph: ``|`` escaped, no line breaks.
+
+    >>> md_escape("max |dC| / max |C|")
+    'max \\|dC\\| / max \\|C\\|'
+    """
+    return str(text).replace("\\", "\\\\").replace("|", "\\|").replace("\n", " ")
+
+
 def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
-    """A GitHub-flavoured Markdown table."""
-    out = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
-    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    """A GitHub-flavoured Markdown table (cells escaped; numbers right-aligned)."""
+    align = ["---"] + ["---:"] * (len(header) - 1)
+    out = ["| " + " | ".join(md_escape(h) for h in header) + " |", "|" + "|".join(align) + "|"]
+    out += ["| " + " | ".join(md_escape(c) for c in r) + " |" for r in rows]
     return "\n".join(out)
