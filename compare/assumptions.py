@@ -26,7 +26,7 @@ from .cases import Case
 from .difference import characteristic_length, relative_displacement_difference
 from .figures import pyplot, save
 from .robot_model import analyze_fem_batch
-from .table import QUANTITIES, csv_number, num, shown, text_table
+from .table import QUANTITIES, csv_number, num, render_blocks_markdown, render_blocks_text, shown
 
 @dataclass(frozen=True)
 class Variant:
@@ -125,10 +125,11 @@ def _show(q: str, value: float | None) -> str:
     return num(None if value is None else shown(q, value), ".4e")
 
 
-def render_text(report: dict[str, Any]) -> str:
-    out = [report["case"] + (f"  ({report['file']})" if report.get("file") else ""),
-           f"assumption report over the {report['over']}; bars: {report['bar_model']}",
-           f"{report['measure']} (dphi in deg); change against the paper-equivalent model", ""]
+def blocks(report: dict[str, Any]) -> list:
+    """The assumption report as text and table blocks (compare.table)."""
+    head = [report["case"] + (f"  ({report['file']})" if report.get("file") else ""),
+            f"assumption report over the {report['over']}; bars: {report['bar_model']}",
+            f"{report['measure']} (dphi in deg); change against the paper-equivalent model"]
     header = ["variant", "kind", "dy (m)", "dz (m)", "dphi (deg)", "dy %", "dz %", "dphi %", "analytic", "FE-an."]
     rows = []
     for v in report["variants"]:
@@ -136,29 +137,36 @@ def render_text(report: dict[str, Any]) -> str:
         rows.append([v["label"], v["kind"], *(_show(q, v["fem"][q]) for q in QUANTITIES),
                      *(num(v["change_percent"][q], "+.1f") for q in QUANTITIES),
                      "closed form" if ana else "-", num(v["fem_vs_analytic"], ".1e")])
-    out.append(text_table(header, rows))
-    out += ["", "Strain-energy shares (%) per variant:"]
     names = []
     for v in report["variants"]:
         names += [n for n in v["energy_shares"] if n not in names]
-    share_rows = [[v["label"]] + [num(100 * v["energy_shares"][n], ".1f") if n in v["energy_shares"] else "-" for n in names]
-                  for v in report["variants"]]
-    out.append(text_table(["variant", *names], share_rows))
-    out += ["", "Sections used (SI):"]
+    share_rows = [[v["label"]] + [num(100 * v["energy_shares"][n], ".1f") if n in v["energy_shares"] else "-"
+                                  for n in names] for v in report["variants"]]
+    sections = ["Sections used (SI):"]
     for name, s in report["sections"].items():
-        out.append(f"  {name}: E = {s['E']:.3g} Pa, A = {s['A']:.4g} m^2, I = {s['I']:.4g} m^4 -- {s['source']}")
+        sections.append(f"  {name}: E = {s['E']:.3g} Pa, A = {s['A']:.4g} m^2, I = {s['I']:.4g} m^4 -- {s['source']}")
     if report["joints"] is not None:
         joints = report["joints"]
-        out.append(f"  joints: {'clamped' if joints == 'clamped' else f'{joints:.3g} N m/rad at R1, A, R2, B'}")
+        sections.append(f"  joints: {'clamped' if joints == 'clamped' else f'{joints:.3g} N m/rad at R1, A, R2, B'}")
     if "columns" in report["sections"]:
-        out.append(f"  columns clamped at z = {report['column_base_z']:g} m")
+        sections.append(f"  columns clamped at z = {report['column_base_z']:g} m")
+    out = [("text", head), ("table", "", header, rows),
+           ("table", "Strain-energy shares (%) per variant:", ["variant", *names], share_rows), ("text", sections)]
     near = report.get("nearest_to_paper_fea")
     if near:
         which = " + ".join(near["relaxed"]) or "paper-equivalent (nothing relaxed)"
         diffs = ", ".join(f"{q} {num(v, '+.1f', ' %')}" for q, v in near["difference_percent"].items())
-        out += ["", f"Nearest the paper's FEA column of the {near['combinations_tried']} combinations: {which}",
-                f"  {diffs} (largest {near['max_abs_percent']:.1f} %; sections as given, nothing tuned)"]
-    return "\n".join(out) + "\n"
+        out.append(("text", [f"Nearest the paper's FEA column of the {near['combinations_tried']} combinations: {which}",
+                             f"  {diffs} (largest {near['max_abs_percent']:.1f} %; sections as given, nothing tuned)"]))
+    return out
+
+
+def render_text(report: dict[str, Any]) -> str:
+    return render_blocks_text(blocks(report))
+
+
+def render_markdown(report: dict[str, Any]) -> str:
+    return render_blocks_markdown(blocks(report), report["case"])
 
 
 def render_csv(report: dict[str, Any]) -> str:

@@ -231,8 +231,8 @@ def _run(args) -> int:
     return BROKEN_PIPE if code == 0 and stdout.broken else code
 
 
-def _render(fmt: str, summary: dict, render_text, render_csv, render_markdown=None) -> str:
-    """A study's summary as JSON, CSV (``render_csv()``), Markdown or text."""
+def _render(fmt: str, summary: dict, render_text, render_csv, render_markdown) -> str:
+    """A report or summary as JSON, CSV (``render_csv()``), Markdown or text."""
     from .jsonout import dumps
 
     if fmt == "json":
@@ -240,7 +240,7 @@ def _render(fmt: str, summary: dict, render_text, render_csv, render_markdown=No
     if fmt == "csv":
         return render_csv()
     if fmt == "markdown":
-        return render_markdown(summary) if render_markdown else f"```\n{render_text(summary)}```\n"
+        return render_markdown(summary)
     return render_text(summary)
 
 
@@ -269,7 +269,7 @@ def _study(args, case) -> Job:
     sweep = run_sweep(case, progress=False if args.quiet else None)
     module = trajectory if case.study.kind == "trajectory" else workspace
     summary = module.summary(sweep)
-    text = _render(args.format, summary, module.render_text, lambda: module.points_csv(sweep))
+    text = _render(args.format, summary, module.render_text, lambda: module.points_csv(sweep), module.render_markdown)
     worst = summary.get("max_difference", {}).get("relative")
     if worst is None and summary.get("max_difference_relative"):
         worst = summary["max_difference_relative"]["value"]
@@ -283,7 +283,8 @@ def _assumptions(args, case) -> Job:
     from .output import write_assumption_outputs
 
     report = assumptions.run_assumptions(case)
-    text = _render(args.format, report, assumptions.render_text, lambda: assumptions.render_csv(report))
+    text = _render(args.format, report, assumptions.render_text, lambda: assumptions.render_csv(report),
+                   assumptions.render_markdown)
     gaps = [v["fem_vs_analytic"] for v in report["variants"] if v["fem_vs_analytic"] is not None]
     return Job(text, lambda folder: write_assumption_outputs(folder, case, report, args.plot_format),
                max(gaps) if gaps else None, "no variant of the assumption report has an analytic counterpart")
@@ -296,7 +297,8 @@ def _convergence(args, case) -> Job:
     from .output import write_convergence_outputs
 
     study = convergence.run_convergence(case)
-    text = dumps(study) if args.format == "json" else convergence.render_text(study)
+    text = _render(args.format, study, convergence.render_text, lambda: convergence.render_csv(study),
+                   convergence.render_markdown)
     return Job(text, lambda folder: write_convergence_outputs(folder, case, study, args.plot_format), None)
 
 

@@ -16,7 +16,7 @@ from .difference import characteristic_length, relative_displacement_difference
 from .errors import CaseError
 from .figures import pyplot, save
 from .robot_model import analyze_fem_batch
-from .table import csv_number, num, text_table
+from .table import csv_number, num, render_blocks_markdown, render_blocks_text
 
 MESHES = (1, 2, 4, 8, 16, 32, 64)
 
@@ -51,17 +51,25 @@ def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
             "reference": f"exact taper, {meshes[-1]} elements per bar and per member", "series": series}
 
 
-def render_text(study: dict[str, Any]) -> str:
-    out = [f"{study['case']}: mesh convergence of the FE deflection (error: largest relative difference of "
-           f"dy, dz, dphi against the {study['reference']})"]
+def blocks(study: dict[str, Any]) -> list:
+    """The convergence study as text and table blocks (compare.table)."""
+    out = [("text", [f"{study['case']}: mesh convergence of the FE deflection (error: largest relative difference "
+                     f"of dy, dz, dphi against the {study['reference']})"])]
     for s in study["series"]:
         order = "mesh-independent (rounding)" if s["observed_order"] is None else f"observed order {s['observed_order']:.2f}"
-        out += ["", f"{s['model']}, {s['taper']} taper: {order}"]
         rows = [[str(r["elements"]), num(r["dy"], ".6e"), num(r["dz"], ".6e"), num(math.degrees(r["dphi"]), ".6e"),
-                 num(r["error"], ".2e"), num(r.get("order"), ".2f")]
-                for r in s["rows"]]
-        out.append(text_table(["elements", "dy (m)", "dz (m)", "dphi (deg)", "error", "order"], rows))
-    return "\n".join(out) + "\n"
+                 num(r["error"], ".2e"), num(r.get("order"), ".2f")] for r in s["rows"]]
+        out.append(("table", f"{s['model']}, {s['taper']} taper: {order}",
+                    ["elements", "dy (m)", "dz (m)", "dphi (deg)", "error", "order"], rows))
+    return out
+
+
+def render_text(study: dict[str, Any]) -> str:
+    return render_blocks_text(blocks(study))
+
+
+def render_markdown(study: dict[str, Any]) -> str:
+    return render_blocks_markdown(blocks(study), f"{study['case']}: mesh convergence")
 
 
 def render_csv(study: dict[str, Any]) -> str:

@@ -53,8 +53,8 @@ def text_table(header: Sequence[str], rows: Sequence[Sequence[str]], indent: str
 def md_escape(text: str) -> str:
     """Text safe inside a GFM table cell or paragraph: ``|`` escaped, no line breaks.
 
-    >>> md_escape("max |dC| / max |C|")
-    'max \\|dC\\| / max \\|C\\|'
+    >>> print(md_escape("max |dC| / max |C|"))
+    max \\|dC\\| / max \\|C\\|
     """
     return str(text).replace("\\", "\\\\").replace("|", "\\|").replace("\n", " ")
 
@@ -65,3 +65,35 @@ def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
     out = ["| " + " | ".join(md_escape(h) for h in header) + " |", "|" + "|".join(align) + "|"]
     out += ["| " + " | ".join(md_escape(c) for c in r) + " |" for r in rows]
     return "\n".join(out)
+
+
+def render_blocks_text(blocks) -> str:
+    """Text of a report made of blocks: ``("text", lines)`` or ``("table", title, header, rows)``
+    (title "" for none); a blank line between blocks."""
+    out = []
+    for block in blocks:
+        if out:
+            out.append("")
+        if block[0] == "text":
+            out += list(block[1])
+        else:
+            _, title, header, rows = block
+            out += ([title] if title else []) + [text_table(header, rows)]
+    return "\n".join(out) + "\n"
+
+
+def render_blocks_markdown(blocks, heading: str) -> str:
+    """The same blocks as GitHub-flavoured Markdown: a heading, paragraphs (indented lines become
+    a list), and real tables with bold titles."""
+    out = [f"## {md_escape(heading)}"]
+    for block in blocks:
+        out.append("")
+        if block[0] == "text":
+            for line in block[1]:
+                out.append(f"- {md_escape(line.strip())}" if line.startswith("  ") else f"{md_escape(line)}  ")
+        else:
+            _, title, header, rows = block
+            if title:
+                out += [f"**{md_escape(title)}**", ""]
+            out.append(markdown_table(header, rows))
+    return "\n".join(out) + "\n"

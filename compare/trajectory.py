@@ -8,10 +8,11 @@ from typing import Any
 
 import numpy as np
 
+from .cases import reference_mismatch
 from .difference import characteristic_length, study_differences
 from .figures import pyplot, save
 from .sweep import SweepResult
-from .table import QUANTITIES, UNITS_SHOWN, csv_number, num, shown, text_table
+from .table import QUANTITIES, UNITS_SHOWN, csv_number, num, render_blocks_markdown, render_blocks_text, shown
 
 def _largest(values: np.ndarray) -> float:
     """max |value| (NaN for none)."""
@@ -55,38 +56,60 @@ def summary(result: SweepResult) -> dict[str, Any]:
                                  "relative": float(rel["worst"].max()),
                                  "relative_by_quantity": {k: float(np.max(v)) for k, v in rel.items() if k != "worst"}}
     out["reference"] = case.reference
+    out["reference_mismatch"] = reference_mismatch(case)
     return out
 
 
-def render_text(summary_: dict[str, Any]) -> str:
-    """The human-readable trajectory summary."""
-    out = [summary_["case"] + (f"  ({summary_['file']})" if summary_.get("file") else ""),
-           f"trajectory: {summary_['description']}",
-           f"wrench: fy = {summary_['wrench']['fy']:g} N, fz = {summary_['wrench']['fz']:g} N, "
-           f"mx = {summary_['wrench']['mx']:g} N m; bars: {summary_['bar_model']}",
-           f"points: {summary_['points']}, valid: {summary_['valid']}"]
+def blocks(summary_: dict[str, Any]) -> list:
+    """The trajectory summary as text and table blocks (compare.table): the answer first."""
+    head = [summary_["case"] + (f"  ({summary_['file']})" if summary_.get("file") else "")]
+    verdict = f"{summary_['valid']} of {summary_['points']} points valid"
+    if "max_difference" in summary_:
+        verdict = (f"FE = analytic to {num(summary_['max_difference']['relative'], '.1e')} along the path (largest "
+                   f"relative difference over dy, dz, dphi, the joint forces, C and K); {verdict}.")
+    else:
+        verdict += "."
+    head.append(verdict)
+    paper = summary_["reference"].get("maxima", {})
+    ratios = [summary_["maxima"]["analytic"][q] / abs(paper[q]) for q in QUANTITIES if paper.get(q)]
+    ratios = [r for r in ratios if math.isfinite(r)]
+    if ratios:
+        head.append(f"Largest |deflection| over the paper's printed maximum: {min(ratios):.2f} to {max(ratios):.2f} "
+                    f"(analytic; bars: {summary_['bar_model']}).")
+    if summary_.get("reference_mismatch"):
+        head.append(f"The paper's maxima belong to another {summary_['reference_mismatch']}: shown, not compared.")
+    lines = [f"trajectory: {summary_['description']}",
+             f"wrench: fy = {summary_['wrench']['fy']:g} N, fz = {summary_['wrench']['fz']:g} N, "
+             f"mx = {summary_['wrench']['mx']:g} N m; bars: {summary_['bar_model']}"]
     for bad in summary_["invalid"][:10]:
         p = bad["pose"]
-        out.append(f"  point {bad['index']} (y = {p['y']:.4g} m, z = {p['z']:.4g} m): {bad['reason']}")
+        lines.append(f"  point {bad['index']} (y = {p['y']:.4g} m, z = {p['z']:.4g} m): {bad['reason']}")
     if len(summary_["invalid"]) > 10:
-        out.append(f"  ... and {len(summary_['invalid']) - 10} more invalid points")
-    paper = summary_["reference"].get("maxima", {})
+        lines.append(f"  ... and {len(summary_['invalid']) - 10} more invalid points")
     header = ["largest |deflection|", *summary_["maxima"]]
+    compare = paper and not summary_.get("reference_mismatch")
     if paper:
-        header += ["paper", "analytic / |paper|"]
+        header += ["paper"] + (["analytic / |paper|"] if compare else [])
     rows = []
     for q in QUANTITIES:
         row = [f"{q} ({UNITS_SHOWN[q]})"] + [num(shown(q, m[q]), ".4e") for m in summary_["maxima"].values()]
         if paper:
             ref = paper.get(q)
-            ratio = summary_["maxima"]["analytic"][q] / abs(ref) if ref else math.nan
-            row += [num(None if ref is None else shown(q, ref), ".4e"), num(ratio, ".3f")]
+            row.append(num(None if ref is None else shown(q, ref), ".4e"))
+            if compare:
+                row.append(num(summary_["maxima"]["analytic"][q] / abs(ref) if ref else math.nan, ".3f"))
         rows.append(row)
-    out += ["", text_table(header, rows)]
-    if "max_difference" in summary_:
-        out.append("\nlargest FE - analytic difference along the path: "
-                   f"{num(summary_['max_difference']['relative'], '.2e')} (relative)")
-    return "\n".join(out) + "\n"
+    return [("text", head), ("text", lines), ("table", "", header, rows)]
+
+
+def render_text(summary_: dict[str, Any]) -> str:
+    """The human-readable trajectory summary."""
+    return render_blocks_text(blocks(summary_))
+
+
+def render_markdown(summary_: dict[str, Any]) -> str:
+    """The trajectory summary as GitHub-flavoured Markdown."""
+    return render_blocks_markdown(blocks(summary_), summary_["case"])
 
 
 def points_csv(result: SweepResult) -> str:

@@ -11,7 +11,7 @@ import numpy as np
 from .difference import characteristic_length, study_differences
 from .figures import pyplot, save
 from .sweep import SweepResult
-from .table import csv_number, num, text_table
+from .table import csv_number, num, render_blocks_markdown, render_blocks_text
 
 
 def grid_fields(result: SweepResult) -> dict[str, np.ndarray]:
@@ -68,19 +68,35 @@ def summary(result: SweepResult) -> dict[str, Any]:
     return out
 
 
-def render_text(s: dict[str, Any]) -> str:
-    out = [s["case"] + (f"  ({s['file']})" if s.get("file") else ""), f"workspace: {s['description']}",
-           f"points: {s['points']}, reachable: {s['reachable']}, singular: {s['singular']}, "
-           f"near-singular (cond(A) > {s['near_singular_condition']:g}): {s['near_singular']}", ""]
+def blocks(s: dict[str, Any]) -> list:
+    """The workspace summary as text and table blocks (compare.table): the answer first."""
+    head = [s["case"] + (f"  ({s['file']})" if s.get("file") else "")]
+    diff = s.get("max_difference_relative")
+    counts = (f"{s['valid']} of {s['points']} points valid ({s['reachable']} reachable, {s['singular']} singular, "
+              f"{s['near_singular']} near-singular with cond(A) > {s['near_singular_condition']:g})")
+    if diff:
+        head.append(f"FE = analytic to {num(diff['value'], '.1e')} over the map (largest relative difference over "
+                    f"dy, dz, dphi, the joint forces, C and K); {counts}.")
+    else:
+        head.append(counts + ".")
     rows = []
-    labels = {"largest_deflection": "largest |(dy, dz)| (m)", "smallest_stiffness_eigenvalue": "smallest eigenvalue of K_yz (N/m)",
+    labels = {"largest_deflection": "largest |(dy, dz)| (m)",
+              "smallest_stiffness_eigenvalue": "smallest eigenvalue of K_yz (N/m)",
               "largest_condition": "largest cond(A)", "max_difference_relative": "largest FE - analytic (relative)"}
     for key, label in labels.items():
         item = s.get(key)
         if item:
             rows.append([label, num(item["value"], ".4e"), num(item["y"], ".4g"), num(item["z"], ".4g")])
-    out.append(text_table(["quantity", "value", "at y (m)", "at z (m)"], rows))
-    return "\n".join(out) + "\n"
+    return [("text", head), ("text", [f"workspace: {s['description']}"]),
+            ("table", "", ["quantity", "value", "at y (m)", "at z (m)"], rows)]
+
+
+def render_text(s: dict[str, Any]) -> str:
+    return render_blocks_text(blocks(s))
+
+
+def render_markdown(s: dict[str, Any]) -> str:
+    return render_blocks_markdown(blocks(s), s["case"])
 
 
 def points_csv(result: SweepResult) -> str:

@@ -20,7 +20,7 @@ def test_case1_json_contract():
     proc = run_cli("cases/case1.yaml", "--format", "json")
     assert proc.returncode == 0, proc.stderr
     report = json.loads(proc.stdout)
-    assert report["case"] == "Example 1 - Table 3"
+    assert report["case"] == "Example 1 with the bars as printed (Eq. 15-17)"
     assert report["pose"] == pytest.approx({"y": 0.15, "z": 0.30, "phi": np.radians(20.0)})
     assert report["wrench"] == {"fy": 500.0, "fz": 500.0, "mx": 0.0}
     ik = report["inverse_kinematics"]
@@ -38,7 +38,7 @@ def test_case1_json_contract():
 def test_case1_text_report_shows_tables():
     proc = run_cli("cases/case1.yaml")
     assert proc.returncode == 0, proc.stderr
-    for text in ("Example 1 - Table 3", "Inverse kinematics (Table 2)", "* #1", "1.1271", "dphi (deg)",
+    for text in ("Example 1 with the bars as printed", "Inverse kinematics (Table 2)", "* #1", "1.1271", "dphi (deg)",
                  "paper theoretical", "7.4000e-07"):
         assert text in proc.stdout
 

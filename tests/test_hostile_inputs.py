@@ -49,6 +49,12 @@ def one_line_error(proc, pattern: str) -> None:
     assert len(lines[0]) < 600
 
 
+def where(text: str, needle: str, offset: int = 0) -> str:
+    """``line:column`` (1-based) of ``needle`` in ``text``, moved ``offset`` characters on."""
+    at = text.index(needle) + offset
+    return f"{text.count(chr(10), 0, at) + 1}:{at - text.rfind(chr(10), 0, at)}"
+
+
 def write(tmp_path: Path, text: str, name: str = "case.yaml") -> Path:
     path = tmp_path / name
     path.write_text(text)
@@ -75,13 +81,14 @@ def test_yaml12_integers(tmp_path, text, value):
 def test_yaml12_sexagesimals_and_yes_are_text(tmp_path, text):
     """1:30 was 90 (m!) and yes/on were true in YAML 1.1: in 1.2 they are text, refused for a number."""
     message = error_of(tmp_path, CASE1.replace("E: 200.0e9", f"E: {text}"))
-    assert re.search(r"case\.yaml:14:8: robot\.bars\.E: must be a number, got the string", message), message
+    assert f"case.yaml:{where(CASE1, 'E: 200.0e9', 3)}: robot.bars.E: must be a number, got the string" in message
 
 
 def test_duplicate_keys_are_refused_with_both_lines(tmp_path):
     text = CASE1.replace("    E: 200.0e9\n", "    E: 200.0e9\n    E: 2.0e9\n")
     message = error_of(tmp_path, text)
-    assert re.search(r"case\.yaml:15:5: duplicate key 'E' in robot\.bars \(first at line 14\)", message), message
+    first = int(where(CASE1, "E: 200.0e9").split(":")[0])
+    assert f"case.yaml:{first + 1}:5: duplicate key 'E' in robot.bars (first at line {first})" in message, message
 
 
 @pytest.mark.parametrize("null", ["~", "", "null", "Null"])
@@ -93,12 +100,13 @@ def test_explicit_null_is_not_the_default(tmp_path, null):
 
 def test_errors_point_at_file_line_and_column(tmp_path):
     message = error_of(tmp_path, CASE1.replace("lead: 0.01", "lead: -0.01"))
-    assert re.search(r"case\.yaml:17:18: robot\.drives\.lead: must be > 0, got -0\.01", message), message
+    assert f"case.yaml:{where(CASE1, 'lead: 0.01', 6)}: robot.drives.lead: must be > 0, got -0.01" in message, message
     message = error_of(tmp_path, CASE1.replace("gear_ratio: 2", "gear_ration: 2"))
-    assert re.search(r"case\.yaml:17:11: robot\.drives\.gear_ratio: missing \(required\); found 'gear_ration'",
-                     message), message
+    assert (f"case.yaml:{where(CASE1, '{lead: 0.01')}: robot.drives.gear_ratio: missing (required); found "
+            "'gear_ration'") in message, message
     message = error_of(tmp_path, CASE1.replace("model: tapered", "modle: tapered"))
-    assert re.search(r"case\.yaml:16:5: robot\.bars\.modle: unknown key \(did you mean 'model'\?\)", message), message
+    assert f"case.yaml:{where(CASE1, 'model: tapered')}: robot.bars.modle: unknown key (did you mean 'model'?)" \
+        in message, message
 
 
 BOMB = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
@@ -174,7 +182,7 @@ def test_case_file_size_cap_and_its_override(tmp_path):
     message = error_of(tmp_path, big)
     assert "above the limit of 1,000,000 (case_bytes; --limit case_bytes=N to raise it)" in message
     case = load_case(write(tmp_path, big), limits=Limits(case_bytes=2_000_000))
-    assert case.name == "Example 1 - Table 3"
+    assert case.name == "Example 1 with the bars as printed (Eq. 15-17)"
 
 
 def test_a_billion_point_circle_is_refused_before_any_allocation():
