@@ -19,7 +19,8 @@ robot:
 trajectory:
   circle: {centre: [0.0, 0.30], radius: 0.15, points: 72}
   phi_deg: 0.0
-  magnification: 6309.5734   # 10^3.8
+  # the paper's Figures 12/14/16 magnify 10^3.8; there the deformation is < 1 % of the circle and
+  # cannot be seen, so the plots choose their own factor (trajectory.magnification sets one)
 wrench: {fy: 500.0, fz: 0.0, mx: 0.0}
 reference:
   source: "Rezaei & Akbarzadeh 2013, Section 6.3 (maxima printed in the text)"

@@ -10,13 +10,31 @@ from fem.vtk import KIND, to_mesh
 
 from .figures import pyplot, save
 
+DRAWN_FRACTION = 0.08
+"""The magnification rule of every figure: the largest displacement is drawn at about this
+fraction of the drawing's size, the factor rounded to a power of ten (so two cases of similar
+stiffness get the same factor and compare by eye)."""
 
-def auto_scale(displacement: np.ndarray, size: float) -> float:
-    """A magnification 10^x (x to one decimal) that draws the largest displacement at ~6 % of ``size``."""
-    peak = float(np.max(np.abs(displacement)))
-    if peak <= 0:
+
+def auto_scale(displacement: np.ndarray, size: float, fraction: float = DRAWN_FRACTION) -> float:
+    """10^k, k an integer, drawing the largest |displacement| at ~``fraction`` of ``size``
+    (between fraction / 3 and 3 fraction).
+
+    >>> auto_scale(np.array([4.8e-7]), 1.0), auto_scale(np.array([7.4e-7]), 1.0)
+    (100000.0, 100000.0)
+    """
+    finite = np.asarray(displacement, dtype=float)
+    finite = finite[np.isfinite(finite)]
+    peak = float(np.max(np.abs(finite))) if finite.size else 0.0
+    if not peak > 0:
         return 1.0
-    return 10 ** (round(math.log10(0.06 * size / peak) * 10) / 10)
+    return 10.0 ** round(math.log10(fraction * size / peak))
+
+
+def scale_text(scale: float) -> str:
+    """'x 1e+05' as a power of ten where it is one, else the factor."""
+    k = math.log10(scale)
+    return f"x 10^{k:.0f}" if abs(k - round(k)) < 1e-9 else f"x {scale:.4g} (10^{k:.2f})"
 
 
 def plot_machine(path: str | Path, result, scale: float | None = None, fmt: str = "png") -> tuple[Path, float]:
@@ -28,7 +46,8 @@ def plot_machine(path: str | Path, result, scale: float | None = None, fmt: str 
 
     case, fem = result.case, result.fem
     frame, solution = fem.frames[0], fem.solutions[0]
-    mesh = to_mesh(solution, case=3, points_per_element=12)
+    per = 12  # Hermite sub-segments drawn per beam element
+    mesh = to_mesh(solution, case=3, points_per_element=per)
     yz = mesh.points[:, 1:]
     uv = mesh.point_data["displacement"][:, 1:]
     a = case.params.a
@@ -36,60 +55,79 @@ def plot_machine(path: str | Path, result, scale: float | None = None, fmt: str 
     deformed = yz + scale * uv
     pts = result.analytic.config.points
     q = result.analytic.config.q[0]
+    n = frame.nodes
+    nodes = np.asarray(frame.model.nodes)
 
-    fig, ax = plt.subplots(figsize=(8, 8), dpi=120)
-    z_lo = min(q[0], q[1], pts["P"][0, 1]) - 0.25
-    z_hi = max(q[0], q[1], pts["C"][0, 1]) + 0.25
+    z_lo = min(q[0], q[1], pts["P"][0, 1], pts["B"][0, 1], pts["A"][0, 1]) - 0.12
+    z_hi = max(q[0], q[1], pts["C"][0, 1]) + 0.12
+    width = 2 * a + 0.3
+    height = z_hi - z_lo
+    fig_w = 7.0
+    fig, ax = plt.subplots(figsize=(fig_w, min(max(fig_w * height / width, 4.0), 9.0) + 1.6), dpi=120,
+                           layout="constrained")
     for y in (-a, a):
         ax.plot([y, y], [z_lo, z_hi], color="0.55", lw=6, solid_capstyle="butt", zorder=0)
-    n = frame.nodes
     zc = deformed[n["N3"], 1]
-    ax.plot([-a, a], [zc, zc], color="0.75", lw=3, zorder=0, label="guide rod (rigid, slides on the rails)")
-    ax.fill(*yz[[n["A"], n["C"], n["B"]]].T, fc="none", ec="0.6", ls="--", lw=1, zorder=1)
+    ax.plot([-a, a], [zc, zc], color="0.78", lw=3, zorder=0, label="guide rod (rigid, slides on the rails)")
 
-    F = np.asarray(mesh.cell_data["N"], dtype=object)
-    for block, kinds, N in zip(mesh.cells, mesh.cell_data["kind"], F):
+    # undeformed: each beam element and link as one straight dashed segment
+    for i, j, *_ in frame.model.beams:
+        ax.plot(*nodes[[i, j]].T, color="0.45", lw=1, ls=(0, (4, 3)), zorder=1)
+    ax.fill(*nodes[[n["A"], n["C"], n["B"]]].T, fc="none", ec="0.45", ls=(0, (4, 3)), lw=1, zorder=1)
+    for m in ("N1", "N2"):
+        ax.plot(*nodes[[n[m], n["R" + m[1]]]].T, color="0.45", lw=1, ls=(0, (4, 3)), zorder=1)
+
+    forces = result.fem.joint_forces[0]
+    axial = {1: forces[0], 2: forces[1]}
+    for block, kinds in zip(mesh.cells, mesh.cell_data["kind"]):
         kind = int(kinds[0])
         if block.type != "line":
             continue
-        for cell, axial in zip(block.data, N):
-            ax.plot(*yz[cell].T, color="0.6", lw=1, ls="--", zorder=1)
-            if kind == KIND["beam"]:
-                color = "tab:red" if axial > 0 else "tab:blue"
-                ax.plot(*deformed[cell].T, color=color, lw=3, zorder=3)
-            elif kind == KIND["constraint"]:
+        for cell in block.data:
+            if kind == KIND["constraint"]:
                 ax.plot(*deformed[cell].T, color="k", lw=2, zorder=2)
+    for chain, corner in ((1, "A"), (2, "B")):
+        color = "tab:red" if axial[chain] > 0 else "tab:blue"
+        elements = frame.bar_elements[f"bar_{chain}"]
+        for e in elements:  # to_mesh puts the per + 1 points of beam e after the nodes
+            rows = len(nodes) + e * (per + 1) + np.arange(per + 1)
+            ax.plot(*deformed[rows].T, color=color, lw=3, zorder=3, solid_capstyle="round")
+        kind = "tension" if axial[chain] > 0 else "compression"
+        ax.plot([], [], color=color, lw=3, label=f"bar {chain}: {axial[chain]:+.1f} N ({kind}), deformed")
     tri = deformed[[n["A"], n["C"], n["B"]]]
-    ax.fill(*tri.T, color="0.85", ec="k", lw=1.5, zorder=2, label="platform (rigid)")
+    ax.fill(*tri.T, color="0.88", ec="k", lw=1.5, zorder=2, label="platform (rigid), deformed")
     for name in ("N1", "N2", "N3"):
-        ax.plot(*deformed[n[name]], "s", color="tab:green", ms=10, zorder=4)
-    for name in ("P", "A", "B", "C", "R1", "R2", "N1", "N2"):
-        ax.annotate(name, deformed[n[name]], xytext=(6, 6), textcoords="offset points", fontsize=10, zorder=5)
-    forces = result.analytic.joint_forces[0]
-    for chain, corner, force in ((1, "A", forces[0]), (2, "B", forces[1])):
-        mid = 0.5 * (deformed[n[f"R{chain}"]] + deformed[n[corner]])
-        kind = "tension" if force > 0 else "compression"
-        ax.annotate(f"bar {chain}: {force:+.1f} N ({kind})", mid, xytext=(8, -4), textcoords="offset points",
-                    fontsize=9, color="tab:red" if force > 0 else "tab:blue")
+        ax.plot(*deformed[n[name]], "s", color="tab:green", ms=9, zorder=4)
+
     W = case.wrench
-    if np.hypot(W[0], W[1]) > 0:
-        P = deformed[n["P"]]
-        arrow = 0.15 * np.array(W[:2]) / np.hypot(W[0], W[1])
-        ax.annotate("", P + arrow, P, arrowprops=dict(arrowstyle="->", color="tab:purple", lw=2), zorder=6)
-        ax.annotate(f"W = ({W[0]:g} N, {W[1]:g} N, {W[2]:g} N m)", P + arrow, xytext=(4, 10),
-                    textcoords="offset points", color="tab:purple", fontsize=9,
-                    bbox=dict(fc="white", ec="none", alpha=0.8))
-    ax.plot([], [], color="tab:red", lw=3, label="bar in tension (deformed)")
-    ax.plot([], [], color="tab:blue", lw=3, label="bar in compression (deformed)")
-    ax.plot([], [], color="0.6", lw=1, ls="--", label="undeformed")
-    ax.plot([], [], "s", color="tab:green", label="nuts / carriage on motor springs")
+    P = deformed[n["P"]]
+    arrow = np.array(W[:2]) / np.hypot(W[0], W[1]) if np.hypot(W[0], W[1]) > 0 else np.zeros(2)
+    centre = tri.mean(axis=0)
+    for name in ("A", "B", "C", "R1", "R2", "N1", "N2"):
+        away = deformed[n[name]] - centre
+        away = away / (np.hypot(*away) or 1.0)
+        ax.annotate(name, deformed[n[name]], xytext=tuple(10 * away + np.array([-3, -4])), textcoords="offset points",
+                    fontsize=10, zorder=5)
+    p_dir = -arrow if np.any(arrow) else np.array([0.0, -1.0])
+    ax.annotate("P", P, xytext=tuple(12 * p_dir + np.array([-3, -5])), textcoords="offset points", fontsize=10,
+                zorder=5)
+    if np.any(arrow):
+        length = 0.12
+        ax.annotate("", P + length * arrow, P, arrowprops=dict(arrowstyle="-|>", color="tab:purple", lw=2), zorder=6)
+        ax.annotate("W", P + length * arrow, xytext=tuple(8 * arrow + np.array([-3, -4])), textcoords="offset points",
+                    color="tab:purple", fontsize=10, zorder=6)
+    ax.plot([], [], color="k", lw=2, label="nut offsets and joints (rigid), deformed")
+    ax.plot([], [], color="0.45", lw=1, ls=(0, (4, 3)), label="undeformed")
+    ax.plot([], [], "s", color="tab:green", label="nuts / carriage on the motor springs")
     d = result.fem.displacement[0]
-    ax.set_title(f"{case.name}\nFE deformed shape, displacements magnified x {scale:.3g} (10^{math.log10(scale):.1f})\n"
-                 f"P moves dy = {d[0]:.4e} m, dz = {d[1]:.4e} m, dphi = {math.degrees(d[2]):.4e} deg", fontsize=10)
+    ax.set_title(f"{case.name}\nFE deformed shape, displacements {scale_text(scale)}; bars: {case.params.bar_model}\n"
+                 f"W = ({W[0]:g} N, {W[1]:g} N, {W[2]:g} N m) at P: dy = {d[0]:.4e} m, dz = {d[1]:.4e} m, "
+                 f"dphi = {math.degrees(d[2]):.4e} deg", fontsize=9)
     ax.set_xlabel("y (m)")
     ax.set_ylabel("z (m)")
+    ax.set_xlim(-a - 0.15, a + 0.15)
+    ax.set_ylim(z_lo, z_hi)
     ax.set_aspect("equal")
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower center", fontsize=8, ncol=2, bbox_to_anchor=(0.5, -0.25))
-    fig.tight_layout()
+    fig.legend(loc="outside lower center", fontsize=8, ncol=2, frameon=False)
     return save(fig, path, fmt), scale

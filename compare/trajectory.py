@@ -138,17 +138,28 @@ def points_csv(result: SweepResult) -> str:
     return buffer.getvalue()
 
 
-def plot_path(path, result: SweepResult, scale: float | None, fmt: str):
-    """Desired vs deformed path, the difference magnified (the paper's Figures 12, 14, 16)."""
+SHOWN_SI = {"dy": (1e6, "um"), "dz": (1e6, "um"), "dphi": (1e6, "urad")}
+"""Deflections on the figures: micrometres and microradians."""
+
+
+def _title(result: SweepResult) -> str:
+    W = result.case.wrench
+    return (f"{result.case.name}\nW = ({W[0]:g} N, {W[1]:g} N, {W[2]:g} N m) at P; bars: "
+            f"{result.case.params.bar_model}")
+
+
+def figure_path(result: SweepResult, scale: float | None = None):
+    """Desired vs deformed path, the difference magnified (the paper's Figures 12, 14, 16):
+    (figure, magnification).  By default the largest deflection is drawn at ~8 % of the path."""
+    from .plots import auto_scale, scale_text
+
     plt = pyplot()
     poses = result.poses
     d_an = result.full(result.analytic.displacement)
     span = float(np.ptp(poses[:, :2], axis=0).max()) or 1.0
     if scale is None:
-        from .plots import auto_scale
-
-        scale = auto_scale(np.nan_to_num(d_an[:, :2]), span)
-    fig, ax = plt.subplots(figsize=(7, 6.5), dpi=120)
+        scale = auto_scale(np.hypot(d_an[:, 0], d_an[:, 1]), span)
+    fig, ax = plt.subplots(figsize=(7, 7), dpi=120, layout="constrained")
     closed = result.case.study.parameter_label.startswith("angle")
     loop = (lambda a: np.vstack([a, a[:1]])) if closed else (lambda a: a)
     ax.plot(*loop(poses[:, :2]).T, "k-", lw=1.2, label="desired (rigid machine)")
@@ -164,32 +175,65 @@ def plot_path(path, result: SweepResult, scale: float | None, fmt: str):
     ax.set_ylabel("z (m)")
     ax.set_aspect("equal")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(f"{result.case.name}\ndeformed - desired magnified x {scale:.4g} (10^{math.log10(scale):.2f})", fontsize=10)
+    fig.legend(loc="outside lower center", ncol=3, fontsize=8, frameon=False)
+    peak = float(np.nanmax(np.hypot(d_an[:, 0], d_an[:, 1]))) if np.any(result.valid) else math.nan
+    ax.set_title(f"{_title(result)}\ndeformed - desired {scale_text(scale)} (largest deflection "
+                 f"{peak * 1e6:.3g} um drawn as {100 * peak * scale / span:.0f} % of the path)", fontsize=9)
+    return fig, scale
+
+
+def plot_path(path, result: SweepResult, scale: float | None, fmt: str):
+    fig, scale = figure_path(result, scale)
     return save(fig, path, fmt), scale
 
 
-def plot_deflections(path, result: SweepResult, fmt: str):
-    """dy, dz, dphi along the path, both models overlaid (the paper's Figures 13, 15, 17)."""
+def figure_deflections(result: SweepResult):
+    """dy, dz (um) and dphi (urad) along the path, both models overlaid, the paper's printed
+    maximum as printed (the paper's Figures 13, 15, 17)."""
     plt = pyplot()
     study = result.case.study
     x = study.parameter
     d_an = result.full(result.analytic.displacement)
     d_fe = result.full(result.fem.displacement) if result.fem is not None else None
     paper = result.case.reference.get("maxima", {})
-    fig, axes = plt.subplots(3, 1, figsize=(7, 8), dpi=120, sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8.2), dpi=120, sharex=True, layout="constrained")
+    notes = []
     for k, (ax, q) in enumerate(zip(axes, QUANTITIES)):
-        factor, unit = shown(q, 1.0), UNITS_SHOWN[q]
-        ax.plot(x, factor * d_an[:, k], "-", color="tab:blue", lw=2, label="analytic (Castigliano)")
+        factor, unit = SHOWN_SI[q]
+        ax.plot(x, factor * d_an[:, k], "-", color="tab:blue", lw=2, label="analytic (Castigliano)" if k == 0 else None)
         if d_fe is not None:
-            ax.plot(x, factor * d_fe[:, k], "o", mfc="none", color="tab:orange", ms=4, label="FE")
+            ax.plot(x, factor * d_fe[:, k], "o", mfc="none", color="tab:orange", ms=4, label="FE" if k == 0 else None)
         if q in paper:
-            ax.axhline(factor * paper[q], color="k", ls="--", lw=1, label=f"paper's printed maximum ({factor * paper[q]:.4g})")
+            ax.axhline(factor * paper[q], color="k", ls="--", lw=1,
+                       label="the paper's printed maximum" if not notes else None)
+            notes.append(q)
+            if _opposite_sign(paper[q], d_an[:, k]):
+                ax.set_title("the paper prints this maximum with the opposite sign (its moment arms, Eq. 6b/7c-e; "
+                             "README)", fontsize=7, loc="right")
         ax.set_ylabel(f"{q} ({unit})")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="best")
     axes[-1].set_xlabel(study.parameter_label)
-    W = result.case.wrench
-    axes[0].set_title(f"{result.case.name}\nW = ({W[0]:g} N, {W[1]:g} N, {W[2]:g} N m)", fontsize=10)
-    fig.tight_layout()
-    return save(fig, path, fmt)
+    axes[0].set_title(_title(result), fontsize=10)
+    handles, labels = [], []
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    fig.legend(handles, labels, loc="outside lower center", ncol=3, fontsize=8, frameon=False)
+    return fig
+
+
+def _opposite_sign(printed: float, values) -> bool:
+    """True where our extreme on the printed value's side is small against the other side's:
+    the paper's sign convention differs from ours."""
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    if not values.size or printed == 0:
+        return False
+    same, other = (values.max(), -values.min()) if printed > 0 else (-values.min(), values.max())
+    return bool(same < 0.5 * other)
+
+
+def plot_deflections(path, result: SweepResult, fmt: str):
+    return save(figure_deflections(result), path, fmt)
