@@ -3,7 +3,7 @@
 # from the analytic one.  The grid runs past the reachable region on purpose, so that its
 # boundary shows.  With rigid, endless rails (the paper's model) nothing depends on z: a shift
 # in z moves the nuts by the same amount; 14 rows in z are enough to see that.
-name: Workspace at phi = 20 deg, W = [500 N, 500 N, 0]
+name: Workspace of Example 1's machine at phi = 20 deg
 robot:
   a: 0.5
   platform: {h1: 0.1, h2: 0.1, h3: 0.1732}

@@ -184,31 +184,60 @@ def render_csv(report: dict[str, Any]) -> str:
     return buffer.getvalue()
 
 
-def plot_tornado(path, report: dict[str, Any], fmt: str = "png"):
-    """Horizontal bars: % change of dy, dz, dphi for each assumption alone and cumulatively."""
+def figure_tornado(report: dict[str, Any]):
+    """Horizontal bars: % change of dy, dz, dphi for each assumption alone and cumulatively, the
+    values on the bars, the assumed sections' caveat on the figure."""
     plt = pyplot()
 
     rows = [v for v in report["variants"] if v["kind"] != "baseline"]
     rows = sorted([v for v in rows if v["kind"] == "one at a time"],
                   key=lambda v: max(abs(c) for c in v["change_percent"].values())) + \
         [v for v in rows if v["kind"] == "cumulative"]
-    fig, ax = plt.subplots(figsize=(9, 0.6 * len(rows) * 1.6 + 1.8), dpi=120)
-    height = 0.25
+    fig, (ax, notes) = plt.subplots(1, 2, figsize=(11, 0.62 * len(rows) * 1.5 + 2.2), dpi=120,
+                                    gridspec_kw={"width_ratios": [3, 1.05]}, layout="constrained")
+    height = 0.26
     colors = {"dy": "tab:blue", "dz": "tab:orange", "dphi": "tab:green"}
-    for k, q in enumerate(QUANTITIES):
-        y = np.arange(len(rows)) + (k - 1) * height
-        ax.barh(y, [v["change_percent"][q] for v in rows], height, color=colors[q], label=q)
+    values = np.array([[v["change_percent"][q] for q in QUANTITIES] for v in rows], dtype=float)
+    span = float(np.nanmax(np.abs(values))) if values.size else 1.0
+    for k, q in enumerate(QUANTITIES):  # dy on top in each group, as in the legend
+        y = np.arange(len(rows)) + (1 - k) * height
+        bars = ax.barh(y, values[:, k], height, color=colors[q], label=q)
+        for bar, value in zip(bars, values[:, k]):
+            if np.isfinite(value):
+                text = "0" if abs(value) < 0.5 else f"{value:+.0f}"
+                ax.annotate(text, (value, bar.get_y() + height / 2), xytext=(3 if value >= 0 else -3, 0),
+                            textcoords="offset points", ha="left" if value >= 0 else "right", va="center", fontsize=7)
     ax.set_yticks(np.arange(len(rows)))
-    ax.set_yticklabels([("alone: " if v["kind"] == "one at a time" else "cumulative: ") + v["label"] for v in rows],
-                       fontsize=8)
+    ax.set_yticklabels([("alone: " if v["kind"] == "one at a time" else "+ ") + v["label"].split(" + ")[-1]
+                        for v in rows], fontsize=8)
     ax.axvline(0, color="k", lw=0.8)
     n_one = sum(v["kind"] == "one at a time" for v in rows)
     if 0 < n_one < len(rows):
         ax.axhline(n_one - 0.5, color="0.5", ls="--", lw=0.8)
-    ax.set_xlabel(f"change of the {report['measure']} against the paper-equivalent model (%)")
-    ax.set_title(f"{report['case']}\nchange per relaxed assumption, alone and cumulative (bars: {report['bar_model']})",
+        ax.annotate("cumulative, in this order (each row adds one)", (0.99, n_one - 0.45), xycoords=("axes fraction", "data"),
+                    ha="right", va="bottom", fontsize=7, color="0.4")
+    low = float(np.nanmin(values)) if values.size else 0.0
+    high = float(np.nanmax(values)) if values.size else 1.0
+    ax.set_xlim(min(1.3 * low, -0.08 * span), max(1.2 * high, 0.08 * span))
+    ax.set_xlabel("change of the deflection against the paper-equivalent model (%)")
+    ax.set_title(f"{report['case']}\nwhat each relaxed assumption costs, alone and cumulative (bars: {report['bar_model']})",
                  fontsize=10)
     ax.grid(axis="x", alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
-    fig.tight_layout()
-    return save(fig, path, fmt)
+    ax.legend(fontsize=8, loc="lower right", title="deflection", title_fontsize=8, reverse=False)
+    notes.axis("off")
+    caveat = ["measure: " + report["measure"], "", "Sections used -- assumed,", "not from the paper:"]
+    for name, s in report["sections"].items():
+        caveat.append(f"  {name}: E {s['E']:.3g} Pa, A {s['A']:.3g} m^2, I {s['I']:.3g} m^4")
+    if report["joints"] is not None:
+        caveat.append(f"  joints: {report['joints'] if report['joints'] == 'clamped' else format(report['joints'], '.3g') + ' N m/rad'}")
+    caveat += ["", "Each comes from the README's", "'Beyond the paper'; override", "them in the case's detail block."]
+    import textwrap
+
+    notes.text(0.0, 1.0, "\n".join(line if len(line) < 44 else "\n    ".join(textwrap.wrap(line, 42))
+                                   for line in caveat), va="top", ha="left", fontsize=7.5, family="monospace",
+               transform=notes.transAxes)
+    return fig
+
+
+def plot_tornado(path, report: dict[str, Any], fmt: str = "png"):
+    return save(figure_tornado(report), path, fmt)

@@ -83,24 +83,38 @@ def render_csv(study: dict[str, Any]) -> str:
     return buffer.getvalue()
 
 
-def plot_convergence(path, study: dict[str, Any], fmt: str = "png"):
+def figure_convergence(study: dict[str, Any]):
+    """Log-log error against elements per bar; the exact element's curve sits at rounding and
+    has no point at the reference mesh (its error there is zero by definition)."""
     plt = pyplot()
 
-    fig, ax = plt.subplots(figsize=(7, 5), dpi=120)
+    fig, ax = plt.subplots(figsize=(7.5, 5.2), dpi=120, layout="constrained")
+    floor = None
     for s in study["series"]:
         rows = [r for r in s["rows"] if r["error"] > 0]  # the reference mesh itself has no error
         n = np.array([r["elements"] for r in rows])
         e = np.array([r["error"] for r in rows])
         label = f"{s['model']}, {s['taper']}"
-        label += f" (order {s['observed_order']:.2f})" if s["observed_order"] is not None else " (exact element)"
+        if s["observed_order"] is not None:
+            label += f" (order {s['observed_order']:.2f})"
+        else:
+            label += " (exact element: rounding only)"
+            floor = e.max() if e.size else floor
         ax.loglog(n, e, "o-" if s["taper"] == "stepped" else "s--", label=label)
     n = np.array(MESHES, dtype=float)
     first = study["series"][0]["rows"][0]["error"]
     ax.loglog(n, first * n**-2.0, "k:", lw=1, label="slope -2")
     ax.set_xlabel("elements per bar and per member")
     ax.set_ylabel("largest relative error of dy, dz, dphi")
-    ax.set_title(f"{study['case']}\nmesh convergence against the {study['reference']}", fontsize=9)
+    ax.set_title(f"Mesh convergence of the FE deflection: {study['case']}\nagainst the {study['reference']}", fontsize=9)
+    if floor is not None:
+        ax.annotate("the exact tapered element is mesh-independent: its curve is rounding, and it stops\n"
+                    "before the reference mesh, where its error is zero by definition", (0.03, 0.35),
+                    xycoords="axes fraction", fontsize=7, color="0.3")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    return save(fig, path, fmt)
+    ax.legend(fontsize=7, loc="upper right")
+    return fig
+
+
+def plot_convergence(path, study: dict[str, Any], fmt: str = "png"):
+    return save(figure_convergence(study), path, fmt)

@@ -38,10 +38,16 @@ def scale_text(scale: float) -> str:
 
 
 def plot_machine(path: str | Path, result, scale: float | None = None, fmt: str = "png") -> tuple[Path, float]:
-    """Draw the undeformed and deformed machine of a :class:`compare.run.CaseResult`.
+    """Draw the undeformed and deformed machine of a :class:`compare.run.CaseResult` to ``path``.
 
     Returns the path written and the magnification used.
     """
+    fig, scale = figure_machine(result, scale)
+    return save(fig, path, fmt), scale
+
+
+def figure_machine(result, scale: float | None = None):
+    """The undeformed and deformed machine: (figure, magnification)."""
     plt = pyplot()
 
     case, fem = result.case, result.fem
@@ -130,4 +136,4 @@ def plot_machine(path: str | Path, result, scale: float | None = None, fmt: str 
     ax.set_aspect("equal")
     ax.grid(alpha=0.3)
     fig.legend(loc="outside lower center", fontsize=8, ncol=2, frameon=False)
-    return save(fig, path, fmt), scale
+    return fig, scale

@@ -14,19 +14,32 @@ from .sweep import SweepResult
 from .table import csv_number, num, render_blocks_markdown, render_blocks_text
 
 
+def translational_stiffness(C: np.ndarray) -> np.ndarray:
+    """(n, 2) eigenvalues, ascending, of inv(C_yz) (N/m): the stiffness of P in y-z with the
+    platform free to rotate -- zero at a parallel singularity.  (K's y-z block, by contrast, is
+    the stiffness with the rotation held, and stays finite there.)"""
+    C_yz = 0.5 * (C[:, :2, :2] + np.swapaxes(C[:, :2, :2], 1, 2))
+    w = np.linalg.eigvalsh(C_yz) if len(C) else np.zeros((0, 2))
+    with np.errstate(divide="ignore"):
+        return 1.0 / w[:, ::-1]
+
+
 def grid_fields(result: SweepResult) -> dict[str, np.ndarray]:
     """Per-point fields, each (n,) with NaN where the pose is invalid."""
     d = result.full(result.analytic.displacement)
     K = result.analytic.stiffness
-    eig = result.full(np.linalg.eigvalsh(0.5 * (K[:, :2, :2] + np.swapaxes(K[:, :2, :2], 1, 2)))
-                      if len(K) else np.zeros((0, 2)))
+    held = result.full(np.linalg.eigvalsh(0.5 * (K[:, :2, :2] + np.swapaxes(K[:, :2, :2], 1, 2)))
+                       if len(K) else np.zeros((0, 2)))
+    free = result.full(translational_stiffness(result.analytic.compliance))
     fields = {
         "reachable": np.isfinite(result.condition).astype(float),
         "cond_A": result.condition,
         "deflection_m": np.hypot(d[:, 0], d[:, 1]),
         "dphi_rad": d[:, 2],
-        "k_min_N_per_m": eig[:, 0],
-        "k_max_N_per_m": eig[:, 1],
+        "k_min_N_per_m": held[:, 0],
+        "k_max_N_per_m": held[:, 1],
+        "k_free_min_N_per_m": free[:, 0],
+        "k_free_max_N_per_m": free[:, 1],
     }
     if result.fem is not None:
         rel = study_differences(result.analytic, result.fem, characteristic_length(result.case.params))
@@ -34,10 +47,22 @@ def grid_fields(result: SweepResult) -> dict[str, np.ndarray]:
     return fields
 
 
+def near_singular(result: SweepResult) -> np.ndarray:
+    """(n,) bool: valid points whose cond(A) exceeds the case's near-singular threshold."""
+    with np.errstate(invalid="ignore"):
+        return result.valid & (result.condition > result.case.study.near_singular_condition)
+
+
+def status(result: SweepResult) -> list[str]:
+    """Per point: "ok", "near_singular" (valid, cond(A) above the threshold) or the reason it is invalid."""
+    near = near_singular(result)
+    return ["near_singular" if near[i] else "ok" if result.valid[i] else result.reasons[i]
+            for i in range(len(result.poses))]
+
+
 def summary(result: SweepResult) -> dict[str, Any]:
     case, study = result.case, result.case.study
     fields = grid_fields(result)
-    near = np.isfinite(result.condition) & (result.condition > study.near_singular_condition)
 
     def where(name: str, pick) -> dict[str, Any] | None:
         values = fields[name]
@@ -46,6 +71,9 @@ def summary(result: SweepResult) -> dict[str, Any]:
         i = int(pick(np.where(np.isfinite(values), values, np.nan)))
         return {"value": float(values[i]), "y": float(result.poses[i, 0]), "z": float(result.poses[i, 1])}
 
+    reachable = np.isfinite(result.condition)
+    with np.errstate(invalid="ignore"):
+        singular = reachable & ~(result.condition <= case.max_condition)
     out = {
         "case": case.name,
         "file": str(case.path) if case.path else None,
@@ -54,12 +82,14 @@ def summary(result: SweepResult) -> dict[str, Any]:
         "wrench": dict(zip(("fy", "fz", "mx"), map(float, case.wrench))),
         "grid": {"y": study.grid[0].tolist(), "z": study.grid[1].tolist(), "phi": float(result.poses[0, 2])},
         "points": int(len(result.poses)),
-        "reachable": int(np.isfinite(result.condition).sum()),
-        "singular": int((np.isfinite(result.condition) & ~result.valid).sum()),
-        "near_singular": int(near.sum()),
+        "reachable": int(reachable.sum()),
+        "singular": int(singular.sum()),
+        "fem_failed": int((reachable & ~singular & ~result.valid).sum()),
+        "near_singular": int(near_singular(result).sum()),
         "near_singular_condition": study.near_singular_condition,
         "valid": int(result.valid.sum()),
         "largest_deflection": where("deflection_m", np.nanargmax),
+        "smallest_translational_stiffness": where("k_free_min_N_per_m", np.nanargmin),
         "smallest_stiffness_eigenvalue": where("k_min_N_per_m", np.nanargmin),
         "largest_condition": where("cond_A", np.nanargmax),
     }
@@ -81,7 +111,8 @@ def blocks(s: dict[str, Any]) -> list:
         head.append(counts + ".")
     rows = []
     labels = {"largest_deflection": "largest |(dy, dz)| (m)",
-              "smallest_stiffness_eigenvalue": "smallest eigenvalue of K_yz (N/m)",
+              "smallest_translational_stiffness": "smallest eig. of inv(C_yz), rotation free (N/m)",
+              "smallest_stiffness_eigenvalue": "smallest eig. of K_yz, rotation held (N/m)",
               "largest_condition": "largest cond(A)", "max_difference_relative": "largest FE - analytic (relative)"}
     for key, label in labels.items():
         item = s.get(key)
@@ -104,54 +135,112 @@ def points_csv(result: SweepResult) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["index", "y_m", "z_m", "phi_rad", "status", *fields])
+    states = status(result)
     for i, pose in enumerate(result.poses):
-        writer.writerow([i, *map(csv_number, pose), "ok" if result.valid[i] else result.reasons[i],
-                         *(csv_number(v[i]) for v in fields.values())])
+        writer.writerow([i, *map(csv_number, pose), states[i], *(csv_number(v[i]) for v in fields.values())])
     return buffer.getvalue()
 
 
-def plot_maps(path, result: SweepResult, fmt: str):
-    """Heatmaps of the workspace fields with the reachable boundary and the near-singular region."""
-    plt = pyplot()
+def cell_edges(mask: np.ndarray, y: np.ndarray, z: np.ndarray) -> list[np.ndarray]:
+    """Segments ((y0, z0), (y1, z1)) along the cell edges between cells in ``mask`` (ny, nz)
+    and cells outside it (or outside the grid): the region's boundary on the cell edges."""
+    ye = _edges(y)
+    ze = _edges(z)
+    padded = np.pad(mask, 1, constant_values=False)
+    segments = []
+    di = padded[1:, 1:-1] != padded[:-1, 1:-1]      # (ny + 1, nz): edges at constant y
+    for i, j in zip(*np.nonzero(di)):
+        segments.append(np.array([[ye[i], ze[j]], [ye[i], ze[j + 1]]]))
+    dj = padded[1:-1, 1:] != padded[1:-1, :-1]      # (ny, nz + 1): edges at constant z
+    for i, j in zip(*np.nonzero(dj)):
+        segments.append(np.array([[ye[i], ze[j]], [ye[i + 1], ze[j]]]))
+    return segments
 
-    study = result.case.study
+
+def _edges(v: np.ndarray) -> np.ndarray:
+    """Cell edges of centres ``v``: midpoints, and half a step beyond the ends."""
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
+
+
+def _cells(mask: np.ndarray, y: np.ndarray, z: np.ndarray) -> list[np.ndarray]:
+    """The rectangles of the cells in ``mask``."""
+    ye, ze = _edges(y), _edges(z)
+    return [np.array([[ye[i], ze[j]], [ye[i + 1], ze[j]], [ye[i + 1], ze[j + 1]], [ye[i], ze[j + 1]]])
+            for i, j in zip(*np.nonzero(mask))]
+
+
+PANELS = [
+    ("cond_A", "cond(A)", 1.0, "log"),
+    ("deflection_m", "|(dy, dz)| under W (um)", 1e6, "log"),
+    ("dphi_rad", "|dphi| under W (urad)", 1e6, "abs-log"),
+    ("k_free_min_N_per_m", "smaller translational stiffness,\nrotation free: eig. of inv(C_yz) (N/m)", 1.0, "log"),
+    ("k_free_max_N_per_m", "larger translational stiffness,\nrotation free: eig. of inv(C_yz) (N/m)", 1.0, "log"),
+    ("fem_vs_analytic", "|FE - analytic|, relative to the map's scale", 1.0, "log"),
+]
+"""The panels of the map: field, title, factor to the unit shown, colour scale."""
+
+
+def figure_maps(result: SweepResult):
+    """Heatmaps of the workspace fields, the reachable boundary and the near-singular and
+    singular cells drawn on the cell edges."""
+    import matplotlib.colors as mcolors
+    from matplotlib.collections import LineCollection, PolyCollection
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    plt = pyplot()
+    case, study = result.case, result.case.study
     y, z = study.grid
     shape = (len(y), len(z))
     fields = grid_fields(result)
-    panels = [
-        ("cond_A", "log10 cond(A)", np.log10),
-        ("deflection_m", "log10 |(dy, dz)| under W (m)", np.log10),
-        ("dphi_rad", "log10 |dphi| under W (deg)", lambda v: np.log10(np.abs(np.degrees(v)))),
-        ("k_min_N_per_m", "smallest eigenvalue of K_yz (N/m)", None),
-        ("k_max_N_per_m", "largest eigenvalue of K_yz (N/m)", None),
-    ]
-    if "fem_vs_analytic" in fields:
-        panels.append(("fem_vs_analytic", "log10 |FE - analytic| / |analytic|",
-                       lambda v: np.log10(np.maximum(v, 1e-17))))
-    fig, axes = plt.subplots(2, 3, figsize=(14, 9), dpi=110)
-    reachable = fields["reachable"].reshape(shape)
-    near = (np.nan_to_num(fields["cond_A"], nan=0.0) > study.near_singular_condition).reshape(shape)
-    for ax, (key, title, transform) in zip(axes.ravel(), panels):
-        values = fields[key].reshape(shape)
-        if transform is not None:
-            with np.errstate(invalid="ignore", divide="ignore"):
-                values = transform(values)
-        mesh = ax.pcolormesh(y, z, values.T, shading="nearest", cmap="viridis")
-        fig.colorbar(mesh, ax=ax, shrink=0.85)
-        if 0 < reachable.sum() < reachable.size:
-            ax.contour(y, z, reachable.T, levels=[0.5], colors="k", linewidths=1.5)
+    reachable = fields["reachable"].reshape(shape) > 0
+    near = near_singular(result).reshape(shape)
+    with np.errstate(invalid="ignore"):
+        singular = (np.isfinite(result.condition) & ~result.valid).reshape(shape)
+    panels = [p for p in PANELS if p[0] in fields]
+    ny_over_nz = float(np.ptp(_edges(z))) / max(float(np.ptp(_edges(y))), 1e-300)
+    fig, axes = plt.subplots(2, 3, figsize=(15, min(max(2 * 4.2 * ny_over_nz + 2.4, 5.0), 14.0)), dpi=110)
+    fig.subplots_adjust(left=0.05, right=0.93, top=0.88, bottom=0.11, wspace=0.5, hspace=0.35)
+    for ax, (key, title, factor, scale) in zip(axes.ravel(), panels):
+        values = factor * fields[key].reshape(shape)
+        if scale == "abs-log":
+            values = np.abs(values)
+        positive = values[np.isfinite(values) & (values > 0)]
+        norm = None
+        if scale in ("log", "abs-log") and positive.size and positive.max() > 30 * positive.min():
+            values = np.where(values > 0, values, np.nan)  # a log scale where the values span decades
+            norm = mcolors.LogNorm(vmin=float(positive.min()), vmax=float(positive.max()))
+        mesh = ax.pcolormesh(y, z, values.T, shading="nearest", cmap="viridis", norm=norm)
+        fig.colorbar(mesh, cax=ax.inset_axes([1.03, 0.0, 0.045, 1.0]))  # exactly the panel's height
+        if singular.any():
+            ax.add_collection(PolyCollection(_cells(singular, y, z), facecolor="0.35", edgecolor="none"))
         if near.any():
-            ax.contourf(y, z, near.T.astype(float), levels=[0.5, 1.5], colors="none", hatches=["///"])
-            ax.contour(y, z, near.T.astype(float), levels=[0.5], colors="red", linewidths=1)
-        ax.set_title(title, fontsize=10)
+            ax.add_collection(PolyCollection(_cells(near, y, z), facecolor="none", edgecolor="tab:red", hatch="///",
+                                             linewidth=0.0))
+            ax.add_collection(LineCollection(cell_edges(near, y, z), colors="tab:red", linewidths=1.0))
+        if not reachable.all():
+            ax.add_collection(LineCollection(cell_edges(reachable, y, z), colors="k", linewidths=1.5))
+        ax.set_title(title, fontsize=10, pad=14)
         ax.set_xlabel("y (m)")
         ax.set_ylabel("z (m)")
         ax.set_aspect("equal")
+        ax.set_xlim(_edges(y)[[0, -1]])
+        ax.set_ylim(_edges(z)[[0, -1]])
     for ax in axes.ravel()[len(panels):]:
         ax.axis("off")
-    W = result.case.wrench
-    fig.suptitle(f"{result.case.name}: {study.description}; W = ({W[0]:g} N, {W[1]:g} N, {W[2]:g} N m)\n"
-                 f"black: reachable boundary; red hatched: near-singular, cond(A) > {study.near_singular_condition:g}; "
-                 "blank: unreachable", fontsize=10)
-    fig.tight_layout()
-    return save(fig, path, fmt)
+    W = case.wrench
+    fig.suptitle(f"{case.name}\n{study.description}; W = ({W[0]:g} N, {W[1]:g} N, {W[2]:g} N m) at P; "
+                 f"bars: {case.params.bar_model}", fontsize=11)
+    handles = [Line2D([], [], color="k", lw=1.5, label="reachable boundary (blank beyond: out of reach)")]
+    if near.any():
+        handles.append(Patch(facecolor="none", edgecolor="tab:red", hatch="///",
+                             label=f"near-singular: cond(A) > {study.near_singular_condition:g}"))
+    if singular.any():
+        handles.append(Patch(facecolor="0.35", label=f"singular: cond(A) > {case.max_condition:.0e} (refused)"))
+    fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=9, frameon=False)
+    return fig
+
+
+def plot_maps(path, result: SweepResult, fmt: str):
+    return save(figure_maps(result), path, fmt)
