@@ -44,7 +44,7 @@ class LinearLaw:
 
     def __call__(self, xi: NDArray[np.float64]) -> NDArray[np.float64]:
         xi = np.asarray(xi, dtype=float)
-        return self.start + (self.end - self.start) * xi
+        return (1.0 - xi) * self.start + xi * self.end  # exact at both ends, whatever their ratio
 
     def mean_inverse(self) -> float:
         """Exact mean of 1/A over the bar, 1/m^2: ln(end/start) / (end - start)."""
@@ -123,6 +123,36 @@ class RobotParameters:
         if any(not np.isfinite(k) or k <= 0 for k in k_tor):
             raise ValueError(f"k_tor must be positive, got {k_tor}")
         object.__setattr__(self, "k_tor", k_tor)
+        self._check_scales()
+
+    LENGTHS = ("a", "h1", "h2", "h3", "d1", "d2", "b1", "b2")
+    MAX_LENGTH_RATIO = 1.0e6
+    """The machine's lengths may span at most this ratio: beyond it double precision cannot
+    resolve the geometry (the platform would be a point on the scale of the bars)."""
+
+    def _check_scales(self) -> None:
+        """Refuse parameters whose derived quantities leave double precision (named in the message)."""
+        lengths = {k: getattr(self, k) for k in self.LENGTHS}
+        longest, shortest = max(lengths, key=lengths.get), min(lengths, key=lengths.get)
+        if lengths[longest] > self.MAX_LENGTH_RATIO * lengths[shortest]:
+            raise ValueError(f"the lengths span more than {self.MAX_LENGTH_RATIO:.0e}: {longest} = "
+                             f"{lengths[longest]:.3g} m against {shortest} = {lengths[shortest]:.3g} m; double "
+                             "precision cannot resolve such a machine")
+        with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+            k_m = self.motor_stiffness
+            areas = [float(self.area(np.array(x))) for x in (0.0, 0.5, 1.0)]
+            inverse = np.array([1.0 / (self.E * a) if a > 0 else np.inf for a in areas])
+        if not np.all(np.isfinite(k_m) & (k_m > 0)):
+            raise ValueError(f"drives: the motor stiffness (2 pi / (N l_b))^2 k_tor = {k_m.tolist()} N/m leaves "
+                             "double precision (lead, gear_ratio or k_tor too large or too small)")
+        if not all(np.isfinite(a) and a > 0 for a in areas) or not np.all(np.isfinite(inverse) & (inverse > 0)):
+            raise ValueError(f"bars: E A = {self.E:.3g} Pa x {areas[0]:.3g} m^2 leaves double precision "
+                             "(E or the area too large or too small)")
+        if max(areas) > self.MAX_AREA_RATIO * min(areas):
+            raise ValueError(f"bars: the area changes by more than {self.MAX_AREA_RATIO:.0e} along the bar "
+                             f"({areas[0]:.3g} to {areas[-1]:.3g} m^2): not a bar double precision can integrate")
+
+    MAX_AREA_RATIO = 1.0e9
 
     @property
     def bar_lengths(self) -> tuple[float, float]:
@@ -132,7 +162,8 @@ class RobotParameters:
     @property
     def motor_stiffness(self) -> NDArray[np.float64]:
         """Linear spring of each motor seen at its nut, K_m = (2 pi / (N l_b))^2 k_tor (Eq. 27), N/m."""
-        return (2.0 * np.pi / (self.gear_ratio * self.lead)) ** 2 * np.asarray(self.k_tor)
+        with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+            return (2.0 * np.pi / (np.float64(self.gear_ratio) * self.lead)) ** 2 * np.asarray(self.k_tor)
 
     def bar_model_bars(self) -> tuple[int, Callable[[NDArray[np.float64]], NDArray[np.float64]]]:
         """The double bar as the bar model sees it: (number of bars, area of one bar at xi)."""

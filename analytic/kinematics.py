@@ -163,6 +163,10 @@ def unreachable_reason(shortfall: NDArray, params: RobotParameters) -> str:
         return ""
     chain = int(chains[0])
     limit = (params.b1, params.b2, params.a)[chain]
+    if shortfall[chain] == 0.0:  # exactly at the limit: a bar fully stretched, the carriage at a rail
+        what = ("chain 1 (right, bar R1-A)", "chain 2 (left, bar R2-B)", "chain 3 (carriage at C)")[chain]
+        return (f"unreachable: {what} is exactly at its reach limit {limit:.6g} m (fully stretched: a serial "
+                "singularity, refused)")
     text = _CHAIN_TEXT[chain].format(run=shortfall[chain] + limit, limit=limit)
     return f"unreachable: {text} -- out of reach by {shortfall[chain]:.6g} m"
 

@@ -118,9 +118,10 @@ def check_conditioning(
     if bad.size:
         i = int(bad[0])
         y, z, phi = poses[i]
+        value = f"cond(A) = {cond[i]:.3e} > {max_condition:.1e}" if np.isfinite(cond[i]) else "no inverse"
         raise SingularPoseError(
             f"singular pose y = {y:.6g} m, z = {z:.6g} m, phi = {np.degrees(phi):.6g} deg: "
-            f"the force matrix A (Eq. 8) has cond(A) = {cond[i]:.3e} > {max_condition:.1e}; "
+            f"the force matrix A (Eq. 8) has {value}; "
             "the platform is not held (a parallel singularity of the three chains)",
             condition_number=float(cond[i]),
         )

@@ -9,6 +9,10 @@ from __future__ import annotations
 import sys
 from typing import Sequence
 
+from . import interrupts
+
+_PREVIOUS = interrupts.install()  # as early as the package allows: Ctrl-C during the imports is clean too
+
 
 def main(argv: Sequence[str] | None = None, keep_handlers: bool = False) -> int:
     """Entry point; returns the exit code (0 ok, 1 ``--check`` failed, 2 bad input, 130/143
@@ -17,9 +21,9 @@ def main(argv: Sequence[str] | None = None, keep_handlers: bool = False) -> int:
     The SIGINT/SIGTERM handlers are put back on return, unless ``keep_handlers`` (the
     command line keeps them to its exit, so a late second Ctrl-C stays quiet).
     """
-    from . import interrupts
-
     previous = interrupts.install()
+    if previous.get(interrupts.signal.SIGINT) is interrupts._handler:  # installed at import already
+        previous = _PREVIOUS
     try:
         from .cli import run
 

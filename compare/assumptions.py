@@ -22,7 +22,7 @@ from analytic.compliance import analyze
 from analytic.structure import Detail
 from analytic.statics import pose_conditions
 
-from .cases import Case
+from .cases import Case, reference_mismatch
 from .difference import characteristic_length, relative_displacement_difference
 from .figures import pyplot, save
 from .robot_model import analyze_fem_batch
@@ -98,26 +98,33 @@ def run_assumptions(case: Case) -> dict[str, Any]:
         "reference": case.reference,
     }
     fea = case.reference.get("fea")
-    if fea and case.study.kind == "pose":
-        report["nearest_to_paper_fea"] = _nearest(case, config, detail, fea)
+    if fea and case.study.kind == "pose" and not reference_mismatch(case):
+        near = _nearest(case, config, detail, fea)
+        if near is not None:
+            report["nearest_to_paper_fea"] = near
     return report
 
 
-def _nearest(case: Case, config, detail: Detail, fea: dict[str, float]) -> dict[str, Any]:
+def _nearest(case: Case, config, detail: Detail, fea: dict[str, float]) -> dict[str, Any] | None:
     """The combination of relaxed assumptions whose FE deflection is nearest the paper's FEA
-    column (smallest largest |relative difference| over dy, dz, dphi)."""
+    column (smallest largest |relative difference| over the quantities the column gives, zero
+    values excluded: a difference against 0 is undefined).  None where no quantity is usable."""
+    usable = {q: v for q, v in fea.items() if q in QUANTITIES and v != 0}
+    if not usable:
+        return None
     best = None
     on = detail.relaxed
     for k in range(len(on) + 1):
         for names in itertools.combinations(on, k):
             fem = analyze_fem_batch(case.params, config, case.wrench, case.fem, detail=detail.only(names))
             d = fem.displacement[0]
-            diff = {q: 100 * (d[i] / fea[q] - 1) for i, q in enumerate(QUANTITIES) if q in fea}
+            diff = {q: 100 * (d[i] / usable[q] - 1) for i, q in enumerate(QUANTITIES) if q in usable}
             worst = max(abs(v) for v in diff.values())
             if best is None or worst < best["max_abs_percent"]:
                 best = {"relaxed": list(names), "fem": dict(zip(QUANTITIES, map(float, d))),
                         "paper": fea, "difference_percent": diff, "max_abs_percent": worst}
     best["combinations_tried"] = 2 ** len(on)
+    best["ignored"] = sorted(q for q in fea if q not in usable)
     return best
 
 
@@ -156,8 +163,10 @@ def blocks(report: dict[str, Any]) -> list:
     if near:
         which = " + ".join(near["relaxed"]) or "paper-equivalent (nothing relaxed)"
         diffs = ", ".join(f"{q} {num(v, '+.1f', ' %')}" for q, v in near["difference_percent"].items())
+        ignored = f"; {', '.join(near['ignored'])} not compared (zero in the paper's column)" if near["ignored"] else ""
         out.append(("text", [f"Nearest the paper's FEA column of the {near['combinations_tried']} combinations: {which}",
-                             f"  {diffs} (largest {near['max_abs_percent']:.1f} %; sections as given, nothing tuned)"]))
+                             f"  {diffs} (largest {num(near['max_abs_percent'], '.1f')} %; sections as given, "
+                             f"nothing tuned{ignored})"]))
     return out
 
 

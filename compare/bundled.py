@@ -27,6 +27,8 @@ def resolve(name: str) -> Path:
 
     Raises :class:`CaseError` with the nearest bundled names when neither exists.
     """
+    if not name.strip():
+        raise CaseError("the case file name is empty: give a case file (python -m compare --list shows the bundled ones)")
     path = Path(name)
     if path.exists() or path.is_symlink():
         return path

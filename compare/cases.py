@@ -5,6 +5,7 @@ The format is documented key by key in README.md ("Case files").
 from __future__ import annotations
 
 import dataclasses
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -177,6 +178,9 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     """
     root = Section(data, "")
     name = root.string("name")
+    if "\n" in name.strip() or not name.strip():
+        raise CaseError("name: must be one line of text (it heads every report)", "name")
+    name = name.strip()
     root.string("description", default="")
     case_limits = _limits(root.section("limits", required=False), limits)
     params = _robot(root.section("robot"))
@@ -203,12 +207,33 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
         max_condition = analysis.number("max_condition", DEFAULT_MAX_CONDITION, positive=True)
         analysis.close()
     root.close()
+    _check_coordinates(study, params)
     elements = len(study.poses) * (2 * fem.elements_per_bar + (8 * fem.elements_per_member if detail else 0))
     case_limits.refuse("element_poses", elements, "points x beam elements per pose",
                        "fem" if study.kind == "pose" else study.kind)
     return Case(name=name, params=params, pose=pose, branch=branch, wrench=wrench, reference=reference,
                 fem=fem, detail=detail, max_condition=max_condition, study=study, path=path, raw=data,
                 limits=case_limits, inputs=tuple(inputs))
+
+
+FAR = 1.0e4
+"""Poses beyond this many machine sizes from the origin are refused (README "What the tool refuses")."""
+
+
+def _check_coordinates(study: Study, params: RobotParameters) -> None:
+    """Refuse poses so far from the origin that the differences of their coordinates (the bars'
+    directions, the platform's points) lose their digits: the rails are endless in the model,
+    but double precision is not."""
+    size = max(getattr(params, k) for k in params.LENGTHS)
+    far = np.abs(study.poses[:, :2]).max(axis=1) > FAR * size
+    if far.any():
+        i = int(np.flatnonzero(far)[0])
+        key = "pose" if study.kind == "pose" else study.kind
+        y, z = study.poses[i, :2]
+        where = "" if study.kind == "pose" else f" (point {i})"
+        raise CaseError(f"{key}: the pose y = {y:.3g} m, z = {z:.3g} m{where} is more than {FAR:.0e} machine sizes "
+                        f"({size:g} m) from the origin, where double precision loses the geometry's digits; move the "
+                        "origin nearer the machine", key)
 
 
 def _limits(section: Section | None, flags: Limits | None) -> Limits:
@@ -263,6 +288,9 @@ def _robot(robot: Section) -> RobotParameters:
                                E=E, area=area, bar_count=count, bar_model=model, bar_inertia=inertia,
                                lead=lead, gear_ratio=gear_ratio, k_tor=k_tor)
     except ValueError as exc:
+        part, sep, rest = str(exc).partition(": ")
+        if sep and part in ("drives", "bars", "platform", "offsets"):
+            raise CaseError(f"robot.{part}: {rest}", f"robot.{part}") from None
         raise CaseError(f"robot: {exc}", "robot") from None
 
 
@@ -380,6 +408,10 @@ def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path]) -
     return Study("trajectory", poses, parameter, label, text, magnification), branch
 
 
+_CSV_NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|[-+]?(inf|infinity|nan)", re.I | re.A)
+"""A number as a CSV cell may hold it: ASCII digits only (float() would take fullwidth or Arabic ones)."""
+
+
 def read_pose_csv(file: Path, key: str, limits: Limits | None = None) -> NDArray[np.float64]:
     """A CSV with a header naming y, z and phi_deg (or phi), one pose per row.
 
@@ -395,44 +427,47 @@ def read_pose_csv(file: Path, key: str, limits: Limits | None = None) -> NDArray
     except CaseError as exc:
         raise CaseError(f"{key}: {exc}", key) from None
     try:
-        rows = list(csv.reader(text.splitlines()))
+        rows = [(n, r) for n, r in enumerate(csv.reader(text.splitlines()), start=1)]
     except csv.Error as exc:
         raise CaseError(f"{key}: {file}: not a CSV file ({exc})", key) from None
-    rows = [r for r in rows if any(cell.strip() for cell in r)]
+    numbered = [(n, r) for n, r in rows if any(cell.strip() for cell in r)]  # blank lines skipped, lines kept
+    rows = [r for _, r in numbered]
     if not rows:
         raise CaseError(f"{key}: {file} is empty: it needs a header row with y, z and phi_deg (or phi)", key)
     header = [cell.strip() for cell in rows[0]]
+    header_line = numbered[0][0]
     seen: dict[str, int] = {}
     for column, name in enumerate(header, start=1):
         if name in seen:
-            raise CaseError(f"{key}: {file} row 1: column {column} repeats the column name of column {seen[name]}",
-                            key)
+            raise CaseError(f"{key}: {file} row {header_line}: column {column} repeats the column name of column "
+                            f"{seen[name]}", key)
         seen[name] = column
     if "phi" in seen and "phi_deg" in seen:
-        raise CaseError(f"{key}: {file} row 1: give phi (rad) or phi_deg, not both (columns {seen['phi']} and "
-                        f"{seen['phi_deg']})", key)
+        raise CaseError(f"{key}: {file} row {header_line}: give phi (rad) or phi_deg, not both (columns "
+                        f"{seen['phi']} and {seen['phi_deg']})", key)
     angle = "phi_deg" if "phi_deg" in seen else "phi"
     missing = [c if c != "phi" else "phi_deg (or phi)" for c in ("y", "z", angle) if c not in seen]
     if missing:
-        raise CaseError(f"{key}: {file} row 1: the header has no column {', '.join(missing)} (it needs y, z and "
-                        f"phi_deg or phi, in any order; {len(header)} columns found)", key)
-    data = rows[1:]
+        raise CaseError(f"{key}: {file} row {header_line}: the header has no column {', '.join(missing)} (it needs "
+                        f"y, z and phi_deg or phi, in any order; {len(header)} columns found)", key)
+    data = numbered[1:]
     if not data:
         raise CaseError(f"{key}: {file} holds a header but no poses", key)
     limits.refuse("points", len(data), "the number of CSV rows", key)
     index = [seen["y"] - 1, seen["z"] - 1, seen[angle] - 1]
     poses = np.empty((len(data), 3))
-    for r, row in enumerate(data, start=2):
+    for k_row, (r, row) in enumerate(data):
+        if len(row) > len(header):
+            raise CaseError(f"{key}: {file} row {r}: {len(row)} cells, but the header names {len(header)} columns", key)
         for k, (column, name) in enumerate(zip(index, ("y", "z", angle))):
             cell = row[column].strip() if column < len(row) else ""
-            try:
-                value = float(cell)
-            except ValueError:
+            if not _CSV_NUMBER.fullmatch(cell):
                 raise CaseError(f"{key}: {file} row {r}, column {column + 1} ({name}): not a number"
-                                + (" (empty)" if not cell else ""), key) from None
+                                + (" (empty)" if not cell else ""), key)
+            value = float(cell)
             if not np.isfinite(value):
                 raise CaseError(f"{key}: {file} row {r}, column {column + 1} ({name}): must be finite", key)
-            poses[r - 2, k] = value
+            poses[k_row, k] = value
     if angle == "phi_deg":
         poses[:, 2] = np.radians(poses[:, 2])
     return poses

@@ -184,12 +184,13 @@ def run(argv: Sequence[str] | None = None) -> int:
             return _run(args)
     except (CaseError, PoseError, ModelError, ValueError) as exc:
         say(f"error: {exc}")
-    except MechanismError as exc:
-        say(f"error: the finite-element model of {args.case} is not stable: {exc}")
-    except IllConditionedError as exc:
-        say(f"error: the finite-element model of {args.case} is {exc}")
+    except (MechanismError, IllConditionedError) as exc:  # the message names the pose and the DOFs
+        say(f"error: {exc}")
     except SolveError as exc:
         say(f"error: the finite-element solve of {args.case} failed: {exc}")
+    except ArithmeticError as exc:  # a safety net: an overflow no check foresaw is bad input, not a crash
+        say(f"error: {args.case}: a value leaves double precision ({type(exc).__name__}: {str(exc)[:80]}); check "
+            "the magnitudes of the lengths, sections, drives and the wrench")
     except MemoryError:
         say(f"error: {args.case} asks for more memory than this machine has: lower the points or elements "
             "(README 'Limits')")

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from analytic.kinematics import inverse_kinematics
+from analytic.statics import pose_conditions
 
 from .cases import Case, FemOptions
 from .difference import characteristic_length, relative_displacement_difference
@@ -23,10 +24,17 @@ MESHES = (1, 2, 4, 8, 16, 32, 64)
 
 def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
     """Errors against the exact-taper result on the finest mesh (the exact element does not need
-    one: for it the table shows rounding), at the case's pose (or the first of its study)."""
+    one: for it the table shows rounding), at the case's pose, or at the first valid point of its
+    trajectory or grid (the report says which)."""
     if not np.any(case.wrench):
         raise CaseError("wrench: the convergence study compares deflections, so it needs a non-zero wrench")
-    config = inverse_kinematics(case.params, case.study.poses[:1], case.branch)
+    _, condition = pose_conditions(case.params, case.study.poses, case.branch)
+    valid = np.flatnonzero(condition <= case.max_condition)
+    if case.study.kind != "pose" and valid.size == 0:
+        raise CaseError(f"{case.study.kind}: no point is reachable and non-singular, so there is no pose to "
+                        "study the mesh convergence at", case.study.kind)
+    first = int(valid[0]) if valid.size else 0
+    config = inverse_kinematics(case.params, case.study.poses[first:first + 1], case.branch)
     models = [("paper-equivalent", None)]
     if case.detail is not None:
         models.append((case.detail.describe(), case.detail))
@@ -48,13 +56,17 @@ def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
             series.append({"model": label, "taper": taper, "rows": rows,
                            "observed_order": float(np.mean(orders)) if orders and rows[-1]["error"] > 1e-12 else None})
     return {"case": case.name, "pose": dict(zip(("y", "z", "phi"), map(float, config.poses[0]))),
+            "point": None if case.study.kind == "pose" else first,
             "reference": f"exact taper, {meshes[-1]} elements per bar and per member", "series": series}
 
 
 def blocks(study: dict[str, Any]) -> list:
     """The convergence study as text and table blocks (compare.table)."""
+    p = study["pose"]
+    at = f"at y = {p['y']:g} m, z = {p['z']:g} m, phi = {math.degrees(p['phi']):g} deg" + (
+        f" (point {study['point']} of the study, its first valid one)" if study.get("point") is not None else "")
     out = [("text", [f"{study['case']}: mesh convergence of the FE deflection (error: largest relative difference "
-                     f"of dy, dz, dphi against the {study['reference']})"])]
+                     f"of dy, dz, dphi against the {study['reference']})", at])]
     for s in study["series"]:
         order = "mesh-independent (rounding)" if s["observed_order"] is None else f"observed order {s['observed_order']:.2f}"
         rows = [[str(r["elements"]), num(r["dy"], ".6e"), num(r["dz"], ".6e"), num(math.degrees(r["dphi"]), ".6e"),

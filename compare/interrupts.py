@@ -3,7 +3,8 @@
 The first SIGINT or SIGTERM raises :class:`KeyboardInterrupt` where the program is; any further
 one is recorded and ignored, so the cleanup it triggers (removing temporary files and folders)
 runs to the end even under a double Ctrl-C.  :func:`deferred` holds both signals off while a
-set of outputs is moved into place, so a run is either committed whole or not at all.
+set of outputs is moved into place, so a run is either committed whole or not at all.  (Not by
+``pthread_sigmask``: it blocks one thread only, and the kernel may deliver the signal to another.)
 """
 from __future__ import annotations
 
@@ -18,10 +19,11 @@ outputs: dict = {"folder": None, "committed": []}
 
 
 _quiet: list[bool] = []
+_deferring: list[bool] = []
 
 
 def _handler(signum, frame) -> None:
-    if _received or _quiet:  # already stopping, or done: let the cleanup or the exit finish
+    if _received or _quiet or _deferring:  # stopping, done, or committing: record, do not raise now
         _received.append(signum)
         return
     _received.append(signum)
@@ -33,6 +35,7 @@ def install() -> dict:
     handlers it replaced, for :func:`restore`."""
     _received.clear()
     _quiet.clear()
+    _deferring.clear()
     outputs.update(folder=None, committed=[])
     return {sig: signal.signal(sig, _handler) for sig in (signal.SIGINT, signal.SIGTERM)}
 
@@ -55,14 +58,17 @@ def first_signal() -> int:
 
 @contextlib.contextmanager
 def deferred() -> Iterator[None]:
-    """Block SIGINT and SIGTERM inside the block; a signal that arrived meanwhile is delivered
-    (and raises) when the block ends."""
-    blocked = {signal.SIGINT, signal.SIGTERM}
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, blocked)
+    """Hold SIGINT and SIGTERM off inside the block: a signal that arrives meanwhile is recorded
+    by the handler (whichever thread the kernel delivered it to, Python runs the handler in the
+    main thread) and raises KeyboardInterrupt only when the block has ended."""
+    already = bool(_received)
+    _deferring.append(True)
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        _deferring.pop()
+    if _received and not already:
+        raise KeyboardInterrupt
 
 
 def report_stop() -> int:

@@ -44,6 +44,7 @@ class OutputSet:
     def __enter__(self) -> "OutputSet":
         if self.out.exists() and not self.out.is_dir():
             raise CaseError(f"--out {self.out}: exists and is not a folder")
+        interrupts.outputs["committed"] = self.committed  # what an interrupt message reports
         self.created = [p for p in (self.out, *self.out.parents) if not p.exists()]
         try:
             self.out.mkdir(parents=True, exist_ok=True)
@@ -68,12 +69,16 @@ class OutputSet:
 
     def _commit(self) -> None:
         entries = sorted(self.folder.iterdir())
-        for entry in entries:
+        for entry in entries:  # everything that could stop the commit is checked before it starts
             target = self.out / entry.name
             for source in self.inputs:
                 if _same(target, source) or (entry.is_dir() and _inside(source, target)):
                     raise CaseError(f"--out {self.out}: {entry.name} would replace the input {source}; "
                                     "write the outputs to another folder")
+            if target.exists() and not target.is_symlink() and target.is_dir() != entry.is_dir():
+                what = "a folder" if target.is_dir() else "a file"
+                raise CaseError(f"--out {self.out}: {entry.name} exists there as {what}; move it away or write "
+                                "the outputs to another folder")
         with interrupts.deferred(), _locked(self.out):
             for entry in entries:
                 target = self.out / entry.name

@@ -102,6 +102,9 @@ def _side(lo: float, hi: float) -> str:
         return a_text if a_text == b_text else f"{a_text}-{b_text}"
     if hi < 0:
         return f"{show(-hi, -lo)} % below"
+    if lo > 1000:  # far above: as factors
+        a, b = 1 + lo / 100, 1 + hi / 100
+        return f"{a:.2g}-{b:.2g} times" if f"{a:.2g}" != f"{b:.2g}" else f"{a:.2g} times"
     if lo > 0:
         return f"{show(lo, hi)} % above"
     return f"{lo:+.1f} % to {hi:+.1f} % from"
@@ -131,6 +134,11 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
             lines.append(f"{who} {' and '.join(parts)} ({_paper_name(report)}).")
     if report["reference"].get("note"):
         lines.append(report["reference"]["note"].strip())
+    ratio = report.get("fem_stiffness_ratio")
+    if ratio is not None and ratio > 1e6 and math.isfinite(ratio):
+        lines.append(f"The FE model's stiffness ratio is {ratio:.1e}: its stiffnesses are far apart, so the FE "
+                     f"results carry rounding of about {max(ratio * 1.1e-19, 2.2e-16):.0e} (solved again in long "
+                     "double) -- a numerical, not a modelling, difference.")
     return lines
 
 

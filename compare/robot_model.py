@@ -26,6 +26,7 @@ from analytic.kinematics import Configuration
 from analytic.structure import Detail, MemberSection
 from fem import FrameModel, ModelError, Section
 from fem.sections import SquaredLinear
+from fem.batch import OK
 from fem.solve import Solution
 
 from .cases import FemOptions
@@ -456,7 +457,9 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
             loads[:, :3, P] = np.eye(3)
             loads[:, 3, P] = W[where[start:stop]]
             sol = solve_batch(plan, frame.coordinates(sub.take(slice(start, stop))), loads, chunk=chunk,
-                              on_failure=on_failure, condense=[P])
+                              on_failure="mask", condense=[P])
+            if on_failure == "raise" and np.any(sol.status != OK):
+                _raise_at_pose(sol, sub.poses[start:stop])
             uP = sol.displacement(P)
             axial = [sol.chain_axial_force(c, -1 if last else 0)[:, 3] for c, last in bar_chain.values()]
             # K u - f at the carriage: the force of its constraints; in y only the revolute at C acts
@@ -480,6 +483,21 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
     return FemAnalysis(displacement=parts["d"], compliance=parts["C"], stiffness=parts["K"], joint_forces=parts["F"],
                        nut_forces=parts["fN"], energies=parts["U"], components=components,
                        stiffness_ratio=parts["ratio"], status=parts["status"].astype(int), messages=messages)
+
+
+def _raise_at_pose(sol, poses) -> None:
+    """MechanismError or IllConditionedError for the first pose the batch could not solve,
+    naming the pose."""
+    from fem.batch import MECHANISM
+    from fem.errors import IllConditionedError, MechanismError
+
+    i = int(np.flatnonzero(sol.status != OK)[0])
+    y, z, phi = poses[i]
+    text = (f"the FE model of the machine at pose y = {y:.6g} m, z = {z:.6g} m, phi = {np.degrees(phi):.6g} deg "
+            f"is {sol.messages[i]}")
+    if sol.status[i] == MECHANISM:
+        raise MechanismError(text, [], np.inf)
+    raise IllConditionedError(text, float(sol.stiffness_ratio[i]))
 
 
 def compliance_fem_batch(params: RobotParameters, config: Configuration, options: FemOptions,

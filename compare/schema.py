@@ -7,12 +7,14 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from typing import Any, Iterable
 
 from .errors import CaseError
 from .yaml12 import short
 
 REQUIRED = object()
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
 
 
 def _describe(value: Any) -> str:
@@ -83,6 +85,10 @@ class Section:
         path = self.key_path(key)
         if not isinstance(value, str):
             raise CaseError(f"{path}: must be text, got {_describe(value)}", path)
+        control = _CONTROL.search(value)
+        if control:  # an escape sequence would reach the user's terminal through the report
+            raise CaseError(f"{path}: contains the control character U+{ord(control.group()):04X}; text may hold "
+                            "line breaks and tabs only", path)
         if choices is not None and value not in choices:
             choices = list(choices)
             hint = difflib.get_close_matches(value[:100], choices, n=1)

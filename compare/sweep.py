@@ -65,7 +65,8 @@ def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None) -
         if not reachable[i]:
             reasons.append(unreachable_reason(config.shortfall[i], params))
         elif not valid[i]:
-            reasons.append(f"singular: cond(A) = {condition[i]:.3e} > {case.max_condition:.1e}")
+            reasons.append(f"singular: cond(A) = {condition[i]:.3e} > {case.max_condition:.1e}"
+                           if np.isfinite(condition[i]) else "singular: A is exactly singular (cond(A) infinite)")
         else:
             reasons.append("")
     analytic = analyze(params, poses[valid], case.wrench, case.branch, case.max_condition)

@@ -4,6 +4,8 @@ from __future__ import annotations
 import math
 from typing import Sequence
 
+import numpy as np
+
 QUANTITIES = ("dy", "dz", "dphi")
 """The deflection of P: dy, dz in m and dphi in rad everywhere but on display."""
 UNITS_SHOWN = {"dy": "m", "dz": "m", "dphi": "deg"}
@@ -22,8 +24,11 @@ def num(value, spec: str, suffix: str = "") -> str:
     """
     if value is None:
         return "-"
-    value = float(value)
-    return format(value, spec) + suffix if math.isfinite(value) else "-"
+    value = float(value) + 0.0  # -0.0 prints as 0.0
+    text = format(value, spec)
+    if text.lstrip("-").strip("0.e+ ") == "" and text.startswith("-"):
+        text = text[1:]  # a negative number that rounds to zero: no "-0.000000"
+    return text + suffix if math.isfinite(value) else "-"
 
 
 def csv_number(value) -> str:
@@ -34,7 +39,9 @@ def csv_number(value) -> str:
     """
     if value is None:
         return ""
-    value = float(value)
+    if isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_)):
+        return str(int(value))
+    value = float(value) + 0.0
     return repr(value) if math.isfinite(value) else ""
 
 

@@ -32,7 +32,7 @@ def grid_fields(result: SweepResult) -> dict[str, np.ndarray]:
                        if len(K) else np.zeros((0, 2)))
     free = result.full(translational_stiffness(result.analytic.compliance))
     fields = {
-        "reachable": np.isfinite(result.condition).astype(float),
+        "reachable": np.isfinite(result.condition).astype(int),
         "cond_A": result.condition,
         "deflection_m": np.hypot(d[:, 0], d[:, 1]),
         "dphi_rad": d[:, 2],

@@ -22,6 +22,8 @@ from typing import Any
 MAX_DEPTH = 32
 """Deepest nesting of mappings and lists accepted (a case needs 4)."""
 CORE_TAGS = {f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "map", "seq")}
+RESOLVER_EXTRAS = {f"tag:yaml.org,2002:{t}" for t in ("timestamp", "merge", "value", "yaml")}
+"""Types ruamel's resolver gives plain scalars beyond the core schema: those are text here."""
 
 
 class YamlError(ValueError):
@@ -105,15 +107,19 @@ def load(text: str) -> Document:
     """Parse one YAML 1.2 document; raise :class:`YamlError` with the line and column."""
     from ruamel.yaml import YAML
     from ruamel.yaml.error import MarkedYAMLError, YAMLError
-    from ruamel.yaml.events import AliasEvent
+    from ruamel.yaml.events import AliasEvent, DocumentStartEvent
 
     check_flow_depth(text)
     try:
         for event in YAML(typ="safe", pure=True).parse(text):
+            m = event.start_mark
             if isinstance(event, AliasEvent):
-                m = event.start_mark
                 raise YamlError(f"alias *{str(event.anchor)[:30]} -- aliases are not accepted in a case file "
                                 "(they can expand without bound); write the value out", m.line + 1, m.column + 1)
+            if isinstance(event, DocumentStartEvent) and event.version not in (None, (1, 2)):
+                version = ".".join(map(str, event.version))
+                raise YamlError(f"%YAML {version}: case files are read as YAML 1.2 (where 010 is 10 and 1:30 is text); "
+                                "remove the directive", m.line + 1, m.column + 1)
         yaml = YAML(typ="safe", pure=True)
         node = yaml.compose(text)
     except YamlError:
@@ -126,8 +132,9 @@ def load(text: str) -> Document:
                         *((mark.line + 1, mark.column + 1) if mark is not None else (0, 0))) from None
     except RecursionError:
         raise YamlError(f"nested deeper than {MAX_DEPTH} levels") from None
-    except YAMLError as exc:
-        raise YamlError(f"not valid YAML: {short(str(exc).splitlines()[0] if str(exc) else exc, 120)}") from None
+    except (YAMLError, AssertionError, ValueError, TypeError) as exc:  # ruamel asserts on %YAML 1.3
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise YamlError(f"not valid YAML: {short(first, 120)}") from None
     if node is None:
         raise YamlError("the file holds no YAML document (it is empty or only comments)")
     doc = Document(None)
@@ -143,34 +150,73 @@ def _build(node, path: str, doc: Document, constructor, depth: int) -> Any:
     if depth > MAX_DEPTH:
         raise YamlError(f"nested deeper than {MAX_DEPTH} levels", mark.line, mark.column)
     tag = str(node.tag)
+    if isinstance(node, ScalarNode) and node.style is None and tag in RESOLVER_EXTRAS:
+        tag = "tag:yaml.org,2002:str"  # ruamel resolved a plain scalar to a YAML 1.1 type (timestamp)
     if tag not in CORE_TAGS:
         raise YamlError(f"tag {short(tag, 60)} is not accepted (only the YAML 1.2 core types: text, numbers, "
                         "true/false, null, mappings, lists)", mark.line, mark.column)
     if isinstance(node, ScalarNode):
-        try:
-            return constructor.construct_object(node, deep=True)
-        except Exception as exc:  # a malformed scalar of a core tag (!!int "x")
-            raise YamlError(f"cannot read {short(node.value)} as {tag.rsplit(':', 1)[-1]}: "
-                            f"{short(str(exc).splitlines()[0], 80)}", mark.line, mark.column) from None
+        return core_scalar(node.value, node.style, tag, mark)
     if isinstance(node, SequenceNode):
         return [_build(item, f"{path}[{i}]", doc, constructor, depth + 1) for i, item in enumerate(node.value)]
     if isinstance(node, MappingNode):
         out: dict = {}
+        first_marks: dict = {}
         for key_node, value_node in node.value:
             key_mark = _mark(key_node)
             if not isinstance(key_node, ScalarNode) or str(key_node.tag) not in CORE_TAGS:
                 raise YamlError("a key must be plain text", key_mark.line, key_mark.column)
-            key = constructor.construct_object(key_node, deep=True)
+            key = core_scalar(key_node.value, key_node.style, str(key_node.tag), key_mark)
             if key in out:
-                first = doc.key_marks[_join(path, key)]
+                first = first_marks[key]
                 raise YamlError(f"duplicate key {short(str(key), 40)} in {path or 'the top level'} "
                                 f"(first at line {first.line}): each key may appear once",
                                 key_mark.line, key_mark.column)
+            first_marks[key] = key_mark
             child = _join(path, key)
             doc.key_marks[child] = key_mark
             out[key] = _build(value_node, child, doc, constructor, depth + 1)
         return out
     raise YamlError("unexpected YAML node", mark.line, mark.column)
+
+
+_CORE = {
+    "null": re.compile(r"null|Null|NULL|~|"),
+    "bool": re.compile(r"true|True|TRUE|false|False|FALSE"),
+    "int": re.compile(r"[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+"),
+    "float": re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?|[-+]?\.(inf|Inf|INF)|\.(nan|NaN|NAN)"),
+}
+
+
+def core_scalar(value: str, style, tag: str, mark: Mark):
+    """A scalar by the YAML 1.2 core schema: a plain one is null, bool, int, float or text by its
+    form alone (ruamel's extensions -- 1_000, 0b101, timestamps -- are text here, and .5e3 is a
+    float); a quoted one is text unless a core tag is written on it.
+
+    >>> [core_scalar(v, None, "", Mark(1, 1)) for v in ("010", "1:30", ".5e3", "1_000", "yes", "~")]
+    [10, '1:30', 500.0, '1_000', 'yes', None]
+    """
+    kind = tag.rsplit(":", 1)[-1]
+    if style is not None and kind == "str":
+        return value
+    if style is None:
+        kind = next((k for k, pattern in _CORE.items() if pattern.fullmatch(value)), "str")
+    elif not _CORE.get(kind, re.compile("")).fullmatch(value):  # !!int "x"
+        raise YamlError(f"{short(value)} is not a valid {kind}", mark.line, mark.column)
+    if kind == "null":
+        return None
+    if kind == "bool":
+        return value.lower() == "true"
+    if kind == "int":
+        return int(value[2:], 8) if value.startswith("0o") else int(value[2:], 16) if value.startswith("0x") \
+            else int(value)
+    if kind == "float":
+        text = value.lstrip("+").lower()
+        number = float(text.replace(".inf", "inf").replace(".nan", "nan"))
+        if number == 0.0 and re.search(r"[1-9]", value.split("e")[0].split("E")[0]):
+            raise YamlError(f"{short(value)} underflows to 0 in double precision", mark.line, mark.column)
+        return number
+    return value
 
 
 def _join(path: str, key) -> str:

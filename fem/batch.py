@@ -33,6 +33,7 @@ from numpy.typing import NDArray
 from .dofs import DOF_NAMES, DOFS_PER_NODE
 from .elements import spring_energies, spring_forces, spring_stiffness
 from .assembly import balanced_flexibility
+from .checks import frame_model, node_index, whole
 from .errors import IllConditionedError, MechanismError, ModelError
 from .sections import unit_flexibility
 from .stability import EXTENDED, MODE_WEIGHT, PIVOT_TOL, ldl, ldl_solve, pivot_ratios_dense, zero_energy_modes
@@ -134,7 +135,8 @@ def _chains(model, keep: set[int]) -> list[Chain]:
 
 def plan_batch(model, loaded_nodes=()) -> BatchPlan:
     """Prepare a template model for batched solves; ``loaded_nodes`` must stay retained."""
-    keep = set(int(n) for n in loaded_nodes)
+    frame_model(model, "plan_batch: model")
+    keep = {node_index(n, model.n_nodes, "plan_batch: loaded node") for n in loaded_nodes}
     for c in model.constraints:
         keep.update(c.nodes)
     for i, j, _, _ in model.springs:
@@ -413,6 +415,7 @@ class BatchSolution:
         return self.nodal_reactions[:, :, self._position(node)]
 
     def _position(self, node: int) -> int:
+        node = node_index(node, self.plan.template.n_nodes)
         position = int(self.plan.node_position[node])
         if position < 0:
             raise ModelError(f"{self.plan.template.node_label(node)} is condensed inside a chain; "
@@ -531,13 +534,21 @@ def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int = 1
     """
     if on_failure not in ("raise", "mask"):
         raise ModelError(f"on_failure must be 'raise' or 'mask', got {on_failure!r}")
-    coords = np.asarray(coords, dtype=float)
-    n, n_nodes = coords.shape[0], plan.template.n_nodes
-    if coords.ndim != 3 or coords.shape[1:] != (n_nodes, 2):
-        raise ModelError(f"coords must have shape (n_models, {n_nodes}, 2), got {coords.shape}")
+    if not isinstance(plan, BatchPlan):
+        raise ModelError(f"plan must come from plan_batch, got {type(plan).__name__}")
+    chunk = whole(chunk, "chunk", minimum=1)
+    n_nodes = plan.template.n_nodes
+    coords = _array(coords, "coords")
+    if coords.ndim != 3 or coords.shape[1:] != (n_nodes, 2) or coords.shape[0] == 0:
+        raise ModelError(f"coords must have shape (n_models >= 1, {n_nodes}, 2), got {coords.shape}")
+    n = coords.shape[0]
     if not np.all(np.isfinite(coords)):
         raise ModelError("coords must be finite")
-    loads = np.asarray(loads, dtype=float)
+    loads = _array(loads, "loads")
+    if not ((loads.ndim == 3 and loads.shape[1:] == (n_nodes, 3)) or
+            (loads.ndim == 4 and loads.shape[0] == n and loads.shape[2:] == (n_nodes, 3))) or loads.shape[-3] == 0:
+        raise ModelError(f"loads must have shape (n_cases, {n_nodes}, 3) or ({n}, n_cases, {n_nodes}, 3), "
+                         f"got {loads.shape}")
     loads = np.broadcast_to(loads, (n,) + loads.shape[-3:]) if loads.ndim == 3 else loads
     if not np.all(np.isfinite(loads)):
         raise ModelError("loads must be finite")
@@ -567,9 +578,16 @@ def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int = 1
     )
 
 
+def _array(values, what: str) -> NDArray[np.float64]:
+    try:
+        return np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ModelError(f"{what} must be an array of numbers") from None
+
+
 def _condensed_positions(plan: BatchPlan, nodes) -> NDArray[np.int_] | None:
     """Positions among the masters of the DOFs of ``nodes`` (all must be independent)."""
-    nodes = list(nodes)
+    nodes = [node_index(node, plan.template.n_nodes, "condense: node") for node in nodes]
     if not nodes:
         return None
     dofs = plan.retained_dofs(np.array(nodes, dtype=int)).ravel()

@@ -48,3 +48,19 @@ def vector2(value, what: str) -> np.ndarray:
     if d.shape != (2,) or not np.all(np.isfinite(d)) or not np.linalg.norm(d) > 0:
         raise ModelError(f"{what} must be a non-zero (y, z) vector, got {_shown(value)}")
     return d
+
+
+def node_index(value, n_nodes: int, what: str = "node") -> int:
+    """A node index 0 <= value < n_nodes (an int, not a bool)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral) or not 0 <= value < n_nodes:
+        raise ModelError(f"{what} {_shown(value)} does not exist (the model has {n_nodes} nodes, numbered from 0)")
+    return int(value)
+
+
+def frame_model(model, what: str = "model"):
+    """``model`` if it is a :class:`fem.FrameModel`."""
+    from .model import FrameModel
+
+    if not isinstance(model, FrameModel):
+        raise ModelError(f"{what} must be a fem.FrameModel, got {_shown(model)}")
+    return model

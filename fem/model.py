@@ -23,6 +23,16 @@ from .checks import real, vector2, whole
 from .errors import ModelError
 from .sections import Section, Taper
 
+MAX_ELEMENTS_PER_MEMBER = 1_000_000
+MAX_LOAD_CASES = 100_000
+
+
+def _dof_pair(value, what: str) -> tuple:
+    if not (isinstance(value, (tuple, list)) and len(value) == 2):
+        raise ModelError(f"{what} must be a (node, dof) pair such as (3, 'uz'), got {str(value)[:40]!r}")
+    return tuple(value)
+
+
 MIN_RELATIVE_LENGTH = 1.0e-9
 """A beam shorter than this fraction of the model's extent is refused (its stiffness would
 swamp the model's in double precision)."""
@@ -138,6 +148,9 @@ class FrameModel:
         the whole member (xi = 0 at i, 1 at j).  Returns the member's node indices, i to j."""
         i, j = self._check_node(i), self._check_node(j)
         n = whole(n_elements, "n_elements", minimum=1)
+        if n > MAX_ELEMENTS_PER_MEMBER:
+            raise ModelError(f"n_elements = {n:,} is above {MAX_ELEMENTS_PER_MEMBER:,} per member (each element is "
+                             "a Python object: mesh what the accuracy needs; the exact element needs one)")
         p0, p1 = np.array(self.nodes[i]), np.array(self.nodes[j])
         label = name or f"member {self._members}"
         chain = [i] + [self.add_node(*(p0 + (p1 - p0) * k / n), name=f"{label} node {k}") for k in range(1, n)] + [j]
@@ -244,6 +257,13 @@ class FrameModel:
             g: float = 0.0, name: str | None = None) -> str:
         """General linear constraint u[slave] = sum c_k u[master_k] + g, DOFs as (node, "uy"|"uz"|"rx")."""
         label = name or f"mpc {len(self.constraints)}"
+        slave = _dof_pair(slave, f"{label}: slave")
+        pairs = []
+        for k, item in enumerate(masters):
+            if not (isinstance(item, (tuple, list)) and len(item) == 2):
+                raise ModelError(f"{label}: master {k} must be ((node, dof), coefficient), got {str(item)[:40]!r}")
+            pairs.append((_dof_pair(item[0], f"{label}: master {k}"), item[1]))
+        masters = pairs
         s = dof_index(self._check_node(slave[0]), slave[1])
         ms = tuple((dof_index(self._check_node(n), d), real(c, f"{label}: coefficient")) for (n, d), c in masters)
         if any(m == s for m, _ in ms):
@@ -267,6 +287,9 @@ class FrameModel:
         """Add a nodal force (N) and moment (N m) to load case ``case``."""
         node = self._check_node(node)
         case = whole(case, "load case", minimum=0)
+        if case >= MAX_LOAD_CASES:
+            raise ModelError(f"load case {case:,}: load cases are numbered 0..{MAX_LOAD_CASES - 1:,} (each one is a "
+                             "column of the load matrix)")
         f = np.array([real(fy, "fy"), real(fz, "fz"), real(mx, "mx")])
         loads = self.loads.setdefault(case, {})
         loads[node] = loads.get(node, np.zeros(3)) + f

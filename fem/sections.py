@@ -44,7 +44,8 @@ class SquaredLinear:
 
     def __call__(self, xi):
         a, b = np.sqrt(self.start), np.sqrt(self.end)
-        return (a + (b - a) * np.asarray(xi, dtype=float)) ** 2
+        xi = np.asarray(xi, dtype=float)
+        return ((1.0 - xi) * a + xi * b) ** 2
 
 
 Law = Union[float, tuple[float, float], SquaredLinear, Callable[[NDArray[np.float64]], NDArray[np.float64]]]
@@ -84,22 +85,27 @@ class Section:
                 values = np.atleast_1d(np.asarray(law, dtype=float))
             except (TypeError, ValueError):
                 values = None
-            if law is None or isinstance(law, (str, bool)) or values is None or values.size not in (1, 2) \
-                    or np.any(~np.isfinite(values)) or np.any(values <= 0):
-                raise ModelError(f"Section.{name} must be > 0 (a number, (start, end) or a callable law), "
+            if law is None or isinstance(law, (str, bool)) or values is None or values.size not in (1, 2):
+                raise ModelError(f"Section.{name} must be a number, (start, end) or a callable law, "
                                  f"got {str(law)[:60]!r}")
+            if np.any(~np.isfinite(values)) or np.any(values <= 0):
+                raise ModelError(f"Section.{name} must be > 0, got {str(law)[:60]!r}")
 
     def values(self, name: str, xi: NDArray[np.float64]) -> NDArray[np.float64]:
         """Evaluate law ``name`` ("A", "I" or "c") at member coordinates ``xi`` (any shape)."""
         law = getattr(self, name)
         xi = np.asarray(xi, dtype=float)
         if callable(law):
-            out = np.asarray(law(xi), dtype=float)
-            if out.shape != xi.shape:
-                out = np.broadcast_to(out, xi.shape).astype(float)
+            try:
+                out = np.asarray(law(xi), dtype=float)
+                if out.shape != xi.shape:
+                    out = np.broadcast_to(out, xi.shape).astype(float)
+            except (TypeError, ValueError) as exc:
+                raise ModelError(f"Section.{name}: the law must return numbers of the shape of xi "
+                                 f"({str(exc)[:80]})") from None
         else:
             v = np.atleast_1d(np.asarray(law, dtype=float))
-            out = v[0] + (v[-1] - v[0]) * xi
+            out = (1.0 - xi) * v[0] + xi * v[-1]  # exact at both ends, whatever their ratio
         bad = ~(np.isfinite(out) & (out > 0))
         if np.any(bad):
             raise ModelError(

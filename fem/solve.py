@@ -18,6 +18,7 @@ from . import constraints as cons
 from .assembly import BeamArrays, SpringArrays, balanced_stiffness_matrix, stiffness_matrix
 from .dofs import DOFS_PER_NODE, describe_dof
 from .elements import section_forces, spring_energies, spring_forces
+from .checks import frame_model, node_index, whole
 from .errors import IllConditionedError, MechanismError, ModelError, SolveError
 from .stability import MODE_WEIGHT, PIVOT_TOL, sparse_factor, zero_energy_modes
 
@@ -68,6 +69,10 @@ class Solution:
 
     def displacement(self, node: int, case: int = 0) -> NDArray[np.float64]:
         """(u_y, u_z, theta_x) of ``node`` in load case ``case``."""
+        node = node_index(node, self.u.shape[1])
+        case = whole(case, "load case")
+        if case >= self.n_cases:
+            raise ModelError(f"load case {case} does not exist (the solution has {self.n_cases}, numbered from 0)")
         return self.u[case, node]
 
     def condensed_stiffness(self, node: int) -> NDArray[np.float64]:
@@ -287,6 +292,7 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> Solution:
     SolveError
         The backward error of the solve exceeds ``RESIDUAL_TOL``.
     """
+    frame_model(model)
     if model.n_nodes == 0:
         raise ModelError("the model has no nodes")
     K, beams, springs = stiffness_matrix(model)

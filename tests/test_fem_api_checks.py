@@ -35,8 +35,8 @@ def test_node_coordinates(y, z, pattern):
     ({"E": "steel", "A": 1e-3, "I": 1e-6}, r"Section\.E must be a number, got 'steel'"),
     ({"E": None, "A": 1e-3, "I": 1e-6}, r"Section\.E must be a number, got None"),
     ({"E": -2e11, "A": 1e-3, "I": 1e-6}, r"Section\.E must be > 0"),
-    ({"E": 2e11, "A": None, "I": 1e-6}, r"Section\.A must be > 0 .* got 'None'"),
-    ({"E": 2e11, "A": "big", "I": 1e-6}, r"Section\.A must be > 0 .* got 'big'"),
+    ({"E": 2e11, "A": None, "I": 1e-6}, r"Section\.A must be a number, \(start, end\) or a callable law, got 'None'"),
+    ({"E": 2e11, "A": "big", "I": 1e-6}, r"Section\.A must be a number, .* got 'big'"),
     ({"E": 2e11, "A": 1e-3, "I": (1e-6, -1e-6)}, r"Section\.I must be > 0"),
 ])
 def test_sections(kwargs, pattern):
@@ -130,3 +130,57 @@ def test_member_element_count():
     for bad in (0, 2.5, True, "4"):
         with pytest.raises(ModelError, match=r"n_elements must be"):
             m.add_member(a, b, STEEL, n_elements=bad)
+
+
+def test_batch_and_solution_arguments():
+    """The audit's second round: wrong shapes, counts and indices are ModelErrors, not numpy's."""
+    from fem import solve
+
+    m, a, b = two_nodes()
+    m.add_beam(a, b, STEEL)
+    m.fix(a)
+    m.add_load(b, fz=-1.0)
+    with pytest.raises(ModelError, match=r"model must be a fem.FrameModel, got None"):
+        solve(None)
+    with pytest.raises(ModelError, match=r"plan_batch: model must be a fem.FrameModel"):
+        plan_batch(None)
+    with pytest.raises(ModelError, match=r"plan_batch: loaded node 'tip' does not exist"):
+        plan_batch(m, loaded_nodes=["tip"])
+    with pytest.raises(ModelError, match=r"plan_batch: loaded node 99 does not exist"):
+        plan_batch(m, loaded_nodes=[99])
+    plan = plan_batch(m, loaded_nodes=[b])
+    coords = np.asarray(m.nodes)[None]
+    good = np.zeros((1, 2, 3))
+    for loads in (np.zeros((1, 1, 3)), np.zeros((2, 3)), np.zeros((0, 2, 3))):
+        with pytest.raises(ModelError, match=r"loads must have shape \(n_cases, 2, 3\)"):
+            solve_batch(plan, coords, loads)
+    for chunk in (0, -1, 1.5):
+        with pytest.raises(ModelError, match=r"chunk must be"):
+            solve_batch(plan, coords, good, chunk=chunk)
+    with pytest.raises(ModelError, match=r"coords must have shape \(n_models >= 1, 2, 2\)"):
+        solve_batch(plan, np.zeros((0, 2, 2)), good)
+    sol = m.solve()
+    for node in (99, -1, "tip"):
+        with pytest.raises(ModelError, match=r"node .* does not exist"):
+            sol.displacement(node)
+    with pytest.raises(ModelError, match=r"load case 3 does not exist"):
+        sol.displacement(b, case=3)
+    with pytest.raises(ModelError, match=r"node 99 does not exist"):
+        solve_batch(plan, coords, good).displacement(99)
+
+
+def test_sizes_and_shapes_of_the_api():
+    m, a, b = two_nodes()
+    with pytest.raises(ModelError, match=r"n_elements = 1,000,000,000 is above 1,000,000 per member"):
+        m.add_member(a, b, STEEL, n_elements=10**9)
+    with pytest.raises(ModelError, match=r"load cases are numbered 0..99,999"):
+        m.add_load(b, fz=1.0, case=10**9)
+    with pytest.raises(ModelError, match=r"slave must be a \(node, dof\) pair"):
+        m.mpc((0,), [((1, "uy"), 1.0)])
+    with pytest.raises(ModelError, match=r"Section\.A must be a number, \(start, end\) or a callable law"):
+        Section(E=2e11, A=np.array([1e-3, 2e-3, 3e-3]), I=1e-6)
+    bad = Section(E=2e11, A=lambda xi: "x", I=1e-6)
+    m.add_beam(a, b, bad)
+    m.fix(a)
+    with pytest.raises(ModelError, match=r"Section\.A: the law must return numbers"):
+        m.solve(np.zeros((6, 1)))

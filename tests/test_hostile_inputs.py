@@ -492,3 +492,124 @@ def test_one_verdict_per_pose_near_a_singularity(tmp_path, capsys):
     assert {p.name for p in out.iterdir()} >= {"line.json", "line.pvd", "line_series", "line_points.csv"}
     assert len(list((out / "line_series").iterdir())) == summary["valid"]
     assert all("singular" in bad["reason"] for bad in summary["invalid"])
+
+
+# ------------------------------------------------------------- the second audit's findings
+@pytest.mark.parametrize("directive, pattern", [("%YAML 1.1", r"%YAML 1\.1: case files are read as YAML 1\.2"),
+                                                ("%YAML 1.3", r"not valid YAML: .*version")])
+def test_yaml_version_directives(tmp_path, directive, pattern):
+    """A %YAML 1.1 directive made 0500 read as 320 and 1:30 as 90 with exit 0."""
+    text = f"{directive}\n---\n" + CASE1.replace("fy: 500.0", "fy: 0500")
+    assert re.search(pattern, error_of(tmp_path, text))
+
+
+@pytest.mark.parametrize("literal, value", [("1_000", "1_000"), ("0b101", "0b101"), (".5e3", 500.0),
+                                            ("2001-12-14", "2001-12-14"), ("+.5", 0.5), ("0x1A", 26)])
+def test_core_schema_scalars(literal, value):
+    """Plain scalars by the YAML 1.2 core schema alone (ruamel's 1_000, 0b101 and timestamps are text)."""
+    from compare import yaml12
+
+    assert yaml12.load(f"a: {literal}\n").data == {"a": value}
+
+
+@pytest.mark.parametrize("text, pattern", [("a: 1e-400\n", "underflows to 0"),
+                                           ("a: {1.0: 2, 1: 3}\n", r"duplicate key '1' in a"),
+                                           ("a: !!int 'x'\n", "is not a valid int")])
+def test_scalars_that_are_refused(tmp_path, text, pattern):
+    assert re.search(pattern, error_of(tmp_path, text))
+
+
+def test_control_characters_never_reach_the_terminal(tmp_path):
+    """A name with an ANSI escape was echoed raw into the report (terminal injection)."""
+    name_line = next(line for line in CASE1.splitlines() if line.startswith("name:"))
+    message = error_of(tmp_path, CASE1.replace(name_line, 'name: "Example \\e[31mred"'))
+    assert "name: contains the control character U+001B" in message
+    message = error_of(tmp_path, CASE1.replace(name_line, 'name: "two\\nlines"'))
+    assert "name: must be one line of text" in message
+
+
+@pytest.mark.parametrize("change, pattern", [
+    (("area: {start: 0.00356, end: 0.001632}", "area: 1.0e300"), r"robot\.bars: E A .* leaves double precision"),
+    (("lead: 0.01", "lead: 1.0e-300"), r"robot\.drives: the motor stiffness .* leaves double precision"),
+    (("gear_ratio: 2", "gear_ratio: 5.0e-324"), r"robot\.drives: the motor stiffness"),
+    (("area: {start: 0.00356, end: 0.001632}", "area: {start: 3.56e27, end: 0.001632}"),
+     r"robot\.bars: the area changes by more than 1e\+09"),
+    (("length: 0.8", "length: 1.0e150"), r"robot: the lengths span more than 1e\+06"),
+    (("pose: {y: 0.15, z: 0.30", "pose: {y: 0.15, z: 1.0e12"), r"pose: the pose y = 0\.15 m, z = 1e\+12 m is more "
+                                                               r"than 1e\+04 machine sizes"),
+])
+def test_values_that_leave_double_precision(tmp_path, change, pattern):
+    """Overflow tracebacks (exit 1), overflow called a parallel singularity, and a pose at z = 1e12
+    whose deflections were 4-1200 % wrong with exit 0: now one line naming the key."""
+    assert re.search(pattern, error_of(tmp_path, CASE1.replace(*change, 1))), change
+
+
+def test_a_bar_tapering_to_almost_nothing_is_integrated(tmp_path, capsys):
+    """A(x) from 3.56e-3 to 1.6e-10 m^2: the law's end is exact ((1 - xi) start + xi end), so the
+    FE model solves it (it used to see 0.0 at xi = 1 from cancellation)."""
+    path = write(tmp_path, CASE1.replace("end: 0.001632}", "end: 1.6e-10}"))
+    assert main([str(path), "--check", "1e-6"]) == 0
+
+
+def test_zero_in_the_papers_fea_column(tmp_path, capsys):
+    """A zero dy in the reference made 'inf %' and a wrong nearest combination."""
+    text = (CASES / "assumptions.yaml").read_text().replace("fea: {dy: 0.658e-6", "fea: {dy: 0.0")
+    assert main([str(write(tmp_path, text)), "--format", "json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    near = report["nearest_to_paper_fea"]
+    assert near["ignored"] == ["dy"] and set(near["difference_percent"]) == {"dz", "dphi"}
+    assert main([str(write(tmp_path, text))]) == 0
+    assert not NAN.search(capsys.readouterr().out)
+
+
+def test_csv_rows_are_file_lines_and_digits_are_ascii(tmp_path):
+    with pytest.raises(CaseError, match=r"path\.csv row 5, column 2 \(z\): not a number \(empty\)"):
+        load_case(csv_case(tmp_path, "y,z,phi_deg\n0.1,0.3,0\n\n\n0.1,,0\n"))
+    with pytest.raises(CaseError, match=r"row 2, column 1 \(y\): not a number"):
+        load_case(csv_case(tmp_path, "y,z,phi_deg\n\uff10.\uff11\uff15,0.3,0\n"))
+    with pytest.raises(CaseError, match=r"row 2: 4 cells, but the header names 3 columns"):
+        load_case(csv_case(tmp_path, "y,z,phi_deg\n0.1,0.3,0,7\n"))
+
+
+def test_an_output_name_taken_by_a_folder(tmp_path):
+    """out/case1.json existing as a folder: refused before anything moves (it was a traceback
+    after case1.csv had been replaced)."""
+    out = tmp_path / "out"
+    (out / "case1.json" / "x").mkdir(parents=True)
+    (out / "case1.csv").write_text("OLD")
+    proc = cli("cases/case1.yaml", "--out", out)
+    one_line_error(proc, r"--out .*: case1\.json exists there as a folder")
+    assert (out / "case1.csv").read_text() == "OLD" and sorted(p.name for p in out.iterdir()) == ["case1.csv", "case1.json"]
+
+
+def test_empty_case_name():
+    with pytest.raises(CaseError, match="the case file name is empty"):
+        from compare.bundled import resolve
+
+        resolve("")
+
+
+def test_interrupt_during_the_commit_leaves_one_whole_set(tmp_path):
+    """SIGINT while the outputs are moved into place (the signal may reach any thread): the set
+    is the new one, whole, the message says so, and nothing hidden is left."""
+    out = tmp_path / "out"
+    case = write(tmp_path, EXAMPLE2.replace("points: 72", "points: 40"), "race.yaml")
+    assert cli(case, "--out", out, "--quiet").returncode == 0
+    for path in out.rglob("*"):
+        if path.is_file():
+            path.write_text("OLD")
+    proc = subprocess.Popen([sys.executable, "-m", "compare", str(case), "--out", str(out), "--quiet"], cwd=ROOT,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while proc.poll() is None and time.monotonic() < deadline:
+        if (out / "race.json").read_text() != "OLD":  # the commit has begun
+            proc.send_signal(signal.SIGINT)
+            break
+    _, err = proc.communicate(timeout=60)
+    files = [p for p in out.rglob("*") if p.is_file()]
+    old = [p for p in files if p.read_text(errors="replace") == "OLD"]
+    assert not list(out.glob(".*")), list(out.glob(".*"))
+    if proc.returncode == 130:
+        assert old == [] and "the outputs in" in err and "are complete" in err
+    else:
+        assert proc.returncode == 0 and old == []

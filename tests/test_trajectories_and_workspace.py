@@ -61,7 +61,10 @@ def test_unreachable_points_are_reported_not_dropped():
     sweep = run_sweep(parse_case(data), progress=False)
     y = sweep.poses[:, 0]
     assert sweep.valid.tolist() == (np.abs(y) < 0.5).tolist()
-    assert all("unreachable" in r and "out of reach by" in r for r, ok in zip(sweep.reasons, sweep.valid) if not ok)
+    assert all("unreachable" in r and ("out of reach by" in r or "exactly at its reach limit" in r)
+               for r, ok in zip(sweep.reasons, sweep.valid) if not ok)
+    at_limit = [r for r, yy in zip(sweep.reasons, y) if abs(abs(yy) - 0.5) < 1e-12]
+    assert at_limit and all("chain 3 (carriage at C) is exactly at its reach limit 0.5 m" in r for r in at_limit)
     assert np.isnan(sweep.full(sweep.analytic.displacement)[~sweep.valid]).all()
     from compare.trajectory import summary
 
