@@ -11,9 +11,22 @@ from .jsonout import dumps
 from .robot_model import LOAD_CASES
 
 
+UNITS = "SI: displacement m, rotation rad, N and V in N, M in N m, spring_force N (N m rotational), sigma_max Pa, energy J"
+UNIT_LOADS = {"unit_fy": "unit force f_y = 1 N at P", "unit_fz": "unit force f_z = 1 N at P",
+              "unit_mx": "unit moment m_x = 1 N m at P"}
+
+
+def wrench_fields(case, extra: dict | None = None) -> dict:
+    """Field data of a .vtu under the case's wrench: the load case, its value, the units."""
+    W = case.wrench
+    return {"load_case": f"wrench fy = {W[0]:g} N, fz = {W[1]:g} N, mx = {W[2]:g} N m at P",
+            "wrench": [float(v) for v in W], "units": UNITS, **(extra or {})}
+
+
 def write_outputs(out_dir: str | Path, result, report: dict, scale: float | None = None) -> list[Path]:
     """Write ``<stem>.txt/.json/.csv/.md``, ``<stem>.vtu`` (deformed under the wrench),
-    ``<stem>.pvd`` (all four load cases) and ``<stem>.png``; returns the paths."""
+    ``<stem>.pvd`` with ``<stem>_unit_fy/fz/mx.vtu`` (the three unit load cases, the columns of C,
+    as their own series) and ``<stem>.png``; returns the paths."""
     out = Path(out_dir)
     stem = result.case.path.stem if result.case.path else "case"
     written = []
@@ -28,13 +41,18 @@ def write_outputs(out_dir: str | Path, result, report: dict, scale: float | None
             tmp.write_text(text, encoding="utf-8")
         written.append(out / f"{stem}{suffix}")
     solution = result.fem.solutions[0]
-    written.append(write_vtu(out / f"{stem}.vtu", solution, case=LOAD_CASES.index("wrench")))
+    pose = [float(v) for v in result.case.pose]
+    written.append(write_vtu(out / f"{stem}.vtu", solution, case=LOAD_CASES.index("wrench"),
+                             field_data=wrench_fields(result.case, {"pose_y_z_phi": pose})))
     steps = []
-    for k, name in enumerate(LOAD_CASES):
-        file = write_vtu(out / f"{stem}_{name}.vtu", solution, case=k)
+    for k, name in enumerate(LOAD_CASES[:3]):
+        file = write_vtu(out / f"{stem}_{name}.vtu", solution, case=k,
+                         field_data={"load_case": UNIT_LOADS[name], "units": UNITS.replace(" m,", " m per N (or per N m),", 1),
+                                     "pose_y_z_phi": pose})
         steps.append((k, file.name))
         written.append(file)
-    written.append(write_pvd(out / f"{stem}.pvd", steps))
+    written.append(write_pvd(out / f"{stem}.pvd", steps,
+                             note="time = 0, 1, 2: unit f_y, unit f_z, unit m_x at P (FieldData load_case)"))
     from .plots import plot_machine
 
     png, _ = plot_machine(out / f"{stem}.png", result, scale)
@@ -42,10 +60,13 @@ def write_outputs(out_dir: str | Path, result, report: dict, scale: float | None
     return written
 
 
-def write_series(out_dir: Path, stem: str, solutions, labels: list[int]) -> list[Path]:
+def write_series(out_dir: Path, stem: str, solutions, labels: list[int], case=None, parameter=None,
+                 parameter_label: str = "point") -> list[Path]:
     """One .vtu per FE pose (the wrench load case) in ``<stem>_series/`` and the ``<stem>.pvd``
-    that plays them; ``solutions`` is an iterable of :class:`fem.Solution` (consumed one by
-    one).  The folder is filled under a temporary name and renamed when complete."""
+    that plays them, its time the path parameter (``parameter[label]``, else the point index);
+    each file's field data names the point, its pose, the wrench and the units.  ``solutions``
+    is an iterable of :class:`fem.Solution` (consumed one by one).  The folder is filled under a
+    temporary name and renamed when complete."""
     import shutil
     import tempfile
 
@@ -56,15 +77,20 @@ def write_series(out_dir: Path, stem: str, solutions, labels: list[int]) -> list
         steps = []
         for solution, label in zip(solutions, labels):
             name = f"{stem}_{label:05d}.vtu"
-            write_vtu(tmp / name, solution, case=LOAD_CASES.index("wrench"))
-            steps.append((label, f"{final.name}/{name}"))
+            time = float(parameter[label]) if parameter is not None else float(label)
+            fields = {"point_index": int(label), parameter_label: time}
+            if case is not None:
+                fields = wrench_fields(case, {**fields, "pose_y_z_phi": [float(v) for v in case.study.poses[label]]})
+            write_vtu(tmp / name, solution, case=LOAD_CASES.index("wrench"), field_data=fields)
+            steps.append((time, f"{final.name}/{name}"))
         if final.exists():
             shutil.rmtree(final)
         tmp.rename(final)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    return [final, write_pvd(out_dir / f"{stem}.pvd", steps)]
+    note = f"time = {parameter_label} of each point (FieldData point_index, pose_y_z_phi)"
+    return [final, write_pvd(out_dir / f"{stem}.pvd", steps, note=note)]
 
 
 def _write_text(path: Path, text: str) -> Path:
@@ -106,7 +132,8 @@ def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float 
                                                           case.fem, check=False):
                         bar.advance()
                         yield solution
-                written += write_series(out, stem, solutions(), [int(i) for i in np.flatnonzero(sweep.valid)])
+                written += write_series(out, stem, solutions(), [int(i) for i in np.flatnonzero(sweep.valid)], case,
+                                        case.study.parameter, case.study.parameter_label)
     else:
         written.append(workspace.plot_maps(out / f"{stem}_maps.{plot_format}", sweep, plot_format))
     return written
@@ -134,7 +161,8 @@ def write_assumption_outputs(out_dir: str | Path, case, report: dict, plot_forma
 
         config = inverse_kinematics(case.params, case.study.poses, case.branch)
         solution = analyze_fem(case.params, config, case.wrench, case.fem, detail=case.detail).solutions[0]
-        written.append(write_vtu(out / f"{stem}_detailed.vtu", solution, case=LOAD_CASES.index("wrench")))
+        written.append(write_vtu(out / f"{stem}_detailed.vtu", solution, case=LOAD_CASES.index("wrench"),
+                                 field_data=wrench_fields(case, {"model": case.detail.describe()})))
     return written
 
 

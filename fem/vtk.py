@@ -3,11 +3,16 @@
 Points are 3D with x = 0 and the model's (y, z) as VTK (y, z), so the machine lies in the VTK
 y-z plane.  Point data: ``displacement`` (3 components, x = 0) for Warp By Vector, and
 ``rotation`` (theta_x, rad).  Every cell carries ``kind`` (0 beam, 1 spring, 2 spring to ground,
-3 constraint, 4 support), ``id`` (index of the beam, spring or constraint in the model), and
-``N``, ``V``, ``M`` (N, N, N m; see fem.elements for the signs; springs: N = spring force),
-``sigma_max`` (Pa, NaN where unknown) and ``energy`` (J).  Use Threshold on ``kind`` to show one
-block.  Beams are drawn with ``points_per_element`` + 1 points from the cubic Hermite functions,
-so the warped shape is curved as the element deforms, not a chord.
+3 constraint, 4 support), ``id`` (index of the beam, spring or constraint in the model), ``N``,
+``V``, ``M`` (N, N, N m, the section forces of beams; see fem.elements for the signs),
+``spring_force`` (N or N m, the force of springs), ``sigma_max`` (Pa, beams whose section gives
+``c``) and ``energy`` (J).  No array holds NaN: a value a cell does not have is 0, and ``kind``
+tells the cells apart (so ParaView's default colour range of N is the beams' own).  Use
+Threshold on ``kind`` to show one block.  Beams are drawn with ``points_per_element`` + 1
+points from the cubic Hermite functions, so the warped shape is curved as the element deforms.
+
+Field data (``field_data`` of :func:`write_vtu`: text, numbers or short vectors) is written
+into the file's ``<FieldData>`` -- meshio 5.3 drops it from a .vtu, so it is inserted after.
 """
 from __future__ import annotations
 
@@ -22,7 +27,7 @@ from .elements import hermite_displacements, section_forces
 from .files import atomic_path
 
 KIND = {"beam": 0, "spring": 1, "ground_spring": 2, "constraint": 3, "support": 4}
-CELL_FIELDS = ("kind", "id", "N", "V", "M", "sigma_max", "energy")
+CELL_FIELDS = ("kind", "id", "N", "V", "M", "spring_force", "sigma_max", "energy")
 
 
 def to_mesh(solution, case: int = 0, points_per_element: int = 8):
@@ -59,7 +64,7 @@ def to_mesh(solution, case: int = 0, points_per_element: int = 8):
         blocks.append((cell_type, np.asarray(cells, dtype=int)))
         n = len(cells)
         for f in CELL_FIELDS:
-            data[f].append(np.broadcast_to(np.asarray(fields.get(f, np.nan), dtype=float), (n,)).copy())
+            data[f].append(np.broadcast_to(np.asarray(fields.get(f, 0.0), dtype=float), (n,)).copy())
 
     if m:
         base = n_nodes + np.arange(m)[:, None] * (k + 1)
@@ -68,16 +73,18 @@ def to_mesh(solution, case: int = 0, points_per_element: int = 8):
         N, V, M = section_forces(solution.end_forces[case], beams.L, mid)
         rep = lambda a: np.repeat(a, k)  # noqa: E731 - per element -> per segment
         add_block("line", cells, kind=KIND["beam"], id=rep(np.arange(m)), N=N.ravel(), V=V.ravel(), M=M.ravel(),
-                  sigma_max=rep(solution.sigma_max()[case]), energy=rep(solution.beam_energy[case]))
+                  sigma_max=rep(np.nan_to_num(solution.sigma_max()[case], nan=0.0)),
+                  energy=rep(solution.beam_energy[case]))
     if model.springs:
         conn = np.array([(i, j) for i, j, _, _ in model.springs])
         force, energy = solution.spring_forces[case], solution.spring_energy[case]
         two = conn[:, 1] >= 0
         if np.any(two):
-            add_block("line", conn[two], kind=KIND["spring"], id=np.flatnonzero(two), N=force[two], energy=energy[two])
+            add_block("line", conn[two], kind=KIND["spring"], id=np.flatnonzero(two), spring_force=force[two],
+                      energy=energy[two])
         if np.any(~two):
             add_block("vertex", conn[~two, :1], kind=KIND["ground_spring"], id=np.flatnonzero(~two),
-                      N=force[~two], energy=energy[~two])
+                      spring_force=force[~two], energy=energy[~two])
     links = [(c.nodes[0], c.nodes[-1], index) for index, c in enumerate(model.constraints) if len(c.nodes) >= 2]
     if links:
         arr = np.array(links)
@@ -90,22 +97,77 @@ def to_mesh(solution, case: int = 0, points_per_element: int = 8):
                        cell_data=data)
 
 
-def write_vtu(path: str | Path, solution, case: int = 0, points_per_element: int = 8) -> Path:
-    """Write one load case as a .vtu file (atomically); returns the path."""
+def write_vtu(path: str | Path, solution, case: int = 0, points_per_element: int = 8,
+              field_data: dict | None = None) -> Path:
+    """Write one load case as a .vtu file (atomically); returns the path.
+
+    ``field_data``: name -> text, number or short sequence of numbers, written as the file's
+    FieldData (ParaView shows it in the Information panel and can put it on a view).
+    """
     import meshio
 
     path = Path(path)
     mesh = to_mesh(solution, case, points_per_element)
     with atomic_path(path) as tmp:
         meshio.write(tmp, mesh, file_format="vtu")
+        if field_data:
+            text = tmp.read_text(encoding="utf-8")
+            tmp.write_text(text.replace("<UnstructuredGrid>", "<UnstructuredGrid>\n" + field_data_xml(field_data), 1),
+                           encoding="utf-8")
     return path
 
 
-def write_pvd(path: str | Path, steps: Sequence[tuple[float, str | Path]]) -> Path:
-    """Write a ParaView collection (.pvd) listing (time, .vtu file) steps, paths relative to it."""
+TEXT_SEPARATOR = " = "
+"""A text field is an array named ``name = text`` (meshio cannot read VTK String arrays, ParaView
+lists array names in its Information panel)."""
+
+
+def field_data_xml(fields: dict) -> str:
+    """A VTK XML ``<FieldData>`` block: numbers as Float64 (Int64 for integers) arrays of one
+    tuple; text as an Int64 array named ``name = text`` (value 0), which both meshio and
+    ParaView read."""
+    lines = ["<FieldData>"]
+    for name, value in fields.items():
+        if isinstance(value, str):
+            label = f"{name}{TEXT_SEPARATOR}{value}"
+            lines.append(f'<DataArray type="Int64" Name={quoteattr(label)} NumberOfTuples="1" NumberOfComponents="1" '
+                         'format="ascii">0</DataArray>')
+            continue
+        values = np.atleast_1d(np.asarray(value))
+        kind = "Int64" if np.issubdtype(values.dtype, np.integer) else "Float64"
+        text = " ".join(repr(int(v)) if kind == "Int64" else repr(float(v)) for v in values)
+        lines.append(f'<DataArray type="{kind}" Name={quoteattr(name)} NumberOfTuples="1" '
+                     f'NumberOfComponents="{len(values)}" format="ascii">{text}</DataArray>')
+    lines.append("</FieldData>")
+    return "\n".join(lines) + "\n"
+
+
+def read_field_data(path: str | Path) -> dict:
+    """The FieldData of a .vtu written by :func:`write_vtu`, read back from the XML (a check that
+    it is really in the file): name -> text or list of numbers."""
+    import xml.etree.ElementTree as ET
+
+    out = {}
+    grid = ET.parse(path).getroot().find("UnstructuredGrid")
+    block = grid.find("FieldData") if grid is not None else None
+    for array in (block if block is not None else []):
+        name = array.get("Name")
+        if TEXT_SEPARATOR in name:
+            key, text = name.split(TEXT_SEPARATOR, 1)
+            out[key] = text
+        else:
+            out[name] = [float(w) for w in (array.text or "").split()]
+    return out
+
+
+def write_pvd(path: str | Path, steps: Sequence[tuple[float, str | Path]], note: str = "") -> Path:
+    """Write a ParaView collection (.pvd) listing (time, .vtu file) steps, paths relative to it;
+    ``note`` (what the time is) goes into an XML comment."""
     path = Path(path)
-    lines = ['<?xml version="1.0"?>', '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',
-             "  <Collection>"]
+    lines = ['<?xml version="1.0"?>', '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">']
+    if note:
+        lines.append(f"  <!-- {note.replace('--', '-')} -->")
+    lines.append("  <Collection>")
     for time, file in steps:
         rel = Path(os.path.relpath(file, path.parent)) if Path(file).is_absolute() else Path(file)
         lines.append(f'    <DataSet timestep="{float(time)!r}" group="" part="0" file={quoteattr(rel.as_posix())}/>')
@@ -116,13 +178,17 @@ def write_pvd(path: str | Path, steps: Sequence[tuple[float, str | Path]]) -> Pa
 
 
 def write_series(path: str | Path, solution, names: Sequence[str] | None = None,
-                 points_per_element: int = 8) -> Path:
-    """All load cases of ``solution`` as ``<stem>_<k>.vtu`` files plus the ``.pvd`` that plays them."""
+                 points_per_element: int = 8, cases: Sequence[int] | None = None,
+                 field_data: Sequence[dict] | None = None) -> Path:
+    """Load cases of ``solution`` (all, or ``cases``) as ``<stem>_<name>.vtu`` files plus the
+    ``.pvd`` that plays them (time = 0, 1, ...); each file's field data names its load case."""
     path = Path(path)
+    cases = list(range(solution.n_cases)) if cases is None else list(cases)
     steps = []
-    for case in range(solution.n_cases):
-        label = names[case] if names else f"{case:03d}"
+    for k, case in enumerate(cases):
+        label = names[k] if names else f"{case:03d}"
         file = path.with_name(f"{path.stem}_{label}.vtu")
-        write_vtu(file, solution, case, points_per_element)
-        steps.append((case, file.name))
-    return write_pvd(path, steps)
+        extra = dict(field_data[k]) if field_data else {}
+        write_vtu(file, solution, case, points_per_element, {"load_case": str(label), **extra})
+        steps.append((k, file.name))
+    return write_pvd(path, steps, note="time = the index of the load case; FieldData load_case names it")

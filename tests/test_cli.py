@@ -122,3 +122,25 @@ def test_out_writes_vtk_png_and_reports(tmp_path):
     assert kinds == [0, 2, 3, 4]  # bars, motor springs, joints and rigid links, supports
     assert {"N", "V", "M"} <= set(mesh.cell_data)
     assert (out / "case1.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_vtk_outputs_of_a_pose_and_a_trajectory(tmp_path):
+    """The wrench result is <case>.vtu; <case>.pvd plays the three unit load cases only, each
+    file naming its load case; a trajectory's series has the path parameter as its time and the
+    point, pose and wrench in every file's field data."""
+    import xml.etree.ElementTree as ET
+
+    from fem.vtk import read_field_data
+
+    out = tmp_path / "out"
+    assert run_cli("cases/case1.yaml", "--out", str(out)).returncode == 0
+    assert read_field_data(out / "case1.vtu")["load_case"].startswith("wrench fy = 500 N")
+    steps = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(out / "case1.pvd").getroot().iter("DataSet")]
+    assert steps == [(0.0, "case1_unit_fy.vtu"), (1.0, "case1_unit_fz.vtu"), (2.0, "case1_unit_mx.vtu")]
+    assert read_field_data(out / "case1_unit_mx.vtu")["load_case"] == "unit moment m_x = 1 N m at P"
+    assert run_cli("cases/example2.yaml", "--out", str(out), "--quiet").returncode == 0
+    steps = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(out / "example2.pvd").getroot().iter("DataSet")]
+    assert [t for t, _ in steps][:3] == [0.0, 5.0, 10.0]  # the angle on the circle, deg
+    fields = read_field_data(out / steps[2][1])
+    assert fields["point_index"] == [2.0] and fields["angle on the circle (deg)"] == [10.0]
+    assert fields["wrench"] == [0.0, 500.0, 0.0] and len(fields["pose_y_z_phi"]) == 3

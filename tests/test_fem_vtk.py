@@ -62,3 +62,30 @@ def test_series_pvd_lists_every_load_case(tmp_path):
     assert files == ["series_000.vtu", "series_001.vtu"]
     second = meshio.read(tmp_path / files[1])
     assert second.point_data["rotation"][1] == pytest.approx(sol.u[1, 1, 2])
+
+
+def test_no_nan_in_any_array_and_spring_forces_apart(tmp_path):
+    """ParaView draws NaN yellow and a +580 N spring-to-ground cell spoiled N's colour range: every
+    array is finite, N/V/M are the beams' own, spring forces have their array."""
+    sol = loaded_cantilever()
+    mesh = meshio.read(write_vtu(tmp_path / "c.vtu", sol))
+    for name, blocks in mesh.cell_data.items():
+        assert all(np.all(np.isfinite(b)) for b in blocks), name
+    kinds = [int(b[0]) for b in mesh.cell_data["kind"]]
+    spring = kinds.index(KIND["ground_spring"])
+    assert mesh.cell_data["N"][spring].tolist() == [0.0]
+    assert mesh.cell_data["spring_force"][spring][0] == pytest.approx(sol.spring_forces[0, 0])
+    assert np.all(mesh.cell_data["spring_force"][kinds.index(KIND["beam"])] == 0.0)
+
+
+def test_field_data_is_in_the_file(tmp_path):
+    """meshio 5.3 drops field_data when it writes a .vtu: it is inserted into the XML, and read
+    back from the XML (not from a meshio object)."""
+    from fem.vtk import read_field_data
+
+    path = write_vtu(tmp_path / "c.vtu", loaded_cantilever(), field_data={"load_case": "tip load P = 1 kN",
+                                                                          "pose": [0.1, 0.2, 0.3], "index": 7})
+    root = ET.parse(path).getroot()
+    assert root.find("UnstructuredGrid").find("FieldData") is not None
+    assert read_field_data(path) == {"load_case": "tip load P = 1 kN", "pose": [0.1, 0.2, 0.3], "index": [7.0]}
+    assert meshio.read(path).points.shape[1] == 3  # still a file meshio (and ParaView) reads
