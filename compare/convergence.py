@@ -100,7 +100,7 @@ def figure_convergence(study: dict[str, Any]):
     has no point at the reference mesh (its error there is zero by definition)."""
     plt = pyplot()
 
-    fig, ax = plt.subplots(figsize=(7.5, 5.2), dpi=120, layout="constrained")
+    fig, ax = plt.subplots(figsize=(7.5, 6.4), dpi=120, layout="constrained")
     floor = None
     for s in study["series"]:
         rows = [r for r in s["rows"] if r["error"] > 0]  # the reference mesh itself has no error
@@ -124,7 +124,7 @@ def figure_convergence(study: dict[str, Any]):
                     "before the reference mesh, where its error is zero by definition", (0.03, 0.35),
                     xycoords="axes fraction", fontsize=7, color="0.3")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7, loc="upper right")
+    fig.legend(fontsize=7, loc="outside lower center", ncol=1, frameon=False)
     return fig
 
 
