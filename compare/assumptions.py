@@ -128,6 +128,11 @@ def _nearest(case: Case, config, detail: Detail, fea: dict[str, float]) -> dict[
     return best
 
 
+def _label(variant: dict[str, Any]) -> str:
+    """A variant's label in the tables: a cumulative one as '+ <the part it adds>'."""
+    return "+ " + variant["label"].split(" + ")[-1] if variant["kind"] == "cumulative" else variant["label"]
+
+
 def _show(q: str, value: float | None) -> str:
     return num(None if value is None else shown(q, value), ".4e")
 
@@ -136,19 +141,24 @@ def blocks(report: dict[str, Any]) -> list:
     """The assumption report as text and table blocks (compare.table)."""
     head = [report["case"] + (f"  ({report['file']})" if report.get("file") else ""),
             f"assumption report over the {report['over']}; bars: {report['bar_model']}",
-            f"{report['measure']} (dphi in deg); change against the paper-equivalent model"]
-    header = ["variant", "kind", "dy (m)", "dz (m)", "dphi (deg)", "dy %", "dz %", "dphi %", "analytic", "FE-an."]
+            f"{report['measure']} (dphi in deg); change against the paper-equivalent model",
+            "a row without + relaxes one part alone; a row '+ part' adds that part to the rows above it, in "
+            "this order: " + " + ".join(report["order"])]
+    header = ["variant", "dy (m)", "dz (m)", "dphi (deg)", "dy %", "dz %", "dphi %", "closed f.", "FE-an."]
     rows = []
     for v in report["variants"]:
         ana = v["analytic"]
-        rows.append([v["label"], v["kind"], *(_show(q, v["fem"][q]) for q in QUANTITIES),
+        rows.append([_label(v), *(_show(q, v["fem"][q]) for q in QUANTITIES),
                      *(num(v["change_percent"][q], "+.1f") for q in QUANTITIES),
-                     "closed form" if ana else "-", num(v["fem_vs_analytic"], ".1e")])
+                     "yes" if ana else "-", num(v["fem_vs_analytic"], ".1e")])
     names = []
     for v in report["variants"]:
         names += [n for n in v["energy_shares"] if n not in names]
-    share_rows = [[v["label"]] + [num(100 * v["energy_shares"][n], ".1f") if n in v["energy_shares"] else "-"
-                                  for n in names] for v in report["variants"]]
+    share_tables = []
+    for part in (names[:5], names[5:]):  # the paper's components, then the detailed model's parts
+        if part:
+            share_tables.append([[_label(v)] + [num(100 * v["energy_shares"][n], ".1f") if n in v["energy_shares"]
+                                               else "-" for n in part] for v in report["variants"]])
     sections = ["Sections used (SI):"]
     for name, s in report["sections"].items():
         sections.append(f"  {name}: E = {s['E']:.3g} Pa, A = {s['A']:.4g} m^2, I = {s['I']:.4g} m^4 -- {s['source']}")
@@ -157,8 +167,12 @@ def blocks(report: dict[str, Any]) -> list:
         sections.append(f"  joints: {'clamped' if joints == 'clamped' else f'{joints:.3g} N m/rad at R1, A, R2, B'}")
     if "columns" in report["sections"]:
         sections.append(f"  columns clamped at z = {report['column_base_z']:g} m")
-    out = [("text", head), ("table", "", header, rows),
-           ("table", "Strain-energy shares (%) per variant:", ["variant", *names], share_rows), ("text", sections)]
+    out = [("text", head), ("table", "", header, rows)]
+    for k, (part, share_rows) in enumerate(zip((names[:5], names[5:]), share_tables)):
+        title = "Strain-energy shares (%) per variant" + (": the paper's components" if k == 0 else
+                                                            ": the parts the paper takes as rigid")
+        out.append(("table", title, ["variant", *part], share_rows))
+    out.append(("text", sections))
     near = report.get("nearest_to_paper_fea")
     if near:
         which = " + ".join(near["relaxed"]) or "paper-equivalent (nothing relaxed)"

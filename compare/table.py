@@ -74,19 +74,31 @@ def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
     return "\n".join(out)
 
 
-def render_blocks_text(blocks) -> str:
+def render_blocks_text(blocks, width: int = 100) -> str:
     """Text of a report made of blocks: ``("text", lines)`` or ``("table", title, header, rows)``
-    (title "" for none); a blank line between blocks."""
+    (title "" for none); a blank line between blocks; text lines wrapped to ``width`` columns."""
     out = []
     for block in blocks:
         if out:
             out.append("")
         if block[0] == "text":
-            out += list(block[1])
+            for line in block[1]:
+                out += _wrap(line, width)
         else:
             _, title, header, rows = block
             out += ([title] if title else []) + [text_table(header, rows)]
     return "\n".join(out) + "\n"
+
+
+def _wrap(line: str, width: int) -> list[str]:
+    """A line wrapped to ``width`` columns, continuation lines indented two more than its own."""
+    import textwrap
+
+    if len(line) <= width:
+        return [line]
+    indent = line[:len(line) - len(line.lstrip())]
+    return textwrap.wrap(line, width=width, initial_indent="", subsequent_indent=indent + "  ",
+                         break_on_hyphens=False, break_long_words=False) or [line]
 
 
 def render_blocks_markdown(blocks, heading: str) -> str:

@@ -49,3 +49,13 @@ def test_markdown_convergence_and_escaped_bars(capsys):
     out = capsys.readouterr().out
     assert "max \\|dC\\| / max \\|C\\|" in out
     assert all(len(set(rows)) == 1 for rows in tables(out))
+
+
+@pytest.mark.parametrize("name", CASE_FILES)
+def test_text_report_fits_100_columns_and_answers_first(name, capsys):
+    """The answer in the first lines, every line within 100 columns."""
+    assert main([str(CASES / name), "--quiet"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert max(len(line) for line in lines) <= 100, max(lines, key=len)
+    if "assumptions" not in name:
+        assert any(line.startswith(("FE = analytic to", "FE = analytic")) for line in lines[:4]), lines[:4]
