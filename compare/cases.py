@@ -485,14 +485,18 @@ def _axis(section: Section, key: str) -> tuple[float, float, int, str]:
 
 
 def grid_axis(start: float, stop: float, n: int) -> NDArray[np.float64]:
-    """n points from start to stop, each the nearest double to its exact decimal value where the
-    ends are decimal (start + k (stop - start) / (n - 1), evaluated as (start (n-1-k) + stop k) / (n-1)).
+    """n points from start to stop, each the double nearest the exact decimal value
+    start + k (stop - start) / (n - 1) of the ends as written (decimal arithmetic: -0.55, not
+    -0.5499999999999999).
 
-    >>> grid_axis(-0.55, 0.55, 12)[0:2].tolist()
-    [-0.55, -0.45]
+    >>> grid_axis(-0.6, 0.6, 49)[1:3].tolist()
+    [-0.575, -0.55]
     """
-    k = np.arange(n)
-    return (start * (n - 1 - k) + stop * k) / (n - 1)
+    from decimal import Decimal
+
+    a, b = Decimal(repr(float(start))), Decimal(repr(float(stop)))
+    step = (b - a) / (n - 1)
+    return np.array([float(a + step * k) for k in range(n - 1)] + [float(b)])
 
 
 def _workspace(ws: Section, limits: Limits) -> tuple[Study, str]:

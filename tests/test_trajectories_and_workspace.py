@@ -159,3 +159,34 @@ def test_mean_bar_model_reproduces_example3_maxima():
     assert s["bar_model"] == "mean"
     assert s["maxima"]["analytic"]["dy"] == pytest.approx(paper["dy"], rel=0.01)
     assert s["maxima"]["analytic"]["dphi"] == pytest.approx(abs(paper["dphi"]), rel=0.01)
+
+
+def test_grid_coordinates_are_the_decimals_written():
+    """The JSON grid held -0.5499999999999999 (linspace); now each point is the double nearest the
+    exact decimal start + k (stop - start) / (n - 1)."""
+    from decimal import Decimal
+
+    s = summary_of("workspace.yaml")
+    y = s["grid"]["y"]
+    assert -0.55 in y and all(len(repr(v)) <= 7 for v in y)
+    start, stop = Decimal("-0.6"), Decimal("0.6")
+    assert y == [float(start + (stop - start) * k / (len(y) - 1)) for k in range(len(y))]
+
+
+def summary_of(name: str) -> dict:
+    from compare import workspace
+
+    return workspace.summary(run_sweep(load_case(CASES / name), progress=False))
+
+
+def test_near_singular_points_have_their_status():
+    """A valid point whose cond(A) exceeds the near-singular threshold is 'near_singular' in the
+    CSV (it was 'ok')."""
+    from compare import workspace
+
+    sweep = run_sweep(load_case(CASES / "workspace_singular.yaml"), progress=False)
+    rows = list(csv.DictReader(io.StringIO(workspace.points_csv(sweep))))
+    near = [r for r in rows if r["status"] == "near_singular"]
+    assert near and all(float(r["cond_A"]) > 100 for r in near)
+    assert all(float(r["cond_A"]) <= 100 for r in rows if r["status"] == "ok")
+    assert {r["reachable"] for r in rows} <= {"0", "1"}
