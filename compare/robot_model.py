@@ -73,15 +73,21 @@ class RobotFrame:
         """Component names in report order: the analytic ones first, then the others."""
         return frame_components(self.detail)
 
-    def coordinates(self, config: Configuration) -> NDArray[np.float64]:
-        """(n_poses, n_nodes, 2) node coordinates of this frame at every pose of ``config``."""
-        points = dict(config.points)
-        points["O"] = np.zeros_like(config.points["P"])
-        a = np.stack([points[r[0]] for r in self.recipes], axis=1)
-        b = np.stack([points[r[1]] for r in self.recipes], axis=1)
-        t = np.array([r[2] for r in self.recipes])[None, :, None]
-        const = np.array([r[3] for r in self.recipes])[None]
-        return a + t * (b - a) + const
+    def coordinates(self, config: Configuration, nodes=None) -> NDArray[np.float64]:
+        """(n_poses, n_nodes, 2) node coordinates of this frame at every pose of ``config``; with
+        ``nodes`` (k,) only those nodes', (n_poses, k, 2) -- the retained nodes for the batched
+        solver, which then computes nothing per interior node of a bar."""
+        recipes = self.recipes if nodes is None else [self.recipes[int(k)] for k in nodes]
+        n = len(config.poses)
+        out = np.empty((n, len(recipes), 2))
+        for k, (a, b, t, const) in enumerate(recipes):  # one vector operation per node, no stacking
+            x = np.zeros((n, 2)) if a == "O" else config.points[a]
+            if t != 0.0:
+                x = x + t * ((np.zeros((n, 2)) if b == "O" else config.points[b]) - x)
+            out[:, k] = x
+            if const[0] or const[1]:
+                out[:, k] += const
+        return out
 
 
 COMPONENT_ORDER = COMPONENTS + ("offset_1", "offset_2", "column_1", "column_2", "guide_rod", "platform", "joints")
@@ -413,8 +419,56 @@ def topology_signature(config: Configuration, detail: Detail | None) -> NDArray[
     return (config.q[:, 0] > zC).astype(int) + 2 * (config.q[:, 1] > zC).astype(int)
 
 
+@dataclass(frozen=True)
+class FemBatchTemplate:
+    """The frame of one topology prepared once for the batched solver (:mod:`fem.batch`).
+
+    Attributes
+    ----------
+    frame : RobotFrame          the template frame (built at one pose)
+    plan : fem.batch.BatchPlan  its chains, constraints and generated assembly
+    nodes : (k,) int ndarray    the nodes whose coordinates a pose must give: the retained
+                                ones when every chain is straight (the bars, columns, offsets
+                                are), so the cost per pose does not grow with the mesh
+    """
+
+    frame: RobotFrame
+    plan: object
+    nodes: NDArray[np.int_]
+
+    @classmethod
+    def build(cls, params: RobotParameters, config: Configuration, options: FemOptions,
+              detail: Detail | None = None, pose: int = 0) -> "FemBatchTemplate":
+        """The template of the topology of pose ``pose`` of ``config``."""
+        from fem.batch import plan_batch
+
+        frame = build_frame(params, config, options, pose, detail)
+        plan = plan_batch(frame.model, loaded_nodes=[frame.nodes["P"]])
+        nodes = plan.retained if plan.all_straight else np.arange(frame.model.n_nodes)
+        return cls(frame, plan, nodes)
+
+    def coordinates(self, config: Configuration) -> NDArray[np.float64]:
+        """(n, k, 2) coordinates of :attr:`nodes` at every pose of ``config`` (same topology)."""
+        return self.frame.coordinates(config, self.nodes)
+
+    def compliance(self, config: Configuration, chunk: int | None = None) -> NDArray[np.float64]:
+        """(n, 3, 3) compliance at P, columns the displacement under unit f_y, f_z, m_x."""
+        from fem.batch import default_chunk, solve_batch
+
+        P = self.frame.nodes["P"]
+        loads = np.zeros((3, len(self.plan.retained), 3))
+        loads[:, self.plan.node_position[P]] = np.eye(3)
+        step = default_chunk(self.plan) if chunk is None else chunk
+        C = np.empty((len(config.poses), 3, 3))
+        for start in range(0, len(config.poses), step):  # coordinates chunk by chunk: bounded memory
+            sub = config.take(slice(start, start + step))
+            sol = solve_batch(self.plan, self.coordinates(sub), loads, chunk=step, forces=False)
+            C[start:start + step] = np.swapaxes(sol.displacement(P), 1, 2)
+        return C
+
+
 def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, options: FemOptions,
-                      chunk: int = 1024, progress=None, detail: Detail | None = None,
+                      chunk: int | None = None, progress=None, detail: Detail | None = None,
                       on_failure: str = "raise") -> FemAnalysis:
     """The same results as :func:`analyze_fem` from the batched solver (:mod:`fem.batch`): one
     template frame per topology, node coordinates for every pose, array operations over poses.
@@ -423,7 +477,7 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
     ``on_failure``: "raise" for the first pose whose FE model is a mechanism or ill-conditioned,
     or "mask" to give such poses NaN results and their verdict in ``status`` and ``messages``.
     """
-    from fem.batch import plan_batch, solve_batch
+    from fem.batch import default_chunk, solve_batch
 
     n = len(config.poses)
     W = np.broadcast_to(np.asarray(wrench, dtype=float), (n, 3))
@@ -436,10 +490,10 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
     for label in np.unique(signature):
         where = np.flatnonzero(signature == label)
         sub = config.take(where)
-        frame = build_frame(params, sub, options, 0, detail)
+        template = FemBatchTemplate.build(params, sub, options, detail)
+        frame, plan = template.frame, template.plan
         components = frame.components
         P, N3 = frame.nodes["P"], frame.nodes["N3"]
-        plan = plan_batch(frame.model, loaded_nodes=[P])
         chain_of = {}
         for c, chain in enumerate(plan.chains):
             for group, beams in frame.groups.items():
@@ -451,12 +505,14 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
             platform_end = frame.nodes["bar1_A"] if name == "bar_1" else frame.nodes["bar2_B"]
             bar_chain[name] = (c, plan.chains[c].nodes[-1] == platform_end)
         springs = [frame.springs[f"motor_{k}"] for k in (1, 2, 3)]
-        for start in range(0, len(where), chunk):
-            stop = min(start + chunk, len(where))
-            loads = np.zeros((stop - start, len(LOAD_CASES), frame.model.n_nodes, 3))
-            loads[:, :3, P] = np.eye(3)
-            loads[:, 3, P] = W[where[start:stop]]
-            sol = solve_batch(plan, frame.coordinates(sub.take(slice(start, stop))), loads, chunk=chunk,
+        step = default_chunk(plan) if chunk is None else chunk
+        p = plan.node_position[P]
+        for start in range(0, len(where), step):
+            stop = min(start + step, len(where))
+            loads = np.zeros((stop - start, len(LOAD_CASES), len(plan.retained), 3))
+            loads[:, :3, p] = np.eye(3)
+            loads[:, 3, p] = W[where[start:stop]]
+            sol = solve_batch(plan, template.coordinates(sub.take(slice(start, stop))), loads, chunk=step,
                               on_failure="mask", condense=[P])
             if on_failure == "raise" and np.any(sol.status != OK):
                 _raise_at_pose(sol, sub.poses[start:stop])
@@ -501,21 +557,11 @@ def _raise_at_pose(sol, poses) -> None:
 
 
 def compliance_fem_batch(params: RobotParameters, config: Configuration, options: FemOptions,
-                         chunk: int = 1024, detail: Detail | None = None) -> NDArray[np.float64]:
+                         chunk: int | None = None, detail: Detail | None = None) -> NDArray[np.float64]:
     """The FE compliance matrix at every pose, (n, 3, 3): three unit-wrench load cases per pose
     on the batched solver, chunk by chunk (memory bounded by ``chunk``, not by the poses)."""
-    from fem.batch import plan_batch, solve_batch
-
     if len(np.unique(topology_signature(config, detail))) > 1:
         return analyze_fem_batch(params, config, np.zeros(3), options, chunk, detail=detail).compliance
-    frame = build_frame(params, config, options, 0, detail)
-    P = frame.nodes["P"]
-    plan = plan_batch(frame.model, loaded_nodes=[P])
-    loads = np.zeros((3, frame.model.n_nodes, 3))
-    loads[:, P] = np.eye(3)
-    C = np.empty((len(config.poses), 3, 3))
-    for start in range(0, len(config.poses), chunk):
-        sub = config.take(slice(start, start + chunk))
-        sol = solve_batch(plan, frame.coordinates(sub), loads, chunk=chunk, forces=False)
-        C[start:start + chunk] = np.swapaxes(sol.displacement(P), 1, 2)
-    return C
+    if len(config.poses) == 0:
+        return np.zeros((0, 3, 3))
+    return FemBatchTemplate.build(params, config, options, detail).compliance(config, chunk)

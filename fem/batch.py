@@ -1,50 +1,80 @@
 """Many models of one topology solved at once: the same frame at thousands of poses.
 
 A :class:`BatchPlan` is made once from a template :class:`fem.FrameModel`; then
-:func:`solve_batch` takes node coordinates for every model, ``(n_models, n_nodes, 2)``, and solves
-all of them with array operations -- no Python loop over models.  The numbers equal the
+:func:`solve_batch` takes node coordinates for every model and solves all of them with vector
+operations across the models -- no Python loop over models.  The numbers equal the
 single-model path (:func:`fem.solve`) to rounding.
 
 How:
 
 1. **Chains.**  Beams are grouped into chains: paths through nodes that carry exactly two beams
-   and nothing else (no constraint, spring or load).  Each chain is condensed to a 6x6
-   super-element between its end nodes by eliminating its interior nodes one after the other
-   (block-tridiagonal elimination, O(n) per chain, vectorized over models and chains).  A beam
-   between two retained nodes is a chain of one element.
-2. **Constraints.**  The equations u_S = C u + g keep their structure for every model; only the
-   rigid-link coefficients (the offsets) change with the coordinates.  Chains of constraints are
-   resolved by substitution, level by level of the dependency graph, to u = T u_M + g.
-3. **Solve.**  K_r = sum_e T_e^T K_e T_e over the retained elements, f_r = T^T (f - K g), a
-   batched dense solve of the small reduced systems (a Cholesky test on the scaled K_r catches
-   mechanisms and names the model, nodes and DOFs).
+   and nothing else (no constraint, spring or load).  A chain is one super-element between its
+   end nodes, its stiffness the inverse of its flexibility as a cantilever (force method: exact,
+   it equals eliminating the interior nodes).  A *straight* chain -- its interior nodes on the
+   line between its ends, at fixed fractions, as :meth:`FrameModel.add_member` makes them -- has
+   the flexibility ``[[L a, 0, 0], [0, L^3 b3, L^2 b2], [0, L^2 b2, L b1]]`` in its own axes, the
+   constants from the section laws summed once at plan time: per model it needs only its end
+   points, whatever the number of its elements.  Other chains are summed element by element.
+2. **Constraints.**  u = T u_M + g, every entry of T a polynomial in the rigid-link levers,
+   resolved symbolically at plan time (:mod:`fem.batch_kernel`).
+3. **Assembly.**  K_r = sum_e G_e^T k_e G_e over the chains and springs, as straight-line code
+   generated at plan time with the structural zeros folded away, acting on (m, m, n) arrays.
+4. **Solve.**  One LDL^T factorization per model (:func:`fem.stability.ldl_soa`) is the solve,
+   the verdict (mechanism, ill-conditioned or fine, :mod:`fem.stability`) and, with the
+   condensed DOFs ordered last, the static condensation; models with a stiffness ratio above
+   ``REFINE_RATIO`` are assembled and solved again in long double.
 
-Condensed interior nodes get no displacement in the batch results (NaN); the end forces,
-energies and strains of every chain are exact.  Element matrices of the chains' elements are
-built for ``chunk`` models at a time, which bounds the memory.
+Condensed interior nodes get no displacement in the batch results; the end forces, energies and
+strains of every chain are exact.  Coordinates may be given for every node of the template, or
+for its retained nodes only (``plan.retained``) when all chains are straight: then nothing per
+interior element is computed per model.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .dofs import DOF_NAMES, DOFS_PER_NODE
-from .elements import spring_energies, spring_forces, spring_stiffness
 from .assembly import balanced_flexibility
+from .batch_kernel import (ElementSpec, Factor, Kernel, compile_factor, compile_kernel, compile_solve, dense,
+                           elimination_order, reduce_constraints)
 from .checks import frame_model, node_index, whole
+from .dofs import DOF_NAMES, DOFS_PER_NODE
 from .errors import IllConditionedError, MechanismError, ModelError
+from .model import MIN_RELATIVE_LENGTH
 from .sections import unit_flexibility
-from .stability import EXTENDED, MODE_WEIGHT, PIVOT_TOL, ldl, ldl_solve, pivot_ratios_dense, zero_energy_modes
+from .stability import (EXTENDED, MODE_WEIGHT, PIVOT_TOL, ldl_soa, matvec_soa, pivot_ratios_of, pivot_ratios_soa,
+                        zero_energy_modes)
+
+OK, MECHANISM, ILL_CONDITIONED = 0, 1, 2
+"""Verdicts of a model in a batch (:attr:`BatchSolution.status`)."""
+STRAIGHT_TOL = 1.0e-12
+"""A chain whose interior nodes lie within this fraction of its length of the line between its
+ends, at their template fractions, is straight."""
+REFINE_RATIO = 100.0
+"""Models whose stiffness ratio exceeds this are solved again in long double (fem.stability.EXTENDED)."""
+
 
 @dataclass(frozen=True)
 class Chain:
-    """Beams in series from node ``nodes[0]`` to ``nodes[-1]``; ``flip[k]``: beam k runs j -> i."""
+    """Beams in series from node ``nodes[0]`` to ``nodes[-1]``; ``flip[k]``: beam k runs j -> i.
+
+    ``fractions``: where the nodes sit along the chain (0 .. 1) in the template, and
+    ``straight``: whether they lie on the line between its ends (then ``constants`` holds the
+    flexibility sums (a, b1, b2, b3) of the real sections, ``balanced`` those of the balanced
+    element, :func:`fem.assembly.balanced_flexibility`).
+    """
 
     nodes: tuple[int, ...]
     beams: tuple[int, ...]
     flip: tuple[bool, ...]
+    straight: bool = False
+    fractions: tuple[float, ...] = ()
+    constants: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    balanced: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    determinant: float = 0.0
+    """b1 b3 - b2^2 of ``constants`` (the bending flexibility's determinant over L^4)."""
 
 
 @dataclass(frozen=True)
@@ -62,11 +92,19 @@ class BatchPlan:
     terms : list of lists of (column, coefficient)
                                              u[slave_e] = sum coefficient u[column] + g_e; coefficient
                                              None for a rigid-link lever, taken from the coordinates
-    equation_order : list of int             equations by dependency level (masters of an
-                                             equation are resolved before it)
+    equation_order : list of int             equations by dependency level
     link_terms : (k, 6) int ndarray          rigid-link levers: (equation, column, master, slave, comp, sign)
     g : (n_eq,) ndarray                      prescribed values
     equation_owner : list of str             the constraint each equation comes from
+    rows, g_rows : lists                     T and g as polynomials in the levers (fem.batch_kernel)
+    elements : list of ElementSpec           the chains, then the springs
+    kernel : Kernel                          the generated assembly
+    reference_length : float                 median beam length (the balanced springs' scale)
+    prescribed : bool                        whether any constraint prescribes a value (g != 0)
+    loaded_masters : tuple of int            positions among the masters of the loaded nodes' DOFs
+                                             (eliminated last: the forward substitution skips the rest)
+    kernels : dict                           generated code compiled on demand (kernels for batches
+                                             that bend straight chains, factorizations, solves)
     """
 
     template: object
@@ -81,10 +119,22 @@ class BatchPlan:
     link_terms: NDArray[np.int_]
     g: NDArray[np.float64]
     equation_owner: list[str]
+    rows: list = None
+    g_rows: list = None
+    elements: list = None
+    kernel: Kernel = None
+    reference_length: float = 1.0
+    prescribed: bool = False
+    loaded_masters: tuple = ()
+    kernels: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def n_retained_dof(self) -> int:
         return DOFS_PER_NODE * len(self.retained)
+
+    @property
+    def all_straight(self) -> bool:
+        return all(c.straight for c in self.chains)
 
     def retained_dofs(self, nodes: NDArray) -> NDArray[np.int_]:
         """Retained-DOF indices (..., 3) of template nodes."""
@@ -92,6 +142,88 @@ class BatchPlan:
         if np.any(pos < 0):
             raise ModelError(f"node(s) {np.asarray(nodes)[pos < 0].tolist()} are condensed inside a chain")
         return DOFS_PER_NODE * pos[..., None] + np.arange(DOFS_PER_NODE)
+
+
+def plan_batch(model, loaded_nodes=()) -> BatchPlan:
+    """Prepare a template model for batched solves; ``loaded_nodes`` must stay retained."""
+    frame_model(model, "plan_batch: model")
+    keep = {node_index(n, model.n_nodes, "plan_batch: loaded node") for n in loaded_nodes}
+    keep_loaded = set(keep)
+    for c in model.constraints:
+        keep.update(c.nodes)
+    for i, j, _, _ in model.springs:
+        keep.update((i, j) if j >= 0 else (i,))
+    unit = _unit_flexibilities(model)
+    chains = [_straighten(model, chain, unit) for chain in _chains(model, keep)]
+    interior = {n for ch in chains for n in ch.nodes[1:-1]}
+    retained = np.array([n for n in range(model.n_nodes) if n not in interior], dtype=int)
+    position = np.full(model.n_nodes, -1)
+    position[retained] = np.arange(len(retained))
+    slaves, terms, link_terms, owners, g = _constraint_terms(model, position)
+    masters = np.setdiff1d(np.arange(DOFS_PER_NODE * len(retained)), slaves)
+    order = _dependency_order(slaves, terms)
+    lever_of = {(int(eq), int(col)): k for k, (eq, col, *_) in enumerate(link_terms)}
+    rows, g_rows = reduce_constraints(DOFS_PER_NODE * len(retained), masters, slaves, terms, order, lever_of, g)
+    elements = _element_specs(model, chains, position)
+    kernel = compile_kernel(rows, elements, len(masters), len(link_terms), tuple(not c.straight for c in chains))
+    return BatchPlan(template=model, chains=chains, retained=retained, node_position=position, unit_flexibility=unit,
+                     slaves=slaves, masters=masters, terms=terms, equation_order=order, link_terms=link_terms, g=g,
+                     equation_owner=owners, rows=rows, g_rows=g_rows, elements=elements, kernel=kernel,
+                     reference_length=_reference_length(model), prescribed=bool(np.any(g)),
+                     loaded_masters=_master_positions(masters, position, sorted(keep_loaded)))
+
+
+def _master_positions(masters: NDArray, position: NDArray, nodes) -> tuple[int, ...]:
+    dofs = [DOFS_PER_NODE * int(position[n]) + k for n in nodes for k in range(DOFS_PER_NODE)]
+    where = {int(d): p for p, d in enumerate(masters)}
+    return tuple(where[d] for d in dofs if d in where)
+
+
+def _reference_length(model) -> float:
+    lengths = [np.hypot(*np.subtract(model.nodes[b[1]], model.nodes[b[0]])) for b in model.beams]
+    return float(np.median(lengths)) if lengths else 1.0
+
+
+def _element_specs(model, chains: list[Chain], position: NDArray) -> list[ElementSpec]:
+    """The chains (3 deformation components each) and the springs (one each) of the assembly."""
+    def dofs(*nodes) -> tuple[int, ...]:
+        return tuple(int(DOFS_PER_NODE * position[n] + k) for n in nodes for k in range(DOFS_PER_NODE))
+
+    out = [ElementSpec("chain", c, dofs(ch.nodes[0], ch.nodes[-1])) for c, ch in enumerate(chains)]
+    for s, (i, j, _, d) in enumerate(model.springs):
+        if d is None:
+            row = (0.0, 0.0, 1.0) if j < 0 else (0.0, 0.0, -1.0, 0.0, 0.0, 1.0)
+        else:
+            row = (d[0], d[1], 0.0) if j < 0 else (-d[0], -d[1], 0.0, d[0], d[1], 0.0)
+        out.append(ElementSpec("spring", s, dofs(i) if j < 0 else dofs(i, j), tuple(float(v) for v in row)))
+    return out
+
+
+def _straighten(model, chain: Chain, unit: NDArray) -> Chain:
+    """The chain with its fractions, and its flexibility constants where it is straight."""
+    xy = np.asarray(model.nodes, dtype=float)[list(chain.nodes)]
+    span = xy[-1] - xy[0]
+    L = float(np.hypot(*span))
+    t = (xy - xy[0]) @ span / (L * L)
+    off = np.abs(span[0] * (xy[:, 1] - xy[0, 1]) - span[1] * (xy[:, 0] - xy[0, 0])) / (L * L)
+    straight = bool(np.all(off <= STRAIGHT_TOL) and np.all(np.diff(t) > 0))
+    if not straight:
+        return Chain(chain.nodes, chain.beams, chain.flip, False, tuple(t))
+    dt = np.diff(t)
+    rest = 1.0 - t[1:]                      # from each element's far end to the chain's last node
+    u = unit[:, list(chain.beams)]
+    flip = np.array(chain.flip)
+    u2 = np.where(flip, u[1] - u[2], u[2])  # a flipped element is loaded at its i end
+    u3 = np.where(flip, u[1] - 2 * u[2] + u[3], u[3])
+    real = (float(np.sum(u[0] * dt)), float(np.sum(u[1] * dt)), float(np.sum(u2 * dt**2 + u[1] * dt * rest)),
+            float(np.sum(u3 * dt**3 + 2 * u2 * dt**2 * rest + u[1] * dt * rest**2)))
+    # balanced element (EA/L = 12 EI/L^3 = 1): a0 = 1, b0 = 12/l^2, b1 = 6/l, b2 = 4 with l = dt L
+    balanced = (float(len(dt)), float(np.sum(12.0 / dt**2)), float(np.sum(6.0 / dt + 12.0 * rest / dt**2)),
+                float(np.sum(4.0 + 12.0 * rest / dt + 12.0 * rest**2 / dt**2)))
+    with np.errstate(all="ignore"):
+        a, b1, b2, b3 = (np.longdouble(v) for v in real)
+        determinant = float(b1 * b3 - b2 * b2)
+    return Chain(chain.nodes, chain.beams, chain.flip, True, tuple(t), real, balanced, determinant)
 
 
 def _chains(model, keep: set[int]) -> list[Chain]:
@@ -131,28 +263,6 @@ def _chains(model, keep: set[int]) -> list[Chain]:
                                  "a ring of beams needs a support, spring or constraint on one of its nodes")
         chains.append(Chain(tuple(nodes), tuple(members), tuple(flips)))
     return chains
-
-
-def plan_batch(model, loaded_nodes=()) -> BatchPlan:
-    """Prepare a template model for batched solves; ``loaded_nodes`` must stay retained."""
-    frame_model(model, "plan_batch: model")
-    keep = {node_index(n, model.n_nodes, "plan_batch: loaded node") for n in loaded_nodes}
-    for c in model.constraints:
-        keep.update(c.nodes)
-    for i, j, _, _ in model.springs:
-        keep.update((i, j) if j >= 0 else (i,))
-    chains = _chains(model, keep)
-    interior = {n for ch in chains for n in ch.nodes[1:-1]}
-    retained = np.array([n for n in range(model.n_nodes) if n not in interior], dtype=int)
-    position = np.full(model.n_nodes, -1)
-    position[retained] = np.arange(len(retained))
-    slaves, terms, link_terms, owners, g = _constraint_terms(model, position)
-    masters = np.setdiff1d(np.arange(DOFS_PER_NODE * len(retained)), slaves)
-    return BatchPlan(
-        template=model, chains=chains, retained=retained, node_position=position,
-        unit_flexibility=_unit_flexibilities(model), slaves=slaves, masters=masters, terms=terms,
-        equation_order=_dependency_order(slaves, terms), link_terms=link_terms, g=g, equation_owner=owners,
-    )
 
 
 def _unit_flexibilities(model) -> NDArray[np.float64]:
@@ -217,15 +327,6 @@ def _dependency_order(slaves: NDArray, terms: list) -> list[int]:
     raise ModelError("the constraints are circular: some slave DOFs depend on each other")
 
 
-def _chain_groups(chains: list[Chain]) -> list[tuple[list[int], NDArray, NDArray, NDArray]]:
-    """Chains grouped by length: (chain indices, beams (k, length), flips (k, length), nodes (k, length + 1))."""
-    groups: dict[int, list[int]] = {}
-    for c, chain in enumerate(chains):
-        groups.setdefault(len(chain.beams), []).append(c)
-    return [(members, np.array([chains[c].beams for c in members]), np.array([chains[c].flip for c in members]),
-             np.array([chains[c].nodes for c in members])) for members in groups.values()]
-
-
 def chain_flexibility(flex: NDArray, direction: NDArray, lever: NDArray) -> NDArray[np.float64]:
     """Flexibility (3x3, global axes) of chains of beams clamped at their first node and loaded
     at their last, by the force method; entries as an array (3, 3, ...).
@@ -269,99 +370,353 @@ def _inverse_sym3(F: NDArray) -> NDArray[np.float64]:
     return K / det
 
 
-STRAIGHT_TOL = 1.0e-12
-"""A chain whose elements all deviate from its end-to-end line by less than this (sine of the
-angle) is straight: its axial and bending flexibilities are then kept apart exactly."""
 
 
-def _chain_matrices(plan: BatchPlan, coords: NDArray, balanced: bool = False) -> list[tuple[int, NDArray]]:
-    """Condensed 6x6 global stiffness of every chain, (n_models, 6, 6), with the chain index.
+# ------------------------------------------------------------------------------ per model
+def _kernel_for(plan: BatchPlan, full: tuple[bool, ...]) -> Kernel:
+    """The plan's kernel, or one (compiled once, cached) with full 3 x 3 stiffnesses for the
+    chains that ``full`` marks: template-straight chains that a batch bends."""
+    if full == plan.kernel.chain_full:
+        return plan.kernel
+    if full not in plan.kernels:
+        plan.kernels[full] = compile_kernel(plan.rows, plan.elements, len(plan.masters), len(plan.link_terms), full)
+    return plan.kernels[full]
 
-    The chain is a cantilever from its first node: K_nn = F_chain^-1 at the last node, and
-    equilibrium gives the rest, K = D K_nn D^T with D = [Gamma; I],
-    Gamma = [[-1, 0, 0], [0, -1, 0], [r_z, -r_y, -1]], r = x_last - x_first.  This equals
-    eliminating the interior nodes, exactly, in O(length) per chain.  F_chain is summed in the
-    chain's own axes (x' from its first node to its last), where a straight chain's axial and
-    bending parts do not mix: a bar whose EA / L and EI / L^3 are 25 orders apart keeps both.
 
-    ``balanced``: every element with EA / L = 12 EI / L^3 = 1 (:func:`fem.assembly.balanced_flexibility`).
-    """
-    unit = plan.unit_flexibility
-    out = []
-    for members, beams, flips, nodes in _chain_groups(plan.chains):
-        x = coords[:, nodes]                                   # (n, k, length + 1, 2)
-        span = x[:, :, -1] - x[:, :, 0]                        # (n, k, 2)
-        e = span / np.hypot(span[..., 0], span[..., 1])[..., None]
-        e0, e1 = e[..., 0, None], e[..., 1, None]              # the chain's axis, (n, k, 1)
-        delta = x[:, :, 1:] - x[:, :, :-1]                     # element vectors towards the load
-        L = np.hypot(delta[..., 0], delta[..., 1])
-        d = delta / L[..., None]
-        lever = x[:, :, -1:] - x[:, :, 1:]                     # to the last node, (n, k, length, 2)
-        sine = e0 * d[..., 1] - e1 * d[..., 0]                 # element directions in the chain's axes
-        straight = np.all(np.abs(sine) < STRAIGHT_TOL, axis=-1, keepdims=True)
-        direction = np.stack([e0 * d[..., 0] + e1 * d[..., 1], np.where(straight, 0.0, sine)])
-        across = np.where(straight, 0.0, e0 * lever[..., 1] - e1 * lever[..., 0])
-        lever_local = np.stack([e0 * lever[..., 0] + e1 * lever[..., 1], across])
-        if balanced:
-            a0, b0, b1, b2 = balanced_flexibility(L)
+def _factor_for(plan: BatchPlan, kernel: Kernel, condensed: NDArray | None) -> Factor:
+    """The generated factorization for a kernel's pattern, condensed (or else loaded) DOFs last."""
+    last = tuple(int(i) for i in condensed) if condensed is not None else plan.loaded_masters
+    key = ("factor", kernel.pattern, last)
+    if key not in plan.kernels:
+        m = len(plan.masters)
+        order = elimination_order(set(kernel.pattern), m, last)
+        plan.kernels[key] = compile_factor(set(kernel.pattern), order, m - len(last) if condensed is not None else None)
+    return plan.kernels[key]
+
+
+def _solve_for(plan: BatchPlan, factor: Factor, loaded: tuple[bool, ...]):
+    key = ("solve", factor.source, loaded)
+    if key not in plan.kernels:
+        plan.kernels[key] = compile_solve(factor, loaded)
+    return plan.kernels[key]
+
+
+def _straight_stiffness(chain: Chain, L: NDArray, balanced: bool) -> dict[str, NDArray]:
+    """k00, k11, k12, k22 of a straight chain of length L (n,), in its own axes (x' along it):
+    the inverse of F = [[L a, 0, 0], [0, L^3 b3, L^2 b2], [0, L^2 b2, L b1]] (the balanced
+    model: [[n_el, 0, 0], [0, b3, L b2], [0, L b2, L^2 b1]] / ..., see :func:`_straighten`)."""
+    if balanced:
+        n_el, b1, b2, b3 = chain.balanced
+        D = b1 * b3 - b2 * b2
+        return {"00": np.full_like(L, 1.0 / n_el), "11": np.full_like(L, b1 / D), "12": -b2 * L / D,
+                "22": b3 * L * L / D}
+    a, b1, b2, b3 = chain.constants
+    D = chain.determinant
+    return {"00": 1.0 / (a * L), "11": b1 / (D * L**3), "12": -b2 / (D * L * L), "22": b3 / (D * L)}
+
+
+def _general_stiffness(plan: BatchPlan, chain: Chain, x: NDArray, e0: NDArray, e1: NDArray,
+                       balanced: bool) -> dict[str, NDArray]:
+    """The 3 x 3 stiffness of any chain in its own axes from its node coordinates x (n, length + 1, 2),
+    element by element (force method, :func:`chain_flexibility`)."""
+    delta = x[:, 1:] - x[:, :-1]                           # element vectors towards the load
+    L = np.hypot(delta[..., 0], delta[..., 1])
+    d = delta / L[..., None]
+    lever = x[:, -1:] - x[:, 1:]                           # to the last node, (n, length, 2)
+    e0, e1 = e0[:, None], e1[:, None]
+    sine = e0 * d[..., 1] - e1 * d[..., 0]                 # element directions in the chain's axes
+    straight = np.all(np.abs(sine) < STRAIGHT_TOL, axis=-1, keepdims=True)
+    direction = np.stack([e0 * d[..., 0] + e1 * d[..., 1], np.where(straight, 0.0, sine)])
+    across = np.where(straight, 0.0, e0 * lever[..., 1] - e1 * lever[..., 0])
+    lever_local = np.stack([e0 * lever[..., 0] + e1 * lever[..., 1], across])
+    if balanced:
+        a0, b0, b1, b2 = balanced_flexibility(L)
+    else:
+        u = plan.unit_flexibility[:, list(chain.beams)]     # (4, length), element i -> j
+        a0, b0, b1, b2 = u[0] * L, u[1] * L, u[2] * L**2, u[3] * L**3
+        flip = np.array(chain.flip)                         # loaded at its i end: (L - s)^k -> s^k
+        b1, b2 = np.where(flip, L * b0 - b1, b1), np.where(flip, L * L * b0 - 2 * L * b1 + b2, b2)
+    k = _inverse_sym3(chain_flexibility(np.stack([a0, b0, b1, b2]), direction, lever_local))
+    return {f"{r}{s}": k[r, s] for r in range(3) for s in range(r, 3)}
+
+
+@dataclass
+class _Chunk:
+    """One chunk of models in structure-of-arrays form (models on the last axis)."""
+
+    X: NDArray                  # (n_retained, 2, n) retained node coordinates
+    x_full: NDArray | None      # (n, n_nodes, 2), or None (retained nodes only were given)
+    f: NDArray                  # (n_retained_dof, c, n or 1) nodal loads
+
+    @property
+    def n(self) -> int:
+        return self.X.shape[-1]
+
+    @property
+    def loaded(self) -> NDArray[np.bool_]:
+        """(n_retained_dof,) whether a DOF carries a load in any case or model."""
+        return np.any(self.f != 0, axis=(1, 2))
+
+
+def _geometry(plan: BatchPlan, chunk: _Chunk, balanced: bool = False):
+    """Levers, chain geometry and element stiffnesses of a chunk, and the kernel they need."""
+    X, pos = chunk.X, plan.node_position
+    lev = [sign * (X[pos[slave], comp] - X[pos[master], comp]) for _, _, master, slave, comp, sign in plan.link_terms]
+    geo, stiff, full = {}, {}, []
+    for c, chain in enumerate(plan.chains):
+        span = X[pos[chain.nodes[-1]]] - X[pos[chain.nodes[0]]]
+        L = np.hypot(span[0], span[1])
+        e0, e1 = span[0] / L, span[1] / L
+        geo[f"e0_{c}"], geo[f"e1_{c}"], geo[f"L_{c}"] = e0, e1, L
+        general = not chain.straight
+        if chain.straight and chunk.x_full is not None and len(chain.nodes) > 2:
+            general = not _on_line(chain, chunk.x_full)
+        if general:
+            k = _general_stiffness(plan, chain, chunk.x_full[:, list(chain.nodes)], e0, e1, balanced)
         else:
-            u = unit[:, beams]                                 # (4, k, length), element i -> j
-            a0, b0, b1, b2 = u[0] * L, u[1] * L, u[2] * L**2, u[3] * L**3
-        # a flipped element is loaded at its i end: (L - s)^k integrals become s^k integrals
-        b1, b2 = np.where(flips, L * b0 - b1, b1), np.where(flips, L * L * b0 - 2 * L * b1 + b2, b2)
-        K_nn = _inverse_sym3(chain_flexibility(np.stack([a0, b0, b1, b2]), direction, lever_local))
-        gamma = np.zeros((3, 3) + span.shape[:2], dtype=x.dtype)  # in the chain's axes: r = (|span|, 0)
-        gamma[0, 0] = gamma[1, 1] = gamma[2, 2] = -1.0
-        gamma[2, 1] = -np.hypot(span[..., 0], span[..., 1])
-        K_local = np.empty((6, 6) + span.shape[:2], dtype=x.dtype)
-        GK = np.einsum("ia...,ab...->ib...", gamma, K_nn)
-        K_local[:3, :3] = np.einsum("ia...,ja...->ij...", GK, gamma)
-        K_local[:3, 3:] = GK
-        K_local[3:, :3] = np.swapaxes(GK, 0, 1)
-        K_local[3:, 3:] = K_nn
-        # to global axes: translations rotate, rotations stay (so no rounding of the axial
-        # stiffness reaches a rotational entry)
-        R = np.zeros((6, 6) + span.shape[:2], dtype=x.dtype)
-        for o in (0, 3):
-            R[o, o] = R[o + 1, o + 1] = e[..., 0]
-            R[o, o + 1], R[o + 1, o] = e[..., 1], -e[..., 1]
-            R[o + 2, o + 2] = 1.0
-        K = np.einsum("ai...,ab...,bj...->...ij", R, K_local, R)   # (n, k, 6, 6)
-        out += [(c, K[:, m]) for m, c in enumerate(members)]
-    return sorted(out, key=lambda item: item[0])
+            k = _straight_stiffness(chain, L, balanced)
+        stiff.update({f"k{c}_{rs}": value for rs, value in k.items()})
+        full.append(general)
+    for s, (_, _, k, d) in enumerate(plan.template.springs):
+        stiff[f"s{s}"] = (plan.reference_length**2 / 3.0 if d is None else 1.0) if balanced else float(k)
+    return lev, geo, stiff, _kernel_for(plan, tuple(full))
 
 
-def _constraint_matrices(plan: BatchPlan, coords: NDArray) -> tuple[NDArray, NDArray]:
-    """T (n, n_r, n_m) and g (n, n_r) with u = T u_M + g, for every model.
-
-    Slave rows are filled in the order of the dependency levels: each is a combination of rows
-    already known (masters are unit rows), so the substitution is exact and costs one
-    (n, n_m) update per equation term.
-    """
-    n = coords.shape[0]
-    n_r, n_m = plan.n_retained_dof, len(plan.masters)
-    T = np.zeros((n, n_r, n_m), dtype=coords.dtype)
-    T[:, plan.masters, np.arange(n_m)] = 1.0
-    g = np.zeros((n, n_r), dtype=coords.dtype)
-    lever = {}
-    for eq, col, master, slave, comp, sign in plan.link_terms:
-        lever[(eq, col)] = sign * (coords[:, slave, comp] - coords[:, master, comp])
-    for eq in plan.equation_order:
-        s = plan.slaves[eq]
-        g[:, s] = plan.g[eq]
-        for col, coeff in plan.terms[eq]:
-            c = lever[(eq, col)] if coeff is None else coeff
-            if np.ndim(c):
-                T[:, s] += c[:, None] * T[:, col]
-                g[:, s] += c * g[:, col]
-            else:
-                T[:, s] += c * T[:, col]
-                g[:, s] += c * g[:, col]
-    return T, g
+def _on_line(chain: Chain, x_full: NDArray) -> bool:
+    """Whether every model has the chain's interior nodes at their template fractions of the
+    line between its ends (to STRAIGHT_TOL of its length)."""
+    x = x_full[:, list(chain.nodes)]
+    span = x[:, -1] - x[:, 0]
+    t = np.asarray(chain.fractions, dtype=x.dtype)[None, :, None]
+    off = np.abs(x - (x[:, :1] + t * span[:, None])).max(axis=(1, 2))
+    return bool(np.all(off <= STRAIGHT_TOL * np.hypot(span[:, 0], span[:, 1])))
 
 
-OK, MECHANISM, ILL_CONDITIONED = 0, 1, 2
-"""Verdicts of a model in a batch (:attr:`BatchSolution.status`)."""
+def _deformations(plan: BatchPlan, geo: dict, value) -> list[NDArray]:
+    """M_e u_e of every element (chains: (3, ...) axial, shear, rotation in the chain's axes;
+    springs: (1, ...)) from ``value(dof)``, the displacement of a retained DOF."""
+    out = []
+    for el in plan.elements:
+        v = [value(dof) for dof in el.dofs]
+        if el.kind == "chain":
+            e0, e1, L = geo[f"e0_{el.index}"], geo[f"e1_{el.index}"], geo[f"L_{el.index}"]
+            dy, dz = v[3] - v[0], v[4] - v[1]
+            out.append(np.stack(np.broadcast_arrays(e0 * dy + e1 * dz, e0 * dz - e1 * dy - L * v[2], v[5] - v[2])))
+        else:
+            out.append(np.asarray(sum(c * x for c, x in zip(el.row, v) if c))[None])
+    return out
+
+
+def _element_stiffness(plan: BatchPlan, stiff: dict, e: int) -> list[list]:
+    el = plan.elements[e]
+    if el.kind == "spring":
+        return [[stiff[f"s{el.index}"]]]
+    c = el.index
+    get = lambda r, s: stiff.get(f"k{c}_{min(r, s)}{max(r, s)}", 0.0)  # noqa: E731
+    return [[get(r, s) for s in range(3)] for r in range(3)]
+
+
+def _times(k: list[list], delta: NDArray) -> NDArray:
+    """k delta for a small stiffness given as nested lists of arrays (or zeros)."""
+    return np.stack(np.broadcast_arrays(*[sum(k[r][s] * delta[s] for s in range(len(k)) if np.any(k[r][s]))
+                                          for r in range(len(k))]))
+
+
+def _poly_value(poly: dict, lev: list[NDArray]):
+    total = 0.0
+    for mono, c in poly.items():
+        term = c
+        for lever in mono:
+            term = term * lev[lever]
+        total = total + term
+    return total
+
+
+def _solve_chunk(plan: BatchPlan, chunk: _Chunk, forces: bool, condensed: NDArray | None,
+                 extended: bool = False) -> BatchSolution:
+    """Solve one chunk: assemble (the generated kernel), factor once, solve, judge; models with a
+    stiffness ratio above REFINE_RATIO are solved again in long double (``extended``), which
+    keeps their results to ~1e-16 x their condition number instead of (condition number)^2."""
+    n, n_cases = chunk.n, chunk.f.shape[1]
+    m = len(plan.masters)
+    dtype = chunk.X.dtype
+    lev, geo, stiff, kernel = _geometry(plan, chunk)
+    Kr, T, G = kernel.function(lev, geo, stiff, n, dtype)
+    g = [_poly_value(p, lev) if p else 0.0 for p in plan.g_rows] if plan.prescribed else None
+    # f_r = T^T f - sum_e G_e^T k_e M_e g_e, with the master positions it touches
+    fr = np.zeros((m, n_cases, n), dtype=dtype)
+    touched, on = set(), chunk.loaded
+    for (dof, col), t in T.items():
+        if on[dof]:
+            fr[col] += t * chunk.f[dof]
+            touched.add(col)
+    if g is not None:
+        for e, delta in enumerate(_deformations(plan, geo, lambda dof: g[dof])):
+            kd = _times(_element_stiffness(plan, stiff, e), delta)
+            for (r, col), value in G[e].items():
+                fr[col] -= value * kd[r]
+                touched.add(col)
+    # one factorization (structural zeros skipped, condensed DOFs last: its trailing block is the
+    # static condensation) for the verdict, the solve and the condensed stiffness
+    factor = _factor_for(plan, kernel, condensed)
+    order = np.array(factor.order)
+    L, D, schur = factor.function(Kr, PIVOT_TOL)
+    ratio = pivot_ratios_of(np.stack([Kr[(q, q)] for q in order]), D)  # (m, n), factor order
+    worst = ratio.min(axis=0)
+    with np.errstate(divide="ignore"):
+        stiffness_ratio = np.where(worst > 0, 1.0 / np.where(worst > 0, worst, 1.0), np.inf)
+    if extended:  # the verdict was made in double precision
+        status, messages = np.zeros(n, dtype=int), {}
+    else:
+        status, messages = _verdicts(plan, chunk, ratio, order)
+    failed = status != OK
+    loaded = tuple(int(q) in touched for q in order)
+    solve = _solve_for(plan, factor, loaded)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        x = solve(L, D, [fr[q] if on else None for q, on in zip(order, loaded)])
+        if extended:  # the few models near a singularity: one step of iterative refinement
+            xm = np.empty((m, n_cases, n), dtype=dtype)
+            xm[order] = np.stack(np.broadcast_arrays(*x))
+            r = fr - matvec_soa(dense(Kr, m, n, dtype), xm)
+            dx = solve(L, D, [r[q] for q in order]) if all(loaded) else _solve_for(plan, factor, (True,) * m)(
+                L, D, [r[q] for q in order])
+            x = [a + b for a, b in zip(x, dx)]
+    uM = [None] * m                                              # master positions
+    for p, q in enumerate(order):
+        uM[q] = x[p]
+    cond = None
+    if condensed is not None:
+        cond = np.moveaxis(schur, 2, 0).copy()
+        cond[failed] = np.nan
+    # displacements of the retained DOFs: u = T u_M + g (a master's own row is a copy)
+    n_r = plan.n_retained_dof
+    ur = np.empty((n_r, n_cases, n), dtype=dtype)
+    written = set()
+    for (dof, col), t in T.items():
+        term = uM[col] if (isinstance(t, float) and t == 1.0) else t * uM[col]
+        if dof in written:
+            ur[dof] += term
+        else:
+            ur[dof] = term
+            written.add(dof)
+    for dof in set(range(n_r)) - written:
+        ur[dof] = 0.0
+    if g is not None:
+        for dof, value in enumerate(g):
+            if np.any(value):
+                ur[dof] += value
+    ur[..., failed] = np.nan
+    u = ur.reshape(-1, 3, n_cases, n).transpose(3, 2, 0, 1)         # (n, c, n_r, 3), a view
+    verdict = {"status": status, "messages": messages, "stiffness_ratio": stiffness_ratio, "condensed": cond}
+    if not forces:
+        none = np.zeros((n, n_cases, 0), dtype=dtype)
+        solution = BatchSolution(plan=plan, u=u, chain_end_forces=[], chain_energy=none, spring_forces=none,
+                                 spring_energy=none, nodal_reactions=np.zeros((n, n_cases, 0, 3), dtype=dtype),
+                                 chain_directions=[], **verdict)
+    else:
+        solution = BatchSolution(plan=plan, u=u, **_element_results(plan, chunk, geo, stiff, ur), **verdict)
+    return solution if extended else _refined(plan, chunk, forces, condensed, solution)
+
+
+def _element_results(plan: BatchPlan, chunk: _Chunk, geo: dict, stiff: dict, ur: NDArray) -> dict:
+    """End forces, energies and directions of the chains, spring forces and energies, and the
+    nodal reactions K u - f, from the retained displacements ur (n_r, c, n)."""
+    n, n_cases = chunk.n, ur.shape[1]
+    reactions = -np.broadcast_to(chunk.f, ur.shape).copy()
+    end_forces, energies, directions, spring_force = [], [], [], []
+    for e, (el, delta) in enumerate(zip(plan.elements, _deformations(plan, geo, lambda dof: ur[dof]))):
+        q = _times(_element_stiffness(plan, stiff, e), delta)           # (3 or 1, c, n)
+        if el.kind == "spring":
+            spring_force.append(q[0])
+            for dof, c in zip(el.dofs, el.row):
+                if c:
+                    reactions[dof] += c * q[0]
+            continue
+        e0, e1, L = geo[f"e0_{el.index}"], geo[f"e1_{el.index}"], geo[f"L_{el.index}"]
+        Fy, Fz = e0 * q[0] - e1 * q[1], e1 * q[0] + e0 * q[1]           # at the last node, global
+        fe = np.stack([-Fy, -Fz, -q[2] - L * q[1], Fy, Fz, q[2]])      # (6, c, n)
+        for dof, value in zip(el.dofs, fe):
+            reactions[dof] += value
+        end_forces.append(np.moveaxis(fe, (0, 1, 2), (2, 1, 0)))
+        energies.append(0.5 * np.einsum("icn,icn->nc", delta, q))
+        directions.append(_chain_directions(plan, plan.chains[el.index], chunk, e0, e1))
+    k = np.array([s[2] for s in plan.template.springs], dtype=float)
+    springs = (np.moveaxis(np.stack(spring_force), (0, 1, 2), (2, 1, 0)) if spring_force
+               else np.zeros((n, n_cases, 0), dtype=ur.dtype))
+    return {"chain_end_forces": end_forces,
+            "chain_energy": np.stack(energies, axis=2) if energies else np.zeros((n, n_cases, 0), dtype=ur.dtype),
+            "spring_forces": springs, "spring_energy": 0.5 * springs**2 / k if len(k) else springs.copy(),
+            "nodal_reactions": np.moveaxis(reactions, (0, 1, 2), (2, 1, 0)).reshape(n, n_cases, -1, 3),
+            "chain_directions": directions}
+
+
+def _chain_directions(plan: BatchPlan, chain: Chain, chunk: _Chunk, e0: NDArray, e1: NDArray) -> NDArray:
+    """(n, 2, 2) unit vectors of a chain's first and last element."""
+    if chunk.x_full is None or len(chain.nodes) == 2:
+        e = np.stack([e0, e1], axis=1)
+        return np.stack([e, e], axis=1)
+    x = chunk.x_full
+    d0 = x[:, chain.nodes[1]] - x[:, chain.nodes[0]]
+    d1 = x[:, chain.nodes[-1]] - x[:, chain.nodes[-2]]
+    return np.stack([d0 / np.hypot(d0[:, 0], d0[:, 1])[:, None], d1 / np.hypot(d1[:, 0], d1[:, 1])[:, None]], axis=1)
+
+
+def _verdicts(plan: BatchPlan, chunk: _Chunk, ratio: NDArray, order: NDArray):
+    """Status and message of every model whose smallest pivot ratio is below PIVOT_TOL: a
+    mechanism where the balanced model is singular too, else ill-conditioned."""
+    n = ratio.shape[1]
+    status = np.zeros(n, dtype=int)
+    messages: dict[int, str] = {}
+    bad = np.flatnonzero(~(ratio.min(axis=0) >= PIVOT_TOL))
+    if bad.size == 0:
+        return status, messages
+    sub = _Chunk(chunk.X[..., bad], None if chunk.x_full is None else chunk.x_full[bad], chunk.f[..., :1])
+    lev, geo, stiff, kernel = _geometry(plan, sub, balanced=True)
+    Kb = dense(kernel.function(lev, geo, stiff, len(bad), sub.X.dtype)[0], len(order), len(bad), sub.X.dtype)
+    Kb = Kb[order][:, order]
+    _, Db, _ = ldl_soa(Kb)
+    ratio_b = pivot_ratios_soa(Kb, Db)
+    model = plan.template
+    masters = plan.masters[order]
+    for k, i in enumerate(bad):
+        if ratio_b[:, k].min() < PIVOT_TOL:
+            status[i] = MECHANISM
+            weight = zero_energy_modes(Kb[:, :, k], ratio_b[:, k])
+            free = [(int(plan.retained[dof // 3]), DOF_NAMES[dof % 3]) for dof in masters[np.flatnonzero(weight > MODE_WEIGHT)]]
+            text = ", ".join(f"{model.node_label(nd)} {name}" for nd, name in free[:12])
+            more = f" and {len(free) - 12} more" if len(free) > 12 else ""
+            messages[int(i)] = (f"a mechanism ({int(np.sum(ratio_b[:, k] < PIVOT_TOL))} zero-energy mode(s)); "
+                                f"free: {text}{more}")
+        else:
+            status[i] = ILL_CONDITIONED
+            worst = int(np.argmin(ratio[:, i]))
+            dof = masters[worst]
+            where = f"{model.node_label(int(plan.retained[dof // 3]))} {DOF_NAMES[dof % 3]}"
+            value = f"{1.0 / ratio[worst, i]:.3g}" if ratio[worst, i] > 0 else "beyond 1e16"
+            messages[int(i)] = (f"ill-conditioned: stiffness ratio {value} at {where}: stable (no mechanism), "
+                                "but its stiffnesses span more than double precision resolves")
+    return status, messages
+
+
+def _refined(plan: BatchPlan, chunk: _Chunk, forces: bool, condensed, solution: BatchSolution) -> BatchSolution:
+    """``solution`` with its ill-conditioned but stable models solved again in long double."""
+    refine = np.flatnonzero((solution.status == OK) & (solution.stiffness_ratio > REFINE_RATIO))
+    if not EXTENDED or refine.size == 0:
+        return solution
+    f = chunk.f if chunk.f.shape[-1] == 1 else chunk.f[..., refine]
+    sub = _Chunk(chunk.X[..., refine].astype(np.longdouble),
+                 None if chunk.x_full is None else chunk.x_full[refine].astype(np.longdouble), f.astype(np.longdouble))
+    again = _solve_chunk(plan, sub, forces, condensed, extended=True)
+    solution.u[refine] = again.u
+    if solution.condensed is not None:
+        solution.condensed[refine] = again.condensed
+    if forces:
+        for ours, theirs in zip(solution.chain_end_forces + solution.chain_directions,
+                                again.chain_end_forces + again.chain_directions):
+            ours[refine] = theirs
+        for name in ("chain_energy", "spring_forces", "spring_energy", "nodal_reactions"):
+            getattr(solution, name)[refine] = getattr(again, name)
+    return solution
 
 
 @dataclass(frozen=True)
@@ -390,7 +745,8 @@ class BatchSolution:
     stiffness_ratio : (n,) ndarray       1 / (smallest pivot over its own diagonal) per model
     condensed : (n, 3 k, 3 k) ndarray or None
                                          the stiffness at the ``condense`` nodes with every other DOF
-                                         free (static condensation), without inverting a compliance
+                                         free (static condensation: the trailing block of the
+                                         factorization that solves), without inverting a compliance
     """
 
     plan: BatchPlan
@@ -431,68 +787,6 @@ class BatchSolution:
         return np.einsum("ncj,nj->nc", f[..., 3:5], d)
 
 
-def _elements(plan: BatchPlan, coords: NDArray, balanced: bool = False) -> tuple[list, list]:
-    """(chains, elements): the chains with their condensed 6x6 matrices, and every retained
-    element as (retained DOFs, (n, p, p) stiffness) -- chains first, then the springs."""
-    n = len(coords)
-    chains = [(plan.chains[c], K) for c, K in _chain_matrices(plan, coords, balanced)]
-    elements = [(plan.retained_dofs(np.array([ch.nodes[0], ch.nodes[-1]])).ravel(), K) for ch, K in chains]
-    springs = plan.template.springs
-    lengths = [np.hypot(*np.subtract(plan.template.nodes[b[1]], plan.template.nodes[b[0]])) for b in plan.template.beams]
-    l_ref = float(np.median(lengths)) if lengths else 1.0
-    for i, j, k, d in springs:
-        if balanced:
-            k = l_ref**2 / 3.0 if d is None else 1.0
-        K6 = spring_stiffness(np.array([k]), None if d is None else np.array([d]))[0]
-        if j < 0:
-            elements.append((plan.retained_dofs(np.array([i])).ravel(), np.broadcast_to(K6[:3, :3], (n, 3, 3))))
-        else:
-            elements.append((plan.retained_dofs(np.array([i, j])).ravel(), np.broadcast_to(K6, (n, 6, 6))))
-    return chains, elements
-
-
-def _reduced_stiffness(T: NDArray, elements: list) -> NDArray[np.float64]:
-    """K_r = sum_e T_e^T K_e T_e, (n, n_m, n_m)."""
-    n, _, n_m = T.shape
-    Kr = np.zeros((n, n_m, n_m), dtype=T.dtype)
-    for dofs, Ke in elements:
-        Te = T[:, dofs]
-        Kr += np.matmul(np.swapaxes(Te, 1, 2), np.matmul(Ke, Te))
-    return Kr
-
-
-def _verdicts(plan: BatchPlan, coords: NDArray, T: NDArray, ratio: NDArray):
-    """Status and message of every model whose smallest pivot ratio is below PIVOT_TOL: a
-    mechanism where the balanced model is singular too, else ill-conditioned."""
-    status = np.zeros(len(ratio), dtype=int)
-    messages: dict[int, str] = {}
-    bad = np.flatnonzero(~(ratio.min(axis=1) >= PIVOT_TOL))
-    if bad.size == 0:
-        return status, messages
-    Kb = _reduced_stiffness(T[bad], _elements(plan, coords[bad], balanced=True)[1])
-    _, _, ratio_b = pivot_ratios_dense(Kb)
-    model = plan.template
-    for k, i in enumerate(bad):
-        if ratio_b[k].min() < PIVOT_TOL:
-            status[i] = MECHANISM
-            weight = zero_energy_modes(Kb[k], ratio_b[k])
-            free = [(int(plan.retained[dof // 3]), DOF_NAMES[dof % 3])
-                    for dof in plan.masters[np.flatnonzero(weight > MODE_WEIGHT)]]
-            text = ", ".join(f"{model.node_label(nd)} {name}" for nd, name in free[:12])
-            more = f" and {len(free) - 12} more" if len(free) > 12 else ""
-            messages[int(i)] = (f"a mechanism ({int(np.sum(ratio_b[k] < PIVOT_TOL))} zero-energy mode(s)); "
-                                f"free: {text}{more}")
-        else:
-            status[i] = ILL_CONDITIONED
-            worst = int(np.argmin(ratio[i]))
-            dof = plan.masters[worst]
-            where = f"{model.node_label(int(plan.retained[dof // 3]))} {DOF_NAMES[dof % 3]}"
-            value = f"{1.0 / ratio[i, worst]:.3g}" if ratio[i, worst] > 0 else "beyond 1e16"
-            messages[int(i)] = (f"ill-conditioned: stiffness ratio {value} at {where}: stable (no mechanism), "
-                                "but its stiffnesses span more than double precision resolves")
-    return status, messages
-
-
 def _raise_first(status: NDArray, messages: dict[int, str]) -> None:
     bad = np.flatnonzero(status != OK)
     if bad.size:
@@ -503,20 +797,37 @@ def _raise_first(status: NDArray, messages: dict[int, str]) -> None:
         raise IllConditionedError(text, np.inf)
 
 
-def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int = 1024,
+DEFAULT_CHUNK_ENTRIES = 1 << 21
+"""Default chunk: about this many entries of the reduced stiffness (m x m x models) at once."""
+
+
+def default_chunk(plan: BatchPlan) -> int:
+    """Models per chunk when none is given: large enough that the per-operation overhead
+    vanishes, small enough that the working arrays stay in cache-sized pieces."""
+    m = max(len(plan.masters), 1)
+    return int(np.clip(DEFAULT_CHUNK_ENTRIES // (m * m), 64, 8192))
+
+
+def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int | None = None,
                 forces: bool = True, on_failure: str = "raise", condense=()) -> BatchSolution:
     """Solve every model of a batch for every load case.
 
     Parameters
     ----------
     plan : BatchPlan
-    coords : (n, n_nodes, 2) ndarray
-        Node coordinates of each model, m (the template's node order).
+    coords : (n, n_nodes, 2) or (n, n_retained, 2) ndarray
+        Node coordinates of each model, m: of every node of the template (its order), or of its
+        retained nodes only (``plan.retained`` order; every chain must then be straight in the
+        template, :attr:`BatchPlan.all_straight`, and stays so).  With every node the interior
+        nodes of template-straight chains are checked (O(elements) per model) and a chain the
+        batch bends is solved element by element.
     loads : (c, n_nodes, 3) or (n, c, n_nodes, 3) ndarray
         Nodal loads (f_y, f_z, m_x) per load case, the same for all models or per model; only
-        retained nodes may be loaded.
-    chunk : int
-        Models solved together; bounds the memory (a few kB per model).
+        retained nodes may be loaded.  ``n_retained`` in place of ``n_nodes``: the retained
+        nodes' loads, ``plan.retained`` order.
+    chunk : int, optional
+        Models solved together; bounds the memory (about 100 numbers per model and reduced
+        stiffness entry).  Default :func:`default_chunk`.
     forces : bool
         Also compute chain end forces and energies, spring forces and energies and the nodal
         reactions; with False only ``u`` is filled (the others are empty arrays).
@@ -536,29 +847,45 @@ def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int = 1
         raise ModelError(f"on_failure must be 'raise' or 'mask', got {on_failure!r}")
     if not isinstance(plan, BatchPlan):
         raise ModelError(f"plan must come from plan_batch, got {type(plan).__name__}")
-    chunk = whole(chunk, "chunk", minimum=1)
-    n_nodes = plan.template.n_nodes
+    chunk = default_chunk(plan) if chunk is None else whole(chunk, "chunk", minimum=1)
+    n_nodes, n_kept = plan.template.n_nodes, len(plan.retained)
     coords = _array(coords, "coords")
-    if coords.ndim != 3 or coords.shape[1:] != (n_nodes, 2) or coords.shape[0] == 0:
-        raise ModelError(f"coords must have shape (n_models >= 1, {n_nodes}, 2), got {coords.shape}")
+    shapes = f"(n_models >= 1, {n_nodes}, 2)" + (f" or (n_models >= 1, {n_kept}, 2)" if plan.all_straight else "")
+    if (coords.ndim != 3 or coords.shape[0] == 0 or coords.shape[2] != 2
+            or coords.shape[1] not in ((n_nodes, n_kept) if plan.all_straight else (n_nodes,))):
+        raise ModelError(f"coords must have shape {shapes}, got {coords.shape}")
     n = coords.shape[0]
     if not np.all(np.isfinite(coords)):
         raise ModelError("coords must be finite")
+    full = coords.shape[1] == n_nodes and n_nodes != n_kept
     loads = _array(loads, "loads")
-    if not ((loads.ndim == 3 and loads.shape[1:] == (n_nodes, 3)) or
-            (loads.ndim == 4 and loads.shape[0] == n and loads.shape[2:] == (n_nodes, 3))) or loads.shape[-3] == 0:
+    width = (n_nodes, n_kept)
+    if not ((loads.ndim == 3 and loads.shape[1] in width and loads.shape[2] == 3) or
+            (loads.ndim == 4 and loads.shape[0] == n and loads.shape[2] in width and loads.shape[3] == 3)) \
+            or loads.shape[-3] == 0:
         raise ModelError(f"loads must have shape (n_cases, {n_nodes}, 3) or ({n}, n_cases, {n_nodes}, 3), "
                          f"got {loads.shape}")
-    loads = np.broadcast_to(loads, (n,) + loads.shape[-3:]) if loads.ndim == 3 else loads
     if not np.all(np.isfinite(loads)):
         raise ModelError("loads must be finite")
-    interior = plan.node_position < 0
-    if np.any(loads[:, :, interior]):
-        raise ModelError("loads on nodes inside a chain: name them in plan_batch(loaded_nodes=...)")
-    condensed_dofs = _condensed_positions(plan, condense)
-    parts = [_solve_chunk(plan, coords[k:k + chunk], loads[k:k + chunk], k, forces, condensed_dofs)
-             for k in range(0, n, chunk)]
-    status = np.concatenate([p.status for p in parts]) if parts else np.zeros(0, dtype=int)
+    if loads.shape[-2] == n_nodes and n_nodes != n_kept:
+        if np.any(loads[..., plan.node_position < 0, :]):
+            raise ModelError("loads on nodes inside a chain: name them in plan_batch(loaded_nodes=...)")
+        loads = loads[..., plan.retained, :]
+    condensed = _condensed_positions(plan, condense)
+    kept = coords[:, plan.retained] if full else coords
+    X = np.ascontiguousarray(np.moveaxis(kept, 0, -1))                 # (n_retained, 2, n)
+    _check_chain_lengths(plan, X)
+    n_cases = loads.shape[-3]
+    if loads.ndim == 3:
+        F = loads.reshape(n_cases, -1).T[:, :, None]                     # (n_r dof, c, 1)
+    else:
+        F = np.moveaxis(loads.reshape(n, n_cases, -1), 0, -1).transpose(1, 0, 2)
+    parts = []
+    for k in range(0, n, chunk):
+        part = _Chunk(X[..., k:k + chunk], coords[k:k + chunk] if full else None,
+                      F if F.shape[-1] == 1 else np.ascontiguousarray(F[..., k:k + chunk]))
+        parts.append(_solve_chunk(plan, part, forces, condensed))
+    status = np.concatenate([p.status for p in parts])
     messages = {k + i: text for k, p in zip(range(0, n, chunk), parts) for i, text in p.messages.items()}
     if on_failure == "raise":
         _raise_first(status, messages)
@@ -574,8 +901,22 @@ def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int = 1
         chain_directions=[np.concatenate([p.chain_directions[c] for p in parts])
                           for c in range(len(parts[0].chain_directions))],
         status=status, messages=messages, stiffness_ratio=cat("stiffness_ratio"),
-        condensed=cat("condensed") if condensed_dofs is not None else None,
+        condensed=cat("condensed") if condensed is not None else None,
     )
+
+
+def _check_chain_lengths(plan: BatchPlan, X: NDArray) -> None:
+    """Every chain of every model must have a length (a chain shrunk to a point has no axes);
+    X (n_retained, 2, n)."""
+    pos = plan.node_position
+    extent = np.maximum(np.abs(X).max(axis=(0, 1)), np.finfo(float).tiny)
+    for chain in plan.chains:
+        span = X[pos[chain.nodes[-1]]] - X[pos[chain.nodes[0]]]
+        short = np.flatnonzero(~(np.hypot(span[0], span[1]) > MIN_RELATIVE_LENGTH * extent))
+        if short.size:
+            model = plan.template
+            raise ModelError(f"model #{int(short[0])} of the batch: the chain from {model.node_label(chain.nodes[0])} "
+                             f"to {model.node_label(chain.nodes[-1])} has (almost) zero length")
 
 
 def _array(values, what: str) -> NDArray[np.float64]:
@@ -595,112 +936,3 @@ def _condensed_positions(plan: BatchPlan, nodes) -> NDArray[np.int_] | None:
     if np.any(where >= len(plan.masters)) or np.any(plan.masters[np.minimum(where, len(plan.masters) - 1)] != dofs):
         raise ModelError(f"condense: node(s) {nodes} must have all three DOFs independent (not slaves of a constraint)")
     return where
-
-
-REFINE_RATIO = 100.0
-"""Models whose stiffness ratio exceeds this are solved again in long double (fem.stability.EXTENDED)."""
-
-
-def _solve_chunk(plan: BatchPlan, coords: NDArray, loads: NDArray, offset: int, forces: bool,
-                 condensed_dofs: NDArray | None = None, extended: bool = False) -> BatchSolution:
-    """Solve one chunk.  The verdict comes from the double-precision factorization; a model that
-    passes it with a stiffness ratio above REFINE_RATIO (near a singularity of the mechanism it
-    holds, or with stiffnesses far apart) is then assembled and solved again from its
-    coordinates in long double (``extended``), which keeps its results to ~1e-16 x its
-    condition number instead of the double's ~1e-16 x (condition number)^2."""
-    model = plan.template
-    n, n_cases = coords.shape[0], loads.shape[1]
-    n_r = plan.n_retained_dof
-    chains, elements = _elements(plan, coords)
-    T, g = _constraint_matrices(plan, coords)
-    f = np.zeros((n, n_r, n_cases), dtype=coords.dtype)
-    f[:] = np.moveaxis(loads[:, :, plan.retained].reshape(n, n_cases, n_r), 1, 2)
-    Kr = _reduced_stiffness(T, elements)
-    Kg = np.zeros((n, n_r), dtype=coords.dtype) if np.any(g) else None
-    if Kg is not None:
-        for dofs, Ke in elements:
-            Kg[:, dofs] += np.einsum("nij,nj->ni", Ke, g[:, dofs])
-    rhs = f - (Kg[:, :, None] if Kg is not None else 0.0)
-    fr = np.matmul(np.swapaxes(T, 1, 2), rhs)
-    # one factorization per model: the verdict and the solve
-    L, D, ratio = pivot_ratios_dense(Kr)
-    if extended:  # the verdict was made in double precision
-        status, messages = np.zeros(n, dtype=int), {}
-    else:
-        status, messages = _verdicts(plan, coords, T, ratio)
-    failed = status != OK
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        uM = ldl_solve(L, D, fr)
-        uM += ldl_solve(L, D, fr - np.matmul(Kr, uM))  # one step of iterative refinement
-    uM[failed] = np.nan
-    with np.errstate(divide="ignore", invalid="ignore"):
-        stiffness_ratio = np.where(ratio.min(axis=1) > 0, 1.0 / ratio.min(axis=1), np.inf)
-    condensed = None if condensed_dofs is None else _condense(Kr, condensed_dofs, failed)
-    ur = np.matmul(T, uM) + g[:, :, None]                      # (n, n_r, c)
-    u = np.moveaxis(ur, 2, 1).reshape(n, n_cases, -1, 3)
-    verdict = {"status": status, "messages": messages, "stiffness_ratio": stiffness_ratio, "condensed": condensed}
-    if not forces:
-        none = np.zeros((n, n_cases, 0))
-        solution = BatchSolution(plan=plan, u=u, chain_end_forces=[], chain_energy=none, spring_forces=none,
-                                 spring_energy=none, nodal_reactions=np.zeros((n, n_cases, 0, 3)), chain_directions=[],
-                                 **verdict)
-        return _refined(plan, coords, loads, offset, forces, condensed_dofs, solution, extended)
-    r = -f.copy()
-    for dofs, Ke in elements:
-        r[:, dofs] += np.matmul(Ke, ur[:, dofs])
-    reactions = np.moveaxis(r, 2, 1).reshape(n, n_cases, -1, 3)
-    end_forces, energies, directions = [], [], []
-    for (dofs, K), (chain, _) in zip(elements, chains):
-        ue = ur[:, dofs]                                        # (n, 6, c)
-        fe = np.matmul(K, ue)
-        end_forces.append(np.moveaxis(fe, 2, 1))
-        energies.append(0.5 * np.einsum("nic,nic->nc", ue, fe))
-        d0 = coords[:, chain.nodes[1]] - coords[:, chain.nodes[0]]
-        d1 = coords[:, chain.nodes[-1]] - coords[:, chain.nodes[-2]]
-        directions.append(np.stack([d0 / np.linalg.norm(d0, axis=1, keepdims=True),
-                                    d1 / np.linalg.norm(d1, axis=1, keepdims=True)], axis=1))
-    spring_force = spring_forces(u, model.springs, plan.node_position)
-    solution = BatchSolution(plan=plan, u=u, chain_end_forces=end_forces,
-                             chain_energy=np.stack(energies, axis=2) if energies else np.zeros((n, n_cases, 0)),
-                             spring_forces=spring_force, spring_energy=spring_energies(spring_force, model.springs),
-                             nodal_reactions=reactions, chain_directions=directions, **verdict)
-    return _refined(plan, coords, loads, offset, forces, condensed_dofs, solution, extended)
-
-
-def _refined(plan, coords, loads, offset, forces, condensed_dofs, solution: BatchSolution, extended: bool):
-    """``solution`` with its ill-conditioned but stable models solved again in long double."""
-    refine = np.flatnonzero((solution.status == OK) & (solution.stiffness_ratio > REFINE_RATIO))
-    if extended or not EXTENDED or refine.size == 0:
-        return solution
-    again = _solve_chunk(plan, coords[refine].astype(np.longdouble), loads[refine], offset, forces, condensed_dofs,
-                         extended=True)
-    solution.u[refine] = again.u
-    if solution.condensed is not None:
-        solution.condensed[refine] = again.condensed
-    if forces:
-        for ours, theirs in zip(solution.chain_end_forces + solution.chain_directions,
-                                again.chain_end_forces + again.chain_directions):
-            ours[refine] = theirs
-        for name in ("chain_energy", "spring_forces", "spring_energy", "nodal_reactions"):
-            getattr(solution, name)[refine] = getattr(again, name)
-    return solution
-
-
-def _condense(Kr: NDArray, keep: NDArray, failed: NDArray) -> NDArray[np.float64]:
-    """Schur complement K_kk - K_kr K_rr^-1 K_rk of every model onto the positions ``keep``.
-
-    K_rr (the ``keep`` DOFs held) is regular for a stable model and far better conditioned than
-    K_r near a singularity of the mechanism it holds, so the result is exact to rounding of its
-    largest entries -- unlike the inverse of a compliance.
-    """
-    rest = np.setdiff1d(np.arange(Kr.shape[1]), keep)
-    K_kk = Kr[:, keep][:, :, keep]
-    if rest.size == 0:
-        out = K_kk.copy()
-    else:
-        K_rr, K_rk = Kr[:, rest][:, :, rest], Kr[:, rest][:, :, keep]
-        L, D = ldl(K_rr)
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            out = K_kk - np.matmul(np.swapaxes(K_rk, 1, 2), ldl_solve(L, D, K_rk))
-    out[failed] = np.nan
-    return 0.5 * (out + np.swapaxes(out, 1, 2))

@@ -157,3 +157,77 @@ def zero_energy_modes(K: NDArray | sp.spmatrix, ratio: NDArray) -> NDArray:
             x = np.linalg.lstsq(S_oo.toarray(), rhs, rcond=None)[0]
         weight[other] = np.abs(x).max(axis=1)
     return weight / max(weight.max(), 1e-300)
+
+
+# ------------------------------------------------------------ structure of arrays: (m, m, n)
+def ldl_soa(K: NDArray, stop: int | None = None) -> tuple[NDArray, NDArray, NDArray | None]:
+    """LDL^T of n symmetric m x m matrices stored as (m, m, n) -- one contiguous vector of models
+    per entry, so every step is one vector operation over all models.
+
+    Entry by entry on the lower triangle (m^3 / 6 multiply-subtracts of n-vectors, each in
+    cache), not block by block.  Returns (A, D, schur): A holds L below its diagonal (unit
+    diagonal implied; its upper triangle is not meaningful), D (m, n) the pivots, and ``schur``
+    the trailing (m - stop) x (m - stop) block left after eliminating the first ``stop`` DOFs --
+    the static condensation onto the last DOFs -- or None.  Numerically zero pivots (below
+    PIVOT_TOL of their own diagonal) are kept and not eliminated, as in :func:`ldl`.
+    """
+    A = np.array(K, dtype=_real(K), copy=True)
+    m = A.shape[0]
+    D = np.empty((m,) + A.shape[2:], dtype=A.dtype)
+    schur = None
+    scale = [PIVOT_TOL * np.abs(A[k, k]) for k in range(m)]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for k in range(m):
+            if stop is not None and k == stop:
+                schur = np.empty((m - k, m - k) + A.shape[2:], dtype=A.dtype)
+                for i in range(k, m):
+                    for j in range(k, i + 1):
+                        schur[i - k, j - k] = schur[j - k, i - k] = A[i, j]
+            d = A[k, k]
+            D[k] = d
+            inv = np.where(d > scale[k], 1.0 / d, 0.0)
+            col = [A[i, k] * inv for i in range(k + 1, m)]      # L[i, k]
+            for i in range(k + 1, m):
+                l_ik = col[i - k - 1]
+                for j in range(k + 1, i + 1):
+                    A[i, j] -= l_ik * A[j, k]
+            for i in range(k + 1, m):
+                A[i, k] = col[i - k - 1]
+    return A, D, schur
+
+
+def ldl_solve_soa(A: NDArray, D: NDArray, b: NDArray) -> NDArray:
+    """Solve with the factors of :func:`ldl_soa`: b (m, c, n) -> x (m, c, n); pivots that were
+    not eliminated (zero) give inf / NaN, as they should."""
+    x = np.array(b, dtype=np.result_type(_real(b), A.dtype), copy=True)
+    m = A.shape[0]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for i in range(1, m):  # L y = b
+            for j in range(i):
+                x[i] -= A[i, j] * x[j]
+        x /= D[:, None]
+        for i in range(m - 2, -1, -1):  # L^T x = y / D
+            for j in range(i + 1, m):
+                x[i] -= A[j, i] * x[j]
+    return x
+
+
+def matvec_soa(K: NDArray, x: NDArray) -> NDArray:
+    """K x for K (m, m, n) and x (m, c, n), entry by entry."""
+    m = K.shape[0]
+    out = np.zeros(np.broadcast_shapes(x.shape[1:], K.shape[2:]), dtype=np.result_type(K, x))
+    out = np.stack([sum((K[i, j] * x[j] for j in range(m)), out) for i in range(m)])
+    return out
+
+
+def pivot_ratios_soa(K: NDArray, D: NDArray) -> NDArray:
+    """D / diag(K) per DOF and model, (m, n); 0 where a pivot is not positive or not finite."""
+    return pivot_ratios_of(np.array([K[k, k] for k in range(K.shape[0])]), D)
+
+
+def pivot_ratios_of(diag: NDArray, D: NDArray) -> NDArray:
+    """D / diag, both (m, n) (pivots and the diagonal entries they came from); 0 where a pivot
+    is not positive or not finite."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = D / diag
+    return np.where(np.isfinite(ratio) & (diag > 0), ratio, 0.0)
