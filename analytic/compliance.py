@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import PoseError
+from .fast import FIELD_SHAPES, analyze_fields
 from .geometry import LinearLaw, RobotParameters
 from .kinematics import BRANCHES, Configuration, as_poses, inverse_kinematics
 from .structure import structure_compliances, structure_components
@@ -287,17 +288,35 @@ def analyze_many(params: RobotParameters, pose: ArrayLike, wrench: ArrayLike, br
                  chunk: int = CHUNK) -> dict[str, NDArray[np.float64]]:
     """The ``fields`` of :class:`StiffnessAnalysis` for many poses, block by block.
 
-    Only the requested arrays are kept (for a million poses C, K and dS take 170 MB, the full
-    analysis with every point of the machine 650 MB).
+    Only the requested fields are computed and kept (:mod:`analytic.fast`: closed forms over
+    vectors of poses; for a million poses C, K and dS take 170 MB, the full analysis with every
+    point of the machine 650 MB).  The numbers and errors are those of :func:`analyze`.
+
+    ``fields``: any of ``analytic.fast.FIELD_SHAPES`` (condition, joint_forces, nut_forces,
+    compliance, stiffness, displacement, energies).
     """
     poses = as_poses(pose)
-    out: dict[str, NDArray[np.float64]] = {}
-    for start, part in iter_analyze(params, poses, wrench, branch, max_condition, chunk):
-        for name in fields:
-            value = getattr(part, name)
-            if name not in out:
-                out[name] = np.empty((len(poses),) + value.shape[1:])
-            out[name][start:start + len(value)] = value
+    unknown = [name for name in fields if name not in FIELD_SHAPES]
+    if unknown:
+        raise ValueError(f"unknown field(s) {unknown}: choose from {', '.join(FIELD_SHAPES)}")
+    if branch not in BRANCHES:
+        raise ValueError(f"unknown branch {branch!r}: use one of {', '.join(BRANCHES)}")
+    W = np.broadcast_to(np.asarray(wrench, dtype=float), (len(poses), 3))
+    out = {name: np.empty((len(poses),) + FIELD_SHAPES[name]) for name in fields}
+    s = component_compliances(params)
+    for start in range(0, len(poses), chunk):
+        block, W_block = poses[start:start + chunk], W[start:start + chunk]
+
+        def fallback(index, block=block, W_block=W_block, start=start):
+            try:
+                return _analyze(params, block[index], np.array(W_block[index]), branch, max_condition)
+            except PoseError as exc:
+                if start:
+                    exc.args = (f"{exc} [pose numbers count from #{start}, the start of this block]",)
+                raise
+
+        analyze_fields(params, block.astype(float, copy=False), W_block, branch, max_condition, fields, out, start, s,
+                       fallback)
     return out
 
 
