@@ -247,15 +247,18 @@ def _render(fmt: str, summary: dict, render_text, render_csv, render_markdown) -
 
 def _pose(args, case) -> Job:
     from . import report as reports
-    from .output import write_outputs
     from .run import run_case
 
-    result = run_case(case)
+    result = run_case(case, views=bool(args.out))  # the element fields only for the files --out writes
     report = reports.build_report(result)
     text = _render(args.format, report, reports.render_text, lambda: reports.render_csv(report),
                    reports.render_markdown)
-    return Job(text, lambda folder: write_outputs(folder, result, report, args.scale),
-               report["difference"]["max_relative"])
+    def write(folder):
+        from .output import write_outputs  # VTK, figures: imported only for --out
+
+        return write_outputs(folder, result, report, args.scale)
+
+    return Job(text, write, report["difference"]["max_relative"])
 
 
 def _study(args, case) -> Job:

@@ -487,7 +487,7 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
     parts: dict[str, NDArray] = {}
     messages: dict[int, str] = {}
     components = None
-    for label in np.unique(signature):
+    for label in sorted(set(signature.tolist())):  # (np.unique would import numpy.ma: 10 ms)
         where = np.flatnonzero(signature == label)
         sub = config.take(where)
         template = FemBatchTemplate.build(params, sub, options, detail)
@@ -560,7 +560,7 @@ def compliance_fem_batch(params: RobotParameters, config: Configuration, options
                          chunk: int | None = None, detail: Detail | None = None) -> NDArray[np.float64]:
     """The FE compliance matrix at every pose, (n, 3, 3): three unit-wrench load cases per pose
     on the batched solver, chunk by chunk (memory bounded by ``chunk``, not by the poses)."""
-    if len(np.unique(topology_signature(config, detail))) > 1:
+    if len(set(topology_signature(config, detail).tolist())) > 1:
         return analyze_fem_batch(params, config, np.zeros(3), options, chunk, detail=detail).compliance
     if len(config.poses) == 0:
         return np.zeros((0, 3, 3))

@@ -54,8 +54,11 @@ def check_finite(analyses: dict) -> None:
                                 "compliances up) and the results by the same factor")
 
 
-def run_case(case: Case) -> CaseResult:
+def run_case(case: Case, views: bool = True) -> CaseResult:
     """Solve the inverse kinematics, the analytic model and the FE model of ``case``.
+
+    ``views``: also solve the single-model FE path for its element fields (the VTK files and the
+    figure need them; the report's numbers do not).
 
     Raises
     ------
@@ -70,7 +73,8 @@ def run_case(case: Case) -> CaseResult:
     # trajectory; the element fields for the VTK file and the figure from the single-model
     # solver, trusting that verdict
     fem = analyze_fem_batch(case.params, analytic.config, case.wrench, case.fem)
-    views = analyze_fem(case.params, analytic.config, case.wrench, case.fem, check=False)
-    fem = dataclasses.replace(fem, frames=views.frames, solutions=views.solutions)
+    if views:
+        single = analyze_fem(case.params, analytic.config, case.wrench, case.fem, check=False)
+        fem = dataclasses.replace(fem, frames=single.frames, solutions=single.solutions)
     check_finite({"analytic": analytic, "FE": fem})
     return CaseResult(case=case, solutions=solutions, analytic=analytic, fem=fem)

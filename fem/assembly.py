@@ -4,8 +4,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
+
+from .lazy import sp
 
 from .dofs import DOFS_PER_NODE, element_dofs
 from .errors import ModelError

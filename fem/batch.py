@@ -160,7 +160,9 @@ def plan_batch(model, loaded_nodes=()) -> BatchPlan:
     position = np.full(model.n_nodes, -1)
     position[retained] = np.arange(len(retained))
     slaves, terms, link_terms, owners, g = _constraint_terms(model, position)
-    masters = np.setdiff1d(np.arange(DOFS_PER_NODE * len(retained)), slaves)
+    free = np.ones(DOFS_PER_NODE * len(retained), dtype=bool)
+    free[slaves] = False
+    masters = np.flatnonzero(free)  # (np.setdiff1d would import numpy.ma: 20 ms of a small case)
     order = _dependency_order(slaves, terms)
     lever_of = {(int(eq), int(col)): k for k, (eq, col, *_) in enumerate(link_terms)}
     rows, g_rows = reduce_constraints(DOFS_PER_NODE * len(retained), masters, slaves, terms, order, lever_of, g)
@@ -180,8 +182,11 @@ def _master_positions(masters: NDArray, position: NDArray, nodes) -> tuple[int, 
 
 
 def _reference_length(model) -> float:
-    lengths = [np.hypot(*np.subtract(model.nodes[b[1]], model.nodes[b[0]])) for b in model.beams]
-    return float(np.median(lengths)) if lengths else 1.0
+    lengths = sorted(float(np.hypot(*np.subtract(model.nodes[b[1]], model.nodes[b[0]]))) for b in model.beams)
+    if not lengths:
+        return 1.0
+    k = len(lengths) // 2  # the median (np.median would import numpy.ma)
+    return lengths[k] if len(lengths) % 2 else 0.5 * (lengths[k - 1] + lengths[k])
 
 
 def _element_specs(model, chains: list[Chain], position: NDArray) -> list[ElementSpec]:

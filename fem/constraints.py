@@ -14,9 +14,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
+
+from .lazy import sp, spla
 
 from .dofs import describe_dof, dof_index
 from .errors import ModelError

@@ -10,9 +10,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
+
+from .lazy import sp, spla
 
 from . import constraints as cons
 from .assembly import BeamArrays, SpringArrays, balanced_stiffness_matrix, stiffness_matrix

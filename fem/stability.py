@@ -19,9 +19,9 @@ is singular, so
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
+
+from .lazy import sp, spla
 
 PIVOT_TOL = 1.0e-13
 """A pivot below this fraction of its own diagonal is numerically zero (~500 eps)."""

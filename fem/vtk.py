@@ -19,12 +19,20 @@ from __future__ import annotations
 import os
 from pathlib import Path
 from typing import Sequence
-from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
 from .elements import hermite_displacements, section_forces
 from .files import atomic_path
+
+
+def quoteattr(text: str) -> str:
+    """``text`` as a double-quoted XML attribute value (xml.sax.saxutils.quoteattr without its
+    import of urllib and http: 25 ms)."""
+    escaped = (text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace('"', "&quot;")
+               .replace("\n", "&#10;").replace("\r", "&#13;").replace("\t", "&#9;"))
+    return f'"{escaped}"'
+
 
 KIND = {"beam": 0, "spring": 1, "ground_spring": 2, "constraint": 3, "support": 4}
 CELL_FIELDS = ("kind", "id", "N", "V", "M", "spring_force", "sigma_max", "energy")
