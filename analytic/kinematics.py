@@ -158,17 +158,29 @@ _CHAIN_TEXT = {
 
 def unreachable_reason(shortfall: NDArray, params: RobotParameters) -> str:
     """One line naming the first chain of a pose that is out of reach, from its shortfall row (3,)."""
-    chains = np.flatnonzero(np.asarray(shortfall) >= 0.0)
-    if chains.size == 0:
-        return ""
-    chain = int(chains[0])
-    limit = (params.b1, params.b2, params.a)[chain]
-    if shortfall[chain] == 0.0:  # exactly at the limit: a bar fully stretched, the carriage at a rail
-        what = ("chain 1 (right, bar R1-A)", "chain 2 (left, bar R2-B)", "chain 3 (carriage at C)")[chain]
-        return (f"unreachable: {what} is exactly at its reach limit {limit:.6g} m (fully stretched: a serial "
-                "singularity, refused)")
-    text = _CHAIN_TEXT[chain].format(run=shortfall[chain] + limit, limit=limit)
-    return f"unreachable: {text} -- out of reach by {shortfall[chain]:.6g} m"
+    return unreachable_reasons(np.asarray(shortfall)[None], params)[0]
+
+
+def unreachable_reasons(shortfall: NDArray, params: RobotParameters) -> list[str]:
+    """:func:`unreachable_reason` of every row of ``shortfall`` (n, 3) ("" where reachable); the
+    chain of each pose found by array operations, only the text per pose."""
+    shortfall = np.asarray(shortfall, dtype=float)
+    out = shortfall >= 0.0
+    chain = np.argmax(out, axis=1)
+    limits = np.array([params.b1, params.b2, params.a])
+    value = shortfall[np.arange(len(shortfall)), chain].tolist()
+    texts = []
+    for hit, k, short in zip(out.any(axis=1).tolist(), chain.tolist(), value):
+        if not hit:
+            texts.append("")
+        elif short == 0.0:  # exactly at the limit: a bar fully stretched, the carriage at a rail
+            what = ("chain 1 (right, bar R1-A)", "chain 2 (left, bar R2-B)", "chain 3 (carriage at C)")[k]
+            texts.append(f"unreachable: {what} is exactly at its reach limit {limits[k]:.6g} m (fully stretched: "
+                         "a serial singularity, refused)")
+        else:
+            text = _CHAIN_TEXT[k].format(run=short + limits[k], limit=limits[k])
+            texts.append(f"unreachable: {text} -- out of reach by {short:.6g} m")
+    return texts
 
 
 def _raise_unreachable(poses: NDArray, shortfall: NDArray, params: RobotParameters) -> None:

@@ -3,12 +3,15 @@
 FE rows: the paper-equivalent machine (compare.robot_model) with ``elements_per_bar`` uniform
 (mid-element, ``taper: stepped``) bar elements -- the model OpenSees' elastic beam columns can
 express exactly -- at ``poses`` reachable poses of a workspace grid, three unit-wrench load cases
-per pose (the full 3x3 compliance).  ``seconds`` is the best of ``--repeat`` runs of the whole
-batched path (template, coordinates, solve); ``opensees_us_per_pose`` is OpenSeesPy building and
-solving the same model pose by pose on a sample of poses (``--sample``), ``max_rel_diff`` the
-largest |C_ours - C_opensees| / max |C_opensees| on that sample, ``peak_mb`` the peak of traced
-allocations (tracemalloc, a separate run).  Analytic rows: IK, force analysis, C, K and the
-deflection for ``poses`` poses (analytic.compliance.analyze_many).
+per pose (the full 3x3 compliance).  Both sides are built once per row (``setup_s``,
+``opensees_setup_s``, not in the per-pose times) and then timed pose for pose on the same poses,
+interleaved, best of ``--repeat``: ``seconds`` / ``us_per_pose`` is the batched solve of all the
+poses (coordinates of the retained nodes, assembly, factorization, verdict, solve),
+``opensees_us_per_pose`` the tuned OpenSeesPy model (benchmarks.opensees_model.TunedOpenSees:
+moved, re-linked and factored once per pose) on the first ``--sample`` poses (at least 200),
+``max_rel_diff`` the largest |C_ours - C_opensees| / max |C_opensees| over every one of those
+poses, ``peak_mb`` the peak of traced allocations of our solve (tracemalloc, a separate run).
+Analytic rows: analytic.compliance.analyze_many for ``poses`` poses and the ``fields`` named.
 """
 from __future__ import annotations
 
@@ -27,11 +30,14 @@ from analytic import RobotParameters, inverse_kinematics
 from analytic.compliance import analyze_many
 from analytic.statics import pose_conditions
 from compare.cases import FemOptions
-from compare.robot_model import build_frame, compliance_fem_batch
+from compare.robot_model import FemBatchTemplate, build_frame
 
 WRENCH = (500.0, 500.0, 0.0)
 KEYS = ("model", "poses", "elements_per_bar", "seconds", "us_per_pose", "opensees_us_per_pose", "ratio",
-        "peak_mb", "max_rel_diff")
+        "peak_mb", "max_rel_diff", "opensees_variant")
+OPENSEES_VARIANT = ("tuned: built once; per pose setNodeCoord of every node, updateElementDomain, rigid links "
+                    "made again, reset, algorithm Linear -factorOnce (one ProfileSPD factorization, RCM) for the "
+                    "three unit cases")
 
 
 def workspace_poses(params: RobotParameters, n: int) -> np.ndarray:
@@ -64,59 +70,85 @@ def peak_mb(job) -> float:
     return peak / 2**20
 
 
-def opensees_sample(params, config, options, sample: int, ours: np.ndarray):
-    """(microseconds per pose, max relative difference) of OpenSeesPy on the first poses."""
-    from .opensees_model import compliance_opensees, import_opensees
-
-    ops = import_opensees()
-    frame = build_frame(params, config, options, 0)
+def section_values(frame) -> list[tuple[float, float]]:
+    """(A, I) of every beam at its middle: the uniform elements OpenSees is given."""
     section = frame.model.sections[0]
     table = np.asarray(frame.model.beams, dtype=float)
     mid = 0.5 * (table[:, 3] + table[:, 4])
-    values = list(zip(section.values("A", mid).tolist(), section.values("I", mid).tolist()))
-    sub = config.take(slice(0, sample))
-    coords = frame.coordinates(sub)
-    start = time.perf_counter()
-    C = np.array([compliance_opensees(ops, frame, coords[k], values) for k in range(len(coords))])
-    elapsed = time.perf_counter() - start
-    diff = np.max(np.abs(C - ours[:sample]) / np.abs(C).max(axis=(1, 2), keepdims=True))
-    return 1e6 * elapsed / len(coords), float(diff)
+    return list(zip(section.values("A", mid).tolist(), section.values("I", mid).tolist()))
+
+
+def relative_difference(C: np.ndarray, reference: np.ndarray) -> float:
+    """Largest |C - reference| / max |reference| over every pose."""
+    return float(np.max(np.abs(C - reference) / np.abs(reference).max(axis=(1, 2), keepdims=True)))
 
 
 def fem_rows(params, poses_list, elements, repeat, sample, with_opensees):
+    """One row per (elements per bar, number of poses); OpenSees timed on the same poses,
+    interleaved with ours, best of ``repeat`` each (rows of 10^5 poses as well)."""
     rows = []
     all_poses = workspace_poses(params, max(poses_list))
+    ops = None
+    if with_opensees:
+        from .opensees_model import TunedOpenSees, import_opensees
+
+        ops = import_opensees()
     for n_el in elements:
         options = FemOptions(n_el, "stepped")
-        reference = None
         for n in poses_list:
             config = inverse_kinematics(params, all_poses[:n])
-            seconds, C = best_time(lambda: compliance_fem_batch(params, config, options), repeat if n < 10**5 else 1)
-            row = {"model": "fem", "poses": n, "elements_per_bar": n_el, "seconds": seconds,
-                   "us_per_pose": 1e6 * seconds / n, "opensees_us_per_pose": None, "ratio": None,
-                   "peak_mb": peak_mb(lambda: compliance_fem_batch(params, config, options)), "max_rel_diff": None}
-            if with_opensees:
-                if reference is None:
-                    reference = opensees_sample(params, config, options, min(sample, n), C)
-                row["opensees_us_per_pose"], row["max_rel_diff"] = reference
-                row["ratio"] = reference[0] / row["us_per_pose"]
+            start = time.perf_counter()
+            template = FemBatchTemplate.build(params, config, options)
+            template.compliance(config.take(slice(0, 1)))  # compiles the generated kernels
+            setup = time.perf_counter() - start
+            row = {"model": "fem", "poses": n, "elements_per_bar": n_el, "seconds": np.inf, "us_per_pose": None,
+                   "opensees_us_per_pose": None, "ratio": None, "peak_mb": None, "max_rel_diff": None,
+                   "opensees_variant": None, "setup_s": setup, "opensees_setup_s": None, "opensees_poses": 0}
+            tuned, coords, opensees_best = None, None, np.inf
+            if ops is not None:
+                m = min(n, sample)
+                frame = build_frame(params, config, options, 0)
+                coords = frame.coordinates(config.take(slice(0, m)))
+                start = time.perf_counter()
+                tuned = TunedOpenSees(ops, frame, section_values(frame))
+                row["opensees_setup_s"] = time.perf_counter() - start
+                row["opensees_poses"], row["opensees_variant"] = m, OPENSEES_VARIANT
+            C = C_os = None
+            for _ in range(repeat):  # interleaved: ours, then OpenSees, best of each
+                start = time.perf_counter()
+                C = template.compliance(config)
+                row["seconds"] = min(row["seconds"], time.perf_counter() - start)
+                if tuned is not None:
+                    start = time.perf_counter()
+                    C_os = np.array([tuned.compliance(coords[k]) for k in range(len(coords))])
+                    opensees_best = min(opensees_best, time.perf_counter() - start)
+            row["us_per_pose"] = 1e6 * row["seconds"] / n
+            row["peak_mb"] = peak_mb(lambda: template.compliance(config))
+            if tuned is not None:
+                row["opensees_us_per_pose"] = 1e6 * opensees_best / len(coords)
+                row["ratio"] = row["opensees_us_per_pose"] / row["us_per_pose"]
+                row["max_rel_diff"] = relative_difference(C[:len(coords)], C_os)
             rows.append(row)
             print(_line(row), file=sys.stderr)
     return rows
 
 
-def analytic_rows(params, poses_list, repeat):
+ANALYTIC_FIELDS = {"C": ("compliance",), "dS": ("displacement",), "C,K,dS": ("compliance", "stiffness", "displacement")}
+
+
+def analytic_rows(params, poses_list, repeat, variants=("C", "C,K,dS")):
     rows = []
     rng = np.random.default_rng(0)
     for n in poses_list:
         poses = workspace_poses(params, min(n, 10**5))
         poses = poses[rng.integers(0, len(poses), n)] if n > len(poses) else poses
-        job = lambda: analyze_many(params, poses, WRENCH, fields=("compliance", "stiffness", "displacement"))  # noqa: E731
-        seconds, _ = best_time(job, repeat)
-        rows.append({"model": "analytic", "poses": n, "elements_per_bar": None, "seconds": seconds,
-                     "us_per_pose": 1e6 * seconds / n, "opensees_us_per_pose": None, "ratio": None,
-                     "peak_mb": peak_mb(job), "max_rel_diff": None})
-        print(_line(rows[-1]), file=sys.stderr)
+        for name in variants:
+            job = lambda: analyze_many(params, poses, WRENCH, fields=ANALYTIC_FIELDS[name])  # noqa: E731
+            seconds, _ = best_time(job, repeat)
+            rows.append({"model": "analytic", "poses": n, "elements_per_bar": None, "seconds": seconds,
+                         "us_per_pose": 1e6 * seconds / n, "opensees_us_per_pose": None, "ratio": None,
+                         "peak_mb": peak_mb(job), "max_rel_diff": None, "opensees_variant": None, "fields": name})
+            print(_line(rows[-1]), file=sys.stderr)
     return rows
 
 
@@ -137,24 +169,38 @@ def _fmt(value, spec: str) -> str:
 
 
 def _line(row) -> str:
-    return (f"{row['model']:>8} {row['poses']:>8} {_fmt(row['elements_per_bar'], 'd'):>6} {row['seconds']:>9.4f} "
+    what = row["model"] if row["model"] == "fem" else f"an {row.get('fields', '')}"
+    return (f"{what:>9} {row['poses']:>8} {_fmt(row['elements_per_bar'], 'd'):>6} {row['seconds']:>9.4f} "
             f"{row['us_per_pose']:>9.2f} {_fmt(row['opensees_us_per_pose'], '.1f'):>11} {_fmt(row['ratio'], '.0f'):>7} "
-            f"{row['peak_mb']:>8.1f} {_fmt(row['max_rel_diff'], '.1e'):>9}")
+            f"{row['peak_mb']:>8.1f} {_fmt(row['max_rel_diff'], '.1e'):>9} {_fmt(row.get('setup_s'), '.3f'):>7}")
+
+
+def machine_description() -> dict:
+    """The machine the numbers come from: CPU model, cores, Python, numpy and its BLAS."""
+    try:
+        blas = np.__config__.CONFIG["Build Dependencies"]["blas"]
+        blas = f"{blas.get('name', '?')} {blas.get('version', '')}".strip()
+    except (AttributeError, KeyError, TypeError):
+        blas = "unknown"
+    return {"cpu": _cpu(), "cores": os.cpu_count(), "machine": platform.machine(), "python": platform.python_version(),
+            "numpy": np.__version__, "blas": blas}
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks", description=__doc__.split("\n\n")[0])
     parser.add_argument("--json", action="store_true", help="print the rows as a JSON list")
     parser.add_argument("--quick", action="store_true", help="small sizes only (a smoke test)")
-    parser.add_argument("--repeat", type=int, default=3, help="timed runs per row; the best counts (default 3)")
-    parser.add_argument("--sample", type=int, default=50, help="poses solved by OpenSeesPy per row (default 50)")
+    parser.add_argument("--repeat", type=int, default=5, help="timed runs per row, interleaved; the best counts "
+                        "(default 5; rows of 10^5 poses too)")
+    parser.add_argument("--sample", type=int, default=200, help="poses solved by OpenSeesPy per row (default 200)")
     parser.add_argument("--no-opensees", action="store_true", help="skip the OpenSeesPy comparison")
     args = parser.parse_args(argv)
     params = RobotParameters()
     if args.quick:
-        fem_sizes, elements, analytic_sizes = [100, 1000], [1, 10], [10**4]
+        fem_sizes, elements, analytic_sizes = [1000], [1, 10], [10**4]
+        args.sample = min(args.sample, 20)
     else:
-        fem_sizes, elements, analytic_sizes = [10**2, 10**3, 10**4, 10**5], [1, 10, 100], [10**4, 10**5, 10**6]
+        fem_sizes, elements, analytic_sizes = [10**3, 10**4, 10**5], [1, 10, 100, 1000], [10**4, 10**5, 10**6]
     with_opensees, skipped = not args.no_opensees, "--no-opensees"
     if with_opensees:
         from .opensees_model import OpenSeesUnavailable, import_opensees
@@ -163,21 +209,31 @@ def main(argv=None) -> int:
             import_opensees()
         except OpenSeesUnavailable as exc:
             with_opensees, skipped = False, str(exc)
+    machine = machine_description()
+    print("machine: " + ", ".join(f"{k} {v}" for k, v in machine.items()), file=sys.stderr)
     if not with_opensees:
         print(f"OpenSees column skipped: {skipped}", file=sys.stderr)
-    print(f"{'model':>8} {'poses':>8} {'el/bar':>6} {'seconds':>9} {'us/pose':>9} {'OpenSees us':>11} "
-          f"{'ratio':>7} {'peak MB':>8} {'max diff':>9}", file=sys.stderr)
+    else:
+        print(f"OpenSees: {OPENSEES_VARIANT}", file=sys.stderr)
+    print(f"{'model':>9} {'poses':>8} {'el/bar':>6} {'seconds':>9} {'us/pose':>9} {'OpenSees us':>11} "
+          f"{'ratio':>7} {'peak MB':>8} {'max diff':>9} {'setup s':>7}", file=sys.stderr)
     rows = fem_rows(params, fem_sizes, elements, args.repeat, args.sample, with_opensees)
     rows += analytic_rows(params, analytic_sizes, args.repeat)
     cli = cli_seconds(args.repeat)
-    machine = {"python": platform.python_version(), "numpy": np.__version__, "machine": platform.machine(),
-               "processor": _cpu(), "cores": os.cpu_count()}
+    rows.append({"model": "cli", "poses": 1, "elements_per_bar": None, "seconds": cli, "us_per_pose": 1e6 * cli,
+                 "opensees_us_per_pose": None, "ratio": None, "peak_mb": None, "max_rel_diff": None,
+                 "opensees_variant": None, "fields": "python -m compare cases/case1.yaml, interpreter start included"})
+    for row in rows:
+        row["machine"] = machine
     if args.json:
-        print(json.dumps([{k: r[k] for k in KEYS} for r in rows], indent=1))
+        print(json.dumps([{k: r.get(k) for k in KEYS + EXTRA_KEYS} for r in rows], indent=1))
     else:
-        print(f"\nmachine: {machine}")
         print(f"python -m compare cases/case1.yaml, end to end: {cli:.2f} s (best of {args.repeat})")
     return 0
+
+
+EXTRA_KEYS = ("fields", "setup_s", "opensees_setup_s", "opensees_poses", "machine")
+"""Keys added to the rows since the first version (KEYS stay as they were, plus opensees_variant)."""
 
 
 def _cpu() -> str:

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from analytic.compliance import StiffnessAnalysis, analyze
-from analytic.kinematics import unreachable_reason
+from analytic.kinematics import unreachable_reasons
 from analytic.statics import pose_conditions
 from fem.batch import OK
 
@@ -60,15 +60,10 @@ def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None) -
     config, condition = pose_conditions(params, poses, case.branch)
     reachable = config.reachable
     valid = reachable & (condition <= case.max_condition)
-    reasons = []
-    for i in range(len(poses)):
-        if not reachable[i]:
-            reasons.append(unreachable_reason(config.shortfall[i], params))
-        elif not valid[i]:
-            reasons.append(f"singular: cond(A) = {condition[i]:.3e} > {case.max_condition:.1e}"
-                           if np.isfinite(condition[i]) else "singular: A is exactly singular (cond(A) infinite)")
-        else:
-            reasons.append("")
+    reasons = unreachable_reasons(config.shortfall, params)
+    for i in np.flatnonzero(reachable & ~valid).tolist():  # the singular poses (few): their text
+        reasons[i] = (f"singular: cond(A) = {condition[i]:.3e} > {case.max_condition:.1e}"
+                      if np.isfinite(condition[i]) else "singular: A is exactly singular (cond(A) infinite)")
     analytic = analyze(params, poses[valid], case.wrench, case.branch, case.max_condition)
     fem = None
     if with_fem:
