@@ -297,7 +297,6 @@ def _assumptions(args, case) -> Job:
 def _convergence(args, case) -> Job:
     """``--convergence``: FE results against elements per bar/member, with the observed order."""
     from . import convergence
-    from .jsonout import dumps
     from .output import write_convergence_outputs
 
     study = convergence.run_convergence(case)

@@ -22,6 +22,10 @@ entry per model -- structure of arrays):
 3. The code is generated with the structural zeros and ones folded away: the reduced system of
    the 2PRR-PPR machine (9 DOFs, 2 bars, 3 motor springs) costs a few hundred vector operations,
    whatever the number of beam elements in the bars.
+4. The LDL^T factorization of K_r is generated the same way (:func:`compile_factor`): the
+   structural zeros of K_r and of its fill are skipped, in a minimum-degree order with the
+   condensed or loaded DOFs last; and the substitutions (:func:`compile_solve`) skip the rows
+   where the loads are zero.
 """
 from __future__ import annotations
 
@@ -172,11 +176,12 @@ def _poly_expr(poly: Poly, lever_names) -> _Expr:
 class Kernel:
     """The generated assembly of a plan.
 
-    ``function(lev, geo, stiff)`` takes the lever values (list of arrays), the chains' geometry
-    (``geo["e0_c"]``, ``"e1_c"``, ``"L_c"``) and stiffnesses (``stiff["k3_01"]`` for chain 3's
-    k[0, 1], ``stiff["s2"]`` for spring 2) and returns ``(Kr, T, G)``: the upper triangle of K_r
-    as {(i, j): (n,) array} for i <= j (structural zeros absent, :func:`dense` fills them in), the nonzero entries of T ({(dof, column): array or float}) and of
-    every element's G ({element: {(component, column): array or float}}).
+    ``function(lev, geo, stiff, n, dtype)`` takes the lever values (list of arrays), the chains'
+    geometry (``geo["e0_c"]``, ``"e1_c"``, ``"L_c"``) and stiffnesses (``stiff["k3_01"]`` for
+    chain 3's k[0, 1], ``stiff["s2"]`` for spring 2) and returns ``(Kr, T, G)``: the upper
+    triangle of K_r as {(i, j): (n,) array} for i <= j (structural zeros absent, :func:`dense`
+    fills them in), the nonzero entries of T ({(dof, column): array or float}) and of every
+    element's G ({element: {(component, column): array or float}}).
     """
 
     source: str
@@ -289,8 +294,9 @@ def elimination_order(pattern: set[tuple[int, int]], m: int, last: tuple[int, ..
 class Factor:
     """LDL^T of K_r with its structural zeros skipped, generated for one elimination order.
 
-    ``function(K, tol)`` takes K_r as the kernel gives it (upper triangle, master positions) and returns ``(L, D, schur)``: L a dict
-    {(i, j): array} of the nonzero multipliers (factor positions, i > j), D (m, n) the pivots
+    ``function(K, tol)`` takes K_r as the kernel gives it (upper triangle, master positions) and
+    returns ``(L, D, schur)``: L a dict {(i, j): array} of the nonzero multipliers (factor
+    positions, i > j), D (m, n) the pivots
     (factor order) and the trailing block after ``stop`` pivots, (m - stop, m - stop, n), or
     None.  ``order[p]`` is the master position eliminated at step p.
     """

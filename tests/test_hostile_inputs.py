@@ -8,7 +8,6 @@ address-space limit (RLIMIT_AS) so a regression fails the test instead of the CI
 from __future__ import annotations
 
 import json
-import math
 import os
 import re
 import resource
@@ -21,7 +20,7 @@ from pathlib import Path
 import pytest
 
 from compare.__main__ import main
-from compare.cases import load_case, parse_case
+from compare.cases import load_case
 from compare.errors import CaseError
 from compare.limits import Limits
 from conftest import CASES, ROOT
