@@ -38,19 +38,22 @@ def main(argv: Sequence[str] | None = None, keep_handlers: bool = False) -> int:
 
 
 def _exit(code: int) -> None:
-    """Exit with ``code``.  After an interrupt, exit at once: a KeyboardInterrupt that landed
-    inside an extension's import can leave CPython believing it went unhandled, and it would
-    then end the process by SIGINT instead of with 130 (everything was cleaned up already)."""
-    if code in (130, 143):
-        for stream in (sys.stdout, sys.stderr):
-            try:
-                stream.flush()
-            except (OSError, ValueError, AttributeError):
-                pass
-        import os
+    """Flush and exit with ``code`` at once, without the interpreter's finalization.
 
-        os._exit(code)
-    sys.exit(code)
+    The run is over (its files closed, its staging folders removed); what finalization would
+    add is a window in which CPython has put the default SIGINT handler back, so a Ctrl-C that
+    lands there ends the process by the signal instead of with ``code`` -- and, after an
+    interrupt, a KeyboardInterrupt that landed inside an extension's import can leave CPython
+    believing it went unhandled.
+    """
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError, AttributeError):
+            pass
+    import os
+
+    os._exit(code)
 
 
 if __name__ == "__main__":

@@ -76,11 +76,6 @@ def _outline(value) -> str:
     return f"a list of {len(value)} items"
 
 
-def _mark(node) -> Mark:
-    m = node.start_mark
-    return Mark(m.line + 1, m.column + 1)
-
-
 _QUOTED_OR_COMMENT = re.compile(r"""'(?:[^']|'')*'|"(?:[^"\\]|\\.)*"|(?:(?<=\s)|^)#[^\n]*""", re.M)
 
 
@@ -104,24 +99,17 @@ def check_flow_depth(text: str) -> None:
 
 
 def load(text: str) -> Document:
-    """Parse one YAML 1.2 document; raise :class:`YamlError` with the line and column."""
+    """Parse one YAML 1.2 document; raise :class:`YamlError` with the line and column.
+
+    One pass over ruamel's parser events builds the data and the marks (no node graph, so an
+    alias is refused where it stands, before anything could expand it).
+    """
     from ruamel.yaml import YAML
     from ruamel.yaml.error import MarkedYAMLError, YAMLError
-    from ruamel.yaml.events import AliasEvent, DocumentStartEvent
 
     check_flow_depth(text)
     try:
-        for event in YAML(typ="safe", pure=True).parse(text):
-            m = event.start_mark
-            if isinstance(event, AliasEvent):
-                raise YamlError(f"alias *{str(event.anchor)[:30]} -- aliases are not accepted in a case file "
-                                "(they can expand without bound); write the value out", m.line + 1, m.column + 1)
-            if isinstance(event, DocumentStartEvent) and event.version not in (None, (1, 2)):
-                version = ".".join(map(str, event.version))
-                raise YamlError(f"%YAML {version}: case files are read as YAML 1.2 (where 010 is 10 and 1:30 is text); "
-                                "remove the directive", m.line + 1, m.column + 1)
-        yaml = YAML(typ="safe", pure=True)
-        node = yaml.compose(text)
+        doc = _from_events(YAML(typ="safe", pure=True).parse(text))
     except YamlError:
         raise
     except MarkedYAMLError as exc:
@@ -135,49 +123,108 @@ def load(text: str) -> Document:
     except (YAMLError, AssertionError, ValueError, TypeError) as exc:  # ruamel asserts on %YAML 1.3
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise YamlError(f"not valid YAML: {short(first, 120)}") from None
-    if node is None:
+    if doc is None:
         raise YamlError("the file holds no YAML document (it is empty or only comments)")
-    doc = Document(None)
-    doc.data = _build(node, "", doc, yaml.constructor, 0)
     return doc
 
 
-def _build(node, path: str, doc: Document, constructor, depth: int) -> Any:
-    from ruamel.yaml.nodes import MappingNode, ScalarNode, SequenceNode
+class _Open:
+    """A mapping or list being built: its path, depth and (mappings) the key waiting for a value."""
 
-    mark = _mark(node)
-    doc.marks[path] = mark
-    if depth > MAX_DEPTH:
-        raise YamlError(f"nested deeper than {MAX_DEPTH} levels", mark.line, mark.column)
-    tag = str(node.tag)
-    if isinstance(node, ScalarNode) and node.style is None and tag in RESOLVER_EXTRAS:
-        tag = "tag:yaml.org,2002:str"  # ruamel resolved a plain scalar to a YAML 1.1 type (timestamp)
+    __slots__ = ("value", "path", "depth", "key", "key_marks")
+
+    def __init__(self, value, path: str, depth: int):
+        self.value, self.path, self.depth = value, path, depth
+        self.key, self.key_marks = None, {}
+
+
+def _from_events(events) -> Document | None:
+    from ruamel.yaml.events import (AliasEvent, DocumentStartEvent, MappingEndEvent, MappingStartEvent,
+                                    ScalarEvent, SequenceEndEvent, SequenceStartEvent)
+
+    doc, stack, documents = Document(None), [], 0
+    for event in events:
+        m = event.start_mark
+        mark = Mark(m.line + 1, m.column + 1)
+        if isinstance(event, AliasEvent):
+            raise YamlError(f"alias *{str(event.anchor)[:30]} -- aliases are not accepted in a case file "
+                            "(they can expand without bound); write the value out", mark.line, mark.column)
+        if isinstance(event, DocumentStartEvent):
+            documents += 1
+            if documents > 1:
+                raise YamlError("not valid YAML: expected a single document in the stream (a case file holds one)",
+                                mark.line, mark.column)
+            if event.version not in (None, (1, 2)):
+                version = ".".join(map(str, event.version))
+                raise YamlError(f"%YAML {version}: case files are read as YAML 1.2 (where 010 is 10 and 1:30 is text); "
+                                "remove the directive", mark.line, mark.column)
+            continue
+        if isinstance(event, (MappingEndEvent, SequenceEndEvent)):
+            done = stack.pop()
+            if not stack:
+                doc.data = done.value
+            continue
+        if not isinstance(event, (ScalarEvent, MappingStartEvent, SequenceStartEvent)):
+            continue  # stream and document ends
+        parent = stack[-1] if stack else None
+        if parent is not None and isinstance(parent.value, dict) and parent.key is None:
+            parent.key = _key(event, mark, parent, doc)  # a mapping's key
+            continue
+        if parent is None:
+            path, depth = "", 0
+        elif isinstance(parent.value, dict):
+            path, depth = _join(parent.path, parent.key), parent.depth + 1
+        else:
+            path, depth = f"{parent.path}[{len(parent.value)}]", parent.depth + 1
+        doc.marks[path] = mark
+        if depth > MAX_DEPTH:
+            raise YamlError(f"nested deeper than {MAX_DEPTH} levels", mark.line, mark.column)
+        kind = {ScalarEvent: "str", MappingStartEvent: "map", SequenceStartEvent: "seq"}[type(event)]
+        tag = _tag(event, kind, mark)
+        if isinstance(event, ScalarEvent):
+            value = core_scalar(event.value, event.style, tag, mark)
+        else:
+            value = {} if kind == "map" else []
+        if parent is not None:
+            if isinstance(parent.value, dict):
+                parent.value[parent.key] = value
+                parent.key = None
+            else:
+                parent.value.append(value)
+        elif isinstance(event, ScalarEvent):
+            doc.data = value
+        if not isinstance(event, ScalarEvent):
+            stack.append(_Open(value, path, depth))
+    return doc if documents else None
+
+
+def _tag(event, kind: str, mark: Mark) -> str:
+    """The core-schema tag of a node: its explicit tag (which must be a core one) or its kind."""
+    tag = event.tag
+    if tag is None or str(tag) in ("!", ""):
+        return f"tag:yaml.org,2002:{kind}"
+    tag = str(tag)
+    if tag.startswith("!!"):
+        tag = "tag:yaml.org,2002:" + tag[2:]
     if tag not in CORE_TAGS:
         raise YamlError(f"tag {short(tag, 60)} is not accepted (only the YAML 1.2 core types: text, numbers, "
                         "true/false, null, mappings, lists)", mark.line, mark.column)
-    if isinstance(node, ScalarNode):
-        return core_scalar(node.value, node.style, tag, mark)
-    if isinstance(node, SequenceNode):
-        return [_build(item, f"{path}[{i}]", doc, constructor, depth + 1) for i, item in enumerate(node.value)]
-    if isinstance(node, MappingNode):
-        out: dict = {}
-        first_marks: dict = {}
-        for key_node, value_node in node.value:
-            key_mark = _mark(key_node)
-            if not isinstance(key_node, ScalarNode) or str(key_node.tag) not in CORE_TAGS:
-                raise YamlError("a key must be plain text", key_mark.line, key_mark.column)
-            key = core_scalar(key_node.value, key_node.style, str(key_node.tag), key_mark)
-            if key in out:
-                first = first_marks[key]
-                raise YamlError(f"duplicate key {short(str(key), 40)} in {path or 'the top level'} "
-                                f"(first at line {first.line}): each key may appear once",
-                                key_mark.line, key_mark.column)
-            first_marks[key] = key_mark
-            child = _join(path, key)
-            doc.key_marks[child] = key_mark
-            out[key] = _build(value_node, child, doc, constructor, depth + 1)
-        return out
-    raise YamlError("unexpected YAML node", mark.line, mark.column)
+    return tag
+
+
+def _key(event, mark: Mark, parent: _Open, doc: Document):
+    from ruamel.yaml.events import ScalarEvent
+
+    if not isinstance(event, ScalarEvent):
+        raise YamlError("a key must be plain text", mark.line, mark.column)
+    key = core_scalar(event.value, event.style, _tag(event, "str", mark), mark)
+    if key in parent.value or key in parent.key_marks:
+        first = parent.key_marks[key]
+        raise YamlError(f"duplicate key {short(str(key), 40)} in {parent.path or 'the top level'} "
+                        f"(first at line {first.line}): each key may appear once", mark.line, mark.column)
+    parent.key_marks[key] = mark
+    doc.key_marks[_join(parent.path, key)] = mark
+    return key
 
 
 _CORE = {

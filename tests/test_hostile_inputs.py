@@ -402,8 +402,10 @@ def test_a_failed_rerun_keeps_the_old_set(tmp_path):
     assert len(list((out / "long_series").iterdir())) == 12
 
 
-def test_ctrl_c_during_the_imports():
-    for delay in (0.15, 0.3):
+def test_ctrl_c_at_any_moment_of_a_run():
+    """During the imports, the run, the report and the interpreter's exit (where CPython puts
+    the default handler back: a run this fast ended by SIGINT, -2, when the signal came late)."""
+    for delay in (0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.45, 0.6):
         proc = subprocess.Popen([sys.executable, "-m", "compare", "cases/case1.yaml"], cwd=ROOT,
                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         time.sleep(delay)
