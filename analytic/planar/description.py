@@ -1,0 +1,176 @@
+"""A planar parallel machine described by its parts: a rigid platform, the ground, and legs.
+
+The platform has three DOF (y, z, phi of its tool point P); its points are given in its own
+frame (P at the origin).  Each leg is a chain of three one-DOF joints from the ground to a
+platform point, of one of the types below, with exactly one actuated joint (the one the
+literature underlines) and optional compliant parts.  Lengths in m, stiffnesses in N/m or
+N m/rad, moduli in Pa; directions are unit vectors in the ground frame (normalized here).
+
+Leg types (joints from the ground to the platform; the actuated one first in each case):
+
+- ``RPR``: a revolute at a ground point, an actuated prismatic along the leg, a revolute at the
+  platform point.  The leg is a two-force member: it transmits a force along itself.
+- ``PRR``: an actuated slider on a rail (a ground point and a direction), a rigid offset from the
+  slider to the first revolute, a bar of fixed length to the platform point (the 2PRR-PPR's
+  chains 1 and 2).  The bar transmits a force along itself; two assembly modes.
+- ``RRR``: an actuated revolute at a ground point, a crank (which may bend), a bar of fixed
+  length from the elbow to the platform point.  Two assembly modes (elbow sides).
+- ``PPR``: an actuated carriage on a rail, a passive prismatic along a fixed direction, a
+  revolute at the platform point (the 2PRR-PPR's chain 3).  It resists one force, normal to the
+  passive direction.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..geometry import LinearLaw
+
+LEG_TYPES = ("RPR", "PRR", "RRR", "PPR")
+ACTUATED = {"RPR": 2, "PRR": 1, "RRR": 1, "PPR": 1}
+"""The actuated joint (1-based, from the ground) the generic model covers for each leg type."""
+TWO_MODES = ("PRR", "RRR")
+"""Leg types with two assembly modes: one character of the branch string each."""
+
+
+class DescriptionError(ValueError):
+    """A machine description that cannot be built; ``path`` names the key (``legs[1].rail``)."""
+
+    def __init__(self, path: str, message: str):
+        super().__init__(f"{path}: {message}" if path else message)
+        self.path = path
+
+
+@dataclass(frozen=True)
+class Drive:
+    """The actuator's stiffness at its joint: N/m for a prismatic joint, N m/rad for a revolute."""
+
+    kind: str          # "linear" or "rotary"
+    stiffness: float
+
+    @property
+    def compliance(self) -> float:
+        return 1.0 / self.stiffness
+
+
+@dataclass(frozen=True)
+class Bar:
+    """A bar of fixed length pinned at both ends (two-force member): ``count`` parallel bars, each
+    with the area law ``area`` (m^2) and inertia law ``inertia`` (m^4; None: square bars,
+    I = A^2 / 12) from its proximal joint (xi = 0) to the platform (xi = 1)."""
+
+    E: float
+    area: LinearLaw
+    inertia: LinearLaw | None = None
+    count: int = 1
+
+    def axial_compliance(self, length: float) -> float:
+        """int_0^l dx / (count E A(x)), exact for the linear law, m/N."""
+        return length * self.area.mean_inverse() / (self.count * self.E)
+
+
+@dataclass(frozen=True)
+class Crank:
+    """The proximal link of an RRR leg, clamped in its actuated joint: E, area and inertia laws
+    from the joint (xi = 0) to the elbow (xi = 1)."""
+
+    E: float
+    area: LinearLaw
+    inertia: LinearLaw
+
+    def axial_compliance(self, length: float) -> float:
+        return length * self.area.mean_inverse() / self.E
+
+    def bending_compliance(self, length: float) -> float:
+        """int_0^l (l - x)^2 / (E I(x)) dx: the tip deflection per unit tip force, exact for a
+        linear I law (:func:`second_moment_integral`), m/N."""
+        return length**3 * second_moment_integral(self.inertia.start, self.inertia.end) / self.E
+
+
+def second_moment_integral(start: float, end: float) -> float:
+    """int_0^1 (1 - t)^2 / I(t) dt for I(t) = start (1 - t) + end t, 1/m^4.
+
+    With s = 1 - t and I = end (1 + x s), x = (start - end) / end: a power series in x where
+    |x| < 1/2 (the closed form cancels there), else the closed form
+    1/(2c) - a/c^2 + a^2/c^3 ln((a + c)/a), a = end, c = start - end.
+
+    >>> round(second_moment_integral(2.0, 2.0) * 6, 12)  # 1 / (3 I)
+    1.0
+    """
+    a, c = float(end), float(start) - float(end)
+    x = c / a
+    if abs(x) < 0.5:
+        return sum((-x) ** k / (k + 3) for k in range(80)) / a
+    return 1.0 / (2.0 * c) - a / c**2 + a**2 / c**3 * float(np.log1p(x))
+
+
+@dataclass(frozen=True)
+class Leg:
+    """One leg; which fields apply depends on ``type`` (see the module docstring)."""
+
+    type: str
+    platform_point: str
+    base: tuple[float, float]                 # RPR, RRR: the ground revolute; PRR, PPR: the rail's origin
+    rail: tuple[float, float] | None = None   # PRR, PPR: the actuated slider's direction
+    slide: tuple[float, float] | None = None  # PPR: the passive prismatic's direction
+    offset: tuple[float, float] = (0.0, 0.0)  # PRR: slider -> first revolute, rigid
+    crank_length: float | None = None         # RRR
+    bar_length: float | None = None           # PRR, RRR
+    drive: Drive | None = None
+    bar: Bar | None = None
+    crank: Crank | None = None
+    name: str = ""
+
+    @property
+    def normal(self) -> tuple[float, float]:
+        """PPR: the direction it resists, the passive direction turned by -90 deg."""
+        return (self.slide[1], -self.slide[0])
+
+
+@dataclass(frozen=True)
+class PlanarMachine:
+    """A rigid platform on legs.  ``platform``: named points in the platform frame (P = (0, 0)
+    is the tool point); ``ground``: named ground points (kept for the report and drawings)."""
+
+    legs: tuple[Leg, ...]
+    platform: dict[str, tuple[float, float]] = field(default_factory=dict)
+    ground: dict[str, tuple[float, float]] = field(default_factory=dict)
+    name: str = ""
+
+    @property
+    def n_legs(self) -> int:
+        return len(self.legs)
+
+    @property
+    def mode_legs(self) -> tuple[int, ...]:
+        """Indices of the legs with two assembly modes, in branch-string order."""
+        return tuple(k for k, leg in enumerate(self.legs) if leg.type in TWO_MODES)
+
+    @property
+    def branches(self) -> tuple[str, ...]:
+        """Every branch string ("" when no leg has two modes)."""
+        out = [""]
+        for _ in self.mode_legs:
+            out = [b + s for b in out for s in "+-"]
+        return tuple(out)
+
+    def check(self) -> "PlanarMachine":
+        """Refuse what no model can be built of, naming the key path; returns self."""
+        if len(self.legs) != 3:
+            raise DescriptionError("legs", f"a platform with 3 DOF (y, z, phi) needs 3 legs, got {len(self.legs)}")
+        if "P" not in self.platform or any(self.platform["P"]):
+            raise DescriptionError("platform.points.P", "the tool point P must be the platform frame's origin [0, 0]")
+        for k, leg in enumerate(self.legs):
+            where = f"legs[{k}]"
+            if leg.platform_point not in self.platform:
+                raise DescriptionError(f"{where}.platform", f"unknown platform point {leg.platform_point!r} "
+                                       f"(the platform has {', '.join(sorted(self.platform))})")
+            for name, value in (("rail", leg.rail), ("slide", leg.slide)):
+                if value is not None and not np.isclose(np.hypot(*value), 1.0):
+                    raise DescriptionError(f"{where}.{name}", "must be a unit vector (normalized when read)")
+            if leg.type == "PPR" and abs(leg.rail[0] * leg.slide[1] - leg.rail[1] * leg.slide[0]) < 1e-9:
+                raise DescriptionError(f"{where}.slide", "is parallel to the rail: the leg would resist nothing")
+            if leg.type == "RRR" and not (leg.crank_length > 0 and leg.bar_length > 0):
+                raise DescriptionError(f"{where}.crank_length", "crank and bar lengths must be > 0")
+        return self
