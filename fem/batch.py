@@ -167,12 +167,22 @@ def _reference_length(model) -> float:
 
 
 def _element_specs(model, chains: list[Chain], position: NDArray) -> list[ElementSpec]:
-    """The chains (3 deformation components each) and the springs (one each) of the assembly."""
+    """The chains (3 deformation components each) and the springs (one each) of the assembly.
+
+    A translational spring between two distinct nodes acts along the line joining them
+    (:meth:`fem.FrameModel.add_spring` checks it), so in a batch its direction follows its nodes
+    ("axial": the row comes from each model's coordinates); springs to the ground, rotational
+    ones and those between coincident nodes keep their direction (a constant row).
+    """
     def dofs(*nodes) -> tuple[int, ...]:
         return tuple(int(DOFS_PER_NODE * position[n] + k) for n in nodes for k in range(DOFS_PER_NODE))
 
     out = [ElementSpec("chain", c, dofs(ch.nodes[0], ch.nodes[-1])) for c, ch in enumerate(chains)]
+    size = model._size()
     for s, (i, j, _, d) in enumerate(model.springs):
+        if d is not None and j >= 0 and np.hypot(*np.subtract(model.nodes[j], model.nodes[i])) > 1e-12 * size:
+            out.append(ElementSpec("axial", s, dofs(i, j)))
+            continue
         if d is None:
             row = (0.0, 0.0, 1.0) if j < 0 else (0.0, 0.0, -1.0, 0.0, 0.0, 1.0)
         else:
@@ -298,8 +308,14 @@ def _geometry(plan: BatchPlan, chunk: _Chunk, balanced: bool = False):
             k = straight_stiffness(chain, L, balanced)
         stiff.update({f"k{c}_{rs}": value for rs, value in k.items()})
         full.append(general)
-    for s, (_, _, k, d) in enumerate(plan.template.springs):
+    for s, (i, j, k, d) in enumerate(plan.template.springs):
         stiff[f"s{s}"] = (plan.reference_length**2 / 3.0 if d is None else 1.0) if balanced else float(k)
+    for el in plan.elements:
+        if el.kind == "axial":  # a spring along the line of its nodes, in this model's coordinates
+            i, j = plan.template.springs[el.index][:2]
+            span = X[pos[j]] - X[pos[i]]
+            length = np.hypot(span[0], span[1])
+            geo[f"e0_s{el.index}"], geo[f"e1_s{el.index}"] = span[0] / length, span[1] / length
     return lev, geo, stiff, _kernel_for(plan, tuple(full))
 
 
@@ -313,6 +329,9 @@ def _deformations(plan: BatchPlan, geo: dict, value) -> list[NDArray]:
             e0, e1, L = geo[f"e0_{el.index}"], geo[f"e1_{el.index}"], geo[f"L_{el.index}"]
             dy, dz = v[3] - v[0], v[4] - v[1]
             out.append(np.stack(np.broadcast_arrays(e0 * dy + e1 * dz, e0 * dz - e1 * dy - L * v[2], v[5] - v[2])))
+        elif el.kind == "axial":
+            e0, e1 = geo[f"e0_s{el.index}"], geo[f"e1_s{el.index}"]
+            out.append(np.asarray(e0 * (v[3] - v[0]) + e1 * (v[4] - v[1]))[None])
         else:
             out.append(np.asarray(sum(c * x for c, x in zip(el.row, v) if c))[None])
     return out
@@ -320,7 +339,7 @@ def _deformations(plan: BatchPlan, geo: dict, value) -> list[NDArray]:
 
 def _element_stiffness(plan: BatchPlan, stiff: dict, e: int) -> list[list]:
     el = plan.elements[e]
-    if el.kind == "spring":
+    if el.kind in ("spring", "axial"):
         return [[stiff[f"s{el.index}"]]]
     c = el.index
     get = lambda r, s: stiff.get(f"k{c}_{min(r, s)}{max(r, s)}", 0.0)  # noqa: E731
@@ -437,10 +456,15 @@ def _element_results(plan: BatchPlan, chunk: _Chunk, geo: dict, stiff: dict, ur:
     end_forces, energies, directions, spring_force = [], [], [], []
     for e, (el, delta) in enumerate(zip(plan.elements, _deformations(plan, geo, lambda dof: ur[dof]))):
         q = _times(_element_stiffness(plan, stiff, e), delta)           # (3 or 1, c, n)
-        if el.kind == "spring":
+        if el.kind in ("spring", "axial"):
             spring_force.append(q[0])
-            for dof, c in zip(el.dofs, el.row):
-                if c:
+            if el.kind == "axial":
+                e0, e1 = geo[f"e0_s{el.index}"], geo[f"e1_s{el.index}"]
+                row = (-e0, -e1, 0.0, e0, e1, 0.0)
+            else:
+                row = el.row
+            for dof, c in zip(el.dofs, row):
+                if np.any(c):
                     reactions[dof] += c * q[0]
             continue
         e0, e1, L = geo[f"e0_{el.index}"], geo[f"e1_{el.index}"], geo[f"L_{el.index}"]

@@ -142,8 +142,9 @@ class _Code:
 class ElementSpec:
     """An element of the reduced assembly.
 
-    kind : "chain" (3 components, M from e0, e1, L of chain ``index``; stiffness k{index}_rs)
-           or "spring" (1 component, the constant row ``row`` times k of spring ``index``)
+    kind : "chain" (3 components, M from e0, e1, L of chain ``index``; stiffness k{index}_rs),
+           "spring" (1 component, the constant row ``row`` times k of spring ``index``) or
+           "axial" (1 component along the line of the spring's two nodes, e0_s{index}, e1_s{index})
     dofs : retained DOFs of its nodes (6 for two nodes, 3 for one)
     """
 
@@ -217,6 +218,11 @@ def compile_kernel(rows: list[dict], elements: list[ElementSpec], n_master: int,
             full = chain_full[el.index]
             k = [[_Expr(text=f'stiff["k{el.index}_{min(r, s)}{max(r, s)}"]')
                   if (full or (r == 0) == (s == 0)) else _Expr(0.0) for s in range(3)] for r in range(3)]
+        elif el.kind == "axial":  # a spring along the line of its nodes: the chain map's first row
+            e0, e1 = _Expr(text=f"e0_s{el.index}"), _Expr(text=f"e1_s{el.index}")
+            neg = lambda x: _mul(_Expr(-1.0), x)  # noqa: E731
+            M = [[neg(e0), neg(e1), _Expr(0.0), e0, e1, _Expr(0.0)]]
+            k = [[_Expr(text=f'stiff["s{el.index}"]')]]
         else:
             M = [[_Expr(v) for v in el.row]]
             k = [[_Expr(text=f'stiff["s{el.index}"]')]]
@@ -263,7 +269,9 @@ def compile_kernel(rows: list[dict], elements: list[ElementSpec], n_master: int,
 
 def _unpack_geo(elements: list[ElementSpec]) -> str:
     chains = sorted({el.index for el in elements if el.kind == "chain"})
-    return "".join(f'    e0_{c}, e1_{c}, L_{c} = geo["e0_{c}"], geo["e1_{c}"], geo["L_{c}"]\n' for c in chains)
+    axial = sorted({el.index for el in elements if el.kind == "axial"})
+    return ("".join(f'    e0_{c}, e1_{c}, L_{c} = geo["e0_{c}"], geo["e1_{c}"], geo["L_{c}"]\n' for c in chains)
+            + "".join(f'    e0_s{s}, e1_s{s} = geo["e0_s{s}"], geo["e1_s{s}"]\n' for s in axial))
 
 
 # ------------------------------------------------------------------------------ factorization

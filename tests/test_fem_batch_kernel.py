@@ -166,3 +166,43 @@ def test_chain_of_zero_length_is_refused():
     with pytest.raises(ModelError, match=r"model #2 of the batch: the chain from node 0 \(root\) to node 1 \(tip\) "
                                          r"has \(almost\) zero length"):
         solve_batch(plan, coords, tip_loads(model)[:, plan.retained])
+
+
+def spring_truss(corner: np.ndarray) -> FrameModel:
+    """A node held by two springs from fixed nodes at (0, 0) and (1, 0); its rotation fixed."""
+    m = FrameModel()
+    a, b = m.add_node(0.0, 0.0, "left"), m.add_node(1.0, 0.0, "right")
+    c = m.add_node(*corner, "corner")
+    m.fix(a, name="left support")
+    m.fix(b, name="right support")
+    m.fix(c, ("rx",), name="corner rotation")
+    for node, k in ((a, 3e5), (b, 7e5)):
+        m.add_spring(node, c, k, np.subtract(corner, m.nodes[node]), name=f"spring {node}")
+    return m
+
+
+def test_springs_between_distinct_nodes_follow_their_nodes():
+    """A two-node spring acts along the line of its nodes (COMBIN14), so in a batch its
+    direction comes from each model's coordinates: u = (sum k e e^T)^-1 f for every corner."""
+    rng = np.random.default_rng(5)
+    corners = np.column_stack([rng.uniform(0.2, 0.8, 7), rng.uniform(0.3, 1.2, 7)])
+    template = spring_truss(corners[0])
+    plan = plan_batch(template, loaded_nodes=[2])
+    coords = np.repeat(np.asarray(template.nodes)[None], len(corners), axis=0)
+    coords[:, 2] = corners
+    loads = np.zeros((2, 3, 3))
+    loads[0, 2] = [10.0, -4.0, 0.0]
+    loads[1, 2] = [0.0, 1.0, 0.0]
+    batch = solve_batch(plan, coords, loads)
+    for k, corner in enumerate(corners):
+        K = np.zeros((2, 2))
+        for base, stiffness in (((0.0, 0.0), 3e5), ((1.0, 0.0), 7e5)):
+            e = (corner - base) / np.linalg.norm(corner - base)
+            K += stiffness * np.outer(e, e)
+        for case in range(2):
+            np.testing.assert_allclose(batch.displacement(2)[k, case, :2], np.linalg.solve(K, loads[case, 2, :2]),
+                                       rtol=1e-12)
+        single = spring_truss(corner).solve(np.moveaxis(loads, 0, -1).reshape(-1, 2))
+        np.testing.assert_allclose(batch.spring_forces[k], single.spring_forces, rtol=1e-12)
+        np.testing.assert_allclose(batch.reaction(0)[k], np.stack([single.constraint_force("left support", c)
+                                                                    for c in range(2)]), rtol=1e-10, atol=1e-9)
