@@ -173,4 +173,9 @@ class PlanarMachine:
                 raise DescriptionError(f"{where}.slide", "is parallel to the rail: the leg would resist nothing")
             if leg.type == "RRR" and not (leg.crank_length > 0 and leg.bar_length > 0):
                 raise DescriptionError(f"{where}.crank_length", "crank and bar lengths must be > 0")
+            if leg.type in ("RPR", "PPR") and leg.drive is None:
+                raise DescriptionError(f"{where}.drive", f"an {leg.type} leg carries its force only through its "
+                                       "drive: give its stiffness (a rigid leg would make the machine rigid there)")
+            if leg.drive is None and leg.bar is None and leg.crank is None:
+                raise DescriptionError(f"{where}", "the leg has no compliant part: give a drive, a bar or a crank")
         return self

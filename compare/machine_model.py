@@ -1,0 +1,231 @@
+"""The finite-element model of any described planar machine (analytic.planar), on :mod:`fem`.
+
+Generated from the same description as the generic analytic model, with the same assumptions:
+
+- the platform: its tool point P and every attachment point, joined by rigid links;
+- RPR leg: the actuator as a spring along the leg, from its ground revolute (a fixed node) to
+  the platform point -- a spring between distinct nodes acts along their line, which is the leg
+  (in a batch the line follows the pose);
+- PRR leg: the slider on its rail (a roller along the rail, rotation held), the drive as a
+  spring to the ground along the rail, the rigid offset as a rigid link, the bar as exact tapered
+  beams between two revolutes;
+- RRR leg: the crank's joint pinned to the ground with the rotary drive as a rotational spring,
+  the crank as beams clamped in that joint (or a rigid link when it does not bend), the bar
+  between revolutes at the elbow and at the platform;
+- PPR leg: a slide body at the platform point (a revolute, its rotation held), held by a spring
+  to the ground along the normal n of the passive direction with k / (n . d1)^2 (the drive k
+  along the rail d1 seen along n).
+
+Loads are the three unit cases and the wrench at P (as for the 2PRR-PPR).  The results keep
+the keys of :class:`compare.robot_model.FemAnalysis`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from analytic.geometry import LinearLaw
+from analytic.planar import PlanarConfiguration, PlanarMachine
+from analytic.planar.model import components as part_components
+from fem import FrameModel, Section
+from fem.sections import SquaredLinear
+
+from .cases import FemOptions
+from .robot_model import LOAD_CASES, FemAnalysis, _empty
+
+
+def bar_section(bar) -> Section:
+    """The bars of a leg as one beam section (the count of parallel bars multiplies A and I)."""
+    A = (bar.count * bar.area.start, bar.count * bar.area.end)
+    if bar.inertia is not None:
+        I = (bar.count * bar.inertia.start, bar.count * bar.inertia.end)
+    else:  # square bars, I = A^2 / 12 per bar: the square of a linear law, in closed form
+        I = SquaredLinear(bar.count * bar.area.start**2 / 12.0, bar.count * bar.area.end**2 / 12.0)
+    return Section(E=bar.E, A=A, I=I)
+
+
+def _law(law: LinearLaw) -> tuple[float, float]:
+    return (law.start, law.end)
+
+
+@dataclass
+class MachineFrame:
+    """The frame model of a machine at one pose: the model, named nodes, the beams and springs of
+    every compliant part, and how to place each node at any pose (``recipes``: a point of the
+    configuration by name plus a constant, or a fraction between two points)."""
+
+    model: FrameModel
+    nodes: dict[str, int]
+    groups: dict[str, list[int]] = field(default_factory=dict)
+    spring_groups: dict[str, list[int]] = field(default_factory=dict)
+    recipes: list[tuple[str, str, float]] = field(default_factory=list)
+    bar_elements: dict[int, NDArray[np.int_]] = field(default_factory=dict)
+    components: tuple[str, ...] = ()
+
+    def coordinates(self, config: PlanarConfiguration, nodes=None) -> NDArray[np.float64]:
+        """(n_poses, k, 2) coordinates of the nodes (all, or ``nodes``) at every pose of ``config``."""
+        recipes = self.recipes if nodes is None else [self.recipes[int(k)] for k in nodes]
+        out = np.empty((len(config.poses), len(recipes), 2))
+        for k, (a, b, t) in enumerate(recipes):
+            x = config.points[a]
+            out[:, k] = x if t == 0.0 else x + t * (config.points[b] - x)
+        return out
+
+
+class _Frame:
+    def __init__(self, pts: dict[str, NDArray], options: FemOptions):
+        self.pts, self.options = pts, options
+        self.m = FrameModel(taper=options.taper)
+        self.frame = MachineFrame(self.m, {})
+
+    def node(self, point: str, name: str) -> int:
+        self.frame.recipes.append((point, point, 0.0))
+        return self.m.add_node(*self.pts[point], name=name)
+
+    def member(self, i: int, j: int, section: Section, n: int, name: str, group: str) -> list[int]:
+        first = len(self.m.beams)
+        chain = self.m.add_member(i, j, section, n, name=name)
+        a, b = self.frame.recipes[i][0], self.frame.recipes[j][0]
+        for k in range(1, n):
+            self.frame.recipes.append((a, b, k / n))
+        self.frame.groups.setdefault(group, []).extend(range(first, len(self.m.beams)))
+        return list(range(first, len(self.m.beams)))
+
+    def spring(self, group: str, index: int) -> None:
+        self.frame.spring_groups.setdefault(group, []).append(index)
+
+
+def build_machine_frame(machine: PlanarMachine, config: PlanarConfiguration, options: FemOptions,
+                        index: int = 0) -> MachineFrame:
+    """The frame model of pose ``index`` of ``config`` (see the module docstring)."""
+    pts = {name: xy[index] for name, xy in config.points.items()}
+    b = _Frame(pts, options)
+    m, nodes = b.m, b.frame.nodes
+    nodes["P"] = b.node("P", "platform P")
+    for k, leg in enumerate(machine.legs):
+        name = leg.platform_point
+        if name not in nodes:
+            nodes[name] = b.node(name, f"platform {name}")
+            m.rigid_link(nodes["P"], nodes[name], name=f"platform P-{name}")
+    for k, leg in enumerate(machine.legs):
+        label, A = f"leg {k + 1}", nodes[leg.platform_point]
+        base, joint = f"leg{k}.base", f"leg{k}.joint"
+        if leg.type == "RPR":
+            B = b.node(base, f"{label} ground revolute")
+            m.fix(B, name=f"{label} ground")
+            b.spring(f"drive_{k + 1}", m.add_spring(B, A, leg.drive.stiffness, np.subtract(pts[leg.platform_point], pts[base]),
+                                                   name=f"{label} actuator"))
+        elif leg.type == "PRR":
+            slider = b.node(f"leg{k}.slider", f"{label} slider")
+            if leg.drive is not None:
+                m.roller(slider, leg.rail, name=f"{label} slider on its rail")
+                m.fix(slider, ("rx",), name=f"{label} slider rotation")
+                b.spring(f"drive_{k + 1}", m.add_ground_spring(slider, leg.drive.stiffness, leg.rail,
+                                                              name=f"{label} drive"))
+            else:
+                m.fix(slider, name=f"{label} slider (rigid drive)")
+            R = b.node(joint, f"{label} revolute at the slider")
+            m.rigid_link(slider, R, name=f"{label} offset")
+            _bar(b, k, leg, R, A, joint, leg.platform_point)
+        elif leg.type == "RRR":
+            B = b.node(base, f"{label} actuated revolute")
+            m.fix(B, ("uy", "uz"), name=f"{label} ground revolute")
+            if leg.drive is not None:
+                b.spring(f"drive_{k + 1}", m.add_ground_spring(B, leg.drive.stiffness, None, name=f"{label} drive"))
+            else:
+                m.fix(B, ("rx",), name=f"{label} rigid drive")
+            E = b.node(joint, f"{label} elbow (crank end)")
+            if leg.crank is not None:
+                crank = Section(E=leg.crank.E, A=_law(leg.crank.area), I=_law(leg.crank.inertia))
+                b.member(B, E, crank, options.elements_per_member, f"{label} crank", f"crank_{k + 1}")
+            else:
+                m.rigid_link(B, E, name=f"{label} crank (rigid)")
+            _bar(b, k, leg, E, A, joint, leg.platform_point)
+        else:  # PPR
+            slide = b.node(leg.platform_point, f"{label} slide body")
+            m.revolute(A, slide, name=f"{label} revolute at the platform")
+            m.fix(slide, ("rx",), name=f"{label} slide rotation")
+            n_dot_d = float(np.dot(leg.normal, leg.rail))
+            b.spring(f"drive_{k + 1}", m.add_ground_spring(slide, leg.drive.stiffness / n_dot_d**2, leg.normal,
+                                                          name=f"{label} drive (seen along the normal)"))
+    b.frame.components = tuple(name for name, _ in part_components(machine))
+    return b.frame
+
+
+def _bar(b: _Frame, k: int, leg, proximal: int, platform: int, proximal_point: str, platform_point: str) -> None:
+    """The bar of leg k between revolutes at ``proximal`` and ``platform``."""
+    label = f"leg {k + 1}"
+    start = b.node(proximal_point, f"{label} bar start")
+    end = b.node(platform_point, f"{label} bar end")
+    if leg.bar is None:
+        from fem import ModelError
+
+        raise ModelError(f"{label}: the FE model needs the bar's section (legs[{k}].bar): a rigid bar pinned at both "
+                         "ends is not a frame element")
+    elements = b.member(start, end, bar_section(leg.bar), b.options.elements_per_bar, f"{label} bar", f"bar_{k + 1}")
+    b.frame.bar_elements[k] = np.array(elements, dtype=int)
+    b.m.revolute(proximal, start, name=f"{label} revolute at the bar start")
+    b.m.revolute(platform, end, name=f"{label} revolute at the platform")
+
+
+def _loads(frame: MachineFrame, wrench: NDArray) -> NDArray[np.float64]:
+    F = np.zeros((frame.model.n_dof, len(LOAD_CASES)))
+    P = 3 * frame.nodes["P"]
+    F[P:P + 3, :3] = np.eye(3)
+    F[P:P + 3, 3] = wrench
+    return F
+
+
+def analyze_machine_fem(machine: PlanarMachine, config: PlanarConfiguration, wrench, options: FemOptions,
+                        check: bool = True) -> FemAnalysis:
+    """The FE model of ``machine`` built and solved at every pose of ``config`` (single-model
+    path: the frames and solutions are kept, for VTK files and figures)."""
+    n = len(config.poses)
+    W = np.broadcast_to(np.asarray(wrench, dtype=float), (n, 3))
+    out = {key: [] for key in ("d", "C", "K", "F", "fN", "U", "ratio")}
+    frames, solutions = [], []
+    for index in range(n):
+        frame = build_machine_frame(machine, config, options, index)
+        sol = frame.model.solve(_loads(frame, W[index]), check=check)
+        P = frame.nodes["P"]
+        out["C"].append(sol.u[:3, P, :].T)
+        out["K"].append(sol.condensed_stiffness(P))
+        out["ratio"].append(sol.condition)
+        out["d"].append(sol.u[3, P, :])
+        forces, actuators = _leg_forces(machine, frame, sol, config.take(slice(index, index + 1)))
+        out["F"].append(forces)
+        out["fN"].append(actuators)
+        U_beam, U_spring = sol.beam_energy[3], sol.spring_energy[3]
+        out["U"].append([U_beam[frame.groups[c]].sum() if c in frame.groups else U_spring[frame.spring_groups[c]].sum()
+                         for c in frame.components])
+        frames.append(frame)
+        solutions.append(sol)
+    if n == 0:
+        return _empty(tuple(name for name, _ in part_components(machine)))
+    return FemAnalysis(displacement=np.array(out["d"]), compliance=np.array(out["C"]), stiffness=np.array(out["K"]),
+                       joint_forces=np.array(out["F"]), nut_forces=np.array(out["fN"]), energies=np.array(out["U"]),
+                       components=frames[0].components, frames=frames, solutions=solutions,
+                       stiffness_ratio=np.array(out["ratio"]), status=np.zeros(n, dtype=int))
+
+
+def _leg_forces(machine: PlanarMachine, frame: MachineFrame, sol, config: PlanarConfiguration):
+    """F_k (tension positive: the leg pulls the platform along u_k) and the actuator forces
+    c_drive F_k under the wrench (load case 3): the bar's axial force at the platform, or the
+    drive spring's force (RPR: stretched is tension; PPR: the spring pushes back along n)."""
+    from analytic.planar.model import force_directions, part_terms
+
+    terms = {name: pairs for name, _, pairs in part_terms(config, force_directions(config))}
+    N = sol.section_forces(stations=2)[0][3] if frame.bar_elements else None
+    forces, actuators = [], []
+    for k, leg in enumerate(machine.legs):
+        if leg.type in ("PRR", "RRR"):
+            F = float(N[frame.bar_elements[k][-1], 1])
+        else:
+            spring = sol.spring_forces[3, frame.spring_groups[f"drive_{k + 1}"][0]]
+            F = float(spring) if leg.type == "RPR" else -float(spring)
+        forces.append(F)
+        drive = terms.get(f"drive_{k + 1}")
+        actuators.append(float(drive[0][1][0]) * F if drive else np.nan)
+    return forces, actuators
