@@ -166,6 +166,7 @@ def _bar(b: _Frame, k: int, leg, proximal: int, platform: int, proximal_point: s
                          "ends is not a frame element")
     elements = b.member(start, end, bar_section(leg.bar), b.options.elements_per_bar, f"{label} bar", f"bar_{k + 1}")
     b.frame.bar_elements[k] = np.array(elements, dtype=int)
+    b.frame.nodes[f"leg{k}.bar_end"] = end
     b.m.revolute(proximal, start, name=f"{label} revolute at the bar start")
     b.m.revolute(platform, end, name=f"{label} revolute at the platform")
 
@@ -229,3 +230,81 @@ def _leg_forces(machine: PlanarMachine, frame: MachineFrame, sol, config: Planar
         drive = terms.get(f"drive_{k + 1}")
         actuators.append(float(drive[0][1][0]) * F if drive else np.nan)
     return forces, actuators
+
+
+def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguration, wrench, options: FemOptions,
+                              chunk: int | None = None, progress=None, on_failure: str = "raise") -> FemAnalysis:
+    """The results of :func:`analyze_machine_fem` from the batched solver (:mod:`fem.batch`): one
+    template frame, the retained nodes' coordinates at every pose, array operations over poses.
+    ``on_failure`` as in :func:`compare.robot_model.analyze_fem_batch`."""
+    from analytic.planar.model import force_directions, part_terms
+    from fem.batch import OK, default_chunk, plan_batch, solve_batch
+
+    from .robot_model import _raise_at_pose
+
+    n = len(config.poses)
+    W = np.broadcast_to(np.asarray(wrench, dtype=float), (n, 3))
+    names = tuple(name for name, _ in part_components(machine))
+    if n == 0:
+        return _empty(names)
+    frame = build_machine_frame(machine, config, options, 0)
+    P = frame.nodes["P"]
+    plan = plan_batch(frame.model, loaded_nodes=[P])
+    nodes = plan.retained if plan.all_straight else np.arange(frame.model.n_nodes)
+    chain_of = {}
+    for c, chain in enumerate(plan.chains):
+        for group, beams in frame.groups.items():
+            if set(chain.beams) <= set(beams):
+                chain_of.setdefault(group, []).append(c)
+    bar_chain = {}
+    for k in frame.bar_elements:
+        (c,) = chain_of[f"bar_{k + 1}"]
+        bar_chain[k] = (c, plan.chains[c].nodes[-1] == frame.nodes[f"leg{k}.bar_end"])
+    step = default_chunk(plan) if chunk is None else chunk
+    p = plan.node_position[P]
+    parts: dict[str, NDArray] = {}
+    messages: dict[int, str] = {}
+    for start in range(0, n, step):
+        stop = min(start + step, n)
+        sub = config.take(slice(start, stop))
+        loads = np.zeros((stop - start, len(LOAD_CASES), len(plan.retained), 3))
+        loads[:, :3, p] = np.eye(3)
+        loads[:, 3, p] = W[start:stop]
+        sol = solve_batch(plan, frame.coordinates(sub, nodes), loads if plan.all_straight else _full_loads(plan, loads),
+                          chunk=step, on_failure="mask", condense=[P])
+        if on_failure == "raise" and np.any(sol.status != OK):
+            _raise_at_pose(sol, sub.poses)
+        uP = sol.displacement(P)
+        terms = {name: pairs for name, _, pairs in part_terms(sub, force_directions(sub))}
+        F = np.empty((stop - start, machine.n_legs))
+        actuator = np.full_like(F, np.nan)
+        for k, leg in enumerate(machine.legs):
+            if leg.type in ("PRR", "RRR"):
+                c, last = bar_chain[k]
+                F[:, k] = sol.chain_axial_force(c, -1 if last else 0)[:, 3]
+            else:
+                force = sol.spring_forces[:, 3, frame.spring_groups[f"drive_{k + 1}"][0]]
+                F[:, k] = force if leg.type == "RPR" else -force
+            if f"drive_{k + 1}" in terms:
+                actuator[:, k] = terms[f"drive_{k + 1}"][0][1] * F[:, k]
+        energy = [sol.chain_energy[:, 3, chain_of[comp]].sum(axis=1) if comp in frame.groups
+                  else sol.spring_energy[:, 3, frame.spring_groups[comp]].sum(axis=1) for comp in names]
+        block = {"C": np.swapaxes(uP[:, :3], 1, 2), "d": uP[:, 3], "F": F, "fN": actuator,
+                 "U": np.stack(energy, axis=1), "K": sol.condensed, "ratio": sol.stiffness_ratio, "status": sol.status}
+        messages.update({start + i: text for i, text in sol.messages.items()})
+        for key, value in block.items():
+            if key not in parts:
+                parts[key] = np.empty((n,) + value.shape[1:])
+            parts[key][start:stop] = value
+        if progress is not None:
+            progress(stop - start)
+    return FemAnalysis(displacement=parts["d"], compliance=parts["C"], stiffness=parts["K"], joint_forces=parts["F"],
+                       nut_forces=parts["fN"], energies=parts["U"], components=names, stiffness_ratio=parts["ratio"],
+                       status=parts["status"].astype(int), messages=messages)
+
+
+def _full_loads(plan, loads: NDArray) -> NDArray:
+    """Loads on the retained nodes spread to every node of the template (zeros elsewhere)."""
+    out = np.zeros(loads.shape[:2] + (plan.template.n_nodes, 3))
+    out[:, :, plan.retained] = loads
+    return out
