@@ -5,7 +5,6 @@ The format is documented key by key in README.md ("Case files").
 from __future__ import annotations
 
 import dataclasses
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -22,6 +21,7 @@ from . import yaml12
 from .errors import CaseError
 from .inputs import read_text
 from .limits import Limits
+from .pose_csv import read_pose_csv
 from .schema import Section, check_number
 from .yaml12 import short
 
@@ -50,6 +50,9 @@ class FemOptions:
 
 
 STUDIES = ("pose", "trajectory", "workspace")
+ROOT_KEYS = ("name", "description", "limits", "machine", "robot", *STUDIES, "wrench", "reference", "fem", "detail",
+             "masses", "spec", "indices", "analysis")
+"""The top-level keys of a case: none of them is ever offered as a misspelling of another."""
 
 
 @dataclass(frozen=True)
@@ -308,13 +311,21 @@ def located(path: Path, doc, parse):
 def _locate(path: Path, doc, exc: CaseError) -> str:
     """``file:line:column`` of the key path an error names (its key for an unknown key), or of
     the nearest enclosing section the file has."""
-    key = exc.path
+    return locate_key(path, doc, exc.path, exc.at_key)
+
+
+def locate_key(path: Path, doc, key: str | None, at_key: bool = False) -> str:
+    """``file:line:column`` of key path ``key`` (of its key with ``at_key``), or of the nearest
+    enclosing section the file has; ``""`` is the document itself, None: the file alone."""
+    if key is None:
+        return str(path)
     while key:
-        mark = (doc.key_marks if exc.at_key else doc.marks).get(key) or doc.marks.get(key)
+        mark = (doc.key_marks if at_key else doc.marks).get(key) or doc.marks.get(key)
         if mark is not None:
             return f"{path}:{mark}"
         key = key.rsplit(".", 1)[0] if "." in key else (key.rsplit("[", 1)[0] if "[" in key else "")
-    return str(path)
+    mark = doc.marks.get("")
+    return f"{path}:{mark}" if mark is not None else str(path)
 
 
 def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None) -> Case:
@@ -323,11 +334,10 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     ``limits`` (flags) take precedence over the case's ``limits`` key, which takes precedence
     over the defaults.
     """
-    root = Section(data, "")
-    name = root.string("name")
-    if "\n" in name.strip() or not name.strip():
+    root = Section(data, "", known=ROOT_KEYS)
+    name = root.name("name")
+    if not name:
         raise CaseError("name: must be one line of text (it heads every report)", "name")
-    name = name.strip()
     root.string("description", default="")
     case_limits = _limits(root.section("limits", required=False), limits)
     machine = None
@@ -345,7 +355,10 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     given = [key for key in STUDIES if root.has(key)]
     if len(given) != 1:
         what = "none" if not given else " and ".join(given)
-        raise CaseError(f"give exactly one of pose, trajectory or workspace (found {what})")
+        typo = root.misspelling(*STUDIES) if not given else None
+        extra = f"; found {short(typo, 40)} -- a misspelling?" if typo else ""
+        raise CaseError(f"give exactly one of pose, trajectory or workspace (found {what}){extra}",
+                        "" if typo is None else typo, at_key=typo is not None)
     base = path.parent if path is not None else Path(".")
     inputs = [path] if path is not None else []
     if given[0] == "pose":
@@ -588,71 +601,6 @@ def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path], b
         text = f"{len(poses)} poses from {short(name, 80)}"
     traj.close()
     return Study("trajectory", poses, parameter, label, text, magnification), branch
-
-
-_CSV_NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|[-+]?(inf|infinity|nan)", re.I | re.A)
-"""A number as a CSV cell may hold it: ASCII digits only (float() would take fullwidth or Arabic ones)."""
-
-
-def read_pose_csv(file: Path, key: str, limits: Limits | None = None) -> NDArray[np.float64]:
-    """A CSV with a header naming y, z and phi_deg (or phi), one pose per row.
-
-    A relative path is resolved by the caller against the case file's folder.  Only a regular
-    file of at most ``limits.csv_bytes`` is read; a UTF-8 BOM (Excel writes one) is dropped.
-    Errors name the file, row and column -- never the file's content.
-    """
-    import csv
-
-    limits = limits or Limits()
-    try:
-        text = read_text(file, limits.csv_bytes, "trajectory CSV file", "csv_bytes")
-    except CaseError as exc:
-        raise CaseError(f"{key}: {exc}", key) from None
-    try:
-        rows = [(n, r) for n, r in enumerate(csv.reader(text.splitlines()), start=1)]
-    except csv.Error as exc:
-        raise CaseError(f"{key}: {file}: not a CSV file ({exc})", key) from None
-    numbered = [(n, r) for n, r in rows if any(cell.strip() for cell in r)]  # blank lines skipped, lines kept
-    rows = [r for _, r in numbered]
-    if not rows:
-        raise CaseError(f"{key}: {file} is empty: it needs a header row with y, z and phi_deg (or phi)", key)
-    header = [cell.strip() for cell in rows[0]]
-    header_line = numbered[0][0]
-    seen: dict[str, int] = {}
-    for column, name in enumerate(header, start=1):
-        if name in seen:
-            raise CaseError(f"{key}: {file} row {header_line}: column {column} repeats the column name of column "
-                            f"{seen[name]}", key)
-        seen[name] = column
-    if "phi" in seen and "phi_deg" in seen:
-        raise CaseError(f"{key}: {file} row {header_line}: give phi (rad) or phi_deg, not both (columns "
-                        f"{seen['phi']} and {seen['phi_deg']})", key)
-    angle = "phi_deg" if "phi_deg" in seen else "phi"
-    missing = [c if c != "phi" else "phi_deg (or phi)" for c in ("y", "z", angle) if c not in seen]
-    if missing:
-        raise CaseError(f"{key}: {file} row {header_line}: the header has no column {', '.join(missing)} (it needs "
-                        f"y, z and phi_deg or phi, in any order; {len(header)} columns found)", key)
-    data = numbered[1:]
-    if not data:
-        raise CaseError(f"{key}: {file} holds a header but no poses", key)
-    limits.refuse("points", len(data), "the number of CSV rows", key)
-    index = [seen["y"] - 1, seen["z"] - 1, seen[angle] - 1]
-    poses = np.empty((len(data), 3))
-    for k_row, (r, row) in enumerate(data):
-        if len(row) > len(header):
-            raise CaseError(f"{key}: {file} row {r}: {len(row)} cells, but the header names {len(header)} columns", key)
-        for k, (column, name) in enumerate(zip(index, ("y", "z", angle))):
-            cell = row[column].strip() if column < len(row) else ""
-            if not _CSV_NUMBER.fullmatch(cell):
-                raise CaseError(f"{key}: {file} row {r}, column {column + 1} ({name}): not a number"
-                                + (" (empty)" if not cell else ""), key)
-            value = float(cell)
-            if not np.isfinite(value):
-                raise CaseError(f"{key}: {file} row {r}, column {column + 1} ({name}): must be finite", key)
-            poses[k_row, k] = value
-    if angle == "phi_deg":
-        poses[:, 2] = np.radians(poses[:, 2])
-    return poses
 
 
 def _axis(section: Section, key: str) -> tuple[float, float, int, str]:

@@ -8,13 +8,40 @@ from __future__ import annotations
 import difflib
 import math
 import re
+import unicodedata
 from typing import Any, Iterable
 
 from .errors import CaseError
 from .yaml12 import short
 
 REQUIRED = object()
-_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+REFUSED_CATEGORIES = ("Cc", "Cf", "Zl", "Zp")
+"""Unicode categories no text of a case may hold (controls, format characters such as the bidi
+override U+202E, line and paragraph separators): they would reach the user's terminal."""
+
+
+def refused_character(text: str, allowed: str = "") -> str | None:
+    """The first character of ``text`` in :data:`REFUSED_CATEGORIES` other than ``allowed``,
+    or None.
+
+    >>> refused_character("leg\u202e1"), refused_character("a\tb", allowed="\t"), refused_character("Möller")
+    ('\u202e', None, None)
+    """
+    if text.isprintable():  # the common case, in C
+        return None
+    return next((c for c in text if c not in allowed and unicodedata.category(c) in REFUSED_CATEGORIES), None)
+
+
+def check_text(value: str, path: str, one_line: bool = False) -> str:
+    """Refuse text holding a control or format character (``one_line``: also a line break or
+    tab), naming the key path and the code point."""
+    bad = refused_character(value, "" if one_line else "\t\n")
+    if bad is not None:
+        what = "a line break, tab or control character" if one_line else "the control or format character"
+        allowed = "a name is one line of printable text" if one_line else "text may hold line breaks and tabs only"
+        raise CaseError(f"{path}: contains {what} U+{ord(bad):04X} ({unicodedata.name(bad, unicodedata.category(bad))})"
+                        f"; {allowed}", path)
+    return value
 
 
 def _describe(value: Any) -> str:
@@ -55,10 +82,11 @@ class Section:
         self.read.add(key)
         if key not in self.data:
             if default is REQUIRED:
-                typo = difflib.get_close_matches(key, [str(k) for k in self.data], n=1, cutoff=0.5)
-                extra = f"; found {short(typo[0], 40)} -- a misspelling?" if typo and typo[0] != key else ""
+                typo = self.misspelling(key)
+                extra = f"; found {short(typo, 40)} -- a misspelling?" if typo else ""
                 alternative = f"; {alternative}" if alternative else ""
-                raise CaseError(f"{self.key_path(key)}: missing (required{alternative}){extra}", self.path or None)
+                raise CaseError(f"{self.key_path(key)}: missing (required{alternative}){extra}",
+                                self.path if typo is None else self.key_path(typo), at_key=typo is not None)
             return default
         if self.data[key] is None:
             raise CaseError(f"{self.key_path(key)}: is empty (null); give a value, or leave the key out "
@@ -85,16 +113,28 @@ class Section:
         path = self.key_path(key)
         if not isinstance(value, str):
             raise CaseError(f"{path}: must be text, got {_describe(value)}", path)
-        control = _CONTROL.search(value)
-        if control:  # an escape sequence would reach the user's terminal through the report
-            raise CaseError(f"{path}: contains the control character U+{ord(control.group()):04X}; text may hold "
-                            "line breaks and tabs only", path)
+        check_text(value, path)  # an escape sequence would reach the user's terminal through the report
         if choices is not None and value not in choices:
             choices = list(choices)
             hint = difflib.get_close_matches(value[:100], choices, n=1)
             extra = f" (did you mean {hint[0]!r}?)" if hint else ""
             raise CaseError(f"{path}: {short(value)} is not one of {', '.join(map(repr, choices))}{extra}", path)
         return value
+
+    def name(self, key: str, default: Any = REQUIRED) -> str:
+        """A name shown on the terminal (the case's, a leg's): one line of printable text, stripped."""
+        value = self.string(key, default).strip()
+        return check_text(value, self.key_path(key), one_line=True)
+
+    def misspelling(self, *keys: str) -> str | None:
+        """The key of this mapping nobody knows that is nearest to one of ``keys`` (a valid key
+        is never offered as a misspelling of another)."""
+        unknown = [str(k) for k in self.data if str(k) not in self.known and str(k) not in keys]
+        for key in keys:
+            typo = difflib.get_close_matches(key, unknown, n=1, cutoff=0.5)
+            if typo:
+                return typo[0]
+        return None
 
     def section(self, key: str, required: bool = True) -> "Section | None":
         value = self.raw(key, REQUIRED if required else None)
