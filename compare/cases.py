@@ -22,7 +22,7 @@ from .errors import CaseError
 from .inputs import read_text
 from .limits import Limits
 from .pose_csv import read_pose_csv
-from .schema import Section, check_number
+from .schema import REQUIRED, Section, check_number
 from .yaml12 import short
 
 TAPERS = ("exact", "stepped")
@@ -239,6 +239,10 @@ def _masses(section: Section | None, machine, params):
             continue
         if "carriage" in values:
             raise CaseError(f"{section.path}: give carriages or carriage, not both", section.path)
+        if machine is not None and not any(leg.type in ("PRR", "PPR") for leg in machine.legs):
+            raise CaseError(f"{section.key_path(key)}: the machine has no carriage to weigh (only PRR and PPR legs "
+                            "have one; an RPR leg's actuator and an RRR leg's crank are not carriages)",
+                            section.key_path(key))
         raw = section.raw(key)
         if isinstance(raw, dict):  # {m: kg}
             part = Section(raw, section.key_path(key))
@@ -247,6 +251,9 @@ def _masses(section: Section | None, machine, params):
         else:
             values["carriage"] = section.number(key, positive=True)
     if section.has("bar_density"):
+        if machine is not None and not any(leg.bar is not None for leg in machine.legs):
+            raise CaseError(f"{section.key_path('bar_density')}: the machine has no bars to weigh (only PRR and RRR "
+                            "legs have one; an RPR or PPR leg is its drive)", section.key_path("bar_density"))
         values["bar_density"] = section.number("bar_density", positive=True)
     if section.has("crank_density"):
         if machine is None or not any(leg.crank is not None for leg in machine.legs):
@@ -365,10 +372,12 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
         pose, branch = _pose(root.section("pose"), branches)
         study = Study("pose", pose[None, :], np.zeros(1), description="single pose")
     elif given[0] == "trajectory":
-        pose, (study, branch) = None, _trajectory(root.section("trajectory"), base, case_limits, inputs, branches)
+        pose, (study, branch) = None, _trajectory(root.section("trajectory"), base, case_limits, inputs, branches,
+                                                  FAR * case_size(params, machine))
     else:
-        pose, (study, branch) = None, _workspace(root.section("workspace"), case_limits, branches)
-    wrench = _wrench(root.section("wrench"))
+        pose, (study, branch) = None, _workspace(root.section("workspace"), case_limits, branches,
+                                                 FAR * case_size(params, machine))
+    wrench = _check_wrench_scale(_wrench(root.section("wrench")))
     reference = _reference(root.section("reference", required=False))
     fem = _fem(root.section("fem", required=False), case_limits)
     detail_section = root.section("detail", required=False)
@@ -382,7 +391,7 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     masses = _masses(root.section("masses", required=False), machine, params)
     spec = _spec(root.section("spec", required=False), wrench)
     length_scale = _length_scale(root.section("indices", required=False),
-                                 machine_size(machine) if machine is not None else max(getattr(params, k) for k in params.LENGTHS))
+                                 case_size(params, machine))
     analysis = root.section("analysis", required=False)
     max_condition = DEFAULT_MAX_CONDITION
     if analysis is not None:
@@ -408,10 +417,7 @@ def _check_coordinates(study: Study, params: RobotParameters | None, machine=Non
     """Refuse poses so far from the origin that the differences of their coordinates (the bars'
     directions, the platform's points) lose their digits: the rails are endless in the model,
     but double precision is not."""
-    if machine is not None:
-        size = machine_size(machine)
-    else:
-        size = max(getattr(params, k) for k in params.LENGTHS)
+    size = case_size(params, machine)
     far = np.abs(study.poses[:, :2]).max(axis=1) > FAR * size
     if far.any():
         i = int(np.flatnonzero(far)[0])
@@ -421,6 +427,11 @@ def _check_coordinates(study: Study, params: RobotParameters | None, machine=Non
         raise CaseError(f"{key}: the pose y = {y:.3g} m, z = {z:.3g} m{where} is more than {FAR:.0e} machine sizes "
                         f"({size:g} m) from the origin, where double precision loses the geometry's digits; move the "
                         "origin nearer the machine", key)
+
+
+def case_size(params: RobotParameters | None, machine=None) -> float:
+    """The machine's size, m: :func:`machine_size`, or the 2PRR-PPR's largest length."""
+    return machine_size(machine) if machine is not None else max(getattr(params, k) for k in params.LENGTHS)
 
 
 def machine_size(machine) -> float:
@@ -528,23 +539,68 @@ def _pose(pose: Section, branches=BRANCHES) -> tuple[NDArray[np.float64], str]:
     return np.array([y, z, phi]), branch
 
 
+ANGLE_MAX_DEG = 3600.0
+"""Largest |angle| a case key gives (ten turns): beyond it an angle is a unit mistake or garbage,
+and the angles sampled from it (start_deg + 360 k / n) lose their digits."""
+
+
+def _within(value: float, bound: float, path: str, unit: str, why: str) -> float:
+    """``value`` if |value| <= ``bound``, else a :class:`CaseError` naming ``path`` and the bound."""
+    if not abs(value) <= bound:
+        raise CaseError(f"{path}: {value:g} {unit} is beyond +-{bound:g} {unit} ({why})", path)
+    return value
+
+
+def _angle(section: Section, key: str, default: Any = REQUIRED) -> float:
+    """An angle key, rad (``*_deg`` keys in degrees), within +-:data:`ANGLE_MAX_DEG`."""
+    deg = key.endswith("_deg")
+    bound = ANGLE_MAX_DEG if deg else float(np.radians(ANGLE_MAX_DEG))
+    value = _within(section.number(key, default), bound, section.key_path(key), "deg" if deg else "rad",
+                    "ten turns: an angle beyond is a unit mistake")
+    return float(np.radians(value)) if deg else value
+
+
+def _length(value: float, reach: float, path: str) -> float:
+    """A coordinate or length of a study, m, within ``reach`` (:data:`FAR` machine sizes)."""
+    return _within(value, reach, path, "m", f"{FAR:.0e} machine sizes: double precision loses the geometry's digits "
+                   "there; move the origin nearer the machine")
+
+
 def _phi(section: Section) -> float:
     """phi (rad) or phi_deg (deg) of a section, in rad; one of them is required."""
     if section.has("phi") and section.has("phi_deg"):
         raise CaseError(f"{section.path}: give phi (rad) or phi_deg, not both", section.key_path("phi"))
-    if section.has("phi"):
-        return section.number("phi")
-    return float(np.radians(section.number("phi_deg")))
+    return _angle(section, "phi" if section.has("phi") else "phi_deg")
 
 
-def _point(value: Any, path: str) -> NDArray[np.float64]:
+def _point(value: Any, path: str, reach: float = np.inf) -> NDArray[np.float64]:
     if not isinstance(value, (list, tuple)) or len(value) != 2:
         raise CaseError(f"{path}: must be a point [y, z] in m, got {short(value)}", path)
-    return np.array([check_number(v, f"{path}[{i}]") for i, v in enumerate(value)])
+    return np.array([_length(check_number(v, f"{path}[{i}]"), reach, f"{path}[{i}]") for i, v in enumerate(value)])
 
 
-def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path], branches=BRANCHES) -> tuple[Study, str]:
-    """circle | line | poses | csv, with phi, branch and the plot magnification."""
+WRENCH_RANGE = (1e-100, 1e150)
+"""Smallest and largest |component| (N, N m) of a wrench: the strain energies (|W|^2 times a
+compliance) and the energy shares stay in double precision for any compliance within about 1e100
+of a machine's (beyond 1e150 the squares overflow)."""
+
+
+def _check_wrench_scale(wrench: NDArray[np.float64], key: str = "wrench") -> NDArray[np.float64]:
+    """Refuse a non-zero wrench whose largest component is outside :data:`WRENCH_RANGE`."""
+    largest = float(np.abs(wrench).max())
+    low, high = WRENCH_RANGE
+    if largest and not low <= largest <= high:
+        side = f"below {low:g}: its strain energy underflows double precision (0 J, the energy shares lost)" \
+            if largest < low else f"beyond {high:g}: its strain energy overflows double precision"
+        raise CaseError(f"{key}: its largest component is {largest:g} (N or N m), {side}; the models are linear, so "
+                        "scale the wrench (the deflections and forces scale with it)", key)
+    return wrench
+
+
+def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path], branches=BRANCHES,
+                reach: float = np.inf) -> tuple[Study, str]:
+    """circle | line | poses | csv, with phi, branch and the plot magnification; coordinates and
+    the radius within ``reach`` (m)."""
     shapes = [k for k in ("circle", "line", "poses", "csv") if traj.has(k)]
     if len(shapes) != 1:
         raise CaseError(f"{traj.path}: give exactly one of circle, line, poses or csv (found "
@@ -561,16 +617,16 @@ def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path], b
                             spec.key_path("points"))
         limits.refuse("points", n, f"the number of {shape} points", spec.key_path("points"))
         if shape == "circle":
-            centre = _point(spec.raw("centre"), spec.key_path("centre"))
-            radius = spec.number("radius", positive=True)
-            start = spec.number("start_deg", 0.0)
+            centre = _point(spec.raw("centre"), spec.key_path("centre"), reach)
+            radius = _length(spec.number("radius", positive=True), reach, spec.key_path("radius"))
+            start = float(np.degrees(_angle(spec, "start_deg", 0.0)))
             angle = start + 360.0 * np.arange(n) / n
             yz = centre + radius * np.column_stack([np.cos(np.radians(angle)), np.sin(np.radians(angle))])
             parameter, label = angle, "angle on the circle (deg)"
             text = (f"circle, centre ({centre[0]:g}, {centre[1]:g}) m, radius {radius:g} m, {n} points, "
                     f"phi = {np.degrees(phi):g} deg")
         else:
-            a, b = _point(spec.raw("start"), spec.key_path("start")), _point(spec.raw("end"), spec.key_path("end"))
+            a, b = (_point(spec.raw(k), spec.key_path(k), reach) for k in ("start", "end"))
             t = np.arange(n) / (n - 1)
             yz = a + t[:, None] * (b - a)
             parameter, label = t * np.linalg.norm(b - a), "distance along the line (m)"
@@ -603,9 +659,9 @@ def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path], b
     return Study("trajectory", poses, parameter, label, text, magnification), branch
 
 
-def _axis(section: Section, key: str) -> tuple[float, float, int, str]:
+def _axis(section: Section, key: str, reach: float = np.inf) -> tuple[float, float, int, str]:
     axis = section.section(key)
-    start, stop = axis.number("start"), axis.number("stop")
+    start, stop = (_length(axis.number(k), reach, axis.key_path(k)) for k in ("start", "stop"))
     n = axis.number("points", positive=True, integer=True)
     axis.close()
     if n < 2 or not stop > start:
@@ -629,9 +685,9 @@ def grid_axis(start: float, stop: float, n: int) -> NDArray[np.float64]:
     return np.array([float(a + step * k) for k in range(n - 1)] + [float(b)])
 
 
-def _workspace(ws: Section, limits: Limits, branches=BRANCHES) -> tuple[Study, str]:
-    """A (y, z) grid at a fixed phi."""
-    y_axis, z_axis = _axis(ws, "y"), _axis(ws, "z")
+def _workspace(ws: Section, limits: Limits, branches=BRANCHES, reach: float = np.inf) -> tuple[Study, str]:
+    """A (y, z) grid at a fixed phi, its bounds within ``reach`` (m)."""
+    y_axis, z_axis = _axis(ws, "y", reach), _axis(ws, "z", reach)
     limits.refuse("points", y_axis[2] * z_axis[2], f"the grid's {y_axis[2]:,} x {z_axis[2]:,} points",
                   ws.path)
     y, z = grid_axis(*y_axis[:3]), grid_axis(*z_axis[:3])

@@ -12,7 +12,7 @@ from analytic.planar import Bar, Crank, DescriptionError, Drive, Leg, PlanarMach
 from analytic.planar.description import ACTUATED, LEG_TYPES
 
 from .errors import CaseError
-from .schema import Section, check_number
+from .schema import Section, check_number, check_text
 from .yaml12 import short
 
 
@@ -40,6 +40,7 @@ def _points(section: Section | None) -> dict[str, tuple[float, float]]:
             path = points.key_path(str(key))
             raise CaseError(f"{path}: a point's name must be text, got {type(key).__name__} {key!r} (quote it: "
                             f"'{key}')", path)
+        check_text(key, points.key_path(key), one_line=True)
         out[key] = _pair(points.raw(key), points.key_path(key))
     points.close()
     section.close()
@@ -52,8 +53,20 @@ def _law(value: Any, path: str, unit: str) -> LinearLaw:
     return robot_law(value, path, unit)
 
 
-def _drive(section: Section, joint: str) -> Drive:
+LINEAR_DRIVE_KEYS, ROTARY_DRIVE_KEYS = ("k", "lead", "k_tor"), ("k_rot",)
+"""Keys that only a linear (P-driven) or only a rotary (R-driven) drive has (both: gear_ratio)."""
+
+
+def _drive(section: Section, joint: str, kind: str = "") -> Drive:
     """Linear (P): {k} N/m or a ball screw {lead, gear_ratio, k_tor}; rotary (R): {k_rot, gear_ratio}."""
+    foreign = [key for key in (LINEAR_DRIVE_KEYS if joint == "R" else ROTARY_DRIVE_KEYS) if section.has(key)]
+    if foreign:
+        path, leg = section.key_path(foreign[0]), f"{_article(kind)} {kind} leg's" if kind else "this leg's"
+        if joint == "R":
+            raise CaseError(f"{path}: {leg} drive is rotary (its actuated revolute): give k_rot (N m/rad) and "
+                            f"gear_ratio; {foreign[0]} belongs to a linear drive", path)
+        raise CaseError(f"{path}: {leg} drive is linear (its actuated prismatic joint): give k (N/m) or a ball screw "
+                        "{lead, gear_ratio, k_tor}; k_rot (N m/rad) belongs to a rotary drive (an RRR leg)", path)
     if joint == "R":
         k = section.number("k_rot", positive=True)
         ratio = section.number("gear_ratio", 1.0, positive=True)
@@ -132,7 +145,7 @@ def _leg(section: Section, ground: dict) -> Leg:
         raise CaseError(f"{path}: {_article(kind)} {kind} leg actuated at joint {marked[0]} is not covered; the "
                         f"generic model drives {names[kind]}", path)
     platform = section.string("platform")
-    fields: dict[str, Any] = {"type": kind, "platform_point": platform, "name": section.string("name", "")}
+    fields: dict[str, Any] = {"type": kind, "platform_point": platform, "name": section.name("name", "")}
     if kind in ("RPR", "RRR"):
         fields["base"] = _point_ref(section.raw("base"), section.key_path("base"), ground)
     else:
@@ -153,14 +166,14 @@ def _leg(section: Section, ground: dict) -> Leg:
         fields["crank_length"], fields["crank"] = _crank(section.section("crank"))
     drive = section.section("drive", required=kind in ("RPR", "PPR"))
     if drive is not None:
-        fields["drive"] = _drive(drive, "R" if kind == "RRR" else "P")
+        fields["drive"] = _drive(drive, "R" if kind == "RRR" else "P", kind)
     section.close()
     return Leg(**fields)
 
 
 def parse_machine(section: Section) -> PlanarMachine:
     """The machine of a ``machine:`` block (see the module docstring)."""
-    name = section.string("name", "")
+    name = section.name("name", "")
     platform_section = section.section("platform")
     platform = {"P": (0.0, 0.0)}
     platform.update(_points(platform_section))
