@@ -236,6 +236,7 @@ def _run(args) -> int:
         if getattr(args, flag) is not None:
             raise CaseError(f"--{flag}: applies to a design study (a case with study: design)")
     case = located(path, doc, lambda: parse_case(doc.data, path, limits))
+    _warn_units(path, doc)
     if args.bar_model:
         if case.machine is not None:
             raise CaseError("--bar-model: applies to the 2PRR-PPR (robot:); a machine: case gives each leg's bar "
@@ -262,6 +263,14 @@ def _run(args) -> int:
         return 2
     code = _check(args, job)
     return BROKEN_PIPE if code == 0 and stdout.broken else code
+
+
+def _warn_units(path, doc) -> None:
+    """One warning line on stderr per value no machine can have (compare.plausibility)."""
+    from .cases import locate_key
+    from .plausibility import unit_warnings
+    for key, text in unit_warnings(doc.data):
+        say(f"warning: {locate_key(path, doc, key)}: {key if len(key) <= 80 else key[:80] + '...'}: {text}")
 
 
 def _render(fmt: str, summary: dict, render_text, render_csv, render_markdown) -> str:

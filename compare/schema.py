@@ -7,40 +7,19 @@ from __future__ import annotations
 
 import difflib
 import math
-import re
-import unicodedata
 from typing import Any, Iterable
 
 from .errors import CaseError
-from .yaml12 import short
+from .yaml12 import describe_character, refused_character, short
 
 REQUIRED = object()
-REFUSED_CATEGORIES = ("Cc", "Cf", "Zl", "Zp")
-"""Unicode categories no text of a case may hold (controls, format characters such as the bidi
-override U+202E, line and paragraph separators): they would reach the user's terminal."""
-
-
-def refused_character(text: str, allowed: str = "") -> str | None:
-    """The first character of ``text`` in :data:`REFUSED_CATEGORIES` other than ``allowed``,
-    or None.
-
-    >>> refused_character("leg\u202e1"), refused_character("a\tb", allowed="\t"), refused_character("Möller")
-    ('\u202e', None, None)
-    """
-    if text.isprintable():  # the common case, in C
-        return None
-    return next((c for c in text if c not in allowed and unicodedata.category(c) in REFUSED_CATEGORIES), None)
-
-
 def check_text(value: str, path: str, one_line: bool = False) -> str:
     """Refuse text holding a control or format character (``one_line``: also a line break or
     tab), naming the key path and the code point."""
     bad = refused_character(value, "" if one_line else "\t\n")
     if bad is not None:
-        what = "a line break, tab or control character" if one_line else "the control or format character"
         allowed = "a name is one line of printable text" if one_line else "text may hold line breaks and tabs only"
-        raise CaseError(f"{path}: contains {what} U+{ord(bad):04X} ({unicodedata.name(bad, unicodedata.category(bad))})"
-                        f"; {allowed}", path)
+        raise CaseError(f"{path}: contains {describe_character(bad)}; {allowed}", path)
     return value
 
 

@@ -16,6 +16,7 @@ in :attr:`Document.marks`, so errors can say ``case.yaml:12:7``.
 from __future__ import annotations
 
 import re
+import unicodedata
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -24,6 +25,31 @@ MAX_DEPTH = 32
 CORE_TAGS = {f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "map", "seq")}
 RESOLVER_EXTRAS = {f"tag:yaml.org,2002:{t}" for t in ("timestamp", "merge", "value", "yaml")}
 """Types ruamel's resolver gives plain scalars beyond the core schema: those are text here."""
+
+
+REFUSED_CATEGORIES = ("Cc", "Cf", "Zl", "Zp")
+"""Unicode categories no text of a case may hold (controls, format characters such as the bidi
+override U+202E, line and paragraph separators): they would reach the user's terminal."""
+
+
+def refused_character(text: str, allowed: str = "") -> str | None:
+    r"""The first character of ``text`` in :data:`REFUSED_CATEGORIES` other than ``allowed``,
+    or None.
+
+    >>> refused_character("leg\u202e1"), refused_character("a\tb", allowed="\t"), refused_character("Möller")
+    ('\u202e', None, None)
+    """
+    if text.isprintable():  # the common case, in C
+        return None
+    return next((c for c in text if c not in allowed and unicodedata.category(c) in REFUSED_CATEGORIES), None)
+
+
+def describe_character(c: str) -> str:
+    """'the control character U+001B', 'the format character U+202E (RIGHT-TO-LEFT OVERRIDE)'."""
+    kind = {"Cc": "control", "Cf": "format", "Zl": "line separator", "Zp": "paragraph separator"}.get(
+        unicodedata.category(c), "unprintable")
+    name = unicodedata.name(c, "")
+    return f"the {kind} character U+{ord(c):04X}" + (f" ({name})" if name else "")
 
 
 class YamlError(ValueError):
@@ -218,6 +244,10 @@ def _key(event, mark: Mark, parent: _Open, doc: Document):
     if not isinstance(event, ScalarEvent):
         raise YamlError("a key must be plain text", mark.line, mark.column)
     key = core_scalar(event.value, event.style, _tag(event, "str", mark), mark)
+    bad = refused_character(str(key))
+    if bad is not None:  # keys are names: point names, reference columns; they reach the terminal
+        raise YamlError(f"a key contains {describe_character(bad)}; a key is one line of printable text",
+                        mark.line, mark.column)
     if key in parent.value or key in parent.key_marks:
         first = parent.key_marks[key]
         raise YamlError(f"duplicate key {short(str(key), 40)} in {parent.path or 'the top level'} "

@@ -101,7 +101,8 @@ def test_errors_point_at_file_line_and_column(tmp_path):
     message = error_of(tmp_path, CASE1.replace("lead: 0.01", "lead: -0.01"))
     assert f"case.yaml:{where(CASE1, 'lead: 0.01', 6)}: robot.drives.lead: must be > 0, got -0.01" in message, message
     message = error_of(tmp_path, CASE1.replace("gear_ratio: 2", "gear_ration: 2"))
-    assert (f"case.yaml:{where(CASE1, '{lead: 0.01')}: robot.drives.gear_ratio: missing (required); found "
+    # a missing key with a misspelling nearby points at the misspelled key
+    assert (f"case.yaml:{where(CASE1, 'gear_ratio: 2')}: robot.drives.gear_ratio: missing (required); found "
             "'gear_ration'") in message, message
     message = error_of(tmp_path, CASE1.replace("model: tapered", "modle: tapered"))
     assert f"case.yaml:{where(CASE1, 'model: tapered')}: robot.bars.modle: unknown key (did you mean 'model'?)" \
