@@ -18,8 +18,10 @@ def check_text(value: str, path: str, one_line: bool = False) -> str:
     tab), naming the key path and the code point."""
     bad = refused_character(value, "" if one_line else "\t\n")
     if bad is not None:
-        allowed = "a name is one line of printable text" if one_line else "text may hold line breaks and tabs only"
-        raise CaseError(f"{path}: contains {describe_character(bad)}; {allowed}", path)
+        if one_line:
+            raise CaseError(f"{path}: must be one line of text, without {describe_character(bad)} (it reaches the "
+                            "terminal)", path)
+        raise CaseError(f"{path}: contains {describe_character(bad)}; text may hold line breaks and tabs only", path)
     return value
 
 
