@@ -13,15 +13,19 @@ from .errors import CaseError
 from .yaml12 import describe_character, refused_character, short
 
 REQUIRED = object()
+LINE_BREAKS = "\t\n\r\x0b\x0c\x1c\x1d\x1e\x85\u2028\u2029"
+"""Tabs and what ``str.splitlines`` breaks at."""
+
+
 def check_text(value: str, path: str, one_line: bool = False) -> str:
     """Refuse text holding a control or format character (``one_line``: also a line break or
     tab), naming the key path and the code point."""
     bad = refused_character(value, "" if one_line else "\t\n")
     if bad is not None:
-        if one_line:
-            raise CaseError(f"{path}: must be one line of text, without {describe_character(bad)} (it reaches the "
-                            "terminal)", path)
-        raise CaseError(f"{path}: contains {describe_character(bad)}; text may hold line breaks and tabs only", path)
+        if one_line and bad in LINE_BREAKS:
+            raise CaseError(f"{path}: must be one line of text, without {describe_character(bad)}", path)
+        allowed = "a name is one line of printable text" if one_line else "text may hold line breaks and tabs only"
+        raise CaseError(f"{path}: contains {describe_character(bad)}; {allowed}", path)
     return value
 
 
@@ -104,8 +108,10 @@ class Section:
 
     def name(self, key: str, default: Any = REQUIRED) -> str:
         """A name shown on the terminal (the case's, a leg's): one line of printable text, stripped."""
-        value = self.string(key, default).strip()
-        return check_text(value, self.key_path(key), one_line=True)
+        value = self.raw(key, default)
+        if not isinstance(value, str):
+            raise CaseError(f"{self.key_path(key)}: must be text, got {_describe(value)}", self.key_path(key))
+        return check_text(value.strip(), self.key_path(key), one_line=True)
 
     def misspelling(self, *keys: str) -> str | None:
         """The key of this mapping nobody knows that is nearest to one of ``keys`` (a valid key
