@@ -284,3 +284,15 @@ def test_energy_shares_are_the_same_over_the_accepted_wrench_range(scale):
     assert np.all(np.isfinite(results[1].energy_shares))
     np.testing.assert_allclose(results[1].energy_shares, results[0].energy_shares, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(results[1].energies, results[0].energies * scale ** 2, rtol=1e-12)
+
+
+@pytest.mark.parametrize("low, high", [(-1.0e308, 1.0e308), (-1.7e308, 5.0e307)])
+def test_a_design_range_wider_than_double_precision_is_refused(low, high):
+    """A sampler's max - min must be finite: linspace(-1e308, 1e308) steps by inf (nan designs)."""
+    pytest.importorskip("distributed")
+    from compare.design.spec import parse_design
+
+    data = {"name": "study", "study": "design", "base": data_of("case1.yaml"), "sampling": {"method": "grid"},
+            "parameters": {"y": {"key": "pose.y", "min": low, "max": high, "points": 3}}, "regular_workspace": False}
+    with pytest.raises(CaseError, match=r"^parameters\.y: the range .* is wider than double precision holds"):
+        parse_design(data, None)

@@ -226,6 +226,9 @@ def _parameters(section: Section, base: dict) -> list[Parameter]:
                                 "values: [x])", path)
             if log and not low > 0:
                 raise CaseError(f"{path}: log: true needs min > 0, got {low:g}", path)
+            if not math.isfinite(high - low):  # the sampler's high - low (and its steps) would overflow
+                raise CaseError(f"{path}: the range {low:g}..{high:g} is wider than double precision holds "
+                                f"(max - min overflows)", path)
         if spec.has("points"):
             points = spec.number("points", integer=True, positive=True)
             if values is not None:
