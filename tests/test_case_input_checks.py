@@ -130,6 +130,24 @@ def test_top_level_errors_point_at_file_line_column(tmp_path, old, new, expected
     assert str(info.value) == f"{tmp_path / 'case.yaml'}:{where(text, new)}: {expected}"
 
 
+def test_every_top_level_key_the_parser_reads_is_declared(monkeypatch):
+    """ROOT_KEYS (never offered as misspellings) holds every key parse_case reads at the top."""
+    from compare import cases, schema
+
+    seen: set[str] = set()
+    close = schema.Section.close
+
+    def record(self):
+        if self.path == "":
+            seen.update(self.known)
+        close(self)
+
+    monkeypatch.setattr(schema.Section, "close", record)
+    for name in ("case1.yaml", "machines/3prr.yaml", "modes.yaml", "assumptions.yaml", "indices.yaml"):
+        parse_case(data_of(name))
+    assert seen and seen <= set(cases.ROOT_KEYS), seen - set(cases.ROOT_KEYS)
+
+
 # ---------------------------------------------------------------- 3. bounded sampling keys
 @pytest.mark.parametrize("text, old, new, key", [
     (EXAMPLE2, "radius: 0.15,", "radius: 0.15, start_deg: 1.5e308,", r"trajectory\.circle\.start_deg: 1\.5e\+308 deg is "
