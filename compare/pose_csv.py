@@ -2,9 +2,9 @@
 
 The cells are split and converted in bulk (one ``str.split``, one float conversion of the
 three used columns); the row and column of a bad cell are located only when the bulk
-conversion fails.  1.5 million rows (19 MB) read in 6 s on a loaded 2-core machine where the
-former cell-by-cell reader took 45 s; the ``points`` cap is checked from the count of rows,
-before any cell is converted (1.5 s, against 17 s).
+conversion fails.  1.5 million rows (19 MB) take 2.8 s of CPU where the former cell-by-cell
+reader took 30 s; the ``points`` cap is checked from the count of rows, before any cell is
+converted (0.8 s, against 15 s).
 """
 from __future__ import annotations
 
