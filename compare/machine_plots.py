@@ -19,6 +19,20 @@ def _hull_order(points: np.ndarray) -> np.ndarray:
     return np.argsort(np.arctan2(points[:, 1] - centre[1], points[:, 0] - centre[0]))
 
 
+def platform_outline(machine, node_of: dict[str, int], nodes: np.ndarray) -> np.ndarray:
+    """The node indices of the platform's outline: its legs' attachment points (each once), in
+    angular order about their centroid; empty where there are fewer than three (the tool point
+    P is not a corner unless a leg is attached there: it is drawn as a marked point).
+
+    ``node_of``: the FE frame's node index of each named point; ``nodes``: (n, 2) positions (m).
+    """
+    names = list(dict.fromkeys(leg.platform_point for leg in machine.legs))
+    index = np.array([node_of[name] for name in names if name in node_of], dtype=int)
+    if len(index) < 3:
+        return np.zeros(0, dtype=int)
+    return index[_hull_order(nodes[index])]
+
+
 def figure_machine(result, scale: float | None = None):
     """The undeformed and deformed machine of a ``machine:`` case: (figure, magnification)."""
     plt = pyplot()
@@ -60,10 +74,9 @@ def figure_machine(result, scale: float | None = None):
     # undeformed: beams and links as straight dashed segments
     for i, j, *_ in frame.model.beams:
         ax.plot(*nodes[[i, j]].T, color="0.45", lw=1, ls=(0, (4, 3)), zorder=1)
-    platform_nodes = [frame.nodes[name] for name in machine.platform if name in frame.nodes]
-    if len(platform_nodes) >= 3:
-        order = np.array(platform_nodes)[_hull_order(nodes[platform_nodes])]
-        ax.fill(*nodes[order].T, fc="none", ec="0.45", ls=(0, (4, 3)), lw=1, zorder=1)
+    outline = platform_outline(machine, frame.nodes, nodes)
+    if len(outline):
+        ax.fill(*nodes[outline].T, fc="none", ec="0.45", ls=(0, (4, 3)), lw=1, zorder=1)
     # deformed
     forces = fem.joint_forces[0]
     beam_group = {}
@@ -93,9 +106,9 @@ def figure_machine(result, scale: float | None = None):
         elif block.type == "line" and kind == KIND["spring"]:
             for cell in block.data:
                 ax.plot(*deformed[cell].T, color="tab:green", lw=2.5, ls=(0, (1, 1)), zorder=2)
-    if len(platform_nodes) >= 3:
-        order = np.array(platform_nodes)[_hull_order(nodes[platform_nodes])]
-        ax.fill(*deformed[order].T, color="0.88", ec="k", lw=1.5, zorder=2, label="platform (rigid), deformed")
+    if len(outline):
+        ax.fill(*deformed[outline].T, color="0.88", ec="k", lw=1.5, zorder=2,
+                label="platform (rigid): its attachment points, deformed")
     drive_nodes = [frame.model.springs[s][0] for group, springs in frame.spring_groups.items() for s in springs]
     for i in drive_nodes:
         ax.plot(*deformed[i], "s", color="tab:green", ms=8, zorder=4)
@@ -108,7 +121,7 @@ def figure_machine(result, scale: float | None = None):
     if fixed:
         ax.plot(*nodes[fixed].T, "^", color="0.3", ms=9, zorder=4, label="supports: ground revolutes, sliders on rails")
     P = deformed[frame.nodes["P"]]
-    ax.plot(*P, "o", color="k", ms=5, zorder=5)
+    ax.plot(*P, "o", color="k", ms=6, zorder=5, label="tool point P, deformed")
     ax.annotate("P", P, xytext=(6, 6), textcoords="offset points", fontsize=10, zorder=5)
     for k, leg in enumerate(machine.legs):
         A = deformed[frame.nodes[leg.platform_point]]
