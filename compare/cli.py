@@ -30,6 +30,14 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
+DESCRIPTION = """\
+Run the finite-element and the analytic (Castigliano) stiffness models of a planar
+parallel machine side by side and report their differences: the paper's 2PRR-PPR
+(robot:) or any machine described leg by leg (machine:), at a pose, along a
+trajectory or over a workspace map -- or run a design study (study: design) over
+many such machines.
+"""
+
 EPILOG = """\
 examples:
   python -m compare case1.yaml                  Example 1 (a bundled case), Table 3 style
@@ -47,24 +55,26 @@ exit codes:
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="python -m compare",
-        description="Run the finite-element and Castigliano stiffness models of a 2PRR-PPR case "
-        "side by side and report their differences (Table 3 style).",
+        description=DESCRIPTION,
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("case", nargs="?", help="case file (YAML, SI units; see README 'Case files'), or the name "
                         "of a bundled case (python -m compare --list)")
     parser.add_argument("--list", action="store_true", help="list the bundled cases with their names and exit")
-    parser.add_argument("--format", choices=FORMATS, default="text", help="report format on stdout (default: text)")
-    parser.add_argument("--out", metavar="DIR", help="also write the report files, VTK files (ParaView) and a PNG "
-                        "of the deformed machine to DIR")
+    parser.add_argument("--format", choices=FORMATS, default="text", help="report format on stdout (default: %(default)s)")
+    parser.add_argument("--out", metavar="DIR", help="also write to DIR the report files <case>.txt/.json/.csv/.md, "
+                        "the VTK files for ParaView (<case>.vtu: the machine deformed under the wrench; <case>.pvd "
+                        "with the unit load cases, the columns of C) and the figures (<case>.png, the study's "
+                        "plots); one transaction: all of them or none (README 'Options')")
     parser.add_argument("--check", metavar="TOL", type=float,
                         help="exit 1 when FE and analytic differ by more than TOL (relative) in any of dy, dz, "
-                        "dphi, the joint forces, C or K")
+                        "dphi, the joint forces, C or K -- for your own CI")
     parser.add_argument("--scale", metavar="FACTOR", type=float,
                         help="magnification of the displacements in the plots (default: the case's "
-                        "trajectory.magnification, else automatic; stated on the figure)")
+                        "trajectory.magnification, else 10^k drawing the largest displacement at ~8 %% of the "
+                        "drawing, one rule for every case; stated on the figure)")
     parser.add_argument("--plot-format", choices=PLOT_FORMATS, default="png",
-                        help="format of the trajectory and workspace plots (default: png)")
+                        help="format of the trajectory and workspace plots (default: %(default)s)")
     parser.add_argument("--bar-model", choices=("tapered", "mean"),
                         help="override the case's robot.bars.model (tapered: Eq. 15-17 as printed; mean: one "
                         "uniform bar of the mean area, as the paper's tables imply)")
@@ -75,7 +85,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "with --out")
     parser.add_argument("--convergence", action="store_true",
                         help="mesh convergence of the FE result (stepped and exact taper, paper-equivalent and "
-                        "the case's detailed model) instead of the report")
+                        "the case's detailed model) instead of the report (with --out: table and log-log plot); "
+                        "not with --check or --modes")
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="a design study (study: design) on an existing Dask cluster, e.g. tcp://10.0.0.5:8786 "
                         "(default: DASK_SCHEDULER_ADDRESS if set, else a local cluster of this machine's cores)")
