@@ -11,12 +11,39 @@ import numpy as np
 
 from . import models
 from .cases import Case, FemOptions
-from .difference import relative_displacement_difference
+from .difference import displacement_scales
 from .errors import CaseError
 from .figures import pyplot, save
 from .table import csv_number, num, render_blocks_markdown, render_blocks_text
 
 MESHES = (1, 2, 4, 8, 16, 32, 64)
+
+ERROR_METRIC = ("error = the largest of |dy - dy_ref| / s_t, |dz - dz_ref| / s_t, |dphi - dphi_ref| / s_r, "
+                "with s_t = |(dy_ref, dz_ref)| (m) and s_r = max(|dphi_ref|, s_t / L) (rad), L the platform size; "
+                "largest %: the largest plain |x / x_ref - 1| of dy, dz, dphi (in %, over the non-zero ones)")
+"""What the ``error`` and ``largest_percent`` columns (and JSON keys) are."""
+
+
+def mesh_error(reference, d, length: float) -> tuple[float, list[float | None]]:
+    """The convergence error of one deflection ``d`` (3,) against ``reference`` (3,) (m, m, rad).
+
+    Returns ``(error, components)``: ``error`` divides each |d - reference| by the reference's
+    own scale (:func:`compare.difference.displacement_scales`: s_t = |(dy, dz)| for dy and dz,
+    s_r = max(|dphi|, s_t / ``length``) for dphi), so a component that is zero by symmetry does
+    not divide rounding by zero; ``components``: the plain |d_i / reference_i - 1|, None where
+    reference_i is 0.
+
+    >>> error, plain = mesh_error([3e-6, 4e-6, 2e-6], [3.3e-6, 4e-6, 2.2e-6], 1.0)  # max(0.3/5, 0, 0.2/5)
+    >>> f"{error:.3g}", [f"{c:.3g}" for c in plain]
+    ('0.06', ['0.1', '0', '0.1'])
+    """
+    reference, d = np.asarray(reference, dtype=float), np.asarray(d, dtype=float)
+    scales = displacement_scales(reference, length)
+    delta = np.abs(d - reference)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scaled = np.where(scales > 0, delta / np.where(scales > 0, scales, 1.0), np.where(delta == 0, 0.0, np.inf))
+    components = [None if r == 0 else float(abs(x / r - 1.0)) for x, r in zip(d, reference)]
+    return float(scaled.max()), components
 
 
 def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
@@ -45,21 +72,28 @@ def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
     for label, detail in variants:
         reference = models.fem_batch(case, config, FemOptions(meshes[-1], "exact", meshes[-1]),
                                      detail=detail).displacement[0]
+        length = models.length_scale(case)
+        s_t, _, s_r = displacement_scales(reference, length).tolist()
         for taper in ("stepped", "exact"):
             rows = []
             for n in meshes:
                 d = models.fem_batch(case, config, FemOptions(n, taper, n), detail=detail).displacement[0]
-                error = float(relative_displacement_difference(reference, d, models.length_scale(case)).max())
-                rows.append({"elements": n, "dy": float(d[0]), "dz": float(d[1]), "dphi": float(d[2]), "error": error})
+                error, components = mesh_error(reference, d, length)
+                plain = [c for c in components if c is not None]
+                rows.append({"elements": n, "dy": float(d[0]), "dz": float(d[1]), "dphi": float(d[2]), "error": error,
+                             "relative_components": components,
+                             "largest_percent": 100.0 * max(plain) if plain else None})
             for prev, row in zip(rows, rows[1:]):
                 resolved = row["error"] > 1e-12 and prev["error"] > 1e-12  # above rounding
                 row["order"] = math.log2(prev["error"] / row["error"]) if resolved else math.nan
             orders = [r["order"] for r in rows[-3:] if np.isfinite(r.get("order", math.nan))]
             series.append({"model": label, "taper": taper, "rows": rows,
+                           "scales": {"translation_m": s_t, "rotation_rad": s_r, "length_m": length},
                            "observed_order": float(np.mean(orders)) if orders and rows[-1]["error"] > 1e-12 else None})
     return {"case": case.name, "pose": dict(zip(("y", "z", "phi"), map(float, config.poses[0]))),
             "point": None if case.study.kind == "pose" else first,
-            "reference": f"exact taper, {meshes[-1]} elements per bar and per member", "series": series}
+            "reference": f"exact taper, {meshes[-1]} elements per bar and per member",
+            "error_metric": ERROR_METRIC, "series": series}
 
 
 def blocks(study: dict[str, Any]) -> list:
@@ -67,14 +101,18 @@ def blocks(study: dict[str, Any]) -> list:
     p = study["pose"]
     at = f"at y = {p['y']:g} m, z = {p['z']:g} m, phi = {math.degrees(p['phi']):g} deg" + (
         f" (point {study['point']} of the study, its first valid one)" if study.get("point") is not None else "")
-    out = [("text", [f"{study['case']}: mesh convergence of the FE deflection (error: largest relative difference "
-                     f"of dy, dz, dphi against the {study['reference']})", at])]
+    out = [("text", [f"{study['case']}: mesh convergence of the FE deflection against the {study['reference']} "
+                     "(the ref)", at, study.get("error_metric", ERROR_METRIC)])]
     for s in study["series"]:
         order = "mesh-independent (rounding)" if s["observed_order"] is None else f"observed order {s['observed_order']:.2f}"
         rows = [[str(r["elements"]), num(r["dy"], ".6e"), num(r["dz"], ".6e"), num(math.degrees(r["dphi"]), ".6e"),
-                 num(r["error"], ".2e"), num(r.get("order"), ".2f")] for r in s["rows"]]
-        out.append(("table", f"{s['model']}, {s['taper']} taper: {order}",
-                    ["elements", "dy (m)", "dz (m)", "dphi (deg)", "error", "order"], rows))
+                 num(r["error"], ".2e"), num(r.get("largest_percent"), ".3g"), num(r.get("order"), ".2f")]
+                for r in s["rows"]]
+        sc = s.get("scales")
+        scales = "" if not sc else (f"\n  s_t = {sc['translation_m']:.4e} m, s_r = {sc['rotation_rad']:.4e} rad "
+                                    f"(L = {sc['length_m']:g} m)")
+        out.append(("table", f"{s['model']}, {s['taper']} taper: {order}{scales}",
+                    ["elements", "dy (m)", "dz (m)", "dphi (deg)", "error", "largest %", "order"], rows))
     return out
 
 
@@ -89,11 +127,12 @@ def render_markdown(study: dict[str, Any]) -> str:
 def render_csv(study: dict[str, Any]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["model", "taper", "elements", "dy_m", "dz_m", "dphi_rad", "error", "order"])
+    writer.writerow(["model", "taper", "elements", "dy_m", "dz_m", "dphi_rad", "error", "order", "largest_percent"])
     for s in study["series"]:
         for r in s["rows"]:
             writer.writerow([s["model"], s["taper"], r["elements"], csv_number(r["dy"]), csv_number(r["dz"]),
-                             csv_number(r["dphi"]), csv_number(r["error"]), csv_number(r.get("order"))])
+                             csv_number(r["dphi"]), csv_number(r["error"]), csv_number(r.get("order")),
+                             csv_number(r.get("largest_percent"))])
     return buffer.getvalue()
 
 
@@ -119,7 +158,8 @@ def figure_convergence(study: dict[str, Any]):
     first = study["series"][0]["rows"][0]["error"]
     ax.loglog(n, first * n**-2.0, "k:", lw=1, label="slope -2")
     ax.set_xlabel("elements per bar and per member")
-    ax.set_ylabel("largest relative error of dy, dz, dphi")
+    ax.set_ylabel("error: max |dy, dz - ref| / s_t, |dphi - ref| / s_r\n(s_t = |(dy, dz)_ref|, "
+                  "s_r = max(|dphi_ref|, s_t / L))", fontsize=8)
     ax.set_title(f"Mesh convergence of the FE deflection: {study['case']}\nagainst the {study['reference']}", fontsize=9)
     if floor is not None:
         ax.annotate("the exact tapered element is mesh-independent: its curve is rounding, and it stops\n"
