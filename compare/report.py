@@ -77,6 +77,11 @@ def build_report(result: CaseResult) -> dict[str, Any]:
         "reference": case.reference,
         "reference_mismatch": reference_mismatch(case),
     }
+    from .small_displacement import pose_entry
+
+    report["small_displacement"] = pose_entry({name: m["displacement"] for name, m in models.items()},
+                                              characteristic_length(case.params if case.machine is None
+                                                                    else case.machine))
     from . import indices as stiffness_indices
 
     report["spec"] = stiffness_indices.spec_dict(case)
@@ -141,6 +146,10 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
     worst = report["difference"]["max_relative"]
     lines = [f"FE = analytic to {num(worst, '.1e')} (largest relative difference over dy, dz, dphi, the joint "
              "forces, C and K)."]
+    if report.get("small_displacement") and not report["small_displacement"]["ok"]:
+        from .small_displacement import line
+
+        lines.append(line(report["small_displacement"]))
     if report["reference_mismatch"]:
         lines.append(f"The reference columns belong to another {report['reference_mismatch']}: shown, not compared.")
     else:
@@ -355,10 +364,14 @@ def _matrices(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
 
 def render_text(report: dict[str, Any]) -> str:
     """The human-readable report: the answer in its first lines, every line within 100 columns."""
+    from .table import wrap_line
+
     head = report["case"] + (f"  ({report['file']})" if report.get("file") else "")
-    out = ([head] if len(head) <= 100 else [report["case"], f"  ({report['file']})"]) + [""] + wrap(report["summary"])
+    out = (wrap_line(head, 100) if len(head) <= 100 or not report.get("file")
+           else wrap_line(report["case"], 100) + wrap_line(f"  ({report['file']})", 100))
+    out += [""] + wrap(report["summary"])
     for title, (header, rows) in _sections(report) + _matrices(report):
-        out += ["", *title.split("\n"), text_table(header, rows)]
+        out += ["", *(part for line in title.split("\n") for part in wrap_line(line, 100)), text_table(header, rows)]
     return "\n".join(out) + "\n"
 
 

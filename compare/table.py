@@ -45,15 +45,18 @@ def csv_number(value) -> str:
     return repr(value) if math.isfinite(value) else ""
 
 
-def text_table(header: Sequence[str], rows: Sequence[Sequence[str]], indent: str = "  ") -> str:
-    """Columns padded to their widest cell; the first column left-aligned, the rest right."""
+def text_table(header: Sequence[str], rows: Sequence[Sequence[str]], indent: str = "  ", width: int = 100) -> str:
+    """Columns padded to their widest cell; the first column left-aligned, the rest right; two
+    spaces between columns, one where two would pass ``width`` columns (a table of long cells,
+    e.g. positions with signs on both sides)."""
     widths = [max(len(str(r[i])) for r in [header, *rows]) for i in range(len(header))]
+    gap = "  " if len(indent) + sum(widths) + 2 * (len(widths) - 1) <= width else " "
 
     def line(cells: Sequence[str]) -> str:
         parts = [str(c).ljust(w) if i == 0 else str(c).rjust(w) for i, (c, w) in enumerate(zip(cells, widths))]
-        return (indent + "  ".join(parts)).rstrip()
+        return (indent + gap.join(parts)).rstrip()
 
-    rule = indent + "  ".join("-" * w for w in widths)
+    rule = indent + gap.join("-" * w for w in widths)
     return "\n".join([line(header), rule, *(line(r) for r in rows)])
 
 
@@ -83,22 +86,24 @@ def render_blocks_text(blocks, width: int = 100) -> str:
             out.append("")
         if block[0] == "text":
             for line in block[1]:
-                out += _wrap(line, width)
+                out += wrap_line(line, width)
         else:
             _, title, header, rows = block
-            out += ([title] if title else []) + [text_table(header, rows)]
+            out += [part for line in (title.split("\n") if title else []) for part in wrap_line(line, width)]
+            out.append(text_table(header, rows, width=width))
     return "\n".join(out) + "\n"
 
 
-def _wrap(line: str, width: int) -> list[str]:
-    """A line wrapped to ``width`` columns, continuation lines indented two more than its own."""
+def wrap_line(line: str, width: int) -> list[str]:
+    """A line wrapped to ``width`` columns, continuation lines indented two more than its own; a
+    word longer than a line (a long file path) is broken."""
     import textwrap
 
     if len(line) <= width:
         return [line]
     indent = line[:len(line) - len(line.lstrip())]
     return textwrap.wrap(line, width=width, initial_indent="", subsequent_indent=indent + "  ",
-                         break_on_hyphens=False, break_long_words=False) or [line]
+                         break_on_hyphens=False, break_long_words=True) or [line]
 
 
 def render_blocks_markdown(blocks, heading: str) -> str:

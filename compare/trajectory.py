@@ -15,6 +15,7 @@ from .dynamics import mode_lines
 from .difference import study_differences
 from .figures import pyplot, save
 from .sweep import SweepResult
+from . import small_displacement
 from .table import QUANTITIES, UNITS_SHOWN, csv_number, num, render_blocks_markdown, render_blocks_text, shown
 
 def _largest(values: np.ndarray) -> float:
@@ -58,6 +59,7 @@ def summary(result: SweepResult) -> dict[str, Any]:
         out["max_difference"] = {"absolute": dict(zip(QUANTITIES, delta.max(axis=0).tolist())),
                                  "relative": float(rel["worst"].max()),
                                  "relative_by_quantity": {k: float(np.max(v)) for k, v in rel.items() if k != "worst"}}
+    out["small_displacement"] = small_displacement.study_entry(result)
     out["spec"] = stiffness_indices.spec_dict(case)
     out["indices"] = stiffness_indices.global_indices(result)
     out["reference"] = case.reference
@@ -75,6 +77,8 @@ def blocks(summary_: dict[str, Any]) -> list:
     else:
         verdict += "."
     head.append(verdict)
+    if summary_.get("small_displacement") and not summary_["small_displacement"]["ok"]:
+        head.append(small_displacement.line(summary_["small_displacement"], summary_["valid"]))
     paper = summary_["reference"].get("maxima", {})
     ratios = [summary_["maxima"]["analytic"][q] / abs(paper[q]) for q in QUANTITIES if paper.get(q)]
     ratios = [r for r in ratios if math.isfinite(r)]
@@ -134,6 +138,8 @@ def points_csv(result: SweepResult) -> str:
               "dy_analytic_m", "dz_analytic_m", "dphi_analytic_rad", *(f"{f}_N" for f in result.case.force_names)]
     if result.fem is not None:
         header += ["dy_fem_m", "dz_fem_m", "dphi_fem_rad", "fem_vs_analytic_relative"]
+    header.append("small_displacement_ok")
+    small = small_displacement.sweep_flags(result)
     names, columns = stiffness_indices.csv_columns(stiffness_indices.sweep_local(result))
     writer.writerow(header + names)
     d_an = result.full(result.analytic.displacement)
@@ -148,6 +154,7 @@ def points_csv(result: SweepResult) -> str:
                csv_number(result.condition[i]), *map(csv_number, d_an[i]), *map(csv_number, forces[i])]
         if d_fe is not None:
             row += list(map(csv_number, d_fe[i])) + [csv_number(gap[i])]
+        row.append("" if np.isnan(small[i]) else int(small[i]))
         writer.writerow(row + [csv_number(v[i]) for v in columns])
     return buffer.getvalue()
 

@@ -14,6 +14,7 @@ from .dynamics import mode_lines
 from .difference import study_differences
 from .figures import pyplot, save
 from .sweep import SweepResult
+from . import small_displacement
 from .table import csv_number, num, render_blocks_markdown, render_blocks_text
 
 
@@ -107,6 +108,7 @@ def summary(result: SweepResult) -> dict[str, Any]:
         out["smallest_serial_margin_deg"] = where("serial_margin_deg", np.nanargmin)
     if "fem_vs_analytic" in fields:
         out["max_difference_relative"] = where("fem_vs_analytic", np.nanargmax)
+    out["small_displacement"] = small_displacement.study_entry(result)
     local = stiffness_indices.sweep_local(result)
     out["spec"] = stiffness_indices.spec_dict(case)
     out["indices"] = stiffness_indices.global_indices(result, local)
@@ -125,6 +127,8 @@ def blocks(s: dict[str, Any]) -> list:
                     f"dy, dz, dphi, the joint forces, C and K); {counts}.")
     else:
         head.append(counts + ".")
+    if s.get("small_displacement") and not s["small_displacement"]["ok"]:
+        head.append(small_displacement.line(s["small_displacement"], s["valid"]))
     rows = []
     labels = {"largest_deflection": "largest |(dy, dz)| (m)",
               "smallest_translational_stiffness": "smallest eig. of inv(C_yz), rotation free (N/m)",
@@ -168,11 +172,12 @@ def points_csv(result: SweepResult) -> str:
     names, columns = stiffness_indices.csv_columns(stiffness_indices.sweep_local(result))
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["index", "y_m", "z_m", "phi_rad", "status", *fields, *names])
+    writer.writerow(["index", "y_m", "z_m", "phi_rad", "status", *fields, *names, "small_displacement_ok"])
     states = status(result)
+    small = small_displacement.sweep_flags(result)
     for i, pose in enumerate(result.poses):
         writer.writerow([i, *map(csv_number, pose), states[i], *(csv_number(v[i]) for v in fields.values()),
-                         *(csv_number(v[i]) for v in columns)])
+                         *(csv_number(v[i]) for v in columns), "" if np.isnan(small[i]) else int(small[i])])
     return buffer.getvalue()
 
 
@@ -233,6 +238,7 @@ def figure_maps(result: SweepResult):
     near = near_singular(result).reshape(shape)
     with np.errstate(invalid="ignore"):
         singular = (np.isfinite(result.condition) & ~result.valid).reshape(shape)
+    large = (small_displacement.sweep_flags(result) == 0.0).reshape(shape)
     panels = [p for p in PANELS if p[0] in fields]
     ny_over_nz = float(np.ptp(_edges(z))) / max(float(np.ptp(_edges(y))), 1e-300)
     fig, axes = plt.subplots(2, 3, figsize=(15, min(max(2 * 4.2 * ny_over_nz + 2.4, 5.0), 14.0)), dpi=110)
@@ -254,6 +260,10 @@ def figure_maps(result: SweepResult):
             ax.add_collection(PolyCollection(_cells(near, y, z), facecolor="none", edgecolor="tab:red", hatch="///",
                                              linewidth=0.0))
             ax.add_collection(LineCollection(cell_edges(near, y, z), colors="tab:red", linewidths=1.0))
+        if large.any():
+            ax.add_collection(PolyCollection(_cells(large, y, z), facecolor="none", edgecolor="tab:orange",
+                                             hatch="xx", linewidth=0.0))
+            ax.add_collection(LineCollection(cell_edges(large, y, z), colors="tab:orange", linewidths=1.2))
         if not reachable.all():
             ax.add_collection(LineCollection(cell_edges(reachable, y, z), colors="k", linewidths=1.5))
         ax.set_title(title, fontsize=10, pad=14)
@@ -273,6 +283,11 @@ def figure_maps(result: SweepResult):
                              label=f"near-singular: cond(A) > {study.near_singular_condition:g}"))
     if singular.any():
         handles.append(Patch(facecolor="0.35", label=f"singular: cond(A) > {case.max_condition:.0e} (refused)"))
+    if large.any():
+        sd = small_displacement.limits(models.length_scale(case))
+        handles.append(Patch(facecolor="none", edgecolor="tab:orange", hatch="xx",
+                             label=f"beyond small displacements: |(dy, dz)| > {100 * sd['limit_fraction']:g} % of "
+                                   f"L = {sd['length_m']:.3g} m or |dphi| > {sd['limit_deg']:g} deg"))
     fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=9, frameon=False)
     return fig
 
