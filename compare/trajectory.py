@@ -184,14 +184,21 @@ def figure_path(result: SweepResult, scale: float | None = None):
     closed = result.case.study.parameter_label.startswith("angle")
     loop = (lambda a: np.vstack([a, a[:1]])) if closed else (lambda a: a)
     ax.plot(*loop(poses[:, :2]).T, "k-", lw=1.2, label="desired (rigid machine)")
-    ax.plot(*loop(poses[:, :2] + scale * d_an[:, :2]).T, "-", color="tab:blue", lw=2, label="deformed, analytic")
+    ax.plot(*loop(poses[:, :2] + scale * d_an[:, :2]).T, "-", color="tab:blue", lw=2,
+            label="deformed, analytic (Castigliano)")
     if result.fem is not None:
         d_fe = result.full(result.fem.displacement)
         ax.plot(*(poses[:, :2] + scale * d_fe[:, :2]).T, "o", mfc="none", color="tab:orange", ms=5,
                 label="deformed, FE")
+    else:
+        ax.plot([], [], "o", mfc="none", color="tab:orange", label="deformed, FE: not computed")
     bad = ~result.valid
     if np.any(bad):
-        ax.plot(*poses[bad, :2].T, "rx", ms=8, label=f"invalid ({bad.sum()}: unreachable or singular)")
+        ax.plot(*poses[bad, :2].T, "rx", ms=8, label=f"invalid ({bad.sum()}: unreachable or singular), not drawn")
+    large = small_displacement.sweep_flags(result) == 0.0
+    if np.any(large):
+        ax.plot(*poses[large, :2].T, "D", mfc="none", color="tab:red", ms=9,
+                label=f"beyond small displacements ({large.sum()})")
     ax.set_xlabel("y (m)")
     ax.set_ylabel("z (m)")
     ax.set_aspect("equal")
@@ -224,6 +231,13 @@ def figure_deflections(result: SweepResult):
         ax.plot(x, factor * d_an[:, k], "-", color="tab:blue", lw=2, label="analytic (Castigliano)" if k == 0 else None)
         if d_fe is not None:
             ax.plot(x, factor * d_fe[:, k], "o", mfc="none", color="tab:orange", ms=4, label="FE" if k == 0 else None)
+        elif k == 0:
+            ax.plot([], [], "o", mfc="none", color="tab:orange", label="FE: not computed")
+        _shade(ax, x, ~result.valid, dict(color="0.5", alpha=0.3, lw=0),
+               f"invalid ({(~result.valid).sum()}: unreachable or singular), no value" if k == 0 else None)
+        _shade(ax, x, small_displacement.sweep_flags(result) == 0.0,
+               dict(facecolor="none", edgecolor="tab:red", hatch="xx", lw=0),
+               "beyond small displacements" if k == 0 else None)
         if q in paper:
             ax.axhline(factor * paper[q], color="k", ls="--", lw=1,
                        label="the paper's printed maximum" if not notes else None)
@@ -243,6 +257,21 @@ def figure_deflections(result: SweepResult):
                 labels.append(lab)
     fig.legend(handles, labels, loc="outside lower center", ncol=3, fontsize=8, frameon=False)
     return fig
+
+
+def _shade(ax, x: np.ndarray, mask: np.ndarray, style: dict, label: str | None) -> None:
+    """Shade the stretches of the curve parameter ``x`` (n,) where ``mask`` (n,) holds: each
+    point's cell reaches half-way to its neighbours, so a lone point is a visible band."""
+    if not np.any(mask):
+        return
+    x = np.asarray(x, dtype=float)
+    mid = 0.5 * (x[1:] + x[:-1])
+    step = np.diff(x)
+    lo = np.concatenate([[x[0] - 0.5 * step[0]], mid]) if len(x) > 1 else x - 0.5
+    hi = np.concatenate([mid, [x[-1] + 0.5 * step[-1]]]) if len(x) > 1 else x + 0.5
+    edges = np.diff(np.concatenate([[0], mask.astype(int), [0]]))
+    for n, (first, last) in enumerate(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1)):
+        ax.axvspan(lo[first], hi[last], zorder=0, label=label if n == 0 else None, **style)
 
 
 def _opposite_sign(printed: float, values) -> bool:
