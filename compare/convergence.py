@@ -158,8 +158,8 @@ def figure_convergence(study: dict[str, Any]):
     first = study["series"][0]["rows"][0]["error"]
     ax.loglog(n, first * n**-2.0, "k:", lw=1, label="slope -2")
     ax.set_xlabel("elements per bar and per member")
-    ax.set_ylabel("error: max |dy, dz - ref| / s_t, |dphi - ref| / s_r\n(s_t = |(dy, dz)_ref|, "
-                  "s_r = max(|dphi_ref|, s_t / L))", fontsize=8)
+    ax.set_ylabel("error: the largest |x - x_ref| / scale of dy, dz, dphi\n(scale: s_t = |(dy, dz)_ref| for dy, dz; "
+                  "s_r = max(|dphi_ref|, s_t / L) for dphi)", fontsize=8)
     ax.set_title(f"Mesh convergence of the FE deflection: {study['case']}\nagainst the {study['reference']}", fontsize=9)
     if floor is not None:
         ax.annotate("the exact tapered element is mesh-independent: its curve is rounding, and it stops\n"

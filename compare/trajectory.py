@@ -225,6 +225,7 @@ def figure_deflections(result: SweepResult):
     d_fe = result.full(result.fem.displacement) if result.fem is not None else None
     paper = result.case.reference.get("maxima", {})
     fig, axes = plt.subplots(3, 1, figsize=(7, 8.2), dpi=120, sharex=True, layout="constrained")
+    large = small_displacement.sweep_flags(result) == 0.0
     notes = []
     for k, (ax, q) in enumerate(zip(axes, QUANTITIES)):
         factor, unit = SHOWN_SI[q]
@@ -235,7 +236,7 @@ def figure_deflections(result: SweepResult):
             ax.plot([], [], "o", mfc="none", color="tab:orange", label="FE: not computed")
         _shade(ax, x, ~result.valid, dict(color="0.5", alpha=0.3, lw=0),
                f"invalid ({(~result.valid).sum()}: unreachable or singular), no value" if k == 0 else None)
-        _shade(ax, x, small_displacement.sweep_flags(result) == 0.0,
+        _shade(ax, x, large,
                dict(facecolor="none", edgecolor="tab:red", hatch="xx", lw=0),
                "beyond small displacements" if k == 0 else None)
         if q in paper:
