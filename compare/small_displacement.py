@@ -34,13 +34,15 @@ LIMIT_DEG = 1.0
 def beyond(displacement: NDArray, length: float) -> NDArray[np.bool_]:
     """(n,) True where (dy, dz, dphi) rows of ``displacement`` (n, 3) (m, m, rad) leave
     small-displacement theory: |(dy, dz)| > LIMIT_FRACTION * ``length`` (m) or |dphi| > LIMIT_DEG.
+    Rows (dy, dz) of a point platform (n, 2) have no rotation to judge.
 
     >>> beyond(np.array([[1e-3, 0, 0], [3e-3, 0, 0], [0, 0, 0.02]]), 0.2).tolist()  # 2 mm, 1.15 deg
     [False, True, True]
     """
     d = np.atleast_2d(np.asarray(displacement, dtype=float))
+    turn = np.abs(d[:, 2]) if d.shape[1] > 2 else np.zeros(len(d))
     with np.errstate(invalid="ignore"):
-        return (np.hypot(d[:, 0], d[:, 1]) > LIMIT_FRACTION * length) | (np.abs(d[:, 2]) > math.radians(LIMIT_DEG))
+        return (np.hypot(d[:, 0], d[:, 1]) > LIMIT_FRACTION * length) | (turn > math.radians(LIMIT_DEG))
 
 
 def limits(length: float) -> dict[str, float]:
@@ -51,8 +53,10 @@ def limits(length: float) -> dict[str, float]:
 
 def pose_entry(displacements: dict[str, NDArray], length: float) -> dict[str, Any]:
     """The ``small_displacement`` key of a pose report: ``ok`` when every model's (3,)
-    displacement is within both limits, the limits, and each model's translation and rotation."""
-    rows = {name: np.asarray(d, dtype=float).reshape(3) for name, d in displacements.items()}
+    displacement is within both limits, the limits, and each model's translation and rotation
+    (0 for a point platform's (2,) displacement)."""
+    rows = {name: np.append(np.asarray(d, dtype=float).ravel(), 0.0)[:3] if np.size(d) == 2
+            else np.asarray(d, dtype=float).reshape(3) for name, d in displacements.items()}
     flags = [bool(beyond(d, length)[0]) for d in rows.values()]
     return {"ok": not any(flags), **limits(length),
             "translation_m": {name: float(np.hypot(d[0], d[1])) for name, d in rows.items()},
