@@ -211,10 +211,39 @@ def condense_released(K_local: NDArray, flags: NDArray, fixed_end: NDArray | Non
     r = None if fixed_end is None else np.array(fixed_end, dtype=float, copy=True)
     rows, T, _ = release_shape(K, flags)
     if rows.size:
-        K[rows] = np.einsum("kai,kab,kbj->kij", T, K[rows], T)
+        K[rows] = _exact_bending_rank(np.einsum("kai,kab,kbj->kij", T, K[rows], T), np.asarray(flags)[rows])
         if r is not None:
             r[:, rows] = np.einsum("kai,cka->cki", T, r[:, rows])
     return K, r
+
+
+BENDING_DOF = (1, 2, 4, 5)
+"""Local bending DOFs (v_i, theta_i, v_j, theta_j); axial (0, 3) and bending do not couple."""
+
+
+def _exact_bending_rank(K_c: NDArray, flags: NDArray) -> NDArray:
+    """Condensed elements (k, 6, 6) with their bending block of its exact rank: 1 with one end
+    released (one bending mode, a transverse force at the released end: the block is
+    c c^T / c_p, c its column of the released end's translation v_p -- v_j for end j, v_i for
+    end i), 0 with both ends released.
+
+    K_ff - K_fr K_rr^-1 K_rf leaves rounding of ~1e-16 of the bending stiffness in the null
+    directions; on an axis-aligned bar that rounding is the whole diagonal of a free DOF, which
+    the pivot test (:mod:`fem.stability`) must read as stiffness -- a mechanism solved as if
+    stable, depending on the bar's orientation.  Built this way the null space is exact.
+    """
+    K = np.array(K_c, copy=True)
+    b = np.array(BENDING_DOF)
+    flags = np.asarray(flags)
+    p = np.where(flags == 2, 2, 0)                     # v_j (end j) or v_i (end i), within BENDING_DOF
+    k = np.arange(len(flags))[:, None]
+    c = K[k, b[None, :], b[p][:, None]]                # (k, 4): the column of v_p
+    c_pp = c[k[:, 0], p]
+    one = (flags != 3) & (c_pp > 0)
+    block = np.zeros((len(flags), 4, 4))
+    block[one] = c[one, :, None] * c[one, None, :] / c_pp[one, None, None]
+    K[:, b[:, None], b[None, :]] = block
+    return K
 
 
 def released_rotations(K_local: NDArray, flags: NDArray, u_local: NDArray, fixed_end: NDArray | None) -> NDArray:
