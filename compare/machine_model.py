@@ -36,14 +36,15 @@ from .cases import FemOptions
 from .robot_model import LOAD_CASES, FemAnalysis, _empty, _loads, _part_energies
 
 
-def bar_section(bar) -> Section:
-    """The bars of a leg as one beam section (the count of parallel bars multiplies A and I)."""
+def bar_section(bar, name: str | None = None) -> Section:
+    """The bars of a leg as one beam section (the count of parallel bars multiplies A and I);
+    ``name`` is its case key path (named by the solver's errors)."""
     A = (bar.count * bar.area.start, bar.count * bar.area.end)
     if bar.inertia is not None:
         I = (bar.count * bar.inertia.start, bar.count * bar.inertia.end)
     else:  # square bars, I = A^2 / 12 per bar: the square of a linear law, in closed form
         I = SquaredLinear(bar.count * bar.area.start**2 / 12.0, bar.count * bar.area.end**2 / 12.0)
-    return Section(E=bar.E, A=A, I=I)
+    return Section(E=bar.E, A=A, I=I, name=name)
 
 
 def _law(law: LinearLaw) -> tuple[float, float]:
@@ -207,7 +208,8 @@ def build_machine_frame(machine: PlanarMachine, config: PlanarConfiguration, opt
                 m.fix(B, ("rx",), name=f"{label} rigid drive")
             E = b.node(joint, f"{label} elbow (crank end)")
             if leg.crank is not None:
-                crank = Section(E=leg.crank.E, A=_law(leg.crank.area), I=_law(leg.crank.inertia))
+                crank = Section(E=leg.crank.E, A=_law(leg.crank.area), I=_law(leg.crank.inertia),
+                                name=f"machine.legs[{k}].crank")
                 b.member(B, E, crank, options.elements_per_member, f"{label} crank", f"crank_{k + 1}")
             else:
                 m.rigid_link(B, E, name=f"{label} crank (rigid)")
@@ -234,7 +236,7 @@ def _bar(b: _Frame, k: int, leg, proximal: int, platform: int, proximal_point: s
 
         raise ModelError(f"{label}: the FE model needs the bar's section (legs[{k}].bar): a rigid bar pinned at both "
                          "ends is not a frame element")
-    elements = b.member(start, end, bar_section(leg.bar), b.options.elements_per_bar, f"{label} bar", f"bar_{k + 1}")
+    elements = b.member(start, end, bar_section(leg.bar, f"machine.legs[{k}].bar"), b.options.elements_per_bar, f"{label} bar", f"bar_{k + 1}")
     b.frame.bar_elements[k] = np.array(elements, dtype=int)
     b.frame.nodes[f"leg{k}.bar_end"] = end
     joints = None if b.detail is None else b.detail.joints

@@ -120,7 +120,7 @@ def bar_section(params: RobotParameters) -> Section:
         I = SquaredLinear(count * params.area.start**2 / 12.0, count * params.area.end**2 / 12.0)
     else:
         I = params.bar_section_inertia
-    return Section(E=params.E, A=A, I=I)
+    return Section(E=params.E, A=A, I=I, name="robot.bars")
 
 
 def _section(member: MemberSection) -> Section:

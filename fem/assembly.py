@@ -12,6 +12,7 @@ from .dofs import DOFS_PER_NODE, element_dofs
 from .errors import ModelError
 from .elements import (beam_stiffness_global, beam_stiffness_local, condense_released, geometry, rotation,
                        spring_stiffness)
+from .scale import check_beam_scales
 from .sections import flexibility_integrals
 
 
@@ -55,13 +56,8 @@ def beam_arrays(model) -> BeamArrays:
         rows = np.flatnonzero(section_index == k)
         if rows.size:
             flex[:, rows] = flexibility_integrals(section, table[rows, 3], table[rows, 4], L[rows], model.taper)
-    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        K_local = beam_stiffness_local(L, flex)
-    bad = np.flatnonzero(~np.all(np.isfinite(K_local), axis=(1, 2)))
-    if bad.size:
-        k = int(bad[0])
-        raise ModelError(f"{model.beam_names[k]}: its stiffness overflows double precision (length {L[k]:.3g} m, "
-                         f"EA/L and 12 EI/L^3 beyond 1e308 or its flexibility zero): check its length and section")
+    check_beam_scales(model, flex, L, table)
+    K_local = beam_stiffness_local(L, flex)
     R = rotation(direction)
     releases = getattr(model, "releases", {})
     if releases:

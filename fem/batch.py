@@ -137,6 +137,7 @@ def plan_batch(model, loaded_nodes=()) -> BatchPlan:
     for i, j, _, _ in model.springs:
         keep.update((i, j) if j >= 0 else (i,))
     unit = unit_flexibilities(model)
+    _check_scales(model, unit)
     chains = [straighten(model, chain, unit) for chain in find_chains(model, keep)]
     interior = {n for ch in chains for n in ch.nodes[1:-1]}
     retained = np.array([n for n in range(model.n_nodes) if n not in interior], dtype=int)
@@ -156,6 +157,17 @@ def plan_batch(model, loaded_nodes=()) -> BatchPlan:
                      equation_owner=owners, rows=rows, g_rows=g_rows, elements=elements, kernel=kernel,
                      reference_length=_reference_length(model), prescribed=bool(np.any(g)),
                      loaded_masters=_master_positions(masters, position, sorted(keep_loaded)))
+
+
+def _check_scales(model, unit: NDArray) -> None:
+    """The template's element stiffnesses within fem.scale.STIFFNESS_RANGE (or StiffnessScaleError)."""
+    from .scale import check_beam_scales
+    from .sections import scale_flexibility
+
+    table = np.asarray(model.beams, dtype=float).reshape(-1, 6)
+    xy = np.asarray(model.nodes, dtype=float).reshape(-1, 2)
+    L = np.hypot(*(xy[table[:, 1].astype(int)] - xy[table[:, 0].astype(int)]).T)
+    check_beam_scales(model, scale_flexibility(unit, L), L, table)
 
 
 def _master_positions(masters: NDArray, position: NDArray, nodes) -> tuple[int, ...]:
@@ -314,8 +326,9 @@ def _geometry(plan: BatchPlan, chunk: _Chunk, balanced: bool = False):
             k = straight_stiffness(chain, L, balanced)
         stiff.update({f"k{c}_{rs}": value for rs, value in k.items()})
         full.append(general)
-    for s, (i, j, k, d) in enumerate(plan.template.springs):
-        stiff[f"s{s}"] = (plan.reference_length**2 / 3.0 if d is None else 1.0) if balanced else float(k)
+    for s, (i, j, k, d) in enumerate(plan.template.springs):  # arrays: a model of springs alone has
+        value = (plan.reference_length**2 / 3.0 if d is None else 1.0) if balanced else float(k)  # no other
+        stiff[f"s{s}"] = np.full(chunk.n, value, dtype=X.dtype)                  # per-model entry in K_r
     for el in plan.elements:
         if el.kind == "axial":  # a spring along the line of its nodes, in this model's coordinates
             i, j = plan.template.springs[el.index][:2]

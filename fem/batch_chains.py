@@ -157,7 +157,14 @@ def chain_flexibility(flex: NDArray, direction: NDArray, lever: NDArray) -> NDAr
 
 
 def inverse_sym3(F: NDArray) -> NDArray[np.float64]:
-    """Inverse of symmetric 3x3 matrices given as entries (3, 3, ...)."""
+    """Inverse of symmetric positive definite 3x3 matrices given as entries (3, 3, ...), taken on
+    the diagonally scaled matrix (entries ~1: its determinant neither under- nor overflows where
+    the flexibilities are ~1e-150)."""
+    s = 1.0 / np.sqrt(np.stack([F[0, 0], F[1, 1], F[2, 2]]))
+    return _inverse_sym3(F * s[:, None] * s[None, :]) * s[:, None] * s[None, :]
+
+
+def _inverse_sym3(F: NDArray) -> NDArray[np.float64]:
     a, b, c, d, e, f = F[0, 0], F[0, 1], F[0, 2], F[1, 1], F[1, 2], F[2, 2]
     A, B, C = d * f - e * e, c * e - b * f, b * e - c * d
     D, E, G = a * f - c * c, b * c - a * e, a * d - b * b

@@ -44,3 +44,25 @@ class IllConditionedError(RuntimeError):
         super().__init__(message)
         self.stiffness_ratio = stiffness_ratio
         self.dof = dof
+
+
+class StiffnessScaleError(ModelError):
+    """An element or spring whose stiffness lies beyond the range the solver can multiply in
+    double precision (:data:`fem.scale.STIFFNESS_RANGE`): an overflow of the stiffness scale,
+    not a mechanism and not ill-conditioning.
+
+    Attributes
+    ----------
+    section : str or None
+        The :attr:`fem.Section.name` of the element's section (a case key path), if it has one.
+    quantity : str
+        "E A / L", "E I / L^3", "E I / L" or "k".
+    value : float
+        The stiffness, N/m or N m (inf where it overflowed).
+    """
+
+    def __init__(self, message: str, section: str | None, quantity: str, value: float):
+        super().__init__(message)
+        self.section = section
+        self.quantity = quantity
+        self.value = value

@@ -21,6 +21,7 @@ from . import constraints as cons
 from .dofs import DOF_NAMES, DOFS_PER_NODE, dof_index
 from .checks import real, vector2, whole
 from .errors import ModelError
+from .scale import check_spring_scale
 from .sections import Section, Taper
 
 MAX_ELEMENTS_PER_MEMBER = 1_000_000
@@ -188,6 +189,7 @@ class FrameModel:
     def _spring(self, i: int, j: int, k: float, direction, name) -> int:
         label = name or f"spring {len(self.springs)}"
         k = real(k, f"{label}: stiffness", positive=True)
+        check_spring_scale(k, label)
         d = None
         if direction is not None:
             d = vector2(direction, f"{label}: direction")

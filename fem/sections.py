@@ -71,6 +71,9 @@ class Section:
     rho : Law or None
         Density, kg/m^3 (a law like A): the mass per length is rho A; None: massless (no
         self-weight, no mass in :meth:`fem.FrameModel.modal`).
+    name : str or None
+        Where the section comes from (e.g. the case key path ``machine.legs[0].bar``), named
+        by the errors about it (:class:`fem.errors.StiffnessScaleError`).
     """
 
     E: float
@@ -78,6 +81,7 @@ class Section:
     I: Law
     c: Law | None = None
     rho: Law | None = None
+    name: str | None = None
 
     def __post_init__(self) -> None:
         real(self.E, "Section.E", positive=True)
@@ -263,8 +267,14 @@ def unit_flexibility(section: Section, xi0: NDArray, xi1: NDArray, taper: Taper 
         a0 = L int_0^1 dt / (E A),  b_k = L^(k+1) int_0^1 (1 - t)^k dt / (E I),
 
     so this returns the four integrals over t; they do not depend on L, and elements that keep
-    their section range but change length (a machine at another pose) reuse them.
+    their section range but change length (a machine at another pose) reuse them.  Values out
+    of range come out as 0 or inf, without a warning: :mod:`fem.scale` refuses them by name.
     """
+    with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+        return _unit_flexibility(section, xi0, xi1, taper)
+
+
+def _unit_flexibility(section: Section, xi0: NDArray, xi1: NDArray, taper: Taper) -> NDArray[np.float64]:
     xi0, xi1 = np.asarray(xi0, dtype=float), np.asarray(xi1, dtype=float)
     E = section.E
     if taper == "stepped":
@@ -295,7 +305,8 @@ def unit_flexibility(section: Section, xi0: NDArray, xi1: NDArray, taper: Taper 
 def scale_flexibility(unit: NDArray, L: NDArray) -> NDArray[np.float64]:
     """(a0, b0, b1, b2) from :func:`unit_flexibility` and lengths L (broadcast), m/N, 1/(N m), 1/N, m/N."""
     L = np.asarray(L, dtype=float)
-    return np.stack([unit[0] * L, unit[1] * L, unit[2] * L**2, unit[3] * L**3])
+    with np.errstate(over="ignore", under="ignore"):  # out of range: refused by fem.scale
+        return np.stack([unit[0] * L, unit[1] * L, unit[2] * L**2, unit[3] * L**3])
 
 
 def flexibility_integrals(
