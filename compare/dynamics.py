@@ -215,8 +215,10 @@ def pose_modes(result, n_modes: int) -> dict[str, Any]:
 
 def write_mode_shapes(folder, result, n_modes: int, stem: str) -> list:
     """``<stem>_modes.pvd`` with ``<stem>_modes_mode_NN.vtu``: the FE model's mode shapes."""
+    from .output import case_fields
+
     modal, _ = fem_modes(result.case, result.analytic.config, result.case.masses, n_modes)
-    return modal.write_vtk(folder, f"{stem}_modes")
+    return modal.write_vtk(folder, f"{stem}_modes", field_data=case_fields(result.case))
 
 
 def sweep_lowest(sweep, progress=None) -> dict[str, Any]:

@@ -175,13 +175,14 @@ def plot_indices(path, result, summary: dict, fmt: str):
     return save(fig, path, fmt)
 
 
-def write_indices_vtu(path: str | Path, result) -> Path:
+def write_indices_vtu(path: str | Path, result, field_data: dict | None = None) -> Path:
     """The valid points of a study as VTK vertices (a polyline along a trajectory) with every
-    local index of both models as point data and the compliance ellipse C_tt as a 3 x 3 tensor
-    (x row and column zero) for ParaView's Tensor Glyph."""
+    local index of both models as point data (NaN where an index is not defined there) and the
+    compliance ellipse C_tt as a 3 x 3 tensor (x row and column zero) for ParaView's Tensor
+    Glyph; ``field_data`` as :func:`fem.vtk.write_mesh`."""
     import meshio
 
-    from fem.files import atomic_path
+    from fem.vtk import write_mesh
 
     from .indices import sweep_local
 
@@ -194,13 +195,10 @@ def write_indices_vtu(path: str | Path, result) -> Path:
     data = {"phi_rad": result.poses[index, 2], "point_index": index.astype(float)}
     for model, values in sweep_local(result).items():
         for name, v in values.items():
-            data[f"{name}_{model}"] = np.nan_to_num(v[index], nan=0.0, posinf=0.0, neginf=0.0)
+            data[f"{name}_{model}"] = np.where(np.isfinite(v[index]), v[index], np.nan)  # unknown: NaN, never 0
         analysis = result.analytic if model == "analytic" else result.fem
         C_tt = analysis.compliance[:, :2, :2]
         tensor = np.zeros((len(index), 3, 3))
         tensor[:, 1:, 1:] = 0.5 * (C_tt + np.swapaxes(C_tt, 1, 2))
         data[f"compliance_ellipse_{model}"] = tensor.reshape(-1, 9)
-    mesh = meshio.Mesh(points, cells, point_data=data)
-    with atomic_path(path) as tmp:
-        meshio.write(tmp, mesh, file_format="vtu")
-    return path
+    return write_mesh(path, meshio.Mesh(points, cells, point_data=data), field_data)

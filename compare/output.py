@@ -16,11 +16,20 @@ UNIT_LOADS = {"unit_fy": "unit force f_y = 1 N at P", "unit_fz": "unit force f_z
               "unit_mx": "unit moment m_x = 1 N m at P"}
 
 
-def wrench_fields(case, extra: dict | None = None) -> dict:
-    """Field data of a .vtu under the case's wrench: the load case, its value, the units."""
+def case_fields(case, extra: dict | None = None) -> dict:
+    """The field data every VTK file of a case carries (fem.vtk.write_mesh): the case's name and
+    file, the wrench and the units, then ``extra`` (the file's own: its load case, pose, mode)."""
     W = case.wrench
-    return {"load_case": f"wrench fy = {W[0]:g} N, fz = {W[1]:g} N, mx = {W[2]:g} N m at P",
-            "wrench": [float(v) for v in W], "units": UNITS, **(extra or {})}
+    fields = {"case": case.name, "case_file": case.path.name if case.path else "", "wrench": [float(v) for v in W],
+              "units": UNITS}
+    return {key: value for key, value in {**fields, **(extra or {})}.items() if value != ""}
+
+
+def wrench_fields(case, extra: dict | None = None) -> dict:
+    """Field data of a .vtu under the case's wrench: :func:`case_fields` with the load case."""
+    W = case.wrench
+    return case_fields(case, {"load_case": f"wrench fy = {W[0]:g} N, fz = {W[1]:g} N, mx = {W[2]:g} N m at P",
+                              **(extra or {})})
 
 
 def write_outputs(out_dir: str | Path, result, report: dict, scale: float | None = None) -> list[Path]:
@@ -47,8 +56,9 @@ def write_outputs(out_dir: str | Path, result, report: dict, scale: float | None
     steps = []
     for k, name in enumerate(LOAD_CASES[:3]):
         file = write_vtu(out / f"{stem}_{name}.vtu", solution, case=k,
-                         field_data={"load_case": UNIT_LOADS[name], "units": UNITS.replace(" m,", " m per N (or per N m),", 1),
-                                     "pose_y_z_phi": pose})
+                         field_data=case_fields(result.case, {
+                             "load_case": UNIT_LOADS[name], "units": UNITS.replace(" m,", " m per N (or per N m),", 1),
+                             "pose_y_z_phi": pose}))
         steps.append((k, file.name))
         written.append(file)
     written.append(write_pvd(out / f"{stem}.pvd", steps,
@@ -145,7 +155,7 @@ def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float 
         from .index_plots import plot_indices, write_indices_vtu
 
         written.append(plot_indices(out / f"{stem}_indices.{plot_format}", sweep, summary, plot_format))
-        written.append(write_indices_vtu(out / f"{stem}_indices.vtu", sweep))
+        written.append(write_indices_vtu(out / f"{stem}_indices.vtu", sweep, case_fields(case)))
     return written
 
 

@@ -75,10 +75,11 @@ class ModalSolution:
         return Solution(model=self.model, u=u, loads=np.zeros((self.model.n_dof, n)), beams=beams, springs=springs,
                         G=G, multipliers=np.zeros((n, G.shape[0])), condition=np.nan, residual=np.zeros(n))
 
-    def write_vtk(self, out_dir: str | Path, stem: str = "modes", points_per_element: int = 12) -> list[Path]:
+    def write_vtk(self, out_dir: str | Path, stem: str = "modes", points_per_element: int = 12,
+                  field_data: dict | None = None) -> list[Path]:
         """``<stem>_mode_NN.vtu`` per mode (normalized: the largest translation 1, so Warp By
         Vector's factor is the drawn amplitude in m) and ``<stem>.pvd`` playing them, its time the
-        mode number; each file's field data gives the frequency."""
+        mode number; each file's field data gives ``field_data`` and the mode's frequency."""
         from .vtk import write_pvd, write_vtu
 
         out = Path(out_dir)
@@ -88,10 +89,10 @@ class ModalSolution:
         for k, f in enumerate(self.frequencies):
             name = f"{stem}_mode_{k + 1:02d}.vtu"
             written.append(write_vtu(out / name, solution, case=k, points_per_element=points_per_element,
-                                     field_data={"mode": k + 1, "frequency_Hz": float(f),
+                                     field_data={**(field_data or {}), "mode": k + 1, "frequency_Hz": float(f),
                                                  "effective_mass_y_z_rx": [float(v) for v in self.effective_mass[k]],
-                                                 "normalization = largest translation 1 (m); section forces of "
-                                                 "that shape": 0}))
+                                                 "normalization": "largest translation 1 (m); section forces of "
+                                                                  "that shape"}))
             steps.append((k + 1, name))
         written.append(write_pvd(out / f"{stem}.pvd", steps, note="time = mode number (FieldData frequency_Hz)"))
         return written

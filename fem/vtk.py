@@ -5,9 +5,11 @@ y-z plane.  Point data: ``displacement`` (3 components, x = 0) for Warp By Vecto
 ``rotation`` (theta_x, rad).  Every cell carries ``kind`` (0 beam, 1 spring, 2 spring to ground,
 3 constraint, 4 support), ``id`` (index of the beam, spring or constraint in the model), ``N``,
 ``V``, ``M`` (N, N, N m, the section forces of beams; see fem.elements for the signs),
-``spring_force`` (N or N m, the force of springs), ``sigma_max`` (Pa, beams whose section gives
-``c``), ``energy`` (J) and ``release`` (beams: 0 none, 1 a hinge at end i, 2 at end j, 3 both).  No array holds NaN: a value a cell does not have is 0, and ``kind``
-tells the cells apart (so ParaView's default colour range of N is the beams' own).  Use
+``spring_force`` (N or N m, the force of springs), ``sigma_max`` (Pa), ``energy`` (J) and
+``release`` (beams: 0 none, 1 a hinge at end i, 2 at end j, 3 both).  A force a cell does not
+carry is 0 (a spring has no M), and ``kind`` tells the cells apart.  ``sigma_max`` needs the
+section's fibre distance ``c``: it is written only when some section gives one, and is NaN on the
+beams whose section does not and on every other cell -- a stress that is not known is never 0.  Use
 Threshold on ``kind`` to show one block.  Beams are drawn with ``points_per_element`` + 1
 points from the cubic Hermite functions, so the warped shape is curved as the element deforms.
 
@@ -75,7 +77,8 @@ def to_mesh(solution, case: int = 0, points_per_element: int = 8):
         blocks.append((cell_type, np.asarray(cells, dtype=int)))
         n = len(cells)
         for f in CELL_FIELDS:
-            data[f].append(np.broadcast_to(np.asarray(fields.get(f, 0.0), dtype=float), (n,)).copy())
+            default = np.nan if f == "sigma_max" else 0.0  # unknown, not zero
+            data[f].append(np.broadcast_to(np.asarray(fields.get(f, default), dtype=float), (n,)).copy())
 
     if m:
         base = n_nodes + np.arange(m)[:, None] * (k + 1)
@@ -88,7 +91,7 @@ def to_mesh(solution, case: int = 0, points_per_element: int = 8):
         rep = lambda a: np.repeat(a, k)  # noqa: E731 - per element -> per segment
         released = beams.released if getattr(beams, "released", None) is not None else np.zeros(m)
         add_block("line", cells, kind=KIND["beam"], id=rep(np.arange(m)), N=N.ravel(), V=V.ravel(), M=M.ravel(),
-                  sigma_max=rep(np.nan_to_num(solution.sigma_max()[case], nan=0.0)),
+                  sigma_max=rep(solution.sigma_max()[case]) if hasattr(solution, "sigma_max") else np.nan,
                   energy=rep(solution.beam_energy[case]), release=rep(released))
     if model.springs:
         conn = np.array([(i, j) for i, j, _, _ in model.springs])
@@ -108,6 +111,8 @@ def to_mesh(solution, case: int = 0, points_per_element: int = 8):
     if supports:
         arr = np.array(supports)
         add_block("vertex", arr[:, :1], kind=KIND["support"], id=arr[:, 1], energy=0.0)
+    if not any(section.c is not None for section in model.sections):
+        del data["sigma_max"]  # no fibre distance anywhere: the quantity is not known at all
     return meshio.Mesh(points, blocks, point_data={"displacement": displacement, "rotation": rotation},
                        cell_data=data)
 
@@ -117,12 +122,18 @@ def write_vtu(path: str | Path, solution, case: int = 0, points_per_element: int
     """Write one load case as a .vtu file (atomically); returns the path.
 
     ``field_data``: name -> text, number or short sequence of numbers, written as the file's
-    FieldData (ParaView shows it in the Information panel and can put it on a view).
+    FieldData (:func:`write_mesh`; ParaView shows it in the Information panel).
     """
+    return write_mesh(path, to_mesh(solution, case, points_per_element), field_data)
+
+
+def write_mesh(path: str | Path, mesh, field_data: dict | None = None) -> Path:
+    """Write a :class:`meshio.Mesh` as a .vtu file (atomically) with ``field_data`` in its
+    ``<FieldData>`` (:func:`field_data_xml`; meshio 5.3 drops field data from a .vtu, so it is
+    inserted into the XML after).  Every VTK file of the tool goes through here."""
     import meshio
 
     path = Path(path)
-    mesh = to_mesh(solution, case, points_per_element)
     with atomic_path(path) as tmp:
         meshio.write(tmp, mesh, file_format="vtu")
         if field_data:
@@ -133,28 +144,41 @@ def write_vtu(path: str | Path, solution, case: int = 0, points_per_element: int
 
 
 TEXT_SEPARATOR = " = "
-"""A text field is an array named ``name = text`` (meshio cannot read VTK String arrays, ParaView
-lists array names in its Information panel)."""
+"""How text was written before: an array named ``name = text``; :func:`read_field_data` still
+reads it."""
+TEXT_TYPE = "UInt8"
+"""A text value is an array of this type holding its UTF-8 bytes (numbers are Float64 or Int64):
+meshio reads it (it cannot read VTK String arrays), :func:`field_text` turns it back into text."""
 
 
 def field_data_xml(fields: dict) -> str:
     """A VTK XML ``<FieldData>`` block: numbers as Float64 (Int64 for integers) arrays of one
-    tuple; text as an Int64 array named ``name = text`` (value 0), which both meshio and
-    ParaView read."""
+    tuple; text as a UInt8 array of its UTF-8 bytes (one tuple per byte), named by its key.
+    A number that is not finite (a value not known) is left out."""
     lines = ["<FieldData>"]
     for name, value in fields.items():
         if isinstance(value, str):
-            label = f"{name}{TEXT_SEPARATOR}{value}"
-            lines.append(f'<DataArray type="Int64" Name={quoteattr(label)} NumberOfTuples="1" NumberOfComponents="1" '
-                         'format="ascii">0</DataArray>')
+            data = value.encode("utf-8")
+            lines.append(f'<DataArray type="{TEXT_TYPE}" Name={quoteattr(name)} NumberOfTuples="{len(data)}" '
+                         f'NumberOfComponents="1" format="ascii">{" ".join(str(b) for b in data)}</DataArray>')
             continue
         values = np.atleast_1d(np.asarray(value))
+        if not np.issubdtype(values.dtype, np.number):
+            raise ValueError(f"field data {name!r}: text, a number or numbers, got {str(value)[:60]}")
+        if not np.all(np.isfinite(values)):
+            continue  # a value that is not known is left out, never written as a number
         kind = "Int64" if np.issubdtype(values.dtype, np.integer) else "Float64"
         text = " ".join(repr(int(v)) if kind == "Int64" else repr(float(v)) for v in values)
         lines.append(f'<DataArray type="{kind}" Name={quoteattr(name)} NumberOfTuples="1" '
                      f'NumberOfComponents="{len(values)}" format="ascii">{text}</DataArray>')
     lines.append("</FieldData>")
     return "\n".join(lines) + "\n"
+
+
+def field_text(values) -> str:
+    """The text of a field-data array written by :func:`field_data_xml` (e.g. as meshio reads
+    it, ``mesh.field_data[name]``)."""
+    return bytes(np.asarray(values).astype(np.uint8).ravel().tolist()).decode("utf-8")
 
 
 def read_field_data(path: str | Path) -> dict:
@@ -167,11 +191,14 @@ def read_field_data(path: str | Path) -> dict:
     block = grid.find("FieldData") if grid is not None else None
     for array in (block if block is not None else []):
         name = array.get("Name")
-        if TEXT_SEPARATOR in name:
+        words = (array.text or "").split()
+        if array.get("type") == TEXT_TYPE:
+            out[name] = field_text([int(w) for w in words])
+        elif TEXT_SEPARATOR in name:  # the former packing of text into the name
             key, text = name.split(TEXT_SEPARATOR, 1)
             out[key] = text
         else:
-            out[name] = [float(w) for w in (array.text or "").split()]
+            out[name] = [float(w) for w in words]
     return out
 
 

@@ -66,12 +66,17 @@ def test_series_pvd_lists_every_load_case(tmp_path):
 
 def test_no_nan_in_any_array_and_spring_forces_apart(tmp_path):
     """ParaView draws NaN yellow and a +580 N spring-to-ground cell spoiled N's colour range: every
-    array is finite, N/V/M are the beams' own, spring forces have their array."""
+    array is finite, N/V/M are the beams' own, spring forces have their array -- except
+    sigma_max, a stress only a beam with a fibre distance has: NaN (no value) on every other
+    cell, never 0 ("unstressed", issue 20)."""
     sol = loaded_cantilever()
     mesh = meshio.read(write_vtu(tmp_path / "c.vtu", sol))
-    for name, blocks in mesh.cell_data.items():
-        assert all(np.all(np.isfinite(b)) for b in blocks), name
     kinds = [int(b[0]) for b in mesh.cell_data["kind"]]
+    for name, blocks in mesh.cell_data.items():
+        if name == "sigma_max":
+            assert all(np.all(np.isfinite(b) == (kind == KIND["beam"])) for b, kind in zip(blocks, kinds))
+            continue
+        assert all(np.all(np.isfinite(b)) for b in blocks), name
     spring = kinds.index(KIND["ground_spring"])
     assert mesh.cell_data["N"][spring].tolist() == [0.0]
     assert mesh.cell_data["spring_force"][spring][0] == pytest.approx(sol.spring_forces[0, 0])
