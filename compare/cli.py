@@ -312,6 +312,8 @@ def _pose(args, case) -> Job:
                             "'Natural frequencies of the machine')", "masses")
 
         report["modes"] = pose_modes(result, args.modes)
+        if report["modes"]["fem_note"]:  # fewer modes than asked: said here, in the report and the JSON
+            say(f"note: --modes {args.modes}: the FE model gives {report['modes']['fem_note']}")
     elif case.masses is not None:  # the self-weight deflection, whenever masses are given
         from .dynamics import self_weight
 

@@ -67,8 +67,14 @@ def rigid_body_mass(masses: Masses, phi: float) -> NDArray[np.float64]:
 
 
 def analytic_frequencies(K: NDArray, masses: Masses, phi: NDArray) -> NDArray[np.float64]:
-    """(n, 3) natural frequencies (Hz, ascending) of the rigid platform on K (n, 3, 3): the
-    eigenvalues of L^-1 K L^-T, L L^T = M_p (Cholesky)."""
+    """(n, 3) natural frequencies (Hz, ascending) of the rigid platform on K (n, 3, 3), in the
+    inverse form that stays exact as an inertia goes to zero: mu = 1 / omega^2 the eigenvalues
+    of L^T K^-1 L (L L^T = M_p, Cholesky), the lowest modes the largest mu.  A mode whose mu is
+    below fem.modal.MODE_RESOLUTION of the largest (a platform J ~1e-16 of m |r|^2) has no
+    digits left: NaN (its frequency practically infinite, the other two those with the rotation
+    condensed), where eig(M_p^-1 K) gave 0 Hz and a wrong second mode."""
+    from fem.modal import MODE_RESOLUTION
+
     K = np.asarray(K, dtype=float)
     phi = np.broadcast_to(np.asarray(phi, dtype=float), (len(K),))
     out = np.empty((len(K), 3))
@@ -80,10 +86,11 @@ def analytic_frequencies(K: NDArray, masses: Masses, phi: NDArray) -> NDArray[np
         except np.linalg.LinAlgError:
             raise ValueError("masses: the platform's mass matrix is not positive definite: give the platform (or "
                              "the spindle) a mass and a rotational inertia J > 0") from None
-        Li = np.linalg.inv(Lc)
-        S = Li @ K[rows] @ Li.T
-        w2 = np.linalg.eigvalsh(0.5 * (S + np.swapaxes(S, 1, 2)))
-        out[rows] = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)
+        S = np.swapaxes(Lc, 0, 1) @ np.linalg.inv(K[rows]) @ Lc
+        mu = np.linalg.eigvalsh(0.5 * (S + np.swapaxes(S, 1, 2)))[:, ::-1]     # descending
+        resolved = mu > MODE_RESOLUTION * mu[:, :1]
+        with np.errstate(divide="ignore"):
+            out[rows] = np.where(resolved, 1.0 / np.sqrt(np.where(resolved, mu, 1.0)), np.nan) / (2 * np.pi)
     return out
 
 
@@ -202,13 +209,21 @@ def pose_modes(result, n_modes: int) -> dict[str, Any]:
     modal, frame = fem_modes(case, config, masses, n_modes)
     fe = modal.frequencies
     k = min(3, len(fe))
-    out = {"analytic": [float(v) for v in an], "fem": [float(v) for v in fe],
-           "relative_difference": [float(abs(fe[i] - an[i]) / an[i]) for i in range(k)],
+    out = {"analytic": [float(v) if np.isfinite(v) else None for v in an], "fem": [float(v) for v in fe],
+           "relative_difference": [float(abs(fe[i] - an[i]) / an[i]) if np.isfinite(an[i]) else None
+                                   for i in range(k)],
+           "requested": int(n_modes), "fem_note": modal.note,
            "fem_effective_mass": [[float(v) for v in row] for row in modal.effective_mass],
            "masses": masses.describe(), "legs_massless": masses.legs_massless,
            "note": ("massless legs: the FE model has the analytic model's masses, so the two agree"
                     if masses.legs_massless else
                     "the FE model adds the bars', cranks' and carriages' masses the analytic model leaves out")}
+    missing = [] if all(v is not None for v in out["analytic"]) else \
+        ["analytic: a mode of an inertia below 1e-12 of the others' is beyond resolution (blank)"]
+    if modal.note:
+        missing.insert(0, f"FE: {modal.note}")
+    if missing:
+        out["note"] += "\n" + "\n".join(missing)
     out["self_weight"] = self_weight(case, config, result.analytic.compliance[0], masses, frame=frame)
     return out
 

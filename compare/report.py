@@ -270,7 +270,8 @@ def mode_sections(modes: dict[str, Any]) -> list:
 
     masses_text = textwrap.fill(f"masses: {'; '.join(p for p in parts if p)}", 98, subsequent_indent="  ")
     title = ("Natural frequencies (Hz), mode by mode: the analytic model is the rigid platform on its K (massless\n"
-             f"legs)\n{masses_text}\n{modes['note']}")
+             f"legs)\n{masses_text}\n"
+             + "\n".join(textwrap.fill(line, 98, subsequent_indent="  ") for line in modes["note"].split("\n")))
     out = [(title, (["mode", "analytic", "fem", "relative", "eff. mass y (kg)", "z (kg)", "rx (kg m^2)"], rows))]
     out.append(weight_section(modes["self_weight"]))
     return out

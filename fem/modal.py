@@ -2,10 +2,17 @@
 
 The generalized eigenproblem K_r phi = omega^2 M_r phi on the constrained system (K_r = T^T K T,
 M_r = T^T M T, :mod:`fem.constraints`), so masses on the slave nodes of rigid links and joints
-are kept.  DOFs without mass (a lumped matrix's rotations, a node with no beam mass) are
-condensed statically -- exact for massless DOFs (K* = K_mm - K_m0 K_00^-1 K_0m).  The stiffness
-is judged first (:mod:`fem.stability`): a mechanism is refused, naming its DOFs, as in a
-static solve.
+are kept.  It is solved in its inverse form, K_r^-1 M_r phi = mu phi with mu = 1 / omega^2 (the
+lowest modes are the largest mu): symmetric as R^-T M_r R^-1 (K_r = R^T R, Cholesky) on a dense
+matrix for small models, by shift-invert Lanczos at sigma = 0 (scipy's eigsh: one sparse LU of
+K_r, memory linear in the mesh) for large ones.  The form stays exact as an inertia goes to zero:
+a massless DOF (a lumped matrix's rotations, a point mass without J, a platform of J = 1e-16) has
+mu -> 0 -- its mode goes to infinite frequency, and the others converge to those with that DOF
+statically condensed -- where omega^2 = eig(M^-1 K) would lose every digit of the lowest modes
+to the largest.  A mode whose mu is below :data:`MODE_RESOLUTION` of the largest has no digits
+left (an inertia ~1e-13 of the others, or none): it is not returned, and
+:attr:`ModalSolution.note` says so.  The stiffness is judged first (:mod:`fem.stability`): a
+mechanism is refused, naming its DOFs, as in a static solve.
 
 Mode shapes are mass-normalized (phi^T M phi = 1, so phi^T K phi = omega^2); the effective
 mass of mode k along a direction r (a rigid translation of every node along y or z, or a
@@ -27,8 +34,12 @@ from .dofs import DOFS_PER_NODE, element_dofs
 from .errors import ModelError
 from .lazy import sp
 
-DENSE_LIMIT = 3000
-"""Massed DOFs up to which the eigenproblem is solved densely (scipy.linalg.eigh)."""
+DENSE_LIMIT = 1500
+"""Reduced DOFs up to which the eigenproblem is solved densely (Cholesky and scipy.linalg.eigh);
+beyond, sparse shift-invert Lanczos (scipy.sparse.linalg.eigsh, memory linear in the mesh)."""
+MODE_RESOLUTION = 1.0e-12
+"""A mode whose 1 / omega^2 is below this fraction of the lowest mode's has too few digits left
+(and a massless direction has exactly 0): it is left out, and the solution's note says why."""
 
 
 @dataclass(frozen=True)
@@ -44,6 +55,8 @@ class ModalSolution:
     effective_mass : (n, 3) ndarray   kg, kg, kg m^2: along y, along z, about the origin (x)
     total_mass : (3,) ndarray         phi-independent r^T M r of the three directions
     mass : str                        "consistent" or "lumped"
+    requested : int                   modes asked (``len(frequencies)`` may be fewer, see ``note``)
+    note : str                        why fewer modes than asked were returned ("" when none)
     """
 
     model: object
@@ -53,6 +66,8 @@ class ModalSolution:
     effective_mass: NDArray[np.float64]
     total_mass: NDArray[np.float64]
     mass: str
+    requested: int = 0
+    note: str = ""
 
     def normalized(self) -> NDArray[np.float64]:
         """(n, n_nodes, 3) shapes scaled so that the largest translation of each mode is 1 (its
@@ -121,17 +136,16 @@ def modal(model, n_modes: int = 6, mass: str = "consistent", rotary_inertia: boo
           clip: bool = False) -> ModalSolution:
     """The lowest ``n_modes`` modes of ``model`` (see the module docstring).
 
-    ``clip``: fewer modes where fewer DOFs carry mass, instead of refusing.
+    ``clip``: fewer modes where fewer DOFs carry mass or some inertia is beyond resolution
+    (:data:`MODE_RESOLUTION`), instead of refusing; :attr:`ModalSolution.note` says why.
 
     Raises
     ------
     MechanismError
         The stiffness is singular (a mechanism: its frequency would be zero).
     ModelError
-        No mass at all, or fewer massed DOFs than modes asked.
+        No mass at all, or (without ``clip``) fewer finite modes than asked.
     """
-    import scipy.linalg as sla
-
     from .solve import check_mechanism, hinge_nodes
 
     frame_model(model)
@@ -152,40 +166,31 @@ def modal(model, n_modes: int = 6, mass: str = "consistent", rotary_inertia: boo
     Mr = (T.T @ M @ T).tocsc()
     check_mechanism(model, Kr, masters, T)
     d = Mr.diagonal()
-    scale = float(np.max(np.abs(d))) if d.size else 0.0
-    if not scale > 0:
+    if not np.any(d > 0):
         raise ModelError("modal: the model has no mass: give its sections a density (Section(rho=...)) or add point "
                          "masses (FrameModel.add_mass)")
-    massed = np.flatnonzero(np.abs(d) > 1e-14 * scale)
-    if clip:
-        n_modes = min(n_modes, massed.size)
-    if n_modes > massed.size:
-        raise ModelError(f"modal: {n_modes} modes asked, but only {massed.size} DOFs carry mass")
-    zero = np.setdiff1d(np.arange(Kr.shape[0]), massed)
-    K_mm = Kr[massed][:, massed].toarray()
-    M_mm = Mr[massed][:, massed].toarray()
-    if zero.size:  # condense the massless DOFs
-        from .lazy import spla
-
-        K_00 = sp.csc_matrix(Kr[zero][:, zero])
-        K_0m = Kr[zero][:, massed].toarray()
-        lu = spla.splu(K_00)
-        X = lu.solve(K_0m)
-        K_mm = K_mm - K_0m.T @ X
-    K_mm = 0.5 * (K_mm + K_mm.T)
-    M_mm = 0.5 * (M_mm + M_mm.T)
-    if massed.size <= DENSE_LIMIT:
-        lam, phi = sla.eigh(K_mm, M_mm, subset_by_index=[0, n_modes - 1])
-    else:
-        from .lazy import spla
-
-        lam, phi = spla.eigsh(sp.csc_matrix(K_mm), k=n_modes, M=sp.csc_matrix(M_mm), sigma=0.0, which="LM")
-        order = np.argsort(lam)
-        lam, phi = lam[order], phi[:, order]
-    full_r = np.zeros((Kr.shape[0], n_modes))
-    full_r[massed] = phi
-    if zero.size:
-        full_r[zero] = -X @ phi
+    massed = int(np.count_nonzero(d > 0))
+    asked = n_modes
+    if n_modes > massed:
+        if not clip:
+            raise ModelError(f"modal: {n_modes} modes asked, but only {massed} DOFs carry mass")
+        n_modes = massed
+    mu, full_r = lowest_modes(Kr, Mr, n_modes)
+    resolved = mu > MODE_RESOLUTION * mu[0]
+    note = ""
+    if not np.all(resolved) or n_modes < asked:
+        kept = int(np.count_nonzero(resolved))
+        parts = [f"only {massed} DOFs carry mass"] if n_modes < asked else []
+        if n_modes > kept:
+            parts.append(f"{n_modes - kept} mode(s) have an inertia below {MODE_RESOLUTION:g} of the lowest mode's "
+                         "(or none): their frequencies are beyond what double precision resolves (practically "
+                         "infinite; the modes given are those with that DOF statically condensed)")
+        note = f"{kept} of the {asked} modes asked: " + "; ".join(parts)
+        if not clip:
+            raise ModelError(f"modal: {note}")
+        mu, full_r = mu[resolved], full_r[:, resolved]
+        n_modes = len(mu)
+    lam = 1.0 / mu
     U = T @ full_r                                          # (n_dof, n_modes)
     norms = np.sqrt(np.einsum("ik,ik->k", U, M @ U))
     U = U / norms
@@ -200,4 +205,30 @@ def modal(model, n_modes: int = 6, mass: str = "consistent", rotary_inertia: boo
     total = np.einsum("ik,ik->k", r, M @ r)
     return ModalSolution(model=model, frequencies=omega / (2 * np.pi), omega=omega,
                          shapes=U.T.reshape(n_modes, model.n_nodes, 3), effective_mass=gamma**2, total_mass=total,
-                         mass=mass)
+                         mass=mass, requested=asked, note=note)
+
+
+def lowest_modes(Kr: sp.spmatrix, Mr: sp.spmatrix, n_modes: int) -> tuple[NDArray, NDArray]:
+    """The ``n_modes`` largest mu = 1 / omega^2 of K_r phi = omega^2 M_r phi (descending, (k,))
+    and their vectors (n, k), for K_r positive definite and M_r positive semi-definite.
+
+    Dense (n <= DENSE_LIMIT): eigh of R^-T M_r R^-1, K_r = R^T R.  Sparse: eigsh in shift-invert
+    mode at sigma = 0, which iterates with K_r^-1 M_r (one sparse LU of K_r) -- no dense matrix.
+    """
+    import scipy.linalg as sla
+
+    n = Kr.shape[0]
+    if n <= DENSE_LIMIT or n_modes >= n - 1:
+        R = sla.cholesky(Kr.toarray(), lower=False)
+        B = sla.solve_triangular(R, Mr.toarray(), trans="T")          # R^-T M
+        A = sla.solve_triangular(R, B.T, trans="T").T                  # R^-T M R^-1
+        mu, psi = sla.eigh(0.5 * (A + A.T), subset_by_index=[n - n_modes, n - 1])
+        return mu[::-1], sla.solve_triangular(R, psi[:, ::-1])
+    from .lazy import spla
+
+    lam, phi = spla.eigsh((0.5 * (Kr + Kr.T)).tocsc(), k=n_modes, M=(0.5 * (Mr + Mr.T)).tocsc(), sigma=0.0,
+                          which="LM")
+    with np.errstate(divide="ignore"):
+        mu = np.where(lam > 0, 1.0 / np.where(lam > 0, lam, 1.0), 0.0)
+    order = np.argsort(-mu)
+    return mu[order], phi[:, order]
