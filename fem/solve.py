@@ -20,7 +20,8 @@ from .dofs import DOFS_PER_NODE, describe_dof
 from .elements import section_forces, spring_energies, spring_forces
 from .checks import frame_model, node_index, whole
 from .errors import IllConditionedError, MechanismError, ModelError, SolveError
-from .stability import MODE_WEIGHT, PIVOT_TOL, sparse_factor, zero_energy_modes
+from .stability import (MODE_WEIGHT, PIVOT_TOL, SUSPECT_PRODUCT, balanced_null_modes, sparse_factor,
+                        zero_energy_modes)
 
 MECHANISM_TOL = PIVOT_TOL
 """A pivot below this fraction of its own diagonal is numerically zero (see :mod:`fem.stability`)."""
@@ -270,24 +271,32 @@ def check_mechanism(model, Kr: sp.spmatrix, masters: NDArray, T: sp.spmatrix | N
     lu, ratio = sparse_factor(Kr)
     if Kr.shape[0] == 0:
         return lu, 1.0
-    if lu is not None and ratio.min() >= MECHANISM_TOL:
+    smallest = np.sort(ratio)[:2]
+    stable = lu is not None and smallest[0] >= MECHANISM_TOL
+    if stable and np.prod(smallest) >= SUSPECT_PRODUCT:
         return lu, float(1.0 / ratio.min())
     d = Kr.diagonal()
     if not np.all(d > 0) and T is None:
         T = sp.identity(Kr.shape[0], format="csr")
     Kb = T.T @ balanced_stiffness_matrix(model) @ T if T is not None else Kr
     _, ratio_b = sparse_factor(Kb)
-    if ratio_b.min() < MECHANISM_TOL:
+    modes = balanced_null_modes(Kb)  # the rank test no elimination order fools (SUSPECT_PRODUCT)
+    if stable and ratio_b.min() >= MECHANISM_TOL and (modes is None or modes.shape[1] == 0):
+        return lu, float(1.0 / ratio.min())
+    if ratio_b.min() < MECHANISM_TOL or (modes is not None and modes.shape[1]):
         zero = np.flatnonzero(~(Kb.diagonal() > 0))
         if zero.size:
             free = _describe(model, masters[zero])
             raise MechanismError(
                 f"the model is a mechanism: {len(free)} DOF(s) have no stiffness at all: {_free_text(model, free)}",
                 free, np.inf)
-        weight = zero_energy_modes(Kb, ratio_b)
+        if modes is not None and modes.shape[1]:
+            weight = np.abs(modes).max(axis=1)
+            weight, n_modes = weight / weight.max(), modes.shape[1]
+        else:
+            weight, n_modes = zero_energy_modes(Kb, ratio_b), int(np.sum(ratio_b < MECHANISM_TOL))
         involved = np.flatnonzero(weight > MODE_WEIGHT)
         free = sorted(_describe(model, masters[involved]))
-        n_modes = int(np.sum(ratio_b < MECHANISM_TOL))
         raise MechanismError(
             f"the model is a mechanism: {n_modes} zero-energy mode(s) (smallest pivot over its diagonal "
             f"{max(ratio_b.min(), 0.0):.3g}, also with balanced stiffnesses); free: {_free_text(model, free)}",

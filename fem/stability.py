@@ -133,6 +133,34 @@ def _factor(K: sp.csc_matrix, diag: NDArray):
     return lu, np.where(np.isfinite(ratio), ratio, 0.0)
 
 
+SUSPECT_PRODUCT = 1.0e-10
+"""An elimination whose two smallest pivot ratios multiply to less than this is confirmed by the
+eigenvalues of the balanced model (:func:`balanced_null_modes`): a small pivot taken early
+multiplies the rounding of the later ones by its inverse, so a mechanism whose free direction
+lies close to, but not along, an axis (a bar pinned at one end, 1e-6 rad off the horizontal)
+left its last pivot at ~1e-16 / (the small one) instead of ~1e-16 -- and was read as stable."""
+EIGEN_LIMIT = 2000
+"""Reduced DOFs up to which that confirmation is made (a dense symmetric eigen solve)."""
+
+
+def balanced_null_modes(Kb: sp.spmatrix) -> NDArray | None:
+    """Zero-energy modes of a balanced stiffness (every beam EA / L = 12 EI / L^3 = 1, so the
+    eigenvalues differ only by the geometry): the eigenvectors (n, k) of the diagonally scaled
+    Kb whose eigenvalue is below PIVOT_TOL of the largest, in scaled coordinates -- a rank test
+    that no elimination order can fool and that rotations leave alone.  None beyond
+    :data:`EIGEN_LIMIT` DOFs."""
+    n = Kb.shape[0]
+    if n == 0 or n > EIGEN_LIMIT:
+        return None
+    d = Kb.diagonal()
+    live = d > 0
+    s = np.where(live, 1.0 / np.sqrt(np.where(live, d, 1.0)), 0.0)
+    S = sp.csr_matrix(Kb).toarray() * s[:, None] * s[None, :]
+    lam, vec = np.linalg.eigh(0.5 * (S + S.T))
+    zero = lam < PIVOT_TOL * max(float(lam[-1]), 0.0)
+    return vec[:, zero]
+
+
 def zero_energy_modes(K: NDArray | sp.spmatrix, ratio: NDArray) -> NDArray:
     """Weights (n,) in [0, 1] of the DOFs in the zero-energy modes of a singular K.
 

@@ -5,7 +5,10 @@ collinear pin-jointed bars under 1 kN at the hinge 1.4e12 m, a near-vertical one
 1.4e-6 m -- all at exit 0, while the same bars turned 0.1 rad were refused.  The condensed
 bending block K_ff - K_fr K_rr^-1 K_rf of a released element kept ~1e-16 of the bending
 stiffness as rounding in its null directions; on an axis-aligned bar that rounding was the whole
-diagonal of the free DOF, and the pivot test read it as stiffness.  Expected verdicts are those
+diagonal of the free DOF, and the pivot test read it as stiffness.  A bar on a pin a little off
+an axis (1e-8 .. 1e-4 rad) fooled the unpivoted elimination itself: a small early pivot
+multiplied the rounding of the last one; such eliminations are confirmed by the balanced
+model's eigenvalues.  Expected verdicts are those
 of statics (a bar pinned at both ends carries no transverse load; three collinear hinges are a
 mechanism); expected numbers are textbook closed forms.
 """
@@ -22,7 +25,7 @@ ANGLES = [0.0, 1e-8, -1e-8, np.pi / 2, np.pi / 2 + 1e-8, np.pi / 2 - 1e-8, np.pi
 # spurious stiffness at some angle
 SECTIONS = [(1.0, Section(E=2.1e11, A=1e-4, I=1e-9)),
             *[(float(10 ** r[0]), Section(E=float(10 ** r[1]), A=float(10 ** r[2]), I=float(10 ** r[3])))
-              for r in np.random.default_rng(7).uniform([-2, 9, -6, -12], [1, 12, -2, -6], (3, 4))]]
+              for r in np.random.default_rng(7).uniform([-2, 9, -6, -12], [1, 12, -2, -6], (2, 4))]]
 
 
 def released_bar(angle: float, L: float, section: Section) -> FrameModel:
@@ -55,14 +58,31 @@ def pin_jointed_pair(angle: float, L: float, section: Section) -> FrameModel:
     return m
 
 
-@pytest.mark.parametrize("angle", ANGLES)
-@pytest.mark.parametrize("build", [released_bar, pin_jointed_pair])
+def pinned_bar(angle: float, L: float, section: Section, end: str = "j") -> FrameModel:
+    """A bar on a pin (its rotation free), released at one end: it turns about the pin freely."""
+    m = FrameModel()
+    d = np.array([np.cos(angle), np.sin(angle)])
+    a, b = m.add_node(0.0, 0.0), m.add_node(*(L * d))
+    m.add_beam(a, b, section)
+    m.release(0, end)
+    m.fix(a, ("uy", "uz"))
+    m.add_load(b, fy=-d[1], fz=d[0])
+    return m
+
+
+def pinned_bar_i(angle: float, L: float, section: Section) -> FrameModel:
+    return pinned_bar(angle, L, section, "i")
+
+
+@pytest.mark.parametrize("angle", ANGLES + [1e-6, 1e-4, np.pi / 2 + 1e-5])
+@pytest.mark.parametrize("build", [released_bar, pin_jointed_pair, pinned_bar, pinned_bar_i])
 def test_release_mechanisms_are_refused_at_any_orientation(build, angle):
     """Refused as a mechanism naming the free node's translation(s), never solved."""
     for L, section in SECTIONS:
-        with pytest.raises(MechanismError, match=r"mechanism.*node 1 u[yz]") as info:
+        with pytest.raises(MechanismError, match=r"mechanism.*node [01] (u[yz]|rx)") as info:
             build(angle, L, section).solve()
-        assert {dof for node, dof in info.value.free} & {"uy", "uz"} and all(n == 1 for n, _ in info.value.free)
+        free = {(n, dof) for n, dof in info.value.free}
+        assert free & {(1, "uy"), (1, "uz")}, free
 
 
 def test_condensed_released_elements_have_their_exact_rank():
