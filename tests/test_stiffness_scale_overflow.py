@@ -84,6 +84,7 @@ def test_the_cli_names_the_key_of_an_overflowing_modulus(tmp_path, capsys, case,
     path.write_text((CASES / case).read_text().replace(old, new, 1))
     assert main([str(path), "--quiet"]) == 2
     out, err = capsys.readouterr()
-    assert out == "" and err.count("\n") == 1 and re.search(rf"{key}.*overflows double precision|overflows double "
-                                                          rf"precision.*{key}", err), err
+    error = [line for line in err.splitlines() if not line.startswith("warning:")]  # unit warnings may precede
+    assert out == "" and len(error) == 1 and re.search(rf"{key}.*overflows double precision|overflows double "
+                                                      rf"precision.*{key}", error[0]), err
     assert "mechanism:" not in err and "ill-conditioned" not in err
