@@ -112,8 +112,8 @@ def _check_args(parser: argparse.ArgumentParser, args) -> None:
                      "convergence study compares meshes)")
     if args.scale is not None and not (math.isfinite(args.scale) and args.scale > 0):
         parser.error(f"--scale: FACTOR must be a finite number > 0, got {args.scale}")
-    if args.workers is not None and not 1 <= args.workers <= 1024:
-        parser.error(f"--workers: N must be between 1 and 1024, got {args.workers}")
+    if args.workers is not None and args.workers < 1:  # the upper bound: this machine's cores and memory
+        parser.error(f"--workers: N must be at least 1, got {args.workers}")
     if args.workers is not None and args.scheduler:
         parser.error("--workers sizes the local cluster; with --scheduler the cluster has its own workers")
     if args.out is not None and not args.out.strip():
@@ -199,7 +199,7 @@ def run(argv: Sequence[str] | None = None) -> int:
     from analytic.errors import PoseError
     from fem.errors import IllConditionedError, MechanismError, ModelError, SolveError
 
-    from .errors import CaseError
+    from .errors import CaseError, ClusterError
 
     if args.list:
         from .bundled import listing
@@ -210,7 +210,7 @@ def run(argv: Sequence[str] | None = None) -> int:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore", RuntimeWarning)  # every undefined value is reported as such
             return _run(args)
-    except (CaseError, PoseError, ModelError, ValueError) as exc:
+    except (CaseError, PoseError, ModelError, ValueError, ClusterError) as exc:
         say(f"error: {exc}")
     except (MechanismError, IllConditionedError) as exc:  # the message names the pose and the DOFs
         say(f"error: {exc}")

@@ -17,3 +17,9 @@ class CaseError(ValueError):
     def __init__(self, message: str, path: str | None = None, at_key: bool = False):
         super().__init__(message)
         self.path, self.at_key = path, at_key
+
+
+class ClusterError(RuntimeError):
+    """A design study's Dask cluster cannot finish it: no scheduler at the address, a lost
+    scheduler, no worker for too long, a task that kills its workers.  The CLI prints it as one
+    line (with the rows kept) and exits 2."""

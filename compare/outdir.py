@@ -9,6 +9,7 @@ anything moves.
 """
 from __future__ import annotations
 
+import errno
 import os
 import shutil
 import tempfile
@@ -16,6 +17,19 @@ from pathlib import Path
 
 from . import interrupts
 from .errors import CaseError
+
+
+WRITE_ERRNOS = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EFBIG, errno.EACCES, errno.EPERM, errno.EIO})
+"""What a write into a full, read-only or forbidden folder fails with (ENOSPC, EDQUOT, EROFS,
+EFBIG: a file-size limit, EACCES, EPERM, EIO)."""
+
+
+def write_error(folder: Path, exc: OSError, kept: str) -> CaseError | None:
+    """The one-line error of a write into ``folder`` that failed with ``exc`` (None where
+    ``exc`` is not one of :data:`WRITE_ERRNOS`); ``kept`` says what is left as it was."""
+    if exc.errno not in WRITE_ERRNOS:
+        return None
+    return CaseError(f"--out {folder}: cannot write there ({exc.strerror or os.strerror(exc.errno)}); {kept}")
 
 
 def _usual_mode(path: Path, directory: bool) -> None:
@@ -57,15 +71,32 @@ class OutputSet:
         try:
             if kind is None:
                 self._commit()
+        except OSError as exc:  # a move of the commit: nothing left the staging folder, or some did
+            error = write_error(self.out, exc, self._what_is_left())
+            if error is None:
+                raise
+            raise error from None
         finally:
-            if self.folder is not None:
-                shutil.rmtree(self.folder, ignore_errors=True)
-            if not self.committed:  # nothing landed: remove the folders this run created
-                for folder in self.created:
-                    try:
-                        folder.rmdir()
-                    except OSError:
-                        break
+            self._clean_up()
+        if isinstance(value, OSError):  # a file of the run failed to write in the staging folder
+            error = write_error(self.out, value, self._what_is_left())
+            if error is not None:
+                raise error from None
+
+    def _what_is_left(self) -> str:
+        if not self.committed:
+            return "nothing of this run was written (the folder is as it was)"
+        return f"{len(self.committed)} outputs of this run were moved in before the failure"
+
+    def _clean_up(self) -> None:
+        if self.folder is not None:
+            shutil.rmtree(self.folder, ignore_errors=True)
+        if not self.committed:  # nothing landed: remove the folders this run created
+            for folder in self.created:
+                try:
+                    folder.rmdir()
+                except OSError:
+                    break
 
     def _commit(self) -> None:
         entries = sorted(self.folder.iterdir())

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import CaseError
+from ..errors import CaseError, ClusterError
 
 
 class StudyInterrupted(KeyboardInterrupt):
@@ -29,6 +29,10 @@ def run_design(args, path: Path, doc, limits) -> int:
         if given:
             raise CaseError(f"{flag}: does not apply to a design study (it applies to one case; the base case can be "
                             "run on its own)")
+    if args.workers is not None:
+        from .execute import check_workers
+
+        check_workers(args.workers)
     study = located(path, doc, lambda: parse_design(doc.data, path, limits))
     stem = path.stem
     out = Path(args.out) if args.out else Path(f"{stem}_design")
@@ -43,6 +47,11 @@ def run_design(args, path: Path, doc, limits) -> int:
     except KeyboardInterrupt:
         _report_interrupt(out, stem, len(study.ids))
         return 128 + interrupts.first_signal()
+    except ClusterError as exc:
+        results = out / f"{stem}_designs.csv"
+        kept = _kept(results)
+        raise ClusterError(f"{exc}; stopped: {kept} of {len(study.ids)} designs are kept in {results}, run the "
+                           "same command again to continue" if kept else f"{exc}; nothing was written") from None
     summary = summaries.summarize(result)
     text = _render(args.format, summary, summaries.render_text, lambda: summaries.render_csv(result),
                    summaries.render_markdown)
@@ -78,12 +87,17 @@ def _report_interrupt(out: Path, stem: str, total: int) -> None:
 
     name = "SIGTERM" if interrupts.first_signal() == 15 else "Ctrl-C"
     results = out / f"{stem}_designs.csv"
-    try:
-        kept = max(sum(1 for _ in results.open("rb")) - 1, 0) if results.exists() else 0
-    except OSError:
-        kept = 0
+    kept = _kept(results)
     say(f"interrupted ({name}): {kept} of {total} designs are kept in {results}; run the same command again to "
         "continue" if kept else f"interrupted ({name}): no design was finished; nothing was written")
+
+
+def _kept(results: Path) -> int:
+    """The rows in a results file (its lines less the header; 0 where there is none)."""
+    try:
+        return max(sum(1 for _ in results.open("rb")) - 1, 0) if results.exists() else 0
+    except OSError:
+        return 0
 
 
 def write_outputs(folder: Path, result, summary: dict, stem: str, plot_format: str = "png") -> list[Path]:

@@ -26,10 +26,35 @@ class Constraint:
 
     text: str
     evaluate: Callable[[dict[str, NDArray]], NDArray[np.bool_]]
+    names: tuple = ()
+    """The parameters it names, in the parameters' order."""
 
     def holds(self, columns: dict[str, NDArray]) -> NDArray[np.bool_]:
         with np.errstate(all="ignore"):
             return np.asarray(self.evaluate(columns), dtype=bool)
+
+
+@dataclass(frozen=True)
+class _Node:
+    """A parsed sub-expression: ``evaluate(columns)``, and its value where it names no parameter
+    (folded at parse time, in float64: ``0 / 0`` is refused there, never raised later)."""
+
+    evaluate: Callable[[dict[str, NDArray]], NDArray | np.float64]
+    value: np.float64 | None = None
+
+    def __call__(self, cols):
+        return self.evaluate(cols)
+
+
+def _constant(value: np.float64) -> _Node:
+    return _Node(lambda cols: value, value)
+
+
+def _apply(operation, *nodes: _Node) -> _Node:
+    if all(n.value is not None for n in nodes):
+        with np.errstate(all="ignore"):
+            return _constant(np.float64(operation(*(n.value for n in nodes))))
+    return _Node(lambda cols: operation(*(n(cols) for n in nodes)))
 
 
 def _tokens(text: str, where: str) -> list[tuple[str, str]]:
@@ -70,20 +95,21 @@ def parse_constraint(text: str, names: list[str], where: str) -> Constraint:
         pos += 1
         return tokens[pos - 1]
 
-    def factor(depth: int):
+    used: list[str] = []
+
+    def factor(depth: int) -> _Node:
         if depth > 50:
             raise CaseError(f"{where}: nested too deeply", where)
         kind, value = take() if pos < len(tokens) else ("end", "")
         if kind == "num":
-            number = float(value)
-            return lambda cols: number
+            return _constant(np.float64(value))
         if kind == "name":
             if value not in names:
                 raise CaseError(f"{where}: {value!r} is not a parameter (the parameters: {', '.join(names)})", where)
-            return lambda cols: cols[value]
+            used.append(value)
+            return _Node(lambda cols: cols[value])
         if (kind, value) == ("op", "-"):
-            inner = factor(depth + 1)
-            return lambda cols: -inner(cols)
+            return _apply(np.negative, factor(depth + 1))
         if (kind, value) == ("op", "("):
             inner = expression(depth + 1)
             if peek() != ("op", ")"):
@@ -93,22 +119,21 @@ def parse_constraint(text: str, names: list[str], where: str) -> Constraint:
         shown = value or "the end"
         raise CaseError(f"{where}: expected a name, a number or '(' before {shown!r}", where)
 
-    def term(depth: int):
+    def term(depth: int) -> _Node:
         left = factor(depth)
         while peek() in (("op", "*"), ("op", "/")):
             op = take()[1]
             right = factor(depth)
-            left = (lambda a, b: lambda cols: a(cols) * b(cols))(left, right) if op == "*" else \
-                (lambda a, b: lambda cols: a(cols) / b(cols))(left, right)
+            if op == "/" and right.value is not None and right.value == 0:
+                raise CaseError(f"{where}: divides by zero (a constant divisor of 0 in {text.strip()!r})", where)
+            left = _apply(np.multiply if op == "*" else np.divide, left, right)
         return left
 
-    def expression(depth: int = 0):
+    def expression(depth: int = 0) -> _Node:
         left = term(depth + 1)
         while peek() in (("op", "+"), ("op", "-")):
             op = take()[1]
-            right = term(depth)
-            left = (lambda a, b: lambda cols: a(cols) + b(cols))(left, right) if op == "+" else \
-                (lambda a, b: lambda cols: a(cols) - b(cols))(left, right)
+            left = _apply(np.add if op == "+" else np.subtract, left, term(depth))
         return left
 
     lhs = expression()
@@ -119,5 +144,9 @@ def parse_constraint(text: str, names: list[str], where: str) -> Constraint:
     rhs = expression()
     if pos != len(tokens):
         raise CaseError(f"{where}: unexpected {tokens[pos][1]!r} after the inequality (one comparison only)", where)
+    if not used:
+        raise CaseError(f"{where}: names no parameter ({text.strip()!r} is the same for every design; the "
+                        f"parameters: {', '.join(names)})", where)
     compare = OPERATORS[op]
-    return Constraint(text.strip(), lambda cols: compare(lhs(cols), rhs(cols)))
+    return Constraint(text.strip(), lambda cols: compare(lhs(cols), rhs(cols)),
+                      tuple(n for n in names if n in used))

@@ -28,6 +28,17 @@ def index_columns(models) -> list[str]:
         [f"fraction_within_spec_{model}" for model in models]
 
 
+NOT_OBJECTIVES = {"design": "the design's number in the sample", "status": "text (ok, no valid pose: ..., invalid: "
+                  "..., failed: ...)"}
+"""Result columns that no objective may name, and why."""
+
+
+def result_columns() -> list[str]:
+    """Every column a study can compute besides its parameters (any models, masses, regular
+    workspace): the names a parameter may not take."""
+    return columns([], ("analytic", "fem"), True, True)
+
+
 def columns(names: list[str], models, regular: bool, masses: bool) -> list[str]:
     """The results' columns, in file order."""
     out = ["design", *names, "status", "poses", "valid_poses"]

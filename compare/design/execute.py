@@ -14,6 +14,7 @@ from __future__ import annotations
 import logging
 import math
 import os
+import shutil
 import signal
 import sys
 import time
@@ -22,7 +23,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import CaseError
+from ..errors import CaseError, ClusterError
+from .cluster import _one_line
 
 
 @dataclass
@@ -110,6 +112,36 @@ def chunk_size(pending: int, workers: int, s_per_design: float, target_s: float)
     return int(min(by_time, by_balance))
 
 
+WORKER_MB = 75.0
+"""A local worker process's memory before its designs' arrays: measured 64 MB idle and 72 MB after
+a design of 6 poses (psutil RSS; dask 2026.11, numpy 2.4, Python 3.11, README "Design studies")."""
+
+
+def memory_mb() -> float | None:
+    """This machine's physical memory (os.sysconf), None where the platform does not say."""
+    try:
+        return os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE") / 2 ** 20
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def check_workers(n: int, per_design_mb: float = 0.0) -> None:
+    """Refuse ``--workers n`` beyond 4 processes per core or beyond this machine's memory at
+    :data:`WORKER_MB` plus ``per_design_mb`` (a design's peak, measured on the first) each.
+
+    >>> check_workers(1)
+    """
+    cores = os.cpu_count() or 1
+    if n > 4 * cores:
+        raise CaseError(f"--workers: {n} processes on {cores} cores (at most 4 per core, {4 * cores} here; a "
+                        "design study is compute-bound, more processes than cores only share them)")
+    total = memory_mb()
+    each = WORKER_MB + max(per_design_mb, 0.0)
+    if total is not None and n * each > total:
+        raise CaseError(f"--workers: {n} processes need ~{n * each / 1024:.1f} GB (~{each:.0f} MB each) and this "
+                        f"machine has {total / 1024:.1f} GB: at most {max(int(total // each), 1)} here")
+
+
 def scheduler_address(flag: str | None) -> str | None:
     """``--scheduler`` if given, else Dask's configuration (``DASK_SCHEDULER_ADDRESS``), else None
     (a local cluster)."""
@@ -125,20 +157,26 @@ def scheduler_address(flag: str | None) -> str | None:
 
 def run_designs(evaluator, designs: np.ndarray, values: np.ndarray, on_rows, *, scheduler: str | None = None,
                 workers: int | None = None, target_task_s: float = 2.0, progress: bool = True,
-                calibrate: int = 2) -> Execution:
+                calibrate: int = 2, no_workers_s: float = 60.0) -> Execution:
     """Evaluate ``designs`` (n,) with ``values`` (n, n_parameters) on Dask, calling
     ``on_rows(rows)`` in this process as each task's rows arrive.
 
     The first ``calibrate`` designs run here first (their rows are results like the others):
     the first one also warms this process up and gives the peak memory of one design, the last
-    one the seconds per design that size the tasks.
+    one the seconds per design that size the tasks.  A cluster that cannot finish the designs
+    raises :class:`~compare.errors.ClusterError` (compare.design.cluster: within ``no_workers_s``
+    without any worker, or at once), the rows already passed to ``on_rows`` kept.
     """
     info = Execution()
     start = time.perf_counter()
     n = len(designs)
     bar = _Progress(n, progress)
+    head = min(calibrate, n)
+    if head < n and scheduler_address(scheduler) is not None:
+        from .cluster import probe
+
+        probe(scheduler_address(scheduler))  # a wrong address is refused before any design runs
     try:
-        head = min(calibrate, n)
         for k in range(head):
             tracing = k == 0
             if tracing:
@@ -155,8 +193,11 @@ def run_designs(evaluator, designs: np.ndarray, values: np.ndarray, on_rows, *, 
             info.computed += 1
             bar.advance(1)
         if head < n:
-            _distributed(evaluator, designs[head:], values[head:], on_rows, info, bar, scheduler, workers,
-                         target_task_s)
+            from .cluster import quiet_logs
+
+            with quiet_logs():
+                _distributed(evaluator, designs[head:], values[head:], on_rows, info, bar, scheduler, workers,
+                             target_task_s, no_workers_s)
     finally:
         if tracemalloc.is_tracing():
             tracemalloc.stop()
@@ -166,23 +207,23 @@ def run_designs(evaluator, designs: np.ndarray, values: np.ndarray, on_rows, *, 
 
 
 def _distributed(evaluator, designs, values, on_rows, info: Execution, bar: _Progress, scheduler, workers,
-                 target_task_s) -> None:
-    from dask.distributed import Client, as_completed
+                 target_task_s, no_workers_s) -> None:
+    from . import cluster as clusters
 
     address = scheduler_address(scheduler)
-    cluster = None
-    if address is None:
-        cluster = local_cluster(workers)
-        client = Client(cluster)
-        info.scheduler = f"LocalCluster ({len(cluster.workers)} worker processes, 1 thread each)"
-    else:
-        try:
-            client = Client(address, timeout="10s")
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise CaseError(f"--scheduler {address}: cannot reach a Dask scheduler there ({exc})") from None
-        info.scheduler = f"Dask scheduler at {address}"
+    cluster = client = None
     try:
-        n_workers = len(client.scheduler_info(n_workers=-1)["workers"]) if hasattr(client, "scheduler_info") else 1
+        if address is None:
+            check_workers(workers or os.cpu_count() or 1, info.calibration_peak_mb or 0.0)
+            cluster = local_cluster(workers)
+            client = _local_client(cluster)
+            info.scheduler = f"LocalCluster ({len(cluster.workers)} worker processes, 1 thread each)"
+            what = "the local cluster"
+        else:
+            client = clusters.connect(address)
+            info.scheduler = f"Dask scheduler at {clusters.shown(address)}"
+            what = f"the scheduler at {clusters.shown(address)}"
+        n_workers = clusters.worker_count(client, what)
         info.workers = n_workers
         size = chunk_size(len(designs), n_workers, info.calibration_s_per_design or 1.0, target_task_s)
         info.designs_per_task = size
@@ -192,24 +233,41 @@ def _distributed(evaluator, designs, values, on_rows, info: Execution, bar: _Pro
             futures.append(client.submit(_run_chunk, evaluator, designs[chunk], values[chunk], pure=False, retries=2,
                                          key=f"designs-{int(designs[start])}-{os.getpid()}-{time.monotonic_ns()}"))
         info.tasks = len(futures)
-        for future in as_completed(futures):
-            rows, seconds = future.result()
+
+        def arrived(value) -> None:
+            rows, seconds = value
             info.task_s.append(seconds)
             on_rows(rows)
             info.computed += len(rows)
             bar.advance(len(rows))
-            future.release()
+
+        clusters.gather(client, futures, arrived, what, no_workers_s)
     finally:
-        _close(client, cluster)
+        clusters.close(client, cluster)
+        if cluster is not None:
+            shutil.rmtree(getattr(cluster, "scratch", ""), ignore_errors=True)
+
+
+def _local_client(cluster):
+    from dask.distributed import Client
+
+    try:
+        return Client(cluster, timeout="30s")
+    except Exception as exc:  # noqa: BLE001
+        raise ClusterError(f"the local Dask cluster does not answer ({_one_line(exc)})") from None
 
 
 def local_cluster(workers: int | None):
     """A LocalCluster of ``workers`` processes (default: this machine's cores), one thread each,
-    no dashboard, quiet logs.  Its worker processes ignore SIGINT: a Ctrl-C in the terminal
-    (sent to the whole process group) stops the study here, which closes the cluster."""
-    from dask.distributed import LocalCluster
+    no dashboard, quiet logs, its scratch space in a folder of its own (``cluster.scratch``,
+    removed by the study when it closes the cluster; Dask's default, ``dask-scratch-space`` in
+    the system's temporary folder, is shared and keeps its lock files).  Its worker processes
+    ignore SIGINT: a Ctrl-C in the terminal (sent to the whole process group) stops the study
+    here, which closes the cluster."""
+    import tempfile
 
     import dask.config
+    from dask.distributed import LocalCluster
 
     n = workers or os.cpu_count() or 1
     # measured (README "Design studies"): a design allocates ~70 MB of arrays and frees them;
@@ -218,21 +276,22 @@ def local_cluster(workers: int | None):
     # the computing thread every 10 ms (~5 %): both off for the workers this process spawns
     dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
                      "distributed.worker.profile.enabled": False})
+    scratch = tempfile.mkdtemp(prefix="compare-dask-")
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # inherited by the spawned workers
     try:
         # no dashboard; the scheduler's own HTTP endpoint (health, metrics) on a free port, so two
         # studies on one machine do not collide on 8787
-        return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                            scheduler_kwargs={"dashboard_address": ":0"}, silence_logs=logging.CRITICAL)
+        with dask.config.set({"temporary-directory": scratch}):
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                                   scheduler_kwargs={"dashboard_address": ":0"}, silence_logs=logging.CRITICAL,
+                                   local_directory=scratch)
+    except Exception as exc:  # noqa: BLE001 -- "Nanny failed to start", a timeout, no memory: one answer
+        shutil.rmtree(scratch, ignore_errors=True)
+        raise ClusterError(f"the local Dask cluster of {n} workers did not start ({_one_line(exc)})") from None
     finally:
         signal.signal(signal.SIGINT, previous)
+    import weakref
 
-
-def _close(client, cluster) -> None:
-    for thing in (client, cluster):
-        if thing is None:
-            continue
-        try:
-            thing.close()
-        except Exception:  # noqa: BLE001 -- closing a cluster that lost workers may complain; it is closed
-            pass
+    cluster.scratch = scratch
+    weakref.finalize(cluster, shutil.rmtree, scratch, True)  # a cluster closed by its owner leaves nothing either
+    return cluster

@@ -36,15 +36,33 @@ def format_value(value: Any) -> str:
     if isinstance(value, (int,)) and not isinstance(value, bool):
         return str(value)
     value = float(value)
-    return "nan" if math.isnan(value) else repr(value)
+    return "" if math.isnan(value) else repr(value)
 
 
 def parse_value(column: str, text: str) -> Any:
+    """A cell back to its value: text, int, or float (an empty cell -- no value -- is NaN; so is
+    ``nan``, as files of earlier versions wrote it)."""
     if column in TEXT_COLUMNS:
         return text
     if column in INT_COLUMNS:
         return int(text)
-    return float(text)
+    return float(text) if text.strip() else math.nan
+
+
+STATUS_KINDS = ("ok", "no valid pose", "invalid", "failed")
+"""What a row's ``status`` starts with (compare.design.evaluate writes ``ok`` or ``<kind>: why``)."""
+
+
+def status_kind(status: str) -> str | None:
+    """The kind of a ``status`` cell, or None for a value this tool never writes.
+
+    >>> status_kind("ok"), status_kind("invalid: robot.a: must be > 0"), status_kind("done")
+    ('ok', 'invalid', None)
+    """
+    if status == "ok":
+        return "ok"
+    kind = status.split(":", 1)[0]
+    return kind if kind in STATUS_KINDS[1:] and status.startswith(kind + ":") else None
 
 
 def encode(columns: list[str], rows: list[dict]) -> str:
@@ -91,7 +109,12 @@ class Journal:
                             f"remove {self.path.name} to start this study afresh")
         data = self.path.read_bytes()
         keep = data.rfind(b"\n") + 1  # a torn last line (no newline) is a design in flight: cut
-        lines = data[:keep].decode("utf-8", errors="strict").splitlines()
+        lines = []
+        for number, raw in enumerate(data[:keep].splitlines(), start=1):
+            try:
+                lines.append(raw.decode("utf-8", errors="strict"))
+            except UnicodeDecodeError:
+                raise CaseError(f"{self.path}:{number}: not UTF-8 text (the file was edited?)") from None
         if not lines or next(csv.reader([lines[0]])) != self.columns:
             raise CaseError(f"--out {self.folder}: {self.path.name} has a header other than this study's columns")
         for number, values in enumerate(csv.reader(lines[1:]), start=2):
@@ -102,6 +125,9 @@ class Journal:
                 row = {c: parse_value(c, v) for c, v in zip(self.columns, values)}
             except ValueError:
                 raise CaseError(f"{self.path}:{number}: not a row this tool wrote (a number does not read)") from None
+            if status_kind(row["status"]) is None:
+                raise CaseError(f"{self.path}:{number}: status {row['status'][:40]!r} is not one this tool writes "
+                                "(ok, or no valid pose: / invalid: / failed: and the reason; the file was edited?)")
             if row["design"] in self.done:
                 raise CaseError(f"{self.path}:{number}: design {row['design']} appears twice (the file was edited?)")
             self.done[row["design"]] = row
@@ -115,36 +141,74 @@ class Journal:
             self.folder.mkdir(parents=True)
             self.created_folder = True
         fresh = not self.path.exists()
-        if fresh:
-            tmp = self.manifest.with_name(self.manifest.name + ".tmp")
-            tmp.write_text(json.dumps({"fingerprint": self.fingerprint, "designs": self.designs,
-                                       "columns": self.columns}, indent=1) + "\n")
-            os.replace(tmp, self.manifest)
-        self.stream = open(self.path, "a+b")
         try:
-            fcntl.flock(self.stream.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+            if fresh:
+                tmp = self.manifest.with_name(self.manifest.name + ".tmp")
+                try:
+                    tmp.write_text(json.dumps({"fingerprint": self.fingerprint, "designs": self.designs,
+                                               "columns": self.columns}, indent=1) + "\n")
+                    os.replace(tmp, self.manifest)
+                finally:
+                    tmp.unlink(missing_ok=True)
+            self.stream = open(self.path, "a+b")
+            try:
+                fcntl.flock(self.stream.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                self.stream.close()
+                self.stream = None
+                raise CaseError(f"--out {self.folder}: another run is writing {self.path.name} now") from None
+            if fresh:
+                self._write(encode(self.columns, [dict(zip(self.columns, self.columns))]))
+            elif getattr(self, "_torn", 0):
+                self.stream.truncate(self.path.stat().st_size - self._torn)
         except OSError:
-            self.stream.close()
-            self.stream = None
-            raise CaseError(f"--out {self.folder}: another run is writing {self.path.name} now") from None
-        if fresh:
-            self._write(encode(self.columns, [dict(zip(self.columns, self.columns))]))
-        elif getattr(self, "_torn", 0):
-            self.stream.truncate(self.path.stat().st_size - self._torn)
+            if fresh:
+                self._discard()
+            raise
+        self.created_file = fresh
+
+    def _discard(self) -> None:
+        """Remove what this run created before any row was on disk: a failed start leaves nothing."""
+        self.close()
+        for file in (self.path, self.manifest):
+            file.unlink(missing_ok=True)
+        if self.created_folder:
+            _remove_empty(self.folder)
 
     def lock_now(self) -> None:
         """Take the lock (and create the file) before any design runs, where rows exist already."""
         if self.stream is None and self.path.exists():
-            self._open()
+            try:
+                self._open()
+            except OSError as exc:
+                self._refuse(exc)
 
     def append(self, rows: list[dict]) -> None:
         if not rows:
             return
-        if self.stream is None:
-            self._open()
-        self._write(encode(self.columns, rows))
+        try:
+            if self.stream is None:
+                self._open()
+            self._write(encode(self.columns, rows))
+        except OSError as exc:
+            self._refuse(exc)
         for row in rows:
             self.done[row["design"]] = row
+
+    def _refuse(self, exc: OSError):
+        """A failed write (a full disk, a read-only folder): one line, the rows before it kept."""
+        from ..outdir import write_error
+
+        kept = (f"the {len(self.done)} designs written before are kept in {self.path.name}; the same command "
+                "continues the study" if self.done else "no design was written")
+        error = write_error(self.folder, exc, kept)
+        if error is None:
+            raise exc
+        if self.done:
+            self.close()
+        elif getattr(self, "created_file", False):
+            self._discard()
+        raise error from None
 
     def _write(self, text: str) -> None:
         self.stream.seek(0, os.SEEK_END)
@@ -154,5 +218,15 @@ class Journal:
 
     def close(self) -> None:
         if self.stream is not None:
-            self.stream.close()
-            self.stream = None
+            stream, self.stream = self.stream, None
+            try:
+                stream.close()
+            except OSError:  # the unwritten rest of a failed write: the rows flushed before are on disk
+                pass
+
+
+def _remove_empty(folder: Path) -> None:
+    try:
+        folder.rmdir()
+    except OSError:
+        pass

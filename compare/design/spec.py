@@ -54,6 +54,7 @@ class DesignStudy:
     objectives : dict             column -> "min" or "max", in the file's order
     pareto : (str, str)           the front's x and y columns (x: the mass, y: a stiffness index)
     target_task_s : float         the seconds one Dask task aims at
+    no_workers_s : float          how long a study waits with no Dask worker before it stops
     limits : Limits
     values : (n_designs, n_parameters) ndarray   the sampled designs that meet the constraints
     ids : (n_designs,) int ndarray               their numbers in the full sample
@@ -80,6 +81,7 @@ class DesignStudy:
     values: NDArray[np.float64] = field(repr=False)
     ids: NDArray[np.int64] = field(repr=False)
     sampled: int = 0
+    no_workers_s: float = 60.0
 
     @property
     def names(self) -> list[str]:
@@ -117,6 +119,7 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
     base, base_path = _base(root, path, case_limits)
     base_case = _check_case(base, base_path, case_limits, "base")
     parameters = _parameters(root.section("parameters"), base)
+    _refuse_result_names(parameters)
     method, samples, seed = _sampling(root.section("sampling", required=False), parameters)
     constraints = _constraints(root.raw("constraints", []), [p.name for p in parameters])
     models = _models(root.raw("models", list(MODELS)))
@@ -128,11 +131,14 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
         raise CaseError(f"regular_workspace: needs a workspace base case (the base is a {base_case.study.kind})",
                         "regular_workspace")
     execution = root.section("execution", required=False)
-    target = 2.0
+    target, no_workers = 2.0, 60.0
     if execution is not None:
         target = execution.number("target_task_s", 2.0, positive=True)
         if not 0.01 <= target <= 3600:
             raise CaseError("execution.target_task_s: between 0.01 and 3600 s", "execution.target_task_s")
+        no_workers = execution.number("no_workers_timeout_s", 60.0, positive=True)
+        if not 1 <= no_workers <= 86400:
+            raise CaseError("execution.no_workers_timeout_s: between 1 and 86400 s", "execution.no_workers_timeout_s")
         execution.close()
     from .evaluate import columns
 
@@ -154,7 +160,8 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
                         parameters=tuple(parameters), method=method, samples=samples, seed=seed,
                         constraints=tuple(constraints), models=models, regular_workspace=regular, masses=masses,
                         objectives=objectives, pareto=pareto, target_task_s=target, limits=case_limits,
-                        values=values[keep], ids=np.flatnonzero(keep).astype(np.int64), sampled=len(values))
+                        values=values[keep], ids=np.flatnonzero(keep).astype(np.int64), sampled=len(values),
+                        no_workers_s=no_workers)
     _check_ends(study)
     return study
 
@@ -241,6 +248,19 @@ def _parameters(section: Section, base: dict) -> list[Parameter]:
     return out
 
 
+def _refuse_result_names(parameters: list[Parameter]) -> None:
+    """A parameter is a column of the results: its name may not be one of the columns a study
+    computes (any model, mass, regular workspace), or the row's value would be overwritten."""
+    from .evaluate import result_columns
+
+    reserved = set(result_columns())
+    for p in parameters:
+        if p.name in reserved:
+            where = f"parameters.{p.name}"
+            raise CaseError(f"{where}: {p.name!r} is a column the study computes (a parameter's name is a column "
+                            "of the results too): choose another name", where, at_key=True)
+
+
 def _targets(spec: Section, base: dict, path: str) -> list[tuple]:
     if spec.has("key") == spec.has("keys"):
         raise CaseError(f"{path}: give key (one key path of the base case) or keys (a list of them)", path)
@@ -325,8 +345,13 @@ def _objectives(root: Section, columns: list[str], models: tuple, masses: bool) 
         raise CaseError("objectives: a mapping of result columns to max or min, e.g. {min_k_trans_min_fem: max, "
                         "moving_mass_kg: min}", "objectives")
     objectives = {}
+    from .evaluate import NOT_OBJECTIVES
+
     for column, goal in raw.items():
         where = f"objectives.{column}"
+        if column in NOT_OBJECTIVES:
+            raise CaseError(f"{where}: {NOT_OBJECTIVES[column]}, not a quantity to maximize or minimize (an "
+                            "objective is a numeric result column, e.g. min_k_trans_min_fem)", where, at_key=True)
         if column not in columns:
             import difflib
 

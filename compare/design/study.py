@@ -59,7 +59,8 @@ def run_study(study: DesignStudy, folder: Path, stem: str, *, scheduler: str | N
     try:
         if len(ids):
             execution = run_designs(evaluator, ids, values, on_rows, scheduler=scheduler, workers=workers,
-                                    target_task_s=study.target_task_s, progress=progress)
+                                    target_task_s=study.target_task_s, progress=progress,
+                                    no_workers_s=study.no_workers_s)
         else:
             execution = Execution()
     finally:

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..table import num, render_blocks_markdown, render_blocks_text
 from .evaluate import STATUS_OK
-from .journal import encode
+from .journal import encode, status_kind
 
 
 def _ok(rows: list[dict]) -> list[dict]:
@@ -36,6 +36,29 @@ def pareto_front(x: np.ndarray, y: np.ndarray, goals: tuple[str, str]) -> np.nda
     return np.array(sorted(front, key=lambda i: (x[i], i)), dtype=int)
 
 
+def tie_break(column: str, objectives: dict, pareto: tuple):
+    """The sort key among designs equally good in ``column``: the other objectives in turn (the
+    Pareto partner of ``column`` first, then the file's order; a missing value last), then the
+    design number.  A tie is so never won by a design another tie dominates: the best of the
+    front's x is the front's first design.
+
+    >>> key = tie_break("m", {"m": "min", "k": "max"}, ("m", "k"))
+    >>> min([{"design": 0, "m": 1.0, "k": 5.0}, {"design": 1, "m": 1.0, "k": 7.0}], key=key)["design"]
+    1
+    """
+    others = [c for c in objectives if c != column]
+    if column in pareto:
+        partner = pareto[1 - pareto.index(column)]
+        others = [partner] + [c for c in others if c != partner]
+    signs = [1.0 if objectives[c] == "min" else -1.0 for c in others]
+
+    def key(row: dict) -> tuple:
+        values = (s * row[c] for s, c in zip(signs, others))
+        return (*(v if math.isfinite(v) else math.inf for v in values), row["design"])
+
+    return key
+
+
 def spearman(a: np.ndarray, b: np.ndarray) -> float | None:
     """Spearman's rank correlation of two samples (None where one is constant or < 3 points)."""
     from scipy.stats import spearmanr
@@ -51,11 +74,10 @@ def summarize(result) -> dict[str, Any]:
     study, rows = result.study, result.rows
     ok = _ok(rows)
     names = study.names
-    statuses = [r["status"] for r in rows if r is not None]
+    kinds = [status_kind(r["status"]) for r in rows if r is not None]  # the journal refuses any other
     counts = {"sampled": study.sampled, "after_constraints": len(study.ids), "ok": len(ok),
-              "no_valid_pose": sum(s.startswith("no valid pose") for s in statuses),
-              "invalid": sum(s.startswith("invalid") for s in statuses),
-              "failed": sum(s.startswith("failed") for s in statuses)}
+              "no_valid_pose": kinds.count("no valid pose"), "invalid": kinds.count("invalid"),
+              "failed": kinds.count("failed")}
 
     def design(r: dict) -> dict:
         return {"design": r["design"], "parameters": {n: r[n] for n in names},
@@ -68,7 +90,7 @@ def summarize(result) -> dict[str, Any]:
             best[column] = None
             continue
         target = (min if goal == "min" else max)(r[column] for r in finite)
-        pick = min((r for r in finite if r[column] == target), key=lambda r: r["design"])  # ties: the first
+        pick = min((r for r in finite if r[column] == target), key=tie_break(column, study.objectives, study.pareto))
         best[column] = {"goal": goal, "value": _clean(target), **design(pick)}
     out: dict[str, Any] = {
         "case": study.name, "file": str(study.path) if study.path else None, "study": "design",
@@ -96,7 +118,7 @@ def summarize(result) -> dict[str, Any]:
         sens[column] = {n: spearman(np.array([r[n] for r in ok], dtype=float), b) for n in names}
     out["sensitivity"] = {"method": "Spearman rank correlation of each parameter with each objective over the "
                                     "designs with a valid pose (+1: the objective grows with the parameter)",
-                          "values": sens}
+                          "values": sens, "coupled_by_constraints": coupled(study.constraints)}
     if "fem_vs_analytic_max" in (ok[0] if ok else {}):
         gaps = [(r["fem_vs_analytic_max"], r["design"]) for r in ok if math.isfinite(r["fem_vs_analytic_max"])]
         if gaps:
@@ -106,6 +128,13 @@ def summarize(result) -> dict[str, Any]:
     out["execution"] = result.execution.describe()
     out["results"] = str(result.journal) if result.journal else None
     return out
+
+
+def coupled(constraints) -> list[dict[str, Any]]:
+    """The constraints that name two or more parameters: they keep only some combinations, so
+    those parameters are not sampled independently and a rank correlation of one of them carries
+    part of the others' effect."""
+    return [{"constraint": c.text, "parameters": list(c.names)} for c in constraints if len(c.names) >= 2]
 
 
 def _parameter(p) -> dict[str, Any]:
@@ -155,6 +184,12 @@ def blocks(s: dict[str, Any]) -> list:
     sens = s["sensitivity"]["values"]
     out.append(("table", "Sensitivity: Spearman rank correlation, parameter -> objective",
                 ["objective", *names], [[c, *(num(v, "+.2f") for v in sens[c].values())] for c in sens]))
+    notes = [f"note: the constraint {e['constraint']!r} couples {', '.join(e['parameters'][:-1])} and "
+             f"{e['parameters'][-1]} (only some combinations are sampled): their rank correlations are not "
+             "independent, each carries part of the others' effect."
+             for e in s["sensitivity"].get("coupled_by_constraints", [])]
+    if notes:
+        out.append(("text", notes))
     e = s["execution"]
     rate = f", {e['designs_per_s']:.3g} designs/s" if e.get("designs_per_s") else ""
     out.append(("text", [f"ran: {e['designs_computed']} designs computed, {e['designs_read_back']} read back from "
