@@ -199,8 +199,9 @@ class Journal:
         """A failed write (a full disk, a read-only folder): one line, the rows before it kept."""
         from ..outdir import write_error
 
-        kept = (f"the {len(self.done)} designs written before are kept in {self.path.name}; the same command "
-                "continues the study" if self.done else "no design was written")
+        n = len(self.done)
+        kept = (f"{n} {'design' if n == 1 else 'designs'} written before {'is' if n == 1 else 'are'} kept in "
+                f"{self.path.name}; the same command continues the study" if n else "no design was written")
         error = write_error(self.folder, exc, kept)
         if error is None:
             raise exc

@@ -139,7 +139,9 @@ def coupled(constraints) -> list[dict[str, Any]]:
 
 def _parameter(p) -> dict[str, Any]:
     keys = [t[1] if (t[2], t[3]) == (1.0, 0.0) else {"key": t[1], "times": t[2], "plus": t[3]} for t in p.targets]
-    entry: dict[str, Any] = {"name": p.name, "keys": keys}
+    from .units import parameter_unit
+
+    entry: dict[str, Any] = {"name": p.name, "keys": keys, "unit": parameter_unit(p.targets)}
     if p.values is not None:
         entry["values"] = list(p.values)
     else:
