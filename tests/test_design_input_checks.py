@@ -58,7 +58,7 @@ def test_constant_sub_expressions_are_folded_not_refused():
 
 def test_workers_beyond_the_cores_or_the_memory_are_refused_naming_the_flag(monkeypatch):
     """4 processes per core at most; and n x (75 MB + a design's peak) within the machine's
-    memory (a pretended 1 GB machine holds 13 workers of 75 MB: 1024 / 75 = 13.6)."""
+    memory (a pretended 1 GB machine of 64 cores holds 13 workers of 75 MB: 1024 / 75 = 13.6)."""
     from compare.design import execute
 
     monkeypatch.setattr(execute.os, "cpu_count", lambda: 64)
@@ -70,6 +70,10 @@ def test_workers_beyond_the_cores_or_the_memory_are_refused_naming_the_flag(monk
         execute.check_workers(4, per_design_mb=225.0)  # 1024 / 300 = 3.4
     with pytest.raises(CaseError, match=r"^--workers: 1024 processes on 64 cores \(at most 4 per core, 256"):
         execute.check_workers(1024)
+    # no --workers: the cores, or fewer where the memory holds fewer (1024 / (75 + 25) = 10.2)
+    assert execute.local_workers(None, per_design_mb=25.0) == 10
+    monkeypatch.setattr(execute, "memory_mb", lambda: 1.0e6)
+    assert execute.local_workers(None) == 64
 
 
 def test_a_long_scheduler_address_is_shortened_in_messages():

@@ -142,6 +142,21 @@ def check_workers(n: int, per_design_mb: float = 0.0) -> None:
                         f"machine has {total / 1024:.1f} GB: at most {max(int(total // each), 1)} here")
 
 
+def local_workers(workers: int | None, per_design_mb: float = 0.0) -> int:
+    """The local cluster's size: ``--workers`` checked (:func:`check_workers`), or by default
+    this machine's cores, fewer where its memory holds fewer.
+
+    >>> local_workers(1)
+    1
+    """
+    if workers is not None:
+        check_workers(workers, per_design_mb)
+        return workers
+    cores, total = os.cpu_count() or 1, memory_mb()
+    fits = cores if total is None else int(total // (WORKER_MB + max(per_design_mb, 0.0)))
+    return max(1, min(cores, fits))
+
+
 def scheduler_address(flag: str | None) -> str | None:
     """``--scheduler`` if given, else Dask's configuration (``DASK_SCHEDULER_ADDRESS``), else None
     (a local cluster)."""
@@ -214,8 +229,7 @@ def _distributed(evaluator, designs, values, on_rows, info: Execution, bar: _Pro
     cluster = client = None
     try:
         if address is None:
-            check_workers(workers or os.cpu_count() or 1, info.calibration_peak_mb or 0.0)
-            cluster = local_cluster(workers)
+            cluster = local_cluster(local_workers(workers, info.calibration_peak_mb or 0.0))
             client = _local_client(cluster)
             info.scheduler = f"LocalCluster ({len(cluster.workers)} worker processes, 1 thread each)"
             what = "the local cluster"
