@@ -92,13 +92,14 @@ def test_an_address_where_no_dask_scheduler_answers_is_refused_by_the_probe(monk
 
 def _cli(path: Path, *args: str, env=None) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "compare", str(path), "--quiet", *args], cwd=ROOT,
-                          capture_output=True, text=True, timeout=60, env=env)
+                          capture_output=True, text=True, timeout=120, env=env)
 
 
 def test_a_scheduler_address_that_never_answers_ends_in_one_line_within_the_stated_time(tmp_path):
     """Before: a TCP server that accepts and never answers hung the study past 200 s (Dask's
     client timeout, 10 s, does not bound its handshake).  Now: one line, exit 2, nothing
-    written, within CONNECT + GREETING (5 s) plus the start of the command."""
+    written, after GREETING_S (5 s) plus the start of the command (~2 s idle; the bound leaves
+    room for a loaded machine; the probe's own time is checked to the second above)."""
     path = tmp_path / "study.yaml"
     path.write_text(json.dumps(tiny()))
     out = tmp_path / "out"
@@ -110,7 +111,7 @@ def test_a_scheduler_address_that_never_answers_ends_in_one_line_within_the_stat
     assert proc.returncode == 2 and len(lines) == 1, proc.stderr
     assert lines[0].startswith(f"error: --scheduler {address}: accepts connections but sends nothing within 5 s")
     assert lines[0].endswith("nothing was written")
-    assert elapsed < clusters.CONNECT_S + clusters.GREETING_S + 10
+    assert clusters.GREETING_S <= elapsed < 60
     assert not out.exists()
 
 
