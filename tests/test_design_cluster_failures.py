@@ -138,10 +138,8 @@ def _rows(path: Path) -> int:
 
 def test_workers_that_die_stop_the_study_in_one_line_with_its_rows_kept(tmp_path):
     """A 1-worker cluster that gives a task up at its first dead worker (allowed-failures 0):
-    the worker killed (os.kill, SIGKILL) while the study runs ends it with KilledWorker's one
-    line, the rows before kept -- not a traceback.  Then the nanny that would restart it is told
-    not to, the worker killed again: the next study has no worker and stops after
-    execution.no_workers_timeout_s (1 s), not never."""
+    its worker killed (os.kill, SIGKILL) again and again as the nanny restarts it, while the
+    study runs, ends it with KilledWorker's one line, the rows before kept -- not a traceback."""
     import dask.config
     from dask.distributed import Client, LocalCluster
 
@@ -150,23 +148,45 @@ def test_workers_that_die_stop_the_study_in_one_line_with_its_rows_kept(tmp_path
                                scheduler_kwargs={"dashboard_address": ":0"}, silence_logs=logging.CRITICAL)
     client = Client(cluster)
     try:
-        (pid,) = client.run(os.getpid).values()
         results = tmp_path / "a" / "k_designs.csv"
+        stop = threading.Event()
 
-        def kill_when_the_cluster_computes():
+        def kill_workers_again_and_again():  # as they come back, until one dies running a task
             deadline = time.monotonic() + 30
             while _rows(results) < 3 and time.monotonic() < deadline:  # 2 calibrated here, 1 from the worker
                 time.sleep(0.005)
-            os.kill(pid, signal.SIGKILL)
+            while not stop.is_set() and time.monotonic() < deadline:
+                with contextlib.suppress(Exception):
+                    for pid in client.run(os.getpid, wait=True).values():
+                        os.kill(pid, signal.SIGKILL)
+                stop.wait(0.05)
 
-        killer = threading.Thread(target=kill_when_the_cluster_computes)
+        killer = threading.Thread(target=kill_workers_again_and_again)
         killer.start()
-        with pytest.raises(ClusterError, match=r"^a task of the study killed the workers that ran it"):
-            run_study(study_of(tiny(40)), tmp_path / "a", "k", scheduler=cluster.scheduler_address, progress=False)
-        killer.join()
+        try:
+            with pytest.raises(ClusterError, match=r"^a task of the study killed the workers that ran it"):
+                run_study(study_of(tiny(40)), tmp_path / "a", "k", scheduler=cluster.scheduler_address,
+                          progress=False)
+        finally:
+            stop.set()
+            killer.join()
         assert 3 <= _rows(results) < 40
+    finally:
+        client.close()
+        cluster.close()
 
-        client.wait_for_workers(1, timeout=30)
+
+def test_a_cluster_without_workers_stops_the_study_after_the_stated_wait(tmp_path):
+    """The worker of a 1-worker cluster killed (os.kill, SIGKILL), its nanny told not to restart
+    it (as when every external worker is gone, or the nanny fails to start one): before, the
+    study waited for ever; now it stops after execution.no_workers_timeout_s (1 s), one line,
+    the two designs calibrated in this process kept."""
+    from dask.distributed import Client, LocalCluster
+
+    cluster = LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
+                           scheduler_kwargs={"dashboard_address": ":0"}, silence_logs=logging.CRITICAL)
+    client = Client(cluster)
+    try:
         for nanny in cluster.workers.values():
             nanny.auto_restart = False
         (pid,) = client.run(os.getpid).values()
@@ -209,11 +229,11 @@ def test_a_scheduler_killed_mid_study_ends_it_in_one_line_with_its_rows_kept(tmp
         killer = threading.Thread(target=kill_when_the_cluster_computes)
         killer.start()
         with pytest.raises(ClusterError, match=r"^lost the Dask scheduler \(the scheduler at tcp://127\.0\.0\.1:"):
-            run_study(study_of(tiny(60)), tmp_path, "s", scheduler=address, progress=False)
+            run_study(study_of(tiny(200)), tmp_path, "s", scheduler=address, progress=False)
         stopped = time.monotonic()
         killer.join()
         assert stopped - killed[0] < clusters.QUERY_S + clusters.CLOSE_S + 2
-        assert 3 <= _rows(results) < 60
+        assert 3 <= _rows(results) < 200
     finally:
         with contextlib.suppress(ProcessLookupError):
             os.killpg(proc.pid, signal.SIGKILL)

@@ -182,6 +182,8 @@ def _value(future, what: str):
                            "workers' logs") from None
     except CancelledError:
         raise ClusterError(f"lost the Dask scheduler ({what}): its tasks were cancelled") from None
+    except OSError as exc:  # CommClosedError: the connection broke while the result came back
+        raise ClusterError(f"lost the Dask scheduler ({what}): {_one_line(exc)}") from None
     except KeyboardInterrupt:
         raise
     except Exception as exc:  # noqa: BLE001 -- the task itself catches every error of a design
