@@ -9,6 +9,7 @@ set of outputs is moved into place, so a run is either committed whole or not at
 from __future__ import annotations
 
 import contextlib
+import os
 import signal
 import sys
 from typing import Iterator
@@ -20,14 +21,66 @@ outputs: dict = {"folder": None, "committed": []}
 
 _quiet: list[bool] = []
 _deferring: list[bool] = []
+_wakeup: dict = {"read": None, "write": None, "previous": -1}
+"""The wakeup pipe: CPython's C-level handler writes each signal's number there the moment the
+signal arrives, so the order of arrival is known even when two signals land before the
+interpreter runs any Python handler (it then runs them by signal number, SIGINT first)."""
+
+
+def _arrived() -> list[int]:
+    """The SIGINT/SIGTERM numbers the wakeup pipe holds, in their order of arrival (emptied)."""
+    fd, got = _wakeup["read"], b""
+    while fd is not None:
+        try:
+            chunk = os.read(fd, 512)
+        except (BlockingIOError, InterruptedError, OSError):
+            break
+        if not chunk:
+            break
+        got += chunk
+    return [n for n in got if n in (signal.SIGINT, signal.SIGTERM)]
 
 
 def _handler(signum, frame) -> None:
-    if _received or _quiet or _deferring:  # stopping, done, or committing: record, do not raise now
+    first = not _received
+    if first:
+        arrived = _arrived()  # the first to arrive, not the first CPython happens to run
+        _received.extend(arrived if signum in arrived else [*arrived, signum])
+    else:
         _received.append(signum)
+    if not first or _quiet or _deferring:  # stopping, done, or committing: record, do not raise
         return
-    _received.append(signum)
     raise KeyboardInterrupt
+
+
+def _close_wakeup() -> None:
+    for key in ("read", "write"):
+        if _wakeup[key] is not None:
+            try:
+                os.close(_wakeup[key])
+            except OSError:
+                pass
+            _wakeup[key] = None
+
+
+def _open_wakeup() -> None:
+    """A non-blocking pipe as CPython's signal wakeup fd (the main thread only; else none)."""
+    _close_wakeup()
+    try:
+        read, write = os.pipe()
+        os.set_blocking(read, False)
+        os.set_blocking(write, False)
+    except OSError:
+        return
+    try:
+        previous = signal.set_wakeup_fd(write, warn_on_full_buffer=False)
+    except (ValueError, OSError):  # not the main thread: order by handler alone
+        os.close(read)
+        os.close(write)
+        return
+    if previous not in (-1, _wakeup["write"]):
+        _wakeup["previous"] = previous
+    _wakeup.update(read=read, write=write)
 
 
 def install() -> dict:
@@ -37,6 +90,7 @@ def install() -> dict:
     _quiet.clear()
     _deferring.clear()
     outputs.update(folder=None, committed=[])
+    _open_wakeup()
     return {sig: signal.signal(sig, _handler) for sig in (signal.SIGINT, signal.SIGTERM)}
 
 
@@ -49,6 +103,13 @@ def restore(previous: dict) -> None:
     """Put back the handlers :func:`install` replaced (a caller running main() in-process)."""
     for sig, handler in previous.items():
         signal.signal(sig, handler)
+    if _wakeup["write"] is not None:
+        try:
+            signal.set_wakeup_fd(_wakeup["previous"])
+        except (ValueError, OSError):
+            pass
+        _wakeup["previous"] = -1
+        _close_wakeup()
 
 
 def first_signal() -> int:

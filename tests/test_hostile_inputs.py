@@ -367,6 +367,26 @@ def wait_for_vtk_series(out: Path, proc: subprocess.Popen, timeout: float = 90.0
     pytest.fail("the run did not reach its VTK series")
 
 
+def wait_until_delivered(proc: subprocess.Popen, sig: int, timeout: float = 10.0) -> None:
+    """Until the kernel has delivered ``sig`` to the process (no longer pending in
+    /proc/PID/status): two signals both pending are delivered lowest number first (SIGINT before
+    SIGTERM) whatever order they were sent in, so "SIGTERM, then Ctrl-C" needs the first one
+    delivered before the second is sent. Where /proc is not there, a fixed pause."""
+    status = Path(f"/proc/{proc.pid}/status")
+    bit = 1 << (int(sig) - 1)
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and proc.poll() is None:
+        try:
+            fields = dict(line.split(":", 1) for line in status.read_text().splitlines() if ":" in line)
+        except OSError:
+            time.sleep(0.05)
+            return
+        pending = int(fields.get("SigPnd", "0"), 16) | int(fields.get("ShdPnd", "0"), 16)
+        if not pending & bit:
+            return
+        time.sleep(0.002)
+
+
 @pytest.mark.parametrize("signals, code", [((signal.SIGINT,), 130), ((signal.SIGINT, signal.SIGINT), 130),
                                            ((signal.SIGTERM,), 143), ((signal.SIGTERM, signal.SIGINT), 143)])
 def test_interrupt_leaves_the_folder_as_it_was(tmp_path, signals, code):
@@ -377,6 +397,7 @@ def test_interrupt_leaves_the_folder_as_it_was(tmp_path, signals, code):
     wait_for_vtk_series(out, proc)
     for sig in signals:
         proc.send_signal(sig)
+        wait_until_delivered(proc, sig)
         time.sleep(0.01)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == code, err
