@@ -11,8 +11,18 @@ from pathlib import Path
 
 from .errors import CaseError
 
-FOLDER = Path(__file__).resolve().parent.parent / "cases"
-"""The bundled cases: the project's ``cases/`` folder (with its subfolders)."""
+
+def _folder() -> Path:
+    """Where the bundled cases are: inside the installed package (``compare/bundled_cases``, where
+    a wheel puts the project's ``cases/`` folder, setup.py), else the checkout's ``cases/`` next to
+    this package (an editable install, or ``python -m compare`` run from the checkout)."""
+    package = Path(__file__).resolve().parent
+    installed = package / "bundled_cases"
+    return installed if installed.is_dir() else package.parent / "cases"
+
+
+FOLDER = _folder()
+"""The bundled cases: the project's ``cases/`` folder (with its subfolders), wherever it was installed."""
 
 
 def bundled_cases() -> list[Path]:
