@@ -24,6 +24,7 @@ from compare.cases import load_case
 from compare.errors import CaseError
 from compare.limits import Limits
 from conftest import CASES, ROOT
+from tracebacks import project_frames
 
 CASE1 = (CASES / "case1.yaml").read_text()
 EXAMPLE2 = (CASES / "example2.yaml").read_text()
@@ -433,10 +434,10 @@ def test_ctrl_c_at_any_moment_of_a_run():
         time.sleep(delay)
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=60)
-        if proc.returncode in (1, -2) and "Traceback" in err and str(ROOT) not in err:
-            # the signal came while CPython itself was still starting (its site module, runpy:
-            # no frame of this project in the traceback, before a line of ours ran -- a loaded
-            # machine starts slowly): nothing of ours to judge
+        if proc.returncode in (1, -2) and "Traceback" in err and not project_frames(err, ROOT):
+            # the signal came while CPython itself was still starting (its site module and the
+            # editable install's finder, runpy: no frame in a package of this project, before a
+            # line of ours ran -- a loaded machine starts slowly): nothing of ours to judge
             continue
         assert proc.returncode in (0, 130), err
         assert "Traceback" not in err

@@ -1,0 +1,39 @@
+"""Whose code a traceback went through: the project's frames, told by its packages.
+
+A frame is the project's when its file lies inside one of the project's package folders (fem,
+analytic, compare, benchmarks), as the imported packages report them -- not when its path merely
+starts with the checkout's: a virtual environment inside the checkout (the README's Quick start
+makes ``.venv`` there) holds the editable install's import finder, the interpreter's ``site``
+hooks and every dependency, and a traceback through them is not the project's.
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import analytic
+import benchmarks
+import compare
+import fem
+
+PACKAGE_FOLDERS = tuple(Path(package.__file__).resolve().parent for package in (fem, analytic, compare, benchmarks))
+"""The folders the project's packages are imported from (the checkout's, or an installed wheel's)."""
+
+_FRAME = re.compile(r'^\s*File "(?P<file>[^"\n]+)", line \d+', re.MULTILINE)
+
+
+def project_frames(text: str, cwd: Path | None = None) -> list[str]:
+    """The files of the frames of tracebacks in ``text`` that are the project's, in order.
+
+    ``cwd``: the folder a relative frame path is relative to (the traced process's working
+    folder); frames such as ``<frozen runpy>`` name no file and are never the project's.
+    """
+    found = []
+    for name in _FRAME.findall(text):
+        if name.startswith("<"):
+            continue
+        path = Path(name)
+        path = (cwd / path if cwd is not None and not path.is_absolute() else path).resolve()
+        if any(path.is_relative_to(folder) for folder in PACKAGE_FOLDERS):
+            found.append(name)
+    return found
