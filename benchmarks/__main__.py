@@ -103,7 +103,7 @@ def fem_rows(params, poses_list, elements, repeat, sample, with_opensees):
             setup = time.perf_counter() - start
             row = {"model": "fem", "poses": n, "elements_per_bar": n_el, "seconds": np.inf, "us_per_pose": None,
                    "opensees_us_per_pose": None, "ratio": None, "peak_mb": None, "max_rel_diff": None,
-                   "opensees_variant": None, "setup_s": setup, "opensees_setup_s": None, "opensees_poses": 0}
+                   "opensees_variant": None, "setup_s": setup, "opensees_setup_s": None, "opensees_poses": None}
             tuned, coords, opensees_best = None, None, np.inf
             if ops is not None:
                 m = min(n, sample)
@@ -233,7 +233,7 @@ def main(argv=None) -> int:
     for row in rows:
         row["machine"] = machine
     if args.json:
-        print(json.dumps([{k: r.get(k) for k in KEYS + EXTRA_KEYS} for r in rows], indent=1))
+        print(json_rows(rows))
     else:
         print(f"python -m compare cases/case1.yaml, end to end: {cli:.2f} s (best of {args.repeat})")
     return 0
@@ -241,6 +241,12 @@ def main(argv=None) -> int:
 
 EXTRA_KEYS = ("fields", "setup_s", "opensees_setup_s", "opensees_poses", "machine")
 """Keys added to the rows since the first version (KEYS stay as they were, plus opensees_variant)."""
+
+
+def json_rows(rows) -> str:
+    """``--json``: every row with every key of KEYS and EXTRA_KEYS, null where a row has no value
+    (every OpenSees field of a run without OpenSeesPy)."""
+    return json.dumps([{k: r.get(k) for k in KEYS + EXTRA_KEYS} for r in rows], indent=1)
 
 
 def _cpu() -> str:
