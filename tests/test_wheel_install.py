@@ -10,10 +10,12 @@ fresh virtual environment and runs cases by name from outside the checkout.
 """
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import subprocess
 import sys
+import tarfile
 import zipfile
 from pathlib import Path
 
@@ -33,16 +35,20 @@ def _not_source(folder: str, names: list[str]) -> list[str]:
             or n.endswith(".egg-info") or (Path(folder) / n / "pyvenv.cfg").exists()]
 
 
-@pytest.fixture(scope="module")
-def wheel(tmp_path_factory) -> Path:
-    """The wheel of a copy of the source tree, built by the build backend pyproject.toml names."""
-    base = tmp_path_factory.mktemp("wheel")
+def _build(hook: str, base: Path) -> Path:
+    """``hook`` (build_wheel or build_sdist) of the build backend, on a copy of the source tree."""
     source, dist = base / "source", base / "dist"
     shutil.copytree(ROOT, source, ignore=_not_source)
-    code = f"import setuptools.build_meta as backend; print(backend.build_wheel({str(dist)!r}))"
+    code = f"import setuptools.build_meta as backend; print(backend.{hook}({str(dist)!r}))"
     proc = subprocess.run([sys.executable, "-c", code], cwd=source, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr[-3000:]
     return dist / proc.stdout.strip().splitlines()[-1]
+
+
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory) -> Path:
+    """The wheel of a copy of the source tree, built by the build backend pyproject.toml names."""
+    return _build("build_wheel", tmp_path_factory.mktemp("wheel"))
 
 
 def _code_packages() -> list[str]:
@@ -82,25 +88,36 @@ def test_the_wheel_installs_nothing_but_the_packages_and_carries_the_license(whe
     assert "License-Expression: MIT" in metadata and "License-File: LICENSE" in metadata
 
 
+def test_the_sdist_carries_the_license_and_every_bundled_case(tmp_path):
+    """The wheel pip builds from the sdist (``pip install pkm-stiffness-0.1.0.tar.gz``) can only
+    hold what the sdist holds."""
+    sdist = _build("build_sdist", tmp_path)
+    with tarfile.open(sdist) as archive:
+        names = {name.split("/", 1)[1] for name in archive.getnames() if "/" in name}
+        metadata = archive.extractfile(f"{sdist.name.removesuffix('.tar.gz')}/PKG-INFO").read().decode()
+    assert {"LICENSE", "setup.py", "pyproject.toml"} <= names
+    assert sorted({f"cases/{rel}" for rel in _files(ROOT / "cases")} - names) == []
+    assert "License-Expression: MIT" in metadata and "License-File: LICENSE" in metadata
+
+
 def test_the_installed_wheel_runs_bundled_cases_by_name_from_any_folder(wheel, tmp_path):
     """The wheel unpacked (a pure-Python wheel installs by unpacking) and put first on the path,
-    run from a folder outside the checkout: --list lists the cases from inside the package and a
-    machine case runs by name."""
+    run from a folder outside the checkout (one interpreter for both commands, to stay fast):
+    --list lists the cases from inside the package and a machine case runs by name."""
     site = tmp_path / "site"
     zipfile.ZipFile(wheel).extractall(site)
     work = tmp_path / "elsewhere"
     work.mkdir()
-    env = dict(os.environ, PYTHONPATH=str(site))
-
-    def compare(*args):
-        return subprocess.run([sys.executable, "-m", "compare", *args], cwd=work, env=env, capture_output=True,
-                              text=True, timeout=120)
-
-    listing = compare("--list")
-    assert listing.returncode == 0, listing.stderr
-    assert f"({site / CASES_IN_WHEEL})" in listing.stdout.splitlines()[0]
-    assert "case1.yaml" in listing.stdout and "machines/3rpr.yaml" in listing.stdout
-    run = compare("machines/3rpr", "--format", "json", "--quiet")
-    assert run.returncode == 0, run.stderr[-3000:]
-    assert "Traceback" not in run.stderr
+    script = ("import sys, compare; from compare.__main__ import main; print(compare.__file__); "
+              "sys.exit(main(['--list']) or main(['machines/3rpr', '--format', 'json', '--quiet']))")
+    proc = subprocess.run([sys.executable, "-c", script], cwd=work, env=dict(os.environ, PYTHONPATH=str(site)),
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "Traceback" not in proc.stderr
+    where, header, *rest = proc.stdout.splitlines()
+    listing, report = rest[:rest.index("{")], json.loads("\n".join(rest[rest.index("{"):]))
+    assert Path(where) == site / "compare" / "__init__.py"
+    assert header.startswith(f"bundled cases ({site / CASES_IN_WHEEL})")
+    assert {"case1.yaml", "machines/3rpr.yaml"} <= {line.split()[0] for line in listing}
+    assert Path(report["file"]) == site / CASES_IN_WHEEL / "machines" / "3rpr.yaml"
     assert sorted(p.name for p in work.iterdir()) == []
