@@ -196,12 +196,14 @@ def main(argv=None) -> int:
                         "(default 5; rows of 10^5 poses too)")
     parser.add_argument("--sample", type=int, default=200, help="poses solved by OpenSeesPy per row (default 200)")
     parser.add_argument("--no-opensees", action="store_true", help="skip the OpenSeesPy comparison")
-    args = parser.parse_args(argv)
-    if args.design:
+    args, rest = parser.parse_known_args(argv)
+    if args.design:  # the flags left over are the design benchmark's (benchmarks/design.py: --designs, --points)
         from .design import main as design_main
 
         print("machine: " + ", ".join(f"{k} {v}" for k, v in machine_description().items()), file=sys.stderr)
-        return design_main([])
+        return design_main(rest + ["--json"] * args.json)
+    if rest:
+        parser.error(f"unrecognized arguments: {' '.join(rest)}")
     params = RobotParameters()
     if args.quick:
         fem_sizes, elements, analytic_sizes = [1000], [1, 10], [10**4]

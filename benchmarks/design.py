@@ -15,6 +15,7 @@ import copy
 import json
 import os
 import shutil
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -84,21 +85,52 @@ def scheduler_overhead(workers: int = 4, tasks: int = 1000) -> dict:
             "ms_per_task": round(1000 * seconds / tasks, 3)}
 
 
+HEADER = (f"{'study':>9} {'designs':>8} {'poses':>7} {'workers':>7} {'wall s':>8} {'designs/s':>9} "
+          f"{'FE poses/s':>10} {'tasks':>5} {'per task':>8} {'task s':>7}")
+"""The table's columns (stderr, like ``python -m benchmarks``): poses per design, designs per task,
+mean task seconds."""
+
+
+def table_line(study: str, row: dict) -> str:
+    """One study of :func:`run` as a row of the table."""
+    return (f"{study:>9} {row['designs']:>8} {row['poses_per_design']:>7} {row['workers']:>7} {row['wall_s']:>8.2f} "
+            f"{row['designs_per_s']:>9.2f} {row['fe_poses_per_s']:>10} {row['tasks']:>5} "
+            f"{row['designs_per_task']:>8} {row['task_s_mean']:>7.3f}")
+
+
+def summary(rows: dict) -> str:
+    """The plain (not ``--json``) result: speed-up, scale and the scheduler's overhead in three lines."""
+    scale, overhead = rows["scale"], rows["overhead"]
+    one, two = rows["speedup"]
+    return (f"speed-up 1 -> 2 workers ({one['designs']} designs): {one['wall_s']:.2f} s -> {two['wall_s']:.2f} s = "
+            f"{rows['speedup_ratio']:.2f}x\n"
+            f"scale: {scale['designs']} designs x {scale['poses_per_design']} poses on {scale['workers']} workers: "
+            f"{scale['wall_s']:.2f} s ({scale['designs_per_s']:.2f} designs/s, {scale['fe_poses_per_s']} FE poses/s)\n"
+            f"scheduler overhead ({overhead['workers']}-worker local cluster, {overhead['empty_tasks']} empty tasks): "
+            f"{overhead['ms_per_task']:.3f} ms per task = {100 * overhead['fraction_of_mean_task']:.2f} % of the mean "
+            f"task\n")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks --design", description=__doc__.split("\n\n")[0])
     parser.add_argument("--designs", type=int, default=1000)
     parser.add_argument("--points", type=int, default=100, help="grid points per axis of each design's map")
     parser.add_argument("--speedup-designs", type=int, default=100)
-    parser.add_argument("--json", action="store_true")
-    args, _ = parser.parse_known_args(argv)
+    parser.add_argument("--json", action="store_true", help="print the results as one JSON object")
+    args = parser.parse_args(argv)
     rows = {"cpu_count": os.cpu_count()}
-    rows["speedup"] = [run(args.speedup_designs, args.points, w) for w in (1, 2)]
+    print(HEADER, file=sys.stderr)
+    rows["speedup"] = []
+    for workers in (1, 2):
+        rows["speedup"].append(run(args.speedup_designs, args.points, workers))
+        print(table_line("speed-up", rows["speedup"][-1]), file=sys.stderr)
     rows["speedup_ratio"] = round(rows["speedup"][0]["wall_s"] / rows["speedup"][1]["wall_s"], 2)
     rows["scale"] = run(args.designs, args.points, 2)
+    print(table_line("scale", rows["scale"]), file=sys.stderr)
     rows["overhead"] = scheduler_overhead()
     rows["overhead"]["fraction_of_mean_task"] = round(rows["overhead"]["ms_per_task"] / 1000 /
                                                       rows["scale"]["task_s_mean"], 5)
-    print(json.dumps(rows, indent=1))
+    sys.stdout.write(json.dumps(rows, indent=1) + "\n" if args.json else summary(rows))
     return 0
 
 

@@ -1,0 +1,58 @@
+"""``python -m benchmarks --design`` prints a table like the plain benchmark; ``--json`` gives JSON.
+
+The studies and the cluster are replaced by fixed results (the README's measured row: 100 designs
+13.6 s on 1 worker, 9.2 s on 2 -> 13.6 / 9.2 = 1.48x; 2.9 ms per empty task against a 3.0 s mean
+task = 0.097 %), so only the output is tested here, in milliseconds.
+"""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import benchmarks.design as design
+from benchmarks.__main__ import main
+
+WALL = {(100, 1): 13.6, (100, 2): 9.2, (1000, 2): 80.4}
+
+
+def _run(designs, points, workers):
+    wall = WALL[designs, workers]
+    return {"designs": designs, "poses_per_design": points * points, "workers": workers, "wall_s": wall,
+            "designs_per_s": round(designs / wall, 2), "fe_poses_per_s": round(designs * points * points / wall),
+            "tasks": 53, "designs_per_task": 19, "task_s_mean": 3.0, "calibration": {}}
+
+
+@pytest.fixture
+def fixed_studies(monkeypatch):
+    monkeypatch.setattr(design, "run", _run)
+    monkeypatch.setattr(design, "scheduler_overhead", lambda: {"workers": 4, "empty_tasks": 1000, "wall_s": 2.9,
+                                                               "ms_per_task": 2.9})
+
+
+def test_design_benchmark_prints_a_table_not_json(fixed_studies, capsys):
+    assert main(["--design"]) == 0
+    out, err = capsys.readouterr()
+    with pytest.raises(json.JSONDecodeError):
+        json.loads(out)
+    table = err.splitlines()[1:]
+    assert table[0].split() == ["study", "designs", "poses", "workers", "wall", "s", "designs/s", "FE", "poses/s",
+                                "tasks", "per", "task", "task", "s"]
+    assert [line.split()[:5] for line in table[1:]] == [["speed-up", "100", "10000", "1", "13.60"],
+                                                        ["speed-up", "100", "10000", "2", "9.20"],
+                                                        ["scale", "1000", "10000", "2", "80.40"]]
+    assert "13.60 s -> 9.20 s = 1.48x" in out
+    assert "2.900 ms per task = 0.10 % of the mean task" in out
+
+
+def test_design_benchmark_json_is_json_with_the_flags_passed_on(fixed_studies, capsys):
+    assert main(["--design", "--json", "--designs", "1000", "--points", "100"]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert rows["speedup_ratio"] == 1.48 and rows["scale"]["wall_s"] == 80.4
+    assert rows["overhead"]["fraction_of_mean_task"] == pytest.approx(2.9e-3 / 3.0, abs=1e-5)
+
+
+def test_an_unknown_flag_of_the_plain_benchmark_is_refused(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["--designs", "3"])
+    assert stop.value.code == 2 and "unrecognized arguments: --designs 3" in capsys.readouterr().err
