@@ -18,6 +18,7 @@ time step only; the linear algorithm solves K u = F(t) at every step).  :func:`c
 """
 from __future__ import annotations
 
+import atexit
 import importlib.util
 import os
 import sys
@@ -44,6 +45,7 @@ def import_opensees():
     try:
         import openseespy.opensees as ops  # noqa: F401
 
+        quiet_exit()
         return ops
     except ImportError as exc:
         spec = importlib.util.find_spec("openseespy")
@@ -60,6 +62,36 @@ def import_opensees():
     except OSError as exc:  # a library found but unusable
         raise OpenSeesUnavailable(f"openseespy's shared library failed to load ({str(exc)[:120]}); "
                                   f"{OPENSEES_ADVICE}") from None
+
+
+def quiet_exit() -> None:
+    """Keep OpenSees' "Process 0 Terminating" out of the output: the line its library writes to
+    standard error (file descriptor 2) when the process ends, after the interpreter has finished --
+    past the last line of Python, so no Python code can catch or filter it.  At the interpreter's
+    exit (an atexit handler) standard error is flushed and descriptor 2 pointed at the null device.
+
+    Call it once OpenSees is loaded (:func:`import_opensees` does, and so do the tests that load
+    it); later calls add nothing.  Everything written before the handler runs arrives as before
+    (reports, warnings, an uncaught exception's traceback: printed before atexit); dropped with the
+    line is only what comes later in that process: the exit handlers registered before this one
+    (atexit runs the last registered first) and the interpreter's own last words at shutdown.
+    """
+    if not _QUIET:
+        _QUIET.append(True)
+        atexit.register(_null_stderr)
+
+
+_QUIET: list[bool] = []
+
+
+def _null_stderr() -> None:
+    try:
+        sys.stderr.flush()
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, 2)
+        os.close(null)
+    except (OSError, ValueError, AttributeError):  # no stderr to silence, or it is closed already
+        pass
 
 
 def compliance_opensees(ops, frame, coords: np.ndarray, section_values) -> np.ndarray:

@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from benchmarks.opensees_model import quiet_exit
 from fem import FrameModel, ModelError, Section
 
 E, A, I, L, RHO = 2e11, 1e-3, 1e-6, 2.0, 7850.0
@@ -199,6 +200,7 @@ def test_random_frames_against_opensees_eigen():
     beam-columns, lumped nodal masses at the nodes, no element mass) against ours with the same
     point masses and massless beams."""
     ops = pytest.importorskip("openseespy.opensees")
+    quiet_exit()  # OpenSees' exit line (benchmarks.opensees_model)
     rng = np.random.default_rng(4)
     for trial in range(5):
         H, W = rng.uniform(1.0, 3.0), rng.uniform(1.5, 4.0)
@@ -238,6 +240,7 @@ def test_frames_with_element_mass_links_and_springs_against_opensees_eigen():
     beam) and a ground spring (zeroLength): the masses on master nodes (OpenSees drops masses on
     rigid-link slaves, its issue #1443)."""
     ops = pytest.importorskip("openseespy.opensees")
+    quiet_exit()  # OpenSees' exit line (benchmarks.opensees_model)
     rng = np.random.default_rng(12)
     for trial in range(3):
         H, W = rng.uniform(1.0, 2.5), rng.uniform(1.5, 3.0)

@@ -13,7 +13,7 @@ import pytest
 
 from analytic import RobotParameters, inverse_kinematics
 from benchmarks.__main__ import relative_difference, section_values, workspace_poses
-from benchmarks.opensees_model import TunedOpenSees, compliance_opensees
+from benchmarks.opensees_model import TunedOpenSees, compliance_opensees, quiet_exit
 from compare.cases import FemOptions
 from compare.robot_model import FemBatchTemplate, build_frame
 
@@ -21,6 +21,7 @@ try:
     import openseespy.opensees as ops
 except (ImportError, OSError) as exc:  # the wheel needs the system BLAS/LAPACK
     pytest.skip(f"openseespy unavailable ({str(exc)[:60]})", allow_module_level=True)
+quiet_exit()  # OpenSees' exit line
 
 
 @pytest.mark.parametrize("elements", [1, 10])
