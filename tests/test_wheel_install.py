@@ -10,7 +10,6 @@ fresh virtual environment and runs cases by name from outside the checkout.
 """
 from __future__ import annotations
 
-import json
 import os
 import shutil
 import subprocess
@@ -100,24 +99,22 @@ def test_the_sdist_carries_the_license_and_every_bundled_case(tmp_path):
     assert "License-Expression: MIT" in metadata and "License-File: LICENSE" in metadata
 
 
-def test_the_installed_wheel_runs_bundled_cases_by_name_from_any_folder(wheel, tmp_path):
+def test_the_installed_wheel_finds_its_bundled_cases_by_name_from_any_folder(wheel, tmp_path):
     """The wheel unpacked (a pure-Python wheel installs by unpacking) and put first on the path,
-    run from a folder outside the checkout (one interpreter for both commands, to stay fast):
-    --list lists the cases from inside the package and a machine case runs by name."""
+    in a folder outside the checkout: --list lists the cases from inside the package and a
+    machine case resolves by name to its file there (.ci/run runs cases from an installed wheel)."""
     site = tmp_path / "site"
     zipfile.ZipFile(wheel).extractall(site)
     work = tmp_path / "elsewhere"
     work.mkdir()
-    script = ("import sys, compare; from compare.__main__ import main; print(compare.__file__); "
-              "sys.exit(main(['--list']) or main(['machines/3rpr', '--format', 'json', '--quiet']))")
+    script = ("import compare; from compare.bundled import listing, resolve; print(compare.__file__); "
+              "print(resolve('machines/3rpr')); print(listing(), end='')")
     proc = subprocess.run([sys.executable, "-c", script], cwd=work, env=dict(os.environ, PYTHONPATH=str(site)),
                           capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    assert "Traceback" not in proc.stderr
-    where, header, *rest = proc.stdout.splitlines()
-    listing, report = rest[:rest.index("{")], json.loads("\n".join(rest[rest.index("{"):]))
+    assert (proc.returncode, proc.stderr) == (0, "")
+    where, case, header, *listing = proc.stdout.splitlines()
     assert Path(where) == site / "compare" / "__init__.py"
+    assert Path(case) == site / CASES_IN_WHEEL / "machines" / "3rpr.yaml"
     assert header.startswith(f"bundled cases ({site / CASES_IN_WHEEL})")
     assert {"case1.yaml", "machines/3rpr.yaml"} <= {line.split()[0] for line in listing}
-    assert Path(report["file"]) == site / CASES_IN_WHEEL / "machines" / "3rpr.yaml"
     assert sorted(p.name for p in work.iterdir()) == []
