@@ -36,6 +36,11 @@ def _not_source(folder: str, names: list[str]) -> list[str]:
 
 def _build(hook: str, base: Path) -> Path:
     """``hook`` (build_wheel or build_sdist) of the build backend, on a copy of the source tree."""
+    import setuptools
+
+    assert int(setuptools.__version__.split(".")[0]) >= 77, (
+        f"setuptools {setuptools.__version__} cannot build this project (PEP 639 license fields): "
+        "pip install -e '.[test]' installs setuptools>=77")
     source, dist = base / "source", base / "dist"
     shutil.copytree(ROOT, source, ignore=_not_source)
     code = f"import setuptools.build_meta as backend; print(backend.{hook}({str(dist)!r}))"
