@@ -19,6 +19,7 @@ time step only; the linear algorithm solves K u = F(t) at every step).  :func:`c
 from __future__ import annotations
 
 import atexit
+import functools
 import importlib.util
 import os
 import sys
@@ -64,6 +65,7 @@ def import_opensees():
                                   f"{OPENSEES_ADVICE}") from None
 
 
+@functools.cache  # once per process
 def quiet_exit() -> None:
     """Keep OpenSees' "Process 0 Terminating" out of the output: the line its library writes to
     standard error (file descriptor 2) when the process ends, after the interpreter has finished --
@@ -76,12 +78,7 @@ def quiet_exit() -> None:
     line is only what comes later in that process: the exit handlers registered before this one
     (atexit runs the last registered first) and the interpreter's own last words at shutdown.
     """
-    if not _QUIET:
-        _QUIET.append(True)
-        atexit.register(_null_stderr)
-
-
-_QUIET: list[bool] = []
+    atexit.register(_null_stderr)
 
 
 def _null_stderr() -> None:
