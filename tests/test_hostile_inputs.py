@@ -24,7 +24,7 @@ from compare.cases import load_case
 from compare.errors import CaseError
 from compare.limits import Limits
 from conftest import CASES, ROOT
-from tracebacks import project_frames
+from tracebacks import project_frames, wait_for_sigint_handler
 
 CASE1 = (CASES / "case1.yaml").read_text()
 EXAMPLE2 = (CASES / "example2.yaml").read_text()
@@ -431,6 +431,7 @@ def test_ctrl_c_at_any_moment_of_a_run():
     for delay in (0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.45, 0.6):
         proc = subprocess.Popen([sys.executable, "-m", "compare", "cases/case1.yaml"], cwd=ROOT,
                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        wait_for_sigint_handler(proc.pid)  # the delays count from CPython's handler, not from the fork
         time.sleep(delay)
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=60)

@@ -43,3 +43,4 @@ def test_a_relative_frame_path_is_read_from_the_working_folder():
     relative = Path(compare.cli.__file__).resolve().relative_to(ROOT).as_posix()
     assert project_frames(_traceback(relative), ROOT) == [relative]
     assert project_frames(_traceback(relative), ROOT / "tests") == []
+

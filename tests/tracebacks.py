@@ -9,6 +9,8 @@ hooks and every dependency, and a traceback through them is not the project's.
 from __future__ import annotations
 
 import re
+import signal
+import time
 from pathlib import Path
 
 import analytic
@@ -37,3 +39,21 @@ def project_frames(text: str, cwd: Path | None = None) -> list[str]:
         if any(path.is_relative_to(folder) for folder in PACKAGE_FOLDERS):
             found.append(name)
     return found
+
+
+def wait_for_sigint_handler(pid: int, timeout: float = 30.0) -> None:
+    """Return once process ``pid`` catches SIGINT: CPython installs its handler early in its start,
+    before ``site`` and any import; a SIGINT sent before that ends the process by the signal's
+    default action (returncode -2, nothing written) before a line of Python ran -- a start that
+    a loaded machine can stretch past any fixed delay.  Linux (``/proc/PID/status``, SigCgt);
+    where there is no /proc, or the process has ended, it returns at once.
+    """
+    status, deadline = Path(f"/proc/{pid}/status"), time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            caught = re.search(r"^SigCgt:\s*([0-9a-fA-F]+)", status.read_text(), re.MULTILINE)
+        except OSError:
+            return
+        if caught is None or int(caught.group(1), 16) >> (signal.SIGINT - 1) & 1:
+            return
+        time.sleep(0.002)
