@@ -198,3 +198,18 @@ def _raise_unreachable(poses: NDArray, shortfall: NDArray, params: RobotParamete
         chain=chain + 1,
         shortfall=float(shortfall[index, chain]),
     )
+
+
+def serial_margin(config: Configuration) -> NDArray[np.float64]:
+    """(n, 3) angle (rad, 0 to pi/2) of each chain from its serial singularity: for chains 1
+    and 2 the angle between the bar and the rail's normal e_y, arccos(|y_A - y_R1| / b1) (the
+    bar fully stretched normal to its vertical rail at 0); NaN for chain 3 (its carriage has
+    none, only the ends of its rails) and for poses out of reach."""
+    pts = config.points
+    out = np.full((len(config.poses), 3), np.nan)
+    for k, (corner, joint) in enumerate((("A", "R1"), ("B", "R2"))):
+        run = np.abs(pts[corner][:, 0] - pts[joint][:, 0]).astype(float)
+        with np.errstate(invalid="ignore"):
+            out[:, k] = np.arccos(np.clip(run / float(config.bar_lengths[k]), 0.0, 1.0))
+    out[~np.isfinite(config.q).all(axis=1)] = np.nan
+    return out

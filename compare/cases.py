@@ -166,13 +166,17 @@ class Case:
 class Spec:
     """A stiffness specification: every wrench with |f| <= force (N) and |m_x| <= moment (N m)
     must deflect P by at most max_deflection (m) and turn the platform by at most max_rotation
-    (rad); None: no limit on that quantity."""
+    (rad); None: no limit on that quantity.  The margins of the regular workspace: every leg at
+    least min_serial_margin (rad) from its serial singularity, cond(A) at most max_condition
+    (below the tool's own refusal, ``analysis.max_condition``); None: no margin."""
 
     force: float
     moment: float
     max_deflection: float | None = None
     max_rotation: float | None = None
     source: str = "case"
+    min_serial_margin: float | None = None
+    max_condition: float | None = None
 
     @staticmethod
     def from_wrench(wrench) -> "Spec":
@@ -203,8 +207,20 @@ def _spec(spec: Section | None, wrench) -> Spec | None:
         rotation = float(np.radians(spec.number("max_rotation_deg", positive=True)))
     elif spec.has("max_rotation"):
         rotation = spec.number("max_rotation", positive=True)
+    margin = None
+    if spec.has("min_serial_margin_deg"):
+        degrees = spec.number("min_serial_margin_deg", positive=True)
+        if not degrees < 90.0:
+            raise CaseError(f"{spec.key_path('min_serial_margin_deg')}: {degrees:g} deg leaves no pose (a leg is at "
+                            "most 90 deg from its serial singularity): give 0 < value < 90",
+                            spec.key_path("min_serial_margin_deg"))
+        margin = float(np.radians(degrees))
+    condition = spec.number("max_condition", None, positive=True) if spec.has("max_condition") else None
+    if condition is not None and not condition >= 1.0:
+        raise CaseError(f"{spec.key_path('max_condition')}: {condition:g} leaves no pose (cond(A) >= 1 at every pose): "
+                        "give a value >= 1", spec.key_path("max_condition"))
     spec.close()
-    return Spec(force, moment, deflection, rotation)
+    return Spec(force, moment, deflection, rotation, min_serial_margin=margin, max_condition=condition)
 
 
 def _masses(section: Section | None, machine, params):
@@ -397,6 +413,9 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     if analysis is not None:
         max_condition = analysis.number("max_condition", DEFAULT_MAX_CONDITION, positive=True)
         analysis.close()
+    if spec is not None and spec.max_condition is not None and spec.max_condition > max_condition:
+        raise CaseError(f"spec.max_condition: {spec.max_condition:g} is beyond analysis.max_condition = {max_condition:g}, "
+                        "where the tool refuses a pose as singular: lower it or raise that one", "spec.max_condition")
     root.close()
     _check_coordinates(study, params, machine)
     bars = 2 if machine is None else 3  # bars and cranks per pose

@@ -61,21 +61,6 @@ def _limited(case: Case) -> bool:
     return s.max_deflection is not None or s.max_rotation is not None
 
 
-def _spec_ok(case: Case, analysis) -> NDArray[np.bool_]:
-    """(n,) within the specification, computing only what its limits need."""
-    from analytic.indices import deflection_within
-
-    s = spec_of(case)
-    C = np.asarray(analysis.compliance, dtype=float)
-    ok = np.all(np.isfinite(C), axis=(1, 2))
-    if s.max_deflection is not None:
-        ok &= deflection_within(np.nan_to_num(C), s.force, s.moment, s.max_deflection)
-    if s.max_rotation is not None:
-        c = 0.5 * (C[:, :2, 2] + C[:, 2, :2])
-        ok &= s.force * np.hypot(c[:, 0], c[:, 1]) + s.moment * np.abs(C[:, 2, 2]) <= s.max_rotation
-    return ok
-
-
 def within_spec(case: Case, values: dict[str, NDArray]) -> NDArray[np.bool_]:
     """(n,) where the worst-case deflection and rotation stay within the specification's limits."""
     s = spec_of(case)
@@ -165,53 +150,129 @@ def global_indices(result, local: dict[str, dict[str, NDArray]] | None = None) -
     return out
 
 
+LIMITS = ("reach", "serial singularity", "parallel singularity", "condition", "spec deflection", "spec rotation",
+          "fem")
+"""The limits a pose of a regular workspace can fail, in the order they are judged (a pose gets
+the first it fails): the tool's own refusals (out of reach; a leg at, or with
+``spec.min_serial_margin_deg`` near, its serial singularity; cond(A) above
+``analysis.max_condition``), the margin ``spec.max_condition``, the specification's limits, the
+FE model not solvable; with "map edge", the values of JSON ``regular_workspace.*.bounded_by``."""
+
+
+def _code(name: str) -> int:
+    return LIMITS.index(name) + 1
+
+
+def _mark(reason: NDArray, failed: NDArray, name: str) -> None:
+    reason[(reason == 0) & failed] = _code(name)
+
+
+def _spec_reasons(case: Case, analysis, reason: NDArray, index: NDArray) -> None:
+    """Mark the poses ``index`` that the analysis (of those poses) puts beyond the spec."""
+    from analytic.indices import deflection_within
+
+    s = spec_of(case)
+    C = np.asarray(analysis.compliance, dtype=float)
+    finite = np.all(np.isfinite(C), axis=(1, 2))
+    sub = reason[index]
+    if s.max_deflection is not None:
+        _mark(sub, ~(finite & deflection_within(np.nan_to_num(C), s.force, s.moment, s.max_deflection)),
+              "spec deflection")
+    if s.max_rotation is not None:
+        c = 0.5 * (C[:, :2, 2] + C[:, 2, :2])
+        _mark(sub, ~(finite & (s.force * np.hypot(c[:, 0], c[:, 1]) + s.moment * np.abs(C[:, 2, 2]) <= s.max_rotation)),
+              "spec rotation")
+    reason[index] = sub
+
+
+def refusals(case: Case, poses: NDArray) -> tuple[object, NDArray, NDArray]:
+    """(configuration, reason (n,) -- 0 or 1 + the index in :data:`LIMITS` of the first refusal
+    or margin the pose fails, before the spec --, side (n,) -- the sign of det(A), 0 out of reach)."""
+    s = spec_of(case)
+    config, condition, _ = models.conditions(case, poses, reasons=False)
+    reachable = config.reachable
+    reason = np.zeros(len(poses), dtype=np.int64)
+    _mark(reason, ~reachable & ~np.any(config.shortfall > 0.0, axis=1), "serial singularity")  # exactly at one
+    _mark(reason, ~reachable, "reach")
+    side = np.zeros(len(poses), dtype=np.int64)
+    if reachable.any():
+        index = np.flatnonzero(reachable)
+        part = config.take(index)
+        with np.errstate(invalid="ignore", over="ignore"):
+            side[index] = np.sign(np.linalg.det(np.asarray(models.force_matrix(case, part), dtype=float))).astype(np.int64)
+        if s.min_serial_margin is not None:
+            margin = models.serial_margin(case, part)
+            smallest = np.where(np.isnan(margin), np.inf, margin).min(axis=1)
+            failed = np.zeros(len(poses), dtype=bool)
+            failed[index] = smallest < s.min_serial_margin
+            _mark(reason, failed, "serial singularity")
+    with np.errstate(invalid="ignore"):
+        _mark(reason, ~(condition <= case.max_condition), "parallel singularity")
+        if s.max_condition is not None:
+            _mark(reason, ~(condition <= s.max_condition), "condition")
+    return config, reason, side
+
+
 def predicate(case: Case, phi: float, model: str):
-    """Validity at any points (m, 2) of the map's plane at ``phi``: reachable, cond(A) within
-    the case's limit, the FE model solvable (model "fem"), and within the specification."""
+    """Validity at any points (m, 2) of the map's plane at ``phi``, as a
+    :class:`compare.regular_workspace.Verdict` over :data:`LIMITS`: every refusal of the tool
+    and margin (:func:`refusals`), the FE model solvable (model "fem"), within the specification."""
     from fem.batch import OK
 
-    def valid(points: NDArray) -> NDArray[np.bool_]:
+    from .regular_workspace import Verdict
+
+    def verdict(points: NDArray) -> Verdict:
         poses = np.column_stack([points, np.full(len(points), phi)])
-        config, condition, _ = models.conditions(case, poses, reasons=False)
-        ok = config.reachable & (condition <= case.max_condition)
+        config, reason, side = refusals(case, poses)
+        ok = reason == 0
         if not ok.any() or (model == "analytic" and not _limited(case)):
-            return ok
+            return Verdict(reason, side)
         index = np.flatnonzero(ok)
         if model == "analytic":
-            ok[index] = _spec_ok(case, models.analyze(case, poses[index]))
-            return ok
+            _spec_reasons(case, models.analyze(case, poses[index]), reason, index)
+            return Verdict(reason, side)
         fem = models.fem_batch(case, config.take(index), on_failure="mask")
-        ok[index] = (fem.status == OK) & _spec_ok(case, fem)
-        return ok
+        failed = np.zeros(len(poses), dtype=bool)
+        failed[index] = fem.status != OK
+        _mark(reason, failed, "fem")
+        _spec_reasons(case, fem, reason, index)
+        return Verdict(reason, side)
 
-    return valid
+    return verdict
 
 
 def regular_workspace(result, local: dict[str, dict[str, NDArray]] | None = None) -> dict[str, Any]:
     """JSON ``regular_workspace`` of a workspace map: the analytic model's largest circle and
-    square (refined with its predicate), the FE model's sizes at the same centres, the grid
-    estimates and the resolution."""
-    from .regular_workspace import _Refiner, largest_regions
+    square (refined with its predicate, certified against every refusal of the tool, the
+    margins and the spec; ``bounded_by``: the limit met just beyond), the FE model's sizes at the
+    same centres, the grid estimates and the resolution."""
+    from .regular_workspace import Hole, Refiner, largest_regions
 
     case = result.case
     local = sweep_local(result) if local is None else local
     y, z = case.study.grid
     phi = float(result.poses[0, 2])
     shape = (len(y), len(z))
-    ok = result.valid & within_spec(case, local["analytic"])
-    found = largest_regions(y, z, ok.reshape(shape), predicate(case, phi, "analytic"))
+    holes = tuple(Hole(centre, radius, "serial singularity") for centre, radius in models.serial_holes(case, phi))
+    analytic = predicate(case, phi, "analytic")
+    grid = analytic(result.poses[:, :2])
+    ok = grid.reason == 0
+    found = largest_regions(y, z, ok.reshape(shape), analytic, side=grid.side.reshape(shape), holes=holes,
+                            names=LIMITS)
     out: dict[str, Any] = {"phi": phi}
     for name, key in (("circle", "radius"), ("square", "side")):
         region = found[name]
         out[name] = {"centre": list(region.centre) if region.size > 0 else None, key: region.size,
-                     "grid_estimate": found["grid"][name]}
+                     "grid_estimate": found["grid"][name], "bounded_by": region.bounded_by}
     out["resolution"] = found["resolution"]
     if "fem" in local and result.fem is not None:
-        fe_ok = result.valid & within_spec(case, local["fem"])
+        # the margins are the same in both models; the spec is each model's own
+        margins = ~np.isin(grid.reason, [_code("serial singularity"), _code("condition")])
+        fe_ok = result.valid & margins & within_spec(case, local["fem"])
         out["fem_grid_agrees"] = bool(np.array_equal(fe_ok, ok))
         res = found["resolution"]
-        refiner = _Refiner("circle", predicate(case, phi, "fem"), (np.array([y[0], z[0]]), np.array([y[-1], z[-1]])),
-                           res["sampling"], res["size_tolerance"])
+        refiner = Refiner("circle", predicate(case, phi, "fem"), (np.array([y[0], z[0]]), np.array([y[-1], z[-1]])),
+                          res["sampling"], res["size_tolerance"], holes, LIMITS)
         for name, key in (("circle", "radius"), ("square", "side")):
             region = found[name]
             if region.size <= 0:
@@ -225,8 +286,8 @@ def regular_workspace(result, local: dict[str, dict[str, NDArray]] | None = None
             # sizes agree to the tolerance; else bisect with the FE model over the whole shape
             step = (1.0 if name == "circle" else 2.0) * min(res["grid_step"])
             inner = max(region.size - step, 0.0) if out["fem_grid_agrees"] else 0.0
-            if refiner.ok(refiner.band(centre, inner, region.size)) and \
-                    not refiner.ok(refiner.band(centre, region.size, region.size + tol)):
+            if refiner.anchor(centre) and refiner.fits(centre, inner, region.size) and \
+                    not refiner.fits(centre, region.size, region.size + tol):
                 out[name]["fem"] = region.size
             else:
                 out[name]["fem"] = refiner.size_at(centre, region.size)
@@ -290,12 +351,13 @@ def global_rows(indices: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
 def regular_rows(rw: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     from .table import num
 
-    header = ["largest regular workspace", "centre (y, z) m", "size (m), analytic", "FE", "grid only"]
+    header = ["largest regular workspace", "centre (y, z) m", "size (m), analytic", "FE", "grid only", "bounded by"]
     rows = []
     for name, key in (("circle", "radius"), ("square", "side")):
         r = rw[name]
         centre = "-" if not r["centre"] else f"({r['centre'][0]:.4f}, {r['centre'][1]:.4f})"
-        rows.append([f"{name} ({key})", centre, num(r[key], ".5f"), num(r.get("fem"), ".5f"), num(r["grid_estimate"], ".4f")])
+        rows.append([f"{name} ({key})", centre, num(r[key], ".5f"), num(r.get("fem"), ".5f"), num(r["grid_estimate"], ".4f"),
+                     r.get("bounded_by") or "-"])
     return header, rows
 
 

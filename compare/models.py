@@ -99,3 +99,42 @@ def iter_solutions(case: Case, config, check: bool = False):
     for index in range(len(config.poses)):
         frame = build_machine_frame(case.machine, config, case.fem, index)
         yield frame.model.solve(_loads(frame, W[index]), check=check)
+
+
+def force_matrix(case: Case, config) -> NDArray:
+    """A of W = A F at the poses of ``config`` (n, 3, 3): rows f_y, f_z, m_x; columns the legs."""
+    if case.machine is None:
+        from analytic.statics import force_matrix as robot_force_matrix
+
+        return robot_force_matrix(config)
+    from analytic.planar.model import force_matrix as machine_force_matrix
+
+    return machine_force_matrix(config)
+
+
+def serial_margin(case: Case, config) -> NDArray[np.float64]:
+    """(n, legs) angle (rad) of each leg or chain from its serial singularity; NaN where it has none."""
+    if case.machine is None:
+        from analytic.kinematics import serial_margin as robot_margin
+
+        return robot_margin(config)
+    from analytic.planar.kinematics import serial_margin as machine_margin
+
+    return machine_margin(config)
+
+
+def serial_holes(case: Case, phi: float) -> list[tuple[tuple[float, float], float]]:
+    """The refused discs ((y, z) centre of P, radius), m, of the plane at ``phi`` that no sampling
+    finds: an RPR leg's platform point on its base (zero length, radius 0) and an RRR leg's
+    within |l1 - l2| of its base (out of reach, folded at the edge).  None for the 2PRR-PPR."""
+    if case.machine is None:
+        return []
+    c, s = np.cos(phi), np.sin(phi)
+    out = []
+    for leg in case.machine.legs:
+        if leg.type not in ("RPR", "RRR"):
+            continue
+        ry, rz = case.machine.platform[leg.platform_point]
+        centre = (float(leg.base[0] - (c * ry - s * rz)), float(leg.base[1] - (s * ry + c * rz)))
+        out.append((centre, 0.0 if leg.type == "RPR" else abs(float(leg.crank_length) - float(leg.bar_length))))
+    return out

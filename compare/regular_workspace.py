@@ -26,23 +26,25 @@ spacing.  The shape stays within the map's extent.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 from numpy.typing import NDArray
 
-Predicate = Callable[[NDArray[np.float64]], NDArray[np.bool_]]
-"""Validity of points (m, 2) (y, z in m): (m,) bool."""
+from .region_refiner import Hole, Predicate, Refiner, Verdict, ring_sagitta
 
+__all__ = ["Hole", "Predicate", "Region", "Verdict", "grid_of", "largest_regions"]
 
 @dataclass(frozen=True)
 class Region:
     """One regular region: ``shape`` "circle" or "square", its centre (m) and ``size`` (the
-    radius of a circle, the side of a square, m); ``size`` 0 where no point is valid."""
+    radius of a circle, the side of a square, m); ``size`` 0 where no point is valid.
+    ``bounded_by``: the limit met just beyond the region (a name of the predicate's, a hole's
+    reason, :data:`MAP_EDGE` or :data:`SIDE_CHANGE`); None where not found or not asked."""
 
     shape: str
     centre: tuple[float, float]
     size: float
+    bounded_by: str | None = None
 
 
 def grid_of(points: NDArray, valid: NDArray) -> tuple[NDArray, NDArray, NDArray]:
@@ -108,143 +110,47 @@ def square_half_sides(y: NDArray, z: NDArray, valid: NDArray) -> NDArray[np.floa
     return out
 
 
-def _disc(centre: NDArray, r_in: float, r_out: float, spacing: float) -> NDArray:
-    """Points of the band r_in < rho <= r_out about ``centre`` (the centre itself where r_in is
-    0), rings ``spacing`` apart, points ``spacing`` apart along each ring, the outer ring exact."""
-    rings = [] if r_in > 0 else [np.zeros((1, 2))]
-    if r_out > r_in:
-        count = max(int(np.ceil((r_out - r_in) / spacing)), 1)
-        for rho in r_in + (r_out - r_in) * np.arange(1, count + 1) / count:
-            k = max(int(np.ceil(2 * np.pi * rho / spacing)), 8)
-            t = 2 * np.pi * np.arange(k) / k
-            rings.append(rho * np.column_stack([np.cos(t), np.sin(t)]))
-    return centre + np.concatenate(rings)
-
-
-def _square(centre: NDArray, a_in: float, a_out: float, spacing: float) -> NDArray:
-    """Points of the square band a_in < max(|dy|, |dz|) <= a_out, perimeters ``spacing`` apart."""
-    rings = [] if a_in > 0 else [np.zeros((1, 2))]
-    if a_out > a_in:
-        count = max(int(np.ceil((a_out - a_in) / spacing)), 1)
-        for a in a_in + (a_out - a_in) * np.arange(1, count + 1) / count:
-            k = max(int(np.ceil(2 * a / spacing)), 1)
-            s = np.linspace(-a, a, k + 1)
-            side = [np.column_stack([s, np.full_like(s, -a)]), np.column_stack([s, np.full_like(s, a)]),
-                    np.column_stack([np.full_like(s, -a), s]), np.column_stack([np.full_like(s, a), s])]
-            rings.append(np.concatenate(side))
-    return centre + np.concatenate(rings)
-
-
-class _Refiner:
-    """Bisection of the size at a centre, and the pattern search of the centre."""
-
-    def __init__(self, shape: str, predicate: Predicate, bounds: tuple[NDArray, NDArray], spacing: float,
-                 tolerance: float):
-        self.shape, self.predicate, self.spacing, self.tolerance = shape, predicate, spacing, tolerance
-        self.resolution = tolerance / 4  # the bisection's: sizes compared in the centre search are this exact
-        self.lo_bound, self.hi_bound = bounds
-        self.evaluations = 0
-
-    def ok(self, points: NDArray) -> bool:
-        """All ``points`` inside the map and valid."""
-        return self.ok_many([points])[0]
-
-    def ok_many(self, groups: list[NDArray]) -> list[bool]:
-        """:meth:`ok` of several point sets in one call of the predicate."""
-        inside = [bool(np.all((g >= self.lo_bound - 1e-12) & (g <= self.hi_bound + 1e-12))) for g in groups]
-        live = [g for g, ok in zip(groups, inside) if ok]
-        if not live:
-            return inside
-        flags = np.asarray(self.predicate(np.concatenate(live)), dtype=bool)
-        self.evaluations += len(flags)
-        out, start = [], 0
-        for g, ok in zip(groups, inside):
-            if not ok:
-                out.append(False)
-                continue
-            out.append(bool(np.all(flags[start:start + len(g)])))
-            start += len(g)
-        return out
-
-    def narrow(self, centre: NDArray, lo: float, hi: float, ways: int = 8) -> float:
-        """The largest verified size in [lo, hi] (lo verified, hi not): ``ways``-ary search, one
-        predicate call per step (each step divides the interval by ``ways``)."""
-        while hi - lo > self.resolution:
-            sizes = lo + (hi - lo) * np.arange(ways + 1) / ways
-            good = self.ok_many([self.band(centre, a, b) for a, b in zip(sizes[:-1], sizes[1:])])
-            first_bad = good.index(False) if False in good else ways
-            lo, hi = sizes[first_bad], sizes[min(first_bad + 1, ways)] if first_bad < ways else hi
-            if first_bad == ways:  # every band valid: hi itself was (should not be, by the caller)
-                return hi
-        return lo
-
-    def band(self, centre: NDArray, a: float, b: float) -> NDArray:
-        half = (lambda v: v) if self.shape == "circle" else (lambda v: 0.5 * v)  # size: radius / side
-        make = _disc if self.shape == "circle" else _square
-        return make(centre, half(a), half(b), self.spacing)
-
-    def size_at(self, centre: NDArray, hi: float, lo: float = 0.0) -> float:
-        """The largest verified size at ``centre``, to ``tolerance``: bisection between ``lo``
-        (the caller has verified the shape of that size) and ``hi`` (doubled first while the
-        shape of that size is valid); 0 where the centre itself is invalid."""
-        if lo == 0.0 and not self.ok(centre[None, :]):
-            return 0.0
-        hi = max(hi, lo + self.tolerance)
-        while self.ok(self.band(centre, lo, hi)):  # hi fits: the size is larger still
-            lo, hi = hi, 2.0 * hi
-        return self.narrow(centre, lo, hi)
-
-    def finalize(self, centre: NDArray, size: float, factor: int = 8) -> float:
-        """Check the outer band of the found shape (one sampling step deep) at ``factor`` times
-        the sampling density -- an invalid corner poking in between the sampled points is found
-        there -- and bisect the size down where it fails."""
-        fine = _Refiner(self.shape, self.predicate, (self.lo_bound, self.hi_bound), self.spacing / factor,
-                        self.tolerance)
-        depth = self.spacing if self.shape == "circle" else 2.0 * self.spacing
-        lo = max(size - depth, 0.0)
-        if size <= 0 or fine.ok(fine.band(centre, lo, size)):
-            self.evaluations += fine.evaluations
-            return size
-        # the violation lies in the outer band; inside it the coarse sampling verified
-        lo = fine.narrow(centre, lo, size)
-        self.evaluations += fine.evaluations
-        return lo
-
-    def search(self, centre: NDArray, size: float, step: float) -> tuple[NDArray, float]:
-        """Move the centre while the size grows (steps halved from ``step`` to ``tolerance``)."""
-        while step >= 0.5 * self.tolerance:
-            moved = False
-            diagonal = step / np.sqrt(2.0)
-            trials = [centre + np.array(d) for d in ((step, 0.0), (-step, 0.0), (0.0, step), (0.0, -step),
-                                                    (diagonal, diagonal), (diagonal, -diagonal),
-                                                    (-diagonal, diagonal), (-diagonal, -diagonal))]
-            # the shape of size - shift about a trial centre lies inside the verified one about the
-            # current centre: only the band beyond it needs checking; all trials in one call
-            inner = max(size - (step if self.shape == "circle" else 2.0 * np.sqrt(2.0) * step), 0.0)
-            fits = self.ok_many([self.band(t, inner, size) if size > 0 else t[None, :] for t in trials])
-            for trial, fit in zip(trials, fits):
-                if not fit:
-                    continue  # the current size does not fit there: no gain
-                grown = self.size_at(trial, size + 2 * step, lo=size)
-                if grown > size + self.resolution:
-                    centre, size, moved = trial, grown, True
-                    break
-            if not moved:
-                step *= 0.5
-        return centre, size
+def certified_grid(y: NDArray, z: NDArray, valid: NDArray, side: NDArray | None = None,
+                   holes: tuple[Hole, ...] = ()) -> NDArray[np.bool_]:
+    """(ny, nz) the grid points the grid stage may count as valid: ``valid`` less the two ends of
+    every grid edge (4-neighbours, both valid) whose ``side`` differs -- a singular curve crosses
+    it -- and less the points within a grid step of a hole."""
+    ok = np.array(valid, dtype=bool)
+    if side is not None:
+        side = np.asarray(side)
+        for axis in (0, 1):
+            a, b = [slice(None)] * 2, [slice(None)] * 2
+            a[axis], b[axis] = slice(None, -1), slice(1, None)
+            a, b = tuple(a), tuple(b)
+            crossed = valid[a] & valid[b] & (side[a] != side[b])
+            ok[a] &= ~crossed
+            ok[b] &= ~crossed
+    if holes:
+        Y, Z = np.meshgrid(y, z, indexing="ij")
+        reach = max(_steps(y), _steps(z))
+        for hole in holes:
+            ok &= np.hypot(Y - hole.centre[0], Z - hole.centre[1]) > hole.radius + reach
+    return ok
 
 
 def largest_regions(y: NDArray, z: NDArray, valid: NDArray, predicate: Predicate | None = None,
-                    candidates: int = 2, tolerance: float | None = None) -> dict:
+                    candidates: int = 2, tolerance: float | None = None, side: NDArray | None = None,
+                    holes: tuple[Hole, ...] = (), names: tuple[str, ...] = ("invalid",)) -> dict:
     """The largest circle and square of a map (see the module docstring).
 
     Parameters
     ----------
     y, z : (ny,), (nz,) ndarray      grid axes, m (ascending)
     valid : (ny, nz) bool ndarray    validity on the grid
-    predicate : callable, optional   validity at any points (m, 2); without it only the grid step
+    predicate : callable, optional   validity at any points (m, 2): bool (m,) or a
+                                     :class:`Verdict`; without it only the grid step
     candidates : int                 grid centres refined per shape (the best by grid size)
     tolerance : float, optional      size and centre tolerance, m (default: the grid step / 64)
+    side : (ny, nz) int ndarray, optional
+                                     the side of the singular curves on the grid (the
+                                     predicate's :attr:`Verdict.side`)
+    holes : tuple of Hole            refused discs the regions must not touch (exact)
+    names : tuple of str             the predicate's limits, reason k being ``names[k - 1]``
 
     Returns
     -------
@@ -253,6 +159,7 @@ def largest_regions(y: NDArray, z: NDArray, valid: NDArray, predicate: Predicate
         estimates (``grid``) are the sizes the grid alone certifies.
     """
     y, z, valid = np.asarray(y, dtype=float), np.asarray(z, dtype=float), np.asarray(valid, dtype=bool)
+    valid = certified_grid(y, z, valid, side, holes)
     hy, hz = _steps(y), _steps(z)
     h = min(hy, hz)
     tolerance = h / 64 if tolerance is None else float(tolerance)
@@ -279,21 +186,30 @@ def largest_regions(y: NDArray, z: NDArray, valid: NDArray, predicate: Predicate
             i, j = grid_best
             out[shape] = Region(shape, (float(y[i]), float(z[j])), out["grid"][shape])
             continue
-        refiner = _Refiner(shape, predicate, bounds, spacing, tolerance)
-        best = None
-        for i, j in picks:
-            centre = np.array([y[i], z[j]])
-            size = refiner.size_at(centre, float(sizes[i, j]))
-            if best is None or size > best[1]:
-                best = (centre, size)
-        centre, size = refiner.search(best[0], best[1], 0.5 * h)
-        final = refiner.finalize(centre, size)
-        if final < size:  # a corner the coarse sampling missed: move the centre again, finely sampled
-            fine = _Refiner(shape, predicate, bounds, spacing / 8, tolerance)
-            centre, final = fine.search(centre, final, spacing)
-            refiner.evaluations += fine.evaluations
-        size = final
-        out[shape] = Region(shape, (float(centre[0]), float(centre[1])), float(size))
+        refiner = Refiner(shape, predicate, bounds, spacing, tolerance, holes, names)
+        out[shape] = _refine(refiner, [np.array([y[i], z[j]]) for i, j in picks], [float(sizes[i, j]) for i, j in picks], h)
         out["resolution"].setdefault("evaluations", 0)
         out["resolution"]["evaluations"] += refiner.evaluations
     return out
+
+
+def _refine(refiner: Refiner, centres: list[NDArray], sizes: list[float], h: float) -> Region:
+    """The best region from candidate centres (grid sizes ``sizes``): the size at each, the
+    pattern search from the best, the fine check of its outer band, a guard against a
+    half-plane cutting a circle between two samples of its outer ring, the limit just beyond."""
+    best = None
+    for centre, grid_size in zip(centres, sizes):
+        size = refiner.size_at(centre, grid_size)
+        if best is None or size > best[1]:
+            best = (centre, size, refiner.side)
+    centre, size, refiner.side = best
+    centre, size = refiner.search(centre, size, 0.5 * h)
+    final = refiner.finalize(centre, size)
+    fine = refiner.like(refiner.spacing / 8)
+    if final < size:  # a corner the coarse sampling missed: move the centre again, finely sampled
+        centre, final = fine.search(centre, final, refiner.spacing)
+    if refiner.shape == "circle":
+        final = max(final - 2.0 * ring_sagitta(final, fine.spacing), 0.0)
+    bounded_by = fine.limit_at(centre, final, fine.spacing) if final > 0 else None
+    refiner.evaluations += fine.evaluations
+    return Region(refiner.shape, (float(centre[0]), float(centre[1])), float(final), bounded_by)
