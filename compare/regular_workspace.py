@@ -206,8 +206,9 @@ def _refine(refiner: Refiner, centres: list[NDArray], sizes: list[float], h: flo
     centre, size = refiner.search(centre, size, 0.5 * h)
     final = refiner.finalize(centre, size)
     fine = refiner.like(refiner.spacing / 8)
-    if final < size:  # a corner the coarse sampling missed: move the centre again, finely sampled
-        centre, final = fine.search(centre, final, refiner.spacing)
+    if final < size:  # a corner the coarse sampling missed: move the centre again, finely sampled,
+        # by steps of the order of the size lost (the coarse search placed it to its sampling)
+        centre, final = fine.search(centre, final, min(refiner.spacing, max(4.0 * (size - final), refiner.tolerance)))
     if refiner.shape == "circle":
         final = max(final - 2.0 * ring_sagitta(final, fine.spacing), 0.0)
     bounded_by = fine.limit_at(centre, final, fine.spacing) if final > 0 else None
