@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from .geometry import RobotParameters
+from .geometry import RobotParameters, characteristic_length
 from .linalg3 import _largest_eigenvalue_gram, inv3_and_condition
 from .precision import EXTENDED, REFINE_CONDITION
 
@@ -90,21 +90,25 @@ def analyze_fields(params: RobotParameters, poses: NDArray, W: NDArray, branch: 
     if not reachable.all():
         fallback(np.arange(m))  # raises UnreachablePoseError for the first pose out of reach
     B, det = _inverse(A)
+    # cond(A) of S A, S = diag(1, 1, 1 / L), as analytic.statics.force_analysis: (S A)^-1 = B S^-1
+    length = characteristic_length(params)
+    A_s = [A[0], A[1], [entry / length for entry in A[2]]]
+    B_s = [[row[0], row[1], row[2] * length] for row in B]
     # which poses the Frobenius bound cannot clear; their exact cond(A) decides
     threshold = min(REFINE_CONDITION, max_condition) if EXTENDED else max_condition
     with np.errstate(over="ignore", invalid="ignore"):
-        bound = np.sqrt(_frobenius(A) * _frobenius(B))
+        bound = np.sqrt(_frobenius(A_s) * _frobenius(B_s))
     unsure = np.flatnonzero(~(bound <= threshold))
     refine = np.zeros(0, dtype=int)
     if unsure.size:
-        exact = inv3_and_condition(np.moveaxis(_stack(A, m)[..., unsure], -1, 0))[1]
+        exact = inv3_and_condition(np.moveaxis(_stack(A, m)[..., unsure], -1, 0), length)[1]
         if np.any(~(exact <= max_condition)):
             fallback(np.arange(m))  # raises SingularPoseError naming the first such pose
         refine = unsure[exact > REFINE_CONDITION] if EXTENDED else refine
     d = [s[0] + s[2] * t1 * t1, s[1] + s[3] * t2 * t2, np.full(m, s[4])]
     wanted = set(fields)
     if "condition" in wanted:
-        M, M_inv = _stack(A, m), _stack(B, m)
+        M, M_inv = _stack(A_s, m), _stack(B_s, m)
         with np.errstate(invalid="ignore", over="ignore"):
             cond = np.sqrt(_largest_eigenvalue_gram(M) * _largest_eigenvalue_gram(M_inv))
         out["condition"][start:start + m] = np.where(np.isfinite(det) & (det != 0), cond, np.inf)

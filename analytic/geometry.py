@@ -217,3 +217,17 @@ def platform_points(
     out[2, ..., 0], out[2, ..., 1] = y - params.h2 * c, z - params.h2 * s
     out[3, ..., 0], out[3, ..., 1] = y - params.h3 * s, z + params.h3 * c
     return {"P": out[0], "A": out[1], "B": out[2], "C": out[3]}
+
+
+def characteristic_length(params) -> float:
+    """The characteristic length L (m) of a machine, the platform size: the largest distance
+    between two of its platform points -- of a described machine (analytic.planar.PlanarMachine),
+    or of P, A, B, C of the 2PRR-PPR (RobotParameters: max(h1 + h2, sqrt(max(h1, h2)^2 + h3^2)),
+    0.2 m for the paper's platform), so that a 2PRR-PPR and its description as a machine have one.
+    It turns a translation scale into a rotation one in the differences, and the moment row of
+    the force matrix into a force row in cond(A)."""
+    if hasattr(params, "legs"):
+        pts = np.array(list(params.platform.values()), dtype=float)
+    else:
+        pts = np.array([(0.0, 0.0), (params.h1, 0.0), (-params.h2, 0.0), (0.0, params.h3)], dtype=float)
+    return float(max(np.max(np.hypot(*(pts[:, None] - pts[None]).transpose(2, 0, 1))), 1e-300))

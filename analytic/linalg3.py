@@ -65,17 +65,32 @@ def _largest_eigenvalue_gram(m: NDArray) -> NDArray[np.float64]:
     return np.where(p > 0, q + 2.0 * p * np.cos(np.arccos(r) / 3.0), q)
 
 
-def inv3_and_condition(M: NDArray) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def inv3_and_condition(M: NDArray, length: float | None = None) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Inverses and 2-norm condition numbers ||M|| ||M^-1|| of (n, 3, 3) matrices.
 
     The norms come from the largest eigenvalues of M^T M and M^-T M^-1, both well determined;
-    the condition number is inf where M is singular.
+    the condition number is inf where M is singular.  With ``length`` (m) the condition number
+    is that of S M, S = diag(1, 1, 1 / length): a force matrix whose third row is a moment (N m
+    per N) made dimensionless, so that the number does not change with the unit of length or
+    the machine's scale (the inverse returned is still M^-1; (S M)^-1 = M^-1 S^-1).
+
+    Examples
+    --------
+    >>> A = np.array([[[1.0, 0, 0], [0, 1, 0], [0, 0, 0.001]]])  # a moment arm of 1 mm
+    >>> [f"{inv3_and_condition(A, L)[1][0]:.6g}" for L in (None, 0.001)]
+    ['1000', '1']
     """
     m = _entries(M)
     m_inv = _inv(m)
+    scaled, scaled_inv = m, m_inv
+    if length is not None:
+        scaled, scaled_inv = m.copy(), m_inv.copy()
+        scaled[2] /= length
+        scaled_inv[:, 2] *= length
     cond = np.full(m.shape[-1], np.inf)
     finite = np.all(np.isfinite(m_inv), axis=(0, 1))
     if np.any(finite):
-        sub, sub_inv = (m, m_inv) if finite.all() else (m[..., finite], m_inv[..., finite])
+        sub, sub_inv = (scaled, scaled_inv) if finite.all() else (scaled[..., finite], scaled_inv[..., finite])
         cond[finite] = np.sqrt(_largest_eigenvalue_gram(sub) * _largest_eigenvalue_gram(sub_inv))
     return np.moveaxis(m_inv, -1, 0), cond
+

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import SingularPoseError
+from .geometry import characteristic_length
 from .kinematics import Configuration, inverse_kinematics
 from .linalg3 import inv3_and_condition
 from .precision import EXTENDED, REFINE_CONDITION
@@ -79,16 +80,19 @@ class ForceAnalysis:
 def force_analysis(params, config: Configuration) -> ForceAnalysis:
     """A, B = A^-1 and cond(A) at every pose of ``config``, in extended precision near a singularity.
 
-    Poses out of reach (NaN in ``config.q``) get cond(A) = inf.
+    Poses out of reach (NaN in ``config.q``) get cond(A) = inf.  cond(A) is of A with its moment
+    row divided by the platform size (:func:`analytic.geometry.characteristic_length`): the same
+    number in any unit of length and at any scale of the machine.
     """
     A = force_matrix(config)
-    B, cond = inv3_and_condition(A)
+    length = characteristic_length(params)
+    B, cond = inv3_and_condition(A, length)
     near = np.flatnonzero(np.isfinite(np.sum(A, axis=(1, 2))) & ~(cond <= REFINE_CONDITION))
     extended = None
     if near.size and EXTENDED:
         config_x = inverse_kinematics(params, config.poses[near].astype(np.longdouble), config.branch, strict=False)
         A_x = force_matrix(config_x)
-        B_x, cond_x = inv3_and_condition(A_x)
+        B_x, cond_x = inv3_and_condition(A_x, length)
         B[near], cond[near] = B_x, cond_x
         extended = (near, config_x, A_x, B_x)
     return ForceAnalysis(A, B, cond, extended)

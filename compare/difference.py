@@ -6,7 +6,7 @@ does not divide rounding noise by (almost) zero:
 
 - dy, dz: by the largest translation of P over the study, max sqrt(dy^2 + dz^2) (m);
 - dphi: by the largest of max |dphi| and that translation scale over the platform size
-  L = max(h1 + h2, h3) (rad) -- a rotation that is zero everywhere is judged in the units the
+  L, the largest distance between two platform points (rad) -- a rotation that is zero everywhere is judged in the units the
   translations give it;
 - joint forces F_A, F_B, F_Cy: by the largest |F| over the study (N);
 - C and K: at each pose, the largest entry difference over the largest entry.
@@ -22,18 +22,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from analytic.geometry import characteristic_length  # noqa: F401  (its home before; the differences use it)
+
 FORCES = ("F_A", "F_B", "F_Cy")
-
-
-def characteristic_length(params) -> float:
-    """The platform size L = max(h1 + h2, h3), m: it turns a translation scale into a rotation one.
-
-    For a described machine (analytic.planar.PlanarMachine): the largest distance between two
-    of its platform points."""
-    if hasattr(params, "legs"):
-        pts = np.array(list(params.platform.values()))
-        return float(max(np.max(np.hypot(*(pts[:, None] - pts[None]).transpose(2, 0, 1))), 1e-300))
-    return float(max(params.h1 + params.h2, params.h3))
 
 
 def _divide(delta: NDArray, scale) -> NDArray[np.float64]:

@@ -47,7 +47,7 @@ def spec_dict(case: Case) -> dict[str, Any]:
             "source": s.source, "length_scale": length_of(case),
             "length_scale_source": "indices.length_scale" if case.length_scale is not None else
             "the machine's size (the largest distance between two platform points)" if case.machine is not None else
-            "the platform size max(h1 + h2, h3)"}
+            "the platform size (the largest distance between two of P, A, B, C)"}
 
 
 def of_analysis(case: Case, analysis) -> dict[str, NDArray]:

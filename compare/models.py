@@ -45,7 +45,7 @@ def conditions(case: Case, poses: NDArray, reasons: bool = True) -> tuple[object
     ok = config.reachable
     if ok.any():
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            _, cond = inv3_and_condition(force_matrix(config.take(ok)))
+            _, cond = inv3_and_condition(force_matrix(config.take(ok)), length_scale(case))
         condition[ok] = cond
     return config, condition, unreachable_reasons(case.machine, config.shortfall) if reasons else None
 

@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..compliance import StiffnessAnalysis, compliance_matrix, stiffness_matrix
+from ..geometry import characteristic_length
 from ..linalg3 import inv3_and_condition
 from ..precision import EXTENDED, REFINE_CONDITION
 from ..statics import DEFAULT_MAX_CONDITION, check_conditioning
@@ -128,7 +129,7 @@ class PlanarAnalysis(StiffnessAnalysis):
 def _evaluate(config: PlanarConfiguration, W: NDArray) -> dict[str, NDArray]:
     u = force_directions(config)
     A = force_matrix(config, u)
-    B, cond = inv3_and_condition(A)
+    B, cond = inv3_and_condition(A, characteristic_length(config.machine))  # scale-free (statics.force_analysis)
     B = B.astype(A.dtype, copy=False)
     terms = part_terms(config, u)
     n, m = len(A), config.machine.n_legs
