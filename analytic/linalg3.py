@@ -50,6 +50,18 @@ def inv3(M: NDArray) -> NDArray[np.float64]:
     return np.moveaxis(_inv(_entries(M)), -1, 0)
 
 
+def det3(M: NDArray) -> NDArray[np.float64]:
+    """Determinants of (n, 3, 3) matrices (the rule of Sarrus, entry by entry).
+
+    Examples
+    --------
+    >>> float(det3(np.array([[[2.0, 0, 0], [0, 4, 0], [1, 0, 1]]]))[0])
+    8.0
+    """
+    (a, b, c), (d, e, f), (g, h, i) = _entries(M)
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
+
+
 def _largest_eigenvalue_gram(m: NDArray) -> NDArray[np.float64]:
     """Largest eigenvalue of m^T m for (3, 3, n) entries (trigonometric closed form, Smith 1961)."""
     c0, c1, c2 = m[:, 0], m[:, 1], m[:, 2]  # columns, each (3, n)

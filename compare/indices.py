@@ -196,10 +196,12 @@ def refusals(case: Case, poses: NDArray) -> tuple[object, NDArray, NDArray]:
     _mark(reason, ~reachable, "reach")
     side = np.zeros(len(poses), dtype=np.int64)
     if reachable.any():
+        from analytic.linalg3 import det3
+
         index = np.flatnonzero(reachable)
-        part = config.take(index)
+        part = config if len(index) == len(poses) else config.take(index)
         with np.errstate(invalid="ignore", over="ignore"):
-            side[index] = np.sign(np.linalg.det(np.asarray(models.force_matrix(case, part), dtype=float))).astype(np.int64)
+            side[index] = np.sign(det3(models.force_matrix(case, part))).astype(np.int64)
         if s.min_serial_margin is not None:
             margin = models.serial_margin(case, part)
             smallest = np.where(np.isnan(margin), np.inf, margin).min(axis=1)

@@ -195,13 +195,13 @@ def test_min_serial_margin_keeps_every_bar_that_far_from_fully_stretched():
 
 
 def test_max_condition_margin_bounds_the_regions():
-    """spec.max_condition = 3: cond(A) <= 3 at 1e5 points of each region, and the regions are
+    """spec.max_condition = 1.8: cond(A) <= 1.8 at 1e5 points of each region, and the regions are
     bounded by "condition"."""
-    case = parse_case(_margins_map({"max_condition": 3.0}))
+    case = parse_case(_margins_map({"max_condition": 1.8}))
     rw = regular_workspace(run_sweep(case, with_fem=False, progress=False))
     for shape, key in (("circle", "radius"), ("square", "side")):
         _, _, condition = tool_verdict(case, inside(rw[shape], key), 0.0)
-        assert np.nanmax(condition) <= 3.0
+        assert np.nanmax(condition) <= 1.8
         assert rw[shape]["bounded_by"] == "condition"
 
 
@@ -219,20 +219,21 @@ def test_bad_margins_are_refused_with_their_key_path(spec, message):
         parse_case(_margins_map(spec))
 
 
-def test_margins_reach_the_cli_report_and_json(tmp_path):
-    """The JSON regular_workspace gains bounded_by (no key renamed); the text table names it."""
+def test_bounded_by_reaches_the_json_text_and_markdown_reports():
+    """The JSON regular_workspace gains bounded_by (no key renamed); the text and Markdown
+    tables name it (a 9 x 9 map with the condition margin, analytic sweep)."""
     import json
 
-    from test_cli import run_cli
+    from compare import workspace
 
-    data = _margins_map({"max_condition": 3.0})
+    data = _margins_map({"max_condition": 1.8})
     data["workspace"]["y"]["points"] = data["workspace"]["z"]["points"] = 9
-    path = tmp_path / "margins.yaml"
-    path.write_text(yaml.safe_dump(data))
-    proc = run_cli(str(path), "--format", "json", "--quiet")
-    assert proc.returncode == 0, proc.stderr
-    rw = json.loads(proc.stdout)["regular_workspace"]
-    assert {"centre", "radius", "grid_estimate", "fem", "bounded_by"} <= set(rw["circle"])
+    summary = workspace.summary(run_sweep(parse_case(data), with_fem=False, progress=False))
+    rw = json.loads(json.dumps(summary))["regular_workspace"]
+    assert {"centre", "radius", "grid_estimate", "bounded_by"} <= set(rw["circle"])
+    assert {"centre", "side", "grid_estimate", "bounded_by"} <= set(rw["square"])
     assert rw["circle"]["bounded_by"] == "condition"
-    text = run_cli(str(path), "--quiet").stdout
-    assert "bounded by" in text and "condition" in text
+    for text in (workspace.render_text(summary), workspace.render_markdown(summary)):
+        row = next(line for line in text.splitlines() if "circle (radius)" in line)
+        assert "condition" in row
+        assert "bounded by" in text
