@@ -353,7 +353,7 @@ def global_rows(indices: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
 def regular_rows(rw: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     from .table import num
 
-    header = ["largest regular workspace", "centre (y, z) m", "size (m), analytic", "FE", "grid only", "bounded by"]
+    header = ["shape (size)", "centre (y, z) m", "analytic (m)", "FE", "grid only", "bounded by"]
     rows = []
     for name, key in (("circle", "radius"), ("square", "side")):
         r = rw[name]

@@ -1,5 +1,6 @@
 """The largest regular workspace of a map: the largest circle and the largest axis-aligned
-square inside which every point is valid (reachable, non-singular, within the specification).
+square inside which every point is valid (no pose the tool refuses -- out of reach, at a serial
+or a parallel singularity, cond(A) beyond its limit --, within the margins and the specification).
 
 Found in two steps:
 
@@ -22,6 +23,14 @@ result is certified at the sampling spacing inside and an eighth of it in the ou
 sampled point of the shape is valid); its size is within ``tolerance`` of the largest the
 predicate allows at that centre, except where the invalid set pokes in by less than the fine
 spacing.  The shape stays within the map's extent.
+
+What sampling cannot see is certified otherwise (:mod:`compare.region_refiner`): a singular curve
+(zero width) by the side of every sample (:attr:`Verdict.side`, the sign of det(A)) -- a shape
+with samples on two sides is invalid, and on the grid both ends of an edge whose side changes are
+invalid (:func:`certified_grid`); isolated refused points and small discs (:class:`Hole`) by exact
+geometry, as the map's edge; and a circle is shrunk by twice the sagitta of its outer ring's
+fine sampling, the deepest a straight boundary can cut in between two of its samples.  Each
+region names the limit met just beyond it (:attr:`Region.bounded_by`).
 """
 from __future__ import annotations
 
