@@ -44,6 +44,7 @@ def length_of(case: Case) -> float:
 def spec_dict(case: Case) -> dict[str, Any]:
     s = spec_of(case)
     return {"force": s.force, "moment": s.moment, "max_deflection": s.max_deflection, "max_rotation": s.max_rotation,
+            "min_serial_margin": s.min_serial_margin, "max_condition": s.max_condition,
             "source": s.source, "length_scale": length_of(case),
             "length_scale_source": "indices.length_scale" if case.length_scale is not None else
             "the machine's size (the largest distance between two platform points)" if case.machine is not None else
@@ -369,6 +370,10 @@ def spec_line(spec: dict[str, Any]) -> str:
         parts.append(f"|dP| <= {spec['max_deflection']:g} m")
     if spec["max_rotation"] is not None:
         parts.append(f"|dphi| <= {math.degrees(spec['max_rotation']):g} deg")
+    if spec.get("min_serial_margin") is not None:
+        parts.append(f"legs >= {math.degrees(spec['min_serial_margin']):g} deg from serial singularities")
+    if spec.get("max_condition") is not None:
+        parts.append(f"cond(A) <= {spec['max_condition']:g}")
     source = "" if spec["source"] == "case" else f" ({spec['source']}, no limits)"
     return (f"spec: {', '.join(parts)}{source};\nhomogenized K with L_c = {spec['length_scale']:g} m")
 
