@@ -5,9 +5,10 @@ A relative difference divides |FE - analytic| by the *scale of the quantity over
 does not divide rounding noise by (almost) zero:
 
 - dy, dz: by the largest translation of P over the study, max sqrt(dy^2 + dz^2) (m);
-- dphi: by the largest of max |dphi| and that translation scale over the platform size
-  L, the largest distance between two platform points (rad) -- a rotation that is zero everywhere is judged in the units the
-  translations give it;
+- dphi: by the largest of max |dphi| and that translation scale over the platform size L
+  (:func:`analytic.geometry.characteristic_length`, the largest distance between two platform
+  points) (rad) -- a rotation that is zero everywhere is judged in the units the translations
+  give it;
 - joint forces F_A, F_B, F_Cy: by the largest |F| over the study (N);
 - C and K: at each pose, the largest entry difference over the largest entry.
 
@@ -21,8 +22,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-
-from analytic.geometry import characteristic_length  # noqa: F401  (its home before; the differences use it)
 
 FORCES = ("F_A", "F_B", "F_Cy")
 

@@ -16,7 +16,7 @@ def is_machine(case: Case) -> bool:
 
 def length_scale(case: Case) -> float:
     """The characteristic length (m) that puts rotations beside translations in the differences."""
-    from .difference import characteristic_length
+    from analytic.geometry import characteristic_length
 
     return characteristic_length(case.params if case.machine is None else case.machine)
 

@@ -14,8 +14,9 @@ from typing import Any
 import numpy as np
 
 from analytic.compliance import COMPONENTS
+from analytic.geometry import characteristic_length
 
-from .difference import characteristic_length, difference
+from .difference import difference
 from .run import CaseResult
 from .cases import reference_columns, reference_mismatch
 from .table import csv_number, markdown_table, md_escape, num, shown, text_table
