@@ -240,35 +240,37 @@ class Refiner:
                 step *= 0.5
         return centre, size
 
-    def limit_at(self, centre: NDArray, size: float, spacing: float, rounds: int = 4) -> str | None:
-        """The limit the shape of ``size`` meets first as it grows: the innermost invalid sample of
-        the band size < s <= size + depth (sampled at ``spacing``, rings a quarter tolerance apart,
-        depth 4 tolerances, four times deeper each round) or the exact geometry (map edge, hole),
-        whichever comes first; the most frequent reason on the innermost failing ring.  None
-        where nothing is met within the deepest band."""
+    def limit_at(self, centre: NDArray, size: float, spacing: float, rounds: int = 4, rings: int = 8) -> str | None:
+        """The limit the shape of ``size`` meets first as it grows: the exact geometry (map edge,
+        hole) or, on the ``rings`` sizes before it in size < s <= size + depth (depth 4
+        tolerances, four times deeper each round; each ring sampled at ``spacing``), the most
+        frequent reason of the innermost ring holding an invalid sample.  None where nothing is
+        met within the deepest band."""
         depth = 4.0 * self.tolerance
         for _ in range(rounds):
-            rings = max(int(np.ceil(depth / self.resolution)), 1)
             sizes = size + depth * np.arange(1, rings + 1) / rings
-            points = [self.band(centre, a, b, spacing) for a, b in zip(np.r_[size, sizes[:-1]], sizes)]
-            found = self._first_sample_limit(centre, points, sizes)
             geometric = next((s for s in sizes if self.geometry(centre, s) is not None), None)
-            if geometric is not None and (found is None or geometric <= found[0]):
-                return self.geometry(centre, geometric)
+            before = sizes if geometric is None else sizes[sizes < geometric]
+            found = self._first_sample_limit(centre, size, before, spacing) if len(before) else None
             if found is not None:
-                return found[1]
+                return found
+            if geometric is not None:
+                return self.geometry(centre, geometric)
             depth *= 4.0
         return None
 
-    def _first_sample_limit(self, centre, points: list[NDArray], sizes: NDArray) -> tuple[float, str] | None:
+    def _first_sample_limit(self, centre: NDArray, size: float, sizes: NDArray, spacing: float) -> str | None:
+        """The most frequent reason on the first band (size, sizes[0]], (sizes[0], sizes[1]], ...
+        (one ring each) with an invalid sample; None where none has one."""
+        points = [self.band(centre, a, b, spacing) for a, b in zip(np.r_[size, sizes[:-1]], sizes)]
         verdict = self.evaluate(np.concatenate(points))
         start = 0
-        for group, s in zip(points, sizes):
+        for group in points:
             reason = verdict.reason[start:start + len(group)]
             other_side = (reason == 0) & (verdict.side[start:start + len(group)] != self.side)
             start += len(group)
             if reason.any() or other_side.any():
                 names = [self.names[k - 1] for k in reason[reason > 0]] + [SIDE_CHANGE] * int(other_side.sum())
                 values, counts = np.unique(names, return_counts=True)
-                return float(s), str(values[np.argmax(counts)])
+                return str(values[np.argmax(counts)])
         return None
