@@ -177,23 +177,18 @@ def test_workers_that_die_stop_the_study_in_one_line_with_its_rows_kept(tmp_path
 
 
 def test_a_cluster_without_workers_stops_the_study_after_the_stated_wait(tmp_path):
-    """The worker of a 1-worker cluster killed (os.kill, SIGKILL), its nanny told not to restart
-    it (as when every external worker is gone, or the nanny fails to start one): before, the
-    study waited for ever; now it stops after execution.no_workers_timeout_s (1 s), one line,
-    the two designs calibrated in this process kept."""
+    """A scheduler with no worker (as when every external worker is gone or a nanny fails to
+    start one): before, the study waited for ever; now it stops after
+    execution.no_workers_timeout_s (1 s), one line, the two designs calibrated in this process
+    kept. (A cluster of no workers from the start: a killed worker's nanny may restart it, which
+    made a killed-worker version of this test depend on timing.)"""
     from dask.distributed import Client, LocalCluster
 
-    cluster = LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None,
+    cluster = LocalCluster(n_workers=0, threads_per_worker=1, processes=True, dashboard_address=None,
                            scheduler_kwargs={"dashboard_address": ":0"}, silence_logs=logging.CRITICAL)
     client = Client(cluster)
     try:
-        for nanny in cluster.workers.values():
-            nanny.auto_restart = False
-        (pid,) = client.run(os.getpid).values()
-        os.kill(pid, signal.SIGKILL)
-        deadline = time.monotonic() + 30
-        while client.scheduler_info()["workers"] and time.monotonic() < deadline:
-            time.sleep(0.05)
+        assert not client.scheduler_info()["workers"]
         start = time.monotonic()
         with pytest.raises(ClusterError, match=r"^no Dask worker for 1 s \(the scheduler at tcp://127\.0\.0\.1:"):
             run_study(study_of(tiny(6)), tmp_path / "b", "n", scheduler=cluster.scheduler_address, progress=False)
