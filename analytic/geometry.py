@@ -225,7 +225,10 @@ def characteristic_length(params) -> float:
     or of P, A, B, C of the 2PRR-PPR (RobotParameters: max(h1 + h2, sqrt(max(h1, h2)^2 + h3^2)),
     0.2 m for the paper's platform), so that a 2PRR-PPR and its description as a machine have one.
     It turns a translation scale into a rotation one in the differences, and the moment row of
-    the force matrix into a force row in cond(A)."""
+    the force matrix into a force row in cond(A).  A point platform (two legs meeting at P, no
+    rotation to scale) has no platform size: its longest leg, the sum of its link lengths."""
+    if hasattr(params, "legs") and getattr(params, "n_dof", 3) == 2:
+        return float(max(max((leg.crank_length or 0.0) + (leg.bar_length or 0.0) for leg in params.legs), 1e-300))
     if hasattr(params, "legs"):
         pts = np.array(list(params.platform.values()), dtype=float)
     else:

@@ -53,6 +53,12 @@ UNITS = {"k_trans_min": "N/m", "k_trans_max": "N/m", "k_rot": "N m/rad",
          "ellipse_major": "m/N", "ellipse_minor": "m/N", "ellipse_angle": "rad", "coupled_compliance": "m/N",
          "worst_deflection": "m", "worst_rotation": "rad", "kh_min": "N/m", "kh_max": "N/m", "kh_condition": "-"}
 
+POINT_PLATFORM = ("k_trans_min", "k_trans_max", "ellipse_major", "ellipse_minor", "ellipse_angle",
+                  "worst_deflection", "kh_min", "kh_max", "kh_condition")
+"""The indices of a point platform (C and K of 2 x 2, no rotation): k_rot, coupled_compliance
+and worst_rotation do not apply and are left out (never 0); with no rotation to hold, the
+ellipse is C itself, worst_deflection = F * ellipse_major and K_h = K."""
+
 DIRECTIONS = ("ellipse_angle",)
 """Indices that are directions: mapped and listed per point, not averaged (the weakest
 translation's direction is the ellipse's major axis, ellipse_angle)."""
@@ -75,8 +81,12 @@ def _eig2(S: NDArray) -> tuple[NDArray, NDArray, NDArray]:
 def compliance_ellipse(C: ArrayLike) -> dict[str, NDArray[np.float64]]:
     """Semi-axes (m/N) and major-axis angle (rad) of {C_tt f : |f| = 1}, the same of the
     rotation-held ellipse inv(K_tt) = C_tt - c c^T / C_pp, and the coupled part |c|^2 / C_pp
-    with its direction."""
+    with its direction.  For a point platform, C (n, 2, 2): its ellipse only (major, minor,
+    angle) -- there is no rotation to hold or to couple."""
     C = np.asarray(C, dtype=float)
+    if C.shape[-1] == 2:
+        major, minor, angle = _eig2(_sym2(C))
+        return {"major": major, "minor": minor, "angle": angle}
     C_tt, c, C_pp = _sym2(C[:, :2, :2]), 0.5 * (C[:, :2, 2] + C[:, 2, :2]), C[:, 2, 2]
     major, minor, angle = _eig2(C_tt)
     held = C_tt - c[:, :, None] * c[:, None, :] / C_pp[:, None, None]
@@ -194,7 +204,10 @@ def homogenized_stiffness(K: ArrayLike, length: float) -> tuple[NDArray, NDArray
 
 def local_indices(C: ArrayLike, K: ArrayLike, force: float, moment: float, length: float) -> dict[str, NDArray]:
     """Every index of :data:`LOCAL`, each (n,), from C and K (n, 3, 3) under the specification
-    (|f| <= force N, |m_x| <= moment N m) and the characteristic length (m)."""
+    (|f| <= force N, |m_x| <= moment N m) and the characteristic length (m); for a point
+    platform, C and K (n, 2, 2), the indices of :data:`POINT_PLATFORM` only."""
+    if np.shape(C)[-1] == 2:
+        return point_platform_indices(C, K, force)
     C = np.asarray(C, dtype=float).reshape(-1, 3, 3)
     K = np.asarray(K, dtype=float).reshape(-1, 3, 3)
     e = compliance_ellipse(C)
@@ -207,3 +220,20 @@ def local_indices(C: ArrayLike, K: ArrayLike, force: float, moment: float, lengt
             "ellipse_major": e["major"], "ellipse_minor": e["minor"], "ellipse_angle": e["angle"],
             "coupled_compliance": e["coupled"], "worst_deflection": dP, "worst_rotation": dphi,
             "kh_min": kh_min, "kh_max": kh_max, "kh_condition": kh_cond}
+
+
+def point_platform_indices(C: ArrayLike, K: ArrayLike, force: float) -> dict[str, NDArray]:
+    """The indices of :data:`POINT_PLATFORM`, each (n,), from C and K (n, 2, 2) of a point
+    platform under the specification |f| <= force (N): the compliance ellipse {C f : |f| = 1}
+    (semi-axes the eigenvalues of C, m/N), its inverse the stiffness eigenvalues (N/m), the
+    worst |dP| = F ellipse_major (m), and K's eigenvalues (K_h = K: nothing to homogenize)."""
+    C = np.asarray(C, dtype=float).reshape(-1, 2, 2)
+    K = np.asarray(K, dtype=float).reshape(-1, 2, 2)
+    if force < 0:
+        raise ValueError("the specification's force is a magnitude (>= 0)")
+    major, minor, angle = (compliance_ellipse(C)[k] for k in ("major", "minor", "angle"))
+    k_max, k_min, _ = _eig2(_sym2(K))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return {"k_trans_min": 1.0 / major, "k_trans_max": 1.0 / minor, "ellipse_major": major, "ellipse_minor": minor,
+                "ellipse_angle": angle, "worst_deflection": float(force) * np.abs(major), "kh_min": k_min,
+                "kh_max": k_max, "kh_condition": k_max / k_min}

@@ -123,10 +123,11 @@ def check_conditioning(
     bad = np.flatnonzero(~(cond <= max_condition))
     if bad.size:
         i = int(bad[0])
-        y, z, phi = poses[i]
+        y, z = poses[i][:2]
+        angle = f", phi = {np.degrees(poses[i][2]):.6g} deg" if len(poses[i]) > 2 else ""
         value = f"cond(A) = {cond[i]:.3e} > {max_condition:.1e}" if np.isfinite(cond[i]) else "no inverse"
         raise SingularPoseError(
-            f"singular pose y = {y:.6g} m, z = {z:.6g} m, phi = {np.degrees(phi):.6g} deg: "
+            f"singular pose y = {y:.6g} m, z = {z:.6g} m{angle}: "
             f"{matrix} has {value}; "
             f"the platform is not held (a parallel singularity of {of})",
             condition_number=float(cond[i]),

@@ -83,7 +83,7 @@ def run_assumptions(case: Case) -> dict[str, Any]:
         if baseline is None:
             baseline = m["fem"]
         m["change_percent"] = {q: 100 * (m["fem"][q] / baseline[q] - 1) if baseline[q] else math.nan
-                               for q in QUANTITIES}
+                               for q in baseline}  # dy, dz, dphi -- dy, dz for a point platform
         rows.append({"label": v.label, "kind": v.kind, "relaxed": list(v.detail.relaxed), **m})
     report: dict[str, Any] = {
         "case": case.name,
@@ -136,6 +136,11 @@ def _nearest(case: Case, config, detail: Detail, fea: dict[str, float]) -> dict[
     return best
 
 
+def _qs(report: dict[str, Any]) -> tuple[str, ...]:
+    """The deflection's components of the report: dy, dz, dphi -- dy, dz for a point platform."""
+    return tuple(report["variants"][0]["fem"])
+
+
 def _label(variant: dict[str, Any]) -> str:
     """A variant's label in the tables: a cumulative one as '+ <the part it adds>'."""
     return "+ " + variant["label"].split(" + ")[-1] if variant["kind"] == "cumulative" else variant["label"]
@@ -149,17 +154,19 @@ def blocks(report: dict[str, Any]) -> list:
     """The assumption report as text and table blocks (compare.table)."""
     head = [report["case"] + (f"  ({report['file']})" if report.get("file") else ""),
             f"assumption report over the {report['over']}; bars: {report['bar_model']}",
-            f"{report['measure']} (dphi in deg); change against the "
+            f"{report['measure']}{' (dphi in deg)' if 'dphi' in _qs(report) else ''}; change against the "
             + ("machine as described (the closed form's assumptions)" if report.get("machine_case")
                else "paper-equivalent model"),
             "a row without + relaxes one part alone; a row '+ part' adds that part to the rows above it, in "
             "this order: " + " + ".join(report["order"])]
-    header = ["variant", "dy (m)", "dz (m)", "dphi (deg)", "dy %", "dz %", "dphi %", "closed f.", "FE-an."]
+    qs = _qs(report)
+    units = {"dy": "(m)", "dz": "(m)", "dphi": "(deg)"}
+    header = ["variant", *(f"{q} {units[q]}" for q in qs), *(f"{q} %" for q in qs), "closed f.", "FE-an."]
     rows = []
     for v in report["variants"]:
         ana = v["analytic"]
-        rows.append([_label(v), *(_show(q, v["fem"][q]) for q in QUANTITIES),
-                     *(num(v["change_percent"][q], "+.1f") for q in QUANTITIES),
+        rows.append([_label(v), *(_show(q, v["fem"][q]) for q in qs),
+                     *(num(v["change_percent"][q], "+.1f") for q in qs),
                      "yes" if ana else "-", num(v["fem_vs_analytic"], ".1e")])
     names = []
     for v in report["variants"]:
@@ -209,15 +216,17 @@ def render_markdown(report: dict[str, Any]) -> str:
 def render_csv(report: dict[str, Any]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["variant", "kind", "relaxed", "model", "dy_m", "dz_m", "dphi_rad", "dy_change_percent",
-                     "dz_change_percent", "dphi_change_percent"])
+    qs = _qs(report)
+    units = {"dy": "m", "dz": "m", "dphi": "rad"}
+    writer.writerow(["variant", "kind", "relaxed", "model", *(f"{q}_{units[q]}" for q in qs),
+                     *(f"{q}_change_percent" for q in qs)])
     for v in report["variants"]:
         for model in ("fem", "analytic"):
             if v[model] is None:
                 continue
-            change = [csv_number(v["change_percent"][q]) if model == "fem" else "" for q in QUANTITIES]
+            change = [csv_number(v["change_percent"][q]) if model == "fem" else "" for q in qs]
             writer.writerow([v["label"], v["kind"], "+".join(v["relaxed"]), model,
-                             *(csv_number(v[model][q]) for q in QUANTITIES), *change])
+                             *(csv_number(v[model][q]) for q in qs), *change])
     return buffer.getvalue()
 
 
@@ -234,9 +243,10 @@ def figure_tornado(report: dict[str, Any]):
                                     gridspec_kw={"width_ratios": [3, 1.05]}, layout="constrained")
     height = 0.26
     colors = {"dy": "tab:blue", "dz": "tab:orange", "dphi": "tab:green"}
-    values = np.array([[v["change_percent"][q] for q in QUANTITIES] for v in rows], dtype=float)
+    qs = _qs(report)
+    values = np.array([[v["change_percent"][q] for q in qs] for v in rows], dtype=float)
     span = float(np.nanmax(np.abs(values))) if values.size else 1.0
-    for k, q in enumerate(QUANTITIES):  # dy on top in each group, as in the legend
+    for k, q in enumerate(qs):  # dy on top in each group, as in the legend
         y = np.arange(len(rows)) + (1 - k) * height
         bars = ax.barh(y, values[:, k], height, color=colors[q], label=q)
         for bar, value in zip(bars, values[:, k]):

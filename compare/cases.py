@@ -63,7 +63,8 @@ class Study:
     ----------
     kind : {"pose", "trajectory", "workspace"}
     poses : (n, 3) ndarray
-        (y, z, phi), m, m, rad; a workspace grid is flattened with z varying fastest.
+        (y, z, phi), m, m, rad; a workspace grid is flattened with z varying fastest.  A point
+        platform's poses carry phi = 0 (it has no orientation; phi moves none of its points).
     parameter : (n,) ndarray
         Abscissa for plots along a trajectory (circle: angle in deg; line: arc length in m;
         a list: the point index).
@@ -102,7 +103,8 @@ class Case:
     branch : str
         Inverse-kinematics branch used for the analysis.
     wrench : (3,) ndarray
-        (f_y, f_z, m_x) at P, N, N, N m.
+        (f_y, f_z, m_x) at P, N, N, N m; (2,) of (f_y, f_z) for a point platform (a machine of
+        two legs, ``machine.n_dof`` 2).
     reference : dict
         ``{"source": str, column: {"dy": m, "dz": m, "dphi": rad}}``, converted to SI; empty
         when the case gives none.
@@ -180,8 +182,10 @@ class Spec:
 
     @staticmethod
     def from_wrench(wrench) -> "Spec":
-        """The default: the case's wrench magnitudes, no limits."""
-        return Spec(float(np.hypot(wrench[0], wrench[1])), float(abs(wrench[2])), None, None, "the case's wrench")
+        """The default: the case's wrench magnitudes, no limits (a point platform's wrench has no
+        moment: its spec's moment is 0 and not shown)."""
+        moment = float(abs(wrench[2])) if len(wrench) > 2 else 0.0
+        return Spec(float(np.hypot(wrench[0], wrench[1])), moment, None, None, "the case's wrench")
 
 
 SPEC_MAX = 1e150
@@ -192,9 +196,14 @@ a spec only risks leaving double precision."""
 def _spec(spec: Section | None, wrench) -> Spec | None:
     if spec is None:
         return None
+    if len(wrench) == 2:  # a point platform: no moment loads it, no rotation to limit
+        for key in ("moment", "max_rotation", "max_rotation_deg"):
+            if spec.has(key):
+                raise CaseError(f"{spec.key_path(key)}: a machine of two legs has a point platform (y, z): no moment "
+                                "loads it and it has no rotation; give force and max_deflection", spec.key_path(key))
     # a spec that gives only limits takes its force and moment from the case's wrench
     force = spec.number("force", float(np.hypot(wrench[0], wrench[1])), nonnegative=True)
-    moment = spec.number("moment", float(abs(wrench[2])), nonnegative=True)
+    moment = spec.number("moment", float(abs(wrench[2])), nonnegative=True) if len(wrench) > 2 else 0.0
     for key, value in (("force", force), ("moment", moment)):
         if value > SPEC_MAX:
             raise CaseError(f"{spec.key_path(key)}: {value:g} is beyond {SPEC_MAX:g}: the models are linear, so scale "
@@ -231,6 +240,11 @@ def _masses(section: Section | None, machine, params):
         return None
     values: dict[str, Any] = {}
     platform = section.section("platform", required=False)
+    if machine is not None and machine.n_dof == 2:  # a point platform: a point mass at P
+        for part, key in ((platform, "J"), (section, "spindle")):
+            if part is not None and part.has(key):
+                raise CaseError(f"{part.key_path(key)}: a machine of two legs has a point platform, a point mass at P "
+                                "with no rotation: give masses.platform.m only", part.key_path(key))
     if platform is not None:
         values["platform"] = (platform.number("m", positive=True), platform.number("J", 0.0, nonnegative=True))
         platform.close()
@@ -371,10 +385,10 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
         from .machine_case import parse_machine
 
         params, machine = None, parse_machine(root.section("machine"))
-        branches = machine.branches
+        branches, n_dof = machine.branches, machine.n_dof
     else:
         params = _robot(root.section("robot"))
-        branches = BRANCHES
+        branches, n_dof = BRANCHES, 3
     given = [key for key in STUDIES if root.has(key)]
     if len(given) != 1:
         what = "none" if not given else " and ".join(given)
@@ -385,16 +399,16 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     base = path.parent if path is not None else Path(".")
     inputs = [path] if path is not None else []
     if given[0] == "pose":
-        pose, branch = _pose(root.section("pose"), branches)
+        pose, branch = _pose(root.section("pose"), branches, n_dof)
         study = Study("pose", pose[None, :], np.zeros(1), description="single pose")
     elif given[0] == "trajectory":
         pose, (study, branch) = None, _trajectory(root.section("trajectory"), base, case_limits, inputs, branches,
-                                                  FAR * case_size(params, machine))
+                                                  FAR * case_size(params, machine), n_dof)
     else:
         pose, (study, branch) = None, _workspace(root.section("workspace"), case_limits, branches,
-                                                 FAR * case_size(params, machine))
-    wrench = _check_wrench_scale(_wrench(root.section("wrench")))
-    reference = _reference(root.section("reference", required=False))
+                                                 FAR * case_size(params, machine), n_dof)
+    wrench = _check_wrench_scale(_wrench(root.section("wrench"), n_dof))
+    reference = _reference(root.section("reference", required=False), n_dof)
     fem = _fem(root.section("fem", required=False), case_limits)
     detail_section = root.section("detail", required=False)
     if detail_section is not None and machine is not None:
@@ -403,6 +417,10 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
                 path = detail_section.key_path(key)
                 raise CaseError(f"{path}: guide rods and columns are parts of the 2PRR-PPR (robot:); for a machine: "
                                 "the assumption study relaxes platform, offsets and joints", path)
+    if detail_section is not None and machine is not None and machine.n_dof == 2 and detail_section.has("platform"):
+        path = detail_section.key_path("platform")
+        raise CaseError(f"{path}: a machine of two legs has a point platform (its bars meet in a revolute at P): there "
+                        "is no platform to make flexible; offsets and joints apply", path)
     detail = _detail(detail_section)
     masses = _masses(root.section("masses", required=False), machine, params)
     spec = _spec(root.section("spec", required=False), wrench)
@@ -549,10 +567,10 @@ def _k_tor(drives: Section) -> tuple[float, float, float]:
     return (k, k, k)
 
 
-def _pose(pose: Section, branches=BRANCHES) -> tuple[NDArray[np.float64], str]:
+def _pose(pose: Section, branches=BRANCHES, n_dof: int = 3) -> tuple[NDArray[np.float64], str]:
     y = pose.number("y")
     z = pose.number("z")
-    phi = _phi(pose)
+    phi = _phi(pose, n_dof)
     branch = pose.string("branch", branches[0], choices=branches)
     pose.close()
     return np.array([y, z, phi]), branch
@@ -585,8 +603,15 @@ def _length(value: float, reach: float, path: str) -> float:
                    "there; move the origin nearer the machine")
 
 
-def _phi(section: Section) -> float:
-    """phi (rad) or phi_deg (deg) of a section, in rad; one of them is required."""
+def _phi(section: Section, n_dof: int = 3) -> float:
+    """phi (rad) or phi_deg (deg) of a section, in rad; one of them is required -- and neither
+    given for a point platform (``n_dof`` 2), whose poses carry phi = 0 (it moves no point)."""
+    if n_dof == 2:
+        for key in ("phi", "phi_deg"):
+            if section.has(key):
+                raise CaseError(f"{section.key_path(key)}: a machine of two legs has a point platform of 2 DOF (y, z), "
+                                f"which has no orientation: leave {key} out", section.key_path(key))
+        return 0.0
     if section.has("phi") and section.has("phi_deg"):
         raise CaseError(f"{section.path}: give phi (rad) or phi_deg, not both", section.key_path("phi"))
     return _angle(section, "phi" if section.has("phi") else "phi_deg")
@@ -617,7 +642,7 @@ def _check_wrench_scale(wrench: NDArray[np.float64], key: str = "wrench") -> NDA
 
 
 def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path], branches=BRANCHES,
-                reach: float = np.inf) -> tuple[Study, str]:
+                reach: float = np.inf, n_dof: int = 3) -> tuple[Study, str]:
     """circle | line | poses | csv, with phi, branch and the plot magnification; coordinates and
     the radius within ``reach`` (m)."""
     shapes = [k for k in ("circle", "line", "poses", "csv") if traj.has(k)]
@@ -628,7 +653,8 @@ def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path], b
     branch = traj.string("branch", branches[0], choices=branches)
     magnification = traj.number("magnification", None, positive=True) if traj.has("magnification") else None
     if shape in ("circle", "line"):
-        phi = _phi(traj)
+        phi = _phi(traj, n_dof)
+        at_phi = f", phi = {np.degrees(phi):g} deg" if n_dof == 3 else ""
         spec = traj.section(shape)
         n = spec.number("points", positive=True, integer=True)
         if n < 2:
@@ -642,14 +668,13 @@ def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path], b
             angle = start + 360.0 * np.arange(n) / n
             yz = centre + radius * np.column_stack([np.cos(np.radians(angle)), np.sin(np.radians(angle))])
             parameter, label = angle, "angle on the circle (deg)"
-            text = (f"circle, centre ({centre[0]:g}, {centre[1]:g}) m, radius {radius:g} m, {n} points, "
-                    f"phi = {np.degrees(phi):g} deg")
+            text = f"circle, centre ({centre[0]:g}, {centre[1]:g}) m, radius {radius:g} m, {n} points{at_phi}"
         else:
             a, b = (_point(spec.raw(k), spec.key_path(k), reach) for k in ("start", "end"))
             t = np.arange(n) / (n - 1)
             yz = a + t[:, None] * (b - a)
             parameter, label = t * np.linalg.norm(b - a), "distance along the line (m)"
-            text = f"line from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) m, {n} points, phi = {np.degrees(phi):g} deg"
+            text = f"line from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) m, {n} points{at_phi}"
         spec.close()
         poses = np.column_stack([yz, np.full(n, phi)])
         if not np.all(np.isfinite(poses)):
@@ -663,14 +688,14 @@ def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path], b
         rows = []
         for i, item in enumerate(items):
             pose = Section(item, f"{key}[{i}]")
-            rows.append([pose.number("y"), pose.number("z"), _phi(pose)])
+            rows.append([pose.number("y"), pose.number("z"), _phi(pose, n_dof)])
             pose.close()
         poses, parameter, label = np.array(rows), np.arange(len(rows), dtype=float), "point"
         text = f"{len(rows)} poses listed in the case"
     else:
         name = traj.string("csv")
         file = Path(name) if Path(name).is_absolute() else base / name
-        poses = read_pose_csv(file, traj.key_path("csv"), limits)
+        poses = read_pose_csv(file, traj.key_path("csv"), limits, n_dof)
         inputs.append(file)
         parameter, label = np.arange(len(poses), dtype=float), "point"
         text = f"{len(poses)} poses from {short(name, 80)}"
@@ -704,25 +729,31 @@ def grid_axis(start: float, stop: float, n: int) -> NDArray[np.float64]:
     return np.array([float(a + step * k) for k in range(n - 1)] + [float(b)])
 
 
-def _workspace(ws: Section, limits: Limits, branches=BRANCHES, reach: float = np.inf) -> tuple[Study, str]:
-    """A (y, z) grid at a fixed phi, its bounds within ``reach`` (m)."""
+def _workspace(ws: Section, limits: Limits, branches=BRANCHES, reach: float = np.inf,
+               n_dof: int = 3) -> tuple[Study, str]:
+    """A (y, z) grid at a fixed phi (none for a point platform), its bounds within ``reach`` (m)."""
     y_axis, z_axis = _axis(ws, "y", reach), _axis(ws, "z", reach)
     limits.refuse("points", y_axis[2] * z_axis[2], f"the grid's {y_axis[2]:,} x {z_axis[2]:,} points",
                   ws.path)
     y, z = grid_axis(*y_axis[:3]), grid_axis(*z_axis[:3])
-    phi = _phi(ws)
+    phi = _phi(ws, n_dof)
     branch = ws.string("branch", branches[0], choices=branches)
     near = ws.number("near_singular_condition", 100.0, positive=True)
     ws.close()
     Y, Z = np.meshgrid(y, z, indexing="ij")
     poses = np.column_stack([Y.ravel(), Z.ravel(), np.full(Y.size, phi)])
-    text = (f"grid y {y[0]:g}..{y[-1]:g} m ({len(y)}), z {z[0]:g}..{z[-1]:g} m ({len(z)}), "
-            f"phi = {np.degrees(phi):g} deg")
+    text = f"grid y {y[0]:g}..{y[-1]:g} m ({len(y)}), z {z[0]:g}..{z[-1]:g} m ({len(z)})"
+    text += f", phi = {np.degrees(phi):g} deg" if n_dof == 3 else ""
     return Study("workspace", poses, np.arange(len(poses), dtype=float), "point", text, None, (y, z), near), branch
 
 
-def _wrench(wrench: Section) -> NDArray[np.float64]:
-    values = np.array([wrench.number(k, 0.0) for k in ("fy", "fz", "mx")])
+def _wrench(wrench: Section, n_dof: int = 3) -> NDArray[np.float64]:
+    """(f_y, f_z, m_x) at P, N, N, N m -- (f_y, f_z) for a point platform (``n_dof`` 2), which a
+    moment cannot load (the legs meet in a revolute at P)."""
+    if n_dof == 2 and wrench.has("mx"):
+        raise CaseError(f"{wrench.key_path('mx')}: a machine of two legs has a point platform (a revolute at P): no "
+                        "moment loads it; give fy and fz", wrench.key_path("mx"))
+    values = np.array([wrench.number(k, 0.0) for k in ("fy", "fz", "mx")[:n_dof]])
     wrench.close()
     return values
 
@@ -731,7 +762,7 @@ REFERENCE_META = ("source", "note", "pose", "wrench")
 """Keys of a ``reference`` block that are not columns of reference values."""
 
 
-def _reference(reference: Section | None) -> dict[str, Any]:
+def _reference(reference: Section | None, n_dof: int = 3) -> dict[str, Any]:
     """``reference``: ``source`` and ``note`` (text), the ``pose`` and ``wrench`` the values
     belong to (optional), and columns of reference deflections ``{dy, dz, dphi_deg or dphi}``."""
     if reference is None:
@@ -743,18 +774,22 @@ def _reference(reference: Section | None) -> dict[str, Any]:
             out[key] = reference.string(key)
         elif key == "pose":
             pose = reference.section("pose")
-            out["pose"] = {"y": pose.number("y"), "z": pose.number("z"), "phi": _phi(pose)}
+            out["pose"] = {"y": pose.number("y"), "z": pose.number("z"), "phi": _phi(pose, n_dof)}
             pose.close()
         elif key == "wrench":
-            out["wrench"] = dict(zip(("fy", "fz", "mx"), map(float, _wrench(reference.section("wrench")))))
+            out["wrench"] = dict(zip(("fy", "fz", "mx"), map(float, _wrench(reference.section("wrench"), n_dof))))
         else:
-            out[key] = _reference_column(reference.section(key))
+            out[key] = _reference_column(reference.section(key), n_dof)
     reference.close()
     return out
 
 
-def _reference_column(column: Section) -> dict[str, float]:
+def _reference_column(column: Section, n_dof: int = 3) -> dict[str, float]:
     values: dict[str, float] = {}
+    for key in ("dphi", "dphi_deg") if n_dof == 2 else ():
+        if column.has(key):
+            raise CaseError(f"{column.key_path(key)}: a machine of two legs has a point platform (y, z): it does not "
+                            "rotate, so there is no dphi to compare", column.key_path(key))
     for q in ("dy", "dz"):
         if column.has(q):
             values[q] = column.number(q)
@@ -784,8 +819,9 @@ def reference_mismatch(case: "Case") -> str:
             out.append(f"pose y = {p['y']:g} m, z = {p['z']:g} m, phi = {np.degrees(p['phi']):g} deg")
     if "wrench" in ref:
         w = ref["wrench"]
-        if not np.allclose([w["fy"], w["fz"], w["mx"]], case.wrench, rtol=1e-9, atol=1e-12):
-            out.append(f"wrench fy = {w['fy']:g} N, fz = {w['fz']:g} N, mx = {w['mx']:g} N m")
+        if not np.allclose([w[k] for k in ("fy", "fz", "mx")[:len(case.wrench)]], case.wrench, rtol=1e-9, atol=1e-12):
+            moment = f", mx = {w['mx']:g} N m" if "mx" in w else ""
+            out.append(f"wrench fy = {w['fy']:g} N, fz = {w['fz']:g} N{moment}")
     return " and ".join(out)
 
 

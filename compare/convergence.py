@@ -73,14 +73,15 @@ def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
         reference = models.fem_batch(case, config, FemOptions(meshes[-1], "exact", meshes[-1]),
                                      detail=detail).displacement[0]
         length = models.length_scale(case)
-        s_t, _, s_r = displacement_scales(reference, length).tolist()
+        scales = displacement_scales(reference, length).tolist()  # (s_t, s_t[, s_r]): no s_r for a point platform
+        s_t, s_r = scales[0], (scales[2] if len(scales) > 2 else None)
         for taper in ("stepped", "exact"):
             rows = []
             for n in meshes:
                 d = models.fem_batch(case, config, FemOptions(n, taper, n), detail=detail).displacement[0]
                 error, components = mesh_error(reference, d, length)
                 plain = [c for c in components if c is not None]
-                rows.append({"elements": n, "dy": float(d[0]), "dz": float(d[1]), "dphi": float(d[2]), "error": error,
+                rows.append({"elements": n, **dict(zip(("dy", "dz", "dphi"), map(float, d))), "error": error,
                              "relative_components": components,
                              "largest_percent": 100.0 * max(plain) if plain else None})
             for prev, row in zip(rows, rows[1:]):
@@ -90,7 +91,7 @@ def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
             series.append({"model": label, "taper": taper, "rows": rows,
                            "scales": {"translation_m": s_t, "rotation_rad": s_r, "length_m": length},
                            "observed_order": float(np.mean(orders)) if orders and rows[-1]["error"] > 1e-12 else None})
-    return {"case": case.name, "pose": dict(zip(("y", "z", "phi"), map(float, config.poses[0]))),
+    return {"case": case.name, "pose": dict(zip(("y", "z", "phi")[:models.dof(case)], map(float, config.poses[0]))),
             "point": None if case.study.kind == "pose" else first,
             "reference": f"exact taper, {meshes[-1]} elements per bar and per member",
             "error_metric": ERROR_METRIC, "series": series}
@@ -98,21 +99,27 @@ def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
 
 def blocks(study: dict[str, Any]) -> list:
     """The convergence study as text and table blocks (compare.table)."""
+    from .report import pose_text
+
     p = study["pose"]
-    at = f"at y = {p['y']:g} m, z = {p['z']:g} m, phi = {math.degrees(p['phi']):g} deg" + (
+    qs = ("dy", "dz", "dphi") if "phi" in p else ("dy", "dz")  # a point platform: no phi, no dphi
+    at = f"at {pose_text(p)}" + (
         f" (point {study['point']} of the study, its first valid one)" if study.get("point") is not None else "")
     out = [("text", [f"{study['case']}: mesh convergence of the FE deflection against the {study['reference']} "
                      "(the ref)", at, study.get("error_metric", ERROR_METRIC)])]
     for s in study["series"]:
         order = "mesh-independent (rounding)" if s["observed_order"] is None else f"observed order {s['observed_order']:.2f}"
-        rows = [[str(r["elements"]), num(r["dy"], ".6e"), num(r["dz"], ".6e"), num(math.degrees(r["dphi"]), ".6e"),
+        rows = [[str(r["elements"]), num(r["dy"], ".6e"), num(r["dz"], ".6e"),
+                 *([num(math.degrees(r["dphi"]), ".6e")] if "dphi" in r else []),
                  num(r["error"], ".2e"), num(r.get("largest_percent"), ".3g"), num(r.get("order"), ".2f")]
                 for r in s["rows"]]
         sc = s.get("scales")
-        scales = "" if not sc else (f"\n  s_t = {sc['translation_m']:.4e} m, s_r = {sc['rotation_rad']:.4e} rad "
+        rotation = "" if not sc or sc.get("rotation_rad") is None else f", s_r = {sc['rotation_rad']:.4e} rad"
+        scales = "" if not sc else (f"\n  s_t = {sc['translation_m']:.4e} m{rotation} "
                                     f"(L = {sc['length_m']:g} m)")
         out.append(("table", f"{s['model']}, {s['taper']} taper: {order}{scales}",
-                    ["elements", "dy (m)", "dz (m)", "dphi (deg)", "error", "largest %", "order"], rows))
+                    ["elements", "dy (m)", "dz (m)", "dphi (deg)"][:1 + len(qs)] + ["error", "largest %", "order"],
+                    rows))
     return out
 
 
@@ -127,12 +134,14 @@ def render_markdown(study: dict[str, Any]) -> str:
 def render_csv(study: dict[str, Any]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["model", "taper", "elements", "dy_m", "dz_m", "dphi_rad", "error", "order", "largest_percent"])
+    angle = "phi" in study["pose"]  # a point platform has no dphi column
+    writer.writerow(["model", "taper", "elements", "dy_m", "dz_m", *(["dphi_rad"] if angle else []), "error", "order",
+                     "largest_percent"])
     for s in study["series"]:
         for r in s["rows"]:
             writer.writerow([s["model"], s["taper"], r["elements"], csv_number(r["dy"]), csv_number(r["dz"]),
-                             csv_number(r["dphi"]), csv_number(r["error"]), csv_number(r.get("order")),
-                             csv_number(r.get("largest_percent"))])
+                             *([csv_number(r["dphi"])] if angle else []), csv_number(r["error"]),
+                             csv_number(r.get("order")), csv_number(r.get("largest_percent"))])
     return buffer.getvalue()
 
 

@@ -34,9 +34,12 @@ def _divide(delta: NDArray, scale) -> NDArray[np.float64]:
 
 
 def displacement_scales(analytic: NDArray, length: float) -> NDArray[np.float64]:
-    """(3,) scales of (dy, dz, dphi) over the rows of ``analytic`` (n, 3): m, m, rad."""
+    """(3,) scales of (dy, dz, dphi) over the rows of ``analytic`` (n, 3): m, m, rad; (2,) of
+    (dy, dz) for a point platform's rows (n, 2)."""
     a = np.atleast_2d(np.asarray(analytic, dtype=float))
     translation = float(np.max(np.hypot(a[:, 0], a[:, 1]), initial=0.0))
+    if a.shape[1] == 2:
+        return np.array([translation, translation])
     rotation = max(float(np.max(np.abs(a[:, 2]), initial=0.0)), translation / length)
     return np.array([translation, translation, rotation])
 

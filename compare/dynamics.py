@@ -72,15 +72,17 @@ def analytic_frequencies(K: NDArray, masses: Masses, phi: NDArray) -> NDArray[np
     of L^T K^-1 L (L L^T = M_p, Cholesky), the lowest modes the largest mu.  A mode whose mu is
     below fem.modal.MODE_RESOLUTION of the largest (a platform J ~1e-16 of m |r|^2) has no
     digits left: NaN (its frequency practically infinite, the other two those with the rotation
-    condensed), where eig(M_p^-1 K) gave 0 Hz and a wrong second mode."""
+    condensed), where eig(M_p^-1 K) gave 0 Hz and a wrong second mode.  A point platform, K
+    (n, 2, 2): (n, 2), the point mass m at P on K, f = sqrt(eig(K) / m) / (2 pi)."""
     from fem.modal import MODE_RESOLUTION
 
     K = np.asarray(K, dtype=float)
+    n_dof = K.shape[-1]
     phi = np.broadcast_to(np.asarray(phi, dtype=float), (len(K),))
-    out = np.empty((len(K), 3))
+    out = np.empty((len(K), n_dof))
     for value in np.unique(phi):
         rows = np.flatnonzero(phi == value)
-        M = rigid_body_mass(masses, float(value))
+        M = rigid_body_mass(masses, float(value))[:n_dof, :n_dof]
         try:
             Lc = np.linalg.cholesky(M)
         except np.linalg.LinAlgError:
@@ -182,7 +184,8 @@ def self_weight(case, config, analytic_compliance: NDArray, masses: Masses, inde
     m = frame.model
     load_case = m.add_gravity(masses.gravity, case=0)
     sol = m.solve(np.zeros((m.n_dof, 1)))
-    d_fe = sol.displacement(frame.nodes["P"], load_case)
+    n_dof = np.shape(analytic_compliance)[-1]  # 2: a point platform, (dy, dz)
+    d_fe = sol.displacement(frame.nodes["P"], load_case)[:n_dof]
     g = np.asarray(masses.gravity, dtype=float)
     W = np.zeros(3)
     if masses.platform is not None:
@@ -193,6 +196,7 @@ def self_weight(case, config, analytic_compliance: NDArray, masses: Masses, inde
         r = np.array([np.cos(phi) * ry - np.sin(phi) * rz, np.sin(phi) * ry + np.cos(phi) * rz])
         W[:2] += mass * g
         W[2] += r[0] * mass * g[1] - r[1] * mass * g[0]
+    W = W[:n_dof]
     d_an = np.asarray(analytic_compliance, dtype=float) @ W
     return {"fem": [float(v) for v in d_fe], "analytic": [float(v) for v in d_an],
             "wrench_of_the_platform_weight": [float(v) for v in W], "gravity": list(masses.gravity)}
@@ -208,7 +212,7 @@ def pose_modes(result, n_modes: int) -> dict[str, Any]:
     an = analytic_frequencies(result.analytic.stiffness[:1], masses, config.poses[:1, 2])[0]
     modal, frame = fem_modes(case, config, masses, n_modes)
     fe = modal.frequencies
-    k = min(3, len(fe))
+    k = min(len(an), len(fe))
     out = {"analytic": [float(v) if np.isfinite(v) else None for v in an], "fem": [float(v) for v in fe],
            "relative_difference": [float(abs(fe[i] - an[i]) / an[i]) if np.isfinite(an[i]) else None
                                    for i in range(k)],

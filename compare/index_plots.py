@@ -52,6 +52,9 @@ def figure_map(result, summary: dict):
               ("worst_deflection", "worst-case |dP| under the spec (um)", 1e6),
               ("kh_condition", "condition number of the homogenized K", 1.0),
               ("k_rot", "rotational stiffness 1 / C_phiphi (N m/rad)", 1.0)]
+    if "k_rot" not in local:  # a point platform: no rotation; its larger stiffness instead
+        panels[0] = ("k_trans_min", "smaller translational stiffness, eig. of K (N/m)", 1.0)
+        panels[-1] = ("k_trans_max", "larger translational stiffness, eig. of K (N/m)", 1.0)
     aspect = float(np.ptp(z)) / max(float(np.ptp(y)), 1e-300)
     fig, axes = plt.subplots(2, 2, figsize=(12, min(max(2 * 5.0 * aspect + 2.5, 6.0), 15.0)), dpi=110)
     fig.subplots_adjust(left=0.07, right=0.92, top=0.86, bottom=0.12, wspace=0.45, hspace=0.35)
@@ -193,6 +196,8 @@ def write_indices_vtu(path: str | Path, result, field_data: dict | None = None) 
     if result.case.study.kind == "trajectory" and len(index) > 1:
         cells.append(("line", np.column_stack([np.arange(len(index) - 1), np.arange(1, len(index))])))
     data = {"phi_rad": result.poses[index, 2], "point_index": index.astype(float)}
+    if result.analytic.compliance.shape[-1] == 2:  # a point platform has no orientation
+        del data["phi_rad"]
     for model, values in sweep_local(result).items():
         for name, v in values.items():
             data[f"{name}_{model}"] = np.where(np.isfinite(v[index]), v[index], np.nan)  # unknown: NaN, never 0

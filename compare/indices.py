@@ -43,8 +43,8 @@ def length_of(case: Case) -> float:
 
 def spec_dict(case: Case) -> dict[str, Any]:
     s = spec_of(case)
-    return {"force": s.force, "moment": s.moment, "max_deflection": s.max_deflection, "max_rotation": s.max_rotation,
-            "min_serial_margin": s.min_serial_margin, "max_condition": s.max_condition,
+    return {"force": s.force, "moment": None if models.dof(case) == 2 else s.moment, "max_deflection": s.max_deflection,
+            "max_rotation": s.max_rotation, "min_serial_margin": s.min_serial_margin, "max_condition": s.max_condition,
             "source": s.source, "length_scale": length_of(case),
             "length_scale_source": "indices.length_scale" if case.length_scale is not None else
             "the machine's size (the largest distance between two platform points)" if case.machine is not None else
@@ -65,7 +65,7 @@ def _limited(case: Case) -> bool:
 def within_spec(case: Case, values: dict[str, NDArray]) -> NDArray[np.bool_]:
     """(n,) where the worst-case deflection and rotation stay within the specification's limits."""
     s = spec_of(case)
-    ok = np.isfinite(values["worst_deflection"]) & np.isfinite(values["worst_rotation"])
+    ok = np.isfinite(values["worst_deflection"]) & np.isfinite(values.get("worst_rotation", 0.0))
     if s.max_deflection is not None:
         ok &= values["worst_deflection"] <= s.max_deflection
     if s.max_rotation is not None:
@@ -113,7 +113,7 @@ def global_indices(result, local: dict[str, dict[str, NDArray]] | None = None) -
     valid = result.valid
     if not valid.any():
         return out
-    for name in GLOBAL:
+    for name in (name for name in GLOBAL if name in local["analytic"]):
         # the scale of the index over the study: a difference relative to it (as for the
         # deflections, README "JSON output"), so that an index zero by symmetry somewhere does
         # not divide rounding by almost nothing
@@ -176,7 +176,12 @@ def _spec_reasons(case: Case, analysis, reason: NDArray, index: NDArray) -> None
     C = np.asarray(analysis.compliance, dtype=float)
     finite = np.all(np.isfinite(C), axis=(1, 2))
     sub = reason[index]
-    if s.max_deflection is not None:
+    if s.max_deflection is not None and C.shape[-1] == 2:  # a point platform: |dP| <= F |C|_2
+        from analytic.indices import point_platform_indices
+
+        worst = point_platform_indices(np.nan_to_num(C), np.nan_to_num(C), s.force)["worst_deflection"]
+        _mark(sub, ~(finite & (worst <= s.max_deflection)), "spec deflection")
+    elif s.max_deflection is not None:
         _mark(sub, ~(finite & deflection_within(np.nan_to_num(C), s.force, s.moment, s.max_deflection)),
               "spec deflection")
     if s.max_rotation is not None:
@@ -197,12 +202,12 @@ def refusals(case: Case, poses: NDArray) -> tuple[object, NDArray, NDArray]:
     _mark(reason, ~reachable, "reach")
     side = np.zeros(len(poses), dtype=np.int64)
     if reachable.any():
-        from analytic.linalg3 import det3
+        from analytic.linalg2 import det
 
         index = np.flatnonzero(reachable)
         part = config if len(index) == len(poses) else config.take(index)
         with np.errstate(invalid="ignore", over="ignore"):
-            side[index] = np.sign(det3(models.force_matrix(case, part))).astype(np.int64)
+            side[index] = np.sign(det(models.force_matrix(case, part))).astype(np.int64)
         if s.min_serial_margin is not None:
             margin = models.serial_margin(case, part)
             smallest = np.where(np.isnan(margin), np.inf, margin).min(axis=1)
@@ -262,7 +267,7 @@ def regular_workspace(result, local: dict[str, dict[str, NDArray]] | None = None
     ok = grid.reason == 0
     found = largest_regions(y, z, ok.reshape(shape), analytic, side=grid.side.reshape(shape), holes=holes,
                             names=LIMITS)
-    out: dict[str, Any] = {"phi": phi}
+    out: dict[str, Any] = {"phi": phi} if models.dof(case) == 3 else {}  # a point platform: no phi
     for name, key in (("circle", "radius"), ("square", "side")):
         region = found[name]
         out[name] = {"centre": list(region.centre) if region.size > 0 else None, key: region.size,
@@ -303,7 +308,7 @@ def local_at_pose(case: Case, result) -> dict[str, Any]:
     a = of_analysis(case, result.analytic)
     f = of_analysis(case, result.fem)
     out: dict[str, Any] = {}
-    for name in LOCAL:
+    for name in (name for name in LOCAL if name in a):
         x, y = float(a[name][0]), float(f[name][0])
         rel = abs(y - x) / abs(x) if x and math.isfinite(x) and math.isfinite(y) else None
         out[name] = {"analytic": x, "fem": y, "relative_difference": rel, "unit": UNITS[name]}
@@ -365,7 +370,7 @@ def regular_rows(rw: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
 
 
 def spec_line(spec: dict[str, Any]) -> str:
-    parts = [f"|f| <= {spec['force']:g} N", f"|m_x| <= {spec['moment']:g} N m"]
+    parts = [f"|f| <= {spec['force']:g} N"] + ([] if spec["moment"] is None else [f"|m_x| <= {spec['moment']:g} N m"])
     if spec["max_deflection"] is not None:
         parts.append(f"|dP| <= {spec['max_deflection']:g} m")
     if spec["max_rotation"] is not None:
@@ -375,6 +380,8 @@ def spec_line(spec: dict[str, Any]) -> str:
     if spec.get("max_condition") is not None:
         parts.append(f"cond(A) <= {spec['max_condition']:g}")
     source = "" if spec["source"] == "case" else f" ({spec['source']}, no limits)"
+    if spec["moment"] is None:  # a point platform: no rotation to homogenize
+        return f"spec: {', '.join(parts)}{source};\na point platform: K_h = K (no rotation), no rotational indices"
     return (f"spec: {', '.join(parts)}{source};\nhomogenized K with L_c = {spec['length_scale']:g} m")
 
 
@@ -385,7 +392,7 @@ def csv_columns(local: dict[str, dict[str, NDArray]]) -> tuple[list[str], list[N
     """One column per local index per model: ``<index>_<unit>_<model>``."""
     names, columns = [], []
     for model, values in local.items():
-        for name in LOCAL:
+        for name in (name for name in LOCAL if name in values):
             names.append(f"{name}_{CSV_TAGS[UNITS[name]]}_{model}")
             columns.append(values[name])
     return names, columns

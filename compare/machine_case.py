@@ -9,7 +9,7 @@ import numpy as np
 
 from analytic.geometry import LinearLaw
 from analytic.planar import Bar, Crank, DescriptionError, Drive, Leg, PlanarMachine
-from analytic.planar.description import ACTUATED, LEG_TYPES
+from analytic.planar.description import ACTUATED, LEG_TYPES, POINT_PLATFORM_LEGS
 
 from .errors import CaseError
 from .schema import Section, check_number, check_text
@@ -128,8 +128,13 @@ def _article(kind: str) -> str:
     return "an" if kind.startswith("R") else "a"
 
 
-def _leg(section: Section, ground: dict) -> Leg:
+def _leg(section: Section, ground: dict, point_platform: bool = False) -> Leg:
+    """One leg; on a point platform (two legs) only PRR and RRR, ending at P by default."""
     kind = section.string("type", choices=LEG_TYPES)
+    if point_platform and kind not in POINT_PLATFORM_LEGS:
+        path = section.key_path("type")
+        raise CaseError(f"{path}: a machine of two legs (a point platform) takes PRR or RRR legs, whose bars meet in a "
+                        f"revolute at P; got {kind}", path)
     actuated = section.raw("actuated")
     path = section.key_path("actuated")
     marked = actuated if isinstance(actuated, list) else [actuated]
@@ -144,7 +149,7 @@ def _leg(section: Section, ground: dict) -> Leg:
                  "PPR": "the carriage (1)"}
         raise CaseError(f"{path}: {_article(kind)} {kind} leg actuated at joint {marked[0]} is not covered; the "
                         f"generic model drives {names[kind]}", path)
-    platform = section.string("platform")
+    platform = section.string("platform", "P") if point_platform else section.string("platform")
     fields: dict[str, Any] = {"type": kind, "platform_point": platform, "name": section.name("name", "")}
     if kind in ("RPR", "RRR"):
         fields["base"] = _point_ref(section.raw("base"), section.key_path("base"), ground)
@@ -174,20 +179,22 @@ def _leg(section: Section, ground: dict) -> Leg:
 def parse_machine(section: Section) -> PlanarMachine:
     """The machine of a ``machine:`` block (see the module docstring)."""
     name = section.name("name", "")
-    platform_section = section.section("platform")
+    legs_value = section.raw("legs")
+    path = section.key_path("legs")
+    if not isinstance(legs_value, list):
+        raise CaseError(f"{path}: must be a list of legs, got {short(legs_value)}", path)
+    if len(legs_value) not in (2, 3):
+        raise CaseError(f"{path}: a rigid platform with 3 DOF (y, z, phi) needs 3 legs, a point platform with 2 DOF "
+                        f"(y, z) 2 legs; got {len(legs_value)}", path)
+    point_platform = len(legs_value) == 2
+    platform_section = section.section("platform", required=not point_platform)
     platform = {"P": (0.0, 0.0)}
     platform.update(_points(platform_section))
     if platform["P"] != (0.0, 0.0):
         raise CaseError(f"{section.key_path('platform.points.P')}: the tool point P is the platform frame's origin; "
                         "give [0, 0] or leave it out", section.key_path("platform.points.P"))
     ground = _points(section.section("ground", required=False))
-    legs_value = section.raw("legs")
-    path = section.key_path("legs")
-    if not isinstance(legs_value, list):
-        raise CaseError(f"{path}: must be a list of legs, got {short(legs_value)}", path)
-    if len(legs_value) != 3:
-        raise CaseError(f"{path}: a platform with 3 DOF (y, z, phi) needs 3 legs, got {len(legs_value)}", path)
-    legs = tuple(_leg(Section(leg, f"{path}[{k}]"), ground) for k, leg in enumerate(legs_value))
+    legs = tuple(_leg(Section(leg, f"{path}[{k}]"), ground, point_platform) for k, leg in enumerate(legs_value))
     section.close()
     machine = PlanarMachine(legs, platform, ground, name)
     try:

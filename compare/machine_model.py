@@ -77,7 +77,7 @@ class MachineFrame:
 
 class _Frame:
     def __init__(self, pts: dict[str, NDArray], options: FemOptions):
-        self.pts, self.options, self.detail = pts, options, None
+        self.pts, self.options, self.detail, self.point_platform = pts, options, None, False
         self.m = FrameModel(taper=options.taper)
         self.frame = MachineFrame(self.m, {})
 
@@ -159,7 +159,7 @@ def build_machine_frame(machine: PlanarMachine, config: PlanarConfiguration, opt
     bend).  Its guide_rods and columns belong to the 2PRR-PPR and are refused by the case."""
     pts = {name: xy[index] for name, xy in config.points.items()}
     b = _Frame(pts, options)
-    b.detail = detail
+    b.detail, b.point_platform = detail, machine.n_dof == 2
     m, nodes = b.m, b.frame.nodes
     nodes["P"] = b.node("P", "platform P")
     attached = []
@@ -230,7 +230,10 @@ def _bar(b: _Frame, k: int, leg, proximal: int, platform: int, proximal_point: s
     """The bar of leg k between revolutes at ``proximal`` and ``platform``."""
     label = f"leg {k + 1}"
     start = b.node(proximal_point, f"{label} bar start")
-    end = b.node(platform_point, f"{label} bar end")
+    # a point platform: the first leg's bar ends in P itself (P turns with it), the second joins
+    # it there by a revolute -- the pin between the two bars; no rotation of P is left free
+    shared = b.point_platform and k == 0
+    end = platform if shared else b.node(platform_point, f"{label} bar end")
     if leg.bar is None:
         from fem import ModelError
 
@@ -240,7 +243,7 @@ def _bar(b: _Frame, k: int, leg, proximal: int, platform: int, proximal_point: s
     b.frame.bar_elements[k] = np.array(elements, dtype=int)
     b.frame.nodes[f"leg{k}.bar_end"] = end
     joints = None if b.detail is None else b.detail.joints
-    for master, slave, where in ((proximal, start, "bar start"), (platform, end, "platform")):
+    for master, slave, where in ((proximal, start, "bar start"), (platform, end, "platform"))[:1 if shared else 2]:
         if joints == "clamped":
             b.m.rigid_link(master, slave, name=f"{label} joint at the {where} (clamped)")
             continue
@@ -255,17 +258,17 @@ def analyze_machine_fem(machine: PlanarMachine, config: PlanarConfiguration, wre
     """The FE model of ``machine`` built and solved at every pose of ``config`` (single-model
     path: the frames and solutions are kept, for VTK files and figures)."""
     n = len(config.poses)
-    W = np.broadcast_to(np.asarray(wrench, dtype=float), (n, 3))
+    W, nd = wrench_at_p(machine, wrench, n), machine.n_dof
     out = {key: [] for key in ("d", "C", "K", "F", "fN", "U", "ratio")}
     frames, solutions = [], []
     for index in range(n):
         frame = build_machine_frame(machine, config, options, index, detail)
         sol = frame.model.solve(_loads(frame, W[index]), check=check)
         P = frame.nodes["P"]
-        out["C"].append(sol.u[:3, P, :].T)
-        out["K"].append(sol.condensed_stiffness(P))
+        out["C"].append(sol.u[:nd, P, :nd].T)
+        out["K"].append(translational_stiffness(sol.condensed_stiffness(P)[None], nd)[0])
         out["ratio"].append(sol.condition)
-        out["d"].append(sol.u[3, P, :])
+        out["d"].append(sol.u[3, P, :nd])
         forces, actuators = _leg_forces(machine, frame, sol, config.take(slice(index, index + 1)))
         out["F"].append(forces)
         out["fN"].append(actuators)
@@ -273,7 +276,7 @@ def analyze_machine_fem(machine: PlanarMachine, config: PlanarConfiguration, wre
         frames.append(frame)
         solutions.append(sol)
     if n == 0:
-        return _empty(machine_components(machine, detail))
+        return _empty(machine_components(machine, detail), machine.n_dof, machine.n_legs)
     return FemAnalysis(displacement=np.array(out["d"]), compliance=np.array(out["C"]), stiffness=np.array(out["K"]),
                        joint_forces=np.array(out["F"]), nut_forces=np.array(out["fN"]), energies=np.array(out["U"]),
                        components=frames[0].components, frames=frames, solutions=solutions,
@@ -313,10 +316,10 @@ def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguratio
     from .robot_model import _raise_at_pose
 
     n = len(config.poses)
-    W = np.broadcast_to(np.asarray(wrench, dtype=float), (n, 3))
+    W, nd = wrench_at_p(machine, wrench, n), machine.n_dof
     names = machine_components(machine, detail)
     if n == 0:
-        return _empty(names)
+        return _empty(names, machine.n_dof, machine.n_legs)
     frame = build_machine_frame(machine, config, options, 0, detail)
     P = frame.nodes["P"]
     plan = plan_batch(frame.model, loaded_nodes=[P])
@@ -359,8 +362,9 @@ def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguratio
                 actuator[:, k] = terms[f"drive_{k + 1}"][0][1] * F[:, k]
         energy = [sol.chain_energy[:, 3, chain_of[comp]].sum(axis=1) if comp in frame.groups
                   else sol.spring_energy[:, 3, frame.spring_groups[comp]].sum(axis=1) for comp in names]
-        block = {"C": np.swapaxes(uP[:, :3], 1, 2), "d": uP[:, 3], "F": F, "fN": actuator,
-                 "U": np.stack(energy, axis=1), "K": sol.condensed, "ratio": sol.stiffness_ratio, "status": sol.status}
+        block = {"C": np.swapaxes(uP[:, :nd, :nd], 1, 2), "d": uP[:, 3, :nd], "F": F, "fN": actuator,
+                 "U": np.stack(energy, axis=1), "K": translational_stiffness(sol.condensed, nd),
+                 "ratio": sol.stiffness_ratio, "status": sol.status}
         messages.update({start + i: text for i, text in sol.messages.items()})
         for key, value in block.items():
             if key not in parts:
@@ -371,6 +375,26 @@ def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguratio
     return FemAnalysis(displacement=parts["d"], compliance=parts["C"], stiffness=parts["K"], joint_forces=parts["F"],
                        nut_forces=parts["fN"], energies=parts["U"], components=names, stiffness_ratio=parts["ratio"],
                        status=parts["status"].astype(int), messages=messages)
+
+
+def wrench_at_p(machine: PlanarMachine, wrench, n: int) -> NDArray[np.float64]:
+    """(n, 3) loads (f_y, f_z, m_x) at P of a wrench of ``machine.n_dof`` components (a point
+    platform's (f_y, f_z) with m_x = 0: nothing applies a moment to the pin)."""
+    W = np.asarray(wrench, dtype=float)
+    if machine.n_dof == 2 and W.shape[-1:] == (2,):
+        W = np.concatenate([W, np.zeros(W.shape[:-1] + (1,))], axis=-1)
+    return np.broadcast_to(W, (n, 3))
+
+
+def translational_stiffness(K: NDArray, n_dof: int) -> NDArray[np.float64]:
+    """The stiffness (n, n_dof, n_dof) of the platform's DOF from the FE stiffness at P (n, 3, 3):
+    itself for a rigid platform; for a point platform the y-z block with P's rotation free (the
+    Schur complement K_tt - K_tr K_rr^-1 K_rt; P turns with the first leg's bar, which no force
+    at P bends)."""
+    K = np.asarray(K, dtype=float)
+    if n_dof == 3:
+        return K
+    return K[:, :2, :2] - K[:, :2, 2:] @ K[:, 2:, :2] / K[:, 2:, 2:]
 
 
 def _full_loads(plan, loads: NDArray) -> NDArray:

@@ -11,6 +11,7 @@ from fem.vtk import KIND, to_mesh
 
 from .figures import pyplot
 from .plots import auto_scale, scale_text
+from .table import wrench_text
 
 
 def _hull_order(points: np.ndarray) -> np.ndarray:
@@ -124,6 +125,8 @@ def figure_machine(result, scale: float | None = None):
     ax.plot(*P, "o", color="k", ms=6, zorder=5, label="tool point P, deformed")
     ax.annotate("P", P, xytext=(6, 6), textcoords="offset points", fontsize=10, zorder=5)
     for k, leg in enumerate(machine.legs):
+        if leg.platform_point == "P":  # a point platform: its legs meet at P, named above
+            continue
         A = deformed[frame.nodes[leg.platform_point]]
         ax.annotate(leg.platform_point, A, xytext=(6, -12), textcoords="offset points", fontsize=9, zorder=5)
     W = case.wrench
@@ -138,9 +141,9 @@ def figure_machine(result, scale: float | None = None):
     ax.plot([], [], color="0.45", lw=1, ls=(0, (4, 3)), label="undeformed")
     d = fem.displacement[0]
     legs = "-".join(leg.type for leg in machine.legs)
-    ax.set_title(f"{case.name}\n{legs}: FE deformed shape, displacements {scale_text(scale)}\n"
-                 f"W = ({W[0]:g} N, {W[1]:g} N, {W[2]:g} N m) at P: dy = {d[0]:.4e} m, dz = {d[1]:.4e} m, "
-                 f"dphi = {math.degrees(d[2]):.4e} deg", fontsize=9)
+    loads = f"W = {wrench_text(W)} at P: dy = {d[0]:.4e} m, dz = {d[1]:.4e} m"
+    loads += f", dphi = {math.degrees(d[2]):.4e} deg" if len(d) > 2 else " (a point platform)"
+    ax.set_title(f"{case.name}\n{legs}: FE deformed shape, displacements {scale_text(scale)}\n{loads}", fontsize=9)
     ax.set_xlabel("y (m)")
     ax.set_ylabel("z (m)")
     ax.set_xlim(lo[0], hi[0])

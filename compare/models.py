@@ -14,6 +14,11 @@ def is_machine(case: Case) -> bool:
     return case.machine is not None
 
 
+def dof(case: Case) -> int:
+    """The platform's DOF: 3 (y, z, phi), or 2 (y, z) for a point platform on two legs."""
+    return 3 if case.machine is None else case.machine.n_dof
+
+
 def length_scale(case: Case) -> float:
     """The characteristic length (m) that puts rotations beside translations in the differences."""
     from analytic.geometry import characteristic_length
@@ -35,7 +40,7 @@ def conditions(case: Case, poses: NDArray, reasons: bool = True) -> tuple[object
 
         config, condition = pose_conditions(case.params, poses, case.branch)
         return config, condition, unreachable_reasons(config.shortfall, case.params) if reasons else None
-    from analytic.linalg3 import inv3_and_condition
+    from analytic.linalg2 import inv_and_condition
     from analytic.planar import solve_legs
     from analytic.planar.kinematics import unreachable_reasons
     from analytic.planar.model import force_matrix
@@ -45,7 +50,7 @@ def conditions(case: Case, poses: NDArray, reasons: bool = True) -> tuple[object
     ok = config.reachable
     if ok.any():
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            _, cond = inv3_and_condition(force_matrix(config.take(ok)), length_scale(case))
+            _, cond = inv_and_condition(force_matrix(config.take(ok)), length_scale(case))
         condition[ok] = cond
     return config, condition, unreachable_reasons(case.machine, config.shortfall) if reasons else None
 
@@ -93,9 +98,9 @@ def iter_solutions(case: Case, config, check: bool = False):
         for _, solution in iter_fem_solutions(case.params, config, case.wrench, case.fem, check=check):
             yield solution
         return
-    from .machine_model import _loads, build_machine_frame
+    from .machine_model import _loads, build_machine_frame, wrench_at_p
 
-    W = np.broadcast_to(np.asarray(case.wrench, dtype=float), (len(config.poses), 3))
+    W = wrench_at_p(case.machine, case.wrench, len(config.poses))
     for index in range(len(config.poses)):
         frame = build_machine_frame(case.machine, config, case.fem, index)
         yield frame.model.solve(_loads(frame, W[index]), check=check)

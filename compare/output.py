@@ -28,7 +28,8 @@ def case_fields(case, extra: dict | None = None) -> dict:
 def wrench_fields(case, extra: dict | None = None) -> dict:
     """Field data of a .vtu under the case's wrench: :func:`case_fields` with the load case."""
     W = case.wrench
-    return case_fields(case, {"load_case": f"wrench fy = {W[0]:g} N, fz = {W[1]:g} N, mx = {W[2]:g} N m at P",
+    moment = f", mx = {W[2]:g} N m" if len(W) > 2 else ""  # a point platform's wrench has none
+    return case_fields(case, {"load_case": f"wrench fy = {W[0]:g} N, fz = {W[1]:g} N{moment} at P",
                               **(extra or {})})
 
 
@@ -50,19 +51,22 @@ def write_outputs(out_dir: str | Path, result, report: dict, scale: float | None
             tmp.write_text(text, encoding="utf-8")
         written.append(out / f"{stem}{suffix}")
     solution = result.fem.solutions[0]
-    pose = [float(v) for v in result.case.pose]
+    n_dof = len(result.case.wrench)  # 2 for a point platform: (y, z), no unit moment
+    pose_key = "pose_y_z_phi" if n_dof == 3 else "pose_y_z"
+    pose = [float(v) for v in result.case.pose][:n_dof]
     written.append(write_vtu(out / f"{stem}.vtu", solution, case=LOAD_CASES.index("wrench"),
-                             field_data=wrench_fields(result.case, {"pose_y_z_phi": pose})))
+                             field_data=wrench_fields(result.case, {pose_key: pose})))
     steps = []
-    for k, name in enumerate(LOAD_CASES[:3]):
+    for k, name in enumerate(LOAD_CASES[:n_dof]):
         file = write_vtu(out / f"{stem}_{name}.vtu", solution, case=k,
                          field_data=case_fields(result.case, {
                              "load_case": UNIT_LOADS[name], "units": UNITS.replace(" m,", " m per N (or per N m),", 1),
-                             "pose_y_z_phi": pose}))
+                             pose_key: pose}))
         steps.append((k, file.name))
         written.append(file)
-    written.append(write_pvd(out / f"{stem}.pvd", steps,
-                             note="time = 0, 1, 2: unit f_y, unit f_z, unit m_x at P (FieldData load_case)"))
+    note = ("time = 0, 1, 2: unit f_y, unit f_z, unit m_x at P (FieldData load_case)" if n_dof == 3 else
+            "time = 0, 1: unit f_y, unit f_z at P (FieldData load_case)")
+    written.append(write_pvd(out / f"{stem}.pvd", steps, note=note))
     from .plots import plot_machine
 
     png, _ = plot_machine(out / f"{stem}.png", result, scale)
@@ -90,7 +94,9 @@ def write_series(out_dir: Path, stem: str, solutions, labels: list[int], case=No
             time = float(parameter[label]) if parameter is not None else float(label)
             fields = {"point_index": int(label), parameter_label: time}
             if case is not None:
-                fields = wrench_fields(case, {**fields, "pose_y_z_phi": [float(v) for v in case.study.poses[label]]})
+                n_dof = len(case.wrench)  # 2 for a point platform: its pose is (y, z)
+                key = "pose_y_z_phi" if n_dof == 3 else "pose_y_z"
+                fields = wrench_fields(case, {**fields, key: [float(v) for v in case.study.poses[label][:n_dof]]})
             write_vtu(tmp / name, solution, case=LOAD_CASES.index("wrench"), field_data=fields)
             steps.append((time, f"{final.name}/{name}"))
         if final.exists():
@@ -99,7 +105,7 @@ def write_series(out_dir: Path, stem: str, solutions, labels: list[int], case=No
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    note = f"time = {parameter_label} of each point (FieldData point_index, pose_y_z_phi)"
+    note = f"time = {parameter_label} of each point (FieldData point_index, pose_y_z_phi or pose_y_z)"
     return [final, write_pvd(out_dir / f"{stem}.pvd", steps, note=note)]
 
 

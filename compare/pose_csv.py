@@ -23,9 +23,10 @@ CSV_NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|[-+]?(inf|infini
 """A number as a CSV cell may hold it: ASCII digits only (float() would take fullwidth or Arabic ones)."""
 
 
-def read_pose_csv(file: Path, key: str, limits: Limits | None = None) -> NDArray[np.float64]:
+def read_pose_csv(file: Path, key: str, limits: Limits | None = None, n_dof: int = 3) -> NDArray[np.float64]:
     """A CSV with a header naming y, z and phi_deg (or phi), one pose per row: (n, 3) poses
-    (y, z, phi), m, m, rad.
+    (y, z, phi), m, m, rad.  A point platform (``n_dof`` 2) has the columns y and z only (a
+    phi column is refused); its poses carry phi = 0.
 
     A relative path is resolved by the caller against the case file's folder.  Only a regular
     file of at most ``limits.csv_bytes`` is read; a UTF-8 BOM (Excel writes one) is dropped.
@@ -42,7 +43,7 @@ def read_pose_csv(file: Path, key: str, limits: Limits | None = None) -> NDArray
     header = [cell.strip() for cell in header]
     if not numbers.size:
         raise CaseError(f"{where} is empty: it needs a header row with y, z and phi_deg (or phi)", key)
-    index, names = _columns(header, int(numbers[0]), where, key)
+    index, names = _columns(header, int(numbers[0]), where, key, n_dof)
     data = numbers[1:]
     if not data.size:
         raise CaseError(f"{where} holds a header but no poses", key)
@@ -54,17 +55,18 @@ def read_pose_csv(file: Path, key: str, limits: Limits | None = None) -> NDArray
         raise CaseError(f"{where} row {data[k]}: {counts[k]} cells, but the header names {width} columns", key)
     cells = _flat_cells(rows, counts, width)
     used = [cells[c::width] for c in index]
-    poses = np.empty((len(data), 3))
+    poses = np.zeros((len(data), 3))
     plain = text.isascii() and "_" not in text
     for k, (column, name, values) in enumerate(zip(index, names, used)):
         poses[:, k] = _to_float(values, lambda i: f"{where} row {data[i]}, column {column + 1} ({name})", key, plain)
-    if names[2] == "phi_deg":
+    if names[2:] == ("phi_deg",):
         poses[:, 2] = np.radians(poses[:, 2])
     return poses
 
 
-def _columns(header: list[str], line: int, where: str, key: str) -> tuple[list[int], tuple[str, str, str]]:
-    """The 0-based columns of y, z and the angle, and their names, from the header row."""
+def _columns(header: list[str], line: int, where: str, key: str, n_dof: int = 3) -> tuple[list[int], tuple[str, ...]]:
+    """The 0-based columns of y, z and the angle (none for a point platform, ``n_dof`` 2), and
+    their names, from the header row."""
     seen: dict[str, int] = {}
     for column, name in enumerate(header, start=1):
         if name in seen:
@@ -74,11 +76,16 @@ def _columns(header: list[str], line: int, where: str, key: str) -> tuple[list[i
         raise CaseError(f"{where} row {line}: give phi (rad) or phi_deg, not both (columns {seen['phi']} and "
                         f"{seen['phi_deg']})", key)
     angle = "phi_deg" if "phi_deg" in seen else "phi"
-    missing = [c if c != "phi" else "phi_deg (or phi)" for c in ("y", "z", angle) if c not in seen]
+    if n_dof == 2 and angle in seen:
+        raise CaseError(f"{where} row {line}: column {seen[angle]} ({angle}): a machine of two legs has a point "
+                        "platform (y, z) with no orientation: leave the column out", key)
+    names = ("y", "z", angle)[:n_dof]
+    missing = [c if c != "phi" else "phi_deg (or phi)" for c in names if c not in seen]
     if missing:
-        raise CaseError(f"{where} row {line}: the header has no column {', '.join(missing)} (it needs y, z and "
-                        f"phi_deg or phi, in any order; {len(header)} columns found)", key)
-    return [seen["y"] - 1, seen["z"] - 1, seen[angle] - 1], ("y", "z", angle)
+        needs = "y, z and phi_deg or phi" if n_dof == 3 else "y and z"
+        raise CaseError(f"{where} row {line}: the header has no column {', '.join(missing)} (it needs {needs}, in any "
+                        f"order; {len(header)} columns found)", key)
+    return [seen[name] - 1 for name in names], names
 
 
 _FILLED = np.ones(256, dtype=bool)

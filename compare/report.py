@@ -26,6 +26,18 @@ PAPER_PAIRING = {"theoretical": "analytic", "fea": "fem"}
 """Which of our models each paper column is set against."""
 
 
+def quantities(report: dict[str, Any]) -> tuple[str, ...]:
+    """The deflection's components in this report: dy, dz, dphi -- dy, dz for a point platform."""
+    n = len(next(iter(report["models"].values()))["displacement"])
+    return tuple(QUANTITY_LABELS)[:n]
+
+
+def pose_text(pose: dict[str, float]) -> str:
+    """"y = .. m, z = .. m, phi = .. deg" of a report's pose (no phi for a point platform)."""
+    text = f"y = {pose['y']:g} m, z = {pose['z']:g} m"
+    return text + (f", phi = {math.degrees(pose['phi']):g} deg" if "phi" in pose else "")
+
+
 def model_dict(analysis, index: int = 0, force_names=("F_A", "F_B", "F_Cy"),
                actuator_names=("f_N1", "f_N2", "f_N3")) -> dict[str, Any]:
     """Report keys of one model (analytic or FE analysis) at pose ``index``: SI, dphi in rad.
@@ -49,17 +61,19 @@ def build_report(result: CaseResult) -> dict[str, Any]:
     """The JSON object of a case (README "JSON output")."""
     case = result.case
     y, z, phi = (float(v) for v in case.pose)
+    point = case.machine is not None and case.machine.n_dof == 2
     names = (case.force_names, case.actuator_names)
     models = {"analytic": model_dict(result.analytic, 0, *names), "fem": model_dict(result.fem, 0, *names)}
     report: dict[str, Any] = {
         "case": case.name,
         "file": str(case.path) if case.path else None,
-        "pose": {"y": y, "z": z, "phi": phi},
+        "pose": {"y": y, "z": z} if point else {"y": y, "z": z, "phi": phi},
         "wrench": dict(zip(("fy", "fz", "mx"), map(float, case.wrench))),
         "bar_model": case.params.bar_model if case.machine is None else "per leg (machine)",
         "machine": None if case.machine is None else {
             "name": case.machine.name or "-".join(leg.type for leg in case.machine.legs),
             "legs": [leg.type for leg in case.machine.legs],
+            "dof": case.machine.n_dof,
             "actuator_units": ["N m" if leg.type == "RRR" else "N" for leg in case.machine.legs],
             "beams": any(leg.bar is not None or leg.crank is not None for leg in case.machine.legs)},
         "inverse_kinematics": {
@@ -145,8 +159,8 @@ def _side(lo: float, hi: float) -> str:
 def summary_lines(report: dict[str, Any]) -> list[str]:
     """The answer first: how far FE is from analytic, and how both stand against the paper."""
     worst = report["difference"]["max_relative"]
-    lines = [f"FE = analytic to {num(worst, '.1e')} (largest relative difference over dy, dz, dphi, the joint "
-             "forces, C and K)."]
+    lines = [f"FE = analytic to {num(worst, '.1e')} (largest relative difference over "
+             f"{', '.join(quantities(report))}, the joint forces, C and K)."]
     if report.get("small_displacement") and not report["small_displacement"]["ok"]:
         from .small_displacement import line
 
@@ -159,7 +173,7 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
             ref = report["reference"][column]
             names = ("analytic", "fem") if worst < 1e-6 else (ours,)
             rel = [100 * _relative(report["models"][name]["displacement"][i], ref[q])
-                   for i, q in enumerate(QUANTITY_LABELS) if q in ref for name in names]
+                   for i, q in enumerate(quantities(report)) if q in ref for name in names]
             rel = [r for r in rel if math.isfinite(r)]
             if rel:
                 label = COLUMN_NAMES.get(column, column)
@@ -184,7 +198,7 @@ def model_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     diff = report["difference"]
     header = ["quantity", *models, "|fem - analytic|", "relative"]
     rows = []
-    for i, q in enumerate(QUANTITY_LABELS):
+    for i, q in enumerate(quantities(report)):
         row = [QUANTITY_LABELS[q]] + [num(shown(q, m["displacement"][i]), ".6e") for m in models.values()]
         row += [num(shown(q, diff["absolute"]["displacement"][i]), ".2e"), num(diff["relative"]["displacement"][i], ".2e")]
         rows.append(row)
@@ -200,7 +214,7 @@ def paper_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     for column, ours in _paper_columns(report):
         header += [f"paper {column}"] + ([f"{ours} - {column}"] if compare else [])
     rows = []
-    for i, q in enumerate(QUANTITY_LABELS):
+    for i, q in enumerate(quantities(report)):
         row = [QUANTITY_LABELS[q]]
         for column, ours in _paper_columns(report):
             ref = report["reference"][column].get(q)
@@ -281,7 +295,7 @@ def mode_sections(modes: dict[str, Any]) -> list:
 def weight_section(w: dict[str, Any]):
     """The self-weight deflection of P, both models, as a report section."""
     rows = [[q] + [num(w[model][i] * (180 / math.pi if i == 2 else 1.0), ".6e") for model in ("analytic", "fem")]
-            for i, q in enumerate(("dy (m)", "dz (m)", "dphi (deg)"))]
+            for i, q in enumerate(("dy (m)", "dz (m)", "dphi (deg)")[:len(w["analytic"])])]
     return (f"Deflection of P under the machine's own weight, g = {w['gravity']} m/s^2\n(analytic: the platform "
             "and spindle weight as a wrench at P; FE: every mass given)", (["quantity", "analytic", "fem"], rows))
 
@@ -303,12 +317,12 @@ def index_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
 
 
 def matrix_rows(name: str, matrix: list[list[float]]) -> tuple[list[str], list[list[str]]]:
-    return [name, "y", "z", "phi"], [[row_name] + [num(v, "+.6e") for v in row]
-                                      for row_name, row in zip(("y", "z", "phi"), matrix)]
+    """A 3 x 3 (y, z, phi) or, for a point platform, 2 x 2 (y, z) matrix as table rows."""
+    axes = ("y", "z", "phi")[:len(matrix)]
+    return [name, *axes], [[row_name] + [num(v, "+.6e") for v in row] for row_name, row in zip(axes, matrix)]
 
 
 def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[list[str]]]]]:
-    y, z, phi = report["pose"].values()
     w = report["wrench"]
     cond = report["force_analysis"]["condition_number"]
     fem = report["fem_options"]
@@ -321,9 +335,10 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
     fe_text = (f"FE: {fem['elements_per_bar']} {fem['taper']} elements per bar" if not machine or machine.get("beams", True)
                else "FE: springs and rigid links (no beams)")
     sections = [
-        (f"Inverse kinematics{'' if report.get('machine') else ' (Table 2)'} at y = {y:g} m, z = {z:g} m, "
-         f"phi = {math.degrees(phi):g} deg{margin_text}", ik_rows(report)),
-        (f"Deflection of P under fy = {w['fy']:g} N, fz = {w['fz']:g} N, mx = {w['mx']:g} N m\n"
+        (f"Inverse kinematics{'' if report.get('machine') else ' (Table 2)'} at {pose_text(report['pose'])}"
+         f"{margin_text}", ik_rows(report)),
+        (f"Deflection of P under fy = {w['fy']:g} N, fz = {w['fz']:g} N"
+         f"{'' if 'mx' not in w else ', mx = ' + format(w['mx'], 'g') + ' N m'}\n"
          f"{'legs: ' + '-'.join(report['machine']['legs']) if report.get('machine') else 'bars: ' + report['bar_model']}; "
          f"{fe_text}, "
          f"stiffness ratio {num(report.get('fem_stiffness_ratio'), '.2g')}; cond(A) = {num(cond, '.3g')}",
@@ -341,7 +356,8 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
          if report.get("machine") else
          "Joint forces (bars: axial, tension positive; F_Cy: chain 3 on the platform, +y)", force_rows(report)),
         ("Strain-energy shares", energy_rows(report)),
-        ("Stiffness at P (full K mixes N/m, N/rad and N m/rad; only its y-z block has eigenvalues in N/m)",
+        ("Stiffness at P (full K mixes N/m, N/rad and N m/rad; only its y-z block has eigenvalues in N/m)"
+         if len(quantities(report)) == 3 else "Stiffness at P (a point platform: K is its y-z block, N/m)",
          stiffness_rows(report)),
     ]
     if report.get("modes"):
@@ -359,7 +375,8 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
 def _matrices(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[list[str]]]]]:
     out = []
     for name, m in report["models"].items():
-        out += [(f"C, {name} (m/N, m/(N m); rad/N, rad/(N m))", matrix_rows("C", m["compliance"])),
+        units = "(m/N, m/(N m); rad/N, rad/(N m))" if len(m["compliance"]) == 3 else "(m/N)"
+        out += [(f"C, {name} {units}", matrix_rows("C", m["compliance"])),
                 (f"K = C^-1, {name}", matrix_rows("K", m["stiffness"]))]
     return out
 

@@ -411,9 +411,10 @@ def analyze_fem(params: RobotParameters, config: Configuration, wrench, options:
                        stiffness_ratio=np.array(out["ratio"]), status=np.zeros(len(config.poses), dtype=int))
 
 
-def _empty(components: tuple[str, ...]) -> FemAnalysis:
-    three = np.zeros((0, 3))
-    return FemAnalysis(three, np.zeros((0, 3, 3)), np.zeros((0, 3, 3)), three, three,
+def _empty(components: tuple[str, ...], n_dof: int = 3, n_legs: int = 3) -> FemAnalysis:
+    """The results at no pose (``n_dof`` 2: a point platform's shapes)."""
+    three, legs = np.zeros((0, n_dof)), np.zeros((0, n_legs))
+    return FemAnalysis(three, np.zeros((0, n_dof, n_dof)), np.zeros((0, n_dof, n_dof)), legs, legs,
                        np.zeros((0, len(components))), components, stiffness_ratio=np.zeros(0),
                        status=np.zeros(0, dtype=int))
 

@@ -16,6 +16,17 @@ def shown(quantity: str, value: float) -> float:
     return math.degrees(value) if quantity == "dphi" else value
 
 
+def wrench_text(W) -> str:
+    """A wrench as figures and titles show it: "(fy N, fz N, mx N m)", or "(fy N, fz N)" for a
+    point platform's.
+
+    >>> wrench_text([200.0, -300.0]), wrench_text([1.0, 2.0, 3.0])
+    ('(200 N, -300 N)', '(1 N, 2 N, 3 N m)')
+    """
+    moment = f", {W[2]:g} N m" if len(W) > 2 else ""
+    return f"({W[0]:g} N, {W[1]:g} N{moment})"
+
+
 def num(value, spec: str, suffix: str = "") -> str:
     """``value`` formatted with ``spec`` (and ``suffix``); "-" where it is undefined (None, NaN, inf).
 

@@ -16,7 +16,8 @@ from .difference import study_differences
 from .figures import pyplot, save
 from .sweep import SweepResult
 from . import small_displacement
-from .table import QUANTITIES, UNITS_SHOWN, csv_number, num, render_blocks_markdown, render_blocks_text, shown
+from .table import (QUANTITIES, UNITS_SHOWN, csv_number, num, render_blocks_markdown, render_blocks_text, shown,
+                    wrench_text)
 
 def _largest(values: np.ndarray) -> float:
     """max |value| (NaN for none)."""
@@ -35,8 +36,9 @@ def summary(result: SweepResult) -> dict[str, Any]:
     series = {"analytic": result.analytic.displacement}
     if result.fem is not None:
         series["fem"] = result.fem.displacement
-    maxima = {name: {q: _largest(d[:, k]) for k, q in enumerate(QUANTITIES)} for name, d in series.items()}
-    ranges = {name: {q: _range(d[:, k]) for k, q in enumerate(QUANTITIES)} for name, d in series.items()}
+    qs = QUANTITIES[:models.dof(case)]  # dy, dz for a point platform
+    maxima = {name: {q: _largest(d[:, k]) for k, q in enumerate(qs)} for name, d in series.items()}
+    ranges = {name: {q: _range(d[:, k]) for k, q in enumerate(qs)} for name, d in series.items()}
     out: dict[str, Any] = {
         "case": case.name,
         "file": str(case.path) if case.path else None,
@@ -47,7 +49,8 @@ def summary(result: SweepResult) -> dict[str, Any]:
         "points": int(len(result.poses)),
         "valid": int(result.valid.sum()),
         "invalid": [
-            {"index": int(i), "pose": dict(zip(("y", "z", "phi"), map(float, result.poses[i]))), "reason": result.reasons[i]}
+            {"index": int(i), "pose": dict(zip(("y", "z", "phi")[:len(qs)], map(float, result.poses[i]))),
+             "reason": result.reasons[i]}
             for i in np.flatnonzero(~result.valid)
         ],
         "maxima": maxima,
@@ -56,7 +59,7 @@ def summary(result: SweepResult) -> dict[str, Any]:
     if result.fem is not None and result.valid.any():
         delta = np.abs(result.fem.displacement - result.analytic.displacement)
         rel = study_differences(result.analytic, result.fem, models.length_scale(case))
-        out["max_difference"] = {"absolute": dict(zip(QUANTITIES, delta.max(axis=0).tolist())),
+        out["max_difference"] = {"absolute": dict(zip(qs, delta.max(axis=0).tolist())),
                                  "relative": float(rel["worst"].max()),
                                  "relative_by_quantity": {k: float(np.max(v)) for k, v in rel.items() if k != "worst"}}
     out["small_displacement"] = small_displacement.study_entry(result)
@@ -70,26 +73,28 @@ def summary(result: SweepResult) -> dict[str, Any]:
 def blocks(summary_: dict[str, Any]) -> list:
     """The trajectory summary as text and table blocks (compare.table): the answer first."""
     head = [summary_["case"] + (f"  ({summary_['file']})" if summary_.get("file") else "")]
+    qs = tuple(summary_["maxima"]["analytic"])  # dy, dz, dphi -- dy, dz for a point platform
     verdict = f"{summary_['valid']} of {summary_['points']} points valid"
     if "max_difference" in summary_:
         verdict = (f"FE = analytic to {num(summary_['max_difference']['relative'], '.1e')} along the path (largest "
-                   f"relative difference over dy, dz, dphi, the joint forces, C and K); {verdict}.")
+                   f"relative difference over {', '.join(qs)}, the joint forces, C and K); {verdict}.")
     else:
         verdict += "."
     head.append(verdict)
     if summary_.get("small_displacement") and not summary_["small_displacement"]["ok"]:
         head.append(small_displacement.line(summary_["small_displacement"], summary_["valid"]))
     paper = summary_["reference"].get("maxima", {})
-    ratios = [summary_["maxima"]["analytic"][q] / abs(paper[q]) for q in QUANTITIES if paper.get(q)]
+    ratios = [summary_["maxima"]["analytic"][q] / abs(paper[q]) for q in qs if paper.get(q)]
     ratios = [r for r in ratios if math.isfinite(r)]
     if ratios:
         head.append(f"Largest |deflection| over the paper's printed maximum: {min(ratios):.2f} to {max(ratios):.2f} "
                     f"(analytic; bars: {summary_['bar_model']}).")
     if summary_.get("reference_mismatch"):
         head.append(f"The paper's maxima belong to another {summary_['reference_mismatch']}: shown, not compared.")
+    w = summary_["wrench"]
+    moment = f", mx = {w['mx']:g} N m" if "mx" in w else ""
     lines = [f"trajectory: {summary_['description']}",
-             f"wrench: fy = {summary_['wrench']['fy']:g} N, fz = {summary_['wrench']['fz']:g} N, "
-             f"mx = {summary_['wrench']['mx']:g} N m; bars: {summary_['bar_model']}"]
+             f"wrench: fy = {w['fy']:g} N, fz = {w['fz']:g} N{moment}; bars: {summary_['bar_model']}"]
     for bad in summary_["invalid"][:10]:
         p = bad["pose"]
         lines.append(f"  point {bad['index']} (y = {p['y']:.4g} m, z = {p['z']:.4g} m): {bad['reason']}")
@@ -100,7 +105,7 @@ def blocks(summary_: dict[str, Any]) -> list:
     if paper:
         header += ["paper"] + (["analytic / |paper|"] if compare else [])
     rows = []
-    for q in QUANTITIES:
+    for q in qs:
         row = [f"{q} ({UNITS_SHOWN[q]})"] + [num(shown(q, m[q]), ".4e") for m in summary_["maxima"].values()]
         if paper:
             ref = paper.get(q)
@@ -134,10 +139,12 @@ def points_csv(result: SweepResult) -> str:
     study = result.case.study
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    header = ["index", study.parameter_label, "y_m", "z_m", "phi_rad", "phi_deg", "status", "cond_A",
-              "dy_analytic_m", "dz_analytic_m", "dphi_analytic_rad", *(f"{f}_N" for f in result.case.force_names)]
+    point = models.dof(result.case) == 2  # a point platform: no phi, no dphi columns
+    header = ["index", study.parameter_label, "y_m", "z_m", *([] if point else ["phi_rad", "phi_deg"]), "status",
+              "cond_A", "dy_analytic_m", "dz_analytic_m", *([] if point else ["dphi_analytic_rad"]),
+              *(f"{f}_N" for f in result.case.force_names)]
     if result.fem is not None:
-        header += ["dy_fem_m", "dz_fem_m", "dphi_fem_rad", "fem_vs_analytic_relative"]
+        header += ["dy_fem_m", "dz_fem_m", *([] if point else ["dphi_fem_rad"]), "fem_vs_analytic_relative"]
     header.append("small_displacement_ok")
     small = small_displacement.sweep_flags(result)
     names, columns = stiffness_indices.csv_columns(stiffness_indices.sweep_local(result))
@@ -150,7 +157,8 @@ def points_csv(result: SweepResult) -> str:
                           ["worst"])
     for i, pose in enumerate(result.poses):
         status = "ok" if result.valid[i] else result.reasons[i]
-        row = [i, csv_number(study.parameter[i]), *map(csv_number, pose), csv_number(math.degrees(pose[2])), status,
+        angles = [] if point else [*map(csv_number, pose[2:]), csv_number(math.degrees(pose[2]))]
+        row = [i, csv_number(study.parameter[i]), *map(csv_number, pose[:2]), *angles, status,
                csv_number(result.condition[i]), *map(csv_number, d_an[i]), *map(csv_number, forces[i])]
         if d_fe is not None:
             row += list(map(csv_number, d_fe[i])) + [csv_number(gap[i])]
@@ -165,8 +173,7 @@ SHOWN_SI = {"dy": (1e6, "um"), "dz": (1e6, "um"), "dphi": (1e6, "urad")}
 
 def _title(result: SweepResult) -> str:
     W = result.case.wrench
-    return (f"{result.case.name}\nW = ({W[0]:g} N, {W[1]:g} N, {W[2]:g} N m) at P; bars: "
-            f"{models.bar_model(result.case)}")
+    return f"{result.case.name}\nW = {wrench_text(W)} at P; bars: {models.bar_model(result.case)}"
 
 
 def figure_path(result: SweepResult, scale: float | None = None):
@@ -224,10 +231,11 @@ def figure_deflections(result: SweepResult):
     d_an = result.full(result.analytic.displacement)
     d_fe = result.full(result.fem.displacement) if result.fem is not None else None
     paper = result.case.reference.get("maxima", {})
-    fig, axes = plt.subplots(3, 1, figsize=(7, 8.2), dpi=120, sharex=True, layout="constrained")
+    qs = QUANTITIES[:models.dof(result.case)]  # dy, dz for a point platform
+    fig, axes = plt.subplots(len(qs), 1, figsize=(7, 2.8 * len(qs) - 0.2), dpi=120, sharex=True, layout="constrained")
     large = small_displacement.sweep_flags(result) == 0.0
     notes = []
-    for k, (ax, q) in enumerate(zip(axes, QUANTITIES)):
+    for k, (ax, q) in enumerate(zip(axes, qs)):
         factor, unit = SHOWN_SI[q]
         ax.plot(x, factor * d_an[:, k], "-", color="tab:blue", lw=2, label="analytic (Castigliano)" if k == 0 else None)
         if d_fe is not None:

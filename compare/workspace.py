@@ -15,7 +15,7 @@ from .difference import study_differences
 from .figures import pyplot, save
 from .sweep import SweepResult
 from . import small_displacement
-from .table import csv_number, num, render_blocks_markdown, render_blocks_text
+from .table import csv_number, num, render_blocks_markdown, render_blocks_text, wrench_text
 
 
 def translational_stiffness(C: np.ndarray) -> np.ndarray:
@@ -39,12 +39,13 @@ def grid_fields(result: SweepResult) -> dict[str, np.ndarray]:
         "reachable": np.isfinite(result.condition).astype(int),
         "cond_A": result.condition,
         "deflection_m": np.hypot(d[:, 0], d[:, 1]),
-        "dphi_rad": d[:, 2],
+        "dphi_rad": d[:, 2] if d.shape[1] > 2 else None,  # a point platform has no rotation
         "k_min_N_per_m": held[:, 0],
         "k_max_N_per_m": held[:, 1],
         "k_free_min_N_per_m": free[:, 0],
         "k_free_max_N_per_m": free[:, 1],
     }
+    fields = {key: value for key, value in fields.items() if value is not None}
     machine = result.case.machine
     if machine is not None and any(leg.type in ("PRR", "RRR") for leg in machine.legs):
         from analytic.planar.kinematics import serial_margin
@@ -92,6 +93,7 @@ def summary(result: SweepResult) -> dict[str, Any]:
         "description": study.description,
         "wrench": dict(zip(("fy", "fz", "mx"), map(float, case.wrench))),
         "grid": {"y": study.grid[0].tolist(), "z": study.grid[1].tolist(), "phi": float(result.poses[0, 2])},
+        "dof": models.dof(case),
         "points": int(len(result.poses)),
         "reachable": int(reachable.sum()),
         "singular": int(singular.sum()),
@@ -113,6 +115,8 @@ def summary(result: SweepResult) -> dict[str, Any]:
     out["spec"] = stiffness_indices.spec_dict(case)
     out["indices"] = stiffness_indices.global_indices(result, local)
     out["regular_workspace"] = stiffness_indices.regular_workspace(result, local) if result.valid.any() else None
+    if out["dof"] == 2:  # a point platform: no orientation to fix the map at
+        del out["grid"]["phi"]
     return out
 
 
@@ -123,8 +127,9 @@ def blocks(s: dict[str, Any]) -> list:
     counts = (f"{s['valid']} of {s['points']} points valid ({s['reachable']} reachable, {s['singular']} singular, "
               f"{s['near_singular']} near-singular with cond(A) > {s['near_singular_condition']:g})")
     if diff:
+        over = "dy, dz" if s.get("dof") == 2 else "dy, dz, dphi"
         head.append(f"FE = analytic to {num(diff['value'], '.1e')} over the map (largest relative difference over "
-                    f"dy, dz, dphi, the joint forces, C and K); {counts}.")
+                    f"{over}, the joint forces, C and K); {counts}.")
     else:
         head.append(counts + ".")
     if s.get("small_displacement") and not s["small_displacement"]["ok"]:
@@ -136,6 +141,9 @@ def blocks(s: dict[str, Any]) -> list:
               "largest_condition": "largest cond(A)",
               "smallest_serial_margin_deg": "smallest angle of a leg from its serial singularity (deg)",
               "max_difference_relative": "largest FE - analytic (relative)"}
+    if s.get("dof") == 2:  # a point platform: K = inv(C), nothing to hold or free
+        labels["smallest_translational_stiffness"] = "smallest eig. of K = inv(C) (N/m)"
+        del labels["smallest_stiffness_eigenvalue"]
     for key, label in labels.items():
         item = s.get(key)
         if item:
@@ -152,7 +160,8 @@ def blocks(s: dict[str, Any]) -> list:
     rw = s.get("regular_workspace")
     if rw:
         res = rw["resolution"]
-        out.append(("table", f"Largest regular workspace at phi = {np.degrees(rw['phi']):g} deg: every point reachable, "
+        at = f" at phi = {np.degrees(rw['phi']):g} deg" if "phi" in rw else ""
+        out.append(("table", f"Largest regular workspace{at}: every point reachable, "
                              f"non-singular and within the spec\ngrid step {res['grid_step'][0]:.3g} x "
                              f"{res['grid_step'][1]:.3g} m; refined: size to {res['size_tolerance']:.2g} m, shapes "
                              f"sampled every {res['sampling']:.2g} m", *stiffness_indices.regular_rows(rw)))
@@ -172,11 +181,12 @@ def points_csv(result: SweepResult) -> str:
     names, columns = stiffness_indices.csv_columns(stiffness_indices.sweep_local(result))
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["index", "y_m", "z_m", "phi_rad", "status", *fields, *names, "small_displacement_ok"])
+    n_dof = models.dof(result.case)  # 2: a point platform, no phi column
+    writer.writerow(["index", "y_m", "z_m", "phi_rad"][:1 + n_dof] + ["status", *fields, *names, "small_displacement_ok"])
     states = status(result)
     small = small_displacement.sweep_flags(result)
     for i, pose in enumerate(result.poses):
-        writer.writerow([i, *map(csv_number, pose), states[i], *(csv_number(v[i]) for v in fields.values()),
+        writer.writerow([i, *map(csv_number, pose[:n_dof]), states[i], *(csv_number(v[i]) for v in fields.values()),
                          *(csv_number(v[i]) for v in columns), "" if np.isnan(small[i]) else int(small[i])])
     return buffer.getvalue()
 
@@ -275,8 +285,8 @@ def figure_maps(result: SweepResult):
     for ax in axes.ravel()[len(panels):]:
         ax.axis("off")
     W = case.wrench
-    fig.suptitle(f"{case.name}\n{study.description}; W = ({W[0]:g} N, {W[1]:g} N, {W[2]:g} N m) at P; "
-                 f"bars: {models.bar_model(case)}", fontsize=11)
+    fig.suptitle(f"{case.name}\n{study.description}; W = {wrench_text(W)} at P; bars: {models.bar_model(case)}",
+                 fontsize=11)
     handles = [Line2D([], [], color="k", lw=1.5, label="reachable boundary (blank beyond: out of reach)")]
     if near.any():
         handles.append(Patch(facecolor="none", edgecolor="tab:red", hatch="///",

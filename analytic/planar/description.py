@@ -1,9 +1,13 @@
 """A planar parallel machine described by its parts: a rigid platform, the ground, and legs.
 
 The platform has three DOF (y, z, phi of its tool point P); its points are given in its own
-frame (P at the origin).  Each leg is a chain of three one-DOF joints from the ground to a
-platform point, of one of the types below, with exactly one actuated joint (the one the
-literature underlines) and optional compliant parts.  Lengths in m, stiffnesses in N/m or
+frame (P at the origin).  A machine of two legs has a *point platform* of two DOF (y, z): both
+legs end at the tool point P, where a revolute joins their distal bars (the five-bar 2-RRR, the
+biglide 2-PRR); the DOF count is ``n_dof`` and every matrix of the models is n_dof x n_dof.
+
+Each leg is a chain of three one-DOF joints from the ground to a platform point, of one of the
+types below, with exactly one actuated joint (the one the literature underlines) and optional
+compliant parts.  Lengths in m, stiffnesses in N/m or
 N m/rad, moduli in Pa; directions are unit vectors in the ground frame (normalized here).
 
 Leg types (joints from the ground to the platform; the actuated one first in each case):
@@ -32,6 +36,9 @@ ACTUATED = {"RPR": 2, "PRR": 1, "RRR": 1, "PPR": 1}
 """The actuated joint (1-based, from the ground) the generic model covers for each leg type."""
 TWO_MODES = ("PRR", "RRR")
 """Leg types with two assembly modes: one character of the branch string each."""
+POINT_PLATFORM_LEGS = ("PRR", "RRR")
+"""Leg types a two-leg (point-platform) machine takes: a bar of fixed length ends at P, where the
+revolute between the two bars is (an RPR or PPR leg has no distal bar to join there)."""
 
 
 class DescriptionError(ValueError):
@@ -144,6 +151,11 @@ class PlanarMachine:
         return len(self.legs)
 
     @property
+    def n_dof(self) -> int:
+        """The platform's DOF: 2 (y, z) for a point platform on two legs, else 3 (y, z, phi)."""
+        return 2 if len(self.legs) == 2 else 3
+
+    @property
     def mode_legs(self) -> tuple[int, ...]:
         """Indices of the legs with two assembly modes, in branch-string order."""
         return tuple(k for k, leg in enumerate(self.legs) if leg.type in TWO_MODES)
@@ -158,10 +170,13 @@ class PlanarMachine:
 
     def check(self) -> "PlanarMachine":
         """Refuse what no model can be built of, naming the key path; returns self."""
-        if len(self.legs) != 3:
-            raise DescriptionError("legs", f"a platform with 3 DOF (y, z, phi) needs 3 legs, got {len(self.legs)}")
+        if len(self.legs) not in (2, 3):
+            raise DescriptionError("legs", "a rigid platform with 3 DOF (y, z, phi) needs 3 legs, a point platform "
+                                   f"with 2 DOF (y, z) 2 legs; got {len(self.legs)}")
         if "P" not in self.platform or any(self.platform["P"]):
             raise DescriptionError("platform.points.P", "the tool point P must be the platform frame's origin [0, 0]")
+        if self.n_dof == 2:
+            self._check_point_platform()
         for k, leg in enumerate(self.legs):
             where = f"legs[{k}]"
             if leg.platform_point not in self.platform:
@@ -192,3 +207,18 @@ class PlanarMachine:
                     raise DescriptionError(f"{where}.{part}", f"its compliance ({s:.3g}) leaves double precision: "
                                            "scale the lengths, sections or stiffnesses into the range of doubles")
         return self
+
+    def _check_point_platform(self) -> None:
+        """Two legs: both PRR or RRR, both ending at P (the revolute joining their bars), and no
+        platform point but P (a point has no other points)."""
+        extra = sorted(name for name in self.platform if name != "P")
+        if extra:
+            raise DescriptionError(f"platform.points.{extra[0]}", "a machine of two legs has a point platform (the "
+                                   "tool point P, where the legs meet): it has no other points")
+        for k, leg in enumerate(self.legs):
+            if leg.type not in POINT_PLATFORM_LEGS:
+                raise DescriptionError(f"legs[{k}].type", f"a machine of two legs (a point platform) takes PRR or RRR "
+                                       f"legs, whose bars meet in a revolute at P; got {leg.type}")
+            if leg.platform_point != "P":
+                raise DescriptionError(f"legs[{k}].platform", "the two legs of a point platform meet at the tool "
+                                       f"point P, got {leg.platform_point!r}")

@@ -80,14 +80,19 @@ def solve_legs(machine: PlanarMachine, pose, branch: str = "", strict: bool = Tr
     """Inverse kinematics of ``machine`` at poses (3,) or (n, 3) on ``branch``.
 
     Raises UnreachablePoseError (naming the leg and by how much) for the first pose out of
-    reach or at a serial singularity, unless ``strict`` is False (then NaN in ``q``).
+    reach or at a serial singularity, unless ``strict`` is False (then NaN in ``q``).  A point
+    platform (``machine.n_dof == 2``) takes poses (n, 2) of (y, z) too; its configuration keeps
+    (n, 3) with phi = 0 (a point has no orientation: phi moves none of its points).
     """
     if branch not in machine.branches:
         raise ValueError(f"unknown branch {branch!r} for this machine: use one of "
                          f"{', '.join(repr(b) for b in machine.branches)}")
     poses = np.atleast_2d(real_array(pose))
+    if machine.n_dof == 2 and poses.ndim == 2 and poses.shape[1] == 2:  # a point platform: phi moves nothing
+        poses = np.column_stack([poses, np.zeros(len(poses), dtype=poses.dtype)])
     if poses.ndim != 2 or poses.shape[1] != 3:
-        raise ValueError(f"a pose array must have shape (n, 3) of (y, z, phi), got {np.shape(pose)}")
+        raise ValueError(f"a pose array must have shape (n, 3) of (y, z, phi) (a point platform: (n, 2) of (y, z)), "
+                         f"got {np.shape(pose)}")
     real = poses.dtype.type
     points = platform_world_points(machine, poses)
     n = len(poses)
@@ -156,13 +161,19 @@ def unreachable_reasons(machine: PlanarMachine, shortfall: NDArray) -> list[str]
     return out
 
 
+def pose_text(pose, n_dof: int = 3) -> str:
+    """"pose y = .. m, z = .. m, phi = .. deg" (a point platform: no phi)."""
+    y, z = (float(v) for v in pose[:2])
+    text = f"pose y = {y:.6g} m, z = {z:.6g} m"
+    return text if n_dof == 2 else f"{text}, phi = {np.degrees(float(pose[2])):.6g} deg"
+
+
 def raise_unreachable(machine: PlanarMachine, poses: NDArray, shortfall: NDArray) -> None:
     bad = np.argwhere(shortfall >= 0.0)
     if bad.size == 0:
         return
     index, leg = (int(v) for v in bad[0])
-    y, z, phi = (float(v) for v in poses[index])
-    where = f"pose y = {y:.6g} m, z = {z:.6g} m, phi = {np.degrees(phi):.6g} deg"
+    where = pose_text(poses[index], machine.n_dof)
     if len(poses) > 1:
         where = f"pose #{index} ({where})"
     reason = unreachable_reasons(machine, shortfall[index:index + 1])[0]

@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..compliance import StiffnessAnalysis, compliance_matrix, stiffness_matrix
 from ..geometry import characteristic_length
-from ..linalg3 import inv3_and_condition
+from ..linalg2 import inv_and_condition
 from ..precision import EXTENDED, REFINE_CONDITION
 from ..statics import DEFAULT_MAX_CONDITION, check_conditioning
 from .description import PlanarMachine
@@ -57,15 +57,17 @@ def force_directions(config: PlanarConfiguration) -> NDArray:
 
 
 def force_matrix(config: PlanarConfiguration, u: NDArray | None = None) -> NDArray:
-    """A of W = A F, (n, 3, 3): rows f_y, f_z, m_x at P; columns the legs."""
+    """A of W = A F, (n, n_dof, n_legs): rows f_y, f_z, m_x at P (a point platform: f_y, f_z --
+    its legs all act at P, so there is no moment row); columns the legs."""
     u = force_directions(config) if u is None else u
     P = config.points["P"]
-    A = np.empty((len(P), 3, config.machine.n_legs), dtype=u.dtype)
-    for k, leg in enumerate(config.machine.legs):
-        r = config.points[leg.platform_point] - P
+    machine = config.machine
+    A = np.empty((len(P), machine.n_dof, machine.n_legs), dtype=u.dtype)
+    for k, leg in enumerate(machine.legs):
         A[:, 0, k] = -u[:, k, 0]
         A[:, 1, k] = -u[:, k, 1]
-        A[:, 2, k] = -_cross(r, u[:, k])
+        if machine.n_dof == 3:
+            A[:, 2, k] = -_cross(config.points[leg.platform_point] - P, u[:, k])
     return A
 
 
@@ -118,6 +120,8 @@ class PlanarAnalysis(StiffnessAnalysis):
     Attributes (those that differ)
     ------------------------------
     config : PlanarConfiguration
+    force_matrix : (n, n_dof, n_legs)   A; n_dof = 3, or 2 for a point platform (then also
+                                  wrench, displacement (n, 2) and compliance, stiffness (n, 2, 2))
     joint_forces : (n, n_legs)    F_k, N (tension positive along two-force members)
     nut_forces : (n, n_legs)      the force (N) or torque (N m) of each actuator, c_drive F_k
     energies : (n, k)             per part of ``components`` (bar_k, crank_k, drive_k), J
@@ -129,7 +133,7 @@ class PlanarAnalysis(StiffnessAnalysis):
 def _evaluate(config: PlanarConfiguration, W: NDArray) -> dict[str, NDArray]:
     u = force_directions(config)
     A = force_matrix(config, u)
-    B, cond = inv3_and_condition(A, characteristic_length(config.machine))  # scale-free (statics.force_analysis)
+    B, cond = inv_and_condition(A, characteristic_length(config.machine))  # scale-free (statics.force_analysis)
     B = B.astype(A.dtype, copy=False)
     terms = part_terms(config, u)
     n, m = len(A), config.machine.n_legs
@@ -163,11 +167,18 @@ def analyze_machine(machine: PlanarMachine, pose: ArrayLike, wrench: ArrayLike, 
 
     Poses with cond(A) above REFINE_CONDITION are evaluated again in long double (as
     :func:`analytic.analyze` does).  Raises UnreachablePoseError and SingularPoseError.
+    ``wrench`` has ``machine.n_dof`` components: (f_y, f_z, m_x), or (f_y, f_z) for a point
+    platform, whose A, C and K are then 2 x 2.
     """
     config = solve_legs(machine, pose, branch)
-    W = np.array(np.broadcast_to(np.asarray(wrench, dtype=float), (len(config.poses), 3)))
+    W = np.asarray(wrench, dtype=float)
+    if W.shape[-1:] != (machine.n_dof,):
+        raise ValueError(f"a wrench of this machine has {machine.n_dof} components "
+                         f"({'f_y, f_z' if machine.n_dof == 2 else 'f_y, f_z, m_x'}), got shape {W.shape}")
+    W = np.array(np.broadcast_to(W, (len(config.poses), machine.n_dof)))
     out = _evaluate(config, W)
-    check_conditioning(out["condition"], config.poses, max_condition, "the force matrix A (W = A F)", "the legs")
+    check_conditioning(out["condition"], config.poses[:, :machine.n_dof], max_condition, "the force matrix A (W = A F)",
+                       "the legs")
     near = np.flatnonzero(out["condition"] > REFINE_CONDITION)
     if near.size and EXTENDED:
         config_x = solve_legs(machine, config.poses[near].astype(np.longdouble), branch, strict=False)
