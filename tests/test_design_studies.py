@@ -189,6 +189,7 @@ def _wait_rows(results: Path, proc: subprocess.Popen, at_least: int, timeout: fl
         time.sleep(0.05)
 
 
+@pytest.mark.slow
 def test_a_study_stopped_at_any_point_continues_without_losing_or_repeating_a_design(tmp_path):
     """Ctrl-C (to the whole process group, as a terminal sends it) keeps the finished rows and
     says so (exit 130); SIGKILL of the study and its workers in the middle of the rerun keeps
@@ -229,6 +230,7 @@ def test_a_study_stopped_at_any_point_continues_without_losing_or_repeating_a_de
     same_rows([journal.done[d] for d in sorted(serial)], [serial[d] for d in sorted(serial)])
 
 
+@pytest.mark.slow
 def test_a_killed_worker_costs_only_its_task(tmp_path):
     """A worker process of a 2-worker local cluster killed (SIGKILL) while the study runs: the
     scheduler runs its task again on a worker, and every design arrives once, equal to the

@@ -408,6 +408,7 @@ def test_interrupt_leaves_the_folder_as_it_was(tmp_path, signals, code):
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_a_failed_rerun_keeps_the_old_set(tmp_path):
     """The first run writes 12 points; a rerun of 600 is interrupted mid-way: the folder still
     holds the first run's set, whole (its JSON and its .pvd agree), and nothing else."""
@@ -461,6 +462,7 @@ def _case1_dict() -> dict:
     return yaml12.load(CASE1).data
 
 
+@pytest.mark.slow
 def test_two_runs_into_one_folder(tmp_path):
     """Concurrent runs into one folder commit one after the other: both succeed, each set whole."""
     out = tmp_path / "out"
@@ -619,6 +621,7 @@ def test_empty_case_name():
         resolve("")
 
 
+@pytest.mark.slow
 def test_interrupt_during_the_commit_leaves_one_whole_set(tmp_path):
     """SIGINT while the outputs are moved into place (the signal may reach any thread): the set
     is the new one, whole, the message says so, and nothing hidden is left."""
