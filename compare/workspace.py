@@ -230,6 +230,10 @@ PANELS = [
 ]
 """The panels of the map: field, title, factor to the unit shown, colour scale."""
 
+POINT_TITLES = {"k_free_min_N_per_m": "smaller translational stiffness,\neig. of K (N/m)",
+                "k_free_max_N_per_m": "larger translational stiffness,\neig. of K (N/m)"}
+"""The stiffness panels' titles for a point platform (two legs), where K = inv(C) is 2x2."""
+
 
 def figure_maps(result: SweepResult):
     """Heatmaps of the workspace fields, the reachable boundary and the near-singular and
@@ -250,6 +254,8 @@ def figure_maps(result: SweepResult):
         singular = (np.isfinite(result.condition) & ~result.valid).reshape(shape)
     large = (small_displacement.sweep_flags(result) == 0.0).reshape(shape)
     panels = [p for p in PANELS if p[0] in fields]
+    if models.dof(case) == 2:  # a point platform: C_yz is C, no rotation to free
+        panels = [(key, POINT_TITLES.get(key, title), factor, scale) for key, title, factor, scale in panels]
     ny_over_nz = float(np.ptp(_edges(z))) / max(float(np.ptp(_edges(y))), 1e-300)
     fig, axes = plt.subplots(2, 3, figsize=(15, min(max(2 * 4.2 * ny_over_nz + 2.4, 5.0), 14.0)), dpi=110)
     fig.subplots_adjust(left=0.05, right=0.93, top=0.88, bottom=0.11, wspace=0.5, hspace=0.35)

@@ -266,6 +266,12 @@ def test_point_platform_maps_have_no_phi_and_agree(name):
     assert summary["regular_workspace"]["circle"]["radius"] > 0
     assert "mean_k_rot" not in summary["indices"] and "mean_kh_min" in summary["indices"]
     assert "phi_rad" not in workspace.points_csv(sweep).splitlines()[0]
+    fig = workspace.figure_maps(sweep)  # no "rotation free" on a point platform: K is 2x2
+    titles = [ax.get_title() for ax in fig.axes]
+    assert any("eig. of K" in t for t in titles) and not any("rotation free" in t for t in titles)
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
 
 
 def _data(name="five-bar") -> dict:
