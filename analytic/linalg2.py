@@ -10,6 +10,12 @@ from .linalg3 import det3, inv3_and_condition
 from .precision import real_array
 
 
+def det2(M: NDArray) -> NDArray[np.float64]:
+    """Determinants ad - bc of (n, 2, 2) matrices."""
+    m = real_array(M)
+    return m[:, 0, 0] * m[:, 1, 1] - m[:, 0, 1] * m[:, 1, 0]
+
+
 def inv2_and_condition(M: NDArray) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Inverses (adjugate over the determinant) and 2-norm condition numbers of (n, 2, 2) matrices.
 
@@ -25,7 +31,7 @@ def inv2_and_condition(M: NDArray) -> tuple[NDArray[np.float64], NDArray[np.floa
     """
     m = real_array(M)
     a, b, c, d = m[:, 0, 0], m[:, 0, 1], m[:, 1, 0], m[:, 1, 1]
-    det = a * d - b * c
+    det = det2(m)
     adj = np.stack([np.stack([d, -b], axis=-1), np.stack([-c, a], axis=-1)], axis=-2)
     s = a * a + b * b + c * c + d * d
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -60,8 +66,7 @@ def det(M: NDArray) -> NDArray[np.float64]:
     """
     size = np.shape(M)[-1]
     if size == 2:
-        m = real_array(M)
-        return m[:, 0, 0] * m[:, 1, 1] - m[:, 0, 1] * m[:, 1, 0]
+        return det2(M)
     if size == 3:
         return det3(M)
     raise ValueError(f"closed-form determinants of 2x2 or 3x3 matrices only, got {np.shape(M)}")

@@ -33,7 +33,7 @@ def _arrived() -> list[int]:
     while fd is not None:
         try:
             chunk = os.read(fd, 512)
-        except (BlockingIOError, InterruptedError, OSError):
+        except OSError:  # empty (BlockingIOError) or gone
             break
         if not chunk:
             break
@@ -64,8 +64,10 @@ def _close_wakeup() -> None:
 
 
 def _open_wakeup() -> None:
-    """A non-blocking pipe as CPython's signal wakeup fd (the main thread only; else none)."""
-    _close_wakeup()
+    """A non-blocking pipe as CPython's signal wakeup fd (the main thread only; else none).
+
+    The new pipe is set before an earlier one of ours is closed, so that no signal is ever
+    written to a closed wakeup fd."""
     try:
         read, write = os.pipe()
         os.set_blocking(read, False)
@@ -80,6 +82,7 @@ def _open_wakeup() -> None:
         return
     if previous not in (-1, _wakeup["write"]):
         _wakeup["previous"] = previous
+    _close_wakeup()
     _wakeup.update(read=read, write=write)
 
 
