@@ -3,7 +3,7 @@
 The case files live in the top-level ``cases/`` folder of the checkout (the README's
 ``python -m compare cases/case1.yaml``); a wheel carries them inside the package as
 ``compare/bundled_cases/`` (the package data of packages mapped onto ``cases/`` and its
-subfolders), where ``compare.bundled`` finds them from any folder.  tests/test_wheel_install.py
+subfolders), where ``compare.casefiles.bundled`` finds them from any folder.  tests/test_wheel_install.py
 checks the built wheel against the tree.
 """
 from setuptools import find_namespace_packages, find_packages, setup

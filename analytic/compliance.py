@@ -249,7 +249,7 @@ def _castigliano(params, config, A, B, W, detail) -> tuple[tuple[str, ...], dict
     d = row_compliances(rows, s, c)
     F = joint_forces(B, W)
     C = compliance_matrix(B, d)
-    with np.errstate(over="ignore", invalid="ignore"):  # a wrench too large to square: see compare.report
+    with np.errstate(over="ignore", invalid="ignore"):  # a wrench too large to square: see compare.studies.report
         energies = 0.5 * s * (c * F[:, rows]) ** 2
     return components, {
         "joint_forces": F,

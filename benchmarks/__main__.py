@@ -1,6 +1,6 @@
 """``python -m benchmarks [--json] [--quick]``: how fast the batched models are, against OpenSeesPy.
 
-FE rows: the paper-equivalent machine (compare.robot_model) with ``elements_per_bar`` uniform
+FE rows: the paper-equivalent machine (compare.models.paper_fem) with ``elements_per_bar`` uniform
 (mid-element, ``taper: stepped``) bar elements -- the model OpenSees' elastic beam columns can
 express exactly -- at ``poses`` reachable poses of a workspace grid, three unit-wrench load cases
 per pose (the full 3x3 compliance).  Both sides are built once per row (``setup_s``,
@@ -29,8 +29,8 @@ import numpy as np
 from analytic import RobotParameters, inverse_kinematics
 from analytic.compliance import analyze_many
 from analytic.statics import pose_conditions
-from compare.cases import FemOptions
-from compare.robot_model import FemBatchTemplate, build_frame
+from compare.casefiles.case import FemOptions
+from compare.models.paper_fem import FemBatchTemplate, build_frame
 
 WRENCH = (500.0, 500.0, 0.0)
 KEYS = ("model", "poses", "elements_per_bar", "seconds", "us_per_pose", "opensees_us_per_pose", "ratio",

@@ -6,7 +6,7 @@
 2. The speed-up: a 100-design study of the same kind on 1 and then 2 workers.
 3. The scheduler's overhead: 1,000 empty tasks on a 4-worker local cluster (ms per task), set
    against the mean task time of the studies.
-The per-design cost and memory come from the study's own calibration (compare.design.execute).
+The per-design cost and memory come from the study's own calibration (compare.studies.design.execute).
 """
 from __future__ import annotations
 
@@ -46,8 +46,8 @@ def study_data(designs: int, points: int) -> dict:
 
 
 def run(designs: int, points: int, workers: int) -> dict:
-    from compare.design.spec import parse_design
-    from compare.design.study import run_study
+    from compare.studies.design.spec import parse_design
+    from compare.studies.design.study import run_study
 
     study = parse_design(study_data(designs, points), None)
     folder = Path(tempfile.mkdtemp(prefix="pkm-design-bench-"))
@@ -68,7 +68,7 @@ def run(designs: int, points: int, workers: int) -> dict:
 def scheduler_overhead(workers: int = 4, tasks: int = 1000) -> dict:
     from dask.distributed import Client, wait
 
-    from compare.design.execute import local_cluster
+    from compare.studies.design.execute import local_cluster
 
     cluster = local_cluster(workers)
     client = Client(cluster)

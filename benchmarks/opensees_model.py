@@ -92,7 +92,7 @@ def _null_stderr() -> None:
 
 
 def compliance_opensees(ops, frame, coords: np.ndarray, section_values) -> np.ndarray:
-    """C (3, 3) of one pose: build the model of ``frame`` (a compare.robot_model.RobotFrame, its
+    """C (3, 3) of one pose: build the model of ``frame`` (a compare.models.paper_fem.RobotFrame, its
     topology) at node coordinates ``coords`` (n_nodes, 2) with the uniform sections
     ``section_values`` [(A, I) per beam], and solve three unit load cases at P."""
     model, nodes = frame.model, frame.nodes
@@ -151,7 +151,7 @@ class TunedOpenSees:
     Parameters
     ----------
     ops : module                 openseespy.opensees (see :func:`import_opensees`)
-    frame : RobotFrame           the topology (compare.robot_model)
+    frame : RobotFrame           the topology (compare.models.paper_fem)
     section_values : list        (A, I) of every beam, uniform per element
     """
 

@@ -75,7 +75,7 @@ def make(into: Path, targets=None, work: Path | None = None, say=print) -> list[
     """Run the cases of ``targets`` (names of :data:`FIGURES`; all by default) and copy their
     figures under ``into``.  Returns the paths written; raises RuntimeError naming the run
     that failed (nothing is copied for it)."""
-    from compare.cli import run
+    from compare.cli.main import run
 
     chosen = [f for f in FIGURES if targets is None or f.target in targets]
     unknown = set(targets or ()) - {f.target for f in FIGURES}
@@ -108,7 +108,7 @@ def make(into: Path, targets=None, work: Path | None = None, say=print) -> list[
 
 def paraview(into: Path) -> list[Path]:
     """The ParaView screenshots: the .vtu of case1 and assumptions, then pvbatch (into docs/)."""
-    from compare.cli import run
+    from compare.cli.main import run
 
     if not (shutil.which("pvbatch") and shutil.which("xvfb-run")):
         raise RuntimeError("--paraview needs pvbatch (ParaView) and xvfb-run on the PATH")

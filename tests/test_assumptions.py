@@ -10,10 +10,10 @@ import pytest
 
 from analytic import RobotParameters, analyze, inverse_kinematics
 from analytic.structure import DEFAULT_JOINT_STIFFNESS, DEFAULT_SECTIONS, SWITCHES, Detail
-from compare.assumptions import run_assumptions, variants
-from compare.cases import FemOptions, load_case
-from compare.convergence import run_convergence
-from compare.robot_model import analyze_fem, analyze_fem_batch
+from compare.studies.assumptions import run_assumptions, variants
+from compare.casefiles.case import FemOptions, load_case
+from compare.studies.convergence import run_convergence
+from compare.models.paper_fem import analyze_fem, analyze_fem_batch
 from conftest import CASES, random_reachable_poses
 from test_cli import run_cli
 

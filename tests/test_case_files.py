@@ -6,9 +6,9 @@ import copy
 import numpy as np
 import pytest
 
-from compare.cases import load_case, parse_case
-from compare.errors import CaseError
-from compare import yaml12
+from compare.casefiles.case import load_case, parse_case
+from compare.casefiles.errors import CaseError
+from compare.casefiles import yaml12
 from conftest import CASES
 
 BASE = yaml12.load((CASES / "case1.yaml").read_text()).data

@@ -12,13 +12,13 @@ import numpy as np
 import pytest
 
 from analytic.compliance import analyze
-from compare import yaml12
+from compare.casefiles import yaml12
 from compare.__main__ import main
-from compare.cases import WRENCH_RANGE, load_case, parse_case
-from compare.errors import CaseError
-from compare.limits import Limits
-from compare.plausibility import unit_warnings
-from compare.pose_csv import read_pose_csv
+from compare.casefiles.case import WRENCH_RANGE, load_case, parse_case
+from compare.casefiles.errors import CaseError
+from compare.casefiles.limits import Limits
+from compare.casefiles.plausibility import unit_warnings
+from compare.casefiles.pose_csv import read_pose_csv
 from conftest import CASES, ROOT
 
 CASE1 = (CASES / "case1.yaml").read_text()
@@ -132,7 +132,8 @@ def test_top_level_errors_point_at_file_line_column(tmp_path, old, new, expected
 
 def test_every_top_level_key_the_parser_reads_is_declared(monkeypatch):
     """ROOT_KEYS (never offered as misspellings) holds every key parse_case reads at the top."""
-    from compare import cases, schema
+    from compare.casefiles import case as cases
+    from compare.casefiles import schema
 
     seen: set[str] = set()
     close = schema.Section.close
@@ -308,7 +309,7 @@ def test_energy_shares_are_the_same_over_the_accepted_wrench_range(scale):
 def test_a_design_range_wider_than_double_precision_is_refused(low, high):
     """A sampler's max - min must be finite: linspace(-1e308, 1e308) steps by inf (nan designs)."""
     pytest.importorskip("distributed")
-    from compare.design.spec import parse_design
+    from compare.studies.design.spec import parse_design
 
     data = {"name": "study", "study": "design", "base": data_of("case1.yaml"), "sampling": {"method": "grid"},
             "parameters": {"y": {"key": "pose.y", "min": low, "max": high, "points": 3}}, "regular_workspace": False}

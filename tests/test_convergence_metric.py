@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from compare import convergence
-from compare.cases import load_case
+from compare.studies import convergence
+from compare.casefiles.case import load_case
 from conftest import CASES
 
 

@@ -1,5 +1,5 @@
 """A design study whose Dask cluster fails ends with one line, exit code 2, the finished rows
-kept, within the times compare.design.cluster states (README "Design studies", "When the
+kept, within the times compare.studies.design.cluster states (README "Design studies", "When the
 cluster fails"): an address where no scheduler answers (a silent TCP server, an HTTP server, a
 banner of another service), workers killed again and again, no worker at all, a scheduler
 killed mid-study; and a study leaves nothing in the system's temporary folder.  Loopback only
@@ -20,9 +20,9 @@ from pathlib import Path
 
 import pytest
 
-from compare.design import cluster as clusters
-from compare.design.study import run_study
-from compare.errors import ClusterError
+from compare.studies.design import cluster as clusters
+from compare.studies.design.study import run_study
+from compare.casefiles.errors import ClusterError
 from conftest import ROOT
 from test_design_studies import design, study_of
 
@@ -243,7 +243,7 @@ def test_a_study_leaves_nothing_in_the_temporary_folder_and_no_nan_cells(tmp_pat
     no ``nan``."""
     import tempfile
 
-    from compare.design.summary import render_csv
+    from compare.studies.design.summary import render_csv
 
     temporary = tmp_path / "tmp"
     temporary.mkdir()

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import re
 
-from compare.design.execute import Execution
-from compare.design.study import StudyResult
-from compare.design.summary import summarize
+from compare.studies.design.execute import Execution
+from compare.studies.design.study import StudyResult
+from compare.studies.design.summary import summarize
 from test_design_input_checks import _rows
 from test_design_studies import design, study_of
 
@@ -28,7 +28,7 @@ def _study_result():
 
 
 def test_every_axis_of_the_scatter_matrix_has_numbers_and_a_unit():
-    from compare.design.plots import figure_pareto, figure_scatter
+    from compare.studies.design.plots import figure_pareto, figure_scatter
 
     result, summary = _study_result()
     assert [p["unit"] for p in summary["parameters"]] == ["m^2", "Pa", "N m/rad", "deg"]

@@ -13,10 +13,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from compare.design.evaluate import Evaluator
-from compare.design.journal import Journal, encode, parse_value
-from compare.design.spec import parse_design
-from compare.errors import CaseError
+from compare.studies.design.evaluate import Evaluator
+from compare.studies.design.journal import Journal, encode, parse_value
+from compare.studies.design.spec import parse_design
+from compare.casefiles.errors import CaseError
 from test_design_studies import design, study_of
 
 
@@ -59,7 +59,7 @@ def test_constant_sub_expressions_are_folded_not_refused():
 def test_workers_beyond_the_cores_or_the_memory_are_refused_naming_the_flag(monkeypatch):
     """4 processes per core at most; and n x (75 MB + a design's peak) within the machine's
     memory (a pretended 1 GB machine of 64 cores holds 13 workers of 75 MB: 1024 / 75 = 13.6)."""
-    from compare.design import execute
+    from compare.studies.design import execute
 
     monkeypatch.setattr(execute.os, "cpu_count", lambda: 64)
     monkeypatch.setattr(execute, "memory_mb", lambda: 1024.0)
@@ -77,7 +77,7 @@ def test_workers_beyond_the_cores_or_the_memory_are_refused_naming_the_flag(monk
 
 
 def test_a_long_scheduler_address_is_shortened_in_messages():
-    from compare.design.cluster import shown
+    from compare.studies.design.cluster import shown
 
     address = "tcp://" + "h" * 5000 + ":8786"
     text = shown(address)
@@ -122,9 +122,9 @@ def test_an_edited_results_file_is_refused_naming_the_file_and_line(tmp_path):
 
 
 def test_the_summary_counts_add_up_to_the_designs():
-    from compare.design.execute import Execution
-    from compare.design.study import StudyResult
-    from compare.design.summary import summarize
+    from compare.studies.design.execute import Execution
+    from compare.studies.design.study import StudyResult
+    from compare.studies.design.summary import summarize
 
     study = study_of(design())
     rows = _rows(study, [("ok", 1.0, 5.0), ("no valid pose: y", 1.0, 5.0), ("invalid: x", 1.0, 5.0),
@@ -149,9 +149,9 @@ def _rows(study, entries):
 def test_the_best_of_an_objective_breaks_ties_by_the_other_objectives():
     """Designs 0 and 1 weigh the same, design 1 is stiffer: design 1 dominates design 0, so it is
     the lightest design reported, and the front's first point (by hand from the values)."""
-    from compare.design.execute import Execution
-    from compare.design.study import StudyResult
-    from compare.design.summary import summarize
+    from compare.studies.design.execute import Execution
+    from compare.studies.design.study import StudyResult
+    from compare.studies.design.summary import summarize
 
     study = study_of(design(objectives={"moving_mass_kg": "min", "min_k_trans_min_fem": "max"}))
     rows = _rows(study, [("ok", 50.0, 1.0e8), ("ok", 50.0, 2.0e8), ("ok", 60.0, 3.0e8), ("ok", 60.0, 3.0e8),
@@ -163,9 +163,9 @@ def test_the_best_of_an_objective_breaks_ties_by_the_other_objectives():
 
 
 def test_the_summary_says_when_a_constraint_couples_parameters():
-    from compare.design.execute import Execution
-    from compare.design.study import StudyResult
-    from compare.design.summary import render_text, summarize
+    from compare.studies.design.execute import Execution
+    from compare.studies.design.study import StudyResult
+    from compare.studies.design.summary import render_text, summarize
 
     study = study_of(design(constraints=["E * area >= 1e8", "area <= 0.004"]))
     rows = _rows(study, [("ok", 1.0 + k, 5.0 + k) for k in range(len(study.ids))])

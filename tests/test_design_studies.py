@@ -17,11 +17,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from compare import yaml12
-from compare.design.evaluate import Evaluator
-from compare.design.spec import parse_design
-from compare.design.study import run_study
-from compare.errors import CaseError
+from compare.casefiles import yaml12
+from compare.studies.design.evaluate import Evaluator
+from compare.studies.design.spec import parse_design
+from compare.studies.design.study import run_study
+from compare.casefiles.errors import CaseError
 from conftest import ROOT
 
 pytest.importorskip("distributed")
@@ -68,7 +68,7 @@ def same_rows(a: list[dict], b: list[dict]) -> None:
 
 @pytest.fixture(scope="module")
 def cluster():
-    from compare.design.execute import local_cluster
+    from compare.studies.design.execute import local_cluster
 
     c = local_cluster(2)
     yield c
@@ -86,7 +86,7 @@ def test_grid_study_finds_the_best_design_known_by_construction(tmp_path, cluste
     study = study_of(data)
     assert len(study.ids) == 6
     result = run_study(study, tmp_path, "grid", scheduler=cluster.scheduler_address, progress=False)
-    from compare.design.summary import summarize
+    from compare.studies.design.summary import summarize
 
     s = summarize(result)
     assert s["best"]["min_k_trans_min_fem"]["parameters"] == {"area": 0.004, "E": 200.0e9}
@@ -224,7 +224,7 @@ def test_a_study_stopped_at_any_point_continues_without_losing_or_repeating_a_de
     # the rows equal a serial evaluation of the same designs
     study = parse_design(yaml12.load(path.read_text()).data, path)
     serial = {r["design"]: r for r in Evaluator.of(study).rows(study.ids[:3], study.values[:3])}
-    from compare.design.journal import Journal
+    from compare.studies.design.journal import Journal
 
     journal = Journal(out, "slow", Evaluator.of(study).columns, study.fingerprint(), 40)
     same_rows([journal.done[d] for d in sorted(serial)], [serial[d] for d in sorted(serial)])
@@ -237,7 +237,7 @@ def test_a_killed_worker_costs_only_its_task(tmp_path):
     serial rows."""
     from dask.distributed import Client
 
-    from compare.design.execute import local_cluster
+    from compare.studies.design.execute import local_cluster
 
     data = json.loads(_slow_study(tmp_path, 24).read_text())
     study = study_of(data)

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from analytic import BRANCHES, RobotParameters, analyze
-from compare.cases import FemOptions
-from compare.robot_model import analyze_fem, analyze_fem_batch, compliance_fem_batch
+from compare.casefiles.case import FemOptions
+from compare.models.paper_fem import analyze_fem, analyze_fem_batch, compliance_fem_batch
 from conftest import random_reachable_poses
 from fem import FrameModel, MechanismError, ModelError, Section
 from fem.batch import plan_batch, solve_batch

@@ -15,8 +15,8 @@ import pytest
 
 from analytic import RobotParameters, analyze, inverse_kinematics
 from analytic.geometry import LinearLaw
-from compare.cases import FemOptions
-from compare.robot_model import analyze_fem, analyze_fem_batch
+from compare.casefiles.case import FemOptions
+from compare.models.paper_fem import analyze_fem, analyze_fem_batch
 from fem import FrameModel, IllConditionedError, MechanismError, Section
 from fem.batch import ILL_CONDITIONED, MECHANISM, OK, plan_batch, solve_batch
 

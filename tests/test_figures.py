@@ -5,11 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from compare import assumptions, convergence, trajectory, workspace
-from compare.cases import load_case
-from compare.plots import auto_scale, figure_machine
-from compare.run import run_case
-from compare.sweep import run_sweep
+from compare.studies import assumptions
+from compare.studies import convergence
+from compare.studies import trajectory
+from compare.studies import workspace
+from compare.casefiles.case import load_case
+from compare.outputs.machine_figure import auto_scale, figure_machine
+from compare.studies.pose import run_case
+from compare.studies.sweep import run_sweep
 from conftest import CASES
 
 

@@ -20,9 +20,9 @@ from pathlib import Path
 import pytest
 
 from compare.__main__ import main
-from compare.cases import load_case
-from compare.errors import CaseError
-from compare.limits import Limits
+from compare.casefiles.case import load_case
+from compare.casefiles.errors import CaseError
+from compare.casefiles.limits import Limits
 from conftest import CASES, ROOT
 from tracebacks import project_frames, wait_for_sigint_handler
 
@@ -457,7 +457,7 @@ def test_outputs_never_replace_an_input(tmp_path):
 
 
 def _case1_dict() -> dict:
-    from compare import yaml12
+    from compare.casefiles import yaml12
 
     return yaml12.load(CASE1).data
 
@@ -539,7 +539,7 @@ def test_yaml_version_directives(tmp_path, directive, pattern):
                                             ("2001-12-14", "2001-12-14"), ("+.5", 0.5), ("0x1A", 26)])
 def test_core_schema_scalars(literal, value):
     """Plain scalars by the YAML 1.2 core schema alone (ruamel's 1_000, 0b101 and timestamps are text)."""
-    from compare import yaml12
+    from compare.casefiles import yaml12
 
     assert yaml12.load(f"a: {literal}\n").data == {"a": value}
 
@@ -616,7 +616,7 @@ def test_an_output_name_taken_by_a_folder(tmp_path):
 
 def test_empty_case_name():
     with pytest.raises(CaseError, match="the case file name is empty"):
-        from compare.bundled import resolve
+        from compare.casefiles.bundled import resolve
 
         resolve("")
 

@@ -11,9 +11,9 @@ import sys
 import numpy as np
 import pytest
 
-from compare import yaml12
-from compare.cases import parse_case
-from compare.errors import CaseError
+from compare.casefiles import yaml12
+from compare.casefiles.case import parse_case
+from compare.casefiles.errors import CaseError
 from conftest import CASES, ROOT
 
 MACHINES = ["2prr-ppr", "3rpr", "3prr", "3rrr"]
@@ -206,7 +206,7 @@ def test_robot_and_machine_together_refused():
 def test_unreachable_pose_names_the_leg():
     data = machine_data("3rrr")
     data["pose"] = {"y": 0.3, "z": 0.3, "phi_deg": 0.0, "branch": "+++"}
-    from compare.run import run_case
+    from compare.studies.pose import run_case
     from analytic import PoseError
 
     with pytest.raises(PoseError, match=r"leg \d .* out of reach by"):
@@ -234,7 +234,7 @@ def test_parallel_singularity_of_a_machine_is_named():
         data["machine"]["ground"]["points"][name] = (a_p / np.hypot(*a_p) * 0.5).tolist()
     data["pose"] = {"y": 0.0, "z": 0.0, "phi_deg": 0.0}
     from analytic import SingularPoseError
-    from compare.run import run_case
+    from compare.studies.pose import run_case
 
     with pytest.raises(SingularPoseError, match=r"the force matrix A \(W = A F\) has .*parallel singularity of the legs"):
         run_case(parse_case(data))

@@ -11,11 +11,11 @@ import json
 import numpy as np
 import pytest
 
-from compare import yaml12
-from compare.cases import parse_case
-from compare.dynamics import Masses, analytic_frequencies, fem_modes, rigid_body_mass
-from compare.errors import CaseError
-from compare.run import run_case
+from compare.casefiles import yaml12
+from compare.casefiles.case import parse_case
+from compare.studies.dynamics import Masses, analytic_frequencies, fem_modes, rigid_body_mass
+from compare.casefiles.errors import CaseError
+from compare.studies.pose import run_case
 from conftest import CASES
 from test_cli import run_cli
 

@@ -10,7 +10,7 @@ drives, poses and branches) and meshes of 1 to 9 elements per bar.
 
 A second check needs no analytic model at all: the 2PRR-PPR written as a description, with
 its platform, offsets and joints relaxed, against the paper-specific detailed FE model of
-compare.robot_model (built by other code from the robot's parameters).
+compare.models.paper_fem (built by other code from the robot's parameters).
 """
 from __future__ import annotations
 
@@ -21,8 +21,8 @@ from analytic.geometry import LinearLaw
 from analytic.planar import analyze_machine, solve_legs
 from analytic.planar.paper import machine_from_robot
 from analytic.structure import DEFAULT_JOINT_STIFFNESS, DEFAULT_SECTIONS, Detail
-from compare.cases import FemOptions
-from compare.machine_model import analyze_machine_fem, analyze_machine_fem_batch
+from compare.casefiles.case import FemOptions
+from compare.models.described_fem import analyze_machine_fem, analyze_machine_fem_batch
 from planar_machines import random_machine, random_poses
 
 TYPES = [("RPR",) * 3, ("PRR",) * 3, ("RRR",) * 3, ("PPR", "PRR", "RRR"), ("RPR", "PPR", "PRR"),
@@ -105,11 +105,11 @@ def test_tapered_bars_and_squared_inertia():
 @pytest.mark.parametrize("relaxed", [("platform",), ("offsets",), ("joints",), ("platform", "offsets", "joints")])
 def test_relaxed_2prr_ppr_description_equals_the_robots_detailed_fe(relaxed):
     """The assumption study on a described machine: the 2PRR-PPR as a description with a
-    flexible platform, bending offsets and compliant joints, built by compare.machine_model,
-    against compare.robot_model's detailed frame of the same machine (other code)."""
+    flexible platform, bending offsets and compliant joints, built by compare.models.described_fem,
+    against compare.models.paper_fem's detailed frame of the same machine (other code)."""
     from analytic.geometry import RobotParameters
     from analytic.kinematics import inverse_kinematics
-    from compare.robot_model import analyze_fem_batch
+    from compare.models.paper_fem import analyze_fem_batch
 
     params = RobotParameters()
     machine = machine_from_robot(params)

@@ -14,9 +14,9 @@ import pytest
 import yaml
 from matplotlib.patches import Polygon
 
-from compare.cases import load_case
-from compare.plots import figure_machine
-from compare.run import run_case
+from compare.casefiles.case import load_case
+from compare.outputs.machine_figure import figure_machine
+from compare.studies.pose import run_case
 from conftest import CASES
 
 MACHINES = ["3rpr", "3prr", "3rrr", "2prr-ppr"]

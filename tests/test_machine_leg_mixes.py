@@ -16,8 +16,8 @@ import pytest
 
 from analytic.planar import solve_legs
 from compare.__main__ import main
-from compare.cases import FemOptions
-from compare.machine_model import analyze_machine_fem, analyze_machine_fem_batch
+from compare.casefiles.case import FemOptions
+from compare.models.described_fem import analyze_machine_fem, analyze_machine_fem_batch
 from planar_machines import random_machine, random_poses
 
 MIXES = list(itertools.combinations_with_replacement(("RPR", "PRR", "RRR", "PPR"), 3))

@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from compare.__main__ import main
-from compare.dynamics import Masses, analytic_frequencies
+from compare.studies.dynamics import Masses, analytic_frequencies
 from fem import FrameModel, ModelError, Section
 
 E, A, I, L = 2.1e11, 1e-4, 1e-8, 0.5

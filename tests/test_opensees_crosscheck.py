@@ -14,8 +14,8 @@ import pytest
 from analytic import RobotParameters, inverse_kinematics
 from benchmarks.__main__ import relative_difference, section_values, workspace_poses
 from benchmarks.opensees_model import TunedOpenSees, compliance_opensees, quiet_exit
-from compare.cases import FemOptions
-from compare.robot_model import FemBatchTemplate, build_frame
+from compare.casefiles.case import FemOptions
+from compare.models.paper_fem import FemBatchTemplate, build_frame
 
 try:
     import openseespy.opensees as ops

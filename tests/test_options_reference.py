@@ -1,4 +1,4 @@
-"""The README's options table is the parser's own rendering (compare.options_doc), so a flag
+"""The README's options table is the parser's own rendering (compare.cli.options_doc), so a flag
 added to compare/cli.py without regenerating the README fails here; ``--help`` describes the tool
 as it is (any planar machine, the paper's 2PRR-PPR, design studies), not "a 2PRR-PPR case"."""
 from __future__ import annotations
@@ -7,15 +7,15 @@ import argparse
 
 import pytest
 
-from compare import options_doc
-from compare.cli import build_parser
+from compare.cli import options_doc
+from compare.cli.main import build_parser
 from conftest import ROOT
 
 
 def test_readme_options_table_is_the_parsers_rendering():
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     assert options_doc.section(readme) == options_doc.options_table(build_parser()), \
-        "README options table is stale: run python -m compare.options_doc"
+        "README options table is stale: run python -m compare.cli.options_doc"
 
 
 def test_every_flag_of_the_parser_has_a_row():

@@ -1,5 +1,5 @@
 """A full disk or a read-only ``--out``: one line naming the folder, exit code 2, the folder as
-it was (compare.outdir) -- and for a design study, the rows written before kept (its journal).
+it was (compare.outputs.outdir) -- and for a design study, the rows written before kept (its journal).
 
 The full disk is a real failed write: RLIMIT_FSIZE makes the kernel refuse a write past N bytes
 of a regular file with EFBIG (Python ignores SIGXFSZ), root or not -- a disk that is full for
@@ -19,8 +19,8 @@ from pathlib import Path
 
 import pytest
 
-from compare.errors import CaseError
-from compare.outdir import OutputSet
+from compare.casefiles.errors import CaseError
+from compare.outputs.outdir import OutputSet
 from conftest import CASES, ROOT
 
 
@@ -54,7 +54,7 @@ def test_a_read_only_folder_at_the_commit_is_one_line(tmp_path, monkeypatch):
     def read_only(src, dst):
         raise OSError(errno.EROFS, os.strerror(errno.EROFS), str(dst))
 
-    monkeypatch.setattr("compare.outdir.os.replace", read_only)
+    monkeypatch.setattr("compare.outputs.outdir.os.replace", read_only)
     with pytest.raises(CaseError, match=rf"^--out {out}: cannot write there \(Read-only file system\)"):
         with OutputSet(out) as staged:
             (staged.folder / "a.txt").write_text("done")
@@ -94,8 +94,8 @@ def test_a_design_study_on_a_full_disk_keeps_the_rows_written_before(tmp_path):
     """The journal: the first row that does not fit is one line naming the folder and the rows
     kept; the file reads back those rows (a torn last line cut); a first row that does not fit
     leaves no file at all."""
-    from compare.design.evaluate import Evaluator
-    from compare.design.journal import Journal
+    from compare.studies.design.evaluate import Evaluator
+    from compare.studies.design.journal import Journal
     from test_design_studies import design, study_of
 
     study = study_of(design())

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import compare.cli
+import compare.cli.main
 from conftest import ROOT
 from tracebacks import project_frames
 
@@ -34,13 +34,13 @@ def test_dependencies_and_the_interpreter_are_not_the_projects():
 
 
 def test_a_frame_in_a_package_of_the_project_is_its_own():
-    ours = str(Path(compare.cli.__file__))
+    ours = str(Path(compare.cli.main.__file__))
     err = _traceback("<frozen runpy>", str(VENV_SITE / "__editable___pkm_stiffness_0_1_0_finder.py"), ours)
     assert project_frames(err, ROOT) == [ours]
 
 
 def test_a_relative_frame_path_is_read_from_the_working_folder():
-    relative = Path(compare.cli.__file__).resolve().relative_to(ROOT).as_posix()
+    relative = Path(compare.cli.main.__file__).resolve().relative_to(ROOT).as_posix()
     assert project_frames(_traceback(relative), ROOT) == [relative]
     assert project_frames(_traceback(relative), ROOT / "tests") == []
 

@@ -4,7 +4,7 @@ spec's margins (``min_serial_margin_deg``, ``max_condition``) and which limit bo
 
 Every check is independent of the refinement: ``n`` points drawn uniformly in the reported
 circle or square, judged by the tool's own pose refusal (out of reach, cond(A) above
-``analysis.max_condition``, :func:`compare.models.conditions`) and by the sign of det(A) -- a
+``analysis.max_condition``, :func:`compare.models.machine.conditions`) and by the sign of det(A) -- a
 region holding both signs holds the singular curve between them, where cond(A) is infinite
 (intermediate values), however few samples land on it."""
 from __future__ import annotations
@@ -16,12 +16,13 @@ import numpy as np
 import pytest
 import yaml
 
-from compare import models, yaml12
-from compare.cases import load_case, parse_case
-from compare.errors import CaseError
-from compare.indices import regular_workspace
-from compare.regular_workspace import Hole, Verdict, largest_regions
-from compare.sweep import run_sweep
+from compare.models import machine as models
+from compare.casefiles import yaml12
+from compare.casefiles.case import load_case, parse_case
+from compare.casefiles.errors import CaseError
+from compare.studies.indices import regular_workspace
+from compare.studies.regular_workspace import Hole, Verdict, largest_regions
+from compare.studies.sweep import run_sweep
 from conftest import CASES
 
 N_DENSE = 100_000
@@ -224,7 +225,7 @@ def test_bounded_by_reaches_the_json_text_and_markdown_reports():
     tables name it (a 9 x 9 map with the condition margin, analytic sweep)."""
     import json
 
-    from compare import workspace
+    from compare.studies import workspace
 
     data = _margins_map({"max_condition": 1.8})
     data["workspace"]["y"]["points"] = data["workspace"]["z"]["points"] = 9

@@ -11,7 +11,7 @@ import math
 
 import pytest
 
-from compare import yaml12
+from compare.casefiles import yaml12
 from compare.__main__ import main
 from conftest import CASES
 

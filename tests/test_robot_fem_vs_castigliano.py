@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from analytic import BRANCHES, LinearLaw, RobotParameters, analyze, inverse_kinematics
-from compare.cases import FemOptions
-from compare.robot_model import analyze_fem
+from compare.casefiles.case import FemOptions
+from compare.models.paper_fem import analyze_fem
 from conftest import random_reachable_poses
 
 TOL = 1e-6

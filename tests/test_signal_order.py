@@ -10,7 +10,7 @@ import signal
 
 import pytest
 
-from compare import interrupts
+from compare.cli import interrupts
 
 
 @pytest.fixture

@@ -22,9 +22,10 @@ import copy
 import numpy as np
 import pytest
 
-from compare import models, yaml12
-from compare.cases import parse_case
-from compare.run import run_case
+from compare.models import machine as models
+from compare.casefiles import yaml12
+from compare.casefiles.case import parse_case
+from compare.studies.pose import run_case
 from conftest import CASES
 
 SCALES = (1e-6, 1e-3, 1e3, 1e7)

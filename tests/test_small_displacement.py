@@ -1,4 +1,4 @@
-"""Poses beyond small-displacement theory are flagged (compare.small_displacement): |(dy, dz)| >
+"""Poses beyond small-displacement theory are flagged (compare.studies.small_displacement): |(dy, dz)| >
 1 % of the characteristic length L or |dphi| > 1 deg, in the pose report (a line), its JSON
 (small_displacement), trajectory and map summaries, the per-point CSV and the maps.
 
@@ -16,10 +16,12 @@ import math
 import numpy as np
 import pytest
 
-from compare import small_displacement, workspace, yaml12
+from compare.studies import small_displacement
+from compare.studies import workspace
+from compare.casefiles import yaml12
 from compare.__main__ import main
-from compare.cases import parse_case
-from compare.sweep import run_sweep
+from compare.casefiles.case import parse_case
+from compare.studies.sweep import run_sweep
 from conftest import CASES
 
 

@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 
 from analytic.indices import compliance_ellipse, homogenized_stiffness, local_indices, worst_case
-from compare.cases import Spec, load_case
-from compare.indices import global_indices
-from compare.regular_workspace import grid_of, largest_regions
-from compare.sweep import run_sweep
+from compare.casefiles.case import Spec, load_case
+from compare.studies.indices import global_indices
+from compare.studies.regular_workspace import grid_of, largest_regions
+from compare.studies.sweep import run_sweep
 from conftest import CASES
 from test_cli import run_cli
 
@@ -203,7 +203,7 @@ def test_singular_stripe_drives_the_translational_stiffness_to_zero_from_both_si
     the stripe from both sides, in both models."""
     case = load_case(CASES / "workspace_singular.yaml")
     sweep = run_sweep(case, progress=False)
-    from compare.indices import sweep_local
+    from compare.studies.indices import sweep_local
 
     local = sweep_local(sweep)
     y = sweep.poses[:, 0]

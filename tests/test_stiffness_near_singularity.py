@@ -17,8 +17,8 @@ from analytic import RobotParameters, analyze, inverse_kinematics
 from analytic.geometry import LinearLaw
 from analytic.precision import EXTENDED
 from analytic.statics import force_matrix, pose_conditions
-from compare.cases import FemOptions
-from compare.robot_model import analyze_fem, analyze_fem_batch
+from compare.casefiles.case import FemOptions
+from compare.models.paper_fem import analyze_fem, analyze_fem_batch
 from mp_reference import analytic_reference, to_float_matrix
 
 

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from analytic import analyze
-from compare import yaml12
-from compare.cases import load_case, parse_case
-from compare.errors import CaseError
-from compare.sweep import run_sweep
+from compare.casefiles import yaml12
+from compare.casefiles.case import load_case, parse_case
+from compare.casefiles.errors import CaseError
+from compare.studies.sweep import run_sweep
 from conftest import CASES
 from test_cli import run_cli
 
@@ -67,7 +67,7 @@ def test_unreachable_points_are_reported_not_dropped():
     at_limit = [r for r, yy in zip(sweep.reasons, y) if abs(abs(yy) - 0.5) < 1e-12]
     assert at_limit and all("chain 3 (carriage at C) is exactly at its reach limit 0.5 m" in r for r in at_limit)
     assert np.isnan(sweep.full(sweep.analytic.displacement)[~sweep.valid]).all()
-    from compare.trajectory import summary
+    from compare.studies.trajectory import summary
 
     s = summary(sweep)
     assert s["points"] == 15 and s["valid"] == int(sweep.valid.sum()) and len(s["invalid"]) == 15 - s["valid"]
@@ -175,7 +175,7 @@ def test_grid_coordinates_are_the_decimals_written():
 
 
 def summary_of(name: str) -> dict:
-    from compare import workspace
+    from compare.studies import workspace
 
     return workspace.summary(run_sweep(load_case(CASES / name), progress=False))
 
@@ -183,7 +183,7 @@ def summary_of(name: str) -> dict:
 def test_near_singular_points_have_their_status():
     """A valid point whose cond(A) exceeds the near-singular threshold is 'near_singular' in the
     CSV (it was 'ok')."""
-    from compare import workspace
+    from compare.studies import workspace
 
     sweep = run_sweep(load_case(CASES / "workspace_singular.yaml"), progress=False)
     rows = list(csv.DictReader(io.StringIO(workspace.points_csv(sweep))))

@@ -10,9 +10,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from compare import trajectory, yaml12
-from compare.cases import parse_case
-from compare.sweep import run_sweep
+from compare.studies import trajectory
+from compare.casefiles import yaml12
+from compare.casefiles.case import parse_case
+from compare.studies.sweep import run_sweep
 from conftest import CASES
 
 POSES = [(0.0, 0.3, 0.0), (0.9, 0.3, 0.0), (0.05, 0.32, 0.0), (-0.28, 0.3, 75.0)]

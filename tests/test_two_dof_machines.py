@@ -17,10 +17,11 @@ import pytest
 
 from analytic.geometry import LinearLaw
 from analytic.planar import Bar, Crank, DescriptionError, Drive, Leg, PlanarMachine, analyze_machine, solve_legs
-from compare import cli, yaml12
-from compare.cases import FemOptions, load_case, parse_case
-from compare.errors import CaseError
-from compare.machine_model import analyze_machine_fem, analyze_machine_fem_batch
+from compare.cli import main as cli
+from compare.casefiles import yaml12
+from compare.casefiles.case import FemOptions, load_case, parse_case
+from compare.casefiles.errors import CaseError
+from compare.models.described_fem import analyze_machine_fem, analyze_machine_fem_batch
 from conftest import CASES
 
 SHIPPED = ["five-bar", "biglide", "five-bar_workspace", "biglide_workspace"]
@@ -185,7 +186,7 @@ def test_a_symmetric_five_bar_on_its_axis_has_no_y_z_coupling(branch):
 def test_modes_of_a_point_mass_on_k_in_both_models():
     """A point mass m at P on massless legs: f = sqrt(eig(K) / m) / (2 pi) -- the analytic model
     and the FE modal solve (its own mass and stiffness matrices) give it to 1e-9."""
-    from compare.dynamics import Masses, analytic_frequencies, fem_modes
+    from compare.studies.dynamics import Masses, analytic_frequencies, fem_modes
 
     data = yaml12.load((CASES / "machines" / "five-bar.yaml").read_text()).data
     data["masses"] = {"platform": {"m": 5.0}}
@@ -224,8 +225,8 @@ def test_shipped_point_platform_cases_report_vectors_of_two(name):
     """The shipped five-bar and biglide (whose --check 1e-9 tests/test_trajectories_and_workspace.py
     runs with every case file): the JSON has the pose {y, z}, the wrench {fy, fz}, deflections of
     two and 2 x 2 C and K, FE = analytic to 1e-9, no rotational index and no spec moment."""
-    from compare.report import build_report
-    from compare.run import run_case
+    from compare.studies.report import build_report
+    from compare.studies.pose import run_case
 
     report = build_report(run_case(load_case(CASES / "machines" / f"{name}.yaml"), views=False))
     assert set(report["pose"]) == {"y", "z"} and set(report["wrench"]) == {"fy", "fz"}
@@ -254,8 +255,8 @@ def test_out_writes_the_vtk_files_and_the_figure_of_a_five_bar(capsys, tmp_path)
 def test_point_platform_maps_have_no_phi_and_agree(name):
     """The shipped maps on a coarser grid (11 x 11): FE = analytic to 1e-9 at every valid point,
     no phi in the grid or the regular workspace, a regular workspace found, no rotational index."""
-    from compare import workspace
-    from compare.sweep import run_sweep
+    from compare.studies import workspace
+    from compare.studies.sweep import run_sweep
 
     data = _data(name)
     data["workspace"]["y"]["points"] = data["workspace"]["z"]["points"] = 11
@@ -336,8 +337,8 @@ def test_a_design_study_of_the_five_bar_evaluates_with_a_point_mass(tmp_path):
     mass by hand -- rho A l over two bars and two cranks plus the 5 kg point mass; the
     stiffness index columns that do not apply to a point (k_rot, worst_rotation) are NaN (left
     out, never 0), the others finite; FE = analytic to 1e-9."""
-    from compare.design.evaluate import Evaluator
-    from compare.design.spec import parse_design
+    from compare.studies.design.evaluate import Evaluator
+    from compare.studies.design.spec import parse_design
 
     base = _data("five-bar_workspace")
     base["workspace"]["y"]["points"] = base["workspace"]["z"]["points"] = 5
@@ -358,8 +359,8 @@ def test_a_design_study_of_the_five_bar_evaluates_with_a_point_mass(tmp_path):
 def test_a_point_platform_trajectory_from_a_csv_of_y_and_z(tmp_path):
     """A trajectory CSV of a point platform has the columns y and z only: its points CSV has no
     phi or dphi column, FE = analytic along it; a phi_deg column is refused naming the file."""
-    from compare import trajectory
-    from compare.sweep import run_sweep
+    from compare.studies import trajectory
+    from compare.studies.sweep import run_sweep
 
     (tmp_path / "path.csv").write_text("y,z\n0.0,0.40\n0.01,0.41\n-0.01,0.39\n")
     data = _data()
@@ -379,8 +380,8 @@ def test_a_point_platform_trajectory_from_a_csv_of_y_and_z(tmp_path):
 def test_a_point_platform_map_out_of_reach_everywhere_reports_no_valid_point():
     """No pose reached: both models at no pose keep the point platform's shapes (2, 2), and the
     map says 0 valid points instead of failing on (0, 3) against (0, 2) arrays."""
-    from compare import workspace
-    from compare.sweep import run_sweep
+    from compare.studies import workspace
+    from compare.studies.sweep import run_sweep
 
     data = _data("five-bar_workspace")
     data["workspace"]["y"] = data["workspace"]["z"] = {"start": 2.0, "stop": 2.1, "points": 2}

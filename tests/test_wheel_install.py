@@ -112,7 +112,7 @@ def test_the_installed_wheel_finds_its_bundled_cases_by_name_from_any_folder(whe
     zipfile.ZipFile(wheel).extractall(site)
     work = tmp_path / "elsewhere"
     work.mkdir()
-    script = ("import compare; from compare.bundled import listing, resolve; print(compare.__file__); "
+    script = ("import compare; from compare.casefiles.bundled import listing, resolve; print(compare.__file__); "
               "print(resolve('machines/3rpr')); print(listing(), end='')")
     proc = subprocess.run([sys.executable, "-c", script], cwd=work, env=dict(os.environ, PYTHONPATH=str(site)),
                           capture_output=True, text=True, timeout=120)

@@ -1,0 +1,204 @@
+"""``--out DIR``: the report files, the VTK files and the PNG of a case, each written atomically."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from fem.files import atomic_path
+from fem.vtk import write_pvd, write_vtu
+
+from compare.studies import report as reports
+from compare.outputs.jsonout import dumps
+from compare.models.paper_fem import LOAD_CASES
+
+
+UNITS = "SI: displacement m, rotation rad, N and V in N, M in N m, spring_force N (N m rotational), sigma_max Pa, energy J"
+UNIT_LOADS = {"unit_fy": "unit force f_y = 1 N at P", "unit_fz": "unit force f_z = 1 N at P",
+              "unit_mx": "unit moment m_x = 1 N m at P"}
+
+
+def case_fields(case, extra: dict | None = None) -> dict:
+    """The field data every VTK file of a case carries (fem.vtk.write_mesh): the case's name and
+    file, the wrench and the units, then ``extra`` (the file's own: its load case, pose, mode)."""
+    W = case.wrench
+    fields = {"case": case.name, "case_file": case.path.name if case.path else "", "wrench": [float(v) for v in W],
+              "units": UNITS}
+    return {key: value for key, value in {**fields, **(extra or {})}.items() if value != ""}
+
+
+def wrench_fields(case, extra: dict | None = None) -> dict:
+    """Field data of a .vtu under the case's wrench: :func:`case_fields` with the load case."""
+    W = case.wrench
+    moment = f", mx = {W[2]:g} N m" if len(W) > 2 else ""  # a point platform's wrench has none
+    return case_fields(case, {"load_case": f"wrench fy = {W[0]:g} N, fz = {W[1]:g} N{moment} at P",
+                              **(extra or {})})
+
+
+def write_outputs(out_dir: str | Path, result, report: dict, scale: float | None = None) -> list[Path]:
+    """Write ``<stem>.txt/.json/.csv/.md``, ``<stem>.vtu`` (deformed under the wrench),
+    ``<stem>.pvd`` with ``<stem>_unit_fy/fz/mx.vtu`` (the three unit load cases, the columns of C,
+    as their own series) and ``<stem>.png``; returns the paths."""
+    out = Path(out_dir)
+    stem = result.case.path.stem if result.case.path else "case"
+    written = []
+    texts = {
+        ".txt": reports.render_text(report),
+        ".json": dumps(report),
+        ".csv": reports.render_csv(report),
+        ".md": reports.render_markdown(report),
+    }
+    for suffix, text in texts.items():
+        with atomic_path(out / f"{stem}{suffix}") as tmp:
+            tmp.write_text(text, encoding="utf-8")
+        written.append(out / f"{stem}{suffix}")
+    solution = result.fem.solutions[0]
+    n_dof = len(result.case.wrench)  # 2 for a point platform: (y, z), no unit moment
+    pose_key = "pose_y_z_phi" if n_dof == 3 else "pose_y_z"
+    pose = [float(v) for v in result.case.pose][:n_dof]
+    written.append(write_vtu(out / f"{stem}.vtu", solution, case=LOAD_CASES.index("wrench"),
+                             field_data=wrench_fields(result.case, {pose_key: pose})))
+    steps = []
+    for k, name in enumerate(LOAD_CASES[:n_dof]):
+        file = write_vtu(out / f"{stem}_{name}.vtu", solution, case=k,
+                         field_data=case_fields(result.case, {
+                             "load_case": UNIT_LOADS[name], "units": UNITS.replace(" m,", " m per N (or per N m),", 1),
+                             pose_key: pose}))
+        steps.append((k, file.name))
+        written.append(file)
+    note = ("time = 0, 1, 2: unit f_y, unit f_z, unit m_x at P (FieldData load_case)" if n_dof == 3 else
+            "time = 0, 1: unit f_y, unit f_z at P (FieldData load_case)")
+    written.append(write_pvd(out / f"{stem}.pvd", steps, note=note))
+    from compare.outputs.machine_figure import plot_machine
+
+    png, _ = plot_machine(out / f"{stem}.png", result, scale)
+    written.append(png)
+    return written
+
+
+def write_series(out_dir: Path, stem: str, solutions, labels: list[int], case=None, parameter=None,
+                 parameter_label: str = "point") -> list[Path]:
+    """One .vtu per FE pose (the wrench load case) in ``<stem>_series/`` and the ``<stem>.pvd``
+    that plays them, its time the path parameter (``parameter[label]``, else the point index);
+    each file's field data names the point, its pose, the wrench and the units.  ``solutions``
+    is an iterable of :class:`fem.Solution` (consumed one by one).  The folder is filled under a
+    temporary name and renamed when complete."""
+    import shutil
+    import tempfile
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    final = out_dir / f"{stem}_series"
+    tmp = Path(tempfile.mkdtemp(prefix=f".{stem}_series.", dir=out_dir))
+    try:
+        steps = []
+        for solution, label in zip(solutions, labels):
+            name = f"{stem}_{label:05d}.vtu"
+            time = float(parameter[label]) if parameter is not None else float(label)
+            fields = {"point_index": int(label), parameter_label: time}
+            if case is not None:
+                n_dof = len(case.wrench)  # 2 for a point platform: its pose is (y, z)
+                key = "pose_y_z_phi" if n_dof == 3 else "pose_y_z"
+                fields = wrench_fields(case, {**fields, key: [float(v) for v in case.study.poses[label][:n_dof]]})
+            write_vtu(tmp / name, solution, case=LOAD_CASES.index("wrench"), field_data=fields)
+            steps.append((time, f"{final.name}/{name}"))
+        if final.exists():
+            shutil.rmtree(final)
+        tmp.rename(final)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    note = f"time = {parameter_label} of each point (FieldData point_index, pose_y_z_phi or pose_y_z)"
+    return [final, write_pvd(out_dir / f"{stem}.pvd", steps, note=note)]
+
+
+def _write_text(path: Path, text: str) -> Path:
+    with atomic_path(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+    return path
+
+
+def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float | None = None,
+                        plot_format: str = "png") -> list[Path]:
+    """Files of a trajectory or workspace study (README "Trajectories and workspace maps")."""
+    import numpy as np
+
+    from compare.studies import trajectory
+    from compare.studies import workspace
+    from compare.studies.dynamics import with_mode_columns
+
+    out = Path(out_dir)
+    case = sweep.case
+    stem = case.path.stem if case.path else "study"
+    module = trajectory if case.study.kind == "trajectory" else workspace
+    written = [
+        _write_text(out / f"{stem}.json", dumps(summary)),
+        _write_text(out / f"{stem}.txt", module.render_text(summary)),
+        _write_text(out / f"{stem}_points.csv", with_mode_columns(module.points_csv(sweep), summary.get("modes"))),
+    ]
+    if case.study.kind == "trajectory":
+        path, _ = trajectory.plot_path(out / f"{stem}_path.{plot_format}", sweep, scale or case.study.magnification,
+                                       plot_format)
+        written.append(path)
+        written.append(trajectory.plot_deflections(out / f"{stem}_deflections.{plot_format}", sweep, plot_format))
+        if sweep.fem is not None:
+            from compare.models import machine as models
+            from compare.outputs.progress import Progress
+
+            # the batched path keeps numbers only: rebuild each pose's model for its VTK file,
+            # one at a time, trusting the batch's verdict on each pose (decided once, in the sweep)
+            with Progress(int(sweep.valid.sum()), "VTK series") as bar:
+                def solutions():
+                    for solution in models.iter_solutions(case, sweep.analytic.config, check=False):
+                        bar.advance()
+                        yield solution
+                written += write_series(out, stem, solutions(), [int(i) for i in np.flatnonzero(sweep.valid)], case,
+                                        case.study.parameter, case.study.parameter_label)
+    else:
+        written.append(workspace.plot_maps(out / f"{stem}_maps.{plot_format}", sweep, plot_format))
+    if summary.get("modes") and sweep.valid.any():
+        from compare.studies.dynamics import figure_modes
+        from compare.outputs.figures import save
+
+        written.append(save(figure_modes(sweep, summary["modes"]), out / f"{stem}_modes.{plot_format}", plot_format))
+    if sweep.valid.any():  # the stiffness indices: their figure and their VTK points
+        from compare.studies.indices_figures import plot_indices, write_indices_vtu
+
+        written.append(plot_indices(out / f"{stem}_indices.{plot_format}", sweep, summary, plot_format))
+        written.append(write_indices_vtu(out / f"{stem}_indices.vtu", sweep, case_fields(case)))
+    return written
+
+
+def _stem(case, default: str) -> str:
+    return case.path.stem if case.path else default
+
+
+def write_assumption_outputs(out_dir: str | Path, case, report: dict, plot_format: str = "png") -> list[Path]:
+    """``<stem>.json/.txt/.csv`` and the tornado chart ``<stem>_tornado.<fmt>``."""
+    from compare.studies import assumptions
+
+    out, stem = Path(out_dir), _stem(case, "assumptions")
+    written = [
+        _write_text(out / f"{stem}.json", dumps(report)),
+        _write_text(out / f"{stem}.txt", assumptions.render_text(report)),
+        _write_text(out / f"{stem}.csv", assumptions.render_csv(report)),
+        assumptions.plot_tornado(out / f"{stem}_tornado.{plot_format}", report, plot_format),
+    ]
+    if case.study.kind == "pose":  # the detailed machine itself, for ParaView
+        from compare.models import machine as models
+
+        config = models.analyze(case, case.study.poses).config
+        solution = models.fem_single(case, config, detail=case.detail, check=True).solutions[0]
+        written.append(write_vtu(out / f"{stem}_detailed.vtu", solution, case=LOAD_CASES.index("wrench"),
+                                 field_data=wrench_fields(case, {"model": case.detail.describe()})))
+    return written
+
+
+def write_convergence_outputs(out_dir: str | Path, case, study: dict, plot_format: str = "png") -> list[Path]:
+    """``<stem>_convergence.json/.txt/.csv`` and the log-log plot ``<stem>_convergence.<fmt>``."""
+    from compare.studies import convergence
+
+    out, stem = Path(out_dir), _stem(case, "case") + "_convergence"
+    return [
+        _write_text(out / f"{stem}.json", dumps(study)),
+        _write_text(out / f"{stem}.txt", convergence.render_text(study)),
+        _write_text(out / f"{stem}.csv", convergence.render_csv(study)),
+        convergence.plot_convergence(out / f"{stem}.{plot_format}", study, plot_format),
+    ]

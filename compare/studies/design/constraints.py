@@ -1,0 +1,152 @@
+"""Constraints between design parameters: ``"bar_length >= 1.5 * rail_distance"``.
+
+A tiny parser of arithmetic over the parameters' names and numbers (``+ - * /``, parentheses,
+unary minus) with one comparison (``<= >= < >``): the case text is never evaluated as Python.
+The result is evaluated on the whole sample at once, a design kept where the inequality holds.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from compare.casefiles.errors import CaseError
+
+_TOKEN = re.compile(r"\s*(?:(\d+\.?\d*(?:[eE][-+]?\d+)?|\.\d+(?:[eE][-+]?\d+)?)|([A-Za-z_][A-Za-z0-9_]*)|(<=|>=|[-+*/()<>]))")
+OPERATORS = {"<=": np.less_equal, ">=": np.greater_equal, "<": np.less, ">": np.greater}
+MAX_LENGTH = 500
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """One inequality; ``holds(columns)`` -> (n,) bool over a sample given by parameter name."""
+
+    text: str
+    evaluate: Callable[[dict[str, NDArray]], NDArray[np.bool_]]
+    names: tuple = ()
+    """The parameters it names, in the parameters' order."""
+
+    def holds(self, columns: dict[str, NDArray]) -> NDArray[np.bool_]:
+        with np.errstate(all="ignore"):
+            return np.asarray(self.evaluate(columns), dtype=bool)
+
+
+@dataclass(frozen=True)
+class _Node:
+    """A parsed sub-expression: ``evaluate(columns)``, and its value where it names no parameter
+    (folded at parse time, in float64: ``0 / 0`` is refused there, never raised later)."""
+
+    evaluate: Callable[[dict[str, NDArray]], NDArray | np.float64]
+    value: np.float64 | None = None
+
+    def __call__(self, cols):
+        return self.evaluate(cols)
+
+
+def _constant(value: np.float64) -> _Node:
+    return _Node(lambda cols: value, value)
+
+
+def _apply(operation, *nodes: _Node) -> _Node:
+    if all(n.value is not None for n in nodes):
+        with np.errstate(all="ignore"):
+            return _constant(np.float64(operation(*(n.value for n in nodes))))
+    return _Node(lambda cols: operation(*(n(cols) for n in nodes)))
+
+
+def _tokens(text: str, where: str) -> list[tuple[str, str]]:
+    out, pos = [], 0
+    while pos < len(text):
+        if text[pos:].strip() == "":
+            break
+        match = _TOKEN.match(text, pos)
+        if match is None:
+            raise CaseError(f"{where}: cannot read {text[pos:pos + 20]!r} (a constraint is names, numbers, "
+                            "+ - * / ( ) and one of <= >= < >)", where)
+        number, name, op = match.groups()
+        out.append(("num", number) if number else ("name", name) if name else ("op", op))
+        pos = match.end()
+    return out
+
+
+def parse_constraint(text: str, names: list[str], where: str) -> Constraint:
+    """Parse ``text`` over the parameter ``names``; :class:`CaseError` at ``where`` naming the
+    problem (an unknown name, a missing comparison, a stray token).
+
+    >>> c = parse_constraint("b >= 2 * a - 0.1", ["a", "b"], "constraints[0]")
+    >>> c.holds({"a": np.array([0.5, 1.0]), "b": np.array([1.0, 1.0])}).tolist()
+    [True, False]
+    """
+    if not isinstance(text, str) or not text.strip():
+        raise CaseError(f"{where}: must be an inequality as text, e.g. \"bar_length >= 1.5 * rail_distance\"", where)
+    if len(text) > MAX_LENGTH:
+        raise CaseError(f"{where}: longer than {MAX_LENGTH} characters", where)
+    tokens = _tokens(text, where)
+    pos = 0
+
+    def peek():
+        return tokens[pos] if pos < len(tokens) else ("end", "")
+
+    def take():
+        nonlocal pos
+        pos += 1
+        return tokens[pos - 1]
+
+    used: list[str] = []
+
+    def factor(depth: int) -> _Node:
+        if depth > 50:
+            raise CaseError(f"{where}: nested too deeply", where)
+        kind, value = take() if pos < len(tokens) else ("end", "")
+        if kind == "num":
+            return _constant(np.float64(value))
+        if kind == "name":
+            if value not in names:
+                raise CaseError(f"{where}: {value!r} is not a parameter (the parameters: {', '.join(names)})", where)
+            used.append(value)
+            return _Node(lambda cols: cols[value])
+        if (kind, value) == ("op", "-"):
+            return _apply(np.negative, factor(depth + 1))
+        if (kind, value) == ("op", "("):
+            inner = expression(depth + 1)
+            if peek() != ("op", ")"):
+                raise CaseError(f"{where}: a '(' is not closed", where)
+            take()
+            return inner
+        shown = value or "the end"
+        raise CaseError(f"{where}: expected a name, a number or '(' before {shown!r}", where)
+
+    def term(depth: int) -> _Node:
+        left = factor(depth)
+        while peek() in (("op", "*"), ("op", "/")):
+            op = take()[1]
+            right = factor(depth)
+            if op == "/" and right.value is not None and right.value == 0:
+                raise CaseError(f"{where}: divides by zero (a constant divisor of 0 in {text.strip()!r})", where)
+            left = _apply(np.multiply if op == "*" else np.divide, left, right)
+        return left
+
+    def expression(depth: int = 0) -> _Node:
+        left = term(depth + 1)
+        while peek() in (("op", "+"), ("op", "-")):
+            op = take()[1]
+            left = _apply(np.add if op == "+" else np.subtract, left, term(depth))
+        return left
+
+    lhs = expression()
+    kind, op = peek()
+    if kind != "op" or op not in OPERATORS:
+        raise CaseError(f"{where}: needs one comparison (<=, >=, < or >) between two expressions", where)
+    take()
+    rhs = expression()
+    if pos != len(tokens):
+        raise CaseError(f"{where}: unexpected {tokens[pos][1]!r} after the inequality (one comparison only)", where)
+    if not used:
+        raise CaseError(f"{where}: names no parameter ({text.strip()!r} is the same for every design; the "
+                        f"parameters: {', '.join(names)})", where)
+    compare = OPERATORS[op]
+    return Constraint(text.strip(), lambda cols: compare(lhs(cols), rhs(cols)),
+                      tuple(n for n in names if n in used))

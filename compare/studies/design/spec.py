@@ -1,0 +1,404 @@
+"""The ``study: design`` case file (README "Design studies"): a base case, the parameters that
+change it, how they are sampled, the constraints between them, the objectives.
+
+The base case is any case with a workspace, a trajectory or a pose (a file, relative to the
+design file, or an inline mapping); a design is the base case with each parameter's keys set.
+Everything is checked here, before a design runs: each key path exists in the base case and
+holds a number, the ranges are not empty, the base case and every parameter at both ends of its
+range parse as cases, the sample is not emptied by the constraints.
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from compare.casefiles.errors import CaseError
+from compare.casefiles.limits import Limits
+from compare.casefiles.schema import Section, check_number
+from compare.studies.design import keypaths
+from compare.studies.design.constraints import Constraint, parse_constraint
+from compare.studies.design.sampling import METHODS, Parameter, sample
+
+MODELS = ("analytic", "fem")
+NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}")
+
+
+@dataclass(frozen=True)
+class DesignStudy:
+    """A parsed design study.
+
+    Attributes
+    ----------
+    name : str
+    path : Path or None           the design file
+    base : dict                   the base case's mapping (a design is a deep copy with its keys set)
+    base_path : Path or None      where the base case's relative files are found from
+    base_kind : str               "workspace", "trajectory" or "pose"
+    parameters : tuple of Parameter
+    method : str                  "grid", "latin" or "sobol"
+    samples : int or None
+    seed : int
+    constraints : tuple of Constraint
+    models : tuple of str         ("analytic", "fem") or one of them
+    regular_workspace : bool      the largest regular workspace per design (a workspace base)
+    masses : bool                 the base case gives masses (a moving mass per design)
+    objectives : dict             column -> "min" or "max", in the file's order
+    pareto : (str, str)           the front's x and y columns (x: the mass, y: a stiffness index)
+    target_task_s : float         the seconds one Dask task aims at
+    no_workers_s : float          how long a study waits with no Dask worker before it stops
+    limits : Limits
+    values : (n_designs, n_parameters) ndarray   the sampled designs that meet the constraints
+    ids : (n_designs,) int ndarray               their numbers in the full sample
+    sampled : int                 the sample's size before the constraints
+    """
+
+    name: str
+    path: Path | None
+    base: dict
+    base_path: Path | None
+    base_kind: str
+    parameters: tuple
+    method: str
+    samples: int | None
+    seed: int
+    constraints: tuple
+    models: tuple
+    regular_workspace: bool
+    masses: bool
+    objectives: dict
+    pareto: tuple
+    target_task_s: float
+    limits: Limits
+    values: NDArray[np.float64] = field(repr=False)
+    ids: NDArray[np.int64] = field(repr=False)
+    sampled: int = 0
+    no_workers_s: float = 60.0
+
+    @property
+    def names(self) -> list[str]:
+        return [p.name for p in self.parameters]
+
+    def fingerprint(self) -> str:
+        """sha256 of everything that decides the rows: the base case, the parameters, the
+        sample's values (so a changed seed, method or scipy sequence is a different study) and
+        the per-design options."""
+        text = json.dumps({"base": self.base, "base_path": str(self.base_path) if self.base_path else None,
+                           "parameters": [[p.name, [t[1:] for t in p.targets]] for p in self.parameters],
+                           "models": self.models, "regular_workspace": self.regular_workspace},
+                          sort_keys=True, default=str)
+        digest = hashlib.sha256(text.encode())
+        digest.update(np.ascontiguousarray(self.values, dtype="<f8").tobytes())
+        digest.update(np.ascontiguousarray(self.ids, dtype="<i8").tobytes())
+        return digest.hexdigest()
+
+
+def is_design(data: Any) -> bool:
+    return isinstance(data, dict) and "study" in data
+
+
+def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> DesignStudy:
+    """Build a :class:`DesignStudy` from a parsed YAML mapping; :class:`CaseError` naming the key path."""
+    from compare.casefiles.case import _limits
+
+    root = Section(data, "")
+    root.string("study", choices=("design",))
+    name = root.string("name").strip()
+    if not name or "\n" in name:
+        raise CaseError("name: must be one line of text (it heads every report)", "name")
+    root.string("description", default="")
+    case_limits = _limits(root.section("limits", required=False), limits)
+    base, base_path = _base(root, path, case_limits)
+    base_case = _check_case(base, base_path, case_limits, "base")
+    parameters = _parameters(root.section("parameters"), base)
+    _refuse_result_names(parameters)
+    method, samples, seed = _sampling(root.section("sampling", required=False), parameters)
+    constraints = _constraints(root.raw("constraints", []), [p.name for p in parameters])
+    models = _models(root.raw("models", list(MODELS)))
+    masses = base_case.masses is not None
+    regular = root.raw("regular_workspace", base_case.study.kind == "workspace")
+    if not isinstance(regular, bool):
+        raise CaseError("regular_workspace: must be true or false", "regular_workspace")
+    if regular and base_case.study.kind != "workspace":
+        raise CaseError(f"regular_workspace: needs a workspace base case (the base is a {base_case.study.kind})",
+                        "regular_workspace")
+    execution = root.section("execution", required=False)
+    target, no_workers = 2.0, 60.0
+    if execution is not None:
+        target = execution.number("target_task_s", 2.0, positive=True)
+        if not 0.01 <= target <= 3600:
+            raise CaseError("execution.target_task_s: between 0.01 and 3600 s", "execution.target_task_s")
+        no_workers = execution.number("no_workers_timeout_s", 60.0, positive=True)
+        if not 1 <= no_workers <= 86400:
+            raise CaseError("execution.no_workers_timeout_s: between 1 and 86400 s", "execution.no_workers_timeout_s")
+        execution.close()
+    from compare.studies.design.evaluate import columns
+
+    result_columns = columns([p.name for p in parameters], models, regular, masses)
+    objectives, pareto = _objectives(root, result_columns, models, masses)
+    root.close()
+
+    count = _count(parameters, method, samples)
+    case_limits.refuse("designs", count, "the designs of the sample", "sampling")
+    values = sample(parameters, method, samples, seed)
+    keep = np.ones(len(values), dtype=bool)
+    columns_by_name = {p.name: values[:, k] for k, p in enumerate(parameters)}
+    for k, c in enumerate(constraints):
+        keep &= c.holds(columns_by_name)
+        if not keep.any():
+            raise CaseError(f"constraints[{k}]: no design of the sample meets {c.text!r} (with the constraints "
+                            "before it)", f"constraints[{k}]")
+    study = DesignStudy(name=name, path=path, base=base, base_path=base_path, base_kind=base_case.study.kind,
+                        parameters=tuple(parameters), method=method, samples=samples, seed=seed,
+                        constraints=tuple(constraints), models=models, regular_workspace=regular, masses=masses,
+                        objectives=objectives, pareto=pareto, target_task_s=target, limits=case_limits,
+                        values=values[keep], ids=np.flatnonzero(keep).astype(np.int64), sampled=len(values),
+                        no_workers_s=no_workers)
+    _check_ends(study)
+    return study
+
+
+def _base(root: Section, path: Path | None, limits: Limits) -> tuple[dict, Path | None]:
+    raw = root.raw("base")
+    folder = path.parent if path is not None else Path(".")
+    if isinstance(raw, dict):
+        return copy.deepcopy(raw), path
+    if not isinstance(raw, str) or not raw.strip():
+        raise CaseError("base: give the base case's file (relative to this file) or the case itself as a mapping",
+                        "base")
+    from compare.casefiles import yaml12
+    from compare.casefiles.inputs import read_text
+
+    file = folder / raw.strip()
+    if path is not None and file.resolve() == path.resolve():
+        raise CaseError("base: names this design file itself", "base")
+    text = read_text(file, limits.case_bytes, "base case", "case_bytes")
+    try:
+        doc = yaml12.load(text)
+    except yaml12.YamlError as exc:
+        raise CaseError(f"base: {file}: {exc}", "base") from None
+    if not isinstance(doc.data, dict):
+        raise CaseError(f"base: {file}: is not a case (a mapping of keys)", "base")
+    if "study" in doc.data:
+        raise CaseError(f"base: {file} is itself a design study; the base is a pose, trajectory or workspace case",
+                        "base")
+    return doc.data, file
+
+
+def _check_case(data: dict, base_path: Path | None, limits: Limits, where: str):
+    from compare.casefiles.case import parse_case
+
+    try:
+        return parse_case(copy.deepcopy(data), base_path, limits)
+    except CaseError as exc:
+        raise CaseError(f"{where}: {exc}", where) from None
+
+
+def _parameters(section: Section, base: dict) -> list[Parameter]:
+    if not section.data:
+        raise CaseError("parameters: give at least one parameter (name: {key: <key path>, min, max})", "parameters")
+    out, seen = [], {}
+    for name in list(section.data):
+        path = section.key_path(str(name))
+        if not isinstance(name, str) or not NAME.fullmatch(name):
+            raise CaseError(f"{path}: a parameter's name is a word of letters, digits and _ (it is a column and a "
+                            "name in the constraints)", path)
+        spec = section.section(name)
+        targets = _targets(spec, base, path)
+        for t in targets:
+            if t[1] in seen:
+                raise CaseError(f"{path}: {t[1]} is set by {seen[t[1]]} already", path)
+            seen[t[1]] = name
+        low = high = values = points = None
+        log = bool(spec.raw("log", False))
+        if spec.has("values"):
+            if spec.has("min") or spec.has("max"):
+                raise CaseError(f"{path}: give values or min/max, not both", path)
+            raw = spec.raw("values")
+            if not isinstance(raw, list) or not raw:
+                raise CaseError(f"{path}.values: must be a non-empty list of numbers (an empty range)", f"{path}.values")
+            values = tuple(check_number(v, f"{path}.values[{i}]") for i, v in enumerate(raw))
+        else:
+            low, high = spec.number("min"), spec.number("max")
+            if not low < high:
+                raise CaseError(f"{path}: an empty range: min {low:g} must be below max {high:g} (one value: "
+                                "values: [x])", path)
+            if log and not low > 0:
+                raise CaseError(f"{path}: log: true needs min > 0, got {low:g}", path)
+            if not math.isfinite(high - low):  # the sampler's high - low (and its steps) would overflow
+                raise CaseError(f"{path}: the range {low:g}..{high:g} is wider than double precision holds "
+                                f"(max - min overflows)", path)
+        if spec.has("points"):
+            points = spec.number("points", integer=True, positive=True)
+            if values is not None:
+                raise CaseError(f"{path}.points: a list gives its values itself", f"{path}.points")
+            if points < 2:
+                raise CaseError(f"{path}.points: at least 2 over a range", f"{path}.points")
+        spec.close()
+        out.append(Parameter(name, tuple(targets), low, high, log, values, points))
+    section.close()
+    return out
+
+
+def _refuse_result_names(parameters: list[Parameter]) -> None:
+    """A parameter is a column of the results: its name may not be one of the columns a study
+    computes (any model, mass, regular workspace), or the row's value would be overwritten."""
+    from compare.studies.design.evaluate import result_columns
+
+    reserved = set(result_columns())
+    for p in parameters:
+        if p.name in reserved:
+            where = f"parameters.{p.name}"
+            raise CaseError(f"{where}: {p.name!r} is a column the study computes (a parameter's name is a column "
+                            "of the results too): choose another name", where, at_key=True)
+
+
+def _targets(spec: Section, base: dict, path: str) -> list[tuple]:
+    if spec.has("key") == spec.has("keys"):
+        raise CaseError(f"{path}: give key (one key path of the base case) or keys (a list of them)", path)
+    raw = [spec.raw("key")] if spec.has("key") else spec.raw("keys")
+    where = spec.key_path("key" if spec.has("key") else "keys")
+    if not isinstance(raw, list) or not raw:
+        raise CaseError(f"{where}: a non-empty list of key paths", where)
+    targets = []
+    for i, item in enumerate(raw):
+        here = where if spec.has("key") else f"{where}[{i}]"
+        times, plus = 1.0, 0.0
+        if isinstance(item, dict):
+            entry = Section(item, here)
+            text = entry.string("key")
+            times = entry.number("times", 1.0)
+            plus = entry.number("plus", 0.0)
+            entry.close()
+        elif isinstance(item, str):
+            text = item
+        else:
+            raise CaseError(f"{here}: a key path (text) or {{key, times, plus}}", here)
+        parts = keypaths.parse_or_raise(text, here)
+        keypaths.lookup(base, text, here)
+        if parts[0] in ("name", "description", "limits"):
+            raise CaseError(f"{here}: {text} is not a quantity of the machine or the study", here)
+        targets.append((parts, keypaths.spell(parts), times, plus))
+    return targets
+
+
+def _sampling(section: Section | None, parameters: list[Parameter]) -> tuple[str, int | None, int]:
+    method, samples, seed = "grid", None, 0
+    if section is not None:
+        method = section.string("method", choices=METHODS)
+        if section.has("seed"):
+            seed = section.number("seed", integer=True, nonnegative=True)
+        if method != "grid":
+            samples = section.number("samples", integer=True, positive=True)
+        elif section.has("samples"):
+            raise CaseError("sampling.samples: a grid's size is its points (each parameter's points or values)",
+                            "sampling.samples")
+        section.close()
+    for p in parameters:
+        if method == "grid" and p.values is None and p.points is None:
+            where = f"parameters.{p.name}"
+            raise CaseError(f"{where}.points: missing: a grid needs the values per range (or sampling: {{method: "
+                            "latin, samples: N}})", where)
+        if method != "grid" and p.points is not None:
+            raise CaseError(f"parameters.{p.name}.points: applies to a grid (sampling.method: grid); a {method} "
+                            "sample takes sampling.samples", f"parameters.{p.name}.points")
+    return method, samples, seed
+
+
+def _count(parameters: list[Parameter], method: str, samples: int | None) -> int:
+    if method != "grid":
+        return int(samples)
+    return math.prod(len(p.values) if p.values is not None else p.points for p in parameters)
+
+
+def _constraints(raw: Any, names: list[str]) -> list[Constraint]:
+    if not isinstance(raw, list):
+        raise CaseError("constraints: a list of inequalities, e.g. - \"bar_length >= 1.5 * rail_distance\"",
+                        "constraints")
+    if len(raw) > 100:
+        raise CaseError("constraints: at most 100", "constraints")
+    return [parse_constraint(text, names, f"constraints[{k}]") for k, text in enumerate(raw)]
+
+
+def _models(raw: Any) -> tuple:
+    if isinstance(raw, str):
+        raw = [raw]
+    if not isinstance(raw, list) or not raw or any(m not in MODELS for m in raw) or len(set(raw)) != len(raw):
+        raise CaseError("models: [analytic, fem], [analytic] or [fem]", "models")
+    return tuple(m for m in MODELS if m in raw)
+
+
+def _objectives(root: Section, columns: list[str], models: tuple, masses: bool) -> tuple[dict, tuple]:
+    model = "fem" if "fem" in models else "analytic"
+    stiffness = f"min_k_trans_min_{model}"
+    default = {stiffness: "max"} | ({"moving_mass_kg": "min"} if masses else {})
+    raw = root.raw("objectives", default)
+    if not isinstance(raw, dict) or not raw:
+        raise CaseError("objectives: a mapping of result columns to max or min, e.g. {min_k_trans_min_fem: max, "
+                        "moving_mass_kg: min}", "objectives")
+    objectives = {}
+    from compare.studies.design.evaluate import NOT_OBJECTIVES
+
+    for column, goal in raw.items():
+        where = f"objectives.{column}"
+        if column in NOT_OBJECTIVES:
+            raise CaseError(f"{where}: {NOT_OBJECTIVES[column]}, not a quantity to maximize or minimize (an "
+                            "objective is a numeric result column, e.g. min_k_trans_min_fem)", where, at_key=True)
+        if column not in columns:
+            import difflib
+
+            hint = difflib.get_close_matches(str(column), columns, n=1)
+            extra = f" (did you mean {hint[0]!r}?)" if hint else ""
+            why = " (the base case has no masses block: no mass per design)" if "mass" in str(column) and not masses \
+                else ""
+            raise CaseError(f"{where}: not a result column{extra}{why}", where)
+        if goal not in ("max", "min"):
+            raise CaseError(f"{where}: max or min, got {str(goal)[:40]!r}", where)
+        objectives[column] = goal
+    pareto = root.raw("pareto", None)
+    if pareto is None:
+        if "moving_mass_kg" in objectives and len(objectives) >= 2:
+            other = next(c for c in objectives if c != "moving_mass_kg")
+            pareto = ["moving_mass_kg", other]
+        elif len(objectives) >= 2:
+            pareto = list(objectives)[:2]
+        else:
+            return objectives, ()
+    if not isinstance(pareto, list) or len(pareto) != 2 or any(c not in objectives for c in pareto) \
+            or pareto[0] == pareto[1]:
+        raise CaseError("pareto: two of the objectives, [x, y] (e.g. [moving_mass_kg, min_k_trans_min_fem])",
+                        "pareto")
+    return objectives, tuple(pareto)
+
+
+def design_case_data(study: DesignStudy, values: NDArray) -> dict:
+    """The base case's mapping with one design's parameter ``values`` (n_parameters,) set."""
+    data = copy.deepcopy(study.base)
+    for p, v in zip(study.parameters, values):
+        for parts, _, times, plus in p.targets:
+            keypaths.assign(data, parts, float(times * v + plus))
+    return data
+
+
+def _check_ends(study: DesignStudy) -> None:
+    """Each parameter at both ends of its range (list: every value), the others at the first
+    design's values, parses as a case: a bad value is refused here, naming the parameter."""
+    first = study.values[0]
+    for k, p in enumerate(study.parameters):
+        ends = p.values if p.values is not None else (p.low, p.high)
+        for v in ends:
+            values = first.copy()
+            values[k] = v
+            try:
+                _check_case(design_case_data(study, values), study.base_path, study.limits, "base")
+            except CaseError as exc:
+                message = str(exc).removeprefix("base: ")
+                raise CaseError(f"parameters.{p.name}: at {v:g}: {message}", f"parameters.{p.name}") from None

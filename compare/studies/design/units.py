@@ -1,0 +1,49 @@
+"""The unit of a design parameter, read off the key paths it sets (README "Case files": SI
+inside, degrees only in keys ending ``_deg``).  A figure labels each parameter axis with it."""
+from __future__ import annotations
+
+_BY_KEY = {
+    "E": "Pa", "area": "m^2", "inertia": "m^4", "k_tor": "N m/rad", "k_rot": "N m/rad", "k": "N/m",
+    "fy": "N", "fz": "N", "force": "N", "mx": "N m", "moment": "N m",
+    "phi": "rad", "max_rotation": "rad", "J": "kg m^2", "carriages": "kg", "carriage": "kg",
+    "bar_density": "kg/m^3", "crank_density": "kg/m^3", "gravity": "m/s^2",
+    "gear_ratio": "-", "count": "-", "max_condition": "-", "near_singular_condition": "-",
+    "a": "m", "h1": "m", "h2": "m", "h3": "m", "d1": "m", "d2": "m", "d3": "m", "length": "m", "b1": "m",
+    "b2": "m", "lead": "m", "y": "m", "z": "m", "radius": "m", "centre": "m", "max_deflection": "m",
+    "length_scale": "m", "column_base_z": "m", "origin": "m", "base": "m", "offset": "m", "at": "m",
+    "points": "-",
+}
+_SKIP = ("start", "end", "stop")
+
+
+def unit_of(parts: list) -> str | None:
+    """The unit of the number at a parsed key path (compare.studies.design.keypaths.parse), None where
+    the path is not one this table knows.
+
+    >>> unit_of(["robot", "bars", "area", "start"]), unit_of(["machine", "legs", 0, "bar", "E"])
+    ('m^2', 'Pa')
+    >>> unit_of(["masses", "platform", "m"]), unit_of(["workspace", "phi_deg"]), unit_of(["robot", "a"])
+    ('kg', 'deg', 'm')
+    >>> unit_of(["machine", "ground", "points", "B1", 0])
+    'm'
+    """
+    names = [p for p in parts if isinstance(p, str)]
+    while names and names[-1] in _SKIP and len(names) > 1:
+        names.pop()
+    if not names:
+        return None
+    key = names[-1]
+    if len(names) >= 3 and names[-2] == "points" and names[-3] in ("ground", "platform"):
+        return "m"  # a machine's named point: [y, z]
+    if key.endswith("_deg"):
+        return "deg"
+    if key == "m" and "masses" in names[:1]:
+        return "kg"
+    return _BY_KEY.get(key)
+
+
+def parameter_unit(targets) -> str | None:
+    """The unit of a parameter: that of its key paths (``targets``: the parameter's
+    ``(parts, spelled, times, plus)``), where they agree; None where unknown or mixed."""
+    units = {unit_of(list(t[0])) for t in targets}
+    return units.pop() if len(units) == 1 else None

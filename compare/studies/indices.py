@@ -1,0 +1,398 @@
+"""Stiffness indices of a study, both models side by side (README "Stiffness indices"): the
+local indices of :mod:`analytic.indices` at every valid point, their global values (mean, min,
+max over the valid points, where the extremes are, the fraction within the specification) and,
+for a workspace map, the largest regular workspace (:mod:`compare.studies.regular_workspace`)."""
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from analytic.indices import DIRECTIONS, LOCAL, UNITS, local_indices
+
+from compare.models import machine as models
+from compare.casefiles.case import Case, Spec
+
+STATS = ("mean", "min", "max")
+GLOBAL = tuple(name for name in LOCAL if name not in DIRECTIONS)
+"""The local indices that get global values (directions are mapped, not averaged)."""
+
+LABELS = {"k_trans_min": "k_trans_min: smaller eig. inv(C_yz), rotation free",
+          "k_trans_max": "k_trans_max: larger eig. inv(C_yz)",
+          "k_rot": "k_rot: 1 / C_phiphi, translations free",
+          "ellipse_major": "ellipse_major: compliance ellipse",
+          "ellipse_minor": "ellipse_minor: compliance ellipse",
+          "coupled_compliance": "coupled_compliance: |c|^2 / C_phiphi",
+          "worst_deflection": "worst_deflection: max |dP| under the spec",
+          "worst_rotation": "worst_rotation: max |dphi| under the spec",
+          "kh_min": "kh_min: min eig. of homogenized K", "kh_max": "kh_max: max eig. of homogenized K",
+          "kh_condition": "kh_condition: cond(homogenized K)"}
+
+
+def spec_of(case: Case) -> Spec:
+    """The case's specification, or its wrench's magnitudes without limits."""
+    return case.spec if case.spec is not None else Spec.from_wrench(case.wrench)
+
+
+def length_of(case: Case) -> float:
+    """L_c of the homogenized K: ``indices.length_scale``, else the machine's size."""
+    return case.length_scale if case.length_scale is not None else models.length_scale(case)
+
+
+def spec_dict(case: Case) -> dict[str, Any]:
+    s = spec_of(case)
+    return {"force": s.force, "moment": None if models.dof(case) == 2 else s.moment, "max_deflection": s.max_deflection,
+            "max_rotation": s.max_rotation, "min_serial_margin": s.min_serial_margin, "max_condition": s.max_condition,
+            "source": s.source, "length_scale": length_of(case),
+            "length_scale_source": "indices.length_scale" if case.length_scale is not None else
+            "the machine's size (the largest distance between two platform points)" if case.machine is not None else
+            "the platform size (the largest distance between two of P, A, B, C)"}
+
+
+def of_analysis(case: Case, analysis) -> dict[str, NDArray]:
+    """The local indices of one model's analysis (its compliance and stiffness), each (n,)."""
+    s = spec_of(case)
+    return local_indices(analysis.compliance, analysis.stiffness, s.force, s.moment, length_of(case))
+
+
+def _limited(case: Case) -> bool:
+    s = spec_of(case)
+    return s.max_deflection is not None or s.max_rotation is not None
+
+
+def within_spec(case: Case, values: dict[str, NDArray]) -> NDArray[np.bool_]:
+    """(n,) where the worst-case deflection and rotation stay within the specification's limits."""
+    s = spec_of(case)
+    ok = np.isfinite(values["worst_deflection"]) & np.isfinite(values.get("worst_rotation", 0.0))
+    if s.max_deflection is not None:
+        ok &= values["worst_deflection"] <= s.max_deflection
+    if s.max_rotation is not None:
+        ok &= values["worst_rotation"] <= s.max_rotation
+    return ok
+
+
+def sweep_local(result) -> dict[str, dict[str, NDArray]]:
+    """{"analytic": {index: (n_points,)}, "fem": {...}} over every point of a sweep (NaN where
+    the point is invalid); "fem" only where the sweep ran the FE model."""
+    out = {"analytic": {k: result.full(v) for k, v in of_analysis(result.case, result.analytic).items()}}
+    if result.fem is not None:
+        out["fem"] = {k: result.full(v) for k, v in of_analysis(result.case, result.fem).items()}
+    return out
+
+
+def _clean(value: float) -> float:
+    """A coordinate without its last-bit noise (12 significant digits; no -0)."""
+    return float(f"{float(value):.12g}") + 0.0
+
+
+def _fsum_mean(values: NDArray) -> float:
+    return math.fsum(values.tolist()) / len(values)  # exactly rounded: the same in any point order
+
+
+def _extreme(values: NDArray, poses: NDArray, pick: str) -> tuple[float, int]:
+    """The min or max of the finite values and its point -- the first in (y, z, phi) order
+    among equal values, so that the point order of the study does not matter."""
+    finite = np.flatnonzero(np.isfinite(values))
+    target = values[finite].min() if pick == "min" else values[finite].max()
+    ties = finite[values[finite] == target]
+    order = np.lexsort((poses[ties, 2], poses[ties, 1], poses[ties, 0]))
+    return float(target), int(ties[order[0]])
+
+
+def global_indices(result, local: dict[str, dict[str, NDArray]] | None = None) -> dict[str, Any]:
+    """JSON ``indices``: ``{"<stat>_<index>": {"analytic", "fem", "relative_difference", "unit",
+    "at": [y, z], "fem_at": [y, z]}}`` over the valid points, and ``fraction_within_spec``.
+    ``relative_difference``: |FE - analytic| over the largest |analytic value| of the index in
+    the study; ``at``: the point of the extreme (None for a mean), the first in (y, z, phi) order
+    among equal values."""
+    local = sweep_local(result) if local is None else local
+    poses = result.poses
+    out: dict[str, Any] = {}
+    valid = result.valid
+    if not valid.any():
+        return out
+    for name in (name for name in GLOBAL if name in local["analytic"]):
+        # the scale of the index over the study: a difference relative to it (as for the
+        # deflections, README "JSON output"), so that an index zero by symmetry somewhere does
+        # not divide rounding by almost nothing
+        a_all = local["analytic"][name][valid]
+        a_all = a_all[np.isfinite(a_all)]
+        scale = float(np.max(np.abs(a_all))) if a_all.size else math.nan
+        for stat in STATS:
+            entry: dict[str, Any] = {"unit": UNITS[name]}
+            for model, values in local.items():
+                v = values[name]
+                finite = valid & np.isfinite(v)
+                if not finite.any():
+                    entry[model] = None
+                    continue
+                if stat == "mean":
+                    entry[model] = _fsum_mean(v[finite])
+                    entry["at" if model == "analytic" else "fem_at"] = None
+                else:
+                    value, i = _extreme(np.where(finite, v, np.nan), poses, stat)
+                    entry[model] = value
+                    entry["at" if model == "analytic" else "fem_at"] = [_clean(poses[i, 0]), _clean(poses[i, 1])]
+            a, f = entry.get("analytic"), entry.get("fem")
+            entry["relative_difference"] = (abs(f - a) / scale if a is not None and f is not None and scale > 0
+                                            and math.isfinite(a) and math.isfinite(f) else None)
+            out[f"{stat}_{name}"] = entry
+    entry = {"unit": "-"}
+    for model, values in local.items():
+        meets = valid & within_spec(result.case, values)
+        entry[model] = float(meets.sum() / valid.sum())
+        entry[f"{model}_of_all_points"] = float(meets.sum() / len(valid))
+    entry["at"] = None
+    entry["relative_difference"] = (abs(entry["fem"] - entry["analytic"]) / entry["analytic"]
+                                    if "fem" in entry and entry["analytic"] else None)
+    out["fraction_within_spec"] = entry
+    return out
+
+
+LIMITS = ("reach", "serial singularity", "parallel singularity", "condition", "spec deflection", "spec rotation",
+          "fem")
+"""The limits a pose of a regular workspace can fail, in the order they are judged (a pose gets
+the first it fails): the tool's own refusals (out of reach; a leg at, or with
+``spec.min_serial_margin_deg`` near, its serial singularity; cond(A) above
+``analysis.max_condition``), the margin ``spec.max_condition``, the specification's limits, the
+FE model not solvable; with "map edge", the values of JSON ``regular_workspace.*.bounded_by``."""
+
+
+def _code(name: str) -> int:
+    return LIMITS.index(name) + 1
+
+
+def _mark(reason: NDArray, failed: NDArray, name: str) -> None:
+    reason[(reason == 0) & failed] = _code(name)
+
+
+def _spec_reasons(case: Case, analysis, reason: NDArray, index: NDArray) -> None:
+    """Mark the poses ``index`` that the analysis (of those poses) puts beyond the spec."""
+    from analytic.indices import deflection_within
+
+    s = spec_of(case)
+    C = np.asarray(analysis.compliance, dtype=float)
+    finite = np.all(np.isfinite(C), axis=(1, 2))
+    sub = reason[index]
+    if s.max_deflection is not None and C.shape[-1] == 2:  # a point platform: |dP| <= F |C|_2
+        from analytic.indices import point_platform_indices
+
+        worst = point_platform_indices(np.nan_to_num(C), np.nan_to_num(C), s.force)["worst_deflection"]
+        _mark(sub, ~(finite & (worst <= s.max_deflection)), "spec deflection")
+    elif s.max_deflection is not None:
+        _mark(sub, ~(finite & deflection_within(np.nan_to_num(C), s.force, s.moment, s.max_deflection)),
+              "spec deflection")
+    if s.max_rotation is not None:
+        c = 0.5 * (C[:, :2, 2] + C[:, 2, :2])
+        _mark(sub, ~(finite & (s.force * np.hypot(c[:, 0], c[:, 1]) + s.moment * np.abs(C[:, 2, 2]) <= s.max_rotation)),
+              "spec rotation")
+    reason[index] = sub
+
+
+def refusals(case: Case, poses: NDArray) -> tuple[object, NDArray, NDArray]:
+    """(configuration, reason (n,) -- 0 or 1 + the index in :data:`LIMITS` of the first refusal
+    or margin the pose fails, before the spec --, side (n,) -- the sign of det(A), 0 out of reach)."""
+    s = spec_of(case)
+    config, condition, _ = models.conditions(case, poses, reasons=False)
+    reachable = config.reachable
+    reason = np.zeros(len(poses), dtype=np.int64)
+    _mark(reason, ~reachable & ~np.any(config.shortfall > 0.0, axis=1), "serial singularity")  # exactly at one
+    _mark(reason, ~reachable, "reach")
+    side = np.zeros(len(poses), dtype=np.int64)
+    if reachable.any():
+        from analytic.linalg2 import det
+
+        index = np.flatnonzero(reachable)
+        part = config if len(index) == len(poses) else config.take(index)
+        with np.errstate(invalid="ignore", over="ignore"):
+            side[index] = np.sign(det(models.force_matrix(case, part))).astype(np.int64)
+        if s.min_serial_margin is not None:
+            margin = models.serial_margin(case, part)
+            smallest = np.where(np.isnan(margin), np.inf, margin).min(axis=1)
+            failed = np.zeros(len(poses), dtype=bool)
+            failed[index] = smallest < s.min_serial_margin
+            _mark(reason, failed, "serial singularity")
+    with np.errstate(invalid="ignore"):
+        _mark(reason, ~(condition <= case.max_condition), "parallel singularity")
+        if s.max_condition is not None:
+            _mark(reason, ~(condition <= s.max_condition), "condition")
+    return config, reason, side
+
+
+def predicate(case: Case, phi: float, model: str):
+    """Validity at any points (m, 2) of the map's plane at ``phi``, as a
+    :class:`compare.studies.regular_workspace.Verdict` over :data:`LIMITS`: every refusal of the tool
+    and margin (:func:`refusals`), the FE model solvable (model "fem"), within the specification."""
+    from fem.batch import OK
+
+    from compare.studies.regular_workspace import Verdict
+
+    def verdict(points: NDArray) -> Verdict:
+        poses = np.column_stack([points, np.full(len(points), phi)])
+        config, reason, side = refusals(case, poses)
+        ok = reason == 0
+        if not ok.any() or (model == "analytic" and not _limited(case)):
+            return Verdict(reason, side)
+        index = np.flatnonzero(ok)
+        if model == "analytic":
+            _spec_reasons(case, models.analyze(case, poses[index]), reason, index)
+            return Verdict(reason, side)
+        fem = models.fem_batch(case, config.take(index), on_failure="mask")
+        failed = np.zeros(len(poses), dtype=bool)
+        failed[index] = fem.status != OK
+        _mark(reason, failed, "fem")
+        _spec_reasons(case, fem, reason, index)
+        return Verdict(reason, side)
+
+    return verdict
+
+
+def regular_workspace(result, local: dict[str, dict[str, NDArray]] | None = None) -> dict[str, Any]:
+    """JSON ``regular_workspace`` of a workspace map: the analytic model's largest circle and
+    square (refined with its predicate, certified against every refusal of the tool, the
+    margins and the spec; ``bounded_by``: the limit met just beyond), the FE model's sizes at the
+    same centres, the grid estimates and the resolution."""
+    from compare.studies.regular_workspace import Hole, Refiner, largest_regions
+
+    case = result.case
+    local = sweep_local(result) if local is None else local
+    y, z = case.study.grid
+    phi = float(result.poses[0, 2])
+    shape = (len(y), len(z))
+    holes = tuple(Hole(centre, radius, "serial singularity") for centre, radius in models.serial_holes(case, phi))
+    analytic = predicate(case, phi, "analytic")
+    grid = analytic(result.poses[:, :2])
+    ok = grid.reason == 0
+    found = largest_regions(y, z, ok.reshape(shape), analytic, side=grid.side.reshape(shape), holes=holes,
+                            names=LIMITS)
+    out: dict[str, Any] = {"phi": phi} if models.dof(case) == 3 else {}  # a point platform: no phi
+    for name, key in (("circle", "radius"), ("square", "side")):
+        region = found[name]
+        out[name] = {"centre": list(region.centre) if region.size > 0 else None, key: region.size,
+                     "grid_estimate": found["grid"][name], "bounded_by": region.bounded_by}
+    out["resolution"] = found["resolution"]
+    if "fem" in local and result.fem is not None:
+        # the margins are the same in both models; the spec is each model's own
+        margins = ~np.isin(grid.reason, [_code("serial singularity"), _code("condition")])
+        fe_ok = result.valid & margins & within_spec(case, local["fem"])
+        out["fem_grid_agrees"] = bool(np.array_equal(fe_ok, ok))
+        res = found["resolution"]
+        refiner = Refiner("circle", predicate(case, phi, "fem"), (np.array([y[0], z[0]]), np.array([y[-1], z[-1]])),
+                          res["sampling"], res["size_tolerance"], holes, LIMITS)
+        for name, key in (("circle", "radius"), ("square", "side")):
+            region = found[name]
+            if region.size <= 0:
+                out[name]["fem"] = 0.0
+                continue
+            refiner.shape = name
+            centre, tol = np.array(region.centre), refiner.tolerance
+            # the FE model's size at the same centre.  Where its grid verdict is the analytic
+            # one's, the interior is settled on the grid: check the band of the last grid step
+            # below the analytic size and one tolerance above it -- valid and invalid, the two
+            # sizes agree to the tolerance; else bisect with the FE model over the whole shape
+            step = (1.0 if name == "circle" else 2.0) * min(res["grid_step"])
+            inner = max(region.size - step, 0.0) if out["fem_grid_agrees"] else 0.0
+            if refiner.anchor(centre) and refiner.fits(centre, inner, region.size) and \
+                    not refiner.fits(centre, region.size, region.size + tol):
+                out[name]["fem"] = region.size
+            else:
+                out[name]["fem"] = refiner.size_at(centre, region.size)
+    return out
+
+
+def local_at_pose(case: Case, result) -> dict[str, Any]:
+    """JSON ``indices`` of a pose report: every local index of both models, its unit, and
+    (``within_spec``) whether the pose meets the specification's limits in each model."""
+    a = of_analysis(case, result.analytic)
+    f = of_analysis(case, result.fem)
+    out: dict[str, Any] = {}
+    for name in (name for name in LOCAL if name in a):
+        x, y = float(a[name][0]), float(f[name][0])
+        rel = abs(y - x) / abs(x) if x and math.isfinite(x) and math.isfinite(y) else None
+        out[name] = {"analytic": x, "fem": y, "relative_difference": rel, "unit": UNITS[name]}
+    if _limited(case):
+        out["within_spec"] = {"analytic": bool(within_spec(case, a)[0]), "fem": bool(within_spec(case, f)[0]),
+                              "unit": "-"}
+    return out
+
+
+SHOWN = {"ellipse_angle": (180 / math.pi, "deg"),
+         "worst_rotation": (180 / math.pi, "deg")}
+"""Indices shown in degrees in the text tables (SI in JSON and CSV)."""
+
+
+def _unit_shown(name: str) -> tuple[float, str]:
+    return SHOWN.get(name, (1.0, UNITS[name]))
+
+
+def global_rows(indices: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """Table rows: index (unit) | mean | min | at | max | at | FE vs analytic (largest of the three)."""
+    from compare.outputs.table import num
+
+    header = ["index (unit)", "mean", "min", "at (y, z) m", "max", "at (y, z) m", "FE rel."]
+    rows = []
+
+    def at(entry):
+        if not entry.get("at"):
+            return "-"
+        y, z = (round(v, 4) + 0.0 for v in entry["at"])  # + 0.0: no "-0"
+        return f"({y:.3g}, {z:.3g})"
+
+    for name in GLOBAL:
+        if f"mean_{name}" not in indices:
+            continue
+        factor, unit = _unit_shown(name)
+        e = {stat: indices[f"{stat}_{name}"] for stat in STATS}
+        value = lambda stat: None if e[stat].get("analytic") is None else factor * e[stat]["analytic"]
+        rel = [e[s]["relative_difference"] for s in STATS if e[s].get("relative_difference") is not None]
+        rows.append([f"{name} ({unit})", num(value("mean"), ".3e"), num(value("min"), ".3e"), at(e["min"]),
+                     num(value("max"), ".3e"), at(e["max"]), num(max(rel) if rel else None, ".1e")])
+    frac = indices.get("fraction_within_spec")
+    if frac:
+        rows.append(["within spec (fraction)", num(frac["analytic"], ".3f"), "", "", "", "",
+                     num(frac.get("relative_difference"), ".1e")])
+    return header, rows
+
+
+def regular_rows(rw: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    from compare.outputs.table import num
+
+    header = ["shape (size)", "centre (y, z) m", "analytic (m)", "FE", "grid only", "bounded by"]
+    rows = []
+    for name, key in (("circle", "radius"), ("square", "side")):
+        r = rw[name]
+        centre = "-" if not r["centre"] else f"({r['centre'][0]:.4f}, {r['centre'][1]:.4f})"
+        rows.append([f"{name} ({key})", centre, num(r[key], ".5f"), num(r.get("fem"), ".5f"), num(r["grid_estimate"], ".4f"),
+                     r.get("bounded_by") or "-"])
+    return header, rows
+
+
+def spec_line(spec: dict[str, Any]) -> str:
+    parts = [f"|f| <= {spec['force']:g} N"] + ([] if spec["moment"] is None else [f"|m_x| <= {spec['moment']:g} N m"])
+    if spec["max_deflection"] is not None:
+        parts.append(f"|dP| <= {spec['max_deflection']:g} m")
+    if spec["max_rotation"] is not None:
+        parts.append(f"|dphi| <= {math.degrees(spec['max_rotation']):g} deg")
+    if spec.get("min_serial_margin") is not None:
+        parts.append(f"legs >= {math.degrees(spec['min_serial_margin']):g} deg from serial singularities")
+    if spec.get("max_condition") is not None:
+        parts.append(f"cond(A) <= {spec['max_condition']:g}")
+    source = "" if spec["source"] == "case" else f" ({spec['source']}, no limits)"
+    if spec["moment"] is None:  # a point platform: no rotation to homogenize
+        return f"spec: {', '.join(parts)}{source};\na point platform: K_h = K (no rotation), no rotational indices"
+    return (f"spec: {', '.join(parts)}{source};\nhomogenized K with L_c = {spec['length_scale']:g} m")
+
+
+CSV_TAGS = {"N/m": "N_per_m", "rad": "rad", "N m/rad": "N_m_per_rad", "m/N": "m_per_N", "m": "m", "-": "1"}
+
+
+def csv_columns(local: dict[str, dict[str, NDArray]]) -> tuple[list[str], list[NDArray]]:
+    """One column per local index per model: ``<index>_<unit>_<model>``."""
+    names, columns = [], []
+    for model, values in local.items():
+        for name in (name for name in LOCAL if name in values):
+            names.append(f"{name}_{CSV_TAGS[UNITS[name]]}_{model}")
+            columns.append(values[name])
+    return names, columns

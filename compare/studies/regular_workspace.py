@@ -1,0 +1,225 @@
+"""The largest regular workspace of a map: the largest circle and the largest axis-aligned
+square inside which every point is valid (no pose the tool refuses -- out of reach, at a serial
+or a parallel singularity, cond(A) beyond its limit --, within the margins and the specification).
+
+Found in two steps:
+
+1. On the map's grid (points outside the grid count as invalid): for every valid grid point,
+   the distance to the nearest invalid grid point -- Euclidean for the circle (an exact
+   distance transform), the largest half-side whose closed square holds no invalid point for
+   the square (prefix sums of the invalid points, bisection per point).  The best few grid
+   points are the candidate centres.
+2. Refined with the validity predicate itself, evaluated at new points: for a candidate centre,
+   bisection on the size between a size whose shape is verified valid and one that holds an
+   invalid point, the shape sampled at ``sampling`` (half the grid step, or 1/200 of the map's
+   extent on grids finer than 100 steps) -- the disc or
+   square band between the verified size and the tried one; then the centre moved by a pattern
+   search in eight directions (steps from half a grid step down to ``tolerance``) while the size
+   grows; the sizes by an 8-ary search, one predicate call per step.
+
+Last, the outer band of the shape (one sampling step deep) is checked at 8 times the density,
+and the size bisected down where an invalid corner pokes in between the sampled points.  The
+result is certified at the sampling spacing inside and an eighth of it in the outer band (every
+sampled point of the shape is valid); its size is within ``tolerance`` of the largest the
+predicate allows at that centre, except where the invalid set pokes in by less than the fine
+spacing.  The shape stays within the map's extent.
+
+What sampling cannot see is certified otherwise (:mod:`compare.studies.region_refiner`): a singular curve
+(zero width) by the side of every sample (:attr:`Verdict.side`, the sign of det(A)) -- a shape
+with samples on two sides is invalid, and on the grid both ends of an edge whose side changes are
+invalid (:func:`certified_grid`); isolated refused points and small discs (:class:`Hole`) by exact
+geometry, as the map's edge; and a circle is shrunk by twice the sagitta of its outer ring's
+fine sampling, the deepest a straight boundary can cut in between two of its samples.  Each
+region names the limit met just beyond it (:attr:`Region.bounded_by`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from compare.studies.region_refiner import Hole, Predicate, Refiner, Verdict, ring_sagitta
+
+__all__ = ["Hole", "Predicate", "Region", "Verdict", "grid_of", "largest_regions"]
+
+@dataclass(frozen=True)
+class Region:
+    """One regular region: ``shape`` "circle" or "square", its centre (m) and ``size`` (the
+    radius of a circle, the side of a square, m); ``size`` 0 where no point is valid.
+    ``bounded_by``: the limit met just beyond the region (a name of the predicate's, a hole's
+    reason, :data:`MAP_EDGE` or :data:`SIDE_CHANGE`); None where not found or not asked."""
+
+    shape: str
+    centre: tuple[float, float]
+    size: float
+    bounded_by: str | None = None
+
+
+def grid_of(points: NDArray, valid: NDArray) -> tuple[NDArray, NDArray, NDArray]:
+    """(y axis (ny,), z axis (nz,), valid (ny, nz)) of points that form a full grid, in any
+    order.  Raises ValueError when they do not."""
+    points = np.asarray(points, dtype=float)
+    y, iy = np.unique(points[:, 0], return_inverse=True)
+    z, iz = np.unique(points[:, 1], return_inverse=True)
+    if len(y) * len(z) != len(points):
+        raise ValueError(f"the points do not form a grid: {len(points)} points on {len(y)} x {len(z)} axes")
+    grid = np.zeros((len(y), len(z)), dtype=bool)
+    seen = np.zeros_like(grid)
+    grid[iy, iz] = np.asarray(valid, dtype=bool)
+    seen[iy, iz] = True
+    if not seen.all():
+        raise ValueError("the points do not form a grid: some (y, z) appear twice")
+    return y, z, grid
+
+
+def _steps(axis: NDArray) -> float:
+    return float(np.min(np.diff(axis))) if len(axis) > 1 else 1.0
+
+
+def circle_radii(y: NDArray, z: NDArray, valid: NDArray) -> NDArray[np.float64]:
+    """(ny, nz): per valid grid point the distance (m) to the nearest invalid grid point or to
+    the first row beyond the grid (0 at invalid points)."""
+    from scipy.ndimage import distance_transform_edt
+
+    hy, hz = _steps(y), _steps(z)
+    padded = np.pad(valid, 1, constant_values=False)
+    if not padded.any():
+        return np.zeros(valid.shape)
+    distance = distance_transform_edt(padded, sampling=(hy, hz))
+    return distance[1:-1, 1:-1]
+
+
+def square_half_sides(y: NDArray, z: NDArray, valid: NDArray) -> NDArray[np.float64]:
+    """(ny, nz): per valid grid point the smallest half-side a (m) whose closed square
+    |dy| <= a, |dz| <= a about it holds an invalid grid point or leaves the grid (0 at invalid
+    points): the largest valid square's half-side is just below it."""
+    hy, hz = _steps(y), _steps(z)
+    ny, nz = valid.shape
+    bad = np.pad(~valid, 1, constant_values=True).astype(np.int64)
+    S = np.zeros((ny + 3, nz + 3), dtype=np.int64)
+    S[1:, 1:] = bad.cumsum(0).cumsum(1)
+    # candidate half-sides: the distances at which a new row or column enters the square
+    sizes = np.unique(np.concatenate([hy * np.arange(1, ny + 1), hz * np.arange(1, nz + 1)]))
+    i, j = np.nonzero(valid)
+    lo, hi = np.zeros(len(i), dtype=int), np.full(len(i), len(sizes) - 1)
+    while np.any(lo < hi):  # the first size at which the square holds an invalid point
+        mid = (lo + hi) // 2
+        a = sizes[mid]
+        ki = np.floor(a / hy + 1e-9).astype(int)
+        kj = np.floor(a / hz + 1e-9).astype(int)
+        r0, r1 = np.clip(i - ki + 1, 0, ny + 1), np.clip(i + ki + 1, 0, ny + 1)  # in padded indices
+        c0, c1 = np.clip(j - kj + 1, 0, nz + 1), np.clip(j + kj + 1, 0, nz + 1)
+        count = S[r1 + 1, c1 + 1] - S[r0, c1 + 1] - S[r1 + 1, c0] + S[r0, c0]
+        hit = count > 0
+        hi = np.where(hit, mid, hi)
+        lo = np.where(hit, lo, mid + 1)
+    out = np.zeros(valid.shape)
+    out[i, j] = sizes[lo]
+    return out
+
+
+def certified_grid(y: NDArray, z: NDArray, valid: NDArray, side: NDArray | None = None,
+                   holes: tuple[Hole, ...] = ()) -> NDArray[np.bool_]:
+    """(ny, nz) the grid points the grid stage may count as valid: ``valid`` less the two ends of
+    every grid edge (4-neighbours, both valid) whose ``side`` differs -- a singular curve crosses
+    it -- and less the points within a grid step of a hole."""
+    ok = np.array(valid, dtype=bool)
+    if side is not None:
+        side = np.asarray(side)
+        for axis in (0, 1):
+            a, b = [slice(None)] * 2, [slice(None)] * 2
+            a[axis], b[axis] = slice(None, -1), slice(1, None)
+            a, b = tuple(a), tuple(b)
+            crossed = valid[a] & valid[b] & (side[a] != side[b])
+            ok[a] &= ~crossed
+            ok[b] &= ~crossed
+    if holes:
+        Y, Z = np.meshgrid(y, z, indexing="ij")
+        reach = max(_steps(y), _steps(z))
+        for hole in holes:
+            ok &= np.hypot(Y - hole.centre[0], Z - hole.centre[1]) > hole.radius + reach
+    return ok
+
+
+def largest_regions(y: NDArray, z: NDArray, valid: NDArray, predicate: Predicate | None = None,
+                    candidates: int = 2, tolerance: float | None = None, side: NDArray | None = None,
+                    holes: tuple[Hole, ...] = (), names: tuple[str, ...] = ("invalid",)) -> dict:
+    """The largest circle and square of a map (see the module docstring).
+
+    Parameters
+    ----------
+    y, z : (ny,), (nz,) ndarray      grid axes, m (ascending)
+    valid : (ny, nz) bool ndarray    validity on the grid
+    predicate : callable, optional   validity at any points (m, 2): bool (m,) or a
+                                     :class:`Verdict`; without it only the grid step
+    candidates : int                 grid centres refined per shape (the best by grid size)
+    tolerance : float, optional      size and centre tolerance, m (default: the grid step / 64)
+    side : (ny, nz) int ndarray, optional
+                                     the side of the singular curves on the grid (the
+                                     predicate's :attr:`Verdict.side`)
+    holes : tuple of Hole            refused discs the regions must not touch (exact)
+    names : tuple of str             the predicate's limits, reason k being ``names[k - 1]``
+
+    Returns
+    -------
+    dict
+        ``{"circle": Region, "square": Region, "grid": {...}, "resolution": {...}}``; the grid
+        estimates (``grid``) are the sizes the grid alone certifies.
+    """
+    y, z, valid = np.asarray(y, dtype=float), np.asarray(z, dtype=float), np.asarray(valid, dtype=bool)
+    valid = certified_grid(y, z, valid, side, holes)
+    hy, hz = _steps(y), _steps(z)
+    h = min(hy, hz)
+    tolerance = h / 64 if tolerance is None else float(tolerance)
+    extent = max(float(np.ptp(y)), float(np.ptp(z)), h)
+    spacing = max(h / 2, extent / 200)  # half a step; on fine grids (over 100 steps) extent / 200
+    bounds = (np.array([y[0], z[0]]), np.array([y[-1], z[-1]]))
+    out: dict = {"resolution": {"grid_step": [hy, hz], "sampling": spacing if predicate else None,
+                                "size_tolerance": tolerance if predicate else max(hy, hz),
+                                "centre_step": tolerance if predicate else max(hy, hz)},
+                 "grid": {}}
+    for shape, sizes in (("circle", circle_radii(y, z, valid)), ("square", 2.0 * square_half_sides(y, z, valid))):
+        if not valid.any():
+            out[shape] = Region(shape, (float("nan"), float("nan")), 0.0)
+            out["grid"][shape] = 0.0
+            continue
+        order = np.argsort(-sizes, axis=None, kind="stable")[:max(candidates, 1)]
+        picks = [np.unravel_index(k, sizes.shape) for k in order if sizes.flat[k] > 0]
+        # the grid certifies the largest shape holding no invalid grid point: a bit less than the
+        # distance to the nearest one; on the grid alone, report that distance less one step
+        grid_best = picks[0]
+        coarse = max(hy, hz)  # the coarser step decides what the grid alone can certify
+        out["grid"][shape] = float(max(sizes[grid_best] - (coarse if shape == "circle" else 2 * coarse), 0.0))
+        if predicate is None:
+            i, j = grid_best
+            out[shape] = Region(shape, (float(y[i]), float(z[j])), out["grid"][shape])
+            continue
+        refiner = Refiner(shape, predicate, bounds, spacing, tolerance, holes, names)
+        out[shape] = _refine(refiner, [np.array([y[i], z[j]]) for i, j in picks], [float(sizes[i, j]) for i, j in picks], h)
+        out["resolution"].setdefault("evaluations", 0)
+        out["resolution"]["evaluations"] += refiner.evaluations
+    return out
+
+
+def _refine(refiner: Refiner, centres: list[NDArray], sizes: list[float], h: float) -> Region:
+    """The best region from candidate centres (grid sizes ``sizes``): the size at each, the
+    pattern search from the best, the fine check of its outer band, a guard against a
+    half-plane cutting a circle between two samples of its outer ring, the limit just beyond."""
+    best = None
+    for centre, grid_size in zip(centres, sizes):
+        size = refiner.size_at(centre, grid_size)
+        if best is None or size > best[1]:
+            best = (centre, size, refiner.side)
+    centre, size, refiner.side = best
+    centre, size = refiner.search(centre, size, 0.5 * h)
+    final = refiner.finalize(centre, size)
+    fine = refiner.like(refiner.spacing / 8)
+    if final < size:  # a corner the coarse sampling missed: move the centre again, finely sampled,
+        # by steps of the order of the size lost (the coarse search placed it to its sampling)
+        centre, final = fine.search(centre, final, min(refiner.spacing, max(4.0 * (size - final), refiner.tolerance)))
+    if refiner.shape == "circle":
+        final = max(final - 2.0 * ring_sagitta(final, fine.spacing), 0.0)
+    bounded_by = fine.limit_at(centre, final, fine.spacing) if final > 0 else None
+    refiner.evaluations += fine.evaluations
+    return Region(refiner.shape, (float(centre[0]), float(centre[1])), float(final), bounded_by)

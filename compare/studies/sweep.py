@@ -1,0 +1,79 @@
+"""Many poses of one case (a trajectory or a workspace grid): both models at every valid pose,
+and every invalid pose reported with its reason, not dropped."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from analytic.compliance import StiffnessAnalysis
+from fem.batch import OK
+
+from compare.models import machine as models
+from compare.casefiles.case import Case
+from compare.outputs.progress import Progress
+from compare.models.paper_fem import FemAnalysis
+from compare.studies.pose import check_finite
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Both models over the poses of a case's study.
+
+    Attributes
+    ----------
+    case : Case
+    poses : (n, 3) ndarray
+    valid : (n,) bool ndarray        reachable and cond(A) <= case.max_condition
+    reasons : list of str            why a pose is invalid ("" where valid)
+    condition : (n,) ndarray         cond(A); NaN where out of reach
+    analytic : StiffnessAnalysis     at the valid poses, in order
+    fem : FemAnalysis or None        at the valid poses, in order
+    """
+
+    case: Case
+    poses: NDArray[np.float64]
+    valid: NDArray[np.bool_]
+    reasons: list[str]
+    condition: NDArray[np.float64]
+    analytic: StiffnessAnalysis
+    fem: FemAnalysis | None
+
+    def full(self, values: NDArray) -> NDArray[np.float64]:
+        """Spread per-valid-pose ``values`` (n_valid, ...) to all poses, NaN where invalid."""
+        values = np.asarray(values, dtype=float)
+        out = np.full((len(self.poses),) + values.shape[1:], np.nan)
+        out[self.valid] = values
+        return out
+
+
+def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None) -> SweepResult:
+    """Inverse kinematics, conditioning, analytic and FE models at every pose of ``case.study``.
+
+    Every pose gets one verdict, decided here and used by every output: out of reach (which
+    chain, by how much), singular (cond(A) above the case's limit), an FE model that is a
+    mechanism or ill-conditioned (:mod:`fem.stability`), or valid.
+    """
+    poses = case.study.poses
+    config, condition, reasons = models.conditions(case, poses)
+    reachable = config.reachable
+    valid = reachable & (condition <= case.max_condition)
+    for i in np.flatnonzero(reachable & ~valid).tolist():  # the singular poses (few): their text
+        reasons[i] = (f"singular: cond(A) = {condition[i]:.3e} > {case.max_condition:.1e}"
+                      if np.isfinite(condition[i]) else "singular: A is exactly singular (cond(A) infinite)")
+    analytic = models.analyze(case, poses[valid])
+    fem = None
+    if with_fem:
+        with Progress(int(valid.sum()), "FE model (batched)", enabled=progress) as bar:
+            fem = models.fem_batch(case, analytic.config, progress=bar.advance, on_failure="mask")
+        fe_ok = fem.status == OK
+        if not fe_ok.all():
+            index = np.flatnonzero(valid)
+            for k in np.flatnonzero(~fe_ok):
+                reasons[index[k]] = f"FE model {fem.messages.get(int(k), 'failed')}"
+            valid[index[~fe_ok]] = False
+            fem = fem.take(fe_ok)
+            analytic = models.analyze(case, poses[valid])
+    check_finite({"analytic": analytic, "FE": fem})
+    return SweepResult(case, poses, valid, reasons, condition, analytic, fem)
