@@ -13,7 +13,7 @@ _early: list[int] = []
 
 
 def _early_handler(signum, frame) -> None:
-    """Until :mod:`compare.cli.interrupts` is imported: the first SIGINT/SIGTERM raises, later ones wait."""
+    """Until :mod:`compare.outputs.interrupts` is imported: the first SIGINT/SIGTERM raises, later ones wait."""
     _early.append(signum)
     if len(_early) == 1:
         raise KeyboardInterrupt
@@ -21,7 +21,7 @@ def _early_handler(signum, frame) -> None:
 
 def _stopped_while_starting() -> None:
     """A signal during this module's own imports: one line, exit code 128 + signal, no traceback."""
-    installed = sys.modules.get(f"{__package__}.cli.interrupts")  # it may have taken over already
+    installed = sys.modules.get(f"{__package__}.outputs.interrupts")  # it may have taken over already
     received = _early or (getattr(installed, "_received", None) or [])
     signum = received[0] if received else _signal.SIGINT
     name = "SIGTERM" if signum == _signal.SIGTERM else "Ctrl-C"
@@ -46,7 +46,7 @@ if _PROGRAM:
 try:
     from typing import Sequence
 
-    from compare.cli import interrupts
+    from compare.outputs import interrupts
 
     if _PROGRAM:
         interrupts.install()  # the run's handler from here on (it replaces the early one)

@@ -60,9 +60,8 @@ def node_index(value, n_nodes: int, what: str = "node") -> int:
 
 
 def frame_model(model, what: str = "model"):
-    """``model`` if it is a :class:`fem.FrameModel`."""
-    from .model import FrameModel
-
-    if not isinstance(model, FrameModel):
+    """``model`` if it is a :class:`fem.FrameModel` (known by its class's ``frame_model`` mark, so
+    this module needs no import of :mod:`fem.model`, which imports the solvers that call it)."""
+    if getattr(type(model), "frame_model", None) is not True:
         raise ModelError(f"{what} must be a fem.FrameModel, got {_shown(model)}")
     return model

@@ -63,6 +63,9 @@ class FrameModel:
         (force method); ``stepped`` uses each element's mid-element section (uniform element).
     """
 
+    frame_model = True
+    """The mark :func:`fem.checks.frame_model` knows a frame model by."""
+
     taper: Taper = "exact"
     nodes: list[tuple[float, float]] = field(default_factory=list)
     node_names: list[str] = field(default_factory=list)

@@ -10,7 +10,7 @@ import signal
 
 import pytest
 
-from compare.cli import interrupts
+from compare.outputs import interrupts
 
 
 @pytest.fixture

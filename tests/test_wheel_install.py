@@ -69,7 +69,7 @@ def test_the_wheel_holds_every_module_of_every_package_in_the_tree(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
     expected = {f"{top}/{rel}" for top in _code_packages() for rel in _files(ROOT / top, "*.py")}
     assert {"fem", "analytic", "compare", "benchmarks"} <= set(_code_packages())
-    assert "compare/design/__init__.py" in expected and "analytic/planar/__init__.py" in expected
+    assert "compare/studies/design/__init__.py" in expected and "analytic/planar/__init__.py" in expected
     assert sorted(expected - names) == []
 
 

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from analytic.geometry import BAR_MODELS, LinearLaw, RobotParameters
+from analytic.geometry import BAR_MODELS, RobotParameters
 from analytic.kinematics import BRANCHES
 from analytic.statics import DEFAULT_MAX_CONDITION
 from analytic.structure import DEFAULT_JOINT_STIFFNESS, DEFAULT_SECTIONS, Detail, MemberSection
@@ -24,6 +24,7 @@ from compare.casefiles.limits import Limits
 from compare.casefiles.pose_csv import read_pose_csv
 from compare.casefiles.schema import REQUIRED, Section, check_number
 from compare.casefiles.yaml12 import short
+from compare.casefiles.laws import bar_law
 
 TAPERS = ("exact", "stepped")
 
@@ -234,7 +235,7 @@ def _spec(spec: Section | None, wrench) -> Spec | None:
 
 def _masses(section: Section | None, machine, params):
     """The ``masses`` block (compare.studies.dynamics.Masses); every part optional, none assumed."""
-    from compare.studies.dynamics import Masses
+    from compare.casefiles.masses import Masses
 
     if section is None:
         return None
@@ -515,9 +516,9 @@ def _robot(robot: Section) -> RobotParameters:
         b1, b2 = bars.number("b1", positive=True), bars.number("b2", positive=True)
     count = bars.number("count", 2, positive=True, integer=True)
     E = bars.number("E", positive=True)
-    area = _law(bars.raw("area"), bars.key_path("area"), "m^2")
+    area = bar_law(bars.raw("area"), bars.key_path("area"), "m^2")
     inertia_value = bars.raw("inertia", None)
-    inertia = None if inertia_value is None else _law(inertia_value, bars.key_path("inertia"), "m^4")
+    inertia = None if inertia_value is None else bar_law(inertia_value, bars.key_path("inertia"), "m^4")
     model = bars.string("model", "tapered", choices=BAR_MODELS)
     bars.close()
     drives = robot.section("drives")
@@ -535,25 +536,6 @@ def _robot(robot: Section) -> RobotParameters:
         if sep and part in ("drives", "bars", "platform", "offsets"):
             raise CaseError(f"robot.{part}: {rest}", f"robot.{part}") from None
         raise CaseError(f"robot: {exc}", "robot") from None
-
-
-def _law(value: Any, path: str, unit: str) -> LinearLaw:
-    """A number (uniform) or {start, end}: linear along the bar from R (start) to A/B (end), > 0."""
-    if not isinstance(value, dict):
-        v = check_number(value, path)
-        if v <= 0:
-            raise CaseError(f"{path}: must be > 0, got {v!r} {unit}", path)
-        return LinearLaw(v, v)
-    law = Section(value, path)
-    start, end = law.number("start"), law.number("end")
-    law.close()
-    for key, v in (("start", start), ("end", end)):
-        if v <= 0:
-            raise CaseError(
-                f"{law.key_path(key)}: the law must stay > 0 along the whole bar, "
-                f"got {v!r} {unit} at the {'R' if key == 'start' else 'platform'} end", law.key_path(key)
-            )
-    return LinearLaw(start, end)
 
 
 def _k_tor(drives: Section) -> tuple[float, float, float]:

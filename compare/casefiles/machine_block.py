@@ -7,13 +7,13 @@ from typing import Any
 
 import numpy as np
 
-from analytic.geometry import LinearLaw
 from analytic.planar import Bar, Crank, DescriptionError, Drive, Leg, PlanarMachine
 from analytic.planar.description import ACTUATED, LEG_TYPES, POINT_PLATFORM_LEGS
 
 from compare.casefiles.errors import CaseError
 from compare.casefiles.schema import Section, check_number, check_text
 from compare.casefiles.yaml12 import short
+from compare.casefiles.laws import bar_law
 
 
 def _pair(value: Any, path: str, what: str = "a point [y, z] in m") -> tuple[float, float]:
@@ -45,12 +45,6 @@ def _points(section: Section | None) -> dict[str, tuple[float, float]]:
     points.close()
     section.close()
     return out
-
-
-def _law(value: Any, path: str, unit: str) -> LinearLaw:
-    from compare.casefiles.case import _law as robot_law
-
-    return robot_law(value, path, unit)
 
 
 LINEAR_DRIVE_KEYS, ROTARY_DRIVE_KEYS = ("k", "lead", "k_tor"), ("k_rot",)
@@ -93,9 +87,9 @@ def _drive(section: Section, joint: str, kind: str = "") -> Drive:
 def _bar(section: Section) -> tuple[float, Bar]:
     length = section.number("length", positive=True)
     E = section.number("E", positive=True)
-    area = _law(section.raw("area"), section.key_path("area"), "m^2")
+    area = bar_law(section.raw("area"), section.key_path("area"), "m^2")
     inertia = section.raw("inertia", None)
-    inertia = None if inertia is None else _law(inertia, section.key_path("inertia"), "m^4")
+    inertia = None if inertia is None else bar_law(inertia, section.key_path("inertia"), "m^4")
     count = section.number("count", 1, positive=True, integer=True)
     section.close()
     return length, Bar(E, area, inertia, count)
@@ -107,8 +101,8 @@ def _crank(section: Section) -> tuple[float, Crank | None]:
         section.close()
         return length, None  # a rigid crank
     E = section.number("E", positive=True)
-    area = _law(section.raw("area"), section.key_path("area"), "m^2")
-    inertia = _law(section.raw("inertia"), section.key_path("inertia"), "m^4")
+    area = bar_law(section.raw("area"), section.key_path("area"), "m^2")
+    inertia = bar_law(section.raw("inertia"), section.key_path("inertia"), "m^4")
     section.close()
     return length, Crank(E, area, inertia)
 

@@ -16,9 +16,9 @@ class StudyInterrupted(KeyboardInterrupt):
 
 
 def run_design(args, path: Path, doc, limits) -> int:
-    from compare.cli import interrupts
+    from compare.outputs import interrupts
     from compare.casefiles.case import located
-    from compare.cli.main import BROKEN_PIPE, Stdout, _check, _render, say, Job
+    from compare.cli.console import BROKEN_PIPE, Job, Stdout, _check, _render, say
     from compare.outputs.outdir import OutputSet
     from compare.studies.design import summary as summaries
     from compare.studies.design.spec import parse_design
@@ -82,8 +82,8 @@ def _poses(study) -> str:
 
 
 def _report_interrupt(out: Path, stem: str, total: int) -> None:
-    from compare.cli import interrupts
-    from compare.cli.main import say
+    from compare.outputs import interrupts
+    from compare.cli.console import say
 
     name = "SIGTERM" if interrupts.first_signal() == 15 else "Ctrl-C"
     results = out / f"{stem}_designs.csv"

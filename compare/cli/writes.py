@@ -9,28 +9,11 @@ from fem.vtk import write_pvd, write_vtu
 from compare.studies import report as reports
 from compare.outputs.jsonout import dumps
 from compare.models.paper_fem import LOAD_CASES
+from compare.outputs.vtk_fields import UNITS, case_fields, wrench_fields
 
 
-UNITS = "SI: displacement m, rotation rad, N and V in N, M in N m, spring_force N (N m rotational), sigma_max Pa, energy J"
 UNIT_LOADS = {"unit_fy": "unit force f_y = 1 N at P", "unit_fz": "unit force f_z = 1 N at P",
               "unit_mx": "unit moment m_x = 1 N m at P"}
-
-
-def case_fields(case, extra: dict | None = None) -> dict:
-    """The field data every VTK file of a case carries (fem.vtk.write_mesh): the case's name and
-    file, the wrench and the units, then ``extra`` (the file's own: its load case, pose, mode)."""
-    W = case.wrench
-    fields = {"case": case.name, "case_file": case.path.name if case.path else "", "wrench": [float(v) for v in W],
-              "units": UNITS}
-    return {key: value for key, value in {**fields, **(extra or {})}.items() if value != ""}
-
-
-def wrench_fields(case, extra: dict | None = None) -> dict:
-    """Field data of a .vtu under the case's wrench: :func:`case_fields` with the load case."""
-    W = case.wrench
-    moment = f", mx = {W[2]:g} N m" if len(W) > 2 else ""  # a point platform's wrench has none
-    return case_fields(case, {"load_case": f"wrench fy = {W[0]:g} N, fz = {W[1]:g} N{moment} at P",
-                              **(extra or {})})
 
 
 def write_outputs(out_dir: str | Path, result, report: dict, scale: float | None = None) -> list[Path]:

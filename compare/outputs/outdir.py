@@ -15,7 +15,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from compare.cli import interrupts
+from compare.outputs import interrupts
 from compare.casefiles.errors import CaseError
 
 

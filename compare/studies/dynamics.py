@@ -13,42 +13,11 @@ frequencies of both models, and the deflection under the machine's own weight.
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-
-
-@dataclass(frozen=True)
-class Masses:
-    """The ``masses`` case block, SI.  Parts left out are massless (no default is invented).
-
-    platform : (m kg, J kg m^2 about P) or None
-    spindle : (m, J about its own centre, (r_y, r_z) m from P in the platform frame) or None
-    carriage : kg on each actuated slider, nut or carriage (P-driven legs), or None
-    bar_density, crank_density : kg/m^3 of the bars (the 2PRR-PPR's double bars, a machine's
-        bars) and of a machine's bending cranks, or None
-    gravity : (g_y, g_z) m/s^2 of the self-weight load case
-    """
-
-    platform: tuple[float, float] | None = None
-    spindle: tuple[float, float, tuple[float, float]] | None = None
-    carriage: float | None = None
-    bar_density: float | None = None
-    crank_density: float | None = None
-    gravity: tuple[float, float] = (0.0, -9.81)
-
-    def describe(self) -> dict[str, Any]:
-        return {"platform": None if self.platform is None else {"m": self.platform[0], "J": self.platform[1]},
-                "spindle": None if self.spindle is None else {"m": self.spindle[0], "J": self.spindle[1],
-                                                              "at": list(self.spindle[2])},
-                "carriages": self.carriage, "bar_density": self.bar_density, "crank_density": self.crank_density,
-                "gravity": list(self.gravity)}
-
-    @property
-    def legs_massless(self) -> bool:
-        return self.carriage is None and self.bar_density is None and self.crank_density is None
+from compare.casefiles.masses import Masses
 
 
 def rigid_body_mass(masses: Masses, phi: float) -> NDArray[np.float64]:
@@ -234,7 +203,7 @@ def pose_modes(result, n_modes: int) -> dict[str, Any]:
 
 def write_mode_shapes(folder, result, n_modes: int, stem: str) -> list:
     """``<stem>_modes.pvd`` with ``<stem>_modes_mode_NN.vtu``: the FE model's mode shapes."""
-    from compare.cli.writes import case_fields
+    from compare.outputs.vtk_fields import case_fields
 
     modal, _ = fem_modes(result.case, result.analytic.config, result.case.masses, n_modes)
     return modal.write_vtk(folder, f"{stem}_modes", field_data=case_fields(result.case))

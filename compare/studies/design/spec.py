@@ -140,7 +140,7 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
         if not 1 <= no_workers <= 86400:
             raise CaseError("execution.no_workers_timeout_s: between 1 and 86400 s", "execution.no_workers_timeout_s")
         execution.close()
-    from compare.studies.design.evaluate import columns
+    from compare.studies.design.columns import columns
 
     result_columns = columns([p.name for p in parameters], models, regular, masses)
     objectives, pareto = _objectives(root, result_columns, models, masses)
@@ -251,7 +251,7 @@ def _parameters(section: Section, base: dict) -> list[Parameter]:
 def _refuse_result_names(parameters: list[Parameter]) -> None:
     """A parameter is a column of the results: its name may not be one of the columns a study
     computes (any model, mass, regular workspace), or the row's value would be overwritten."""
-    from compare.studies.design.evaluate import result_columns
+    from compare.studies.design.columns import result_columns
 
     reserved = set(result_columns())
     for p in parameters:
@@ -345,7 +345,7 @@ def _objectives(root: Section, columns: list[str], models: tuple, masses: bool) 
         raise CaseError("objectives: a mapping of result columns to max or min, e.g. {min_k_trans_min_fem: max, "
                         "moving_mass_kg: min}", "objectives")
     objectives = {}
-    from compare.studies.design.evaluate import NOT_OBJECTIVES
+    from compare.studies.design.columns import NOT_OBJECTIVES
 
     for column, goal in raw.items():
         where = f"objectives.{column}"
