@@ -17,9 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .errors import UnreachablePoseError
 from .geometry import RobotParameters, platform_points
 from .precision import real_array
+from .reach import raise_unreachable
 
 BRANCHES: tuple[str, ...] = ("++", "--", "+-", "-+")
 """Branch labels: signs of the square roots in q1 and q2, in Table 2's order #1..#4."""
@@ -118,7 +118,7 @@ def inverse_kinematics(
     run1, run2 = y_R1 - A[:, 0], B[:, 0] - y_R2
     shortfall = np.stack([np.abs(run1) - b1, np.abs(run2) - b2, np.abs(C[:, 0]) - a], axis=1)
     if strict:
-        _raise_unreachable(poses, shortfall, params)
+        raise_unreachable(poses, shortfall, lambda rows: unreachable_reasons(rows, params))
     with np.errstate(invalid="ignore"):
         rise1 = np.sqrt(b1 * b1 - run1 * run1)
         rise2 = np.sqrt(b2 * b2 - run2 * run2)
@@ -181,23 +181,6 @@ def unreachable_reasons(shortfall: NDArray, params: RobotParameters) -> list[str
             text = _CHAIN_TEXT[k].format(run=short + limits[k], limit=limits[k])
             texts.append(f"unreachable: {text} -- out of reach by {short:.6g} m")
     return texts
-
-
-def _raise_unreachable(poses: NDArray, shortfall: NDArray, params: RobotParameters) -> None:
-    bad = np.argwhere(shortfall >= 0.0)
-    if bad.size == 0:
-        return
-    index, chain = (int(v) for v in bad[0])
-    y, z, phi = poses[index]
-    where = f"pose y = {y:.6g} m, z = {z:.6g} m, phi = {np.degrees(phi):.6g} deg"
-    if len(poses) > 1:
-        where = f"pose #{index} ({where})"
-    reason = unreachable_reason(shortfall[index], params).removeprefix("unreachable: ")
-    raise UnreachablePoseError(
-        f"unreachable {where}: {reason}",
-        chain=chain + 1,
-        shortfall=float(shortfall[index, chain]),
-    )
 
 
 def serial_margin(config: Configuration) -> NDArray[np.float64]:

@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import UnreachablePoseError
 from ..precision import real_array
+from ..reach import pose_text, raise_unreachable  # noqa: F401 (pose_text: the module's name)
 from .description import PlanarMachine
 
 
@@ -137,7 +137,7 @@ def solve_legs(machine: PlanarMachine, pose, branch: str = "", strict: bool = Tr
                 points[f"leg{k}.joint"] = A
     q[~np.all(shortfall < 0, axis=1)] = np.nan
     if strict:
-        raise_unreachable(machine, poses, shortfall)
+        raise_unreachable(poses, shortfall, lambda rows: unreachable_reasons(machine, rows), machine.n_dof)
     return PlanarConfiguration(machine, branch, poses, q, points, shortfall)
 
 
@@ -159,29 +159,6 @@ def unreachable_reasons(machine: PlanarMachine, shortfall: NDArray) -> list[str]
         else:
             out.append(f"unreachable: {label} is out of reach by {row[k]:.6g} m")
     return out
-
-
-def pose_text(pose, n_dof: int = 3) -> str:
-    """"pose y = .. m, z = .. m, phi = .. deg" (a point platform: no phi)."""
-    y, z = (float(v) for v in pose[:2])
-    text = f"pose y = {y:.6g} m, z = {z:.6g} m"
-    return text if n_dof == 2 else f"{text}, phi = {np.degrees(float(pose[2])):.6g} deg"
-
-
-def raise_unreachable(machine: PlanarMachine, poses: NDArray, shortfall: NDArray) -> None:
-    bad = np.argwhere(shortfall >= 0.0)
-    if bad.size == 0:
-        return
-    index, leg = (int(v) for v in bad[0])
-    where = pose_text(poses[index], machine.n_dof)
-    if len(poses) > 1:
-        where = f"pose #{index} ({where})"
-    reason = unreachable_reasons(machine, shortfall[index:index + 1])[0]
-    if reason.startswith("unreachable: "):
-        message = f"unreachable {where}: {reason.removeprefix('unreachable: ')}"
-    else:
-        message = f"singular {where}: {reason}"
-    raise UnreachablePoseError(message, chain=leg + 1, shortfall=float(shortfall[index, leg]))
 
 
 def serial_margin(config: PlanarConfiguration) -> NDArray[np.float64]:

@@ -16,7 +16,6 @@ import math
 import os
 import shutil
 import signal
-import sys
 import time
 import tracemalloc
 from dataclasses import dataclass, field
@@ -24,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from compare.casefiles.errors import CaseError, ClusterError
+from compare.outputs.progress import Progress
 from compare.studies.design.cluster import _one_line
 
 
@@ -61,42 +61,6 @@ def _run_chunk(evaluator, designs, values):
     start = time.perf_counter()
     rows = evaluator.rows(designs, values)
     return rows, time.perf_counter() - start
-
-
-class _Progress:
-    """Designs done, rate and ETA on stderr: redrawn on a terminal, a line every few seconds
-    otherwise (a log file), nothing with ``enabled=False``."""
-
-    def __init__(self, total: int, enabled: bool, stream=None):
-        self.total, self.enabled, self.stream = total, enabled, stream or sys.stderr
-        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
-        self.start = time.monotonic()
-        self.last = 0.0
-        self.done = 0
-
-    def advance(self, n: int) -> None:
-        self.done += n
-        now = time.monotonic()
-        if not self.enabled or (now - self.last < (0.2 if self.tty else 5.0) and self.done < self.total):
-            return
-        self.last = now
-        rate = self.done / max(now - self.start, 1e-9)
-        eta = (self.total - self.done) / rate if rate > 0 else math.inf
-        text = (f"designs {self.done}/{self.total} ({100 * self.done / self.total:.0f} %), {rate:.3g} designs/s, "
-                f"ETA {eta:.0f} s")
-        try:
-            self.stream.write(("\r" + text + " " * 8) if self.tty else text + "\n")
-            self.stream.flush()
-        except (OSError, ValueError):
-            self.enabled = False
-
-    def close(self) -> None:
-        if self.enabled and self.tty and self.done:
-            try:
-                self.stream.write("\n")
-                self.stream.flush()
-            except (OSError, ValueError):
-                pass
 
 
 def chunk_size(pending: int, workers: int, s_per_design: float, target_s: float) -> int:
@@ -185,7 +149,7 @@ def run_designs(evaluator, designs: np.ndarray, values: np.ndarray, on_rows, *, 
     info = Execution()
     start = time.perf_counter()
     n = len(designs)
-    bar = _Progress(n, progress)
+    bar = Progress(n, "designs", enabled=progress, rate=True, log_every_s=5.0, redraw_s=0.2)
     head = min(calibrate, n)
     if head < n and scheduler_address(scheduler) is not None:
         from compare.studies.design.cluster import probe
@@ -221,7 +185,7 @@ def run_designs(evaluator, designs: np.ndarray, values: np.ndarray, on_rows, *, 
     return info
 
 
-def _distributed(evaluator, designs, values, on_rows, info: Execution, bar: _Progress, scheduler, workers,
+def _distributed(evaluator, designs, values, on_rows, info: Execution, bar: Progress, scheduler, workers,
                  target_task_s, no_workers_s) -> None:
     from compare.studies.design import cluster as clusters
 
