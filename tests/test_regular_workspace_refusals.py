@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 import yaml
 
-from compare.models import machine as models
+from compare.models.machine import machine_of
 from compare.casefiles import yaml12
 from compare.casefiles.case import load_case, parse_case
 from compare.casefiles.errors import CaseError
@@ -45,11 +45,11 @@ def inside(region: dict, key: str, n: int = N_DENSE, seed: int = 0) -> np.ndarra
 def tool_verdict(case, points: np.ndarray, phi: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(refused (n,), sign of det(A) (n,), cond(A) (n,)) as the tool judges a pose."""
     poses = np.column_stack([points, np.full(len(points), phi)])
-    config, condition, _ = models.conditions(case, poses, reasons=False)
+    config, condition, _ = machine_of(case).conditions(poses, reasons=False)
     refused = ~(config.reachable & (condition <= case.max_condition))
     sign = np.zeros(len(points))
     ok = config.reachable
-    sign[ok] = np.sign(np.linalg.det(np.asarray(models.force_matrix(case, config.take(ok)), dtype=float)))
+    sign[ok] = np.sign(np.linalg.det(np.asarray(machine_of(case).force_matrix(config.take(ok)), dtype=float)))
     return refused, sign, condition
 
 
@@ -145,14 +145,14 @@ def test_a_refused_point_between_the_samples_is_never_inside():
 
 
 def test_the_rpr_and_rrr_holes_are_where_the_inverse_kinematics_refuses():
-    """models.serial_holes: at the hole's centre an RPR leg's length is zero and an RRR leg's
+    """Machine.serial_holes: at the hole's centre an RPR leg's length is zero and an RRR leg's
     base-to-platform distance is |l1 - l2| (both refused by solve_legs: shortfall 0)."""
     from analytic.planar import solve_legs
 
     for name in ("3rpr.yaml", "3rrr.yaml"):
         case = load_case(CASES / "machines" / name)
         phi = 0.3
-        holes = models.serial_holes(case, phi)
+        holes = machine_of(case).serial_holes(phi)
         assert len(holes) == 3
         for k, (centre, radius) in enumerate(holes):
             leg = case.machine.legs[k]

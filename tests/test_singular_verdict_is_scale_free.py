@@ -22,7 +22,7 @@ import copy
 import numpy as np
 import pytest
 
-from compare.models import machine as models
+from compare.models.machine import machine_of
 from compare.casefiles import yaml12
 from compare.casefiles.case import parse_case
 from compare.studies.pose import run_case
@@ -131,13 +131,13 @@ def test_the_refused_poses_of_a_map_are_the_same_at_every_scale(name, path, phi)
     y = np.linspace(-0.33, 0.47, 161) if name == "robot" else np.linspace(-0.3, 0.3, 41)
     Y, Z = np.meshgrid(y, np.linspace(0.0, 0.6, 7) if name == "robot" else y, indexing="ij")
     grid = np.column_stack([Y.ravel(), Z.ravel(), np.full(Y.size, phi)])
-    _, ref, _ = models.conditions(parse_case(data), grid, reasons=False)
+    _, ref, _ = machine_of(parse_case(data)).conditions(grid, reasons=False)
     refused = ~(ref <= 1e3)
     assert refused.any() and not refused.all()  # the map crosses the singular curve
     for s in SCALES:
         case = parse_case(scaled(data, s))
         poses = grid * np.array([s, s, 1.0])
-        _, cond, _ = models.conditions(case, poses, reasons=False)
+        _, cond, _ = machine_of(case).conditions(poses, reasons=False)
         np.testing.assert_array_equal(~(cond <= case.max_condition), refused)
         moderate = ref < 1e8
         np.testing.assert_allclose(cond[moderate], ref[moderate], rtol=1e-6)

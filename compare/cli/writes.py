@@ -122,14 +122,14 @@ def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float 
         written.append(path)
         written.append(trajectory.plot_deflections(out / f"{stem}_deflections.{plot_format}", sweep, plot_format))
         if sweep.fem is not None:
-            from compare.models import machine as models
+            from compare.models.machine import machine_of
             from compare.outputs.progress import Progress
 
             # the batched path keeps numbers only: rebuild each pose's model for its VTK file,
             # one at a time, trusting the batch's verdict on each pose (decided once, in the sweep)
             with Progress(int(sweep.valid.sum()), "VTK series") as bar:
                 def solutions():
-                    for solution in models.iter_solutions(case, sweep.analytic.config, check=False):
+                    for solution in machine_of(case).iter_solutions(sweep.analytic.config, check=False):
                         bar.advance()
                         yield solution
                 written += write_series(out, stem, solutions(), [int(i) for i in np.flatnonzero(sweep.valid)], case,
@@ -165,10 +165,10 @@ def write_assumption_outputs(out_dir: str | Path, case, report: dict, plot_forma
         assumptions.plot_tornado(out / f"{stem}_tornado.{plot_format}", report, plot_format),
     ]
     if case.study.kind == "pose":  # the detailed machine itself, for ParaView
-        from compare.models import machine as models
+        from compare.models.machine import machine_of
 
-        config = models.analyze(case, case.study.poses).config
-        solution = models.fem_single(case, config, detail=case.detail, check=True).solutions[0]
+        config = machine_of(case).analyze(case.study.poses).config
+        solution = machine_of(case).fem_single(config, detail=case.detail, check=True).solutions[0]
         written.append(write_vtu(out / f"{stem}_detailed.vtu", solution, case=LOAD_CASES.index("wrench"),
                                  field_data=wrench_fields(case, {"model": case.detail.describe()})))
     return written

@@ -16,39 +16,20 @@ def mean_area(law) -> float:
     return float(np.dot(_W, law(_XI)))
 
 
-def moving_mass(case, config) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def moving_mass(machine, config) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """(bars and cranks (n,), all moving parts (n,)) in kg at the poses of ``config`` (one
-    inverse-kinematics configuration of the case's machine); NaN arrays where the case gives no
-    masses."""
+    inverse-kinematics configuration of the case's machine, a
+    :class:`compare.models.machine.Machine`); NaN arrays where the case gives no masses."""
     n = len(config.poses)
-    masses = case.masses
+    masses = machine.case.masses
     if masses is None:
         return np.full(n, np.nan), np.full(n, np.nan)
-    bars = np.zeros(n)
     lumped = 0.0
     if masses.platform is not None:
         lumped += masses.platform[0]
     if masses.spindle is not None:
         lumped += masses.spindle[0]
-    if case.machine is None:
-        p = case.params
-        if masses.bar_density is not None:
-            bars += masses.bar_density * p.bar_count * mean_area(p.area) * (p.b1 + p.b2)
-        sliders = 3  # the nuts N1, N2 and the carriage N3
-    else:
-        sliders = 0
-        for k, leg in enumerate(case.machine.legs):
-            if leg.type in ("PRR", "PPR"):
-                sliders += 1
-            if leg.bar is not None and masses.bar_density is not None:
-                if leg.type == "RPR":
-                    d = config.points[leg.platform_point] - config.points[f"leg{k}.base"]
-                    length = np.hypot(d[:, 0], d[:, 1])
-                else:
-                    length = leg.bar_length
-                bars += masses.bar_density * leg.bar.count * mean_area(leg.bar.area) * length
-            if leg.crank is not None and masses.crank_density is not None:
-                bars += masses.crank_density * mean_area(leg.crank.area) * leg.crank_length
+    bars = machine.bar_mass(config, masses.bar_density, masses.crank_density)
     if masses.carriage is not None:
-        lumped += sliders * masses.carriage
+        lumped += machine.slider_count * masses.carriage
     return bars, bars + lumped

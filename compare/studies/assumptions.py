@@ -18,10 +18,9 @@ from typing import Any
 
 import numpy as np
 
-from analytic.compliance import analyze
 from analytic.structure import Detail
 
-from compare.models import machine as models
+from compare.models.machine import machine_of
 from compare.casefiles.case import Case, reference_mismatch
 from compare.studies.difference import relative_displacement_difference
 from compare.outputs.figures import pyplot, save
@@ -46,7 +45,7 @@ def variants(detail: Detail, baseline: str = "paper-equivalent") -> list[Variant
 def _measure(case: Case, config, detail: Detail) -> dict[str, Any]:
     """FE (and, where it exists, analytic) deflection of one variant: at the pose, or the largest
     magnitudes along a trajectory."""
-    fem = models.fem_batch(case, config, detail=detail)
+    fem = machine_of(case).fem_batch(config, detail=detail)
     single = len(config.poses) == 1
     summary = (lambda d: d[0]) if single else (lambda d: np.abs(d).max(axis=0))
     out = {"fem": dict(zip(QUANTITIES, map(float, summary(fem.displacement)))),
@@ -54,15 +53,12 @@ def _measure(case: Case, config, detail: Detail) -> dict[str, Any]:
            "analytic": None, "fem_vs_analytic": None}
     # the closed forms of relaxed parts exist for the 2PRR-PPR's offsets, columns and guide rods;
     # for a described machine the analytic model is the generic one, as described (no relaxed part)
-    closed_form = detail.closed_form if case.machine is None else not detail.relaxed
-    if closed_form:
-        if case.machine is None:
-            ana = analyze(case.params, config.poses, case.wrench, case.branch, case.max_condition, detail)
-        else:
-            ana = models.analyze(case, config.poses)
+    machine = machine_of(case)
+    if machine.closed_form(detail):
+        ana = machine.analyze(config.poses, detail)
         out["analytic"] = dict(zip(QUANTITIES, map(float, summary(ana.displacement))))
         out["fem_vs_analytic"] = float(relative_displacement_difference(ana.displacement, fem.displacement,
-                                                                        models.length_scale(case)).max())
+                                                                        machine_of(case).length_scale).max())
     return out
 
 
@@ -71,14 +67,15 @@ def run_assumptions(case: Case) -> dict[str, Any]:
     detail = case.detail
     poses = case.study.poses
     if case.study.kind == "pose":
-        models.analyze(case, poses)  # names the chain (leg) or cond(A)
-    config, condition, _ = models.conditions(case, poses)
+        machine_of(case).analyze(poses)  # names the chain (leg) or cond(A)
+    config, condition, _ = machine_of(case).conditions(poses)
     config = config.take(condition <= case.max_condition)  # NaN (out of reach) compares False
     if len(config.poses) == 0:
         raise ValueError("no reachable, non-singular pose to study")
     rows = []
     baseline = None
-    for v in variants(detail, "paper-equivalent" if case.machine is None else "as described"):
+    machine = machine_of(case)
+    for v in variants(detail, machine.baseline_label):
         m = _measure(case, config, v.detail)
         if baseline is None:
             baseline = m["fem"]
@@ -92,16 +89,16 @@ def run_assumptions(case: Case) -> dict[str, Any]:
         "over": "pose" if case.study.kind == "pose" else f"{case.study.kind}: {case.study.description}",
         "measure": "deflection at the pose" if case.study.kind == "pose"
         else f"largest |deflection| over the {case.study.kind} (reachable points)",
-        "bar_model": models.bar_model(case),
+        "bar_model": machine_of(case).bar_model,
         "order": list(detail.relaxed),
         "sections": {name: {"E": s.E, "A": s.A, "I": s.I, "source": s.source}
                      for name in ("platform", "offsets", "guide_rods", "columns")
                      if (s := getattr(detail, name)) is not None},
         "joints": detail.joints,
-        "joints_at": "R1, A, R2, B" if case.machine is None else "both ends of every bar",
-        "machine_case": case.machine is not None,
-        "base_components": list(models.fem_batch(case, config.take(slice(0, 1))).components),
-        "column_base_z": detail.column_base_z if case.machine is None else None,
+        "joints_at": machine.joints_at,
+        "machine_case": machine.description() is not None,
+        "base_components": list(machine_of(case).fem_batch(config.take(slice(0, 1))).components),
+        "column_base_z": machine.column_base_z(detail),
         "variants": rows,
         "reference": case.reference,
     }
@@ -124,7 +121,7 @@ def _nearest(case: Case, config, detail: Detail, fea: dict[str, float]) -> dict[
     on = detail.relaxed
     for k in range(len(on) + 1):
         for names in itertools.combinations(on, k):
-            fem = models.fem_batch(case, config, detail=detail.only(names))
+            fem = machine_of(case).fem_batch(config, detail=detail.only(names))
             d = fem.displacement[0]
             diff = {q: 100 * (d[i] / usable[q] - 1) for i, q in enumerate(QUANTITIES) if q in usable}
             worst = max(abs(v) for v in diff.values())

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from compare.models import machine as models
+from compare.models.machine import machine_of
 from compare.casefiles.case import Case, FemOptions
 from compare.studies.difference import displacement_scales
 from compare.casefiles.errors import CaseError
@@ -52,11 +52,11 @@ def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
     trajectory or grid (the report says which)."""
     if not np.any(case.wrench):
         raise CaseError("wrench: the convergence study compares deflections, so it needs a non-zero wrench")
-    if case.machine is not None and not any(leg.bar is not None or leg.crank is not None for leg in case.machine.legs) \
-            and case.detail is None:
+    machine = machine_of(case)
+    if not machine.has_beams and case.detail is None:
         raise CaseError("--convergence: this machine's FE model has no beams (its legs are springs and rigid links), "
                         "so there is no mesh to converge")
-    _, condition, _ = models.conditions(case, case.study.poses)
+    _, condition, _ = machine_of(case).conditions(case.study.poses)
     valid = np.flatnonzero(condition <= case.max_condition)
     if case.study.kind != "pose" and valid.size == 0:
         raise CaseError(f"{case.study.kind}: no point is reachable and non-singular, so there is no pose to "
@@ -64,21 +64,21 @@ def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
     first = int(valid[0]) if valid.size else 0
     # the analytic model's configuration (it raises, naming the leg or cond(A), for a pose case
     # out of reach or singular)
-    config = models.analyze(case, case.study.poses[first:first + 1]).config
-    variants = [("paper-equivalent" if case.machine is None else "as described", None)]
+    config = machine_of(case).analyze(case.study.poses[first:first + 1]).config
+    variants = [(machine.baseline_label, None)]
     if case.detail is not None:
         variants.append((case.detail.describe(), case.detail))
     series = []
     for label, detail in variants:
-        reference = models.fem_batch(case, config, FemOptions(meshes[-1], "exact", meshes[-1]),
+        reference = machine_of(case).fem_batch(config, FemOptions(meshes[-1], "exact", meshes[-1]),
                                      detail=detail).displacement[0]
-        length = models.length_scale(case)
+        length = machine_of(case).length_scale
         scales = displacement_scales(reference, length).tolist()  # (s_t, s_t[, s_r]): no s_r for a point platform
         s_t, s_r = scales[0], (scales[2] if len(scales) > 2 else None)
         for taper in ("stepped", "exact"):
             rows = []
             for n in meshes:
-                d = models.fem_batch(case, config, FemOptions(n, taper, n), detail=detail).displacement[0]
+                d = machine_of(case).fem_batch(config, FemOptions(n, taper, n), detail=detail).displacement[0]
                 error, components = mesh_error(reference, d, length)
                 plain = [c for c in components if c is not None]
                 rows.append({"elements": n, **dict(zip(("dy", "dz", "dphi"), map(float, d))), "error": error,
@@ -91,7 +91,7 @@ def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
             series.append({"model": label, "taper": taper, "rows": rows,
                            "scales": {"translation_m": s_t, "rotation_rad": s_r, "length_m": length},
                            "observed_order": float(np.mean(orders)) if orders and rows[-1]["error"] > 1e-12 else None})
-    return {"case": case.name, "pose": dict(zip(("y", "z", "phi")[:models.dof(case)], map(float, config.poses[0]))),
+    return {"case": case.name, "pose": dict(zip(("y", "z", "phi")[:machine_of(case).n_dof], map(float, config.poses[0]))),
             "point": None if case.study.kind == "pose" else first,
             "reference": f"exact taper, {meshes[-1]} elements per bar and per member",
             "error_metric": ERROR_METRIC, "series": series}

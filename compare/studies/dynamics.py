@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 from compare.casefiles.masses import Masses
+from compare.models.machine import machine_of
 
 
 def rigid_body_mass(masses: Masses, phi: float) -> NDArray[np.float64]:
@@ -80,7 +81,7 @@ def add_masses(case, frame, masses: Masses, config, index: int = 0) -> None:
         m.rigid_link(P, node, name="spindle on the platform")
         m.add_mass(node, mass, J)
     if masses.carriage is not None:
-        for node, direction, factor in carriage_nodes(case, frame):
+        for node, direction, factor in machine_of(case).carriage_nodes(frame):
             m.add_mass(node, masses.carriage * factor, 0.0, direction)
     table = np.asarray(m.beams, dtype=float).reshape(-1, 6)
     for density, groups in ((masses.bar_density, ("bar_",)), (masses.crank_density, ("crank_",))):
@@ -98,44 +99,10 @@ def _beam_groups(frame) -> dict[str, list[int]]:
     return {name: list(map(int, elements)) for name, elements in frame.bar_elements.items()}
 
 
-def carriage_nodes(case, frame) -> list[tuple[int, tuple[float, float], float]]:
-    """(node, direction, factor) of each actuated slider, nut or carriage: the carriage mass m
-    moves along its rail d.  A slider node on its rail carries m along d; a PPR carriage is
-    represented by the slide body at the platform point, which moves with the platform, so its
-    kinetic energy m q'^2 / 2 (q' = (v . n) / (n . d1), n the slide's normal) is a mass
-    m / (n . d1)^2 along n."""
-    if case.machine is None:
-        out = [(frame.nodes[n], (0.0, 1.0), 1.0) for n in ("N1", "N2") if n in frame.nodes]
-        if "N3" in frame.nodes:
-            out.append((frame.nodes["N3"], (1.0, 0.0), 1.0))
-        return out
-    out = []
-    for k, leg in enumerate(case.machine.legs):
-        key = f"leg{k}.slider"
-        if key not in frame.nodes:
-            continue
-        if leg.type == "PRR":
-            out.append((frame.nodes[key], leg.rail, 1.0))
-        elif leg.type == "PPR":
-            out.append((frame.nodes[key], leg.normal, 1.0 / float(np.dot(leg.normal, leg.rail)) ** 2))
-    return out
-
-
-def build_frame_of(case, config, index: int = 0):
-    """The static comparison's FE frame of ``case`` at pose ``index`` (either machine kind)."""
-    if case.machine is None:
-        from compare.models.paper_fem import build_frame
-
-        return build_frame(case.params, config, case.fem, index, case.detail)
-    from compare.models.described_fem import build_machine_frame
-
-    return build_machine_frame(case.machine, config, case.fem, index)
-
-
 def fem_modes(case, config, masses: Masses, n_modes: int, index: int = 0):
     """The FE model's lowest ``n_modes`` modes at pose ``index`` of ``config`` (fem.ModalSolution)
     and the frame they belong to."""
-    frame = build_frame_of(case, config, index)
+    frame = machine_of(case).frame(config, index)
     add_masses(case, frame, masses, config, index)
     return frame.model.modal(n_modes, clip=True), frame
 
@@ -148,7 +115,7 @@ def self_weight(case, config, analytic_compliance: NDArray, masses: Masses, inde
     pose with the masses on it already (:func:`fem_modes`'), else built here; a gravity load
     case is added to it."""
     if frame is None:
-        frame = build_frame_of(case, config, index)
+        frame = machine_of(case).frame(config, index)
         add_masses(case, frame, masses, config, index)
     m = frame.model
     load_case = m.add_gravity(masses.gravity, case=0)

@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 
 from analytic.indices import DIRECTIONS, LOCAL, UNITS, local_indices
 
-from compare.models import machine as models
+from compare.models.machine import machine_of
 from compare.casefiles.case import Case, Spec
 
 STATS = ("mean", "min", "max")
@@ -38,17 +38,16 @@ def spec_of(case: Case) -> Spec:
 
 def length_of(case: Case) -> float:
     """L_c of the homogenized K: ``indices.length_scale``, else the machine's size."""
-    return case.length_scale if case.length_scale is not None else models.length_scale(case)
+    return case.length_scale if case.length_scale is not None else machine_of(case).length_scale
 
 
 def spec_dict(case: Case) -> dict[str, Any]:
     s = spec_of(case)
-    return {"force": s.force, "moment": None if models.dof(case) == 2 else s.moment, "max_deflection": s.max_deflection,
+    return {"force": s.force, "moment": None if machine_of(case).n_dof == 2 else s.moment, "max_deflection": s.max_deflection,
             "max_rotation": s.max_rotation, "min_serial_margin": s.min_serial_margin, "max_condition": s.max_condition,
             "source": s.source, "length_scale": length_of(case),
             "length_scale_source": "indices.length_scale" if case.length_scale is not None else
-            "the machine's size (the largest distance between two platform points)" if case.machine is not None else
-            "the platform size (the largest distance between two of P, A, B, C)"}
+            machine_of(case).length_scale_source}
 
 
 def of_analysis(case: Case, analysis) -> dict[str, NDArray]:
@@ -195,7 +194,7 @@ def refusals(case: Case, poses: NDArray) -> tuple[object, NDArray, NDArray]:
     """(configuration, reason (n,) -- 0 or 1 + the index in :data:`LIMITS` of the first refusal
     or margin the pose fails, before the spec --, side (n,) -- the sign of det(A), 0 out of reach)."""
     s = spec_of(case)
-    config, condition, _ = models.conditions(case, poses, reasons=False)
+    config, condition, _ = machine_of(case).conditions(poses, reasons=False)
     reachable = config.reachable
     reason = np.zeros(len(poses), dtype=np.int64)
     _mark(reason, ~reachable & ~np.any(config.shortfall > 0.0, axis=1), "serial singularity")  # exactly at one
@@ -207,9 +206,9 @@ def refusals(case: Case, poses: NDArray) -> tuple[object, NDArray, NDArray]:
         index = np.flatnonzero(reachable)
         part = config if len(index) == len(poses) else config.take(index)
         with np.errstate(invalid="ignore", over="ignore"):
-            side[index] = np.sign(det(models.force_matrix(case, part))).astype(np.int64)
+            side[index] = np.sign(det(machine_of(case).force_matrix(part))).astype(np.int64)
         if s.min_serial_margin is not None:
-            margin = models.serial_margin(case, part)
+            margin = machine_of(case).serial_margin(part)
             smallest = np.where(np.isnan(margin), np.inf, margin).min(axis=1)
             failed = np.zeros(len(poses), dtype=bool)
             failed[index] = smallest < s.min_serial_margin
@@ -237,9 +236,9 @@ def predicate(case: Case, phi: float, model: str):
             return Verdict(reason, side)
         index = np.flatnonzero(ok)
         if model == "analytic":
-            _spec_reasons(case, models.analyze(case, poses[index]), reason, index)
+            _spec_reasons(case, machine_of(case).analyze(poses[index]), reason, index)
             return Verdict(reason, side)
-        fem = models.fem_batch(case, config.take(index), on_failure="mask")
+        fem = machine_of(case).fem_batch(config.take(index), on_failure="mask")
         failed = np.zeros(len(poses), dtype=bool)
         failed[index] = fem.status != OK
         _mark(reason, failed, "fem")
@@ -261,13 +260,13 @@ def regular_workspace(result, local: dict[str, dict[str, NDArray]] | None = None
     y, z = case.study.grid
     phi = float(result.poses[0, 2])
     shape = (len(y), len(z))
-    holes = tuple(Hole(centre, radius, "serial singularity") for centre, radius in models.serial_holes(case, phi))
+    holes = tuple(Hole(centre, radius, "serial singularity") for centre, radius in machine_of(case).serial_holes(phi))
     analytic = predicate(case, phi, "analytic")
     grid = analytic(result.poses[:, :2])
     ok = grid.reason == 0
     found = largest_regions(y, z, ok.reshape(shape), analytic, side=grid.side.reshape(shape), holes=holes,
                             names=LIMITS)
-    out: dict[str, Any] = {"phi": phi} if models.dof(case) == 3 else {}  # a point platform: no phi
+    out: dict[str, Any] = {"phi": phi} if machine_of(case).n_dof == 3 else {}  # a point platform: no phi
     for name, key in (("circle", "radius"), ("square", "side")):
         region = found[name]
         out[name] = {"centre": list(region.centre) if region.size > 0 else None, key: region.size,

@@ -6,12 +6,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analytic.compliance import StiffnessAnalysis, analyze
-from analytic.kinematics import Configuration, all_solutions
+from analytic.compliance import StiffnessAnalysis
+from analytic.kinematics import Configuration
 
 from compare.casefiles.case import Case
 from compare.casefiles.errors import CaseError
-from compare.models.paper_fem import FemAnalysis, analyze_fem, analyze_fem_batch
+from compare.models.machine import machine_of
+from compare.models.paper_fem import FemAnalysis
 
 
 @dataclass(frozen=True)
@@ -67,43 +68,15 @@ def run_case(case: Case, views: bool = True) -> CaseResult:
     fem.MechanismError
         The FE model is a mechanism (naming the free nodes and DOFs).
     """
-    if case.machine is not None:
-        return _run_machine(case, views)
-    solutions = all_solutions(case.params, case.pose)
-    analytic = analyze(case.params, case.pose, case.wrench, case.branch, case.max_condition)
+    machine = machine_of(case)
+    solutions = machine.solutions(case.pose)  # the paper's machine: raises for a pose out of reach
+    analytic = machine.analyze(case.pose)
     # the numbers and the verdict (mechanism, ill-conditioned) from the batched solver, as for a
     # trajectory; the element fields for the VTK file and the figure from the single-model
     # solver, trusting that verdict
-    fem = analyze_fem_batch(case.params, analytic.config, case.wrench, case.fem)
+    fem = machine.fem_batch(analytic.config)
     if views:
-        single = analyze_fem(case.params, analytic.config, case.wrench, case.fem, check=False)
+        single = machine.fem_single(analytic.config, check=False)
         fem = dataclasses.replace(fem, frames=single.frames, solutions=single.solutions)
     check_finite({"analytic": analytic, "FE": fem})
     return CaseResult(case=case, solutions=solutions, analytic=analytic, fem=fem)
-
-
-def machine_solutions(machine, pose) -> list:
-    """Every branch's inverse-kinematics solution at ``pose`` that reaches it, branch order."""
-    from analytic.planar import solve_legs
-
-    out = []
-    for branch in machine.branches:
-        config = solve_legs(machine, pose, branch, strict=False)
-        if config.reachable[0]:
-            out.append(config)
-    return out
-
-
-def _run_machine(case: Case, views: bool) -> CaseResult:
-    """:func:`run_case` for a described machine (analytic.planar, compare.models.described_fem)."""
-    from analytic.planar import analyze_machine
-
-    from compare.models.described_fem import analyze_machine_fem, analyze_machine_fem_batch
-
-    analytic = analyze_machine(case.machine, case.pose, case.wrench, case.branch, case.max_condition)
-    fem = analyze_machine_fem_batch(case.machine, analytic.config, case.wrench, case.fem)
-    if views:
-        single = analyze_machine_fem(case.machine, analytic.config, case.wrench, case.fem, check=False)
-        fem = dataclasses.replace(fem, frames=single.frames, solutions=single.solutions)
-    check_finite({"analytic": analytic, "FE": fem})
-    return CaseResult(case=case, solutions=machine_solutions(case.machine, case.pose), analytic=analytic, fem=fem)

@@ -14,11 +14,11 @@ from typing import Any
 import numpy as np
 
 from analytic.compliance import COMPONENTS
-from analytic.geometry import characteristic_length
 
 from compare.studies.difference import difference
 from compare.studies.pose import CaseResult
 from compare.casefiles.case import reference_columns, reference_mismatch
+from compare.models.machine import machine_of
 from compare.outputs.table import csv_number, markdown_table, md_escape, num, shown, text_table
 
 QUANTITY_LABELS = {"dy": "dy (m)", "dz": "dz (m)", "dphi": "dphi (deg)"}
@@ -61,7 +61,8 @@ def build_report(result: CaseResult) -> dict[str, Any]:
     """The JSON object of a case (README "JSON output")."""
     case = result.case
     y, z, phi = (float(v) for v in case.pose)
-    point = case.machine is not None and case.machine.n_dof == 2
+    machine = machine_of(case)
+    point = machine.n_dof == 2
     names = (case.force_names, case.actuator_names)
     models = {"analytic": model_dict(result.analytic, 0, *names), "fem": model_dict(result.fem, 0, *names)}
     report: dict[str, Any] = {
@@ -69,34 +70,27 @@ def build_report(result: CaseResult) -> dict[str, Any]:
         "file": str(case.path) if case.path else None,
         "pose": {"y": y, "z": z} if point else {"y": y, "z": z, "phi": phi},
         "wrench": dict(zip(("fy", "fz", "mx"), map(float, case.wrench))),
-        "bar_model": case.params.bar_model if case.machine is None else "per leg (machine)",
-        "machine": None if case.machine is None else {
-            "name": case.machine.name or "-".join(leg.type for leg in case.machine.legs),
-            "legs": [leg.type for leg in case.machine.legs],
-            "dof": case.machine.n_dof,
-            "actuator_units": ["N m" if leg.type == "RRR" else "N" for leg in case.machine.legs],
-            "beams": any(leg.bar is not None or leg.crank is not None for leg in case.machine.legs)},
+        "bar_model": machine.bar_model,
+        "machine": machine.description(),
         "inverse_kinematics": {
             "solutions": [{"branch": s.branch, "q": s.q[0].tolist()} for s in result.solutions],
-            "units": ["m"] * 3 if case.machine is None else ["rad" if leg.type == "RRR" else "m"
-                                                              for leg in case.machine.legs],
+            "units": machine.joint_units(),
             "selected": case.branch,
         },
         "force_analysis": {"condition_number": float(result.analytic.condition[0])},
-        "serial_margin_deg": None if case.machine is None else _serial_margin(result),
+        "serial_margin_deg": _serial_margin(machine, result) if machine.reports_serial_margin else None,
         "fem_options": {"elements_per_bar": case.fem.elements_per_bar, "taper": case.fem.taper},
         "fem_stiffness_ratio": float(result.fem.stiffness_ratio[0]),
         "models": models,
         "difference": difference(models["analytic"], models["fem"],
-                                 characteristic_length(case.params if case.machine is None else case.machine)),
+                                 machine.length_scale),
         "reference": case.reference,
         "reference_mismatch": reference_mismatch(case),
     }
     from compare.studies.small_displacement import pose_entry
 
     report["small_displacement"] = pose_entry({name: m["displacement"] for name, m in models.items()},
-                                              characteristic_length(case.params if case.machine is None
-                                                                    else case.machine))
+                                              machine.length_scale)
     from compare.studies import indices as stiffness_indices
 
     report["spec"] = stiffness_indices.spec_dict(case)
@@ -105,12 +99,10 @@ def build_report(result: CaseResult) -> dict[str, Any]:
     return report
 
 
-def _serial_margin(result: CaseResult) -> list[float | None]:
+def _serial_margin(machine, result: CaseResult) -> list[float | None]:
     """Per leg, the angle (deg) of the analysed solution from its serial singularity (a crank and
     its bar aligned, a PRR bar normal to its rail); None for legs without one (RPR, PPR)."""
-    from analytic.planar.kinematics import serial_margin
-
-    angles = np.degrees(serial_margin(result.analytic.config)[0])
+    angles = np.degrees(machine.serial_margin(result.analytic.config)[0])
     return [None if not np.isfinite(a) else float(a) for a in angles]
 
 

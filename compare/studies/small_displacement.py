@@ -66,9 +66,9 @@ def pose_entry(displacements: dict[str, NDArray], length: float) -> dict[str, An
 def sweep_flags(result) -> NDArray[np.float64]:
     """(n,) per point of a :class:`compare.studies.sweep.SweepResult`: 1.0 within both limits (every
     model), 0.0 beyond, NaN where the pose is invalid."""
-    from compare.models import machine as models
+    from compare.models.machine import machine_of
 
-    length = models.length_scale(result.case)
+    length = machine_of(result.case).length_scale
     out = beyond(result.analytic.displacement, length)
     if result.fem is not None:
         out = out | beyond(result.fem.displacement, length)
@@ -78,11 +78,11 @@ def sweep_flags(result) -> NDArray[np.float64]:
 def study_entry(result, flags: NDArray | None = None) -> dict[str, Any]:
     """The ``small_displacement`` key of a trajectory or workspace summary: ``ok`` when no valid
     point is beyond, the limits, ``beyond`` (count) and ``beyond_points`` (the first 20 indices)."""
-    from compare.models import machine as models
+    from compare.models.machine import machine_of
 
     flags = sweep_flags(result) if flags is None else flags
     bad = np.flatnonzero(flags == 0.0)
-    return {"ok": bad.size == 0, **limits(models.length_scale(result.case)), "beyond": int(bad.size),
+    return {"ok": bad.size == 0, **limits(machine_of(result.case).length_scale), "beyond": int(bad.size),
             "beyond_points": bad[:20].tolist()}
 
 

@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 from analytic.compliance import StiffnessAnalysis
 from fem.batch import OK
 
-from compare.models import machine as models
+from compare.models.machine import machine_of
 from compare.casefiles.case import Case
 from compare.outputs.progress import Progress
 from compare.models.paper_fem import FemAnalysis
@@ -56,17 +56,17 @@ def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None) -
     mechanism or ill-conditioned (:mod:`fem.stability`), or valid.
     """
     poses = case.study.poses
-    config, condition, reasons = models.conditions(case, poses)
+    config, condition, reasons = machine_of(case).conditions(poses)
     reachable = config.reachable
     valid = reachable & (condition <= case.max_condition)
     for i in np.flatnonzero(reachable & ~valid).tolist():  # the singular poses (few): their text
         reasons[i] = (f"singular: cond(A) = {condition[i]:.3e} > {case.max_condition:.1e}"
                       if np.isfinite(condition[i]) else "singular: A is exactly singular (cond(A) infinite)")
-    analytic = models.analyze(case, poses[valid])
+    analytic = machine_of(case).analyze(poses[valid])
     fem = None
     if with_fem:
         with Progress(int(valid.sum()), "FE model (batched)", enabled=progress) as bar:
-            fem = models.fem_batch(case, analytic.config, progress=bar.advance, on_failure="mask")
+            fem = machine_of(case).fem_batch(analytic.config, progress=bar.advance, on_failure="mask")
         fe_ok = fem.status == OK
         if not fe_ok.all():
             index = np.flatnonzero(valid)
@@ -74,6 +74,6 @@ def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None) -
                 reasons[index[k]] = f"FE model {fem.messages.get(int(k), 'failed')}"
             valid[index[~fe_ok]] = False
             fem = fem.take(fe_ok)
-            analytic = models.analyze(case, poses[valid])
+            analytic = machine_of(case).analyze(poses[valid])
     check_finite({"analytic": analytic, "FE": fem})
     return SweepResult(case, poses, valid, reasons, condition, analytic, fem)

@@ -10,7 +10,7 @@ import numpy as np
 
 from compare.casefiles.case import reference_mismatch
 from compare.studies import indices as stiffness_indices
-from compare.models import machine as models
+from compare.models.machine import machine_of
 from compare.studies.dynamics import mode_lines
 from compare.studies.difference import study_differences
 from compare.outputs.figures import pyplot, save
@@ -36,7 +36,7 @@ def summary(result: SweepResult) -> dict[str, Any]:
     series = {"analytic": result.analytic.displacement}
     if result.fem is not None:
         series["fem"] = result.fem.displacement
-    qs = QUANTITIES[:models.dof(case)]  # dy, dz for a point platform
+    qs = QUANTITIES[:machine_of(case).n_dof]  # dy, dz for a point platform
     maxima = {name: {q: _largest(d[:, k]) for k, q in enumerate(qs)} for name, d in series.items()}
     ranges = {name: {q: _range(d[:, k]) for k, q in enumerate(qs)} for name, d in series.items()}
     out: dict[str, Any] = {
@@ -45,7 +45,7 @@ def summary(result: SweepResult) -> dict[str, Any]:
         "study": study.kind,
         "description": study.description,
         "wrench": dict(zip(("fy", "fz", "mx"), map(float, case.wrench))),
-        "bar_model": models.bar_model(case),
+        "bar_model": machine_of(case).bar_model,
         "points": int(len(result.poses)),
         "valid": int(result.valid.sum()),
         "invalid": [
@@ -58,7 +58,7 @@ def summary(result: SweepResult) -> dict[str, Any]:
     }
     if result.fem is not None and result.valid.any():
         delta = np.abs(result.fem.displacement - result.analytic.displacement)
-        rel = study_differences(result.analytic, result.fem, models.length_scale(case))
+        rel = study_differences(result.analytic, result.fem, machine_of(case).length_scale)
         out["max_difference"] = {"absolute": dict(zip(qs, delta.max(axis=0).tolist())),
                                  "relative": float(rel["worst"].max()),
                                  "relative_by_quantity": {k: float(np.max(v)) for k, v in rel.items() if k != "worst"}}
@@ -139,7 +139,7 @@ def points_csv(result: SweepResult) -> str:
     study = result.case.study
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    point = models.dof(result.case) == 2  # a point platform: no phi, no dphi columns
+    point = machine_of(result.case).n_dof == 2  # a point platform: no phi, no dphi columns
     header = ["index", study.parameter_label, "y_m", "z_m", *([] if point else ["phi_rad", "phi_deg"]), "status",
               "cond_A", "dy_analytic_m", "dz_analytic_m", *([] if point else ["dphi_analytic_rad"]),
               *(f"{f}_N" for f in result.case.force_names)]
@@ -153,7 +153,7 @@ def points_csv(result: SweepResult) -> str:
     forces = result.full(result.analytic.joint_forces)
     d_fe = result.full(result.fem.displacement) if result.fem is not None else None
     if d_fe is not None:
-        gap = result.full(study_differences(result.analytic, result.fem, models.length_scale(result.case))
+        gap = result.full(study_differences(result.analytic, result.fem, machine_of(result.case).length_scale)
                           ["worst"])
     for i, pose in enumerate(result.poses):
         status = "ok" if result.valid[i] else result.reasons[i]
@@ -173,7 +173,7 @@ SHOWN_SI = {"dy": (1e6, "um"), "dz": (1e6, "um"), "dphi": (1e6, "urad")}
 
 def _title(result: SweepResult) -> str:
     W = result.case.wrench
-    return f"{result.case.name}\nW = {wrench_text(W)} at P; bars: {models.bar_model(result.case)}"
+    return f"{result.case.name}\nW = {wrench_text(W)} at P; bars: {machine_of(result.case).bar_model}"
 
 
 def figure_path(result: SweepResult, scale: float | None = None):
@@ -231,7 +231,7 @@ def figure_deflections(result: SweepResult):
     d_an = result.full(result.analytic.displacement)
     d_fe = result.full(result.fem.displacement) if result.fem is not None else None
     paper = result.case.reference.get("maxima", {})
-    qs = QUANTITIES[:models.dof(result.case)]  # dy, dz for a point platform
+    qs = QUANTITIES[:machine_of(result.case).n_dof]  # dy, dz for a point platform
     fig, axes = plt.subplots(len(qs), 1, figsize=(7, 2.8 * len(qs) - 0.2), dpi=120, sharex=True, layout="constrained")
     large = small_displacement.sweep_flags(result) == 0.0
     notes = []

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from compare.studies import indices as stiffness_indices
-from compare.models import machine as models
+from compare.models.machine import machine_of
 from compare.studies.dynamics import mode_lines
 from compare.studies.difference import study_differences
 from compare.outputs.figures import pyplot, save
@@ -46,15 +46,13 @@ def grid_fields(result: SweepResult) -> dict[str, np.ndarray]:
         "k_free_max_N_per_m": free[:, 1],
     }
     fields = {key: value for key, value in fields.items() if value is not None}
-    machine = result.case.machine
-    if machine is not None and any(leg.type in ("PRR", "RRR") for leg in machine.legs):
-        from analytic.planar.kinematics import serial_margin
-
+    machine = machine_of(result.case)
+    if machine.reports_serial_margin and machine.has_serial_singularities:
         with np.errstate(invalid="ignore"):
-            fields["serial_margin_deg"] = result.full(np.degrees(np.nanmin(serial_margin(result.analytic.config), axis=1))
+            fields["serial_margin_deg"] = result.full(np.degrees(np.nanmin(machine.serial_margin(result.analytic.config), axis=1))
                                                       if len(result.analytic.config.poses) else np.zeros(0))
     if result.fem is not None:
-        rel = study_differences(result.analytic, result.fem, models.length_scale(result.case))
+        rel = study_differences(result.analytic, result.fem, machine_of(result.case).length_scale)
         fields["fem_vs_analytic"] = result.full(rel["worst"])
     return fields
 
@@ -93,7 +91,7 @@ def summary(result: SweepResult) -> dict[str, Any]:
         "description": study.description,
         "wrench": dict(zip(("fy", "fz", "mx"), map(float, case.wrench))),
         "grid": {"y": study.grid[0].tolist(), "z": study.grid[1].tolist(), "phi": float(result.poses[0, 2])},
-        "dof": models.dof(case),
+        "dof": machine_of(case).n_dof,
         "points": int(len(result.poses)),
         "reachable": int(reachable.sum()),
         "singular": int(singular.sum()),
@@ -181,7 +179,7 @@ def points_csv(result: SweepResult) -> str:
     names, columns = stiffness_indices.csv_columns(stiffness_indices.sweep_local(result))
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    n_dof = models.dof(result.case)  # 2: a point platform, no phi column
+    n_dof = machine_of(result.case).n_dof  # 2: a point platform, no phi column
     writer.writerow(["index", "y_m", "z_m", "phi_rad"][:1 + n_dof] + ["status", *fields, *names, "small_displacement_ok"])
     states = status(result)
     small = small_displacement.sweep_flags(result)
@@ -254,7 +252,7 @@ def figure_maps(result: SweepResult):
         singular = (np.isfinite(result.condition) & ~result.valid).reshape(shape)
     large = (small_displacement.sweep_flags(result) == 0.0).reshape(shape)
     panels = [p for p in PANELS if p[0] in fields]
-    if models.dof(case) == 2:  # a point platform: C_yz is C, no rotation to free
+    if machine_of(case).n_dof == 2:  # a point platform: C_yz is C, no rotation to free
         panels = [(key, POINT_TITLES.get(key, title), factor, scale) for key, title, factor, scale in panels]
     ny_over_nz = float(np.ptp(_edges(z))) / max(float(np.ptp(_edges(y))), 1e-300)
     fig, axes = plt.subplots(2, 3, figsize=(15, min(max(2 * 4.2 * ny_over_nz + 2.4, 5.0), 14.0)), dpi=110)
@@ -291,7 +289,7 @@ def figure_maps(result: SweepResult):
     for ax in axes.ravel()[len(panels):]:
         ax.axis("off")
     W = case.wrench
-    fig.suptitle(f"{case.name}\n{study.description}; W = {wrench_text(W)} at P; bars: {models.bar_model(case)}",
+    fig.suptitle(f"{case.name}\n{study.description}; W = {wrench_text(W)} at P; bars: {machine_of(case).bar_model}",
                  fontsize=11)
     handles = [Line2D([], [], color="k", lw=1.5, label="reachable boundary (blank beyond: out of reach)")]
     if near.any():
@@ -300,7 +298,7 @@ def figure_maps(result: SweepResult):
     if singular.any():
         handles.append(Patch(facecolor="0.35", label=f"singular: cond(A) > {case.max_condition:.0e} (refused)"))
     if large.any():
-        sd = small_displacement.limits(models.length_scale(case))
+        sd = small_displacement.limits(machine_of(case).length_scale)
         handles.append(Patch(facecolor="none", edgecolor="tab:orange", hatch="xx",
                              label=f"beyond small displacements: |(dy, dz)| > {100 * sd['limit_fraction']:g} % of "
                                    f"L = {sd['length_m']:.3g} m or |dphi| > {sd['limit_deg']:g} deg"))

@@ -99,7 +99,7 @@ def measure(sweep, models, regular: bool, masses: bool) -> dict[str, float]:
     """The numbers of a design's sweep with at least one valid pose."""
     from compare.studies import indices as stiffness_indices
     from compare.studies.difference import study_differences
-    from compare.models import machine as case_models
+    from compare.models.machine import machine_of
     from compare.models.mass import moving_mass
 
     out: dict[str, float] = {}
@@ -110,10 +110,10 @@ def measure(sweep, models, regular: bool, masses: bool) -> dict[str, float]:
             value = entry.get(model)
             out[f"{key}_{model}"] = math.nan if value is None else float(value)
     if masses:
-        bars, total = moving_mass(sweep.case, sweep.analytic.config)
+        bars, total = moving_mass(machine_of(sweep.case), sweep.analytic.config)
         out["bar_mass_kg"], out["moving_mass_kg"] = float(np.max(bars)), float(np.max(total))
     if sweep.fem is not None and len(models) == 2:
-        rel = study_differences(sweep.analytic, sweep.fem, case_models.length_scale(sweep.case))
+        rel = study_differences(sweep.analytic, sweep.fem, machine_of(sweep.case).length_scale)
         out["fem_vs_analytic_max"] = float(np.max(rel["worst"]))
     if regular:
         rw = stiffness_indices.regular_workspace(sweep, local)
