@@ -1,4 +1,4 @@
-"""Design-study benchmark (README "Design studies"): ``python -m benchmarks --design``.
+"""Design-study benchmark (docs/design-studies.md): ``python -m benchmarks --design``.
 
 1. The scale goal: 1,000 designs (Latin hypercube over bar area, bar length, rail distance of
    the Table 1 machine) x 10,000 poses (a 100 x 100 workspace map), both models, on a local

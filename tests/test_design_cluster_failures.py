@@ -1,5 +1,5 @@
 """A design study whose Dask cluster fails ends with one line, exit code 2, the finished rows
-kept, within the times compare.studies.design.cluster states (README "Design studies", "When the
+kept, within the times compare.studies.design.cluster states (docs/design-studies.md, "When the
 cluster fails"): an address where no scheduler answers (a silent TCP server, an HTTP server, a
 banner of another service), workers killed again and again, no worker at all, a scheduler
 killed mid-study; and a study leaves nothing in the system's temporary folder.  Loopback only

@@ -1,6 +1,6 @@
 """What the design study's figures draw: numbers on every axis (a log-scaled parameter within
 one decade included, where matplotlib's default log ticks draw none) and a unit in every axis
-label, the parameters' units read off their key paths (README "Case files")."""
+label, the parameters' units read off their key paths (docs/case-files.md)."""
 from __future__ import annotations
 
 import re

@@ -3,7 +3,7 @@ as they are: parameter names that are result columns, objectives that are not qu
 constraints without a parameter or dividing by zero, --workers beyond memory or cores, long
 scheduler addresses, empty cells for missing values, edited results files named by file and
 line, the best design's ties broken by the other objectives, constraints that couple parameters.
-(README "Design studies"; issue 20.)"""
+(docs/design-studies.md; issue 20.)"""
 from __future__ import annotations
 
 import copy

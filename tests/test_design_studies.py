@@ -1,4 +1,4 @@
-"""Design studies (README "Design studies"): the sample, the known best design, the mass by hand,
+"""Design studies (docs/design-studies.md): the sample, the known best design, the mass by hand,
 the distributed result equal to the serial one, a killed worker retried, a killed or interrupted
 study continued without a design lost or computed twice, bad input refused."""
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""README "What python -m compare cases/case1.yaml prints" is what the tool prints.
+"""docs/getting-started.md is what the tool prints.
 
 The excerpt is compared line by line with the head of the real report, every number at the
 level of rounding (an absolute value below 1e-12, zero included: the FE - analytic differences,

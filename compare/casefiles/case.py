@@ -1,6 +1,6 @@
 """YAML case file -> :class:`Case`: checked, in SI units (degrees only in keys ending ``_deg``).
 
-The format is documented key by key in README.md ("Case files").
+The format is documented key by key in docs/case-files.md.
 """
 from __future__ import annotations
 
@@ -122,7 +122,7 @@ class Case:
     raw : dict
         The parsed YAML, for reports that echo the case.
     limits : Limits
-        The caps the case was checked against (README "Limits").
+        The caps the case was checked against (docs/case-files.md, "Limits").
     inputs : tuple of Path
         Every file the case was read from (the case file, a trajectory CSV): ``--out`` never
         writes over them.
@@ -448,7 +448,7 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
 
 
 FAR = 1.0e4
-"""Poses beyond this many machine sizes from the origin are refused (README "What the tool refuses")."""
+"""Poses beyond this many machine sizes from the origin are refused (docs/case-files.md, "What the tool refuses")."""
 
 
 def _check_coordinates(study: Study, params: RobotParameters | None, machine=None) -> None:

@@ -1,6 +1,6 @@
 """The work a case may ask for, capped before anything is allocated.
 
-Each cap is documented in README ("Limits") and can be changed for one run with
+Each cap is documented in docs/case-files.md ("Limits") and can be changed for one run with
 ``--limit NAME=N`` (repeatable) or, except ``case_bytes``, with the case key ``limits: {NAME: N}``.
 """
 from __future__ import annotations

@@ -1,5 +1,5 @@
-"""The ``machine:`` block of a case file: any planar machine as a description (README "Any
-planar machine").  Builds an :class:`analytic.planar.PlanarMachine`; every error names its key
+"""The ``machine:`` block of a case file: any planar machine as a description (docs/machines.md,
+docs/case-files.md).  Builds an :class:`analytic.planar.PlanarMachine`; every error names its key
 path (``machine.legs[1].rail.direction``)."""
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The ``masses`` case block (README "Natural frequencies of the machine"), SI."""
+"""The ``masses`` case block (docs/dynamics.md), SI."""
 from __future__ import annotations
 
 from dataclasses import dataclass

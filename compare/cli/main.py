@@ -55,14 +55,14 @@ def build_parser() -> argparse.ArgumentParser:
         description=DESCRIPTION,
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("case", nargs="?", help="case file (YAML, SI units; see README 'Case files'), or the name "
+    parser.add_argument("case", nargs="?", help="case file (YAML, SI units; see docs/case-files.md), or the name "
                         "of a bundled case (python -m compare --list)")
     parser.add_argument("--list", action="store_true", help="list the bundled cases with their names and exit")
     parser.add_argument("--format", choices=FORMATS, default="text", help="report format on stdout (default: %(default)s)")
     parser.add_argument("--out", metavar="DIR", help="also write to DIR the report files <case>.txt/.json/.csv/.md, "
                         "the VTK files for ParaView (<case>.vtu: the machine deformed under the wrench; <case>.pvd "
                         "with the unit load cases, the columns of C) and the figures (<case>.png, the study's "
-                        "plots); one transaction: all of them or none (README 'Options')")
+                        "plots); one transaction: all of them or none (docs/cli.md)")
     parser.add_argument("--check", metavar="TOL", type=float,
                         help="exit 1 when FE and analytic differ by more than TOL (relative) in any of dy, dz, "
                         "dphi, the joint forces, C or K -- for your own CI")
@@ -90,7 +90,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--workers", metavar="N", type=int,
                         help="a design study's local cluster: N worker processes (default: the number of cores)")
     parser.add_argument("--limit", metavar="NAME=N", action="append", default=[],
-                        help="raise (or lower) one of the work limits (README 'Limits'), e.g. --limit points=1e6; "
+                        help="raise (or lower) one of the work limits (docs/case-files.md, 'Limits'), e.g. --limit points=1e6; "
                         "repeatable")
     return parser
 
@@ -148,7 +148,7 @@ def run(argv: Sequence[str] | None = None) -> int:
             "the magnitudes of the lengths, sections, drives and the wrench")
     except MemoryError:
         say(f"error: {args.case} asks for more memory than this machine has: lower the points or elements "
-            "(README 'Limits')")
+            "(docs/case-files.md, 'Limits')")
     return 2
 
 
@@ -222,8 +222,8 @@ def _pose(args, case) -> Job:
         from compare.studies.dynamics import pose_modes
 
         if case.masses is None:
-            raise CaseError("--modes: the case has no masses block (masses: {platform: {m, J}, ...}; README "
-                            "'Natural frequencies of the machine')", "masses")
+            raise CaseError("--modes: the case has no masses block (masses: {platform: {m, J}, ...}; "
+                            "docs/dynamics.md)", "masses")
 
         report["modes"] = pose_modes(result, args.modes)
         if report["modes"]["fem_note"]:  # fewer modes than asked: said here, in the report and the JSON
@@ -266,8 +266,8 @@ def _study(args, case) -> Job:
         from compare.outputs.progress import Progress
 
         if case.masses is None:
-            raise CaseError("--modes: the case has no masses block (masses: {platform: {m, J}, ...}; README "
-                            "'Natural frequencies of the machine')", "masses")
+            raise CaseError("--modes: the case has no masses block (masses: {platform: {m, J}, ...}; "
+                            "docs/dynamics.md)", "masses")
 
         with Progress(int(sweep.valid.sum()), "FE modes", enabled=False if args.quiet else None) as bar:
             summary["modes"] = sweep_lowest(sweep, bar.advance)

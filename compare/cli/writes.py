@@ -100,7 +100,7 @@ def _write_text(path: Path, text: str) -> Path:
 
 def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float | None = None,
                         plot_format: str = "png") -> list[Path]:
-    """Files of a trajectory or workspace study (README "Trajectories and workspace maps")."""
+    """Files of a trajectory or workspace study (docs/reading-results.md)."""
     import numpy as np
 
     from compare.studies import trajectory

@@ -63,7 +63,7 @@ def _measure(case: Case, config, detail: Detail) -> dict[str, Any]:
 
 
 def run_assumptions(case: Case) -> dict[str, Any]:
-    """The assumption report of a case with a ``detail`` block (README "Assumptions")."""
+    """The assumption report of a case with a ``detail`` block (docs/assumptions.md)."""
     detail = case.detail
     poses = case.study.poses
     if case.study.kind == "pose":
@@ -274,7 +274,7 @@ def figure_tornado(report: dict[str, Any]):
         caveat.append(f"  {name}: E {s['E']:.3g} Pa, A {s['A']:.3g} m^2, I {s['I']:.3g} m^4")
     if report["joints"] is not None:
         caveat.append(f"  joints: {report['joints'] if report['joints'] == 'clamped' else format(report['joints'], '.3g') + ' N m/rad'}")
-    caveat += ["", "Each comes from the README's", "'Beyond the paper'; override", "them in the case's detail block."]
+    caveat += ["", "Each comes from", "docs/assumptions.md; override", "them in the case's detail block."]
     import textwrap
 
     notes.text(0.0, 1.0, "\n".join(line if len(line) < 44 else "\n    ".join(textwrap.wrap(line, 42))

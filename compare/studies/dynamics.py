@@ -1,4 +1,4 @@
-"""The machine's dynamics (README "Natural frequencies of the machine"): the lowest natural
+"""The machine's dynamics (docs/dynamics.md): the lowest natural
 frequencies of both models, and the deflection under the machine's own weight.
 
 - The analytic model, in the tool's spirit: the rigid platform (and the spindle on it) on the

@@ -1,4 +1,4 @@
-"""Stiffness indices of a study, both models side by side (README "Stiffness indices"): the
+"""Stiffness indices of a study, both models side by side (docs/reading-results.md): the
 local indices of :mod:`analytic.indices` at every valid point, their global values (mean, min,
 max over the valid points, where the extremes are, the fraction within the specification) and,
 for a workspace map, the largest regular workspace (:mod:`compare.studies.regular_workspace`)."""
@@ -114,7 +114,7 @@ def global_indices(result, local: dict[str, dict[str, NDArray]] | None = None) -
         return out
     for name in (name for name in GLOBAL if name in local["analytic"]):
         # the scale of the index over the study: a difference relative to it (as for the
-        # deflections, README "JSON output"), so that an index zero by symmetry somewhere does
+        # deflections, docs/cli.md, "JSON output"), so that an index zero by symmetry somewhere does
         # not divide rounding by almost nothing
         a_all = local["analytic"][name][valid]
         a_all = a_all[np.isfinite(a_all)]

@@ -1,4 +1,4 @@
-"""Figures and VTK of the stiffness indices (README "Stiffness indices"): index maps with
+"""Figures and VTK of the stiffness indices (docs/reading-results.md): index maps with
 compliance-ellipse glyphs and the largest regular workspace drawn on them; along a trajectory,
 the ellipses along the path and the indices against the path parameter."""
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The report of a case: one JSON-ready dict, and its text, Markdown and CSV renderings.
 
-The dict is the interface scripts rely on (README "JSON output"); every rendering is made from
+The dict is the interface scripts rely on (docs/cli.md, "JSON output"); every rendering is made from
 it, so all formats show the same numbers.  SI throughout the dict (dphi in rad); the renderings
 show dphi in degrees and say so.
 """
@@ -58,7 +58,7 @@ def model_dict(analysis, index: int = 0, force_names=("F_A", "F_B", "F_Cy"),
 
 
 def build_report(result: CaseResult) -> dict[str, Any]:
-    """The JSON object of a case (README "JSON output")."""
+    """The JSON object of a case (docs/cli.md, "JSON output")."""
     case = result.case
     y, z, phi = (float(v) for v in case.pose)
     machine = machine_of(case)
@@ -359,7 +359,7 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
     if report.get("indices"):
         from compare.studies import indices as stiffness_indices
 
-        sections.append((f"Local stiffness indices (README \"Stiffness indices\")\n"
+        sections.append((f"Local stiffness indices (docs/reading-results.md)\n"
                          f"{stiffness_indices.spec_line(report['spec'])}", index_rows(report)))
     return sections
 
@@ -415,7 +415,7 @@ def render_csv(report: dict[str, Any]) -> str:
             writer.writerow([report["case"], name, q, csv_number(v), units[q]])
         for q, v in m["energy_shares"].items():
             writer.writerow([report["case"], name, f"energy_share_{q}", csv_number(v), "1"])
-    for name in report["models"]:  # the local stiffness indices (README "Stiffness indices")
+    for name in report["models"]:  # the local stiffness indices (docs/reading-results.md)
         for q, entry in report.get("indices", {}).items():
             if q == "within_spec":
                 writer.writerow([report["case"], name, "within_spec", int(entry[name]), "1"])

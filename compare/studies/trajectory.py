@@ -31,7 +31,7 @@ def _range(values: np.ndarray) -> list[float]:
 
 
 def summary(result: SweepResult) -> dict[str, Any]:
-    """The JSON summary of a trajectory (README "Trajectories")."""
+    """The JSON summary of a trajectory (docs/reading-results.md)."""
     case, study = result.case, result.case.study
     series = {"analytic": result.analytic.displacement}
     if result.fem is not None:
@@ -253,7 +253,7 @@ def figure_deflections(result: SweepResult):
             notes.append(q)
             if _opposite_sign(paper[q], d_an[:, k]):
                 ax.set_title("the paper prints this maximum with the opposite sign (its moment arms, Eq. 6b/7c-e; "
-                             "README)", fontsize=7, loc="right")
+                             "docs/verification.md)", fontsize=7, loc="right")
         ax.set_ylabel(f"{q} ({unit})")
         ax.grid(alpha=0.3)
     axes[-1].set_xlabel(study.parameter_label)

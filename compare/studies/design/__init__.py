@@ -1,4 +1,4 @@
-"""Design studies (README "Design studies"): a machine's dimensions swept over a sample of
+"""Design studies (docs/design-studies.md): a machine's dimensions swept over a sample of
 designs, each design's workspace (or trajectory) run through both models, one row of global
 indices, mass and FE - analytic discrepancy per design, on Dask.
 

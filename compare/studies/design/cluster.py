@@ -1,7 +1,7 @@
 """The study's side of a Dask cluster, bounded in time: reaching a scheduler, watching the tasks,
 and every way a cluster can fail turned into one :class:`~compare.casefiles.errors.ClusterError`.
 
-The times (README "Design studies", "When the cluster fails"):
+The times (docs/design-studies.md, "When the cluster fails"):
 
 - a ``--scheduler`` address is probed first, on a plain socket: the TCP connection within
   ``CONNECT_S``, then the scheduler's greeting (a Dask scheduler speaks first: the size of its

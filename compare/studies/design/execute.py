@@ -78,7 +78,7 @@ def chunk_size(pending: int, workers: int, s_per_design: float, target_s: float)
 
 WORKER_MB = 75.0
 """A local worker process's memory before its designs' arrays: measured 64 MB idle and 72 MB after
-a design of 6 poses (psutil RSS; dask 2026.11, numpy 2.4, Python 3.11, README "Design studies")."""
+a design of 6 poses (psutil RSS; dask 2026.11, numpy 2.4, Python 3.11, docs/design-studies.md)."""
 
 
 def memory_mb() -> float | None:
@@ -248,7 +248,7 @@ def local_cluster(workers: int | None):
     from dask.distributed import LocalCluster
 
     n = workers or os.cpu_count() or 1
-    # measured (README "Design studies"): a design allocates ~70 MB of arrays and frees them;
+    # measured (docs/design-studies.md): a design allocates ~70 MB of arrays and frees them;
     # Dask's default MALLOC_TRIM_THRESHOLD_=65536 hands that memory back to the OS after every
     # design and faults it in again (~15 % per design), and its statistical profiler samples
     # the computing thread every 10 ms (~5 %): both off for the workers this process spawns

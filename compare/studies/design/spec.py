@@ -1,4 +1,4 @@
-"""The ``study: design`` case file (README "Design studies"): a base case, the parameters that
+"""The ``study: design`` case file (docs/design-studies.md): a base case, the parameters that
 change it, how they are sampled, the constraints between them, the objectives.
 
 The base case is any case with a workspace, a trajectory or a pose (a file, relative to the

@@ -1,4 +1,4 @@
-"""The unit of a design parameter, read off the key paths it sets (README "Case files": SI
+"""The unit of a design parameter, read off the key paths it sets (docs/case-files.md: SI
 inside, degrees only in keys ending ``_deg``).  A figure labels each parameter axis with it."""
 from __future__ import annotations
 
