@@ -1,7 +1,7 @@
 """Closed-form model of the 2PRR-PPR machine: inverse kinematics, statics, Castigliano compliance.
 
-Rezaei & Akbarzadeh, Advanced Robotics 27:2 (2013) 133-145, with the corrections listed in the
-project README.  SI units throughout (m, N, rad).
+Rezaei & Akbarzadeh, Advanced Robotics 27:2 (2013) 133-145, with the corrections listed in
+docs/verification.md.  SI units throughout (m, N, rad).
 """
 from .compliance import COMPONENTS, StiffnessAnalysis, analyze, bar_compliance
 from .errors import PoseError, SingularPoseError, UnreachablePoseError
