@@ -33,7 +33,7 @@ from fem import FrameModel, Section
 from fem.sections import SquaredLinear
 
 from compare.casefiles.case import FemOptions
-from compare.models.paper_fem import LOAD_CASES, FemAnalysis, _empty, _loads, _part_energies
+from compare.models.paper_fem import LOAD_CASES, FemAnalysis, _empty, _loads, _part_energies, chains_by_group
 
 
 def bar_section(bar, name: str | None = None) -> Section:
@@ -324,11 +324,7 @@ def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguratio
     P = frame.nodes["P"]
     plan = plan_batch(frame.model, loaded_nodes=[P])
     nodes = plan.retained if plan.all_straight else np.arange(frame.model.n_nodes)
-    chain_of = {}
-    for c, chain in enumerate(plan.chains):
-        for group, beams in frame.groups.items():
-            if set(chain.beams) <= set(beams):
-                chain_of.setdefault(group, []).append(c)
+    chain_of = chains_by_group(plan, frame.groups)
     bar_chain = {}
     for k in frame.bar_elements:
         (c,) = chain_of[f"bar_{k + 1}"]

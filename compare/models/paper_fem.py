@@ -34,6 +34,17 @@ from compare.casefiles.case import FemOptions
 LOAD_CASES = ("unit_fy", "unit_fz", "unit_mx", "wrench")
 
 
+def chains_by_group(plan, groups: dict[str, list[int]]) -> dict[str, list[int]]:
+    """The batch plan's chains (:attr:`fem.batch.BatchPlan.chains` indices) that lie wholly in each
+    group of beam elements (a bar, a crank, a platform member), in chain order."""
+    out: dict[str, list[int]] = {}
+    for c, chain in enumerate(plan.chains):
+        for group, beams in groups.items():
+            if set(chain.beams) <= set(beams):
+                out.setdefault(group, []).append(c)
+    return out
+
+
 @dataclass(frozen=True)
 class RobotFrame:
     """The frame model of the machine and the handles to read its results.
@@ -503,11 +514,7 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
         frame, plan = template.frame, template.plan
         components = frame.components
         P, N3 = frame.nodes["P"], frame.nodes["N3"]
-        chain_of = {}
-        for c, chain in enumerate(plan.chains):
-            for group, beams in frame.groups.items():
-                if set(chain.beams) <= set(beams):
-                    chain_of.setdefault(group, []).append(c)
+        chain_of = chains_by_group(plan, frame.groups)
         bar_chain = {}
         for name in ("bar_1", "bar_2"):
             (c,) = chain_of[name]
