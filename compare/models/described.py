@@ -9,7 +9,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from compare.casefiles.case import Case, FemOptions
-from compare.models.mass import mean_area
 
 
 class DescribedMachine:
@@ -163,6 +162,8 @@ class DescribedMachine:
         return out
 
     def bar_mass(self, config, bar_density: float | None, crank_density: float | None) -> NDArray[np.float64]:
+        from compare.models.mass import mean_area  # numpy.polynomial: only for a study with masses
+
         bars = np.zeros(len(config.poses))
         for k, leg in enumerate(self.machine.legs):
             if leg.bar is not None and bar_density is not None:

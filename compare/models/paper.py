@@ -9,7 +9,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from compare.casefiles.case import Case, FemOptions
-from compare.models.mass import mean_area
 
 
 class PaperMachine:
@@ -110,6 +109,8 @@ class PaperMachine:
         return []  # every serial singularity of the 2PRR-PPR lies on its reach limits
 
     def bar_mass(self, config, bar_density: float | None, crank_density: float | None) -> NDArray[np.float64]:
+        from compare.models.mass import mean_area  # numpy.polynomial: only for a study with masses
+
         p = self.case.params
         mass = 0.0 if bar_density is None else bar_density * p.bar_count * mean_area(p.area) * (p.b1 + p.b2)
         return np.full(len(config.poses), mass)
