@@ -1,1 +1,1 @@
-"""The command line: arguments, running a case or a study, writing its outputs, signals and exit codes."""
+"""The command line: arguments, running a case or a study, writing its outputs, messages and exit codes."""
