@@ -15,12 +15,11 @@ from __future__ import annotations
 
 import re
 import shlex
-from pathlib import Path
 
 import pytest
 
+from compare import load_case
 from compare.__main__ import main
-from compare.cases import load_case
 from conftest import ROOT
 
 PAGES = ("describe-your-machine.md", "dynamics.md", "machines.md", "case-files.md", "reading-results.md")
