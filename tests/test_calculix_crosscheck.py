@@ -1,35 +1,40 @@
-"""fem's frame solver against CalculiX (`ccx`), an independent FE code: a local check, skipped
-where the `ccx` executable is not installed (`apt-get install calculix-ccx`; not a CI need).
+"""fem's frame solver against CalculiX (`ccx` 2.20), an independent FE code: a local check,
+skipped where the `ccx` executable is not installed (`apt-get install calculix-ccx`; CI has none).
 
 Each frame is described once (`Frame`) and built twice: in `fem` with one exact Euler-Bernoulli
-element per member, and as a CalculiX input deck of B32R beams (quadratic, reduced integration)
-in a temporary folder.  CalculiX expands every beam into 3D solid elements (C3D20R) and ties the
-sections meeting at a joint, a support or a loaded node into a rigid "knot", so its answer is
-that of solid mechanics: it carries transverse shear, which the Euler-Bernoulli element leaves
-out.  The members are slender (L/h = 50 or more, h the section's depth in the plane), so shear
-adds (E / k G) (h / L)^2 ~ 1e-3 of the bending deflection or less; Poisson's ratio is 0, because
-with nu > 0 the rigid knots stop the section's lateral contraction and stiffen the element next
-to them by ~0.1 / n_elements (measured: 1e-2 at 10 B32R elements, 1.4e-3 at 80, nu = 0.3), an
-artefact of the expansion, not of the beam.  The measured differences and the tolerances are in
-each test's docstring: the tolerance is about three times the measured difference.
+element per member, and as a CalculiX input deck (in pytest's temporary folder) of B32R beams,
+4 per member (quadratic, reduced integration), or B31 (linear).  CalculiX expands every beam
+into solid elements (B32R: C3D20R, B31: C3D8I, one through the section) tied to the beam nodes
+by constraints, so its answer is that of solid mechanics: it carries transverse shear, which the
+Euler-Bernoulli element leaves out.  The members are slender (L/h = 50 or more, h the section's
+depth in the plane), so shear adds 3EI / (k G A L^2) = 2.4e-4 of a cantilever's deflection at
+L/h = 50, and the differences measured here are 1e-4 to 7e-4.  Poisson's ratio is 0 (fem's beam
+has none): with nu = 0.3 the B32R results are stiffer by ~0.1 / (elements per member) --
+measured 1.1e-2 at 10 and 1.4e-3 at 80 on the cantilever, 4.5e-2 at 4 and 5.2e-3 at 32 on the
+portal frame -- as the held sections next to a support or a load stop the lateral contraction
+over a whole element: an artefact of the expansion, not of the beam.  The measured differences
+and the tolerances (two to four times them) are in each test's docstring.
 
 What is compared: the displacements (u_y, u_z) and rotations theta_x of the loaded nodes and
-the joints, and the support reactions (f_y, f_z, m_x).  Translations and reaction forces come
-from the .dat file (*NODE PRINT U, RF on the beam nodes); rotations and reaction moments from
-the .frd file's expanded nodes (*NODE FILE, OUTPUT=3D), as the rigid-body motion fitted to the
-section's nodes and the moment of the section's nodal forces about the beam node.  Each
-difference is relative to the largest |value| of its kind in the model (translations,
-rotations, reaction forces, reaction moments).
+the joints, and the support reactions (f_y, f_z, m_x); each kind's largest difference relative
+to its largest value in fem.  Translations come from the .dat file (*NODE PRINT U); rotations
+from the .frd file's expanded nodes (*NODE FILE, OUTPUT=3D) by `section_rotation`; reactions
+from the section forces at the support (*EL FILE, SECTION FORCES, a second run: CalculiX writes
+those or the expanded nodes, not both).  CalculiX's own reaction output (RF) is not used: at a
+clamped beam node it is wrong unless the member runs along CalculiX's global y axis (measured:
+2500 N for 0 on a vertical cantilever; cf. CalculiX issues 16 and 163 on GitHub).
 
 Mapping: fem's plane (y, z) is CalculiX's x = 0 plane, fem's theta_x CalculiX's rotation about
-x (DOF 4).  Out of the plane every support holds u_x and the rotations about y and z.
+x (DOF 4); every section's 1-direction is x, its depth h in the plane.  Out of the plane every
+support also holds u_x and the rotations about y and z; a hinge ties u_x, u_y, u_z and those
+two rotations, leaving theta_x free.
 """
 from __future__ import annotations
 
 import re
 import shutil
 import subprocess
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -43,7 +48,7 @@ if CCX is None:
                 allow_module_level=True)
 
 E = 200e9  # Pa
-TIMEOUT = 60.0  # s, for one ccx run (each takes ~0.05 s)
+TIMEOUT = 60.0  # s, for one ccx run (each takes 0.03-0.5 s)
 
 
 @dataclass(frozen=True)
@@ -205,8 +210,7 @@ def solve_ccx(frame: Frame, element: str, n_elements: int, folder: Path) -> tupl
     STRESS block under *EL FILE, SECTION FORCES: shear along the local 2-direction
     n2 = t x e_x, normal force, moment about the local 1-direction e_x, on the face whose outward
     normal is t), so the support exerts -(N t + V n2) and -M on a member starting there, + on a
-    member ending there.  (CalculiX 2.20's own RF is wrong at a clamped beam node unless the
-    member runs along its global y axis, so it is not used.)"""
+    member ending there.  (Not CalculiX's RF: see the module's docstring.)"""
     n = len(frame.nodes)
     u, reactions = np.full((n, 3), np.nan), np.zeros((n, 3))
     dat, frd = run_ccx(ccx_deck(frame, element, n_elements, "3D"), folder)
@@ -252,6 +256,7 @@ def differences(frame: Frame, element: str, n_elements: int, folder: Path) -> di
 
 def assert_agree(frame: Frame, folder: Path, tolerance: dict[str, float], element: str = "B32R",
                  n_elements: int = 4) -> None:
+    """Each kind's difference (`differences`) below its tolerance; the message gives them all."""
     found = differences(frame, element, n_elements, folder)
     assert all(found[kind] < tol for kind, tol in tolerance.items()), found
 
