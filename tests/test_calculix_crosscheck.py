@@ -8,12 +8,17 @@ into solid elements (B32R: C3D20R, B31: C3D8I, one through the section) tied to 
 by constraints, so its answer is that of solid mechanics: it carries transverse shear, which the
 Euler-Bernoulli element leaves out.  The members are slender (L/h = 50 or more, h the section's
 depth in the plane), so shear adds 3EI / (k G A L^2) = 2.4e-4 of a cantilever's deflection at
-L/h = 50, and the differences measured here are 1e-4 to 7e-4.  Poisson's ratio is 0 (fem's beam
-has none): with nu = 0.3 the B32R results are stiffer by ~0.1 / (elements per member) --
-measured 1.1e-2 at 10 and 1.4e-3 at 80 on the cantilever, 4.5e-2 at 4 and 5.2e-3 at 32 on the
-portal frame -- as the held sections next to a support or a load stop the lateral contraction
-over a whole element: an artefact of the expansion, not of the beam.  The measured differences
-and the tolerances (two to four times them) are in each test's docstring.
+L/h = 50, and the differences measured here are 1e-4 to 7e-4.  A concentrated force also
+deforms the expanded section where it enters: an axial tip load moves 1.3e-3 more than P L / EA
+at 4 B32R elements on L/h = 50, 5.7e-3 at 16 -- so 4 per member, where B32R's bending has
+converged (the cantilever's tip deflection is the same to 3e-6 from 5 to 80 elements).
+Poisson's ratio is 0 (fem's beam has none): with nu = 0.3 the B32R results are stiffer by
+~0.1 / (elements per member) -- measured 1.1e-2 at 10 and 1.4e-3 at 80 on the cantilever,
+4.5e-2 at 4 and 5.2e-3 at 32 on the portal frame -- an artefact of the expansion that scales
+with the element's length (the held sections at a support or a load stopping the lateral
+contraction over the element next to them), not of the beam.  The measured differences and the
+tolerances (about three times them; 1e-5 or 2e-5 where they are at the output's rounding) are in
+each test's docstring.
 
 What is compared: the displacements (u_y, u_z) and rotations theta_x of the loaded nodes and
 the joints, and the support reactions (f_y, f_z, m_x); each kind's largest difference relative
