@@ -25,9 +25,9 @@ def test_circle_by_hand():
     """d = 0.05: A = pi d^2 / 4 = 1.963495e-3 m^2, I = pi d^4 / 64 = 3.067962e-7 m^4,
     J = 2 I (polar moment; exact for a circle), c = d / 2."""
     p = circle(0.05)
-    assert p.A == pytest.approx(1.9634954084936207e-3, rel=1e-14)
-    assert (p.Iy, p.Iz) == pytest.approx((3.0679615757712823e-7,) * 2, rel=1e-14)
-    assert p.J == pytest.approx(6.1359231515425646e-7, rel=1e-14)
+    assert p.A == pytest.approx(1.9634954084936207e-3, rel=1e-14, abs=0)
+    assert (p.Iy, p.Iz) == pytest.approx((3.0679615757712823e-7,) * 2, rel=1e-14, abs=0)
+    assert p.J == pytest.approx(6.1359231515425646e-7, rel=1e-14, abs=0)
     assert (p.cy, p.cz) == (0.025, 0.025)
 
 
@@ -35,10 +35,10 @@ def test_tube_by_hand_and_torsion_constant():
     """d = 0.05, t = 0.004, d_i = 0.042: A = pi (d^2 - d_i^2) / 4 = pi 0.000736 / 4,
     I = pi (d^4 - d_i^4) / 64 = pi 3.138304e-6 / 64, J = pi (D^4 - d^4) / 32 = 2 I."""
     p = tube(0.05, 0.004)
-    assert p.A == pytest.approx(PI * (0.05**2 - 0.042**2) / 4, rel=1e-13)
-    assert p.A == pytest.approx(PI * 0.000736 / 4, rel=1e-13)
-    assert p.Iy == p.Iz == pytest.approx(PI * 3.138304e-6 / 64, rel=1e-13)
-    assert p.J == pytest.approx(PI * (0.05**4 - 0.042**4) / 32, rel=1e-13)
+    assert p.A == pytest.approx(PI * (0.05**2 - 0.042**2) / 4, rel=1e-13, abs=0)
+    assert p.A == pytest.approx(PI * 0.000736 / 4, rel=1e-13, abs=0)
+    assert p.Iy == p.Iz == pytest.approx(PI * 3.138304e-6 / 64, rel=1e-13, abs=0)
+    assert p.J == pytest.approx(PI * (0.05**4 - 0.042**4) / 32, rel=1e-13, abs=0)
     assert (p.cy, p.cz) == (0.025, 0.025)
 
 
@@ -47,16 +47,16 @@ def test_thin_tube_torsion_tends_to_bredt():
     relative error (t / 2r)^2 of the exact pi (D^4 - d^4) / 32 = 2 pi r^3 t (1 + (t / 2r)^2)."""
     d, t = 0.1, 1e-4
     r = (d - t) / 2
-    assert tube(d, t).J == pytest.approx(2 * PI * r**3 * t * (1 + (t / (2 * r)) ** 2), rel=1e-12)
+    assert tube(d, t).J == pytest.approx(2 * PI * r**3 * t * (1 + (t / (2 * r)) ** 2), rel=1e-12, abs=0)
 
 
 def test_rectangle_by_hand_with_b_along_y_and_h_along_z():
     """b = 0.02 (y), h = 0.05 (z): A = 1e-3 m^2, Iy = b h^3 / 12 = 2.083333e-7 m^4,
     Iz = h b^3 / 12 = 3.333333e-8 m^4, cy = 0.01, cz = 0.025."""
     p = rectangle(0.02, 0.05)
-    assert p.A == pytest.approx(1e-3, rel=1e-14)
-    assert p.Iy == pytest.approx(0.02 * 0.05**3 / 12, rel=1e-14)
-    assert p.Iz == pytest.approx(0.05 * 0.02**3 / 12, rel=1e-14)
+    assert p.A == pytest.approx(1e-3, rel=1e-14, abs=0)
+    assert p.Iy == pytest.approx(0.02 * 0.05**3 / 12, rel=1e-14, abs=0)
+    assert p.Iz == pytest.approx(0.05 * 0.02**3 / 12, rel=1e-14, abs=0)
     assert p.Iy > p.Iz
     assert (p.cy, p.cz) == (0.01, 0.025)
 
@@ -71,8 +71,8 @@ def test_rectangular_tube_by_hand_as_four_rectangles():
     Iy = 2 * (b * t**3 / 12 + b * t * ((h - t) / 2) ** 2) + 2 * t * hw**3 / 12
     Iz = 2 * t * b**3 / 12 + 2 * (hw * t**3 / 12 + hw * t * ((b - t) / 2) ** 2)
     p = rectangular_tube(b, h, t)
-    assert (p.A, p.Iy, p.Iz) == pytest.approx((A, Iy, Iz), rel=1e-13)
-    assert p.J == pytest.approx(4 * (0.095 * 0.145) ** 2 * t / (2 * (0.095 + 0.145)), rel=1e-13)
+    assert (p.A, p.Iy, p.Iz) == pytest.approx((A, Iy, Iz), rel=1e-13, abs=0)
+    assert p.J == pytest.approx(4 * (0.095 * 0.145) ** 2 * t / (2 * (0.095 + 0.145)), rel=1e-13, abs=0)
     assert (p.cy, p.cz) == (0.05, 0.075)
     assert p.torsion == "thin-walled closed (Bredt)"
 
@@ -86,12 +86,12 @@ def test_i_section_by_hand_as_three_rectangles():
     alpha = 0.15 * 0.006 / 0.01, D = (tf^2 + tw^2 / 4) / tf = 0.0109 m."""
     b, h, tf, tw = 0.1, 0.2, 0.01, 0.006
     p = i_section(b, h, tf, tw)
-    assert p.A == pytest.approx(3.08e-3, rel=1e-13)
-    assert p.Iy == pytest.approx(2 * (b * tf**3 / 12 + b * tf * 0.095**2) + tw * 0.18**3 / 12, rel=1e-13)
-    assert p.Iz == pytest.approx(2 * tf * b**3 / 12 + 0.18 * tw**3 / 12, rel=1e-13)
+    assert p.A == pytest.approx(3.08e-3, rel=1e-13, abs=0)
+    assert p.Iy == pytest.approx(2 * (b * tf**3 / 12 + b * tf * 0.095**2) + tw * 0.18**3 / 12, rel=1e-13, abs=0)
+    assert p.Iz == pytest.approx(2 * tf * b**3 / 12 + 0.18 * tw**3 / 12, rel=1e-13, abs=0)
     J1 = b * tf**3 * (1 / 3 - 0.21 * 0.1 * (1 - 1e-4 / 12))
-    assert p.J == pytest.approx(2 * J1 + 0.18 * tw**3 / 3 + 2 * 0.09 * 0.0109**4, rel=1e-12)
-    assert (p.Asy, p.Asz) == pytest.approx((5 / 3 * b * tf, 0.19 * tw), rel=1e-13)
+    assert p.J == pytest.approx(2 * J1 + 0.18 * tw**3 / 3 + 2 * 0.09 * 0.0109**4, rel=1e-12, abs=0)
+    assert (p.Asy, p.Asz) == pytest.approx((5 / 3 * b * tf, 0.19 * tw), rel=1e-13, abs=0)
     assert (p.cy, p.cz) == (0.05, 0.1)
 
 
@@ -113,8 +113,8 @@ def test_rectangle_torsion_square_and_strip_limits():
     assert rectangle_torsion_constant(1.0, 1.0) == pytest.approx(0.1406, abs=5e-5)
     for ratio in (10.0, 100.0, 1e6):
         k1 = rectangle_torsion_constant(ratio, 1.0) / ratio
-        assert k1 == pytest.approx((1 - 192 / PI**5 * (31 / 32) * 1.0369277551433699 / ratio) / 3, rel=1e-14)
-    assert rectangle_torsion_constant(1e6, 1.0) / 1e6 == pytest.approx(1 / 3, rel=1e-6)
+        assert k1 == pytest.approx((1 - 192 / PI**5 * (31 / 32) * 1.0369277551433699 / ratio) / 3, rel=1e-14, abs=0)
+    assert rectangle_torsion_constant(1e6, 1.0) / 1e6 == pytest.approx(1 / 3, rel=1e-6, abs=0)
 
 
 @pytest.mark.parametrize("ratio", [1.0, 1.3, 2.0, 4.7, 10.0, 50.0])
@@ -126,7 +126,7 @@ def test_rectangle_torsion_series_to_machine_precision(ratio):
         s = mp.fsum(mp.tanh(n * mp.pi * a / (2 * c)) / mp.mpf(n) ** 5 for n in range(1, 4002, 2))
         s += mp.zeta(5) * (1 - mp.mpf(2) ** -5) - mp.fsum(mp.mpf(n) ** -5 for n in range(1, 4002, 2))  # the tail (tanh = 1)
         J = a * c**3 / 3 * (1 - 192 / mp.pi**5 * (c / a) * s)
-    assert rectangle_torsion_constant(ratio, 1.0) == pytest.approx(float(J), rel=4e-16)
+    assert rectangle_torsion_constant(ratio, 1.0) == pytest.approx(float(J), rel=4e-16, abs=0)
 
 
 # --- Cowper's shear coefficients ----------------------------------------------------------------
@@ -136,8 +136,8 @@ def test_cowper_solid_shear_coefficients(nu):
     """Cowper (1966), Table 1: circle 6 (1 + nu) / (7 + 6 nu), rectangle 10 (1 + nu) / (12 + 11 nu),
     the same in both directions (at nu = 0: 6/7 and 5/6)."""
     c, r = circle(0.03, nu=nu), rectangle(0.02, 0.05, nu=nu)
-    assert (c.Asy / c.A, c.Asz / c.A) == pytest.approx((6 * (1 + nu) / (7 + 6 * nu),) * 2, rel=1e-14)
-    assert (r.Asy / r.A, r.Asz / r.A) == pytest.approx((10 * (1 + nu) / (12 + 11 * nu),) * 2, rel=1e-14)
+    assert (c.Asy / c.A, c.Asz / c.A) == pytest.approx((6 * (1 + nu) / (7 + 6 * nu),) * 2, rel=1e-14, abs=0)
+    assert (r.Asy / r.A, r.Asz / r.A) == pytest.approx((10 * (1 + nu) / (12 + 11 * nu),) * 2, rel=1e-14, abs=0)
 
 
 @pytest.mark.parametrize("nu", [0.0, 0.3])
@@ -145,15 +145,15 @@ def test_cowper_thin_walled_limits(nu):
     """Cowper (1966), Table 1, the thin-walled entries the general formulas tend to: a thin
     round tube 2 (1 + nu) / (4 + 3 nu); a thin square box 20 (1 + nu) / (48 + 39 nu)."""
     p = tube(0.1, 1e-6, nu=nu)
-    assert p.Asz / p.A == pytest.approx(2 * (1 + nu) / (4 + 3 * nu), rel=1e-6)
+    assert p.Asz / p.A == pytest.approx(2 * (1 + nu) / (4 + 3 * nu), rel=1e-6, abs=0)
     q = rectangular_tube(0.1, 0.1, 0.001, nu=nu)
-    assert (q.Asy / q.A, q.Asz / q.A) == pytest.approx((20 * (1 + nu) / (48 + 39 * nu),) * 2, rel=1e-12)
+    assert (q.Asy / q.A, q.Asz / q.A) == pytest.approx((20 * (1 + nu) / (48 + 39 * nu),) * 2, rel=1e-12, abs=0)
 
 
 def test_box_shear_areas_swap_with_b_and_h():
     """A box turned a quarter turn (b and h swapped) swaps Iy and Iz, Asy and Asz, cy and cz."""
     p, q = rectangular_tube(0.1, 0.15, 0.005), rectangular_tube(0.15, 0.1, 0.005)
-    assert (p.Iy, p.Asy, p.cy) == pytest.approx((q.Iz, q.Asz, q.cz), rel=1e-14)
+    assert (p.Iy, p.Asy, p.cy) == pytest.approx((q.Iz, q.Asz, q.cz), rel=1e-14, abs=0)
     assert p.Asz > p.Asy  # the webs (along h, the longer side) carry shear along z
 
 
@@ -169,7 +169,7 @@ def test_section_properties_and_case_mapping_agree_with_the_shape_functions():
     p = section_properties("circle", d=0.03, nu=0.0)
     assert p.nu == 0.0 and p.dims == (("d", 0.03),)
     assert set(p.space_kwargs()) == {"A", "Iy", "Iz", "J", "Asy", "Asz", "cy", "cz"}
-    assert p.Ip == pytest.approx(p.J, rel=1e-15)
+    assert p.Ip == pytest.approx(p.J, rel=1e-15, abs=0)
     with pytest.raises(dataclasses.FrozenInstanceError):
         p.A = 1.0
 
@@ -179,15 +179,15 @@ def test_plane_section_bends_about_the_chosen_local_axis():
     a cantilever of it deflects P L^3 / (3 E I) (Euler-Bernoulli: no shear area)."""
     E, b, h = 210e9, 0.01, 0.03
     s = plane_section(E, "rectangle", b=b, h=h, rho=7850.0, name="bar")
-    assert (s.E, s.A, s.I, s.c, s.rho, s.name) == (E, b * h, pytest.approx(b * h**3 / 12, rel=1e-14), h / 2, 7850.0, "bar")
+    assert (s.E, s.A, s.I, s.c, s.rho, s.name) == (E, b * h, pytest.approx(b * h**3 / 12, rel=1e-14, abs=0), h / 2, 7850.0, "bar")
     sz = plane_section(E, "rectangle", axis="z", b=b, h=h)
-    assert (sz.I, sz.c) == (pytest.approx(h * b**3 / 12, rel=1e-14), b / 2)
+    assert (sz.I, sz.c) == (pytest.approx(h * b**3 / 12, rel=1e-14, abs=0), b / 2)
     m = FrameModel()
     root, tip = m.add_node(0.0, 0.0), m.add_node(1.0, 0.0)
     m.add_beam(root, tip, s)
     m.fix(root)
     m.add_load(tip, fz=100.0)
-    assert m.solve().displacement(tip)[1] == pytest.approx(100.0 / (3 * E * b * h**3 / 12), rel=1e-12)
+    assert m.solve().displacement(tip)[1] == pytest.approx(100.0 / (3 * E * b * h**3 / 12), rel=1e-12, abs=0)
 
 
 # --- bad input ----------------------------------------------------------------------------------
@@ -268,10 +268,10 @@ def test_round_sections_match_sectionproperties(library, shape, dims):
     fe = _fe(geometry, 0.02 * p.A)
     polygon_A = n / (2 * PI) * math.sin(2 * PI / n)
     polygon_I = n / (6 * PI) * math.sin(2 * PI / n) * (2 + math.cos(2 * PI / n))
-    assert fe["A"] == pytest.approx(polygon_A * p.A, rel=1e-9)
-    assert (fe["Iy"], fe["Iz"]) == pytest.approx((polygon_I * p.Iy, polygon_I * p.Iz), rel=1e-9)
-    assert fe["J"] / (fe["Iy"] + fe["Iz"]) == pytest.approx(p.J / p.Ip, rel=1e-3)
-    assert (fe["Asy"] / fe["A"], fe["Asz"] / fe["A"]) == pytest.approx((p.Asy / p.A, p.Asz / p.A), rel=1e-3)
+    assert fe["A"] == pytest.approx(polygon_A * p.A, rel=1e-9, abs=0)
+    assert (fe["Iy"], fe["Iz"]) == pytest.approx((polygon_I * p.Iy, polygon_I * p.Iz), rel=1e-9, abs=0)
+    assert fe["J"] / (fe["Iy"] + fe["Iz"]) == pytest.approx(p.J / p.Ip, rel=1e-3, abs=0)
+    assert (fe["Asy"] / fe["A"], fe["Asz"] / fe["A"]) == pytest.approx((p.Asy / p.A, p.Asz / p.A), rel=1e-3, abs=0)
 
 
 def test_rectangle_matches_sectionproperties(library):
