@@ -23,7 +23,11 @@ bending stress is N / A + My z / Iy - Mz y / Iz).
 Shear areas are k A with the shear coefficient k of Cowper (1966), which depends on Poisson's
 ratio ``nu`` (default 0.3): G. R. Cowper, "The shear coefficient in Timoshenko's beam theory",
 J. Appl. Mech. 33 (1966) 335-340, Table 1.  The I section's shear areas are the web / flange
-area conventions named at :func:`i_section`.
+area conventions named at :func:`i_section`.  At nu = 0 Cowper's coefficients of the solid
+circle and rectangle are those of an energy-based finite-element section analysis
+(sectionproperties) to its mesh accuracy; at nu > 0 the two definitions part: at nu = 0.3 the
+FE values lie 4 % (circle) to 12 % (rectangle, shear along its short side b = h / 2.5) above
+Cowper's, whose rectangle coefficient does not depend on the aspect ratio.
 
 The sections are doubly symmetric: the centroid is the shear centre, the axes y and z are
 principal, and there is no coupling between bending and torsion.
