@@ -24,7 +24,7 @@ from compare.casefiles.limits import Limits
 from compare.casefiles.pose_csv import read_pose_csv
 from compare.casefiles.schema import REQUIRED, Section, check_number
 from compare.casefiles.yaml12 import short
-from compare.casefiles.laws import bar_law
+from compare.casefiles.laws import section_laws
 
 TAPERS = ("exact", "stepped")
 
@@ -516,9 +516,7 @@ def _robot(robot: Section) -> RobotParameters:
         b1, b2 = bars.number("b1", positive=True), bars.number("b2", positive=True)
     count = bars.number("count", 2, positive=True, integer=True)
     E = bars.number("E", positive=True)
-    area = bar_law(bars.raw("area"), bars.key_path("area"), "m^2")
-    inertia_value = bars.raw("inertia", None)
-    inertia = None if inertia_value is None else bar_law(inertia_value, bars.key_path("inertia"), "m^4")
+    area, inertia = section_laws(bars, inertia="optional")
     model = bars.string("model", "tapered", choices=BAR_MODELS)
     bars.close()
     drives = robot.section("drives")

@@ -13,7 +13,7 @@ from analytic.planar.description import ACTUATED, LEG_TYPES, POINT_PLATFORM_LEGS
 from compare.casefiles.errors import CaseError
 from compare.casefiles.schema import Section, check_number, check_text
 from compare.casefiles.yaml12 import short
-from compare.casefiles.laws import bar_law
+from compare.casefiles.laws import section_laws
 
 
 def _pair(value: Any, path: str, what: str = "a point [y, z] in m") -> tuple[float, float]:
@@ -87,9 +87,7 @@ def _drive(section: Section, joint: str, kind: str = "") -> Drive:
 def _bar(section: Section) -> tuple[float, Bar]:
     length = section.number("length", positive=True)
     E = section.number("E", positive=True)
-    area = bar_law(section.raw("area"), section.key_path("area"), "m^2")
-    inertia = section.raw("inertia", None)
-    inertia = None if inertia is None else bar_law(inertia, section.key_path("inertia"), "m^4")
+    area, inertia = section_laws(section, inertia="optional")
     count = section.number("count", 1, positive=True, integer=True)
     section.close()
     return length, Bar(E, area, inertia, count)
@@ -97,12 +95,11 @@ def _bar(section: Section) -> tuple[float, Bar]:
 
 def _crank(section: Section) -> tuple[float, Crank | None]:
     length = section.number("length", positive=True)
-    if not (section.has("E") or section.has("area") or section.has("inertia")):
+    if not any(section.has(key) for key in ("E", "area", "inertia", "section")):
         section.close()
         return length, None  # a rigid crank
     E = section.number("E", positive=True)
-    area = bar_law(section.raw("area"), section.key_path("area"), "m^2")
-    inertia = bar_law(section.raw("inertia"), section.key_path("inertia"), "m^4")
+    area, inertia = section_laws(section, inertia="required")
     section.close()
     return length, Crank(E, area, inertia)
 
