@@ -1,5 +1,5 @@
-"""The README's options table is the parser's own rendering (compare.cli.options_doc), so a flag
-added to compare/cli.py without regenerating the README fails here; ``--help`` describes the tool
+"""The options table of docs/cli.md ("Command line and outputs") is the parser's own rendering
+(options_doc), so a flag added to the parser without regenerating the page fails here; ``--help`` describes the tool
 as it is (any planar machine, the paper's 2PRR-PPR, design studies), not "a 2PRR-PPR case"."""
 from __future__ import annotations
 
@@ -11,11 +11,13 @@ from compare.cli import options_doc
 from compare.cli.main import build_parser
 from conftest import ROOT
 
+CLI_PAGE = ROOT / "docs" / "cli.md"  # the page the options table lives on (it left README.md in issue 21)
 
-def test_readme_options_table_is_the_parsers_rendering():
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    assert options_doc.section(readme) == options_doc.options_table(build_parser()), \
-        "README options table is stale: run python -m compare.cli.options_doc"
+
+def test_docs_options_table_is_the_parsers_rendering():
+    page = CLI_PAGE.read_text(encoding="utf-8")
+    assert options_doc.section(page) == options_doc.options_table(build_parser()), \
+        f"the options table of docs/cli.md is stale: run python -m {options_doc.__name__} docs/cli.md"
 
 
 def test_every_flag_of_the_parser_has_a_row():
@@ -30,21 +32,21 @@ def test_every_flag_of_the_parser_has_a_row():
         assert f"| `{flag}` |" in table
 
 
-def test_a_new_flag_makes_the_readme_stale(tmp_path):
-    """The check can fail: a parser with one more flag no longer matches the README."""
+def test_a_new_flag_makes_the_docs_table_stale(tmp_path):
+    """The check can fail: a parser with one more flag no longer matches docs/cli.md."""
     parser = build_parser()
     parser.add_argument("--frobnicate", metavar="X", help="a flag nobody documented (default: %(default)s)",
                         default=3)
     table = options_doc.options_table(parser)
     assert "| `--frobnicate X` | a flag nobody documented (default: 3) |" in table
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    assert options_doc.section(readme) != table
-    copy = tmp_path / "README.md"
-    copy.write_text(readme, encoding="utf-8")
+    page = CLI_PAGE.read_text(encoding="utf-8")
+    assert options_doc.section(page) != table
+    copy = tmp_path / "cli.md"
+    copy.write_text(page, encoding="utf-8")
     assert options_doc.main([str(copy), "--check"]) == 0
-    copy.write_text(options_doc.replace_section(readme, table), encoding="utf-8")
+    copy.write_text(options_doc.replace_section(page, table), encoding="utf-8")
     assert options_doc.main([str(copy), "--check"]) == 1  # the real parser lacks --frobnicate
-    assert options_doc.main([str(copy)]) == 0 and copy.read_text(encoding="utf-8") == readme
+    assert options_doc.main([str(copy)]) == 0 and copy.read_text(encoding="utf-8") == page
 
 
 def test_cells_escape_pipes_and_angle_brackets():

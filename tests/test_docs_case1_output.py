@@ -1,4 +1,4 @@
-"""docs/getting-started.md is what the tool prints.
+"""The excerpt of case1's report in docs/getting-started.md ("A first run") is what the tool prints.
 
 The excerpt is compared line by line with the head of the real report, every number at the
 level of rounding (an absolute value below 1e-12, zero included: the FE - analytic differences,
@@ -21,17 +21,17 @@ def _masked(line: str) -> str:
     return NUMBER.sub(mask, line)
 
 
-def _readme_excerpt() -> list[str]:
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
-    start = text.index("```\nExample 1 with the bars as printed") + 4
+def _docs_excerpt() -> list[str]:
+    text = (ROOT / "docs" / "getting-started.md").read_text(encoding="utf-8")
+    start = text.index("```text\nExample 1 with the bars as printed") + len("```text\n")
     return text[start:text.index("  ...\n```", start)].splitlines()
 
 
-def test_the_readme_excerpt_of_case1_is_what_the_tool_prints(monkeypatch, capfd):
+def test_the_docs_excerpt_of_case1_is_what_the_tool_prints(monkeypatch, capfd):
     monkeypatch.chdir(ROOT)
     assert main(["cases/case1.yaml"]) == 0
     printed = capfd.readouterr().out.splitlines()
-    excerpt = _readme_excerpt()
+    excerpt = _docs_excerpt()
     assert len(excerpt) > 20
     assert [_masked(line) for line in excerpt] == [_masked(line) for line in printed[:len(excerpt)]]
 

@@ -1,0 +1,40 @@
+"""The documentation site builds: ``mkdocs build --strict`` (mkdocs.yml at the repository root) into
+a scratch folder, with no warning -- so every page is in the nav, no link between pages or to a
+heading is broken, every figure exists and every mkdocstrings ``:::`` reference resolves.
+Skipped where the docs extra (``pip install -e ".[docs]"``) is not installed."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ROOT
+
+
+API_NAMES = ["compare.FemOptions", "compare.load_case", "compare.machine_of", "compare.FemBatchTemplate",
+             "compare.analyze_fem_batch", "compare.compliance_fem_batch", "compare.analyze_machine_fem_batch",
+             "analytic.analyze", "analytic.planar.PlanarMachine", "fem.FrameModel"]
+
+
+@pytest.mark.slow  # 4-5 s on a 2-core VM; CI builds the site itself after the slow tests (.ci/run)
+def test_mkdocs_build_strict_passes(tmp_path):
+    for module in ("mkdocs", "material", "mkdocstrings", "mkdocstrings_handlers.python", "pymdownx"):
+        pytest.importorskip(module)
+    done = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
+                          cwd=ROOT, capture_output=True, text=True, timeout=600, stdin=subprocess.DEVNULL,
+                          env=dict(os.environ, NO_MKDOCS_2_WARNING="1"))
+    assert done.returncode == 0, done.stderr[-5000:]
+    assert (tmp_path / "site" / "index.html").is_file()
+    api = (tmp_path / "site" / "api" / "index.html").read_text(encoding="utf-8")
+    # mkdocstrings leaves out a member it cannot find without a warning: each must have its entry
+    assert [name for name in API_NAMES if f'id="{name}"' not in api] == []
+
+
+def test_every_page_of_docs_is_in_the_nav():
+    """mkdocs only warns (and --strict fails) for a page left out of the nav; this says which,
+    where mkdocs is not installed too."""
+    nav = (ROOT / "mkdocs.yml").read_text(encoding="utf-8")
+    pages = {p.relative_to(ROOT / "docs").as_posix() for p in (ROOT / "docs").rglob("*.md")}
+    assert pages and all(f": {page}\n" in nav for page in pages), sorted(p for p in pages if f": {p}\n" not in nav)
