@@ -193,11 +193,16 @@ def _run(command: str, cwd: Path, timeout: float) -> None:
 
 
 def _command_params():
+    """Each distinct command once (README.md and docs/index.md share theirs), named by its first block."""
+    seen: dict[str, list[Block]] = {}
     for block, command in COMMANDS:
+        seen.setdefault(command, []).append(block)
+    for command, where in seen.items():
         if command in SET_UP or command in NOT_RUN:
             continue
         marks = [pytest.mark.slow] if is_slow(command) else []
-        yield pytest.param(block, command, marks=marks, id=f"{block.name}: {command}")
+        also = f" (and {len(where) - 1} more)" if len(where) > 1 else ""
+        yield pytest.param(where[0], command, marks=marks, id=f"{where[0].name}{also}: {command}")
 
 
 @pytest.mark.parametrize(("block", "command"), list(_command_params()))
