@@ -6,6 +6,10 @@ site_description: Beam finite-element verification of closed-form stiffness mode
 docs_dir: docs
 repo_name: pkm-stiffness
 strict: true
+exclude_docs: |
+  *.py
+hooks:
+  - docs/mkdocs_hooks.py
 theme:
   name: material
   features:

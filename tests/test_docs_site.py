@@ -38,3 +38,26 @@ def test_every_page_of_docs_is_in_the_nav():
     nav = (ROOT / "mkdocs.yml").read_text(encoding="utf-8")
     pages = {p.relative_to(ROOT / "docs").as_posix() for p in (ROOT / "docs").rglob("*.md")}
     assert pages and all(f": {page}\n" in nav for page in pages), sorted(p for p in pages if f": {p}\n" not in nav)
+
+
+def _hooks():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("mkdocs_hooks", ROOT / "docs" / "mkdocs_hooks.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_links_to_repository_files_become_paths_on_the_site():
+    """A page's link to a case file works on the forge; on the site (which holds no cases/) it is
+    the path as code.  Pages, figures, addresses, missing files and code blocks are left alone,
+    so --strict still reports a broken link."""
+    hooks, docs = _hooks(), ROOT / "docs"
+    text = ("See [`cases/case1.yaml`](../cases/case1.yaml), [Example 1](../cases/case1.yaml#L3),\n"
+            "[the CLI](cli.md), ![a figure](case1.png), [gone](../cases/nope.yaml), [web](https://example.org/x).\n"
+            "```text\n[`cases/case1.yaml`](../cases/case1.yaml)\n```\n")
+    assert hooks.rewrite(text, docs, docs, ROOT) == (
+        "See `cases/case1.yaml`, Example 1 (`cases/case1.yaml`),\n"
+        "[the CLI](cli.md), ![a figure](case1.png), [gone](../cases/nope.yaml), [web](https://example.org/x).\n"
+        "```text\n[`cases/case1.yaml`](../cases/case1.yaml)\n```\n")
