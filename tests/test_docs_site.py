@@ -13,8 +13,9 @@ import pytest
 from conftest import ROOT
 
 
-API_NAMES = ["compare.FemOptions", "compare.load_case", "compare.machine_of", "compare.FemBatchTemplate",
-             "compare.analyze_fem_batch", "compare.compliance_fem_batch", "compare.analyze_machine_fem_batch",
+API_NAMES = ["compare.casefiles.case.FemOptions", "compare.casefiles.case.load_case", "compare.models.machine.machine_of",
+             "compare.models.paper_fem.FemBatchTemplate", "compare.models.paper_fem.analyze_fem_batch",
+             "compare.models.paper_fem.compliance_fem_batch", "compare.models.described_fem.analyze_machine_fem_batch",
              "analytic.analyze", "analytic.planar.PlanarMachine", "fem.FrameModel"]
 
 
