@@ -54,6 +54,19 @@ NOT_RUN = {
     "mkdocs serve": "a server that runs until stopped; tests/test_docs_site.py builds the same site",
     "python -m pytest -q -m slow": "the test suite itself (CI runs it)",
     "python -m pytest -q -n 0 tests/test_cli.py": "the test suite itself",
+    "python -m pytest -q -n 0 tests/test_fem_verification.py tests/test_fem_loads_releases.py "
+    "tests/test_fem_elements.py tests/test_fem_modal.py tests/test_fem_batch_kernel.py":
+        "the test suite itself (these files run in every test run)",
+    "python -m pytest -q -n 0 tests/test_inverse_kinematics.py tests/test_castigliano_compliance.py "
+    "tests/test_robot_fem_vs_castigliano.py tests/test_stiffness_near_singularity.py":
+        "the test suite itself (these files run in every test run)",
+    # timing runs of minutes each (past 600 s on the shared 2-core VM); the same code runs in
+    # `python -m benchmarks --quick` and the reduced design benchmark of the same blocks, and in
+    # tests/test_benchmark_smoke.py and tests/test_benchmark_design_output.py
+    "python -m benchmarks": "the full timing table: minutes",
+    "python -m benchmarks --json": "the full timing table as JSON: minutes",
+    "python -m benchmarks --no-opensees": "the full timing table without OpenSees: minutes",
+    "python -m benchmarks --design": "the 1,000-design benchmark: minutes",
 }
 # `python -m compare` commands that take more than ~5 s without --out: their block runs under the
 # slow marker (so does every block with another program, or with --out: the figures alone take
