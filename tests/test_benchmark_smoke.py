@@ -1,5 +1,5 @@
 """The benchmark script runs and reports the documented row keys (no timing is asserted here:
-timings live in README, measured by ``python -m benchmarks``)."""
+timings live in docs/speed.md, measured by ``python -m benchmarks``)."""
 from __future__ import annotations
 
 import numpy as np
