@@ -1,8 +1,9 @@
 """``python -m benchmarks --design`` prints a table like the plain benchmark; ``--json`` gives JSON.
 
-The studies and the cluster are replaced by fixed results (the measured row of docs/design-studies.md: 100 designs
-13.6 s on 1 worker, 9.2 s on 2 -> 13.6 / 9.2 = 1.48x; 2.9 ms per empty task against a 3.0 s mean
-task = 0.097 %), so only the output is tested here, in milliseconds.
+The studies and the cluster are replaced by fixed results (the measured row of
+docs/design-studies.md: 100 designs 13.6 s on 1 worker, 9.2 s on 2 -> 13.6 / 9.2 = 1.48x; 2.9 ms
+per empty task against a 3.0 s mean task = 0.097 %), so only the output is tested here, in
+milliseconds.
 """
 from __future__ import annotations
 
