@@ -6,6 +6,8 @@ site_description: Beam finite-element verification of closed-form stiffness mode
 docs_dir: docs
 repo_name: pkm-stiffness
 strict: true
+validation:
+  anchors: warn          # a link to a heading that is not there fails the strict build
 exclude_docs: |
   *.py
 hooks:
@@ -46,6 +48,8 @@ markdown_extensions:
   - tables
   - toc:
       permalink: true
+      # heading anchors as the forge makes them, so a link written for the forge works here too
+      slugify: !!python/object/apply:pymdownx.slugs.slugify {kwds: {case: lower}}
   - pymdownx.details
   - pymdownx.highlight:
       anchor_linenums: true
