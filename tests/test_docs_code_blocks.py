@@ -15,7 +15,7 @@ stale: README.md, CONTRIBUTING.md, CHANGELOG.md and every docs/**/*.md.
   run here (a server, the test suite itself, minutes of timing runs) is taken out of its block's
   script: it must be listed, with its reason, in :data:`SET_UP` or :data:`NOT_RUN` (a command
   matching :data:`MUST_BE_LISTED` that is not listed fails), and every entry there must still
-  appear in the docs.
+  appear in the docs; ``python -m pytest ...`` (the suite itself) is not run by rule (:data:`SUITE`).
 - Every other block names its language from :data:`NOT_CODE` (program output is ```text), so a
   bare fence or a misspelt language (```py) cannot slip past untested.
 """
@@ -52,14 +52,6 @@ SET_UP = {
 # Commands that are not set-up but cannot run inside the test suite.
 NOT_RUN = {
     "mkdocs serve": "a server that runs until stopped; tests/test_docs_site.py builds the same site",
-    "python -m pytest -q -m slow": "the test suite itself (CI runs it)",
-    "python -m pytest -q -n 0 tests/test_cli.py": "the test suite itself",
-    "python -m pytest -q -n 0 tests/test_fem_verification.py tests/test_fem_loads_releases.py "
-    "tests/test_fem_elements.py tests/test_fem_modal.py tests/test_fem_batch_kernel.py":
-        "the test suite itself (these files run in every test run)",
-    "python -m pytest -q -n 0 tests/test_inverse_kinematics.py tests/test_castigliano_compliance.py "
-    "tests/test_robot_fem_vs_castigliano.py tests/test_stiffness_near_singularity.py":
-        "the test suite itself (these files run in every test run)",
     # timing runs of minutes each (past 600 s on the shared 2-core VM); the same code runs in
     # `python -m benchmarks --quick` and the reduced design benchmark of the same blocks, and in
     # tests/test_benchmark_smoke.py and tests/test_benchmark_design_output.py
@@ -164,8 +156,13 @@ PYTHON = [b for b in ALL if b.lang == "python"]
 SHELL_BLOCKS = [b for b in ALL if b.lang in SHELL]
 
 
+# Not run, by rule: the test suite itself (a page naming the tests that check a claim); those
+# tests run in every test run, and CI runs the suite.
+SUITE = re.compile(r"python -m pytest\b[^\n&|;]*")
+
+
 def listed(command: Command) -> bool:
-    return command.head in SET_UP or command.head in NOT_RUN
+    return command.head in SET_UP or command.head in NOT_RUN or bool(SUITE.fullmatch(command.text))
 
 
 def script(block: Block) -> tuple[str, list[Command]]:
@@ -309,6 +306,8 @@ def test_the_command_parser_reads_continuations_quotes_and_console_prompts():
     assert [c.lines for c in commands(sh)] == [(1, 2), (4,), (5, 6, 7, 8), (9,)]
     text, runs = script(sh)
     assert "mkdocs serve" not in text and "print(1)" in text and [c.head for c in runs][-1] == 'python -c "'
+    assert listed(Command("python -m pytest -q -n 0 tests/test_x.py", (0,)))
+    assert not listed(Command("python -m pytest -q && rm -rf out", (0,)))
     console = Block(ROOT / "x.md", 1, 1, "console", "$ python -m compare --list\nbundled cases (...)\n$ echo \\\n ok\nok\n")
     assert [c.text for c in commands(console)] == ["python -m compare --list", "echo ok"]
     assert script(console)[0] == "python -m compare --list\necho \\\n ok\n"
