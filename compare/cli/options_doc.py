@@ -1,9 +1,9 @@
-"""The command line's options reference, made from its argparse parser (so the README cannot
-drift from ``--help``): a Markdown table, and the README section between two markers rewritten
-with it.
+"""The command line's options reference, made from its argparse parser (so the docs cannot
+drift from ``--help``): a Markdown table, and the section of docs/cli.md between two markers
+rewritten with it.
 
-    python -m compare.cli.options_doc [README.md]     rewrite the section in place
-    python -m compare.cli.options_doc --check         exit 1 when the README's table is stale
+    python -m compare.cli.options_doc [docs/cli.md]   rewrite the section in place
+    python -m compare.cli.options_doc --check         exit 1 when the page's table is stale
 """
 from __future__ import annotations
 
@@ -58,7 +58,7 @@ def options_table(parser: argparse.ArgumentParser) -> str:
 def replace_section(text: str, table: str) -> str:
     """``text`` with the lines between :data:`BEGIN` and :data:`END` replaced by ``table``."""
     if text.count(BEGIN) != 1 or text.count(END) != 1 or text.index(BEGIN) > text.index(END):
-        raise ValueError(f"the README needs exactly one {BEGIN!r} line followed by one {END!r} line")
+        raise ValueError(f"the page needs exactly one {BEGIN!r} line followed by one {END!r} line")
     head, rest = text.split(BEGIN, 1)
     _, tail = rest.split(END, 1)
     return f"{head}{BEGIN}\n{table}{END}{tail}"
@@ -75,20 +75,20 @@ def main(argv: list[str] | None = None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
     check = "--check" in args
     paths = [a for a in args if a != "--check"]
-    readme = Path(paths[0] if paths else Path(__file__).resolve().parents[2] / "README.md")
-    text = readme.read_text(encoding="utf-8")
+    page = Path(paths[0] if paths else Path(__file__).resolve().parents[2] / "docs" / "cli.md")
+    text = page.read_text(encoding="utf-8")
     try:
         new = replace_section(text, options_table(build_parser()))
     except ValueError as exc:
-        print(f"error: {readme}: {exc}", file=sys.stderr)
+        print(f"error: {page}: {exc}", file=sys.stderr)
         return 2
     if check:
         if new != text:
-            print(f"{readme}: the options table is stale; run python -m compare.cli.options_doc", file=sys.stderr)
+            print(f"{page}: the options table is stale; run python -m compare.cli.options_doc", file=sys.stderr)
             return 1
         return 0
     if new != text:
-        readme.write_text(new, encoding="utf-8")
+        page.write_text(new, encoding="utf-8")
     return 0
 
 
