@@ -35,27 +35,6 @@ def _stopped_while_starting() -> None:
     os._exit(128 + int(signum))
 
 
-_ORIGINAL = {_sig: _signal.getsignal(_sig) for _sig in (_signal.SIGINT, _signal.SIGTERM)}
-_PREVIOUS = _ORIGINAL  # what main() puts back for an in-process caller
-# Only as the program (python -m compare): imported -- by a test, or re-imported as __mp_main__
-# by a Dask worker process spawned from the program -- the module leaves the handlers alone.
-_PROGRAM = __name__ == "__main__"
-if _PROGRAM:
-    for _sig in _ORIGINAL:
-        _signal.signal(_sig, _early_handler)
-try:
-    from typing import Sequence
-
-    from compare.outputs import interrupts
-
-    if _PROGRAM:
-        interrupts.install()  # the run's handler from here on (it replaces the early one)
-except KeyboardInterrupt:
-    if _PROGRAM:
-        _stopped_while_starting()
-    raise
-
-
 def main(argv: Sequence[str] | None = None, keep_handlers: bool = False) -> int:
     """Entry point; returns the exit code (0 ok, 1 ``--check`` failed, 2 bad input, 130/143
     interrupted, 141 standard output closed by its reader).
@@ -104,5 +83,26 @@ def _exit(code: int) -> None:
     os._exit(code)
 
 
-if __name__ == "__main__":
-    _exit(main(keep_handlers=True))
+_ORIGINAL = {_sig: _signal.getsignal(_sig) for _sig in (_signal.SIGINT, _signal.SIGTERM)}
+_PREVIOUS = _ORIGINAL  # what main() puts back for an in-process caller
+# Only as the program (python -m compare): imported -- by a test, or re-imported as __mp_main__
+# by a Dask worker process spawned from the program -- the module leaves the handlers alone.
+_PROGRAM = __name__ == "__main__"
+try:  # one block from the first handler to the run's end: no signal lands outside it
+    if _PROGRAM:
+        for _sig in _ORIGINAL:
+            _signal.signal(_sig, _early_handler)
+    from typing import Sequence
+
+    from compare.outputs import interrupts
+
+    if _PROGRAM:
+        interrupts.install()  # the run's handler from here on (it replaces the early one)
+        # main() installs it again before its own handling starts: a signal there lands here
+        _code = main(keep_handlers=True)
+except KeyboardInterrupt:
+    if _PROGRAM:
+        _stopped_while_starting()
+    raise
+if _PROGRAM:
+    _exit(_code)  # main() left the handlers quiet: a late signal is recorded, not raised
