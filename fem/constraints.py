@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from .lazy import sp, spla
 
-from .dofs import describe_dof, dof_index
+from .dofs import DOF_NAMES, describe_dof, dof_index
 from .errors import ModelError
 
 
@@ -81,7 +81,8 @@ def roller_equations(node: int, direction: NDArray) -> list[Equation]:
     return [_normal_equation(node, np.array([-d[1], d[0]]), None)]
 
 
-def reduction(n_dof: int, equations: list[Equation], owners: list[str]) -> tuple[sp.csr_matrix, NDArray, NDArray]:
+def reduction(n_dof: int, equations: list[Equation], owners: list[str],
+              names: tuple[str, ...] = DOF_NAMES) -> tuple[sp.csr_matrix, NDArray, NDArray]:
     """Resolve constraint equations to u = T u_M + g.
 
     Parameters
@@ -90,6 +91,8 @@ def reduction(n_dof: int, equations: list[Equation], owners: list[str]) -> tuple
     equations : list of Equation
     owners : list of str
         Name of the constraint each equation belongs to (for error messages).
+    names : tuple of str
+        The DOF names of a node (the plane's three by default; the space solver's six).
 
     Returns
     -------
@@ -102,7 +105,7 @@ def reduction(n_dof: int, equations: list[Equation], owners: list[str]) -> tuple
     seen: dict[int, int] = {}
     for index, s in enumerate(slaves):
         if s in seen:
-            node, dof = describe_dof(s)
+            node, dof = describe_dof(s, names)
             raise ModelError(
                 f"node {node} DOF {dof} is constrained twice (by {owners[seen[s]]} and {owners[index]}); "
                 "make one of them act on another node or DOF"

@@ -1,4 +1,5 @@
-"""Degrees of freedom: 3 per node in the plane y-z.
+"""Degrees of freedom: 3 per node in the plane y-z (the functions take the names of another
+node layout: the space solver's six).
 
 DOF ``3 * node + k`` with k = 0: u_y (m), 1: u_z (m), 2: theta_x (rad, counter-clockwise from
 +y towards +z).
@@ -12,25 +13,27 @@ DOFS_PER_NODE = 3
 DOF_NAMES: tuple[str, ...] = ("uy", "uz", "rx")
 
 
-def dof_index(node: int, dof: str | int) -> int:
-    """Global index of ``dof`` ("uy", "uz", "rx" or 0-2) at ``node``.
+def dof_index(node: int, dof: str | int, names: tuple[str, ...] = DOF_NAMES) -> int:
+    """Global index of ``dof`` ("uy", "uz", "rx" or 0-2) at ``node``; ``names`` the DOF names of
+    a node (the space solver's six, :data:`fem.space.dofs.DOF_NAMES`).
 
     >>> dof_index(2, "rx")
     8
     """
     from .errors import ModelError
 
-    if isinstance(dof, str) and dof in DOF_NAMES:
-        k = DOF_NAMES.index(dof)
-    elif isinstance(dof, (int, np.integer)) and not isinstance(dof, bool) and 0 <= dof < DOFS_PER_NODE:
+    per_node = len(names)
+    if isinstance(dof, str) and dof in names:
+        k = names.index(dof)
+    elif isinstance(dof, (int, np.integer)) and not isinstance(dof, bool) and 0 <= dof < per_node:
         k = int(dof)
     else:
-        raise ModelError(f"a DOF is one of {', '.join(DOF_NAMES)} (or 0-2), got {str(dof)[:40]!r}")
-    return DOFS_PER_NODE * int(node) + k
+        raise ModelError(f"a DOF is one of {', '.join(names)} (or 0-{per_node - 1}), got {str(dof)[:40]!r}")
+    return per_node * int(node) + k
 
 
-def element_dofs(connectivity: NDArray[np.int_]) -> NDArray[np.int_]:
-    """(m, 6) global DOFs of two-node elements from their (m, 2) node pairs.
+def element_dofs(connectivity: NDArray[np.int_], per_node: int = DOFS_PER_NODE) -> NDArray[np.int_]:
+    """(m, 2 per_node) global DOFs of two-node elements from their (m, 2) node pairs.
 
     Examples
     --------
@@ -38,11 +41,11 @@ def element_dofs(connectivity: NDArray[np.int_]) -> NDArray[np.int_]:
     [[0, 1, 2, 6, 7, 8]]
     """
     connectivity = np.asarray(connectivity, dtype=int)
-    local = np.arange(DOFS_PER_NODE)
+    local = np.arange(per_node)
     n_nodes = connectivity.shape[1]
-    return (DOFS_PER_NODE * connectivity[:, :, None] + local).reshape(len(connectivity), DOFS_PER_NODE * n_nodes)
+    return (per_node * connectivity[:, :, None] + local).reshape(len(connectivity), per_node * n_nodes)
 
 
-def describe_dof(index: int) -> tuple[int, str]:
-    """(node, dof name) of a global DOF index."""
-    return int(index) // DOFS_PER_NODE, DOF_NAMES[int(index) % DOFS_PER_NODE]
+def describe_dof(index: int, names: tuple[str, ...] = DOF_NAMES) -> tuple[int, str]:
+    """(node, dof name) of a global DOF index, ``names`` the DOF names of a node."""
+    return int(index) // len(names), names[int(index) % len(names)]

@@ -86,58 +86,73 @@ class Section:
     def __post_init__(self) -> None:
         real(self.E, "Section.E", positive=True)
         for name in ("A", "I", "c", "rho"):
-            law = getattr(self, name)
-            if (law is None and name in ("c", "rho")) or callable(law):
-                continue
-            try:
-                values = np.atleast_1d(np.asarray(law, dtype=float))
-            except (TypeError, ValueError):
-                values = None
-            if law is None or isinstance(law, (str, bool)) or values is None or values.size not in (1, 2):
-                raise ModelError(f"Section.{name} must be a number, (start, end) or a callable law, "
-                                 f"got {str(law)[:60]!r}")
-            # a linear law may reach zero at one end (a plate tapering to a point): the beam that
-            # would integrate 1 / law up to that end is refused when it is added, by name
-            ends_ok = values.size == 2 and name in ("A", "I") and np.all(values >= 0) and np.any(values > 0)
-            if np.any(~np.isfinite(values)) or (np.any(values <= 0) and not ends_ok):
-                raise ModelError(f"Section.{name} must be > 0, got {str(law)[:60]!r}")
+            check_law(getattr(self, name), f"Section.{name}", optional=name in ("c", "rho"),
+                      end_may_vanish=name in ("A", "I"))
 
     def values(self, name: str, xi: NDArray[np.float64]) -> NDArray[np.float64]:
         """Evaluate law ``name`` ("A", "I", "c" or "rho") at member coordinates ``xi`` (any shape)."""
-        law = getattr(self, name)
-        xi = np.asarray(xi, dtype=float)
-        if callable(law):
-            try:
-                out = np.asarray(law(xi), dtype=float)
-                if out.shape != xi.shape:
-                    out = np.broadcast_to(out, xi.shape).astype(float)
-            except (TypeError, ValueError) as exc:
-                raise ModelError(f"Section.{name}: the law must return numbers of the shape of xi "
-                                 f"({str(exc)[:80]})") from None
-        else:
-            v = np.atleast_1d(np.asarray(law, dtype=float))
-            out = (1.0 - xi) * v[0] + xi * v[-1]  # exact at both ends, whatever their ratio
-        bad = ~(np.isfinite(out) & (out > 0))
-        if np.any(bad):
-            raise ModelError(
-                f"Section.{name} law must stay > 0 along the member; it is {float(out[bad].flat[0])!r} "
-                f"at xi = {float(xi[bad].flat[0]):.6g}"
-            )
-        return out
+        return law_values(getattr(self, name), f"Section.{name}", xi)
 
     def kind(self, name: str) -> str:
         """"constant", "linear", "squared" (:class:`SquaredLinear`) or "general" for law ``name``."""
-        law = getattr(self, name)
-        if isinstance(law, SquaredLinear):
-            return "constant" if law.start == law.end else "squared"
-        if callable(law):
-            return "general"
+        return law_kind(getattr(self, name))
+
+
+def check_law(law, what: str, optional: bool = False, end_may_vanish: bool = False) -> None:
+    """A ModelError naming ``what`` unless ``law`` is a number > 0, a pair ``(start, end)`` of
+    them or a callable (None too where ``optional``).  With ``end_may_vanish`` a linear law may
+    reach zero at one end (a plate tapering to a point): the beam that would integrate 1 / law up
+    to that end is refused when it is added, by name."""
+    if (law is None and optional) or callable(law):
+        return
+    try:
+        values = np.atleast_1d(np.asarray(law, dtype=float))
+    except (TypeError, ValueError):
+        values = None
+    if law is None or isinstance(law, (str, bool)) or values is None or values.size not in (1, 2):
+        raise ModelError(f"{what} must be a number, (start, end) or a callable law, got {str(law)[:60]!r}")
+    ends_ok = values.size == 2 and end_may_vanish and np.all(values >= 0) and np.any(values > 0)
+    if np.any(~np.isfinite(values)) or (np.any(values <= 0) and not ends_ok):
+        raise ModelError(f"{what} must be > 0, got {str(law)[:60]!r}")
+
+
+def law_values(law: Law, what: str, xi: NDArray[np.float64]) -> NDArray[np.float64]:
+    """A law evaluated at member coordinates ``xi`` (any shape), > 0 and finite or a ModelError
+    naming ``what`` (e.g. "Section.A")."""
+    xi = np.asarray(xi, dtype=float)
+    if callable(law):
+        try:
+            out = np.asarray(law(xi), dtype=float)
+            if out.shape != xi.shape:
+                out = np.broadcast_to(out, xi.shape).astype(float)
+        except (TypeError, ValueError) as exc:
+            raise ModelError(f"{what}: the law must return numbers of the shape of xi "
+                             f"({str(exc)[:80]})") from None
+    else:
         v = np.atleast_1d(np.asarray(law, dtype=float))
-        return "constant" if v.size == 1 or v[0] == v[-1] else "linear"
+        out = (1.0 - xi) * v[0] + xi * v[-1]  # exact at both ends, whatever their ratio
+    bad = ~(np.isfinite(out) & (out > 0))
+    if np.any(bad):
+        raise ModelError(
+            f"{what} law must stay > 0 along the member; it is {float(out[bad].flat[0])!r} "
+            f"at xi = {float(xi[bad].flat[0]):.6g}"
+        )
+    return out
 
 
-def _gauss_integrals(section: Section, xi0, xi1, name: str, powers: tuple[int, ...]) -> NDArray:
-    """int_0^1 (1 - t)^k / (E law(t)) dt over each element for each k in ``powers``: (len(powers), m).
+def law_kind(law: Law) -> str:
+    """"constant", "linear", "squared" (:class:`SquaredLinear`) or "general"."""
+    if isinstance(law, SquaredLinear):
+        return "constant" if law.start == law.end else "squared"
+    if callable(law):
+        return "general"
+    v = np.atleast_1d(np.asarray(law, dtype=float))
+    return "constant" if v.size == 1 or v[0] == v[-1] else "linear"
+
+
+def _gauss_integrals(section: Section, xi0, xi1, name: str, powers: tuple[int, ...], modulus=None) -> NDArray:
+    """int_0^1 (1 - t)^k / (E law(t)) dt over each element for each k in ``powers``: (len(powers), m);
+    ``modulus`` replaces E (G for the torsion and shear laws of a space section).
 
     Gauss-Legendre with the points doubled from 8 to 256 until two results agree to
     QUADRATURE_RTOL; an element where that is not enough (a law that nearly vanishes somewhere)
@@ -146,7 +161,7 @@ def _gauss_integrals(section: Section, xi0, xi1, name: str, powers: tuple[int, .
     previous = None
     n = 8
     while n <= 256:
-        value = _gauss(section, xi0, xi1, name, powers, 0.0, 1.0, n)
+        value = _gauss(section, xi0, xi1, name, powers, 0.0, 1.0, n, modulus)
         if previous is not None:
             done = np.all(np.abs(value - previous) <= QUADRATURE_RTOL * np.abs(value), axis=0)
             if done.all():
@@ -155,16 +170,17 @@ def _gauss_integrals(section: Section, xi0, xi1, name: str, powers: tuple[int, .
     for e in np.flatnonzero(~done):
         scale = np.abs(value[:, e:e + 1])
         budget = [ADAPTIVE_PANELS]
-        value[:, e] = _adaptive(section, xi0[e:e + 1], xi1[e:e + 1], name, powers, 0.0, 1.0, 0, scale, budget)[:, 0]
+        value[:, e] = _adaptive(section, xi0[e:e + 1], xi1[e:e + 1], name, powers, 0.0, 1.0, 0, scale, budget,
+                                modulus)[:, 0]
     return value
 
 
-def _gauss(section, xi0, xi1, name, powers, lo: float, hi: float, n: int) -> NDArray:
+def _gauss(section, xi0, xi1, name, powers, lo: float, hi: float, n: int, modulus=None) -> NDArray:
     """The integrals over t in [lo, hi] with n Gauss points, (len(powers), m)."""
     t, w = np.polynomial.legendre.leggauss(n)
     t, w = lo + (hi - lo) * 0.5 * (t + 1.0), (hi - lo) * 0.5 * w
     xi = xi0[:, None] + (xi1 - xi0)[:, None] * t[None, :]
-    inv = 1.0 / (section.E * section.values(name, xi))
+    inv = 1.0 / ((section.E if modulus is None else modulus) * section.values(name, xi))
     return np.stack([np.sum(w * (1.0 - t) ** k * inv, axis=1) for k in powers])
 
 
@@ -175,7 +191,7 @@ ADAPTIVE_PANELS = 4000
 
 
 def _adaptive(section, xi0, xi1, name, powers, lo: float, hi: float, depth: int, scale: NDArray,
-              budget: list[int]) -> NDArray:
+              budget: list[int], modulus=None) -> NDArray:
     """Adaptive bisection of [lo, hi]: 20 Gauss points per half against 20 on the whole, to
     QUADRATURE_RTOL of ``scale`` (the element's integrals: a panel that adds nothing is done).
 
@@ -187,10 +203,10 @@ def _adaptive(section, xi0, xi1, name, powers, lo: float, hi: float, depth: int,
         raise ModelError(f"the {name} law of a section cannot be integrated to {QUADRATURE_RTOL:g} within "
                          f"{ADAPTIVE_PANELS} panels on xi = {float(xi0[0]):.6g}..{float(xi1[0]):.6g}: give it as a "
                          "number, (start, end) or SquaredLinear for a closed form")
-    whole = _gauss(section, xi0, xi1, name, powers, lo, hi, 20)
+    whole = _gauss(section, xi0, xi1, name, powers, lo, hi, 20, modulus)
     mid = 0.5 * (lo + hi)
-    halves = (_gauss(section, xi0, xi1, name, powers, lo, mid, 20)
-              + _gauss(section, xi0, xi1, name, powers, mid, hi, 20))
+    halves = (_gauss(section, xi0, xi1, name, powers, lo, mid, 20, modulus)
+              + _gauss(section, xi0, xi1, name, powers, mid, hi, 20, modulus))
     scale = np.maximum(scale, np.abs(halves))
     gap = np.abs(halves - whole)
     if np.all(gap <= QUADRATURE_RTOL * scale):
@@ -200,8 +216,8 @@ def _adaptive(section, xi0, xi1, name, powers, lo: float, hi: float, depth: int,
             return halves
         raise ModelError(f"the {name} law of a section (nearly) vanishes near xi = "
                          f"{float(xi0[0] + (xi1[0] - xi0[0]) * mid):.6g}: its flexibility integral diverges")
-    return (_adaptive(section, xi0, xi1, name, powers, lo, mid, depth + 1, scale, budget)
-            + _adaptive(section, xi0, xi1, name, powers, mid, hi, depth + 1, scale, budget))
+    return (_adaptive(section, xi0, xi1, name, powers, lo, mid, depth + 1, scale, budget, modulus)
+            + _adaptive(section, xi0, xi1, name, powers, mid, hi, depth + 1, scale, budget, modulus))
 
 
 def squared_law_integrals(start: NDArray, end: NDArray, powers: tuple[int, ...] = (0, 1, 2)) -> NDArray:
@@ -320,20 +336,22 @@ def flexibility_integrals(
 
 
 def inverse_law_moments(section: Section, name: str, xi0: NDArray, xi1: NDArray, powers: tuple[int, ...],
-                        taper: Taper = "exact") -> NDArray[np.float64]:
+                        taper: Taper = "exact", modulus: float | None = None) -> NDArray[np.float64]:
     """int_0^1 u^k / (E law(t)) dt, u = 1 - t, over elements covering [xi0, xi1] of their member,
     for each k in ``powers``: (len(powers), m).  Closed forms for constant, linear and squared
     laws (the recursions F_k = (F_(k-1) - 1/k) / r and G_k = (G_(k-1) - F_(k-1)) / r beside the
     series for |r| < 1/2), adaptive Gauss quadrature for general ones; ``taper="stepped"`` takes
-    the mid-element value.  The span-load terms of :mod:`fem.loads` need k up to 5."""
+    the mid-element value.  The span-load terms of :mod:`fem.loads` need k up to 5.  ``modulus``
+    replaces E (the space section's G for its torsion constant and shear areas); ``section`` is
+    anything with ``E``, ``values(name, xi)``, ``kind(name)`` and the laws as attributes."""
     xi0, xi1 = np.asarray(xi0, dtype=float), np.asarray(xi1, dtype=float)
-    E = section.E
+    E = section.E if modulus is None else modulus
     kind = section.kind(name)
     if taper == "stepped" or kind == "constant":
         v = section.values(name, 0.5 * (xi0 + xi1) if taper == "stepped" else xi0)
         return np.stack([1.0 / ((k + 1.0) * E * v) for k in powers])
     if kind == "general":
-        return _gauss_integrals(section, xi0, xi1, name, tuple(powers))
+        return _gauss_integrals(section, xi0, xi1, name, tuple(powers), modulus)
     if kind == "linear":
         start, end = section.values(name, xi0), section.values(name, xi1)
         return _linear_moments(start, end, powers) / E

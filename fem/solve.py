@@ -16,7 +16,7 @@ from .lazy import sp, spla
 
 from . import constraints as cons
 from .assembly import BeamArrays, SpringArrays, balanced_stiffness_matrix, stiffness_matrix
-from .dofs import DOFS_PER_NODE, describe_dof
+from .dofs import DOF_NAMES, DOFS_PER_NODE, describe_dof
 from .elements import section_forces, spring_energies, spring_forces
 from .checks import frame_model, node_index, whole
 from .errors import IllConditionedError, MechanismError, ModelError, SolveError
@@ -249,8 +249,8 @@ class Solution:
         return out
 
 
-def _describe(model, dofs) -> list[tuple[int, str]]:
-    return [describe_dof(d) for d in dofs]
+def _describe(model, dofs, names: tuple[str, ...] = DOF_NAMES) -> list[tuple[int, str]]:
+    return [describe_dof(d, names) for d in dofs]
 
 
 def _free_text(model, free: list[tuple[int, str]], limit: int = 12) -> str:
@@ -258,8 +258,12 @@ def _free_text(model, free: list[tuple[int, str]], limit: int = 12) -> str:
     return text + (f" and {len(free) - limit} more" if len(free) > limit else "")
 
 
-def check_mechanism(model, Kr: sp.spmatrix, masters: NDArray, T: sp.spmatrix | None = None):
+def check_mechanism(model, Kr: sp.spmatrix, masters: NDArray, T: sp.spmatrix | None = None,
+                    names: tuple[str, ...] = DOF_NAMES, balanced=balanced_stiffness_matrix):
     """Factor K_r and judge it (:mod:`fem.stability`); return (factor, stiffness ratio).
+
+    ``names`` are the DOF names of a node and ``balanced(model)`` the model's balanced stiffness
+    (the plane solver's by default; the space solver passes its own: one verdict for both).
 
     Raises
     ------
@@ -278,7 +282,7 @@ def check_mechanism(model, Kr: sp.spmatrix, masters: NDArray, T: sp.spmatrix | N
     d = Kr.diagonal()
     if not np.all(d > 0) and T is None:
         T = sp.identity(Kr.shape[0], format="csr")
-    Kb = T.T @ balanced_stiffness_matrix(model) @ T if T is not None else Kr
+    Kb = T.T @ balanced(model) @ T if T is not None else Kr
     _, ratio_b = sparse_factor(Kb)
     modes = balanced_null_modes(Kb)  # the rank test no elimination order fools (SUSPECT_PRODUCT)
     if stable and ratio_b.min() >= MECHANISM_TOL and (modes is None or modes.shape[1] == 0):
@@ -286,7 +290,7 @@ def check_mechanism(model, Kr: sp.spmatrix, masters: NDArray, T: sp.spmatrix | N
     if ratio_b.min() < MECHANISM_TOL or (modes is not None and modes.shape[1]):
         zero = np.flatnonzero(~(Kb.diagonal() > 0))
         if zero.size:
-            free = _describe(model, masters[zero])
+            free = _describe(model, masters[zero], names)
             raise MechanismError(
                 f"the model is a mechanism: {len(free)} DOF(s) have no stiffness at all: {_free_text(model, free)}",
                 free, np.inf)
@@ -296,13 +300,13 @@ def check_mechanism(model, Kr: sp.spmatrix, masters: NDArray, T: sp.spmatrix | N
         else:
             weight, n_modes = zero_energy_modes(Kb, ratio_b), int(np.sum(ratio_b < MECHANISM_TOL))
         involved = np.flatnonzero(weight > MODE_WEIGHT)
-        free = sorted(_describe(model, masters[involved]))
+        free = sorted(_describe(model, masters[involved], names))
         raise MechanismError(
             f"the model is a mechanism: {n_modes} zero-energy mode(s) (smallest pivot over its diagonal "
             f"{max(ratio_b.min(), 0.0):.3g}, also with balanced stiffnesses); free: {_free_text(model, free)}",
             free, np.inf)
     worst = int(np.argmin(ratio))
-    node, dof = describe_dof(masters[worst])
+    node, dof = describe_dof(masters[worst], names)
     ratio_text = f"{1.0 / ratio[worst]:.3g}" if ratio[worst] > 0 else "beyond 1e16"
     raise IllConditionedError(
         f"ill-conditioned: stiffness ratio {ratio_text} at {model.node_label(node)} {dof}: the model is stable "
@@ -333,7 +337,7 @@ def _plain_factor(Kr: sp.csc_matrix):
         return spla.splu(sp.csc_matrix(Kr + sp.diags(1e-15 * np.abs(Kr.diagonal()))))
 
 
-def _load_array(loads, n_dof: int) -> NDArray[np.float64]:
+def _load_array(loads, n_dof: int, names: tuple[str, ...] = DOF_NAMES) -> NDArray[np.float64]:
     """``loads`` as (n_dof, n_cases) finite floats, or a ModelError saying what is wrong."""
     try:
         F = np.asarray(loads, dtype=float)
@@ -343,7 +347,7 @@ def _load_array(loads, n_dof: int) -> NDArray[np.float64]:
         raise ModelError(f"loads must have shape (n_dof, n_cases) = ({n_dof}, ...), got {F.shape}")
     if not np.all(np.isfinite(F)):
         bad = np.argwhere(~np.isfinite(F.reshape(n_dof, -1)))[0]
-        node, dof = describe_dof(bad[0])
+        node, dof = describe_dof(bad[0], names)
         raise ModelError(f"loads must be finite: load case {bad[1]} has {F.reshape(n_dof, -1)[tuple(bad)]} "
                          f"at node {node} {dof}")
     return F.reshape(n_dof, -1)
@@ -384,11 +388,37 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> Solution:
     for node in hinge_nodes(model, F):
         equations.append(cons.Equation(DOFS_PER_NODE * node + 2, (), 0.0))
         owners.append(f"hinge at {model.node_label(node)}")
-    T, g, masters = cons.reduction(model.n_dof, equations, owners)
+    U, G, lam, condition, residual, Kr, masters = constrained_solve(model, K, F, equations, owners, check)
+    return Solution(model=model, u=U.T.reshape(F.shape[1], model.n_nodes, 3), loads=F, beams=beams,
+                    springs=springs, G=G, multipliers=lam.T, condition=condition, residual=residual,
+                    reduced=Kr, masters=masters, fixed_end=fixed_end, span=span)
+
+
+def constrained_solve(model, K: sp.spmatrix, F: NDArray, equations: list, owners: list[str], check: bool = True,
+                      names: tuple[str, ...] = DOF_NAMES, balanced=balanced_stiffness_matrix):
+    """K u = F under the constraint equations, for the plane and the space solver alike.
+
+    Eliminates the constraints exactly (u = T u_M + g, :func:`fem.constraints.reduction`),
+    judges K_r = T^T K T (:func:`check_mechanism`, with ``names`` the DOF names of a node and
+    ``balanced`` the model's balanced stiffness), solves every load case on one factorization
+    with one step of iterative refinement, checks the backward error, and takes the Lagrange
+    multipliers of the equations from (G G^T) lambda = G (K u - F).
+
+    Returns
+    -------
+    U : (n_dof, n_cases) ndarray
+    G : (n_equations, n_dof) csr_matrix
+    lam : (n_equations, n_cases) ndarray
+    condition : float
+    residual : (n_cases,) ndarray
+    Kr : (n_master, n_master) csc_matrix
+    masters : (n_master,) int ndarray
+    """
+    T, g, masters = cons.reduction(model.n_dof, equations, owners, names)
     Kr = (T.T @ K @ T).tocsc()
     fr = T.T @ (F - (K @ g)[:, None])
     if check:
-        lu, condition = check_mechanism(model, Kr, masters, T)
+        lu, condition = check_mechanism(model, Kr, masters, T, names, balanced)
     else:  # trust a verdict made elsewhere; a factor that fails here is regularized, not judged
         lu, condition = _plain_factor(Kr), np.nan
     fr = np.ascontiguousarray(fr)
@@ -409,9 +439,7 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> Solution:
         lam = spla.splu(GGt).solve(np.ascontiguousarray(G @ r))
     else:
         lam = np.zeros((0, F.shape[1]))
-    return Solution(model=model, u=U.T.reshape(F.shape[1], model.n_nodes, 3), loads=F, beams=beams,
-                    springs=springs, G=G, multipliers=lam.T, condition=condition, residual=residual,
-                    reduced=Kr, masters=masters, fixed_end=fixed_end, span=span)
+    return U, G, lam, condition, residual, Kr, masters
 
 
 def hinge_nodes(model, F: NDArray | None = None) -> list[int]:
