@@ -1,4 +1,5 @@
-"""A 2D Euler-Bernoulli frame finite-element solver (plane y-z, 3 DOF per node).
+"""A 2D Euler-Bernoulli frame finite-element solver (plane y-z, 3 DOF per node), and its 3D
+counterpart :mod:`fem.space` (:class:`SpaceFrameModel`, :class:`SpaceSection`, 6 DOF per node).
 
 Exact tapered beam elements (force method), linear springs, supports and exact multi-point
 constraints (rigid link, revolute, prismatic, general MPC) by master-slave elimination, sparse
@@ -9,6 +10,8 @@ from .errors import IllConditionedError, MechanismError, ModelError, SolveError
 from .model import FrameModel
 from .sections import Section
 from .solve import Solution, solve
+from .space import SpaceFrameModel, SpaceSection
 
 __all__ = ["DOF_NAMES", "FrameModel", "IllConditionedError", "MechanismError", "ModelError", "Section", "Solution", "SolveError",
+           "SpaceFrameModel", "SpaceSection",
            "dof_index", "solve"]

@@ -12,26 +12,19 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Iterable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import constraints as cons
-from .dofs import DOF_NAMES, DOFS_PER_NODE, dof_index
+from .builder import MAX_LOAD_CASES, Builder, Constraint  # noqa: F401 (Constraint, MAX_LOAD_CASES: names of fem.model)
+from .dofs import DOFS_PER_NODE
 from .checks import real, vector2, whole
 from .errors import ModelError
 from .scale import check_spring_scale
 from .sections import Section, Taper
 
 MAX_ELEMENTS_PER_MEMBER = 1_000_000
-MAX_LOAD_CASES = 100_000
-
-
-def _dof_pair(value, what: str) -> tuple:
-    if not (isinstance(value, (tuple, list)) and len(value) == 2):
-        raise ModelError(f"{what} must be a (node, dof) pair such as (3, 'uz'), got {str(value)[:40]!r}")
-    return tuple(value)
 
 
 MIN_RELATIVE_LENGTH = 1.0e-9
@@ -39,18 +32,8 @@ MIN_RELATIVE_LENGTH = 1.0e-9
 swamp the model's in double precision)."""
 
 
-@dataclass(frozen=True)
-class Constraint:
-    """A named joint or support and its equations (see :mod:`fem.constraints`)."""
-
-    name: str
-    kind: str
-    nodes: tuple[int, ...]
-    equations: tuple[cons.Equation, ...]
-
-
 @dataclass
-class FrameModel:
+class FrameModel(Builder):
     """A 2D frame: nodes, beams, springs, constraints and load cases.
 
     Build it with the ``add_*`` methods and the joint/support methods, then :meth:`solve`.
@@ -84,30 +67,12 @@ class FrameModel:
     _box: list = field(default_factory=lambda: [0, np.inf, -np.inf, np.inf, -np.inf], repr=False)
 
     # ----------------------------------------------------------------- nodes and elements
-    @property
-    def n_nodes(self) -> int:
-        return len(self.nodes)
-
-    @property
-    def n_dof(self) -> int:
-        return DOFS_PER_NODE * self.n_nodes
-
     def add_node(self, y: float, z: float, name: str | None = None) -> int:
         """Add a node at (y, z), m; returns its index."""
         y, z = real(y, "node coordinate y"), real(z, "node coordinate z")
         self.nodes.append((y, z))
         self.node_names.append(name or f"node {len(self.nodes) - 1}")
         return len(self.nodes) - 1
-
-    def node_label(self, node: int) -> str:
-        name = self.node_names[node]
-        return name if name == f"node {node}" else f"node {node} ({name})"
-
-    def _check_node(self, node: int) -> int:
-        if isinstance(node, (bool, np.bool_)) or not (isinstance(node, (int, np.integer)) and 0 <= node < self.n_nodes):
-            raise ModelError(f"node {str(node)[:40]} does not exist (the model has {self.n_nodes} nodes, "
-                             "numbered from 0)")
-        return int(node)
 
     def _size(self) -> float:
         """The extent of the model's nodes, m (1 for a model of one point); kept up to date as
@@ -119,13 +84,6 @@ class FrameModel:
             box[0] = len(self.nodes)
         extent = max(box[2] - box[1], box[4] - box[3])
         return extent if extent > 0 else 1.0
-
-    def _section_index(self, section: Section) -> int:
-        for k, s in enumerate(self.sections):
-            if s is section:
-                return k
-        self.sections.append(section)
-        return len(self.sections) - 1
 
     def add_beam(self, i: int, j: int, section: Section, name: str | None = None,
                  xi: tuple[float, float] = (0.0, 1.0), member: int | None = None) -> int:
@@ -218,37 +176,11 @@ class FrameModel:
                              "deg off): a spring between distinct nodes acts along the line that joins them")
 
     # ---------------------------------------------------------------------- constraints
-    def _add(self, name: str, kind: str, nodes: Sequence[int], equations: Iterable[cons.Equation]) -> str:
-        if any(c.name == name for c in self.constraints):
-            raise ModelError(f"a constraint named {name!r} exists already")
-        self.constraints.append(Constraint(name, kind, tuple(nodes), tuple(equations)))
-        return name
-
-    def fix(self, node: int, dofs: Sequence[str] = DOF_NAMES, values: Sequence[float] | None = None,
-            name: str | None = None) -> str:
-        """Prescribe DOFs of ``node`` ("uy", "uz", "rx"; all by default) to ``values`` (0)."""
-        node = self._check_node(node)
-        dofs = (dofs,) if isinstance(dofs, str) else tuple(dofs)
-        values = [0.0] * len(dofs) if values is None else list(values)
-        if len(values) != len(dofs):
-            raise ModelError(f"fix {self.node_label(node)}: {len(dofs)} DOF(s) {dofs} but {len(values)} value(s)")
-        if len(set(dofs)) != len(dofs):
-            raise ModelError(f"fix {self.node_label(node)}: a DOF is named twice in {dofs}")
-        eqs = [cons.Equation(dof_index(node, d), (), real(v, f"fix {self.node_label(node)}: value of {d}"))
-               for d, v in zip(dofs, values)]
-        return self._add(name or f"support {len(self.constraints)}", "support", [node], eqs)
-
     def roller(self, node: int, direction: ArrayLike, name: str | None = None) -> str:
         """Support free to slide along ``direction`` (held along its normal), rotation free."""
         node = self._check_node(node)
         return self._add(name or f"roller {len(self.constraints)}", "roller", [node],
                          cons.roller_equations(node, self._direction(direction, name)))
-
-    def _pair(self, master: int, slave: int, label: str) -> tuple[int, int]:
-        master, slave = self._check_node(master), self._check_node(slave)
-        if master == slave:
-            raise ModelError(f"{label}: master and slave are the same node ({self.node_label(master)})")
-        return master, slave
 
     def rigid_link(self, master: int, slave: int, name: str | None = None) -> str:
         """``slave`` follows the rigid-body motion of ``master`` (offset from the coordinates)."""
@@ -271,25 +203,6 @@ class FrameModel:
         self._check_coincident(master, slave, label)
         return self._add(label, "prismatic", [master, slave],
                          cons.prismatic_equations(master, slave, self._direction(direction, label)))
-
-    def mpc(self, slave: tuple[int, str], masters: Sequence[tuple[tuple[int, str], float]] = (),
-            g: float = 0.0, name: str | None = None) -> str:
-        """General linear constraint u[slave] = sum c_k u[master_k] + g, DOFs as (node, "uy"|"uz"|"rx")."""
-        label = name or f"mpc {len(self.constraints)}"
-        slave = _dof_pair(slave, f"{label}: slave")
-        pairs = []
-        for k, item in enumerate(masters):
-            if not (isinstance(item, (tuple, list)) and len(item) == 2):
-                raise ModelError(f"{label}: master {k} must be ((node, dof), coefficient), got {str(item)[:40]!r}")
-            pairs.append((_dof_pair(item[0], f"{label}: master {k}"), item[1]))
-        masters = pairs
-        s = dof_index(self._check_node(slave[0]), slave[1])
-        ms = tuple((dof_index(self._check_node(n), d), real(c, f"{label}: coefficient")) for (n, d), c in masters)
-        if any(m == s for m, _ in ms):
-            raise ModelError(f"{label}: the slave DOF {slave} appears among its own masters")
-        nodes = [slave[0]] + [n for (n, _), _ in masters]
-        g = real(g, f"{label}: g")
-        return self._add(label, "mpc", nodes, [cons.Equation(s, ms, g)])
 
     def _direction(self, direction: ArrayLike, label) -> NDArray:
         d = vector2(direction, f"{label}: direction")
@@ -327,13 +240,6 @@ class FrameModel:
             raise ModelError(f"{what}: member {str(member)[:40]} does not exist (the model has {self._members} "
                              "members, numbered from 0: each add_beam and add_member call makes one)")
         return int(member)
-
-    def _case(self, case) -> int:
-        case = whole(case, "load case", minimum=0)
-        if case >= MAX_LOAD_CASES:
-            raise ModelError(f"load case {case:,}: load cases are numbered 0..{MAX_LOAD_CASES - 1:,} (each one is a "
-                             "column of the load matrix)")
-        return case
 
     def add_member_load(self, member: int, q, direction: str = "local_z", case: int = 0) -> None:
         """A distributed load on ``member``, N per m of member length: ``q`` a number (uniform)

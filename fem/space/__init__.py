@@ -1,0 +1,14 @@
+"""A 3D frame solver (6 DOF per node: ux, uy, uz, rx, ry, rz), on the plane solver's path.
+
+Exact tapered space beams (force method: axial, torsion, bending in both planes, shear where the
+section has shear areas), local axes from ``vecxz`` (the OpenSees convention), springs along a
+direction, rotational springs about an axis, 6x6 bushings, supports and exact constraints
+(rigid link, spherical, revolute, general MPC) by master-slave elimination, the plane solver's
+verdicts.  Modules: :mod:`.sections`, :mod:`.element`, :mod:`.constraints`, :mod:`.assembly`,
+:mod:`.model`, :mod:`.solution`.
+"""
+from .model import SpaceFrameModel
+from .sections import SpaceSection
+from .solution import SpaceSolution, solve
+
+__all__ = ["SpaceFrameModel", "SpaceSection", "SpaceSolution", "solve"]

@@ -1,0 +1,205 @@
+"""Solve a space frame model: displacements, reactions, end forces, stress resultants, energies.
+
+The solve path is the plane solver's (:func:`fem.solve.constrained_solve`: exact elimination of
+the constraints, one verdict -- a mechanism named by its free DOFs, ill-conditioning by its
+stiffness ratio -- one factorization for all load cases, the backward error checked, the
+constraint forces from the Lagrange multipliers), with the space element matrices, the space
+DOF names and the space model's balanced stiffness.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..checks import frame_model, node_index, whole
+from ..errors import ModelError
+from ..lazy import sp
+from ..solve import _load_array, constrained_solve
+from .assembly import LinkArrays, SpaceBeamArrays, balanced_stiffness_matrix, stiffness_matrix
+from .dofs import DOF_NAMES, DOFS_PER_NODE
+from .element import resultants
+
+
+@dataclass(frozen=True)
+class SpaceSolution:
+    """Results of all load cases of a solved :class:`fem.SpaceFrameModel`.
+
+    Attributes
+    ----------
+    model : SpaceFrameModel
+    u : (n_cases, n_nodes, 6) ndarray
+        Nodal displacements (ux, uy, uz in m; rx, ry, rz in rad).
+    loads : (n_dof, n_cases) ndarray
+    beams : SpaceBeamArrays
+    links : LinkArrays
+    G : (n_equations, n_dof) csr_matrix
+        The constraint equations G u = g, in model.constraints order.
+    multipliers : (n_cases, n_equations) ndarray
+        Their Lagrange multipliers.
+    condition : float
+        Stiffness ratio of the reduced stiffness (:mod:`fem.stability`); NaN with check=False.
+    residual : (n_cases,) ndarray
+        Normwise backward error of the solve per load case.
+    reduced : (n_master, n_master) csc_matrix
+    masters : (n_master,) int ndarray
+    """
+
+    model: object
+    u: NDArray[np.float64]
+    loads: NDArray[np.float64]
+    beams: SpaceBeamArrays
+    links: LinkArrays
+    G: sp.csr_matrix
+    multipliers: NDArray[np.float64]
+    condition: float
+    residual: NDArray[np.float64]
+    reduced: sp.csc_matrix | None = None
+    masters: NDArray[np.int_] | None = None
+
+    @property
+    def n_cases(self) -> int:
+        return self.u.shape[0]
+
+    def _case(self, case) -> int:
+        case = whole(case, "load case")
+        if case >= self.n_cases:
+            raise ModelError(f"load case {case} does not exist (the solution has {self.n_cases}, numbered from 0)")
+        return case
+
+    def displacement(self, node: int, case: int = 0) -> NDArray[np.float64]:
+        """(ux, uy, uz, rx, ry, rz) of ``node`` in load case ``case``."""
+        return self.u[self._case(case), node_index(node, self.u.shape[1])]
+
+    # ------------------------------------------------------------------ constraint forces
+    def _slices(self) -> dict[str, slice]:
+        out, start = {}, 0
+        for c in self.model.constraints:
+            out[c.name] = slice(start, start + len(c.equations))
+            start += len(c.equations)
+        return out
+
+    def constraint_force(self, name: str, case: int = 0) -> NDArray[np.float64]:
+        """(fx, fy, fz, mx, my, mz) constraint ``name`` exerts on its slave node (a support: the
+        reaction on the supported node), N and N m."""
+        slices = self._slices()
+        if name not in slices:
+            raise ModelError(f"no constraint named {name!r}; the model has {', '.join(slices) or 'none'}")
+        c = next(c for c in self.model.constraints if c.name == name)
+        node = c.nodes[0] if c.kind in ("support", "mpc") else c.nodes[-1]
+        part = self.G[slices[name]].T @ self.multipliers[self._case(case), slices[name]]
+        return np.asarray(part[DOFS_PER_NODE * node: DOFS_PER_NODE * node + 6]).ravel()
+
+    def reactions(self, case: int = 0) -> NDArray[np.float64]:
+        """(n_nodes, 6) forces and moments the ground exerts on the nodes: the supports and the
+        springs and bushings to the ground (-K6 u of their node), so that the applied loads and
+        these sum to zero (forces, and moments about any point)."""
+        case = self._case(case)
+        slices = self._slices()
+        total = np.zeros(self.model.n_dof)
+        for c in self.model.constraints:
+            if c.kind == "support":
+                total += self.G[slices[c.name]].T @ self.multipliers[case, slices[c.name]]
+        out = total.reshape(-1, 6)
+        for index, (i, j, K6) in enumerate(self.model.links):
+            if j < 0:
+                out[i] -= K6 @ self.u[case, i]
+        return out
+
+    # ------------------------------------------------------------------------ elements
+    @property
+    def element_displacements(self) -> NDArray[np.float64]:
+        """(n_cases, m, 12) global displacements of each beam's two nodes."""
+        return self.u.reshape(self.n_cases, -1)[:, self.beams.dofs]
+
+    @property
+    def element_local_displacements(self) -> NDArray[np.float64]:
+        """(n_cases, m, 12) the same in each beam's local axes."""
+        return np.einsum("mab,cmb->cma", self.beams.R, self.element_displacements)
+
+    @property
+    def end_forces(self) -> NDArray[np.float64]:
+        """(n_cases, m, 12) forces and moments the nodes exert on each beam, local axes
+        (Fx, Fy, Fz, Mx, My, Mz at i, then at j); :mod:`fem.space.element` for the convention."""
+        return np.einsum("mab,cmb->cma", self.beams.K_local, self.element_local_displacements)
+
+    @property
+    def end_forces_global(self) -> NDArray[np.float64]:
+        """(n_cases, m, 12) the same in global axes."""
+        return np.einsum("mba,cmb->cma", self.beams.R, self.end_forces)
+
+    @property
+    def section_end_forces(self) -> NDArray[np.float64]:
+        """(n_cases, m, 2, 6) stress resultants (N, Vy, Vz, T, My, Mz) at each beam's ends i and j,
+        local axes, N and N m: N > 0 in tension, on the face with outward normal +x
+        (:func:`fem.space.element.resultants`)."""
+        return resultants(self.end_forces, self.beams.L[None, :, None])
+
+    @property
+    def beam_energy(self) -> NDArray[np.float64]:
+        """(n_cases, m) strain energy of each beam, J."""
+        ue = self.element_displacements
+        return 0.5 * np.einsum("cma,mab,cmb->cm", ue, self.beams.K, ue)
+
+    def _link_motion(self) -> NDArray[np.float64]:
+        """(n_cases, n_links, 6) u_j - u_i of each link (u_i for one to the ground)."""
+        out = np.zeros((self.n_cases, len(self.model.links), 6))
+        for index, (i, j, _) in enumerate(self.model.links):
+            out[:, index] = self.u[:, i] if j < 0 else self.u[:, j] - self.u[:, i]
+        return out
+
+    @property
+    def link_forces(self) -> NDArray[np.float64]:
+        """(n_cases, n_links, 6) K6 (u_j - u_i) of each spring and bushing (global axes): the force
+        and moment the link exerts on node i (node j gets the opposite), N and N m."""
+        K6 = np.array([k for _, _, k in self.model.links], dtype=float).reshape(-1, 6, 6)
+        return np.einsum("lab,clb->cla", K6, self._link_motion())
+
+    @property
+    def spring_forces(self) -> NDArray[np.float64]:
+        """(n_cases, n_links) k times the elongation (or twist) along the spring's direction (axis),
+        positive when stretched; NaN for a bushing (see :attr:`link_forces`)."""
+        motion = self._link_motion()
+        out = np.full(motion.shape[:2], np.nan)
+        for index, (kind, k, d) in enumerate(self.model.link_kinds):
+            if kind != "bushing":
+                part = motion[:, index, :3] if kind == "spring" else motion[:, index, 3:]
+                out[:, index] = k * (part @ np.asarray(d))
+        return out
+
+    @property
+    def link_energy(self) -> NDArray[np.float64]:
+        """(n_cases, n_links) strain energy of each spring and bushing, J."""
+        return 0.5 * np.einsum("cla,cla->cl", self._link_motion(), self.link_forces)
+
+
+def solve(model, loads: NDArray | None = None, check: bool = True) -> SpaceSolution:
+    """Assemble, eliminate the constraints exactly, judge and solve every load case at once.
+
+    Parameters
+    ----------
+    model : SpaceFrameModel
+    loads : (n_dof, n_cases) ndarray, optional
+        Nodal loads; default: the model's own (:meth:`SpaceFrameModel.load_matrix`).
+    check : bool
+        Judge the reduced stiffness and check the backward error (as :func:`fem.solve`).
+
+    Raises
+    ------
+    MechanismError, IllConditionedError, SolveError
+        As the plane solver.
+    """
+    frame_model(model)
+    if model.n_nodes == 0:
+        raise ModelError("the model has no nodes")
+    K, beams, links = stiffness_matrix(model)
+    F = model.load_matrix() if loads is None else _load_array(loads, model.n_dof, DOF_NAMES)
+    equations, owners = [], []
+    for c in model.constraints:
+        equations += c.equations
+        owners += [c.name] * len(c.equations)
+    U, G, lam, condition, residual, Kr, masters = constrained_solve(
+        model, K, F, equations, owners, check, DOF_NAMES, balanced_stiffness_matrix)
+    return SpaceSolution(model=model, u=U.T.reshape(F.shape[1], model.n_nodes, 6), loads=F, beams=beams, links=links,
+                         G=G, multipliers=lam.T, condition=condition, residual=residual, reduced=Kr, masters=masters)
