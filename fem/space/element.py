@@ -155,7 +155,8 @@ def link_stiffness(K6: NDArray) -> NDArray[np.float64]:
 
 def resultants(q: NDArray, L: NDArray) -> NDArray[np.float64]:
     """(..., 2, 6) stress resultants (N, Vy, Vz, T, My, Mz) at ends i (s = 0) and j (s = L) from
-    the local end forces q (..., 12), the convention of this module's docstring."""
+    the local end forces q (..., 12) and lengths L (broadcast against q without its last axis),
+    the convention of this module's docstring."""
     q = np.asarray(q, dtype=float)
     L = np.asarray(L, dtype=float)
     Fi, Mi = q[..., 0:3], q[..., 3:6]

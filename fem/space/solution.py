@@ -134,7 +134,7 @@ class SpaceSolution:
         """(n_cases, m, 2, 6) stress resultants (N, Vy, Vz, T, My, Mz) at each beam's ends i and j,
         local axes, N and N m: N > 0 in tension, on the face with outward normal +x
         (:func:`fem.space.element.resultants`)."""
-        return resultants(self.end_forces, self.beams.L[None, :, None])
+        return resultants(self.end_forces, self.beams.L[None, :])
 
     @property
     def beam_energy(self) -> NDArray[np.float64]:
