@@ -204,3 +204,52 @@ def test_a_free_rotation_is_a_mechanism_named_by_its_dof():
     with pytest.raises(MechanismError) as info:
         m.solve()
     assert {dof for _, dof in info.value.free} == {"rx"}
+
+
+def test_inclined_revolute_with_a_rotational_spring_about_its_axis():
+    """A clamped node a and a coincident node b joined by a revolute about n = (0, 0.6, 0.8)
+    with a rotational spring k about n; a cantilever b -> c along x (vecxz = z: local axes =
+    global).  A tip moment M n turns the joint by M / k about n (the joint carries no moment
+    about its axis but the spring's) and bends the beam as a cantilever under an end moment,
+    rotation M L / (E I) per plane:  theta_c = M n / k + M L (0, 0.6 / (E Iy), 0.8 / (E Iz))."""
+    n, k, M, L = np.array([0.0, 0.6, 0.8]), 4.0e4, 150.0, 1.2
+    m = SpaceFrameModel()
+    a, b, c = m.add_node(0, 0, 0), m.add_node(0, 0, 0), m.add_node(L, 0, 0)
+    m.fix(a)
+    m.revolute(a, b, axis=n)
+    m.add_rotational_spring(a, b, k, axis=n)
+    m.add_beam(b, c, SECTION, vecxz=(0, 0, 1))
+    m.add_load(c, mx=0.0, my=M * n[1], mz=M * n[2])
+    sol = m.solve()
+    expected = M * n / k + M * L * np.array([0.0, n[1] / (E * IY), n[2] / (E * IZ)])
+    assert sol.displacement(c)[3:] == pytest.approx(expected, rel=1e-12)
+    assert sol.displacement(b)[3:] == pytest.approx(M * n / k, rel=1e-12)
+    assert sol.spring_forces[0, 0] == pytest.approx(M, rel=1e-12)   # the spring carries M about n
+
+
+def test_bushing_to_ground_and_an_mpc():
+    """A node held only by a full 6x6 bushing to the ground moves by u = K6^-1 f (so does a
+    second node tied to it by the general MPC uz_2 = 2 uz_1 + 0.001, carried by the same bushing
+    through the constraint: K6 sees f + its share 2 f_z2 of the second node's load)."""
+    rng = np.random.default_rng(4)
+    B = rng.normal(size=(6, 6))
+    K6 = B @ B.T * 1e5 + np.eye(6) * 1e4
+    f = rng.normal(size=6) * 100
+    m = SpaceFrameModel()
+    a = m.add_node(0.3, 0.2, 0.1)
+    m.add_bushing(a, None, K6)
+    m.add_load(a, *f)
+    sol = m.solve()
+    assert sol.displacement(a) == pytest.approx(np.linalg.solve(K6, f), rel=1e-12)
+    assert sol.reactions()[a] == pytest.approx(-f, rel=1e-12)
+    assert sol.link_energy[0, 0] == pytest.approx(0.5 * f @ np.linalg.solve(K6, f), rel=1e-12)
+    b = m.add_node(1.0, 0.0, 0.0)
+    m.fix(b, dofs=("ux", "uy", "rx", "ry", "rz"))
+    m.mpc((b, "uz"), [((a, "uz"), 2.0)], g=0.001)
+    m.add_load(b, fz=50.0)
+    sol = m.solve()
+    g = f.copy()
+    g[2] += 2.0 * 50.0   # the virtual work of the slave's load through uz_b = 2 uz_a + g
+    u = np.linalg.solve(K6, g)
+    assert sol.displacement(a) == pytest.approx(u, rel=1e-12)
+    assert sol.displacement(b)[2] == pytest.approx(2.0 * u[2] + 0.001, rel=1e-12)
