@@ -3,8 +3,8 @@
 Exact tapered space beams (force method: axial, torsion, bending in both planes, shear where the
 section has shear areas), local axes from ``vecxz`` (the OpenSees convention), springs along a
 direction, rotational springs about an axis, 6x6 bushings, supports and exact constraints
-(rigid link, spherical, revolute, general MPC) by master-slave elimination, the plane solver's
-verdicts.  Modules: :mod:`.sections`, :mod:`.element`, :mod:`.constraints`, :mod:`.assembly`,
+(rigid link, spherical, revolute, universal, prismatic, cylindrical, general MPC) by master-slave
+elimination, the plane solver's verdicts.  Modules: :mod:`.sections`, :mod:`.element`, :mod:`.constraints`, :mod:`.assembly`,
 :mod:`.model`, :mod:`.solution`.
 """
 from .model import SpaceFrameModel

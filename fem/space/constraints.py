@@ -37,19 +37,34 @@ def shared_equations(master: int, slave: int, dofs) -> list[Equation]:
     return [Equation(_dof(slave, k), ((_dof(master, k), 1.0),)) for k in dofs]
 
 
-def axis_free_rotation_equations(master: int, slave: int, axis: NDArray) -> list[Equation]:
-    """The relative rotation r_s - r_m along the unit ``axis`` a only: its components across
-    the axis vanish.  Solved for the two slave rotations other than the one of largest |a_k|:
-    r_s[c] = r_m[c] + (a_c / a_k) (r_s[k] - r_m[k])."""
+def along_axis_equations(master: int, slave: int, axis: NDArray, offset: int) -> list[Equation]:
+    """The relative motion of the slave along the unit ``axis`` a only -- its translations
+    (``offset`` 0) or rotations (``offset`` 3): the components across the axis vanish.  Solved
+    for the two slave components other than the one of largest |a_k|:
+    x_s[c] = x_m[c] + (a_c / a_k) (x_s[k] - x_m[k])."""
     a = np.asarray(axis, dtype=float)
     k = int(np.argmax(np.abs(a)))
     eqs = []
     for c in range(3):
         if c == k:
             continue
-        terms = [(_dof(master, 3 + c), 1.0)]
+        terms = [(_dof(master, offset + c), 1.0)]
         ratio = float(a[c] / a[k])
         if ratio != 0.0:
-            terms += [(_dof(slave, 3 + k), ratio), (_dof(master, 3 + k), -ratio)]
-        eqs.append(Equation(_dof(slave, 3 + c), tuple(terms)))
+            terms += [(_dof(slave, offset + k), ratio), (_dof(master, offset + k), -ratio)]
+        eqs.append(Equation(_dof(slave, offset + c), tuple(terms)))
     return eqs
+
+
+def across_normal_equations(master: int, slave: int, normal: NDArray, offset: int) -> list[Equation]:
+    """No relative motion along the unit ``normal`` n (translations with ``offset`` 0, rotations
+    with 3): n . (x_s - x_m) = 0, solved for the slave component of largest |n_k|:
+    x_s[k] = x_m[k] - sum_(c != k) (n_c / n_k) (x_s[c] - x_m[c])."""
+    n = np.asarray(normal, dtype=float)
+    k = int(np.argmax(np.abs(n)))
+    terms = [(_dof(master, offset + k), 1.0)]
+    for c in range(3):
+        ratio = float(n[c] / n[k])
+        if c != k and ratio != 0.0:
+            terms += [(_dof(slave, offset + c), -ratio), (_dof(master, offset + c), ratio)]
+    return [Equation(_dof(slave, offset + k), tuple(terms))]

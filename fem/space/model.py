@@ -29,6 +29,8 @@ from .sections import SpaceSection
 
 COINCIDENT_TOL = 1.0e-9
 """Nodes closer than this fraction of the model's size (at least 1 m) coincide."""
+ORTHOGONAL_TOL = 1.0e-9
+"""Largest |cos| between the two axes of a universal joint."""
 SYMMETRY_TOL = 1.0e-12
 """Largest |K6 - K6^T| of a bushing, relative to its largest entry."""
 
@@ -274,9 +276,48 @@ class SpaceFrameModel(Builder):
         master, slave = self._pair(master, slave, label)
         self._check_coincident(master, slave, label)
         a = vector3(axis, f"{label}: axis")
-        eqs = cons.shared_equations(master, slave, range(3)) + cons.axis_free_rotation_equations(
-            master, slave, a / np.linalg.norm(a))
+        eqs = cons.shared_equations(master, slave, range(3)) + cons.along_axis_equations(
+            master, slave, a / np.linalg.norm(a), 3)
         return self._add(label, "revolute", [master, slave], eqs)
+
+    def prismatic(self, master: int, slave: int, direction: ArrayLike, name: str | None = None) -> str:
+        """A slider between coincident nodes: free to translate along ``direction``, the other
+        translations and all rotations shared."""
+        label = name or f"prismatic {len(self.constraints)}"
+        master, slave = self._pair(master, slave, label)
+        self._check_coincident(master, slave, label)
+        d = vector3(direction, f"{label}: direction")
+        eqs = cons.along_axis_equations(master, slave, d / np.linalg.norm(d), 0) + cons.shared_equations(
+            master, slave, range(3, 6))
+        return self._add(label, "prismatic", [master, slave], eqs)
+
+    def cylindrical(self, master: int, slave: int, axis: ArrayLike, name: str | None = None) -> str:
+        """A cylindrical joint between coincident nodes: free to slide along and turn about
+        ``axis``, the other relative motions held."""
+        label = name or f"cylindrical {len(self.constraints)}"
+        master, slave = self._pair(master, slave, label)
+        self._check_coincident(master, slave, label)
+        a = vector3(axis, f"{label}: axis")
+        a = a / np.linalg.norm(a)
+        eqs = cons.along_axis_equations(master, slave, a, 0) + cons.along_axis_equations(master, slave, a, 3)
+        return self._add(label, "cylindrical", [master, slave], eqs)
+
+    def universal(self, master: int, slave: int, axis1: ArrayLike, axis2: ArrayLike, name: str | None = None) -> str:
+        """A universal (Cardan) joint between coincident nodes: translations shared, free to turn
+        about the orthogonal ``axis1`` and ``axis2``, no relative rotation about axis1 x axis2."""
+        label = name or f"universal {len(self.constraints)}"
+        master, slave = self._pair(master, slave, label)
+        self._check_coincident(master, slave, label)
+        a1, a2 = vector3(axis1, f"{label}: axis1"), vector3(axis2, f"{label}: axis2")
+        a1, a2 = a1 / np.linalg.norm(a1), a2 / np.linalg.norm(a2)
+        cosine = float(a1 @ a2)
+        if abs(cosine) > ORTHOGONAL_TOL:
+            raise ModelError(f"{label}: axis1 {tuple(float(c) for c in a1)} and axis2 {tuple(float(c) for c in a2)} "
+                             f"are not orthogonal ({np.degrees(np.arccos(np.clip(cosine, -1, 1))):.6g} deg apart): a "
+                             "universal joint's two axes cross at a right angle")
+        eqs = cons.shared_equations(master, slave, range(3)) + cons.across_normal_equations(
+            master, slave, np.cross(a1, a2), 3)
+        return self._add(label, "universal", [master, slave], eqs)
 
     # --------------------------------------------------------------------------- loads
     def add_load(self, node: int, fx: float = 0.0, fy: float = 0.0, fz: float = 0.0, mx: float = 0.0,
