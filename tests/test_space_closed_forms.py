@@ -253,3 +253,24 @@ def test_bushing_to_ground_and_an_mpc():
     u = np.linalg.solve(K6, g)
     assert sol.displacement(a) == pytest.approx(u, rel=1e-12)
     assert sol.displacement(b)[2] == pytest.approx(2.0 * u[2] + 0.001, rel=1e-12)
+
+
+def test_biaxial_bending_stress_at_the_root_corner_and_no_number_without_fibres():
+    """A rectangular cantilever b x h under tip forces Py and Pz and an axial P: the root corner
+    carries sigma = P / A + Pz L (h / 2) / Iy + Py L (b / 2) / Iz (Timoshenko & Gere 6.4, bending
+    about both axes); a section without cy, cz gets NaN, not 0."""
+    b, h, L, Py, Pz, P = 0.04, 0.06, 1.3, 300.0, 500.0, 2.0e4
+    rect = SpaceSection(E=E, G=G, A=b * h, Iy=b * h**3 / 12, Iz=h * b**3 / 12, J=1e-7, cy=b / 2, cz=h / 2)
+    m = SpaceFrameModel()
+    root, tip = m.add_node(0, 0, 0), m.add_node(L, 0, 0)
+    m.add_member(root, tip, rect, 3, vecxz=(0, 0, 1))
+    m.fix(root)
+    m.add_load(tip, fx=P, fy=Py, fz=Pz)
+    sol = m.solve()
+    sigma = sol.sigma_max()
+    expected = P / rect.A + Pz * L * (h / 2) / rect.Iy + Py * L * (b / 2) / rect.Iz
+    assert sigma[0, 0] == pytest.approx(expected, rel=1e-12)
+    assert sigma[0, 2] == pytest.approx(P / rect.A + (Pz * (h / 2) / rect.Iy + Py * (b / 2) / rect.Iz) * L / 3, rel=1e-12)
+    m2, root2, tip2, _, _ = inclined_cantilever()
+    m2.add_load(tip2, fz=1.0)
+    assert np.isnan(m2.solve().sigma_max()).all()

@@ -153,15 +153,22 @@ def link_stiffness(K6: NDArray) -> NDArray[np.float64]:
     return K
 
 
-def resultants(q: NDArray, L: NDArray) -> NDArray[np.float64]:
-    """(..., 2, 6) stress resultants (N, Vy, Vz, T, My, Mz) at ends i (s = 0) and j (s = L) from
-    the local end forces q (..., 12) and lengths L (broadcast against q without its last axis),
-    the convention of this module's docstring."""
+def resultants(q: NDArray, s: NDArray) -> NDArray[np.float64]:
+    """(..., k, 6) stress resultants (N, Vy, Vz, T, My, Mz) at stations ``s`` (..., k) (m from
+    node i; s broadcasts against q without its last axis, plus one axis of stations) from the
+    local end forces q (..., 12), the convention of this module's docstring.
+
+    >>> q = np.zeros(12); q[1], q[5] = -1.0, -2.0     # node i holds a cantilever loaded by Fy = 1 at s = 2
+    >>> resultants(q, np.array([0.0, 2.0]))[:, [1, 5]].tolist()
+    [[1.0, 2.0], [1.0, 0.0]]
+    """
     q = np.asarray(q, dtype=float)
-    L = np.asarray(L, dtype=float)
-    Fi, Mi = q[..., 0:3], q[..., 3:6]
-    at_i = np.concatenate([-Fi, -Mi], axis=-1)
-    at_j = at_i.copy()
-    at_j[..., 4] -= L * Fi[..., 2]
-    at_j[..., 5] += L * Fi[..., 1]
-    return np.stack([at_i, at_j], axis=-2)
+    s = np.asarray(s, dtype=float)
+    Fi, Mi = q[..., None, 0:3], q[..., None, 3:6]
+    shape = np.broadcast_shapes(q.shape[:-1] + (1,), s.shape)
+    out = np.zeros(shape + (6,))
+    out[..., 0:3] = -Fi
+    out[..., 3:6] = -Mi
+    out[..., 4] -= s * Fi[..., 2]
+    out[..., 5] += s * Fi[..., 1]
+    return out

@@ -134,7 +134,33 @@ class SpaceSolution:
         """(n_cases, m, 2, 6) stress resultants (N, Vy, Vz, T, My, Mz) at each beam's ends i and j,
         local axes, N and N m: N > 0 in tension, on the face with outward normal +x
         (:func:`fem.space.element.resultants`)."""
-        return resultants(self.end_forces, self.beams.L[None, :])
+        return self.resultants_at(self.beams.L[:, None] * np.array([0.0, 1.0]))
+
+    def resultants_at(self, s: NDArray) -> NDArray[np.float64]:
+        """(n_cases, m, k, 6) stress resultants (N, Vy, Vz, T, My, Mz) at stations ``s`` (m, k),
+        m from each beam's node i (no span loads yet: N, V, T constant, M linear)."""
+        return resultants(self.end_forces, np.asarray(s, dtype=float)[None])
+
+    def sigma_max(self, stations: int = 21) -> NDArray[np.float64]:
+        """(n_cases, m) largest normal stress |N| / A + |My| cz / Iy + |Mz| cy / Iz over
+        ``stations`` points of each beam, Pa (the corner of a section whose extreme fibres lie
+        at cy and cz, a rectangle's; shear and torsion stresses are not in it); NaN where the
+        section has no cy or no cz -- never a 0 that reads as unstressed."""
+        table = np.asarray(self.model.beams, dtype=float).reshape(-1, 6)
+        t = np.linspace(0.0, 1.0, stations)
+        R = self.resultants_at(self.beams.L[:, None] * t[None, :])
+        out = np.full(R.shape[:2], np.nan)
+        for k, section in enumerate(self.model.sections):
+            rows = np.flatnonzero(table[:, 2].astype(int) == k)
+            if rows.size == 0 or section.cy is None or section.cz is None:
+                continue
+            xi = table[rows, 3, None] + (table[rows, 4] - table[rows, 3])[:, None] * t
+            v = {name: section.values(name, xi) for name in ("A", "Iy", "Iz", "cy", "cz")}
+            r = R[:, rows]
+            sigma = (np.abs(r[..., 0]) / v["A"] + np.abs(r[..., 4]) * v["cz"] / v["Iy"]
+                     + np.abs(r[..., 5]) * v["cy"] / v["Iz"])
+            out[:, rows] = sigma.max(axis=2)
+        return out
 
     @property
     def beam_energy(self) -> NDArray[np.float64]:
