@@ -31,7 +31,8 @@ member's direction turned +90 deg, the element's y'), or along the global y or z
 m of member length)."""
 
 
-def fixed_end_forces(L: NDArray, A_moments: NDArray, I_moments: NDArray, px: NDArray, py: NDArray) -> NDArray:
+def fixed_end_forces(L: NDArray, A_moments: NDArray, I_moments: NDArray, px: NDArray, py: NDArray,
+                     S_moments: NDArray | None = None) -> NDArray:
     """(m, 6) forces the nodes exert on clamped-clamped elements under their span loads.
 
     Parameters
@@ -40,6 +41,10 @@ def fixed_end_forces(L: NDArray, A_moments: NDArray, I_moments: NDArray, px: NDA
     A_moments : (4, m) int_0^1 u^k / (E A) dt, k = 0..3
     I_moments : (6, m) int_0^1 u^k / (E I) dt, k = 0..5
     px, py : (3, m) polynomial coefficients (c0, c1, c2) of the local load components, N/m
+    S_moments : (4, m) int_0^1 u^k / (G As) dt, k = 0..3, optional
+        Shear flexibility (a Timoshenko element, the space solver's): the load's shear force
+        V_p = L (c0 u + c1 u^2 / 2 + c2 u^3 / 3) adds L^2 (c0 S1 + c1 S2 / 2 + c2 S3 / 3) to v_p
+        and L S0 to the flexibility b2.
     """
     L = np.asarray(L, dtype=float)
     A0, A1, A2, A3 = A_moments
@@ -50,6 +55,10 @@ def fixed_end_forces(L: NDArray, A_moments: NDArray, I_moments: NDArray, px: NDA
     v_p = L**4 * (d0 * I3 / 2 + d1 * I4 / 6 + d2 * I5 / 12)
     t_p = L**3 * (d0 * I2 / 2 + d1 * I3 / 6 + d2 * I4 / 12)
     a0, b0, b1, b2 = L * A0, L * I0, L**2 * I1, L**3 * I2
+    if S_moments is not None:
+        S0, S1, S2, S3 = S_moments
+        v_p = v_p + L**2 * (d0 * S1 + d1 * S2 / 2 + d2 * S3 / 3)
+        b2 = b2 + L * S0
     det = b0 * b2 - b1**2
     Fx_j = -u_p / a0
     Fy_j = -(b0 * v_p - b1 * t_p) / det

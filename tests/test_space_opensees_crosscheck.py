@@ -5,7 +5,8 @@ OpenSees is an independent code: elasticBeamColumn (and ElasticTimoshenkoBeam fo
 shear areas) with a Linear geomTransf and the same vecxz, rigidLink beam, equalDOF for the ball
 joints, zeroLength elements (Elastic materials) for the springs between coincident nodes and to
 the ground, the Transformation constraint handler and a dense LAPACK solve.  Displacements,
-reactions and the element end forces in local axes agree to 1e-10 of their largest value.
+reactions and the element end forces in local axes agree to 1e-10 of their largest value, also
+with uniform member loads on every beam (eleLoad -beamUniform).
 """
 from __future__ import annotations
 
@@ -68,8 +69,9 @@ def random_frame(rng):
     return m, beams, links, springs, balls
 
 
-def opensees_solve(m, beams, links, springs, balls):
-    """Displacements (n, 6), reactions (n, 6) and beam local end forces (n_beams, 12)."""
+def opensees_solve(m, beams, links, springs, balls, uniform=None):
+    """Displacements (n, 6), reactions (n, 6) and beam local end forces (n_beams, 12);
+    ``uniform`` (n_beams, 3): uniform member loads (wy, wz, wx) per beam (eleLoad -beamUniform)."""
     ops.wipe()
     ops.model("basic", "-ndm", 3, "-ndf", 6)
     for k, p in enumerate(m.nodes):
@@ -105,6 +107,8 @@ def opensees_solve(m, beams, links, springs, balls):
     F = m.load_matrix()[:, 0].reshape(-1, 6)
     for k in range(m.n_nodes):
         ops.load(k + 1, *F[k])
+    for e, w in enumerate([] if uniform is None else uniform):
+        ops.eleLoad("-ele", e + 1, "-type", "-beamUniform", *w)
     ops.constraints("Transformation")
     ops.numberer("Plain")
     ops.system("FullGeneral")
@@ -133,5 +137,24 @@ def test_random_space_frame_matches_opensees(seed):
     u, reactions, forces = opensees_solve(m, beams, links, springs, balls)
     assert scaled_gap(sol.u[0], u) < 1e-10
     grounded = [0] + sorted({i for i, j, _, _ in springs if j is None})
+    assert scaled_gap(sol.reactions(0)[grounded], reactions[grounded]) < 1e-10
+    assert scaled_gap(sol.end_forces[0], forces) < 1e-10
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_random_space_frame_with_uniform_member_loads_matches_opensees(seed):
+    """The same frames with a uniform load (wy, wz, wx) in local axes on every beam (OpenSees'
+    eleLoad -beamUniform, on Euler-Bernoulli and Timoshenko elements alike)."""
+    rng = np.random.default_rng(100 + seed)
+    m, beams, links, springs, balls = random_frame(rng)
+    uniform = rng.normal(size=(len(beams), 3)) * 1e3
+    for member, (wy, wz, wx) in enumerate(uniform):
+        m.add_member_load(member, wy, "local_y")
+        m.add_member_load(member, wz, "local_z")
+        m.add_member_load(member, wx, "local_x")
+    sol = m.solve()
+    u, reactions, forces = opensees_solve(m, beams, links, springs, balls, uniform)
+    grounded = [0] + sorted({i for i, j, _, _ in springs if j is None})
+    assert scaled_gap(sol.u[0], u) < 1e-10
     assert scaled_gap(sol.reactions(0)[grounded], reactions[grounded]) < 1e-10
     assert scaled_gap(sol.end_forces[0], forces) < 1e-10

@@ -73,6 +73,10 @@ class SpaceFrameModel(Builder):
     link_names: list[str] = field(default_factory=list)
     constraints: list[Constraint] = field(default_factory=list)
     loads: dict[int, dict[int, NDArray[np.float64]]] = field(default_factory=dict)
+    member_loads: list[tuple[int, float, float, str, int]] = field(default_factory=list)
+    """(member, q start, q end, direction, case) per member load."""
+    gravity: list[tuple[tuple[float, float, float], int]] = field(default_factory=list)
+    """(g, case) per self-weight load case."""
     _members: int = 0
 
     # ----------------------------------------------------------------- nodes and elements
@@ -135,6 +139,9 @@ class SpaceFrameModel(Builder):
                                  "give that end a small positive value")
         if member is None:
             member, self._members = self._members, self._members + 1
+        else:   # an element of a member numbered by the caller: the member exists from now on
+            member = whole(member, f"{label}: member")
+            self._members = max(self._members, member + 1)
         self.beams.append((i, j, self._section_index(section), xi[0], xi[1], member))
         self.beam_vecxz.append(tuple(float(c) for c in v))
         self.beam_names.append(label)
@@ -163,8 +170,8 @@ class SpaceFrameModel(Builder):
             self.beams[:] = [b for b, ok in zip(self.beams, keep) if ok]
             self.beam_vecxz[:] = [v for v, ok in zip(self.beam_vecxz, keep) if ok]
             self.beam_names[:] = [v for v, ok in zip(self.beam_names, keep) if ok]
+            self._members = member
             raise
-        self._members += 1
         return chain
 
     @property
@@ -329,12 +336,47 @@ class SpaceFrameModel(Builder):
         loads = self.loads.setdefault(case, {})
         loads[node] = loads.get(node, np.zeros(6)) + f
 
+    def add_member_load(self, member: int, q, direction: str = "local_z", case: int = 0) -> None:
+        """A distributed load on ``member``, N per m of member length: ``q`` a number (uniform) or
+        ``(start, end)`` (linear from the member's first node to its last), along ``direction``
+        (:data:`fem.space.loads.DIRECTIONS`: "local_x|y|z" or "global_x|y|z").  Exact on
+        tapered and Timoshenko members (fixed-end forces by the force method); the stress
+        resultants include it between the nodes."""
+        from .loads import DIRECTIONS
+
+        if isinstance(member, (bool, np.bool_)) or not (isinstance(member, (int, np.integer)) and
+                                                          0 <= member < self._members):
+            raise ModelError(f"add_member_load: member {str(member)[:40]} does not exist (the model has "
+                             f"{self._members} members, numbered from 0: each add_beam and add_member call makes one)")
+        if direction not in DIRECTIONS:
+            raise ModelError(f"add_member_load: direction must be one of {', '.join(DIRECTIONS)}, got {_shown(direction)}")
+        if isinstance(q, (tuple, list, np.ndarray)):
+            if len(q) != 2:
+                raise ModelError(f"add_member_load: q must be a number or (start, end), got {_shown(q)}")
+            q0, q1 = real(q[0], "add_member_load: q start"), real(q[1], "add_member_load: q end")
+        else:
+            q0 = q1 = real(q, "add_member_load: q")
+        self.member_loads.append((int(member), q0, q1, direction, self._case(case)))
+
+    def add_gravity(self, g: ArrayLike = (0.0, 0.0, -9.81), case: int | None = None) -> int:
+        """Self-weight of every beam whose section has a density (rho A g per length) as load
+        case ``case`` (default: a new one after the highest used); returns the case.  ``g``
+        (m/s^2) in global axes."""
+        g = tuple(float(v) for v in vector3(g, "add_gravity: g", nonzero=False))
+        if case is None:
+            case = self.n_cases() if (self.loads or self.member_loads or self.gravity) else 0
+        case = self._case(case)
+        self.gravity.append((g, case))
+        return case
+
     def n_cases(self) -> int:
-        """Load cases in use, 0..max."""
-        return max(self.loads, default=0) + 1
+        """Load cases in use (nodal loads, member loads, gravity), 0..max."""
+        used = [max(self.loads, default=0)] + [c for *_, c in self.member_loads] + [c for _, c in self.gravity]
+        return max(used) + 1
 
     def load_matrix(self) -> NDArray[np.float64]:
-        """(n_dof, n_cases) nodal loads; a case with no load is all zero."""
+        """(n_dof, n_cases) nodal loads; a case with no load is all zero.  Member loads and
+        gravity are not in it: :func:`fem.space.solution.solve` adds their equivalent nodal loads."""
         F = np.zeros((self.n_dof, self.n_cases()))
         for case, loads in self.loads.items():
             for node, f in loads.items():

@@ -57,6 +57,11 @@ class SpaceSolution:
     residual: NDArray[np.float64]
     reduced: sp.csc_matrix | None = None
     masters: NDArray[np.int_] | None = None
+    fixed_end: NDArray[np.float64] | None = None
+    """(n_cases, m, 12) local forces the nodes exert on each beam under its span loads alone (both
+    ends clamped); None without span loads."""
+    span: NDArray[np.float64] | None = None
+    """(n_cases, 3, 3, m) the span loads' local coefficients (:func:`fem.space.loads.span_coefficients`)."""
 
     @property
     def n_cases(self) -> int:
@@ -121,8 +126,10 @@ class SpaceSolution:
     @property
     def end_forces(self) -> NDArray[np.float64]:
         """(n_cases, m, 12) forces and moments the nodes exert on each beam, local axes
-        (Fx, Fy, Fz, Mx, My, Mz at i, then at j); :mod:`fem.space.element` for the convention."""
-        return np.einsum("mab,cmb->cma", self.beams.K_local, self.element_local_displacements)
+        (Fx, Fy, Fz, Mx, My, Mz at i, then at j), span loads included; :mod:`fem.space.element`
+        for the convention."""
+        q = np.einsum("mab,cmb->cma", self.beams.K_local, self.element_local_displacements)
+        return q if self.fixed_end is None else q + self.fixed_end
 
     @property
     def end_forces_global(self) -> NDArray[np.float64]:
@@ -138,8 +145,14 @@ class SpaceSolution:
 
     def resultants_at(self, s: NDArray) -> NDArray[np.float64]:
         """(n_cases, m, k, 6) stress resultants (N, Vy, Vz, T, My, Mz) at stations ``s`` (m, k),
-        m from each beam's node i (no span loads yet: N, V, T constant, M linear)."""
-        return resultants(self.end_forces, np.asarray(s, dtype=float)[None])
+        m from each beam's node i, span loads included."""
+        s = np.asarray(s, dtype=float)
+        out = resultants(self.end_forces, s[None])
+        if self.span is not None:
+            from .loads import span_resultants
+
+            out = out + span_resultants(self.span, self.beams.L, s)
+        return out
 
     def sigma_max(self, stations: int = 21) -> NDArray[np.float64]:
         """(n_cases, m) largest normal stress |N| / A + |My| cz / Iy + |Mz| cy / Iz over
@@ -225,7 +238,28 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> SpaceSolut
     for c in model.constraints:
         equations += c.equations
         owners += [c.name] * len(c.equations)
+    F, fixed_end, span = _add_span_loads(model, beams, F)
     U, G, lam, condition, residual, Kr, masters = constrained_solve(
         model, K, F, equations, owners, check, DOF_NAMES, balanced_stiffness_matrix)
     return SpaceSolution(model=model, u=U.T.reshape(F.shape[1], model.n_nodes, 6), loads=F, beams=beams, links=links,
-                         G=G, multipliers=lam.T, condition=condition, residual=residual, reduced=Kr, masters=masters)
+                         G=G, multipliers=lam.T, condition=condition, residual=residual, reduced=Kr, masters=masters,
+                         fixed_end=fixed_end, span=span)
+
+
+def _add_span_loads(model, beams, F: NDArray):
+    """F with the equivalent nodal loads of the member loads and gravity added (columns added
+    where a case is beyond F's), the fixed-end forces and the span coefficients."""
+    if not model.member_loads and not model.gravity:
+        return F, None, None
+    from .loads import fixed_end, span_coefficients
+
+    n_cases = max(F.shape[1], model.n_cases())
+    F = np.hstack([F, np.zeros((F.shape[0], n_cases - F.shape[1]))]) if n_cases > F.shape[1] else F.copy()
+    span = span_coefficients(model, beams, n_cases)
+    if span is None:
+        return F, None, None
+    r = fixed_end(model, beams, span)
+    equivalent = -np.einsum("mba,cmb->cma", beams.R, r)   # (c, m, 12) global, on the nodes
+    for c in range(n_cases):
+        np.add.at(F[:, c], beams.dofs.ravel(), equivalent[c].ravel())
+    return F, r, span
