@@ -93,3 +93,22 @@ def test_joint_misuse_is_named():
     with pytest.raises(ModelError, match="cylindrical 0: node 0 and node 2 must coincide"):
         m.cylindrical(a, c, (1, 0, 0))
     assert m.constraints == []
+
+
+def test_joint_forces_both_sides_of_a_rigid_link_obey_newtons_third_law():
+    """A clamped node a carrying node b on a rigid arm r = (0.4, -0.3, 0.5) (nothing else): a
+    load (F, M) at b is carried by the link alone, which exerts (-F, -M) on b and (F, M + r x F)
+    on a; the support's reaction at a is the opposite of that (hand statics)."""
+    r, F, M = np.array([0.4, -0.3, 0.5]), np.array([100.0, -250.0, 75.0]), np.array([12.0, 30.0, -8.0])
+    m = SpaceFrameModel()
+    a, b = m.add_node(0.1, 0.2, 0.3), m.add_node(*(np.array([0.1, 0.2, 0.3]) + r))
+    m.fix(a, name="clamp")
+    m.rigid_link(a, b, name="arm")
+    m.add_load(b, *F, *M)
+    sol = m.solve()
+    sides = sol.joint_forces("arm")
+    assert sides["slave"][0] == b and sides["master"][0] == a
+    assert sides["slave"][1] == pytest.approx(np.r_[-F, -M], rel=1e-12)
+    assert sides["master"][1] == pytest.approx(np.r_[F, M + np.cross(r, F)], rel=1e-12)
+    assert sol.joint_forces("clamp")["slave"][1] == pytest.approx(-np.r_[F, M + np.cross(r, F)], rel=1e-12)
+    assert sol.reactions()[a] == pytest.approx(-np.r_[F, M + np.cross(r, F)], rel=1e-12)

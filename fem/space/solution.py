@@ -96,6 +96,20 @@ class SpaceSolution:
         part = self.G[slices[name]].T @ self.multipliers[self._case(case), slices[name]]
         return np.asarray(part[DOFS_PER_NODE * node: DOFS_PER_NODE * node + 6]).ravel()
 
+    def joint_forces(self, name: str, case: int = 0) -> dict[str, tuple[int, NDArray[np.float64]]]:
+        """Both sides of constraint ``name``: ``{"slave": (node, f), "master": (node, f)}``, f =
+        (fx, fy, fz, mx, my, mz) the joint exerts on that node.  Newton's third law about the
+        slave: the master gets the opposite force and the moment -(m + r x f), r = x_slave -
+        x_master.  A support has only a slave (its reaction); a general MPC is reported at its
+        slave alone."""
+        f = self.constraint_force(name, case)
+        c = next(c for c in self.model.constraints if c.name == name)
+        if c.kind in ("support", "mpc"):
+            return {"slave": (c.nodes[0], f)}
+        slave, master = c.nodes[-1], c.nodes[0]
+        r = np.subtract(self.model.nodes[slave], self.model.nodes[master])
+        return {"slave": (slave, f), "master": (master, np.r_[-f[:3], -(f[3:] + np.cross(r, f[:3]))])}
+
     def reactions(self, case: int = 0) -> NDArray[np.float64]:
         """(n_nodes, 6) forces and moments the ground exerts on the nodes: the supports and the
         springs and bushings to the ground (-K6 u of their node), so that the applied loads and
