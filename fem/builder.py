@@ -113,6 +113,37 @@ class Builder:
         g = real(g, f"{label}: g")
         return self._add(label, "mpc", nodes, [cons.Equation(s, ms, g)])
 
+    def load_matrix(self) -> np.ndarray:
+        """(n_dof, n_cases) nodal loads; cases 0..max of the subclass's ``n_cases()`` (a missing
+        case is all zero).  Span loads and gravity are not in it: the solve adds their equivalent
+        nodal loads."""
+        per_node = len(self.dof_names)
+        F = np.zeros((self.n_dof, self.n_cases()))
+        for case, loads in self.loads.items():
+            for node, f in loads.items():
+                F[per_node * node: per_node * node + per_node, case] += f
+        return F
+
+    def _check_member(self, member, what: str) -> int:
+        if isinstance(member, (bool, np.bool_)) or not (isinstance(member, (int, np.integer)) and
+                                                          0 <= member < self._members):
+            raise ModelError(f"{what}: member {str(member)[:40]} does not exist (the model has {self._members} "
+                             "members, numbered from 0: each add_beam and add_member call makes one)")
+        return int(member)
+
+    def _member_load(self, member, q, direction: str, case, directions: tuple[str, ...]) -> None:
+        """Check and store a member load (member, q start, q end, direction, case)."""
+        member = self._check_member(member, "add_member_load")
+        if direction not in directions:
+            raise ModelError(f"add_member_load: direction must be one of {', '.join(directions)}, got {str(direction)[:40]!r}")
+        if isinstance(q, (tuple, list, np.ndarray)):
+            if len(q) != 2:
+                raise ModelError(f"add_member_load: q must be a number or (start, end), got {str(q)[:40]!r}")
+            q0, q1 = real(q[0], "add_member_load: q start"), real(q[1], "add_member_load: q end")
+        else:
+            q0 = q1 = real(q, "add_member_load: q")
+        self.member_loads.append((member, q0, q1, direction, self._case(case)))
+
     def _case(self, case) -> int:
         case = whole(case, "load case", minimum=0)
         if case >= MAX_LOAD_CASES:

@@ -43,12 +43,24 @@ def whole(value, what: str, minimum: int = 0) -> int:
 
 def vector2(value, what: str, nonzero: bool = True) -> np.ndarray:
     """A finite (y, z) vector, non-zero unless ``nonzero`` is False."""
+    return vector(value, what, "(y, z)", nonzero)
+
+
+def vector3(value, what: str, nonzero: bool = True) -> np.ndarray:
+    """A finite (x, y, z) vector, non-zero unless ``nonzero`` is False."""
+    return vector(value, what, "(x, y, z)", nonzero)
+
+
+def vector(value, what: str, components: str, nonzero: bool = True) -> np.ndarray:
+    """A finite vector of the ``components`` named (e.g. "(y, z)"), non-zero unless ``nonzero``
+    is False, or a ModelError naming ``what`` and the value."""
+    size = components.count(",") + 1
     try:
         d = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
-        raise ModelError(f"{what} must be a non-zero (y, z) vector, got {_shown(value)}") from None
-    if d.shape != (2,) or not np.all(np.isfinite(d)) or (nonzero and not np.linalg.norm(d) > 0):
-        raise ModelError(f"{what} must be a {'non-zero ' if nonzero else ''}(y, z) vector, got {_shown(value)}")
+        raise ModelError(f"{what} must be a non-zero {components} vector, got {_shown(value)}") from None
+    if d.shape != (size,) or not np.all(np.isfinite(d)) or (nonzero and not np.linalg.norm(d) > 0):
+        raise ModelError(f"{what} must be a {'non-zero ' if nonzero else ''}{components} vector, got {_shown(value)}")
     return d
 
 

@@ -18,7 +18,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import constraints as cons
 from .builder import MAX_LOAD_CASES, Builder, Constraint  # noqa: F401 (Constraint, MAX_LOAD_CASES: names of fem.model)
-from .dofs import DOFS_PER_NODE
 from .checks import real, vector2, whole
 from .errors import ModelError
 from .scale import check_spring_scale
@@ -234,13 +233,6 @@ class FrameModel(Builder):
         member = self._check_member(member, "member_beams")
         return [k for k, b in enumerate(self.beams) if b[5] == member]
 
-    def _check_member(self, member, what: str) -> int:
-        if isinstance(member, (bool, np.bool_)) or not (isinstance(member, (int, np.integer)) and
-                                                          0 <= member < self._members):
-            raise ModelError(f"{what}: member {str(member)[:40]} does not exist (the model has {self._members} "
-                             "members, numbered from 0: each add_beam and add_member call makes one)")
-        return int(member)
-
     def add_member_load(self, member: int, q, direction: str = "local_z", case: int = 0) -> None:
         """A distributed load on ``member``, N per m of member length: ``q`` a number (uniform)
         or ``(start, end)`` (linear from the member's first node to its last), along
@@ -250,16 +242,7 @@ class FrameModel(Builder):
         include it between the nodes."""
         from .loads import DIRECTIONS
 
-        member = self._check_member(member, "add_member_load")
-        if direction not in DIRECTIONS:
-            raise ModelError(f"add_member_load: direction must be one of {', '.join(DIRECTIONS)}, got {str(direction)[:40]!r}")
-        if isinstance(q, (tuple, list, np.ndarray)):
-            if len(q) != 2:
-                raise ModelError(f"add_member_load: q must be a number or (start, end), got {str(q)[:40]!r}")
-            q0, q1 = real(q[0], "add_member_load: q start"), real(q[1], "add_member_load: q end")
-        else:
-            q0 = q1 = real(q, "add_member_load: q")
-        self.member_loads.append((member, q0, q1, direction, self._case(case)))
+        self._member_load(member, q, direction, case, DIRECTIONS)
 
     def add_gravity(self, g=(0.0, -9.81), case: int | None = None) -> int:
         """Self-weight of every beam whose section has a density (rho A g per length) and of the
@@ -311,16 +294,6 @@ class FrameModel(Builder):
         """Load cases in use: nodal loads, member loads and gravity, 0..max."""
         used = [max(self.loads, default=0)] + [c for *_, c in self.member_loads] + [c for _, c in self.gravity]
         return max(used) + 1
-
-    def load_matrix(self) -> NDArray[np.float64]:
-        """(n_dof, n_cases) nodal loads; cases 0..max (a missing case is all zero).  Span loads
-        and gravity are not in it: :func:`fem.solve.solve` adds their equivalent nodal loads."""
-        n_cases = self.n_cases()
-        F = np.zeros((self.n_dof, n_cases))
-        for case, loads in self.loads.items():
-            for node, f in loads.items():
-                F[DOFS_PER_NODE * node: DOFS_PER_NODE * node + 3, case] += f
-        return F
 
     def solve(self, loads: NDArray | None = None, check: bool = True):
         """Assemble and solve all load cases on one factorization; see :func:`fem.solve.solve`."""

@@ -45,13 +45,19 @@ class SpaceBeamArrays:
     K: NDArray[np.float64]
 
 
-def beam_arrays(model) -> SpaceBeamArrays:
-    """Element matrices of all beams of a :class:`fem.SpaceFrameModel`, vectorized per section."""
+def beam_geometry(model) -> tuple[NDArray, NDArray, NDArray]:
+    """(m, 2) node pairs, (m,) lengths and (m, 3, 3) local axes of the beams of a space model."""
     coords = np.asarray(model.nodes, dtype=float).reshape(-1, 3)
     conn = np.array([b[:2] for b in model.beams], dtype=int).reshape(-1, 2)
-    table = np.array([b[2:5] for b in model.beams], dtype=float).reshape(-1, 3)
     vecxz = np.asarray(model.beam_vecxz, dtype=float).reshape(-1, 3)
     L, axes = local_axes(coords[conn[:, 0]], coords[conn[:, 1]], vecxz, model.beam_names)
+    return conn, L, axes
+
+
+def beam_arrays(model) -> SpaceBeamArrays:
+    """Element matrices of all beams of a :class:`fem.SpaceFrameModel`, vectorized per section."""
+    conn, L, axes = beam_geometry(model)
+    table = np.array([b[2:5] for b in model.beams], dtype=float).reshape(-1, 3)
     flex = np.empty((10, len(conn)))
     index = table[:, 0].astype(int)
     for k, section in enumerate(model.sections):
@@ -139,10 +145,7 @@ def balanced_stiffness_matrix(model) -> sp.csr_matrix:
     / L^2 = 12 EI / L^3 = 1 in both planes, each link of its own null space at unit scale
     (:func:`balanced_joint`).  Its null space -- the mechanisms -- is the model's own;
     :func:`fem.solve.check_mechanism` uses it to tell a mechanism from an ill-conditioned model."""
-    coords = np.asarray(model.nodes, dtype=float).reshape(-1, 3)
-    conn = np.array([b[:2] for b in model.beams], dtype=int).reshape(-1, 2)
-    L, axes = local_axes(coords[conn[:, 0]], coords[conn[:, 1]], np.asarray(model.beam_vecxz, float).reshape(-1, 3),
-                         model.beam_names)
+    conn, L, axes = beam_geometry(model)
     one = np.ones_like(L)
     flex = np.stack([one, 12.0 / L**2, 12.0 / L**2, 6.0 / L, 4.0 * one, 12.0 / L**2, 6.0 / L, 4.0 * one,
                      0.0 * one, 0.0 * one])

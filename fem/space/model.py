@@ -19,12 +19,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..builder import Builder, Constraint
-from ..checks import _shown, real, whole
+from ..checks import _shown, real, vector3, whole
 from ..errors import ModelError
 from ..model import MAX_ELEMENTS_PER_MEMBER, MIN_RELATIVE_LENGTH
 from ..scale import check_spring_scale
 from . import constraints as cons
-from .dofs import DOF_NAMES, DOFS_PER_NODE
+from .dofs import DOF_NAMES
 from .sections import SpaceSection
 
 COINCIDENT_TOL = 1.0e-9
@@ -33,17 +33,6 @@ ORTHOGONAL_TOL = 1.0e-9
 """Largest |cos| between the two axes of a universal joint."""
 SYMMETRY_TOL = 1.0e-12
 """Largest |K6 - K6^T| of a bushing, relative to its largest entry."""
-
-
-def vector3(value, what: str, nonzero: bool = True) -> NDArray[np.float64]:
-    """A finite (x, y, z) vector, non-zero unless ``nonzero`` is False, or a ModelError naming ``what``."""
-    try:
-        d = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ModelError(f"{what} must be a non-zero (x, y, z) vector, got {_shown(value)}") from None
-    if d.shape != (3,) or not np.all(np.isfinite(d)) or (nonzero and not np.linalg.norm(d) > 0):
-        raise ModelError(f"{what} must be a {'non-zero ' if nonzero else ''}(x, y, z) vector, got {_shown(value)}")
-    return d
 
 
 @dataclass
@@ -183,6 +172,14 @@ class SpaceFrameModel(Builder):
         i = self._check_node(i)
         return i, (-1 if j is None else self._check_node(j))
 
+    def _spring_input(self, i, j, k, vector, label: str, what: str):
+        """(label, i, j, k, unit vector) of a spring, each checked by name."""
+        i, j = self._ends(i, j)
+        k = real(k, f"{label}: stiffness", positive=True)
+        check_spring_scale(k, label)
+        d = vector3(vector, f"{label}: {what}")
+        return label, i, j, k, d / np.linalg.norm(d)
+
     def _link(self, i: int, j: int, K6: NDArray, kind: tuple, label: str) -> int:
         self.links.append((i, j, K6))
         self.link_kinds.append(kind)
@@ -193,12 +190,7 @@ class SpaceFrameModel(Builder):
         """A translational spring of stiffness ``k`` (N/m) along ``direction`` between nodes i and
         j (j None: to the ground).  Between distinct nodes it must act along the line joining
         them (else its force would be a couple nobody carries)."""
-        label = name or f"spring {len(self.links)}"
-        i, j = self._ends(i, j)
-        k = real(k, f"{label}: stiffness", positive=True)
-        check_spring_scale(k, label)
-        d = vector3(direction, f"{label}: direction")
-        d = d / np.linalg.norm(d)
+        label, i, j, k, d = self._spring_input(i, j, k, direction, name or f"spring {len(self.links)}", "direction")
         if j >= 0 and self._gap(i, j) > 1e-12 * self._size():
             gap = np.subtract(self.nodes[j], self.nodes[i]) / self._gap(i, j)
             sine = float(np.linalg.norm(np.cross(d, gap)))
@@ -214,12 +206,7 @@ class SpaceFrameModel(Builder):
     def add_rotational_spring(self, i: int, j: int | None, k: float, axis: ArrayLike, name: str | None = None) -> int:
         """A rotational spring of stiffness ``k`` (N m/rad) about ``axis`` between the rotations of
         nodes i and j (j None: to the ground)."""
-        label = name or f"rotational spring {len(self.links)}"
-        i, j = self._ends(i, j)
-        k = real(k, f"{label}: stiffness", positive=True)
-        check_spring_scale(k, label)
-        a = vector3(axis, f"{label}: axis")
-        a = a / np.linalg.norm(a)
+        label, i, j, k, a = self._spring_input(i, j, k, axis, name or f"rotational spring {len(self.links)}", "axis")
         K6 = np.zeros((6, 6))
         K6[3:, 3:] = k * np.outer(a, a)
         return self._link(i, j, K6, ("rotational_spring", float(k), tuple(a)), label)
@@ -344,19 +331,7 @@ class SpaceFrameModel(Builder):
         resultants include it between the nodes."""
         from .loads import DIRECTIONS
 
-        if isinstance(member, (bool, np.bool_)) or not (isinstance(member, (int, np.integer)) and
-                                                          0 <= member < self._members):
-            raise ModelError(f"add_member_load: member {str(member)[:40]} does not exist (the model has "
-                             f"{self._members} members, numbered from 0: each add_beam and add_member call makes one)")
-        if direction not in DIRECTIONS:
-            raise ModelError(f"add_member_load: direction must be one of {', '.join(DIRECTIONS)}, got {_shown(direction)}")
-        if isinstance(q, (tuple, list, np.ndarray)):
-            if len(q) != 2:
-                raise ModelError(f"add_member_load: q must be a number or (start, end), got {_shown(q)}")
-            q0, q1 = real(q[0], "add_member_load: q start"), real(q[1], "add_member_load: q end")
-        else:
-            q0 = q1 = real(q, "add_member_load: q")
-        self.member_loads.append((int(member), q0, q1, direction, self._case(case)))
+        self._member_load(member, q, direction, case, DIRECTIONS)
 
     def add_gravity(self, g: ArrayLike = (0.0, 0.0, -9.81), case: int | None = None) -> int:
         """Self-weight of every beam whose section has a density (rho A g per length) as load
@@ -373,15 +348,6 @@ class SpaceFrameModel(Builder):
         """Load cases in use (nodal loads, member loads, gravity), 0..max."""
         used = [max(self.loads, default=0)] + [c for *_, c in self.member_loads] + [c for _, c in self.gravity]
         return max(used) + 1
-
-    def load_matrix(self) -> NDArray[np.float64]:
-        """(n_dof, n_cases) nodal loads; a case with no load is all zero.  Member loads and
-        gravity are not in it: :func:`fem.space.solution.solve` adds their equivalent nodal loads."""
-        F = np.zeros((self.n_dof, self.n_cases()))
-        for case, loads in self.loads.items():
-            for node, f in loads.items():
-                F[DOFS_PER_NODE * node: DOFS_PER_NODE * node + 6, case] += f
-        return F
 
     def solve(self, loads: NDArray | None = None, check: bool = True):
         """Assemble and solve all load cases on one factorization; see :func:`fem.space.solution.solve`."""
