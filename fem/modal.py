@@ -28,9 +28,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import constraints as cons
-from .assembly import assemble, stiffness_matrix
+from .assembly import assemble, balanced_stiffness_matrix, stiffness_matrix
 from .checks import frame_model, whole
-from .dofs import DOFS_PER_NODE, element_dofs
+from .dofs import DOF_NAMES, DOFS_PER_NODE, element_dofs
 from .errors import ModelError
 from .lazy import sp
 
@@ -146,7 +146,7 @@ def modal(model, n_modes: int = 6, mass: str = "consistent", rotary_inertia: boo
     ModelError
         No mass at all, or (without ``clip``) fewer finite modes than asked.
     """
-    from .solve import check_mechanism, hinge_nodes
+    from .solve import hinge_nodes
 
     frame_model(model)
     n_modes = whole(n_modes, "n_modes", minimum=1)
@@ -161,14 +161,45 @@ def modal(model, n_modes: int = 6, mass: str = "consistent", rotary_inertia: boo
     for node in hinge_nodes(model):
         equations.append(cons.Equation(DOFS_PER_NODE * node + 2, (), 0.0))
         owners.append(f"hinge at {model.node_label(node)}")
-    T, _, masters = cons.reduction(model.n_dof, equations, owners)
+    omega, U, asked, note = constrained_modes(model, K, M, equations, owners, n_modes, clip)
+    n_modes = len(omega)
+    coords = np.asarray(model.nodes, dtype=float).reshape(-1, 2)
+    r = np.zeros((model.n_dof, 3))
+    r[0::3, 0] = 1.0
+    r[1::3, 1] = 1.0
+    r[0::3, 2], r[1::3, 2], r[2::3, 2] = -coords[:, 1], coords[:, 0], 1.0
+    gamma = U.T @ (M @ r)                                   # (n_modes, 3)
+    total = np.einsum("ik,ik->k", r, M @ r)
+    return ModalSolution(model=model, frequencies=omega / (2 * np.pi), omega=omega,
+                         shapes=U.T.reshape(n_modes, model.n_nodes, 3), effective_mass=gamma**2, total_mass=total,
+                         mass=mass, requested=asked, note=note)
+
+
+def constrained_modes(model, K, M, equations: list, owners: list[str], n_modes: int, clip: bool,
+                      names: tuple[str, ...] = DOF_NAMES, balanced=None, no_mass: str | None = None):
+    """The lowest modes of K phi = omega^2 M phi under the constraint equations, for the plane
+    and the space solver alike: exact elimination (u = T u_M), the mechanism verdict
+    (:func:`fem.solve.check_mechanism` with ``names`` and ``balanced``), the massless DOFs
+    condensed statically (:func:`lowest_modes`), the modes beyond resolution refused or, with
+    ``clip``, dropped and said in the note.
+
+    Returns
+    -------
+    omega : (k,) ndarray            circular frequencies, rad/s
+    U : (n_dof, k) ndarray          mass-normalized mode shapes
+    asked : int                     the modes asked
+    note : str                      why fewer than asked ("" if none)
+    """
+    from .solve import check_mechanism
+
+    T, _, masters = cons.reduction(model.n_dof, equations, owners, names)
     Kr = (T.T @ K @ T).tocsc()
     Mr = (T.T @ M @ T).tocsc()
-    check_mechanism(model, Kr, masters, T)
+    check_mechanism(model, Kr, masters, T, names, balanced or balanced_stiffness_matrix)
     d = Mr.diagonal()
     if not np.any(d > 0):
-        raise ModelError("modal: the model has no mass: give its sections a density (Section(rho=...)) or add point "
-                         "masses (FrameModel.add_mass)")
+        raise ModelError(no_mass or "modal: the model has no mass: give its sections a density (Section(rho=...)) "
+                         "or add point masses (FrameModel.add_mass)")
     massed = int(np.count_nonzero(d > 0))
     asked = n_modes
     if n_modes > massed:
@@ -195,17 +226,7 @@ def modal(model, n_modes: int = 6, mass: str = "consistent", rotary_inertia: boo
     norms = np.sqrt(np.einsum("ik,ik->k", U, M @ U))
     U = U / norms
     lam = np.maximum(lam, 0.0)
-    omega = np.sqrt(lam)
-    coords = np.asarray(model.nodes, dtype=float).reshape(-1, 2)
-    r = np.zeros((model.n_dof, 3))
-    r[0::3, 0] = 1.0
-    r[1::3, 1] = 1.0
-    r[0::3, 2], r[1::3, 2], r[2::3, 2] = -coords[:, 1], coords[:, 0], 1.0
-    gamma = U.T @ (M @ r)                                   # (n_modes, 3)
-    total = np.einsum("ik,ik->k", r, M @ r)
-    return ModalSolution(model=model, frequencies=omega / (2 * np.pi), omega=omega,
-                         shapes=U.T.reshape(n_modes, model.n_nodes, 3), effective_mass=gamma**2, total_mass=total,
-                         mass=mass, requested=asked, note=note)
+    return np.sqrt(lam), U, asked, note
 
 
 def lowest_modes(Kr: sp.spmatrix, Mr: sp.spmatrix, n_modes: int) -> tuple[NDArray, NDArray]:

@@ -62,6 +62,8 @@ class SpaceFrameModel(Builder):
     link_names: list[str] = field(default_factory=list)
     constraints: list[Constraint] = field(default_factory=list)
     loads: dict[int, dict[int, NDArray[np.float64]]] = field(default_factory=dict)
+    masses: dict[int, list[tuple[float, NDArray[np.float64]]]] = field(default_factory=dict)
+    """node -> [(m, J (3, 3)), ...] point masses."""
     member_loads: list[tuple[int, float, float, str, int]] = field(default_factory=list)
     """(member, q start, q end, direction, case) per member load."""
     gravity: list[tuple[tuple[float, float, float], int]] = field(default_factory=list)
@@ -348,6 +350,31 @@ class SpaceFrameModel(Builder):
         """Load cases in use (nodal loads, member loads, gravity), 0..max."""
         used = [max(self.loads, default=0)] + [c for *_, c in self.member_loads] + [c for _, c in self.gravity]
         return max(used) + 1
+
+    def add_mass(self, node: int, m: float, J: ArrayLike = (0.0, 0.0, 0.0)) -> None:
+        """A point mass at ``node``: ``m`` (kg) on its translations and the inertia ``J`` (kg m^2,
+        global axes) on its rotations -- (Jxx, Jyy, Jzz) or a symmetric positive semi-definite
+        3x3 tensor; added to any mass already there."""
+        node = self._check_node(node)
+        m = real(m, "add_mass: m", nonnegative=True)
+        try:
+            J = np.array(J, dtype=float)
+        except (TypeError, ValueError):
+            raise ModelError(f"add_mass: J must be (Jxx, Jyy, Jzz) or a 3x3 tensor, got {_shown(J)}") from None
+        if J.shape == (3,):
+            J = np.diag(J)
+        if J.shape != (3, 3) or not np.all(np.isfinite(J)):
+            raise ModelError(f"add_mass: J must be finite (Jxx, Jyy, Jzz) or a 3x3 tensor, got shape {J.shape}")
+        if np.abs(J - J.T).max() > 1e-12 * max(np.abs(J).max(), 1e-300) or np.linalg.eigvalsh(0.5 * (J + J.T))[0] < \
+                -1e-12 * max(np.abs(J).max(), 1e-300):
+            raise ModelError(f"add_mass: J must be symmetric positive semi-definite, got {J.tolist()}")
+        self.masses.setdefault(node, []).append((m, 0.5 * (J + J.T)))
+
+    def modal(self, n_modes: int = 6, mass: str = "consistent", rotary_inertia: bool = False, clip: bool = False):
+        """The lowest ``n_modes`` natural frequencies and mode shapes; see :func:`fem.space.modal.modal`."""
+        from .modal import modal
+
+        return modal(self, n_modes, mass=mass, rotary_inertia=rotary_inertia, clip=clip)
 
     def solve(self, loads: NDArray | None = None, check: bool = True):
         """Assemble and solve all load cases on one factorization; see :func:`fem.space.solution.solve`."""
