@@ -158,3 +158,29 @@ def test_random_space_frame_with_uniform_member_loads_matches_opensees(seed):
     assert scaled_gap(sol.u[0], u) < 1e-10
     assert scaled_gap(sol.reactions(0)[grounded], reactions[grounded]) < 1e-10
     assert scaled_gap(sol.end_forces[0], forces) < 1e-10
+
+
+def test_cantilever_bending_frequencies_match_opensees_consistent_mass():
+    """An inclined cantilever of 10 elements, consistent mass: every frequency OpenSees finds
+    (elasticBeamColumn -mass rho A -cMass, eigen -fullGenLapack) is one of ours to 1e-9.  Its
+    consistent mass has no torsional inertia, so our torsional modes (rho Ip) have no
+    counterpart there: they are left out of the comparison, not the other way round."""
+    E, G, rho, A, Iy, Iz, J = 2e11, 8e10, 7850.0, 1e-3, 2e-7, 8e-8, 1e-9
+    m = SpaceFrameModel()
+    root, tip = m.add_node(0, 0, 0), m.add_node(1 / 3, 2 / 3, 2 / 3)
+    m.add_member(root, tip, SpaceSection(E=E, G=G, A=A, Iy=Iy, Iz=Iz, J=J, rho=rho), 10, vecxz=(0.0, 0.0, 1.0))
+    m.fix(root)
+    ours = m.modal(12).frequencies
+    ops.wipe()
+    ops.model("basic", "-ndm", 3, "-ndf", 6)
+    for k, p in enumerate(m.nodes):
+        ops.node(k + 1, *p)
+    ops.fix(1, 1, 1, 1, 1, 1, 1)
+    ops.geomTransf("Linear", 1, 0.0, 0.0, 1.0)
+    for e, (i, j, *_) in enumerate(m.beams):
+        ops.element("elasticBeamColumn", e + 1, i + 1, j + 1, A, E, G, J, Iy, Iz, 1, "-mass", rho * A, "-cMass")
+    theirs = np.sqrt(np.array(ops.eigen("-fullGenLapack", 6))) / (2 * np.pi)
+    ops.wipe()
+    assert theirs.max() <= ours.max() * (1 + 1e-9)   # ours reach past theirs
+    for f in theirs:
+        assert np.min(np.abs(ours / f - 1)) < 1e-9, (f, ours)
