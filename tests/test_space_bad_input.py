@@ -126,3 +126,30 @@ def test_joints_fix_loads_and_mpc():
         m.add_beam(a, b, s, vecxz=(0, 0, 1))
         m.fix(a, dofs=("ry",))
         m.solve()
+
+
+def test_a_stiffness_beyond_double_precision_is_refused_by_name():
+    """E A / L = 1e200 N/m cannot be multiplied by another stiffness in double precision
+    (fem.scale): refused naming the beam and the quantity, not solved."""
+    m, a, b, _ = frame()
+    m.add_beam(a, b, SpaceSection(**{**OK, "E": 1e203}), vecxz=(0, 0, 1))
+    m.fix(a)
+    m.add_load(b, fx=1.0)
+    with pytest.raises(StiffnessScaleError, match="beam 0: its stiffness overflows double precision: E A / L"):
+        m.solve()
+
+
+def test_stable_but_ill_conditioned_is_its_own_verdict():
+    """A stiff beam (E A / L ~ 1e8 N/m) held to the ground only by a bushing of 1e-9 in every
+    direction: stable (no mechanism: the balanced model is regular), but the stiffness ratio is
+    beyond double precision -- IllConditionedError with that ratio, not a mechanism and not a
+    number."""
+    from fem import IllConditionedError
+
+    m, a, b, s = frame()
+    m.add_beam(a, b, s, vecxz=(0, 0, 1))
+    m.add_bushing(a, None, 1e-9 * np.eye(6))
+    m.add_load(b, fy=1.0)
+    with pytest.raises(IllConditionedError, match="ill-conditioned: stiffness ratio") as info:
+        m.solve()
+    assert info.value.stiffness_ratio > 1e13

@@ -25,6 +25,7 @@ from ..model import MAX_ELEMENTS_PER_MEMBER, MIN_RELATIVE_LENGTH
 from ..scale import check_spring_scale
 from . import constraints as cons
 from .dofs import DOF_NAMES
+from .element import MIN_VECXZ_SINE
 from .sections import SpaceSection
 
 COINCIDENT_TOL = 1.0e-9
@@ -113,7 +114,7 @@ class SpaceFrameModel(Builder):
             vecxz = (1.0, 0.0, 0.0) if abs(axis[2]) > 0.9 else (0.0, 0.0, 1.0)
         v = vector3(vecxz, f"{label}: vecxz")
         sine = float(np.linalg.norm(np.cross(v, axis))) / float(np.linalg.norm(v))
-        if not sine > 1e-6:
+        if not sine > MIN_VECXZ_SINE:
             raise ModelError(f"{label}: vecxz = {tuple(float(c) for c in v)} is parallel to the member (from "
                              f"{self.node_label(i)} to {self.node_label(j)}), so it fixes no local x-z plane: give a "
                              "vector across the member")
