@@ -77,3 +77,11 @@ def frame_model(model, what: str = "model"):
     if getattr(type(model), "frame_model", None) is not True:
         raise ModelError(f"{what} must be a fem.FrameModel, got {_shown(model)}")
     return model
+
+
+def space_frame_model(model, what: str = "model"):
+    """``model`` if it is a :class:`fem.SpaceFrameModel` (known by its class's
+    ``space_frame_model`` mark; a plane model is refused here, a space one by :func:`frame_model`)."""
+    if getattr(type(model), "space_frame_model", None) is not True:
+        raise ModelError(f"{what} must be a fem.SpaceFrameModel, got {_shown(model)}")
+    return model

@@ -153,3 +153,15 @@ def test_stable_but_ill_conditioned_is_its_own_verdict():
     with pytest.raises(IllConditionedError, match="ill-conditioned: stiffness ratio") as info:
         m.solve()
     assert info.value.stiffness_ratio > 1e13
+
+
+def test_each_solver_refuses_the_other_dimensions_model():
+    """fem.solve takes plane models only, fem.space.solve space models only: named, not a crash."""
+    import fem
+    import fem.space
+
+    m, a, b, s = frame()
+    with pytest.raises(ModelError, match="model must be a fem.FrameModel, got SpaceFrameModel"):
+        fem.solve(m)
+    with pytest.raises(ModelError, match="model must be a fem.SpaceFrameModel, got FrameModel"):
+        fem.space.solve(fem.FrameModel())

@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..assembly import assemble
-from ..checks import frame_model, whole
+from ..checks import space_frame_model, whole
 from ..dofs import element_dofs
 from ..errors import ModelError
 from ..modal import constrained_modes
@@ -80,7 +80,7 @@ def modal(model, n_modes: int = 6, mass: str = "consistent", rotary_inertia: boo
     ModelError
         No mass at all, or (without ``clip``) fewer finite modes than asked.
     """
-    frame_model(model)
+    space_frame_model(model)
     n_modes = whole(n_modes, "n_modes", minimum=1)
     if mass not in ("consistent", "lumped"):
         raise ModelError(f"modal: mass must be 'consistent' or 'lumped', got {str(mass)[:40]!r}")

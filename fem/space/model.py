@@ -45,8 +45,9 @@ class SpaceFrameModel(Builder):
     methods, then :meth:`solve`.
     """
 
-    frame_model = True
-    """The mark :func:`fem.checks.frame_model` knows a frame model by."""
+    space_frame_model = True
+    """The mark :func:`fem.checks.space_frame_model` knows a space model by (and the plane
+    solver's :func:`fem.checks.frame_model` refuses it)."""
     dof_names = DOF_NAMES
 
     nodes: list[tuple[float, float, float]] = field(default_factory=list)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ..checks import frame_model, node_index, whole
+from ..checks import node_index, space_frame_model, whole
 from ..errors import ModelError
 from ..lazy import sp
 from ..solve import _load_array, constrained_solve
@@ -243,7 +243,7 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> SpaceSolut
     MechanismError, IllConditionedError, SolveError
         As the plane solver.
     """
-    frame_model(model)
+    space_frame_model(model)
     if model.n_nodes == 0:
         raise ModelError("the model has no nodes")
     K, beams, links = stiffness_matrix(model)
