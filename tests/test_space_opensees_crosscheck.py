@@ -6,7 +6,8 @@ shear areas) with a Linear geomTransf and the same vecxz, rigidLink beam, equalD
 joints, zeroLength elements (Elastic materials) for the springs between coincident nodes and to
 the ground, the Transformation constraint handler and a dense LAPACK solve.  Displacements,
 reactions and the element end forces in local axes agree to 1e-10 of their largest value, also
-with uniform member loads on every beam (eleLoad -beamUniform).
+with uniform member loads on every beam (eleLoad -beamUniform) and with end releases
+(-releasez, -releasey).
 """
 from __future__ import annotations
 
@@ -69,9 +70,10 @@ def random_frame(rng):
     return m, beams, links, springs, balls
 
 
-def opensees_solve(m, beams, links, springs, balls, uniform=None):
+def opensees_solve(m, beams, links, springs, balls, uniform=None, releases=None):
     """Displacements (n, 6), reactions (n, 6) and beam local end forces (n_beams, 12);
-    ``uniform`` (n_beams, 3): uniform member loads (wy, wz, wx) per beam (eleLoad -beamUniform)."""
+    ``uniform`` (n_beams, 3): uniform member loads (wy, wz, wx) per beam (eleLoad -beamUniform);
+    ``releases``: {beam: extra elasticBeamColumn arguments, e.g. ["-releasez", 2]}."""
     ops.wipe()
     ops.model("basic", "-ndm", 3, "-ndf", 6)
     for k, p in enumerate(m.nodes):
@@ -85,7 +87,7 @@ def opensees_solve(m, beams, links, springs, balls, uniform=None):
                         props["Iy"], props["Iz"], props["Asy"], props["Asz"], e + 1)
         else:
             ops.element("elasticBeamColumn", e + 1, i + 1, j + 1, props["A"], props["E"], props["G"], props["J"],
-                        props["Iy"], props["Iz"], e + 1)
+                        props["Iy"], props["Iz"], e + 1, *(releases or {}).get(e, []))
     for master, slave in links:
         ops.rigidLink("beam", master + 1, slave + 1)
     for master, slave in balls:
@@ -184,3 +186,19 @@ def test_cantilever_bending_frequencies_match_opensees_consistent_mass():
     assert theirs.max() <= ours.max() * (1 + 1e-9)   # ours reach past theirs
     for f in theirs:
         assert np.min(np.abs(ours / f - 1)) < 1e-9, (f, ours)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_random_space_frame_with_end_releases_matches_opensees(seed):
+    """The same frames with the x-y bending released at the far end of the last beam and the x-z
+    bending at the near end of the one before (OpenSees: elasticBeamColumn -releasez 2 and
+    -releasey 1)."""
+    m, beams, links, springs, balls = random_frame(np.random.default_rng(seed))
+    last = len(beams) - 1
+    m.release(last, "j", dofs=("rz",))
+    m.release(last - 1, "i", dofs=("ry",))
+    sol = m.solve()
+    u, reactions, forces = opensees_solve(m, beams, links, springs, balls,
+                                          releases={last: ["-releasez", 2], last - 1: ["-releasey", 1]})
+    assert scaled_gap(sol.u[0], u) < 1e-10
+    assert scaled_gap(sol.end_forces[0], forces) < 1e-10

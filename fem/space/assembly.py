@@ -18,6 +18,7 @@ from ..scale import STIFFNESS_RANGE
 from ..errors import StiffnessScaleError
 from .dofs import DOFS_PER_NODE
 from .element import beam_stiffness_local, link_stiffness, local_axes, rotation, to_global
+from .releases import condense, release_flags
 from .sections import flexibility
 
 
@@ -43,6 +44,8 @@ class SpaceBeamArrays:
     K_local: NDArray[np.float64]
     R: NDArray[np.float64]
     K: NDArray[np.float64]
+    released: NDArray[np.int_] | None = None   # (m, 3) flags for (rx, ry, rz): 0, 1 end i, 2 end j, 3 both
+    K_full: NDArray[np.float64] | None = None   # (m, 12, 12) local stiffness before the releases
 
 
 def beam_geometry(model) -> tuple[NDArray, NDArray, NDArray]:
@@ -67,7 +70,13 @@ def beam_arrays(model) -> SpaceBeamArrays:
     check_scales(model, flex, L)
     K_local = beam_stiffness_local(L, flex)
     R = rotation(axes)
-    return SpaceBeamArrays(conn, element_dofs(conn, DOFS_PER_NODE), L, axes, flex, K_local, R, to_global(R, K_local))
+    flags = release_flags(model)
+    if flags is None:
+        return SpaceBeamArrays(conn, element_dofs(conn, DOFS_PER_NODE), L, axes, flex, K_local, R,
+                               to_global(R, K_local))
+    K_c, _ = condense(K_local, flags)
+    return SpaceBeamArrays(conn, element_dofs(conn, DOFS_PER_NODE), L, axes, flex, K_c, R, to_global(R, K_c), flags,
+                           K_local)
 
 
 _SCALES = (("E A / L", lambda f: 1.0 / f[0]), ("G J / L", lambda f: 1.0 / f[1]),
@@ -149,7 +158,11 @@ def balanced_stiffness_matrix(model) -> sp.csr_matrix:
     one = np.ones_like(L)
     flex = np.stack([one, 12.0 / L**2, 12.0 / L**2, 6.0 / L, 4.0 * one, 12.0 / L**2, 6.0 / L, 4.0 * one,
                      0.0 * one, 0.0 * one])
-    K_beams = to_global(rotation(axes), beam_stiffness_local(L, flex))
+    K_loc = beam_stiffness_local(L, flex)
+    flags = release_flags(model)
+    if flags is not None:   # a released end is a hinge of the balanced model too
+        K_loc, _ = condense(K_loc, flags)
+    K_beams = to_global(rotation(axes), K_loc)
     l_ref = float(np.median(L)) if len(L) else 1.0
     links = [(i, j, balanced_joint(np.asarray(K6), l_ref)) for i, j, K6 in model.links]
     arrays = link_arrays(links)

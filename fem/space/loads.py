@@ -78,6 +78,10 @@ def fixed_end(model, beams, p: NDArray) -> NDArray[np.float64]:
             out[c, :, o + 5] = xy[:, end + 2]
             out[c, :, o + 2] = xz[:, end + 1]
             out[c, :, o + 4] = -xz[:, end + 2]
+    if beams.released is not None:
+        from .releases import condense
+
+        _, out = condense(beams.K_full, beams.released, out)
     return out
 
 

@@ -64,6 +64,8 @@ class SpaceFrameModel(Builder):
     link_names: list[str] = field(default_factory=list)
     constraints: list[Constraint] = field(default_factory=list)
     loads: dict[int, dict[int, NDArray[np.float64]]] = field(default_factory=dict)
+    releases: dict[int, dict[str, int]] = field(default_factory=dict)
+    """beam -> {"rx" | "ry" | "rz": 1 end i, 2 end j, 3 both} released local rotations."""
     masses: dict[int, list[tuple[float, NDArray[np.float64]]]] = field(default_factory=dict)
     """node -> [(m, J (3, 3)), ...] point masses."""
     member_loads: list[tuple[int, float, float, str, int]] = field(default_factory=list)
@@ -352,6 +354,26 @@ class SpaceFrameModel(Builder):
         """Load cases in use (nodal loads, member loads, gravity), 0..max."""
         used = [max(self.loads, default=0)] + [c for *_, c in self.member_loads] + [c for _, c in self.gravity]
         return max(used) + 1
+
+    def release(self, beam: int, end: str = "j", dofs: Sequence[str] = ("ry", "rz")) -> None:
+        """Release the local rotations ``dofs`` ("rx": the twist, "ry", "rz": bending) at end "i"
+        or "j" of beam element ``beam``: a hinge about those local axes, exact by static
+        condensation (:mod:`fem.space.releases`), no extra node.  Both bending rotations at
+        both ends and the twist at one: an axial bar.  A node that only released ends meet has
+        rotations nothing holds: fix them (the verdict names them otherwise)."""
+        from .releases import RELEASE_DOFS
+
+        if isinstance(beam, (bool, np.bool_)) or not (isinstance(beam, (int, np.integer)) and 0 <= beam < len(self.beams)):
+            raise ModelError(f"release: beam {str(beam)[:40]} does not exist (the model has {len(self.beams)} beams)")
+        if end not in ("i", "j"):
+            raise ModelError(f"release: end must be 'i' or 'j', got {_shown(end)}")
+        dofs = (dofs,) if isinstance(dofs, str) else tuple(dofs)
+        bad = [d for d in dofs if d not in RELEASE_DOFS]
+        if bad or not dofs:
+            raise ModelError(f"release: dofs must be some of {', '.join(RELEASE_DOFS)} (local rotations), got {dofs!r}")
+        by_dof = self.releases.setdefault(int(beam), {})
+        for d in dofs:
+            by_dof[d] = by_dof.get(d, 0) | (1 if end == "i" else 2)
 
     def add_mass(self, node: int, m: float, J: ArrayLike = (0.0, 0.0, 0.0)) -> None:
         """A point mass at ``node``: ``m`` (kg) on its translations and the inertia ``J`` (kg m^2,
