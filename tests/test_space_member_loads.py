@@ -134,3 +134,18 @@ def test_the_x_z_plane_of_a_round_tapered_timoshenko_member_mirrors_the_x_y_plan
     assert u[1][:, [2, 4, 8, 10]] == pytest.approx(u[0][:, [1, 5, 7, 11]] * [1, -1, 1, -1], rel=1e-10, abs=1e-18)
     f = sol.end_forces
     assert f[1][:, [2, 4, 8, 10]] == pytest.approx(f[0][:, [1, 5, 7, 11]] * [1, -1, 1, -1], rel=1e-10, abs=1e-9)
+
+
+def test_gravity_includes_the_point_masses_weight():
+    """A massless cantilever along x with a tip mass m: gravity g along -z bends it by
+    m g L^3 / (3 E Iy) and the root carries m g up (Timoshenko & Gere, the cantilever's tip load)."""
+    m = SpaceFrameModel()
+    root, tip = m.add_node(0, 0, 0), m.add_node(1.5, 0, 0)
+    m.add_beam(root, tip, SpaceSection(E=E, G=G, A=A, Iy=IY, Iz=IZ, J=J), vecxz=(0, 0, 1))
+    m.fix(root)
+    m.add_mass(tip, 40.0, J=(0.1, 0.1, 0.1))
+    case = m.add_gravity((0.0, 0.0, -9.81))
+    sol = m.solve()
+    W = 40.0 * 9.81
+    assert sol.displacement(tip, case)[2] == pytest.approx(-W * 1.5**3 / (3 * E * IY), rel=1e-12)
+    assert sol.reactions(case)[root][2] == pytest.approx(W, rel=1e-12)

@@ -340,9 +340,9 @@ class SpaceFrameModel(Builder):
         self._member_load(member, q, direction, case, DIRECTIONS)
 
     def add_gravity(self, g: ArrayLike = (0.0, 0.0, -9.81), case: int | None = None) -> int:
-        """Self-weight of every beam whose section has a density (rho A g per length) as load
-        case ``case`` (default: a new one after the highest used); returns the case.  ``g``
-        (m/s^2) in global axes."""
+        """Self-weight of every beam whose section has a density (rho A g per length) and of the
+        point masses (:meth:`add_mass`, m g) as load case ``case`` (default: a new one after the
+        highest used); returns the case.  ``g`` (m/s^2) in global axes."""
         g = tuple(float(v) for v in vector3(g, "add_gravity: g", nonzero=False))
         if case is None:
             case = self.n_cases() if (self.loads or self.member_loads or self.gravity) else 0

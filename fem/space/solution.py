@@ -269,6 +269,9 @@ def _add_span_loads(model, beams, F: NDArray):
 
     n_cases = max(F.shape[1], model.n_cases())
     F = np.hstack([F, np.zeros((F.shape[0], n_cases - F.shape[1]))]) if n_cases > F.shape[1] else F.copy()
+    for g, case in model.gravity:   # point masses: their weight m g on the translations
+        for node, items in model.masses.items():
+            F[DOFS_PER_NODE * node: DOFS_PER_NODE * node + 3, case] += sum(m for m, _ in items) * np.asarray(g)
     span = span_coefficients(model, beams, n_cases)
     if span is None:
         return F, None, None
