@@ -10,8 +10,17 @@ from .errors import IllConditionedError, MechanismError, ModelError, SolveError
 from .model import FrameModel
 from .sections import Section
 from .solve import Solution, solve
-from .space import SpaceFrameModel, SpaceSection
 
 __all__ = ["DOF_NAMES", "FrameModel", "IllConditionedError", "MechanismError", "ModelError", "Section", "Solution", "SolveError",
            "SpaceFrameModel", "SpaceSection",
            "dof_index", "solve"]
+
+
+def __getattr__(name: str):
+    """``fem.SpaceFrameModel`` and ``fem.SpaceSection`` import :mod:`fem.space` on first use, so
+    the plane solver's users do not pay for it."""
+    if name in ("SpaceFrameModel", "SpaceSection"):
+        from . import space
+
+        return getattr(space, name)
+    raise AttributeError(f"module 'fem' has no attribute {name!r}")
