@@ -227,6 +227,13 @@ class SpaceSolution:
         return 0.5 * np.einsum("cla,cla->cl", self._link_motion(), self.link_forces)
 
 
+    def write_vtu(self, path, case: int = 0, points_per_element: int = 8, field_data: dict | None = None):
+        """One load case as a .vtu file for ParaView; see :mod:`fem.space.vtk`."""
+        from .vtk import write_vtu
+
+        return write_vtu(path, self, self._case(case), points_per_element, field_data)
+
+
 def solve(model, loads: NDArray | None = None, check: bool = True) -> SpaceSolution:
     """Assemble, eliminate the constraints exactly, judge and solve every load case at once.
 
