@@ -274,3 +274,28 @@ def test_biaxial_bending_stress_at_the_root_corner_and_no_number_without_fibres(
     m2, root2, tip2, _, _ = inclined_cantilever()
     m2.add_load(tip2, fz=1.0)
     assert np.isnan(m2.solve().sigma_max()).all()
+
+
+def test_a_tube_from_fem_shapes_in_torsion_and_bending():
+    """SpaceSection.from_shape(fem.shapes.tube(d, t)): a tube cantilever twists T L / (G J) with
+    J = pi (d^4 - (d - 2 t)^4) / 32 and bends P L^3 / (3 E I) + P L / (G As) with I = J / 2 (hand
+    forms of a circular tube, Timoshenko & Gere 3.3 and 9.11; As the shape's shear area), and
+    without shear areas the Euler-Bernoulli value alone."""
+    from fem import ModelError
+    from fem.shapes import tube
+
+    d, t, L, T, P = 0.05, 0.004, 1.4, 80.0, 300.0
+    props = tube(d, t)
+    J_hand = np.pi * (d**4 - (d - 2 * t) ** 4) / 32
+    for shear in (True, False):
+        m = SpaceFrameModel()
+        root, tip = m.add_node(0, 0, 0), m.add_node(L, 0, 0)
+        m.add_beam(root, tip, SpaceSection.from_shape(E, G, props, shear=shear))   # round: no vecxz needed
+        m.fix(root)
+        m.add_load(tip, fy=P, mx=T)
+        u = m.solve().displacement(tip)
+        assert u[3] == pytest.approx(T * L / (G * J_hand), rel=1e-12)
+        bending = P * L**3 / (3 * E * J_hand / 2)
+        assert u[1] == pytest.approx(bending + (P * L / (G * props.Asy) if shear else 0.0), rel=1e-12)
+    with pytest.raises(ModelError, match="shape must be a fem.shapes.ShapeProperties"):
+        SpaceSection.from_shape(E, G, "tube")

@@ -76,6 +76,20 @@ class SpaceSection:
             check_law(getattr(self, law), f"SpaceSection.{law}", optional=law not in ("A", "Iy", "Iz", "J"),
                       end_may_vanish=law in ("A", "Iy", "Iz", "J"))
 
+    @classmethod
+    def from_shape(cls, E: float, G: float, shape, rho=None, shear: bool = True, name: str | None = None):
+        """The section of a shape's constants (a :class:`fem.shapes.ShapeProperties`, e.g.
+        ``fem.shapes.tube(d, t)``: the same local axes, b along y and h along z): A, Iy, Iz, J,
+        cy, cz and -- with ``shear`` -- the shear areas Asy, Asz (Timoshenko), else Euler-Bernoulli."""
+        try:
+            values = {k: getattr(shape, k) for k in ("A", "Iy", "Iz", "J", "Asy", "Asz", "cy", "cz")}
+        except AttributeError:
+            raise ModelError(f"SpaceSection.from_shape: shape must be a fem.shapes.ShapeProperties (from "
+                             f"fem.shapes.tube, rectangle, ...), got {str(shape)[:60]!r}") from None
+        if not shear:
+            values.update(Asy=None, Asz=None)
+        return cls(E=E, G=G, rho=rho, name=name, **values)
+
     def values(self, name: str, xi: NDArray[np.float64]) -> NDArray[np.float64]:
         """Law ``name`` ("A", "Iy", "Iz", "J", "rho", "Asy", "Asz", "cy", "cz") at member
         coordinates ``xi`` (any shape)."""
