@@ -115,19 +115,22 @@ def fixed_end_forces_of(model, beams: BeamArrays, px: NDArray, py: NDArray, cond
     """(n_cases, m, 6) local forces the nodes exert on each clamped beam under its span loads,
     condensed where the beam has releases."""
     from .loads import fixed_end_forces
-    from .sections import inverse_law_moments
+    from .sections import inverse_law_moments, shear_moments
 
     table = np.asarray(model.beams, dtype=float).reshape(-1, 6)
     section_index = table[:, 2].astype(int)
     m = len(beams.L)
     A_mom, I_mom = np.zeros((4, m)), np.zeros((6, m))
+    S_mom = np.zeros((4, m)) if any(s.As is not None for s in model.sections) else None   # Timoshenko
     for k, section in enumerate(model.sections):
         rows = np.flatnonzero(section_index == k)
         if rows.size:
             A_mom[:, rows] = inverse_law_moments(section, "A", table[rows, 3], table[rows, 4], (0, 1, 2, 3), model.taper)
             I_mom[:, rows] = inverse_law_moments(section, "I", table[rows, 3], table[rows, 4], tuple(range(6)),
                                                  model.taper)
-    r = np.stack([fixed_end_forces(beams.L, A_mom, I_mom, px[c], py[c]) for c in range(px.shape[0])])
+            if section.As is not None:
+                S_mom[:, rows] = shear_moments(section, table[rows, 3], table[rows, 4], (0, 1, 2, 3), model.taper)
+    r = np.stack([fixed_end_forces(beams.L, A_mom, I_mom, px[c], py[c], S_mom) for c in range(px.shape[0])])
     if condense and beams.released is not None:
         _, r = condense_released(beams.K_full, beams.released, r)
     return r

@@ -126,7 +126,10 @@ def plan_batch(model, loaded_nodes=()) -> BatchPlan:
     frame_model(model, "plan_batch: model")
     unsupported = [what for what, present in (("end releases", getattr(model, "releases", None)),
                                               ("member loads", getattr(model, "member_loads", None)),
-                                              ("gravity", getattr(model, "gravity", None))) if present]
+                                              ("gravity", getattr(model, "gravity", None)),
+                                              ("shear areas (Section.As, Timoshenko)",
+                                               any(getattr(s, "As", None) is not None for s in model.sections)))
+                   if present]
     if unsupported:
         raise ModelError(f"plan_batch: the batched solver takes nodal loads on models without {' or '.join(unsupported)}; "
                          "solve such a model with FrameModel.solve")

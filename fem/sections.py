@@ -74,6 +74,12 @@ class Section:
     name : str or None
         Where the section comes from (e.g. the case key path ``machine.legs[0].bar``), named
         by the errors about it (:class:`fem.errors.StiffnessScaleError`).
+    As : Law or None
+        Shear area (k A, e.g. ``fem.shapes.tube(d, t).Asz``), m^2: given, the element is a
+        Timoshenko beam (shear flexibility int ds / (G As), exact like the bending one, as the
+        space section's ``Asy``/``Asz``); None: Euler-Bernoulli.
+    G : float or None
+        Shear modulus, Pa; required when ``As`` is given.
     """
 
     E: float
@@ -82,15 +88,22 @@ class Section:
     c: Law | None = None
     rho: Law | None = None
     name: str | None = None
+    As: Law | None = None
+    G: float | None = None
 
     def __post_init__(self) -> None:
         real(self.E, "Section.E", positive=True)
-        for name in ("A", "I", "c", "rho"):
-            check_law(getattr(self, name), f"Section.{name}", optional=name in ("c", "rho"),
+        for name in ("A", "I", "c", "rho", "As"):
+            check_law(getattr(self, name), f"Section.{name}", optional=name in ("c", "rho", "As"),
                       end_may_vanish=name in ("A", "I"))
+        if self.G is not None:
+            real(self.G, "Section.G", positive=True)
+        elif self.As is not None:
+            raise ModelError("Section.G (the shear modulus, Pa) is required when Section.As is given: the shear "
+                             "flexibility is int ds / (G As)")
 
     def values(self, name: str, xi: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Evaluate law ``name`` ("A", "I", "c" or "rho") at member coordinates ``xi`` (any shape)."""
+        """Evaluate law ``name`` ("A", "I", "c", "rho" or "As") at member coordinates ``xi`` (any shape)."""
         return law_values(getattr(self, name), f"Section.{name}", xi)
 
     def kind(self, name: str) -> str:
@@ -330,9 +343,22 @@ def flexibility_integrals(
 ) -> NDArray[np.float64]:
     """(a0, b0, b1, b2) for elements of one section, shape (4, m); units m/N, 1/(N m), 1/N, m/N.
 
-    ``taper="stepped"`` replaces the law by its value at mid-element (a uniform element).
+    ``taper="stepped"`` replaces the law by its value at mid-element (a uniform element).  With a
+    shear area ``As`` the tip's transverse flexibility b2 gains int_0^L ds / (G As)
+    (:func:`shear_moments`; a tip force V moves the tip by b2 V + b1 M, Timoshenko's beam).
     """
-    return scale_flexibility(unit_flexibility(section, xi0, xi1, taper), L)
+    flex = scale_flexibility(unit_flexibility(section, xi0, xi1, taper), L)
+    if getattr(section, "As", None) is not None:
+        with np.errstate(over="ignore", under="ignore"):
+            flex[3] = flex[3] + np.asarray(L, dtype=float) * shear_moments(section, xi0, xi1, (0,), taper)[0]
+    return flex
+
+
+def shear_moments(section: Section, xi0: NDArray, xi1: NDArray, powers: tuple[int, ...],
+                  taper: Taper = "exact") -> NDArray[np.float64]:
+    """int_0^1 u^k / (G As) dt (:func:`inverse_law_moments` of the shear area with the shear
+    modulus, closed forms as for the other laws), (len(powers), m); the plane section's only."""
+    return inverse_law_moments(section, "As", xi0, xi1, powers, taper, modulus=section.G)
 
 
 def inverse_law_moments(section: Section, name: str, xi0: NDArray, xi1: NDArray, powers: tuple[int, ...],
