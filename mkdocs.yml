@@ -72,6 +72,7 @@ nav:
   - Verification: verification.md
   - Speed: speed.md
   - The frame solver: frame-solver.md
+  - The frame solver in space: space-frame.md
   - Python API: api.md
   - Troubleshooting: troubleshooting.md
   - Changelog: changelog.md
