@@ -64,7 +64,7 @@ class BatchPlan:
     chains : list of Chain
     retained : (n_r,) int ndarray            nodes kept in the reduced system
     node_position : (n_nodes,) int ndarray   position of a node among the retained (-1: condensed)
-    unit_flexibility : (4, m) ndarray        per-length flexibility of every beam
+    unit_flexibility : (5, m) ndarray        per-length flexibility of every beam (the shear row last)
     slaves, masters : int ndarrays           retained-DOF indices of slave and independent DOFs
     terms : list of lists of (column, coefficient)
                                              u[slave_e] = sum coefficient u[column] + g_e; coefficient
@@ -126,10 +126,7 @@ def plan_batch(model, loaded_nodes=()) -> BatchPlan:
     frame_model(model, "plan_batch: model")
     unsupported = [what for what, present in (("end releases", getattr(model, "releases", None)),
                                               ("member loads", getattr(model, "member_loads", None)),
-                                              ("gravity", getattr(model, "gravity", None)),
-                                              ("shear areas (Section.As, Timoshenko)",
-                                               any(getattr(s, "As", None) is not None for s in model.sections)))
-                   if present]
+                                              ("gravity", getattr(model, "gravity", None))) if present]
     if unsupported:
         raise ModelError(f"plan_batch: the batched solver takes nodal loads on models without {' or '.join(unsupported)}; "
                          "solve such a model with FrameModel.solve")

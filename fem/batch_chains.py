@@ -7,9 +7,9 @@ A *straight* chain -- its interior nodes on the line between its ends at fixed f
 :meth:`fem.FrameModel.add_member` makes them -- has, in its own axes (x' from its first node to
 its last, length L), the flexibility
 
-    F = [[L a, 0, 0], [0, L^3 b3, L^2 b2], [0, L^2 b2, L b1]]
+    F = [[L a, 0, 0], [0, L^3 b3 + L s, L^2 b2], [0, L^2 b2, L b1]]
 
-with four constants from the section laws, summed once (:func:`straighten`): per model it needs
+(s the shear flexibility sum of Timoshenko sections, ``Section.As``; 0 without) with constants from the section laws, summed once (:func:`straighten`): per model it needs
 only its end points.  Any other chain is summed element by element (:func:`general_stiffness`).
 """
 from __future__ import annotations
@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from .assembly import balanced_flexibility
 from .errors import ModelError
-from .sections import unit_flexibility
+from .sections import unit_flexibility_with_shear
 
 STRAIGHT_TOL = 1.0e-12
 """A chain whose interior nodes lie within this fraction of its length of the line between its
@@ -47,6 +47,8 @@ class Chain:
     balanced: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
     determinant: float = 0.0
     """b1 b3 - b2^2 of ``constants`` (the bending flexibility's determinant over L^4)."""
+    shear: float = 0.0
+    """s = sum_k dt_k int dt / (G As) of the elements (Timoshenko: F_11 gains L s); 0 without As."""
 
 
 def straighten(model, chain: Chain, unit: NDArray) -> Chain:
@@ -73,7 +75,8 @@ def straighten(model, chain: Chain, unit: NDArray) -> Chain:
     with np.errstate(all="ignore"):
         a, b1, b2, b3 = (np.longdouble(v) for v in real)
         determinant = float(b1 * b3 - b2 * b2)
-    return Chain(chain.nodes, chain.beams, chain.flip, True, tuple(t), real, balanced, determinant)
+    shear = float(np.sum(u[4] * dt))          # a shear flexibility is the same loaded at either end
+    return Chain(chain.nodes, chain.beams, chain.flip, True, tuple(t), real, balanced, determinant, shear)
 
 
 def find_chains(model, keep: set[int]) -> list[Chain]:
@@ -116,13 +119,14 @@ def find_chains(model, keep: set[int]) -> list[Chain]:
 
 
 def unit_flexibilities(model) -> NDArray[np.float64]:
-    """(4, m) per-length flexibility integrals of every beam (they do not change with the pose)."""
+    """(5, m) per-length flexibility integrals of every beam, the shear row last
+    (:func:`fem.sections.unit_flexibility_with_shear`; they do not change with the pose)."""
     table = np.asarray(model.beams, dtype=float).reshape(-1, 6)
-    unit = np.empty((4, len(table)))
+    unit = np.empty((5, len(table)))
     for k, section in enumerate(model.sections):
         rows = np.flatnonzero(table[:, 2].astype(int) == k)
         if rows.size:
-            unit[:, rows] = unit_flexibility(section, table[rows, 3], table[rows, 4], model.taper)
+            unit[:, rows] = unit_flexibility_with_shear(section, table[rows, 3], table[rows, 4], model.taper)
     return unit
 
 
@@ -178,7 +182,7 @@ def _inverse_sym3(F: NDArray) -> NDArray[np.float64]:
 
 def straight_stiffness(chain: Chain, L: NDArray, balanced: bool) -> dict[str, NDArray]:
     """k00, k11, k12, k22 of a straight chain of length L (n,), in its own axes (x' along it):
-    the inverse of F = [[L a, 0, 0], [0, L^3 b3, L^2 b2], [0, L^2 b2, L b1]] (the balanced
+    the inverse of F = [[L a, 0, 0], [0, L^3 b3 + L s, L^2 b2], [0, L^2 b2, L b1]] (the balanced
     model: [[n_el, 0, 0], [0, b3, L b2], [0, L b2, L^2 b1]] / ..., see :func:`straighten`)."""
     if balanced:
         n_el, b1, b2, b3 = chain.balanced
@@ -187,6 +191,9 @@ def straight_stiffness(chain: Chain, L: NDArray, balanced: bool) -> dict[str, ND
                 "22": b3 * L * L / D}
     a, b1, b2, b3 = chain.constants
     D = chain.determinant
+    if chain.shear:   # det F / L^2 = L^2 D + b1 s: two positive terms, no cancellation
+        d = L * L * D + b1 * chain.shear
+        return {"00": 1.0 / (a * L), "11": b1 / (L * d), "12": -b2 / d, "22": (L * L * b3 + chain.shear) / (L * d)}
     return {"00": 1.0 / (a * L), "11": b1 / (D * L**3), "12": -b2 / (D * L * L), "22": b3 / (D * L)}
 
 
@@ -211,6 +218,8 @@ def general_stiffness(unit: NDArray, chain: Chain, x: NDArray, e0: NDArray, e1: 
         a0, b0, b1, b2 = u[0] * L, u[1] * L, u[2] * L**2, u[3] * L**3
         flip = np.array(chain.flip)                         # loaded at its i end: (L - s)^k -> s^k
         b1, b2 = np.where(flip, L * b0 - b1, b1), np.where(flip, L * L * b0 - 2 * L * b1 + b2, b2)
+        if np.any(u[4]):
+            b2 = b2 + u[4] * L                              # Timoshenko: the shear flexibility
     k = inverse_sym3(chain_flexibility(np.stack([a0, b0, b1, b2]), direction, lever_local))
     return {f"{r}{s}": k[r, s] for r in range(3) for s in range(r, 3)}
 

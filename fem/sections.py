@@ -332,10 +332,28 @@ def _unit_flexibility(section: Section, xi0: NDArray, xi1: NDArray, taper: Taper
 
 
 def scale_flexibility(unit: NDArray, L: NDArray) -> NDArray[np.float64]:
-    """(a0, b0, b1, b2) from :func:`unit_flexibility` and lengths L (broadcast), m/N, 1/(N m), 1/N, m/N."""
+    """(a0, b0, b1, b2) from :func:`unit_flexibility` and lengths L (broadcast), m/N, 1/(N m), 1/N, m/N.
+
+    ``unit`` (5, m) from :func:`unit_flexibility_with_shear`: b2 gains the shear flexibility
+    L int_0^1 dt / (G As) of its fifth row (Timoshenko; a row of zeros adds nothing)."""
     L = np.asarray(L, dtype=float)
     with np.errstate(over="ignore", under="ignore"):  # out of range: refused by fem.scale
-        return np.stack([unit[0] * L, unit[1] * L, unit[2] * L**2, unit[3] * L**3])
+        out = np.stack([unit[0] * L, unit[1] * L, unit[2] * L**2, unit[3] * L**3])
+        if len(unit) > 4 and np.any(unit[4]):
+            out[3] = out[3] + unit[4] * L
+    return out
+
+
+def unit_flexibility_with_shear(section: Section, xi0: NDArray, xi1: NDArray,
+                                taper: Taper = "exact") -> NDArray[np.float64]:
+    """(5, m): :func:`unit_flexibility` and the shear row int_0^1 dt / (G As) (zeros without a
+    shear area ``As``), which :func:`scale_flexibility` adds to b2 times L."""
+    xi0, xi1 = np.asarray(xi0, dtype=float), np.asarray(xi1, dtype=float)
+    unit = unit_flexibility(section, xi0, xi1, taper)
+    if getattr(section, "As", None) is None:
+        return np.vstack([unit, np.zeros((1, unit.shape[1]))])
+    with np.errstate(over="ignore", under="ignore", divide="ignore", invalid="ignore"):
+        return np.vstack([unit, shear_moments(section, xi0, xi1, (0,), taper)])
 
 
 def flexibility_integrals(
@@ -347,11 +365,9 @@ def flexibility_integrals(
     shear area ``As`` the tip's transverse flexibility b2 gains int_0^L ds / (G As)
     (:func:`shear_moments`; a tip force V moves the tip by b2 V + b1 M, Timoshenko's beam).
     """
-    flex = scale_flexibility(unit_flexibility(section, xi0, xi1, taper), L)
-    if getattr(section, "As", None) is not None:
-        with np.errstate(over="ignore", under="ignore"):
-            flex[3] = flex[3] + np.asarray(L, dtype=float) * shear_moments(section, xi0, xi1, (0,), taper)[0]
-    return flex
+    if getattr(section, "As", None) is None:
+        return scale_flexibility(unit_flexibility(section, xi0, xi1, taper), L)
+    return scale_flexibility(unit_flexibility_with_shear(section, xi0, xi1, taper), L)
 
 
 def shear_moments(section: Section, xi0: NDArray, xi1: NDArray, powers: tuple[int, ...],

@@ -11,7 +11,8 @@ Sources of the expected values:
 - tapered members: the unit-load integrals int M m / (E I) ds + int V v / (G As) ds taken by
   mpmath at 30 digits;
 - the space solver (fem.space, verified on its own in tests/test_space_*.py): the same plane
-  model in the plane x = 0 with Asy = As gives the same numbers to 1e-12.
+  model in the plane x = 0 with Asy = As gives the same numbers to 1e-12;
+- the single-model solve above: the batched solver (fem.batch) gives it to 1e-12.
 """
 from __future__ import annotations
 
@@ -165,9 +166,44 @@ def test_As_without_G_is_refused_by_name():
         Section(E=E, A=A, I=I, As=0.0, G=G)
 
 
-def test_batch_refuses_As_by_name():
-    from fem.batch import plan_batch
+def _kinked_frame(p):
+    """A clamped tapered Timoshenko member (a straight chain of 3 elements) and a kinked pair of
+    beams (a general chain), a ground spring; ``p`` moves the nodes."""
+    m = FrameModel()
+    a = m.add_node(0.0, 0.0)
+    b = m.add_node(1.0 + 0.2 * p, 0.3)
+    c = m.add_node(1.6, 0.9 + 0.3 * p)
+    d = m.add_node(2.4 - 0.1 * p, 0.5)
+    m.add_member(a, b, Section(E=E, A=(2e-3, 1e-3), I=(3e-6, 1e-6), As=(1.4e-3, 0.6e-3), G=G), n_elements=3)
+    kink = Section(E=0.8 * E, A=1.2e-3, I=SquaredLinear(1e-6, 2e-6), As=0.8e-3, G=0.9 * G)
+    m.add_beam(b, c, kink)
+    m.add_beam(c, d, kink)
+    m.fix(a)
+    m.add_ground_spring(d, 3e6, direction=(0.3, 1.0))
+    m.add_load(b, fy=2e3, fz=-4e3, mx=300.0)
+    m.add_load(d, fy=-1e3, fz=-5e3)
+    return m
 
-    m, _ = cantilever(Section(E=E, A=A, I=I, As=AS, G=G))
-    with pytest.raises(ModelError, match=r"Section\.As"):
-        plan_batch(m, loaded_nodes=[1])
+
+def test_batch_with_As_equals_the_single_solves():
+    """The batched solver (straight chains in closed form, general chains element by element)
+    with shear areas gives each model's single solve (the plane solver above) to 1e-12."""
+    from fem.batch import plan_batch, solve_batch
+
+    ps = np.linspace(-1.0, 1.0, 5)
+    models = [_kinked_frame(p) for p in ps]
+    template = models[2]
+    plan = plan_batch(template, loaded_nodes=[1, 3])
+    coords = np.array([m.nodes for m in models], dtype=float)
+    loads = template.load_matrix()[:, 0].reshape(1, -1, 3)
+    batch = solve_batch(plan, coords, loads)
+    for k, m in enumerate(models):
+        single = m.solve()
+        scale = np.abs(single.u).max()
+        for node in (1, 3):      # the retained nodes (2 lies inside the kinked chain)
+            assert np.abs(batch.displacement(node)[k, 0] - single.displacement(node)).max() <= 1e-12 * scale
+    # the shear areas matter: the Euler-Bernoulli batch differs by > 1e-3
+    eb = _kinked_frame(0.0)
+    eb.sections[:] = [Section(E=x.E, A=x.A, I=x.I) for x in eb.sections]
+    w_eb = solve_batch(plan_batch(eb, loaded_nodes=[1, 3]), coords[2:3], loads).displacement(3)[0, 0]
+    assert np.abs(w_eb - batch.displacement(3)[2, 0]).max() > 1e-3 * np.abs(w_eb).max()
