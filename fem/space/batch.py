@@ -1,0 +1,465 @@
+"""Many space frames of one topology solved at once (the space counterpart of :mod:`fem.batch`).
+
+A :class:`SpaceBatchPlan` is made once from a template :class:`fem.SpaceFrameModel`; then
+:func:`solve_batch` takes node coordinates (n_models, n_nodes, 3) for every model and solves all
+of them with vector operations across the models -- no Python loop over models.  The numbers
+equal :func:`fem.space.solve` one model at a time to rounding.
+
+How (the plane batch's algorithm, with the space kernels):
+
+1. **Segments.**  Beams are grouped into chains through nodes that carry exactly two beams and
+   nothing else (:func:`fem.batch_chains.find_chains`, shared with the plane).  A *straight*
+   chain -- its nodes on the line between its ends at fixed fractions, every element with the
+   chain's local axes, as :meth:`SpaceFrameModel.add_member` makes them -- is one super-element:
+   its flexibility as a cantilever clamped at its first node has, in its own axes, the element's
+   form (axial, torsion, two 2 x 2 bending blocks, :func:`fem.space.element.cantilever_stiffness`)
+   with ten constants summed once at plan time from the section laws (:func:`segment_constants`):
+   per model it needs only its end points, whatever the number of its elements.  The beams of a
+   chain that is not straight are segments of one element each.
+2. **Constraints.**  u = T u_M + g with every entry of T a polynomial in the rigid-link levers,
+   reduced at plan time by :func:`fem.batch_kernel.reduce_constraints` (shared); joint axes and
+   spring directions to the ground keep their template values, rigid-link offsets and the
+   directions of springs between distinct nodes follow each model's coordinates.
+3. **Assembly and solve.**  K (n, N, N) over the retained DOFs, K_r = T^T K T, one LDL^T per
+   model (:func:`fem.stability.ldl_soa`, shared) that solves and judges it: a mechanism where
+   the balanced model (every stiffness of unit scale, the same null space) is singular too,
+   named by its free DOFs, else ill-conditioned with its stiffness ratio.
+
+Condensed interior nodes get no displacement in the batch results.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..batch import _dependency_order
+from ..batch_chains import STRAIGHT_TOL, Chain, find_chains
+from ..batch_kernel import reduce_constraints
+from ..checks import node_index, space_frame_model, whole
+from ..errors import IllConditionedError, MechanismError, ModelError
+from ..stability import MODE_WEIGHT, PIVOT_TOL, ldl_soa, ldl_solve_soa, pivot_ratios_soa, zero_energy_modes
+from .dofs import DOF_NAMES, DOFS_PER_NODE
+from .assembly import balanced_joint
+from .element import beam_stiffness_local, link_stiffness, local_axes, rotation, to_global
+from .sections import _POWER, unit_flexibility
+
+OK, MECHANISM, ILL_CONDITIONED = 0, 1, 2
+"""Verdicts of a model in a batch (:attr:`SpaceBatchSolution.status`), as :mod:`fem.batch`."""
+POWER = np.array(_POWER)
+BALANCED = np.array([1.0, 12.0, 12.0, 6.0, 4.0, 12.0, 6.0, 4.0, 0.0, 0.0])
+BALANCED_POWER = POWER - np.array([1, 3, 3, 3, 3, 3, 3, 3, 3, 3])
+"""The balanced segment of length L: a prismatic beam with EA/L = 12 EI/L^3 = 12 GJ/L^3 = 1
+(flex = BALANCED * L^BALANCED_POWER), as fem.space.assembly.balanced_stiffness_matrix's; its
+null space is every segment's (the rigid-body motions), so the balanced model's is the model's."""
+
+
+@dataclass(frozen=True)
+class Segment:
+    """A straight run of beams from ``nodes[0]`` to ``nodes[-1]`` (one beam or a whole chain)."""
+
+    nodes: tuple[int, ...]
+    beams: tuple[int, ...]
+    vecxz: tuple[float, float, float]
+    constants: NDArray          # (10,) flexibility constants: flex = constants * L^POWER
+
+
+def segment_constants(unit: NDArray, t: NDArray, flip: NDArray) -> NDArray[np.float64]:
+    """The ten flexibility constants of a straight chain clamped at t = 0 and loaded at t = 1.
+
+    Element k covers [t_k, t_(k+1)] (dt its share of the length L, rest = 1 - t_(k+1) from its
+    end towards the load to the chain's last node); ``unit`` (10, k) its flexibility integrals
+    per :data:`fem.space.sections.FLEXIBILITY_ROWS` (flex = unit * l^POWER for length l).  A
+    flipped element (it runs towards the chain's first node) is loaded at its node i: its
+    moments mirror, b1 -> b0 - b1, b2 -> b0 - 2 b1 + b2 (l = 1).  The tip load at the chain's
+    end reaches an element's end with the lever r = rest L along x, so (Engesser)
+
+        z0 = sum bz0 dt,  z1 = sum bz1 dt^2 + r bz0 dt,  z2 = sum bz2 dt^3 + 2 r bz1 dt^2 + r^2 bz0 dt
+
+    (r = rest) and the same for y; a0, t0, sy, sz add up as sum u dt.  The chain's flexibility
+    is then the element's form with these constants times L^POWER.
+    """
+    u = np.array(unit, dtype=float, copy=True)
+    dt = np.diff(t)
+    rest = 1.0 - t[1:]
+    for o in (2, 5):   # bz and by rows
+        b0, b1, b2 = u[o], u[o + 1], u[o + 2]
+        u[o + 1], u[o + 2] = np.where(flip, b0 - b1, b1), np.where(flip, b0 - 2 * b1 + b2, b2)
+    c = np.empty(10)
+    for k in (0, 1, 8, 9):
+        c[k] = np.sum(u[k] * dt)
+    for o in (2, 5):
+        b0, b1, b2 = u[o] * dt, u[o + 1] * dt**2, u[o + 2] * dt**3
+        c[o], c[o + 1], c[o + 2] = np.sum(b0), np.sum(b1 + rest * b0), np.sum(b2 + 2 * rest * b1 + rest**2 * b0)
+    return c
+
+
+def _segments(model, chains: list[Chain], unit: NDArray) -> tuple[list[Segment], set[int]]:
+    """The segments of the chains, and the interior nodes that straight chains condense."""
+    xyz = np.asarray(model.nodes, dtype=float).reshape(-1, 3)
+    vec = np.asarray(model.beam_vecxz, dtype=float).reshape(-1, 3)
+    out, interior = [], set()
+    for ch in chains:
+        x = xyz[list(ch.nodes)]
+        span = x[-1] - x[0]
+        L = float(np.linalg.norm(span))
+        t = (x - x[0]) @ span / (L * L)
+        off = np.linalg.norm(x - x[0] - t[:, None] * span, axis=1) / L
+        flip = np.array(ch.flip)
+        straight = bool(np.all(off <= STRAIGHT_TOL) and np.all(np.diff(t) > 0))
+        if straight and len(ch.beams) > 1:   # every element with the chain's local y (and z) axis line
+            ey = np.cross(vec[list(ch.beams)], span / L)
+            ey /= np.linalg.norm(ey, axis=1)[:, None]
+            straight = bool(np.all(np.abs(ey @ ey[0] - 1.0) <= STRAIGHT_TOL))
+        if straight:
+            beams = list(ch.beams)
+            out.append(Segment(ch.nodes, ch.beams, tuple(vec[beams[0]]), segment_constants(unit[:, beams], t, flip)))
+            interior.update(ch.nodes[1:-1])
+            continue
+        for b in ch.beams:
+            i, j = int(model.beams[b][0]), int(model.beams[b][1])
+            out.append(Segment((i, j), (b,), tuple(vec[b]),
+                               segment_constants(unit[:, [b]], np.array([0.0, 1.0]), np.zeros(1, bool))))
+    return out, interior
+
+
+@dataclass(frozen=True)
+class SpaceBatchPlan:
+    """The topology of a template space model, prepared for :func:`solve_batch`.
+
+    Attributes
+    ----------
+    template : SpaceFrameModel
+    segments : list of Segment          the assembled beam super-elements
+    retained : (n_r,) int ndarray       nodes kept in the reduced system
+    node_position : (n_nodes,) ints     position of a node among the retained (-1: condensed)
+    masters : (m,) int ndarray          retained-DOF indices of the independent DOFs
+    rows, g_rows : lists                T and g as polynomials in the levers (fem.batch_kernel)
+    levers : (k, 3) int ndarray         (master node, slave node, component) of each lever
+    links : list of (i, j, K6, axial)   springs and bushings; ``axial``: a spring whose direction
+                                        follows its two nodes
+    reference_length : float            median beam length (the balanced links' scale)
+    """
+
+    template: object
+    segments: list[Segment]
+    retained: NDArray[np.int_]
+    node_position: NDArray[np.int_]
+    masters: NDArray[np.int_]
+    rows: list
+    g_rows: list
+    levers: NDArray[np.int_]
+    links: list
+    reference_length: float = 1.0
+
+    @property
+    def n_retained_dof(self) -> int:
+        return DOFS_PER_NODE * len(self.retained)
+
+
+def plan_batch(model, loaded_nodes=()) -> SpaceBatchPlan:
+    """Prepare a template space model for batched solves; ``loaded_nodes`` stay retained."""
+    space_frame_model(model, "plan_batch: model")
+    unsupported = [what for what, present in (("end releases", model.releases), ("member loads", model.member_loads),
+                                              ("gravity", model.gravity)) if present]
+    if unsupported:
+        raise ModelError(f"plan_batch: the batched solver takes nodal loads on models without {' or '.join(unsupported)}; "
+                         "solve such a model with SpaceFrameModel.solve")
+    if not model.beams:
+        raise ModelError("plan_batch: the model has no beams")
+    keep = {node_index(n, model.n_nodes, "plan_batch: loaded node") for n in loaded_nodes}
+    for c in model.constraints:
+        keep.update(c.nodes)
+    for i, j, _ in model.links:
+        keep.update((i, j) if j >= 0 else (i,))
+    table = np.array([b[2:5] for b in model.beams], dtype=float)
+    unit = np.empty((10, len(table)))
+    for k, section in enumerate(model.sections):
+        rows = np.flatnonzero(table[:, 0].astype(int) == k)
+        if rows.size:
+            unit[:, rows] = unit_flexibility(section, table[rows, 1], table[rows, 2])
+    segments, interior = _segments(model, find_chains(model, keep), unit)
+    retained = np.array([n for n in range(model.n_nodes) if n not in interior], dtype=int)
+    position = np.full(model.n_nodes, -1)
+    position[retained] = np.arange(len(retained))
+    slaves, terms, levers, g = _constraint_terms(model, position)
+    n_dof = DOFS_PER_NODE * len(retained)
+    free = np.ones(n_dof, dtype=bool)
+    free[slaves] = False
+    masters = np.flatnonzero(free)
+    order = _dependency_order(slaves, terms)
+    lever_of = {(int(eq), int(col)): k for k, (eq, col) in enumerate(levers[1])}
+    rows, g_rows = reduce_constraints(n_dof, masters, slaves, terms, order, lever_of, g)
+    size = model._size()
+    links = [(i, j, np.asarray(K6), kind[0] == "spring" and j >= 0 and model._gap(i, j) > 1e-12 * size)
+             for (i, j, K6), kind in zip(model.links, model.link_kinds)]
+    lengths = sorted(model._gap(int(b[0]), int(b[1])) for b in model.beams)
+    return SpaceBatchPlan(model, segments, retained, position, masters, rows, g_rows,
+                          np.array(levers[0], dtype=int).reshape(-1, 3), links, lengths[len(lengths) // 2])
+
+
+def _constraint_terms(model, position: NDArray):
+    """Constraint equations over retained DOFs: slaves, terms (column, coefficient or None for a
+    lever), the levers ((master, slave, component) and (equation, column)) and g.  A rigid
+    link's equations are written out whole here (the template's omit the zero offsets, which a
+    batch may move)."""
+    def rdof(dof: int) -> int:
+        node, k = divmod(dof, DOFS_PER_NODE)
+        return DOFS_PER_NODE * int(position[node]) + k
+
+    slaves, terms, lever_nodes, lever_at, g = [], [], [], [], []
+    for c in model.constraints:
+        if c.kind == "rigid_link":
+            m, s = c.nodes
+            for k in range(6):
+                index = len(slaves)
+                slaves.append(rdof(DOFS_PER_NODE * s + k))
+                g.append(0.0)
+                terms.append([(rdof(DOFS_PER_NODE * m + k), 1.0)])
+                if k < 3:   # u_s = u_m + theta_m x r: component k gets +theta_a r_b - theta_b r_a
+                    for a in (3 + (k + 1) % 3, 3 + (k + 2) % 3):
+                        comp = 3 - k - (a - 3)
+                        sign = 1.0 if a - 3 == (k + 1) % 3 else -1.0
+                        col = rdof(DOFS_PER_NODE * m + a)
+                        lever_nodes.append((m, s, comp) if sign > 0 else (s, m, comp))
+                        lever_at.append((index, col))
+                        terms[index].append((col, None))
+            continue
+        for e in c.equations:
+            slaves.append(rdof(e.slave))
+            g.append(e.g)
+            terms.append([(rdof(dof), coeff) for dof, coeff in e.masters])
+    if len(set(slaves)) != len(slaves):
+        raise ModelError("plan_batch: a DOF is constrained twice")
+    return np.array(slaves, dtype=int), terms, (lever_nodes, lever_at), np.array(g, dtype=float)
+
+
+# ------------------------------------------------------------------------------ per model
+def _poly(poly: dict, lev: list[NDArray], n: int) -> NDArray:
+    out = np.zeros(n)
+    for mono, c in poly.items():
+        term = np.full(n, c)
+        for lever in mono:
+            term = term * lev[lever]
+        out = out + term
+    return out
+
+
+def _reduction(plan: SpaceBatchPlan, X: NDArray) -> tuple[NDArray, NDArray]:
+    """T (n, N, m) and g (n, N) of every model from its retained coordinates X (n, n_r, 3)."""
+    n, pos = X.shape[0], plan.node_position
+    lev = [X[:, pos[s], c] - X[:, pos[m], c] for m, s, c in plan.levers]
+    T = np.zeros((n, plan.n_retained_dof, len(plan.masters)))
+    g = np.zeros((n, plan.n_retained_dof))
+    for dof, row in enumerate(plan.rows):
+        for col, poly in row.items():
+            T[:, dof, col] = _poly(poly, lev, n)
+    for dof, poly in enumerate(plan.g_rows):
+        if poly:
+            g[:, dof] = _poly(poly, lev, n)
+    return T, g
+
+
+def _element_matrices(plan: SpaceBatchPlan, X: NDArray, balanced: bool):
+    """[(dofs (12,), K (n, 12, 12) global)] of the segments and links of every model."""
+    pos, n = plan.node_position, X.shape[0]
+    out = []
+    for seg in plan.segments:
+        xi, xj = X[:, pos[seg.nodes[0]]], X[:, pos[seg.nodes[-1]]]
+        L, axes = local_axes(xi, xj, np.broadcast_to(seg.vecxz, (n, 3)))
+        flex = (BALANCED[:, None] * L ** BALANCED_POWER[:, None] if balanced
+                else seg.constants[:, None] * L ** POWER[:, None])
+        K = to_global(rotation(axes), beam_stiffness_local(L, flex))
+        out.append((_dofs(pos, seg.nodes[0], seg.nodes[-1]), K))
+    for i, j, K6, axial in plan.links:
+        if axial:
+            d = X[:, pos[j]] - X[:, pos[i]]
+            d = d / np.linalg.norm(d, axis=1)[:, None]
+            k = 1.0 if balanced else float(np.trace(K6[:3, :3]))
+            K6 = np.zeros((n, 6, 6))
+            K6[:, :3, :3] = k * d[:, :, None] * d[:, None, :]
+        elif balanced:
+            K6 = balanced_joint(K6, plan.reference_length)
+        K6 = np.broadcast_to(K6, (n, 6, 6))
+        out.append((_dofs(pos, i, j), link_stiffness(K6)) if j >= 0 else (_dofs(pos, i), K6))
+    return out
+
+
+def _dofs(pos: NDArray, *nodes) -> NDArray[np.int_]:
+    return np.concatenate([DOFS_PER_NODE * pos[nd] + np.arange(DOFS_PER_NODE) for nd in nodes])
+
+
+def _reduced(plan: SpaceBatchPlan, X: NDArray, T: NDArray, balanced: bool = False):
+    """K (n, N, N), K_r (m, m, n) (structure of arrays, as fem.stability's LDL wants it) and the
+    element matrices."""
+    N = plan.n_retained_dof
+    K = np.zeros((X.shape[0], N, N))
+    elements = _element_matrices(plan, X, balanced)
+    for dofs, Ke in elements:
+        K[:, dofs[:, None], dofs[None, :]] += Ke
+    Kr = np.einsum("nam,nab,nbk->mkn", T, K, T, optimize=True)
+    return K, np.ascontiguousarray(Kr), elements
+
+
+@dataclass(frozen=True)
+class SpaceBatchSolution:
+    """Results of :func:`solve_batch` for n models and c load cases.
+
+    Attributes
+    ----------
+    plan : SpaceBatchPlan
+    u : (n, c, n_r, 6) ndarray          displacements of the retained nodes (plan.retained order)
+    nodal_reactions : (n, c, n_r, 6)    K u - f at the retained nodes: the forces all constraints
+                                        exert on each node (N, N m)
+    segment_end_forces : (n, c, n_seg, 12)
+                                        forces of the end nodes on each segment, global axes
+    status : (n,) int ndarray           OK, MECHANISM or ILL_CONDITIONED; NaN results where not OK
+    messages : dict of int to str       why each model that is not OK failed
+    stiffness_ratio : (n,) ndarray      1 / (smallest pivot over its own diagonal) per model
+    """
+
+    plan: SpaceBatchPlan
+    u: NDArray[np.float64]
+    nodal_reactions: NDArray[np.float64]
+    segment_end_forces: NDArray[np.float64]
+    status: NDArray[np.int_]
+    messages: dict
+    stiffness_ratio: NDArray[np.float64]
+
+    def displacement(self, node: int) -> NDArray[np.float64]:
+        """(n, c, 6) displacements of template node ``node`` (a retained node)."""
+        return self.u[:, :, self._position(node)]
+
+    def reaction(self, node: int) -> NDArray[np.float64]:
+        """(n, c, 6) force of all constraints on template node ``node``."""
+        return self.nodal_reactions[:, :, self._position(node)]
+
+    def _position(self, node: int) -> int:
+        node = node_index(node, self.plan.template.n_nodes)
+        position = int(self.plan.node_position[node])
+        if position < 0:
+            raise ModelError(f"{self.plan.template.node_label(node)} is condensed inside a chain; "
+                             "the batched solve does not return its displacement")
+        return position
+
+
+def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failure: str = "raise",
+                chunk: int | None = None) -> SpaceBatchSolution:
+    """Solve every model of a batch for every load case.
+
+    Parameters
+    ----------
+    plan : SpaceBatchPlan
+    coords : (n, n_nodes, 3) or (n, n_retained, 3) ndarray
+        Node coordinates of each model, m: of every node (the interior nodes of straight chains
+        are not read: a chain stays straight) or of the retained nodes (``plan.retained`` order).
+    loads : (c, n_nodes, 6) or (c, n_retained, 6) ndarray
+        Nodal loads (fx, fy, fz, mx, my, mz) per load case, the same for all models; only
+        retained nodes may be loaded.
+    on_failure : {"raise", "mask"}
+        A mechanism or ill-conditioned model: raise for the first one, or give it NaN results
+        and record its verdict in ``status`` and ``messages``.
+    chunk : int, optional
+        Models solved together (bounds the memory); default 512.
+
+    Raises
+    ------
+    MechanismError, IllConditionedError
+        With ``on_failure="raise"``, for the first such model, naming it and its free DOFs.
+    """
+    if on_failure not in ("raise", "mask"):
+        raise ModelError(f"on_failure must be 'raise' or 'mask', got {on_failure!r}")
+    if not isinstance(plan, SpaceBatchPlan):
+        raise ModelError(f"plan must come from fem.space.batch.plan_batch, got {type(plan).__name__}")
+    chunk = 512 if chunk is None else whole(chunk, "chunk", minimum=1)
+    n_nodes, n_kept = plan.template.n_nodes, len(plan.retained)
+    coords = _array(coords, "coords")
+    if coords.ndim != 3 or coords.shape[0] == 0 or coords.shape[2] != 3 or coords.shape[1] not in (n_nodes, n_kept):
+        raise ModelError(f"coords must have shape (n_models >= 1, {n_nodes}, 3) or (n_models >= 1, {n_kept}, 3), "
+                         f"got {coords.shape}")
+    if not np.all(np.isfinite(coords)):
+        raise ModelError("coords must be finite")
+    loads = _array(loads, "loads")
+    if loads.ndim != 3 or loads.shape[0] == 0 or loads.shape[1] not in (n_nodes, n_kept) or loads.shape[2] != 6:
+        raise ModelError(f"loads must have shape (n_cases, {n_nodes}, 6), got {loads.shape}")
+    if not np.all(np.isfinite(loads)):
+        raise ModelError("loads must be finite")
+    if loads.shape[1] == n_nodes and n_nodes != n_kept:
+        if np.any(loads[:, plan.node_position < 0]):
+            raise ModelError("loads on nodes inside a chain: name them in plan_batch(loaded_nodes=...)")
+        loads = loads[:, plan.retained]
+    X = coords[:, plan.retained] if coords.shape[1] == n_nodes and n_nodes != n_kept else coords
+    F = loads.reshape(loads.shape[0], -1)                               # (c, N)
+    parts = [_solve_chunk(plan, X[k:k + chunk], F) for k in range(0, X.shape[0], chunk)]
+    status = np.concatenate([p[3] for p in parts])
+    messages = {k + i: text for k, p in zip(range(0, X.shape[0], chunk), parts) for i, text in p[4].items()}
+    if on_failure == "raise" and np.any(status != OK):
+        i = int(np.flatnonzero(status != OK)[0])
+        text = f"model #{i} of the batch is {messages[i]}"
+        if status[i] == MECHANISM:
+            raise MechanismError(text, [], np.inf)
+        raise IllConditionedError(text, np.inf)
+    u, r, q = (np.concatenate([p[k] for p in parts]) for k in range(3))
+    return SpaceBatchSolution(plan, u, r, q, status, messages, np.concatenate([p[5] for p in parts]))
+
+
+def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray):
+    n, c, n_r = X.shape[0], F.shape[0], len(plan.retained)
+    T, g = _reduction(plan, X)
+    K, Kr, elements = _reduced(plan, X, T)
+    A, D, _ = ldl_soa(Kr)
+    ratio = pivot_ratios_soa(Kr, D)
+    status, messages = _verdicts(plan, X, T, ratio)
+    rhs = np.einsum("nam,ca->mcn", T, F) - np.einsum("nam,nab,nb->mn", T, K, g, optimize=True)[:, None]
+    uM = ldl_solve_soa(A, D, rhs)                                       # (m, c, n)
+    uM[..., status != OK] = 0.0                                         # (their NaN is set below)
+    U = np.einsum("nam,mcn->nca", T, uM, optimize=True) + g[:, None]     # (n, c, N)
+    U[status != OK] = np.nan
+    R = np.einsum("nab,ncb->nca", K, U, optimize=True) - F[None]
+    Q = np.stack([np.einsum("nab,ncb->nca", Ke, U[:, :, dofs]) for dofs, Ke in elements[:len(plan.segments)]],
+                 axis=2)
+    with np.errstate(divide="ignore"):
+        stiffness_ratio = 1.0 / ratio.min(axis=0)
+    return U.reshape(n, c, n_r, 6), R.reshape(n, c, n_r, 6), Q, status, messages, stiffness_ratio
+
+
+def _verdicts(plan: SpaceBatchPlan, X: NDArray, T: NDArray, ratio: NDArray):
+    """Status and message of every model whose smallest pivot ratio is below PIVOT_TOL: a
+    mechanism where the balanced model is singular too (named by its free DOFs), else
+    ill-conditioned (by its stiffness ratio) -- the verdicts of :mod:`fem.batch`."""
+    status = np.zeros(X.shape[0], dtype=int)
+    messages: dict[int, str] = {}
+    bad = np.flatnonzero(~(ratio.min(axis=0) >= PIVOT_TOL))
+    if bad.size == 0:
+        return status, messages
+    _, Kb, _ = _reduced(plan, X[bad], T[bad], balanced=True)
+    _, Db, _ = ldl_soa(Kb)
+    ratio_b = pivot_ratios_soa(Kb, Db)
+    model = plan.template
+
+    def where(dof: int) -> str:
+        return f"{model.node_label(int(plan.retained[dof // DOFS_PER_NODE]))} {DOF_NAMES[dof % DOFS_PER_NODE]}"
+
+    for k, i in enumerate(bad):
+        if ratio_b[:, k].min() < PIVOT_TOL:
+            status[i] = MECHANISM
+            weight = zero_energy_modes(Kb[:, :, k], ratio_b[:, k])
+            free = [where(int(d)) for d in plan.masters[np.flatnonzero(weight > MODE_WEIGHT)]]
+            more = f" and {len(free) - 12} more" if len(free) > 12 else ""
+            messages[int(i)] = (f"a mechanism ({int(np.sum(ratio_b[:, k] < PIVOT_TOL))} zero-energy mode(s)); "
+                                f"free: {', '.join(free[:12])}{more}")
+        else:
+            status[i] = ILL_CONDITIONED
+            worst = int(np.argmin(ratio[:, i]))
+            value = f"{1.0 / ratio[worst, i]:.3g}" if ratio[worst, i] > 0 else "beyond 1e16"
+            messages[int(i)] = (f"ill-conditioned: stiffness ratio {value} at {where(int(plan.masters[worst]))}: stable "
+                                "(no mechanism), but its stiffnesses span more than double precision resolves")
+    return status, messages
+
+
+def _array(values, what: str) -> NDArray[np.float64]:
+    try:
+        return np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ModelError(f"{what} must be an array of numbers") from None
