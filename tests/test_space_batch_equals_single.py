@@ -109,7 +109,7 @@ def anchored(z: float, short: float) -> SpaceFrameModel:
     m = SpaceFrameModel()
     s = SpaceSection(A=1e-3, Iy=1e-6, Iz=1e-6, J=2e-6, **STEEL)
     P = m.add_node(0.0, 0.0, z, name="P")
-    for a in (0.3, 2.4, 4.5):   # no spring direction along a global plane (see the report on balanced_joint)
+    for a in (0.0, 2.1, 4.2):
         q = m.add_node(np.cos(a), np.sin(a), 0.0)
         m.fix(q)
         m.add_spring(P, q, 1e6, direction=np.subtract(m.nodes[q], m.nodes[P]))
@@ -124,14 +124,14 @@ def anchored(z: float, short: float) -> SpaceFrameModel:
 def test_verdicts_per_model_mechanism_named_and_ill_conditioned():
     """Model 1 (P coplanar with its anchors) is a mechanism whose free DOF is P uz, model 2 (the
     floating beam 1 mm long: 12 EI / L^3 = 2.5e13 against 0.1 N/m bushings) ill-conditioned;
-    the single-model solver raises MechanismError for model 1 (and, wrongly, for model 0 too:
-    fem.space.assembly.balanced_joint loses a spring whose K6 has zero rows, so its check=True
-    path is not the reference here), and model 2's reduced stiffness
-    (fem.space.solve, check=False) is positive definite with a condition number beyond 1e13
-    (numpy.linalg.eigvalsh of its diagonally scaled form)."""
+    the single-model solver raises MechanismError for model 1 and IllConditionedError for
+    model 2, whose reduced stiffness (fem.space.solve, check=False) is positive definite with a
+    condition number beyond 1e13 (numpy.linalg.eigvalsh of its diagonally scaled form)."""
     models = [anchored(0.5, 1.0), anchored(0.0, 1.0), anchored(0.5, 1e-3)]
     with pytest.raises(MechanismError):
         models[1].solve()
+    with pytest.raises(IllConditionedError):
+        models[2].solve()
     Kr = models[2].solve(check=False).reduced.toarray()
     d = 1.0 / np.sqrt(np.diag(Kr))
     lam = np.linalg.eigvalsh(Kr * d[:, None] * d[None, :])
@@ -144,7 +144,7 @@ def test_verdicts_per_model_mechanism_named_and_ill_conditioned():
     assert "free: node 0 (P) uz" in out.messages[1] and "mechanism" in out.messages[1]
     assert out.messages[2].startswith("ill-conditioned: stiffness ratio")
     assert np.all(np.isnan(out.u[1:])) and np.all(np.isfinite(out.u[0]))
-    ref = models[0].solve(loads=F.reshape(1, -1).T, check=False).u[:, plan.retained]  # (its verdict: see below)
+    ref = models[0].solve(loads=F.reshape(1, -1).T).u[:, plan.retained]
     assert np.abs(out.u[0] - ref).max() <= 1e-12 * np.abs(ref).max()
     with pytest.raises(MechanismError, match="model #1 of the batch"):
         solve_batch(plan, np.array([m.nodes for m in models]), F)

@@ -135,17 +135,22 @@ def stiffness_matrix(model) -> tuple[sp.csr_matrix, SpaceBeamArrays, LinkArrays]
 def balanced_joint(K6: NDArray, l_ref: float) -> NDArray[np.float64]:
     """A 6x6 joint stiffness with the null space of K6 and unit scale: D (I - Q Q^T) D, D =
     diag(1, 1, 1, r, r, r) with r^2 = l_ref^2 / 3 (the balanced rotational spring), Q an
-    orthonormal basis of D N, N the null space of K6 (eigenvectors of its diagonally scaled form
-    below 1e-13 of the largest).  Its null space is exactly K6's."""
+    orthonormal basis of D N, N an orthonormal basis of the null space of K6: the complement of
+    its range W = diag(sqrt(d)) V (V the eigenvectors of its diagonally scaled form above 1e-13
+    of the largest, d its diagonal; rows with d = 0 are in the null space).  Its null space is
+    exactly K6's.  (N is built from the range, not from the scaled null eigenvectors: those vanish
+    on the rows where d = 0 -- a spring along a global plane -- and a QR of the zero columns they
+    leave gave a Q that lost the spring.)"""
     d = np.diag(K6).copy()
     live = d > 0
-    s = np.where(live, 1.0 / np.sqrt(np.where(live, d, 1.0)), 0.0)
+    root = np.sqrt(np.where(live, d, 0.0))
+    s = np.where(live, 1.0 / np.where(live, root, 1.0), 0.0)
     lam, vec = np.linalg.eigh(K6 * s[:, None] * s[None, :])
-    null = vec[:, lam <= 1e-13 * max(float(lam[-1]), 0.0)]
-    N = np.hstack([s[:, None] * null, np.eye(6)[:, ~live]])   # back from the scaled coordinates
+    W = root[:, None] * vec[:, lam > 1e-13 * max(float(lam[-1]), 0.0)]   # the range of K6
+    basis = np.linalg.svd(W, full_matrices=True)[0] if W.shape[1] else np.eye(6)
+    N = basis[:, W.shape[1]:]                                             # its orthogonal complement
     D = np.diag(np.r_[np.ones(3), np.full(3, l_ref / np.sqrt(3.0))])
     Q = np.linalg.qr(D @ N)[0] if N.shape[1] else np.zeros((6, 0))
-    Q = Q[:, :np.linalg.matrix_rank(D @ N)] if N.shape[1] else Q
     return D @ (np.eye(6) - Q @ Q.T) @ D
 
 
