@@ -227,6 +227,7 @@ def main(argv=None) -> int:
     print(f"{'model':>9} {'poses':>8} {'el/bar':>6} {'seconds':>9} {'us/pose':>9} {'OpenSees us':>11} "
           f"{'ratio':>7} {'peak MB':>8} {'max diff':>9} {'setup s':>7}", file=sys.stderr)
     rows = fem_rows(params, fem_sizes, elements, args.repeat, args.sample, with_opensees)
+    rows += space_benchmark(args.quick, args.repeat, args.sample, with_opensees)
     rows += analytic_rows(params, analytic_sizes, args.repeat)
     cli = cli_seconds(args.repeat)
     rows.append({"model": "cli", "poses": 1, "elements_per_bar": None, "seconds": cli, "us_per_pose": 1e6 * cli,
@@ -241,8 +242,34 @@ def main(argv=None) -> int:
     return 0
 
 
-EXTRA_KEYS = ("fields", "setup_s", "opensees_setup_s", "opensees_poses", "machine")
+EXTRA_KEYS = ("fields", "setup_s", "opensees_setup_s", "opensees_poses", "machine", "models", "elements_per_member",
+              "us_per_model", "plane_us_per_model", "independent_dofs", "plane_independent_dofs", "us_per_dof",
+              "plane_us_per_dof", "space_over_plane_per_dof", "opensees_us_per_model", "opensees_ratio")
 """Keys added to the rows since the first version (KEYS stay as they were, plus opensees_variant)."""
+
+
+def space_benchmark(quick: bool, repeat: int, sample: int, with_opensees: bool) -> list[dict]:
+    """The batched space rows (benchmarks.space): the tripod at 10^3 (and 10^4) models, 1, 10
+    (and 100) elements per member, against the plane batch and OpenSeesPy 3D in one run."""
+    from .space import HEADER, line, space_rows
+
+    ops = None
+    if with_opensees:
+        from .opensees_model import import_opensees
+
+        ops = import_opensees()
+    print("space frames (benchmarks.space: the tripod; plane: its plane counterpart, same retained nodes):",
+          file=sys.stderr)
+    print(HEADER, file=sys.stderr)
+    sizes, elements = ([1000], [1, 10]) if quick else ([10**3, 10**4], [1, 10, 100])
+    rows = []
+    for n_el in elements:
+        for n in sizes:
+            row = space_rows([n], [n_el], repeat, sample, ops)[0]
+            row.update(poses=n, seconds=row["us_per_model"] * n * 1e-6, elements_per_bar=n_el)
+            print(line(row), file=sys.stderr)
+            rows.append(row)
+    return rows
 
 
 def json_rows(rows) -> str:

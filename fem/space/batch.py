@@ -42,7 +42,7 @@ from ..errors import IllConditionedError, MechanismError, ModelError
 from ..stability import MODE_WEIGHT, PIVOT_TOL, ldl_soa, ldl_solve_soa, pivot_ratios_soa, zero_energy_modes
 from .dofs import DOF_NAMES, DOFS_PER_NODE
 from .assembly import balanced_joint
-from .element import beam_stiffness_local, link_stiffness, local_axes, rotation, to_global
+from .element import cantilever_stiffness, equilibrium, link_stiffness, local_axes, rotation
 from .sections import _POWER, unit_flexibility
 
 OK, MECHANISM, ILL_CONDITIONED = 0, 1, 2
@@ -140,6 +140,7 @@ class SpaceBatchPlan:
     links : list of (i, j, K6, axial)   springs and bushings; ``axial``: a spring whose direction
                                         follows its two nodes
     reference_length : float            median beam length (the balanced links' scale)
+    prescribed : bool                   whether a constraint prescribes a value (g != 0)
     """
 
     template: object
@@ -152,6 +153,7 @@ class SpaceBatchPlan:
     levers: NDArray[np.int_]
     links: list
     reference_length: float = 1.0
+    prescribed: bool = False
 
     @property
     def n_retained_dof(self) -> int:
@@ -196,7 +198,8 @@ def plan_batch(model, loaded_nodes=()) -> SpaceBatchPlan:
              for (i, j, K6), kind in zip(model.links, model.link_kinds)]
     lengths = sorted(model._gap(int(b[0]), int(b[1])) for b in model.beams)
     return SpaceBatchPlan(model, segments, retained, position, masters, rows, g_rows,
-                          np.array(levers[0], dtype=int).reshape(-1, 3), links, lengths[len(lengths) // 2])
+                          np.array(levers[0], dtype=int).reshape(-1, 3), links, lengths[len(lengths) // 2],
+                          bool(np.any(g)))
 
 
 def _constraint_terms(model, position: NDArray):
@@ -261,8 +264,12 @@ def _reduction(plan: SpaceBatchPlan, X: NDArray) -> tuple[NDArray, NDArray]:
     return T, g
 
 
-def _element_matrices(plan: SpaceBatchPlan, X: NDArray, balanced: bool):
-    """[(dofs (12,), K (n, 12, 12) global)] of the segments and links of every model."""
+def _element_maps(plan: SpaceBatchPlan, X: NDArray, balanced: bool):
+    """[(dofs (12,) or (6,), B (n, 12 or 6, 6), k (n, 6, 6))] of the segments, then the links, of
+    every model: the element's stiffness is K = B k B^T (global axes).  A segment's k is its 6 x 6
+    cantilever stiffness in its own axes (:func:`fem.space.element.cantilever_stiffness`) and B =
+    R^T D (D the equilibrium of :func:`fem.space.element.equilibrium`, R its rotation); a link's
+    k is its K6 on u_j - u_i (B = [-I; I]) or on u_i (B = I)."""
     pos, n = plan.node_position, X.shape[0]
     out = []
     for seg in plan.segments:
@@ -270,8 +277,8 @@ def _element_matrices(plan: SpaceBatchPlan, X: NDArray, balanced: bool):
         L, axes = local_axes(xi, xj, np.broadcast_to(seg.vecxz, (n, 3)))
         flex = (BALANCED[:, None] * L ** BALANCED_POWER[:, None] if balanced
                 else seg.constants[:, None] * L ** POWER[:, None])
-        K = to_global(rotation(axes), beam_stiffness_local(L, flex))
-        out.append((_dofs(pos, seg.nodes[0], seg.nodes[-1]), K))
+        B = np.matmul(rotation(axes).transpose(0, 2, 1), equilibrium(L))     # (n, 12, 6)
+        out.append((_dofs(pos, seg.nodes[0], seg.nodes[-1]), B, cantilever_stiffness(flex)))
     for i, j, K6, axial in plan.links:
         if axial:
             d = X[:, pos[j]] - X[:, pos[i]]
@@ -282,7 +289,8 @@ def _element_matrices(plan: SpaceBatchPlan, X: NDArray, balanced: bool):
         elif balanced:
             K6 = balanced_joint(K6, plan.reference_length)
         K6 = np.broadcast_to(K6, (n, 6, 6))
-        out.append((_dofs(pos, i, j), link_stiffness(K6)) if j >= 0 else (_dofs(pos, i), K6))
+        B = np.vstack([-np.eye(6), np.eye(6)]) if j >= 0 else np.eye(6)
+        out.append((_dofs(pos, i, j) if j >= 0 else _dofs(pos, i), np.broadcast_to(B, (n,) + B.shape), K6))
     return out
 
 
@@ -291,15 +299,27 @@ def _dofs(pos: NDArray, *nodes) -> NDArray[np.int_]:
 
 
 def _reduced(plan: SpaceBatchPlan, X: NDArray, T: NDArray, balanced: bool = False):
-    """K (n, N, N), K_r (m, m, n) (structure of arrays, as fem.stability's LDL wants it) and the
-    element matrices."""
-    N = plan.n_retained_dof
-    K = np.zeros((X.shape[0], N, N))
-    elements = _element_matrices(plan, X, balanced)
-    for dofs, Ke in elements:
-        K[:, dofs[:, None], dofs[None, :]] += Ke
-    Kr = np.einsum("nam,nab,nbk->mkn", T, K, T, optimize=True)
-    return K, np.ascontiguousarray(Kr), elements
+    """K_r = G^T k G (m, m, n) (structure of arrays, as fem.stability's LDL wants it), G the
+    stacked deformation maps B_e^T T_e (n, 6 per element, m), k block diagonal; and the element
+    maps (:func:`_element_maps`)."""
+    elements = _element_maps(plan, X, balanced)
+    G = [B.transpose(0, 2, 1) @ T[:, dofs] for dofs, B, _ in elements]
+    kG = np.concatenate([k @ g for (_, _, k), g in zip(elements, G)], axis=1)
+    Kr = np.concatenate(G, axis=1).transpose(0, 2, 1) @ kG
+    return np.ascontiguousarray(Kr.transpose(1, 2, 0)), elements
+
+
+def _apply(elements, U: NDArray, N: int) -> NDArray:
+    """K U (n, c, N) from the element maps, U (n, c, N) (or (n, 1, N))."""
+    out = np.zeros(U.shape[:2] + (N,))
+    for dofs, B, k in elements:
+        out[:, :, dofs] += _end_forces(B, k, U[:, :, dofs])
+    return out
+
+
+def _end_forces(B: NDArray, k: NDArray, u: NDArray) -> NDArray:
+    """B k B^T u per load case: u (n, c, 12) -> (n, c, 12)."""
+    return ((u @ B) @ k.transpose(0, 2, 1)) @ B.transpose(0, 2, 1)
 
 
 @dataclass(frozen=True)
@@ -310,7 +330,7 @@ class SpaceBatchSolution:
     ----------
     plan : SpaceBatchPlan
     u : (n, c, n_r, 6) ndarray          displacements of the retained nodes (plan.retained order)
-    nodal_reactions : (n, c, n_r, 6)    K u - f at the retained nodes: the forces all constraints
+    nodal_reactions : (n, c, n_r, 6)    (None with forces=False) K u - f at the retained nodes: the forces all constraints
                                         exert on each node (N, N m)
     segment_end_forces : (n, c, n_seg, 12)
                                         forces of the end nodes on each segment, global axes
@@ -345,7 +365,7 @@ class SpaceBatchSolution:
 
 
 def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failure: str = "raise",
-                chunk: int | None = None) -> SpaceBatchSolution:
+                chunk: int | None = None, forces: bool = True) -> SpaceBatchSolution:
     """Solve every model of a batch for every load case.
 
     Parameters
@@ -362,6 +382,8 @@ def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failur
         and record its verdict in ``status`` and ``messages``.
     chunk : int, optional
         Models solved together (bounds the memory); default 512.
+    forces : bool
+        Also compute the nodal reactions and the segment end forces (else they are None).
 
     Raises
     ------
@@ -391,7 +413,7 @@ def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failur
         loads = loads[:, plan.retained]
     X = coords[:, plan.retained] if coords.shape[1] == n_nodes and n_nodes != n_kept else coords
     F = loads.reshape(loads.shape[0], -1)                               # (c, N)
-    parts = [_solve_chunk(plan, X[k:k + chunk], F) for k in range(0, X.shape[0], chunk)]
+    parts = [_solve_chunk(plan, X[k:k + chunk], F, forces) for k in range(0, X.shape[0], chunk)]
     status = np.concatenate([p[3] for p in parts])
     messages = {k + i: text for k, p in zip(range(0, X.shape[0], chunk), parts) for i, text in p[4].items()}
     if on_failure == "raise" and np.any(status != OK):
@@ -400,28 +422,36 @@ def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failur
         if status[i] == MECHANISM:
             raise MechanismError(text, [], np.inf)
         raise IllConditionedError(text, np.inf)
-    u, r, q = (np.concatenate([p[k] for p in parts]) for k in range(3))
+    u, r, q = (np.concatenate([p[k] for p in parts]) if forces else None for k in range(3))
+    u = np.concatenate([p[0] for p in parts])
     return SpaceBatchSolution(plan, u, r, q, status, messages, np.concatenate([p[5] for p in parts]))
 
 
-def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray):
+def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool = True):
     n, c, n_r = X.shape[0], F.shape[0], len(plan.retained)
     T, g = _reduction(plan, X)
-    K, Kr, elements = _reduced(plan, X, T)
+    Kr, elements = _reduced(plan, X, T)
     A, D, _ = ldl_soa(Kr)
     ratio = pivot_ratios_soa(Kr, D)
     status, messages = _verdicts(plan, X, T, ratio)
-    rhs = np.einsum("nam,ca->mcn", T, F) - np.einsum("nam,nab,nb->mn", T, K, g, optimize=True)[:, None]
+    N = plan.n_retained_dof
+    load = F[None] - _apply(elements, g[:, None], N) if plan.prescribed else np.broadcast_to(F, (n,) + F.shape)
+    rhs = np.ascontiguousarray((load @ T).transpose(2, 1, 0))                    # T^T (f - K g), (m, c, n)
     uM = ldl_solve_soa(A, D, rhs)                                       # (m, c, n)
     uM[..., status != OK] = 0.0                                         # (their NaN is set below)
-    U = np.einsum("nam,mcn->nca", T, uM, optimize=True) + g[:, None]     # (n, c, N)
+    U = uM.transpose(2, 1, 0) @ T.transpose(0, 2, 1) + g[:, None]           # (n, c, N)
     U[status != OK] = np.nan
-    R = np.einsum("nab,ncb->nca", K, U, optimize=True) - F[None]
-    Q = np.stack([np.einsum("nab,ncb->nca", Ke, U[:, :, dofs]) for dofs, Ke in elements[:len(plan.segments)]],
-                 axis=2)
+    if not forces:
+        return U.reshape(n, c, n_r, 6), None, None, status, messages, stiffness_ratio(ratio)
+    R = _apply(elements, U, N) - F[None]
+    Q = np.stack([_end_forces(B, k, U[:, :, dofs]) for dofs, B, k in elements[:len(plan.segments)]], axis=2)
+    return U.reshape(n, c, n_r, 6), R.reshape(n, c, n_r, 6), Q, status, messages, stiffness_ratio(ratio)
+
+
+def stiffness_ratio(ratio: NDArray) -> NDArray[np.float64]:
+    """1 / the smallest pivot ratio per model, (m, n) -> (n,)."""
     with np.errstate(divide="ignore"):
-        stiffness_ratio = 1.0 / ratio.min(axis=0)
-    return U.reshape(n, c, n_r, 6), R.reshape(n, c, n_r, 6), Q, status, messages, stiffness_ratio
+        return 1.0 / ratio.min(axis=0)
 
 
 def _verdicts(plan: SpaceBatchPlan, X: NDArray, T: NDArray, ratio: NDArray):
@@ -433,7 +463,7 @@ def _verdicts(plan: SpaceBatchPlan, X: NDArray, T: NDArray, ratio: NDArray):
     bad = np.flatnonzero(~(ratio.min(axis=0) >= PIVOT_TOL))
     if bad.size == 0:
         return status, messages
-    _, Kb, _ = _reduced(plan, X[bad], T[bad], balanced=True)
+    Kb, _ = _reduced(plan, X[bad], T[bad], balanced=True)
     _, Db, _ = ldl_soa(Kb)
     ratio_b = pivot_ratios_soa(Kb, Db)
     model = plan.template
