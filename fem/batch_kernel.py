@@ -152,6 +152,10 @@ class ElementSpec:
     index: int
     dofs: tuple[int, ...]
     row: tuple[float, ...] = ()
+    geo: tuple[str, ...] = ()
+    """Names of the per-model geometry values the element's map reads (kinds of ``maps``)."""
+    pattern: tuple[tuple[int, int], ...] = ()
+    """The structurally nonzero entries (r <= s) of its stiffness (kinds of ``maps``)."""
 
 
 def _chain_map(c: int) -> list[list[_Expr]]:
@@ -194,11 +198,14 @@ class Kernel:
 
 
 def compile_kernel(rows: list[dict], elements: list[ElementSpec], n_master: int, n_levers: int,
-                   chain_full: tuple[bool, ...]) -> Kernel:
+                   chain_full: tuple[bool, ...], maps: dict | None = None) -> Kernel:
     """Generate the assembly code of a plan (see the module docstring).
 
     ``chain_full[c]``: chain c's stiffness is a full 3 x 3 (a curved chain); a straight chain's
-    axial part is uncoupled (k01 = k02 = 0), which the code then skips.
+    axial part is uncoupled (k01 = k02 = 0), which the code then skips.  ``maps``: element kinds
+    of another dimension, kind -> function(ElementSpec) -> (M, k), the deformation map (rows of
+    _Expr over the element's DOFs) and its stiffness (a square of _Expr); such an element names
+    the per-model geometry values its map reads in ``ElementSpec.geo`` (fem.space.batch_kernel).
     """
     code = _Code()
     lever_names = [f"lev[{i}]" for i in range(n_levers)]
@@ -223,6 +230,8 @@ def compile_kernel(rows: list[dict], elements: list[ElementSpec], n_master: int,
             neg = lambda x: _mul(_Expr(-1.0), x)  # noqa: E731
             M = [[neg(e0), neg(e1), _Expr(0.0), e0, e1, _Expr(0.0)]]
             k = [[_Expr(text=f'stiff["s{el.index}"]')]]
+        elif maps and el.kind in maps:
+            M, k = maps[el.kind](el)
         else:
             M = [[_Expr(v) for v in el.row]]
             k = [[_Expr(text=f'stiff["s{el.index}"]')]]
@@ -270,8 +279,11 @@ def compile_kernel(rows: list[dict], elements: list[ElementSpec], n_master: int,
 def _unpack_geo(elements: list[ElementSpec]) -> str:
     chains = sorted({el.index for el in elements if el.kind == "chain"})
     axial = sorted({el.index for el in elements if el.kind == "axial"})
+    space = [f'{name} = geo["{name}"]' for el in elements for name in el.geo]
     return ("".join(f'    e0_{c}, e1_{c}, L_{c} = geo["e0_{c}"], geo["e1_{c}"], geo["L_{c}"]\n' for c in chains)
-            + "".join(f'    e0_s{s}, e1_s{s} = geo["e0_s{s}"], geo["e1_s{s}"]\n' for s in axial))
+            + "".join(f'    e0_s{s}, e1_s{s} = geo["e0_s{s}"], geo["e1_s{s}"]\n' for s in axial)
+            + "".join(f"    {line}\n" for line in space))
+
 
 
 # ------------------------------------------------------------------------------ factorization

@@ -159,3 +159,13 @@ def test_bad_batch_input_is_named():
         solve_batch(plan, np.array([m.nodes]), np.zeros((1, m.n_nodes, 3)))
     with pytest.raises(ModelError, match="coords must be finite"):
         solve_batch(plan, np.full((1, m.n_nodes, 3), np.nan), np.zeros((1, m.n_nodes, 6)))
+
+
+def test_a_segment_collapsed_in_one_model_is_named():
+    """Model #1 puts the floating beam's far node onto its first: a zero-length segment, named."""
+    models = [anchored(0.5, 1.0), anchored(0.5, 1.0)]
+    coords = np.array([m.nodes for m in models])
+    coords[1, 5] = coords[1, 4]
+    plan = plan_batch(models[0])
+    with pytest.raises(ModelError, match=r"model #1 of the batch: the segment from node 4 to node 5 has zero length"):
+        solve_batch(plan, coords, np.zeros((1, models[0].n_nodes, 6)))

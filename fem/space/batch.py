@@ -29,20 +29,23 @@ Condensed interior nodes get no displacement in the batch results.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..batch import _dependency_order
+from ..batch import _dependency_order, default_chunk
 from ..batch_chains import STRAIGHT_TOL, Chain, find_chains
-from ..batch_kernel import reduce_constraints
+from ..batch_kernel import (ElementSpec, Factor, Kernel, compile_factor, compile_kernel, compile_solve, dense,
+                            elimination_order, reduce_constraints)
 from ..checks import node_index, space_frame_model, whole
 from ..errors import IllConditionedError, MechanismError, ModelError
-from ..stability import MODE_WEIGHT, PIVOT_TOL, ldl_soa, ldl_solve_soa, pivot_ratios_soa, zero_energy_modes
+from ..stability import (MODE_WEIGHT, PIVOT_TOL, ldl_soa, ldl_solve_soa, pivot_ratios_of, pivot_ratios_soa,
+                         zero_energy_modes)
 from .dofs import DOF_NAMES, DOFS_PER_NODE
 from .assembly import balanced_joint
-from .element import cantilever_stiffness, equilibrium, link_stiffness, local_axes, rotation
+from .element import MIN_VECXZ_SINE, cantilever_stiffness, equilibrium, link_stiffness, local_axes, rotation
+from .batch_kernel import MAPS, SEGMENT_PATTERN, axial_geo, segment_geo
 from .sections import _POWER, unit_flexibility
 
 OK, MECHANISM, ILL_CONDITIONED = 0, 1, 2
@@ -141,6 +144,10 @@ class SpaceBatchPlan:
                                         follows its two nodes
     reference_length : float            median beam length (the balanced links' scale)
     prescribed : bool                   whether a constraint prescribes a value (g != 0)
+    kernel : Kernel                     the generated assembly of K_r (fem.batch_kernel.compile_kernel
+                                        with the space maps of fem.space.batch_kernel)
+    factor : Factor                     its generated LDL^T (fem.batch_kernel.compile_factor: structural
+                                        zeros skipped, minimum degree, the loaded nodes' DOFs last)
     """
 
     template: object
@@ -154,6 +161,9 @@ class SpaceBatchPlan:
     links: list
     reference_length: float = 1.0
     prescribed: bool = False
+    kernel: Kernel = None
+    factor: Factor = None
+    solvers: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def n_retained_dof(self) -> int:
@@ -171,6 +181,7 @@ def plan_batch(model, loaded_nodes=()) -> SpaceBatchPlan:
     if not model.beams:
         raise ModelError("plan_batch: the model has no beams")
     keep = {node_index(n, model.n_nodes, "plan_batch: loaded node") for n in loaded_nodes}
+    loaded = set(keep)
     for c in model.constraints:
         keep.update(c.nodes)
     for i, j, _ in model.links:
@@ -197,9 +208,24 @@ def plan_batch(model, loaded_nodes=()) -> SpaceBatchPlan:
     links = [(i, j, np.asarray(K6), kind[0] == "spring" and j >= 0 and model._gap(i, j) > 1e-12 * size)
              for (i, j, K6), kind in zip(model.links, model.link_kinds)]
     lengths = sorted(model._gap(int(b[0]), int(b[1])) for b in model.beams)
+    reference = lengths[len(lengths) // 2]
+    specs = [ElementSpec("segment", c, tuple(int(d) for d in _dofs(position, seg.nodes[0], seg.nodes[-1])),
+                         geo=segment_geo(c), pattern=SEGMENT_PATTERN) for c, seg in enumerate(segments)]
+    for s, (i, j, K6, axial) in enumerate(links):
+        dofs = tuple(int(d) for d in (_dofs(position, i, j) if j >= 0 else _dofs(position, i)))
+        if axial:
+            specs.append(ElementSpec("axial3", s, dofs, geo=axial_geo(s)))
+        else:
+            live = (K6 != 0) | (balanced_joint(K6, reference) != 0)
+            specs.append(ElementSpec("link6", s, dofs, pattern=tuple((r, q) for r in range(6) for q in range(r, 6)
+                                                                     if live[r, q])))
+    kernel = compile_kernel(rows, specs, len(masters), len(levers[0]), (), maps=MAPS)
+    where = {int(d): k for k, d in enumerate(masters)}
+    last = tuple(where[int(d)] for n in sorted(loaded) for d in _dofs(position, n) if int(d) in where)
+    factor = compile_factor(set(kernel.pattern), elimination_order(set(kernel.pattern), len(masters), last))
     return SpaceBatchPlan(model, segments, retained, position, masters, rows, g_rows,
-                          np.array(levers[0], dtype=int).reshape(-1, 3), links, lengths[len(lengths) // 2],
-                          bool(np.any(g)))
+                          np.array(levers[0], dtype=int).reshape(-1, 3), links, reference, bool(np.any(g)), kernel,
+                          factor)
 
 
 def _constraint_terms(model, position: NDArray):
@@ -309,6 +335,67 @@ def _reduced(plan: SpaceBatchPlan, X: NDArray, T: NDArray, balanced: bool = Fals
     return np.ascontiguousarray(Kr.transpose(1, 2, 0)), elements
 
 
+def _kernel_inputs(plan: SpaceBatchPlan, X: NDArray, balanced: bool):
+    """Levers, geometry and stiffnesses of every model for the plan's generated kernel."""
+    pos, n = plan.node_position, X.shape[0]
+    lev = [X[:, pos[s], c] - X[:, pos[m], c] for m, s, c in plan.levers]
+    geo, stiff = {}, {}
+    for c, seg in enumerate(plan.segments):
+        L, axes = segment_axes(plan, c, X)
+        flex = (BALANCED[:, None] * L ** BALANCED_POWER[:, None] if balanced
+                else seg.constants[:, None] * L ** POWER[:, None])
+        k = cantilever_stiffness(flex)
+        geo[f"L_{c}"] = L
+        for a in range(3):
+            for b in range(3):
+                geo[f"r{c}_{a}{b}"] = axes[a][b]
+        for r, q in SEGMENT_PATTERN:
+            stiff[f"k{c}_{r}{q}"] = k[:, r, q]
+    for s, (i, j, K6, axial) in enumerate(plan.links):
+        if axial:
+            d = X[:, pos[j]] - X[:, pos[i]]
+            d = d / np.linalg.norm(d, axis=1)[:, None]
+            for b in range(3):
+                geo[f"d{s}_{b}"] = d[:, b]
+            stiff[f"s{s}"] = np.full(n, 1.0 if balanced else float(np.trace(K6[:3, :3])))
+            continue
+        K = balanced_joint(K6, plan.reference_length) if balanced else K6
+        for r in range(6):
+            for q in range(r, 6):
+                stiff[f"l{s}_{r}{q}"] = np.full(n, float(K[r, q]))
+    return lev, geo, stiff
+
+
+def segment_axes(plan: SpaceBatchPlan, c: int, X: NDArray) -> tuple[NDArray, list]:
+    """Length (n,) and local axes (rows x, y, z; each a list of 3 (n,) components) of segment c
+    in every model, as :func:`fem.space.element.local_axes` (its vecxz the template's), component
+    by component; a zero length or a vecxz along the segment is an error naming the model."""
+    seg, pos = plan.segments[c], plan.node_position
+    d = [X[:, pos[seg.nodes[-1]], b] - X[:, pos[seg.nodes[0]], b] for b in range(3)]
+    L = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+    v = seg.vecxz
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ex = [d[b] / L for b in range(3)]
+        ey = [v[1] * ex[2] - v[2] * ex[1], v[2] * ex[0] - v[0] * ex[2], v[0] * ex[1] - v[1] * ex[0]]
+        norm = np.sqrt(ey[0] * ey[0] + ey[1] * ey[1] + ey[2] * ey[2])
+    bad = np.flatnonzero(~(norm > MIN_VECXZ_SINE * float(np.linalg.norm(v))))
+    if bad.size:
+        k = int(bad[0])
+        what = "has zero length" if not L[k] > 0 else f"lies along its vecxz {tuple(float(x) for x in v)}"
+        model = plan.template
+        raise ModelError(f"model #{k} of the batch: the segment from {model.node_label(seg.nodes[0])} to "
+                         f"{model.node_label(seg.nodes[-1])} {what}")
+    ey = [e / norm for e in ey]
+    ez = [ex[1] * ey[2] - ex[2] * ey[1], ex[2] * ey[0] - ex[0] * ey[2], ex[0] * ey[1] - ex[1] * ey[0]]
+    return L, [ex, ey, ez]
+
+
+def _reduced_fast(plan: SpaceBatchPlan, X: NDArray, balanced: bool = False):
+    """K_r (m, m, n) and T ({(dof, column): value}) from the generated kernel."""
+    Kr, T, _ = plan.kernel.function(*_kernel_inputs(plan, X, balanced), X.shape[0], X.dtype)
+    return dense(Kr, len(plan.masters), X.shape[0], X.dtype), T
+
+
 def _apply(elements, U: NDArray, N: int) -> NDArray:
     """K U (n, c, N) from the element maps, U (n, c, N) (or (n, 1, N))."""
     out = np.zeros(U.shape[:2] + (N,))
@@ -381,7 +468,7 @@ def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failur
         A mechanism or ill-conditioned model: raise for the first one, or give it NaN results
         and record its verdict in ``status`` and ``messages``.
     chunk : int, optional
-        Models solved together (bounds the memory); default 512.
+        Models solved together (bounds the memory); default :func:`fem.batch.default_chunk`.
     forces : bool
         Also compute the nodal reactions and the segment end forces (else they are None).
 
@@ -394,7 +481,7 @@ def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failur
         raise ModelError(f"on_failure must be 'raise' or 'mask', got {on_failure!r}")
     if not isinstance(plan, SpaceBatchPlan):
         raise ModelError(f"plan must come from fem.space.batch.plan_batch, got {type(plan).__name__}")
-    chunk = 512 if chunk is None else whole(chunk, "chunk", minimum=1)
+    chunk = default_chunk(plan) if chunk is None else whole(chunk, "chunk", minimum=1)
     n_nodes, n_kept = plan.template.n_nodes, len(plan.retained)
     coords = _array(coords, "coords")
     if coords.ndim != 3 or coords.shape[0] == 0 or coords.shape[2] != 3 or coords.shape[1] not in (n_nodes, n_kept):
@@ -428,21 +515,77 @@ def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failur
 
 
 def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool = True):
-    n, c, n_r = X.shape[0], F.shape[0], len(plan.retained)
-    T, g = _reduction(plan, X)
-    Kr, elements = _reduced(plan, X, T)
+    n, c, n_r, N = X.shape[0], F.shape[0], len(plan.retained), plan.n_retained_dof
+    if not plan.prescribed:
+        return _solve_generated(plan, X, F, forces)
+    Kr, Tk = _reduced_fast(plan, X)
     A, D, _ = ldl_soa(Kr)
     ratio = pivot_ratios_soa(Kr, D)
-    status, messages = _verdicts(plan, X, T, ratio)
-    N = plan.n_retained_dof
-    load = F[None] - _apply(elements, g[:, None], N) if plan.prescribed else np.broadcast_to(F, (n,) + F.shape)
-    rhs = np.ascontiguousarray((load @ T).transpose(2, 1, 0))                    # T^T (f - K g), (m, c, n)
+    status, messages = _verdicts(plan, X, ratio)
+    bad = status != OK
+    if plan.prescribed or forces:
+        T, g = _reduction(plan, X)
+        elements = _element_maps(plan, X, False)
+    if plan.prescribed:
+        load = F[None] - _apply(elements, g[:, None], N)
+        rhs = np.ascontiguousarray((load @ T).transpose(2, 1, 0))              # T^T (f - K g), (m, c, n)
+    else:
+        rhs = np.zeros((len(plan.masters), c, n))
+        for (dof, col), t in Tk.items():
+            if np.any(F[:, dof]):
+                rhs[col] += F[:, dof, None] * t
     uM = ldl_solve_soa(A, D, rhs)                                       # (m, c, n)
-    uM[..., status != OK] = 0.0                                         # (their NaN is set below)
-    U = uM.transpose(2, 1, 0) @ T.transpose(0, 2, 1) + g[:, None]           # (n, c, N)
-    U[status != OK] = np.nan
+    uM[..., bad] = 0.0                                                  # (their NaN is set below)
+    if plan.prescribed:
+        U = uM.transpose(2, 1, 0) @ T.transpose(0, 2, 1) + g[:, None]       # (n, c, N)
+    else:
+        Uc = np.zeros((N, c, n))
+        for (dof, col), t in Tk.items():
+            Uc[dof] += t * uM[col]
+        U = Uc.transpose(2, 1, 0)
+    U[bad] = np.nan
     if not forces:
         return U.reshape(n, c, n_r, 6), None, None, status, messages, stiffness_ratio(ratio)
+    R = _apply(elements, U, N) - F[None]
+    Q = np.stack([_end_forces(B, k, U[:, :, dofs]) for dofs, B, k in elements[:len(plan.segments)]], axis=2)
+    return U.reshape(n, c, n_r, 6), R.reshape(n, c, n_r, 6), Q, status, messages, stiffness_ratio(ratio)
+
+
+def _solve_generated(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool):
+    """The chunk solved with the generated code: kernel, factorization (fem.batch_kernel's, shared
+    with the plane) and substitutions that skip the unloaded rows."""
+    n, c, n_r, N, m = X.shape[0], F.shape[0], len(plan.retained), plan.n_retained_dof, len(plan.masters)
+    Kr, Tk, _ = plan.kernel.function(*_kernel_inputs(plan, X, False), n, X.dtype)
+    factor = plan.factor
+    order = np.array(factor.order, dtype=int)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        Lf, D, _ = factor.function(Kr, PIVOT_TOL)
+    ratio = np.empty((m, n))
+    ratio[order] = pivot_ratios_of(np.stack([Kr[(q, q)] for q in order]), D)      # master positions
+    status, messages = _verdicts(plan, X, ratio)
+    bad = status != OK
+    fr = np.zeros((m, c, n))
+    touched = set()
+    for (dof, col), t in Tk.items():
+        if np.any(F[:, dof]):
+            fr[col] += F[:, dof, None] * t
+            touched.add(col)
+    loaded = tuple(int(q) in touched for q in order)
+    if loaded not in plan.solvers:
+        plan.solvers[loaded] = compile_solve(factor, loaded)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        x = plan.solvers[loaded](Lf, D, [fr[q] if on else None for q, on in zip(order, loaded)])
+    uM = np.empty((m, c, n))
+    uM[order] = np.stack([np.broadcast_to(v, (c, n)) for v in x])
+    uM[..., bad] = 0.0
+    U = np.zeros((N, c, n))
+    for (dof, col), t in Tk.items():
+        U[dof] += t * uM[col]
+    U = U.transpose(2, 1, 0)
+    U[bad] = np.nan
+    if not forces:
+        return U.reshape(n, c, n_r, 6), None, None, status, messages, stiffness_ratio(ratio)
+    elements = _element_maps(plan, X, False)
     R = _apply(elements, U, N) - F[None]
     Q = np.stack([_end_forces(B, k, U[:, :, dofs]) for dofs, B, k in elements[:len(plan.segments)]], axis=2)
     return U.reshape(n, c, n_r, 6), R.reshape(n, c, n_r, 6), Q, status, messages, stiffness_ratio(ratio)
@@ -454,7 +597,7 @@ def stiffness_ratio(ratio: NDArray) -> NDArray[np.float64]:
         return 1.0 / ratio.min(axis=0)
 
 
-def _verdicts(plan: SpaceBatchPlan, X: NDArray, T: NDArray, ratio: NDArray):
+def _verdicts(plan: SpaceBatchPlan, X: NDArray, ratio: NDArray):
     """Status and message of every model whose smallest pivot ratio is below PIVOT_TOL: a
     mechanism where the balanced model is singular too (named by its free DOFs), else
     ill-conditioned (by its stiffness ratio) -- the verdicts of :mod:`fem.batch`."""
@@ -463,7 +606,7 @@ def _verdicts(plan: SpaceBatchPlan, X: NDArray, T: NDArray, ratio: NDArray):
     bad = np.flatnonzero(~(ratio.min(axis=0) >= PIVOT_TOL))
     if bad.size == 0:
         return status, messages
-    Kb, _ = _reduced(plan, X[bad], T[bad], balanced=True)
+    Kb, _ = _reduced_fast(plan, X[bad], balanced=True)
     _, Db, _ = ldl_soa(Kb)
     ratio_b = pivot_ratios_soa(Kb, Db)
     model = plan.template
