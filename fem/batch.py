@@ -574,8 +574,29 @@ def _refined(plan: BatchPlan, chunk: _Chunk, forces: bool, condensed, solution: 
     return solution
 
 
+class RetainedNodeResults:
+    """Per-node access to a batch solution's ``u`` and ``nodal_reactions`` (n, c, n_r, DOFs per
+    node) by template node, shared by the plane and the space batch."""
+
+    def displacement(self, node: int) -> NDArray[np.float64]:
+        """(n, c, DOFs per node) displacements of template node ``node`` (a retained node)."""
+        return self.u[:, :, self._position(node)]
+
+    def reaction(self, node: int) -> NDArray[np.float64]:
+        """(n, c, DOFs per node) force of all constraints on template node ``node``."""
+        return self.nodal_reactions[:, :, self._position(node)]
+
+    def _position(self, node: int) -> int:
+        node = node_index(node, self.plan.template.n_nodes)
+        position = int(self.plan.node_position[node])
+        if position < 0:
+            raise ModelError(f"{self.plan.template.node_label(node)} is condensed inside a chain; "
+                             "the batched solve does not return its displacement")
+        return position
+
+
 @dataclass(frozen=True)
-class BatchSolution:
+class BatchSolution(RetainedNodeResults):
     """Results of :func:`solve_batch` for n models and c load cases.
 
     Attributes
@@ -616,22 +637,6 @@ class BatchSolution:
     messages: dict[int, str] | None = None
     stiffness_ratio: NDArray[np.float64] | None = None
     condensed: NDArray[np.float64] | None = None
-
-    def displacement(self, node: int) -> NDArray[np.float64]:
-        """(n, c, 3) displacements of template node ``node`` (a retained node)."""
-        return self.u[:, :, self._position(node)]
-
-    def reaction(self, node: int) -> NDArray[np.float64]:
-        """(n, c, 3) force of all constraints on template node ``node``."""
-        return self.nodal_reactions[:, :, self._position(node)]
-
-    def _position(self, node: int) -> int:
-        node = node_index(node, self.plan.template.n_nodes)
-        position = int(self.plan.node_position[node])
-        if position < 0:
-            raise ModelError(f"{self.plan.template.node_label(node)} is condensed inside a chain; "
-                             "the batched solve does not return its displacement")
-        return position
 
     def chain_axial_force(self, chain: int, end: int = -1) -> NDArray[np.float64]:
         """(n, c) axial force (tension positive) at the first (0) or last (-1) end of a chain."""

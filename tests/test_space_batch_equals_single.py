@@ -14,7 +14,7 @@ from fem.space.batch import ILL_CONDITIONED, MECHANISM, OK, plan_batch, solve_ba
 STEEL = dict(E=210e9, G=81e9)
 
 
-def tripod(p: dict, n_elements: int = 3) -> SpaceFrameModel:
+def tripod(p: dict, n_elements: int = 3, settle: float = 0.0) -> SpaceFrameModel:
     """Three clamped legs (members of n_elements), a platform node rigidly linked to one leg top,
     to the second through a ball joint, to the third through a universal joint; a cross member,
     a bent two-element bar, springs, a rotational spring and a bushing to the ground."""
@@ -28,7 +28,8 @@ def tripod(p: dict, n_elements: int = 3) -> SpaceFrameModel:
     cross = m.add_node(*p["t2"])
     bend = m.add_node(*p["bend"])
     for k in range(3):
-        m.fix(base[k])
+        m.fix(base[k], values=(0.0, 0.0, -settle if k == 0 else 0.0, 0.0, settle if k == 2 else 0.0, 0.0),
+              dofs=("ux", "uy", "uz", "rx", "ry", "rz"))
         m.add_member(base[k], top[k], leg if k != 1 else taper, n_elements=n_elements, vecxz=(1.0, 0.3, 0.0))
     m.add_member(top[0], top[1], leg, n_elements=n_elements, vecxz=(0.0, 0.0, 1.0))
     m.add_beam(top[1], bend, taper, vecxz=(0.0, 0.0, 1.0))
@@ -69,7 +70,8 @@ def loads_for(m: SpaceFrameModel) -> np.ndarray:
 def test_batch_equals_single_model_solves_on_random_tripods(n_elements):
     """Displacements of every retained node and the base reactions of 6 random tripods of one
     topology (rigid links whose offsets all change, ball and universal joints, springs, a
-    bushing, tapered and Timoshenko members) equal fem.space.solve per model to 1e-12."""
+    bushing, tapered and Timoshenko members; and with prescribed support values) equal
+    fem.space.solve per model to 1e-12."""
     points = random_points(np.random.default_rng(7), 6)
     models = [tripod(p, n_elements) for p in points]
     plan = plan_batch(models[0], loaded_nodes=[6])
@@ -84,6 +86,14 @@ def test_batch_equals_single_model_solves_on_random_tripods(n_elements):
         for case in range(2):
             R = sol.reactions(case)[:3]
             assert np.abs(batch.nodal_reactions[k, case, :3] - R).max() <= 1e-12 * np.abs(R).max()
+    # prescribed values: a settlement of foot 0 and a rotation of foot 2
+    settled = [tripod(p, n_elements, settle=1e-3) for p in points[:3]]
+    out = solve_batch(plan_batch(settled[0], loaded_nodes=[6]), coords[:3], F)
+    for k, m in enumerate(settled):
+        ref = m.solve(loads=F.reshape(2, -1).T).u[:, plan.retained]
+        assert np.abs(out.u[k] - ref).max() <= 1e-12 * np.abs(ref).max()
+        R = m.solve(loads=F.reshape(2, -1).T).reactions(0)[:3]
+        assert np.abs(out.nodal_reactions[k, 0, :3] - R).max() <= 1e-12 * np.abs(R).max()
     # the retained coordinates alone give the same numbers
     again = solve_batch(plan, coords[:, plan.retained], F[:, plan.retained])
     assert np.array_equal(again.u, batch.u)
@@ -169,3 +179,17 @@ def test_a_segment_collapsed_in_one_model_is_named():
     plan = plan_batch(models[0])
     with pytest.raises(ModelError, match=r"model #1 of the batch: the segment from node 4 to node 5 has zero length"):
         solve_batch(plan, coords, np.zeros((1, models[0].n_nodes, 6)))
+
+
+def test_displacement_and_reaction_by_template_node():
+    """SpaceBatchSolution.displacement/reaction pick a retained node's (n, c, 6); a condensed
+    interior node is refused by name."""
+    points = random_points(np.random.default_rng(1), 2)
+    models = [tripod(p, 3) for p in points]
+    plan = plan_batch(models[0], loaded_nodes=[6])
+    out = solve_batch(plan, np.array([m.nodes for m in models]), loads_for(models[0]))
+    assert out.displacement(6).shape == (2, 2, 6)
+    assert np.array_equal(out.reaction(0), out.nodal_reactions[:, :, int(plan.node_position[0])])
+    interior = int(np.flatnonzero(plan.node_position < 0)[0])
+    with pytest.raises(ModelError, match="condensed inside a chain"):
+        out.displacement(interior)

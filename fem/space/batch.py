@@ -34,17 +34,16 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from ..batch import _dependency_order, default_chunk
+from ..batch import RetainedNodeResults, _dependency_order, default_chunk
 from ..batch_chains import STRAIGHT_TOL, Chain, find_chains
 from ..batch_kernel import (ElementSpec, Factor, Kernel, compile_factor, compile_kernel, compile_solve, dense,
                             elimination_order, reduce_constraints)
 from ..checks import node_index, space_frame_model, whole
 from ..errors import IllConditionedError, MechanismError, ModelError
-from ..stability import (MODE_WEIGHT, PIVOT_TOL, ldl_soa, ldl_solve_soa, pivot_ratios_of, pivot_ratios_soa,
-                         zero_energy_modes)
+from ..stability import MODE_WEIGHT, PIVOT_TOL, ldl_soa, pivot_ratios_of, pivot_ratios_soa, zero_energy_modes
 from .dofs import DOF_NAMES, DOFS_PER_NODE
 from .assembly import balanced_joint
-from .element import MIN_VECXZ_SINE, cantilever_stiffness, equilibrium, link_stiffness, local_axes, rotation
+from .element import MIN_VECXZ_SINE, cantilever_stiffness, equilibrium, local_axes, rotation
 from .batch_kernel import MAPS, SEGMENT_PATTERN, axial_geo, segment_geo
 from .sections import _POWER, unit_flexibility
 
@@ -324,17 +323,6 @@ def _dofs(pos: NDArray, *nodes) -> NDArray[np.int_]:
     return np.concatenate([DOFS_PER_NODE * pos[nd] + np.arange(DOFS_PER_NODE) for nd in nodes])
 
 
-def _reduced(plan: SpaceBatchPlan, X: NDArray, T: NDArray, balanced: bool = False):
-    """K_r = G^T k G (m, m, n) (structure of arrays, as fem.stability's LDL wants it), G the
-    stacked deformation maps B_e^T T_e (n, 6 per element, m), k block diagonal; and the element
-    maps (:func:`_element_maps`)."""
-    elements = _element_maps(plan, X, balanced)
-    G = [B.transpose(0, 2, 1) @ T[:, dofs] for dofs, B, _ in elements]
-    kG = np.concatenate([k @ g for (_, _, k), g in zip(elements, G)], axis=1)
-    Kr = np.concatenate(G, axis=1).transpose(0, 2, 1) @ kG
-    return np.ascontiguousarray(Kr.transpose(1, 2, 0)), elements
-
-
 def _kernel_inputs(plan: SpaceBatchPlan, X: NDArray, balanced: bool):
     """Levers, geometry and stiffnesses of every model for the plan's generated kernel."""
     pos, n = plan.node_position, X.shape[0]
@@ -410,7 +398,7 @@ def _end_forces(B: NDArray, k: NDArray, u: NDArray) -> NDArray:
 
 
 @dataclass(frozen=True)
-class SpaceBatchSolution:
+class SpaceBatchSolution(RetainedNodeResults):
     """Results of :func:`solve_batch` for n models and c load cases.
 
     Attributes
@@ -434,21 +422,6 @@ class SpaceBatchSolution:
     messages: dict
     stiffness_ratio: NDArray[np.float64]
 
-    def displacement(self, node: int) -> NDArray[np.float64]:
-        """(n, c, 6) displacements of template node ``node`` (a retained node)."""
-        return self.u[:, :, self._position(node)]
-
-    def reaction(self, node: int) -> NDArray[np.float64]:
-        """(n, c, 6) force of all constraints on template node ``node``."""
-        return self.nodal_reactions[:, :, self._position(node)]
-
-    def _position(self, node: int) -> int:
-        node = node_index(node, self.plan.template.n_nodes)
-        position = int(self.plan.node_position[node])
-        if position < 0:
-            raise ModelError(f"{self.plan.template.node_label(node)} is condensed inside a chain; "
-                             "the batched solve does not return its displacement")
-        return position
 
 
 def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failure: str = "raise",
@@ -514,46 +487,10 @@ def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failur
     return SpaceBatchSolution(plan, u, r, q, status, messages, np.concatenate([p[5] for p in parts]))
 
 
-def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool = True):
-    n, c, n_r, N = X.shape[0], F.shape[0], len(plan.retained), plan.n_retained_dof
-    if not plan.prescribed:
-        return _solve_generated(plan, X, F, forces)
-    Kr, Tk = _reduced_fast(plan, X)
-    A, D, _ = ldl_soa(Kr)
-    ratio = pivot_ratios_soa(Kr, D)
-    status, messages = _verdicts(plan, X, ratio)
-    bad = status != OK
-    if plan.prescribed or forces:
-        T, g = _reduction(plan, X)
-        elements = _element_maps(plan, X, False)
-    if plan.prescribed:
-        load = F[None] - _apply(elements, g[:, None], N)
-        rhs = np.ascontiguousarray((load @ T).transpose(2, 1, 0))              # T^T (f - K g), (m, c, n)
-    else:
-        rhs = np.zeros((len(plan.masters), c, n))
-        for (dof, col), t in Tk.items():
-            if np.any(F[:, dof]):
-                rhs[col] += F[:, dof, None] * t
-    uM = ldl_solve_soa(A, D, rhs)                                       # (m, c, n)
-    uM[..., bad] = 0.0                                                  # (their NaN is set below)
-    if plan.prescribed:
-        U = uM.transpose(2, 1, 0) @ T.transpose(0, 2, 1) + g[:, None]       # (n, c, N)
-    else:
-        Uc = np.zeros((N, c, n))
-        for (dof, col), t in Tk.items():
-            Uc[dof] += t * uM[col]
-        U = Uc.transpose(2, 1, 0)
-    U[bad] = np.nan
-    if not forces:
-        return U.reshape(n, c, n_r, 6), None, None, status, messages, stiffness_ratio(ratio)
-    R = _apply(elements, U, N) - F[None]
-    Q = np.stack([_end_forces(B, k, U[:, :, dofs]) for dofs, B, k in elements[:len(plan.segments)]], axis=2)
-    return U.reshape(n, c, n_r, 6), R.reshape(n, c, n_r, 6), Q, status, messages, stiffness_ratio(ratio)
-
-
-def _solve_generated(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool):
-    """The chunk solved with the generated code: kernel, factorization (fem.batch_kernel's, shared
-    with the plane) and substitutions that skip the unloaded rows."""
+def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool):
+    """A chunk of models solved with the generated code: kernel, factorization (fem.batch_kernel's,
+    shared with the plane) and substitutions that skip the unloaded rows; prescribed values g
+    enter as f_r = T^T (f - K g) and u = T u_M + g."""
     n, c, n_r, N, m = X.shape[0], F.shape[0], len(plan.retained), plan.n_retained_dof, len(plan.masters)
     Kr, Tk, _ = plan.kernel.function(*_kernel_inputs(plan, X, False), n, X.dtype)
     factor = plan.factor
@@ -570,6 +507,10 @@ def _solve_generated(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool)
         if np.any(F[:, dof]):
             fr[col] += F[:, dof, None] * t
             touched.add(col)
+    if plan.prescribed:
+        T, g = _reduction(plan, X)
+        fr -= (_apply(_element_maps(plan, X, False), g[:, None], N) @ T).transpose(2, 1, 0)
+        touched = set(range(m))
     loaded = tuple(int(q) in touched for q in order)
     if loaded not in plan.solvers:
         plan.solvers[loaded] = compile_solve(factor, loaded)
@@ -581,7 +522,7 @@ def _solve_generated(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool)
     U = np.zeros((N, c, n))
     for (dof, col), t in Tk.items():
         U[dof] += t * uM[col]
-    U = U.transpose(2, 1, 0)
+    U = U.transpose(2, 1, 0) + (g[:, None] if plan.prescribed else 0.0)
     U[bad] = np.nan
     if not forces:
         return U.reshape(n, c, n_r, 6), None, None, status, messages, stiffness_ratio(ratio)
