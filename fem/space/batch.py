@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from ..batch import RetainedNodeResults, _dependency_order, default_chunk
+from ..batch import ILL_CONDITIONED, MECHANISM, OK, RetainedNodeResults, _dependency_order, default_chunk
 from ..batch_chains import STRAIGHT_TOL, Chain, find_chains
 from ..batch_kernel import (ElementSpec, Factor, Kernel, compile_factor, compile_kernel, compile_solve, dense,
                             elimination_order, reduce_constraints)
@@ -47,8 +47,6 @@ from .element import MIN_VECXZ_SINE, cantilever_stiffness, equilibrium, local_ax
 from .batch_kernel import MAPS, SEGMENT_PATTERN, axial_geo, segment_geo
 from .sections import _POWER, unit_flexibility
 
-OK, MECHANISM, ILL_CONDITIONED = 0, 1, 2
-"""Verdicts of a model in a batch (:attr:`SpaceBatchSolution.status`), as :mod:`fem.batch`."""
 POWER = np.array(_POWER)
 BALANCED = np.array([1.0, 12.0, 12.0, 6.0, 4.0, 12.0, 6.0, 4.0, 0.0, 0.0])
 BALANCED_POWER = POWER - np.array([1, 3, 3, 3, 3, 3, 3, 3, 3, 3])
