@@ -20,10 +20,13 @@ How (the plane batch's algorithm, with the space kernels):
    reduced at plan time by :func:`fem.batch_kernel.reduce_constraints` (shared); joint axes and
    spring directions to the ground keep their template values, rigid-link offsets and the
    directions of springs between distinct nodes follow each model's coordinates.
-3. **Assembly and solve.**  K (n, N, N) over the retained DOFs, K_r = T^T K T, one LDL^T per
-   model (:func:`fem.stability.ldl_soa`, shared) that solves and judges it: a mechanism where
-   the balanced model (every stiffness of unit scale, the same null space) is singular too,
-   named by its free DOFs, else ill-conditioned with its stiffness ratio.
+3. **Assembly and solve.**  K_r = sum_e G_e^T k_e G_e as straight-line code generated once per
+   topology with the structural zeros folded away (:func:`fem.batch_kernel.compile_kernel`,
+   shared, with the space element maps of :mod:`fem.space.batch_kernel`), one generated LDL^T
+   per model (:func:`fem.batch_kernel.compile_factor`: minimum degree, the loaded DOFs last) that
+   solves and judges it: a mechanism where the balanced model (every stiffness of unit scale,
+   the same null space) is singular too, named by its free DOFs, else ill-conditioned with its
+   stiffness ratio (the plane batch's verdicts and messages).  Models that are not OK get NaN.
 
 Condensed interior nodes get no displacement in the batch results.
 """
