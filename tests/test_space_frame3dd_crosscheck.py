@@ -36,56 +36,17 @@ import pytest
 
 pyframe3dd = pytest.importorskip("pyframe3dd")
 
-from fem import SpaceFrameModel, SpaceSection  # noqa: E402
+from space_random_frames import random_frame, scaled_gap, space_model  # noqa: E402
 
 
-def short(x, bits: int = 8):
-    """``x`` rounded to a ``bits``-bit mantissa: exact in single precision, and so are products."""
-    m, e = np.frexp(np.asarray(x, dtype=float))
-    return np.ldexp(np.round(m * 2.0**bits) / 2.0**bits, e)
-
-
-def random_frame(rng, modal: bool = False):
-    """(nodes (n, 3), element ends [(i, j)], section properties per element, loads (n, 6)): a
-    tree of 4..7 beams in random directions from a clamped node 0, plus one vertical beam."""
-    n = int(rng.integers(4, 8))
-    X = [np.zeros(3)]
-    ends = []
-    for k in range(1, n):
-        X.append(short(rng.uniform(-1.5, 1.5, 3)))
-        ends.append((int(rng.integers(0, k)), k))
-    base = int(rng.integers(1, n))
-    X.append(X[base] + [0.0, 0.0, short(rng.choice([-1, 1]) * rng.uniform(0.5, 1.5))])
-    ends.append((base, n))
-    props = []
-    for _ in ends:
-        p = {key: short(rng.uniform(1, 4) * scale) for key, scale in
-             (("E", 1e11), ("G", 4e10), ("A", 1e-3), ("Iy", 1e-6), ("Iz", 1e-6), ("J", 1e-6), ("rho", 2e3))}
-        if modal:
-            p["J"] = p["Iy"] + p["Iz"]
-        p["Asy"], p["Asz"] = short(rng.uniform(0.5, 1.0, 2) * p["A"])
-        props.append(p)
-    F = short(rng.normal(size=(len(X), 6)) * [1e3, 1e3, 1e3, 1e2, 1e2, 1e2])
-    return np.array(X), ends, props, F
-
-
-def vecxz(X, i, j):
+def frame3dd_vecxz(X, i, j):
     """Frame3DD's local x-z plane at roll 0: global Z, or (-Cz, 0, 0) on a vertical member."""
     d = X[j] - X[i]
     return (-np.sign(d[2]), 0.0, 0.0) if d[0] == 0 and d[1] == 0 else (0.0, 0.0, 1.0)
 
 
 def ours(X, ends, props, F, shear: bool):
-    m = SpaceFrameModel()
-    for p in X:
-        m.add_node(*p)
-    m.fix(0)
-    for (i, j), p in zip(ends, props):
-        keys = ("E", "G", "A", "Iy", "Iz", "J", "rho") + (("Asy", "Asz") if shear else ())
-        m.add_beam(i, j, SpaceSection(**{k: p[k] for k in keys}), vecxz=vecxz(X, i, j))
-    for k, f in enumerate(F):
-        m.add_load(k, *f)
-    return m
+    return space_model(X, ends, props, F, [frame3dd_vecxz(X, i, j) for i, j in ends], shear)
 
 
 def frame3dd(X, ends, props, F, shear: bool, n_modes: int = 0):
@@ -111,10 +72,6 @@ def frame3dd(X, ends, props, F, shear: bool, n_modes: int = 0):
     q = np.c_[f.Nx[0], f.Vy[0], f.Vz[0], f.Txx[0], f.Myy[0], f.Mzz[0]].reshape(m, 12)
     R = np.r_[r.Fx[0], r.Fy[0], r.Fz[0], r.Mxx[0], r.Myy[0], r.Mzz[0]]
     return u, R, q, np.asarray(modes.freq)
-
-
-def scaled_gap(a, b) -> float:
-    return float(np.abs(np.asarray(a) - np.asarray(b)).max() / np.abs(b).max())
 
 
 @pytest.mark.parametrize("shear", [False, True], ids=["euler-bernoulli", "timoshenko"])
