@@ -26,8 +26,8 @@ What is compared, and how the conventions were mapped:
 Measured (12 frames x shear on/off static, 10 x 2 modal): displacements 4.5e-12, support
 reactions 4.7e-12, end forces 5.8e-12 of their largest value (shear off; 2.8e-12, 1.4e-12,
 2.3e-12 with shear); the first 6 frequencies to 4.4e-12 (shear off) and 8.0e-12 (shear on)
-relative.  Asserted: 1e-10 for all.  Without the 8-bit mantissas the gaps are ~5e-8 (Frame3DD's
-single-precision products), which is its printed precision (%11.3e / %14.6e in its output).
+relative.  Asserted: 1e-10 for all.  With properties of full 53-bit mantissas the gaps are
+1e-9 to 4e-8 instead: Frame3DD's single-precision storage and products, its own precision.
 """
 from __future__ import annotations
 
