@@ -21,7 +21,8 @@ What is compared, and how the conventions were mapped:
   Its nodes carry no rotational mass here (no nodal loads in the mass case).
 
 Measured (12 static, 10 modal frames): displacements, reactions and end forces to 3e-12 of
-their largest value, the first 6 frequencies to 1.1e-12 relative.  Asserted: 1e-10.
+their largest value (measured 1.5e-12, 3.0e-12, 2.1e-12), the first 6 frequencies to 1.3e-11
+relative.  Asserted: 1e-10.
 """
 from __future__ import annotations
 
