@@ -14,7 +14,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-ops = pytest.importorskip("openseespy.opensees")
+try:
+    import openseespy.opensees as ops
+except (ImportError, OSError) as exc:  # absent, or its wheel without the system BLAS/LAPACK
+    pytest.skip(f"openseespy unavailable ({str(exc)[:60]})", allow_module_level=True)
 
 from fem import SpaceFrameModel, SpaceSection  # noqa: E402
 
