@@ -32,6 +32,8 @@ from analytic.statics import pose_conditions
 from compare.casefiles.case import FemOptions
 from compare.models.paper_fem import FemBatchTemplate, build_frame
 
+from .timing import best_time
+
 WRENCH = (500.0, 500.0, 0.0)
 KEYS = ("model", "poses", "elements_per_bar", "seconds", "us_per_pose", "opensees_us_per_pose", "ratio",
         "peak_mb", "max_rel_diff", "opensees_variant")
@@ -51,15 +53,6 @@ def workspace_poses(params: RobotParameters, n: int) -> np.ndarray:
     if len(grid) < n:
         raise RuntimeError(f"the grid holds only {len(grid)} valid poses, {n} wanted")
     return grid[np.linspace(0, len(grid) - 1, n).astype(int)]
-
-
-def best_time(job, repeat: int) -> tuple[float, object]:
-    best, out = np.inf, None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        out = job()
-        best = min(best, time.perf_counter() - start)
-    return best, out
 
 
 def peak_mb(job) -> float:

@@ -145,6 +145,18 @@ def compliance_opensees(ops, frame, coords: np.ndarray, section_values) -> np.nd
     return C
 
 
+
+def linear_static_analysis(ops) -> None:
+    """The tuned models' analysis: one constant time series, the Transformation constraint
+    handler, RCM numbering, a profile SPD system factored once, a linear load-controlled step."""
+    ops.timeSeries("Constant", 1)
+    ops.constraints("Transformation")
+    ops.numberer("RCM")
+    ops.system("ProfileSPD")
+    ops.integrator("LoadControl", 1.0)
+    ops.algorithm("Linear", "-factorOnce")
+    ops.analysis("Static")
+
 class TunedOpenSees:
     """The model of a frame built once in OpenSees, moved and solved pose by pose.
 
@@ -189,13 +201,7 @@ class TunedOpenSees:
             self.ground.append((tag, node))
             tag += 1
         self.P = nodes["P"] + 1
-        ops.timeSeries("Constant", 1)
-        ops.constraints("Transformation")
-        ops.numberer("RCM")
-        ops.system("ProfileSPD")
-        ops.integrator("LoadControl", 1.0)
-        ops.algorithm("Linear", "-factorOnce")
-        ops.analysis("Static")
+        linear_static_analysis(ops)
 
     def compliance(self, coords: np.ndarray) -> np.ndarray:
         """C (3, 3) at node coordinates ``coords`` (n_nodes, 2) of the frame's nodes."""

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .opensees_model import linear_static_analysis
+
 
 class TunedOpenSees3D:
     """A :class:`fem.SpaceFrameModel` of Euler-Bernoulli prismatic beams, rigid links, spherical
@@ -63,13 +65,7 @@ class TunedOpenSees3D:
                         "-dir", *[d + 1 for d in dirs])
             self.ground.append((tag, i))
             tag += 1
-        ops.timeSeries("Constant", 1)
-        ops.constraints("Transformation")
-        ops.numberer("RCM")
-        ops.system("ProfileSPD")
-        ops.integrator("LoadControl", 1.0)
-        ops.algorithm("Linear", "-factorOnce")
-        ops.analysis("Static")
+        linear_static_analysis(ops)
 
     def solve(self, coords: np.ndarray, loads: np.ndarray) -> np.ndarray:
         """(c, n_nodes, 6) displacements at node coordinates ``coords`` (n_nodes, 3) under

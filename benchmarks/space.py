@@ -16,13 +16,13 @@ factorization for the two load cases; ``max_rel_diff`` its largest difference fr
 """
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from fem import FrameModel, Section, SpaceFrameModel, SpaceSection
 from fem.batch import plan_batch as plane_plan, solve_batch as plane_solve
 from fem.space.batch import plan_batch, solve_batch
+
+from .timing import best_time
 
 STEEL = dict(E=210e9, G=81e9)
 LEG = dict(A=4e-4, Iy=2e-8, Iz=3e-8, J=4e-8)
@@ -96,15 +96,6 @@ def _loads(n_nodes: int, per_node: int) -> np.ndarray:
     return F
 
 
-def best_of(job, repeat: int) -> tuple[float, object]:
-    best, out = np.inf, None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        out = job()
-        best = min(best, time.perf_counter() - start)
-    return best, out
-
-
 def space_rows(models_list, elements, repeat: int, sample: int, ops=None) -> list[dict]:
     """One row per (elements per member, number of models): space, plane and OpenSees per model."""
     rows = []
@@ -125,9 +116,9 @@ def space_rows(models_list, elements, repeat: int, sample: int, ops=None) -> lis
             best = {"space": np.inf, "plane": np.inf}
             out = None
             for _ in range(repeat):   # interleaved
-                t, out = best_of(lambda: solve_batch(plan, X, F, forces=False), 1)
+                t, out = best_time(lambda: solve_batch(plan, X, F, forces=False), 1)
                 best["space"] = min(best["space"], t)
-                t, _ = best_of(lambda: plane_solve(p_plan, p_X, p_F, forces=False), 1)
+                t, _ = best_time(lambda: plane_solve(p_plan, p_X, p_F, forces=False), 1)
                 best["plane"] = min(best["plane"], t)
             dof_s, dof_p = len(plan.masters), len(p_plan.masters)
             row = {"model": "space batch", "models": n, "elements_per_member": n_el,
@@ -143,7 +134,7 @@ def space_rows(models_list, elements, repeat: int, sample: int, ops=None) -> lis
                 models = [space_frame(q, n_el) for q in points[:m]]
                 tuned = TunedOpenSees3D(ops, models[0])
                 coords = np.array([mm.nodes for mm in models])
-                t_os, U = best_of(lambda: np.array([tuned.solve(coords[k], F) for k in range(m)]), repeat)
+                t_os, U = best_time(lambda: np.array([tuned.solve(coords[k], F) for k in range(m)]), repeat)
                 ours = out.u[:m][:, :, :7]                                    # feet, tops, platform
                 row["opensees_us_per_model"] = 1e6 * t_os / m
                 row["opensees_ratio"] = row["opensees_us_per_model"] / row["us_per_model"]

@@ -7,6 +7,7 @@ each model of the batch separately; the verdicts against the exceptions it raise
 import numpy as np
 import pytest
 
+from benchmarks.space import random_points  # the benchmark's random tripod points (rng from seed)
 from fem import SpaceFrameModel, SpaceSection
 from fem.errors import IllConditionedError, MechanismError, ModelError
 from fem.space.batch import ILL_CONDITIONED, MECHANISM, OK, plan_batch, solve_batch
@@ -46,19 +47,6 @@ def tripod(p: dict, n_elements: int = 3, settle: float = 0.0) -> SpaceFrameModel
     return m
 
 
-def random_points(rng, n: int) -> list[dict]:
-    out = []
-    for _ in range(n):
-        j = lambda s: rng.uniform(-s, s, 3)  # noqa: E731
-        base = [np.array([np.cos(a), np.sin(a), 0.0]) + j(0.1) for a in (0.0, 2.1, 4.2)]
-        p = {f"b{k}": base[k] for k in range(3)}
-        p.update({f"t{k}": 0.4 * base[k] + np.array([0, 0, 1.0]) + j(0.1) for k in range(3)})
-        p["c"] = np.array([0.0, 0.0, 1.2]) + j(0.1)
-        p["bend"] = 0.5 * (p["t1"] + p["t2"]) + np.array([0.0, 0.0, 0.3]) + j(0.05)
-        out.append(p)
-    return out
-
-
 def loads_for(m: SpaceFrameModel) -> np.ndarray:
     f = np.zeros((2, m.n_nodes, 6))
     f[0, 6] = (100.0, -200.0, 300.0, 10.0, -20.0, 30.0)
@@ -72,7 +60,7 @@ def test_batch_equals_single_model_solves_on_random_tripods(n_elements):
     topology (rigid links whose offsets all change, ball and universal joints, springs, a
     bushing, tapered and Timoshenko members; and with prescribed support values) equal
     fem.space.solve per model to 1e-12."""
-    points = random_points(np.random.default_rng(7), 6)
+    points = random_points(6, seed=7)
     models = [tripod(p, n_elements) for p in points]
     plan = plan_batch(models[0], loaded_nodes=[6])
     coords = np.array([m.nodes for m in models])
@@ -104,7 +92,7 @@ def test_straight_chains_are_condensed_whatever_their_elements():
     (to 1e-11 of the largest: the 12-element reference mesh carries its own rounding, 2.7e-12
     measured): the chains are one segment each, their interior nodes condensed.  Source: the
     single-model solve of the 12-element mesh."""
-    p = random_points(np.random.default_rng(3), 2)
+    p = random_points(2, seed=3)
     coarse, fine = (plan_batch(tripod(p[0], n), loaded_nodes=[6]) for n in (1, 12))
     assert len(fine.retained) == len(coarse.retained) and len(fine.segments) == len(coarse.segments)
     models = [tripod(q, 12) for q in p]
@@ -184,7 +172,7 @@ def test_a_segment_collapsed_in_one_model_is_named():
 def test_displacement_and_reaction_by_template_node():
     """SpaceBatchSolution.displacement/reaction pick a retained node's (n, c, 6); a condensed
     interior node is refused by name."""
-    points = random_points(np.random.default_rng(1), 2)
+    points = random_points(2, seed=1)
     models = [tripod(p, 3) for p in points]
     plan = plan_batch(models[0], loaded_nodes=[6])
     out = solve_batch(plan, np.array([m.nodes for m in models]), loads_for(models[0]))
