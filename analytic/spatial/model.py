@@ -1,0 +1,221 @@
+"""The generic closed-form stiffness model of a spatial machine of full mobility (Castigliano, as
+the planar model does it, in six dimensions).
+
+Each leg k is a two-force member between its universal and its spherical joint: it transmits
+one force F_k to the platform along the unit vector u_k from its platform point A_k towards its
+universal joint (tension positive).  Equilibrium of the platform under the wrench W at P:
+W = A F, column k of A = -[u_k; (A_k - P) x u_k] -- the transpose of the inverse Jacobian
+(Gosselin 1990).  Every compliant part p of leg k carries a force c_p F_k and stores
+U_p = s_p (c_p F_k)^2 / 2:
+
+    part                  s_p                                    c_p
+    bar (UPS: the leg;    int dx / (count E A(x)) over its       1
+      PUS, RUS: the rod)  length (UPS: the pose's leg length)
+    linear drive          1 / k                                  1 (UPS), u . e (PUS: the rail e)
+    rotary drive (RUS)    1 / k                                  a . ((E - B) x u) (the moment arm, m)
+    crank, axial          int dx / (E A(x))                      u . t
+    crank, in its plane   int (l - x)^2 / (E Iz(x)) dx           u . (a x t)
+    crank, along its axis int (l - x)^2 / (E Iy(x)) dx           u . a
+
+(a the crank axis, t the crank's direction from its centre B to its end E, the crank clamped in
+its drive at B.)  With d_k = sum over the leg's parts of s_p c_p^2, C = B^T diag(d) B (B = A^-1)
+and K = A diag(1/d) A^T, without inverting C; for rigid legs of drive stiffness k_i this is
+K = J^T diag(k) J, J = A^T (Gosselin 1990).
+
+What it assumes: a rigid platform, rigid rails, offsets and joint housings, ideal joints (a
+universal joint's axes decide nothing but where the leg's spin is held), legs that only stretch
+(bending of a bar or rod does not enter), a crank clamped in its drive and loaded at its end on
+its centre line (so it does not twist); every leg compliant (d_k > 0).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..compliance import StiffnessAnalysis, compliance_matrix, stiffness_matrix
+from ..errors import SingularPoseError
+from ..linalg6 import condition_2norm, inverse
+from ..precision import EXTENDED, REFINE_CONDITION
+from ..statics import DEFAULT_MAX_CONDITION
+from .description import N_DOF, WRENCH_NAMES, SpatialMachine
+from .kinematics import SpatialConfiguration, solve_spatial_legs, spatial_pose_text
+
+
+def platform_size(machine: SpatialMachine) -> float:
+    """The characteristic length (m): the largest distance between two platform points -- what
+    turns the moment rows of A into force rows in cond(A), and rotations into lengths in the
+    differences."""
+    pts = np.array(list(machine.platform.values()), dtype=float)
+    return float(max(np.max(np.linalg.norm(pts[:, None] - pts[None], axis=2)), 1e-300))
+
+
+def force_directions(config: SpatialConfiguration) -> NDArray:
+    """(n, 6, 3): the unit vector u_k along which leg k pulls the platform where F_k > 0 (from
+    its platform point towards its universal joint)."""
+    v = -config.leg_vectors()
+    return v / np.sqrt(np.sum(v * v, axis=2))[:, :, None]
+
+
+def force_matrix(config: SpatialConfiguration, u: NDArray | None = None) -> NDArray:
+    """A of W = A F, (n, 6, 6): rows fx, fy, fz, mx, my, mz at P; columns the legs."""
+    u = force_directions(config) if u is None else u
+    P = config.points["P"]
+    A = np.empty((len(P), N_DOF, config.machine.n_legs), dtype=u.dtype)
+    for k, leg in enumerate(config.machine.legs):
+        A[:, :3, k] = -u[:, k]
+        A[:, 3:, k] = -np.cross(config.points[leg.platform_point] - P, u[:, k])
+    return A
+
+
+def components(machine: SpatialMachine) -> tuple[tuple[str, int], ...]:
+    """(name, leg) of every compliant part: bar_k, crank_k, drive_k (k from 1), leg order."""
+    out = []
+    for k, leg in enumerate(machine.legs):
+        for part in ("bar", "crank", "drive"):
+            if getattr(leg, part) is not None:
+                out.append((f"{part}_{k + 1}", k))
+    return tuple(out)
+
+
+def part_terms(config: SpatialConfiguration, u: NDArray) -> list[tuple[str, int, list[tuple[NDArray, NDArray]]]]:
+    """Per compliant part: (name, leg, [(s, c) ...]) -- one term, or three for a crank (axial, in
+    its plane, along its axis); s and c (n,) in the working precision."""
+    machine, pts = config.machine, config.points
+    dtype = u.dtype
+    real = dtype.type
+    one = np.ones(len(u), dtype=dtype)
+    out = []
+    for name, k in components(machine):
+        leg, uk = machine.legs[k], u[:, k]
+        part = name.split("_")[0]
+        if part == "bar":
+            length = config.q[:, k] if leg.type == "UPS" else real(leg.rod_length)
+            out.append((name, k, [(one * real(leg.bar.axial_compliance(1.0)) * length, one)]))
+        elif part == "crank":
+            a = np.array(leg.axis, dtype=dtype)
+            t = (pts[f"leg{k}.joint"] - pts[f"leg{k}.base"]) / real(leg.crank_length)
+            r = leg.crank_length
+            out.append((name, k, [(one * real(leg.crank.axial_compliance(r)), np.sum(uk * t, axis=1)),
+                                  (one * real(leg.crank.bending_compliance(r, "z")), np.sum(uk * np.cross(a, t), axis=1)),
+                                  (one * real(leg.crank.bending_compliance(r, "y")), uk @ a)]))
+        else:
+            s = one * real(leg.drive.compliance)
+            if leg.type == "UPS":
+                c = one
+            elif leg.type == "PUS":
+                c = uk @ np.array(leg.rail, dtype=dtype)
+            else:  # RUS: the torque of the rod force about the crank axis, per unit force
+                arm = pts[f"leg{k}.joint"] - pts[f"leg{k}.base"]
+                c = np.cross(arm, uk) @ np.array(leg.axis, dtype=dtype)
+            out.append((name, k, [(s, c)]))
+    return out
+
+
+@dataclass(frozen=True)
+class SpatialAnalysis(StiffnessAnalysis):
+    """Force analysis and Castigliano compliance of a spatial machine at n poses (one branch):
+    the fields of :class:`analytic.compliance.StiffnessAnalysis` in six dimensions.
+
+    Attributes (those that differ)
+    ------------------------------
+    config : SpatialConfiguration
+    force_matrix : (n, 6, 6)      A (rows fx, fy, fz, mx, my, mz; columns the legs)
+    wrench : (n, 6)               (fx, fy, fz, mx, my, mz) at P, N and N m
+    joint_forces : (n, 6)         F_k, N (tension positive)
+    nut_forces : (n, 6)           the force (N) or torque (N m) of each actuator, c_drive F_k;
+                                  NaN for a leg without a drive
+    compliance, stiffness : (n, 6, 6)
+    displacement : (n, 6)         (dx, dy, dz, rx, ry, rz): m and rad (small rotations about
+                                  the ground axes)
+    energies : (n, k)             per part of ``components`` (bar_k, crank_k, drive_k), J
+    """
+
+    config: SpatialConfiguration
+
+
+def leg_compliances(config: SpatialConfiguration, u: NDArray | None = None) -> NDArray:
+    """(n, 6) d_k: each leg's compliance on its own force, m/N."""
+    u = force_directions(config) if u is None else u
+    d = np.zeros((len(u), config.machine.n_legs), dtype=u.dtype)
+    for _, k, pairs in part_terms(config, u):
+        for s, c in pairs:
+            d[:, k] += s * c * c
+    return d
+
+
+def _evaluate(config: SpatialConfiguration, W: NDArray, length: float) -> dict[str, NDArray]:
+    u = force_directions(config)
+    A = force_matrix(config, u)
+    scale = np.ones(N_DOF, dtype=A.dtype)
+    scale[3:] = 1.0 / A.dtype.type(length)
+    condition = condition_2norm(A * scale[:, None])
+    B = inverse(A)
+    terms = part_terms(config, u)
+    n, m = len(A), config.machine.n_legs
+    d = np.zeros((n, m), dtype=A.dtype)
+    for _, k, pairs in terms:
+        for s, c in pairs:
+            d[:, k] += s * c * c
+    if np.any(~(d > 0)):
+        k = int(np.argwhere(~(d > 0))[0, 1])
+        raise ValueError(f"legs[{k}]: the leg has no compliant part that carries its force: add a drive, a bar "
+                         "or a crank")
+    with np.errstate(invalid="ignore", over="ignore"):  # a singular A (B infinite) is refused by the caller
+        F = np.matmul(B, W[:, :, None].astype(B.dtype))[:, :, 0]
+        C = compliance_matrix(B, d)
+        displacement = np.matmul(C, W[:, :, None].astype(C.dtype))[:, :, 0]
+    actuator = np.full((n, m), np.nan, dtype=A.dtype)
+    energies = np.empty((n, len(terms)), dtype=A.dtype)
+    with np.errstate(over="ignore", invalid="ignore"):
+        for j, (name, k, pairs) in enumerate(terms):
+            energies[:, j] = sum(0.5 * s * (c * F[:, k]) ** 2 for s, c in pairs)
+            if name.startswith("drive"):
+                actuator[:, k] = pairs[0][1] * F[:, k]
+    return {"A": A, "condition": condition, "joint_forces": F, "nut_forces": actuator, "compliance": C,
+            "stiffness": stiffness_matrix(A, d), "displacement": displacement, "energies": energies}
+
+
+def check_spatial_conditioning(condition: NDArray, poses: NDArray, max_condition: float) -> None:
+    """Raise :class:`~analytic.errors.SingularPoseError` at the first pose whose cond(A) exceeds
+    ``max_condition`` (a parallel singularity of the six legs)."""
+    bad = np.flatnonzero(~(condition <= max_condition))
+    if bad.size:
+        i = int(bad[0])
+        value = (f"cond(A) = {condition[i]:.3e} > {max_condition:.1e}" if np.isfinite(condition[i])
+                 else "no inverse")
+        raise SingularPoseError(f"singular {spatial_pose_text(poses[i])}: the force matrix A (W = A F) has {value}; "
+                                "the platform is not held (a parallel singularity of the legs)",
+                                condition_number=float(condition[i]))
+
+
+def analyze_spatial_machine(machine: SpatialMachine, pose: ArrayLike, wrench: ArrayLike, branch: str = "",
+                            max_condition: float = DEFAULT_MAX_CONDITION) -> SpatialAnalysis:
+    """Inverse kinematics, force analysis and compliance at one or many poses (n, 6) of a
+    spatial machine, with the wrench (6,) or (n, 6) at P.
+
+    Poses with cond(A) above REFINE_CONDITION are evaluated again in long double (as the planar
+    model does).  Raises UnreachablePoseError (a leg out of reach or serial singular) and
+    SingularPoseError (cond(A) above ``max_condition``).
+    """
+    config = solve_spatial_legs(machine, pose, branch)
+    W = np.asarray(wrench, dtype=float)
+    if W.shape[-1:] != (N_DOF,):
+        raise ValueError(f"a wrench of a spatial machine has 6 components ({', '.join(WRENCH_NAMES)}), got shape "
+                         f"{W.shape}")
+    W = np.array(np.broadcast_to(W, (len(config.poses), N_DOF)))
+    length = platform_size(machine)
+    out = _evaluate(config, W, length)
+    check_spatial_conditioning(out["condition"], config.poses, max_condition)
+    near = np.flatnonzero(out["condition"] > REFINE_CONDITION)
+    if near.size and EXTENDED:
+        config_x = solve_spatial_legs(machine, config.poses[near].astype(np.longdouble), branch, strict=False)
+        again = _evaluate(config_x, W[near], length)
+        for name in ("joint_forces", "nut_forces", "compliance", "displacement", "energies"):
+            out[name][near] = again[name]
+    names = tuple(name for name, _ in components(machine))
+    return SpatialAnalysis(config=config, force_matrix=out["A"], condition=out["condition"], wrench=W,
+                           joint_forces=out["joint_forces"], nut_forces=out["nut_forces"],
+                           compliance=out["compliance"], stiffness=out["stiffness"],
+                           displacement=out["displacement"], energies=out["energies"], components=names)
