@@ -172,19 +172,46 @@ RELEASED_DOF = {1: (2,), 2: (5,), 3: (2, 5)}
 
 
 def release_shape(K_local: NDArray, flags: NDArray) -> tuple[NDArray, NDArray, NDArray]:
-    """The static shape of released elements: their full local displacement from their nodes'
-    u_full = T u - G r, the released rotations u_r = -K_rr^-1 (K_rf u_f + r_r) (r: the element's
-    fixed-end forces), T of the released columns zero, G = K_rr^-1 in the released block.
+    """The static shape of released plane elements (:func:`static_shape` with the rotations of
+    :data:`RELEASED_DOF` released per flag (m,))."""
+    flags = np.asarray(flags)
+    released = np.zeros((len(flags), 6), dtype=bool)
+    for flag, dofs in RELEASED_DOF.items():
+        released[np.ix_(flags == flag, dofs)] = True
+    return static_shape(K_local, released)
 
-    Returns ``(rows, T, G)``: the released elements (indices) and their (k, 6, 6) T and G; every
-    condensation below is T^T (.) T of these rows, exact.
+
+def static_shape(K_local: NDArray, released: NDArray, dropped: NDArray | None = None
+                 ) -> tuple[NDArray, NDArray, NDArray]:
+    """The static shape of elements with released DOFs, for any element size n (the plane's 6,
+    the space's 12): their full local displacement from their nodes' u_full = T u - G r, the
+    released DOFs u_r = -K_rr^-1 (K_rf u_f + r_r) (r: the element's fixed-end forces), T of the
+    released columns zero, G = K_rr^-1 in the released block.  A ``dropped`` DOF is the
+    element's own free motion, which no stiffness ties to the others (the twist of a space beam
+    released at both ends): its row of T is zero -- it follows nothing and carries nothing.
+
+    Parameters
+    ----------
+    K_local : (m, n, n)     element stiffness before the releases
+    released : (m, n) bool  the released DOFs (K_rr of each element's set nonsingular)
+    dropped : (m, n) bool   optional, the dropped DOFs
+
+    Returns ``(rows, T, G)``: the elements with a released or dropped DOF (indices) and their
+    (k, n, n) T and G; every condensation below is T^T (.) T of these rows, exact.
     """
-    rows = np.flatnonzero(flags)
-    T = np.repeat(np.eye(6)[None], len(rows), axis=0)
-    G = np.zeros((len(rows), 6, 6))
+    released = np.asarray(released, dtype=bool)
+    dropped = np.zeros_like(released) if dropped is None else np.asarray(dropped, dtype=bool)
+    n = released.shape[1]
+    rows = np.flatnonzero(np.any(released | dropped, axis=1))
+    T = np.repeat(np.eye(n)[None], len(rows), axis=0)
+    G = np.zeros((len(rows), n, n))
     for k, row in enumerate(rows):
-        d = list(RELEASED_DOF[int(flags[row])])
-        f = [i for i in range(6) if i not in d]
+        d = np.flatnonzero(released[row] & ~dropped[row])
+        f = np.flatnonzero(~released[row] & ~dropped[row])
+        z = np.flatnonzero(dropped[row])
+        T[k][z, z] = 0.0
+        if d.size == 0:
+            continue
         Krr_inv = np.linalg.inv(K_local[row][np.ix_(d, d)])
         T[k][np.ix_(d, d)] = 0.0
         T[k][np.ix_(d, f)] = -Krr_inv @ K_local[row][np.ix_(d, f)]

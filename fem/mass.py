@@ -70,8 +70,15 @@ def gauss_points() -> tuple[NDArray, NDArray]:
 def condense_mass(M_local: NDArray, K_full: NDArray, flags: NDArray) -> NDArray:
     """M_c = T^T M T for released ends: the released rotation follows the element's static
     shape (:func:`fem.elements.release_shape`); the released rows and columns zero."""
+    return shape_condensed(M_local, release_shape(K_full, flags))
+
+
+def shape_condensed(M_local: NDArray, shape: tuple[NDArray, NDArray, NDArray]) -> NDArray:
+    """(m, n, n) element mass matrices with the released DOFs following the static ``shape``
+    ``(rows, T, G)`` of :func:`fem.elements.static_shape`: M_c = T^T M T on those rows (any
+    element size n: the plane's 6, the space's 12)."""
     M = np.array(M_local, dtype=float, copy=True)
-    rows, T, _ = release_shape(K_full, flags)
+    rows, T, _ = shape
     if rows.size:
         M[rows] = np.einsum("kai,kab,kbj->kij", T, M[rows], T)
     return M

@@ -105,6 +105,3 @@ def test_release_misuse_is_named():
         m.release(0, "k")
     with pytest.raises(ModelError, match="release: dofs must be some of rx, ry, rz"):
         m.release(0, "j", dofs=("uz",))
-    m.release(0, "j")
-    with pytest.raises(ModelError, match="modal: a space model with end releases"):
-        m.modal(1)

@@ -6,14 +6,19 @@ polynomial laws) once per bending plane -- the x-y plane in (v, rz), the x-z pla
 -- and, for the twist, the axial block with the torsional inertia per length rho Ip,
 Ip = Iy + Iz (the polar moment of the area about the member's axis).  Lumped: the lever rule
 on the translations and on the twist.  ``rotary_inertia`` adds rho Iz and rho Iy against the
-slopes of each plane.
+slopes of each plane.  A released end follows the element's static shape: the mass is
+condensed as the stiffness (M_c = T^T M T, :func:`fem.mass.shape_condensed`, the plane's
+code over 12 DOFs); for the lumped matrix this moves nothing but the twist inertia of an end
+released in twist, which turns with the other end.
 """
 from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..mass import element_mass_local, gauss_points
+from ..elements import static_shape
+from ..mass import element_mass_local, gauss_points, shape_condensed
+from .releases import released_dofs
 
 _XY = [0, 1, 5, 6, 7, 11]        # (u, v, rz) at i and j within the 12 local DOFs
 _XZ = [0, 2, 4, 6, 8, 10]        # (u, w, ry)
@@ -52,6 +57,8 @@ def beam_masses(model, beams, lumped: bool = False, rotary_inertia: bool = False
         Iy, Iz = section.values("Iy", xi), section.values("Iz", xi)
         M[rows] = beam_mass_local(beams.L[rows], rho * section.values("A", xi), rho * (Iy + Iz),
                                   rho * Iy if rotary_inertia else None, rho * Iz if rotary_inertia else None, lumped)
+    if beams.released is not None:
+        M = shape_condensed(M, static_shape(beams.K_full, *released_dofs(beams.released)))
     return np.einsum("mai,mab,mbj->mij", beams.R, M, beams.R)
 
 

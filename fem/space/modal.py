@@ -84,9 +84,6 @@ def modal(model, n_modes: int = 6, mass: str = "consistent", rotary_inertia: boo
     n_modes = whole(n_modes, "n_modes", minimum=1)
     if mass not in ("consistent", "lumped"):
         raise ModelError(f"modal: mass must be 'consistent' or 'lumped', got {str(mass)[:40]!r}")
-    if model.releases:
-        raise ModelError("modal: a space model with end releases has no mass condensation yet (the released "
-                         "rotations would need it): model the hinge by a joint (revolute, spherical) instead")
     K, beams, _ = stiffness_matrix(model)
     M = mass_matrix(model, mass == "lumped", rotary_inertia, beams)
     equations, owners = [], []

@@ -7,7 +7,10 @@ condensed within its plane by the plane solver's own condensation
 one bending mode with one end released, none with both), the x-y plane being the plane solver's
 (u, v, rz) and the x-z plane the same in (u, w, -ry); a released twist (rx at either end) leaves
 the element without torsional stiffness (its torsion block is zero, exactly).  The fixed-end
-forces of span loads are condensed alike (r_c = T^T r).
+forces of span loads are condensed alike (r_c = T^T r).  The mass follows the same static
+shape (:func:`released_dofs` for :func:`fem.elements.static_shape`, M_c = T^T M T): a released
+bending rotation moves with the element's bending shape, a twist released at one end turns
+with the other end, and one released at both ends is the element's own free spin (dropped).
 """
 from __future__ import annotations
 
@@ -21,6 +24,7 @@ RELEASE_DOFS = ("rx", "ry", "rz")
 _PLANES = {"rz": (np.array([0, 1, 5, 6, 7, 11]), np.ones(6)),
            "ry": (np.array([0, 2, 4, 6, 8, 10]), np.array([1.0, 1.0, -1.0, 1.0, 1.0, -1.0]))}
 _TWIST = np.array([3, 9])
+_END_DOF = {"rx": (3, 9), "ry": (4, 10), "rz": (5, 11)}   # local DOF at end i and at end j
 
 
 def release_flags(model) -> NDArray[np.int_] | None:
@@ -55,3 +59,18 @@ def condense(K_local: NDArray, flags: NDArray, fixed_end: NDArray | None = None)
     if r is not None:
         r[:, twist[:, None], _TWIST[None, :]] = 0.0
     return K, r
+
+
+def released_dofs(flags: NDArray) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """The local DOFs (of 12) the release ``flags`` (m, 3) free, as ``(released, dropped)``
+    (m, 12) masks for :func:`fem.elements.static_shape`: the released rotations, and the twist
+    of a beam released in twist at both ends (no stiffness holds it: dropped)."""
+    flags = np.asarray(flags, dtype=int)
+    released = np.zeros((len(flags), 12), dtype=bool)
+    for k, dof in enumerate(RELEASE_DOFS):
+        i, j = _END_DOF[dof]
+        released[:, i] = (flags[:, k] & 1) > 0
+        released[:, j] = (flags[:, k] & 2) > 0
+    dropped = np.zeros_like(released)
+    dropped[:, _TWIST] = (flags[:, 0] == 3)[:, None]
+    return released, dropped
