@@ -553,25 +553,44 @@ def _verdicts(plan: BatchPlan, chunk: _Chunk, ratio: NDArray, order: NDArray):
     return status, messages
 
 
+def refine_in_long_double(status: NDArray, stiffness_ratio: NDArray, results: list[NDArray], solve_again) -> None:
+    """Solve the ill-conditioned but stable models of a chunk again in long double, in place,
+    for the plane and the space batch alike: those with status OK and a stiffness ratio above
+    :data:`REFINE_RATIO` (none where long double is double, :data:`fem.stability.EXTENDED`).
+
+    ``results`` are the chunk's arrays indexed by model first; ``solve_again(rows)`` solves
+    the models ``rows`` in long double and returns their arrays in the same order, which are
+    written over ours (rounded back to double: ~1e-16 x the condition number instead of
+    (condition number)^2 x 1e-16 where the double solve loses the soft stiffness's digits).
+    """
+    refine = np.flatnonzero((status == OK) & (stiffness_ratio > REFINE_RATIO))
+    if not EXTENDED or refine.size == 0:
+        return
+    for ours, theirs in zip(results, solve_again(refine), strict=True):
+        ours[refine] = theirs
+
+
 def _refined(plan: BatchPlan, chunk: _Chunk, forces: bool, condensed, solution: BatchSolution) -> BatchSolution:
     """``solution`` with its ill-conditioned but stable models solved again in long double."""
-    refine = np.flatnonzero((solution.status == OK) & (solution.stiffness_ratio > REFINE_RATIO))
-    if not EXTENDED or refine.size == 0:
-        return solution
-    f = chunk.f if chunk.f.shape[-1] == 1 else chunk.f[..., refine]
-    sub = _Chunk(chunk.X[..., refine].astype(np.longdouble),
-                 None if chunk.x_full is None else chunk.x_full[refine].astype(np.longdouble), f.astype(np.longdouble))
-    again = _solve_chunk(plan, sub, forces, condensed, extended=True)
-    solution.u[refine] = again.u
-    if solution.condensed is not None:
-        solution.condensed[refine] = again.condensed
-    if forces:
-        for ours, theirs in zip(solution.chain_end_forces + solution.chain_directions,
-                                again.chain_end_forces + again.chain_directions):
-            ours[refine] = theirs
-        for name in ("chain_energy", "spring_forces", "spring_energy", "nodal_reactions"):
-            getattr(solution, name)[refine] = getattr(again, name)
+    def again(refine):
+        f = chunk.f if chunk.f.shape[-1] == 1 else chunk.f[..., refine]
+        sub = _Chunk(chunk.X[..., refine].astype(np.longdouble),
+                     None if chunk.x_full is None else chunk.x_full[refine].astype(np.longdouble),
+                     f.astype(np.longdouble))
+        return _refinable(_solve_chunk(plan, sub, forces, condensed, extended=True), forces)
+
+    refine_in_long_double(solution.status, solution.stiffness_ratio, _refinable(solution, forces), again)
     return solution
+
+
+def _refinable(solution: BatchSolution, forces: bool) -> list[NDArray]:
+    """The arrays of a solution that a long-double solve replaces, indexed by model first."""
+    out = [solution.u] + ([] if solution.condensed is None else [solution.condensed])
+    if forces:
+        out += solution.chain_end_forces + solution.chain_directions
+        out += [getattr(solution, name) for name in ("chain_energy", "spring_forces", "spring_energy",
+                                                     "nodal_reactions")]
+    return out
 
 
 class RetainedNodeResults:

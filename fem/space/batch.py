@@ -37,13 +37,15 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from ..batch import ILL_CONDITIONED, MECHANISM, OK, RetainedNodeResults, _dependency_order, default_chunk
+from ..batch import (ILL_CONDITIONED, MECHANISM, OK, RetainedNodeResults, _dependency_order, default_chunk,
+                     refine_in_long_double)
 from ..batch_chains import STRAIGHT_TOL, Chain, find_chains
 from ..batch_kernel import (ElementSpec, Factor, Kernel, compile_factor, compile_kernel, compile_solve, dense,
                             elimination_order, reduce_constraints)
 from ..checks import node_index, space_frame_model, whole
 from ..errors import IllConditionedError, MechanismError, ModelError
-from ..stability import MODE_WEIGHT, PIVOT_TOL, ldl_soa, pivot_ratios_of, pivot_ratios_soa, zero_energy_modes
+from ..stability import (MODE_WEIGHT, PIVOT_TOL, ldl_soa, matvec_soa, pivot_ratios_of, pivot_ratios_soa,
+                         zero_energy_modes)
 from .dofs import DOF_NAMES, DOFS_PER_NODE
 from .assembly import balanced_joint
 from .element import MIN_VECXZ_SINE, cantilever_stiffness, equilibrium, local_axes, rotation
@@ -265,10 +267,10 @@ def _constraint_terms(model, position: NDArray):
 
 
 # ------------------------------------------------------------------------------ per model
-def _poly(poly: dict, lev: list[NDArray], n: int) -> NDArray:
-    out = np.zeros(n)
+def _poly(poly: dict, lev: list[NDArray], n: int, dtype=np.float64) -> NDArray:
+    out = np.zeros(n, dtype=dtype)
     for mono, c in poly.items():
-        term = np.full(n, c)
+        term = np.full(n, c, dtype=dtype)
         for lever in mono:
             term = term * lev[lever]
         out = out + term
@@ -279,14 +281,14 @@ def _reduction(plan: SpaceBatchPlan, X: NDArray) -> tuple[NDArray, NDArray]:
     """T (n, N, m) and g (n, N) of every model from its retained coordinates X (n, n_r, 3)."""
     n, pos = X.shape[0], plan.node_position
     lev = [X[:, pos[s], c] - X[:, pos[m], c] for m, s, c in plan.levers]
-    T = np.zeros((n, plan.n_retained_dof, len(plan.masters)))
-    g = np.zeros((n, plan.n_retained_dof))
+    T = np.zeros((n, plan.n_retained_dof, len(plan.masters)), dtype=X.dtype)
+    g = np.zeros((n, plan.n_retained_dof), dtype=X.dtype)
     for dof, row in enumerate(plan.rows):
         for col, poly in row.items():
-            T[:, dof, col] = _poly(poly, lev, n)
+            T[:, dof, col] = _poly(poly, lev, n, X.dtype)
     for dof, poly in enumerate(plan.g_rows):
         if poly:
-            g[:, dof] = _poly(poly, lev, n)
+            g[:, dof] = _poly(poly, lev, n, X.dtype)
     return T, g
 
 
@@ -387,7 +389,7 @@ def _reduced_fast(plan: SpaceBatchPlan, X: NDArray, balanced: bool = False):
 
 def _apply(elements, U: NDArray, N: int) -> NDArray:
     """K U (n, c, N) from the element maps, U (n, c, N) (or (n, 1, N))."""
-    out = np.zeros(U.shape[:2] + (N,))
+    out = np.zeros(U.shape[:2] + (N,), dtype=U.dtype)
     for dofs, B, k in elements:
         out[:, :, dofs] += _end_forces(B, k, U[:, :, dofs])
     return out
@@ -488,21 +490,25 @@ def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failur
     return SpaceBatchSolution(plan, u, r, q, status, messages, np.concatenate([p[5] for p in parts]))
 
 
-def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool):
+def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool, extended: bool = False):
     """A chunk of models solved with the generated code: kernel, factorization (fem.batch_kernel's,
     shared with the plane) and substitutions that skip the unloaded rows; prescribed values g
-    enter as f_r = T^T (f - K g) and u = T u_M + g."""
+    enter as f_r = T^T (f - K g) and u = T u_M + g.  Models with a stiffness ratio above
+    :data:`fem.batch.REFINE_RATIO` are solved again in long double (``extended``: no verdict,
+    which the double pass made, and one step of iterative refinement), as in the plane batch
+    (:func:`fem.batch.refine_in_long_double`)."""
     n, c, n_r, N, m = X.shape[0], F.shape[0], len(plan.retained), plan.n_retained_dof, len(plan.masters)
-    Kr, Tk, _ = plan.kernel.function(*_kernel_inputs(plan, X, False), n, X.dtype)
+    dtype = X.dtype
+    Kr, Tk, _ = plan.kernel.function(*_kernel_inputs(plan, X, False), n, dtype)
     factor = plan.factor
     order = np.array(factor.order, dtype=int)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         Lf, D, _ = factor.function(Kr, PIVOT_TOL)
     ratio = np.empty((m, n))
     ratio[order] = pivot_ratios_of(np.stack([Kr[(q, q)] for q in order]), D)      # master positions
-    status, messages = _verdicts(plan, X, ratio)
+    status, messages = (np.zeros(n, dtype=int), {}) if extended else _verdicts(plan, X, ratio)
     bad = status != OK
-    fr = np.zeros((m, c, n))
+    fr = np.zeros((m, c, n), dtype=dtype)
     touched = set()
     for (dof, col), t in Tk.items():
         if np.any(F[:, dof]):
@@ -513,24 +519,41 @@ def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool):
         fr -= (_apply(_element_maps(plan, X, False), g[:, None], N) @ T).transpose(2, 1, 0)
         touched = set(range(m))
     loaded = tuple(int(q) in touched for q in order)
-    if loaded not in plan.solvers:
-        plan.solvers[loaded] = compile_solve(factor, loaded)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        x = plan.solvers[loaded](Lf, D, [fr[q] if on else None for q, on in zip(order, loaded)])
-    uM = np.empty((m, c, n))
+        x = _solver(plan, loaded)(Lf, D, [fr[q] if on else None for q, on in zip(order, loaded)])
+    uM = np.empty((m, c, n), dtype=dtype)
     uM[order] = np.stack([np.broadcast_to(v, (c, n)) for v in x])
+    if extended:   # the few models near a singularity: one step of iterative refinement
+        r = fr - matvec_soa(dense(Kr, m, n, dtype), uM)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            dx = _solver(plan, (True,) * m)(Lf, D, [r[q] for q in order])
+        uM[order] += np.stack([np.broadcast_to(v, (c, n)) for v in dx])
     uM[..., bad] = 0.0
-    U = np.zeros((N, c, n))
+    U = np.zeros((N, c, n), dtype=dtype)
     for (dof, col), t in Tk.items():
         U[dof] += t * uM[col]
     U = U.transpose(2, 1, 0) + (g[:, None] if plan.prescribed else 0.0)
     U[bad] = np.nan
+    ratios = stiffness_ratio(ratio)
+    results = [U.reshape(n, c, n_r, 6)]
+    if forces:
+        elements = _element_maps(plan, X, False)
+        results.append((_apply(elements, U, N) - F[None]).reshape(n, c, n_r, 6))
+        results.append(np.stack([_end_forces(B, k, U[:, :, dofs]) for dofs, B, k in elements[:len(plan.segments)]],
+                                axis=2))
+    if not extended:
+        refine_in_long_double(status, ratios, results, lambda rows: _solve_chunk(
+            plan, X[rows].astype(np.longdouble), F.astype(np.longdouble), forces, extended=True)[:len(results)])
     if not forces:
-        return U.reshape(n, c, n_r, 6), None, None, status, messages, stiffness_ratio(ratio)
-    elements = _element_maps(plan, X, False)
-    R = _apply(elements, U, N) - F[None]
-    Q = np.stack([_end_forces(B, k, U[:, :, dofs]) for dofs, B, k in elements[:len(plan.segments)]], axis=2)
-    return U.reshape(n, c, n_r, 6), R.reshape(n, c, n_r, 6), Q, status, messages, stiffness_ratio(ratio)
+        results += [None, None]
+    return (*results, status, messages, ratios)
+
+
+def _solver(plan: SpaceBatchPlan, loaded: tuple[bool, ...]):
+    """The generated substitutions for the loaded pattern ``loaded`` (compiled once per plan)."""
+    if loaded not in plan.solvers:
+        plan.solvers[loaded] = compile_solve(plan.factor, loaded)
+    return plan.solvers[loaded]
 
 
 def stiffness_ratio(ratio: NDArray) -> NDArray[np.float64]:

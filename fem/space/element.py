@@ -23,6 +23,12 @@ MIN_VECXZ_SINE = 1.0e-6
 """A ``vecxz`` within this sine of the member's axis is refused: it fixes no plane."""
 
 
+def _real(values) -> NDArray:
+    """``values`` as a float array: long double stays long double (the batch's second pass)."""
+    values = np.asarray(values)
+    return values.astype(np.result_type(values.dtype, np.float64), copy=False)
+
+
 def local_axes(coords_i: NDArray, coords_j: NDArray, vecxz: NDArray, labels=None) -> tuple[NDArray, NDArray]:
     """Lengths (m,) and rotations (m, 3, 3) of elements, rows the local x, y, z in global axes.
 
@@ -46,13 +52,13 @@ def local_axes(coords_i: NDArray, coords_j: NDArray, vecxz: NDArray, labels=None
     >>> float(L[0]), R[0].astype(int).tolist()    # a column: x up, y = X x Z = -Y, z = X
     (2.0, [[0, 0, 1], [0, -1, 0], [1, 0, 0]])
     """
-    delta = np.asarray(coords_j, float) - np.asarray(coords_i, float)
+    delta = _real(coords_j) - _real(coords_i)
     L = np.linalg.norm(delta, axis=-1)
     labels = labels if labels is not None else [f"beam {k}" for k in range(len(L))]
     for k in np.flatnonzero(~(L > 0)):
         raise ModelError(f"{labels[k]}: its nodes coincide (zero length)")
     ex = delta / L[:, None]
-    v = np.asarray(vecxz, dtype=float)
+    v = _real(vecxz)
     ey = np.cross(v, ex)
     norm_v = np.linalg.norm(v, axis=-1)
     sine = np.linalg.norm(ey, axis=-1) / np.where(norm_v > 0, norm_v, 1.0)
@@ -68,7 +74,7 @@ def local_axes(coords_i: NDArray, coords_j: NDArray, vecxz: NDArray, labels=None
 
 def rotation(R3: NDArray) -> NDArray[np.float64]:
     """(m, 12, 12) global-to-local rotation of the element DOFs, four copies of R3 (m, 3, 3)."""
-    R = np.zeros(R3.shape[:-2] + (12, 12))
+    R = np.zeros(R3.shape[:-2] + (12, 12), dtype=_real(R3).dtype)
     for o in range(0, 12, 3):
         R[..., o:o + 3, o:o + 3] = R3
     return R
@@ -81,8 +87,8 @@ def equilibrium(L: NDArray) -> NDArray[np.float64]:
     D = [Gamma; I], Gamma the end-i forces that balance q_j: Fi = -Fj, Mx_i = -Mx_j,
     My_i = -My_j + L Fz_j, Mz_i = -Mz_j - L Fy_j.
     """
-    L = np.asarray(L, dtype=float)
-    D = np.zeros(L.shape + (12, 6))
+    L = _real(L)
+    D = np.zeros(L.shape + (12, 6), dtype=L.dtype)
     for k in range(6):
         D[..., k, k] = -1.0
         D[..., 6 + k, k] = 1.0
@@ -102,8 +108,8 @@ def cantilever_stiffness(flex: NDArray) -> NDArray[np.float64]:
 
     (a tip force +Vz bends the x-z plane to a negative rotation about y).
     """
-    a0, t0, bz0, bz1, bz2, by0, by1, by2, sy, sz = np.asarray(flex, dtype=float)
-    k = np.zeros(a0.shape + (6, 6))
+    a0, t0, bz0, bz1, bz2, by0, by1, by2, sy, sz = _real(flex)
+    k = np.zeros(a0.shape + (6, 6), dtype=a0.dtype)
     k[..., 0, 0] = 1.0 / a0
     k[..., 3, 3] = 1.0 / t0
     for (p, r), (f_pp, f_pr, f_rr) in (((1, 5), (bz2 + sy, bz1, bz0)), ((2, 4), (by2 + sz, -by1, by0))):
