@@ -553,17 +553,20 @@ def _verdicts(plan: BatchPlan, chunk: _Chunk, ratio: NDArray, order: NDArray):
     return status, messages
 
 
-def refine_in_long_double(status: NDArray, stiffness_ratio: NDArray, results: list[NDArray], solve_again) -> None:
+def refine_in_long_double(status: NDArray, stiffness_ratio: NDArray, results: list[NDArray], solve_again,
+                          threshold: float | None = None) -> None:
     """Solve the ill-conditioned but stable models of a chunk again in long double, in place,
     for the plane and the space batch alike: those with status OK and a stiffness ratio above
-    :data:`REFINE_RATIO` (none where long double is double, :data:`fem.stability.EXTENDED`).
+    ``threshold`` (:data:`REFINE_RATIO` by default; none where long double is double,
+    :data:`fem.stability.EXTENDED`).
 
     ``results`` are the chunk's arrays indexed by model first; ``solve_again(rows)`` solves
     the models ``rows`` in long double and returns their arrays in the same order, which are
     written over ours (rounded back to double: ~1e-16 x the condition number instead of
     (condition number)^2 x 1e-16 where the double solve loses the soft stiffness's digits).
     """
-    refine = np.flatnonzero((status == OK) & (stiffness_ratio > REFINE_RATIO))
+    limit = REFINE_RATIO if threshold is None else threshold
+    refine = np.flatnonzero((status == OK) & (stiffness_ratio > limit))
     if not EXTENDED or refine.size == 0:
         return
     for ours, theirs in zip(results, solve_again(refine), strict=True):

@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 import fem.batch
+import fem.space.batch
 from fem import SpaceFrameModel, SpaceSection
 from fem.space.batch import plan_batch, solve_batch
 from fem.stability import EXTENDED
@@ -60,10 +61,10 @@ def free_forces(sol) -> np.ndarray:
 
 @pytest.mark.skipif(not EXTENDED, reason="numpy.longdouble is plain double on this platform")
 def test_ill_conditioned_models_of_a_space_batch_are_solved_in_long_double(monkeypatch):
-    """Stiffness ratio ~1e10 (> REFINE_RATIO): the batch's u agrees with the closed form to
-    1e-8 (measured 7e-10) and the forces on the free DOFs (K u - f) vanish to 1e-8 Fx (measured
-    2e-9); the same batch in double only (REFINE_RATIO lifted) misses both (measured 2.5e-6 and
-    2e-6 Fx); the models stay OK with their stiffness ratio reported."""
+    """Stiffness ratio ~1e10 (> fem.space.batch.REFINE_RATIO): the batch's u agrees with the
+    closed form to 1e-8 (measured 7e-10) and the forces on the free DOFs (K u - f) vanish to
+    1e-8 Fx (measured 2e-9); the same batch in double only (REFINE_RATIO lifted) misses both
+    (measured 2.5e-6 and 2e-6 Fx); the models stay OK with their stiffness ratio reported."""
     lengths = [0.7, 0.93, 1.21, 0.55, 1.7]
     plan, coords, loads, exact = batch(lengths)
     sol = solve_batch(plan, coords, loads)
@@ -72,7 +73,7 @@ def test_ill_conditioned_models_of_a_space_batch_are_solved_in_long_double(monke
     assert errors(sol, exact).max() < 1e-8
     assert free_forces(sol).max() < 1e-8 * FX
     assert sol.nodal_reactions[:, 0, 0, 1] == pytest.approx(-FY, rel=1e-12)   # the support carries Fy
-    monkeypatch.setattr(fem.batch, "REFINE_RATIO", np.inf)
+    monkeypatch.setattr(fem.space.batch, "REFINE_RATIO", np.inf)
     plain = solve_batch(plan, coords, loads)
     assert errors(plain, exact).max() > 1e-8
     assert free_forces(plain).max() > 1e-8 * FX

@@ -26,7 +26,9 @@ How (the plane batch's algorithm, with the space kernels):
    per model (:func:`fem.batch_kernel.compile_factor`: minimum degree, the loaded DOFs last) that
    solves and judges it: a mechanism where the balanced model (every stiffness of unit scale,
    the same null space) is singular too, named by its free DOFs, else ill-conditioned with its
-   stiffness ratio (the plane batch's verdicts and messages).  Models that are not OK get NaN.
+   stiffness ratio (the plane batch's verdicts and messages).  Models that are not OK get NaN;
+   stable ones with a stiffness ratio above :data:`REFINE_RATIO` are solved again in long double
+   (:func:`fem.batch.refine_in_long_double`, shared with the plane).
 
 Condensed interior nodes get no displacement in the batch results.
 """
@@ -52,6 +54,13 @@ from .element import MIN_VECXZ_SINE, cantilever_stiffness, equilibrium, local_ax
 from .batch_kernel import MAPS, SEGMENT_PATTERN, axial_geo, segment_geo
 from .sections import _POWER, unit_flexibility
 
+REFINE_RATIO = 1.0e4
+"""Models whose stiffness ratio exceeds this are solved again in long double (the plane batch's
+:func:`fem.batch.refine_in_long_double`, whose plane threshold is 100).  A space frame of
+slender members has pivot ratios of 1e2-1e3 from its axial-to-bending stiffness alone (the
+benchmark tripod: 45 to 717, where the double and the long-double solve agree to 1.1e-12 --
+measured ~50 eps x the ratio): at the plane's 100 four in five of its models would be solved
+twice, 6x the time, for no digit; at 1e4 the double solve keeps ~1e-10."""
 POWER = np.array(_POWER)
 BALANCED = np.array([1.0, 12.0, 12.0, 6.0, 4.0, 12.0, 6.0, 4.0, 0.0, 0.0])
 BALANCED_POWER = POWER - np.array([1, 3, 3, 3, 3, 3, 3, 3, 3, 3])
@@ -494,7 +503,7 @@ def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool, ext
     """A chunk of models solved with the generated code: kernel, factorization (fem.batch_kernel's,
     shared with the plane) and substitutions that skip the unloaded rows; prescribed values g
     enter as f_r = T^T (f - K g) and u = T u_M + g.  Models with a stiffness ratio above
-    :data:`fem.batch.REFINE_RATIO` are solved again in long double (``extended``: no verdict,
+    :data:`REFINE_RATIO` are solved again in long double (``extended``: no verdict,
     which the double pass made, and one step of iterative refinement), as in the plane batch
     (:func:`fem.batch.refine_in_long_double`)."""
     n, c, n_r, N, m = X.shape[0], F.shape[0], len(plan.retained), plan.n_retained_dof, len(plan.masters)
@@ -543,7 +552,8 @@ def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool, ext
                                 axis=2))
     if not extended:
         refine_in_long_double(status, ratios, results, lambda rows: _solve_chunk(
-            plan, X[rows].astype(np.longdouble), F.astype(np.longdouble), forces, extended=True)[:len(results)])
+            plan, X[rows].astype(np.longdouble), F.astype(np.longdouble), forces, extended=True)[:len(results)],
+            REFINE_RATIO)
     if not forces:
         results += [None, None]
     return (*results, status, messages, ratios)
