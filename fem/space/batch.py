@@ -39,8 +39,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from ..batch import (ILL_CONDITIONED, MECHANISM, OK, RetainedNodeResults, _dependency_order, default_chunk,
-                     refine_in_long_double)
+from ..batch import ILL_CONDITIONED, MECHANISM, OK, RetainedNodeResults, _dependency_order, refine_in_long_double
 from ..batch_chains import STRAIGHT_TOL, Chain, find_chains
 from ..batch_kernel import (ElementSpec, Factor, Kernel, compile_factor, compile_kernel, compile_solve, dense,
                             elimination_order, reduce_constraints)
@@ -50,7 +49,7 @@ from ..stability import (MODE_WEIGHT, PIVOT_TOL, ldl_soa, matvec_soa, pivot_rati
                          zero_energy_modes)
 from .dofs import DOF_NAMES, DOFS_PER_NODE
 from .assembly import balanced_joint
-from .element import MIN_VECXZ_SINE, cantilever_stiffness, equilibrium, local_axes, rotation
+from .element import MIN_VECXZ_SINE, cantilever_entries, cantilever_stiffness, equilibrium, local_axes, rotation
 from .batch_kernel import MAPS, SEGMENT_PATTERN, axial_geo, segment_geo
 from .sections import _POWER, unit_flexibility
 
@@ -336,21 +335,25 @@ def _dofs(pos: NDArray, *nodes) -> NDArray[np.int_]:
 
 
 def _kernel_inputs(plan: SpaceBatchPlan, X: NDArray, balanced: bool):
-    """Levers, geometry and stiffnesses of every model for the plan's generated kernel."""
+    """Levers, geometry and stiffnesses of every model for the plan's generated kernel, all
+    segments at once ((n_seg, n) arrays, one contiguous row per segment)."""
     pos, n = plan.node_position, X.shape[0]
     lev = [X[:, pos[s], c] - X[:, pos[m], c] for m, s, c in plan.levers]
     geo, stiff = {}, {}
-    for c, seg in enumerate(plan.segments):
-        L, axes = segment_axes(plan, c, X)
-        flex = (BALANCED[:, None] * L ** BALANCED_POWER[:, None] if balanced
-                else seg.constants[:, None] * L ** POWER[:, None])
-        k = cantilever_stiffness(flex)
-        geo[f"L_{c}"] = L
-        for a in range(3):
-            for b in range(3):
-                geo[f"r{c}_{a}{b}"] = axes[a][b]
-        for r, q in SEGMENT_PATTERN:
-            stiff[f"k{c}_{r}{q}"] = k[:, r, q]
+    if plan.segments:
+        L, axes = segment_axes(plan, X)
+        if balanced:
+            flex = BALANCED[:, None, None] * _powers(L, BALANCED_POWER)
+        else:
+            flex = np.array([seg.constants for seg in plan.segments]).T[:, :, None] * _powers(L, POWER)
+        k = cantilever_entries(flex)
+        for c in range(len(plan.segments)):
+            geo[f"L_{c}"] = L[c]
+            for a in range(3):
+                for b in range(3):
+                    geo[f"r{c}_{a}{b}"] = axes[a][b][c]
+            for r, q in SEGMENT_PATTERN:
+                stiff[f"k{c}_{r}{q}"] = k[(r, q)][c]
     for s, (i, j, K6, axial) in enumerate(plan.links):
         if axial:
             d = X[:, pos[j]] - X[:, pos[i]]
@@ -366,23 +369,36 @@ def _kernel_inputs(plan: SpaceBatchPlan, X: NDArray, balanced: bool):
     return lev, geo, stiff
 
 
-def segment_axes(plan: SpaceBatchPlan, c: int, X: NDArray) -> tuple[NDArray, list]:
-    """Length (n,) and local axes (rows x, y, z; each a list of 3 (n,) components) of segment c
-    in every model, as :func:`fem.space.element.local_axes` (its vecxz the template's), component
-    by component; a zero length or a vecxz along the segment is an error naming the model."""
-    seg, pos = plan.segments[c], plan.node_position
-    d = [X[:, pos[seg.nodes[-1]], b] - X[:, pos[seg.nodes[0]], b] for b in range(3)]
+def _powers(L: NDArray, power: NDArray) -> NDArray:
+    """(len(power), *L.shape): L ** power[k] per row, each distinct power computed once."""
+    out = np.empty((len(power),) + L.shape, dtype=L.dtype)
+    for p in np.unique(power):
+        out[power == p] = L ** p
+    return out
+
+
+def segment_axes(plan: SpaceBatchPlan, X: NDArray) -> tuple[NDArray, list]:
+    """Lengths (n_seg, n) and local axes (rows x, y, z; each a list of 3 (n_seg, n) components)
+    of every segment in every model, as :func:`fem.space.element.local_axes` (its vecxz the
+    template's), component by component; a zero length or a vecxz along a segment is an error
+    naming the first such segment and model."""
+    pos = plan.node_position
+    first = pos[[seg.nodes[0] for seg in plan.segments]]
+    last = pos[[seg.nodes[-1] for seg in plan.segments]]
+    d = np.ascontiguousarray((X[:, last] - X[:, first]).transpose(2, 1, 0))      # (3, n_seg, n)
     L = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
-    v = seg.vecxz
+    V = np.array([seg.vecxz for seg in plan.segments], dtype=float)
+    v = [V[:, b, None] for b in range(3)]
     with np.errstate(divide="ignore", invalid="ignore"):
         ex = [d[b] / L for b in range(3)]
         ey = [v[1] * ex[2] - v[2] * ex[1], v[2] * ex[0] - v[0] * ex[2], v[0] * ex[1] - v[1] * ex[0]]
         norm = np.sqrt(ey[0] * ey[0] + ey[1] * ey[1] + ey[2] * ey[2])
-    bad = np.flatnonzero(~(norm > MIN_VECXZ_SINE * float(np.linalg.norm(v))))
-    if bad.size:
-        k = int(bad[0])
-        what = "has zero length" if not L[k] > 0 else f"lies along its vecxz {tuple(float(x) for x in v)}"
-        model = plan.template
+    bad = ~(norm > MIN_VECXZ_SINE * np.linalg.norm(V, axis=1)[:, None])
+    if np.any(bad):
+        c = int(np.flatnonzero(bad.any(axis=1))[0])
+        k = int(np.flatnonzero(bad[c])[0])
+        seg, model = plan.segments[c], plan.template
+        what = "has zero length" if not L[c, k] > 0 else f"lies along its vecxz {tuple(float(x) for x in seg.vecxz)}"
         raise ModelError(f"model #{k} of the batch: the segment from {model.node_label(seg.nodes[0])} to "
                          f"{model.node_label(seg.nodes[-1])} {what}")
     ey = [e / norm for e in ey]
@@ -436,6 +452,20 @@ class SpaceBatchSolution(RetainedNodeResults):
 
 
 
+CHUNK_ENTRIES = 1 << 23
+"""Default chunk: about this many stored entries (the kernel's K_r pattern and the factor's
+multipliers, one value per model each: 64 MB in double) at once."""
+
+
+def default_chunk(plan: SpaceBatchPlan) -> int:
+    """Models per chunk when none is given.  The generated kernel, factor and solve are a few
+    thousand numpy statements, each with ~1 us of fixed cost per chunk: the chunk is as large as
+    the memory budget :data:`CHUNK_ENTRIES` allows (up to 8192), not cache-sized -- the benchmark
+    tripod (794 stored entries): 8192 models a chunk, 8.5 us/model against 10.8 at 2493."""
+    entries = len(plan.kernel.pattern) + len(plan.factor.lower)
+    return int(np.clip(CHUNK_ENTRIES // max(entries, 1), 64, 8192))
+
+
 def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failure: str = "raise",
                 chunk: int | None = None, forces: bool = True) -> SpaceBatchSolution:
     """Solve every model of a batch for every load case.
@@ -453,7 +483,7 @@ def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failur
         A mechanism or ill-conditioned model: raise for the first one, or give it NaN results
         and record its verdict in ``status`` and ``messages``.
     chunk : int, optional
-        Models solved together (bounds the memory); default :func:`fem.batch.default_chunk`.
+        Models solved together (bounds the memory); default :func:`default_chunk`.
     forces : bool
         Also compute the nodal reactions and the segment end forces (else they are None).
 
@@ -466,6 +496,7 @@ def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failur
         raise ModelError(f"on_failure must be 'raise' or 'mask', got {on_failure!r}")
     if not isinstance(plan, SpaceBatchPlan):
         raise ModelError(f"plan must come from fem.space.batch.plan_batch, got {type(plan).__name__}")
+    even = chunk is None
     chunk = default_chunk(plan) if chunk is None else whole(chunk, "chunk", minimum=1)
     n_nodes, n_kept = plan.template.n_nodes, len(plan.retained)
     coords = _array(coords, "coords")
@@ -485,6 +516,8 @@ def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failur
         loads = loads[:, plan.retained]
     X = coords[:, plan.retained] if coords.shape[1] == n_nodes and n_nodes != n_kept else coords
     F = loads.reshape(loads.shape[0], -1)                               # (c, N)
+    if even:   # the default: equal chunks (10000 models as 2 x 5000, not 8192 + 1808)
+        chunk = -(-X.shape[0] // -(-X.shape[0] // chunk))
     parts = [_solve_chunk(plan, X[k:k + chunk], F, forces) for k in range(0, X.shape[0], chunk)]
     status = np.concatenate([p[3] for p in parts])
     messages = {k + i: text for k, p in zip(range(0, X.shape[0], chunk), parts) for i, text in p[4].items()}

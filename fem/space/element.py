@@ -108,15 +108,23 @@ def cantilever_stiffness(flex: NDArray) -> NDArray[np.float64]:
 
     (a tip force +Vz bends the x-z plane to a negative rotation about y).
     """
+    entries = cantilever_entries(flex)
+    k = np.zeros(entries[(0, 0)].shape + (6, 6), dtype=entries[(0, 0)].dtype)
+    for (r, q), value in entries.items():
+        k[..., r, q] = k[..., q, r] = value
+    return k
+
+
+def cantilever_entries(flex: NDArray) -> dict[tuple[int, int], NDArray]:
+    """The nonzero entries (r, q), r <= q, of :func:`cantilever_stiffness`, each of the shape of
+    a row of ``flex`` (10, ...): the batch takes them as they are, one array per entry."""
     a0, t0, bz0, bz1, bz2, by0, by1, by2, sy, sz = _real(flex)
-    k = np.zeros(a0.shape + (6, 6), dtype=a0.dtype)
-    k[..., 0, 0] = 1.0 / a0
-    k[..., 3, 3] = 1.0 / t0
+    k = {(0, 0): 1.0 / a0, (3, 3): 1.0 / t0}
     for (p, r), (f_pp, f_pr, f_rr) in (((1, 5), (bz2 + sy, bz1, bz0)), ((2, 4), (by2 + sz, -by1, by0))):
         det = f_pp * f_rr - f_pr**2
-        k[..., p, p] = f_rr / det
-        k[..., p, r] = k[..., r, p] = -f_pr / det
-        k[..., r, r] = f_pp / det
+        k[(p, p)] = f_rr / det
+        k[(p, r)] = -f_pr / det
+        k[(r, r)] = f_pp / det
     return k
 
 
