@@ -49,7 +49,7 @@ from ..stability import (MODE_WEIGHT, PIVOT_TOL, ldl_soa, matvec_soa, pivot_rati
                          zero_energy_modes)
 from .dofs import DOF_NAMES, DOFS_PER_NODE
 from .assembly import balanced_joint
-from .element import MIN_VECXZ_SINE, cantilever_entries, cantilever_stiffness, equilibrium, local_axes, rotation
+from .element import MIN_VECXZ_SINE, cantilever_entries, cantilever_stiffness, global_equilibrium, local_axes
 from .batch_kernel import MAPS, SEGMENT_PATTERN, axial_geo, segment_geo
 from .sections import _POWER, unit_flexibility
 
@@ -313,7 +313,7 @@ def _element_maps(plan: SpaceBatchPlan, X: NDArray, balanced: bool):
         L, axes = local_axes(xi, xj, np.broadcast_to(seg.vecxz, (n, 3)))
         flex = (BALANCED[:, None] * L ** BALANCED_POWER[:, None] if balanced
                 else seg.constants[:, None] * L ** POWER[:, None])
-        B = np.matmul(rotation(axes).transpose(0, 2, 1), equilibrium(L))     # (n, 12, 6)
+        B = global_equilibrium(L, axes)                                      # (n, 12, 6) = R^T D
         out.append((_dofs(pos, seg.nodes[0], seg.nodes[-1]), B, cantilever_stiffness(flex)))
     for i, j, K6, axial in plan.links:
         if axial:
@@ -412,11 +412,12 @@ def _reduced_fast(plan: SpaceBatchPlan, X: NDArray, balanced: bool = False):
     return dense(Kr, len(plan.masters), X.shape[0], X.dtype), T
 
 
-def _apply(elements, U: NDArray, N: int) -> NDArray:
-    """K U (n, c, N) from the element maps, U (n, c, N) (or (n, 1, N))."""
+def _apply(elements, U: NDArray, N: int, end_forces: list | None = None) -> NDArray:
+    """K U (n, c, N) from the element maps, U (n, c, N) (or (n, 1, N)); ``end_forces``: the
+    elements' B k B^T u, if already computed."""
     out = np.zeros(U.shape[:2] + (N,), dtype=U.dtype)
-    for dofs, B, k in elements:
-        out[:, :, dofs] += _end_forces(B, k, U[:, :, dofs])
+    for e, (dofs, B, k) in enumerate(elements):
+        out[:, :, dofs] += _end_forces(B, k, U[:, :, dofs]) if end_forces is None else end_forces[e]
     return out
 
 
@@ -580,9 +581,9 @@ def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool, ext
     results = [U.reshape(n, c, n_r, 6)]
     if forces:
         elements = _element_maps(plan, X, False)
-        results.append((_apply(elements, U, N) - F[None]).reshape(n, c, n_r, 6))
-        results.append(np.stack([_end_forces(B, k, U[:, :, dofs]) for dofs, B, k in elements[:len(plan.segments)]],
-                                axis=2))
+        q = [_end_forces(B, k, U[:, :, dofs]) for dofs, B, k in elements]
+        results.append((_apply(elements, U, N, q) - F[None]).reshape(n, c, n_r, 6))
+        results.append(np.stack(q[:len(plan.segments)], axis=2))
     if not extended:
         refine_in_long_double(status, ratios, results, lambda rows: _solve_chunk(
             plan, X[rows].astype(np.longdouble), F.astype(np.longdouble), forces, extended=True)[:len(results)],

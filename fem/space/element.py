@@ -54,16 +54,18 @@ def local_axes(coords_i: NDArray, coords_j: NDArray, vecxz: NDArray, labels=None
     """
     delta = _real(coords_j) - _real(coords_i)
     L = np.linalg.norm(delta, axis=-1)
-    labels = labels if labels is not None else [f"beam {k}" for k in range(len(L))]
+    def label(k: int) -> str:   # built only for an error: the batch calls this per chunk of models
+        return labels[k] if labels is not None else f"beam {k}"
+
     for k in np.flatnonzero(~(L > 0)):
-        raise ModelError(f"{labels[k]}: its nodes coincide (zero length)")
+        raise ModelError(f"{label(k)}: its nodes coincide (zero length)")
     ex = delta / L[:, None]
     v = _real(vecxz)
     ey = np.cross(v, ex)
     norm_v = np.linalg.norm(v, axis=-1)
     sine = np.linalg.norm(ey, axis=-1) / np.where(norm_v > 0, norm_v, 1.0)
     for k in np.flatnonzero(~(sine > MIN_VECXZ_SINE) | ~(norm_v > 0)):
-        raise ModelError(f"{labels[k]}: vecxz = {tuple(float(c) for c in v[k])} is "
+        raise ModelError(f"{label(k)}: vecxz = {tuple(float(c) for c in v[k])} is "
                          f"{'zero' if not norm_v[k] > 0 else 'parallel to the member'} (its axis "
                          f"{tuple(round(float(c), 6) for c in ex[k])}), so it fixes no local x-z plane: give a "
                          "vector across the member")
@@ -95,6 +97,20 @@ def equilibrium(L: NDArray) -> NDArray[np.float64]:
     D[..., 4, 2] = L
     D[..., 5, 1] = -L
     return D
+
+
+def global_equilibrium(L: NDArray, R3: NDArray) -> NDArray:
+    """(m, 12, 6) B = R^T D: the :func:`equilibrium` D in global axes (R the :func:`rotation`
+    of the local axes R3 (m, 3, 3)), written entry by entry -- every entry of R^T D is one
+    product, so this equals the matrix product exactly without the 12 x 12 rotation."""
+    L = _real(L)
+    Rt = np.swapaxes(_real(R3), -1, -2)
+    B = np.zeros(L.shape + (12, 6), dtype=np.result_type(L, Rt))
+    B[..., 0:3, 0:3] = B[..., 3:6, 3:6] = -Rt
+    B[..., 6:9, 0:3] = B[..., 9:12, 3:6] = Rt
+    B[..., 3:6, 2] = Rt[..., :, 1] * L[..., None]       # D[4, 2] = L: the local ry at i
+    B[..., 3:6, 1] = Rt[..., :, 2] * -L[..., None]      # D[5, 1] = -L: the local rz at i
+    return B
 
 
 def cantilever_stiffness(flex: NDArray) -> NDArray[np.float64]:
