@@ -57,6 +57,8 @@ class SpaceBar:
     bending and torsion laws the FE model's beams).  A crank (RUS) is clamped in its drive and
     bends under the rod's force: its local z axis is the crank axis a, its local x axis the crank.
     ``Iy``, ``Iz``, ``J`` None: those of a solid square of the area law (:meth:`inertias`).
+    ``shear_areas``: (Asy, Asz), m^2, of a uniform section given as a shape (for a Timoshenko
+    beam in the FE model); None: none given (Euler-Bernoulli).
     """
 
     E: float
@@ -66,6 +68,7 @@ class SpaceBar:
     Iz: LinearLaw | None = None
     J: LinearLaw | None = None
     count: int = 1
+    shear_areas: tuple[float, float] | None = None
 
     def axial_compliance(self, length):
         """int_0^l dx / (count E A(x)), exact for the linear law, m/N (length: a number or (n,))."""
