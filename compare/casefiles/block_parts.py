@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from analytic.parts import Drive
+from analytic.parts import DescriptionError, Drive
 
 from compare.casefiles.errors import CaseError
 from compare.casefiles.schema import Section, check_number, check_text
@@ -129,3 +129,34 @@ def drive(section: Section, joint: str, kind: str = "", rotary_leg: str = "an RR
         raise CaseError(f"{section.path}: the drive stiffness (2 pi / (N l_b))^2 k_tor leaves double precision",
                         section.path)
     return Drive("linear", float(k))
+
+
+def checked(machine, section: Section):
+    """``machine.check()``, its :class:`DescriptionError` a :class:`CaseError` under the block's
+    key path (``legs[1].rail`` -> ``machine.legs[1].rail``)."""
+    try:
+        return machine.check()
+    except DescriptionError as exc:
+        key = f"{section.path}.{exc.path}" if exc.path else section.path
+        raise CaseError(f"{key}: {str(exc).split(': ', 1)[-1]}", key) from None
+
+
+def leg_list(section: Section) -> tuple[list, str]:
+    """The block's ``legs`` (a list) and its key path."""
+    value, path = section.raw("legs"), section.key_path("legs")
+    if not isinstance(value, list):
+        raise CaseError(f"{path}: must be a list of legs, got {short(value)}", path)
+    return value, path
+
+
+def platform_points(section: Section, n: int, required: bool = True) -> dict[str, tuple[float, ...]]:
+    """The platform's named points with the tool point P at the frame's origin (implied, or
+    given there)."""
+    origin = (0.0,) * n
+    out = {"P": origin}
+    out.update(points(section.section("platform", required=required), n))
+    if out["P"] != origin:
+        path = section.key_path("platform.points.P")
+        raise CaseError(f"{path}: the tool point P is the platform frame's origin; give [{', '.join('0' * n)}] or "
+                        "leave it out", path)
+    return out

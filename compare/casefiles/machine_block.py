@@ -5,11 +5,12 @@ from __future__ import annotations
 
 from typing import Any
 
-from analytic.planar import Bar, Crank, DescriptionError, Leg, PlanarMachine
+from analytic.planar import Bar, Crank, Leg, PlanarMachine
 from analytic.planar.description import ACTUATED, LEG_TYPES, POINT_PLATFORM_LEGS
 
-from compare.casefiles.block_parts import actuated, article as _article, direction as _direction, drive as _drive
-from compare.casefiles.block_parts import point_ref as _point_ref, points as _points, vector as _pair
+from compare.casefiles.block_parts import actuated, article as _article, checked, direction as _direction, drive as _drive
+from compare.casefiles.block_parts import leg_list, platform_points, point_ref as _point_ref, points as _points
+from compare.casefiles.block_parts import vector as _pair
 from compare.casefiles.errors import CaseError
 from compare.casefiles.schema import Section
 from compare.casefiles.yaml12 import short
@@ -75,26 +76,13 @@ def _leg(section: Section, ground: dict, point_platform: bool = False) -> Leg:
 def parse_machine(section: Section) -> PlanarMachine:
     """The machine of a ``machine:`` block (see the module docstring)."""
     name = section.name("name", "")
-    legs_value = section.raw("legs")
-    path = section.key_path("legs")
-    if not isinstance(legs_value, list):
-        raise CaseError(f"{path}: must be a list of legs, got {short(legs_value)}", path)
+    legs_value, path = leg_list(section)
     if len(legs_value) not in (2, 3):
         raise CaseError(f"{path}: a rigid platform with 3 DOF (y, z, phi) needs 3 legs, a point platform with 2 DOF "
                         f"(y, z) 2 legs; got {len(legs_value)}", path)
     point_platform = len(legs_value) == 2
-    platform_section = section.section("platform", required=not point_platform)
-    platform = {"P": (0.0, 0.0)}
-    platform.update(_points(platform_section))
-    if platform["P"] != (0.0, 0.0):
-        raise CaseError(f"{section.key_path('platform.points.P')}: the tool point P is the platform frame's origin; "
-                        "give [0, 0] or leave it out", section.key_path("platform.points.P"))
+    platform = platform_points(section, 2, required=not point_platform)
     ground = _points(section.section("ground", required=False))
     legs = tuple(_leg(Section(leg, f"{path}[{k}]"), ground, point_platform) for k, leg in enumerate(legs_value))
     section.close()
-    machine = PlanarMachine(legs, platform, ground, name)
-    try:
-        return machine.check()
-    except DescriptionError as exc:
-        key = f"{section.path}.{exc.path}" if exc.path else section.path
-        raise CaseError(f"{key}: {str(exc).split(': ', 1)[-1]}", key) from None
+    return checked(PlanarMachine(legs, platform, ground, name), section)
