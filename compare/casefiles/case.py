@@ -14,6 +14,7 @@ from numpy.typing import NDArray
 
 from analytic.geometry import BAR_MODELS, RobotParameters
 from analytic.kinematics import BRANCHES
+from analytic.spatial import POSE_NAMES as SPATIAL_POSE_NAMES, WRENCH_NAMES as SPATIAL_WRENCH_NAMES, SpatialMachine
 from analytic.statics import DEFAULT_MAX_CONDITION
 from analytic.structure import DEFAULT_JOINT_STIFFNESS, DEFAULT_SECTIONS, Detail, MemberSection
 
@@ -23,6 +24,7 @@ from compare.casefiles.inputs import read_text
 from compare.casefiles.limits import Limits
 from compare.casefiles.pose_csv import read_pose_csv
 from compare.casefiles.schema import REQUIRED, Section, check_number
+from compare.casefiles.spatial_block import check_spatial_pose, spatial_machine_size
 from compare.casefiles.yaml12 import short
 from compare.casefiles.laws import section_laws
 
@@ -100,12 +102,14 @@ class Case:
     params : RobotParameters
     pose : (3,) ndarray or None
         (y, z, phi) of the tool point P, m, m, rad, for a single-pose case; None for a
-        trajectory or workspace case.
+        trajectory or workspace case.  A spatial machine's: (6,) (x, y, z, rx, ry, rz), m and
+        rad, R = Rz(rz) Ry(ry) Rx(rx).
     branch : str
         Inverse-kinematics branch used for the analysis.
     wrench : (3,) ndarray
         (f_y, f_z, m_x) at P, N, N, N m; (2,) of (f_y, f_z) for a point platform (a machine of
-        two legs, ``machine.n_dof`` 2).
+        two legs, ``machine.n_dof`` 2); (6,) of (f_x, f_y, f_z, m_x, m_y, m_z) at P in ground
+        axes for a spatial machine (``machine.n_dof`` 6).
     reference : dict
         ``{"source": str, column: {"dy": m, "dz": m, "dphi": rad}}``, converted to SI; empty
         when the case gives none.
@@ -143,13 +147,19 @@ class Case:
     limits: Limits = Limits()
     inputs: tuple[Path, ...] = ()
     machine: Any = None
-    """An analytic.planar.PlanarMachine for a case with a ``machine:`` block (``params`` is None then)."""
+    """An analytic.planar.PlanarMachine for a case with a ``machine:`` block (``params`` is None then);
+    an analytic.spatial.SpatialMachine where the block is spatial (points [x, y, z])."""
     spec: "Spec | None" = None
     """The stiffness specification (case key ``spec``) of the indices; None: the case's wrench."""
     length_scale: float | None = None
     """``indices.length_scale`` (m): L_c of the homogenized K; None: the machine's size."""
     masses: Any = None
     """compare.studies.dynamics.Masses of the ``masses`` block, or None."""
+
+    @property
+    def spatial(self) -> bool:
+        """The case describes a spatial machine (pose and wrench of six components)."""
+        return isinstance(self.machine, SpatialMachine)
 
     @property
     def force_names(self) -> tuple[str, ...]:
@@ -184,7 +194,11 @@ class Spec:
     @staticmethod
     def from_wrench(wrench) -> "Spec":
         """The default: the case's wrench magnitudes, no limits (a point platform's wrench has no
-        moment: its spec's moment is 0 and not shown)."""
+        moment: its spec's moment is 0 and not shown; a spatial wrench's (6,): |f| and |m| of its
+        force and moment vectors)."""
+        if len(wrench) == 6:
+            return Spec(float(np.linalg.norm(wrench[:3])), float(np.linalg.norm(wrench[3:])), None, None,
+                        "the case's wrench")
         moment = float(abs(wrench[2])) if len(wrench) > 2 else 0.0
         return Spec(float(np.hypot(wrench[0], wrench[1])), moment, None, None, "the case's wrench")
 
@@ -203,8 +217,9 @@ def _spec(spec: Section | None, wrench) -> Spec | None:
                 raise CaseError(f"{spec.key_path(key)}: a machine of two legs has a point platform (y, z): no moment "
                                 "loads it and it has no rotation; give force and max_deflection", spec.key_path(key))
     # a spec that gives only limits takes its force and moment from the case's wrench
-    force = spec.number("force", float(np.hypot(wrench[0], wrench[1])), nonnegative=True)
-    moment = spec.number("moment", float(abs(wrench[2])), nonnegative=True) if len(wrench) > 2 else 0.0
+    default = Spec.from_wrench(wrench)
+    force = spec.number("force", default.force, nonnegative=True)
+    moment = spec.number("moment", default.moment, nonnegative=True) if len(wrench) > 2 else 0.0
     for key, value in (("force", force), ("moment", moment)):
         if value > SPEC_MAX:
             raise CaseError(f"{spec.key_path(key)}: {value:g} is beyond {SPEC_MAX:g}: the models are linear, so scale "
@@ -387,6 +402,8 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
 
         params, machine = None, parse_machine(root.section("machine"))
         branches, n_dof = machine.branches, machine.n_dof
+        if n_dof == 6:
+            _refuse_spatial_studies(root)
     else:
         params = _robot(root.section("robot"))
         branches, n_dof = BRANCHES, 3
@@ -408,6 +425,8 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     else:
         pose, (study, branch) = None, _workspace(root.section("workspace"), case_limits, branches,
                                                  FAR * case_size(params, machine), n_dof)
+    if n_dof == 6:
+        check_spatial_pose(machine, pose, branch)
     wrench = _check_wrench_scale(_wrench(root.section("wrench"), n_dof))
     reference = _reference(root.section("reference", required=False), n_dof)
     fem = _fem(root.section("fem", required=False), case_limits)
@@ -438,6 +457,8 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     root.close()
     _check_coordinates(study, params, machine)
     bars = 2 if machine is None else 3  # bars and cranks per pose
+    if n_dof == 6:
+        bars = sum(1 + (leg.type == "RUS") for leg in machine.legs)
     elements = len(study.poses) * (bars * fem.elements_per_bar + (8 * fem.elements_per_member if detail else 0))
     case_limits.refuse("element_poses", elements, "points x beam elements per pose",
                        "fem" if study.kind == "pose" else study.kind)
@@ -456,13 +477,14 @@ def _check_coordinates(study: Study, params: RobotParameters | None, machine=Non
     directions, the platform's points) lose their digits: the rails are endless in the model,
     but double precision is not."""
     size = case_size(params, machine)
-    far = np.abs(study.poses[:, :2]).max(axis=1) > FAR * size
+    n = 3 if isinstance(machine, SpatialMachine) else 2
+    far = np.abs(study.poses[:, :n]).max(axis=1) > FAR * size
     if far.any():
         i = int(np.flatnonzero(far)[0])
         key = "pose" if study.kind == "pose" else study.kind
-        y, z = study.poses[i, :2]
+        at = ", ".join(f"{name} = {v:.3g} m" for name, v in zip("xyz"[3 - n:], study.poses[i, :n]))
         where = "" if study.kind == "pose" else f" (point {i})"
-        raise CaseError(f"{key}: the pose y = {y:.3g} m, z = {z:.3g} m{where} is more than {FAR:.0e} machine sizes "
+        raise CaseError(f"{key}: the pose {at}{where} is more than {FAR:.0e} machine sizes "
                         f"({size:g} m) from the origin, where double precision loses the geometry's digits; move the "
                         "origin nearer the machine", key)
 
@@ -474,6 +496,8 @@ def case_size(params: RobotParameters | None, machine=None) -> float:
 
 def machine_size(machine) -> float:
     """The largest distance of a platform or ground point, a leg base or a length from the origin, m."""
+    if isinstance(machine, SpatialMachine):
+        return spatial_machine_size(machine)
     values = [float(np.hypot(*p)) for p in list(machine.platform.values()) + list(machine.ground.values())]
     for leg in machine.legs:
         values += [float(np.hypot(*leg.base)), leg.bar_length or 0.0, leg.crank_length or 0.0]
@@ -548,6 +572,19 @@ def _k_tor(drives: Section) -> tuple[float, float, float]:
 
 
 def _pose(pose: Section, branches=BRANCHES, n_dof: int = 3) -> tuple[NDArray[np.float64], str]:
+    """(y, z, phi) of a planar pose, (x, y, z, rx, ry, rz) of a spatial one (``n_dof`` 6: the
+    angles rx ... in rad or rx_deg ... in deg, each 0 where absent), and the branch."""
+    if n_dof == 6:
+        _foreign_keys(pose, ("phi", "phi_deg"), "a spatial machine's orientation is rx, ry, rz (fixed-axis X-Y-Z "
+                      "angles, R = Rz Ry Rx): give rx_deg, ry_deg, rz_deg (or rx, ry, rz in rad)")
+        values = [pose.number(key) for key in SPATIAL_POSE_NAMES[:3]]
+        values += [_either_angle(pose, key, 0.0) for key in SPATIAL_POSE_NAMES[3:]]
+        branch = pose.string("branch", branches[0], choices=branches)
+        pose.close()
+        return np.array(values), branch
+    planar = "y, z and phi (or phi_deg)" if n_dof == 3 else "y and z"
+    _foreign_keys(pose, SPATIAL_ONLY_POSE, f"a planar machine's pose is {planar}; x, rx, ry, rz belong to a "
+                  "spatial machine (points [x, y, z], UPS, PUS or RUS legs)")
     y = pose.number("y")
     z = pose.number("z")
     phi = _phi(pose, n_dof)
@@ -592,9 +629,41 @@ def _phi(section: Section, n_dof: int = 3) -> float:
                 raise CaseError(f"{section.key_path(key)}: a machine of two legs has a point platform of 2 DOF (y, z), "
                                 f"which has no orientation: leave {key} out", section.key_path(key))
         return 0.0
-    if section.has("phi") and section.has("phi_deg"):
-        raise CaseError(f"{section.path}: give phi (rad) or phi_deg, not both", section.key_path("phi"))
-    return _angle(section, "phi" if section.has("phi") else "phi_deg")
+    return _either_angle(section, "phi")
+
+
+def _either_angle(section: Section, name: str, default: Any = REQUIRED) -> float:
+    """The angle ``name`` (rad) or ``name_deg`` (deg) of a section, in rad; ``default`` where
+    neither is given (REQUIRED: ``name_deg`` is missing)."""
+    if section.has(name) and section.has(f"{name}_deg"):
+        raise CaseError(f"{section.path}: give {name} (rad) or {name}_deg, not both", section.key_path(name))
+    if default is not REQUIRED and not section.has(name) and not section.has(f"{name}_deg"):
+        return default
+    return _angle(section, name if section.has(name) else f"{name}_deg")
+
+
+SPATIAL_ONLY_POSE = ("x", "rx", "ry", "rz", "rx_deg", "ry_deg", "rz_deg")
+SPATIAL_ONLY_WRENCH = ("fx", "my", "mz")
+"""Pose and wrench keys only a spatial machine has."""
+SPATIAL_STUDIES_LATER = ("trajectory", "workspace", "reference", "detail", "masses")
+"""Keys a spatial case cannot give yet (the poses of one case are read; the rest planar only)."""
+
+
+def _foreign_keys(section: Section, keys, why: str) -> None:
+    """Refuse the first of ``keys`` the section gives, naming it and ``why``."""
+    for key in keys:
+        if key in section.data:
+            raise CaseError(f"{section.key_path(key)}: {why}", section.key_path(key), at_key=True)
+
+
+def _refuse_spatial_studies(root: Section) -> None:
+    """A spatial machine's case is read for one pose: its trajectories, maps, reference values,
+    assumption study and masses are not read yet -- refused, named, never read as planar."""
+    for key in SPATIAL_STUDIES_LATER:
+        if key in root.data:
+            raise CaseError(f"{key}: not read for a spatial machine yet (points [x, y, z]): give one pose "
+                            "{x, y, z, rx_deg, ry_deg, rz_deg} and a wrench {fx, fy, fz, mx, my, mz}", key,
+                            at_key=True)
 
 
 def _point(value: Any, path: str, reach: float = np.inf) -> NDArray[np.float64]:
@@ -729,10 +798,18 @@ def _workspace(ws: Section, limits: Limits, branches=BRANCHES, reach: float = np
 
 def _wrench(wrench: Section, n_dof: int = 3) -> NDArray[np.float64]:
     """(f_y, f_z, m_x) at P, N, N, N m -- (f_y, f_z) for a point platform (``n_dof`` 2), which a
-    moment cannot load (the legs meet in a revolute at P)."""
+    moment cannot load (the legs meet in a revolute at P); (f_x, f_y, f_z, m_x, m_y, m_z) at P in
+    ground axes for a spatial machine (``n_dof`` 6); each 0 where absent."""
     if n_dof == 2 and wrench.has("mx"):
         raise CaseError(f"{wrench.key_path('mx')}: a machine of two legs has a point platform (a revolute at P): no "
                         "moment loads it; give fy and fz", wrench.key_path("mx"))
+    if n_dof == 6:
+        values = np.array([wrench.number(k, 0.0) for k in SPATIAL_WRENCH_NAMES])
+        wrench.close()
+        return values
+    planar = "fy, fz and mx" if n_dof == 3 else "fy and fz"
+    _foreign_keys(wrench, SPATIAL_ONLY_WRENCH, f"a planar machine's wrench is {planar} (in its plane); fx, my, mz "
+                  "belong to a spatial machine (points [x, y, z])")
     values = np.array([wrench.number(k, 0.0) for k in ("fy", "fz", "mx")[:n_dof]])
     wrench.close()
     return values

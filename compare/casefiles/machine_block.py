@@ -1,18 +1,21 @@
 """The ``machine:`` block of a case file: any planar machine as a description (docs/machines.md,
 docs/case-files.md).  Builds an :class:`analytic.planar.PlanarMachine`; every error names its key
-path (``machine.legs[1].rail.direction``)."""
+path (``machine.legs[1].rail.direction``).  A block with points [x, y, z] or UPS, PUS, RUS legs
+is a spatial machine (:mod:`compare.casefiles.spatial_block`)."""
 from __future__ import annotations
 
 from typing import Any
 
 from analytic.planar import Bar, Crank, Leg, PlanarMachine
 from analytic.planar.description import ACTUATED, LEG_TYPES, POINT_PLATFORM_LEGS
+from analytic.spatial import SpatialMachine
 
-from compare.casefiles.block_parts import actuated, article as _article, checked, direction as _direction, drive as _drive
-from compare.casefiles.block_parts import leg_list, platform_points, point_ref as _point_ref, points as _points
-from compare.casefiles.block_parts import vector as _pair
+from compare.casefiles.block_parts import actuated, article as _article, checked, leg_list, platform_points
+from compare.casefiles.block_parts import direction as _direction, drive as _drive, point_ref as _point_ref
+from compare.casefiles.block_parts import points as _points, vector as _pair
 from compare.casefiles.errors import CaseError
 from compare.casefiles.schema import Section
+from compare.casefiles.spatial_block import machine_dimension, parse_spatial_machine
 from compare.casefiles.yaml12 import short
 from compare.casefiles.laws import section_laws
 
@@ -73,8 +76,11 @@ def _leg(section: Section, ground: dict, point_platform: bool = False) -> Leg:
     return Leg(**fields)
 
 
-def parse_machine(section: Section) -> PlanarMachine:
-    """The machine of a ``machine:`` block (see the module docstring)."""
+def parse_machine(section: Section) -> PlanarMachine | SpatialMachine:
+    """The machine of a ``machine:`` block (see the module docstring): planar, or spatial where
+    :func:`machine_dimension` says so."""
+    if machine_dimension(section) == 3:
+        return parse_spatial_machine(section)
     name = section.name("name", "")
     legs_value, path = leg_list(section)
     if len(legs_value) not in (2, 3):
