@@ -425,8 +425,6 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     else:
         pose, (study, branch) = None, _workspace(root.section("workspace"), case_limits, branches,
                                                  FAR * case_size(params, machine), n_dof)
-    if n_dof == 6:
-        check_spatial_pose(machine, pose, branch)
     wrench = _check_wrench_scale(_wrench(root.section("wrench"), n_dof))
     reference = _reference(root.section("reference", required=False), n_dof)
     fem = _fem(root.section("fem", required=False), case_limits)
@@ -456,6 +454,8 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
                         "where the tool refuses a pose as singular: lower it or raise that one", "spec.max_condition")
     root.close()
     _check_coordinates(study, params, machine)
+    if n_dof == 6:
+        check_spatial_pose(machine, pose, branch)
     bars = 2 if machine is None else 3  # bars and cranks per pose
     if n_dof == 6:
         bars = sum(1 + (leg.type == "RUS") for leg in machine.legs)

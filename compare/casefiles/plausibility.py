@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import Any, Iterator
 
-RADIAN_KEYS = ("phi", "dphi", "max_rotation")
+RADIAN_KEYS = ("phi", "dphi", "max_rotation", "rx", "ry", "rz")
 """The keys in radians (their ``_deg`` twins take degrees)."""
 YOUNGS_MODULUS_PA = (1e8, 1e13)
 """Young's moduli of engineering materials, with an order of magnitude to spare each side
@@ -90,7 +90,8 @@ def _section_size(section: dict, path: str) -> Iterator[tuple[str, str]]:
     if area is not None and area > 0 and math.sqrt(area) > length:
         yield at("area"), (f"a section of {area:g} m^2 is {math.sqrt(area):.3g} m across, more than the bar's length "
                            f"{length:g} m: an area in mm^2? (SI: m^2)")
-    inertia = _largest(section.get("inertia"))
-    if inertia is not None and inertia > 0 and (12 * inertia) ** 0.25 > length:
-        yield at("inertia"), (f"a second moment of {inertia:g} m^4 is that of a square {(12 * inertia) ** 0.25:.3g} m "
-                              f"across, more than the bar's length {length:g} m: a second moment in mm^4? (SI: m^4)")
+    for key in ("inertia", "Iy", "Iz", "J"):  # J: a solid square's is 0.1406 a^4, near I = a^4 / 12
+        inertia = _largest(section.get(key))
+        if inertia is not None and inertia > 0 and (12 * inertia) ** 0.25 > length:
+            yield at(key), (f"a second moment of {inertia:g} m^4 is that of a square {(12 * inertia) ** 0.25:.3g} m "
+                            f"across, more than the bar's length {length:g} m: a second moment in mm^4? (SI: m^4)")
