@@ -354,3 +354,15 @@ def test_spatial_unit_mistakes_warn():
     warned = dict(unit_warnings(data))
     assert warned["pose.rx"].startswith("20 rad is 1146 deg")
     assert warned["machine.legs[2].bar.Iy"].startswith("a second moment of 0.01 m^4 is that of a square 0.589 m")
+
+
+def test_load_case_reads_a_spatial_case_file(tmp_path):
+    """load_case returns the Case of a spatial YAML: its SpatialMachine, pose (6,) and wrench (6,)."""
+    from compare.casefiles.case import load_case
+
+    path = tmp_path / "mixed.yaml"
+    path.write_text(_yaml(mixed()), encoding="utf-8")
+    case = load_case(path)
+    assert isinstance(case.machine, SpatialMachine) and case.spatial
+    assert case.pose.shape == case.wrench.shape == (6,) and case.inputs == (path,)
+    same(case.machine, parse_case(mixed()).machine)
