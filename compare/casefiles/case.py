@@ -14,11 +14,12 @@ from numpy.typing import NDArray
 
 from analytic.geometry import BAR_MODELS, RobotParameters
 from analytic.kinematics import BRANCHES
-from analytic.spatial import POSE_NAMES as SPATIAL_POSE_NAMES, WRENCH_NAMES as SPATIAL_WRENCH_NAMES, SpatialMachine
+from analytic.spatial import SpatialMachine
 from analytic.statics import DEFAULT_MAX_CONDITION
 from analytic.structure import DEFAULT_JOINT_STIFFNESS, DEFAULT_SECTIONS, Detail, MemberSection
 
 from compare.casefiles import yaml12
+from compare.casefiles.axes import POSE_NAMES, WRENCH_NAMES
 from compare.casefiles.errors import CaseError
 from compare.casefiles.inputs import read_text
 from compare.casefiles.limits import Limits
@@ -577,8 +578,8 @@ def _pose(pose: Section, branches=BRANCHES, n_dof: int = 3) -> tuple[NDArray[np.
     if n_dof == 6:
         _foreign_keys(pose, ("phi", "phi_deg"), "a spatial machine's orientation is rx, ry, rz (fixed-axis X-Y-Z "
                       "angles, R = Rz Ry Rx): give rx_deg, ry_deg, rz_deg (or rx, ry, rz in rad)")
-        values = [pose.number(key) for key in SPATIAL_POSE_NAMES[:3]]
-        values += [_either_angle(pose, key, 0.0) for key in SPATIAL_POSE_NAMES[3:]]
+        values = [pose.number(key) for key in POSE_NAMES[6][:3]]
+        values += [_either_angle(pose, key, 0.0) for key in POSE_NAMES[6][3:]]
         branch = pose.string("branch", branches[0], choices=branches)
         pose.close()
         return np.array(values), branch
@@ -643,7 +644,7 @@ def _either_angle(section: Section, name: str, default: Any = REQUIRED) -> float
 
 
 SPATIAL_ONLY_POSE = ("x", "rx", "ry", "rz", "rx_deg", "ry_deg", "rz_deg")
-SPATIAL_ONLY_WRENCH = ("fx", "my", "mz")
+SPATIAL_ONLY_WRENCH = tuple(k for k in WRENCH_NAMES[6] if k not in WRENCH_NAMES[3])
 """Pose and wrench keys only a spatial machine has."""
 SPATIAL_STUDIES_LATER = ("trajectory", "workspace", "reference", "detail", "masses")
 """Keys a spatial case cannot give yet (the poses of one case are read; the rest planar only)."""
@@ -804,7 +805,7 @@ def _wrench(wrench: Section, n_dof: int = 3) -> NDArray[np.float64]:
         raise CaseError(f"{wrench.key_path('mx')}: a machine of two legs has a point platform (a revolute at P): no "
                         "moment loads it; give fy and fz", wrench.key_path("mx"))
     if n_dof == 6:
-        values = np.array([wrench.number(k, 0.0) for k in SPATIAL_WRENCH_NAMES])
+        values = np.array([wrench.number(k, 0.0) for k in WRENCH_NAMES[6]])
         wrench.close()
         return values
     planar = "fy, fz and mx" if n_dof == 3 else "fy and fz"
