@@ -273,7 +273,7 @@ REFUSALS = [
 
 
 @pytest.mark.parametrize("base, change, value, key, pattern", REFUSALS,
-                         ids=[f"{r[1]}={str(r[2])[:30]}" for r in REFUSALS])
+                         ids=[f"{r[1]}={'(deleted)' if r[2] is DELETE else str(r[2])[:30]}" for r in REFUSALS])
 def test_spatial_refusals_name_their_key_path(base, change, value, key, pattern):
     with pytest.raises(CaseError) as info:
         parse_case(_set(base(), change, value))
