@@ -63,6 +63,13 @@ def mixed() -> dict:
     return data
 
 
+def poseless() -> dict:
+    """The hexapod without its pose (for a trajectory or a map instead)."""
+    data = hexapod()
+    del data["pose"]
+    return data
+
+
 def tangent(b) -> tuple:
     """z x b / |z x b|: the documented default first axis of a UPS or PUS leg's universal joint."""
     t = np.array([-b[1], b[0], 0.0])
@@ -179,6 +186,15 @@ def test_directions_normalize_tiny_and_huge_components():
     np.testing.assert_allclose(legs[3].rail, [math.sqrt(0.5), 0.0, math.sqrt(0.5)], rtol=1e-15)
 
 
+def test_spatial_trajectory_of_listed_poses():
+    """trajectory.poses: each {x, y, z, rx_deg ...} read as a pose, in order; 90 deg = pi / 2 rad."""
+    data = poseless()
+    data["trajectory"] = {"poses": [{"x": 0.0, "y": 0.0, "z": 0.3}, {"x": 0.01, "y": 0.0, "z": 0.3, "rz_deg": 90.0}]}
+    case = parse_case(data)
+    assert case.pose is None and case.study.kind == "trajectory"
+    np.testing.assert_array_equal(case.study.poses, [[0, 0, 0.3, 0, 0, 0], [0.01, 0, 0.3, 0, 0, math.pi / 2]])
+
+
 def _set(data: dict, path: str, value) -> dict:
     """data with the value at a dotted key path (``machine.legs.0.base``); ``DELETE`` removes it."""
     data = copy.deepcopy(data)
@@ -265,7 +281,11 @@ REFUSALS = [
     (mixed, "pose.branch", "++", "pose.branch", r"'\+\+' is not one of '\+\+\+\+'"),
     (hexapod, "wrench.fw", 1.0, "wrench.fw", r"unknown key"),
     # what a spatial case cannot give yet
-    (hexapod, "trajectory", {"line": {}}, "trajectory", r"not read for a spatial machine yet"),
+    (poseless, "trajectory", {"line": {}}, "trajectory.line", r"read as a list of poses \(trajectory\.poses"),
+    (poseless, "trajectory", {"poses": [{"x": 0, "y": 0, "z": 0.3, "phi": 0}]}, "trajectory.poses[0].phi",
+     r"a spatial machine's orientation is rx, ry, rz"),
+    (poseless, "trajectory", {"poses": []}, "trajectory.poses", r"non-empty list of \{x, y, z, rx_deg, ry_deg, rz_deg\}"),
+    (poseless, "workspace", {"y": {}}, "workspace", r"not read for a spatial machine yet"),
     (hexapod, "masses", {"platform": {"m": 1.0}}, "masses", r"not read for a spatial machine yet"),
     (hexapod, "reference", {"source": "x"}, "reference", r"not read for a spatial machine yet"),
     (hexapod, "detail", {"joints": True}, "detail", r"not read for a spatial machine yet"),
@@ -295,10 +315,14 @@ def planar() -> dict:
     ("pose.x", 0.0, "pose.x", r"a planar machine's pose is y, z and phi"),
     ("wrench.fx", 1.0, "wrench.fx", r"a planar machine's wrench is fy, fz and mx"),
     ("wrench.my", 1.0, "wrench.my", r"fx, my, mz belong to a spatial machine"),
+    ("pose", DELETE, "trajectory.poses[0].rz_deg", r"a planar machine's pose is y, z and phi"),
 ])
 def test_planar_cases_refuse_spatial_keys_by_key_path(change, value, key, pattern):
+    data = _set(planar(), change, value)
+    if value is DELETE:  # a trajectory of listed poses instead of the pose
+        data["trajectory"] = {"poses": [{"y": 0.0, "z": 0.0, "phi_deg": 0.0, "rz_deg": 1.0}]}
     with pytest.raises(CaseError) as info:
-        parse_case(_set(planar(), change, value))
+        parse_case(data)
     assert info.value.path == key and str(info.value).startswith(key), str(info.value)
     assert re.search(pattern, str(info.value)), str(info.value)
 

@@ -455,7 +455,7 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
                         "where the tool refuses a pose as singular: lower it or raise that one", "spec.max_condition")
     root.close()
     _check_coordinates(study, params, machine)
-    if n_dof == 6:
+    if n_dof == 6 and pose is not None:  # a trajectory's poses: the models name each point's legs
         check_spatial_pose(machine, pose, branch)
     bars = 2 if machine is None else 3  # bars and cranks per pose
     if n_dof == 6:
@@ -573,25 +573,26 @@ def _k_tor(drives: Section) -> tuple[float, float, float]:
 
 
 def _pose(pose: Section, branches=BRANCHES, n_dof: int = 3) -> tuple[NDArray[np.float64], str]:
-    """(y, z, phi) of a planar pose, (x, y, z, rx, ry, rz) of a spatial one (``n_dof`` 6: the
-    angles rx ... in rad or rx_deg ... in deg, each 0 where absent), and the branch."""
+    """The pose (:func:`_pose_values`) and the branch of a ``pose`` section."""
+    values = _pose_values(pose, n_dof)
+    branch = pose.string("branch", branches[0], choices=branches)
+    pose.close()
+    return np.array(values), branch
+
+
+def _pose_values(pose: Section, n_dof: int = 3) -> list[float]:
+    """(y, z, phi) of a planar pose (phi 0 for a point platform), (x, y, z, rx, ry, rz) of a
+    spatial one (``n_dof`` 6: the angles rx ... in rad or rx_deg ... in deg, each 0 where absent);
+    the other dimension's keys refused by name."""
     if n_dof == 6:
         _foreign_keys(pose, ("phi", "phi_deg"), "a spatial machine's orientation is rx, ry, rz (fixed-axis X-Y-Z "
                       "angles, R = Rz Ry Rx): give rx_deg, ry_deg, rz_deg (or rx, ry, rz in rad)")
-        values = [pose.number(key) for key in POSE_NAMES[6][:3]]
-        values += [_either_angle(pose, key, 0.0) for key in POSE_NAMES[6][3:]]
-        branch = pose.string("branch", branches[0], choices=branches)
-        pose.close()
-        return np.array(values), branch
+        return [pose.number(key) for key in POSE_NAMES[6][:3]] + [_either_angle(pose, key, 0.0)
+                                                                  for key in POSE_NAMES[6][3:]]
     planar = "y, z and phi (or phi_deg)" if n_dof == 3 else "y and z"
     _foreign_keys(pose, SPATIAL_ONLY_POSE, f"a planar machine's pose is {planar}; x, rx, ry, rz belong to a "
                   "spatial machine (points [x, y, z], UPS, PUS or RUS legs)")
-    y = pose.number("y")
-    z = pose.number("z")
-    phi = _phi(pose, n_dof)
-    branch = pose.string("branch", branches[0], choices=branches)
-    pose.close()
-    return np.array([y, z, phi]), branch
+    return [pose.number("y"), pose.number("z"), _phi(pose, n_dof)]
 
 
 ANGLE_MAX_DEG = 3600.0
@@ -646,8 +647,8 @@ def _either_angle(section: Section, name: str, default: Any = REQUIRED) -> float
 SPATIAL_ONLY_POSE = ("x", "rx", "ry", "rz", "rx_deg", "ry_deg", "rz_deg")
 SPATIAL_ONLY_WRENCH = tuple(k for k in WRENCH_NAMES[6] if k not in WRENCH_NAMES[3])
 """Pose and wrench keys only a spatial machine has."""
-SPATIAL_STUDIES_LATER = ("trajectory", "workspace", "reference", "detail", "masses")
-"""Keys a spatial case cannot give yet (the poses of one case are read; the rest planar only)."""
+SPATIAL_STUDIES_LATER = ("workspace", "reference", "detail", "masses")
+"""Keys a spatial case cannot give yet (a pose and a trajectory's list of poses are read)."""
 
 
 def _foreign_keys(section: Section, keys, why: str) -> None:
@@ -658,13 +659,13 @@ def _foreign_keys(section: Section, keys, why: str) -> None:
 
 
 def _refuse_spatial_studies(root: Section) -> None:
-    """A spatial machine's case is read for one pose: its trajectories, maps, reference values,
+    """A spatial machine's case is read for a pose or a list of poses: its maps, reference values,
     assumption study and masses are not read yet -- refused, named, never read as planar."""
     for key in SPATIAL_STUDIES_LATER:
         if key in root.data:
-            raise CaseError(f"{key}: not read for a spatial machine yet (points [x, y, z]): give one pose "
-                            "{x, y, z, rx_deg, ry_deg, rz_deg} and a wrench {fx, fy, fz, mx, my, mz}", key,
-                            at_key=True)
+            raise CaseError(f"{key}: not read for a spatial machine yet (points [x, y, z]): give a pose "
+                            "{x, y, z, rx_deg, ry_deg, rz_deg} (or trajectory.poses, a list of them) and a wrench "
+                            "{fx, fy, fz, mx, my, mz}", key, at_key=True)
 
 
 def _point(value: Any, path: str, reach: float = np.inf) -> NDArray[np.float64]:
@@ -700,6 +701,11 @@ def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path], b
         raise CaseError(f"{traj.path}: give exactly one of circle, line, poses or csv (found "
                         f"{', '.join(shapes) or 'none'})", traj.path)
     shape = shapes[0]
+    if n_dof == 6 and shape != "poses":
+        path = traj.key_path(shape)
+        raise CaseError(f"{path}: a spatial machine's trajectory is read as a list of poses (trajectory.poses: "
+                        "[{x, y, z, rx_deg, ry_deg, rz_deg}, ...]) in this version; circle, line and csv are planar",
+                        path, at_key=True)
     branch = traj.string("branch", branches[0], choices=branches)
     magnification = traj.number("magnification", None, positive=True) if traj.has("magnification") else None
     if shape in ("circle", "line"):
@@ -733,12 +739,13 @@ def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path], b
         items = traj.raw("poses")
         key = traj.key_path("poses")
         if not isinstance(items, list) or not items:
-            raise CaseError(f"{key}: must be a non-empty list of {{y, z, phi_deg}}", key)
+            each = "{x, y, z, rx_deg, ry_deg, rz_deg}" if n_dof == 6 else "{y, z, phi_deg}"
+            raise CaseError(f"{key}: must be a non-empty list of {each}", key)
         limits.refuse("points", len(items), "the number of poses", key)
         rows = []
         for i, item in enumerate(items):
             pose = Section(item, f"{key}[{i}]")
-            rows.append([pose.number("y"), pose.number("z"), _phi(pose, n_dof)])
+            rows.append(_pose_values(pose, n_dof))
             pose.close()
         poses, parameter, label = np.array(rows), np.arange(len(rows), dtype=float), "point"
         text = f"{len(rows)} poses listed in the case"
