@@ -201,7 +201,7 @@ def _check_leg(leg: SpatialLeg, where: str, platform: dict) -> None:
         raise DescriptionError(where, "the leg has no compliant part: give a drive, a bar (rod) or a crank")
     parts = []
     if leg.bar is not None and leg.rod_length is not None:
-        parts.append(("rod", leg.bar.axial_compliance(leg.rod_length)))
+        parts.append(("bar", leg.bar.axial_compliance(leg.rod_length)))
     if leg.crank is not None:
         parts += [("crank", leg.crank.axial_compliance(leg.crank_length)),
                   ("crank", leg.crank.bending_compliance(leg.crank_length, "y")),
