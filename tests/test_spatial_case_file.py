@@ -238,6 +238,8 @@ REFUSALS = [
     (mixed, f"{RUS}.offset", [0, 0, 0], "machine.legs[4].offset", r"an RUS leg has no offset"),
     (mixed, f"{RUS}.drive", {"k": 1e6}, "machine.legs[4].drive.k", r"an RUS leg's drive is rotary"),
     (mixed, f"{PUS}.base", "B3", "machine.legs[2].base", r"a PUS leg has no base .*rail\.origin"),
+    (mixed, f"{PUS}.bar", {"length": 0.3, "E": 1e-300, "area": 1e-300}, "machine.legs[2].bar",
+     r"its compliance \(inf\) leaves double precision"),
     (mixed, f"{PUS}.bar", DELETE, "machine.legs[2]", r"machine\.legs\[2\]\.bar: missing"),
     (hexapod, f"{LEG0}.rail", {"origin": "B1", "direction": [0, 0, 1]}, "machine.legs[0].rail",
      r"a UPS leg has no rail"),
