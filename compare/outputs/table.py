@@ -7,13 +7,16 @@ from typing import Sequence
 import numpy as np
 
 QUANTITIES = ("dy", "dz", "dphi")
-"""The deflection of P: dy, dz in m and dphi in rad everywhere but on display."""
-UNITS_SHOWN = {"dy": "m", "dz": "m", "dphi": "deg"}
+"""The deflection of P: dy, dz in m and dphi in rad everywhere but on display (a spatial
+machine's: dx, dy, dz in m, rx, ry, rz in rad, compare.casefiles.axes)."""
+UNITS_SHOWN = {"dx": "m", "dy": "m", "dz": "m", "dphi": "deg", "rx": "deg", "ry": "deg", "rz": "deg"}
+ANGLES = ("dphi", "rx", "ry", "rz")
+"""Deflection components that are rotations: rad inside, deg on display."""
 
 
 def shown(quantity: str, value: float) -> float:
-    """A deflection as reports display it: dphi in degrees, dy and dz in m."""
-    return math.degrees(value) if quantity == "dphi" else value
+    """A deflection as reports display it: rotations (dphi; rx, ry, rz) in degrees, translations in m."""
+    return math.degrees(value) if quantity in ANGLES else value
 
 
 def wrench_text(W) -> str:
@@ -23,6 +26,8 @@ def wrench_text(W) -> str:
     >>> wrench_text([200.0, -300.0]), wrench_text([1.0, 2.0, 3.0])
     ('(200 N, -300 N)', '(1 N, 2 N, 3 N m)')
     """
+    if len(W) == 6:
+        return f"({W[0]:g} N, {W[1]:g} N, {W[2]:g} N; {W[3]:g} N m, {W[4]:g} N m, {W[5]:g} N m)"
     moment = f", {W[2]:g} N m" if len(W) > 2 else ""
     return f"({W[0]:g} N, {W[1]:g} N{moment})"
 

@@ -35,13 +35,22 @@ def _divide(delta: NDArray, scale) -> NDArray[np.float64]:
 
 def displacement_scales(analytic: NDArray, length: float) -> NDArray[np.float64]:
     """(3,) scales of (dy, dz, dphi) over the rows of ``analytic`` (n, 3): m, m, rad; (2,) of
-    (dy, dz) for a point platform's rows (n, 2)."""
+    (dy, dz) for a point platform's rows (n, 2); (6,) of (dx, dy, dz, rx, ry, rz) for a spatial
+    machine's (n, 6): the largest |(dx, dy, dz)| for the translations, the largest of the largest
+    |(rx, ry, rz)| and that translation over L for the rotations."""
+    from compare.casefiles.axes import ROTATIONS, TRANSLATIONS
+
     a = np.atleast_2d(np.asarray(analytic, dtype=float))
-    translation = float(np.max(np.hypot(a[:, 0], a[:, 1]), initial=0.0))
-    if a.shape[1] == 2:
-        return np.array([translation, translation])
-    rotation = max(float(np.max(np.abs(a[:, 2]), initial=0.0)), translation / length)
-    return np.array([translation, translation, rotation])
+    n = a.shape[1]
+    moves, turns = list(TRANSLATIONS[n]), list(ROTATIONS[n])
+    translation = float(np.max(np.sqrt(np.sum(a[:, moves] ** 2, axis=1)), initial=0.0))
+    out = np.empty(n)
+    out[moves] = translation
+    if turns:
+        rotation = float(np.max(np.sqrt(np.sum(a[:, turns] ** 2, axis=1)), initial=0.0)) if n == 6 else \
+            float(np.max(np.abs(a[:, turns[0]]), initial=0.0))
+        out[turns] = max(rotation, translation / length)
+    return out
 
 
 def relative_displacement_difference(analytic: NDArray, fem: NDArray, length: float) -> NDArray[np.float64]:

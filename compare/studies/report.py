@@ -22,18 +22,32 @@ from compare.models.machine import machine_of
 from compare.outputs.table import csv_number, markdown_table, md_escape, num, shown, text_table
 
 QUANTITY_LABELS = {"dy": "dy (m)", "dz": "dz (m)", "dphi": "dphi (deg)"}
+SPATIAL_LABELS = {"dx": "dx (m)", "dy": "dy (m)", "dz": "dz (m)", "rx": "rx (deg)", "ry": "ry (deg)", "rz": "rz (deg)"}
+"""A spatial machine's deflection: P's translation and the platform's small rotation about the
+ground axes."""
 PAPER_PAIRING = {"theoretical": "analytic", "fea": "fem"}
 """Which of our models each paper column is set against."""
 
 
 def quantities(report: dict[str, Any]) -> tuple[str, ...]:
-    """The deflection's components in this report: dy, dz, dphi -- dy, dz for a point platform."""
-    n = len(next(iter(report["models"].values()))["displacement"])
-    return tuple(QUANTITY_LABELS)[:n]
+    """The deflection's components in this report: dy, dz, dphi -- dy, dz for a point platform;
+    dx, dy, dz, rx, ry, rz for a spatial machine."""
+    from compare.casefiles.axes import DEFLECTION_NAMES
+
+    return DEFLECTION_NAMES[len(next(iter(report["models"].values()))["displacement"])]
+
+
+def label(quantity: str, n_dof: int) -> str:
+    """A deflection component's label with its unit as shown ("dphi (deg)", "rx (deg)")."""
+    return (SPATIAL_LABELS if n_dof == 6 else QUANTITY_LABELS)[quantity]
 
 
 def pose_text(pose: dict[str, float]) -> str:
-    """"y = .. m, z = .. m, phi = .. deg" of a report's pose (no phi for a point platform)."""
+    """"y = .. m, z = .. m, phi = .. deg" of a report's pose (no phi for a point platform;
+    x, y, z, rx, ry, rz for a spatial machine's)."""
+    if "x" in pose:
+        return (", ".join(f"{k} = {pose[k]:g} m" for k in ("x", "y", "z")) + ", "
+                + ", ".join(f"{k} = {math.degrees(pose[k]):g} deg" for k in ("rx", "ry", "rz")))
     text = f"y = {pose['y']:g} m, z = {pose['z']:g} m"
     return text + (f", phi = {math.degrees(pose['phi']):g} deg" if "phi" in pose else "")
 
@@ -43,33 +57,39 @@ def model_dict(analysis, index: int = 0, force_names=("F_A", "F_B", "F_Cy"),
     """Report keys of one model (analytic or FE analysis) at pose ``index``: SI, dphi in rad.
     ``force_names``, ``actuator_names``: the case's (:attr:`compare.casefiles.case.Case.force_names`)."""
     F = analysis.joint_forces[index]
-    K = analysis.stiffness[index]
+    K = np.asarray(analysis.stiffness[index], dtype=float)
     components = getattr(analysis, "components", COMPONENTS)
-    return {
+    moves = 3 if len(K) == 6 else 2  # the translational block: K_xyz in space, K_yz in the plane
+    out = {
         "displacement": analysis.displacement[index].tolist(),
         "compliance": analysis.compliance[index].tolist(),
         "stiffness": K.tolist(),
-        "translational_stiffness_eigenvalues": np.linalg.eigvalsh(0.5 * (K[:2, :2] + K[:2, :2].T)).tolist(),
+        "translational_stiffness_eigenvalues": np.linalg.eigvalsh(0.5 * (K[:moves, :moves]
+                                                                          + K[:moves, :moves].T)).tolist(),
         "joint_forces": dict(zip(force_names, map(float, F))),
         "nut_forces": dict(zip(actuator_names, map(float, analysis.nut_forces[index]))),
         "energies": dict(zip(components, map(float, analysis.energies[index]))),
         "energy_shares": dict(zip(components, map(float, analysis.energy_shares[index]))),
     }
+    if len(K) == 6:  # N m/rad, of the rotational block K_rr (the rotations' stiffness with P held)
+        out["rotational_stiffness_eigenvalues"] = np.linalg.eigvalsh(0.5 * (K[3:, 3:] + K[3:, 3:].T)).tolist()
+    return out
 
 
 def build_report(result: CaseResult) -> dict[str, Any]:
     """The JSON object of a case (docs/cli.md, "JSON output")."""
+    from compare.casefiles.axes import POSE_NAMES, WRENCH_NAMES
+
     case = result.case
-    y, z, phi = (float(v) for v in case.pose)
     machine = machine_of(case)
-    point = machine.n_dof == 2
+    n_dof = machine.n_dof
     names = (case.force_names, case.actuator_names)
     models = {"analytic": model_dict(result.analytic, 0, *names), "fem": model_dict(result.fem, 0, *names)}
     report: dict[str, Any] = {
         "case": case.name,
         "file": str(case.path) if case.path else None,
-        "pose": {"y": y, "z": z} if point else {"y": y, "z": z, "phi": phi},
-        "wrench": dict(zip(("fy", "fz", "mx"), map(float, case.wrench))),
+        "pose": dict(zip(POSE_NAMES[n_dof], map(float, case.pose))),
+        "wrench": dict(zip(WRENCH_NAMES[n_dof], map(float, case.wrench))),
         "bar_model": machine.bar_model,
         "machine": machine.description(),
         "inverse_kinematics": {
@@ -190,8 +210,9 @@ def model_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     diff = report["difference"]
     header = ["quantity", *models, "|fem - analytic|", "relative"]
     rows = []
-    for i, q in enumerate(quantities(report)):
-        row = [QUANTITY_LABELS[q]] + [num(shown(q, m["displacement"][i]), ".6e") for m in models.values()]
+    names = quantities(report)
+    for i, q in enumerate(names):
+        row = [label(q, len(names))] + [num(shown(q, m["displacement"][i]), ".6e") for m in models.values()]
         row += [num(shown(q, diff["absolute"]["displacement"][i]), ".2e"), num(diff["relative"]["displacement"][i], ".2e")]
         rows.append(row)
     return header, rows
@@ -207,7 +228,7 @@ def paper_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
         header += [f"paper {column}"] + ([f"{ours} - {column}"] if compare else [])
     rows = []
     for i, q in enumerate(quantities(report)):
-        row = [QUANTITY_LABELS[q]]
+        row = [label(q, len(quantities(report)))]
         for column, ours in _paper_columns(report):
             ref = report["reference"][column].get(q)
             row.append(num(None if ref is None else shown(q, ref), ".4e"))
@@ -247,12 +268,19 @@ def energy_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
 
 
 def stiffness_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
-    """Eigenvalues of the translational 2x2 block of K (N/m), and the largest entry differences."""
+    """Eigenvalues of the translational 2x2 block of K (N/m) -- in space of its translational and
+    rotational 3x3 blocks (N/m, N m/rad) -- and the largest entry differences."""
     models = report["models"]
     rel = report["difference"]["relative"]
     header = ["stiffness", *models]
-    rows = [[f"eigenvalue {k + 1} of K_yz (N/m)"] + [num(m["translational_stiffness_eigenvalues"][k], ".6e")
-                                                    for m in models.values()] for k in range(2)]
+    first = next(iter(models.values()))
+    block = "K_xyz" if "rotational_stiffness_eigenvalues" in first else "K_yz"
+    rows = [[f"eigenvalue {k + 1} of {block} (N/m)"] + [num(m["translational_stiffness_eigenvalues"][k], ".6e")
+                                                        for m in models.values()]
+            for k in range(len(first["translational_stiffness_eigenvalues"]))]
+    if "rotational_stiffness_eigenvalues" in first:
+        rows += [[f"eigenvalue {k + 1} of K_rr (N m/rad)"] + [num(m["rotational_stiffness_eigenvalues"][k], ".6e")
+                                                             for m in models.values()] for k in range(3)]
     rows.append(["max |dC| / max |C|", "", num(rel["compliance"], ".2e")])
     rows.append(["max |dK| / max |K|", "", num(rel["stiffness"], ".2e")])
     return header, rows
@@ -309,8 +337,11 @@ def index_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
 
 
 def matrix_rows(name: str, matrix: list[list[float]]) -> tuple[list[str], list[list[str]]]:
-    """A 3 x 3 (y, z, phi) or, for a point platform, 2 x 2 (y, z) matrix as table rows."""
-    axes = ("y", "z", "phi")[:len(matrix)]
+    """A 3 x 3 (y, z, phi) or, for a point platform, 2 x 2 (y, z) matrix as table rows; a spatial
+    machine's 6 x 6 (x, y, z, rx, ry, rz)."""
+    from compare.casefiles.axes import POSE_NAMES
+
+    axes = POSE_NAMES[len(matrix)]
     return [name, *axes], [[row_name] + [num(v, "+.6e") for v in row] for row_name, row in zip(axes, matrix)]
 
 
@@ -329,8 +360,7 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
     sections = [
         (f"Inverse kinematics{'' if report.get('machine') else ' (Table 2)'} at {pose_text(report['pose'])}"
          f"{margin_text}", ik_rows(report)),
-        (f"Deflection of P under fy = {w['fy']:g} N, fz = {w['fz']:g} N"
-         f"{'' if 'mx' not in w else ', mx = ' + format(w['mx'], 'g') + ' N m'}\n"
+        (f"Deflection of P under {_wrench_words(w)}\n"
          f"{'legs: ' + '-'.join(report['machine']['legs']) if report.get('machine') else 'bars: ' + report['bar_model']}; "
          f"{fe_text}, "
          f"stiffness ratio {num(report.get('fem_stiffness_ratio'), '.2g')}; cond(A) = {num(cond, '.3g')}",
@@ -342,15 +372,20 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
         if mismatch:
             title += f"\nat another {mismatch}: not compared"
         sections.append((title, paper_rows(report)))
+    spatial = len(quantities(report)) == 6
+    stiffness_title = {6: "Stiffness at P (K mixes N/m, N/rad and N m/rad; its translational block K_xyz has eigenvalues in\n"
+                          "N/m, its rotational block K_rr in N m/rad)",
+                       3: "Stiffness at P (full K mixes N/m, N/rad and N m/rad; only its y-z block has eigenvalues in N/m)",
+                       2: "Stiffness at P (a point platform: K is its y-z block, N/m)"}[len(quantities(report))]
     sections += [
-        ("Joint forces (tension positive: leg k pulls the platform along its bar or RPR actuator, a PPR leg\n"
+        ("Joint forces (tension positive: leg k pulls the platform along its rod from the platform point to\n"
+         "its universal joint)" if spatial else
+         "Joint forces (tension positive: leg k pulls the platform along its bar or RPR actuator, a PPR leg\n"
          "along its slide's normal)"
          if report.get("machine") else
          "Joint forces (bars: axial, tension positive; F_Cy: chain 3 on the platform, +y)", force_rows(report)),
         ("Strain-energy shares", energy_rows(report)),
-        ("Stiffness at P (full K mixes N/m, N/rad and N m/rad; only its y-z block has eigenvalues in N/m)"
-         if len(quantities(report)) == 3 else "Stiffness at P (a point platform: K is its y-z block, N/m)",
-         stiffness_rows(report)),
+        (stiffness_title, stiffness_rows(report)),
     ]
     if report.get("modes"):
         sections += mode_sections(report["modes"])
@@ -364,10 +399,15 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
     return sections
 
 
+def _wrench_words(w: dict[str, float]) -> str:
+    """"fy = .. N, fz = .. N, mx = .. N m" of a report's wrench (every component it has)."""
+    return ", ".join(f"{k} = {v:g} {'N' if k.startswith('f') else 'N m'}" for k, v in w.items())
+
+
 def _matrices(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[list[str]]]]]:
     out = []
     for name, m in report["models"].items():
-        units = "(m/N, m/(N m); rad/N, rad/(N m))" if len(m["compliance"]) == 3 else "(m/N)"
+        units = "(m/N, m/(N m); rad/N, rad/(N m))" if len(m["compliance"]) in (3, 6) else "(m/N)"
         out += [(f"C, {name} {units}", matrix_rows("C", m["compliance"])),
                 (f"K = C^-1, {name}", matrix_rows("K", m["stiffness"]))]
     return out
@@ -406,10 +446,10 @@ def render_csv(report: dict[str, Any]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["case", "model", "quantity", "value", "unit"])
-    units = {"dy": "m", "dz": "m", "dphi": "rad", "F_A": "N", "F_B": "N", "F_Cy": "N", "F_1": "N", "F_2": "N",
-             "F_3": "N"}
+    units = {"dx": "m", "dy": "m", "dz": "m", "dphi": "rad", "rx": "rad", "ry": "rad", "rz": "rad", "F_A": "N",
+             "F_B": "N", "F_Cy": "N", **{f"F_{k}": "N" for k in range(1, 7)}}
     for name, m in report["models"].items():
-        for q, v in zip(("dy", "dz", "dphi"), m["displacement"]):
+        for q, v in zip(quantities(report), m["displacement"]):
             writer.writerow([report["case"], name, q, csv_number(v), units[q]])
         for q, v in m["joint_forces"].items():
             writer.writerow([report["case"], name, q, csv_number(v), units[q]])
