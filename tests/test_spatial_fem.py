@@ -233,3 +233,18 @@ def test_a_leg_without_a_beam_is_refused_by_key_path(kind):
     config = reachable_config(rng, machine, kind, "++++++", n=1)
     with pytest.raises(ModelError, match=r"legs\[1\]\.bar: the FE model needs"):
         build_spatial_frame(machine, config, FemOptions(1, "exact", 1))
+
+
+def test_the_cubic_hexapod_at_the_cube_centre_has_the_closed_form_stiffness():
+    """K = k diag(2, 2, 2, L^2/2, L^2/2, 2 L^2) at the cube's centre, z along the cube's
+    diagonal (the cubic configuration; Geng & Haynes 1994, Jafari & McInroy 2003; issue 23), from
+    the FE model of six drives on rigid bars -- single and batched."""
+    from test_spatial_analytic import cubic_hexapod
+
+    for edge, k in ((1.0, 1e7), (0.37, 2.5e8)):
+        machine = cubic_hexapod(edge, k)
+        config = solve_spatial_legs(machine, np.zeros(6))
+        expected = k * np.diag([2.0, 2.0, 2.0, edge**2 / 2, edge**2 / 2, 2 * edge**2])
+        for analyze in (analyze_spatial_fem, analyze_spatial_fem_batch):
+            K = analyze(machine, config, np.zeros(6), FemOptions(1, "exact", 1)).stiffness[0]
+            assert relative(K, expected) <= 1e-12

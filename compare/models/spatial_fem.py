@@ -1,295 +1,41 @@
-"""The finite-element model of a described spatial machine (analytic.spatial), on :mod:`fem.space`.
-
-Generated from the same description as the generic analytic model
-(:mod:`analytic.spatial.model`), with the same assumptions, so both agree to rounding:
-
-- the platform: its tool point P (6 DOF, loaded) and every platform point a leg uses, joined by
-  rigid links;
-- every leg from a fixed ground node (``leg{k}.ground``) to a node at its platform point
-  (``leg{k}.bar_end``), joined to the platform by a spherical joint;
-- UPS: a universal joint at the base (first axis ``universal.axis``, fixed to the ground; second
-  axis the normalized cross product of it and the leg) to the leg's lower body; the drive, a
-  spring k along the leg, is a beam of fixed length l_d behind the joint whose EA / l_d = k (a
-  prismatic joint with a spring would keep its template direction in the batch, which does not
-  turn with the leg); the bar as a beam member (``elements_per_bar`` elements) from the joint
-  to the platform point;
-- PUS: the slider held on its rail by a prismatic joint along the rail, the drive a spring
-  along the rail between the slider and its ground node; the rigid offset a rigid link to the
-  universal joint's node (when nonzero); the universal joint; the rod as a beam member;
-- RUS: the crank's root on its axis joined to the ground by a revolute about the axis with the
-  rotary drive a rotational spring about it; the crank as a beam member (``elements_per_member``
-  elements, local z = the crank axis, ``vecxz = axis``) to the crank's end; the universal joint
-  (first axis turned with the crank); the rod as a beam member.
-
-A part without compliance: no drive -- the joint locked (a rigid link); no bar, rod or crank -- a
-rigid link.  Joints are exact constraints (no penalty numbers); each leg's constraints point away
-from its beams, so a leg needs at least one beam in series: a PUS leg needs its rod's section, an
-RUS leg its crank's or its rod's (a chain of rigid joints from the ground to the platform closes
-a loop the solver cannot eliminate; refused by key path).  Rods and bars carry no torsion or
-bending here (the universal joint transmits no moment off its singularity), so their G, Iy, Iz,
-J do not enter the results; G missing is E / (2 (1 + 0.3)).
+"""The finite-element model of a described spatial machine (analytic.spatial) solved, one pose
+at a time or batched on :mod:`fem.space.batch`; the frame is :mod:`compare.models.spatial_frame`'s,
+with the analytic model's assumptions, so both agree to rounding.
 
 Load cases: unit fx, fy, fz, mx, my, mz at P (the columns of the 6x6 compliance, one
 factorization), then the wrench.  Conventions: wrench (fx, fy, fz, mx, my, mz) at P in ground
 axes; deflection (dx, dy, dz, rx, ry, rz) of P, small rotations about the ground axes.
 
 The batched path (:func:`analyze_spatial_fem_batch`) plans the frame of the first pose once
-(:func:`fem.space.batch.plan_batch`) and solves every pose from its nodes' coordinates.  The
-batch keeps the template's joint axes: its universal joints' second axes stay those of the
-first pose -- the same results, since a universal joint off its singularity transmits no moment
-whatever the direction it locks (only that the leg's spin is held).
+(:func:`fem.space.batch.plan_batch`) and solves every pose from its nodes' coordinates; the
+wrench case is the superposition of the six unit cases (the batch takes one load set for all
+poses).  The batch keeps the template's joint axes: its universal joints' second axes stay those
+of the first pose -- the same results, since a universal joint off its singularity transmits no
+moment whatever direction it locks (only that the leg's spin is held).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
 from analytic.spatial import SpatialConfiguration, SpatialMachine
-from analytic.spatial.kinematics import _turned, spatial_pose_text
+from analytic.spatial.kinematics import spatial_pose_text
 from analytic.spatial.model import components as part_components
-from analytic.spatial.model import platform_size
-from fem import SpaceFrameModel, SpaceSection
 from fem.errors import ModelError
 
 from compare.casefiles.case import FemOptions
 from compare.models.paper_fem import FemAnalysis
+from compare.models.spatial_frame import SpatialFrame, build_spatial_frame
 
 N_UNIT = 6
 """Unit wrench load cases (fx .. mz at P); the wrench is case N_UNIT."""
-POISSON = 0.3
-"""Poisson's ratio for G where a bar gives none (G does not enter the results: see the module)."""
-DRIVE_LENGTH = 0.1
-"""The UPS drive beam's length, a fraction of the machine's size (platform_size)."""
+
+__all__ = ["SpatialFemAnalysis", "SpatialFrame", "analyze_spatial_fem", "analyze_spatial_fem_batch",
+           "build_spatial_frame", "iter_spatial_solutions"]
 
 
-@dataclass
-class SpatialFrame:
-    """The frame model of a spatial machine at one pose.
-
-    Attributes
-    ----------
-    model : SpaceFrameModel
-    nodes : dict of str to int
-        "P"; every platform point used by a leg (by name); per leg k: "leg{k}.ground" (the fixed
-        node where the ground's reaction on the leg acts: the base, the slider's place on its
-        rail, the crank's centre), "leg{k}.base" (UPS: the lower body at the universal joint;
-        RUS: the crank's root), "leg{k}.slider" (PUS), "leg{k}.joint" (the universal joint's
-        proximal node), "leg{k}.drive" (UPS: the drive beam's far end), "leg{k}.bar_start" and
-        "leg{k}.bar_end" (the bar or rod; bar_end at the platform point, the spherical joint's
-        slave).
-    recipes : list of tuples
-        How to place each node at any pose: ("at", point), ("behind", base, tip, l) (l metres
-        behind ``base`` on the line from ``tip``) or ("between", node i, node j, t).
-    groups : dict of str to list of int
-        Beam elements of each compliant part (bar_k, crank_k, drive_k of a UPS; k from 1).
-    spring_groups : dict of str to list of int
-        Springs (model.links) of each compliant part (drive_k of a PUS or RUS).
-    carriers : list of (str, int)
-        Per leg, the beam group and its node at the platform's side whose end force is the
-        leg's force (a group ending at bar_end, else the UPS drive or the RUS crank).
-    components : tuple of str
-        The analytic model's compliant parts, its order.
-    """
-
-    model: SpaceFrameModel
-    nodes: dict[str, int]
-    recipes: list[tuple] = field(default_factory=list)
-    groups: dict[str, list[int]] = field(default_factory=dict)
-    spring_groups: dict[str, list[int]] = field(default_factory=dict)
-    carriers: list[tuple[str, int]] = field(default_factory=list)
-    components: tuple[str, ...] = ()
-
-    def coordinates(self, config: SpatialConfiguration, nodes=None) -> NDArray[np.float64]:
-        """(n_poses, k, 3) coordinates of the nodes (all, or ``nodes``) at every pose of ``config``."""
-        pts = {name: np.asarray(x, dtype=float) for name, x in config.points.items()}
-        out = np.empty((len(config.poses), len(self.recipes), 3))
-        for k, recipe in enumerate(self.recipes):
-            if recipe[0] == "at":
-                out[:, k] = pts[recipe[1]]
-            elif recipe[0] == "behind":
-                _, base, tip, length = recipe
-                d = pts[tip] - pts[base]
-                out[:, k] = pts[base] - length * d / np.linalg.norm(d, axis=1, keepdims=True)
-            else:
-                _, i, j, t = recipe
-                out[:, k] = out[:, i] + t * (out[:, j] - out[:, i])
-        return out if nodes is None else out[:, np.asarray(nodes, dtype=int)]
-
-
-def bar_section(bar, name: str | None = None, xi: float | None = None) -> SpaceSection:
-    """The ``count`` parallel bars of a :class:`~analytic.spatial.SpaceBar` as one space section
-    (count x A, Iy, Iz, J; laws from its proximal end), or at ``xi`` only (a stepped element)."""
-    laws = (bar.area, *bar.inertias())
-    if xi is None:
-        A, Iy, Iz, J = ((bar.count * law.start, bar.count * law.end) for law in laws)
-    else:
-        A, Iy, Iz, J = (bar.count * float(law(xi)) for law in laws)
-    G = bar.G if bar.G is not None else bar.E / (2.0 * (1.0 + POISSON))
-    return SpaceSection(E=bar.E, G=G, A=A, Iy=Iy, Iz=Iz, J=J, name=name)
-
-
-def drive_section(k: float, length: float, E: float) -> SpaceSection:
-    """A beam of ``length`` whose axial stiffness E A / length is the drive's ``k`` (N/m); its
-    bending (12 E I / l^3 = k) and torsion do not enter (the leg carries only its axial force)."""
-    A = k * length / E
-    I = A * length**2 / 12.0
-    return SpaceSection(E=E, G=E / (2.0 * (1.0 + POISSON)), A=A, Iy=I, Iz=I, J=2.0 * I, name="drive")
-
-
-def _unit(v: NDArray) -> NDArray:
-    return v / np.linalg.norm(v)
-
-
-class _Builder:
-    def __init__(self, machine: SpatialMachine, config: SpatialConfiguration, options: FemOptions, index: int):
-        self.machine, self.options = machine, options
-        self.pts = {name: np.asarray(x[index], dtype=float) for name, x in config.points.items()}
-        self.q = np.asarray(config.q[index], dtype=float)
-        self.m = SpaceFrameModel()
-        self.frame = SpatialFrame(self.m, {})
-
-    def node(self, point: str, name: str, key: str | None = None) -> int:
-        self.frame.recipes.append(("at", point))
-        index = self.m.add_node(*self.pts[point], name=name)
-        if key is not None:
-            self.frame.nodes[key] = index
-        return index
-
-    def behind(self, base: str, tip: str, length: float, name: str, key: str) -> int:
-        self.frame.recipes.append(("behind", base, tip, length))
-        x = self.pts[base] - length * _unit(self.pts[tip] - self.pts[base])
-        self.frame.nodes[key] = self.m.add_node(*x, name=name)
-        return self.frame.nodes[key]
-
-    def member(self, i: int, j: int, section, n: int, vecxz, name: str, group: str) -> None:
-        """A straight member i -> j of n elements: the exact tapered elements, or with
-        ``taper: stepped`` uniform elements with the section at mid-element (``section`` then a
-        function of xi)."""
-        first = len(self.m.beams)
-        if self.options.taper == "exact":
-            chain = self.m.add_member(i, j, section, n, vecxz, name=name)
-        else:
-            p0, p1 = np.array(self.m.nodes[i]), np.array(self.m.nodes[j])
-            chain = [i] + [self.m.add_node(*(p0 + (p1 - p0) * s / n), name=f"{name} node {s}") for s in range(1, n)]
-            chain.append(j)
-            member = self.m.n_members
-            for s in range(n):
-                part = section if isinstance(section, SpaceSection) else section((s + 0.5) / n)
-                self.m.add_beam(chain[s], chain[s + 1], part, vecxz, name=f"{name} element {s}", member=member)
-        self.frame.recipes.extend(("between", i, j, s / n) for s in range(1, n))
-        self.frame.groups.setdefault(group, []).extend(range(first, len(self.m.beams)))
-
-    def bar(self, bar, i: int, j: int, n: int, vecxz, name: str, group: str, path: str) -> None:
-        section = bar_section(bar, path) if self.options.taper == "exact" else (
-            lambda xi: bar_section(bar, path, xi))
-        self.member(i, j, section, n, vecxz, name, group)
-
-
-def _check_leg_chain(machine: SpatialMachine) -> None:
-    for k, leg in enumerate(machine.legs):
-        if leg.type == "PUS" and leg.bar is None or leg.type == "RUS" and leg.bar is None and leg.crank is None:
-            what = "rod's" if leg.type == "PUS" else "rod's or the crank's"
-            raise ModelError(f"legs[{k}].bar: the FE model needs the {what} section: a {leg.type} leg without a "
-                             "beam is a chain of rigid joints from the ground to the platform, a closed loop the "
-                             "solver's constraint elimination cannot take")
-
-
-def build_spatial_frame(machine: SpatialMachine, config: SpatialConfiguration, options: FemOptions,
-                        index: int = 0) -> SpatialFrame:
-    """The frame model of pose ``index`` of ``config`` (see the module docstring)."""
-    if options.taper not in ("exact", "stepped"):
-        raise ModelError(f"fem.taper: unknown {options.taper!r}: use exact or stepped")
-    _check_leg_chain(machine)
-    b = _Builder(machine, config, options, index)
-    m, nodes = b.m, b.frame.nodes
-    P = b.node("P", "platform P", "P")
-    for leg in machine.legs:
-        name = leg.platform_point
-        if name not in nodes:
-            if np.any(machine.platform[name]):
-                m.rigid_link(P, b.node(name, f"platform {name}", name), name=f"platform P-{name}")
-            else:
-                nodes[name] = P
-    length = DRIVE_LENGTH * platform_size(machine)
-    for k, leg in enumerate(machine.legs):
-        _leg(b, k, leg, length)
-    b.frame.components = tuple(name for name, _ in part_components(machine))
-    return b.frame
-
-
-def _leg(b: _Builder, k: int, leg, drive_length: float) -> None:
-    m, nodes, pts = b.m, b.frame.nodes, b.pts
-    label, key = f"leg {k + 1}", f"leg{k}"
-    top, joint_point = leg.platform_point, f"{key}.joint"
-    first = np.asarray(leg.universal.axis, dtype=float)
-    if leg.type == "RUS":
-        first = _turned(first, np.asarray(leg.axis, dtype=float), b.q[None, k])[0]
-    second = _unit(np.cross(first, pts[top] - pts[joint_point]))
-    ground_point = f"{key}.slider" if leg.type == "PUS" else f"{key}.base"
-    G = b.node(ground_point, f"{label} ground", f"{key}.ground")
-    m.fix(G, name=f"{label} ground")
-    drive, rigid = f"drive_{k + 1}", None
-    if leg.type == "UPS":
-        U = b.node(f"{key}.base", f"{label} lower body at the universal joint", f"{key}.base")
-        m.universal(G, U, first, second, name=f"{label} universal joint")
-        proximal, carrier = U, None
-        if leg.drive is not None:
-            D = b.behind(f"{key}.base", top, drive_length, f"{label} drive end", f"{key}.drive")
-            E = leg.bar.E if leg.bar is not None else 2.0e11
-            b.member(U, D, drive_section(leg.drive.stiffness, drive_length, E), 1, first, f"{label} drive", drive)
-            if leg.bar is None:
-                rigid, carrier = D, (drive, D)
-            else:
-                proximal = b.node(f"{key}.base", f"{label} bar start", f"{key}.bar_start")
-                m.rigid_link(D, proximal, name=f"{label} drive to bar")
-    else:
-        if leg.type == "PUS":
-            joint = b.node(f"{key}.slider", f"{label} slider", f"{key}.slider")
-            if leg.drive is not None:
-                m.prismatic(G, joint, leg.rail, name=f"{label} slider on its rail")
-                b.frame.spring_groups[drive] = [m.add_spring(joint, G, leg.drive.stiffness, leg.rail,
-                                                             name=f"{label} drive")]
-            else:
-                m.rigid_link(G, joint, name=f"{label} slider (rigid drive)")
-            if np.any(leg.offset):
-                slider, joint = joint, b.node(joint_point, f"{label} universal joint (slider side)")
-                m.rigid_link(slider, joint, name=f"{label} offset")
-        else:  # RUS
-            root = b.node(f"{key}.base", f"{label} crank root", f"{key}.base")
-            if leg.drive is not None:
-                m.revolute(G, root, leg.axis, name=f"{label} actuated revolute")
-                b.frame.spring_groups[drive] = [m.add_rotational_spring(root, G, leg.drive.stiffness, leg.axis,
-                                                                        name=f"{label} drive")]
-            else:
-                m.rigid_link(G, root, name=f"{label} revolute (rigid drive)")
-            joint = b.node(joint_point, f"{label} crank end")
-            if leg.crank is not None:
-                b.bar(leg.crank, root, joint, b.options.elements_per_member, leg.axis, f"{label} crank",
-                      f"crank_{k + 1}", f"machine.legs[{k}].crank")
-            else:
-                m.rigid_link(root, joint, name=f"{label} crank (rigid)")
-        nodes[joint_point] = joint
-        proximal = b.node(joint_point, f"{label} rod start", f"{key}.bar_start")
-        carrier = (f"crank_{k + 1}", joint) if leg.bar is None else None
-        if leg.bar is None:   # the constraints point away from the crank: from the platform to its end
-            rigid = proximal
-            m.universal(proximal, joint, first, second, name=f"{label} universal joint")
-        else:
-            m.universal(joint, proximal, first, second, name=f"{label} universal joint")
-    end = b.node(top, f"{label} bar end", f"{key}.bar_end")
-    m.spherical(nodes[top], end, name=f"{label} spherical joint")
-    if rigid is not None:
-        m.rigid_link(end, rigid, name=f"{label} {'bar' if leg.type == 'UPS' else 'rod'} (rigid)")
-    else:
-        b.bar(leg.bar, proximal, end, b.options.elements_per_bar, first, f"{label} {'bar' if leg.type == 'UPS' else 'rod'}",
-              f"bar_{k + 1}", f"machine.legs[{k}].bar")
-        carrier = (f"bar_{k + 1}", end)
-    b.frame.carriers.append(carrier)
-
-
-# ------------------------------------------------------------------------------ analysis
 @dataclass(frozen=True)
 class SpatialFemAnalysis(FemAnalysis):
     """FE results at n poses of a spatial machine: the fields of
