@@ -13,7 +13,8 @@ from analytic.spatial.description import default_crank_zero, default_universal_a
 from fem.errors import ModelError
 
 from compare.casefiles.case import FemOptions
-from compare.models.spatial_fem import analyze_spatial_fem, analyze_spatial_fem_batch, build_spatial_frame
+from compare.models.spatial_fem import (LOAD_CASES, analyze_spatial_fem, analyze_spatial_fem_batch, build_spatial_frame,
+                                        iter_spatial_solutions)
 
 
 def relative(a, b) -> float:
@@ -182,6 +183,8 @@ def test_batched_fe_equals_single_fe(kind):
     _compare(batch, single, 1e-12)
     assert relative(batch.reactions, single.reactions) <= 1e-12
     assert np.all(batch.status == 0) and batch.components == single.components
+    keep = np.arange(5) % 2 == 0
+    assert np.array_equal(batch.take(keep).reactions, batch.reactions[keep])
 
 
 @pytest.mark.parametrize("kind", ["UPS", "PUS", "RUS"])
@@ -205,6 +208,10 @@ def test_ground_reactions_balance_the_wrench(kind):
             assert np.abs(f + fe.joint_forces[i, k] * w / np.linalg.norm(w)).max() <= 1e-9 * np.abs(W).max()
         assert np.abs(total).max() <= 1e-9 * np.abs(W).max()
     assert frame.nodes["P"] == 0
+    for i, sol in enumerate(iter_spatial_solutions(machine, config, W, FemOptions(1, "exact", 1))):
+        assert sol.u.shape[0] == len(LOAD_CASES)
+        assert np.array_equal(sol.u[:6, frame.nodes["P"]].T, fe.compliance[i])
+        assert np.array_equal(sol.u[LOAD_CASES.index("wrench"), frame.nodes["P"]], fe.displacement[i])
 
 
 def test_a_stepped_mesh_of_uniform_bars_is_the_exact_one():

@@ -29,10 +29,12 @@ from compare.casefiles.case import FemOptions
 from compare.models.paper_fem import FemAnalysis
 from compare.models.spatial_frame import SpatialFrame, build_spatial_frame
 
+LOAD_CASES = ("unit_fx", "unit_fy", "unit_fz", "unit_mx", "unit_my", "unit_mz", "wrench")
+"""The load cases of every solution, in order (a writer picks the wrench by LOAD_CASES.index)."""
 N_UNIT = 6
 """Unit wrench load cases (fx .. mz at P); the wrench is case N_UNIT."""
 
-__all__ = ["SpatialFemAnalysis", "SpatialFrame", "analyze_spatial_fem", "analyze_spatial_fem_batch",
+__all__ = ["LOAD_CASES", "SpatialFemAnalysis", "SpatialFrame", "analyze_spatial_fem", "analyze_spatial_fem_batch",
            "build_spatial_frame", "iter_spatial_solutions"]
 
 
