@@ -214,18 +214,23 @@ def test_ground_reactions_balance_the_wrench(kind):
         assert np.array_equal(sol.u[LOAD_CASES.index("wrench"), frame.nodes["P"]], fe.displacement[i])
 
 
-def test_a_stepped_mesh_of_uniform_bars_is_the_exact_one():
+def test_a_stepped_mesh_is_exact_on_uniform_bars_only():
     """taper: stepped takes each element's section at its middle: on uniform bars that is the
-    exact section, so the two meshes give one compliance (to rounding)."""
+    exact section, so the two meshes give one compliance (to rounding); on tapered bars it is
+    not (the rods' int dx / (E A) differ), and the batched stepped mesh is the single one."""
     rng = np.random.default_rng(12)
     machine = random_machine(rng, "PUS")
+    config = reachable_config(rng, machine, "PUS", "++++++", n=2)
+    stepped = FemOptions(3, "stepped", 3)
+    tapered = analyze_spatial_fem(machine, config, np.zeros(6), stepped).compliance
+    assert relative(analyze_spatial_fem_batch(machine, config, np.zeros(6), stepped).compliance, tapered) <= 1e-12
+    assert relative(tapered, analyze_spatial_fem(machine, config, np.zeros(6), FemOptions(3, "exact", 3)).compliance) > 1e-6
     legs = tuple(SpatialLeg(**{**leg.__dict__, "bar": SpaceBar(E=leg.bar.E, area=LinearLaw(3e-4, 3e-4))})
                  for leg in machine.legs)
     machine = SpatialMachine(legs, machine.platform).check()
     config = reachable_config(rng, machine, "PUS", "++++++", n=2)
     exact = analyze_spatial_fem(machine, config, np.zeros(6), FemOptions(3, "exact", 3)).compliance
-    stepped = analyze_spatial_fem_batch(machine, config, np.zeros(6), FemOptions(3, "stepped", 3)).compliance
-    assert relative(stepped, exact) <= 1e-12
+    assert relative(analyze_spatial_fem_batch(machine, config, np.zeros(6), stepped).compliance, exact) <= 1e-12
 
 
 @pytest.mark.parametrize("kind", ["PUS", "RUS"])

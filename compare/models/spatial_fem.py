@@ -88,7 +88,7 @@ def _loads(frame: SpatialFrame, W: NDArray) -> NDArray[np.float64]:
     return F
 
 
-def _leg_directions(machine: SpatialMachine, config: SpatialConfiguration) -> NDArray[np.float64]:
+def _leg_directions(config: SpatialConfiguration) -> NDArray[np.float64]:
     """(n, 6, 3) unit vectors from each leg's universal joint to its platform point."""
     v = config.leg_vectors().astype(float)
     return v / np.linalg.norm(v, axis=2, keepdims=True)
@@ -134,7 +134,7 @@ def analyze_spatial_fem(machine: SpatialMachine, config: SpatialConfiguration, w
     n = len(config.poses)
     if n == 0:
         return _empty(machine)
-    W, w = wrench_at_p(wrench, n), _leg_directions(machine, config)
+    W, w = wrench_at_p(wrench, n), _leg_directions(config)
     out = {key: [] for key in ("d", "C", "F", "fN", "U", "R", "ratio")}
     frames, solutions = [], []
     for index in range(n):
@@ -279,7 +279,7 @@ def analyze_spatial_fem_batch(machine: SpatialMachine, config: SpatialConfigurat
         sol = solve_batch(plan, X, loads, on_failure="mask", chunk=step)
         if on_failure == "raise" and np.any(sol.status != OK):
             _raise_at_pose(sol, sub.poses)
-        block = _batch_block(frame, plan, handles, sol, W[start:stop], X, _leg_directions(machine, sub))
+        block = _batch_block(frame, plan, handles, sol, W[start:stop], X, _leg_directions(sub))
         messages.update({start + i: text for i, text in sol.messages.items()})
         for key, value in block.items():
             if key not in parts:

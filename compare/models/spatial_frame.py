@@ -117,12 +117,12 @@ def bar_section(bar, name: str | None = None, xi: float | None = None) -> SpaceS
     return SpaceSection(E=bar.E, G=G, A=A, Iy=Iy, Iz=Iz, J=J, name=name)
 
 
-def drive_section(k: float, length: float, E: float) -> SpaceSection:
+def drive_section(k: float, length: float, E: float, name: str | None = None) -> SpaceSection:
     """A beam of ``length`` whose axial stiffness E A / length is the drive's ``k`` (N/m); its
     bending (12 E I / l^3 = k) and torsion do not enter (the leg carries only its axial force)."""
     A = k * length / E
     I = A * length**2 / 12.0
-    return SpaceSection(E=E, G=E / (2.0 * (1.0 + POISSON)), A=A, Iy=I, Iz=I, J=2.0 * I, name="drive")
+    return SpaceSection(E=E, G=E / (2.0 * (1.0 + POISSON)), A=A, Iy=I, Iz=I, J=2.0 * I, name=name)
 
 
 def _unit(v: NDArray) -> NDArray:
@@ -217,7 +217,7 @@ def _ups(b: _Builder, k: int, leg, G: int, first: NDArray, second: NDArray, driv
         return U, None, None
     D = b.behind(f"{key}.base", leg.platform_point, drive_length, f"{label} drive end", f"{key}.drive")
     E = leg.bar.E if leg.bar is not None else 2.0e11
-    b.member(U, D, drive_section(leg.drive.stiffness, drive_length, E), 1, first, f"{label} drive", f"drive_{k + 1}")
+    b.member(U, D, drive_section(leg.drive.stiffness, drive_length, E, f"machine.legs[{k}].drive"), 1, first, f"{label} drive", f"drive_{k + 1}")
     if leg.bar is None:
         return None, D, (f"drive_{k + 1}", D)
     start = b.node(f"{key}.base", f"{label} bar start", f"{key}.bar_start")
