@@ -86,6 +86,16 @@ def reachable_config(rng, machine: SpatialMachine, kind: str, branch: str, n: in
     raise AssertionError(f"no reachable poses on branch {branch!r}")
 
 
+def series_compliance(leg, L: float) -> float:
+    """1/k_leg of a UPS leg of length L by hand: 1/k + L ln(A1/A0) / (count E (A1 - A0)) (the
+    tapered bar's int dx / (count E A)); a missing part adds nothing."""
+    c = 0.0 if leg.drive is None else 1.0 / leg.drive.stiffness
+    if leg.bar is not None:
+        a0, a1, bar = leg.bar.area.start, leg.bar.area.end, leg.bar
+        c += L * np.log(a1 / a0) / (bar.count * bar.E * (a1 - a0))
+    return c
+
+
 def wrench(rng) -> np.ndarray:
     return rng.normal(size=6) * np.array([1e3, 1e3, 1e3, 1e2, 1e2, 1e2])
 
@@ -106,11 +116,7 @@ def test_each_ups_leg_is_its_drive_and_bar_in_series():
             L = np.linalg.norm(A - B)
             w = (A - B) / L
             stretch = (d[i, :3] + np.cross(d[i, 3:], A - config.points["P"][i])) @ w
-            c = 0.0 if leg.drive is None else 1.0 / leg.drive.stiffness
-            if leg.bar is not None:
-                a0, a1, bar = leg.bar.area.start, leg.bar.area.end, leg.bar
-                c += L * np.log(a1 / a0) / (bar.count * bar.E * (a1 - a0))
-            assert stretch == pytest.approx(fe.joint_forces[i, k] * c, rel=1e-9)
+            assert stretch == pytest.approx(fe.joint_forces[i, k] * series_compliance(leg, L), rel=1e-9)
 
 
 def test_rigid_ups_legs_on_drives_give_gosselins_stiffness():
@@ -130,11 +136,7 @@ def test_rigid_ups_legs_on_drives_give_gosselins_stiffness():
             v = pose[:3] + p - np.array(leg.base)
             L = np.linalg.norm(v)
             J.append(np.concatenate([v / L, np.cross(p, v / L)]))
-            c = 0.0 if leg.drive is None else 1.0 / leg.drive.stiffness
-            if leg.bar is not None:
-                a0, a1 = leg.bar.area.start, leg.bar.area.end
-                c += L * np.log(a1 / a0) / (leg.bar.count * leg.bar.E * (a1 - a0))
-            k.append(1.0 / c)
+            k.append(1.0 / series_compliance(leg, L))
         J = np.array(J)
         assert relative(K_pose, J.T @ np.diag(k) @ J) <= 1e-9
 

@@ -225,41 +225,43 @@ def _ups(b: _Builder, k: int, leg, G: int, first: NDArray, second: NDArray, driv
     return start, None, None
 
 
+def _actuated(b: _Builder, k: int, leg, G: int, point: str, name: str, joint, spring, direction) -> int:
+    """The body at ``point`` on leg k's actuated joint: held to the ground node G by ``joint``
+    (the model's prismatic or revolute along ``direction``) with the drive as ``spring`` (its
+    add_spring or add_rotational_spring) between the body and G; locked (a rigid link) where the
+    leg has no drive."""
+    label = f"leg {k + 1}"
+    body = b.node(point, f"{label} {name}", point)
+    if leg.drive is None:
+        b.m.rigid_link(G, body, name=f"{label} {name} (rigid drive)")
+        return body
+    joint(G, body, direction, name=f"{label} actuated joint")
+    b.frame.spring_groups[f"drive_{k + 1}"] = [spring(body, G, leg.drive.stiffness, direction, name=f"{label} drive")]
+    return body
+
+
 def _slider(b: _Builder, k: int, leg, G: int) -> int:
     """A PUS leg's slider on its rail (its drive a spring along the rail) and rigid offset: the
     universal joint's proximal node."""
-    m, key, label = b.m, f"leg{k}", f"leg {k + 1}"
-    slider = b.node(f"{key}.slider", f"{label} slider", f"{key}.slider")
-    if leg.drive is not None:
-        m.prismatic(G, slider, leg.rail, name=f"{label} slider on its rail")
-        b.frame.spring_groups[f"drive_{k + 1}"] = [m.add_spring(slider, G, leg.drive.stiffness, leg.rail,
-                                                                name=f"{label} drive")]
-    else:
-        m.rigid_link(G, slider, name=f"{label} slider (rigid drive)")
+    slider = _actuated(b, k, leg, G, f"leg{k}.slider", "slider", b.m.prismatic, b.m.add_spring, leg.rail)
     if not np.any(leg.offset):
         return slider
-    joint = b.node(f"{key}.joint", f"{label} universal joint (slider side)")
-    m.rigid_link(slider, joint, name=f"{label} offset")
+    joint = b.node(f"leg{k}.joint", f"leg {k + 1} universal joint (slider side)")
+    b.m.rigid_link(slider, joint, name=f"leg {k + 1} offset")
     return joint
 
 
 def _crank(b: _Builder, k: int, leg, G: int) -> int:
     """An RUS leg's actuated revolute (its drive a rotational spring about the axis) and crank:
     the crank's end, the universal joint's proximal node."""
-    m, key, label = b.m, f"leg{k}", f"leg {k + 1}"
-    root = b.node(f"{key}.base", f"{label} crank root", f"{key}.base")
-    if leg.drive is not None:
-        m.revolute(G, root, leg.axis, name=f"{label} actuated revolute")
-        b.frame.spring_groups[f"drive_{k + 1}"] = [m.add_rotational_spring(root, G, leg.drive.stiffness, leg.axis,
-                                                                           name=f"{label} drive")]
-    else:
-        m.rigid_link(G, root, name=f"{label} revolute (rigid drive)")
-    end = b.node(f"{key}.joint", f"{label} crank end")
+    label = f"leg {k + 1}"
+    root = _actuated(b, k, leg, G, f"leg{k}.base", "crank root", b.m.revolute, b.m.add_rotational_spring, leg.axis)
+    end = b.node(f"leg{k}.joint", f"{label} crank end")
     if leg.crank is not None:
         b.bar(leg.crank, root, end, b.options.elements_per_member, leg.axis, f"{label} crank", f"crank_{k + 1}",
               f"machine.legs[{k}].crank")
     else:
-        m.rigid_link(root, end, name=f"{label} crank (rigid)")
+        b.m.rigid_link(root, end, name=f"{label} crank (rigid)")
     return end
 
 
