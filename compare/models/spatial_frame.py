@@ -9,10 +9,12 @@ Generated from the same description as the generic analytic model
   (``leg{k}.bar_end``), joined to the platform by a spherical joint;
 - UPS: a universal joint at the base (first axis ``universal.axis``, fixed to the ground; second
   axis the normalized cross product of it and the leg) to the leg's lower body; the drive, a
-  spring k along the leg, is a beam of fixed length l_d behind the joint whose EA / l_d = k (a
-  prismatic joint with a spring would keep its template direction in the batch, which does not
-  turn with the leg); the bar as a beam member (``elements_per_bar`` elements) from the joint
-  to the platform point;
+  spring k along the leg, is a beam of fixed length l_d behind the joint whose EA / l_d = k, its
+  far end turning with the joint (the prismatic joint's rotational half, exact MPCs), joined to
+  the bar by a rigid link (a prismatic joint along the leg would keep the first pose's direction
+  in the batch, which does not turn with the leg; the beam does, and the leg carries only its
+  axial force, so its shear and bending do not enter); the bar as a beam member
+  (``elements_per_bar`` elements) from the joint to the platform point;
 - PUS: the slider held on its rail by a prismatic joint along the rail, the drive a spring
   along the rail between the slider and its ground node; the rigid offset a rigid link to the
   universal joint's node (when nonzero); the universal joint; the rod as a beam member;
@@ -218,8 +220,10 @@ def _ups(b: _Builder, k: int, leg, G: int, first: NDArray, second: NDArray, driv
     D = b.behind(f"{key}.base", leg.platform_point, drive_length, f"{label} drive end", f"{key}.drive")
     E = leg.bar.E if leg.bar is not None else 2.0e11
     b.member(U, D, drive_section(leg.drive.stiffness, drive_length, E, f"machine.legs[{k}].drive"), 1, first, f"{label} drive", f"drive_{k + 1}")
-    if leg.bar is None:
+    if leg.bar is None:   # D follows the rigid bar from the platform's side
         return None, D, (f"drive_{k + 1}", D)
+    for dof in ("rx", "ry", "rz"):   # the prismatic joint's rotational half: the piston turns with the cylinder
+        m.mpc((D, dof), [((U, dof), 1.0)], name=f"{label} drive {dof}")
     start = b.node(f"{key}.base", f"{label} bar start", f"{key}.bar_start")
     m.rigid_link(D, start, name=f"{label} drive to bar")
     return start, None, None
