@@ -114,7 +114,8 @@ def build_report(result: CaseResult) -> dict[str, Any]:
     from compare.studies import indices as stiffness_indices
 
     report["spec"] = stiffness_indices.spec_dict(case)
-    report["indices"] = stiffness_indices.local_at_pose(case, result)
+    # the planar indices are 2x2 and 3x3 closed forms: a spatial machine's wait for their own
+    report["indices"] = stiffness_indices.local_at_pose(case, result) if n_dof != 6 else {}
     report["summary"] = summary_lines(report)
     return report
 
