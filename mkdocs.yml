@@ -66,6 +66,7 @@ nav:
   - Command line and outputs: cli.md
   - Reading the results: reading-results.md
   - Machines shipped: machines.md
+  - Spatial machines: spatial-machines.md
   - Dynamics: dynamics.md
   - Design studies: design-studies.md
   - What each assumption costs: assumptions.md
