@@ -204,6 +204,24 @@ def _raise_at_pose(sol, poses: NDArray) -> None:
     raise IllConditionedError(text, float(sol.stiffness_ratio[i]))
 
 
+def _energies(frame: SpatialFrame, plan, handles: _BatchHandles, U: NDArray, Q: NDArray) -> NDArray[np.float64]:
+    """(n, k) strain energy of each compliant part, J: half the work of a segment's end forces
+    ``Q`` (n, n_seg, 12) on its ends' displacements ``U`` (n, n_r, 6), or of a spring's force."""
+    pos, out = plan.node_position, []
+    for name in frame.components:
+        total = np.zeros(len(U))
+        for c in handles.part_segments.get(name, ()):
+            seg = plan.segments[c]
+            ends = np.concatenate([U[:, pos[seg.nodes[0]]], U[:, pos[seg.nodes[-1]]]], axis=1)
+            total += 0.5 * np.sum(Q[:, c] * ends, axis=1)
+        for s in frame.spring_groups.get(name, ()):
+            i, j, K6 = frame.model.links[s]
+            du = U[:, pos[j]] - U[:, pos[i]]
+            total += 0.5 * np.einsum("na,ab,nb->n", du, K6, du)
+        out.append(total)
+    return np.stack(out, axis=1)
+
+
 def _batch_block(frame: SpatialFrame, plan, handles: _BatchHandles, sol, W: NDArray, X: NDArray,
                  w: NDArray) -> dict[str, NDArray]:
     """The results of one chunk: the wrench case by superposition of the six unit cases."""
@@ -230,21 +248,8 @@ def _batch_block(frame: SpatialFrame, plan, handles: _BatchHandles, sol, W: NDAr
         kind, stiffness, d = frame.model.link_kinds[s]
         part = slice(0, 3) if kind == "spring" else slice(3, 6)
         nut[:, k] = stiffness * ((U[:, pos[j], part] - U[:, pos[i], part]) @ np.asarray(d))
-    energy = []
-    for name in frame.components:
-        if name in handles.part_segments:
-            total = np.zeros(n)
-            for c in handles.part_segments[name]:
-                seg = plan.segments[c]
-                ends = np.concatenate([U[:, pos[seg.nodes[0]]], U[:, pos[seg.nodes[-1]]]], axis=1)
-                total += 0.5 * np.sum(Q[:, c] * ends, axis=1)
-        else:
-            i, j, K6 = links[frame.spring_groups[name][0]]
-            du = U[:, pos[j]] - U[:, pos[i]]
-            total = 0.5 * np.einsum("na,ab,nb->n", du, K6, du)
-        energy.append(total)
     C = np.swapaxes(sol.u[:, :N_UNIT, p], 1, 2)
-    return {"C": C, "K": _inverse(C), "d": U[:, p], "F": F, "fN": nut, "U": np.stack(energy, axis=1), "R": R,
+    return {"C": C, "K": _inverse(C), "d": U[:, p], "F": F, "fN": nut, "U": _energies(frame, plan, handles, U, Q), "R": R,
             "ratio": sol.stiffness_ratio, "status": sol.status}
 
 
