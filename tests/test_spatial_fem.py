@@ -226,7 +226,8 @@ def test_a_stepped_mesh_is_exact_on_uniform_bars_only():
     stepped = FemOptions(3, "stepped", 3)
     tapered = analyze_spatial_fem(machine, config, np.zeros(6), stepped).compliance
     assert relative(analyze_spatial_fem_batch(machine, config, np.zeros(6), stepped).compliance, tapered) <= 1e-12
-    assert relative(tapered, analyze_spatial_fem(machine, config, np.zeros(6), FemOptions(3, "exact", 3)).compliance) > 1e-6
+    exact = analyze_spatial_fem(machine, config, np.zeros(6), FemOptions(3, "exact", 3)).compliance
+    assert relative(tapered, exact) > 1e-6
     legs = tuple(SpatialLeg(**{**leg.__dict__, "bar": SpaceBar(E=leg.bar.E, area=LinearLaw(3e-4, 3e-4))})
                  for leg in machine.legs)
     machine = SpatialMachine(legs, machine.platform).check()

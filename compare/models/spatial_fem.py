@@ -75,7 +75,8 @@ def wrench_at_p(wrench, n: int) -> NDArray[np.float64]:
     """(n, 6) wrenches (fx, fy, fz, mx, my, mz) at P from one (6,) or one per pose."""
     W = np.asarray(wrench, dtype=float)
     if W.shape[-1:] != (N_UNIT,):
-        raise ValueError(f"a wrench of a spatial machine has 6 components (fx, fy, fz, mx, my, mz), got shape {W.shape}")
+        raise ValueError(f"a wrench of a spatial machine has 6 components (fx, fy, fz, mx, my, mz), got shape "
+                         f"{W.shape}")
     return np.broadcast_to(W, (n, N_UNIT))
 
 
@@ -249,8 +250,8 @@ def _batch_block(frame: SpatialFrame, plan, handles: _BatchHandles, sol, W: NDAr
         part = slice(0, 3) if kind == "spring" else slice(3, 6)
         nut[:, k] = stiffness * ((U[:, pos[j], part] - U[:, pos[i], part]) @ np.asarray(d))
     C = np.swapaxes(sol.u[:, :N_UNIT, p], 1, 2)
-    return {"C": C, "K": _inverse(C), "d": U[:, p], "F": F, "fN": nut, "U": _energies(frame, plan, handles, U, Q), "R": R,
-            "ratio": sol.stiffness_ratio, "status": sol.status}
+    return {"C": C, "K": _inverse(C), "d": U[:, p], "F": F, "fN": nut, "U": _energies(frame, plan, handles, U, Q),
+            "R": R, "ratio": sol.stiffness_ratio, "status": sol.status}
 
 
 def analyze_spatial_fem_batch(machine: SpatialMachine, config: SpatialConfiguration, wrench, options: FemOptions,

@@ -219,7 +219,8 @@ def _ups(b: _Builder, k: int, leg, G: int, first: NDArray, second: NDArray, driv
         return U, None, None
     D = b.behind(f"{key}.base", leg.platform_point, drive_length, f"{label} drive end", f"{key}.drive")
     E = leg.bar.E if leg.bar is not None else 2.0e11
-    b.member(U, D, drive_section(leg.drive.stiffness, drive_length, E, f"machine.legs[{k}].drive"), 1, first, f"{label} drive", f"drive_{k + 1}")
+    section = drive_section(leg.drive.stiffness, drive_length, E, f"machine.legs[{k}].drive")
+    b.member(U, D, section, 1, first, f"{label} drive", f"drive_{k + 1}")
     if leg.bar is None:   # D follows the rigid bar from the platform's side
         return None, D, (f"drive_{k + 1}", D)
     for dof in ("rx", "ry", "rz"):   # the prismatic joint's rotational half: the piston turns with the cylinder
