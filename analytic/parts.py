@@ -44,3 +44,16 @@ def second_moment_integral(start: float, end: float) -> float:
     if abs(x) < 0.5:
         return sum((-x) ** k / (k + 3) for k in range(80)) / a
     return 1.0 / (2.0 * c) - a / c**2 + a**2 / c**3 * float(np.log1p(x))
+
+
+def branch_strings(mode_legs: int) -> tuple[str, ...]:
+    """Every branch string of a machine with ``mode_legs`` legs of two assembly modes, one
+    character ("+" or "-") each, in leg order ("" when none has two).
+
+    >>> branch_strings(2)
+    ('++', '+-', '-+', '--')
+    """
+    out = [""]
+    for _ in range(mode_legs):
+        out = [b + s for b in out for s in "+-"]
+    return tuple(out)

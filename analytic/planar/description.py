@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..geometry import LinearLaw
-from ..parts import DescriptionError, Drive, second_moment_integral  # noqa: F401 (re-exported)
+from ..parts import DescriptionError, Drive, branch_strings, second_moment_integral  # noqa: F401 (re-exported)
 
 LEG_TYPES = ("RPR", "PRR", "RRR", "PPR")
 ACTUATED = {"RPR": 2, "PRR": 1, "RRR": 1, "PPR": 1}
@@ -127,10 +127,7 @@ class PlanarMachine:
     @property
     def branches(self) -> tuple[str, ...]:
         """Every branch string ("" when no leg has two modes)."""
-        out = [""]
-        for _ in self.mode_legs:
-            out = [b + s for b in out for s in "+-"]
-        return tuple(out)
+        return branch_strings(len(self.mode_legs))
 
     def check(self) -> "PlanarMachine":
         """Refuse what no model can be built of, naming the key path; returns self."""

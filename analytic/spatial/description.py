@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..geometry import LinearLaw
-from ..parts import DescriptionError, Drive, second_moment_integral
+from ..parts import DescriptionError, Drive, branch_strings, second_moment_integral
 
 LEG_TYPES = ("UPS", "PUS", "RUS")
 ACTUATED = {"UPS": 2, "PUS": 1, "RUS": 1}
@@ -146,10 +146,7 @@ class SpatialMachine:
     @property
     def branches(self) -> tuple[str, ...]:
         """Every branch string ("" when no leg has two modes): 2^(legs with two modes)."""
-        out = [""]
-        for _ in self.mode_legs:
-            out = [b + s for b in out for s in "+-"]
-        return tuple(out)
+        return branch_strings(len(self.mode_legs))
 
     def check(self) -> "SpatialMachine":
         """Refuse what no model can be built of, naming the key path; returns self."""

@@ -3,21 +3,22 @@ the generic closed-form model of :mod:`analytic.planar` and the FE model generat
 description (:mod:`compare.models.described_fem`)."""
 from __future__ import annotations
 
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from compare.casefiles.case import Case, FemOptions
+from compare.models.legged import LeggedMachine
 
 
-class DescribedMachine:
+class DescribedMachine(LeggedMachine):
     """The machine of a case whose ``machine`` is an :class:`analytic.planar.PlanarMachine`."""
 
     baseline_label = "as described"
     joints_at = "both ends of every bar"
     reports_serial_margin = True
     length_scale_source = "the machine's size (the largest distance between two platform points)"
+    ROTARY = ("RRR",)
 
     def __init__(self, case: Case):
         self.case = case
@@ -38,10 +39,6 @@ class DescribedMachine:
         return "per leg (machine)"
 
     @property
-    def has_beams(self) -> bool:
-        return any(leg.bar is not None or leg.crank is not None for leg in self.machine.legs)
-
-    @property
     def has_serial_singularities(self) -> bool:
         return any(leg.type in ("PRR", "RRR") for leg in self.machine.legs)
 
@@ -49,26 +46,10 @@ class DescribedMachine:
     def slider_count(self) -> int:
         return sum(leg.type in ("PRR", "PPR") for leg in self.machine.legs)
 
-    def description(self) -> dict[str, Any] | None:
-        machine = self.machine
-        return {"name": machine.name or "-".join(leg.type for leg in machine.legs),
-                "legs": [leg.type for leg in machine.legs],
-                "dof": machine.n_dof,
-                "actuator_units": ["N m" if leg.type == "RRR" else "N" for leg in machine.legs],
-                "beams": self.has_beams}
-
-    def joint_units(self) -> list[str]:
-        return ["rad" if leg.type == "RRR" else "m" for leg in self.machine.legs]
-
-    def solutions(self, pose: NDArray) -> list:
+    def _solve(self, pose: NDArray, branch: str):
         from analytic.planar import solve_legs
 
-        out = []
-        for branch in self.machine.branches:
-            config = solve_legs(self.machine, pose, branch, strict=False)
-            if config.reachable[0]:
-                out.append(config)
-        return out
+        return solve_legs(self.machine, pose, branch, strict=False)
 
     def conditions(self, poses: NDArray, reasons: bool = True):
         from analytic.linalg2 import inv_and_condition

@@ -5,15 +5,15 @@ solver (:mod:`compare.models.spatial_fem`).  Poses are (n, 6) (x, y, z, rx, ry, 
 wrenches (fx, fy, fz, mx, my, mz) at P."""
 from __future__ import annotations
 
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from compare.casefiles.case import Case, FemOptions
+from compare.models.legged import LeggedMachine
 
 
-class SpatialMachineModel:
+class SpatialMachineModel(LeggedMachine):
     """The machine of a case whose ``machine`` is an :class:`analytic.spatial.SpatialMachine`."""
 
     n_dof = 6
@@ -24,6 +24,7 @@ class SpatialMachineModel:
     has_serial_singularities = True  # a universal joint along its leg; a PUS rod normal to its rail; an RUS crank
     length_scale_source = "the machine's size (the largest distance between two platform points)"
     bar_model = "per leg (machine)"
+    ROTARY = ("RUS",)
 
     def __init__(self, case: Case):
         self.case = case
@@ -36,33 +37,13 @@ class SpatialMachineModel:
         return platform_size(self.machine)
 
     @property
-    def has_beams(self) -> bool:
-        return any(leg.bar is not None or leg.crank is not None for leg in self.machine.legs)
-
-    @property
     def slider_count(self) -> int:
         return sum(leg.type == "PUS" for leg in self.machine.legs)
 
-    def description(self) -> dict[str, Any] | None:
-        machine = self.machine
-        return {"name": machine.name or "-".join(leg.type for leg in machine.legs),
-                "legs": [leg.type for leg in machine.legs],
-                "dof": 6,
-                "actuator_units": ["N m" if leg.type == "RUS" else "N" for leg in machine.legs],
-                "beams": self.has_beams}
-
-    def joint_units(self) -> list[str]:
-        return ["rad" if leg.type == "RUS" else "m" for leg in self.machine.legs]
-
-    def solutions(self, pose: NDArray) -> list:
+    def _solve(self, pose: NDArray, branch: str):
         from analytic.spatial import solve_spatial_legs
 
-        out = []
-        for branch in self.machine.branches:
-            config = solve_spatial_legs(self.machine, pose, branch, strict=False)
-            if config.reachable[0]:
-                out.append(config)
-        return out
+        return solve_spatial_legs(self.machine, pose, branch, strict=False)
 
     def conditions(self, poses: NDArray, reasons: bool = True):
         from analytic.linalg6 import condition_2norm
