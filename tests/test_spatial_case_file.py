@@ -288,7 +288,7 @@ REFUSALS = [
      r"a spatial machine's orientation is rx, ry, rz"),
     (poseless, "trajectory", {"poses": []}, "trajectory.poses", r"non-empty list of \{x, y, z, rx_deg, ry_deg, rz_deg\}"),
     (poseless, "workspace", {"y": {}}, "workspace", r"not read for a spatial machine yet"),
-    (hexapod, "masses", {"platform": {"m": 1.0}}, "masses", r"not read for a spatial machine yet"),
+    (hexapod, "masses", {"platform": {"m": 1.0}}, "masses", r"the platform's mass matrix is singular"),
     (hexapod, "reference", {"source": "x"}, "reference", r"not read for a spatial machine yet"),
     (hexapod, "detail", {"joints": True}, "detail", r"not read for a spatial machine yet"),
 ]

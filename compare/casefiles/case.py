@@ -255,6 +255,10 @@ def _masses(section: Section | None, machine, params):
 
     if section is None:
         return None
+    if machine is not None and machine.n_dof == 6:
+        from compare.casefiles.spatial_masses import parse_spatial_masses
+
+        return parse_spatial_masses(section, machine)
     values: dict[str, Any] = {}
     platform = section.section("platform", required=False)
     if machine is not None and machine.n_dof == 2:  # a point platform: a point mass at P
@@ -647,7 +651,7 @@ def _either_angle(section: Section, name: str, default: Any = REQUIRED) -> float
 SPATIAL_ONLY_POSE = ("x", "rx", "ry", "rz", "rx_deg", "ry_deg", "rz_deg")
 SPATIAL_ONLY_WRENCH = tuple(k for k in WRENCH_NAMES[6] if k not in WRENCH_NAMES[3])
 """Pose and wrench keys only a spatial machine has."""
-SPATIAL_STUDIES_LATER = ("workspace", "reference", "detail", "masses")
+SPATIAL_STUDIES_LATER = ("workspace", "reference", "detail")
 """Keys a spatial case cannot give yet (a pose and a trajectory's list of poses are read)."""
 
 

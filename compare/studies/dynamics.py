@@ -68,6 +68,10 @@ def analytic_frequencies(K: NDArray, masses: Masses, phi: NDArray) -> NDArray[np
 
 def add_masses(case, frame, masses: Masses, config, index: int = 0) -> None:
     """Put ``masses`` on a frame built for ``case`` at pose ``index`` of ``config`` (in place)."""
+    if case.spatial:
+        from compare.studies import spatial_dynamics
+
+        return spatial_dynamics.add_masses(case, frame, masses, config, index)
     m = frame.model
     P = frame.nodes["P"]
     if masses.platform is not None:
@@ -114,6 +118,10 @@ def self_weight(case, config, analytic_compliance: NDArray, masses: Masses, inde
     spindle's weight as a wrench at P (its legs are massless).  ``frame``: the frame of that
     pose with the masses on it already (:func:`fem_modes`'), else built here; a gravity load
     case is added to it."""
+    if case.spatial:
+        from compare.studies import spatial_dynamics
+
+        return spatial_dynamics.self_weight(case, config, analytic_compliance, masses, index, frame)
     if frame is None:
         frame = machine_of(case).frame(config, index)
         add_masses(case, frame, masses, config, index)
@@ -142,6 +150,10 @@ def pose_modes(result, n_modes: int) -> dict[str, Any]:
     """JSON ``modes`` of a pose report: both models' lowest frequencies (Hz), their relative
     difference over the analytic model's three, the effective masses of the FE modes, the
     masses used and the self-weight deflection."""
+    if result.case.spatial:
+        from compare.studies import spatial_dynamics
+
+        return spatial_dynamics.pose_modes(result, n_modes)
     case = result.case
     masses = case.masses
     config = result.analytic.config
@@ -170,6 +182,10 @@ def pose_modes(result, n_modes: int) -> dict[str, Any]:
 
 def write_mode_shapes(folder, result, n_modes: int, stem: str) -> list:
     """``<stem>_modes.pvd`` with ``<stem>_modes_mode_NN.vtu``: the FE model's mode shapes."""
+    if result.case.spatial:
+        from compare.studies import spatial_dynamics
+
+        return spatial_dynamics.write_mode_shapes(folder, result, n_modes, stem)
     from compare.outputs.vtk_fields import case_fields
 
     modal, _ = fem_modes(result.case, result.analytic.config, result.case.masses, n_modes)

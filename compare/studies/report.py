@@ -287,18 +287,29 @@ def stiffness_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     return header, rows
 
 
+def _body_text(label: str, body: dict[str, Any] | None, at: str) -> str | None:
+    """One rigid body of a ``masses`` block: planar (J a number) or spatial (J a 3x3 tensor)."""
+    if body is None:
+        return None
+    J, where = body["J"], body.get(at)
+    if isinstance(J, list):  # spatial: about the centre of mass, platform axes
+        J = "[" + ", ".join("[" + ", ".join(f"{v:g}" for v in row) + "]" for row in J) + "] (about its centre)"
+    else:
+        J = f"{J:g}"
+    return f"{label} m = {body['m']:g} kg, J = {J} kg m^2" + (f" at {where} m" if where is not None else "")
+
+
 def mode_sections(modes: dict[str, Any]) -> list:
     """The natural frequencies of both models and the self-weight deflection, as report sections."""
     an, fe, rel = modes["analytic"], modes["fem"], modes["relative_difference"]
+    n_eff = len(modes["fem_effective_mass"][0]) if modes["fem_effective_mass"] else 3
     rows = []
     for k in range(max(len(an), len(fe))):
-        eff = modes["fem_effective_mass"][k] if k < len(modes["fem_effective_mass"]) else [None] * 3
+        eff = modes["fem_effective_mass"][k] if k < len(modes["fem_effective_mass"]) else [None] * n_eff
         rows.append([str(k + 1), num(an[k] if k < len(an) else None, ".6g"), num(fe[k] if k < len(fe) else None, ".6g"),
                      num(rel[k] if k < len(rel) else None, ".2e"), *(num(v, ".4g") for v in eff)])
     m = modes["masses"]
-    parts = [f"platform m = {m['platform']['m']:g} kg, J = {m['platform']['J']:g} kg m^2" if m["platform"] else None,
-             f"spindle m = {m['spindle']['m']:g} kg, J = {m['spindle']['J']:g} kg m^2 at {m['spindle']['at']} m"
-             if m["spindle"] else None,
+    parts = [_body_text("platform", m["platform"], "com"), _body_text("spindle", m["spindle"], "at"),
              f"carriages {m['carriages']:g} kg" if m["carriages"] else None,
              f"bars {m['bar_density']:g} kg/m^3" if m["bar_density"] else None,
              f"cranks {m['crank_density']:g} kg/m^3" if m["crank_density"] else None]
@@ -308,15 +319,21 @@ def mode_sections(modes: dict[str, Any]) -> list:
     title = ("Natural frequencies (Hz), mode by mode: the analytic model is the rigid platform on its K (massless\n"
              f"legs)\n{masses_text}\n"
              + "\n".join(textwrap.fill(line, 98, subsequent_indent="  ") for line in modes["note"].split("\n")))
-    out = [(title, (["mode", "analytic", "fem", "relative", "eff. mass y (kg)", "z (kg)", "rx (kg m^2)"], rows))]
+    effective = (["eff. mass y (kg)", "z (kg)", "rx (kg m^2)"] if n_eff == 3 else
+                 ["eff. mass x (kg)", "y (kg)", "z (kg)", "rx (kg m^2)", "ry (kg m^2)", "rz (kg m^2)"])
+    out = [(title, (["mode", "analytic", "fem", "relative", *effective], rows))]
     out.append(weight_section(modes["self_weight"]))
     return out
 
 
 def weight_section(w: dict[str, Any]):
     """The self-weight deflection of P, both models, as a report section."""
-    rows = [[q] + [num(w[model][i] * (180 / math.pi if i == 2 else 1.0), ".6e") for model in ("analytic", "fem")]
-            for i, q in enumerate(("dy (m)", "dz (m)", "dphi (deg)")[:len(w["analytic"])])]
+    names = w.get("names", ("dy", "dz", "dphi"))  # a spatial report names its six (dx ... rz)
+    rotations = {"dphi", "rx", "ry", "rz"}
+    labels = {n: f"{n} ({'deg' if n in rotations else 'm'})" for n in names}
+    rows = [[labels[q]] + [num(w[model][i] * (180 / math.pi if q in rotations else 1.0), ".6e")
+                           for model in ("analytic", "fem")]
+            for i, q in enumerate(names[:len(w["analytic"])])]
     return (f"Deflection of P under the machine's own weight, g = {w['gravity']} m/s^2\n(analytic: the platform "
             "and spindle weight as a wrench at P; FE: every mass given)", (["quantity", "analytic", "fem"], rows))
 
