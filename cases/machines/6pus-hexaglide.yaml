@@ -26,3 +26,11 @@ machine:
        drive: {k: 5.0e7}, bar: {length: 0.75, E: 210.0e9, G: 81.0e9, section: {shape: tube, d: 0.03, t: 0.003}}}
 pose: {x: 0.02, y: 0.01, z: 0.4, rx_deg: 2.0, ry_deg: -3.0, rz_deg: 4.0, branch: "+--++-"}
 wrench: {fx: 300.0, fy: -100.0, fz: -600.0, mx: 5.0, my: 10.0, mz: -8.0}
+# Masses (example values, for --modes and the self-weight deflection): the platform an aluminium
+# disc of radius 0.16 m and 20 mm (2700 kg/m^3: m = 4.34 kg, J = m (3 r^2 + t^2) / 12 about x and
+# y, m r^2 / 2 about z, about its centre at P); 3 kg on each slider; the struts' steel tubes
+# 7850 kg/m^3 (the FE model only: the analytic model's legs are massless).
+masses:
+  platform: {m: 4.34, J: [0.0279, 0.0279, 0.0556]}
+  carriages: 3.0
+  bar_density: 7850.0

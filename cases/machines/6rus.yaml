@@ -61,3 +61,11 @@ machine:
       platform: A6
 pose: {x: 0.01, y: -0.02, z: 0.35, rx_deg: 2.0, ry_deg: 3.0, rz_deg: -5.0, branch: "+-+-+-"}
 wrench: {fx: 50.0, fy: 80.0, fz: -300.0, mx: 3.0, my: -4.0, mz: 6.0}
+# Masses (example values, for --modes and the self-weight deflection): the platform an aluminium
+# disc of radius 0.22 m and 15 mm (2700 kg/m^3: m = 6.16 kg, J = m (3 r^2 + t^2) / 12 about x and
+# y, m r^2 / 2 about z, about its centre at P); steel rods and cranks 7850 kg/m^3 (the FE model
+# only: the analytic model's legs are massless).
+masses:
+  platform: {m: 6.16, J: [0.0746, 0.0746, 0.149]}
+  bar_density: 7850.0
+  crank_density: 7850.0

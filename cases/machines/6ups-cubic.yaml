@@ -28,3 +28,10 @@ machine:
        bar: {E: 210.0e9, G: 81.0e9, section: {shape: tube, d: 0.04, t: 0.004}}}
 pose: {x: 0.0, y: 0.0, z: 0.0, rx_deg: 0.0, ry_deg: 0.0, rz_deg: 0.0}
 wrench: {fx: 100.0, fy: -50.0, fz: -500.0, mx: 5.0, my: -2.0, mz: 10.0}
+# Masses (example values, for --modes and the self-weight deflection): the platform an aluminium
+# disc of radius 0.4 m and 20 mm (2700 kg/m^3: m = 27.1 kg, J = m (3 r^2 + t^2) / 12 about x and
+# y, m r^2 / 2 about z, about its centre 0.1 m above P in the plane of its joints); the legs'
+# steel tubes 7850 kg/m^3 (the FE model only: the analytic model's legs are massless).
+masses:
+  platform: {m: 27.1, J: [1.09, 1.09, 2.17], com: [0.0, 0.0, 0.101036297108]}
+  bar_density: 7850.0

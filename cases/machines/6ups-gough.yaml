@@ -26,3 +26,12 @@ machine:
        bar: {E: 210.0e9, G: 81.0e9, section: {shape: tube, d: 0.05, t: 0.005}}}
 pose: {x: 0.02, y: -0.01, z: 0.6, rx_deg: 3.0, ry_deg: -2.0, rz_deg: 5.0}
 wrench: {fx: 200.0, fy: 100.0, fz: -800.0, mx: 10.0, my: -5.0, mz: 20.0}
+# Masses (example values, for --modes and the self-weight deflection): the platform an aluminium
+# disc of radius 0.32 m and 30 mm (2700 kg/m^3: m = 26.1 kg, J = m (3 r^2 + t^2) / 12 about x
+# and y, m r^2 / 2 about z, about its centre 15 mm above P); a spindle of 15 kg hanging 0.1 m
+# below P (J about its own centre); the legs' steel tubes 7850 kg/m^3 (the FE model only: the
+# analytic model's legs are massless).
+masses:
+  platform: {m: 26.1, J: [0.669, 0.669, 1.33], com: [0.0, 0.0, 0.015]}
+  spindle: {m: 15.0, J: [0.15, 0.15, 0.02], at: [0.0, 0.0, -0.1]}
+  bar_density: 7850.0

@@ -197,7 +197,12 @@ def sweep_lowest(sweep, progress=None) -> dict[str, Any]:
     from the batched K, the FE one from a modal solve per valid point."""
     case = sweep.case
     masses = case.masses
-    an = analytic_frequencies(sweep.analytic.stiffness, masses, sweep.analytic.config.poses[:, 2])[:, 0]
+    if case.spatial:
+        from compare.studies import spatial_dynamics
+
+        an = spatial_dynamics.analytic_frequencies(sweep.analytic, masses)[:, 0]
+    else:
+        an = analytic_frequencies(sweep.analytic.stiffness, masses, sweep.analytic.config.poses[:, 2])[:, 0]
     fe = np.empty(len(an))
     for i in range(len(an)):
         modal, _ = fem_modes(case, sweep.analytic.config, masses, 1, i)

@@ -322,6 +322,14 @@ def mode_sections(modes: dict[str, Any]) -> list:
     effective = (["eff. mass y (kg)", "z (kg)", "rx (kg m^2)"] if n_eff == 3 else
                  ["eff. mass x (kg)", "y (kg)", "z (kg)", "rx (kg m^2)", "ry (kg m^2)", "rz (kg m^2)"])
     out = [(title, (["mode", "analytic", "fem", "relative", *effective], rows))]
+    if modes.get("paired"):  # a spatial report: each rigid-platform mode beside the FE mode most like it
+        p = modes["paired"]
+        out.append(("Each analytic mode beside the FE mode most like it (the mass-weighted MAC of P's motion;\n"
+                    "with leg masses the FE's other modes are the legs' own)",
+                    (["analytic mode", "analytic (Hz)", "FE mode", "fem (Hz)", "relative", "MAC"],
+                     [[str(k + 1), num(a, ".6g"), str(b), num(f, ".6g"), num(r, ".2e"), num(c, ".4f")]
+                      for k, (a, b, f, r, c) in enumerate(zip(an, p["fem_mode"], p["fem"], p["relative_difference"],
+                                                              p["mac"]))])))
     out.append(weight_section(modes["self_weight"]))
     return out
 
