@@ -192,3 +192,19 @@ def test_a_spatial_masses_block_is_read_in_si_with_its_defaults():
     assert masses.gravity == (0.0, 0.0, -9.81)
     assert np.allclose(masses.spindle.at, parse_case(data).machine.platform["A1"])
     assert np.array_equal(masses.spindle.J, np.zeros((3, 3)))
+
+
+def test_modes_of_a_shipped_spatial_machine_through_the_command_line(capsys):
+    """``--modes 6 --format json`` on a shipped machine (its masses stated in the file): exit 0,
+    six frequencies per model, vectors of six for the self-weight, each analytic mode paired."""
+    import json
+
+    from compare.__main__ import main
+
+    assert main([str(CASES / "machines" / "6ups-gough.yaml"), "--modes", "6", "--format", "json"]) == 0
+    modes = json.loads(capsys.readouterr().out)["modes"]
+    assert len(modes["analytic"]) == len(modes["fem"]) == 6
+    assert len(modes["self_weight"]["fem"]) == 6 and modes["self_weight"]["names"][3] == "rx"
+    assert len(modes["fem_effective_mass"][0]) == 6
+    assert modes["paired"]["mac"][0] > 0.99
+    assert modes["masses"]["spindle"]["at"] == [0.0, 0.0, -0.1]

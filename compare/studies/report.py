@@ -292,11 +292,10 @@ def _body_text(label: str, body: dict[str, Any] | None, at: str) -> str | None:
     if body is None:
         return None
     J, where = body["J"], body.get(at)
-    if isinstance(J, list):  # spatial: about the centre of mass, platform axes
-        J = "[" + ", ".join("[" + ", ".join(f"{v:g}" for v in row) + "]" for row in J) + "] (about its centre)"
-    else:
-        J = f"{J:g}"
-    return f"{label} m = {body['m']:g} kg, J = {J} kg m^2" + (f" at {where} m" if where is not None else "")
+    if not isinstance(J, list):  # planar
+        return f"{label} m = {body['m']:g} kg, J = {J:g} kg m^2" + (f" at {where} m" if where is not None else "")
+    J = "[" + ", ".join("[" + ", ".join(f"{v:g}" for v in row) + "]" for row in J) + "]"
+    return f"{label} m = {body['m']:g} kg, J = {J} kg m^2 about its centre of mass at {where} m (platform frame)"
 
 
 def mode_sections(modes: dict[str, Any]) -> list:
@@ -320,12 +319,12 @@ def mode_sections(modes: dict[str, Any]) -> list:
              f"legs)\n{masses_text}\n"
              + "\n".join(textwrap.fill(line, 98, subsequent_indent="  ") for line in modes["note"].split("\n")))
     effective = (["eff. mass y (kg)", "z (kg)", "rx (kg m^2)"] if n_eff == 3 else
-                 ["eff. mass x (kg)", "y (kg)", "z (kg)", "rx (kg m^2)", "ry (kg m^2)", "rz (kg m^2)"])
+                 ["eff. x (kg)", "y (kg)", "z (kg)", "rx (kg m2)", "ry (kg m2)", "rz (kg m2)"])  # 100 columns
     out = [(title, (["mode", "analytic", "fem", "relative", *effective], rows))]
     if modes.get("paired"):  # a spatial report: each rigid-platform mode beside the FE mode most like it
         p = modes["paired"]
-        out.append(("Each analytic mode beside the FE mode most like it (the mass-weighted MAC of P's motion;\n"
-                    "with leg masses the FE's other modes are the legs' own)",
+        out.append(("Each analytic mode beside the FE mode most like it, by the mass-weighted MAC of P's motion\n"
+                    "(with leg masses the FE's other modes are the legs' own)",
                     (["analytic mode", "analytic (Hz)", "FE mode", "fem (Hz)", "relative", "MAC"],
                      [[str(k + 1), num(a, ".6g"), str(b), num(f, ".6g"), num(r, ".2e"), num(c, ".4f")]
                       for k, (a, b, f, r, c) in enumerate(zip(an, p["fem_mode"], p["fem"], p["relative_difference"],
