@@ -194,17 +194,54 @@ def test_a_spatial_masses_block_is_read_in_si_with_its_defaults():
     assert np.array_equal(masses.spindle.J, np.zeros((3, 3)))
 
 
-def test_modes_of_a_shipped_spatial_machine_through_the_command_line(capsys):
-    """``--modes 6 --format json`` on a shipped machine (its masses stated in the file): exit 0,
-    six frequencies per model, vectors of six for the self-weight, each analytic mode paired."""
+def test_modes_of_a_shipped_spatial_machine_through_the_command_line(capsys, tmp_path):
+    """``--modes 6 --format json`` on a shipped machine (its masses stated in the file; a coarse
+    mesh for speed): exit 0, six frequencies per model, vectors of six for the self-weight, each
+    analytic mode paired."""
     import json
 
     from compare.__main__ import main
 
-    assert main([str(CASES / "machines" / "6ups-gough.yaml"), "--modes", "6", "--format", "json"]) == 0
+    data = yaml12.load((CASES / "machines" / "6ups-gough.yaml").read_text()).data
+    data["fem"] = {"elements_per_bar": 2}
+    (tmp_path / "gough.yaml").write_text(json.dumps(data))   # JSON is YAML 1.2
+    assert main([str(tmp_path / "gough.yaml"), "--modes", "6", "--format", "json"]) == 0
     modes = json.loads(capsys.readouterr().out)["modes"]
     assert len(modes["analytic"]) == len(modes["fem"]) == 6
     assert len(modes["self_weight"]["fem"]) == 6 and modes["self_weight"]["names"][3] == "rx"
     assert len(modes["fem_effective_mass"][0]) == 6
     assert modes["paired"]["mac"][0] > 0.99
     assert modes["masses"]["spindle"]["at"] == [0.0, 0.0, -0.1]
+
+
+def test_the_analytic_frequencies_are_vectorized_over_poses():
+    """An independent code: scipy.linalg.eigh(K, M) pose by pose (the generalized symmetric
+    eigenproblem) gives the batched frequencies at random poses and stiffnesses."""
+    from scipy.linalg import eigh
+
+    rng = np.random.default_rng(5)
+    n = 7
+    A = rng.normal(size=(n, 6, 6))
+    K = A @ np.swapaxes(A, 1, 2) + 6 * np.eye(6)
+    R = rotation_matrices(rng.uniform(-0.5, 0.5, size=(n, 3)))
+    bodies = [RigidBody(3.0, np.diag([0.2, 0.3, 0.4]), np.array([0.1, 0.0, -0.05])),
+              RigidBody(1.0, np.zeros((3, 3)), np.array([0.0, 0.2, 0.1]))]
+    f = natural_frequencies(np.linalg.inv(K), rigid_body_mass(bodies, R))
+    for i in range(n):
+        M = rigid_body_mass(bodies, R[i])
+        expected = np.sqrt(eigh(K[i], M, eigvals_only=True)) / (2 * math.pi)
+        assert np.allclose(f[i], expected, rtol=1e-10)
+
+
+def test_a_spatial_trajectory_s_lowest_frequency_is_both_models_per_point():
+    """Along a list of poses (massless legs) the FE's lowest frequency is the analytic one at
+    every point, and it changes with the pose (the legs' directions change)."""
+    from compare.studies.dynamics import sweep_lowest
+    from compare.studies.sweep import run_sweep
+
+    data = machine_case("6ups-gough")
+    pose = data.pop("pose")
+    data["trajectory"] = {"poses": [pose, {**pose, "y": 0.08, "rz_deg": -10.0}]}
+    modes = sweep_lowest(run_sweep(parse_case(data), progress=False))
+    assert np.allclose(modes["fem"], modes["analytic"], rtol=1e-9)
+    assert abs(modes["analytic"][1] - modes["analytic"][0]) > 1e-3 * modes["analytic"][0]

@@ -43,8 +43,8 @@ class RigidBody:
     J: NDArray[np.float64]
     at: NDArray[np.float64]
 
-    def describe(self) -> dict[str, Any]:
-        return {"m": self.m, "J": [[float(v) for v in row] for row in self.J], "at": [float(v) for v in self.at]}
+    def describe(self, at_key: str = "at") -> dict[str, Any]:
+        return {"m": self.m, "J": [[float(v) for v in row] for row in self.J], at_key: [float(v) for v in self.at]}
 
 
 @dataclass(frozen=True)
@@ -65,10 +65,7 @@ class SpatialMasses:
         return [b for b in (self.platform, self.spindle) if b is not None]
 
     def describe(self) -> dict[str, Any]:
-        platform = None if self.platform is None else {**self.platform.describe(), "com": list(self.platform.describe()["at"])}
-        if platform is not None:
-            del platform["at"]
-        return {"platform": platform, "spindle": None if self.spindle is None else self.spindle.describe(),
+        return {"platform": None if self.platform is None else self.platform.describe("com"), "spindle": None if self.spindle is None else self.spindle.describe(),
                 "carriages": self.carriage, "bar_density": self.bar_density, "crank_density": self.crank_density,
                 "gravity": list(self.gravity)}
 
