@@ -16,7 +16,7 @@ from compare.casefiles import yaml12
 from compare.casefiles.case import parse_case
 from compare.casefiles.errors import CaseError
 from compare.casefiles.spatial_masses import RigidBody
-from compare.studies import spatial_dynamics
+from compare.studies import dynamics
 from compare.studies.pose import run_case
 from conftest import CASES
 from fem import SpaceFrameModel
@@ -102,7 +102,7 @@ def test_fe_modes_with_massless_legs_are_the_analytic_ones(name):
     """With massless legs the FE frame carries exactly the analytic model's masses on the same
     stiffness: both give the same six frequencies (to 1e-9) and the same self-weight deflection."""
     case, result = _analyses(name)
-    modes = spatial_dynamics.pose_modes(result, 6)
+    modes = dynamics.pose_modes(result, 6)
     assert max(modes["relative_difference"]) < 1e-9
     assert modes["legs_massless"]
     w = modes["self_weight"]
@@ -118,7 +118,7 @@ def test_leg_masses_lower_every_frequency(name, masses):
     so with leg masses the FE's k-th frequency is at most the rigid platform's; and the weight
     of the legs adds to the platform's, so the self-weight deflection grows in z."""
     case, result = _analyses(name, **masses)
-    modes = spatial_dynamics.pose_modes(result, 6)
+    modes = dynamics.pose_modes(result, 6)
     assert all(fe <= an * (1 + 1e-12) for fe, an in zip(modes["fem"], modes["analytic"]))
     assert min(modes["relative_difference"]) > 1e-6
     assert not modes["legs_massless"]
@@ -140,10 +140,10 @@ def test_mode_shapes_are_written_as_a_vtk_series(tmp_path):
     import meshio
 
     case, result = _analyses("6rus")
-    written = spatial_dynamics.write_mode_shapes(tmp_path, result, 3, "m")
+    written = dynamics.write_mode_shapes(tmp_path, result, 3, "m")
     assert [p.name for p in written] == ["m_modes_mode_01.vtu", "m_modes_mode_02.vtu", "m_modes_mode_03.vtu",
                                          "m_modes.pvd"]
-    modal, frame = spatial_dynamics.fem_modes(case, result.analytic.config, case.masses, 3)
+    modal, frame = dynamics.fem_modes(case, result.analytic.config, case.masses, 3)
     P = frame.nodes["P"]
     for k in range(3):
         mesh = meshio.read(tmp_path / f"m_modes_mode_{k + 1:02d}.vtu")
@@ -236,12 +236,25 @@ def test_the_analytic_frequencies_are_vectorized_over_poses():
 def test_a_spatial_trajectory_s_lowest_frequency_is_both_models_per_point():
     """Along a list of poses (massless legs) the FE's lowest frequency is the analytic one at
     every point, and it changes with the pose (the legs' directions change)."""
-    from compare.studies.dynamics import sweep_lowest
     from compare.studies.sweep import run_sweep
 
     data = machine_case("6ups-gough")
     pose = data.pop("pose")
     data["trajectory"] = {"poses": [pose, {**pose, "y": 0.08, "rz_deg": -10.0}]}
-    modes = sweep_lowest(run_sweep(parse_case(data), progress=False))
+    modes = dynamics.sweep_lowest(run_sweep(parse_case(data), progress=False))
     assert np.allclose(modes["fem"], modes["analytic"], rtol=1e-9)
     assert abs(modes["analytic"][1] - modes["analytic"][0]) > 1e-3 * modes["analytic"][0]
+
+
+def test_the_moving_mass_of_a_spatial_machine_sums_its_parts():
+    """Hand sum for the hexaglide: platform 20 kg + spindle 5 kg + six 3 kg sliders + six steel
+    struts 30 x 3 mm of 0.75 m (7850 kg/m^3 x pi / 4 (0.030^2 - 0.024^2) m^2 x 0.75 m each)."""
+    from compare.models.machine import machine_of
+    from compare.models.mass import moving_mass
+
+    case = parse_case(machine_case("6pus-hexaglide", carriages=3.0, bar_density=7850.0))
+    model = machine_of(case)
+    bars, total = moving_mass(model, model.conditions(case.study.poses, reasons=False)[0])
+    strut = 7850.0 * math.pi / 4 * (0.030**2 - 0.024**2) * 0.75
+    assert bars[0] == pytest.approx(6 * strut, rel=1e-12)
+    assert total[0] == pytest.approx(20.0 + 5.0 + 6 * 3.0 + 6 * strut, rel=1e-12)

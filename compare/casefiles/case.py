@@ -251,7 +251,7 @@ def _spec(spec: Section | None, wrench) -> Spec | None:
 
 def _masses(section: Section | None, machine, params):
     """The ``masses`` block (compare.studies.dynamics.Masses); every part optional, none assumed."""
-    from compare.casefiles.masses import Masses
+    from compare.casefiles.masses import Masses, read_carriage
 
     if section is None:
         return None
@@ -294,13 +294,7 @@ def _masses(section: Section | None, machine, params):
             raise CaseError(f"{section.key_path(key)}: the machine has no carriage to weigh (only PRR and PPR legs "
                             "have one; an RPR leg's actuator and an RRR leg's crank are not carriages)",
                             section.key_path(key))
-        raw = section.raw(key)
-        if isinstance(raw, dict):  # {m: kg}
-            part = Section(raw, section.key_path(key))
-            values["carriage"] = part.number("m", positive=True)
-            part.close()
-        else:
-            values["carriage"] = section.number(key, positive=True)
+        values["carriage"] = read_carriage(section, key)
     if section.has("bar_density"):
         if machine is not None and not any(leg.bar is not None for leg in machine.legs):
             raise CaseError(f"{section.key_path('bar_density')}: the machine has no bars to weigh (only PRR and RRR "

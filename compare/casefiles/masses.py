@@ -4,6 +4,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from compare.casefiles.schema import Section
+
 
 @dataclass(frozen=True)
 class Masses:
@@ -32,5 +34,21 @@ class Masses:
                 "gravity": list(self.gravity)}
 
     @property
+    def rigid_mass(self) -> float:
+        """kg of the platform and the spindle."""
+        return sum(part[0] for part in (self.platform, self.spindle) if part is not None)
+
+    @property
     def legs_massless(self) -> bool:
         return self.carriage is None and self.bar_density is None and self.crank_density is None
+
+
+def read_carriage(section: Section, key: str) -> float:
+    """The carriage's mass at ``key`` of the ``masses`` block: a number or ``{m}`` (kg, > 0)."""
+    raw = section.raw(key)
+    if isinstance(raw, dict):  # {m: kg}
+        part = Section(raw, section.key_path(key))
+        value = part.number("m", positive=True)
+        part.close()
+        return value
+    return section.number(key, positive=True)

@@ -28,6 +28,7 @@ from analytic.spatial.inertia import rigid_body_mass
 
 from compare.casefiles.block_parts import vector
 from compare.casefiles.errors import CaseError
+from compare.casefiles.masses import read_carriage
 from compare.casefiles.schema import Section
 
 SYMMETRY_TOLERANCE = 1e-9
@@ -68,6 +69,11 @@ class SpatialMasses:
         return {"platform": None if self.platform is None else self.platform.describe("com"), "spindle": None if self.spindle is None else self.spindle.describe(),
                 "carriages": self.carriage, "bar_density": self.bar_density, "crank_density": self.crank_density,
                 "gravity": list(self.gravity)}
+
+    @property
+    def rigid_mass(self) -> float:
+        """kg of the rigid bodies on the platform."""
+        return sum(b.m for b in self.bodies)
 
     @property
     def legs_massless(self) -> bool:
@@ -129,13 +135,7 @@ def parse_spatial_masses(section: Section, machine) -> SpatialMasses:
         if not any(leg.type == "PUS" for leg in machine.legs):
             raise CaseError(f"{section.key_path(key)}: the machine has no carriage to weigh (only PUS legs have one, "
                             "the slider on its rail)", section.key_path(key))
-        raw = section.raw(key)
-        if isinstance(raw, dict):  # {m: kg}
-            part = Section(raw, section.key_path(key))
-            values["carriage"] = part.number("m", positive=True)
-            part.close()
-        else:
-            values["carriage"] = section.number(key, positive=True)
+        values["carriage"] = read_carriage(section, key)
     for key, part, what in (("bar_density", "bar", "bars or rods (bar:)"), ("crank_density", "crank", "cranks (crank:)")):
         if section.has(key):
             if not any(getattr(leg, part) is not None for leg in machine.legs):

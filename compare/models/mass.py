@@ -24,12 +24,16 @@ def moving_mass(machine, config) -> tuple[NDArray[np.float64], NDArray[np.float6
     masses = machine.case.masses
     if masses is None:
         return np.full(n, np.nan), np.full(n, np.nan)
-    lumped = 0.0
-    if masses.platform is not None:
-        lumped += masses.platform[0]
-    if masses.spindle is not None:
-        lumped += masses.spindle[0]
+    lumped = masses.rigid_mass   # the platform and the spindle
     bars = machine.bar_mass(config, masses.bar_density, masses.crank_density)
     if masses.carriage is not None:
         lumped += machine.slider_count * masses.carriage
     return bars, bars + lumped
+
+
+def weight_displacement(frame, gravity) -> NDArray[np.float64]:
+    """The displacement of P (its six or three DOFs) under the self-weight of every mass on
+    ``frame`` (a load case added to its model, solved; m and rad)."""
+    model = frame.model
+    load_case = model.add_gravity(gravity, case=0)
+    return model.solve(np.zeros((model.n_dof, 1))).displacement(frame.nodes["P"], load_case)

@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 from compare.casefiles.masses import Masses
 from compare.models.machine import machine_of
+from compare.models.mass import weight_displacement
 
 
 def rigid_body_mass(masses: Masses, phi: float) -> NDArray[np.float64]:
@@ -118,18 +119,15 @@ def self_weight(case, config, analytic_compliance: NDArray, masses: Masses, inde
     spindle's weight as a wrench at P (its legs are massless).  ``frame``: the frame of that
     pose with the masses on it already (:func:`fem_modes`'), else built here; a gravity load
     case is added to it."""
-    if case.spatial:
-        from compare.studies import spatial_dynamics
-
-        return spatial_dynamics.self_weight(case, config, analytic_compliance, masses, index, frame)
     if frame is None:
         frame = machine_of(case).frame(config, index)
         add_masses(case, frame, masses, config, index)
-    m = frame.model
-    load_case = m.add_gravity(masses.gravity, case=0)
-    sol = m.solve(np.zeros((m.n_dof, 1)))
     n_dof = np.shape(analytic_compliance)[-1]  # 2: a point platform, (dy, dz)
-    d_fe = sol.displacement(frame.nodes["P"], load_case)[:n_dof]
+    d_fe = weight_displacement(frame, masses.gravity)[:n_dof]
+    if case.spatial:
+        from compare.studies import spatial_dynamics
+
+        return spatial_dynamics.self_weight(config, analytic_compliance, masses, d_fe, index)
     g = np.asarray(masses.gravity, dtype=float)
     W = np.zeros(3)
     if masses.platform is not None:
@@ -150,15 +148,17 @@ def pose_modes(result, n_modes: int) -> dict[str, Any]:
     """JSON ``modes`` of a pose report: both models' lowest frequencies (Hz), their relative
     difference over the analytic model's three, the effective masses of the FE modes, the
     masses used and the self-weight deflection."""
-    if result.case.spatial:
-        from compare.studies import spatial_dynamics
-
-        return spatial_dynamics.pose_modes(result, n_modes)
     case = result.case
     masses = case.masses
     config = result.analytic.config
-    an = analytic_frequencies(result.analytic.stiffness[:1], masses, config.poses[:1, 2])[0]
+    paired = None
+    if not case.spatial:
+        an = analytic_frequencies(result.analytic.stiffness[:1], masses, config.poses[:1, 2])[0]
     modal, frame = fem_modes(case, config, masses, n_modes)
+    if case.spatial:  # the rigid platform's six modes, each beside the FE mode most like it
+        from compare.studies import spatial_dynamics
+
+        an, paired = spatial_dynamics.paired_frequencies(result.analytic, masses, modal, frame)
     fe = modal.frequencies
     k = min(len(an), len(fe))
     out = {"analytic": [float(v) if np.isfinite(v) else None for v in an], "fem": [float(v) for v in fe],
@@ -176,19 +176,21 @@ def pose_modes(result, n_modes: int) -> dict[str, Any]:
         missing.insert(0, f"FE: {modal.note}")
     if missing:
         out["note"] += "\n" + "\n".join(missing)
+    if paired is not None:
+        out["paired"] = paired
     out["self_weight"] = self_weight(case, config, result.analytic.compliance[0], masses, frame=frame)
     return out
 
 
 def write_mode_shapes(folder, result, n_modes: int, stem: str) -> list:
     """``<stem>_modes.pvd`` with ``<stem>_modes_mode_NN.vtu``: the FE model's mode shapes."""
+    from compare.outputs.vtk_fields import case_fields
+
+    modal, frame = fem_modes(result.case, result.analytic.config, result.case.masses, n_modes)
     if result.case.spatial:
         from compare.studies import spatial_dynamics
 
-        return spatial_dynamics.write_mode_shapes(folder, result, n_modes, stem)
-    from compare.outputs.vtk_fields import case_fields
-
-    modal, _ = fem_modes(result.case, result.analytic.config, result.case.masses, n_modes)
+        return spatial_dynamics.write_mode_shapes(folder, modal, frame, f"{stem}_modes", case_fields(result.case))
     return modal.write_vtk(folder, f"{stem}_modes", field_data=case_fields(result.case))
 
 
