@@ -66,7 +66,8 @@ class SpatialMasses:
         return [b for b in (self.platform, self.spindle) if b is not None]
 
     def describe(self) -> dict[str, Any]:
-        return {"platform": None if self.platform is None else self.platform.describe("com"), "spindle": None if self.spindle is None else self.spindle.describe(),
+        return {"platform": None if self.platform is None else self.platform.describe("com"),
+                "spindle": None if self.spindle is None else self.spindle.describe(),
                 "carriages": self.carriage, "bar_density": self.bar_density, "crank_density": self.crank_density,
                 "gravity": list(self.gravity)}
 
@@ -101,8 +102,9 @@ def inertia_tensor(value: Any, path: str) -> NDArray[np.float64]:
         raise CaseError(f"{path}: an inertia tensor is positive definite; its principal moments are "
                         f"[{', '.join(f'{v:g}' for v in moments)}] kg m^2 (a point mass: leave J out)", path)
     if moments[2] > (moments[0] + moments[1]) * (1 + 1e-9):
-        raise CaseError(f"{path}: no body has these principal moments [{', '.join(f'{v:g}' for v in moments)}] kg m^2: "
-                        "the largest exceeds the sum of the other two (is J about the centre of mass, in kg m^2?)", path)
+        raise CaseError(f"{path}: no body has these principal moments [{', '.join(f'{v:g}' for v in moments)}] "
+                        "kg m^2: the largest exceeds the sum of the other two (is J about the centre of mass, in kg "
+                        "m^2?)", path)
     return J
 
 
@@ -113,7 +115,8 @@ def _body(section: Section, at_key: str, points: dict) -> RigidBody:
     path = section.key_path(at_key)
     if isinstance(at, str):
         if at not in points:
-            raise CaseError(f"{path}: unknown platform point {at!r} (the platform has {', '.join(sorted(points))})", path)
+            raise CaseError(f"{path}: unknown platform point {at!r} (the platform has "
+                            f"{', '.join(sorted(points))})", path)
         at = list(points[at])
     section.close()
     return RigidBody(m, J, np.array(vector(at, path, 3, "a platform point's name or [x, y, z] in m (platform frame)")))
@@ -136,7 +139,8 @@ def parse_spatial_masses(section: Section, machine) -> SpatialMasses:
             raise CaseError(f"{section.key_path(key)}: the machine has no carriage to weigh (only PUS legs have one, "
                             "the slider on its rail)", section.key_path(key))
         values["carriage"] = read_carriage(section, key)
-    for key, part, what in (("bar_density", "bar", "bars or rods (bar:)"), ("crank_density", "crank", "cranks (crank:)")):
+    for key, part, what in (("bar_density", "bar", "bars or rods (bar:)"),
+                            ("crank_density", "crank", "cranks (crank:)")):
         if section.has(key):
             if not any(getattr(leg, part) is not None for leg in machine.legs):
                 raise CaseError(f"{section.key_path(key)}: the machine has no {what} to weigh", section.key_path(key))

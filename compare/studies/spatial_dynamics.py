@@ -4,8 +4,9 @@ frequencies in both models and the deflection of P under its own weight.
 - The analytic model: the rigid platform (and the spindle on it) of 6x6 mass matrix M at P
   (:func:`analytic.spatial.inertia.rigid_body_mass`) on the Castigliano compliance C at P, the
   legs massless: K phi = omega^2 M phi, six modes, vectorized over poses.
-- The FE model (the frame and its modal solve: compare.studies.dynamics): the static comparison's frame with each rigid body a point mass (m, R J R^T) on
-  a node at its centre rigidly linked to P, the bars' and cranks' densities on their sections
+- The FE model (the frame and its modal solve: :mod:`compare.studies.dynamics`): the static
+  comparison's frame with each rigid body a point mass (m, R J R^T) on a node at its centre
+  rigidly linked to P, the bars' and cranks' densities on their sections
   (consistent mass) and the carriages' masses on the PUS slider nodes; massless DOFs condensed
   (:mod:`fem.space.modal`).  With massless legs it is the analytic model (to rounding); with
   leg masses it shows what the "massless legs" assumption costs.
