@@ -1,6 +1,24 @@
-"""Small dense linear algebra vectorized over a leading axis, in any float precision: the 6x6
-force matrix of a spatial machine, inverted in double or -- near a singularity -- in long double
-(numpy's LAPACK-backed ``linalg`` takes no long double)."""
+"""Small dense linear algebra vectorized over poses, in any float precision: the 6x6 force matrix
+of a spatial machine, inverted in double or -- near a singularity -- in long double (numpy's
+LAPACK-backed ``linalg`` takes no long double), and its 2-norm condition number.
+
+The kernels work on *entries*: a (k, k, n) array whose entry [i, j] is one contiguous vector
+over the n poses (the layout analytic/linalg3.py uses for 3x3), so that every step is a few wide
+numpy operations on vectors that stay in cache (call them on chunks of a few thousand poses):
+
+- :func:`gauss_jordan`: the inverse by Gauss-Jordan elimination with partial pivoting (the
+  pivot of each column the entry of largest magnitude on or below the diagonal, the first of
+  equal ones), in place, n^3 multiplications;
+- :func:`largest_eigenvalue`: the largest eigenvalue of a symmetric positive semi-definite
+  matrix -- Householder tridiagonalization, then Laguerre's iteration on the characteristic
+  polynomial of the tridiagonal matrix from Gershgorin's upper bound down to the largest root
+  (monotone for a polynomial with real roots, cubic for a simple root), to the rounding of the
+  matrix's largest eigenvalue;
+- :func:`condition_numbers`: ||M||_2 ||M^-1||_2 = sqrt(lambda_max(M^T M) lambda_max(B B^T)),
+  B = M^-1: both largest eigenvalues are well determined (an eigenvalue moves by at most the
+  size of a perturbation of the matrix), so the condition number is exact to the rounding of
+  M and of B (about eps cond(M) relative, as a singular value decomposition's sigma_min is).
+"""
 from __future__ import annotations
 
 import numpy as np
@@ -8,8 +26,190 @@ from numpy.typing import NDArray
 
 from .precision import real_array
 
+CHUNK = 4096
+"""Poses per chunk of the entry-wise kernels (their working set stays in the cache)."""
 
-def inverse(M: NDArray) -> NDArray:
+
+def entries(M: NDArray) -> NDArray:
+    """(k, k, n) contiguous copy of (n, k, k) matrices (float64, or long double where ``M`` is)."""
+    return np.ascontiguousarray(np.moveaxis(real_array(M), 0, -1))
+
+
+def gauss_jordan(m: NDArray) -> NDArray:
+    """Inverses of the matrices whose entries are ``m`` (k, k, n), as entries (k, k, n), by
+    Gauss-Jordan elimination with partial pivoting, in the dtype of ``m``; inf/NaN where a
+    matrix is singular.  ``m`` is not changed.
+
+    Examples
+    --------
+    >>> a = entries(np.array([[[0.0, 2.0], [4.0, 1.0]]]))
+    >>> np.round(gauss_jordan(a)[:, :, 0], 12).tolist()
+    [[-0.125, 0.25], [0.5, 0.0]]
+    """
+    k = m.shape[0]
+    x = m.copy()
+    pivots = []
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for j in range(k):
+            p = _pivot_rows(x[:, j], j)
+            pivots.append(p)
+            _exchange(x, j, p)
+            pivot = x[j, j].copy()
+            x[j, j] = 1.0
+            x[j] /= pivot
+            factor = x[:, j].copy()
+            factor[j] = 0.0
+            x[:, j] = 0.0
+            x[j, j] = 1.0 / pivot
+            x -= factor[:, None] * x[j][None]
+    for j in reversed(range(k)):  # the row exchanges of A are column exchanges of A^-1
+        _exchange(x, j, pivots[j], axis=1)
+    return x
+
+
+def _pivot_rows(column: NDArray, j: int) -> NDArray:
+    """(n,) the row i >= j of the largest |column[i]| (k, n), the first of equal ones (argmax)."""
+    best = np.abs(column[j])
+    p = np.full(column.shape[1], j)
+    for i in range(j + 1, len(column)):
+        size = np.abs(column[i])
+        larger = size > best
+        if larger.any():
+            p[larger] = i
+            np.maximum(best, size, out=best)
+    return p
+
+
+def _exchange(x: NDArray, j: int, p: NDArray, axis: int = 0) -> None:
+    """Exchange, pose by pose, row (``axis`` 0) or column (1) j of the entries x (k, k, n) with
+    p (n,) >= j: one slice exchange per row that some poses take (most poses of a machine take
+    the same)."""
+    for other in range(j + 1, x.shape[0]):
+        take = p == other
+        if not take.any():
+            continue
+        a, b = (x[j], x[other]) if axis == 0 else (x[:, j], x[:, other])
+        if take.all():
+            kept = a.copy()
+            a[...] = b
+            b[...] = kept
+        else:
+            index = np.flatnonzero(take)
+            kept = a[:, index]
+            a[:, index] = b[:, index]
+            b[:, index] = kept
+
+
+def gram(m: NDArray, rows: bool = False, weights: NDArray | None = None) -> NDArray:
+    """(k, k, n) entries of m^T W m (``rows`` False: products of columns) or m W m^T (True),
+    W = diag(``weights`` (k, n), default 1); each entry computed once and mirrored (exactly
+    symmetric)."""
+    v = m.transpose(1, 0, 2) if rows else m  # v[r, i]: entry r of the i-th column (or row)
+    w = v if weights is None else v * weights[:, None]
+    k = m.shape[0]
+    out = np.empty(m.shape, dtype=np.result_type(m, w))
+    for i in range(k):
+        out[i, i:] = np.einsum("rn,rjn->jn", w[:, i], v[:, i:])
+        out[i + 1:, i] = out[i, i + 1:]
+    return out
+
+
+def matvec(m: NDArray, x: NDArray) -> NDArray:
+    """(k, n) products m x of matrices with entries ``m`` (k, k, n) and vectors ``x`` (k, n)."""
+    return np.einsum("ijn,jn->in", m, x)
+
+
+def largest_eigenvalue(S: NDArray) -> NDArray:
+    """Largest eigenvalues (n,) of symmetric positive semi-definite matrices with entries ``S``
+    (k, k, n), to the rounding of their largest entry (see the module docstring); NaN where an
+    entry is not finite.  ``S`` is not changed."""
+    diagonal, off = _tridiagonal(S.copy())
+    return _laguerre_top(diagonal, off)
+
+
+def _tridiagonal(S: NDArray) -> tuple[NDArray, NDArray]:
+    """(diagonal (k, n), off-diagonal (k - 1, n)) of a tridiagonal matrix orthogonally similar to
+    each symmetric S (Householder reflections; S is overwritten)."""
+    k, _, n = S.shape
+    off = np.zeros((k - 1, n), dtype=S.dtype)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for c in range(k - 2):
+            v = S[c + 1:, c].copy()                          # (m, n)
+            norm = np.sqrt(np.einsum("in,in->n", v, v))
+            alpha = np.where(v[0] >= 0, -norm, norm)          # the reflection maps v to alpha e_1
+            off[c] = alpha
+            v[0] -= alpha
+            beta = 2.0 / np.einsum("in,in->n", v, v)
+            beta[~np.isfinite(beta)] = 0.0                     # v = 0: nothing to reflect
+            sub = S[c + 1:, c + 1:]
+            p = beta * np.einsum("ijn,jn->in", sub, v)
+            w = p - (0.5 * beta * np.einsum("in,in->n", v, p)) * v
+            sub -= v[:, None] * w[None] + w[:, None] * v[None]
+        off[k - 2] = S[k - 1, k - 2]
+    return np.einsum("iin->in", S).copy(), off
+
+
+def _laguerre_top(a: NDArray, b: NDArray) -> NDArray:
+    """Largest eigenvalue of the symmetric tridiagonal matrices of diagonal a (k, n) and
+    off-diagonal b (k - 1, n): Laguerre's iteration on det(sigma I - T) from Gershgorin's bound,
+    with p_i / p_(i-1) = (sigma - a_i) - b_(i-1)^2 / (p_(i-1) / p_(i-2)) and its derivatives."""
+    k, n = a.shape
+    dtype = a.dtype
+    eps = np.finfo(dtype).eps
+    radius = np.zeros_like(a)
+    radius[:-1] += np.abs(b)
+    radius[1:] += np.abs(b)
+    top = np.max(a + radius, axis=0)
+    size = np.max(np.abs(a) + radius, axis=0)
+    sigma = top + 4 * eps * size + np.finfo(dtype).tiny     # strictly above every eigenvalue
+    b2 = b * b
+    active = np.flatnonzero(np.isfinite(sigma) & (size > 0))
+    sigma[~np.isfinite(sigma)] = np.nan
+    sigma[size == 0] = 0.0
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for _ in range(80):
+            if active.size == 0:
+                break
+            s, aa, bb = sigma[active], a[:, active], b2[:, active]
+            r = s - aa[0]
+            lowest = r.copy()
+            rp, rpp = np.ones_like(s), np.zeros_like(s)
+            q = 1.0 / r
+            g1 = q.copy()
+            g2 = q * q
+            for i in range(1, k):
+                t = bb[i - 1] * q
+                tq = t * q
+                r = (s - aa[i]) - t
+                np.minimum(lowest, r, out=lowest)
+                rpp = tq * (rpp - 2.0 * rp * rp * q)
+                rp = 1.0 + tq * rp
+                q = 1.0 / r
+                u = rp * q
+                g1 += u
+                g2 += u * u - rpp * q
+            step = k / (g1 + np.sqrt((k - 1) * np.maximum(k * g2 - g1 * g1, 0.0)))
+            # below the root (rounding, at convergence) or on it: sigma stays, within rounding of it
+            above = (lowest > 0) & np.isfinite(step)
+            sigma[active[above]] = (s - step)[above]
+            active = active[above & (step > 2 * eps * size[active])]
+    return sigma
+
+
+def condition_numbers(m: NDArray, inverse_m: NDArray) -> NDArray:
+    """2-norm condition numbers (n,) of the matrices with entries ``m`` (k, k, n) from theirs and
+    their inverses' entries (in the working precision); inf where the inverse is not finite."""
+    finite = np.all(np.isfinite(inverse_m), axis=(0, 1)) & np.all(np.isfinite(m), axis=(0, 1))
+    out = np.full(m.shape[-1], np.inf, dtype=m.dtype)
+    if finite.all():
+        big, small = largest_eigenvalue(gram(m)), largest_eigenvalue(gram(inverse_m, rows=True))
+        out[:] = np.sqrt(big * small)
+    elif finite.any():
+        out[finite] = condition_numbers(m[..., finite], inverse_m[..., finite])
+    return out
+
+
+def inverse(M: NDArray, chunk: int = CHUNK) -> NDArray:
     """Inverses of (n, k, k) matrices by Gauss-Jordan elimination with partial pivoting, in the
     dtype of ``M`` (float64 or long double); inf/NaN rows where a matrix is singular.
 
@@ -19,37 +219,19 @@ def inverse(M: NDArray) -> NDArray:
     >>> bool(np.allclose(inverse(A)[0] @ A[0], np.eye(2)))
     True
     """
-    M = np.array(real_array(M), copy=True)
-    n, k, _ = M.shape
-    X = np.array(np.broadcast_to(np.eye(k, dtype=M.dtype), M.shape))
-    rows = np.arange(n)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for j in range(k):
-            p = j + np.argmax(np.abs(M[:, j:, j]), axis=1)
-            for Z in (M, X):
-                top = Z[rows, j].copy()
-                Z[rows, j] = Z[rows, p]
-                Z[rows, p] = top
-            pivot = M[:, j, j].copy()
-            M[:, j] /= pivot[:, None]
-            X[:, j] /= pivot[:, None]
-            factor = M[:, :, j].copy()
-            factor[:, j] = 0.0
-            M -= factor[:, :, None] * M[:, None, j, :]
-            X -= factor[:, :, None] * X[:, None, j, :]
-    return X
+    M = real_array(M)
+    out = np.empty_like(M)
+    for start in range(0, len(M), chunk):
+        out[start:start + chunk] = np.moveaxis(gauss_jordan(entries(M[start:start + chunk])), -1, 0)
+    return out
 
 
-def condition_2norm(M: NDArray, chunk: int = 65536) -> NDArray[np.float64]:
+def condition_2norm(M: NDArray, chunk: int = CHUNK) -> NDArray[np.float64]:
     """2-norm condition numbers sigma_max / sigma_min of (n, k, k) matrices (in double; inf where
-    singular or not finite), by singular values in chunks of ``chunk``."""
+    singular or not finite), chunk by chunk of ``chunk`` matrices (see the module docstring)."""
     M = np.asarray(M, dtype=float)
-    out = np.full(len(M), np.inf)
-    finite = np.all(np.isfinite(M), axis=(1, 2))
-    index = np.flatnonzero(finite)
-    for start in range(0, index.size, chunk):
-        part = index[start:start + chunk]
-        s = np.linalg.svd(M[part], compute_uv=False)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            out[part] = np.where(s[:, -1] > 0, s[:, 0] / s[:, -1], np.inf)
+    out = np.empty(len(M))
+    for start in range(0, len(M), chunk):
+        m = entries(M[start:start + chunk])
+        out[start:start + chunk] = condition_numbers(m, gauss_jordan(m))
     return out

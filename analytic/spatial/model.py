@@ -34,9 +34,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..compliance import StiffnessAnalysis, compliance_matrix, stiffness_matrix
+from ..compliance import StiffnessAnalysis
 from ..errors import SingularPoseError
-from ..linalg6 import condition_2norm, inverse
+from ..linalg6 import CHUNK, condition_numbers, gauss_jordan, gram, matvec
 from ..precision import EXTENDED, REFINE_CONDITION
 from ..statics import DEFAULT_MAX_CONDITION
 from .description import N_DOF, WRENCH_NAMES, SpatialMachine
@@ -51,22 +51,42 @@ def platform_size(machine: SpatialMachine) -> float:
     return float(max(np.max(np.linalg.norm(pts[:, None] - pts[None], axis=2)), 1e-300))
 
 
+def _direction_entries(config: SpatialConfiguration) -> NDArray:
+    """(3, 6, n): component i of the unit vector u_k of leg k at each pose (see force_directions)."""
+    pts = config.points
+    U = np.empty((3, config.machine.n_legs, len(config.poses)), dtype=config.poses.dtype)
+    for k, leg in enumerate(config.machine.legs):
+        U[:, k] = (pts[f"leg{k}.joint"] - pts[leg.platform_point]).T
+    U /= np.sqrt(U[0] * U[0] + U[1] * U[1] + U[2] * U[2])
+    return U
+
+
 def force_directions(config: SpatialConfiguration) -> NDArray:
     """(n, 6, 3): the unit vector u_k along which leg k pulls the platform where F_k > 0 (from
     its platform point towards its universal joint)."""
-    v = -config.leg_vectors()
-    return v / np.sqrt(np.sum(v * v, axis=2))[:, :, None]
+    return _direction_entries(config).transpose(2, 1, 0)
+
+
+def _force_entries(config: SpatialConfiguration, U: NDArray) -> NDArray:
+    """(6, 6, n) entries of A from the directions U (3, 6, n): column k = -[u_k; (A_k - P) x u_k]."""
+    P, pts = config.points["P"], config.points
+    a = np.empty((N_DOF,) + U.shape[1:], dtype=U.dtype)
+    np.negative(U, out=a[:3])
+    arm = np.empty_like(U)
+    for k, leg in enumerate(config.machine.legs):
+        arm[:, k] = (pts[leg.platform_point] - P).T
+    (rx, ry, rz), (ux, uy, uz) = arm, U
+    a[3] = rz * uy - ry * uz  # -(r x u)
+    a[4] = rx * uz - rz * ux
+    a[5] = ry * ux - rx * uy
+    return a
 
 
 def force_matrix(config: SpatialConfiguration, u: NDArray | None = None) -> NDArray:
-    """A of W = A F, (n, 6, 6): rows fx, fy, fz, mx, my, mz at P; columns the legs."""
-    u = force_directions(config) if u is None else u
-    P = config.points["P"]
-    A = np.empty((len(P), N_DOF, config.machine.n_legs), dtype=u.dtype)
-    for k, leg in enumerate(config.machine.legs):
-        A[:, :3, k] = -u[:, k]
-        A[:, 3:, k] = -np.cross(config.points[leg.platform_point] - P, u[:, k])
-    return A
+    """A of W = A F, (n, 6, 6): rows fx, fy, fz, mx, my, mz at P; columns the legs (``u``: the
+    directions (n, 6, 3) of force_directions, computed when not given)."""
+    U = _direction_entries(config) if u is None else np.ascontiguousarray(np.moveaxis(u, 0, -1).swapaxes(0, 1))
+    return _force_entries(config, U).transpose(2, 0, 1)
 
 
 def components(machine: SpatialMachine) -> tuple[tuple[str, int], ...]:
@@ -138,43 +158,58 @@ class SpatialAnalysis(StiffnessAnalysis):
 def leg_compliances(config: SpatialConfiguration, u: NDArray | None = None) -> NDArray:
     """(n, 6) d_k: each leg's compliance on its own force, m/N."""
     u = force_directions(config) if u is None else u
-    d = np.zeros((len(u), config.machine.n_legs), dtype=u.dtype)
-    for _, k, pairs in part_terms(config, u):
+    return _compliances(part_terms(config, u), len(u), config.machine.n_legs, u.dtype).T
+
+
+def _compliances(terms, n: int, m: int, dtype) -> NDArray:
+    """(6, n) d_k = sum over the parts of leg k of s_p c_p^2, from part_terms."""
+    d = np.zeros((m, n), dtype=dtype)
+    for _, k, pairs in terms:
         for s, c in pairs:
-            d[:, k] += s * c * c
+            d[k] += s * c * c
     return d
 
 
 def _evaluate(config: SpatialConfiguration, W: NDArray, length: float) -> dict[str, NDArray]:
-    u = force_directions(config)
-    A = force_matrix(config, u)
-    scale = np.ones(N_DOF, dtype=A.dtype)
-    scale[3:] = 1.0 / A.dtype.type(length)
-    condition = condition_2norm(A * scale[:, None])
-    B = inverse(A)
-    terms = part_terms(config, u)
-    n, m = len(A), config.machine.n_legs
-    d = np.zeros((n, m), dtype=A.dtype)
-    for _, k, pairs in terms:
-        for s, c in pairs:
-            d[:, k] += s * c * c
+    """Every field of the analysis at the poses of ``config`` (in their precision), computed on
+    entries (k, k, n) chunk by chunk (analytic.linalg6); the (n, 6, 6) and (n, 6) arrays returned
+    are views of those entries."""
+    U = _direction_entries(config)
+    a = _force_entries(config, U)
+    terms = part_terms(config, U.transpose(2, 1, 0))
+    n, m = a.shape[-1], config.machine.n_legs
+    d = _compliances(terms, n, m, a.dtype)
     if np.any(~(d > 0)):
-        k = int(np.argwhere(~(d > 0))[0, 1])
+        k = int(np.argwhere(~(d > 0))[0, 0])
         raise ValueError(f"legs[{k}]: the leg has no compliant part that carries its force: add a drive, a bar "
                          "or a crank")
+    scale = np.ones(N_DOF, dtype=a.dtype)
+    scale[3:] = 1.0 / a.dtype.type(length)
+    w = np.ascontiguousarray(W.T.astype(a.dtype))
+    condition = np.empty(n, dtype=a.dtype)
+    C, K = np.empty_like(a), np.empty_like(a)
+    F, X = np.empty((m, n), dtype=a.dtype), np.empty((N_DOF, n), dtype=a.dtype)
     with np.errstate(invalid="ignore", over="ignore"):  # a singular A (B infinite) is refused by the caller
-        F = np.matmul(B, W[:, :, None].astype(B.dtype))[:, :, 0]
-        C = compliance_matrix(B, d)
-        displacement = np.matmul(C, W[:, :, None].astype(C.dtype))[:, :, 0]
-    actuator = np.full((n, m), np.nan, dtype=A.dtype)
-    energies = np.empty((n, len(terms)), dtype=A.dtype)
+        for start in range(0, n, CHUNK):
+            part = slice(start, start + CHUNK)
+            A_part = np.ascontiguousarray(a[:, :, part])
+            B = gauss_jordan(A_part)
+            condition[part] = condition_numbers(A_part * scale[:, None, None], B / scale[None, :, None])
+            C[:, :, part] = gram(B, weights=d[:, part])
+            K[:, :, part] = gram(A_part, rows=True, weights=1.0 / d[:, part])
+            F[:, part] = matvec(B, w[:, part])
+            X[:, part] = matvec(C[:, :, part], w[:, part])
+    F = F.T
+    actuator = np.full((n, m), np.nan, dtype=a.dtype)
+    energies = np.empty((n, len(terms)), dtype=a.dtype)
     with np.errstate(over="ignore", invalid="ignore"):
         for j, (name, k, pairs) in enumerate(terms):
             energies[:, j] = sum(0.5 * s * (c * F[:, k]) ** 2 for s, c in pairs)
             if name.startswith("drive"):
                 actuator[:, k] = pairs[0][1] * F[:, k]
-    return {"A": A, "condition": condition, "joint_forces": F, "nut_forces": actuator, "compliance": C,
-            "stiffness": stiffness_matrix(A, d), "displacement": displacement, "energies": energies}
+    return {"A": a.transpose(2, 0, 1), "condition": condition, "joint_forces": F, "nut_forces": actuator,
+            "compliance": C.transpose(2, 0, 1), "stiffness": K.transpose(2, 0, 1), "displacement": X.T,
+            "energies": energies}
 
 
 def check_spatial_conditioning(condition: NDArray, poses: NDArray, max_condition: float) -> None:
@@ -207,13 +242,17 @@ def analyze_spatial_machine(machine: SpatialMachine, pose: ArrayLike, wrench: Ar
     W = np.array(np.broadcast_to(W, (len(config.poses), N_DOF)))
     length = platform_size(machine)
     out = _evaluate(config, W, length)
-    check_spatial_conditioning(out["condition"], config.poses, max_condition)
-    near = np.flatnonzero(out["condition"] > REFINE_CONDITION)
+    condition = out["condition"]
+    # long double where cond(A) > REFINE_CONDITION, its condition number too (exact to ~1e-13 up
+    # to cond 1e6), so that a refusal near max_condition is decided on it; a pose certainly
+    # refused (or singular) is not evaluated again
+    near = np.flatnonzero((condition > REFINE_CONDITION) & (condition <= max_condition * (1.0 + 1e-6)))
     if near.size and EXTENDED:
         config_x = solve_spatial_legs(machine, config.poses[near].astype(np.longdouble), branch, strict=False)
         again = _evaluate(config_x, W[near], length)
-        for name in ("joint_forces", "nut_forces", "compliance", "displacement", "energies"):
+        for name in ("condition", "joint_forces", "nut_forces", "compliance", "displacement", "energies"):
             out[name][near] = again[name]
+    check_spatial_conditioning(condition, config.poses, max_condition)
     names = tuple(name for name, _ in components(machine))
     return SpatialAnalysis(config=config, force_matrix=out["A"], condition=out["condition"], wrench=W,
                            joint_forces=out["joint_forces"], nut_forces=out["nut_forces"],
