@@ -11,7 +11,9 @@ poses (coordinates of the retained nodes, assembly, factorization, verdict, solv
 moved, re-linked and factored once per pose) on the first ``--sample`` poses (at least 200),
 ``max_rel_diff`` the largest |C_ours - C_opensees| / max |C_opensees| over every one of those
 poses, ``peak_mb`` the peak of traced allocations of our solve (tracemalloc, a separate run).
-Analytic rows: analytic.compliance.analyze_many for ``poses`` poses and the ``fields`` named.
+Analytic rows: analytic.compliance.analyze_many for ``poses`` poses and the ``fields`` named; the
+spatial analytic rows (benchmarks.spatial) analytic.spatial.analyze_spatial_machine on a 6-6
+Gough-Stewart platform (``max_condition``: the largest cond(A) of its poses).
 """
 from __future__ import annotations
 
@@ -222,6 +224,7 @@ def main(argv=None) -> int:
     rows = fem_rows(params, fem_sizes, elements, args.repeat, args.sample, with_opensees)
     rows += space_benchmark(args.quick, args.repeat, args.sample, with_opensees)
     rows += analytic_rows(params, analytic_sizes, args.repeat)
+    rows += spatial_benchmark(args.quick, args.repeat)
     cli = cli_seconds(args.repeat)
     rows.append({"model": "cli", "poses": 1, "elements_per_bar": None, "seconds": cli, "us_per_pose": 1e6 * cli,
                  "opensees_us_per_pose": None, "ratio": None, "peak_mb": None, "max_rel_diff": None,
@@ -237,7 +240,8 @@ def main(argv=None) -> int:
 
 EXTRA_KEYS = ("fields", "setup_s", "opensees_setup_s", "opensees_poses", "machine", "models", "elements_per_member",
               "us_per_model", "plane_us_per_model", "independent_dofs", "plane_independent_dofs", "us_per_dof",
-              "plane_us_per_dof", "space_over_plane_per_dof", "opensees_us_per_model", "opensees_ratio")
+              "plane_us_per_dof", "space_over_plane_per_dof", "opensees_us_per_model", "opensees_ratio",
+              "max_condition")
 """Keys added to the rows since the first version (KEYS stay as they were, plus opensees_variant)."""
 
 
@@ -262,6 +266,21 @@ def space_benchmark(quick: bool, repeat: int, sample: int, with_opensees: bool) 
             row.update(poses=n, seconds=row["us_per_model"] * n * 1e-6, elements_per_bar=n_el)
             print(line(row), file=sys.stderr)
             rows.append(row)
+    return rows
+
+
+def spatial_benchmark(quick: bool, repeat: int) -> list[dict]:
+    """The spatial analytic rows (benchmarks.spatial): analyze_spatial_machine on a 6-6
+    Gough-Stewart platform at 10^4 (--quick) or 10^5 and 10^6 random poses, best of ``repeat``."""
+    from .spatial import HEADER, line, spatial_rows
+
+    print("spatial analytic model (benchmarks.spatial: a 6-6 Gough-Stewart platform, random poses):",
+          file=sys.stderr)
+    print(HEADER, file=sys.stderr)
+    rows = []
+    for n in ([10**4] if quick else [10**5, 10**6]):
+        rows += spatial_rows([n], repeat)
+        print(line(rows[-1]), file=sys.stderr)
     return rows
 
 
