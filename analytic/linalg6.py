@@ -199,13 +199,17 @@ def _laguerre_top(a: NDArray, b: NDArray) -> NDArray:
 def condition_numbers(m: NDArray, inverse_m: NDArray) -> NDArray:
     """2-norm condition numbers (n,) of the matrices with entries ``m`` (k, k, n) from theirs and
     their inverses' entries (in the working precision); inf where the inverse is not finite."""
+    n = m.shape[-1]
     finite = np.all(np.isfinite(inverse_m), axis=(0, 1)) & np.all(np.isfinite(m), axis=(0, 1))
-    out = np.full(m.shape[-1], np.inf, dtype=m.dtype)
-    if finite.all():
-        big, small = largest_eigenvalue(gram(m)), largest_eigenvalue(gram(inverse_m, rows=True))
-        out[:] = np.sqrt(big * small)
-    elif finite.any():
-        out[finite] = condition_numbers(m[..., finite], inverse_m[..., finite])
+    out = np.full(n, np.inf, dtype=m.dtype)
+    if not finite.all():
+        if finite.any():
+            out[finite] = condition_numbers(m[..., finite], inverse_m[..., finite])
+        return out
+    # both tridiagonal problems in one run of Laguerre's iteration
+    a, b = zip(_tridiagonal(gram(m)), _tridiagonal(gram(inverse_m, rows=True)))
+    top = _laguerre_top(np.concatenate(a, axis=1), np.concatenate(b, axis=1))
+    out[:] = np.sqrt(top[:n] * top[n:])
     return out
 
 

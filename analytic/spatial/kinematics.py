@@ -92,12 +92,17 @@ def rotation_matrices(angles: NDArray) -> NDArray:
     >>> [round(float(v), 12) for v in R @ np.array([1.0, 0.0, 0.0])]
     [0.0, 1.0, 0.0]
     """
-    rx, ry, rz = angles[:, 0], angles[:, 1], angles[:, 2]
+    return _rotation_entries(np.asarray(angles).T).transpose(2, 0, 1)
+
+
+def _rotation_entries(angles: NDArray) -> NDArray:
+    """(3, 3, n) entries of R = Rz Ry Rx from the angles (3, n): each entry a contiguous vector."""
+    rx, ry, rz = angles
     cx, sx, cy, sy, cz, sz = np.cos(rx), np.sin(rx), np.cos(ry), np.sin(ry), np.cos(rz), np.sin(rz)
-    R = np.empty((len(angles), 3, 3), dtype=angles.dtype)
-    R[:, 0, 0], R[:, 0, 1], R[:, 0, 2] = cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx
-    R[:, 1, 0], R[:, 1, 1], R[:, 1, 2] = sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx
-    R[:, 2, 0], R[:, 2, 1], R[:, 2, 2] = -sy, cy * sx, cy * cx
+    R = np.empty((3, 3, angles.shape[1]), dtype=angles.dtype)
+    R[0, 0], R[0, 1], R[0, 2] = cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx
+    R[1, 0], R[1, 1], R[1, 2] = sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx
+    R[2, 0], R[2, 1], R[2, 2] = -sy, cy * sx, cy * cx
     return R
 
 
@@ -111,15 +116,46 @@ def as_spatial_poses(pose) -> NDArray:
 
 
 def platform_world_points(machine: SpatialMachine, poses: NDArray, R: NDArray) -> dict[str, NDArray]:
-    """(n, 3) world position of every platform point."""
-    out = {}
-    for name, r in machine.platform.items():
-        out[name] = poses[:, :3] + R @ np.asarray(r, dtype=poses.dtype)
-    return out
+    """(n, 3) world position of every platform point (views of :func:`_platform_entries`)."""
+    names, world = _platform_entries(machine, np.asarray(poses)[:, :3].T, np.moveaxis(R, 0, -1))
+    return {name: world[:, p].T for p, name in enumerate(names)}
+
+
+def _platform_entries(machine: SpatialMachine, P: NDArray, R: NDArray) -> tuple[list[str], NDArray]:
+    """(names, (3, m, n)): component i of each platform point's world position P + R r, from
+    P (3, n) and the entries of R (3, 3, n)."""
+    names = list(machine.platform)
+    r = np.array([machine.platform[name] for name in names], dtype=R.dtype)  # (m, 3)
+    world = np.einsum("pj,ijn->ipn", r, R)
+    world += P[:, None, :]
+    return names, world
 
 
 def _dot(a: NDArray, b: NDArray) -> NDArray:
-    return np.sum(a * b, axis=-1)
+    return np.einsum("...i,...i->...", a, b)
+
+
+def _ups_legs(machine: SpatialMachine, points: dict, world: NDArray, index: dict, legs: list[int], q: NDArray,
+              shortfall: NDArray, why: NDArray) -> None:
+    """The UPS legs ``legs`` together, on entries (in place; q, shortfall, why (6, n)): q = |A - B|,
+    a zero length refused, the universal joint at B; then the universal joints' checks."""
+    n = q.shape[1]
+    dtype = q.dtype
+    member = world[:, [index[machine.legs[k].platform_point] for k in legs]]        # (3, j, n)
+    member -= np.array([machine.legs[k].base for k in legs], dtype=dtype).T[:, :, None]
+    length = np.sqrt(member[0] * member[0] + member[1] * member[1] + member[2] * member[2])
+    q[legs] = length
+    shortfall[legs] = np.where(length > 0, -length, 0.0)
+    why[legs] = SINGULAR_LENGTH
+    for k in legs:
+        B = np.array(machine.legs[k].base, dtype=dtype)
+        points[f"leg{k}.base"] = points[f"leg{k}.joint"] = np.broadcast_to(B, (n, 3))
+    member /= length
+    first = np.array([machine.legs[k].universal.axis for k in legs], dtype=dtype).T[:, :, None]
+    cos = member[0] * first[0] + member[1] * first[1] + member[2] * first[2]
+    sin = np.sqrt(np.maximum(1.0 - cos * cos, 0.0))
+    for j, k in enumerate(legs):
+        _refuse_universal(machine.legs[k], member[:, j].T, sin[j], shortfall[k], why[k])
 
 
 def solve_spatial_legs(machine: SpatialMachine, pose, branch: str = "", strict: bool = True) -> SpatialConfiguration:
@@ -133,27 +169,31 @@ def solve_spatial_legs(machine: SpatialMachine, pose, branch: str = "", strict: 
                          f"{', '.join(repr(b) for b in machine.branches)}")
     poses = as_spatial_poses(pose)
     dtype, real = poses.dtype, poses.dtype.type
-    R = rotation_matrices(poses[:, 3:])
-    points = {"P": poses[:, :3].copy(), **platform_world_points(machine, poses, R)}
+    # entries: every array below is (or views) one with a contiguous vector over the poses per
+    # component -- (n, 3) points, R (n, 3, 3), q, shortfall, why (n, 6) are transposed views
+    columns = np.ascontiguousarray(poses.T)
+    R = _rotation_entries(columns[3:])
+    names, world = _platform_entries(machine, columns[:3], R)
+    points = {"P": columns[:3].T, **{name: world[:, p].T for p, name in enumerate(names)}}
     n = len(poses)
-    q = np.empty((n, machine.n_legs), dtype=dtype)
-    shortfall = np.empty_like(q)
-    why = np.full((n, machine.n_legs), REACH)
+    q_entries = np.empty((machine.n_legs, n), dtype=dtype)
+    shortfall_entries = np.empty_like(q_entries)
+    why_entries = np.full((machine.n_legs, n), REACH)
+    q, shortfall, why = q_entries.T, shortfall_entries.T, why_entries.T
     signs = dict(zip(machine.mode_legs, branch))
     with np.errstate(invalid="ignore", divide="ignore"):
+        ups = [k for k, leg in enumerate(machine.legs) if leg.type == "UPS"]
+        if ups:
+            _ups_legs(machine, points, world, {name: p for p, name in enumerate(names)}, ups, q_entries,
+                      shortfall_entries, why_entries)
         for k, leg in enumerate(machine.legs):
+            if leg.type == "UPS":
+                continue
             A = points[leg.platform_point]
             B = np.array(leg.base, dtype=dtype)
             points[f"leg{k}.base"] = np.broadcast_to(B, (n, 3))
             sign = real(1.0 if signs.get(k, "+") == "+" else -1.0)
-            if leg.type == "UPS":
-                length = np.sqrt(_dot(A - B, A - B))
-                q[:, k] = length
-                shortfall[:, k] = np.where(length > 0, -length, 0.0)
-                why[:, k] = SINGULAR_LENGTH
-                joint = np.broadcast_to(B, (n, 3))
-                first = np.broadcast_to(np.array(leg.universal.axis, dtype=dtype), (n, 3))
-            elif leg.type == "PUS":
+            if leg.type == "PUS":
                 e, o = np.array(leg.rail, dtype=dtype), np.array(leg.offset, dtype=dtype)
                 w = A - B - o
                 along = w @ e
@@ -183,7 +223,7 @@ def solve_spatial_legs(machine: SpatialMachine, pose, branch: str = "", strict: 
             points[f"leg{k}.joint"] = joint
             _universal_checks(leg, A - joint, first, shortfall[:, k], why[:, k])
     q[~np.all(shortfall < 0, axis=1)] = np.nan
-    config = SpatialConfiguration(machine, branch, poses, R, q, points, shortfall, why)
+    config = SpatialConfiguration(machine, branch, poses, R.transpose(2, 0, 1), q, points, shortfall, why)
     if strict:
         raise_spatial_unreachable(config)
     return config
@@ -195,8 +235,15 @@ def _universal_checks(leg, member: NDArray, first: NDArray, shortfall: NDArray, 
     length = np.sqrt(_dot(member, member))
     u = member / length[:, None]
     sin = np.sqrt(np.maximum(1.0 - _dot(u, first) ** 2, 0.0))
+    _refuse_universal(leg, u, sin, shortfall, why)
+
+
+def _refuse_universal(leg, u: NDArray, sin: NDArray, shortfall: NDArray, why: NDArray) -> None:
+    """The refusals of _universal_checks from the leg's unit vector u (n, 3) and the sine of its
+    angle from the joint's first axis (n,)."""
     aligned = (shortfall < 0) & (sin < UNIVERSAL_ALIGNED)
-    shortfall[aligned], why[aligned] = 0.0, UNIVERSAL
+    if aligned.any():
+        shortfall[aligned], why[aligned] = 0.0, UNIVERSAL
     if leg.universal.limit is not None:
         bend = np.arccos(np.clip(u @ np.asarray(leg.universal.normal, dtype=u.dtype), -1.0, 1.0))
         beyond = (shortfall < 0) & (bend > leg.universal.limit)

@@ -56,7 +56,7 @@ def _direction_entries(config: SpatialConfiguration) -> NDArray:
     pts = config.points
     U = np.empty((3, config.machine.n_legs, len(config.poses)), dtype=config.poses.dtype)
     for k, leg in enumerate(config.machine.legs):
-        U[:, k] = (pts[f"leg{k}.joint"] - pts[leg.platform_point]).T
+        U[:, k] = pts[f"leg{k}.joint"].T - pts[leg.platform_point].T  # (3, n): contiguous rows from the IK
     U /= np.sqrt(U[0] * U[0] + U[1] * U[1] + U[2] * U[2])
     return U
 
@@ -74,7 +74,7 @@ def _force_entries(config: SpatialConfiguration, U: NDArray) -> NDArray:
     np.negative(U, out=a[:3])
     arm = np.empty_like(U)
     for k, leg in enumerate(config.machine.legs):
-        arm[:, k] = (pts[leg.platform_point] - P).T
+        arm[:, k] = pts[leg.platform_point].T - P.T
     (rx, ry, rz), (ux, uy, uz) = arm, U
     a[3] = rz * uy - ry * uz  # -(r x u)
     a[4] = rx * uz - rz * ux
