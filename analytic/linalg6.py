@@ -94,10 +94,9 @@ def _exchange(x: NDArray, j: int, p: NDArray, axis: int = 0) -> None:
             a[...] = b
             b[...] = kept
         else:
-            index = np.flatnonzero(take)
-            kept = a[:, index]
-            a[:, index] = b[:, index]
-            b[:, index] = kept
+            new_a, new_b = np.where(take, b, a), np.where(take, a, b)
+            a[...] = new_a
+            b[...] = new_b
 
 
 def gram(m: NDArray, rows: bool = False, weights: NDArray | None = None) -> NDArray:
@@ -166,34 +165,64 @@ def _laguerre_top(a: NDArray, b: NDArray) -> NDArray:
     active = np.flatnonzero(np.isfinite(sigma) & (size > 0))
     sigma[~np.isfinite(sigma)] = np.nan
     sigma[size == 0] = 0.0
+    # the problems still iterating, compacted whenever some of them are done
+    s, aa, bb, tolerance = sigma[active], a[:, active], b2[:, active], 2 * eps * size[active]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for _ in range(80):
             if active.size == 0:
                 break
-            s, aa, bb = sigma[active], a[:, active], b2[:, active]
-            r = s - aa[0]
-            lowest = r.copy()
-            rp, rpp = np.ones_like(s), np.zeros_like(s)
-            q = 1.0 / r
-            g1 = q.copy()
-            g2 = q * q
-            for i in range(1, k):
-                t = bb[i - 1] * q
-                tq = t * q
-                r = (s - aa[i]) - t
-                np.minimum(lowest, r, out=lowest)
-                rpp = tq * (rpp - 2.0 * rp * rp * q)
-                rp = 1.0 + tq * rp
-                q = 1.0 / r
-                u = rp * q
-                g1 += u
-                g2 += u * u - rpp * q
-            step = k / (g1 + np.sqrt((k - 1) * np.maximum(k * g2 - g1 * g1, 0.0)))
+            r, rp, rpp, q, g1, g2, t, tq, u, lowest = _pivot_derivatives(s, aa, bb)
+            # Laguerre: sigma - k / (G1 + sqrt((k - 1) (k G2 - G1^2))), G1, G2 of log det
+            np.multiply(g1, g1, out=u)
+            np.multiply(g2, k, out=g2)
+            np.subtract(g2, u, out=g2)
+            np.maximum(g2, 0.0, out=g2)
+            np.multiply(g2, k - 1, out=g2)
+            np.sqrt(g2, out=g2)
+            np.add(g1, g2, out=g1)
+            step = np.divide(k, g1, out=g1)
             # below the root (rounding, at convergence) or on it: sigma stays, within rounding of it
             above = (lowest > 0) & np.isfinite(step)
-            sigma[active[above]] = (s - step)[above]
-            active = active[above & (step > 2 * eps * size[active])]
+            np.subtract(s, step, out=s, where=above)
+            going = above & (step > tolerance)
+            if not going.all():
+                sigma[active] = s
+                active, s, aa, bb, tolerance = active[going], s[going], aa[:, going], bb[:, going], tolerance[going]
+        sigma[active] = s
     return sigma
+
+
+def _pivot_derivatives(s: NDArray, a: NDArray, b2: NDArray):
+    """At sigma = s (n,): the pivots r_i = (s - a_i) - b2_(i-1) / r_(i-1) of s I - T and the first
+    and second derivatives G1 = sum r_i' / r_i, G2 = sum (r_i'/r_i)^2 - r_i'' / r_i of log det
+    (s I - T); returns the buffers (r, r', r'', 1/r, G1, G2, three scratch, the least pivot)."""
+    r = s - a[0]
+    lowest = r.copy()
+    rp, rpp = np.ones_like(s), np.zeros_like(s)
+    q = 1.0 / r
+    g1, g2 = q.copy(), q * q
+    t, tq, u = np.empty_like(s), np.empty_like(s), np.empty_like(s)
+    for i in range(1, len(a)):
+        np.multiply(b2[i - 1], q, out=t)
+        np.multiply(t, q, out=tq)
+        np.subtract(s, a[i], out=r)
+        np.subtract(r, t, out=r)
+        np.minimum(lowest, r, out=lowest)
+        np.multiply(rp, rp, out=u)                     # r'' = t q (r''_prev - 2 r'_prev^2 q)
+        np.multiply(u, q, out=u)
+        np.multiply(u, 2.0, out=u)
+        np.subtract(rpp, u, out=rpp)
+        np.multiply(rpp, tq, out=rpp)
+        np.multiply(rp, tq, out=rp)                     # r' = 1 + t q r'_prev
+        np.add(rp, 1.0, out=rp)
+        np.divide(1.0, r, out=q)
+        np.multiply(rp, q, out=u)
+        np.add(g1, u, out=g1)
+        np.multiply(u, u, out=u)
+        np.add(g2, u, out=g2)
+        np.multiply(rpp, q, out=u)
+        np.subtract(g2, u, out=g2)
+    return r, rp, rpp, q, g1, g2, t, tq, u, lowest
 
 
 def condition_numbers(m: NDArray, inverse_m: NDArray) -> NDArray:
