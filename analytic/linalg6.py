@@ -11,7 +11,8 @@ numpy operations on vectors that stay in cache (call them on chunks of a few tho
   equal ones), in place, n^3 multiplications;
 - :func:`largest_eigenvalue`: the largest eigenvalue of a symmetric positive semi-definite
   matrix -- Householder tridiagonalization, then Laguerre's iteration on the characteristic
-  polynomial of the tridiagonal matrix from Gershgorin's upper bound down to the largest root
+  polynomial of the tridiagonal matrix from an upper bound (Gershgorin's or the Frobenius norm)
+  down to the largest root
   (monotone for a polynomial with real roots, cubic for a simple root), to the rounding of the
   matrix's largest eigenvalue;
 - :func:`condition_numbers`: ||M||_2 ||M^-1||_2 = sqrt(lambda_max(M^T M) lambda_max(B B^T)),
@@ -150,7 +151,8 @@ def _tridiagonal(S: NDArray) -> tuple[NDArray, NDArray]:
 
 def _laguerre_top(a: NDArray, b: NDArray) -> NDArray:
     """Largest eigenvalue of the symmetric tridiagonal matrices of diagonal a (k, n) and
-    off-diagonal b (k - 1, n): Laguerre's iteration on det(sigma I - T) from Gershgorin's bound,
+    off-diagonal b (k - 1, n): Laguerre's iteration on det(sigma I - T) from the least of
+    Gershgorin's bound and the Frobenius norm,
     with p_i / p_(i-1) = (sigma - a_i) - b_(i-1)^2 / (p_(i-1) / p_(i-2)) and its derivatives."""
     k, n = a.shape
     dtype = a.dtype
@@ -158,7 +160,8 @@ def _laguerre_top(a: NDArray, b: NDArray) -> NDArray:
     radius = np.zeros_like(a)
     radius[:-1] += np.abs(b)
     radius[1:] += np.abs(b)
-    top = np.max(a + radius, axis=0)
+    top = np.minimum(np.max(a + radius, axis=0),                       # Gershgorin's bound, and
+                     np.sqrt(np.sum(a * a, axis=0) + 2.0 * np.sum(b * b, axis=0)))  # ||T||_F >= |lambda|
     size = np.max(np.abs(a) + radius, axis=0)
     sigma = top + 4 * eps * size + np.finfo(dtype).tiny     # strictly above every eigenvalue
     b2 = b * b
