@@ -12,9 +12,8 @@ numpy operations on vectors that stay in cache (call them on chunks of a few tho
 - :func:`largest_eigenvalue`: the largest eigenvalue of a symmetric positive semi-definite
   matrix -- Householder tridiagonalization, then Laguerre's iteration on the characteristic
   polynomial of the tridiagonal matrix from an upper bound (Gershgorin's or the Frobenius norm)
-  down to the largest root
-  (monotone for a polynomial with real roots, cubic for a simple root), to the rounding of the
-  matrix's largest eigenvalue;
+  down to the largest root (monotone for a polynomial with real roots, cubic for a simple
+  root), to the rounding of the matrix's largest eigenvalue;
 - :func:`condition_numbers`: ||M||_2 ||M^-1||_2 = sqrt(lambda_max(M^T M) lambda_max(B B^T)),
   B = M^-1: both largest eigenvalues are well determined (an eigenvalue moves by at most the
   size of a perturbation of the matrix), so the condition number is exact to the rounding of
@@ -100,16 +99,16 @@ def _exchange(x: NDArray, j: int, p: NDArray, axis: int = 0) -> None:
             b[...] = new_b
 
 
-def gram(m: NDArray, rows: bool = False, weights: NDArray | None = None) -> NDArray:
+def gram(m: NDArray, rows: bool = False, weights: NDArray | None = None, out: NDArray | None = None) -> NDArray:
     """(k, k, n) entries of m^T W m (``rows`` False: products of columns) or m W m^T (True),
     W = diag(``weights`` (k, n), default 1); each entry computed once and mirrored (exactly
-    symmetric)."""
+    symmetric); into ``out`` (k, k, n) where given."""
     v = m.transpose(1, 0, 2) if rows else m  # v[r, i]: entry r of the i-th column (or row)
     w = v if weights is None else v * weights[:, None]
     k = m.shape[0]
-    out = np.empty(m.shape, dtype=np.result_type(m, w))
+    out = np.empty(m.shape, dtype=np.result_type(m, w)) if out is None else out
     for i in range(k):
-        out[i, i:] = np.einsum("rn,rjn->jn", w[:, i], v[:, i:])
+        np.einsum("rn,rjn->jn", w[:, i], v[:, i:], out=out[i, i:])
         out[i + 1:, i] = out[i, i + 1:]
     return out
 
@@ -144,7 +143,9 @@ def _tridiagonal(S: NDArray) -> tuple[NDArray, NDArray]:
             sub = S[c + 1:, c + 1:]
             p = beta * np.einsum("ijn,jn->in", sub, v)
             w = p - (0.5 * beta * np.einsum("in,in->n", v, p)) * v
-            sub -= v[:, None] * w[None] + w[:, None] * v[None]
+            outer = v[:, None] * w[None]
+            sub -= outer
+            sub -= outer.swapaxes(0, 1)                      # S - v w^T - w v^T
         off[k - 2] = S[k - 1, k - 2]
     return np.einsum("iin->in", S).copy(), off
 
@@ -238,9 +239,10 @@ def condition_numbers(m: NDArray, inverse_m: NDArray) -> NDArray:
         if finite.any():
             out[finite] = condition_numbers(m[..., finite], inverse_m[..., finite])
         return out
-    # both tridiagonal problems in one run of Laguerre's iteration
-    a, b = zip(_tridiagonal(gram(m)), _tridiagonal(gram(inverse_m, rows=True)))
-    top = _laguerre_top(np.concatenate(a, axis=1), np.concatenate(b, axis=1))
+    both = np.empty(m.shape[:2] + (2 * n,), dtype=np.result_type(m, inverse_m))  # M^T M, then B B^T
+    gram(m, out=both[..., :n])
+    gram(inverse_m, rows=True, out=both[..., n:])
+    top = _laguerre_top(*_tridiagonal(both))
     out[:] = np.sqrt(top[:n] * top[n:])
     return out
 

@@ -195,8 +195,8 @@ def _evaluate(config: SpatialConfiguration, W: NDArray, length: float) -> dict[s
             A_part = np.ascontiguousarray(a[:, :, part])
             B = gauss_jordan(A_part)
             condition[part] = condition_numbers(A_part * scale[:, None, None], B / scale[None, :, None])
-            C[:, :, part] = gram(B, weights=d[:, part])
-            K[:, :, part] = gram(A_part, rows=True, weights=1.0 / d[:, part])
+            gram(B, weights=d[:, part], out=C[:, :, part])
+            gram(A_part, rows=True, weights=1.0 / d[:, part], out=K[:, :, part])
             F[:, part] = matvec(B, w[:, part])
             X[:, part] = matvec(C[:, :, part], w[:, part])
     F = F.T
