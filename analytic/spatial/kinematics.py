@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import UnreachablePoseError
+from ..linalg6 import CHUNK
 from ..precision import real_array
 from .description import POSE_NAMES, SpatialMachine
 
@@ -135,21 +136,17 @@ def _dot(a: NDArray, b: NDArray) -> NDArray:
     return np.einsum("...i,...i->...", a, b)
 
 
-def _ups_legs(machine: SpatialMachine, points: dict, world: NDArray, index: dict, legs: list[int], q: NDArray,
+def _ups_legs(machine: SpatialMachine, world: NDArray, index: dict, legs: list[int], q: NDArray,
               shortfall: NDArray, why: NDArray) -> None:
-    """The UPS legs ``legs`` together, on entries (in place; q, shortfall, why (6, n)): q = |A - B|,
-    a zero length refused, the universal joint at B; then the universal joints' checks."""
-    n = q.shape[1]
+    """The UPS legs ``legs`` together, on entries (in place; world (3, m, c) the platform points,
+    q, shortfall, why (6, c)): q = |A - B|, a zero length refused; the universal joints' checks."""
     dtype = q.dtype
-    member = world[:, [index[machine.legs[k].platform_point] for k in legs]]        # (3, j, n)
+    member = world[:, [index[machine.legs[k].platform_point] for k in legs]]        # (3, j, c)
     member -= np.array([machine.legs[k].base for k in legs], dtype=dtype).T[:, :, None]
     length = np.sqrt(member[0] * member[0] + member[1] * member[1] + member[2] * member[2])
     q[legs] = length
     shortfall[legs] = np.where(length > 0, -length, 0.0)
     why[legs] = SINGULAR_LENGTH
-    for k in legs:
-        B = np.array(machine.legs[k].base, dtype=dtype)
-        points[f"leg{k}.base"] = points[f"leg{k}.joint"] = np.broadcast_to(B, (n, 3))
     member /= length
     first = np.array([machine.legs[k].universal.axis for k in legs], dtype=dtype).T[:, :, None]
     cos = member[0] * first[0] + member[1] * first[1] + member[2] * first[2]
@@ -172,20 +169,29 @@ def solve_spatial_legs(machine: SpatialMachine, pose, branch: str = "", strict: 
     # entries: every array below is (or views) one with a contiguous vector over the poses per
     # component -- (n, 3) points, R (n, 3, 3), q, shortfall, why (n, 6) are transposed views
     columns = np.ascontiguousarray(poses.T)
-    R = _rotation_entries(columns[3:])
-    names, world = _platform_entries(machine, columns[:3], R)
-    points = {"P": columns[:3].T, **{name: world[:, p].T for p, name in enumerate(names)}}
-    n = len(poses)
+    n, names = len(poses), list(machine.platform)
+    R = np.empty((3, 3, n), dtype=dtype)
+    world = np.empty((3, len(names), n), dtype=dtype)
     q_entries = np.empty((machine.n_legs, n), dtype=dtype)
     shortfall_entries = np.empty_like(q_entries)
     why_entries = np.full((machine.n_legs, n), REACH)
+    ups = [k for k, leg in enumerate(machine.legs) if leg.type == "UPS"]
+    index = {name: p for p, name in enumerate(names)}
+    with np.errstate(invalid="ignore", divide="ignore"):
+        for start in range(0, n, CHUNK):  # chunks: the temporaries stay in the cache
+            part = slice(start, start + CHUNK)
+            R[..., part] = _rotation_entries(columns[3:, part])
+            world[..., part] = _platform_entries(machine, columns[:3, part], R[..., part])[1]
+            if ups:
+                _ups_legs(machine, world[..., part], index, ups, q_entries[:, part], shortfall_entries[:, part],
+                          why_entries[:, part])
+    points = {"P": columns[:3].T, **{name: world[:, p].T for p, name in enumerate(names)}}
+    for k in ups:
+        points[f"leg{k}.base"] = points[f"leg{k}.joint"] = np.broadcast_to(np.array(machine.legs[k].base,
+                                                                                    dtype=dtype), (n, 3))
     q, shortfall, why = q_entries.T, shortfall_entries.T, why_entries.T
     signs = dict(zip(machine.mode_legs, branch))
     with np.errstate(invalid="ignore", divide="ignore"):
-        ups = [k for k, leg in enumerate(machine.legs) if leg.type == "UPS"]
-        if ups:
-            _ups_legs(machine, points, world, {name: p for p, name in enumerate(names)}, ups, q_entries,
-                      shortfall_entries, why_entries)
         for k, leg in enumerate(machine.legs):
             if leg.type == "UPS":
                 continue

@@ -172,42 +172,41 @@ def _compliances(terms, n: int, m: int, dtype) -> NDArray:
 
 def _evaluate(config: SpatialConfiguration, W: NDArray, length: float) -> dict[str, NDArray]:
     """Every field of the analysis at the poses of ``config`` (in their precision), computed on
-    entries (k, k, n) chunk by chunk (analytic.linalg6); the (n, 6, 6) and (n, 6) arrays returned
-    are views of those entries."""
-    U = _direction_entries(config)
-    a = _force_entries(config, U)
-    terms = part_terms(config, U.transpose(2, 1, 0))
-    n, m = a.shape[-1], config.machine.n_legs
-    d = _compliances(terms, n, m, a.dtype)
-    if np.any(~(d > 0)):
-        k = int(np.argwhere(~(d > 0))[0, 0])
-        raise ValueError(f"legs[{k}]: the leg has no compliant part that carries its force: add a drive, a bar "
-                         "or a crank")
-    scale = np.ones(N_DOF, dtype=a.dtype)
-    scale[3:] = 1.0 / a.dtype.type(length)
-    w = np.ascontiguousarray(W.T.astype(a.dtype))
-    condition = np.empty(n, dtype=a.dtype)
-    C, K = np.empty_like(a), np.empty_like(a)
-    F, X = np.empty((m, n), dtype=a.dtype), np.empty((N_DOF, n), dtype=a.dtype)
-    with np.errstate(invalid="ignore", over="ignore"):  # a singular A (B infinite) is refused by the caller
-        for start in range(0, n, CHUNK):
-            part = slice(start, start + CHUNK)
-            A_part = np.ascontiguousarray(a[:, :, part])
-            B = gauss_jordan(A_part)
-            condition[part] = condition_numbers(A_part * scale[:, None, None], B / scale[None, :, None])
-            gram(B, weights=d[:, part], out=C[:, :, part])
-            gram(A_part, rows=True, weights=1.0 / d[:, part], out=K[:, :, part])
-            F[:, part] = matvec(B, w[:, part])
+    entries (k, k, n) chunk by chunk of CHUNK poses (analytic.linalg6); the (n, 6, 6) and (n, 6)
+    arrays returned are views of those entries."""
+    n, m, dtype = len(config.poses), config.machine.n_legs, config.poses.dtype
+    scale = np.ones(N_DOF, dtype=dtype)
+    scale[3:] = 1.0 / dtype.type(length)
+    w = np.ascontiguousarray(W.T.astype(dtype))
+    a, C, K = (np.empty((N_DOF, m, n), dtype=dtype) for _ in range(3))
+    F, X = np.empty((m, n), dtype=dtype), np.empty((N_DOF, n), dtype=dtype)
+    condition = np.empty(n, dtype=dtype)
+    actuator = np.full((n, m), np.nan, dtype=dtype)
+    energies = np.empty((n, len(components(config.machine))), dtype=dtype)
+    for start in range(0, n, CHUNK):
+        part = slice(start, start + CHUNK)
+        piece = config.take(part)
+        U = _direction_entries(piece)
+        A = _force_entries(piece, U)
+        terms = part_terms(piece, U.transpose(2, 1, 0))
+        d = _compliances(terms, len(piece.poses), m, dtype)
+        if np.any(~(d > 0)):
+            k = int(np.argwhere(~(d.T > 0))[0, 1])
+            raise ValueError(f"legs[{k}]: the leg has no compliant part that carries its force: add a drive, a bar "
+                             "or a crank")
+        a[:, :, part] = A
+        with np.errstate(invalid="ignore", over="ignore"):  # a singular A (B infinite) is refused by the caller
+            B = gauss_jordan(A)
+            condition[part] = condition_numbers(A * scale[:, None, None], B / scale[None, :, None])
+            gram(B, weights=d, out=C[:, :, part])
+            gram(A, rows=True, weights=1.0 / d, out=K[:, :, part])
+            F[:, part] = f = matvec(B, w[:, part])
             X[:, part] = matvec(C[:, :, part], w[:, part])
-    F = F.T
-    actuator = np.full((n, m), np.nan, dtype=a.dtype)
-    energies = np.empty((n, len(terms)), dtype=a.dtype)
-    with np.errstate(over="ignore", invalid="ignore"):
-        for j, (name, k, pairs) in enumerate(terms):
-            energies[:, j] = sum(0.5 * s * (c * F[:, k]) ** 2 for s, c in pairs)
-            if name.startswith("drive"):
-                actuator[:, k] = pairs[0][1] * F[:, k]
-    return {"A": a.transpose(2, 0, 1), "condition": condition, "joint_forces": F, "nut_forces": actuator,
+            for j, (name, k, pairs) in enumerate(terms):
+                energies[part, j] = sum(0.5 * s * (c * f[k]) ** 2 for s, c in pairs)
+                if name.startswith("drive"):
+                    actuator[part, k] = pairs[0][1] * f[k]
+    return {"A": a.transpose(2, 0, 1), "condition": condition, "joint_forces": F.T, "nut_forces": actuator,
             "compliance": C.transpose(2, 0, 1), "stiffness": K.transpose(2, 0, 1), "displacement": X.T,
             "energies": energies}
 
