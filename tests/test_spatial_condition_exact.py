@@ -1,0 +1,72 @@
+"""cond(A) of the spatial analytic model is exact to ~1e-12 wherever it is returned -- near a
+parallel singularity too, where it decides the long-double pass and the refusal -- against the
+singular values of the same force matrix by mpmath.svd_r at 30 digits (A built in mpmath from the
+description and the pose: -[u_k; (A_k - P) x u_k], its moment rows divided by the platform size)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from analytic.errors import SingularPoseError
+from analytic.precision import EXTENDED
+from analytic.spatial import SpatialLeg, SpatialMachine, analyze_spatial_machine, platform_size
+from benchmarks.spatial import WRENCH, gough_stewart, random_poses
+
+mpmath = pytest.importorskip("mpmath")
+
+
+def nearly_singular(offset: float) -> SpatialMachine:
+    """The benchmark's Gough-Stewart platform with leg 2 moved onto leg 1's platform point, its base
+    ``offset`` m above leg 1's: two legs almost on one line, A nearly singular."""
+    machine = gough_stewart()
+    legs = list(machine.legs)
+    legs[1] = SpatialLeg("UPS", legs[0].platform_point, tuple(np.array(legs[0].base) + [0.0, 0.0, offset]),
+                         legs[0].universal, drive=legs[1].drive, bar=legs[1].bar)
+    return SpatialMachine(tuple(legs), machine.platform).check()
+
+
+def mp_condition(machine: SpatialMachine, pose) -> float:
+    with mpmath.workdps(30):
+        f = mpmath.mpf
+        rx, ry, rz = (f(float(v)) for v in pose[3:])
+        Rx = mpmath.matrix([[1, 0, 0], [0, mpmath.cos(rx), -mpmath.sin(rx)], [0, mpmath.sin(rx), mpmath.cos(rx)]])
+        Ry = mpmath.matrix([[mpmath.cos(ry), 0, mpmath.sin(ry)], [0, 1, 0], [-mpmath.sin(ry), 0, mpmath.cos(ry)]])
+        Rz = mpmath.matrix([[mpmath.cos(rz), -mpmath.sin(rz), 0], [mpmath.sin(rz), mpmath.cos(rz), 0], [0, 0, 1]])
+        R = Rz * Ry * Rx
+        P = mpmath.matrix([f(float(v)) for v in pose[:3]])
+        length = f(platform_size(machine))
+        A = mpmath.matrix(6, 6)
+        for k, leg in enumerate(machine.legs):
+            p = R * mpmath.matrix([f(v) for v in machine.platform[leg.platform_point]])
+            u = mpmath.matrix([f(v) for v in leg.base]) - (P + p)
+            u = u / mpmath.norm(u)
+            moment = [p[1] * u[2] - p[2] * u[1], p[2] * u[0] - p[0] * u[2], p[0] * u[1] - p[1] * u[0]]
+            for i in range(3):
+                A[i, k], A[3 + i, k] = -u[i], -moment[i] / length
+        s = mpmath.svd_r(A, compute_uv=False)
+        return float(max(s) / min(s))
+
+
+def test_condition_in_the_workspace_is_exact():
+    machine = gough_stewart()
+    poses = random_poses(5, seed=3)
+    got = analyze_spatial_machine(machine, poses, WRENCH).condition
+    for pose, value in zip(poses, got):
+        assert value == pytest.approx(mp_condition(machine, pose), rel=1e-13)
+
+
+@pytest.mark.skipif(not EXTENDED, reason="numpy.longdouble is double here")
+def test_condition_near_a_singularity_is_exact_and_decides_the_refusal():
+    """cond(A) ~ 4e7: evaluated again in long double with the rest of the pose (double alone gets
+    it to about eps cond = 1e-8 -- as a singular value decomposition in double did); a refusal
+    limit 1e-11 below or above the exact value refuses or accepts the pose."""
+    machine = nearly_singular(1e-6)
+    pose = np.array([0.01, -0.02, 0.6, 0.05, -0.03, 0.02])
+    exact = mp_condition(machine, pose)
+    assert exact > 1e7
+    got = analyze_spatial_machine(machine, pose, WRENCH, max_condition=1e9).condition[0]
+    assert got == pytest.approx(exact, rel=1e-12)
+    assert analyze_spatial_machine(machine, pose, WRENCH, max_condition=exact * (1 + 1e-11)).condition[0] <= exact * (
+        1 + 1e-11)
+    with pytest.raises(SingularPoseError, match="parallel singularity"):
+        analyze_spatial_machine(machine, pose, WRENCH, max_condition=exact * (1 - 1e-11))
