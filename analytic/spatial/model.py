@@ -99,10 +99,30 @@ def components(machine: SpatialMachine) -> tuple[tuple[str, int], ...]:
     return tuple(out)
 
 
-def part_terms(config: SpatialConfiguration, u: NDArray) -> list[tuple[str, int, list[tuple[NDArray, NDArray]]]]:
+def part_compliances(machine: SpatialMachine) -> dict[str, tuple[float, ...]]:
+    """The pose-independent s_p of every compliant part by name: a bar's per metre of its length
+    (m/N per m), a crank's (axial, in its plane, along its axis), a drive's (m/N or rad/(N m))."""
+    out = {}
+    for name, k in components(machine):
+        leg, part = machine.legs[k], name.split("_")[0]
+        if part == "bar":
+            out[name] = (leg.bar.axial_compliance(1.0),)
+        elif part == "crank":
+            r = leg.crank_length
+            out[name] = (leg.crank.axial_compliance(r), leg.crank.bending_compliance(r, "z"),
+                         leg.crank.bending_compliance(r, "y"))
+        else:
+            out[name] = (leg.drive.compliance,)
+    return out
+
+
+def part_terms(config: SpatialConfiguration, u: NDArray,
+               compliances: dict | None = None) -> list[tuple[str, int, list[tuple[NDArray, NDArray]]]]:
     """Per compliant part: (name, leg, [(s, c) ...]) -- one term, or three for a crank (axial, in
-    its plane, along its axis); s and c (n,) in the working precision."""
+    its plane, along its axis); s and c (n,) in the working precision (``compliances``: those of
+    part_compliances, computed when not given)."""
     machine, pts = config.machine, config.points
+    compliances = part_compliances(machine) if compliances is None else compliances
     dtype = u.dtype
     real = dtype.type
     one = np.ones(len(u), dtype=dtype)
@@ -112,16 +132,15 @@ def part_terms(config: SpatialConfiguration, u: NDArray) -> list[tuple[str, int,
         part = name.split("_")[0]
         if part == "bar":
             length = config.q[:, k] if leg.type == "UPS" else real(leg.rod_length)
-            out.append((name, k, [(one * real(leg.bar.axial_compliance(1.0)) * length, one)]))
+            out.append((name, k, [(one * real(compliances[name][0]) * length, one)]))
         elif part == "crank":
             a = np.array(leg.axis, dtype=dtype)
             t = (pts[f"leg{k}.joint"] - pts[f"leg{k}.base"]) / real(leg.crank_length)
-            r = leg.crank_length
-            out.append((name, k, [(one * real(leg.crank.axial_compliance(r)), np.sum(uk * t, axis=1)),
-                                  (one * real(leg.crank.bending_compliance(r, "z")), np.sum(uk * np.cross(a, t), axis=1)),
-                                  (one * real(leg.crank.bending_compliance(r, "y")), uk @ a)]))
+            axial, in_plane, along = (one * real(value) for value in compliances[name])
+            out.append((name, k, [(axial, np.sum(uk * t, axis=1)), (in_plane, np.sum(uk * np.cross(a, t), axis=1)),
+                                  (along, uk @ a)]))
         else:
-            s = one * real(leg.drive.compliance)
+            s = one * real(compliances[name][0])
             if leg.type == "UPS":
                 c = one
             elif leg.type == "PUS":
@@ -183,12 +202,13 @@ def _evaluate(config: SpatialConfiguration, W: NDArray, length: float) -> dict[s
     condition = np.empty(n, dtype=dtype)
     actuator = np.full((n, m), np.nan, dtype=dtype)
     energies = np.empty((n, len(components(config.machine))), dtype=dtype)
+    compliances = part_compliances(config.machine)
     for start in range(0, n, CHUNK):
         part = slice(start, start + CHUNK)
         piece = config.take(part)
         U = _direction_entries(piece)
         A = _force_entries(piece, U)
-        terms = part_terms(piece, U.transpose(2, 1, 0))
+        terms = part_terms(piece, U.transpose(2, 1, 0), compliances)
         d = _compliances(terms, len(piece.poses), m, dtype)
         if np.any(~(d > 0)):
             k = int(np.argwhere(~(d.T > 0))[0, 1])
