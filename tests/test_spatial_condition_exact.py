@@ -70,3 +70,13 @@ def test_condition_near_a_singularity_is_exact_and_decides_the_refusal():
         1 + 1e-11)
     with pytest.raises(SingularPoseError, match="parallel singularity"):
         analyze_spatial_machine(machine, pose, WRENCH, max_condition=exact * (1 - 1e-11))
+
+
+def test_condition_is_reported_in_double_for_poses_in_long_double():
+    """The condition number is a number of the report: float64 whatever the poses' precision (as
+    the singular value decomposition in double gave it), the fields in the poses' precision."""
+    poses = random_poses(3, seed=4).astype(np.longdouble)
+    r = analyze_spatial_machine(gough_stewart(), poses, WRENCH)
+    assert r.condition.dtype == np.float64 and r.compliance.dtype == np.longdouble
+    assert r.condition == pytest.approx(analyze_spatial_machine(gough_stewart(), poses.astype(float), WRENCH).condition,
+                                        rel=1e-13)

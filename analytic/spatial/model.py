@@ -199,7 +199,7 @@ def _evaluate(config: SpatialConfiguration, W: NDArray, length: float) -> dict[s
     w = np.ascontiguousarray(W.T.astype(dtype))
     a, C, K = (np.empty((N_DOF, m, n), dtype=dtype) for _ in range(3))
     F, X = np.empty((m, n), dtype=dtype), np.empty((N_DOF, n), dtype=dtype)
-    condition = np.empty(n, dtype=dtype)
+    condition = np.empty(n)  # float64, as numbers of the report (computed in the working precision)
     actuator = np.full((n, m), np.nan, dtype=dtype)
     energies = np.empty((n, len(components(config.machine))), dtype=dtype)
     compliances = part_compliances(config.machine)
