@@ -146,7 +146,8 @@ def _tridiagonal(S: NDArray) -> tuple[NDArray, NDArray]:
             outer = v[:, None] * w[None]
             sub -= outer
             sub -= outer.swapaxes(0, 1)                      # S - v w^T - w v^T
-        off[k - 2] = S[k - 1, k - 2]
+        if k > 1:
+            off[k - 2] = S[k - 1, k - 2]
     return np.einsum("iin->in", S).copy(), off
 
 

@@ -139,3 +139,12 @@ def test_condition_of_ill_conditioned_matrices_matches_40_digit_singular_values(
             s = mpmath.svd_r(mp_values(Mi, dtype), compute_uv=False)
             ref = float(max(s) / min(s))
             assert abs(float(c) - ref) <= max(20 * EPS[dtype] * condition, 8 * EPS[dtype]) * ref
+
+
+@pytest.mark.parametrize("k", [1, 2, 3, 5])
+def test_inverse_and_condition_of_other_sizes_match_lapack(k):
+    rng = np.random.default_rng(10 + k)
+    M = rng.normal(size=(40, k, k))
+    ref = np.linalg.cond(M)
+    assert np.allclose(linalg6.inverse(M), np.linalg.inv(M), rtol=1e-9, atol=1e-9 * np.abs(np.linalg.inv(M)).max())
+    assert np.all(np.abs(linalg6.condition_2norm(M) - ref) <= 20 * EPS[np.float64] * ref * ref)
