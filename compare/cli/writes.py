@@ -4,22 +4,21 @@ from __future__ import annotations
 from pathlib import Path
 
 from fem.files import atomic_path
-from fem.vtk import write_pvd, write_vtu
+from fem.vtk import write_pvd
 
 from compare.studies import report as reports
 from compare.outputs.jsonout import dumps
-from compare.models.paper_fem import LOAD_CASES
-from compare.outputs.vtk_fields import UNITS, case_fields, wrench_fields
-
-
-UNIT_LOADS = {"unit_fy": "unit force f_y = 1 N at P", "unit_fz": "unit force f_z = 1 N at P",
-              "unit_mx": "unit moment m_x = 1 N m at P"}
+from compare.outputs.frame_vtk import frame_vtk
+from compare.outputs.vtk_fields import case_fields, pose_key, unit_load_text, units, wrench_fields
 
 
 def write_outputs(out_dir: str | Path, result, report: dict, scale: float | None = None) -> list[Path]:
     """Write ``<stem>.txt/.json/.csv/.md``, ``<stem>.vtu`` (deformed under the wrench),
-    ``<stem>.pvd`` with ``<stem>_unit_fy/fz/mx.vtu`` (the three unit load cases, the columns of C,
-    as their own series) and ``<stem>.png``; returns the paths."""
+    ``<stem>.pvd`` with ``<stem>_unit_*.vtu`` (the unit load cases, the columns of C: fy, fz, mx
+    for a planar machine, fx .. mz for a spatial one, as their own series) and ``<stem>.png``
+    (the deformed machine; in 3D for a spatial one); returns the paths."""
+    from compare.models.machine import machine_of
+
     out = Path(out_dir)
     stem = result.case.path.stem if result.case.path else "case"
     written = []
@@ -33,27 +32,40 @@ def write_outputs(out_dir: str | Path, result, report: dict, scale: float | None
         with atomic_path(out / f"{stem}{suffix}") as tmp:
             tmp.write_text(text, encoding="utf-8")
         written.append(out / f"{stem}{suffix}")
-    solution = result.fem.solutions[0]
-    n_dof = len(result.case.wrench)  # 2 for a point platform: (y, z), no unit moment
-    pose_key = "pose_y_z_phi" if n_dof == 3 else "pose_y_z"
-    pose = [float(v) for v in result.case.pose][:n_dof]
-    written.append(write_vtu(out / f"{stem}.vtu", solution, case=LOAD_CASES.index("wrench"),
-                             field_data=wrench_fields(result.case, {pose_key: pose})))
-    steps = []
-    for k, name in enumerate(LOAD_CASES[:n_dof]):
-        file = write_vtu(out / f"{stem}_{name}.vtu", solution, case=k,
-                         field_data=case_fields(result.case, {
-                             "load_case": UNIT_LOADS[name], "units": UNITS.replace(" m,", " m per N (or per N m),", 1),
-                             pose_key: pose}))
-        steps.append((k, file.name))
-        written.append(file)
-    note = ("time = 0, 1, 2: unit f_y, unit f_z, unit m_x at P (FieldData load_case)" if n_dof == 3 else
-            "time = 0, 1: unit f_y, unit f_z at P (FieldData load_case)")
-    written.append(write_pvd(out / f"{stem}.pvd", steps, note=note))
+    n_dof = machine_of(result.case).n_dof  # 2 for a point platform: (y, z), no unit moment; 6 in space
+    written += write_load_cases(out, stem, result.case, result.fem.solutions[0], n_dof)
+    png, _ = _machine_figure(n_dof)(out / f"{stem}.png", result, scale)
+    written.append(png)
+    return written
+
+
+def _machine_figure(n_dof: int):
+    """The figure of the deformed machine: in the plane, or in 3D for a spatial machine."""
+    if n_dof == 6:
+        from compare.outputs.spatial_figure import plot_spatial_machine
+
+        return plot_spatial_machine
     from compare.outputs.machine_figure import plot_machine
 
-    png, _ = plot_machine(out / f"{stem}.png", result, scale)
-    written.append(png)
+    return plot_machine
+
+
+def write_load_cases(out: Path, stem: str, case, solution, n_dof: int) -> list[Path]:
+    """``<stem>.vtu`` (the wrench), one ``<stem>_<unit case>.vtu`` per unit wrench and the
+    ``<stem>.pvd`` that plays them (time k: unit case k), through the frame's writer."""
+    vtk = frame_vtk(n_dof)
+    pose = {pose_key(n_dof): [float(v) for v in case.pose][:n_dof]}
+    written = [vtk.write_vtu(out / f"{stem}.vtu", solution, case=vtk.wrench, field_data=wrench_fields(case, pose))]
+    steps = []
+    for k, name in enumerate(vtk.unit_cases):
+        file = vtk.write_vtu(out / f"{stem}_{name}.vtu", solution, case=k, field_data=case_fields(case, {
+            "load_case": unit_load_text(name), "units": units(n_dof).replace(" m,", " m per N (or per N m),", 1),
+            **pose}))
+        steps.append((k, file.name))
+        written.append(file)
+    words = ", ".join("unit " + unit_load_text(name).split()[2] for name in vtk.unit_cases)
+    note = f"time = {', '.join(str(k) for k in range(n_dof))}: {words} at P (FieldData load_case)"
+    written.append(write_pvd(out / f"{stem}.pvd", steps, note=note))
     return written
 
 
@@ -62,11 +74,16 @@ def write_series(out_dir: Path, stem: str, solutions, labels: list[int], case=No
     """One .vtu per FE pose (the wrench load case) in ``<stem>_series/`` and the ``<stem>.pvd``
     that plays them, its time the path parameter (``parameter[label]``, else the point index);
     each file's field data names the point, its pose, the wrench and the units.  ``solutions``
-    is an iterable of :class:`fem.Solution` (consumed one by one).  The folder is filled under a
-    temporary name and renamed when complete."""
+    is an iterable of :class:`fem.Solution` or, for a spatial machine, of
+    :class:`fem.space.solution.SpaceSolution` (consumed one by one; the case's machine picks the
+    writer).  The folder is filled under a temporary name and renamed when complete."""
     import shutil
     import tempfile
 
+    from compare.models.machine import machine_of
+
+    n_dof = machine_of(case).n_dof if case is not None else 3
+    vtk = frame_vtk(n_dof)
     out_dir.mkdir(parents=True, exist_ok=True)
     final = out_dir / f"{stem}_series"
     tmp = Path(tempfile.mkdtemp(prefix=f".{stem}_series.", dir=out_dir))
@@ -77,10 +94,9 @@ def write_series(out_dir: Path, stem: str, solutions, labels: list[int], case=No
             time = float(parameter[label]) if parameter is not None else float(label)
             fields = {"point_index": int(label), parameter_label: time}
             if case is not None:
-                n_dof = len(case.wrench)  # 2 for a point platform: its pose is (y, z)
-                key = "pose_y_z_phi" if n_dof == 3 else "pose_y_z"
-                fields = wrench_fields(case, {**fields, key: [float(v) for v in case.study.poses[label][:n_dof]]})
-            write_vtu(tmp / name, solution, case=LOAD_CASES.index("wrench"), field_data=fields)
+                pose = [float(v) for v in case.study.poses[label][:n_dof]]
+                fields = wrench_fields(case, {**fields, pose_key(n_dof): pose})
+            vtk.write_vtu(tmp / name, solution, case=vtk.wrench, field_data=fields)
             steps.append((time, f"{final.name}/{name}"))
         if final.exists():
             shutil.rmtree(final)
@@ -88,7 +104,8 @@ def write_series(out_dir: Path, stem: str, solutions, labels: list[int], case=No
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    note = f"time = {parameter_label} of each point (FieldData point_index, pose_y_z_phi or pose_y_z)"
+    keys = "pose_x_y_z_rx_ry_rz" if n_dof == 6 else "pose_y_z_phi or pose_y_z"
+    note = f"time = {parameter_label} of each point (FieldData point_index, {keys})"
     return [final, write_pvd(out_dir / f"{stem}.pvd", steps, note=note)]
 
 
@@ -167,10 +184,12 @@ def write_assumption_outputs(out_dir: str | Path, case, report: dict, plot_forma
     if case.study.kind == "pose":  # the detailed machine itself, for ParaView
         from compare.models.machine import machine_of
 
-        config = machine_of(case).analyze(case.study.poses).config
-        solution = machine_of(case).fem_single(config, detail=case.detail, check=True).solutions[0]
-        written.append(write_vtu(out / f"{stem}_detailed.vtu", solution, case=LOAD_CASES.index("wrench"),
-                                 field_data=wrench_fields(case, {"model": case.detail.describe()})))
+        machine = machine_of(case)
+        config = machine.analyze(case.study.poses).config
+        solution = machine.fem_single(config, detail=case.detail, check=True).solutions[0]
+        vtk = frame_vtk(machine.n_dof)
+        written.append(vtk.write_vtu(out / f"{stem}_detailed.vtu", solution, case=vtk.wrench,
+                                     field_data=wrench_fields(case, {"model": case.detail.describe()})))
     return written
 
 
