@@ -24,7 +24,7 @@ from compare.outputs.table import wrench_text
 
 PER_ELEMENT = 12
 """Hermite sub-segments drawn per beam element."""
-UNDEFORMED = dict(color="0.5", lw=0.9, ls=(0, (4, 3)))
+UNDEFORMED = dict(color="0.5", lw=0.9, ls="--")
 
 
 def plot_spatial_machine(path: str | Path, result, scale: float | None = None,
@@ -82,22 +82,36 @@ def _beam_rows(n_nodes: int, element: int) -> np.ndarray:
     return n_nodes + element * (PER_ELEMENT + 1) + np.arange(PER_ELEMENT + 1)
 
 
+def _lines(ax, polylines: list, label: str | None = None, color="k", lw: float = 1.0, ls="-",
+           alpha: float = 1.0, zorder: float = 1) -> None:
+    """``polylines`` (each (k, 3), m) as one collection, drawn at ``zorder`` (the figure layers
+    its parts instead of sorting them by depth), with a legend entry ``label``."""
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection
+
+    if not polylines:
+        return
+    ax.add_collection3d(Line3DCollection(polylines, colors=color, linewidths=lw, linestyles=ls, alpha=alpha,
+                                         capstyle="round", zorder=zorder))
+    if label:
+        ax.plot([], [], color=color, lw=lw, ls=ls, alpha=alpha, label=label)
+
+
 def _draw_legs(ax, frame, fem, deformed: np.ndarray, n_nodes: int) -> None:
+    """The beams of every leg, deformed: bars and rods by the sign of the leg's force, cranks,
+    UPS drives."""
     forces = fem.joint_forces[0]
-    labelled = set()
+    drawn: dict[tuple[str, str], list] = {}
     for group, elements in frame.groups.items():
         part, k = group.rsplit("_", 1)
         if part == "bar":
-            F = forces[int(k) - 1]
-            color = "tab:red" if F > 0 else "tab:blue"
-            label = "bar / rod in tension, deformed" if F > 0 else "bar / rod in compression, deformed"
+            key = ("bar / rod in tension, deformed", "tab:red") if forces[int(k) - 1] > 0 else (
+                "bar / rod in compression, deformed", "tab:blue")
         else:
-            color = "tab:orange" if part == "crank" else "tab:green"
-            label = "crank (bends and twists), deformed" if part == "crank" else "UPS drive (axial spring), deformed"
-        for e in elements:
-            ax.plot(*deformed[_beam_rows(n_nodes, e)].T, color=color, lw=2.4, solid_capstyle="round",
-                    label=None if label in labelled else label, zorder=3)
-            labelled.add(label)
+            key = ("crank (bends and twists), deformed", "tab:orange") if part == "crank" else (
+                "UPS drive (axial spring), deformed", "tab:green")
+        drawn.setdefault(key, []).extend(deformed[_beam_rows(n_nodes, e)] for e in elements)
+    for (label, color), polylines in sorted(drawn.items()):
+        _lines(ax, polylines, label, color, lw=2.4, zorder=3)
 
 
 def _title(case, fem, scale: float) -> str:
@@ -131,25 +145,22 @@ def figure_spatial_machine(result, scale: float | None = None):
     fig = plt.figure(figsize=(8.0, 7.2), dpi=120, layout="constrained")
     ax = fig.add_subplot(projection="3d")
     ax.view_init(elev=24, azim=-58)
-    for kind in dict.fromkeys(kind for kind, _ in guides):
-        for n, (_, seg) in enumerate(g for g in guides if g[0] == kind):
-            ax.plot(*seg.T, color="0.35" if kind == "rail" else "tab:purple", lw=4 if kind == "rail" else 1.6,
-                    ls="-" if kind == "rail" else "-.", alpha=0.7, label=None if n else
-                    ("rail (PUS slider guide)" if kind == "rail" else "crank axis (RUS motor)"), zorder=1)
-    for i, j in solution.beams.connectivity:
-        ax.plot(*nodes[[i, j]].T, **UNDEFORMED, zorder=1)
+    ax.computed_zorder = False  # layers: guides and the undeformed shape, platform, links, legs, markers
+    _lines(ax, [seg for kind, seg in guides if kind == "rail"], "rail (PUS slider guide)", "0.35", lw=4, alpha=0.7)
+    _lines(ax, [seg for kind, seg in guides if kind == "crank axis"], "crank axis (RUS motor)", "tab:purple", lw=1.6,
+           ls="-.", alpha=0.7)
+    _lines(ax, [nodes[[i, j]] for i, j in solution.beams.connectivity], **UNDEFORMED)
     _draw_legs(ax, frame, fem, deformed, n_nodes)
-    for block, kinds in zip(mesh.cells, mesh.cell_data["kind"]):
-        if block.type == "line" and int(kinds[0]) == KIND["constraint"]:
-            for n, cell in enumerate(block.data):
-                ax.plot(*deformed[cell].T, color="k", lw=1.0, zorder=2,
-                        label="rigid links, deformed" if n == 0 else None)
+    links = [deformed[cell] for block, kinds in zip(mesh.cells, mesh.cell_data["kind"])
+             if block.type == "line" and int(kinds[0]) == KIND["constraint"] for cell in block.data]
+    _lines(ax, links, "rigid links and joints, deformed", "k", lw=1.0, zorder=2)
     corners = list(dict.fromkeys(leg.platform_point for leg in machine.legs))
     index = np.array([frame.nodes[name] for name in corners])
     if len(index) >= 3:
         index = index[platform_polygon(nodes[index])]
         ax.plot(*np.vstack([nodes[index], nodes[index[:1]]]).T, **UNDEFORMED, zorder=1)
-        ax.add_collection3d(Poly3DCollection([deformed[index]], facecolor="0.75", edgecolor="k", lw=1.2, alpha=0.45))
+        ax.add_collection3d(Poly3DCollection([deformed[index]], facecolor="0.75", edgecolor="k", lw=1.2, alpha=0.45,
+                                             zorder=2))
         ax.plot([], [], color="0.75", lw=6, alpha=0.6, label="platform (rigid), deformed")
     ground = nodes[[frame.nodes[f"leg{k}.ground"] for k in range(machine.n_legs)]]
     ax.scatter(*ground.T, marker="^", s=55, color="k", depthshade=False, label="legs' ground nodes (fixed), leg 1-6",
