@@ -23,6 +23,8 @@ from fem.vtk import read_field_data
 
 MACHINES = ["6ups-cubic", "6ups-gough", "6pus-hexaglide", "6rus"]
 UNITS = ("fx", "fy", "fz", "mx", "my", "mz")
+UNIT_TEXTS = ("unit force f_x = 1 N at P", "unit force f_y = 1 N at P", "unit force f_z = 1 N at P",
+              "unit moment m_x = 1 N m at P", "unit moment m_y = 1 N m at P", "unit moment m_z = 1 N m at P")
 
 
 @pytest.fixture(scope="module", params=MACHINES)
@@ -76,7 +78,7 @@ def test_unit_files_are_the_columns_of_the_reported_compliance(written):
         six = np.concatenate([mesh.point_data["displacement"], mesh.point_data["rotation"]], axis=1)
         np.testing.assert_allclose(six[P], C[:, j], rtol=0, atol=1e-12 * np.abs(C[:, j]).max())
         total = total + case.wrench[j] * six
-        assert read_field_data(out / f"{name}_unit_{u}.vtu")["load_case"].startswith(f"unit ")
+        assert read_field_data(out / f"{name}_unit_{u}.vtu")["load_case"] == UNIT_TEXTS[j]
     wrench = meshio.read(out / f"{name}.vtu")
     six = np.concatenate([wrench.point_data["displacement"], wrench.point_data["rotation"]], axis=1)
     np.testing.assert_allclose(six, total, rtol=0, atol=1e-10 * np.abs(total).max())

@@ -39,8 +39,10 @@ def platform_polygon(points: np.ndarray) -> np.ndarray:
     """The order of ``points`` (k, 3) around their centroid in their best-fitting plane (a
     polygon through them, for k >= 3).
 
-    >>> platform_polygon(np.array([[1.0, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0]])).tolist()
-    [1, 3, 0, 2]
+    >>> square = np.array([[1.0, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0]])
+    >>> order = platform_polygon(square)  # every side sqrt(2), no diagonal
+    >>> np.linalg.norm(np.diff(square[np.r_[order, order[:1]]], axis=0), axis=1).round(6).tolist()
+    [1.414214, 1.414214, 1.414214, 1.414214]
     """
     centred = points - points.mean(axis=0)
     _, _, axes = np.linalg.svd(centred)
@@ -123,10 +125,45 @@ def _title(case, fem, scale: float) -> str:
             f"W = {wrench_text(case.wrench)} at P\n{moves}\n{turns}")
 
 
-def figure_spatial_machine(result, scale: float | None = None):
-    """The undeformed and deformed spatial machine: (figure, magnification)."""
+def _draw_platform(ax, machine, frame, nodes: np.ndarray, deformed: np.ndarray) -> None:
+    """The platform polygon through the legs' platform points: undeformed dashed, deformed filled."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
+    index = np.array([frame.nodes[name] for name in dict.fromkeys(leg.platform_point for leg in machine.legs)])
+    if len(index) < 3:
+        return
+    index = index[platform_polygon(nodes[index])]
+    ax.plot(*np.vstack([nodes[index], nodes[index[:1]]]).T, **UNDEFORMED, zorder=1)
+    ax.add_collection3d(Poly3DCollection([deformed[index]], facecolor="0.75", edgecolor="k", lw=1.2, alpha=0.45,
+                                         zorder=2))
+    ax.plot([], [], color="0.75", lw=6, alpha=0.6, label="platform (rigid), deformed")
+
+
+def _draw_markers(ax, case, frame, nodes: np.ndarray, deformed: np.ndarray, size: float) -> np.ndarray:
+    """The legs' ground nodes numbered 1 .. 6, the PUS sliders, P and the force's direction;
+    returns the ground nodes' positions (n_legs, 3)."""
+    machine = case.machine
+    ground = nodes[[frame.nodes[f"leg{k}.ground"] for k in range(machine.n_legs)]]
+    ax.scatter(*ground.T, marker="^", s=55, color="k", depthshade=False,
+               label=f"legs' ground nodes (fixed), leg 1-{machine.n_legs}", zorder=4)
+    for k, x in enumerate(ground):
+        ax.text(*(x + np.array([0.0, 0.0, -0.045 * size])), str(k + 1), fontsize=9, ha="center", va="top")
+    sliders = [frame.nodes[f"leg{k}.slider"] for k, leg in enumerate(machine.legs) if leg.type == "PUS"]
+    if sliders:
+        ax.scatter(*deformed[sliders].T, marker="s", s=40, color="tab:green", depthshade=False, zorder=4,
+                   label="sliders on their drive springs, deformed")
+    P = deformed[frame.nodes["P"]]
+    ax.scatter(*P, marker="*", s=140, color="tab:purple", depthshade=False, label="tool point P, deformed", zorder=5)
+    force = np.asarray(case.wrench[:3], dtype=float)
+    if np.linalg.norm(force) > 0:
+        arrow = 0.18 * size * force / np.linalg.norm(force)
+        ax.quiver(*P, *arrow, color="tab:purple", lw=2, arrow_length_ratio=0.25)
+        ax.plot([], [], color="tab:purple", lw=2, label="force of the wrench at P (direction)")
+    return ground
+
+
+def figure_spatial_machine(result, scale: float | None = None):
+    """The undeformed and deformed spatial machine: (figure, magnification)."""
     from compare.models.spatial_fem import LOAD_CASES
 
     plt = pyplot()
@@ -154,32 +191,10 @@ def figure_spatial_machine(result, scale: float | None = None):
     links = [deformed[cell] for block, kinds in zip(mesh.cells, mesh.cell_data["kind"])
              if block.type == "line" and int(kinds[0]) == KIND["constraint"] for cell in block.data]
     _lines(ax, links, "rigid links and joints, deformed", "k", lw=1.0, zorder=2)
-    corners = list(dict.fromkeys(leg.platform_point for leg in machine.legs))
-    index = np.array([frame.nodes[name] for name in corners])
-    if len(index) >= 3:
-        index = index[platform_polygon(nodes[index])]
-        ax.plot(*np.vstack([nodes[index], nodes[index[:1]]]).T, **UNDEFORMED, zorder=1)
-        ax.add_collection3d(Poly3DCollection([deformed[index]], facecolor="0.75", edgecolor="k", lw=1.2, alpha=0.45,
-                                             zorder=2))
-        ax.plot([], [], color="0.75", lw=6, alpha=0.6, label="platform (rigid), deformed")
-    ground = nodes[[frame.nodes[f"leg{k}.ground"] for k in range(machine.n_legs)]]
-    ax.scatter(*ground.T, marker="^", s=55, color="k", depthshade=False, label="legs' ground nodes (fixed), leg 1-6",
-               zorder=4)
-    for k, x in enumerate(ground):
-        ax.text(*(x + np.array([0.0, 0.0, -0.045 * size])), str(k + 1), fontsize=9, ha="center", va="top")
-    sliders = [frame.nodes[f"leg{k}.slider"] for k, leg in enumerate(machine.legs) if leg.type == "PUS"]
-    if sliders:
-        ax.scatter(*deformed[sliders].T, marker="s", s=40, color="tab:green", depthshade=False, zorder=4,
-                   label="sliders on their drive springs, deformed")
-    P = deformed[frame.nodes["P"]]
-    ax.scatter(*P, marker="*", s=140, color="tab:purple", depthshade=False, label="tool point P, deformed", zorder=5)
-    force = np.asarray(case.wrench[:3], dtype=float)
-    if np.linalg.norm(force) > 0:
-        arrow = 0.18 * size * force / np.linalg.norm(force)
-        ax.quiver(*P, *arrow, color="tab:purple", lw=2, arrow_length_ratio=0.25)
-        ax.plot([], [], color="tab:purple", lw=2, label="force of the wrench at P (direction)")
+    _draw_platform(ax, machine, frame, nodes, deformed)
+    ground = _draw_markers(ax, case, frame, nodes, deformed, size)
     ax.plot([], [], **UNDEFORMED, label="undeformed")
-    drawn = np.vstack([nodes, deformed[:n_nodes], ground, *[seg for _, seg in guides]])
+    drawn = np.vstack([nodes, deformed, ground, *[seg for _, seg in guides]])
     equal_box(ax, drawn)
     for axis, name in zip((ax.xaxis, ax.yaxis, ax.zaxis), "xyz"):
         axis.set_major_locator(plt.MaxNLocator(5))
