@@ -37,7 +37,8 @@ wrenches of one scale (lengths over ``length``).  Any basis of that null space g
 K_leg (N -> N G for G invertible leaves it unchanged).
 
 The platform is rigid, so a leg's stiffness can be referred to P directly (E = P) or to its
-platform point A and moved (:func:`~analytic.spatial.screws.move_stiffness`): the same K.
+platform point A and moved (:func:`~analytic.spatial.screws.move_stiffness`): the same K, but
+better conditioned the second way (a chain's ``end``).
 """
 from __future__ import annotations
 
@@ -49,7 +50,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..parts import Drive
 from .description import SpaceBar
 from .links import link_compliance
-from .screws import move_compliance, prismatic_twist, revolute_twist, turn
+from .screws import move_compliance, move_stiffness, prismatic_twist, revolute_twist, turn
 
 RANK_RTOL = 1e-9
 """Singular values of J_q (scaled) below this times the largest count as zero: dependent passive
@@ -158,10 +159,14 @@ class Joint:
 class Chain:
     """A leg: its compliant ``parts`` (Link, DriveSpring, Bushing) and its passive ``joints``
     (Joint), each at its position at the n poses; the order does not enter (every part carries
-    the whole end wrench)."""
+    the whole end wrench).  ``end`` (n, 3) or (3,): the chain's own end (a leg's platform point),
+    where :func:`leg_stiffness` reduces it before moving the stiffness where it is asked for --
+    a compliance moved far from its parts is worse conditioned (by ~ (distance / size)^2) than
+    the stiffness moved there; None: reduced where asked."""
 
     parts: tuple
     joints: tuple = ()
+    end: ArrayLike | None = None
     name: str = ""
 
     def compliance(self, at: ArrayLike) -> NDArray:
@@ -218,8 +223,13 @@ def reduce_passive(C: ArrayLike, J: ArrayLike, length: float = 1.0, rtol: float 
 
 
 def leg_stiffness(chain: Chain, at: ArrayLike, length: float = 1.0) -> NDArray:
-    """(n, 6, 6) the leg's stiffness at ``at`` (n, 3): :func:`reduce_passive` of its chain."""
-    return reduce_passive(chain.compliance(at), chain.twists(at), length)
+    """(n, 6, 6) the leg's stiffness at ``at`` (n, 3): :func:`reduce_passive` of its chain at its
+    ``end`` (or at ``at``), moved to ``at``."""
+    at = np.atleast_2d(np.asarray(at, dtype=float))
+    if chain.end is None:
+        return reduce_passive(chain.compliance(at), chain.twists(at), length)
+    end = _points(chain.end, len(at))
+    return move_stiffness(reduce_passive(chain.compliance(end), chain.twists(end), length), at - end)
 
 
 def machine_stiffness(chains, at: ArrayLike, length: float = 1.0) -> NDArray:

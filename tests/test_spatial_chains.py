@@ -1,0 +1,326 @@
+"""Serial chains and the virtual-joint reduction (analytic.spatial.links, .chains) against closed
+forms, 30-digit quadrature and arithmetic, and the full-mobility model of analytic.spatial."""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import mpmath
+import numpy as np
+import pytest
+
+from analytic.geometry import LinearLaw
+from analytic.parts import Drive
+from analytic.spatial import (SpaceBar, SpatialLeg, SpatialMachine, Universal, analyze_spatial_machine,
+                              rotation_matrices, solve_spatial_legs)
+from analytic.spatial.chains import (Bushing, Chain, DriveSpring, Joint, Link, RigidChainError, leg_stiffness,
+                                     machine_stiffness, reduce_passive)
+from analytic.spatial.description import default_crank_zero, default_universal_axis
+from analytic.spatial.links import beam_tip_compliance, inverse_law_moments, member_axes, uniform_bar
+from analytic.spatial.screws import move_stiffness, turn
+
+E, G = 210e9, 81e9
+
+
+def relative_error(a, b) -> float:
+    return float(np.abs(np.asarray(a) - np.asarray(b)).max() / np.abs(np.asarray(b)).max())
+
+
+def unit(v) -> np.ndarray:
+    v = np.asarray(v, dtype=float)
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def test_a_cantilever_has_the_textbook_tip_compliance_in_both_planes():
+    """Tip of a uniform cantilever (Gere & Timoshenko, Mechanics of Materials, table of beam
+    deflections): P L^3 / 3EI and P L^2 / 2EI under a tip force, M L^2 / 2EI and M L / EI under
+    a tip moment, in each bending plane with its own I (a tip force +Vz turns the tip by -Vz L^2 /
+    2 E Iy about y); T L / GJ, N L / EA."""
+    L, A, Iy, Iz, J = 0.7, 3e-4, 2e-8, 5e-8, 6e-8
+    C = beam_tip_compliance(uniform_bar(E, A, Iy, Iz, J, G=G, count=1), L)[0]
+    expected = np.zeros((6, 6))
+    expected[0, 0], expected[3, 3] = L / (E * A), L / (G * J)
+    expected[1, 1], expected[1, 5], expected[5, 5] = L**3 / (3 * E * Iz), L**2 / (2 * E * Iz), L / (E * Iz)
+    expected[2, 2], expected[2, 4], expected[4, 4] = L**3 / (3 * E * Iy), -(L**2) / (2 * E * Iy), L / (E * Iy)
+    expected[5, 1], expected[4, 2] = expected[1, 5], expected[2, 4]
+    for i, j in zip(*np.nonzero(expected + np.eye(6))):
+        assert C[i, j] == pytest.approx(expected[i, j], rel=1e-14, abs=0.0)
+    assert np.count_nonzero(C) == np.count_nonzero(expected)
+    # the same link laid along a random direction: a ground force along its local z gives the
+    # textbook deflection along local z and rotation about local y at its tip
+    rng = np.random.default_rng(1)
+    start, d = rng.normal(size=3), unit(rng.normal(size=3))
+    end = start + L * d
+    chain = Chain((Link(uniform_bar(E, A, Iy, Iz, J, G=G), start, end, vecxz=rng.normal(size=3)),))
+    axes = member_axes(start, end, chain.parts[0].vecxz)[0]
+    t = chain.compliance(end[None])[0] @ np.concatenate([1e3 * axes[:, 2], np.zeros(3)])
+    assert t[:3] @ axes[:, 2] == pytest.approx(1e3 * L**3 / (3 * E * Iy), rel=1e-13)
+    assert t[3:] @ axes[:, 1] == pytest.approx(-1e3 * L**2 / (2 * E * Iy), rel=1e-13)
+
+
+def quad_flexibility(start: float, end: float, L: float, k: int) -> mpmath.mpf:
+    """int_0^L (L - x)^k / I(x) dx, I linear from start (x = 0) to end (x = L), 30 digits."""
+    with mpmath.workdps(30):
+        s, e = mpmath.mpf(start), mpmath.mpf(end)
+        return mpmath.quad(lambda x: (L - x) ** k / (s + (e - s) * x / L), [0, L])
+
+
+@pytest.mark.parametrize("law", [(1e-8, 1e-8), (1.1e-8, 1e-8), (1.49e-8, 1e-8), (1.6e-8, 1e-8), (0.6e-8, 1e-8),
+                                 (0.4e-8, 1e-8), (1e-8, 6e-8), (8e-8, 1e-8)])
+def test_a_tapered_link_has_the_flexibility_integrals_of_30_digit_quadrature(law):
+    """Every entry of a tapered link's tip compliance equals int_0^L (L - x)^k dx / (n E I(x))
+    (k = 0, 1, 2; and dx / (n E A), dx / (n G J)) by mpmath quadrature at 30 digits, on both sides
+    of the series/closed-form switch of inverse_law_moments (|I0 - I1| / I1 = 1/2)."""
+    L, n = 0.43, 2
+    area, Iy, Iz, J = LinearLaw(4e-4, 1.5e-4), LinearLaw(*law), LinearLaw(law[1], law[0]), LinearLaw(2e-8, 3.1e-8)
+    bar = SpaceBar(E=E, G=G, area=area, Iy=Iy, Iz=Iz, J=J, count=n)
+    C = beam_tip_compliance(bar, L)[0]
+    q = {k: (float(quad_flexibility(Iy.start, Iy.end, L, k)), float(quad_flexibility(Iz.start, Iz.end, L, k)))
+         for k in range(3)}
+    expected = {(0, 0): float(quad_flexibility(area.start, area.end, L, 0)) / (n * E),
+                (3, 3): float(quad_flexibility(J.start, J.end, L, 0)) / (n * G),
+                (1, 1): q[2][1] / (n * E), (1, 5): q[1][1] / (n * E), (5, 5): q[0][1] / (n * E),
+                (2, 2): q[2][0] / (n * E), (2, 4): -q[1][0] / (n * E), (4, 4): q[0][0] / (n * E)}
+    for (i, j), value in expected.items():
+        assert C[i, j] == pytest.approx(value, rel=2e-15)
+        assert C[j, i] == C[i, j]
+    # the closed form the full-mobility model uses for a crank agrees
+    assert C[1, 1] == pytest.approx(bar.bending_compliance(L, "z"), rel=1e-14)
+
+
+def test_inverse_law_moments_refuse_a_law_that_vanishes():
+    with pytest.raises(ValueError, match="> 0 at both ends"):
+        inverse_law_moments(0.0, 1.0)
+
+
+def test_a_clamped_beam_with_no_passive_joint_has_the_beam_elements_stiffness():
+    """A leg of one beam clamped to the ground and no passive joint: its stiffness at the tip is
+    the j-j block of the Euler-Bernoulli space frame element (Przemieniecki 1968, eq. 5.116):
+    EA/L, 12 EIz/L^3, 12 EIy/L^3, GJ/L, 4 EIy/L, 4 EIz/L, -6 EIz/L^2 (v, rz), +6 EIy/L^2 (w, ry);
+    laid along a random direction it is that block turned to the ground (Q K Q^T), and referred
+    to another point ~2 m away it is the block moved (the same body): to 1e-12 where the chain
+    is reduced at its end and moved, to 1e-10 only where its compliance is inverted there
+    (cond ~1e5)."""
+    L, A, Iy, Iz, J = 1.3, 5e-4, 3e-8, 7e-8, 9e-8
+    K = np.zeros((6, 6))
+    K[0, 0], K[3, 3] = E * A / L, G * J / L
+    K[1, 1], K[1, 5], K[5, 5] = 12 * E * Iz / L**3, -6 * E * Iz / L**2, 4 * E * Iz / L
+    K[2, 2], K[2, 4], K[4, 4] = 12 * E * Iy / L**3, 6 * E * Iy / L**2, 4 * E * Iy / L
+    K[5, 1], K[4, 2] = K[1, 5], K[2, 4]
+    rng = np.random.default_rng(3)
+    start = rng.normal(size=(4, 3))
+    end = start + L * unit(rng.normal(size=(4, 3)))
+    vecxz = rng.normal(size=3)
+    chain = Chain((Link(uniform_bar(E, A, Iy, Iz, J, G=G), start, end, vecxz),))
+    expected = turn(K, member_axes(start, end, vecxz))
+    assert relative_error(leg_stiffness(chain, end), expected) <= 1e-12
+    P = end + rng.normal(size=(4, 3))
+    assert relative_error(leg_stiffness(chain, P), move_stiffness(expected, P - end)) <= 1e-10
+    at_end = Chain(chain.parts, end=end)
+    assert relative_error(leg_stiffness(at_end, P), move_stiffness(expected, P - end)) <= 1e-12
+
+
+def test_a_chain_that_yields_to_nothing_in_a_constrained_direction_is_refused():
+    """A drive alone with no passive joint yields only along its axis: refused, not 0 or inf."""
+    chain = Chain((DriveSpring(Drive("linear", 1e7), (0.0, 0.0, 1.0)),))
+    with pytest.raises(RigidChainError, match="pose #0: the chain yields to no wrench"):
+        leg_stiffness(chain, np.zeros((1, 3)))
+
+
+def ups_chain(leg: SpatialLeg, B: np.ndarray, A: np.ndarray, bar: bool = True) -> Chain:
+    """A UPS leg as a chain: a universal joint at B (its first axis the description's, its second
+    normal to it and to the leg), the drive along the leg, the bar from B to A as a beam, a
+    spherical joint at A (n, 3)."""
+    u = unit(A - B)
+    first = np.broadcast_to(np.asarray(leg.universal.axis), u.shape)
+    second = unit(np.cross(first, u))
+    parts = (DriveSpring(leg.drive, u),) + ((Link(leg.bar, B, A, second),) if bar else ())
+    return Chain(parts, (Joint("U", B, np.stack([first, second], axis=1)), Joint("S", A)), end=A)
+
+
+def random_ups(rng) -> SpatialMachine:
+    """A 6-UPS of random geometry (base circle ~0.6 m, platform ~0.25 m), drives and tapered bars
+    with distinct bending laws."""
+    legs, platform = [], {"P": (0.0, 0.0, 0.0)}
+    for k in range(6):
+        angle = np.pi / 3 * k + rng.uniform(-0.3, 0.3)
+        base = (0.6 * np.cos(angle), 0.6 * np.sin(angle), rng.uniform(-0.05, 0.05))
+        top = angle + (0.5 if k % 2 else -0.5) + rng.uniform(-0.1, 0.1)
+        platform[f"A{k}"] = (0.25 * np.cos(top), 0.25 * np.sin(top), rng.uniform(-0.03, 0.03))
+        bar = SpaceBar(E=rng.uniform(70e9, 210e9), area=LinearLaw(rng.uniform(2e-4, 6e-4), rng.uniform(1e-4, 3e-4)),
+                       Iy=LinearLaw(3e-9, 1e-9), count=int(rng.integers(1, 3)))
+        legs.append(SpatialLeg("UPS", f"A{k}", base, Universal(default_universal_axis("UPS", base)),
+                               drive=Drive("linear", rng.uniform(1e6, 1e8)), bar=bar))
+    return SpatialMachine(tuple(legs), platform).check()
+
+
+def random_poses(rng, n: int, z: float) -> np.ndarray:
+    return np.column_stack([rng.uniform(-0.05, 0.05, (n, 2)), z + rng.uniform(-0.05, 0.05, n),
+                            rng.uniform(-0.15, 0.15, (n, 3))])
+
+
+def test_a_ups_leg_reduces_to_the_rank_one_stiffness_of_its_drive_and_bar_in_series():
+    """At its platform point A a UPS leg's stiffness is k u u^T on the force block and nothing
+    else, 1/k = 1/k_drive + L ln(A1/A0) / (n E (A1 - A0)) (the drive and the tapered bar in
+    series; Gosselin 1990): the bar's bending and torsion are taken by the passive joints."""
+    rng = np.random.default_rng(24)
+    machine = random_ups(rng)
+    config = solve_spatial_legs(machine, random_poses(rng, 5, 0.5))
+    for k, leg in enumerate(machine.legs):
+        B, A = config.points[f"leg{k}.joint"], config.points[leg.platform_point]
+        length = np.linalg.norm(A - B, axis=1)
+        a0, a1 = leg.bar.area.start, leg.bar.area.end
+        stiffness = 1.0 / (1.0 / leg.drive.stiffness + length * np.log(a1 / a0) / (leg.bar.count * leg.bar.E * (a1 - a0)))
+        u = unit(A - B)
+        expected = np.zeros((len(A), 6, 6))
+        expected[:, :3, :3] = stiffness[:, None, None] * u[:, :, None] * u[:, None, :]
+        assert relative_error(leg_stiffness(ups_chain(leg, B, A), A), expected) <= 1e-12
+
+
+def test_a_6_ups_through_chains_has_the_stiffness_of_the_full_mobility_model():
+    """Six UPS chains summed at P (machine_stiffness) = analyze_spatial_machine's K (issue 23's
+    model, Castigliano on two-force members), a random machine at several poses; the legs'
+    stiffnesses at their platform points moved to P give the same sum, and so do the chains
+    reduced at P itself.  One leg without a bar
+    (a drive alone: C_c singular, so the direct formula cannot be formed) is reduced too."""
+    rng = np.random.default_rng(2024)
+    for _ in range(2):
+        machine = random_ups(rng)
+        poses = random_poses(rng, 6, 0.5)
+        expected = analyze_spatial_machine(machine, poses, np.zeros(6)).stiffness
+        config = solve_spatial_legs(machine, poses)
+        P = config.points["P"]
+        chains = [ups_chain(leg, config.points[f"leg{k}.joint"], config.points[leg.platform_point])
+                  for k, leg in enumerate(machine.legs)]
+        assert relative_error(machine_stiffness(chains, P, length=0.25), expected) <= 1e-12
+        moved = sum(move_stiffness(leg_stiffness(c, config.points[leg.platform_point]),
+                                   P - config.points[leg.platform_point]) for c, leg in zip(chains, machine.legs))
+        assert relative_error(moved, expected) <= 1e-12
+        at_P = [replace(c, end=None) for c in chains]  # reduced at P itself
+        assert relative_error(machine_stiffness(at_P, P, length=0.25), expected) <= 1e-12
+    lone = SpatialMachine(tuple(SpatialLeg(**{**leg.__dict__, "bar": None}) for leg in machine.legs),
+                          machine.platform).check()
+    expected = analyze_spatial_machine(lone, poses, np.zeros(6)).stiffness
+    chains = [ups_chain(leg, config.points[f"leg{k}.joint"], config.points[leg.platform_point], bar=False)
+              for k, leg in enumerate(lone.legs)]
+    assert relative_error(machine_stiffness(chains, P), expected) <= 1e-12
+
+
+def random_rus(rng) -> SpatialMachine:
+    """Six RUS legs (tangential crank axes, cranks ~0.2 m that bend: tapered, Iy != Iz; rods
+    ~0.45 m with tapered areas), rotary drives."""
+    legs, platform = [], {"P": (0.0, 0.0, 0.0)}
+    for k in range(6):
+        angle = np.pi / 3 * k + rng.uniform(-0.2, 0.2)
+        radial = np.array([np.cos(angle), np.sin(angle), 0.0])
+        top = angle + (0.4 if k % 2 else -0.4)
+        platform[f"A{k}"] = (0.2 * np.cos(top), 0.2 * np.sin(top), 0.0)
+        axis = np.cross([0.0, 0.0, 1.0], radial)
+        crank = SpaceBar(E=E, area=LinearLaw(8e-4, 5e-4), Iy=LinearLaw(rng.uniform(2e-8, 4e-8), 1e-8),
+                         Iz=LinearLaw(rng.uniform(4e-8, 8e-8), 2e-8))
+        rod = SpaceBar(E=70e9, area=LinearLaw(rng.uniform(1e-4, 2e-4), 1e-4))
+        legs.append(SpatialLeg("RUS", f"A{k}", tuple(0.4 * radial), Universal(tuple(axis)), axis=tuple(axis),
+                               crank_zero=default_crank_zero(axis), crank_length=0.2 + rng.uniform(-0.02, 0.02),
+                               rod_length=0.45 + rng.uniform(-0.03, 0.03), drive=Drive("rotary", rng.uniform(1e4, 1e6)),
+                               bar=rod, crank=crank))
+    return SpatialMachine(tuple(legs), platform).check()
+
+
+def test_a_6_rus_with_bending_cranks_through_chains_has_the_full_mobility_models_stiffness():
+    """An RUS leg as a chain -- the rotary drive about the crank axis at B, the crank a beam
+    clamped in it (local z the crank axis), a universal joint at the crank's end E, the rod a
+    beam to A, a spherical joint at A -- summed over six legs equals analyze_spatial_machine's K
+    (its crank clamped in the drive, bending in and out of its plane) at several poses."""
+    rng = np.random.default_rng(31)
+    machine = random_rus(rng)
+    poses = random_poses(rng, 5, 0.35)
+    expected = analyze_spatial_machine(machine, poses, np.zeros(6), "-+-+-+").stiffness
+    config = solve_spatial_legs(machine, poses, "-+-+-+")
+    chains = []
+    for k, leg in enumerate(machine.legs):
+        B, Ej, A = config.points[f"leg{k}.base"], config.points[f"leg{k}.joint"], config.points[leg.platform_point]
+        a = np.broadcast_to(np.asarray(leg.axis), A.shape)
+        chains.append(Chain((DriveSpring(leg.drive, a, B), Link(leg.crank, B, Ej, a), Link(leg.bar, Ej, A, a)),
+                            (Joint("U", Ej, np.stack([a, unit(np.cross(a, A - Ej))], axis=1)), Joint("S", A)), end=A))
+    assert relative_error(machine_stiffness(chains, config.points["P"], length=0.2), expected) <= 1e-12
+
+
+def direct_reduction_mp(C: np.ndarray, J: np.ndarray, dps: int = 40) -> np.ndarray:
+    """K_c - K_c J (J^T K_c J)^-1 J^T K_c, K_c = C^-1 (Pashkevich, Chablat, Wenger 2009), in
+    mpmath at ``dps`` digits from the double entries of C and J."""
+    with mpmath.workdps(dps):
+        Kc = mpmath.matrix(C.tolist()) ** -1
+        Jm = mpmath.matrix(J.tolist())
+        K = Kc - Kc * Jm * (Jm.T * Kc * Jm) ** -1 * Jm.T * Kc
+        return np.array(K.tolist(), dtype=float)
+
+
+def direct_reduction(C: np.ndarray, J: np.ndarray) -> np.ndarray:
+    """The same formula in double precision."""
+    Kc = np.linalg.inv(C)
+    return Kc - Kc @ J @ np.linalg.solve(J.T @ Kc @ J, J.T @ Kc)
+
+
+@pytest.mark.parametrize("m", [1, 3, 5])
+def test_the_null_space_reduction_equals_the_direct_formula_in_30_digit_arithmetic(m):
+    """On a well-conditioned chain (C = X X^T + I, random J of m columns) K_leg = N (N^T C N)^-1
+    N^T equals K_c - K_c J (J^T K_c J)^-1 J^T K_c evaluated in mpmath at 40 digits."""
+    rng = np.random.default_rng(m)
+    X = rng.normal(size=(6, 6))
+    C, J = X @ X.T + np.eye(6), rng.normal(size=(6, m))
+    K = reduce_passive(C[None], J[None])[0]
+    assert relative_error(K, direct_reduction_mp(C, J)) <= 1e-13
+    assert np.abs(K @ J).max() <= 1e-13 * np.abs(K).max()  # the passive joints move freely
+
+
+def stiff_where_the_joints_move(rng, eps: float):
+    """C = Q [[eps S1, sqrt(eps) X], [sqrt(eps) X^T, S2]] Q^T with J = Q[:, :3] G: a chain whose
+    parts are eps times as compliant in the directions its passive joints move as in the others
+    (a stiff drive or bar next to a bending one), cond(C) ~ 1/eps."""
+    Q = np.linalg.qr(rng.normal(size=(6, 6)))[0]
+    S1, S2 = (Y @ Y.T + np.eye(3) for Y in rng.normal(size=(2, 3, 3)))
+    X = 0.3 * rng.normal(size=(3, 3))
+    M = np.block([[eps * S1, np.sqrt(eps) * X], [np.sqrt(eps) * X.T, S2]])
+    return Q @ M @ Q.T, Q[:, :3] @ rng.normal(size=(3, 3))
+
+
+def test_the_null_space_reduction_keeps_its_digits_where_the_direct_formula_loses_them():
+    """cond(C) ~ 5e12: the direct formula in double keeps ~4 digits (it subtracts matrices 1e12
+    times larger than K_leg), the reduction all but one against the 40-digit direct one."""
+    rng = np.random.default_rng(12)
+    C, J = stiff_where_the_joints_move(rng, 1e-12)
+    expected = direct_reduction_mp(C, J)
+    assert relative_error(reduce_passive(C[None], J[None])[0], expected) <= 1e-14
+    assert relative_error(direct_reduction(C, J), expected) > 1e-6
+
+
+def test_a_rod_between_two_spherical_joints_has_its_axial_stiffness_only():
+    """A rod between spherical joints (a Delta's parallelogram bar): six passive twists of rank
+    five (the rod's spin is in both joints), K = (E A / L) u u^T at its end (Hooke)."""
+    rng = np.random.default_rng(6)
+    B = rng.normal(size=(3, 3))
+    A = B + 0.6 * unit(rng.normal(size=(3, 3)))
+    chain = Chain((Link(uniform_bar(E, 2e-4, 1e-9, 2e-9, 3e-9), B, A, (0.0, 0.0, 1.0)),),
+                  (Joint("S", B), Joint("S", A)))
+    u = unit(A - B)
+    expected = np.zeros((3, 6, 6))
+    expected[:, :3, :3] = E * 2e-4 / 0.6 * u[:, :, None] * u[:, None, :]
+    assert relative_error(leg_stiffness(chain, A), expected) <= 1e-12
+
+
+def test_a_bushing_alone_is_its_stiffness_turned_and_moved_and_a_rigid_entry_adds_nothing():
+    """A bushing of diagonal stiffness k in axes R at a point Q: K = turn(diag(k), R) at Q, moved
+    to any point; in series with a link, an infinite entry (rigid) leaves the link's stiffness
+    in that direction (1/k + c = c)."""
+    rng = np.random.default_rng(9)
+    R = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+    k = np.array([1e8, 2e8, 3e8, 1e5, 2e5, 3e5])
+    Q, at = rng.normal(size=3), rng.normal(size=(2, 3))
+    K = leg_stiffness(Chain((Bushing.from_stiffness(k, Q, R),), end=Q), at)
+    assert relative_error(K, move_stiffness(turn(np.diag(k), R), at - Q)) <= 1e-12
+    end = np.array([[0.5, 0.0, 0.0]])
+    link = Link(uniform_bar(E, 2e-4, 1e-8, 2e-8, 3e-8, G=G), np.zeros(3), end[0], (0.0, 0.0, 1.0))
+    rigid_axially = Bushing.from_stiffness([np.inf, 1e9, 1e9, 1e9, 1e9, 1e9], np.zeros(3))
+    K = leg_stiffness(Chain((link, rigid_axially)), end)
+    assert K[0, 0, 0] == pytest.approx(E * 2e-4 / 0.5, rel=1e-12)
+    with pytest.raises(ValueError, match="6 values > 0"):
+        Bushing.from_stiffness([1.0, 2.0, 0.0, 1.0, 1.0, 1.0], Q)
