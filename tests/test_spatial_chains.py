@@ -16,6 +16,7 @@ from analytic.spatial.chains import (Bushing, Chain, DriveSpring, Joint, Link, R
                                      machine_stiffness, reduce_passive)
 from analytic.spatial.description import default_crank_zero, default_universal_axis
 from analytic.spatial.links import beam_tip_compliance, inverse_law_moments, member_axes, uniform_bar
+from analytic.spatial.parallelograms import Parallelogram
 from analytic.spatial.screws import move_stiffness, turn
 
 E, G = 210e9, 81e9
@@ -169,7 +170,8 @@ def test_a_ups_leg_reduces_to_the_rank_one_stiffness_of_its_drive_and_bar_in_ser
         B, A = config.points[f"leg{k}.joint"], config.points[leg.platform_point]
         length = np.linalg.norm(A - B, axis=1)
         a0, a1 = leg.bar.area.start, leg.bar.area.end
-        stiffness = 1.0 / (1.0 / leg.drive.stiffness + length * np.log(a1 / a0) / (leg.bar.count * leg.bar.E * (a1 - a0)))
+        bar = length * np.log(a1 / a0) / (leg.bar.count * leg.bar.E * (a1 - a0))
+        stiffness = 1.0 / (1.0 / leg.drive.stiffness + bar)
         u = unit(A - B)
         expected = np.zeros((len(A), 6, 6))
         expected[:, :3, :3] = stiffness[:, None, None] * u[:, :, None] * u[:, None, :]
@@ -324,3 +326,77 @@ def test_a_bushing_alone_is_its_stiffness_turned_and_moved_and_a_rigid_entry_add
     assert K[0, 0, 0] == pytest.approx(E * 2e-4 / 0.5, rel=1e-12)
     with pytest.raises(ValueError, match="6 values > 0"):
         Bushing.from_stiffness([1.0, 2.0, 0.0, 1.0, 1.0, 1.0], Q)
+
+
+def random_parallelogram(rng, n: int):
+    """Two tapered bars of different areas, proximal joints A1, A2 = A1 + d (n, 3) and a common
+    rod vector of ~0.5 m (n, 3): a parallelogram at n poses."""
+    bars = tuple(SpaceBar(E=70e9, area=LinearLaw(rng.uniform(1e-4, 3e-4), rng.uniform(1e-4, 3e-4)))
+                 for _ in range(2))
+    A1 = rng.normal(size=(n, 3)) * 0.1
+    A2 = A1 + rng.normal(size=(n, 3)) * 0.1
+    rod = 0.5 * unit(rng.normal(size=(n, 3)))
+    return Parallelogram(bars, A1, A2, rod)
+
+
+def rod_chain(bar, A, B) -> Chain:
+    """A bar between two spherical joints, as a chain of its parts."""
+    return Chain((Link(bar, A, B, unit(np.cross(B - A, [0.3, 0.5, 0.7]))),), (Joint("S", A), Joint("S", B)), end=B)
+
+
+def test_a_parallelogram_in_closed_form_equals_its_two_bars_in_parallel():
+    """The closed-form parallelogram (a pull along u and a couple about its normal, four free
+    twists) reduced as one chain part = its two S-S bars as two chains from the same body,
+    summed (each its own rank-one E A / l stiffness), at random points and poses."""
+    rng = np.random.default_rng(41)
+    pa = random_parallelogram(rng, 5)
+    at = rng.normal(size=(5, 3))
+    A1, A2 = np.asarray(pa.first), np.asarray(pa.second)
+    expected = machine_stiffness([rod_chain(pa.bars[0], A1, A1 + pa.rod), rod_chain(pa.bars[1], A2, A2 + pa.rod)], at)
+    K = leg_stiffness(Chain((pa,), end=A1 + pa.rod), at)
+    assert relative_error(K, expected) <= 1e-12
+    assert np.linalg.matrix_rank(K[0], tol=1e-9 * np.abs(K[0]).max()) == 2
+
+
+def test_a_drive_in_series_with_a_parallelogram_has_the_condensed_two_body_stiffness():
+    """P-Pa leg (linear Delta, Orthoglide): a slider on a rail e held by its drive k_d, then a
+    parallelogram.  Independently: the energy k_d s^2 / 2 + (t - s e6)^T K_pa (t - s e6) / 2 of
+    the slider's travel s and the platform's twist t, K_pa = sum_i k_i zeta_i zeta_i^T (the bars'
+    line wrenches, k_i = 1 / (l ln(A1/A0) / (E (A1 - A0)))), minimized over s:
+    K = K_pa - K_pa e6 e6^T K_pa / (k_d + e6^T K_pa e6), e6 = (e, 0)."""
+    rng = np.random.default_rng(42)
+    pa = random_parallelogram(rng, 4)
+    e = unit(rng.normal(size=3))
+    k_d = 3e7
+    A1, A2, rod = np.asarray(pa.first), np.asarray(pa.second), np.asarray(pa.rod)
+    at = A1 + rod
+    l = np.linalg.norm(rod, axis=1)
+    u = rod / l[:, None]
+    K_pa = np.zeros((4, 6, 6))
+    for bar, B in zip(pa.bars, (A1 + rod, A2 + rod)):
+        a0, a1 = bar.area.start, bar.area.end
+        k = 1.0 / (l * np.log(a1 / a0) / (bar.E * (a1 - a0)))
+        zeta = np.concatenate([u, np.cross(B - at, u)], axis=1)
+        K_pa += k[:, None, None] * zeta[:, :, None] * zeta[:, None, :]
+    e6 = np.concatenate([e, np.zeros(3)])
+    Ke = K_pa @ e6
+    expected = K_pa - Ke[:, :, None] * Ke[:, None, :] / (k_d + Ke @ e6)[:, None, None]
+    K = leg_stiffness(Chain((DriveSpring(Drive("linear", k_d), e), pa), end=at), at)
+    assert relative_error(K, expected) <= 1e-12
+
+
+def test_a_parallelogram_whose_bars_share_a_line_is_refused():
+    bar = uniform_bar(E, 1e-4, 1e-9, 1e-9, 1e-9)
+    pa = Parallelogram((bar, bar), np.zeros(3), np.array([0.0, 0.0, 0.2]), np.array([0.0, 0.0, 0.5]))
+    with pytest.raises(ValueError, match="lie on one line"):
+        leg_stiffness(Chain((pa,)), np.zeros((1, 3)))
+
+
+def test_bad_joints_and_links_are_refused_with_their_cause():
+    at = np.zeros((1, 3))
+    with pytest.raises(ValueError, match="unknown passive joint 'X'"):
+        Joint("X", at, np.eye(3)[:1]).twists(at)
+    with pytest.raises(ValueError, match="a joint U has 2 axis"):
+        Joint("U", at, np.eye(3)).twists(at)
+    with pytest.raises(ValueError, match="vecxz lies along the link"):
+        member_axes(np.zeros(3), np.array([0.0, 0.0, 1.0]), (0.0, 0.0, 2.0))

@@ -157,7 +157,8 @@ class Joint:
 
 @dataclass(frozen=True)
 class Chain:
-    """A leg: its compliant ``parts`` (Link, DriveSpring, Bushing) and its passive ``joints``
+    """A leg: its compliant ``parts`` (Link, DriveSpring, Bushing, Parallelogram -- a part with
+    passive twists of its own) and its passive ``joints``
     (Joint), each at its position at the n poses; the order does not enter (every part carries
     the whole end wrench).  ``end`` (n, 3) or (3,): the chain's own end (a leg's platform point),
     where :func:`leg_stiffness` reduces it before moving the stiffness where it is asked for --
@@ -178,9 +179,10 @@ class Chain:
         return C
 
     def twists(self, at: ArrayLike) -> NDArray:
-        """(n, 6, m) J_q at ``at`` (n, 3): the passive joints' unit twists, joint order."""
+        """(n, 6, m) J_q at ``at`` (n, 3): the passive joints' unit twists (joint order), then
+        those of the parts that move freely in some directions (a parallelogram's)."""
         at = np.atleast_2d(np.asarray(at, dtype=float))
-        cols = [joint.twists(at) for joint in self.joints]
+        cols = [joint.twists(at) for joint in self.joints + tuple(p for p in self.parts if hasattr(p, "twists"))]
         return np.concatenate(cols, axis=2) if cols else np.zeros((len(at), 6, 0))
 
 
