@@ -11,10 +11,11 @@ import pytest
 from analytic.geometry import LinearLaw
 from analytic.parts import Drive
 from analytic.spatial import (SpaceBar, SpatialLeg, SpatialMachine, Universal, analyze_spatial_machine,
-                              rotation_matrices, solve_spatial_legs)
+                              solve_spatial_legs)
 from analytic.spatial.chains import (Bushing, Chain, DriveSpring, Joint, Link, RigidChainError, leg_stiffness,
                                      machine_stiffness, reduce_passive)
 from analytic.spatial.description import default_crank_zero, default_universal_axis
+from analytic.spatial.leg_chains import chain_model_stiffness, leg_chain, spatial_chains
 from analytic.spatial.links import beam_tip_compliance, inverse_law_moments, member_axes, uniform_bar
 from analytic.spatial.parallelograms import Parallelogram
 from analytic.spatial.screws import move_stiffness, turn
@@ -127,17 +128,6 @@ def test_a_chain_that_yields_to_nothing_in_a_constrained_direction_is_refused():
         leg_stiffness(chain, np.zeros((1, 3)))
 
 
-def ups_chain(leg: SpatialLeg, B: np.ndarray, A: np.ndarray, bar: bool = True) -> Chain:
-    """A UPS leg as a chain: a universal joint at B (its first axis the description's, its second
-    normal to it and to the leg), the drive along the leg, the bar from B to A as a beam, a
-    spherical joint at A (n, 3)."""
-    u = unit(A - B)
-    first = np.broadcast_to(np.asarray(leg.universal.axis), u.shape)
-    second = unit(np.cross(first, u))
-    parts = (DriveSpring(leg.drive, u),) + ((Link(leg.bar, B, A, second),) if bar else ())
-    return Chain(parts, (Joint("U", B, np.stack([first, second], axis=1)), Joint("S", A)), end=A)
-
-
 def random_ups(rng) -> SpatialMachine:
     """A 6-UPS of random geometry (base circle ~0.6 m, platform ~0.25 m), drives and tapered bars
     with distinct bending laws."""
@@ -175,36 +165,27 @@ def test_a_ups_leg_reduces_to_the_rank_one_stiffness_of_its_drive_and_bar_in_ser
         u = unit(A - B)
         expected = np.zeros((len(A), 6, 6))
         expected[:, :3, :3] = stiffness[:, None, None] * u[:, :, None] * u[:, None, :]
-        assert relative_error(leg_stiffness(ups_chain(leg, B, A), A), expected) <= 1e-12
+        assert relative_error(leg_stiffness(leg_chain(config, k), A), expected) <= 1e-12
 
 
 def test_a_6_ups_through_chains_has_the_stiffness_of_the_full_mobility_model():
-    """Six UPS chains summed at P (machine_stiffness) = analyze_spatial_machine's K (issue 23's
-    model, Castigliano on two-force members), a random machine at several poses; the legs'
-    stiffnesses at their platform points moved to P give the same sum, and so do the chains
-    reduced at P itself.  One leg without a bar
-    (a drive alone: C_c singular, so the direct formula cannot be formed) is reduced too."""
+    """Six UPS chains (universal joint, drive, bar as a beam, spherical joint) summed at P =
+    analyze_spatial_machine's K (issue 23's model, Castigliano on two-force members), random
+    machines at several poses, whether each leg is reduced at its platform point and moved to P
+    or at P itself.  Legs without a bar (a drive alone: C_c singular, so the direct formula
+    cannot even be formed) are reduced too."""
     rng = np.random.default_rng(2024)
     for _ in range(2):
         machine = random_ups(rng)
         poses = random_poses(rng, 6, 0.5)
         expected = analyze_spatial_machine(machine, poses, np.zeros(6)).stiffness
         config = solve_spatial_legs(machine, poses)
-        P = config.points["P"]
-        chains = [ups_chain(leg, config.points[f"leg{k}.joint"], config.points[leg.platform_point])
-                  for k, leg in enumerate(machine.legs)]
-        assert relative_error(machine_stiffness(chains, P, length=0.25), expected) <= 1e-12
-        moved = sum(move_stiffness(leg_stiffness(c, config.points[leg.platform_point]),
-                                   P - config.points[leg.platform_point]) for c, leg in zip(chains, machine.legs))
-        assert relative_error(moved, expected) <= 1e-12
-        at_P = [replace(c, end=None) for c in chains]  # reduced at P itself
-        assert relative_error(machine_stiffness(at_P, P, length=0.25), expected) <= 1e-12
-    lone = SpatialMachine(tuple(SpatialLeg(**{**leg.__dict__, "bar": None}) for leg in machine.legs),
-                          machine.platform).check()
+        assert relative_error(chain_model_stiffness(config), expected) <= 1e-12
+        at_P = [replace(c, end=None) for c in spatial_chains(config)]
+        assert relative_error(machine_stiffness(at_P, config.points["P"], length=0.25), expected) <= 1e-12
+    lone = SpatialMachine(tuple(replace(leg, bar=None) for leg in machine.legs), machine.platform).check()
     expected = analyze_spatial_machine(lone, poses, np.zeros(6)).stiffness
-    chains = [ups_chain(leg, config.points[f"leg{k}.joint"], config.points[leg.platform_point], bar=False)
-              for k, leg in enumerate(lone.legs)]
-    assert relative_error(machine_stiffness(chains, P), expected) <= 1e-12
+    assert relative_error(chain_model_stiffness(solve_spatial_legs(lone, poses)), expected) <= 1e-12
 
 
 def random_rus(rng) -> SpatialMachine:
@@ -227,23 +208,36 @@ def random_rus(rng) -> SpatialMachine:
     return SpatialMachine(tuple(legs), platform).check()
 
 
-def test_a_6_rus_with_bending_cranks_through_chains_has_the_full_mobility_models_stiffness():
-    """An RUS leg as a chain -- the rotary drive about the crank axis at B, the crank a beam
-    clamped in it (local z the crank axis), a universal joint at the crank's end E, the rod a
-    beam to A, a spherical joint at A -- summed over six legs equals analyze_spatial_machine's K
-    (its crank clamped in the drive, bending in and out of its plane) at several poses."""
+def random_pus(rng) -> SpatialMachine:
+    """Six PUS legs: tilted rails on a circle, rigid offsets, rods ~0.5 m with tapered areas,
+    linear drives."""
+    legs, platform = [], {"P": (0.0, 0.0, 0.0)}
+    for k in range(6):
+        angle = np.pi / 3 * k + rng.uniform(-0.2, 0.2)
+        radial = np.array([np.cos(angle), np.sin(angle), 0.0])
+        top = angle + (0.4 if k % 2 else -0.4)
+        platform[f"A{k}"] = (0.2 * np.cos(top), 0.2 * np.sin(top), 0.0)
+        rail = unit(np.array([0.0, 0.0, 1.0]) + rng.uniform(-0.2, 0.2, 3) * [1, 1, 0])
+        base = tuple(0.5 * radial)
+        legs.append(SpatialLeg("PUS", f"A{k}", base, Universal(default_universal_axis("PUS", base)),
+                               rail=tuple(rail), offset=tuple(rng.uniform(-0.03, 0.03, 3)),
+                               rod_length=0.5 + rng.uniform(-0.05, 0.05), drive=Drive("linear", rng.uniform(1e6, 1e8)),
+                               bar=SpaceBar(E=70e9, area=LinearLaw(rng.uniform(1e-4, 2e-4), 1e-4))))
+    return SpatialMachine(tuple(legs), platform).check()
+
+
+@pytest.mark.parametrize("kind", ["RUS", "PUS"])
+def test_rus_with_bending_cranks_and_pus_through_chains_have_the_full_mobility_models_stiffness(kind):
+    """RUS legs as chains -- the rotary drive about the crank axis at B, the crank a beam clamped
+    in it (local z the crank axis, Iy != Iz, tapered), a universal joint at its end, the rod a
+    beam, a spherical joint -- and PUS legs (drive along the rail, rigid offset, U, rod, S),
+    summed over six legs = analyze_spatial_machine's K (its crank clamped in the drive, bending
+    in and out of its plane) at several poses."""
     rng = np.random.default_rng(31)
-    machine = random_rus(rng)
-    poses = random_poses(rng, 5, 0.35)
-    expected = analyze_spatial_machine(machine, poses, np.zeros(6), "-+-+-+").stiffness
-    config = solve_spatial_legs(machine, poses, "-+-+-+")
-    chains = []
-    for k, leg in enumerate(machine.legs):
-        B, Ej, A = config.points[f"leg{k}.base"], config.points[f"leg{k}.joint"], config.points[leg.platform_point]
-        a = np.broadcast_to(np.asarray(leg.axis), A.shape)
-        chains.append(Chain((DriveSpring(leg.drive, a, B), Link(leg.crank, B, Ej, a), Link(leg.bar, Ej, A, a)),
-                            (Joint("U", Ej, np.stack([a, unit(np.cross(a, A - Ej))], axis=1)), Joint("S", A)), end=A))
-    assert relative_error(machine_stiffness(chains, config.points["P"], length=0.2), expected) <= 1e-12
+    machine, branch, z = (random_rus(rng), "-+-+-+", 0.35) if kind == "RUS" else (random_pus(rng), "+-+-+-", 0.45)
+    poses = random_poses(rng, 5, z)
+    expected = analyze_spatial_machine(machine, poses, np.zeros(6), branch).stiffness
+    assert relative_error(chain_model_stiffness(solve_spatial_legs(machine, poses, branch)), expected) <= 1e-12
 
 
 def direct_reduction_mp(C: np.ndarray, J: np.ndarray, dps: int = 40) -> np.ndarray:
