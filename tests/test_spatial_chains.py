@@ -394,3 +394,26 @@ def test_bad_joints_and_links_are_refused_with_their_cause():
         Joint("U", at, np.eye(3)).twists(at)
     with pytest.raises(ValueError, match="vecxz lies along the link"):
         member_axes(np.zeros(3), np.array([0.0, 0.0, 1.0]), (0.0, 0.0, 2.0))
+
+
+def test_a_prs_leg_holds_the_force_along_its_revolute_axis_by_its_bars_bending():
+    """A PRS leg (the 3-PRS head's): a slider on a rail e held by its drive k_d, a revolute of
+    axis r on it, a uniform bar of length L normal to r, a spherical joint at A.  It holds the
+    forces through A along the bar b and along r (the wrenches R and S cannot move): along b the
+    drive (b . e)^2 / k_d and the bar L / EA in series, along r the bar as a cantilever bent out
+    of the revolute's plane, L^3 / (3 E I) (Gere & Timoshenko), uncoupled:
+    K = N diag(1 / c) N^T, N = [(b, 0), (r, 0)] at A; the whole leg turned at random."""
+    L, A_, Iy, Iz, J, k_d = 0.6, 4e-4, 2e-8, 9e-8, 5e-8, 4e7
+    rng = np.random.default_rng(77)
+    R = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+    e, r = R @ [0.0, 0.0, 1.0], R @ [1.0, 0.0, 0.0]
+    slider = rng.normal(size=3)
+    b = R @ unit([0.0, 0.6, 0.8])
+    A = slider + L * b
+    chain = Chain((DriveSpring(Drive("linear", k_d), e), Link(uniform_bar(E, A_, Iy, Iz, J, G=G), slider, A, r)),
+                  (Joint("R", slider, r[None]), Joint("S", A)), end=A)
+    c = np.array([(b @ e) ** 2 / k_d + L / (E * A_), L**3 / (3 * E * Iy)])
+    N = np.zeros((6, 2))
+    N[:3, 0], N[:3, 1] = b, r
+    expected = N @ np.diag(1.0 / c) @ N.T
+    assert relative_error(leg_stiffness(chain, A[None])[0], expected) <= 1e-12
