@@ -123,9 +123,10 @@ def test_a_clamped_beam_with_no_passive_joint_has_the_beam_elements_stiffness():
 
 def test_a_chain_that_yields_to_nothing_in_a_constrained_direction_is_refused():
     """A drive alone with no passive joint yields only along its axis: refused, not 0 or inf."""
-    chain = Chain((DriveSpring(Drive("linear", 1e7), (0.0, 0.0, 1.0)),))
-    with pytest.raises(RigidChainError, match="pose #0: the chain yields to no wrench"):
-        leg_stiffness(chain, np.zeros((1, 3)))
+    chain = Chain((DriveSpring(Drive("linear", 1e7), (0.0, 0.0, 1.0)),), name="leg 2")
+    with pytest.raises(RigidChainError, match="leg 2: pose #0: the chain yields to no wrench") as err:
+        leg_stiffness(chain, np.zeros((3, 3)))
+    assert err.value.pose == 0
 
 
 def random_ups(rng) -> SpatialMachine:

@@ -25,16 +25,21 @@ cannot move (the null space of J_q^T); N^T t = N^T C_c N lam, and
 
     K_leg = N (N^T C_c N)^-1 N^T.
 
-That is the virtual-joint reduction of Pashkevich et al. (2009), K_leg = K_c - K_c J_q (J_q^T K_c J_q)^-1 J_q^T K_c with
-K_c = C_c^-1, without inverting C_c: both sides M have M J_q = 0 (N^T J_q = 0; and
-K_c J_q - K_c J_q (J_q^T K_c J_q)^-1 J_q^T K_c J_q = 0) and M C_c N = N (K_c C_c N - K_c J_q
-(..)^-1 J_q^T N = N), and [J_q, C_c N] is invertible (J_q a + C_c N b = 0 gives N^T C_c N b = 0,
-b = 0, a = 0 for J_q of full column rank), so they are one matrix.  The direct form subtracts
-two matrices as large as the chain's stiffest part (a bar's axial E A / L next to its bending
-3 E I / L^3, a rigid drive); this one never forms them and takes a singular C_c (a rigid part)
-where N^T C_c N stays regular.  N comes from the SVD of J_q in units that make twists and
-wrenches of one scale (lengths over ``length``).  Any basis of that null space gives the same
-K_leg (N -> N G for G invertible leaves it unchanged).
+That is the virtual-joint reduction of Pashkevich et al. (2009),
+
+    K_leg = K_c - K_c J_q (J_q^T K_c J_q)^-1 J_q^T K_c,   K_c = C_c^-1,
+
+without inverting C_c.  Proof: with J_q of full column rank m (else a basis of its range in its
+place) both sides M satisfy M J_q = 0 (N^T J_q = 0; K_c J_q - K_c J_q (..)^-1 J_q^T K_c J_q = 0)
+and M C_c N = N (N (N^T C_c N)^-1 N^T C_c N = N; K_c C_c N - K_c J_q (..)^-1 J_q^T N = N, as
+J_q^T N = 0), and the 6 columns [J_q, C_c N] are independent (J_q a + C_c N b = 0 gives
+N^T C_c N b = 0, so b = 0 and a = 0): M is fixed by its action on them.  The direct form
+subtracts two matrices as large as the chain's stiffest part (a bar's axial E A / L beside its
+bending 3 E I / L^3, a stiff drive) and needs C_c regular and J_q independent; this one never
+forms them, takes a singular C_c (a rigid part) where N^T C_c N stays regular, and dependent
+joints (a rod's spin between two spherical joints).  N comes from the SVD of J_q in units that
+give twists and wrenches one scale (lengths over ``length``); any basis of that null space gives
+the same K_leg (N -> N G, G invertible, leaves it unchanged).
 
 The platform is rigid, so a leg's stiffness can be referred to P directly (E = P) or to its
 platform point A and moved (:func:`~analytic.spatial.screws.move_stiffness`): the same K, but
@@ -158,9 +163,8 @@ class Joint:
 @dataclass(frozen=True)
 class Chain:
     """A leg: its compliant ``parts`` (Link, DriveSpring, Bushing, Parallelogram -- a part with
-    passive twists of its own) and its passive ``joints``
-    (Joint), each at its position at the n poses; the order does not enter (every part carries
-    the whole end wrench).  ``end`` (n, 3) or (3,): the chain's own end (a leg's platform point),
+    passive twists of its own) and its passive ``joints`` (Joint), each at its position at the n
+    poses; the order does not enter (every part carries the whole end wrench).  ``end`` (n, 3) or (3,): the chain's own end (a leg's platform point),
     where :func:`leg_stiffness` reduces it before moving the stiffness where it is asked for --
     a compliance moved far from its parts is worse conditioned (by ~ (distance / size)^2) than
     the stiffness moved there; None: reduced where asked."""
@@ -182,7 +186,7 @@ class Chain:
         """(n, 6, m) J_q at ``at`` (n, 3): the passive joints' unit twists (joint order), then
         those of the parts that move freely in some directions (a parallelogram's)."""
         at = np.atleast_2d(np.asarray(at, dtype=float))
-        cols = [joint.twists(at) for joint in self.joints + tuple(p for p in self.parts if hasattr(p, "twists"))]
+        cols = [joint.twists(at) for joint in tuple(self.joints) + tuple(p for p in self.parts if hasattr(p, "twists"))]
         return np.concatenate(cols, axis=2) if cols else np.zeros((len(at), 6, 0))
 
 
@@ -228,10 +232,12 @@ def leg_stiffness(chain: Chain, at: ArrayLike, length: float = 1.0) -> NDArray:
     """(n, 6, 6) the leg's stiffness at ``at`` (n, 3): :func:`reduce_passive` of its chain at its
     ``end`` (or at ``at``), moved to ``at``."""
     at = np.atleast_2d(np.asarray(at, dtype=float))
-    if chain.end is None:
-        return reduce_passive(chain.compliance(at), chain.twists(at), length)
-    end = _points(chain.end, len(at))
-    return move_stiffness(reduce_passive(chain.compliance(end), chain.twists(end), length), at - end)
+    end = at if chain.end is None else _points(chain.end, len(at))
+    try:
+        K = reduce_passive(chain.compliance(end), chain.twists(end), length)
+    except RigidChainError as err:
+        raise RigidChainError(f"{chain.name}: {err}" if chain.name else str(err), err.pose) from None
+    return K if chain.end is None else move_stiffness(K, at - end)
 
 
 def machine_stiffness(chains, at: ArrayLike, length: float = 1.0) -> NDArray:
