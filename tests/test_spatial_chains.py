@@ -418,3 +418,46 @@ def test_a_prs_leg_holds_the_force_along_its_revolute_axis_by_its_bars_bending()
     N[:3, 0], N[:3, 1] = b, r
     expected = N @ np.diag(1.0 / c) @ N.T
     assert relative_error(leg_stiffness(chain, A[None])[0], expected) <= 1e-12
+
+
+def linear_delta_legs(rng, P: np.ndarray, single: bool):
+    """Three P-Pa legs (a linear Delta / Orthoglide at one pose): rails e_i, the platform's
+    distal joints P + p_i -+ d_i / 2, rods of 0.5 m along random u_i, equal tapered bars; with
+    ``single`` each parallelogram is one bar on its centre line (two bars' area, count 2) with
+    spherical ends."""
+    chains, couples = [], []
+    bar = SpaceBar(E=70e9, area=LinearLaw(2e-4, 1.2e-4), count=1)
+    for i in range(3):
+        e, u = unit(rng.normal(size=3)), unit(np.eye(3)[i] + 0.3 * rng.normal(size=3))
+        p, d = 0.1 * rng.normal(size=3), 0.12 * unit(np.cross(u, rng.normal(size=3)))
+        B1, B2 = P + p - d / 2, P + p + d / 2
+        drive = DriveSpring(Drive("linear", rng.uniform(1e7, 1e8)), e)
+        if single:
+            centre = P + p
+            chains.append(Chain((drive, Link(replace(bar, count=2), centre - 0.5 * u, centre, d)),
+                                (Joint("S", centre - 0.5 * u), Joint("S", centre)), end=centre))
+        else:
+            chains.append(Chain((drive, Parallelogram((bar, bar), B1 - 0.5 * u, B2 - 0.5 * u, 0.5 * u)), end=P + p))
+        k = 1.0 / bar.axial_compliance(0.5)
+        couples.append((k * np.linalg.norm(d) ** 2 / 2, np.cross(d, u) / np.linalg.norm(d)))
+    return chains, couples
+
+
+def test_a_linear_delta_whose_parallelograms_become_single_bars_loses_exactly_their_couples():
+    """A 3-P-Pa machine minus the same machine with each parallelogram one bar on its centre line
+    = sum_i k_n,i (0, n_i)(0, n_i)^T: the couples about the parallelograms' normals n_i, of
+    stiffness k1 k2 D^2 / (k1 + k2) (two equal bars: k D^2 / 2), the pulls along the bars (in
+    series with the drives) being equal; the single-bar machine is a mechanism of three free
+    DOF, the parallelogram one holds all six (issue 24's Delta test)."""
+    rng = np.random.default_rng(3)
+    P = np.array([[0.05, -0.02, 0.4]])
+    pa, couples = linear_delta_legs(rng, P[0], single=False)
+    bars, _ = linear_delta_legs(np.random.default_rng(3), P[0], single=True)
+    K_pa, K_bar = machine_stiffness(pa, P)[0], machine_stiffness(bars, P)[0]
+    expected = np.zeros((6, 6))
+    for k_n, n in couples:
+        expected[3:, 3:] += k_n * np.outer(n, n)
+    assert relative_error(K_pa - K_bar, expected) <= 1e-12 * np.abs(K_pa).max() / np.abs(expected).max()
+    w = np.linalg.eigvalsh(K_bar)
+    assert np.sum(np.abs(w) <= 1e-12 * w.max()) == 3
+    assert np.linalg.eigvalsh(K_pa).min() > 0
