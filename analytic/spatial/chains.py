@@ -186,7 +186,8 @@ class Chain:
         """(n, 6, m) J_q at ``at`` (n, 3): the passive joints' unit twists (joint order), then
         those of the parts that move freely in some directions (a parallelogram's)."""
         at = np.atleast_2d(np.asarray(at, dtype=float))
-        cols = [joint.twists(at) for joint in tuple(self.joints) + tuple(p for p in self.parts if hasattr(p, "twists"))]
+        free = tuple(self.joints) + tuple(part for part in self.parts if hasattr(part, "twists"))
+        cols = [joint.twists(at) for joint in free]
         return np.concatenate(cols, axis=2) if cols else np.zeros((len(at), 6, 0))
 
 
