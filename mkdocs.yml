@@ -67,6 +67,7 @@ nav:
   - Reading the results: reading-results.md
   - Machines shipped: machines.md
   - Spatial machines: spatial-machines.md
+  - Legs as serial chains: spatial-chains.md
   - Dynamics: dynamics.md
   - Design studies: design-studies.md
   - What each assumption costs: assumptions.md
