@@ -10,15 +10,14 @@ import pytest
 
 from analytic.geometry import LinearLaw
 from analytic.parts import Drive
-from analytic.spatial import (SpaceBar, SpatialLeg, SpatialMachine, Universal, analyze_spatial_machine,
-                              solve_spatial_legs)
+from analytic.spatial import SpaceBar, SpatialMachine, analyze_spatial_machine, solve_spatial_legs
 from analytic.spatial.chains import (Bushing, Chain, DriveSpring, Joint, Link, RigidChainError, leg_stiffness,
                                      machine_stiffness, reduce_passive)
-from analytic.spatial.description import default_crank_zero, default_universal_axis
 from analytic.spatial.leg_chains import chain_model_stiffness, leg_chain, spatial_chains
 from analytic.spatial.links import beam_tip_compliance, inverse_law_moments, member_axes, uniform_bar
 from analytic.spatial.parallelograms import Parallelogram
 from analytic.spatial.screws import move_stiffness, turn
+from test_spatial_analytic import random_poses, random_pus_rus, random_ups
 
 E, G = 210e9, 81e9
 
@@ -129,27 +128,6 @@ def test_a_chain_that_yields_to_nothing_in_a_constrained_direction_is_refused():
     assert err.value.pose == 0
 
 
-def random_ups(rng) -> SpatialMachine:
-    """A 6-UPS of random geometry (base circle ~0.6 m, platform ~0.25 m), drives and tapered bars
-    with distinct bending laws."""
-    legs, platform = [], {"P": (0.0, 0.0, 0.0)}
-    for k in range(6):
-        angle = np.pi / 3 * k + rng.uniform(-0.3, 0.3)
-        base = (0.6 * np.cos(angle), 0.6 * np.sin(angle), rng.uniform(-0.05, 0.05))
-        top = angle + (0.5 if k % 2 else -0.5) + rng.uniform(-0.1, 0.1)
-        platform[f"A{k}"] = (0.25 * np.cos(top), 0.25 * np.sin(top), rng.uniform(-0.03, 0.03))
-        bar = SpaceBar(E=rng.uniform(70e9, 210e9), area=LinearLaw(rng.uniform(2e-4, 6e-4), rng.uniform(1e-4, 3e-4)),
-                       Iy=LinearLaw(3e-9, 1e-9), count=int(rng.integers(1, 3)))
-        legs.append(SpatialLeg("UPS", f"A{k}", base, Universal(default_universal_axis("UPS", base)),
-                               drive=Drive("linear", rng.uniform(1e6, 1e8)), bar=bar))
-    return SpatialMachine(tuple(legs), platform).check()
-
-
-def random_poses(rng, n: int, z: float) -> np.ndarray:
-    return np.column_stack([rng.uniform(-0.05, 0.05, (n, 2)), z + rng.uniform(-0.05, 0.05, n),
-                            rng.uniform(-0.15, 0.15, (n, 3))])
-
-
 def test_a_ups_leg_reduces_to_the_rank_one_stiffness_of_its_drive_and_bar_in_series():
     """At its platform point A a UPS leg's stiffness is k u u^T on the force block and nothing
     else, 1/k = 1/k_drive + L ln(A1/A0) / (n E (A1 - A0)) (the drive and the tapered bar in
@@ -189,42 +167,17 @@ def test_a_6_ups_through_chains_has_the_stiffness_of_the_full_mobility_model():
     assert relative_error(chain_model_stiffness(solve_spatial_legs(lone, poses)), expected) <= 1e-12
 
 
-def random_rus(rng) -> SpatialMachine:
-    """Six RUS legs (tangential crank axes, cranks ~0.2 m that bend: tapered, Iy != Iz; rods
-    ~0.45 m with tapered areas), rotary drives."""
-    legs, platform = [], {"P": (0.0, 0.0, 0.0)}
-    for k in range(6):
-        angle = np.pi / 3 * k + rng.uniform(-0.2, 0.2)
-        radial = np.array([np.cos(angle), np.sin(angle), 0.0])
-        top = angle + (0.4 if k % 2 else -0.4)
-        platform[f"A{k}"] = (0.2 * np.cos(top), 0.2 * np.sin(top), 0.0)
-        axis = np.cross([0.0, 0.0, 1.0], radial)
-        crank = SpaceBar(E=E, area=LinearLaw(8e-4, 5e-4), Iy=LinearLaw(rng.uniform(2e-8, 4e-8), 1e-8),
-                         Iz=LinearLaw(rng.uniform(4e-8, 8e-8), 2e-8))
+def with_compliant_links(machine: SpatialMachine, rng) -> SpatialMachine:
+    """The machine with tapered rods (bars) in every leg, cranks that bend (tapered, Iy != Iz)
+    in RUS legs and rigid offsets in PUS legs."""
+    legs = []
+    for leg in machine.legs:
         rod = SpaceBar(E=70e9, area=LinearLaw(rng.uniform(1e-4, 2e-4), 1e-4))
-        legs.append(SpatialLeg("RUS", f"A{k}", tuple(0.4 * radial), Universal(tuple(axis)), axis=tuple(axis),
-                               crank_zero=default_crank_zero(axis), crank_length=0.2 + rng.uniform(-0.02, 0.02),
-                               rod_length=0.45 + rng.uniform(-0.03, 0.03), drive=Drive("rotary", rng.uniform(1e4, 1e6)),
-                               bar=rod, crank=crank))
-    return SpatialMachine(tuple(legs), platform).check()
-
-
-def random_pus(rng) -> SpatialMachine:
-    """Six PUS legs: tilted rails on a circle, rigid offsets, rods ~0.5 m with tapered areas,
-    linear drives."""
-    legs, platform = [], {"P": (0.0, 0.0, 0.0)}
-    for k in range(6):
-        angle = np.pi / 3 * k + rng.uniform(-0.2, 0.2)
-        radial = np.array([np.cos(angle), np.sin(angle), 0.0])
-        top = angle + (0.4 if k % 2 else -0.4)
-        platform[f"A{k}"] = (0.2 * np.cos(top), 0.2 * np.sin(top), 0.0)
-        rail = unit(np.array([0.0, 0.0, 1.0]) + rng.uniform(-0.2, 0.2, 3) * [1, 1, 0])
-        base = tuple(0.5 * radial)
-        legs.append(SpatialLeg("PUS", f"A{k}", base, Universal(default_universal_axis("PUS", base)),
-                               rail=tuple(rail), offset=tuple(rng.uniform(-0.03, 0.03, 3)),
-                               rod_length=0.5 + rng.uniform(-0.05, 0.05), drive=Drive("linear", rng.uniform(1e6, 1e8)),
-                               bar=SpaceBar(E=70e9, area=LinearLaw(rng.uniform(1e-4, 2e-4), 1e-4))))
-    return SpatialMachine(tuple(legs), platform).check()
+        crank = SpaceBar(E=E, area=LinearLaw(8e-4, 5e-4), Iy=LinearLaw(rng.uniform(2e-8, 4e-8), 1e-8),
+                         Iz=LinearLaw(rng.uniform(4e-8, 8e-8), 2e-8)) if leg.type == "RUS" else None
+        offset = tuple(rng.uniform(-0.03, 0.03, 3)) if leg.type == "PUS" else leg.offset
+        legs.append(replace(leg, bar=rod, crank=crank, offset=offset))
+    return replace(machine, legs=tuple(legs)).check()
 
 
 @pytest.mark.parametrize("kind", ["RUS", "PUS"])
@@ -235,7 +188,8 @@ def test_rus_with_bending_cranks_and_pus_through_chains_have_the_full_mobility_m
     summed over six legs = analyze_spatial_machine's K (its crank clamped in the drive, bending
     in and out of its plane) at several poses."""
     rng = np.random.default_rng(31)
-    machine, branch, z = (random_rus(rng), "-+-+-+", 0.35) if kind == "RUS" else (random_pus(rng), "+-+-+-", 0.45)
+    machine = with_compliant_links(random_pus_rus(rng, kind), rng)
+    branch, z = ("-+-+-+", 0.35) if kind == "RUS" else ("+-+-+-", 0.45)
     poses = random_poses(rng, 5, z)
     expected = analyze_spatial_machine(machine, poses, np.zeros(6), branch).stiffness
     assert relative_error(chain_model_stiffness(solve_spatial_legs(machine, poses, branch)), expected) <= 1e-12
