@@ -14,7 +14,9 @@ from compare.casefiles.case import Case, FemOptions
 from compare.studies.difference import displacement_scales
 from compare.casefiles.errors import CaseError
 from compare.outputs.figures import pyplot, save
-from compare.outputs.table import csv_number, num, render_blocks_markdown, render_blocks_text
+from compare.casefiles.axes import DEFLECTION_NAMES, POSE_NAMES, ROTATIONS
+from compare.outputs.table import (ANGLES, UNITS_SHOWN, csv_number, num, render_blocks_markdown, render_blocks_text,
+                                   shown)
 
 MESHES = (1, 2, 4, 8, 16, 32, 64)
 
@@ -22,6 +24,11 @@ ERROR_METRIC = ("error = the largest of |dy - dy_ref| / s_t, |dz - dz_ref| / s_t
                 "with s_t = |(dy_ref, dz_ref)| (m) and s_r = max(|dphi_ref|, s_t / L) (rad), L the platform size; "
                 "largest %: the largest plain |x / x_ref - 1| of dy, dz, dphi (in %, over the non-zero ones)")
 """What the ``error`` and ``largest_percent`` columns (and JSON keys) are."""
+SPATIAL_ERROR_METRIC = ("error = the largest of |d_i - d_i,ref| / s_t over dx, dy, dz and |r_i - r_i,ref| / s_r over "
+                        "rx, ry, rz, with s_t = |(dx, dy, dz)_ref| (m) and s_r = max(|(rx, ry, rz)_ref|, s_t / L) "
+                        "(rad), L the platform size; largest %: the largest plain |x / x_ref - 1| of the six (in %, "
+                        "over the non-zero ones)")
+"""The same for a spatial machine's six deflection components."""
 
 
 def mesh_error(reference, d, length: float) -> tuple[float, list[float | None]]:
@@ -73,15 +80,16 @@ def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
         reference = machine_of(case).fem_batch(config, FemOptions(meshes[-1], "exact", meshes[-1]),
                                      detail=detail).displacement[0]
         length = machine_of(case).length_scale
-        scales = displacement_scales(reference, length).tolist()  # (s_t, s_t[, s_r]): no s_r for a point platform
-        s_t, s_r = scales[0], (scales[2] if len(scales) > 2 else None)
+        scales = displacement_scales(reference, length).tolist()  # s_t per translation, s_r per rotation
+        turns = ROTATIONS[len(scales)]
+        s_t, s_r = scales[0], (scales[turns[0]] if turns else None)
         for taper in ("stepped", "exact"):
             rows = []
             for n in meshes:
                 d = machine_of(case).fem_batch(config, FemOptions(n, taper, n), detail=detail).displacement[0]
                 error, components = mesh_error(reference, d, length)
                 plain = [c for c in components if c is not None]
-                rows.append({"elements": n, **dict(zip(("dy", "dz", "dphi"), map(float, d))), "error": error,
+                rows.append({"elements": n, **dict(zip(DEFLECTION_NAMES[len(d)], map(float, d))), "error": error,
                              "relative_components": components,
                              "largest_percent": 100.0 * max(plain) if plain else None})
             for prev, row in zip(rows, rows[1:]):
@@ -91,10 +99,17 @@ def run_convergence(case: Case, meshes=MESHES) -> dict[str, Any]:
             series.append({"model": label, "taper": taper, "rows": rows,
                            "scales": {"translation_m": s_t, "rotation_rad": s_r, "length_m": length},
                            "observed_order": float(np.mean(orders)) if orders and rows[-1]["error"] > 1e-12 else None})
-    return {"case": case.name, "pose": dict(zip(("y", "z", "phi")[:machine_of(case).n_dof], map(float, config.poses[0]))),
+    n_dof = machine_of(case).n_dof
+    return {"case": case.name, "pose": dict(zip(POSE_NAMES[n_dof], map(float, config.poses[0]))),
             "point": None if case.study.kind == "pose" else first,
             "reference": f"exact taper, {meshes[-1]} elements per bar and per member",
-            "error_metric": ERROR_METRIC, "series": series}
+            "error_metric": SPATIAL_ERROR_METRIC if n_dof == 6 else ERROR_METRIC, "series": series}
+
+
+def _quantities(study: dict[str, Any]) -> tuple[str, ...]:
+    """The deflection components of a convergence study: dy, dz, dphi (a point platform: dy, dz;
+    a spatial machine: dx, dy, dz, rx, ry, rz)."""
+    return DEFLECTION_NAMES[len(study["pose"])]
 
 
 def blocks(study: dict[str, Any]) -> list:
@@ -102,15 +117,15 @@ def blocks(study: dict[str, Any]) -> list:
     from compare.studies.report import pose_text
 
     p = study["pose"]
-    qs = ("dy", "dz", "dphi") if "phi" in p else ("dy", "dz")  # a point platform: no phi, no dphi
+    qs = _quantities(study)
     at = f"at {pose_text(p)}" + (
         f" (point {study['point']} of the study, its first valid one)" if study.get("point") is not None else "")
     out = [("text", [f"{study['case']}: mesh convergence of the FE deflection against the {study['reference']} "
                      "(the ref)", at, study.get("error_metric", ERROR_METRIC)])]
     for s in study["series"]:
         order = "mesh-independent (rounding)" if s["observed_order"] is None else f"observed order {s['observed_order']:.2f}"
-        rows = [[str(r["elements"]), num(r["dy"], ".6e"), num(r["dz"], ".6e"),
-                 *([num(math.degrees(r["dphi"]), ".6e")] if "dphi" in r else []),
+        digits = ".4e" if len(qs) == 6 else ".6e"  # six components in 100 columns
+        rows = [[str(r["elements"]), *(num(shown(q, r[q]), digits) for q in qs),
                  num(r["error"], ".2e"), num(r.get("largest_percent"), ".3g"), num(r.get("order"), ".2f")]
                 for r in s["rows"]]
         sc = s.get("scales")
@@ -118,7 +133,8 @@ def blocks(study: dict[str, Any]) -> list:
         scales = "" if not sc else (f"\n  s_t = {sc['translation_m']:.4e} m{rotation} "
                                     f"(L = {sc['length_m']:g} m)")
         out.append(("table", f"{s['model']}, {s['taper']} taper: {order}{scales}",
-                    ["elements", "dy (m)", "dz (m)", "dphi (deg)"][:1 + len(qs)] + ["error", "largest %", "order"],
+                    ["mesh" if len(qs) == 6 else "elements", *(f"{q} ({UNITS_SHOWN[q]})" for q in qs)]
+                    + ["error", "largest %", "order"],
                     rows))
     return out
 
@@ -134,14 +150,13 @@ def render_markdown(study: dict[str, Any]) -> str:
 def render_csv(study: dict[str, Any]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    angle = "phi" in study["pose"]  # a point platform has no dphi column
-    writer.writerow(["model", "taper", "elements", "dy_m", "dz_m", *(["dphi_rad"] if angle else []), "error", "order",
-                     "largest_percent"])
+    qs = _quantities(study)
+    writer.writerow(["model", "taper", "elements", *(f"{q}_{'rad' if q in ANGLES else 'm'}" for q in qs), "error",
+                     "order", "largest_percent"])
     for s in study["series"]:
         for r in s["rows"]:
-            writer.writerow([s["model"], s["taper"], r["elements"], csv_number(r["dy"]), csv_number(r["dz"]),
-                             *([csv_number(r["dphi"])] if angle else []), csv_number(r["error"]),
-                             csv_number(r.get("order")), csv_number(r.get("largest_percent"))])
+            writer.writerow([s["model"], s["taper"], r["elements"], *(csv_number(r[q]) for q in qs),
+                             csv_number(r["error"]), csv_number(r.get("order")), csv_number(r.get("largest_percent"))])
     return buffer.getvalue()
 
 
@@ -167,8 +182,12 @@ def figure_convergence(study: dict[str, Any]):
     first = study["series"][0]["rows"][0]["error"]
     ax.loglog(n, first * n**-2.0, "k:", lw=1, label="slope -2")
     ax.set_xlabel("elements per bar and per member")
-    ax.set_ylabel("error: the largest |x - x_ref| / scale of dy, dz, dphi\n(scale: s_t = |(dy, dz)_ref| for dy, dz; "
-                  "s_r = max(|dphi_ref|, s_t / L) for dphi)", fontsize=8)
+    if len(study["pose"]) == 6:
+        ax.set_ylabel("error: the largest |x - x_ref| / scale of dx ... rz\n(scale: s_t = |(dx, dy, dz)_ref| for the "
+                      "translations; s_r = max(|(rx, ry, rz)_ref|, s_t / L) for the rotations)", fontsize=8)
+    else:
+        ax.set_ylabel("error: the largest |x - x_ref| / scale of dy, dz, dphi\n(scale: s_t = |(dy, dz)_ref| for dy, dz; "
+                      "s_r = max(|dphi_ref|, s_t / L) for dphi)", fontsize=8)
     ax.set_title(f"Mesh convergence of the FE deflection: {study['case']}\nagainst the {study['reference']}", fontsize=9)
     if floor is not None:
         ax.annotate("the exact tapered element is mesh-independent: its curve is rounding, and it stops\n"
