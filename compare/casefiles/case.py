@@ -24,7 +24,9 @@ from compare.casefiles.errors import CaseError
 from compare.casefiles.inputs import read_text
 from compare.casefiles.limits import Limits
 from compare.casefiles.pose_csv import read_pose_csv
-from compare.casefiles.schema import REQUIRED, Section, check_number
+from compare.casefiles.schema import Section, check_number
+from compare.casefiles.study_values import (ANGLE_MAX_DEG, FAR, angle as _angle, either_angle as _either_angle,  # noqa: F401
+                                            grid_axis, length as _length)
 from compare.casefiles.spatial_block import check_spatial_pose, spatial_machine_size
 from compare.casefiles.yaml12 import short
 from compare.casefiles.laws import section_laws
@@ -467,10 +469,6 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
                 masses=masses)
 
 
-FAR = 1.0e4
-"""Poses beyond this many machine sizes from the origin are refused (docs/case-files.md, "What the tool refuses")."""
-
-
 def _check_coordinates(study: Study, params: RobotParameters | None, machine=None) -> None:
     """Refuse poses so far from the origin that the differences of their coordinates (the bars'
     directions, the platform's points) lose their digits: the rails are endless in the model,
@@ -593,33 +591,6 @@ def _pose_values(pose: Section, n_dof: int = 3) -> list[float]:
     return [pose.number("y"), pose.number("z"), _phi(pose, n_dof)]
 
 
-ANGLE_MAX_DEG = 3600.0
-"""Largest |angle| a case key gives (ten turns): beyond it an angle is a unit mistake or garbage,
-and the angles sampled from it (start_deg + 360 k / n) lose their digits."""
-
-
-def _within(value: float, bound: float, path: str, unit: str, why: str) -> float:
-    """``value`` if |value| <= ``bound``, else a :class:`CaseError` naming ``path`` and the bound."""
-    if not abs(value) <= bound:
-        raise CaseError(f"{path}: {value:g} {unit} is beyond +-{bound:g} {unit} ({why})", path)
-    return value
-
-
-def _angle(section: Section, key: str, default: Any = REQUIRED) -> float:
-    """An angle key, rad (``*_deg`` keys in degrees), within +-:data:`ANGLE_MAX_DEG`."""
-    deg = key.endswith("_deg")
-    bound = ANGLE_MAX_DEG if deg else float(np.radians(ANGLE_MAX_DEG))
-    value = _within(section.number(key, default), bound, section.key_path(key), "deg" if deg else "rad",
-                    "ten turns: an angle beyond is a unit mistake")
-    return float(np.radians(value)) if deg else value
-
-
-def _length(value: float, reach: float, path: str) -> float:
-    """A coordinate or length of a study, m, within ``reach`` (:data:`FAR` machine sizes)."""
-    return _within(value, reach, path, "m", f"{FAR:.0e} machine sizes: double precision loses the geometry's digits "
-                   "there; move the origin nearer the machine")
-
-
 def _phi(section: Section, n_dof: int = 3) -> float:
     """phi (rad) or phi_deg (deg) of a section, in rad; one of them is required -- and neither
     given for a point platform (``n_dof`` 2), whose poses carry phi = 0 (it moves no point)."""
@@ -630,16 +601,6 @@ def _phi(section: Section, n_dof: int = 3) -> float:
                                 f"which has no orientation: leave {key} out", section.key_path(key))
         return 0.0
     return _either_angle(section, "phi")
-
-
-def _either_angle(section: Section, name: str, default: Any = REQUIRED) -> float:
-    """The angle ``name`` (rad) or ``name_deg`` (deg) of a section, in rad; ``default`` where
-    neither is given (REQUIRED: ``name_deg`` is missing)."""
-    if section.has(name) and section.has(f"{name}_deg"):
-        raise CaseError(f"{section.path}: give {name} (rad) or {name}_deg, not both", section.key_path(name))
-    if default is not REQUIRED and not section.has(name) and not section.has(f"{name}_deg"):
-        return default
-    return _angle(section, name if section.has(name) else f"{name}_deg")
 
 
 SPATIAL_ONLY_POSE = ("x", "rx", "ry", "rz", "rx_deg", "ry_deg", "rz_deg")
@@ -767,21 +728,6 @@ def _axis(section: Section, key: str, reach: float = np.inf) -> tuple[float, flo
         raise CaseError(f"{axis.path}: needs stop > start and points >= 2, got {start!r}..{stop!r} with {n}",
                         axis.path)
     return start, stop, n, axis.path
-
-
-def grid_axis(start: float, stop: float, n: int) -> NDArray[np.float64]:
-    """n points from start to stop, each the double nearest the exact decimal value
-    start + k (stop - start) / (n - 1) of the ends as written (decimal arithmetic: -0.55, not
-    -0.5499999999999999).
-
-    >>> grid_axis(-0.6, 0.6, 49)[1:3].tolist()
-    [-0.575, -0.55]
-    """
-    from decimal import Decimal
-
-    a, b = Decimal(repr(float(start))), Decimal(repr(float(stop)))
-    step = (b - a) / (n - 1)
-    return np.array([float(a + step * k) for k in range(n - 1)] + [float(b)])
 
 
 def _workspace(ws: Section, limits: Limits, branches=BRANCHES, reach: float = np.inf,
