@@ -283,11 +283,11 @@ REFUSALS = [
     (mixed, "pose.branch", "++", "pose.branch", r"'\+\+' is not one of '\+\+\+\+'"),
     (hexapod, "wrench.fw", 1.0, "wrench.fw", r"unknown key"),
     # what a spatial case cannot give yet
-    (poseless, "trajectory", {"line": {}}, "trajectory.line", r"read as a list of poses \(trajectory\.poses"),
+    (poseless, "trajectory", {"line": {}}, "trajectory.line", r"trajectory\.line\.points: missing"),
     (poseless, "trajectory", {"poses": [{"x": 0, "y": 0, "z": 0.3, "phi": 0}]}, "trajectory.poses[0].phi",
      r"a spatial machine's orientation is rx, ry, rz"),
     (poseless, "trajectory", {"poses": []}, "trajectory.poses", r"non-empty list of \{x, y, z, rx_deg, ry_deg, rz_deg\}"),
-    (poseless, "workspace", {"y": {}}, "workspace", r"not read for a spatial machine yet"),
+    (poseless, "workspace", {"y": {}}, "workspace", r"workspace\.x: missing"),
     (hexapod, "masses", {"platform": {"m": 1.0}}, "masses", r"the platform's mass matrix is singular"),
     (hexapod, "reference", {"source": "x"}, "reference", r"not read for a spatial machine yet"),
     (hexapod, "detail", {"joints": True}, "detail", r"not read for a spatial machine yet"),

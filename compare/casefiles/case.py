@@ -71,6 +71,8 @@ class Study:
     poses : (n, 3) ndarray
         (y, z, phi), m, m, rad; a workspace grid is flattened with z varying fastest.  A point
         platform's poses carry phi = 0 (it has no orientation; phi moves none of its points).
+        A spatial machine's: (n, 6) (x, y, z, rx, ry, rz), m and rad, its grid flattened with
+        the last of ``grid_names`` varying fastest.
     parameter : (n,) ndarray
         Abscissa for plots along a trajectory (circle: angle in deg; line: arc length in m;
         a list: the point index).
@@ -80,7 +82,8 @@ class Study:
     magnification : float or None
         Factor for the deformed path in plots; None: automatic.
     grid : tuple of (ny,) and (nz,) ndarrays, or None
-        The workspace axes, m.
+        The workspace axes, m (a spatial machine's: two or three axes along ``grid_names``, m
+        and rad).
     near_singular_condition : float
         cond(A) above which a workspace point is drawn as near-singular.
     """
@@ -93,6 +96,9 @@ class Study:
     magnification: float | None = None
     grid: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
     near_singular_condition: float = 100.0
+    grid_names: tuple[str, ...] = ("y", "z")
+    """The pose coordinates the grid's axes run along: ("y", "z") in the plane; a spatial
+    machine's two (a slice, e.g. ("x", "rz")) or ("x", "y", "z") (a 3D grid), its axes in m and rad."""
 
 
 @dataclass(frozen=True)
@@ -606,8 +612,8 @@ def _phi(section: Section, n_dof: int = 3) -> float:
 SPATIAL_ONLY_POSE = ("x", "rx", "ry", "rz", "rx_deg", "ry_deg", "rz_deg")
 SPATIAL_ONLY_WRENCH = tuple(k for k in WRENCH_NAMES[6] if k not in WRENCH_NAMES[3])
 """Pose and wrench keys only a spatial machine has."""
-SPATIAL_STUDIES_LATER = ("workspace", "reference", "detail")
-"""Keys a spatial case cannot give yet (a pose and a trajectory's list of poses are read)."""
+SPATIAL_STUDIES_LATER = ("reference", "detail")
+"""Keys a spatial case cannot give yet (a pose, a trajectory, a map and masses are read)."""
 
 
 def _foreign_keys(section: Section, keys, why: str) -> None:
@@ -618,12 +624,12 @@ def _foreign_keys(section: Section, keys, why: str) -> None:
 
 
 def _refuse_spatial_studies(root: Section) -> None:
-    """A spatial machine's case is read for a pose or a list of poses: its maps, reference values,
+    """A spatial machine's case is read for a pose, a trajectory or a map: its reference values,
     assumption study and masses are not read yet -- refused, named, never read as planar."""
     for key in SPATIAL_STUDIES_LATER:
         if key in root.data:
             raise CaseError(f"{key}: not read for a spatial machine yet (points [x, y, z]): give a pose "
-                            "{x, y, z, rx_deg, ry_deg, rz_deg} (or trajectory.poses, a list of them) and a wrench "
+                            "{x, y, z, rx_deg, ry_deg, rz_deg} (or a trajectory or workspace of them) and a wrench "
                             "{fx, fy, fz, mx, my, mz}", key, at_key=True)
 
 
@@ -654,20 +660,31 @@ def _check_wrench_scale(wrench: NDArray[np.float64], key: str = "wrench") -> NDA
 def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path], branches=BRANCHES,
                 reach: float = np.inf, n_dof: int = 3) -> tuple[Study, str]:
     """circle | line | poses | csv, with phi, branch and the plot magnification; coordinates and
-    the radius within ``reach`` (m)."""
-    shapes = [k for k in ("circle", "line", "poses", "csv") if traj.has(k)]
+    the radius within ``reach`` (m).  A spatial machine's (``n_dof`` 6): line | circle | helix at
+    the trajectory's rx_deg, ry_deg, rz_deg (:mod:`compare.casefiles.spatial_study`), poses | csv
+    of six coordinates."""
+    names = ("circle", "line", "helix", "poses", "csv") if n_dof == 6 else ("circle", "line", "poses", "csv")
+    if n_dof != 6 and traj.has("helix"):
+        raise CaseError(f"{traj.key_path('helix')}: a helix leaves the plane: it is a spatial machine's trajectory "
+                        "(points [x, y, z]); a planar one is a circle, line, poses or csv", traj.key_path("helix"),
+                        at_key=True)
+    shapes = [k for k in names if traj.has(k)]
     if len(shapes) != 1:
-        raise CaseError(f"{traj.path}: give exactly one of circle, line, poses or csv (found "
+        raise CaseError(f"{traj.path}: give exactly one of {', '.join(names[:-1])} or csv (found "
                         f"{', '.join(shapes) or 'none'})", traj.path)
     shape = shapes[0]
-    if n_dof == 6 and shape != "poses":
-        path = traj.key_path(shape)
-        raise CaseError(f"{path}: a spatial machine's trajectory is read as a list of poses (trajectory.poses: "
-                        "[{x, y, z, rx_deg, ry_deg, rz_deg}, ...]) in this version; circle, line and csv are planar",
-                        path, at_key=True)
     branch = traj.string("branch", branches[0], choices=branches)
     magnification = traj.number("magnification", None, positive=True) if traj.has("magnification") else None
-    if shape in ("circle", "line"):
+    if n_dof == 6:
+        from compare.casefiles import spatial_study
+
+        spatial_study.refuse_planar(traj)
+        if shape in ("poses", "csv"):
+            spatial_study.refuse_orientation(traj, "listed poses" if shape == "poses" else "CSV poses")
+    if n_dof == 6 and shape in ("circle", "line", "helix"):
+        path3 = spatial_study.parametric(traj, shape, limits, reach)
+        poses, parameter, label, text = path3.poses, path3.parameter, path3.label, path3.text
+    elif shape in ("circle", "line"):
         phi = _phi(traj, n_dof)
         at_phi = f", phi = {np.degrees(phi):g} deg" if n_dof == 3 else ""
         spec = traj.section(shape)
@@ -732,7 +749,17 @@ def _axis(section: Section, key: str, reach: float = np.inf) -> tuple[float, flo
 
 def _workspace(ws: Section, limits: Limits, branches=BRANCHES, reach: float = np.inf,
                n_dof: int = 3) -> tuple[Study, str]:
-    """A (y, z) grid at a fixed phi (none for a point platform), its bounds within ``reach`` (m)."""
+    """A (y, z) grid at a fixed phi (none for a point platform), its bounds within ``reach`` (m);
+    a spatial machine's slice or 3D grid (:func:`compare.casefiles.spatial_study.grid`)."""
+    if n_dof == 6:
+        from compare.casefiles.spatial_study import grid
+
+        branch = ws.string("branch", branches[0], choices=branches)
+        near = ws.number("near_singular_condition", 100.0, positive=True)
+        spatial = grid(ws, limits, reach)
+        ws.close()
+        return Study("workspace", spatial.poses, np.arange(len(spatial.poses), dtype=float), "point", spatial.text,
+                     None, spatial.axes, near, spatial.names), branch
     y_axis, z_axis = _axis(ws, "y", reach), _axis(ws, "z", reach)
     limits.refuse("points", y_axis[2] * z_axis[2], f"the grid's {y_axis[2]:,} x {z_axis[2]:,} points",
                   ws.path)

@@ -26,7 +26,9 @@ CSV_NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|[-+]?(inf|infini
 def read_pose_csv(file: Path, key: str, limits: Limits | None = None, n_dof: int = 3) -> NDArray[np.float64]:
     """A CSV with a header naming y, z and phi_deg (or phi), one pose per row: (n, 3) poses
     (y, z, phi), m, m, rad.  A point platform (``n_dof`` 2) has the columns y and z only (a
-    phi column is refused); its poses carry phi = 0.
+    phi column is refused); its poses carry phi = 0.  A spatial machine's (``n_dof`` 6): the
+    columns x, y, z and any of rx_deg, ry_deg, rz_deg (or rx, ry, rz in rad; each 0 where its
+    column is absent, as in a pose's keys): (n, 6) poses (x, y, z, rx, ry, rz), m and rad.
 
     A relative path is resolved by the caller against the case file's folder.  Only a regular
     file of at most ``limits.csv_bytes`` is read; a UTF-8 BOM (Excel writes one) is dropped.
@@ -42,8 +44,10 @@ def read_pose_csv(file: Path, key: str, limits: Limits | None = None, n_dof: int
     numbers, header, counts, rows = _csv_rows(text, where, key) if _ODD.search(text) else _bulk_rows(text)
     header = [cell.strip() for cell in header]
     if not numbers.size:
-        raise CaseError(f"{where} is empty: it needs a header row with y, z and phi_deg (or phi)", key)
-    index, names = _columns(header, int(numbers[0]), where, key, n_dof)
+        needs = "x, y, z and rx_deg, ry_deg, rz_deg (or rx, ry, rz)" if n_dof == 6 else "y, z and phi_deg (or phi)"
+        raise CaseError(f"{where} is empty: it needs a header row with {needs}", key)
+    columns = _spatial_columns if n_dof == 6 else _columns
+    index, names = columns(header, int(numbers[0]), where, key, n_dof)
     data = numbers[1:]
     if not data.size:
         raise CaseError(f"{where} holds a header but no poses", key)
@@ -55,23 +59,30 @@ def read_pose_csv(file: Path, key: str, limits: Limits | None = None, n_dof: int
         raise CaseError(f"{where} row {data[k]}: {counts[k]} cells, but the header names {width} columns", key)
     cells = _flat_cells(rows, counts, width)
     used = [cells[c::width] for c in index]
-    poses = np.zeros((len(data), 3))
+    poses = np.zeros((len(data), 6 if n_dof == 6 else 3))
     plain = text.isascii() and "_" not in text
-    for k, (column, name, values) in enumerate(zip(index, names, used)):
+    at = [_SPATIAL_AT[name.removesuffix("_deg")] for name in names] if n_dof == 6 else range(len(names))
+    for k, column, name, values in zip(at, index, names, used):
         poses[:, k] = _to_float(values, lambda i: f"{where} row {data[i]}, column {column + 1} ({name})", key, plain)
-    if names[2:] == ("phi_deg",):
-        poses[:, 2] = np.radians(poses[:, 2])
+        if name.endswith("_deg"):
+            poses[:, k] = np.radians(poses[:, k])
     return poses
 
 
-def _columns(header: list[str], line: int, where: str, key: str, n_dof: int = 3) -> tuple[list[int], tuple[str, ...]]:
-    """The 0-based columns of y, z and the angle (none for a point platform, ``n_dof`` 2), and
-    their names, from the header row."""
+def _named_columns(header: list[str], line: int, where: str, key: str) -> dict[str, int]:
+    """The 1-based column of each name in the header row; a repeated name refused."""
     seen: dict[str, int] = {}
     for column, name in enumerate(header, start=1):
         if name in seen:
             raise CaseError(f"{where} row {line}: column {column} repeats the column name of column {seen[name]}", key)
         seen[name] = column
+    return seen
+
+
+def _columns(header: list[str], line: int, where: str, key: str, n_dof: int = 3) -> tuple[list[int], tuple[str, ...]]:
+    """The 0-based columns of y, z and the angle (none for a point platform, ``n_dof`` 2), and
+    their names, from the header row."""
+    seen = _named_columns(header, line, where, key)
     if "phi" in seen and "phi_deg" in seen:
         raise CaseError(f"{where} row {line}: give phi (rad) or phi_deg, not both (columns {seen['phi']} and "
                         f"{seen['phi_deg']})", key)
@@ -86,6 +97,32 @@ def _columns(header: list[str], line: int, where: str, key: str, n_dof: int = 3)
         raise CaseError(f"{where} row {line}: the header has no column {', '.join(missing)} (it needs {needs}, in any "
                         f"order; {len(header)} columns found)", key)
     return [seen[name] - 1 for name in names], names
+
+
+_SPATIAL_AT = {"x": 0, "y": 1, "z": 2, "rx": 3, "ry": 4, "rz": 5}
+"""The pose coordinate a spatial CSV column fills (an angle in rad or ``_deg``)."""
+
+
+def _spatial_columns(header: list[str], line: int, where: str, key: str, n_dof: int = 6) -> tuple[list[int], tuple[str, ...]]:
+    """The 0-based columns of x, y, z and of the angles the header gives (rx or rx_deg, ...),
+    and their names; phi refused (a planar machine's angle)."""
+    seen = _named_columns(header, line, where, key)
+    for planar in ("phi", "phi_deg"):
+        if planar in seen:
+            raise CaseError(f"{where} row {line}: column {seen[planar]} ({planar}): a spatial machine's orientation is "
+                            "rx, ry, rz (fixed-axis X-Y-Z angles, R = Rz Ry Rx): name the columns rx_deg, ry_deg, rz_deg "
+                            "(or rx, ry, rz in rad)", key)
+    missing = [c for c in ("x", "y", "z") if c not in seen]
+    if missing:
+        raise CaseError(f"{where} row {line}: the header has no column {', '.join(missing)} (it needs x, y, z and any of "
+                        f"rx_deg, ry_deg, rz_deg or rx, ry, rz, in any order; {len(header)} columns found)", key)
+    names = ["x", "y", "z"]
+    for angle in ("rx", "ry", "rz"):
+        if angle in seen and f"{angle}_deg" in seen:
+            raise CaseError(f"{where} row {line}: give {angle} (rad) or {angle}_deg, not both (columns {seen[angle]} "
+                            f"and {seen[angle + '_deg']})", key)
+        names += [name for name in (angle, f"{angle}_deg") if name in seen]
+    return [seen[name] - 1 for name in names], tuple(names)
 
 
 _FILLED = np.ones(256, dtype=bool)
