@@ -15,7 +15,7 @@ from compare.studies.dynamics import mode_lines
 from compare.studies.difference import study_differences
 from compare.outputs.figures import pyplot, save
 from compare.studies.sweep import SweepResult
-from compare.studies import small_displacement
+from compare.studies import small_displacement, spatial_trajectory
 from compare.outputs.table import (QUANTITIES, UNITS_SHOWN, csv_number, num, render_blocks_markdown, render_blocks_text, shown,
                     wrench_text)
 
@@ -32,6 +32,8 @@ def _range(values: np.ndarray) -> list[float]:
 
 def summary(result: SweepResult) -> dict[str, Any]:
     """The JSON summary of a trajectory (docs/reading-results.md)."""
+    if result.case.spatial:  # a spatial machine's study: its own module
+        return spatial_trajectory.summary(result)
     case, study = result.case, result.case.study
     series = {"analytic": result.analytic.displacement}
     if result.fem is not None:
@@ -72,6 +74,8 @@ def summary(result: SweepResult) -> dict[str, Any]:
 
 def blocks(summary_: dict[str, Any]) -> list:
     """The trajectory summary as text and table blocks (compare.outputs.table): the answer first."""
+    if summary_.get("dof") == 6:  # a spatial machine's study: its own module
+        return spatial_trajectory.blocks(summary_)
     head = [summary_["case"] + (f"  ({summary_['file']})" if summary_.get("file") else "")]
     qs = tuple(summary_["maxima"]["analytic"])  # dy, dz, dphi -- dy, dz for a point platform
     verdict = f"{summary_['valid']} of {summary_['points']} points valid"
@@ -136,6 +140,8 @@ def render_markdown(summary_: dict[str, Any]) -> str:
 
 def points_csv(result: SweepResult) -> str:
     """One row per trajectory point, SI units (phi and dphi in rad, phi also in deg)."""
+    if result.case.spatial:  # a spatial machine's study: its own module
+        return spatial_trajectory.points_csv(result)
     study = result.case.study
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
@@ -179,6 +185,8 @@ def _title(result: SweepResult) -> str:
 def figure_path(result: SweepResult, scale: float | None = None):
     """Desired vs deformed path, the difference magnified (the paper's Figures 12, 14, 16):
     (figure, magnification).  By default the largest deflection is drawn at ~8 % of the path."""
+    if result.case.spatial:  # a spatial machine's study: its own module
+        return spatial_trajectory.figure_path(result, scale)
     from compare.outputs.machine_figure import auto_scale, scale_text
 
     plt = pyplot()
@@ -225,6 +233,8 @@ def plot_path(path, result: SweepResult, scale: float | None, fmt: str):
 def figure_deflections(result: SweepResult):
     """dy, dz (um) and dphi (urad) along the path, both models overlaid, the paper's printed
     maximum as printed (the paper's Figures 13, 15, 17)."""
+    if result.case.spatial:  # a spatial machine's study: its own module
+        return spatial_trajectory.figure_deflections(result)
     plt = pyplot()
     study = result.case.study
     x = study.parameter

@@ -14,7 +14,7 @@ from compare.studies.dynamics import mode_lines
 from compare.studies.difference import study_differences
 from compare.outputs.figures import pyplot, save
 from compare.studies.sweep import SweepResult
-from compare.studies import small_displacement
+from compare.studies import small_displacement, spatial_workspace
 from compare.outputs.table import csv_number, num, render_blocks_markdown, render_blocks_text, wrench_text
 
 
@@ -71,6 +71,8 @@ def status(result: SweepResult) -> list[str]:
 
 
 def summary(result: SweepResult) -> dict[str, Any]:
+    if result.case.spatial:  # a spatial machine's map: its own module
+        return spatial_workspace.summary(result)
     case, study = result.case, result.case.study
     fields = grid_fields(result)
 
@@ -120,6 +122,8 @@ def summary(result: SweepResult) -> dict[str, Any]:
 
 def blocks(s: dict[str, Any]) -> list:
     """The workspace summary as text and table blocks (compare.outputs.table): the answer first."""
+    if s.get("dof") == 6:  # a spatial machine's map: its own module
+        return spatial_workspace.blocks(s)
     head = [s["case"] + (f"  ({s['file']})" if s.get("file") else "")]
     diff = s.get("max_difference_relative")
     counts = (f"{s['valid']} of {s['points']} points valid ({s['reachable']} reachable, {s['singular']} singular, "
@@ -175,6 +179,8 @@ def render_markdown(s: dict[str, Any]) -> str:
 
 
 def points_csv(result: SweepResult) -> str:
+    if result.case.spatial:  # a spatial machine's map: its own module
+        return spatial_workspace.points_csv(result)
     fields = grid_fields(result)
     names, columns = stiffness_indices.csv_columns(stiffness_indices.sweep_local(result))
     buffer = io.StringIO()
@@ -236,6 +242,8 @@ POINT_TITLES = {"k_free_min_N_per_m": "smaller translational stiffness,\neig. of
 def figure_maps(result: SweepResult):
     """Heatmaps of the workspace fields, the reachable boundary and the near-singular and
     singular cells drawn on the cell edges."""
+    if result.case.spatial:  # a spatial machine's map: its own module
+        return spatial_workspace.figure_maps(result)
     import matplotlib.colors as mcolors
     from matplotlib.collections import LineCollection, PolyCollection
     from matplotlib.lines import Line2D
