@@ -129,10 +129,15 @@ def _norm(values: NDArray, log: bool):
     return mcolors.Normalize(*(float(finite.min()), float(finite.max()))) if finite.size else None
 
 
-def _panel(ax, a, b, values, title, labels, valid, norm):
+def _panel(ax, a, b, values, title, labels, valid, norm, singular):
     """One map: ``values`` (na, nb) over the axes ``a`` (na,), ``b`` (nb,) on the colour scale
-    ``norm``, the invalid cells blank and their boundary drawn; returns the mesh."""
+    ``norm``, the ``singular`` cells grey, the other invalid ones blank, the valid points'
+    boundary drawn; returns the mesh."""
+    from matplotlib.colors import ListedColormap
+
     mesh = ax.pcolormesh(a, b, _shown(values, valid, norm).T, shading="nearest", cmap="viridis", norm=norm)
+    if singular.any():
+        ax.pcolormesh(a, b, np.where(singular, 1.0, np.nan).T, shading="nearest", cmap=ListedColormap(["0.35"]))
     if not valid.all() and valid.any():
         ax.contour(a, b, valid.T.astype(float), levels=[0.5], colors="k", linewidths=1.2)
     ax.set_title(title, fontsize=9)
@@ -160,6 +165,8 @@ def figure_maps(result: SweepResult):
     fields = grid_fields(result)
     shape = tuple(len(a) for a in study.grid)
     valid = result.valid.reshape(shape)
+    with np.errstate(invalid="ignore"):
+        singular = (np.isfinite(result.condition) & ~(result.condition <= case.max_condition)).reshape(shape)
     (a, la), (b, lb) = (axis_shown(n, g) for n, g in zip(study.grid_names[:2], study.grid[:2]))
     if len(shape) == 2:
         panels = [p for p in PANELS if p[0] in fields]
@@ -167,7 +174,7 @@ def figure_maps(result: SweepResult):
         for ax, (key, title, factor, log) in zip(axes.ravel(), panels):
             values = factor * fields[key].reshape(shape)
             norm = _norm(np.where(valid, values, np.nan), log)
-            fig.colorbar(_panel(ax, a, b, values, title, (la, lb), valid, norm), ax=ax, shrink=0.9)
+            fig.colorbar(_panel(ax, a, b, values, title, (la, lb), valid, norm, singular), ax=ax, shrink=0.9)
         for ax in axes.ravel()[len(panels):]:
             ax.axis("off")
     else:
@@ -180,11 +187,13 @@ def figure_maps(result: SweepResult):
             norm = _norm(np.where(valid, values, np.nan)[:, :, levels], log)
             for c, k in enumerate(levels):
                 mesh = _panel(axes[r, c], a, b, values[:, :, k], f"{title}\nat z = {study.grid[2][k]:g} m",
-                              (la, lb), valid[:, :, k], norm)
+                              (la, lb), valid[:, :, k], norm, singular[:, :, k])
             fig.colorbar(mesh, ax=axes[r, :], shrink=0.9)
     w = case.wrench
     fig.suptitle(f"{case.name}\n{study.description}\nW = ({', '.join(f'{v:g}' for v in w[:3])}) N, "
-                 f"({', '.join(f'{v:g}' for v in w[3:])}) N m at P; blank: unreachable or singular", fontsize=10)
+                 f"({', '.join(f'{v:g}' for v in w[3:])}) N m at P; grey: singular (cond(A) > "
+                 f"{case.max_condition:.0e}, refused); blank: out of reach; black line: the valid points' boundary",
+                 fontsize=10)
     return fig
 
 
