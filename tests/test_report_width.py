@@ -26,8 +26,9 @@ def _thinned(name: str, folder) -> str:
     grid = data.get("workspace")
     if not grid:
         return str(CASES / name)
-    for axis in ("y", "z"):
-        grid[axis]["points"] = min(grid[axis]["points"], 4)
+    for axis in grid.values():  # the ranges: y and z in the plane, any two or three of a spatial map
+        if isinstance(axis, dict) and "points" in axis:
+            axis["points"] = min(axis["points"], 4)
     import yaml
 
     copy = folder / name.replace("/", "_")
