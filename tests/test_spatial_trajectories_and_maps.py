@@ -162,7 +162,7 @@ def test_slice_map_points_equal_the_pose_by_pose_models():
         assert fields["translation_m"][i] == pytest.approx(np.linalg.norm(analytic.displacement[0, :3]), rel=1e-12)
     assert np.isnan(fields["dx_analytic_m"][2]) and np.isnan(fields["translation_m"][8])
     rows = csv_rows(workspace.points_csv(sweep))
-    assert [r["status"] for r in rows][:3] == ["ok", "ok", rows[2]["status"]] and rows[2]["status"].startswith("singular")
+    assert [r["status"] for r in rows][:2] == ["ok", "ok"] and rows[2]["status"].startswith("singular")
     assert rows[2]["dx_analytic_m"] == ""  # unknown: left empty, never 0
     summary = workspace.summary(sweep)
     assert summary["grid"]["kind"] == "slice" and summary["grid"]["fixed"] == {"y": 0.0, "z": 0.6, "rx": 0.0,
@@ -212,7 +212,8 @@ def test_the_figures_label_every_axis_with_its_unit():
                              "rz_deg": {"start": -10.0, "stop": 10.0, "points": 3}}))
     fig = workspace.figure_maps(run_sweep(case, with_fem=False, progress=False))
     maps = [a for a in fig.axes if a.get_title()]
-    assert len(maps) == 5  # without the FE: no FE - analytic map and {(a.get_xlabel(), a.get_ylabel()) for a in maps} == {("x (m)", "rz (deg)")}
+    assert len(maps) == 5  # without the FE: no FE - analytic map
+    assert {(a.get_xlabel(), a.get_ylabel()) for a in maps} == {("x (m)", "rz (deg)")}
 
 
 REFUSALS = [

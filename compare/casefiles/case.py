@@ -25,8 +25,8 @@ from compare.casefiles.inputs import read_text
 from compare.casefiles.limits import Limits
 from compare.casefiles.pose_csv import read_pose_csv
 from compare.casefiles.schema import Section, check_number
-from compare.casefiles.study_values import (ANGLE_MAX_DEG, FAR, angle as _angle, either_angle as _either_angle,  # noqa: F401
-                                            grid_axis, length as _length)
+from compare.casefiles.study_values import ANGLE_MAX_DEG, FAR, grid_axis  # noqa: F401 (ANGLE_MAX_DEG: re-exported)
+from compare.casefiles.study_values import angle as _angle, either_angle as _either_angle, length as _length
 from compare.casefiles.spatial_block import check_spatial_pose, spatial_machine_size
 from compare.casefiles.yaml12 import short
 from compare.casefiles.laws import section_laws

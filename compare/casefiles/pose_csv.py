@@ -103,19 +103,20 @@ _SPATIAL_AT = {"x": 0, "y": 1, "z": 2, "rx": 3, "ry": 4, "rz": 5}
 """The pose coordinate a spatial CSV column fills (an angle in rad or ``_deg``)."""
 
 
-def _spatial_columns(header: list[str], line: int, where: str, key: str, n_dof: int = 6) -> tuple[list[int], tuple[str, ...]]:
+def _spatial_columns(header: list[str], line: int, where: str, key: str,
+                     n_dof: int = 6) -> tuple[list[int], tuple[str, ...]]:
     """The 0-based columns of x, y, z and of the angles the header gives (rx or rx_deg, ...),
     and their names; phi refused (a planar machine's angle)."""
     seen = _named_columns(header, line, where, key)
     for planar in ("phi", "phi_deg"):
         if planar in seen:
             raise CaseError(f"{where} row {line}: column {seen[planar]} ({planar}): a spatial machine's orientation is "
-                            "rx, ry, rz (fixed-axis X-Y-Z angles, R = Rz Ry Rx): name the columns rx_deg, ry_deg, rz_deg "
-                            "(or rx, ry, rz in rad)", key)
+                            "rx, ry, rz (fixed-axis X-Y-Z angles, R = Rz Ry Rx): name the columns rx_deg, ry_deg, "
+                            "rz_deg (or rx, ry, rz in rad)", key)
     missing = [c for c in ("x", "y", "z") if c not in seen]
     if missing:
-        raise CaseError(f"{where} row {line}: the header has no column {', '.join(missing)} (it needs x, y, z and any of "
-                        f"rx_deg, ry_deg, rz_deg or rx, ry, rz, in any order; {len(header)} columns found)", key)
+        raise CaseError(f"{where} row {line}: the header has no column {', '.join(missing)} (it needs x, y, z and "
+                        f"any of rx_deg, ry_deg, rz_deg or rx, ry, rz, in any order; {len(header)} columns found)", key)
     names = ["x", "y", "z"]
     for angle in ("rx", "ry", "rz"):
         if angle in seen and f"{angle}_deg" in seen:

@@ -83,7 +83,8 @@ def plane_axes(normal: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArra
 def _count(spec: Section, shape: str, limits: Limits) -> int:
     n = spec.number("points", positive=True, integer=True)
     if n < 2:
-        raise CaseError(f"{spec.key_path('points')}: a {shape} needs at least 2 points, got {n}", spec.key_path("points"))
+        raise CaseError(f"{spec.key_path('points')}: a {shape} needs at least 2 points, got {n}",
+                        spec.key_path("points"))
     limits.refuse("points", n, f"the number of {shape} points", spec.key_path("points"))
     return int(n)
 

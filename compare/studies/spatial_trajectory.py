@@ -144,7 +144,8 @@ def figure_path(result: SweepResult, scale: float | None = None):
     ax.set_box_aspect(np.maximum(np.ptp(xyz, axis=0), 0.05 * span))
     ax.legend(loc="upper left", fontsize=8, frameon=False)
     peak = float(np.nanmax(np.linalg.norm(d_an, axis=1))) if result.valid.any() else math.nan
-    ax.set_title(f"{_title(result)}\ndeformed - desired {scale_text(scale)} (largest |(dx, dy, dz)| {peak * 1e6:.3g} um)",
+    ax.set_title(f"{_title(result)}\ndeformed - desired {scale_text(scale)} (largest |(dx, dy, dz)| "
+                 f"{peak * 1e6:.3g} um)",
                  fontsize=9)
     return fig, scale
 
