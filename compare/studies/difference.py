@@ -110,3 +110,27 @@ def difference(analytic: dict[str, Any], fem: dict[str, Any], length: float) -> 
     out_abs["energy_shares"] = {k: abs(fem["energy_shares"][k] - v) for k, v in analytic["energy_shares"].items()}
     worst = max(rel_d.max(), rel_f.max(), out_rel["compliance"], out_rel["stiffness"])
     return {"absolute": out_abs, "relative": out_rel, "max_relative": float(worst)}
+
+
+def study_max_difference(result, names) -> dict[str, Any]:
+    """The ``max_difference`` entry of a trajectory or map summary (a
+    :class:`compare.studies.sweep.SweepResult` with an FE model and a valid point): the largest
+    |FE - analytic| of each deflection component ``names`` (m, rad), the largest relative
+    difference and that of each quantity."""
+    from compare.models.machine import machine_of
+
+    delta = np.abs(result.fem.displacement - result.analytic.displacement)
+    rel = study_differences(result.analytic, result.fem, machine_of(result.case).length_scale)
+    return {"absolute": dict(zip(names, delta.max(axis=0).tolist())), "relative": float(rel["worst"].max()),
+            "relative_by_quantity": {k: float(np.max(v)) for k, v in rel.items() if k != "worst"}}
+
+
+def verdict(counts: str, max_difference: dict[str, Any] | None, where: str, names, forces: str) -> str:
+    """The answer first: "FE = analytic to 1e-13 ``where`` (largest relative difference over
+    ``names``, the ``forces``, C and K); ``counts``." -- or ``counts`` alone without an FE model."""
+    from compare.outputs.table import num
+
+    if max_difference is None:
+        return counts + "."
+    return (f"FE = analytic to {num(max_difference['relative'], '.1e')} {where} (largest relative difference over "
+            f"{', '.join(names)}, the {forces}, C and K); {counts}.")

@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 from compare.casefiles.axes import DEFLECTION_NAMES, POSE_NAMES, ROTATIONS
 from compare.models.machine import machine_of
 from compare.studies import small_displacement
-from compare.studies.difference import study_differences
+from compare.studies.difference import study_differences, study_max_difference
 from compare.studies.sweep import SweepResult
 
 QS = DEFLECTION_NAMES[6]
@@ -118,10 +118,6 @@ def model_summary(result: SweepResult) -> dict[str, Any]:
         "smallest_serial_margin_deg": extreme(fields["serial_margin_deg"], result.poses, np.nanargmin),
     }
     if result.fem is not None and result.valid.any():
-        delta = np.abs(result.fem.displacement - result.analytic.displacement)
-        rel = study_differences(result.analytic, result.fem, machine_of(case).length_scale)
-        out["max_difference"] = {"absolute": dict(zip(QS, delta.max(axis=0).tolist())),
-                                 "relative": float(rel["worst"].max()),
-                                 "relative_by_quantity": {k: float(np.max(v)) for k, v in rel.items() if k != "worst"}}
+        out["max_difference"] = study_max_difference(result, QS)
     out["small_displacement"] = small_displacement.study_entry(result)
     return out

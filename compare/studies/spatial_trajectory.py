@@ -13,6 +13,7 @@ import numpy as np
 from compare.outputs.figures import auto_scale, pyplot, save, scale_text
 from compare.outputs.table import csv_number, num, render_blocks_markdown, render_blocks_text, shown
 from compare.studies import small_displacement
+from compare.studies.difference import verdict
 from compare.studies.spatial_points import (CONVENTIONS, QS, SI_UNITS, deflections, model_summary,
                                             point_fields, pose_columns, pose_row)
 from compare.studies.sweep import SweepResult
@@ -34,13 +35,8 @@ def _pose_text(pose: dict[str, float]) -> str:
 def head_lines(s: dict[str, Any], where: str) -> list[str]:
     """The answer first: the verdict FE = analytic ``where`` (along the path, over the map), counts."""
     head = [s["case"] + (f"  ({s['file']})" if s.get("file") else "")]
-    verdict = f"{s['valid']} of {s['points']} points valid ({s['reachable']} reachable)"
-    if "max_difference" in s:
-        verdict = (f"FE = analytic to {num(s['max_difference']['relative'], '.1e')} {where} (largest relative "
-                   f"difference over {', '.join(QS)}, the leg forces, C and K); {verdict}.")
-    else:
-        verdict += "."
-    head.append(verdict)
+    head.append(verdict(f"{s['valid']} of {s['points']} points valid ({s['reachable']} reachable)",
+                        s.get("max_difference"), where, QS, "leg forces"))
     if s.get("small_displacement") and not s["small_displacement"]["ok"]:
         head.append(small_displacement.line(s["small_displacement"], s["valid"]))
     return head

@@ -12,7 +12,7 @@ from compare.casefiles.case import reference_mismatch
 from compare.studies import indices as stiffness_indices
 from compare.models.machine import machine_of
 from compare.studies.dynamics import mode_lines
-from compare.studies.difference import study_differences
+from compare.studies.difference import study_differences, study_max_difference, verdict
 from compare.outputs.figures import pyplot, save
 from compare.studies.sweep import SweepResult
 from compare.studies import small_displacement, spatial_trajectory
@@ -59,11 +59,7 @@ def summary(result: SweepResult) -> dict[str, Any]:
         "ranges": ranges,
     }
     if result.fem is not None and result.valid.any():
-        delta = np.abs(result.fem.displacement - result.analytic.displacement)
-        rel = study_differences(result.analytic, result.fem, machine_of(case).length_scale)
-        out["max_difference"] = {"absolute": dict(zip(qs, delta.max(axis=0).tolist())),
-                                 "relative": float(rel["worst"].max()),
-                                 "relative_by_quantity": {k: float(np.max(v)) for k, v in rel.items() if k != "worst"}}
+        out["max_difference"] = study_max_difference(result, qs)
     out["small_displacement"] = small_displacement.study_entry(result)
     out["spec"] = stiffness_indices.spec_dict(case)
     out["indices"] = stiffness_indices.global_indices(result)
@@ -78,13 +74,8 @@ def blocks(summary_: dict[str, Any]) -> list:
         return spatial_trajectory.blocks(summary_)
     head = [summary_["case"] + (f"  ({summary_['file']})" if summary_.get("file") else "")]
     qs = tuple(summary_["maxima"]["analytic"])  # dy, dz, dphi -- dy, dz for a point platform
-    verdict = f"{summary_['valid']} of {summary_['points']} points valid"
-    if "max_difference" in summary_:
-        verdict = (f"FE = analytic to {num(summary_['max_difference']['relative'], '.1e')} along the path (largest "
-                   f"relative difference over {', '.join(qs)}, the joint forces, C and K); {verdict}.")
-    else:
-        verdict += "."
-    head.append(verdict)
+    head.append(verdict(f"{summary_['valid']} of {summary_['points']} points valid", summary_.get("max_difference"),
+                        "along the path", qs, "joint forces"))
     if summary_.get("small_displacement") and not summary_["small_displacement"]["ok"]:
         head.append(small_displacement.line(summary_["small_displacement"], summary_["valid"]))
     paper = summary_["reference"].get("maxima", {})
