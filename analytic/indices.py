@@ -205,7 +205,12 @@ def homogenized_stiffness(K: ArrayLike, length: float) -> tuple[NDArray, NDArray
 def local_indices(C: ArrayLike, K: ArrayLike, force: float, moment: float, length: float) -> dict[str, NDArray]:
     """Every index of :data:`LOCAL`, each (n,), from C and K (n, 3, 3) under the specification
     (|f| <= force N, |m_x| <= moment N m) and the characteristic length (m); for a point
-    platform, C and K (n, 2, 2), the indices of :data:`POINT_PLATFORM` only."""
+    platform, C and K (n, 2, 2), the indices of :data:`POINT_PLATFORM` only (a spatial machine's
+    6 x 6 are refused: :mod:`analytic.spatial.indices` has its indices)."""
+    for name, M in (("C", C), ("K", K)):
+        if np.ndim(M) < 2 or np.shape(M)[-2:] not in ((2, 2), (3, 3)) or np.shape(M) != np.shape(C):
+            raise ValueError(f"{name} must be (n, 3, 3) (y, z, phi) or (n, 2, 2) (y, z) like C, got {np.shape(M)}: "
+                             "a spatial machine's indices are analytic.spatial.indices'")
     if np.shape(C)[-1] == 2:
         return point_platform_indices(C, K, force)
     C = np.asarray(C, dtype=float).reshape(-1, 3, 3)

@@ -1,7 +1,9 @@
 """Stiffness indices of a study, both models side by side (docs/reading-results.md): the
-local indices of :mod:`analytic.indices` at every valid point, their global values (mean, min,
-max over the valid points, where the extremes are, the fraction within the specification) and,
-for a workspace map, the largest regular workspace (:mod:`compare.studies.regular_workspace`)."""
+local indices at every valid point -- of :mod:`analytic.indices` for a planar machine, of
+:mod:`analytic.spatial.indices` for a spatial one (chosen by the machine's DOF count: a 2 x 2
+or 3 x 3 formula never meets a 6 x 6 matrix) --, their global values (mean, min, max over the
+valid points, where the extremes are, the fraction within the specification) and, for a
+planar workspace map, the largest regular workspace (:mod:`compare.studies.regular_workspace`)."""
 from __future__ import annotations
 
 import math
@@ -10,14 +12,21 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from analytic.indices import DIRECTIONS, LOCAL, UNITS, local_indices
+from analytic import indices as planar
+from analytic.indices import DIRECTIONS, LOCAL
+from analytic.spatial import indices as spatial
 
 from compare.models.machine import machine_of
 from compare.casefiles.case import Case, Spec
 
 STATS = ("mean", "min", "max")
 GLOBAL = tuple(name for name in LOCAL if name not in DIRECTIONS)
-"""The local indices that get global values (directions are mapped, not averaged)."""
+"""The local indices of a planar machine that get global values (directions are mapped, not
+averaged)."""
+SPATIAL_GLOBAL = spatial.LOCAL
+"""A spatial machine's: every local index (its ellipsoids' directions are reported apart)."""
+UNITS = {**planar.UNITS, **spatial.UNITS}
+"""The unit of every index, planar and spatial (a name means the same in both)."""
 
 LABELS = {"k_trans_min": "k_trans_min: smaller eig. inv(C_yz), rotation free",
           "k_trans_max": "k_trans_max: larger eig. inv(C_yz)",
@@ -28,7 +37,36 @@ LABELS = {"k_trans_min": "k_trans_min: smaller eig. inv(C_yz), rotation free",
           "worst_deflection": "worst_deflection: max |dP| under the spec",
           "worst_rotation": "worst_rotation: max |dphi| under the spec",
           "kh_min": "kh_min: min eig. of homogenized K", "kh_max": "kh_max: max eig. of homogenized K",
-          "kh_condition": "kh_condition: cond(homogenized K)"}
+          "kh_condition": "kh_condition: cond(homogenized K)",
+          "k_rot_min": "k_rot_min: smallest eig. inv(C_rr), translations free",
+          "k_rot_max": "k_rot_max: largest eig. inv(C_rr)",
+          "k_trans_held_min": "k_trans_held_min: smallest eig. K_xyz, rotations held",
+          "k_trans_held_max": "k_trans_held_max: largest eig. K_xyz",
+          "k_rot_held_min": "k_rot_held_min: smallest eig. K_rr, P held",
+          "k_rot_held_max": "k_rot_held_max: largest eig. K_rr",
+          "ellipsoid_major": "ellipsoid_major: compliance ellipsoid of C_xyz",
+          "ellipsoid_middle": "ellipsoid_middle: compliance ellipsoid of C_xyz",
+          "ellipsoid_minor": "ellipsoid_minor: compliance ellipsoid of C_xyz",
+          "rot_ellipsoid_major": "rot_ellipsoid_major: compliance ellipsoid of C_rr",
+          "rot_ellipsoid_middle": "rot_ellipsoid_middle: compliance ellipsoid of C_rr",
+          "rot_ellipsoid_minor": "rot_ellipsoid_minor: compliance ellipsoid of C_rr"}
+"""Labels of the indices (figures); a spatial machine's coupled_compliance is the largest
+eigenvalue of C_tr inv(C_rr) C_rt, its worst_rotation max |(rx, ry, rz)|."""
+
+
+def is_spatial(case: Case) -> bool:
+    """Whether the case's machine is spatial (6 DOF): its indices are :mod:`analytic.spatial.indices`'."""
+    return machine_of(case).n_dof == 6
+
+
+def index_names(case: Case) -> tuple[str, ...]:
+    """The local indices of the case's machine, in report order."""
+    return spatial.LOCAL if is_spatial(case) else LOCAL
+
+
+def global_names(case: Case) -> tuple[str, ...]:
+    """The local indices of the case's machine that get global values."""
+    return SPATIAL_GLOBAL if is_spatial(case) else GLOBAL
 
 
 def spec_of(case: Case) -> Spec:
@@ -47,13 +85,25 @@ def spec_dict(case: Case) -> dict[str, Any]:
             "max_rotation": s.max_rotation, "min_serial_margin": s.min_serial_margin, "max_condition": s.max_condition,
             "source": s.source, "length_scale": length_of(case),
             "length_scale_source": "indices.length_scale" if case.length_scale is not None else
-            machine_of(case).length_scale_source}
+            machine_of(case).length_scale_source, **_worst_case_method(case, s)}
+
+
+def _worst_case_method(case: Case, s: Spec) -> dict[str, str]:
+    """A spatial machine's ``worst_case_method``: how its worst cases are found (the planar ones
+    are closed forms, docs/reading-results.md)."""
+    if not is_spatial(case):
+        return {}
+    if s.force == 0.0 or s.moment == 0.0:
+        return {"worst_case_method": "closed form (F or M is zero: the largest singular value of one compliance block)"}
+    return {"worst_case_method": f"certified maximum (attained, within {spatial.RTOL:g} relative of a proven upper "
+                                 "bound; analytic/spatial/worst_case.py)"}
 
 
 def of_analysis(case: Case, analysis) -> dict[str, NDArray]:
     """The local indices of one model's analysis (its compliance and stiffness), each (n,)."""
     s = spec_of(case)
-    return local_indices(analysis.compliance, analysis.stiffness, s.force, s.moment, length_of(case))
+    compute = spatial.local_indices if is_spatial(case) else planar.local_indices
+    return compute(analysis.compliance, analysis.stiffness, s.force, s.moment, length_of(case))
 
 
 def _limited(case: Case) -> bool:
@@ -92,17 +142,25 @@ def _fsum_mean(values: NDArray) -> float:
 
 def _extreme(values: NDArray, poses: NDArray, pick: str) -> tuple[float, int]:
     """The min or max of the finite values and its point -- the first in (y, z, phi) order
-    among equal values, so that the point order of the study does not matter."""
+    (x, y, z, rx, ry, rz for a spatial machine) among equal values, so that the point order of
+    the study does not matter."""
     finite = np.flatnonzero(np.isfinite(values))
     target = values[finite].min() if pick == "min" else values[finite].max()
     ties = finite[values[finite] == target]
-    order = np.lexsort((poses[ties, 2], poses[ties, 1], poses[ties, 0]))
+    order = np.lexsort(poses[ties].T[::-1])
     return float(target), int(ties[order[0]])
+
+
+def _at(pose: NDArray, spatial_: bool) -> list[float]:
+    """JSON ``at``: [y, z] of a planar point, the whole pose [x, y, z, rx, ry, rz] (m, rad) of a
+    spatial one (its orientation may change along a path)."""
+    return [_clean(v) for v in (pose[:6] if spatial_ else pose[:2])]
 
 
 def global_indices(result, local: dict[str, dict[str, NDArray]] | None = None) -> dict[str, Any]:
     """JSON ``indices``: ``{"<stat>_<index>": {"analytic", "fem", "relative_difference", "unit",
-    "at": [y, z], "fem_at": [y, z]}}`` over the valid points, and ``fraction_within_spec``.
+    "at": [y, z], "fem_at": [y, z]}}`` over the valid points, and ``fraction_within_spec``
+    (``at``: [x, y, z, rx, ry, rz] for a spatial machine).
     ``relative_difference``: |FE - analytic| over the largest |analytic value| of the index in
     the study; ``at``: the point of the extreme (None for a mean), the first in (y, z, phi) order
     among equal values."""
@@ -112,7 +170,8 @@ def global_indices(result, local: dict[str, dict[str, NDArray]] | None = None) -
     valid = result.valid
     if not valid.any():
         return out
-    for name in (name for name in GLOBAL if name in local["analytic"]):
+    spatial_ = is_spatial(result.case)
+    for name in (name for name in global_names(result.case) if name in local["analytic"]):
         # the scale of the index over the study: a difference relative to it (as for the
         # deflections, docs/cli.md, "JSON output"), so that an index zero by symmetry somewhere does
         # not divide rounding by almost nothing
@@ -133,7 +192,7 @@ def global_indices(result, local: dict[str, dict[str, NDArray]] | None = None) -
                 else:
                     value, i = _extreme(np.where(finite, v, np.nan), poses, stat)
                     entry[model] = value
-                    entry["at" if model == "analytic" else "fem_at"] = [_clean(poses[i, 0]), _clean(poses[i, 1])]
+                    entry["at" if model == "analytic" else "fem_at"] = _at(poses[i], spatial_)
             a, f = entry.get("analytic"), entry.get("fem")
             entry["relative_difference"] = (abs(f - a) / scale if a is not None and f is not None and scale > 0
                                             and math.isfinite(a) and math.isfinite(f) else None)
@@ -256,6 +315,8 @@ def regular_workspace(result, local: dict[str, dict[str, NDArray]] | None = None
     from compare.studies.regular_workspace import Hole, Refiner, largest_regions
 
     case = result.case
+    if is_spatial(case):  # the planar search runs on (y, z) at one phi: never on a spatial map
+        raise ValueError("the largest regular workspace of a spatial machine is not built yet")
     local = sweep_local(result) if local is None else local
     y, z = case.study.grid
     phi = float(result.poses[0, 2])
@@ -307,7 +368,7 @@ def local_at_pose(case: Case, result) -> dict[str, Any]:
     a = of_analysis(case, result.analytic)
     f = of_analysis(case, result.fem)
     out: dict[str, Any] = {}
-    for name in (name for name in LOCAL if name in a):
+    for name in (name for name in index_names(case) if name in a):
         x, y = float(a[name][0]), float(f[name][0])
         rel = abs(y - x) / abs(x) if x and math.isfinite(x) and math.isfinite(y) else None
         out[name] = {"analytic": x, "fem": y, "relative_difference": rel, "unit": UNITS[name]}
@@ -315,6 +376,33 @@ def local_at_pose(case: Case, result) -> dict[str, Any]:
         out["within_spec"] = {"analytic": bool(within_spec(case, a)[0]), "fem": bool(within_spec(case, f)[0]),
                               "unit": "-"}
     return out
+
+
+def ellipsoids_at_pose(result) -> dict[str, Any]:
+    """JSON ``compliance_ellipsoids`` of a spatial pose report: per model, the translational and
+    rotational compliance ellipsoid's ``semi_axes`` (largest first; m/N, rad/(N m)) and
+    ``axes`` (the unit direction of each semi-axis, ground axes, its largest component
+    positive)."""
+    out: dict[str, Any] = {}
+    for model, analysis in (("analytic", result.analytic), ("fem", result.fem)):
+        found = spatial.ellipsoids(np.asarray(analysis.compliance[:1], dtype=float))
+        out[model] = {kind: {"semi_axes": axes[0].tolist(), "axes": np.swapaxes(vectors, 1, 2)[0].tolist(),
+                             "unit": "m/N" if kind == "translational" else "rad/(N m)"}
+                      for kind, (axes, vectors) in found.items()}
+    return out
+
+
+def ellipsoid_rows(found: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """Table rows: model, ellipsoid, semi-axis, its length and direction (x, y, z)."""
+    from compare.outputs.table import num
+
+    rows = []
+    for model, kinds in found.items():
+        for kind, e in kinds.items():
+            for name, length, axis in zip(("major", "middle", "minor"), e["semi_axes"], e["axes"]):
+                rows.append([model, kind, name, num(length, ".6e"),
+                             "(" + ", ".join(f"{v + 0.0:+.4f}" for v in axis) + ")"])
+    return ["model", "ellipsoid", "semi-axis", "length", "direction (x, y, z)"], rows
 
 
 SHOWN = {"ellipse_angle": (180 / math.pi, "deg"),
@@ -330,18 +418,19 @@ def global_rows(indices: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     """Table rows: index (unit) | mean | min | at | max | at | FE vs analytic (largest of the three)."""
     from compare.outputs.table import num
 
-    header = ["index (unit)", "mean", "min", "at (y, z) m", "max", "at (y, z) m", "FE rel."]
+    names = [key[len("mean_"):] for key in indices if key.startswith("mean_")]  # in the study's order
+    spatial_ = any(len(e.get("at") or ()) == 6 for e in indices.values() if isinstance(e, dict))
+    where = "at (x, y, z) m" if spatial_ else "at (y, z) m"  # a spatial pose's orientation: in the JSON
+    header = ["index (unit)", "mean", "min", where, "max", where, "FE rel."]
     rows = []
 
     def at(entry):
         if not entry.get("at"):
             return "-"
-        y, z = (round(v, 4) + 0.0 for v in entry["at"])  # + 0.0: no "-0"
-        return f"({y:.3g}, {z:.3g})"
+        point = [round(v, 4) + 0.0 for v in entry["at"][:3 if spatial_ else 2]]  # + 0.0: no "-0"
+        return "(" + ", ".join(f"{v:.3g}" for v in point) + ")"
 
-    for name in GLOBAL:
-        if f"mean_{name}" not in indices:
-            continue
+    for name in names:
         factor, unit = _unit_shown(name)
         e = {stat: indices[f"{stat}_{name}"] for stat in STATS}
         value = lambda stat: None if e[stat].get("analytic") is None else factor * e[stat]["analytic"]
@@ -369,11 +458,13 @@ def regular_rows(rw: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
 
 
 def spec_line(spec: dict[str, Any]) -> str:
-    parts = [f"|f| <= {spec['force']:g} N"] + ([] if spec["moment"] is None else [f"|m_x| <= {spec['moment']:g} N m"])
+    spatial_ = "worst_case_method" in spec  # a spatial machine's spec: |m| and |(rx, ry, rz)|
+    moment, rotation = ("|m|", "|(rx, ry, rz)|") if spatial_ else ("|m_x|", "|dphi|")
+    parts = [f"|f| <= {spec['force']:g} N"] + ([] if spec["moment"] is None else [f"{moment} <= {spec['moment']:g} N m"])
     if spec["max_deflection"] is not None:
         parts.append(f"|dP| <= {spec['max_deflection']:g} m")
     if spec["max_rotation"] is not None:
-        parts.append(f"|dphi| <= {math.degrees(spec['max_rotation']):g} deg")
+        parts.append(f"{rotation} <= {math.degrees(spec['max_rotation']):g} deg")
     if spec.get("min_serial_margin") is not None:
         parts.append(f"legs >= {math.degrees(spec['min_serial_margin']):g} deg from serial singularities")
     if spec.get("max_condition") is not None:
@@ -381,17 +472,21 @@ def spec_line(spec: dict[str, Any]) -> str:
     source = "" if spec["source"] == "case" else f" ({spec['source']}, no limits)"
     if spec["moment"] is None:  # a point platform: no rotation to homogenize
         return f"spec: {', '.join(parts)}{source};\na point platform: K_h = K (no rotation), no rotational indices"
+    if spatial_:
+        return (f"spec: {', '.join(parts)}{source};\nhomogenized K with L_c = {spec['length_scale']:g} m; worst cases: "
+                f"{spec['worst_case_method']}")
     return (f"spec: {', '.join(parts)}{source};\nhomogenized K with L_c = {spec['length_scale']:g} m")
 
 
-CSV_TAGS = {"N/m": "N_per_m", "rad": "rad", "N m/rad": "N_m_per_rad", "m/N": "m_per_N", "m": "m", "-": "1"}
+CSV_TAGS = {"N/m": "N_per_m", "rad": "rad", "N m/rad": "N_m_per_rad", "m/N": "m_per_N", "m": "m", "-": "1",
+            "rad/(N m)": "rad_per_N_m"}
 
 
 def csv_columns(local: dict[str, dict[str, NDArray]]) -> tuple[list[str], list[NDArray]]:
     """One column per local index per model: ``<index>_<unit>_<model>``."""
     names, columns = [], []
     for model, values in local.items():
-        for name in (name for name in LOCAL if name in values):
+        for name in values:  # each model's indices in report order (analytic.indices.LOCAL, spatial.LOCAL)
             names.append(f"{name}_{CSV_TAGS[UNITS[name]]}_{model}")
             columns.append(values[name])
     return names, columns

@@ -114,8 +114,10 @@ def build_report(result: CaseResult) -> dict[str, Any]:
     from compare.studies import indices as stiffness_indices
 
     report["spec"] = stiffness_indices.spec_dict(case)
-    # the planar indices are 2x2 and 3x3 closed forms: a spatial machine's wait for their own
-    report["indices"] = stiffness_indices.local_at_pose(case, result) if n_dof != 6 else {}
+    # chosen by the DOF count: analytic.indices (2 x 2, 3 x 3) or analytic.spatial.indices (6 x 6)
+    report["indices"] = stiffness_indices.local_at_pose(case, result)
+    if n_dof == 6:
+        report["compliance_ellipsoids"] = stiffness_indices.ellipsoids_at_pose(result)
     report["summary"] = summary_lines(report)
     return report
 
@@ -421,6 +423,11 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
 
         sections.append((f"Local stiffness indices (docs/reading-results.md)\n"
                          f"{stiffness_indices.spec_line(report['spec'])}", index_rows(report)))
+    if report.get("compliance_ellipsoids"):
+        from compare.studies.indices import ellipsoid_rows
+
+        sections.append(("Compliance ellipsoids {C_xyz f : |f| = 1 N} (m/N) and {C_rr m : |m| = 1 N m} (rad/(N m)):\n"
+                         "semi-axes and their unit directions in ground axes", ellipsoid_rows(report["compliance_ellipsoids"])))
     return sections
 
 
