@@ -110,21 +110,24 @@ def max_affine_norm(A: ArrayLike, B: ArrayLike, force: float, moment: float, rto
     lo, hi = np.full(n, -LOGIT), np.full(n, LOGIT)
     upper, best, best_d = np.full(n, np.inf), np.full(n, -np.inf), np.zeros((n, 3))
 
-    def visit(i: NDArray, t: NDArray) -> NDArray:
-        """phi and h at logit(w) = t of the poses i; the slope of phi there."""
+    def visit(i: NDArray, t: NDArray, cross: bool = True) -> NDArray:
+        """phi and h at logit(w) = t of the poses i (h also at the crossings); the slope of phi."""
         w, v = 1.0 / (1.0 + np.exp(-t)), 1.0 / (1.0 + np.exp(t))  # w and 1 - w, each to full precision
         Pw, Qv = P[i] / w[:, None, None], Q[i] / v[:, None, None]
-        phi, d = _top(Pw + Qv)
-        upper[i] = np.minimum(upper[i], np.sqrt(np.maximum(phi, 0.0)))
-        h = _norms(a[i], d) + _norms(b[i], d)
-        take = h > best[i]
-        best[i[take]], best_d[i[take]] = h[take], d[take]
-        return np.einsum("ni,nij,nj->n", d, Qv / v[:, None, None] - Pw / w[:, None, None], d)
+        phi, V = np.linalg.eigh(Pw + Qv)
+        upper[i] = np.minimum(upper[i], np.sqrt(np.maximum(phi[:, -1], 0.0)))
+        G = Qv / v[:, None, None] - Pw / w[:, None, None]  # d/dw of P / w + Q / (1 - w)
+        for d in (V[:, :, -1], *(_crossings(V, G) if cross else ())):
+            h = _norms(a[i], d) + _norms(b[i], d)
+            take = h > best[i]
+            best[i[take]], best_d[i[take]] = h[take], d[take]
+        d = V[:, :, -1]
+        return np.einsum("ni,nij,nj->n", d, G, d)
 
     i = np.arange(n)
-    for _ in range(STEPS):  # bisection on the slope, over the poses whose bounds have not met
+    for step in range(STEPS):  # bisection on the slope, over the poses whose bounds have not met
         mid = 0.5 * (lo[i] + hi[i])
-        right = visit(i, mid) < 0.0  # phi still falls: the minimum lies to the right
+        right = visit(i, mid, cross=step % 8 == 7) < 0.0  # phi still falls: the minimum lies to the right
         lo[i], hi[i] = np.where(right, mid, lo[i]), np.where(right, hi[i], mid)
         i = i[~(upper[i] - best[i] <= AIM * rtol * upper[i])]
         if not len(i):
@@ -135,6 +138,25 @@ def max_affine_norm(A: ArrayLike, B: ArrayLike, force: float, moment: float, rto
     with np.errstate(invalid="ignore"):
         certified = upper - best <= rtol * upper
     return WorstCase(s * best, s * upper, certified, best_d, "certified maximum")
+
+
+def _crossings(V: NDArray, G: NDArray) -> list[NDArray]:
+    """Unit directions (n, 3) in the plane of each pair of eigenvectors V (n, 3, 3) where the
+    slope d^T G d is zero (the nearest to zero where it is not): where two eigenvalues of
+    P / w + Q / (1 - w) meet at the minimum of phi, its top eigenvector is any in their plane
+    and the maximizing d is the one of zero slope (then h(d)^2 = phi(w))."""
+    H = np.einsum("nki,nkl,nlj->nij", V, G, V)
+    out = []
+    for p, q in ((2, 1), (2, 0), (1, 0)):
+        g11, g22, g12 = H[:, p, p], H[:, q, q], H[:, p, q]
+        mean, half = 0.5 * (g11 + g22), 0.5 * (g11 - g22)
+        r = np.hypot(half, g12)  # d^T G d = mean + r cos(2 alpha - theta) at d = cos alpha v_p + sin alpha v_q
+        theta = np.arctan2(g12, half)
+        turn = np.arccos(np.clip(-mean / np.where(r > 0, r, 1.0), -1.0, 1.0))
+        for sign in (1.0, -1.0):
+            alpha = 0.5 * (theta + sign * turn)
+            out.append(np.cos(alpha)[:, None] * V[:, :, p] + np.sin(alpha)[:, None] * V[:, :, q])
+    return out
 
 
 def _ascend(a: NDArray, b: NDArray, best: NDArray, d: NDArray, upper: NDArray, rtol: float) -> tuple[NDArray, NDArray]:

@@ -55,8 +55,9 @@ eigenvalue of C_tr inv(C_rr) C_rt, its worst_rotation max |(rx, ry, rz)|."""
 
 
 def is_spatial(case: Case) -> bool:
-    """Whether the case's machine is spatial (6 DOF): its indices are :mod:`analytic.spatial.indices`'."""
-    return machine_of(case).n_dof == 6
+    """Whether the case's machine is spatial (6 DOF): its indices are :mod:`analytic.spatial.indices`'
+    (the test of :func:`compare.models.machine.machine_of`)."""
+    return getattr(getattr(case, "machine", None), "n_dof", None) == 6
 
 
 def index_names(case: Case) -> tuple[str, ...]:
@@ -362,15 +363,29 @@ def regular_workspace(result, local: dict[str, dict[str, NDArray]] | None = None
     return out
 
 
+SCALED_BY = {"coupled_compliance": "ellipsoid_major"}
+"""A spatial index zero by symmetry at symmetric poses, and the index whose value scales its
+difference between the models."""
+
+
 def local_at_pose(case: Case, result) -> dict[str, Any]:
     """JSON ``indices`` of a pose report: every local index of both models, its unit, and
-    (``within_spec``) whether the pose meets the specification's limits in each model."""
+    (``within_spec``) whether the pose meets the specification's limits in each model.
+
+    ``relative_difference``: |FE - analytic| / |analytic|; a spatial machine's
+    coupled_compliance, zero by symmetry at a symmetric pose, over the analytic ellipsoid_major
+    (the largest compliance of C_tt, of which it is a part), and an index a model leaves unknown
+    (a worst case whose bounds did not meet) is None."""
     a = of_analysis(case, result.analytic)
     f = of_analysis(case, result.fem)
+    spatial_ = is_spatial(case)
     out: dict[str, Any] = {}
     for name in (name for name in index_names(case) if name in a):
         x, y = float(a[name][0]), float(f[name][0])
-        rel = abs(y - x) / abs(x) if x and math.isfinite(x) and math.isfinite(y) else None
+        scale = float(a[SCALED_BY.get(name, name)][0]) if spatial_ else x
+        rel = abs(y - x) / abs(scale) if scale and math.isfinite(x) and math.isfinite(y) else None
+        if spatial_:
+            x, y = (v if math.isfinite(v) else None for v in (x, y))
         out[name] = {"analytic": x, "fem": y, "relative_difference": rel, "unit": UNITS[name]}
     if _limited(case):
         out["within_spec"] = {"analytic": bool(within_spec(case, a)[0]), "fem": bool(within_spec(case, f)[0]),
