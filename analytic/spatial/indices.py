@@ -36,7 +36,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .worst_case import RTOL, worst_deflection_rotation
+from .worst_case import RTOL, max_affine_norm, worst_deflection_rotation
 
 LOCAL = ("k_trans_min", "k_trans_max", "k_rot_min", "k_rot_max", "k_trans_held_min", "k_trans_held_max",
          "k_rot_held_min", "k_rot_held_max", "ellipsoid_major", "ellipsoid_middle", "ellipsoid_minor",
@@ -142,19 +142,30 @@ def _finite_indices(C: NDArray, K: NDArray, force: float, moment: float, length:
 
 
 def within(C: ArrayLike, force: float, moment: float, max_deflection: float | None,
-           max_rotation: float | None) -> NDArray[np.bool_]:
-    """(n,) whether the worst-case deflection (m) and rotation (rad) of C (n, 6, 6) under the
-    specification stay within the limits (None: no limit); a pose whose worst case is not
-    certified, or whose C is not finite, is not within."""
+           max_rotation: float | None) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """(deflection ok (n,), rotation ok (n,)): whether the worst-case deflection (m) and rotation
+    (rad) of C (n, 6, 6) under the specification stay within the limits (None: no limit, all
+    ok); a pose whose worst case is not certified, or whose C is not finite, is not within.
+
+    Most poses are decided by bounds: max(F s_A, M s_B) <= h* <= F s_A + M s_B (s the largest
+    singular value of a block: h* is at least either part alone, and at most their sum); the
+    certified maximum where they do not decide."""
     C = _checked(C, "C")
     finite = np.all(np.isfinite(C), axis=(1, 2))
-    ok = finite.copy()
-    if (max_deflection is None and max_rotation is None) or not finite.any():
-        return ok
-    deflection, rotation = worst_deflection_rotation(C[finite], force, moment)
-    sub = np.ones(int(finite.sum()), dtype=bool)
-    for limit, worst in ((max_deflection, deflection), (max_rotation, rotation)):
-        if limit is not None:
-            sub &= worst.certified & (worst.value <= limit)
-    ok[finite] = sub
-    return ok
+    F, M = float(force), float(moment)
+    out = []
+    for limit, rows in ((max_deflection, TRANS), (max_rotation, ROT)):
+        ok = np.ones(len(C), dtype=bool) if limit is None else finite.copy()
+        if limit is not None and finite.any():
+            A, B = C[finite][:, rows, TRANS], C[finite][:, rows, ROT]
+            s_a, s_b = (np.sqrt(np.maximum(np.linalg.eigvalsh(np.einsum("nij,nkj->nik", X, X))[:, -1], 0.0))
+                        for X in (A, B))
+            low, high = np.maximum(F * s_a, M * s_b), F * s_a + M * s_b
+            sub = high <= limit
+            open_ = ~sub & ~(low > limit)
+            if open_.any():
+                found = max_affine_norm(A[open_], B[open_], F, M)
+                sub[open_] = found.certified & (found.value <= limit)
+            ok[finite] = sub
+        out.append(ok)
+    return out[0], out[1]

@@ -235,6 +235,12 @@ def _spec_reasons(case: Case, analysis, reason: NDArray, index: NDArray) -> None
     C = np.asarray(analysis.compliance, dtype=float)
     finite = np.all(np.isfinite(C), axis=(1, 2))
     sub = reason[index]
+    if C.shape[-1] == 6:  # a spatial machine: its certified worst cases (analytic.spatial.indices)
+        deflection, rotation = spatial.within(C, s.force, s.moment, s.max_deflection, s.max_rotation)
+        _mark(sub, ~deflection, "spec deflection")
+        _mark(sub, ~rotation, "spec rotation")
+        reason[index] = sub
+        return
     if s.max_deflection is not None and C.shape[-1] == 2:  # a point platform: |dP| <= F |C|_2
         from analytic.indices import point_platform_indices
 
@@ -265,8 +271,9 @@ def refusals(case: Case, poses: NDArray) -> tuple[object, NDArray, NDArray]:
 
         index = np.flatnonzero(reachable)
         part = config if len(index) == len(poses) else config.take(index)
-        with np.errstate(invalid="ignore", over="ignore"):
-            side[index] = np.sign(det(machine_of(case).force_matrix(part))).astype(np.int64)
+        A = machine_of(case).force_matrix(part)
+        with np.errstate(invalid="ignore", over="ignore"):  # 6 x 6: LU's determinant, only its sign is used
+            side[index] = np.sign(np.linalg.det(A) if A.shape[-1] == 6 else det(A)).astype(np.int64)
         if s.min_serial_margin is not None:
             margin = machine_of(case).serial_margin(part)
             smallest = np.where(np.isnan(margin), np.inf, margin).min(axis=1)
@@ -284,28 +291,34 @@ def predicate(case: Case, phi: float, model: str):
     """Validity at any points (m, 2) of the map's plane at ``phi``, as a
     :class:`compare.studies.regular_workspace.Verdict` over :data:`LIMITS`: every refusal of the tool
     and margin (:func:`refusals`), the FE model solvable (model "fem"), within the specification."""
+    def verdict(points: NDArray):
+        return pose_verdict(case, np.column_stack([points, np.full(len(points), phi)]), model)
+
+    return verdict
+
+
+def pose_verdict(case: Case, poses: NDArray, model: str):
+    """The :class:`compare.studies.regular_workspace.Verdict` of poses (n, 3) or (n, 6) over
+    :data:`LIMITS` in one model ("analytic" or "fem"): :func:`refusals`, the FE model solvable,
+    within the specification."""
     from fem.batch import OK
 
     from compare.studies.regular_workspace import Verdict
 
-    def verdict(points: NDArray) -> Verdict:
-        poses = np.column_stack([points, np.full(len(points), phi)])
-        config, reason, side = refusals(case, poses)
-        ok = reason == 0
-        if not ok.any() or (model == "analytic" and not _limited(case)):
-            return Verdict(reason, side)
-        index = np.flatnonzero(ok)
-        if model == "analytic":
-            _spec_reasons(case, machine_of(case).analyze(poses[index]), reason, index)
-            return Verdict(reason, side)
-        fem = machine_of(case).fem_batch(config.take(index), on_failure="mask")
-        failed = np.zeros(len(poses), dtype=bool)
-        failed[index] = fem.status != OK
-        _mark(reason, failed, "fem")
-        _spec_reasons(case, fem, reason, index)
+    config, reason, side = refusals(case, poses)
+    ok = reason == 0
+    if not ok.any() or (model == "analytic" and not _limited(case)):
         return Verdict(reason, side)
-
-    return verdict
+    index = np.flatnonzero(ok)
+    if model == "analytic":
+        _spec_reasons(case, machine_of(case).analyze(poses[index]), reason, index)
+        return Verdict(reason, side)
+    fem = machine_of(case).fem_batch(config.take(index), on_failure="mask")
+    failed = np.zeros(len(poses), dtype=bool)
+    failed[index] = fem.status != OK
+    _mark(reason, failed, "fem")
+    _spec_reasons(case, fem, reason, index)
+    return Verdict(reason, side)
 
 
 def regular_workspace(result, local: dict[str, dict[str, NDArray]] | None = None) -> dict[str, Any]:
