@@ -187,8 +187,9 @@ class Case:
 @dataclass(frozen=True)
 class Spec:
     """A stiffness specification: every wrench with |f| <= force (N) and |m_x| <= moment (N m)
-    must deflect P by at most max_deflection (m) and turn the platform by at most max_rotation
-    (rad); None: no limit on that quantity.  The margins of the regular workspace: every leg at
+    -- for a spatial machine |(fx, fy, fz)| <= force and |(mx, my, mz)| <= moment -- must
+    deflect P by at most max_deflection (m, |(dx, dy, dz)| in space) and turn the platform by at
+    most max_rotation (rad, |(rx, ry, rz)| in space); None: no limit on that quantity.  The margins of the regular workspace: every leg at
     least min_serial_margin (rad) from its serial singularity, cond(A) at most max_condition
     (below the tool's own refusal, ``analysis.max_condition``); None: no margin."""
 
@@ -225,7 +226,8 @@ def _spec(spec: Section | None, wrench) -> Spec | None:
             if spec.has(key):
                 raise CaseError(f"{spec.key_path(key)}: a machine of two legs has a point platform (y, z): no moment "
                                 "loads it and it has no rotation; give force and max_deflection", spec.key_path(key))
-    # a spec that gives only limits takes its force and moment from the case's wrench
+    # a spec that gives only limits takes its force and moment from the case's wrench (a
+    # spatial one's: the magnitudes of its force and moment vectors)
     default = Spec.from_wrench(wrench)
     force = spec.number("force", default.force, nonnegative=True)
     moment = spec.number("moment", default.moment, nonnegative=True) if len(wrench) > 2 else 0.0
