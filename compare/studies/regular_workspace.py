@@ -119,21 +119,29 @@ def square_half_sides(y: NDArray, z: NDArray, valid: NDArray) -> NDArray[np.floa
     return out
 
 
+def without_side_changes(valid: NDArray, side: NDArray | None) -> NDArray[np.bool_]:
+    """``valid`` (a grid of any dimension) less both ends of every grid edge (neighbours along
+    an axis, both valid) whose ``side`` differs: a singular curve or surface crosses it."""
+    ok = np.array(valid, dtype=bool)
+    if side is None:
+        return ok
+    side = np.asarray(side)
+    for axis in range(ok.ndim):
+        a, b = [slice(None)] * ok.ndim, [slice(None)] * ok.ndim
+        a[axis], b[axis] = slice(None, -1), slice(1, None)
+        a, b = tuple(a), tuple(b)
+        crossed = valid[a] & valid[b] & (side[a] != side[b])
+        ok[a] &= ~crossed
+        ok[b] &= ~crossed
+    return ok
+
+
 def certified_grid(y: NDArray, z: NDArray, valid: NDArray, side: NDArray | None = None,
                    holes: tuple[Hole, ...] = ()) -> NDArray[np.bool_]:
     """(ny, nz) the grid points the grid stage may count as valid: ``valid`` less the two ends of
     every grid edge (4-neighbours, both valid) whose ``side`` differs -- a singular curve crosses
     it -- and less the points within a grid step of a hole."""
-    ok = np.array(valid, dtype=bool)
-    if side is not None:
-        side = np.asarray(side)
-        for axis in (0, 1):
-            a, b = [slice(None)] * 2, [slice(None)] * 2
-            a[axis], b[axis] = slice(None, -1), slice(1, None)
-            a, b = tuple(a), tuple(b)
-            crossed = valid[a] & valid[b] & (side[a] != side[b])
-            ok[a] &= ~crossed
-            ok[b] &= ~crossed
+    ok = without_side_changes(valid, side)
     if holes:
         Y, Z = np.meshgrid(y, z, indexing="ij")
         reach = max(_steps(y), _steps(z))

@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from compare.studies.region_refiner import MAP_EDGE, SIDE_CHANGE, Predicate, verdict_of
+from compare.studies.regular_workspace import without_side_changes
 
 SHAPES = (("sphere", "radius"), ("cube", "side"))
 """The shapes and the name of their size (a sphere's radius, a cube's side, m)."""
@@ -89,21 +90,6 @@ def cube_half_sides(axes: tuple[NDArray, NDArray, NDArray], valid: NDArray) -> N
     out = np.zeros(n)
     out[idx] = sizes[lo]
     return out
-
-
-def certified_grid(valid: NDArray, side: NDArray | None) -> NDArray[np.bool_]:
-    """``valid`` less both ends of every grid edge (6-neighbours, both valid) whose side differs."""
-    ok = np.array(valid, dtype=bool)
-    if side is None:
-        return ok
-    for axis in range(3):
-        a, b = [slice(None)] * 3, [slice(None)] * 3
-        a[axis], b[axis] = slice(None, -1), slice(1, None)
-        a, b = tuple(a), tuple(b)
-        crossed = valid[a] & valid[b] & (side[a] != side[b])
-        ok[a] &= ~crossed
-        ok[b] &= ~crossed
-    return ok
 
 
 def _surface(shape: str, size: float, spacing: float) -> NDArray:
@@ -216,7 +202,7 @@ def largest_regions3(axes: tuple[NDArray, NDArray, NDArray], valid: NDArray, pre
         ``{"sphere": Region3, "cube": Region3, "grid": {"sphere", "cube"}, "resolution": {...}}``.
     """
     axes = tuple(np.asarray(a, dtype=float) for a in axes)
-    valid = certified_grid(np.asarray(valid, dtype=bool), side)
+    valid = without_side_changes(np.asarray(valid, dtype=bool), side)
     steps = [_step(a) for a in axes]
     h, coarse = min(steps), max(steps)
     tolerance = h / 64 if tolerance is None else float(tolerance)
