@@ -134,3 +134,24 @@ def test_a_spatial_grid_sphere_is_bounded_by_the_spec(gough):
     poses[:, :3] = np.array(sphere["centre"]) + sphere["radius"] * u
     assert np.all(worst(gough, poses) <= 5.8e-6)
     assert found["cube"]["side"] > 0 and found["axes"] == ["x", "y", "z"]
+
+
+def test_a_map_gets_the_regular_workspace_of_its_kind(gough):
+    """regular_workspace_of_map reads the map's grid_names: x, y -> the slice's circle and square
+    at the map's fixed coordinates; y, rz -> None (no circle over a rotation)."""
+    import dataclasses
+    from types import SimpleNamespace
+
+    from compare.studies.spatial_regular import regular_workspace_of_map
+
+    v = np.linspace(-0.1, 0.1, 3)
+    poses = np.zeros((9, 6))
+    poses[:, 0], poses[:, 1] = np.repeat(v, 3), np.tile(v, 3)
+    poses[:, 2] = 0.62
+    def result(names):
+        case = dataclasses.replace(gough, study=SimpleNamespace(grid=(v, v), grid_names=names))
+        return SimpleNamespace(case=case, valid=np.ones(9, dtype=bool), poses=poses)
+
+    found = regular_workspace_of_map(result(("x", "y")))
+    assert found["axes"] == ["x", "y"] and found["fixed"]["z"] == 0.62 and "circle" in found and "square" in found
+    assert regular_workspace_of_map(result(("y", "rz"))) is None

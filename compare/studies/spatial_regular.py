@@ -83,3 +83,19 @@ def _entry(case: Case, axes: tuple[int, ...], base: NDArray, found: dict, shapes
                      "grid_estimate": found["grid"][name], "bounded_by": region.bounded_by}
     out["resolution"] = found["resolution"]
     return out
+
+
+def regular_workspace_of_map(result) -> dict[str, Any] | None:
+    """JSON ``regular_workspace`` of a spatial map (a sweep whose ``case.study`` has ``grid`` and
+    ``grid_names``): a 3D grid of x, y, z -- the sphere and cube at its orientation; a slice over
+    two of x, y, z -- the circle and square, the other coordinates at the map's; None for a
+    slice over a rotation (no circle mixes m and rad) or a map with no valid point."""
+    study = result.case.study
+    names = tuple(getattr(study, "grid_names", ()))
+    if not result.valid.any() or any(POSE_NAMES[6].index(n) in ROTATIONS[6] for n in names):
+        return None
+    axes = tuple(POSE_NAMES[6].index(n) for n in names)
+    base = np.asarray(result.poses[0], dtype=float)
+    if len(axes) == 3:
+        return grid_regular_workspace(result.case, tuple(study.grid), base[3:])
+    return slice_regular_workspace(result.case, axes, tuple(study.grid), base)
