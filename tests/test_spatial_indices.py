@@ -11,10 +11,13 @@ import pytest
 
 from analytic.spatial.indices import LOCAL, ellipsoids, homogenized_stiffness, local_indices
 from analytic.spatial.worst_case import max_affine_norm, worst_deflection_rotation
-from compare import load_case, machine_of
+from compare import load_case
 from conftest import ROOT
 
 SPATIAL = ["6ups-cubic.yaml", "6ups-gough.yaml", "6pus-hexaglide.yaml", "6rus.yaml"]
+TT, TR, RT, RR = ((slice(0, 3), slice(0, 3)), (slice(0, 3), slice(3, 6)), (slice(3, 6), slice(0, 3)),
+                  (slice(3, 6), slice(3, 6)))
+"""The blocks C_tt, C_tr, C_rt, C_rr of a 6 x 6 compliance."""
 
 
 def rotation(rx: float, ry: float, rz: float) -> np.ndarray:
@@ -41,7 +44,8 @@ def test_a_diagonal_compliance_gives_its_entries_as_semi_axes_along_the_ground_a
     v = local_indices(C, np.diag(1 / c)[None], 100.0, 0.0, 0.5)
     assert v["k_trans_min"][0] == pytest.approx(2e7, rel=1e-14) and v["k_trans_max"][0] == pytest.approx(1e8, rel=1e-14)
     assert v["k_trans_held_min"][0] == pytest.approx(2e7, rel=1e-14)
-    assert v["k_rot_min"][0] == pytest.approx(1 / 3e-7, rel=1e-14) and v["k_rot_max"][0] == pytest.approx(1e7, rel=1e-14)
+    assert v["k_rot_min"][0] == pytest.approx(1 / 3e-7, rel=1e-14)
+    assert v["k_rot_max"][0] == pytest.approx(1e7, rel=1e-14)
     assert v["coupled_compliance"][0] == 0.0
     assert v["worst_deflection"][0] == pytest.approx(100.0 * 5e-8, rel=1e-14)  # F times the major semi-axis
 
@@ -100,10 +104,9 @@ def test_worst_case_closed_forms_are_the_largest_singular_values():
         deflection, rot = worst_deflection_rotation(C, F, M)
         assert deflection.method == rot.method == "closed form"
         for i in range(4):
-            assert deflection.value[i] == pytest.approx(F * np.linalg.norm(C[i, :3, :3], 2) + M * np.linalg.norm(C[i, :3, 3:], 2),
-                                                   rel=1e-13)
-            assert rot.value[i] == pytest.approx(F * np.linalg.norm(C[i, 3:, :3], 2) + M * np.linalg.norm(C[i, 3:, 3:], 2),
-                                            rel=1e-13)
+            tt, tr, rt, rr = (np.linalg.norm(C[i][block], 2) for block in (TT, TR, RT, RR))
+            assert deflection.value[i] == pytest.approx(F * tt + M * tr, rel=1e-13)
+            assert rot.value[i] == pytest.approx(F * rt + M * rr, rel=1e-13)
 
 
 def test_worst_case_of_isotropic_blocks_is_f_a_plus_m_b():
@@ -160,9 +163,11 @@ def test_certified_worst_case_meets_an_independent_multistart_optimization(which
     rng = np.random.default_rng(11)
     C = random_compliance(rng, 2) if which == "random" else symmetric_compliance()
     F, M = 300.0, 40.0
-    for worst, (A, B) in zip(worst_deflection_rotation(C, F, M), ((C[:, :3, :3], C[:, :3, 3:]), (C[:, 3:, :3], C[:, 3:, 3:]))):
+    blocks = ((C[:, :3, :3], C[:, :3, 3:]), (C[:, 3:, :3], C[:, 3:, 3:]))
+    for worst, (A, B) in zip(worst_deflection_rotation(C, F, M), blocks):
         assert worst.method == "certified maximum" and worst.certified.all()
-        assert np.all(worst.value <= worst.upper * (1 + 1e-15)) and np.all(worst.upper - worst.value <= 1e-9 * worst.upper)
+        assert np.all(worst.value <= worst.upper * (1 + 1e-15))
+        assert np.all(worst.upper - worst.value <= 1e-9 * worst.upper)
         for i in range(len(C)):
             d = worst.direction[i]
             f, m = F * A[i].T @ d / np.linalg.norm(A[i].T @ d), M * B[i].T @ d / np.linalg.norm(B[i].T @ d)
@@ -226,7 +231,8 @@ def test_planar_indices_refuse_a_six_by_six():
 def test_a_spatial_path_gets_spatial_indices_at_each_point(tmp_path):
     """A trajectory of listed poses of the Gough-Stewart platform: the indices per point are
     analytic.spatial.indices' (the planar formula gave 4 values per point and failed), the
-    global extremes sit at a whole pose of six, the spec line says |m| and |(rx, ry, rz)|."""
+    global extremes sit at a whole pose of six, the spec's moment and max_rotation_deg and
+    indices.length_scale (0.3 m) are read in SI, the spec line says |m| and |(rx, ry, rz)|."""
     import yaml
 
     from compare.studies import indices as stiffness_indices
@@ -237,13 +243,13 @@ def test_a_spatial_path_gets_spatial_indices_at_each_point(tmp_path):
     data["trajectory"] = {"poses": [{"x": 0.0, "y": 0.0, "z": z, "rx_deg": 0.0, "ry_deg": r, "rz_deg": 0.0}
                                     for z, r in ((0.6, 0.0), (0.62, 2.0), (0.64, -1.0))]}
     data["spec"] = {"force": 500.0, "moment": 20.0, "max_rotation_deg": 2.0e-4}
+    data["indices"] = {"length_scale": 0.3}
     path = tmp_path / "path.yaml"
     path.write_text(yaml.safe_dump(data))
     case = load_case(path)
     result = run_sweep(case, progress=False)
     local = stiffness_indices.sweep_local(result)
-    expected = local_indices(result.analytic.compliance, result.analytic.stiffness, 500.0, 20.0,
-                             machine_of(case).length_scale)
+    expected = local_indices(result.analytic.compliance, result.analytic.stiffness, 500.0, 20.0, 0.3)
     for name in LOCAL:
         assert local["analytic"][name].shape == (3,)
         assert np.array_equal(local["analytic"][name], expected[name])
@@ -251,6 +257,7 @@ def test_a_spatial_path_gets_spatial_indices_at_each_point(tmp_path):
     assert len(found["min_k_trans_min"]["at"]) == 6
     spec = stiffness_indices.spec_dict(case)
     assert spec["max_rotation"] == pytest.approx(math.radians(2.0e-4), rel=1e-15) and spec["moment"] == 20.0
+    assert spec["length_scale"] == 0.3 and spec["length_scale_source"] == "indices.length_scale"
     line = stiffness_indices.spec_line(spec)
     assert "|m| <= 20 N m" in line and "|(rx, ry, rz)| <= 0.0002 deg" in line and "certified" in line
     within = stiffness_indices.within_spec(case, local["analytic"])

@@ -488,7 +488,9 @@ def regular_rows(rw: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
 def spec_line(spec: dict[str, Any]) -> str:
     spatial_ = "worst_case_method" in spec  # a spatial machine's spec: |m| and |(rx, ry, rz)|
     moment, rotation = ("|m|", "|(rx, ry, rz)|") if spatial_ else ("|m_x|", "|dphi|")
-    parts = [f"|f| <= {spec['force']:g} N"] + ([] if spec["moment"] is None else [f"{moment} <= {spec['moment']:g} N m"])
+    parts = [f"|f| <= {spec['force']:g} N"]
+    if spec["moment"] is not None:
+        parts.append(f"{moment} <= {spec['moment']:g} N m")
     if spec["max_deflection"] is not None:
         parts.append(f"|dP| <= {spec['max_deflection']:g} m")
     if spec["max_rotation"] is not None:

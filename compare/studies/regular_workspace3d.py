@@ -214,7 +214,8 @@ def largest_regions3(axes: tuple[NDArray, NDArray, NDArray], valid: NDArray, pre
     radii, sides = sphere_radii(axes, valid), 2.0 * cube_half_sides(axes, valid)
     # the distance of each grid point to the map's edge: no shape may pass it
     edge = np.min(np.stack(np.meshgrid(*[np.minimum(a - a[0], a[-1] - a) for a in axes], indexing="ij")), axis=0)
-    for shape, sizes, other in (("sphere", np.minimum(radii, edge), sides), ("cube", np.minimum(sides, 2 * edge), radii)):
+    ranked = (("sphere", np.minimum(radii, edge), sides), ("cube", np.minimum(sides, 2 * edge), radii))
+    for shape, sizes, other in ranked:
         if not valid.any():
             out[shape], out["grid"][shape] = Region3(shape, (np.nan,) * 3, 0.0), 0.0
             continue

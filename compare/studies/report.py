@@ -427,7 +427,8 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
         from compare.studies.indices import ellipsoid_rows
 
         sections.append(("Compliance ellipsoids {C_xyz f : |f| = 1 N} (m/N) and {C_rr m : |m| = 1 N m} (rad/(N m)):\n"
-                         "semi-axes and their unit directions in ground axes", ellipsoid_rows(report["compliance_ellipsoids"])))
+                         "semi-axes and their unit directions in ground axes",
+                         ellipsoid_rows(report["compliance_ellipsoids"])))
     return sections
 
 
