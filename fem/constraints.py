@@ -165,3 +165,17 @@ def constraint_matrix(n_dof: int, equations: list[Equation]) -> sp.csr_matrix:
             cols.append(dof)
             vals.append(-coeff)
     return sp.csr_matrix((vals, (rows, cols)), shape=(len(equations), n_dof))
+
+
+def model_equations(model, hinges=(), dofs_per_node: int = 3) -> tuple[list[Equation], list[str]]:
+    """The constraint equations of a model (plane or space) and their owners' names, in
+    ``model.constraints`` order, then the rotation of each node of ``hinges`` held at 0
+    (:func:`fem.solve.hinge_nodes`; plane only)."""
+    equations, owners = [], []
+    for c in model.constraints:
+        equations += c.equations
+        owners += [c.name] * len(c.equations)
+    for node in hinges:
+        equations.append(Equation(dofs_per_node * node + 2, (), 0.0))
+        owners.append(f"hinge at {model.node_label(node)}")
+    return equations, owners

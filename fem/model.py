@@ -295,8 +295,23 @@ class FrameModel(Builder):
         used = [max(self.loads, default=0)] + [c for *_, c in self.member_loads] + [c for _, c in self.gravity]
         return max(used) + 1
 
-    def solve(self, loads: NDArray | None = None, check: bool = True):
-        """Assemble and solve all load cases on one factorization; see :func:`fem.solve.solve`."""
+    def solve(self, loads: NDArray | None = None, check: bool = True, geometric: bool = False,
+              tol: float | None = None):
+        """Assemble and solve all load cases on one factorization; see :func:`fem.solve.solve`
+        ``geometric=True``: the second-order solve (K + K_G(N)) u = f with each case's converged
+        axial forces N, its end forces including K_G u (:mod:`fem.second_order`; ``tol``: the
+        relative change of N at which it stops)."""
+        if geometric:
+            from .second_order import plane_second_order
+
+            return plane_second_order(self, loads, tol)
         from .solve import solve
 
         return solve(self, loads, check=check)
+
+    def buckling(self, n_modes: int = 6, load_case: int = 0):
+        """The lowest ``n_modes`` linearized buckling load factors and mode shapes of load case
+        ``load_case``; see :mod:`fem.buckling`."""
+        from .buckling import plane_buckling
+
+        return plane_buckling(self, n_modes, load_case)

@@ -68,6 +68,11 @@ class Solution:
     beam clamped at both ends); None without span loads."""
     span: tuple[NDArray, NDArray] | None = None
     """(px, py), each (n_cases, 3, m): the span loads' local polynomial coefficients (fem.loads)."""
+    geometric: NDArray[np.float64] | None = None
+    """(n_cases, m, 6, 6) each beam's local geometric stiffness of a second-order solve
+    (``FrameModel.solve(geometric=True)``, :mod:`fem.second_order`), in its end forces; None for a linear one."""
+    iterations: NDArray[np.int_] | None = None
+    """(n_cases,) the solves each case's second-order iteration took; None for a linear solve."""
 
     @property
     def n_cases(self) -> int:
@@ -171,6 +176,8 @@ class Solution:
         convention.  A released end carries no moment."""
         u_local = np.einsum("mab,cmb->cma", self.beams.R, self.element_displacements)
         q = np.einsum("mab,cmb->cma", self.beams.K_local, u_local)
+        if self.geometric is not None:   # a second-order solve: K_G u too
+            q = q + np.einsum("cmab,cmb->cma", self.geometric, u_local)
         return q if self.fixed_end is None else q + self.fixed_end
 
     @property

@@ -400,11 +400,26 @@ class SpaceFrameModel(Builder):
 
         return modal(self, n_modes, mass=mass, rotary_inertia=rotary_inertia, clip=clip)
 
-    def solve(self, loads: NDArray | None = None, check: bool = True):
-        """Assemble and solve all load cases on one factorization; see :func:`fem.space.solution.solve`."""
+    def solve(self, loads: NDArray | None = None, check: bool = True, geometric: bool = False,
+              tol: float | None = None):
+        """Assemble and solve all load cases on one factorization; see :func:`fem.space.solution.solve`.
+        ``geometric=True``: the second-order solve (K + K_G(N)) u = f with each case's converged
+        axial forces N, its end forces including K_G u (:mod:`fem.second_order`; ``tol``: the
+        relative change of N at which it stops)."""
+        if geometric:
+            from .buckling import second_order_solve
+
+            return second_order_solve(self, loads, tol)
         from .solution import solve
 
         return solve(self, loads, check=check)
+
+    def buckling(self, n_modes: int = 6, load_case: int = 0):
+        """The lowest ``n_modes`` linearized buckling load factors and mode shapes of load case
+        ``load_case``; see :mod:`fem.buckling` and :func:`fem.space.buckling.buckling`."""
+        from .buckling import buckling
+
+        return buckling(self, n_modes, load_case)
 
     def fix(self, node: int, dofs: Sequence[str] | None = None, values: Sequence[float] | None = None,
             name: str | None = None) -> str:

@@ -62,6 +62,12 @@ class SpaceSolution:
     ends clamped); None without span loads."""
     span: NDArray[np.float64] | None = None
     """(n_cases, 3, 3, m) the span loads' local coefficients (:func:`fem.space.loads.span_coefficients`)."""
+    geometric: NDArray[np.float64] | None = None
+    """(n_cases, m, 12, 12) each beam's local geometric stiffness of a second-order solve
+    (``SpaceFrameModel.solve(geometric=True)``, :mod:`fem.second_order`), in its end forces; None
+    for a linear one."""
+    iterations: NDArray[np.int_] | None = None
+    """(n_cases,) the solves each case's second-order iteration took; None for a linear solve."""
 
     @property
     def n_cases(self) -> int:
@@ -142,7 +148,10 @@ class SpaceSolution:
         """(n_cases, m, 12) forces and moments the nodes exert on each beam, local axes
         (Fx, Fy, Fz, Mx, My, Mz at i, then at j), span loads included; :mod:`fem.space.element`
         for the convention."""
-        q = np.einsum("mab,cmb->cma", self.beams.K_local, self.element_local_displacements)
+        u_local = self.element_local_displacements
+        q = np.einsum("mab,cmb->cma", self.beams.K_local, u_local)
+        if self.geometric is not None:   # a second-order solve: K_G u too
+            q = q + np.einsum("cmab,cmb->cma", self.geometric, u_local)
         return q if self.fixed_end is None else q + self.fixed_end
 
     @property

@@ -1,0 +1,127 @@
+"""The second-order static solve: (K + K_G(N)) u = f with N the axial forces of u itself.
+
+The linear solve gives u_0 and its axial forces N_0; then u_(k+1) solves (K + K_G(N(u_k))) u = f
+on the constrained system, until the axial forces stop changing (max |N_(k+1) - N_k| at most
+``tol`` of the largest |N|).  This is the "P-Delta with P-delta" elastic second-order analysis of
+AISC 360 Appendix 8 / Design Guide 28 (the member's own curvature is in K_G's consistent
+interpolation, so a member needs a few elements: the error falls as h^2), and what Frame3DD
+computes with "geometric stiffness on" (it iterates the same fixed point, stopping on the
+equilibrium error ||f - K(u) u|| / ||f|| instead).  Small displacements: the geometry is not
+updated, so it is exact only while the rotations stay small (the co-rotational solve is not this).
+
+Each load case is solved on its own K + K_G (its own axial forces).  A case whose K + K_G is not
+positive definite is at or beyond its buckling load: refused by name (:class:`fem.SolveError`),
+never solved into the reversed branch.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .errors import SolveError
+
+TOL = 1.0e-12
+"""Default relative change of the axial forces at which the iteration stops."""
+MAX_ITERATIONS = 100
+"""Iterations after which a case that has not converged is refused (:class:`fem.SolveError`)."""
+
+
+def second_order(model, linear, K, equations: list, owners: list[str], axial_of, geometric_of,
+                 names: tuple[str, ...], balanced, tol: float = TOL, max_iter: int = MAX_ITERATIONS):
+    """The second-order solution of every load case of ``linear`` (a solution of ``model``), for
+    the plane and the space solver alike.
+
+    Parameters
+    ----------
+    linear : Solution or SpaceSolution     the linear solve (its loads, element arrays, span loads)
+    K : (n_dof, n_dof) sparse              the elastic stiffness
+    axial_of : callable (solution, case) -> (N (m,), N_springs (n,))
+    geometric_of : callable (N, N_springs) -> (K_G (n_dof, n_dof) sparse, K_G local (m, p, p))
+    names, balanced : the DOF names and balanced stiffness (:func:`fem.solve.constrained_solve`)
+
+    Returns
+    -------
+    The solution of ``linear``'s kind with the second-order u, multipliers and residuals, its
+    ``geometric`` (n_cases, m, p, p) the local K_G of each case (in its end forces) and
+    ``iterations`` (n_cases,) the solves each case took.
+
+    Raises
+    ------
+    SolveError
+        A load case at or beyond its buckling load, or one that does not converge.
+    """
+    from .solve import RESIDUAL_TOL, constrained_solve
+    from .stability import PIVOT_TOL, sparse_factor
+
+    F = linear.loads
+    n_cases = F.shape[1]
+    U = np.zeros((n_cases,) + linear.u.shape[1:])
+    lam = np.zeros_like(linear.multipliers)
+    residual = np.zeros(n_cases)
+    iterations = np.zeros(n_cases, dtype=int)
+    local = []
+    reduced = None
+    for c in range(n_cases):
+        state = linear
+        N = np.concatenate(axial_of(state, c))
+        for k in range(1, max_iter + 1):
+            K_G, K_G_local = geometric_of(*axial_of(state, c))
+            u, _, lam_c, _, res, Kr, _ = constrained_solve(model, K + K_G, F[:, [c]], equations, owners, False, names,
+                                                           balanced)
+            _, ratio = sparse_factor(Kr)
+            if Kr.shape[0] and not ratio.min() >= PIVOT_TOL:
+                raise SolveError(f"second-order solve: load case {c} is at or beyond a buckling load (K + K_G is not "
+                                 "positive definite under its axial forces): buckling(load_case="
+                                 f"{c}) gives the factor; reduce the loads below it")
+            if res.max() > RESIDUAL_TOL:
+                raise SolveError(f"second-order solve: load case {c}: backward error {res.max():.3g} > {RESIDUAL_TOL:g}")
+            u_c = np.broadcast_to(u.T.reshape(1, *linear.u.shape[1:]), linear.u.shape)
+            state = replace(linear, u=np.ascontiguousarray(u_c))
+            N_new = np.concatenate(axial_of(state, c))
+            change = float(np.max(np.abs(N_new - N))) if N.size else 0.0
+            N = N_new
+            if change <= tol * max(float(np.max(np.abs(N))) if N.size else 0.0, np.finfo(float).tiny):
+                break
+        else:
+            raise SolveError(f"second-order solve: load case {c} did not converge in {max_iter} iterations (last "
+                             f"change of the axial forces {change:.3g} N): it is close to its buckling load")
+        U[c], lam[c], residual[c], iterations[c] = u.T.reshape(linear.u.shape[1:]), lam_c[:, 0], res[0], k
+        local.append(K_G_local)
+        reduced = Kr if c == 0 else reduced
+    return replace(linear, u=U, multipliers=lam, residual=residual, reduced=reduced if n_cases == 1 else None,
+                   geometric=np.stack(local), iterations=iterations)
+
+
+def plane_second_order(model, loads: NDArray | None = None, tol: float | None = None,
+                       max_iter: int = MAX_ITERATIONS):
+    """The second-order solve of a :class:`fem.FrameModel` (the module docstring): a
+    :class:`fem.Solution` whose end forces include K_G u."""
+    from .assembly import balanced_stiffness_matrix, stiffness_matrix
+    from .constraints import model_equations
+    from .dofs import DOF_NAMES
+    from .geometric import axial_forces, geometric_matrix
+    from .solve import hinge_nodes, solve
+
+    linear = solve(model, loads)
+    K, _, _ = stiffness_matrix(model)
+    equations, owners = model_equations(model, hinge_nodes(model, linear.loads))
+    return second_order(model, linear, K, equations, owners, axial_forces,
+                        lambda N, N_springs: geometric_matrix(model, linear.beams, N, N_springs), DOF_NAMES,
+                        balanced_stiffness_matrix, check_tol(tol), max_iter)
+
+
+def check_tol(tol) -> float:
+    """``tol`` (None: :data:`TOL`) as a float in (0, 1), or a ModelError naming it."""
+    from .errors import ModelError
+
+    if tol is None:
+        return TOL
+    try:
+        value = float(tol)
+    except (TypeError, ValueError):
+        raise ModelError(f"solve: tol must be a number in (0, 1), got {str(tol)[:40]!r}") from None
+    if not 0.0 < value < 1.0:
+        raise ModelError(f"solve: tol must be a number in (0, 1), got {value!r}")
+    return value
