@@ -95,8 +95,8 @@ def chord_geometric(N: NDArray, gap: NDArray) -> NDArray[np.float64]:
     i to node j (``gap`` (..., d) = x_j - x_i, L its length, e = gap / L) under axial forces N
     (...,) on the nodes' d translations: a bar (or spring) under tension resists turning.
 
-    >>> chord_geometric(np.array([2.0]), np.array([[0.0, 1.0]]))[0, 0].tolist()   # N/L along y
-    [2.0, 0.0, -2.0, 0.0]
+    >>> chord_geometric(np.array([2.0]), np.array([[0.0, 1.0]]))[0, 0].tolist() == [2.0, 0.0, -2.0, 0.0]  # N/L across
+    True
     """
     gap = np.asarray(gap, dtype=float)
     L = np.linalg.norm(gap, axis=-1)
