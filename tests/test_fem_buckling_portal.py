@@ -8,8 +8,8 @@ C = 6 E I_b / b; no horizontal reaction acts at the bases, so a column's moment 
 C k cos(kh) gives kh tan(kh) = 6 (I_b / b) (h / I_c) (Timoshenko & Gere, *Theory of Elastic
 Stability*, 2nd ed., 1961, sec. 2.8, the frame with hinged supports).  The symmetric (non-sway)
 mode lies higher.  The closed form takes the members inextensible: the FE gives them A = 5 m^2
-(with A = 5e-3 the columns' axial strain under the beam's shear lowers the load by 1.7e-3).  FE: 16
-elements per column, 8 in the beam (the error falls as h^4).
+(with A = 5e-3 the columns' axial strain under the beam's shear lowers the load by 1.7e-3).  FE: 8
+elements per column, 4 in the beam (1e-6 above the closed form; the error falls as h^4).
 """
 from __future__ import annotations
 
@@ -45,7 +45,7 @@ def portal(n_column: int, n_beam: int) -> FrameModel:
 
 
 def test_portal_frame_sways_at_the_closed_form_load():
-    result = portal(16, 8).buckling(2)
+    result = portal(8, 4).buckling(2)
     assert result.load_factors[0] * P == pytest.approx(sway_load(), rel=2e-6)
     sway = result.normalized()[0]
     c, d = 2, 3
