@@ -3,7 +3,10 @@ counterpart :mod:`fem.space` (:class:`SpaceFrameModel`, :class:`SpaceSection`, 6
 
 Exact tapered beam elements (force method), linear springs, supports and exact multi-point
 constraints (rigid link, revolute, prismatic, general MPC) by master-slave elimination, sparse
-assembly and solve, reactions, joint forces, end forces, energies, stresses and VTK export.
+assembly and solve, reactions, joint forces, end forces, energies, stresses and VTK export; the
+geometric stiffness of the axial forces (:mod:`fem.geometric`), linearized buckling
+(:mod:`fem.buckling`, ``FrameModel.buckling``) and the second-order solve
+(:mod:`fem.second_order`, ``FrameModel.solve(geometric=True)``), plane and space.
 """
 from .dofs import DOF_NAMES, dof_index
 from .errors import IllConditionedError, MechanismError, ModelError, SolveError

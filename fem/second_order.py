@@ -2,9 +2,9 @@
 
 The linear solve gives u_0 and its axial forces N_0; then u_(k+1) solves (K + K_G(N(u_k))) u = f
 on the constrained system, until the axial forces stop changing (max |N_(k+1) - N_k| at most
-``tol`` of the largest |N|).  This is the "P-Delta with P-delta" elastic second-order analysis of
-AISC 360 Appendix 8 / Design Guide 28 (the member's own curvature is in K_G's consistent
-interpolation, so a member needs a few elements: the error falls as h^2), and what Frame3DD
+``tol`` of the largest |N|).  This is the elastic second-order analysis "with P-Delta and
+P-delta" of AISC 360 Chapter C (the member's own curvature is in K_G's consistent
+interpolation, so a member needs a few elements: the error falls as h^4), and what Frame3DD
 computes with "geometric stiffness on" (it iterates the same fixed point, stopping on the
 equilibrium error ||f - K(u) u|| / ||f|| instead).  Small displacements: the geometry is not
 updated, so it is exact only while the rotations stay small (the co-rotational solve is not this).
@@ -45,7 +45,9 @@ def second_order(model, linear, K, equations: list, owners: list[str], axial_of,
     -------
     The solution of ``linear``'s kind with the second-order u, multipliers and residuals, its
     ``geometric`` (n_cases, m, p, p) the local K_G of each case (in its end forces) and
-    ``iterations`` (n_cases,) the solves each case took.
+    ``iterations`` (n_cases,) the solves each case took; ``reduced`` is the reduced K + K_G of a
+    single load case (its tangent stiffness at the loaded state, for ``condensed_stiffness``),
+    None with several.
 
     Raises
     ------

@@ -5,9 +5,10 @@ section has shear areas), local axes from ``vecxz`` (the OpenSees convention), s
 direction, rotational springs about an axis, 6x6 bushings, supports and exact constraints
 (rigid link, spherical, revolute, universal, prismatic, cylindrical, general MPC) by master-slave
 elimination, the plane solver's verdicts; end releases; member loads and self-weight; stresses;
-consistent and lumped mass and modes; VTK.  Modules: :mod:`.sections`, :mod:`.element`,
-:mod:`.constraints`, :mod:`.releases`, :mod:`.assembly`, :mod:`.loads`, :mod:`.mass`, :mod:`.model`,
-:mod:`.solution`, :mod:`.modal`, :mod:`.vtk`.
+consistent and lumped mass and modes; geometric stiffness, buckling and the second-order solve;
+VTK.  Modules: :mod:`.sections`, :mod:`.element`, :mod:`.constraints`, :mod:`.releases`,
+:mod:`.assembly`, :mod:`.loads`, :mod:`.mass`, :mod:`.model`, :mod:`.solution`, :mod:`.modal`,
+:mod:`.geometric`, :mod:`.buckling`, :mod:`.vtk`.
 """
 from .model import SpaceFrameModel
 from .sections import SpaceSection
