@@ -171,36 +171,32 @@ def _eigen(Kr: sp.csc_matrix, Gr: sp.csc_matrix, n_modes: int) -> tuple[NDArray,
     return mu, phi
 
 
-def plane_buckling(model, n_modes: int = 6, load_case: int = 0) -> BucklingSolution:
-    """Linearized buckling of a :class:`fem.FrameModel` under load case ``load_case`` (the module
-    docstring).
+def buckling(model, n_modes: int, load_case: int, dim) -> BucklingSolution:
+    """Linearized buckling of ``model`` under load case ``load_case`` (the module docstring),
+    for the plane and the space solver alike (``dim``: its :class:`fem.dimension.Dimension`).
 
     Raises
     ------
     MechanismError
-        The model is a mechanism (as :func:`fem.solve`).
+        The model is a mechanism (as its static solve).
     ModelError
         The load case does not exist, or compresses nothing that can buckle.
     """
-    from .assembly import stiffness_matrix
-    from .checks import frame_model, whole
-    from .dofs import DOF_NAMES
-    from .geometric import axial_forces, chords, geometric_matrix
-    from .solve import hinge_nodes, solve
+    from .checks import whole
 
-    frame_model(model)
+    dim.check(model)
     n_modes = whole(n_modes, "n_modes", minimum=1)
     case = check_case(load_case, model.n_cases())
-    linear = solve(model)
-    N, N_springs = axial_forces(linear, case)
-    check_compression(N, N_springs[[k for k, *_ in chords(model)]], case)
-    K_G, _ = geometric_matrix(model, linear.beams, N, N_springs)
-    K, _, _ = stiffness_matrix(model)
-    equations, owners = cons.model_equations(model, hinge_nodes(model, linear.loads))
-    factors, U, note = buckle(model, K, K_G, equations, owners, n_modes, DOF_NAMES, case)
+    linear = dim.solve(model, None, True)
+    N, N_links = dim.axial_forces(linear, case)
+    check_compression(N, N_links[[k for k, *_ in dim.chords(model)]], case)
+    K_G, _ = dim.geometric_matrix(model, linear.beams, N, N_links)
+    K, _, _ = dim.stiffness(model)
+    equations, owners = dim.equations(model, linear)
+    factors, U, note = buckle(model, K, K_G, equations, owners, n_modes, dim.names, case)
     return BucklingSolution(model=model, load_case=case, load_factors=factors,
-                            shapes=U.T.reshape(len(factors), model.n_nodes, 3), axial_forces=N, linear=linear,
-                            requested=n_modes, note=note)
+                            shapes=U.T.reshape(len(factors), model.n_nodes, len(dim.names)), axial_forces=N,
+                            linear=linear, requested=n_modes, note=note)
 
 
 def check_case(load_case, n_cases: int) -> int:

@@ -113,6 +113,25 @@ class Builder:
         g = real(g, f"{label}: g")
         return self._add(label, "mpc", nodes, [cons.Equation(s, ms, g)])
 
+    def solve(self, loads: np.ndarray | None = None, check: bool = True, geometric: bool = False,
+              tol: float | None = None):
+        """Assemble and solve all load cases on one factorization (:func:`fem.solve.solve`; in space
+        :func:`fem.space.solution.solve`).  ``geometric=True``: the second-order solve
+        (K + K_G(N)) u = f with each case's converged axial forces N, its end forces including
+        K_G u (:mod:`fem.second_order`; ``tol``: the relative change of N at which it stops)."""
+        if geometric:
+            from .second_order import second_order_solve
+
+            return second_order_solve(self, loads, tol, self.dimension())
+        return self._solve(loads, check)
+
+    def buckling(self, n_modes: int = 6, load_case: int = 0):
+        """The lowest ``n_modes`` linearized buckling load factors and mode shapes of load case
+        ``load_case``, a :class:`fem.buckling.BucklingSolution`; see :mod:`fem.buckling`."""
+        from .buckling import buckling
+
+        return buckling(self, n_modes, load_case, self.dimension())
+
     def load_matrix(self) -> np.ndarray:
         """(n_dof, n_cases) nodal loads; cases 0..max of the subclass's ``n_cases()`` (a missing
         case is all zero).  Span loads and gravity are not in it: the solve adds their equivalent

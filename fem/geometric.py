@@ -166,9 +166,15 @@ def geometric_matrix(model, beams, N: NDArray, N_springs: NDArray) -> tuple[sp.c
     groups = [(beam_stiffness_global(beams.R, K_local), beams.dofs)]
     found = chords(model)
     if found:
-        k, i, j = (np.array(v, dtype=int) for v in zip(*found))
-        coords = np.asarray(model.nodes, dtype=float)
-        dofs = np.concatenate([DOFS_PER_NODE * i[:, None] + np.arange(2), DOFS_PER_NODE * j[:, None] + np.arange(2)],
-                              axis=1)
-        groups.append((chord_geometric(np.asarray(N_springs)[k], coords[j] - coords[i]), dofs))
+        groups.append(chord_group(model.nodes, found, N_springs, DOFS_PER_NODE))
     return assemble(model.n_dof, *groups), K_local
+
+
+def chord_group(nodes, found: list[tuple[int, int, int]], N_links: NDArray, dofs_per_node: int):
+    """(K_G (k, 2d, 2d), DOFs (k, 2d)) of the chords ``found`` ((link, i, j), :func:`chords`) under
+    the link forces ``N_links`` (n_links,), on the translations of nodes (n, d) -- plane or space."""
+    k, i, j = (np.array(v, dtype=int) for v in zip(*found))
+    coords = np.asarray(nodes, dtype=float)
+    d = coords.shape[1]
+    dofs = np.concatenate([dofs_per_node * i[:, None] + np.arange(d), dofs_per_node * j[:, None] + np.arange(d)], axis=1)
+    return chord_geometric(np.asarray(N_links)[k], coords[j] - coords[i]), dofs

@@ -295,23 +295,14 @@ class FrameModel(Builder):
         used = [max(self.loads, default=0)] + [c for *_, c in self.member_loads] + [c for _, c in self.gravity]
         return max(used) + 1
 
-    def solve(self, loads: NDArray | None = None, check: bool = True, geometric: bool = False,
-              tol: float | None = None):
-        """Assemble and solve all load cases on one factorization; see :func:`fem.solve.solve`
-        ``geometric=True``: the second-order solve (K + K_G(N)) u = f with each case's converged
-        axial forces N, its end forces including K_G u (:mod:`fem.second_order`; ``tol``: the
-        relative change of N at which it stops)."""
-        if geometric:
-            from .second_order import plane_second_order
-
-            return plane_second_order(self, loads, tol)
+    def _solve(self, loads: NDArray | None, check: bool):
+        """The linear solve of :meth:`solve`: :func:`fem.solve.solve`."""
         from .solve import solve
 
         return solve(self, loads, check=check)
 
-    def buckling(self, n_modes: int = 6, load_case: int = 0):
-        """The lowest ``n_modes`` linearized buckling load factors and mode shapes of load case
-        ``load_case``; see :mod:`fem.buckling`."""
-        from .buckling import plane_buckling
+    def dimension(self):
+        """The plane solver's pieces for buckling and the second-order solve (:mod:`fem.dimension`)."""
+        from .dimension import plane
 
-        return plane_buckling(self, n_modes, load_case)
+        return plane()

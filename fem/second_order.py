@@ -96,22 +96,18 @@ def second_order(model, linear, K, equations: list, owners: list[str], axial_of,
                    geometric=np.stack(local), iterations=iterations)
 
 
-def plane_second_order(model, loads: NDArray | None = None, tol: float | None = None,
-                       max_iter: int = MAX_ITERATIONS):
-    """The second-order solve of a :class:`fem.FrameModel` (the module docstring): a
-    :class:`fem.Solution` whose end forces include K_G u."""
-    from .assembly import balanced_stiffness_matrix, stiffness_matrix
-    from .constraints import model_equations
-    from .dofs import DOF_NAMES
-    from .geometric import axial_forces, geometric_matrix
-    from .solve import hinge_nodes, solve
-
-    linear = solve(model, loads)
-    K, _, _ = stiffness_matrix(model)
-    equations, owners = model_equations(model, hinge_nodes(model, linear.loads))
-    return second_order(model, linear, K, equations, owners, axial_forces,
-                        lambda N, N_springs: geometric_matrix(model, linear.beams, N, N_springs), DOF_NAMES,
-                        balanced_stiffness_matrix, check_tol(tol), max_iter)
+def second_order_solve(model, loads: NDArray | None, tol: float | None, dim, max_iter: int = MAX_ITERATIONS):
+    """The second-order solve of ``model`` (the module docstring), plane or space (``dim``: its
+    :class:`fem.dimension.Dimension`): a solution of the model's kind whose end forces include
+    K_G u."""
+    dim.check(model)
+    tol = check_tol(tol)
+    linear = dim.solve(model, loads, True)
+    K, _, _ = dim.stiffness(model)
+    equations, owners = dim.equations(model, linear)
+    return second_order(model, linear, K, equations, owners, dim.axial_forces,
+                        lambda N, N_links: dim.geometric_matrix(model, linear.beams, N, N_links), dim.names,
+                        dim.balanced, tol, max_iter)
 
 
 def check_tol(tol) -> float:

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..geometric import bending_geometric, chord_geometric, released_geometric
+from ..geometric import bending_geometric, chord_group, released_geometric
 from ..lazy import sp
 
 XY_PLANE = np.array([1, 5, 7, 11])
@@ -84,9 +84,5 @@ def geometric_matrix(model, beams, N: NDArray, N_links: NDArray) -> tuple[sp.csr
     groups = [(to_global(beams.R, K_local), beams.dofs)]
     found = chords(model)
     if found:
-        k, i, j = (np.array(v, dtype=int) for v in zip(*found))
-        coords = np.asarray(model.nodes, dtype=float)
-        dofs = np.concatenate([DOFS_PER_NODE * i[:, None] + np.arange(3), DOFS_PER_NODE * j[:, None] + np.arange(3)],
-                              axis=1)
-        groups.append((chord_geometric(np.asarray(N_links)[k], coords[j] - coords[i]), dofs))
+        groups.append(chord_group(model.nodes, found, N_links, DOFS_PER_NODE))
     return assemble(model.n_dof, *groups), K_local

@@ -400,26 +400,17 @@ class SpaceFrameModel(Builder):
 
         return modal(self, n_modes, mass=mass, rotary_inertia=rotary_inertia, clip=clip)
 
-    def solve(self, loads: NDArray | None = None, check: bool = True, geometric: bool = False,
-              tol: float | None = None):
-        """Assemble and solve all load cases on one factorization; see :func:`fem.space.solution.solve`.
-        ``geometric=True``: the second-order solve (K + K_G(N)) u = f with each case's converged
-        axial forces N, its end forces including K_G u (:mod:`fem.second_order`; ``tol``: the
-        relative change of N at which it stops)."""
-        if geometric:
-            from .buckling import second_order_solve
-
-            return second_order_solve(self, loads, tol)
+    def _solve(self, loads: NDArray | None, check: bool):
+        """The linear solve of :meth:`solve`: :func:`fem.space.solution.solve`."""
         from .solution import solve
 
         return solve(self, loads, check=check)
 
-    def buckling(self, n_modes: int = 6, load_case: int = 0):
-        """The lowest ``n_modes`` linearized buckling load factors and mode shapes of load case
-        ``load_case``; see :mod:`fem.buckling` and :func:`fem.space.buckling.buckling`."""
-        from .buckling import buckling
+    def dimension(self):
+        """The space solver's pieces for buckling and the second-order solve (:mod:`fem.dimension`)."""
+        from .buckling import space
 
-        return buckling(self, n_modes, load_case)
+        return space()
 
     def fix(self, node: int, dofs: Sequence[str] | None = None, values: Sequence[float] | None = None,
             name: str | None = None) -> str:
