@@ -11,12 +11,12 @@ Beams: the consistent K_G of the element's transverse interpolation, in its bend
 
 - Euler-Bernoulli (no shear area): the cubic Hermite functions, the textbook matrix
   N / L [[6/5, L/10, -6/5, L/10], [., 2L^2/15, -L/10, -L^2/30], [., ., 6/5, -L/10], [., ., ., 2L^2/15]]
-  (Przemieniecki, *Theory of Matrix Structural Analysis*, 1968, eq. 15.33; McGuire, Gallagher &
-  Ziemian, *Matrix Structural Analysis*, 2nd ed., 2000, eq. 9.19);
+  (Przemieniecki, *Theory of Matrix Structural Analysis*, 1968, ch. 15; McGuire, Gallagher &
+  Ziemian, *Matrix Structural Analysis*, 2nd ed., 2000, ch. 9);
 - Timoshenko (a shear area): the consistent K_G of the shear-deformable beam's interdependent
   cubic shapes, with phi = 12 E I / (G A_s L^2): the 6/5 becomes (6/5 + 2 phi + phi^2) / (1 + phi)^2,
   L/10 -> L / (10 (1 + phi)^2), 2L^2/15 -> L^2 (2/15 + phi/6 + phi^2/12) / (1 + phi)^2 and
-  -L^2/30 -> -L^2 (1/30 + phi/6 + phi^2/12) / (1 + phi)^2 (Przemieniecki 1968, sec. 15.4; the
+  -L^2/30 -> -L^2 (1/30 + phi/6 + phi^2/12) / (1 + phi)^2 (Przemieniecki 1968, ch. 15; the
   matrix Frame3DD uses with shear on);
 - tapered members: the same cubic interpolation (the elastic K stays the exact force-method
   one): an approximation that converges as h^2 with the elements per member (shown in

@@ -4,8 +4,8 @@ kernels it rests on.
 Sources: the Euler loads pi^2 EI / (K L)^2 with K = 1 (pinned-pinned), 2 (fixed-free), 0.5
 (fixed-fixed) and, fixed-pinned, (kL)^2 EI / L^2 with kL the first root of tan(kL) = kL
 (4.493409457909064..., 20.1907 EI / L^2 = 2.0457 pi^2 EI / L^2) -- Timoshenko & Gere, *Theory of
-Elastic Stability*, 2nd ed. (1961), sec. 2.1-2.5.  The kernel: Przemieniecki, *Theory of Matrix
-Structural Analysis* (1968), eq. 15.33 (Euler-Bernoulli) and sec. 15.4 (shear-deformable),
+Elastic Stability*, 2nd ed. (1961), ch. 2.  The kernel: Przemieniecki, *Theory of Matrix
+Structural Analysis* (1968), ch. 15 (Euler-Bernoulli and shear-deformable),
 checked here against N int N'^T N' ds of the shape functions, integrated numerically.  Mesh
 convergence: the consistent (cubic) K_G converges as h^4 on a prismatic column (measured: the
 error falls by 16.0 per halving of h, pinned-pinned from 2 to 16 elements).
@@ -81,7 +81,7 @@ def test_space_euler_columns_buckle_in_both_planes(bc):
 
 
 def test_bending_kernel_is_przemienieckis_literal_matrix():
-    """eq. 15.33: N / L [[6/5, L/10, -6/5, L/10], [., 2L^2/15, -L/10, -L^2/30], ...]."""
+    """Przemieniecki ch. 15: N / L [[6/5, L/10, -6/5, L/10], [., 2L^2/15, -L/10, -L^2/30], ...]."""
     N, Le = -3.0, 0.7
     literal = N / Le * np.array([[6 / 5, Le / 10, -6 / 5, Le / 10], [Le / 10, 2 * Le**2 / 15, -Le / 10, -Le**2 / 30],
                                  [-6 / 5, -Le / 10, 6 / 5, -Le / 10], [Le / 10, -Le**2 / 30, -Le / 10, 2 * Le**2 / 15]])
@@ -91,7 +91,7 @@ def test_bending_kernel_is_przemienieckis_literal_matrix():
 @pytest.mark.parametrize("phi", [0.0, 0.05, 0.7])
 def test_bending_kernel_is_the_consistent_matrix_of_the_shear_deformable_shapes(phi):
     """N int_0^L N'^T N' ds of the interdependent shapes of a Timoshenko beam (Przemieniecki
-    1968 sec. 15.4; Reddy 1997), integrated by 8-point Gauss-Legendre (exact: degree 4)."""
+    1968 ch. 15; Reddy 1997), integrated by 8-point Gauss-Legendre (exact: degree 4)."""
     N, Le = 2.5, 1.3
     x, w = np.polynomial.legendre.leggauss(8)
     t, w = (x + 1) / 2, w / 2
@@ -117,7 +117,7 @@ def test_kernels_are_symmetric_and_free_of_rigid_translation():
 
 def test_timoshenko_column_converges_as_h2_to_engessers_load():
     """Pinned-pinned with a shear area: P_E / (1 + P_E / (G A_s)) (Engesser 1891; Timoshenko &
-    Gere 1961 eq. 2-44) -- the load the consistent K_G of the shear-deformable shapes converges to
+    Gere 1961 ch. 2, the effect of the shearing force) -- the load the consistent K_G of the shear-deformable shapes converges to
     (measured: the error falls by 4 per halving of h; Haringx's formula is 1 % below)."""
     As = 2e-4
     PE = np.pi**2 * E * I / 1.0**2

@@ -6,7 +6,7 @@ and the beam bends antisymmetrically, so it holds each column top by a rotationa
 C = 6 E I_b / b; no horizontal reaction acts at the bases, so a column's moment is E I_c w'' =
 -P w with w(0) = 0: w = A sin(kx), k^2 = P / (E I_c), and the top's moment balance P sin(kh) =
 C k cos(kh) gives kh tan(kh) = 6 (I_b / b) (h / I_c) (Timoshenko & Gere, *Theory of Elastic
-Stability*, 2nd ed., 1961, sec. 2.8, the frame with hinged supports).  The symmetric (non-sway)
+Stability*, 2nd ed., 1961, ch. 2, buckling of frames: the frame with hinged supports).  The symmetric (non-sway)
 mode lies higher.  The closed form takes the members inextensible: the FE gives them A = 5 m^2
 (with A = 5e-3 the columns' axial strain under the beam's shear lowers the load by 1.7e-3).  FE: 8
 elements per column, 4 in the beam (1e-6 above the closed form; the error falls as h^4).

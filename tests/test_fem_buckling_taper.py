@@ -3,7 +3,7 @@
 A pinned-pinned column of length L whose second moment grows linearly, I(x) = I0 (1 + x / L)
 (I = 2 I0 at the top): E I(x) w'' + P w = 0 with w(0) = w(L) = 0.  With t = 1 + x / L and
 p = P L^2 / (E I0), t w'' + p w = 0 has the solutions sqrt(t) Z_1(2 sqrt(p t)) (Bessel functions;
-Timoshenko & Gere, *Theory of Elastic Stability*, 2nd ed., 1961, sec. 2.13), so p is the first
+Timoshenko & Gere, *Theory of Elastic Stability*, 2nd ed., 1961, ch. 2, bars of variable cross section), so p is the first
 root of J_1(2 sqrt(p)) Y_1(2 sqrt(2 p)) - J_1(2 sqrt(2 p)) Y_1(2 sqrt(p)) = 0:
 p = 14.5112495395319728428303947908 (mpmath at 40 digits; a shooting of the ODE with mpmath's
 Taylor integrator, odefun, gave the same to its 20 digits asked).

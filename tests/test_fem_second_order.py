@@ -5,7 +5,7 @@ I = 2,150 in^4, L = 196 in, H = 10 kip at the top, P = alpha P_cr, P_cr = pi^2 E
 tip 0.3957 / 0.7860 / 1.1879 in and base moment 1960.00 / 3560.98 / 5202.31 kip in at alpha = 0 /
 0.5 / 0.67 with a free top, 0.0989 / 0.1129 / 0.1186 in and 980.00 / 1094.96 / 1141.81 kip in with
 its rotation fixed.  The beam-column closed forms behind them (Timoshenko & Gere, *Theory of
-Elastic Stability*, 2nd ed., 1961, sec. 1.11; k = sqrt(P / E I)): free top Delta = H (tan kL - kL)
+Elastic Stability*, 2nd ed., 1961, ch. 1, beam-columns; k = sqrt(P / E I)): free top Delta = H (tan kL - kL)
 / (k P), M = H tan(kL) / k; the top's rotation fixed (two cantilevers of L/2 meeting at the
 inflection point) Delta = 2 H (tan(kL/2) - kL/2) / (k P), M = H tan(kL/2) / k.  Mesh: 16 elements
 (the error falls as h^4: measured 1.7e-7 of the tip at alpha = 0.67, 1.1e-8 at 32 elements).

@@ -1,8 +1,8 @@
 """Geometric stiffness of the space frame's elements from their axial forces, and its assembly.
 
 The plane kernels of :mod:`fem.geometric` in both bending planes (the consistent K_G of the
-cubic interpolation, Przemieniecki 1968 eq. 15.33 / McGuire, Gallagher & Ziemian 2000 eq. 9.19;
-with shear areas the shear-deformable one of Przemieniecki sec. 15.4, phi per plane): the x-y
+cubic interpolation, Przemieniecki 1968 ch. 15 / McGuire, Gallagher & Ziemian 2000 ch. 9;
+with shear areas the shear-deformable one of Przemieniecki ch. 15, phi per plane): the x-y
 plane in (v, rz) with phi_y = 12 sy / (L^2 bz0), the x-z plane in (w, -ry) with
 phi_z = 12 sz / (L^2 by0) (12 E Iz / (G Asy L^2) and 12 E Iy / (G Asz L^2) on a prismatic
 element).  The axial and the torsion rows are zero: the axial force's work on the twist (the
