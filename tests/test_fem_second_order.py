@@ -118,3 +118,32 @@ def test_the_space_solver_gives_the_plane_second_order_solution():
     assert s.displacement(b)[1] == pytest.approx(tip, rel=1e-10)
     assert abs(s.reactions()[a, 3]) == pytest.approx(moment, rel=1e-10)
     assert s.iterations.tolist() == [m.solve(geometric=True).iterations[0]]
+
+
+def test_the_iteration_stops_at_its_fixed_point_in_a_frame_whose_axial_forces_move():
+    """A fixed-base portal frame pushed sideways and loaded down: the second-order moments move
+    the columns' axial forces, so the iteration takes several solves; at its end u solves
+    (K + K_G(N(u))) u = f with N recomputed from u itself (the definition of the solve)."""
+    from fem.assembly import stiffness_matrix
+    from fem.geometric import axial_forces, geometric_matrix
+
+    m = FrameModel()
+    a, b = m.add_node(0.0, 0.0), m.add_node(4.0, 0.0)
+    c, d = m.add_node(0.0, 3.0), m.add_node(4.0, 3.0)
+    for i, j, n in ((a, c, 6), (b, d, 6), (c, d, 6)):
+        m.add_member(i, j, Section(E=2e11, A=2e-3, I=8e-6), n_elements=n)
+    m.fix(a)
+    m.fix(b)
+    m.add_load(c, fy=2e4, fz=-8e5)
+    m.add_load(d, fz=-8e5)
+    s = m.solve(geometric=True, tol=1e-13)
+    assert s.iterations[0] >= 3
+    N, N_springs = axial_forces(s, 0)
+    K_G, _ = geometric_matrix(m, s.beams, N, N_springs)
+    K, _, _ = stiffness_matrix(m)
+    free = np.setdiff1d(np.arange(m.n_dof), [0, 1, 2, 3, 4, 5])     # nodes a and b are clamped
+    u = s.u[0].ravel()
+    residual = ((K + K_G) @ u - s.loads[:, 0])[free]
+    assert np.abs(residual).max() <= 1e-9 * np.abs(s.loads).max()
+    linear = m.solve()
+    assert s.displacement(c)[0] > 1.05 * linear.displacement(c)[0]        # the sway amplified
