@@ -3,11 +3,13 @@ objective may name)."""
 from __future__ import annotations
 
 
-def index_columns(models) -> list[str]:
-    """``<stat>_<index>_<model>`` for every global index, then ``fraction_within_spec_<model>``."""
-    from compare.studies.indices import GLOBAL, STATS
+def index_columns(models, spatial: bool = False) -> list[str]:
+    """``<stat>_<index>_<model>`` for every global index of a planar machine (or, ``spatial``, of a
+    spatial one: :data:`compare.studies.indices.SPATIAL_GLOBAL`), then ``fraction_within_spec_<model>``."""
+    from compare.studies.indices import GLOBAL, SPATIAL_GLOBAL, STATS
 
-    return [f"{stat}_{name}_{model}" for model in models for name in GLOBAL for stat in STATS] + \
+    names = SPATIAL_GLOBAL if spatial else GLOBAL
+    return [f"{stat}_{name}_{model}" for model in models for name in names for stat in STATS] + \
         [f"fraction_within_spec_{model}" for model in models]
 
 
@@ -18,18 +20,20 @@ NOT_OBJECTIVES = {"design": "the design's number in the sample", "status": "text
 
 def result_columns() -> list[str]:
     """Every column a study can compute besides its parameters (any models, masses, regular
-    workspace): the names a parameter may not take."""
-    return columns([], ("analytic", "fem"), True, True)
+    workspace, a planar or a spatial machine): the names a parameter may not take."""
+    planar = columns([], ("analytic", "fem"), True, True)
+    return planar + [c for c in columns([], ("analytic", "fem"), False, True, True) if c not in planar]
 
 
-def columns(names: list[str], models, regular: bool, masses: bool) -> list[str]:
-    """The results' columns, in file order."""
+def columns(names: list[str], models, regular: bool, masses: bool, spatial: bool = False) -> list[str]:
+    """The results' columns, in file order (``spatial``: the base case's machine is spatial, its
+    global indices are those of :mod:`analytic.spatial.indices`)."""
     out = ["design", *names, "status", "poses", "valid_poses"]
     if masses:
         out += ["bar_mass_kg", "moving_mass_kg"]
     if len(models) == 2:
         out += ["fem_vs_analytic_max"]
-    out += index_columns(models)
+    out += index_columns(models, spatial)
     if regular:
         for model in models:
             out += [f"circle_radius_m_{model}", f"square_side_m_{model}"]

@@ -33,15 +33,17 @@ class Evaluator:
     models: tuple
     regular_workspace: bool
     masses: bool
+    spatial: bool = False
 
     @classmethod
     def of(cls, study) -> "Evaluator":
         return cls(study.base, study.base_path, study.limits, study.parameters, study.models,
-                   study.regular_workspace, study.masses)
+                   study.regular_workspace, study.masses, study.spatial)
 
     @property
     def columns(self) -> list[str]:
-        return columns([p.name for p in self.parameters], self.models, self.regular_workspace, self.masses)
+        return columns([p.name for p in self.parameters], self.models, self.regular_workspace, self.masses,
+                       self.spatial)
 
     def case(self, values: NDArray):
         """The design's :class:`compare.casefiles.case.Case`."""

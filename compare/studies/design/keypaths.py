@@ -1,5 +1,7 @@
 """Key paths into a case file's mapping: ``robot.bars.area.start``, ``machine.legs[0].bar.length``,
-``machine.ground.points.G1[0]`` -- the spelling every error message of the case loader uses."""
+``machine.ground.points.G1[0]`` -- the spelling every error message of the case loader uses.
+A design parameter's key path may also say ``[*]`` for every item of a list
+(``machine.legs[*].bar.section.d``: the six legs of a hexapod), which :func:`expand` spells out."""
 from __future__ import annotations
 
 import difflib
@@ -40,6 +42,16 @@ def spell(parts: list[str | int]) -> str:
 def lookup(data: Any, path: str, where: str) -> float:
     """The number at ``path`` in ``data``; :class:`CaseError` (at ``where``) naming the first
     segment the base case lacks, with the nearest key it has."""
+    node = node_at(data, path, where)
+    if isinstance(node, bool) or not isinstance(node, (int, float)):
+        raise CaseError(f"{where}: {path}: is not a number in the base case (a design parameter replaces a "
+                        "number of the base case)", where)
+    return float(node)
+
+
+def node_at(data: Any, path: str, where: str) -> Any:
+    """What ``path`` reaches in ``data`` (a number, a list, a mapping); :class:`CaseError` as
+    :func:`lookup`."""
     node = data
     parts = parse_or_raise(path, where)
     for k, part in enumerate(parts):
@@ -55,10 +67,29 @@ def lookup(data: Any, path: str, where: str) -> float:
                 extra = f" (did you mean {hint[0]!r}?)" if hint else (f"; it has {', '.join(sorted(keys))}" if keys else "")
                 raise CaseError(f"{where}: {path}: {here} has no key {part!r}{extra}", where)
         node = node[part]
-    if isinstance(node, bool) or not isinstance(node, (int, float)):
-        raise CaseError(f"{where}: {path}: is not a number in the base case (a design parameter replaces a "
-                        "number of the base case)", where)
-    return float(node)
+    return node
+
+
+WILDCARD = "[*]"
+
+
+def expand(data: Any, path: str, where: str) -> list[str]:
+    """The key paths ``path`` stands for in ``data``: itself, or, where it has ``[*]``, one path per
+    item of that list (nested ``[*]`` expand in turn); :class:`CaseError` (at ``where``) where the
+    part before a ``[*]`` is not a list of the base case, or an empty one.
+
+    >>> expand({"legs": [{"k": 1.0}, {"k": 2.0}]}, "legs[*].k", "p")
+    ['legs[0].k', 'legs[1].k']
+    """
+    if not isinstance(path, str) or WILDCARD not in path:
+        return [path]
+    head, tail = path.split(WILDCARD, 1)
+    node = node_at(data, head, where) if head else data
+    if not isinstance(node, list) or not node:
+        what = "an empty list" if isinstance(node, list) else "not a list"
+        raise CaseError(f"{where}: {path}: {head or 'the base case'} is {what} in the base case ([*] stands for "
+                        "every item of a list)", where)
+    return [q for i in range(len(node)) for q in expand(data, f"{head}[{i}]{tail}", where)]
 
 
 def parse_or_raise(path: str, where: str) -> list[str | int]:

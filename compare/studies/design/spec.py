@@ -55,6 +55,8 @@ class DesignStudy:
     pareto : (str, str)           the front's x and y columns (x: the mass, y: a stiffness index)
     target_task_s : float         the seconds one Dask task aims at
     no_workers_s : float          how long a study waits with no Dask worker before it stops
+    spatial : bool                the base case's machine is spatial (6 DOF): its global indices are the
+                                  spatial ones (compare.studies.indices.SPATIAL_GLOBAL)
     limits : Limits
     values : (n_designs, n_parameters) ndarray   the sampled designs that meet the constraints
     ids : (n_designs,) int ndarray               their numbers in the full sample
@@ -82,6 +84,7 @@ class DesignStudy:
     ids: NDArray[np.int64] = field(repr=False)
     sampled: int = 0
     no_workers_s: float = 60.0
+    spatial: bool = False
 
     @property
     def names(self) -> list[str]:
@@ -124,9 +127,13 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
     constraints = _constraints(root.raw("constraints", []), [p.name for p in parameters])
     models = _models(root.raw("models", list(MODELS)))
     masses = base_case.masses is not None
-    regular = root.raw("regular_workspace", base_case.study.kind == "workspace")
+    spatial = bool(base_case.spatial)
+    regular = root.raw("regular_workspace", base_case.study.kind == "workspace" and not spatial)
     if not isinstance(regular, bool):
         raise CaseError("regular_workspace: must be true or false", "regular_workspace")
+    if regular and spatial:
+        raise CaseError("regular_workspace: the largest regular workspace per design is not built for a spatial "
+                        "machine yet (leave it out or set it false)", "regular_workspace")
     if regular and base_case.study.kind != "workspace":
         raise CaseError(f"regular_workspace: needs a workspace base case (the base is a {base_case.study.kind})",
                         "regular_workspace")
@@ -142,7 +149,7 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
         execution.close()
     from compare.studies.design.columns import columns
 
-    result_columns = columns([p.name for p in parameters], models, regular, masses)
+    result_columns = columns([p.name for p in parameters], models, regular, masses, spatial)
     objectives, pareto = _objectives(root, result_columns, models, masses)
     root.close()
 
@@ -161,7 +168,7 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
                         constraints=tuple(constraints), models=models, regular_workspace=regular, masses=masses,
                         objectives=objectives, pareto=pareto, target_task_s=target, limits=case_limits,
                         values=values[keep], ids=np.flatnonzero(keep).astype(np.int64), sampled=len(values),
-                        no_workers_s=no_workers)
+                        no_workers_s=no_workers, spatial=spatial)
     _check_ends(study)
     return study
 
@@ -271,23 +278,59 @@ def _targets(spec: Section, base: dict, path: str) -> list[tuple]:
     targets = []
     for i, item in enumerate(raw):
         here = where if spec.has("key") else f"{where}[{i}]"
-        times, plus = 1.0, 0.0
+        times, plus, radius = 1.0, 0.0, False
         if isinstance(item, dict):
             entry = Section(item, here)
-            text = entry.string("key")
+            if entry.has("key") == entry.has("radius_of"):
+                raise CaseError(f"{here}: give key (a number's key path) or radius_of (the key path of a point "
+                                "[x, y, z] or of a mapping of points)", here)
+            radius = entry.has("radius_of")
+            text = entry.string("radius_of" if radius else "key")
             times = entry.number("times", 1.0)
             plus = entry.number("plus", 0.0)
             entry.close()
         elif isinstance(item, str):
             text = item
         else:
-            raise CaseError(f"{here}: a key path (text) or {{key, times, plus}}", here)
-        parts = keypaths.parse_or_raise(text, here)
-        keypaths.lookup(base, text, here)
-        if parts[0] in ("name", "description", "limits"):
-            raise CaseError(f"{here}: {text} is not a quantity of the machine or the study", here)
-        targets.append((parts, keypaths.spell(parts), times, plus))
+            raise CaseError(f"{here}: a key path (text), {{key, times, plus}} or {{radius_of, times, plus}}", here)
+        for one in keypaths.expand(base, text, here):
+            parts = keypaths.parse_or_raise(one, here)
+            if parts[0] in ("name", "description", "limits"):
+                raise CaseError(f"{here}: {one} is not a quantity of the machine or the study", here)
+            if radius:
+                targets += radial_targets(base, parts, times, plus, here)
+                continue
+            keypaths.lookup(base, one, here)
+            targets.append((parts, keypaths.spell(parts), times, plus))
     return targets
+
+
+def radial_targets(base: dict, parts: list, times: float, plus: float, where: str) -> list[tuple]:
+    """The targets that set the radius about the z axis, sqrt(x^2 + y^2), of the point [x, y, z]
+    at ``parts`` (or of every point of the mapping there) to ``times * value + plus``, keeping
+    each point's angle about z and its z: x gets ``times * x0 / r0`` and ``plus * x0 / r0`` (y
+    likewise), r0 the base case's radius.  A hexapod's joint circle as one dimension."""
+    text = keypaths.spell(parts)
+    node = keypaths.node_at(base, text, where)
+    points = {"": node} if isinstance(node, list) else node
+    if not isinstance(points, dict) or not points:
+        raise CaseError(f"{where}: radius_of: {text}: is not a point [x, y, z] or a mapping of points in the base "
+                        "case", where)
+    out = []
+    for name, point in points.items():
+        spot = parts + ([name] if name != "" else [])
+        label = keypaths.spell(spot)
+        if not (isinstance(point, list) and len(point) == 3 and
+                all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in point)):
+            raise CaseError(f"{where}: radius_of: {label}: is not a point [x, y, z] of numbers in the base case", where)
+        r0 = math.hypot(point[0], point[1])
+        if not r0 > 0:
+            raise CaseError(f"{where}: radius_of: {label}: lies on the z axis (radius 0): it has no angle to keep",
+                            where)
+        for k in (0, 1):
+            c = point[k] / r0
+            out.append((spot + [k], keypaths.spell(spot + [k]), times * c, plus * c))
+    return out
 
 
 def _sampling(section: Section | None, parameters: list[Parameter]) -> tuple[str, int | None, int]:
