@@ -12,7 +12,15 @@ _BY_KEY = {
     "b2": "m", "lead": "m", "y": "m", "z": "m", "radius": "m", "centre": "m", "max_deflection": "m",
     "length_scale": "m", "column_base_z": "m", "origin": "m", "base": "m", "offset": "m", "at": "m",
     "points": "-",
+    # a spatial machine (docs/spatial-machines.md): pose and wrench, links, drives, joints
+    "x": "m", "rx": "rad", "ry": "rad", "rz": "rad", "fx": "N", "my": "N m", "mz": "N m",
+    "G": "Pa", "Iy": "m^4", "Iz": "m^4", "com": "m", "rod_length": "m",
+    "axis": "-", "normal": "-", "zero": "-", "direction": "-",
 }
+_SECTION = {"d": "m", "t": "m", "b": "m", "h": "m", "tf": "m", "tw": "m"}
+"""The dimensions of a shape (``section: {shape: tube, d, t}``; fem.shapes.DIMENSIONS), m."""
+_LINKS = ("bar", "bars", "crank")
+"""Blocks whose ``J`` is a section's torsion constant (m^4); elsewhere (masses) ``J`` is an inertia."""
 _SKIP = ("start", "end", "stop")
 
 
@@ -26,6 +34,10 @@ def unit_of(parts: list) -> str | None:
     ('kg', 'deg', 'm')
     >>> unit_of(["machine", "ground", "points", "B1", 0])
     'm'
+    >>> unit_of(["machine", "legs", 0, "bar", "section", "d"]), unit_of(["machine", "legs", 0, "bar", "J"])
+    ('m', 'm^4')
+    >>> unit_of(["masses", "platform", "J", 2]), unit_of(["wrench", "mz"]), unit_of(["pose", "rz_deg"])
+    ('kg m^2', 'N m', 'deg')
     """
     names = [p for p in parts if isinstance(p, str)]
     while names and names[-1] in _SKIP and len(names) > 1:
@@ -34,7 +46,11 @@ def unit_of(parts: list) -> str | None:
         return None
     key = names[-1]
     if len(names) >= 3 and names[-2] == "points" and names[-3] in ("ground", "platform"):
-        return "m"  # a machine's named point: [y, z]
+        return "m"  # a machine's named point: [y, z] or [x, y, z]
+    if len(names) >= 2 and names[-2] == "section":
+        return _SECTION.get(key)
+    if key == "J" and len(names) >= 2 and names[-2] in _LINKS:
+        return "m^4"  # the torsion constant of a spatial link's section
     if key.endswith("_deg"):
         return "deg"
     if key == "m" and "masses" in names[:1]:
