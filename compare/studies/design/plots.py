@@ -19,9 +19,10 @@ def _label(column: str, parameters: dict | None = None) -> str:
 
     if parameters and column in parameters:
         return f"{column} ({parameters[column] or '?'})"
-    for name, unit in INDEX_UNITS.items():
-        if f"_{name}_" in f"_{column}_":
-            return f"{column} ({unit})"
+    # the longest index name inside the column: rot_ellipsoid_major (rad/(N m)) holds ellipsoid_major (m/N)
+    found = [name for name in INDEX_UNITS if f"_{name}_" in f"_{column}_"]
+    if found:
+        return f"{column} ({INDEX_UNITS[max(found, key=len)]})"
     if column.startswith(("circle_radius_m", "square_side_m")):
         return f"{column} (m)"
     if column.startswith("fraction_within_spec"):
