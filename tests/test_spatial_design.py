@@ -178,3 +178,21 @@ def test_the_shipped_spatial_design_case_parses():
     study = parse_design(yaml12.load(path.read_text()).data, path)
     assert (study.sampled, len(study.ids), study.spatial) == (9, 9, True)
     assert study.objectives == {"min_k_trans_min_fem": "max", "min_k_rot_min_fem": "max", "moving_mass_kg": "min"}
+
+
+def test_a_spatial_map_writes_its_files_without_the_planar_indices_figure(tmp_path, monkeypatch):
+    """The best design's folder (and ``--out`` of a spatial map): the summary, points and maps;
+    the indices figure and VTK points, drawn over (y, z, phi), are a planar machine's and never
+    run on a 6-DOF sweep (they raised KeyError 'spec' on it).  The maps' figure itself is
+    stubbed (drawing it costs seconds; tests/test_spatial_trajectories_and_maps.py draws it)."""
+    import dataclasses
+
+    from compare.cli.writes import write_study_outputs
+    from compare.studies import workspace
+    from compare.studies.sweep import run_sweep
+
+    monkeypatch.setattr(workspace, "plot_maps", lambda path, sweep, fmt: path)
+    case = dataclasses.replace(parse_case(copy.deepcopy(BASE)), path=tmp_path / "best.yaml")
+    sweep = run_sweep(case, with_fem=False, progress=False)
+    written = write_study_outputs(tmp_path, sweep, workspace.summary(sweep), None, "png")
+    assert sorted(p.name for p in written) == ["best.json", "best.txt", "best_maps.png", "best_points.csv"]
