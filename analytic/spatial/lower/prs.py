@@ -17,7 +17,8 @@ s = sin rz, each equation is linear in (x, y, c, s):
 three equations in four unknowns: (x, y, c, s) = p + t v (p the least-norm solution, v the null
 vector, both from the SVD), and c^2 + s^2 = 1 a quadratic in t.  Of its two roots the one of
 smallest |rz| is the assembly (the other turns the platform by about 180 deg).  Exact to
-rounding (no iteration).  A pose where the quadratic has no real root has no platform
+rounding (no iteration); near a double root (the two assemblies meet: a constraint
+singularity) rz keeps about half the digits, and a discriminant within rounding of 0 is 0.  A pose where the quadratic has no real root has no platform
 orientation meeting the three legs' planes: out of reach (why NO_ORIENTATION).
 
 Then q_k by :func:`~analytic.spatial.lower.legs.slider_travel` (branch "+": the larger root,
@@ -168,7 +169,9 @@ def _parasitic(machine: PRSMachine, z: NDArray, R_xy: NDArray) -> tuple[NDArray,
     qb = 2.0 * (p[:, 2] * v[:, 2] + p[:, 3] * v[:, 3])
     qc = p[:, 2] ** 2 + p[:, 3] ** 2 - 1.0
     with np.errstate(invalid="ignore", divide="ignore"):
-        root = np.sqrt(qb * qb - 4.0 * qa * qc)
+        disc = qb * qb - 4.0 * qa * qc
+        disc[np.abs(disc) <= 64 * np.finfo(float).eps * (qb * qb + 4.0 * qa * (qc + 2.0))] = 0.0  # a double root
+        root = np.sqrt(disc)
         sols = [p + ((-qb + sign * root) / (2.0 * qa))[:, None] * v for sign in (1.0, -1.0)]
     rz = np.stack([np.arctan2(x[:, 3], x[:, 2]) for x in sols], axis=1)
     pick = np.argmin(np.where(np.isnan(rz), np.inf, np.abs(rz)), axis=1)
