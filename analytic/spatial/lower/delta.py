@@ -152,8 +152,8 @@ def solve_delta(machine: DeltaMachine, position: ArrayLike, branch: str = "+++")
     poses = np.concatenate([P, np.zeros((n, 3))], axis=1)
     config = DeltaConfiguration(machine, branch, poses, q, points, shortfall, why, np.zeros(n), np.zeros(n))
     Wa, Wc = delta_wrenches(config)
-    cm = smallest_singular_ratio(np.nan_to_num(Wc), machine.size)
-    pm = smallest_singular_ratio(np.nan_to_num(np.concatenate([Wa, Wc], axis=2)), machine.size)
+    cm = smallest_singular_ratio(Wc, machine.size)
+    pm = smallest_singular_ratio(np.concatenate([Wa, Wc], axis=2), machine.size)
     ok = np.all(why == 0, axis=1)
     why[ok & (pm < SINGULAR_RTOL)] = PARALLEL
     why[ok & (cm < SINGULAR_RTOL)] = CONSTRAINT

@@ -68,5 +68,6 @@ def smallest_singular_ratio(W: NDArray, length: float) -> NDArray:
     """(n,) s_min / s_max of the wrenches ``W`` (n, 6, k), forces times ``length``: 0 where they
     are dependent."""
     scale = np.array([length] * 3 + [1.0] * 3)
-    s = np.linalg.svd(scale[:, None] * W, compute_uv=False)
-    return s[:, -1] / s[:, 0]
+    s = np.linalg.svd(scale[:, None] * np.nan_to_num(W), compute_uv=False)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(s[:, 0] > 0, s[:, -1] / np.where(s[:, 0] > 0, s[:, 0], 1.0), 0.0)

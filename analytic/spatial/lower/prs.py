@@ -204,8 +204,8 @@ def solve_prs(machine: PRSMachine, coordinates: ArrayLike, branch: str = "+++") 
     why[no_root] = NO_ORIENTATION
     config = PRSConfiguration(machine, branch, poses, R, q, points, shortfall, why, np.zeros(n), np.zeros(n))
     Wa, Wc = prs_wrenches(config)
-    cm = smallest_singular_ratio(np.nan_to_num(Wc), machine.size)
-    pm = smallest_singular_ratio(np.nan_to_num(np.concatenate([Wa, Wc], axis=2)), machine.size)
+    cm = smallest_singular_ratio(Wc, machine.size)
+    pm = smallest_singular_ratio(np.concatenate([Wa, Wc], axis=2), machine.size)
     ok = why == 0
     why[np.all(ok, axis=1) & (pm < SINGULAR_RTOL)] = PARALLEL
     why[np.all(ok, axis=1) & (cm < SINGULAR_RTOL)] = CONSTRAINT

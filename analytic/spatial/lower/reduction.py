@@ -116,11 +116,23 @@ def split_leg(chain: Chain, at: NDArray, length: float = 1.0) -> tuple[NDArray, 
 
 
 def free_names(twists: NDArray, length: float = 1.0) -> tuple[str, ...]:
-    """The DOF names (dx ... rz) the free twists ``twists`` (6, f) span: those whose row of an
-    orthonormal basis of the span (lengths over ``length``) has a norm above 1/2."""
+    """The DOFs (dx ... rz, in that order) that parametrize the free twists ``twists`` (6, f): f
+    of them, whose rows of the twists are independent -- the rotations where they suffice (a
+    translation the rotation drags is the rotation's), else the translations, else the rows
+    picked greedily by their norm (lengths over ``length``)."""
     scaled = twists / _scale(length)[:, None]
-    Q = np.linalg.svd(scaled, full_matrices=False)[0]
-    return tuple(name for name, row in zip(DOF_NAMES, np.linalg.norm(Q, axis=1)) if row > 0.5)
+    f = scaled.shape[1]
+    for rows in ((3, 4, 5), (0, 1, 2), tuple(range(6))):
+        sub = scaled[list(rows)]
+        if np.linalg.matrix_rank(sub, tol=RANK_RTOL * max(np.abs(scaled).max(), np.finfo(float).tiny)) == f:
+            break
+    picked, rest = [], sub.copy()
+    for _ in range(f):  # greedy Gram-Schmidt over the rows: the largest remaining, projected out
+        i = int(np.argmax(np.linalg.norm(rest, axis=1)))
+        picked.append(rows[i])
+        v = rest[i] / np.linalg.norm(rest[i])
+        rest = rest - np.outer(rest @ v, v)
+    return tuple(DOF_NAMES[i] for i in sorted(picked))
 
 
 def reduce_machine(chains, at: ArrayLike, length: float = 1.0) -> ReducedStiffness:
