@@ -82,7 +82,8 @@ class DeltaMachine:
         for k, leg in enumerate(self.legs):
             where = f"legs[{k}]"
             if leg.kind not in KINDS:
-                raise DescriptionError(f"{where}.type", f"unknown Delta leg {leg.kind!r}: use one of {', '.join(KINDS)}")
+                raise DescriptionError(f"{where}.type", f"unknown Delta leg {leg.kind!r}: use one of "
+                                       f"{', '.join(KINDS)}")
             if not leg.rod_length > 0 or not np.linalg.norm(leg.half_bar) > 0:
                 raise DescriptionError(f"{where}.parallelogram", "the rods' length and the cross-bar must be > 0")
             if leg.kind == "P-Pa" and not np.isclose(np.linalg.norm(leg.rail), 1.0):

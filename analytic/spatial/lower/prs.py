@@ -18,8 +18,9 @@ three equations in four unknowns: (x, y, c, s) = p + t v (p the least-norm solut
 vector, both from the SVD), and c^2 + s^2 = 1 a quadratic in t.  Of its two roots the one of
 smallest |rz| is the assembly (the other turns the platform by about 180 deg).  Exact to
 rounding (no iteration); near a double root (the two assemblies meet: a constraint
-singularity) rz keeps about half the digits, and a discriminant within rounding of 0 is 0.  A pose where the quadratic has no real root has no platform
-orientation meeting the three legs' planes: out of reach (why NO_ORIENTATION).
+singularity) rz keeps about half the digits, and a discriminant within rounding of 0 is 0.
+A pose where the quadratic has no real root has no platform orientation meeting the three
+legs' planes: out of reach (why NO_ORIENTATION).
 
 Then q_k by :func:`~analytic.spatial.lower.legs.slider_travel` (branch "+": the larger root,
 the slider further along e_k), out of reach or serial (the bar normal to its rail) per leg.

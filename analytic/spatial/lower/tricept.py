@@ -69,7 +69,8 @@ class TriceptMachine:
         if len(self.legs) != 3 or any(leg.type != "UPS" for leg in self.legs):
             raise DescriptionError("legs", "a Tricept has three UPS legs (and its central passive leg)")
         if "P" not in self.platform or any(self.platform["P"]):
-            raise DescriptionError("platform.points.P", "the tool point P must be the platform frame's origin [0, 0, 0]")
+            raise DescriptionError("platform.points.P", "the tool point P must be the platform frame's origin "
+                                   "[0, 0, 0]")
         if not self.tube_end >= 0:
             raise DescriptionError("central.tube_end", "must be >= 0 (C above P on the tube's axis)")
         return self
