@@ -68,6 +68,7 @@ nav:
   - Machines shipped: machines.md
   - Spatial machines: spatial-machines.md
   - Legs as serial chains: spatial-chains.md
+  - Machines of lower mobility: lower-mobility.md
   - Dynamics: dynamics.md
   - Design studies: design-studies.md
   - What each assumption costs: assumptions.md
