@@ -4,6 +4,7 @@ differences, the symmetry of its 120 deg turn, the blocks of its K against the l
 compliances, and its singularities named."""
 from __future__ import annotations
 
+import mpmath
 import numpy as np
 import pytest
 
@@ -200,3 +201,27 @@ def test_a_pose_out_of_reach_is_named_per_leg():
     assert config.shortfall[1, 1] > 0 and np.isnan(config.q[1]).all()
     with pytest.raises(ValueError, match=r"\(z, rx, ry\)"):
         solve_prs(machine, [0.0, 0.0])
+
+
+def test_parasitic_motions_of_a_random_3prs_match_30_digit_root_finding():
+    """Independent path: mpmath.findroot at 30 digits on the three leg constraints
+    (P + R b_k - G_k) . a_k = 0 in (x, y, rz), R = Rz(rz) Ry(ry) Rx(rx) written out, from (0, 0, 0)."""
+    rng = np.random.default_rng(11)
+    machine = random_prs(rng)
+    s = np.array([[-0.3, 0.08, -0.05], [-0.28, -0.12, 0.1], [-0.32, 0.02, 0.15]])
+    got = solve_prs(machine, s, "---").poses[:, [0, 1, 5]]
+    for row, (z, ax, ay) in zip(got, s):
+        def residuals(x, y, az, z=z, ax=ax, ay=ay):
+            cx, sx, cy, sy = mpmath.cos(ax), mpmath.sin(ax), mpmath.cos(ay), mpmath.sin(ay)
+            cz, sz = mpmath.cos(az), mpmath.sin(az)
+            R = mpmath.matrix([[cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx],
+                               [sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx],
+                               [-sy, cy * sx, cy * cx]])
+            out = []
+            for leg in machine.legs:
+                A = mpmath.matrix([x, y, z]) + R * mpmath.matrix(list(leg.platform_point))
+                out.append(sum((A[i] - leg.rail_origin[i]) * leg.axis[i] for i in range(3)))
+            return out
+        with mpmath.workdps(30):
+            root = mpmath.findroot(residuals, (mpmath.mpf(0), mpmath.mpf(0), mpmath.mpf(0)))
+        np.testing.assert_allclose(row, [float(v) for v in root], rtol=0, atol=1e-14)
