@@ -14,7 +14,7 @@ from analytic.spatial.kinematics import rotation_matrices
 from analytic.spatial.links import uniform_bar
 from analytic.spatial.lower import (MechanismError, PRSLeg, PRSMachine, direction_blocks, prs_chains, prs_wrenches,
                                     reduce_machine, solve_prs)
-from analytic.spatial.lower.prs import CONSTRAINT
+from analytic.spatial.lower.common import CONSTRAINT
 
 E, AREA, IY, IZ, J = 210e9, 3e-4, 1e-8, 2e-8, 2e-8
 

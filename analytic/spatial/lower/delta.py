@@ -33,8 +33,8 @@ from ..chains import Chain, DriveSpring, Joint, Link
 from ..description import SpaceBar
 from ..links import uniform_bar
 from ..parallelograms import Parallelogram
-from .legs import crank_angle, line_wrench, slider_travel, smallest_singular_ratio, unit, why_codes
-from .prs import CONSTRAINT, PARALLEL, SINGULAR_RTOL, WHY_TEXT
+from .common import Refusals, ThreeLegged, mark_singular
+from .legs import crank_angle, line_wrench, slider_travel, unit, why_codes
 
 POSE_KEYS = ("x", "y", "z")
 KINDS = ("P-Pa", "R-Pa")
@@ -65,20 +65,16 @@ class DeltaLeg:
 
 
 @dataclass(frozen=True)
-class DeltaMachine:
+class DeltaMachine(ThreeLegged):
     """Three Delta legs; P = the platform frame's origin."""
 
     legs: tuple[DeltaLeg, ...]
     name: str = ""
-
-    @property
-    def size(self) -> float:
-        return max(float(np.linalg.norm(leg.platform_point)) for leg in self.legs) or 1.0
+    what = "Delta"
 
     def check(self) -> "DeltaMachine":
         """Refuse a machine no model can be built of, naming the key path; returns self."""
-        if len(self.legs) != 3:
-            raise DescriptionError("legs", f"a Delta has 3 legs, got {len(self.legs)}")
+        self._check_count()
         for k, leg in enumerate(self.legs):
             where = f"legs[{k}]"
             if leg.kind not in KINDS:
@@ -101,7 +97,7 @@ class DeltaMachine:
 
 
 @dataclass(frozen=True)
-class DeltaConfiguration:
+class DeltaConfiguration(Refusals):
     """The Delta at n poses: ``poses`` (n, 6) (x, y, z, 0, 0, 0); ``q`` (n, 3) m or rad (NaN
     where refused); ``points`` (n, 3): "P", "leg{k}.platform" (A_k), "leg{k}.proximal" (M_k),
     "leg{k}.base"; ``shortfall``, ``why``, margins as :class:`~.prs.PRSConfiguration`."""
@@ -115,14 +111,6 @@ class DeltaConfiguration:
     why: NDArray
     constraint_margin: NDArray
     parallel_margin: NDArray
-
-    @property
-    def reachable(self) -> NDArray:
-        return np.all(self.why == 0, axis=1)
-
-    def reasons(self) -> list[str]:
-        return [("" if not row.any() else f"leg {np.flatnonzero(row)[0] + 1}: {WHY_TEXT[int(row[row > 0][0])]}")
-                for row in self.why]
 
 
 def solve_delta(machine: DeltaMachine, position: ArrayLike, branch: str = "+++") -> DeltaConfiguration:
@@ -152,12 +140,7 @@ def solve_delta(machine: DeltaMachine, position: ArrayLike, branch: str = "+++")
         points[f"leg{k}.base"] = np.broadcast_to(B, (n, 3))
     poses = np.concatenate([P, np.zeros((n, 3))], axis=1)
     config = DeltaConfiguration(machine, branch, poses, q, points, shortfall, why, np.zeros(n), np.zeros(n))
-    Wa, Wc = delta_wrenches(config)
-    cm = smallest_singular_ratio(Wc, machine.size)
-    pm = smallest_singular_ratio(np.concatenate([Wa, Wc], axis=2), machine.size)
-    ok = np.all(why == 0, axis=1)
-    why[ok & (pm < SINGULAR_RTOL)] = PARALLEL
-    why[ok & (cm < SINGULAR_RTOL)] = CONSTRAINT
+    cm, pm = mark_singular(why, *delta_wrenches(config), machine.size)
     q[~np.all(why == 0, axis=1)] = np.nan
     return DeltaConfiguration(machine, branch, poses, q, points, shortfall, why, cm, pm)
 

@@ -43,22 +43,15 @@ from ...parts import DescriptionError, Drive
 from ..chains import Chain, DriveSpring, Joint, Link
 from ..description import SpaceBar
 from ..kinematics import rotation_matrices
-from .legs import REACH, SERIAL, line_wrench, slider_travel, smallest_singular_ratio, unit, why_codes
+from .common import NO_ORIENTATION, Refusals, ThreeLegged, mark_singular
+from .legs import line_wrench, slider_travel, unit, why_codes
 
 __all__ = ["PRSLeg", "PRSMachine", "PRSConfiguration", "solve_prs", "prs_chains", "prs_wrenches"]
 
 POSE_KEYS = ("z", "rx", "ry")
 """The independent coordinates (m, rad); the parasitic ones are PARASITIC."""
 PARASITIC = ("x", "y", "rz")
-NO_ORIENTATION, CONSTRAINT, PARALLEL = 3, 4, 5
-"""Why codes beyond REACH and SERIAL (legs.py): no orientation meets the legs' planes (every
-leg), the constraint wrenches dependent, the six wrenches dependent (machine-wide)."""
-SINGULAR_RTOL = 1e-9
-"""s_min / s_max of the wrenches (scaled) below which a pose is refused as singular."""
-WHY_TEXT = {REACH: "out of reach", SERIAL: "serial singularity: its bar is normal to its rail",
-            NO_ORIENTATION: "no platform orientation meets the three legs' planes",
-            CONSTRAINT: "constraint singularity: the legs' constraint wrenches are dependent",
-            PARALLEL: "parallel singularity: the actuation and constraint wrenches are dependent"}
+
 
 
 @dataclass(frozen=True)
@@ -80,21 +73,16 @@ class PRSLeg:
 
 
 @dataclass(frozen=True)
-class PRSMachine:
+class PRSMachine(ThreeLegged):
     """Three PRS legs; P = the platform frame's origin."""
 
     legs: tuple[PRSLeg, ...]
     name: str = ""
-
-    @property
-    def size(self) -> float:
-        """m: the largest |b_k| (the moment arms' scale)."""
-        return max(float(np.linalg.norm(leg.platform_point)) for leg in self.legs) or 1.0
+    what = "3-PRS machine"
 
     def check(self) -> "PRSMachine":
         """Refuse a machine no model can be built of, naming the key path; returns self."""
-        if len(self.legs) != 3:
-            raise DescriptionError("legs", f"a 3-PRS machine has 3 legs, got {len(self.legs)}")
+        self._check_count()
         for k, leg in enumerate(self.legs):
             where = f"legs[{k}]"
             for key in ("rail", "axis"):
@@ -111,7 +99,7 @@ class PRSMachine:
 
 
 @dataclass(frozen=True)
-class PRSConfiguration:
+class PRSConfiguration(Refusals):
     """The 3-PRS at n poses.
 
     Attributes
@@ -123,7 +111,7 @@ class PRSConfiguration:
     q : (n, 3)                slider travels, m; NaN where refused
     points : dict             (n, 3): "P", "leg{k}.slider", "leg{k}.platform"
     shortfall : (n, 3)        > 0 out of reach by that much (m), 0 serial, < 0 reached
-    why : (n, 3)              0 reached, else a code of WHY_TEXT (per leg; NO_ORIENTATION,
+    why : (n, 3)              0 reached, else a code of common.WHY_TEXT (per leg; NO_ORIENTATION,
                               CONSTRAINT, PARALLEL for every leg of the pose)
     constraint_margin : (n,)  s_min / s_max of the three constraint wrenches (scaled)
     parallel_margin : (n,)    s_min / s_max of the six wrenches (scaled)
@@ -140,17 +128,7 @@ class PRSConfiguration:
     constraint_margin: NDArray
     parallel_margin: NDArray
 
-    @property
-    def reachable(self) -> NDArray:
-        return np.all(self.why == 0, axis=1)
-
-    def reasons(self) -> list[str]:
-        """One line per pose naming the first refused leg and why ("" where reached)."""
-        out = []
-        for row in self.why:
-            bad = np.flatnonzero(row)
-            out.append("" if bad.size == 0 else f"leg {bad[0] + 1}: {WHY_TEXT[int(row[bad[0]])]}")
-        return out
+    serial = "its bar is normal to its rail"
 
 
 def _parasitic(machine: PRSMachine, z: NDArray, R_xy: NDArray) -> tuple[NDArray, NDArray, NDArray]:
@@ -204,12 +182,7 @@ def solve_prs(machine: PRSMachine, coordinates: ArrayLike, branch: str = "+++") 
     no_root = np.isnan(rz)
     why[no_root] = NO_ORIENTATION
     config = PRSConfiguration(machine, branch, poses, R, q, points, shortfall, why, np.zeros(n), np.zeros(n))
-    Wa, Wc = prs_wrenches(config)
-    cm = smallest_singular_ratio(Wc, machine.size)
-    pm = smallest_singular_ratio(np.concatenate([Wa, Wc], axis=2), machine.size)
-    ok = why == 0
-    why[np.all(ok, axis=1) & (pm < SINGULAR_RTOL)] = PARALLEL
-    why[np.all(ok, axis=1) & (cm < SINGULAR_RTOL)] = CONSTRAINT
+    cm, pm = mark_singular(why, *prs_wrenches(config), machine.size)
     q[~np.all(why == 0, axis=1)] = np.nan
     return PRSConfiguration(machine, branch, poses, R, q, points, shortfall, why, cm, pm)
 
