@@ -225,3 +225,14 @@ def test_parasitic_motions_of_a_random_3prs_match_30_digit_root_finding():
         with mpmath.workdps(30):
             root = mpmath.findroot(residuals, (mpmath.mpf(0), mpmath.mpf(0), mpmath.mpf(0)))
         np.testing.assert_allclose(row, [float(v) for v in root], rtol=0, atol=1e-14)
+
+
+def test_dependent_leg_constraints_are_refused_not_solved():
+    """Two legs of one rail, axis and platform point: the three equations in (x, y, cos rz,
+    sin rz) are of rank 2, so no parasitic motion follows -- refused (NO_ORIENTATION), never a
+    number."""
+    legs = symmetric_prs().legs
+    machine = PRSMachine((legs[0], legs[0], legs[2])).check()
+    config = solve_prs(machine, [-0.3, 0.01, 0.02], "---")
+    assert not config.reachable[0] and np.isnan(config.poses[0, [0, 1, 5]]).all()
+    assert config.reasons()[0] == "leg 1: no platform orientation meets the three legs' planes"

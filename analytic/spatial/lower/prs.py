@@ -132,7 +132,8 @@ class PRSConfiguration(Refusals):
 
 
 def _parasitic(machine: PRSMachine, z: NDArray, R_xy: NDArray) -> tuple[NDArray, NDArray, NDArray]:
-    """(x (n,), y (n,), rz (n,)) of the closed form (module docstring); NaN where no root."""
+    """(x (n,), y (n,), rz (n,)) of the closed form (module docstring); NaN where no root or
+    where the three equations are dependent (their 3x4 matrix of rank < 3)."""
     n = len(z)
     A, rhs = np.zeros((n, 3, 4)), np.zeros((n, 3))
     for k, leg in enumerate(machine.legs):
@@ -142,6 +143,8 @@ def _parasitic(machine: PRSMachine, z: NDArray, R_xy: NDArray) -> tuple[NDArray,
                             m[:, 0] * a[1] - m[:, 1] * a[0]], axis=1)
         rhs[:, k] = G @ a - (z + m[:, 2]) * a[2]
     U, s, Vt = np.linalg.svd(A)
+    flat = ~(s[:, 2] > 1e-12 * s[:, 0])  # the three equations dependent: no closed form (refused)
+    s[flat] = 1.0
     p = np.einsum("nki,nk->ni", Vt[:, :3], np.einsum("nij,ni->nj", U, rhs) / s)
     v = Vt[:, 3]
     qa = v[:, 2] ** 2 + v[:, 3] ** 2
@@ -155,6 +158,7 @@ def _parasitic(machine: PRSMachine, z: NDArray, R_xy: NDArray) -> tuple[NDArray,
     rz = np.stack([np.arctan2(x[:, 3], x[:, 2]) for x in sols], axis=1)
     pick = np.argmin(np.where(np.isnan(rz), np.inf, np.abs(rz)), axis=1)
     best = np.where((pick == 0)[:, None], sols[0], sols[1])
+    best[flat] = np.nan
     return best[:, 0], best[:, 1], np.arctan2(best[:, 3], best[:, 2])
 
 
