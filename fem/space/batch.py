@@ -528,9 +528,18 @@ def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failur
         if status[i] == MECHANISM:
             raise MechanismError(text, [], np.inf)
         raise IllConditionedError(text, np.inf)
-    u, r, q = (np.concatenate([p[k] for p in parts]) if forces else None for k in range(3))
-    u = np.concatenate([p[0] for p in parts])
+    u = _joined([p[0] for p in parts])
+    r, q = ((np.concatenate([p[k] for p in parts]) if len(parts) > 1 else parts[0][k]) if forces else None
+            for k in (1, 2))
     return SpaceBatchSolution(plan, u, r, q, status, messages, np.concatenate([p[5] for p in parts]))
+
+
+def _joined(parts: list[NDArray]) -> NDArray:
+    """The chunks' displacements (n_k, c, n_r, 6), each a view of a (n_r, 6, c, n_k) array
+    (:func:`_expand`'s layout), joined along the models in that layout: no transposing copy."""
+    if len(parts) == 1:
+        return parts[0]
+    return np.concatenate([p.transpose(2, 3, 1, 0) for p in parts], axis=3).transpose(3, 2, 0, 1)
 
 
 def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool, extended: bool = False):
@@ -565,17 +574,19 @@ def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool, ext
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         x = _solver(plan, loaded)(Lf, D, [fr[q] if on else None for q, on in zip(order, loaded)])
     uM = np.empty((m, c, n), dtype=dtype)
-    uM[order] = np.stack([np.broadcast_to(v, (c, n)) for v in x])
+    for q, v in zip(order, x):
+        uM[q] = v
     if extended:   # the few models near a singularity: one step of iterative refinement
         r = fr - matvec_soa(dense(Kr, m, n, dtype), uM)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             dx = _solver(plan, (True,) * m)(Lf, D, [r[q] for q in order])
-        uM[order] += np.stack([np.broadcast_to(v, (c, n)) for v in dx])
+        for q, v in zip(order, dx):
+            uM[q] += v
     uM[..., bad] = 0.0
-    U = np.zeros((N, c, n), dtype=dtype)
-    for (dof, col), t in Tk.items():
-        U[dof] += t * uM[col]
-    U = U.transpose(2, 1, 0) + (g[:, None] if plan.prescribed else 0.0)
+    U = _expand(Tk, uM, N)
+    if plan.prescribed:
+        U += g.T[:, None, :]
+    U = U.transpose(2, 1, 0)                                            # (n, c, N), a view
     U[bad] = np.nan
     ratios = stiffness_ratio(ratio)
     results = [U.reshape(n, c, n_r, 6)]
@@ -591,6 +602,26 @@ def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool, ext
     if not forces:
         results += [None, None]
     return (*results, status, messages, ratios)
+
+
+def _expand(Tk: dict, uM: NDArray, N: int) -> NDArray:
+    """U = T u_M, (N, c, n), from the kernel's entries of T ({(dof, column): value}: 1.0, a
+    constant or one value per model) and u_M (m, c, n): the unit entries (each retained master
+    DOF's own) copied at once, then the others term by term.  The caller transposes the result
+    to (n, c, N) as a view: a transposing copy of every displacement costs as much as the
+    expansion itself."""
+    U = np.zeros((N,) + uM.shape[1:], dtype=uM.dtype)
+    unit = [key for key, t in Tk.items() if isinstance(t, float) and t == 1.0]
+    dofs = [dof for dof, _ in unit]
+    if len(set(dofs)) < len(dofs):   # a DOF with two unit terms: every term one by one
+        unit, dofs = [], []
+    U[dofs] = uM[[col for _, col in unit]]
+    done, term = set(unit), np.empty(uM.shape[1:], dtype=uM.dtype)
+    for key, t in Tk.items():
+        if key not in done:
+            np.multiply(uM[key[1]], t, out=term)
+            U[key[0]] += term
+    return U
 
 
 def _solver(plan: SpaceBatchPlan, loaded: tuple[bool, ...]):
