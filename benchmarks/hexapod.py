@@ -1,9 +1,10 @@
 """Batched FE of a Gough-Stewart platform (cases/machines/6ups-gough.yaml) against a tuned
 OpenSeesPy 3D model of the same frame, per pose.
 
-Ours: ``SpatialMachineModel.fem_batch`` -- the FE model generated from the description
-(compare/models/spatial_frame.py) planned once, solved for every pose by fem.space.batch: the
-six unit wrenches and the case's wrench, C, K, the leg forces.  OpenSees: the same frame
+Ours: :class:`compare.models.spatial_fem.SpatialFemTemplate` (what ``SpatialMachineModel.fem_batch``
+runs) -- the FE model generated from the description (compare/models/spatial_frame.py) planned
+once, solved for every pose by fem.space.batch: the six unit wrenches and the case's wrench, C,
+K, the leg forces, drive forces, energies and reactions.  OpenSees: the same frame
 (``elasticBeamColumn`` legs of ``elements`` elements whose first element also carries the drive (its
 compliance l_d / (E A_d) = 1/k + l_d / (E A)),
 ``equalDOF`` 1-3 at the base, the leg's last element released in bending at the platform
@@ -144,22 +145,27 @@ class TunedOpenSeesHexapod:
 
 
 def hexapod_rows(sizes, elements, repeat: int, sample: int, ops=None) -> list[dict]:
-    """One row per (poses, elements per bar): our batched FE per pose, OpenSees per pose."""
+    """One row per (poses, elements per bar): our batched FE per pose, OpenSees per pose.
+
+    Both models are built once outside the timing (ours: :class:`SpatialFemTemplate` -- the
+    frame, its plan and generated code, ``plan_seconds``; OpenSees: its domain) and timed per
+    pose: ours the whole analysis (C, K, the wrench's deflection, leg forces, drive forces,
+    energies, reactions), OpenSees the seven load cases."""
+    from analytic.spatial import solve_spatial_legs
     from compare import machine_of
+    from compare.models.spatial_fem import SpatialFemTemplate
 
     rows = []
     for n_el in elements:
         case = gough_case(n_el)
         machine = machine_of(case)
         for n in sizes:
-            poses = gough_poses(n)
-            from analytic.spatial import solve_spatial_legs
-
-            config = solve_spatial_legs(machine.machine, poses, case.branch)
-            machine.fem_batch(solve_spatial_legs(machine.machine, poses[:2], case.branch))  # plan, compile
-            t, fem = best_time(lambda: machine.fem_batch(config), repeat)
+            config = solve_spatial_legs(machine.machine, gough_poses(n), case.branch)
+            t_plan, template = best_time(lambda: SpatialFemTemplate.build(machine.machine, config, case.fem), 1)
+            t, fem = best_time(lambda: template.analyze(config, case.wrench), repeat)
             row = {"model": "hexapod FE batch", "poses": n, "elements_per_bar": n_el, "seconds": t,
-                   "us_per_pose": 1e6 * t / n, "opensees_us_per_pose": None, "ratio": None, "max_rel_diff": None}
+                   "us_per_pose": 1e6 * t / n, "plan_seconds": t_plan, "opensees_us_per_pose": None, "ratio": None,
+                   "max_rel_diff": None}
             if ops is not None:
                 m = min(n, sample)
                 tuned = TunedOpenSeesHexapod(ops, machine.machine, n_el)
@@ -173,11 +179,12 @@ def hexapod_rows(sizes, elements, repeat: int, sample: int, ops=None) -> list[di
     return rows
 
 
-HEADER = (f"{'':>16} {'poses':>8} {'el/bar':>6} {'us/pose':>9} {'OpenSees us':>11} {'ratio':>7} {'max diff':>9}")
+HEADER = (f"{'':>16} {'poses':>8} {'el/bar':>6} {'us/pose':>9} {'plan s':>7} {'OpenSees us':>11} {'ratio':>7} "
+          f"{'max diff':>9}")
 
 
 def line(row: dict) -> str:
     fmt = lambda v, s: "-" if v is None else format(v, s)  # noqa: E731
     return (f"{'hexapod FE':>16} {row['poses']:>8} {row['elements_per_bar']:>6} {row['us_per_pose']:>9.1f} "
-            f"{fmt(row['opensees_us_per_pose'], '.1f'):>11} {fmt(row['ratio'], '.0f'):>7} "
+            f"{row['plan_seconds']:>7.2f} {fmt(row['opensees_us_per_pose'], '.1f'):>11} {fmt(row['ratio'], '.0f'):>7} "
             f"{fmt(row['max_rel_diff'], '.1e'):>9}")

@@ -6,10 +6,10 @@ Load cases: unit fx, fy, fz, mx, my, mz at P (the columns of the 6x6 compliance,
 factorization), then the wrench.  Conventions: wrench (fx, fy, fz, mx, my, mz) at P in ground
 axes; deflection (dx, dy, dz, rx, ry, rz) of P, small rotations about the ground axes.
 
-The batched path (:func:`analyze_spatial_fem_batch`) plans the frame of the first pose once
-(:func:`fem.space.batch.plan_batch`) and solves every pose from its nodes' coordinates; the
-wrench case is the superposition of the six unit cases (the batch takes one load set for all
-poses).  The batch keeps the template's joint axes: its universal joints' second axes stay those
+The batched path (:func:`analyze_spatial_fem_batch`, :class:`SpatialFemTemplate`) plans the
+frame of the first pose once (:func:`fem.space.batch.plan_batch`) and solves every pose from its
+retained nodes' coordinates; the wrench case is the superposition of the six unit cases (the
+batch takes one load set for all poses), the segments' end forces computed for it alone.  The batch keeps the template's joint axes: its universal joints' second axes stay those
 of the first pose -- the same results, since a universal joint off its singularity transmits no
 moment whatever direction it locks (only that the leg's spin is held).
 """
@@ -34,8 +34,8 @@ LOAD_CASES = ("unit_fx", "unit_fy", "unit_fz", "unit_mx", "unit_my", "unit_mz", 
 N_UNIT = 6
 """Unit wrench load cases (fx .. mz at P); the wrench is case N_UNIT."""
 
-__all__ = ["LOAD_CASES", "SpatialFemAnalysis", "SpatialFrame", "analyze_spatial_fem", "analyze_spatial_fem_batch",
-           "build_spatial_frame", "iter_spatial_solutions"]
+__all__ = ["LOAD_CASES", "SpatialFemAnalysis", "SpatialFemTemplate", "SpatialFrame", "analyze_spatial_fem",
+           "analyze_spatial_fem_batch", "build_spatial_frame", "iter_spatial_solutions"]
 
 
 @dataclass(frozen=True)
@@ -225,11 +225,14 @@ def _energies(frame: SpatialFrame, plan, handles: _BatchHandles, U: NDArray, Q: 
 
 def _batch_block(frame: SpatialFrame, plan, handles: _BatchHandles, sol, W: NDArray, X: NDArray,
                  w: NDArray) -> dict[str, NDArray]:
-    """The results of one chunk: the wrench case by superposition of the six unit cases."""
+    """The results of one chunk: the wrench case by superposition of the six unit cases, its
+    segments' end forces from its displacements alone (fem.space.batch.segment_end_forces)."""
+    from fem.space.batch import segment_end_forces
+
     pos = plan.node_position
     p = pos[frame.nodes["P"]]
-    U = np.einsum("nj,njra->nra", W, sol.u)                     # (n, n_r, 6) under the wrench
-    Q = np.einsum("nj,njsa->nsa", W, sol.segment_end_forces)    # (n, n_seg, 12)
+    U = sum(W[:, j, None, None] * sol.u[:, j] for j in range(N_UNIT))     # (n, n_r, 6) under the wrench
+    Q = segment_end_forces(plan, X, U)                                      # (n, n_seg, 12)
     n, n_legs = len(W), len(handles.carriers)
     F, R = np.empty((n, n_legs)), np.empty((n, n_legs, 6))
     for k, (c, last) in enumerate(handles.carriers):
@@ -254,46 +257,90 @@ def _batch_block(frame: SpatialFrame, plan, handles: _BatchHandles, sol, W: NDAr
             "R": R, "ratio": sol.stiffness_ratio, "status": sol.status}
 
 
+@dataclass(frozen=True)
+class SpatialFemTemplate:
+    """The FE frame of a spatial machine planned once for the batched solver
+    (:mod:`fem.space.batch`): build it once, then :meth:`analyze` any poses of that machine and
+    those options -- the plan and its generated code (tenths of a second) are not made again.
+
+    Attributes
+    ----------
+    frame : SpatialFrame          the template frame, built at one pose; its universal joints'
+                                  second axes serve every pose (see the module)
+    plan : SpaceBatchPlan         its segments, constraints, generated assembly and LDL^T
+    handles : _BatchHandles       where each result is found in the plan
+    loads : (6, n_r, 6) ndarray   the unit wrenches fx .. mz at P, on the retained nodes
+    """
+
+    frame: SpatialFrame
+    plan: object
+    handles: _BatchHandles
+    loads: NDArray[np.float64]
+
+    @classmethod
+    def build(cls, machine: SpatialMachine, config: SpatialConfiguration, options: FemOptions,
+              pose: int = 0) -> "SpatialFemTemplate":
+        """The template of ``machine`` with ``options`` at pose ``pose`` of ``config``."""
+        from fem.space.batch import plan_batch
+
+        frame = build_spatial_frame(machine, config, options, pose)
+        P = frame.nodes["P"]
+        plan = plan_batch(frame.model, loaded_nodes=[P])
+        loads = np.zeros((N_UNIT, len(plan.retained), 6))
+        loads[:, plan.node_position[P]] = np.eye(N_UNIT)
+        return cls(frame, plan, _batch_handles(frame, plan), loads)
+
+    def coordinates(self, config: SpatialConfiguration) -> NDArray[np.float64]:
+        """(n, n_r, 3) coordinates of the plan's retained nodes at every pose of ``config``."""
+        return self.frame.coordinates(config, self.plan.retained)
+
+    def analyze(self, config: SpatialConfiguration, wrench, chunk: int | None = None, progress=None,
+                on_failure: str = "raise") -> SpatialFemAnalysis:
+        """The results of :func:`analyze_spatial_fem` at every pose of ``config`` (of the
+        template's machine), chunk by chunk (memory bounded by ``chunk``, by default
+        :func:`fem.space.batch.default_chunk`'s, in equal chunks); see
+        :func:`analyze_spatial_fem_batch` for ``on_failure``."""
+        from fem.batch import OK
+        from fem.space.batch import default_chunk, solve_batch
+
+        frame, plan, n = self.frame, self.plan, len(config.poses)
+        W = wrench_at_p(wrench, n)
+        step = default_chunk(plan) if chunk is None else chunk
+        if chunk is None and n:   # equal chunks: 10000 poses as 2 x 5000, not 5718 + 4282
+            step = -(-n // -(-n // step))
+        parts: dict[str, NDArray] = {}
+        messages: dict[int, str] = {}
+        for start in range(0, n, step):
+            stop = min(start + step, n)
+            sub = config.take(slice(start, stop))
+            X = self.coordinates(sub)
+            sol = solve_batch(plan, X, self.loads, on_failure="mask", chunk=step, forces=False)
+            if on_failure == "raise" and np.any(sol.status != OK):
+                _raise_at_pose(sol, sub.poses)
+            block = _batch_block(frame, plan, self.handles, sol, W[start:stop], X, _leg_directions(sub))
+            messages.update({start + i: text for i, text in sol.messages.items()})
+            for key, value in block.items():
+                if key not in parts:
+                    parts[key] = np.empty((n,) + value.shape[1:], dtype=value.dtype)
+                parts[key][start:stop] = value
+            if progress is not None:
+                progress(stop - start)
+        return SpatialFemAnalysis(displacement=parts["d"], compliance=parts["C"], stiffness=parts["K"],
+                                  joint_forces=parts["F"], nut_forces=parts["fN"], energies=parts["U"],
+                                  components=frame.components, stiffness_ratio=parts["ratio"],
+                                  status=parts["status"].astype(int), messages=messages, reactions=parts["R"])
+
+
 def analyze_spatial_fem_batch(machine: SpatialMachine, config: SpatialConfiguration, wrench, options: FemOptions,
                               chunk: int | None = None, progress=None, on_failure: str = "raise",
                               detail=None) -> SpatialFemAnalysis:
     """The results of :func:`analyze_spatial_fem` from the batched solver (:mod:`fem.space.batch`):
-    the frame of the first pose planned once, the retained nodes' coordinates at every pose.
-    ``on_failure``: "raise" (a MechanismError or IllConditionedError naming the first pose the
-    solver refuses) or "mask" (NaN there, the verdict in ``status`` and ``messages``)."""
-    from fem.batch import OK, default_chunk
-    from fem.space.batch import plan_batch, solve_batch
-
+    the frame of the first pose planned once (:class:`SpatialFemTemplate`), the retained nodes'
+    coordinates at every pose.  ``on_failure``: "raise" (a MechanismError or IllConditionedError
+    naming the first pose the solver refuses) or "mask" (NaN there, the verdict in ``status``
+    and ``messages``).  Many calls on one machine: build the template once and call its
+    :meth:`~SpatialFemTemplate.analyze`."""
     _check_detail(detail)
-    n = len(config.poses)
-    if n == 0:
+    if len(config.poses) == 0:
         return _empty(machine)
-    W = wrench_at_p(wrench, n)
-    frame = build_spatial_frame(machine, config, options, 0)
-    P = frame.nodes["P"]
-    plan = plan_batch(frame.model, loaded_nodes=[P])
-    handles = _batch_handles(frame, plan)
-    loads = np.zeros((N_UNIT, len(plan.retained), 6))
-    loads[:, plan.node_position[P]] = np.eye(N_UNIT)
-    step = default_chunk(plan) if chunk is None else chunk
-    parts: dict[str, NDArray] = {}
-    messages: dict[int, str] = {}
-    for start in range(0, n, step):
-        stop = min(start + step, n)
-        sub = config.take(slice(start, stop))
-        X = frame.coordinates(sub, plan.retained)
-        sol = solve_batch(plan, X, loads, on_failure="mask", chunk=step)
-        if on_failure == "raise" and np.any(sol.status != OK):
-            _raise_at_pose(sol, sub.poses)
-        block = _batch_block(frame, plan, handles, sol, W[start:stop], X, _leg_directions(sub))
-        messages.update({start + i: text for i, text in sol.messages.items()})
-        for key, value in block.items():
-            if key not in parts:
-                parts[key] = np.empty((n,) + value.shape[1:], dtype=value.dtype)
-            parts[key][start:stop] = value
-        if progress is not None:
-            progress(stop - start)
-    return SpatialFemAnalysis(displacement=parts["d"], compliance=parts["C"], stiffness=parts["K"],
-                              joint_forces=parts["F"], nut_forces=parts["fN"], energies=parts["U"],
-                              components=frame.components, stiffness_ratio=parts["ratio"],
-                              status=parts["status"].astype(int), messages=messages, reactions=parts["R"])
+    return SpatialFemTemplate.build(machine, config, options).analyze(config, wrench, chunk, progress, on_failure)

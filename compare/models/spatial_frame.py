@@ -91,20 +91,37 @@ class SpatialFrame:
     components: tuple[str, ...] = ()
 
     def coordinates(self, config: SpatialConfiguration, nodes=None) -> NDArray[np.float64]:
-        """(n_poses, k, 3) coordinates of the nodes (all, or ``nodes``) at every pose of ``config``."""
-        pts = {name: np.asarray(x, dtype=float) for name, x in config.points.items()}
-        out = np.empty((len(config.poses), len(self.recipes), 3))
-        for k, recipe in enumerate(self.recipes):
+        """(n_poses, k, 3) coordinates of the nodes (all, or ``nodes``) at every pose of ``config``;
+        only the recipes those nodes need are evaluated (the batch asks for the retained nodes,
+        whose number does not grow with the elements per member)."""
+        wanted = range(len(self.recipes)) if nodes is None else [int(k) for k in np.asarray(nodes).ravel()]
+        need = self._needed(wanted)
+        at = {k: slot for slot, k in enumerate(need)}
+        pts = lambda name: np.asarray(config.points[name], dtype=float)  # noqa: E731
+        out = np.empty((len(config.poses), len(need), 3))
+        for slot, k in enumerate(need):
+            recipe = self.recipes[k]
             if recipe[0] == "at":
-                out[:, k] = pts[recipe[1]]
+                out[:, slot] = pts(recipe[1])
             elif recipe[0] == "behind":
                 _, base, tip, length = recipe
-                d = pts[tip] - pts[base]
-                out[:, k] = pts[base] - length * d / np.linalg.norm(d, axis=1, keepdims=True)
+                d = pts(tip) - pts(base)
+                out[:, slot] = pts(base) - length * d / np.linalg.norm(d, axis=1, keepdims=True)
             else:
                 _, i, j, t = recipe
-                out[:, k] = out[:, i] + t * (out[:, j] - out[:, i])
-        return out if nodes is None else out[:, np.asarray(nodes, dtype=int)]
+                out[:, slot] = out[:, at[i]] + t * (out[:, at[j]] - out[:, at[i]])
+        return out if nodes is None else out[:, [at[k] for k in wanted]]
+
+    def _needed(self, wanted) -> list[int]:
+        """The nodes whose recipes ``wanted`` reads, with them, in recipe order."""
+        need, stack = set(), list(wanted)
+        while stack:
+            k = stack.pop()
+            if k not in need:
+                need.add(k)
+                if self.recipes[k][0] == "between":
+                    stack.extend(self.recipes[k][1:3])
+        return sorted(need)
 
 
 def bar_section(bar, name: str | None = None, xi: float | None = None) -> SpaceSection:

@@ -676,3 +676,45 @@ def _array(values, what: str) -> NDArray[np.float64]:
         return np.asarray(values, dtype=float)
     except (TypeError, ValueError):
         raise ModelError(f"{what} must be an array of numbers") from None
+
+
+def segment_end_forces(plan: SpaceBatchPlan, X: NDArray, U: NDArray) -> NDArray[np.float64]:
+    """(n, n_seg, 12) forces and moments of the end nodes on every segment (global axes, the
+    first node then the last, as :attr:`SpaceBatchSolution.segment_end_forces`) for one load
+    case's displacements ``U`` (n, n_r, 6) of the retained nodes at coordinates ``X`` (n, n_r, 3).
+
+    All segments at once, component by component: the tip's deformation relative to the clamped
+    first node, delta = R (u_j - u_i - theta_i x (x_j - x_i), theta_j - theta_i), the tip forces
+    q_j = k delta (the cantilever's six stiffness entries of :data:`SEGMENT_PATTERN`) back in
+    global axes, and by equilibrium f_i = -f_j, m_i = -m_j - (x_j - x_i) x f_j -- the numbers of
+    :func:`solve_batch`'s B k B^T u to rounding, without its (n, 12, 6) maps: for a caller that
+    needs the forces of one combination of load cases, not of every case.
+    """
+    pos = plan.node_position
+    first = pos[[seg.nodes[0] for seg in plan.segments]]
+    last = pos[[seg.nodes[-1] for seg in plan.segments]]
+    L, (ex, ey, ez) = segment_axes(plan, X)
+    flex = np.array([seg.constants for seg in plan.segments]).T[:, :, None] * _powers(L, POWER)
+    k = cantilever_entries(flex)
+    ui, uj = U[:, first].transpose(2, 1, 0), U[:, last].transpose(2, 1, 0)       # (6, n_seg, n)
+    d = (X[:, last] - X[:, first]).transpose(2, 1, 0)
+    t = uj[:3] - ui[:3] - _cross(ui[3:], d)
+    r = uj[3:] - ui[3:]
+    dot = lambda e, v: e[0] * v[0] + e[1] * v[1] + e[2] * v[2]  # noqa: E731
+    delta = [dot(ex, t), dot(ey, t), dot(ez, t), dot(ex, r), dot(ey, r), dot(ez, r)]
+    q = [k[(0, 0)] * delta[0], k[(1, 1)] * delta[1] + k[(1, 5)] * delta[5],
+         k[(2, 2)] * delta[2] + k[(2, 4)] * delta[4], k[(3, 3)] * delta[3],
+         k[(2, 4)] * delta[2] + k[(4, 4)] * delta[4], k[(1, 5)] * delta[1] + k[(5, 5)] * delta[5]]
+    f = [ex[b] * q[0] + ey[b] * q[1] + ez[b] * q[2] for b in range(3)]
+    m = [ex[b] * q[3] + ey[b] * q[4] + ez[b] * q[5] for b in range(3)]
+    dxf = _cross(d, f)
+    out = np.empty((X.shape[0], len(plan.segments), 12), dtype=np.result_type(X, U))
+    for b in range(3):
+        out[:, :, b], out[:, :, 3 + b] = -f[b].T, (-m[b] - dxf[b]).T
+        out[:, :, 6 + b], out[:, :, 9 + b] = f[b].T, m[b].T
+    return out
+
+
+def _cross(a, b) -> list:
+    """a x b of two 3-vectors given component by component."""
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
