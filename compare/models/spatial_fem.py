@@ -121,8 +121,10 @@ def _empty(machine: SpatialMachine) -> SpatialFemAnalysis:
 
 def _inverse(C: NDArray) -> NDArray[np.float64]:
     """K = C^-1 where C is finite (NaN elsewhere: a pose the batch could not solve)."""
-    K = np.full_like(C, np.nan)
     ok = np.all(np.isfinite(C), axis=(1, 2))
+    if np.all(ok):
+        return np.linalg.inv(C)
+    K = np.full_like(C, np.nan)
     K[ok] = np.linalg.inv(C[ok])
     return K
 
@@ -170,10 +172,14 @@ def analyze_spatial_fem(machine: SpatialMachine, config: SpatialConfiguration, w
 
 @dataclass(frozen=True)
 class _BatchHandles:
-    """Where the batch finds each result: segment indices of the parts and leg carriers."""
+    """Where the batch finds each result: segment indices of the parts, per leg the segment
+    carrying its force (its end at the platform's side) and the drive's segment or link."""
 
     part_segments: dict[str, list[int]]
-    carriers: list[tuple[int, int]]         # (segment, 0: its first node, 1: its last) per leg
+    carriers: NDArray[np.int_]              # (legs,) the carrier segment of each leg
+    carrier_columns: NDArray[np.int_]       # (legs, 6) its end's six columns of a segment's 12 end forces
+    carrier_nodes: NDArray[np.int_]         # (legs,) retained positions of that end
+    grounds: NDArray[np.int_]               # (legs,) retained positions of the legs' ground nodes
     drive_segments: dict[int, int]          # UPS leg -> its drive's segment
     springs: dict[int, int]                 # PUS, RUS leg -> its drive's link
 
@@ -181,17 +187,21 @@ class _BatchHandles:
 def _batch_handles(frame: SpatialFrame, plan) -> _BatchHandles:
     of_beam = {beam: c for c, seg in enumerate(plan.segments) for beam in seg.beams}
     parts = {name: sorted({of_beam[beam] for beam in beams}) for name, beams in frame.groups.items()}
-    carriers = []
+    carriers, ends = [], []
     for group, node in frame.carriers:
         for c in parts[group]:
             seg = plan.segments[c]
             if node in (seg.nodes[0], seg.nodes[-1]):
-                carriers.append((c, int(node == seg.nodes[-1])))
+                carriers.append(c)
+                ends.append(int(node == seg.nodes[-1]))
                 break
-    drives = {k: parts[f"drive_{k + 1}"][0] for k in range(len(frame.carriers)) if f"drive_{k + 1}" in parts}
-    springs = {k: frame.spring_groups[f"drive_{k + 1}"][0] for k in range(len(frame.carriers))
-               if f"drive_{k + 1}" in frame.spring_groups}
-    return _BatchHandles(parts, carriers, drives, springs)
+    legs = range(len(frame.carriers))
+    drives = {k: parts[f"drive_{k + 1}"][0] for k in legs if f"drive_{k + 1}" in parts}
+    springs = {k: frame.spring_groups[f"drive_{k + 1}"][0] for k in legs if f"drive_{k + 1}" in frame.spring_groups}
+    pos = plan.node_position
+    nodes = [plan.segments[c].nodes[-1 if last else 0] for c, last in zip(carriers, ends)]
+    return _BatchHandles(parts, np.array(carriers, dtype=int), 6 * np.array(ends, dtype=int)[:, None] + np.arange(6),
+                         pos[nodes], pos[[frame.nodes[f"leg{k}.ground"] for k in legs]], drives, springs)
 
 
 def _raise_at_pose(sol, poses: NDArray) -> None:
@@ -231,21 +241,19 @@ def _batch_block(frame: SpatialFrame, plan, handles: _BatchHandles, sol, W: NDAr
 
     pos = plan.node_position
     p = pos[frame.nodes["P"]]
-    U = sum(W[:, j, None, None] * sol.u[:, j] for j in range(N_UNIT))     # (n, n_r, 6) under the wrench
+    U = np.einsum("nj,njra->nra", W, sol.u)                                 # (n, n_r, 6) under the wrench
     Q = segment_end_forces(plan, X, U)                                      # (n, n_seg, 12)
     n, n_legs = len(W), len(handles.carriers)
-    F, R = np.empty((n, n_legs)), np.empty((n, n_legs, 6))
-    for k, (c, last) in enumerate(handles.carriers):
-        seg = plan.segments[c]
-        f = Q[:, c, 6 * last:6 * last + 6]
-        F[:, k] = np.sum(f[:, :3] * w[:, k], axis=1)
-        lever = X[:, pos[seg.nodes[-1 if last else 0]]] - X[:, pos[frame.nodes[f"leg{k}.ground"]]]
-        R[:, k] = -np.concatenate([f[:, :3], f[:, 3:] + np.cross(lever, f[:, :3])], axis=1)
+    f = Q[:, handles.carriers[:, None], handles.carrier_columns]             # (n, legs, 6) at the carriers' ends
+    F = np.sum(f[..., :3] * w, axis=2)
+    lever = X[:, handles.carrier_nodes] - X[:, handles.grounds]
+    R = -np.concatenate([f[..., :3], f[..., 3:] + np.cross(lever, f[..., :3])], axis=2)
     nut = np.full((n, n_legs), np.nan)
-    for k, c in handles.drive_segments.items():
-        seg = plan.segments[c]
-        x = X[:, pos[seg.nodes[-1]]] - X[:, pos[seg.nodes[0]]]
-        nut[:, k] = -np.sum(Q[:, c, 6:9] * x, axis=1) / np.linalg.norm(x, axis=1)   # see nut_forces
+    if handles.drive_segments:
+        legs, segments = list(handles.drive_segments), [plan.segments[c] for c in handles.drive_segments.values()]
+        x = X[:, pos[[seg.nodes[-1] for seg in segments]]] - X[:, pos[[seg.nodes[0] for seg in segments]]]
+        q = Q[:, list(handles.drive_segments.values()), 6:9]
+        nut[:, legs] = -np.sum(q * x, axis=2) / np.linalg.norm(x, axis=2)      # see nut_forces
     links = frame.model.links
     for k, s in handles.springs.items():
         i, j, _ = links[s]

@@ -316,5 +316,7 @@ def _leg(b: _Builder, k: int, leg, drive_length: float) -> None:
     else:
         b.bar(leg.bar, start, end, b.options.elements_per_bar, first, f"{label} {what}", f"bar_{k + 1}",
               f"machine.legs[{k}].bar")
+        for dof in ("rx", "ry", "rz"):   # a two-force member stays straight and untwisted: see the module
+            m.mpc((end, dof), [((start, dof), 1.0)], name=f"{label} {what} end {dof}")
         carrier = (f"bar_{k + 1}", end)
     b.frame.carriers.append(carrier)

@@ -606,21 +606,19 @@ def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool, ext
 
 def _expand(Tk: dict, uM: NDArray, N: int) -> NDArray:
     """U = T u_M, (N, c, n), from the kernel's entries of T ({(dof, column): value}: 1.0, a
-    constant or one value per model) and u_M (m, c, n): the unit entries (each retained master
-    DOF's own) copied at once, then the others term by term.  The caller transposes the result
-    to (n, c, N) as a view: a transposing copy of every displacement costs as much as the
-    expansion itself."""
+    constant or one value per model) and u_M (m, c, n), row by row: a DOF's first term written
+    in place, the others added (the sums of ``U[dof] += t * u_M[col]`` from zero, exactly).  The
+    caller transposes the result to (n, c, N) as a view: a transposing copy of every
+    displacement costs as much as the expansion itself."""
     U = np.zeros((N,) + uM.shape[1:], dtype=uM.dtype)
-    unit = [key for key, t in Tk.items() if isinstance(t, float) and t == 1.0]
-    dofs = [dof for dof, _ in unit]
-    if len(set(dofs)) < len(dofs):   # a DOF with two unit terms: every term one by one
-        unit, dofs = [], []
-    U[dofs] = uM[[col for _, col in unit]]
-    done, term = set(unit), np.empty(uM.shape[1:], dtype=uM.dtype)
-    for key, t in Tk.items():
-        if key not in done:
-            np.multiply(uM[key[1]], t, out=term)
-            U[key[0]] += term
+    seen, term = set(), np.empty(uM.shape[1:], dtype=uM.dtype)
+    for (dof, col), t in Tk.items():
+        if dof not in seen:
+            seen.add(dof)
+            np.multiply(uM[col], t, out=U[dof])
+        else:
+            np.multiply(uM[col], t, out=term)
+            U[dof] += term
     return U
 
 
@@ -696,8 +694,9 @@ def segment_end_forces(plan: SpaceBatchPlan, X: NDArray, U: NDArray) -> NDArray[
     L, (ex, ey, ez) = segment_axes(plan, X)
     flex = np.array([seg.constants for seg in plan.segments]).T[:, :, None] * _powers(L, POWER)
     k = cantilever_entries(flex)
-    ui, uj = U[:, first].transpose(2, 1, 0), U[:, last].transpose(2, 1, 0)       # (6, n_seg, n)
-    d = (X[:, last] - X[:, first]).transpose(2, 1, 0)
+    Ut = np.ascontiguousarray(U.transpose(1, 2, 0))                             # (n_r, 6, n)
+    ui, uj = Ut[first].transpose(1, 0, 2), Ut[last].transpose(1, 0, 2)           # (6, n_seg, n)
+    d = np.ascontiguousarray((X[:, last] - X[:, first]).transpose(2, 1, 0))
     t = uj[:3] - ui[:3] - _cross(ui[3:], d)
     r = uj[3:] - ui[3:]
     dot = lambda e, v: e[0] * v[0] + e[1] * v[1] + e[2] * v[2]  # noqa: E731
@@ -708,11 +707,10 @@ def segment_end_forces(plan: SpaceBatchPlan, X: NDArray, U: NDArray) -> NDArray[
     f = [ex[b] * q[0] + ey[b] * q[1] + ez[b] * q[2] for b in range(3)]
     m = [ex[b] * q[3] + ey[b] * q[4] + ez[b] * q[5] for b in range(3)]
     dxf = _cross(d, f)
-    out = np.empty((X.shape[0], len(plan.segments), 12), dtype=np.result_type(X, U))
+    out = np.empty((12, len(plan.segments), X.shape[0]), dtype=np.result_type(X, U))
     for b in range(3):
-        out[:, :, b], out[:, :, 3 + b] = -f[b].T, (-m[b] - dxf[b]).T
-        out[:, :, 6 + b], out[:, :, 9 + b] = f[b].T, m[b].T
-    return out
+        out[b], out[3 + b], out[6 + b], out[9 + b] = -f[b], -m[b] - dxf[b], f[b], m[b]
+    return out.transpose(2, 1, 0)
 
 
 def _cross(a, b) -> list:
