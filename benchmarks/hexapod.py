@@ -144,13 +144,21 @@ class TunedOpenSeesHexapod:
         return C
 
 
-def hexapod_rows(sizes, elements, repeat: int, sample: int, ops=None) -> list[dict]:
-    """One row per (poses, elements per bar): our batched FE per pose, OpenSees per pose.
+OPENSEES_VARIANT = ("tuned 3D: built once; per pose setNodeCoord of every node, the elements and rigid links made "
+                    "again, updateElementDomain, algorithm Linear -factorOnce for the seven load cases")
 
-    Both models are built once outside the timing (ours: :class:`SpatialFemTemplate` -- the
-    frame, its plan and generated code, ``plan_seconds``; OpenSees: its domain) and timed per
-    pose: ours the whole analysis (C, K, the wrench's deflection, leg forces, drive forces,
-    energies, reactions), OpenSees the seven load cases."""
+
+def hexapod_rows(sizes, elements, repeat: int, sample: int, ops=None) -> list[dict]:
+    """One row per (elements per bar, poses): our batched FE per pose, OpenSees per pose.
+
+    Both models are built once outside the timing (``setup_s``: our
+    :class:`~compare.models.spatial_fem.SpatialFemTemplate` -- the frame, its plan and generated
+    code; ``opensees_setup_s``: its domain) and then timed on the same poses, interleaved, best
+    of ``repeat`` each: ours the whole analysis of every pose (C, K, the wrench's deflection, leg
+    forces, drive forces, energies, reactions), OpenSees the seven load cases of the first
+    ``sample`` poses (``opensees_poses``)."""
+    import time
+
     from analytic.spatial import solve_spatial_legs
     from compare import machine_of
     from compare.models.spatial_fem import SpatialFemTemplate
@@ -158,33 +166,42 @@ def hexapod_rows(sizes, elements, repeat: int, sample: int, ops=None) -> list[di
     rows = []
     for n_el in elements:
         case = gough_case(n_el)
-        machine = machine_of(case)
+        machine = machine_of(case).machine
         for n in sizes:
-            config = solve_spatial_legs(machine.machine, gough_poses(n), case.branch)
-            t_plan, template = best_time(lambda: SpatialFemTemplate.build(machine.machine, config, case.fem), 1)
-            t, fem = best_time(lambda: template.analyze(config, case.wrench), repeat)
-            row = {"model": "hexapod FE batch", "poses": n, "elements_per_bar": n_el, "seconds": t,
-                   "us_per_pose": 1e6 * t / n, "plan_seconds": t_plan, "opensees_us_per_pose": None, "ratio": None,
-                   "max_rel_diff": None}
-            if ops is not None:
-                m = min(n, sample)
-                tuned = TunedOpenSeesHexapod(ops, machine.machine, n_el)
+            config = solve_spatial_legs(machine, gough_poses(n), case.branch)
+            setup, template = best_time(lambda: SpatialFemTemplate.build(machine, config, case.fem), 1)
+            row = {"model": "hexapod fem", "poses": n, "elements_per_bar": n_el, "seconds": np.inf, "us_per_pose": None,
+                   "opensees_us_per_pose": None, "ratio": None, "peak_mb": None, "max_rel_diff": None,
+                   "opensees_variant": None, "setup_s": setup, "opensees_setup_s": None, "opensees_poses": None}
+            tuned, m, opensees_best, C_os = None, min(n, sample), np.inf, None
+            if ops is not None and m > 0:
+                start = time.perf_counter()
+                tuned = TunedOpenSeesHexapod(ops, machine, n_el)
                 tuned.build(config)
-                t_os, C = best_time(lambda: np.array([tuned.compliance(config, k) for k in range(m)]), repeat)
-                row["opensees_us_per_pose"] = 1e6 * t_os / m
+                row.update(opensees_setup_s=time.perf_counter() - start, opensees_poses=m,
+                           opensees_variant=OPENSEES_VARIANT)
+            for _ in range(repeat):  # interleaved: ours, then OpenSees, best of each
+                seconds, fem = best_time(lambda: template.analyze(config, case.wrench), 1)
+                row["seconds"] = min(row["seconds"], seconds)
+                if tuned is not None:
+                    seconds, C_os = best_time(lambda: np.array([tuned.compliance(config, k) for k in range(m)]), 1)
+                    opensees_best = min(opensees_best, seconds)
+            row["us_per_pose"] = 1e6 * row["seconds"] / n
+            if tuned is not None:
+                row["opensees_us_per_pose"] = 1e6 * opensees_best / m
                 row["ratio"] = row["opensees_us_per_pose"] / row["us_per_pose"]
                 ours = fem.compliance[:m]
-                row["max_rel_diff"] = float(np.max(np.abs(C - ours).max(axis=(1, 2)) / np.abs(ours).max(axis=(1, 2))))
+                row["max_rel_diff"] = float(np.max(np.abs(C_os - ours).max(axis=(1, 2)) / np.abs(ours).max(axis=(1, 2))))
             rows.append(row)
     return rows
 
 
-HEADER = (f"{'':>16} {'poses':>8} {'el/bar':>6} {'us/pose':>9} {'plan s':>7} {'OpenSees us':>11} {'ratio':>7} "
-          f"{'max diff':>9}")
+HEADER = (f"{'':>11} {'poses':>8} {'el/bar':>6} {'seconds':>9} {'us/pose':>9} {'OpenSees us':>11} {'ratio':>7} "
+          f"{'max diff':>9} {'setup s':>7}")
 
 
 def line(row: dict) -> str:
     fmt = lambda v, s: "-" if v is None else format(v, s)  # noqa: E731
-    return (f"{'hexapod FE':>16} {row['poses']:>8} {row['elements_per_bar']:>6} {row['us_per_pose']:>9.1f} "
-            f"{row['plan_seconds']:>7.2f} {fmt(row['opensees_us_per_pose'], '.1f'):>11} {fmt(row['ratio'], '.0f'):>7} "
-            f"{fmt(row['max_rel_diff'], '.1e'):>9}")
+    return (f"{row['model']:>11} {row['poses']:>8} {row['elements_per_bar']:>6} {row['seconds']:>9.4f} "
+            f"{row['us_per_pose']:>9.2f} {fmt(row['opensees_us_per_pose'], '.1f'):>11} {fmt(row['ratio'], '.0f'):>7} "
+            f"{fmt(row['max_rel_diff'], '.1e'):>9} {row['setup_s']:>7.3f}")

@@ -107,7 +107,7 @@ def iter_spatial_solutions(machine: SpatialMachine, config: SpatialConfiguration
     the seven load cases (unit fx .. mz at P, then the wrench); one model in memory at a time."""
     W = wrench_at_p(wrench, len(config.poses))
     for index in range(len(config.poses)):
-        frame = build_spatial_frame(machine, config, options, index)
+        frame = build_spatial_frame(machine, config, options, index, two_force_bars=True)
         yield frame.model.solve(_loads(frame, W[index]), check=check)
 
 
@@ -141,7 +141,7 @@ def analyze_spatial_fem(machine: SpatialMachine, config: SpatialConfiguration, w
     out = {key: [] for key in ("d", "C", "F", "fN", "U", "R", "ratio")}
     frames, solutions = [], []
     for index in range(n):
-        frame = build_spatial_frame(machine, config, options, index)
+        frame = build_spatial_frame(machine, config, options, index, two_force_bars=True)
         sol = frame.model.solve(_loads(frame, W[index]), check=check)
         uP = sol.u[:, frame.nodes["P"]]
         out["C"].append(uP[:N_UNIT].T)
@@ -291,7 +291,7 @@ class SpatialFemTemplate:
         """The template of ``machine`` with ``options`` at pose ``pose`` of ``config``."""
         from fem.space.batch import plan_batch
 
-        frame = build_spatial_frame(machine, config, options, pose)
+        frame = build_spatial_frame(machine, config, options, pose, two_force_bars=True)
         P = frame.nodes["P"]
         plan = plan_batch(frame.model, loaded_nodes=[P])
         loads = np.zeros((N_UNIT, len(plan.retained), 6))

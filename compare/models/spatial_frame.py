@@ -30,6 +30,13 @@ RUS leg its crank's or its rod's (a chain of rigid joints from the ground to the
 a loop the solver cannot eliminate; refused by key path).  Rods and bars carry no torsion or
 bending here (the universal joint transmits no moment off its singularity), so their G, Iy, Iz,
 J do not enter the results; G missing is E / (2 (1 + 0.3)).
+
+``two_force_bars=True`` (the static solves of :mod:`compare.models.spatial_fem`) adds what that
+implies as exact constraints: each bar's or rod's end at the spherical joint turns with its
+start (three MPCs per leg) -- a two-force member under loads at its joints stays straight and
+untwisted, so the constraint holds in the unconstrained solution and changes no result, while
+the reduced system loses three DOFs per leg (a 6-UPS: 54 -> 36).  Not for what loads a bar
+between its joints (its own inertia in a modal analysis, gravity): the default frame has none.
 """
 from __future__ import annotations
 
@@ -95,22 +102,23 @@ class SpatialFrame:
         only the recipes those nodes need are evaluated (the batch asks for the retained nodes,
         whose number does not grow with the elements per member)."""
         wanted = range(len(self.recipes)) if nodes is None else [int(k) for k in np.asarray(nodes).ravel()]
-        need = self._needed(wanted)
-        at = {k: slot for slot, k in enumerate(need)}
-        pts = lambda name: np.asarray(config.points[name], dtype=float)  # noqa: E731
-        out = np.empty((len(config.poses), len(need), 3))
-        for slot, k in enumerate(need):
+        value: dict[int, NDArray] = {}
+        for k in self._needed(wanted):
             recipe = self.recipes[k]
             if recipe[0] == "at":
-                out[:, slot] = pts(recipe[1])
+                value[k] = np.asarray(config.points[recipe[1]], dtype=float)
             elif recipe[0] == "behind":
                 _, base, tip, length = recipe
-                d = pts(tip) - pts(base)
-                out[:, slot] = pts(base) - length * d / np.linalg.norm(d, axis=1, keepdims=True)
+                B = np.asarray(config.points[base], dtype=float)
+                d = np.asarray(config.points[tip], dtype=float) - B
+                value[k] = B - length * d / np.linalg.norm(d, axis=1, keepdims=True)
             else:
                 _, i, j, t = recipe
-                out[:, slot] = out[:, at[i]] + t * (out[:, at[j]] - out[:, at[i]])
-        return out if nodes is None else out[:, [at[k] for k in wanted]]
+                value[k] = value[i] + t * (value[j] - value[i])
+        out = np.empty((len(config.poses), len(wanted), 3))
+        for slot, k in enumerate(wanted):
+            out[:, slot] = value[k]
+        return out
 
     def _needed(self, wanted) -> list[int]:
         """The nodes whose recipes ``wanted`` reads, with them, in recipe order."""
@@ -149,8 +157,9 @@ def _unit(v: NDArray) -> NDArray:
 
 
 class _Builder:
-    def __init__(self, machine: SpatialMachine, config: SpatialConfiguration, options: FemOptions, index: int):
-        self.machine, self.options = machine, options
+    def __init__(self, machine: SpatialMachine, config: SpatialConfiguration, options: FemOptions, index: int,
+                 two_force_bars: bool = False):
+        self.machine, self.options, self.two_force_bars = machine, options, two_force_bars
         self.pts = {name: np.asarray(x[index], dtype=float) for name, x in config.points.items()}
         self.q = np.asarray(config.q[index], dtype=float)
         self.m = SpaceFrameModel()
@@ -203,12 +212,13 @@ def _check_leg_chain(machine: SpatialMachine) -> None:
 
 
 def build_spatial_frame(machine: SpatialMachine, config: SpatialConfiguration, options: FemOptions,
-                        index: int = 0) -> SpatialFrame:
-    """The frame model of pose ``index`` of ``config`` (see the module docstring)."""
+                        index: int = 0, two_force_bars: bool = False) -> SpatialFrame:
+    """The frame model of pose ``index`` of ``config`` (see the module docstring; ``two_force_bars``:
+    the bars' ends turn with their starts, for static loads at the joints)."""
     if options.taper not in ("exact", "stepped"):
         raise ModelError(f"fem.taper: unknown {options.taper!r}: use exact or stepped")
     _check_leg_chain(machine)
-    b = _Builder(machine, config, options, index)
+    b = _Builder(machine, config, options, index, two_force_bars)
     m, nodes = b.m, b.frame.nodes
     P = b.node("P", "platform P", "P")
     for leg in machine.legs:
@@ -316,7 +326,7 @@ def _leg(b: _Builder, k: int, leg, drive_length: float) -> None:
     else:
         b.bar(leg.bar, start, end, b.options.elements_per_bar, first, f"{label} {what}", f"bar_{k + 1}",
               f"machine.legs[{k}].bar")
-        for dof in ("rx", "ry", "rz"):   # a two-force member stays straight and untwisted: see the module
+        for dof in ("rx", "ry", "rz") if b.two_force_bars else ():   # straight and untwisted: see the module
             m.mpc((end, dof), [((start, dof), 1.0)], name=f"{label} {what} end {dof}")
         carrier = (f"bar_{k + 1}", end)
     b.frame.carriers.append(carrier)
