@@ -11,6 +11,8 @@ poses (coordinates of the retained nodes, assembly, factorization, verdict, solv
 moved, re-linked and factored once per pose) on the first ``--sample`` poses (at least 200),
 ``max_rel_diff`` the largest |C_ours - C_opensees| / max |C_opensees| over every one of those
 poses, ``peak_mb`` the peak of traced allocations of our solve (tracemalloc, a separate run).
+Hexapod rows (benchmarks.hexapod): the batched FE of the Gough-Stewart case per pose, the same
+keys, against a tuned OpenSeesPy 3D model of the same frame.
 Analytic rows: analytic.compliance.analyze_many for ``poses`` poses and the ``fields`` named; the
 spatial analytic rows (benchmarks.spatial) analytic.spatial.analyze_spatial_machine on a 6-6
 Gough-Stewart platform (``max_condition``: the largest cond(A) of its poses).
@@ -223,6 +225,7 @@ def main(argv=None) -> int:
           f"{'ratio':>7} {'peak MB':>8} {'max diff':>9} {'setup s':>7}", file=sys.stderr)
     rows = fem_rows(params, fem_sizes, elements, args.repeat, args.sample, with_opensees)
     rows += space_benchmark(args.quick, args.repeat, args.sample, with_opensees)
+    rows += hexapod_benchmark(args.quick, args.repeat, args.sample, with_opensees)
     rows += analytic_rows(params, analytic_sizes, args.repeat)
     rows += spatial_benchmark(args.quick, args.repeat)
     cli = cli_seconds(args.repeat)
@@ -281,6 +284,28 @@ def spatial_benchmark(quick: bool, repeat: int) -> list[dict]:
     for n in ([10**4] if quick else [10**5, 10**6]):
         rows += spatial_rows([n], repeat)
         print(line(rows[-1]), file=sys.stderr)
+    return rows
+
+
+def hexapod_benchmark(quick: bool, repeat: int, sample: int, with_opensees: bool) -> list[dict]:
+    """The batched FE of the Gough-Stewart platform (benchmarks.hexapod: cases/machines/6ups-gough.yaml,
+    random poses around its pose) at 1 and 10 elements per bar, 10^3 (--quick) or 10^3 and 10^4
+    poses, against the tuned OpenSeesPy 3D model of the same frame, in one run."""
+    from .hexapod import HEADER, hexapod_rows, line
+
+    ops = None
+    if with_opensees:
+        from .opensees_model import import_opensees
+
+        ops = import_opensees()
+    print("hexapod FE (benchmarks.hexapod: the Gough-Stewart case, per pose C, K, deflection, leg and drive "
+          "forces, energies, reactions; OpenSees: the seven load cases):", file=sys.stderr)
+    print(HEADER, file=sys.stderr)
+    rows = []
+    for n_el in (1, 10):
+        for n in ([1000] if quick else [10**3, 10**4]):
+            rows += hexapod_rows([n], [n_el], repeat, sample, ops)
+            print(line(rows[-1]), file=sys.stderr)
     return rows
 
 

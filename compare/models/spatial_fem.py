@@ -120,7 +120,7 @@ def _empty(machine: SpatialMachine) -> SpatialFemAnalysis:
 
 
 def _inverse(C: NDArray) -> NDArray[np.float64]:
-    """K = C^-1 where C is finite (NaN elsewhere: a pose the batch could not solve)."""
+    """C^-1 where C is finite (NaN elsewhere: a pose the batch could not solve)."""
     ok = np.all(np.isfinite(C), axis=(1, 2))
     if np.all(ok):
         return np.linalg.inv(C)
@@ -235,13 +235,15 @@ def _energies(frame: SpatialFrame, plan, handles: _BatchHandles, U: NDArray, Q: 
 
 def _batch_block(frame: SpatialFrame, plan, handles: _BatchHandles, sol, W: NDArray, X: NDArray,
                  w: NDArray) -> dict[str, NDArray]:
-    """The results of one chunk: the wrench case by superposition of the six unit cases, its
-    segments' end forces from its displacements alone (fem.space.batch.segment_end_forces)."""
+    """The results of one chunk: K the condensed stiffness at P, C its inverse; the wrench case
+    solved as such (one load case, ``sol.u`` (n, 1, n_r, 6)) or by superposition of the six unit
+    cases (a wrench per pose, ``sol.u`` (n, 6, n_r, 6)); its segments' end forces from its
+    displacements alone (fem.space.batch.segment_end_forces)."""
     from fem.space.batch import segment_end_forces
 
     pos = plan.node_position
     p = pos[frame.nodes["P"]]
-    U = np.einsum("nj,njra->nra", W, sol.u)                                 # (n, n_r, 6) under the wrench
+    U = sol.u[:, 0] if sol.u.shape[1] == 1 else np.einsum("nj,njra->nra", W, sol.u)   # (n, n_r, 6), the wrench's
     Q = segment_end_forces(plan, X, U)                                      # (n, n_seg, 12)
     n, n_legs = len(W), len(handles.carriers)
     f = Q[:, handles.carriers[:, None], handles.carrier_columns]             # (n, legs, 6) at the carriers' ends
@@ -260,8 +262,8 @@ def _batch_block(frame: SpatialFrame, plan, handles: _BatchHandles, sol, W: NDAr
         kind, stiffness, d = frame.model.link_kinds[s]
         part = slice(0, 3) if kind == "spring" else slice(3, 6)
         nut[:, k] = stiffness * ((U[:, pos[j], part] - U[:, pos[i], part]) @ np.asarray(d))
-    C = np.swapaxes(sol.u[:, :N_UNIT, p], 1, 2)
-    return {"C": C, "K": _inverse(C), "d": U[:, p], "F": F, "fN": nut, "U": _energies(frame, plan, handles, U, Q),
+    K = sol.condensed
+    return {"C": _inverse(K), "K": K, "d": U[:, p], "F": F, "fN": nut, "U": _energies(frame, plan, handles, U, Q),
             "R": R, "ratio": sol.stiffness_ratio, "status": sol.status}
 
 
@@ -275,9 +277,11 @@ class SpatialFemTemplate:
     ----------
     frame : SpatialFrame          the template frame, built at one pose; its universal joints'
                                   second axes serve every pose (see the module)
-    plan : SpaceBatchPlan         its segments, constraints, generated assembly and LDL^T
+    plan : SpaceBatchPlan         its segments, constraints, generated assembly and LDL^T, P's
+                                  six DOFs last: their trailing block is K at P
     handles : _BatchHandles       where each result is found in the plan
-    loads : (6, n_r, 6) ndarray   the unit wrenches fx .. mz at P, on the retained nodes
+    loads : (6, n_r, 6) ndarray   the unit wrenches fx .. mz at P, on the retained nodes (the load
+                                  cases of a wrench per pose)
     """
 
     frame: SpatialFrame
@@ -293,7 +297,7 @@ class SpatialFemTemplate:
 
         frame = build_spatial_frame(machine, config, options, pose, two_force_bars=True)
         P = frame.nodes["P"]
-        plan = plan_batch(frame.model, loaded_nodes=[P])
+        plan = plan_batch(frame.model, loaded_nodes=[P], condense=[P])
         loads = np.zeros((N_UNIT, len(plan.retained), 6))
         loads[:, plan.node_position[P]] = np.eye(N_UNIT)
         return cls(frame, plan, _batch_handles(frame, plan), loads)
@@ -313,6 +317,10 @@ class SpatialFemTemplate:
 
         frame, plan, n = self.frame, self.plan, len(config.poses)
         W = wrench_at_p(wrench, n)
+        loads = self.loads
+        if n and np.all(W == W[0]):   # one wrench for all: its own load case (K is the factor's)
+            loads = np.zeros((1,) + self.loads.shape[1:])
+            loads[0, plan.node_position[frame.nodes["P"]]] = W[0]
         step = default_chunk(plan) if chunk is None else chunk
         if chunk is None and n:   # equal chunks: 10000 poses as 2 x 5000, not 5718 + 4282
             step = -(-n // -(-n // step))
@@ -322,7 +330,7 @@ class SpatialFemTemplate:
             stop = min(start + step, n)
             sub = config.take(slice(start, stop))
             X = self.coordinates(sub)
-            sol = solve_batch(plan, X, self.loads, on_failure="mask", chunk=step, forces=False)
+            sol = solve_batch(plan, X, loads, on_failure="mask", chunk=step, forces=False)
             if on_failure == "raise" and np.any(sol.status != OK):
                 _raise_at_pose(sol, sub.poses)
             block = _batch_block(frame, plan, self.handles, sol, W[start:stop], X, _leg_directions(sub))

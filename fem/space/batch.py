@@ -157,7 +157,10 @@ class SpaceBatchPlan:
     kernel : Kernel                     the generated assembly of K_r (fem.batch_kernel.compile_kernel
                                         with the space maps of fem.space.batch_kernel)
     factor : Factor                     its generated LDL^T (fem.batch_kernel.compile_factor: structural
-                                        zeros skipped, minimum degree, the loaded nodes' DOFs last)
+                                        zeros skipped, minimum degree, the loaded nodes' DOFs last, the
+                                        ``condense`` nodes' at the very end: its trailing block is their
+                                        static condensation)
+    condense : tuple of int             nodes whose condensed stiffness :func:`solve_batch` returns
     """
 
     template: object
@@ -174,14 +177,18 @@ class SpaceBatchPlan:
     kernel: Kernel = None
     factor: Factor = None
     solvers: dict = field(default_factory=dict, repr=False, compare=False)
+    condense: tuple = ()
 
     @property
     def n_retained_dof(self) -> int:
         return DOFS_PER_NODE * len(self.retained)
 
 
-def plan_batch(model, loaded_nodes=()) -> SpaceBatchPlan:
-    """Prepare a template space model for batched solves; ``loaded_nodes`` stay retained."""
+def plan_batch(model, loaded_nodes=(), condense=()) -> SpaceBatchPlan:
+    """Prepare a template space model for batched solves; ``loaded_nodes`` stay retained.
+    ``condense``: nodes (loaded or not, every DOF independent) whose stiffness with every other
+    DOF condensed out the solve returns as ``condensed`` -- the factorization's trailing block,
+    at no cost beyond copying it (the plane batch's ``condense``)."""
     space_frame_model(model, "plan_batch: model")
     unsupported = [what for what, present in (("end releases", model.releases), ("member loads", model.member_loads),
                                               ("gravity", model.gravity)) if present]
@@ -191,7 +198,9 @@ def plan_batch(model, loaded_nodes=()) -> SpaceBatchPlan:
     if not model.beams:
         raise ModelError("plan_batch: the model has no beams")
     keep = {node_index(n, model.n_nodes, "plan_batch: loaded node") for n in loaded_nodes}
-    loaded = set(keep)
+    condense = tuple(dict.fromkeys(node_index(n, model.n_nodes, "plan_batch: condense: node") for n in condense))
+    keep.update(condense)
+    loaded = set(keep) - set(condense)
     for c in model.constraints:
         keep.update(c.nodes)
     for i, j, _ in model.links:
@@ -232,10 +241,17 @@ def plan_batch(model, loaded_nodes=()) -> SpaceBatchPlan:
     kernel = compile_kernel(rows, specs, len(masters), len(levers[0]), (), maps=MAPS)
     where = {int(d): k for k, d in enumerate(masters)}
     last = tuple(where[int(d)] for n in sorted(loaded) for d in _dofs(position, n) if int(d) in where)
-    factor = compile_factor(set(kernel.pattern), elimination_order(set(kernel.pattern), len(masters), last))
+    tail = [int(d) for n in condense for d in _dofs(position, n)]
+    if any(d not in where for d in tail):
+        bad = [model.node_label(n) for n in condense if any(int(d) not in where for d in _dofs(position, n))]
+        raise ModelError(f"plan_batch: condense: {', '.join(bad)} must have all six DOFs independent (not slaves of "
+                         "a constraint)")
+    last += tuple(where[d] for d in tail)
+    order = elimination_order(set(kernel.pattern), len(masters), last)
+    factor = compile_factor(set(kernel.pattern), order, len(masters) - len(tail) if tail else None)
     return SpaceBatchPlan(model, segments, retained, position, masters, rows, g_rows,
                           np.array(levers[0], dtype=int).reshape(-1, 3), links, reference, bool(np.any(g)), kernel,
-                          factor)
+                          factor, condense=condense)
 
 
 def _constraint_terms(model, position: NDArray):
@@ -441,6 +457,9 @@ class SpaceBatchSolution(RetainedNodeResults):
     status : (n,) int ndarray           OK, MECHANISM or ILL_CONDITIONED; NaN results where not OK
     messages : dict of int to str       why each model that is not OK failed
     stiffness_ratio : (n,) ndarray      1 / (smallest pivot over its own diagonal) per model
+    condensed : (n, 6 k, 6 k) or None   the stiffness at the plan's ``condense`` nodes (their DOFs in
+                                        node order, ux .. rz each) with every other DOF condensed out;
+                                        NaN where not OK
     """
 
     plan: SpaceBatchPlan
@@ -450,6 +469,7 @@ class SpaceBatchSolution(RetainedNodeResults):
     status: NDArray[np.int_]
     messages: dict
     stiffness_ratio: NDArray[np.float64]
+    condensed: NDArray[np.float64] | None = None
 
 
 
@@ -529,9 +549,9 @@ def solve_batch(plan: SpaceBatchPlan, coords: NDArray, loads: NDArray, on_failur
             raise MechanismError(text, [], np.inf)
         raise IllConditionedError(text, np.inf)
     u = _joined([p[0] for p in parts])
-    r, q = ((np.concatenate([p[k] for p in parts]) if len(parts) > 1 else parts[0][k]) if forces else None
-            for k in (1, 2))
-    return SpaceBatchSolution(plan, u, r, q, status, messages, np.concatenate([p[5] for p in parts]))
+    r, q, cond = ((np.concatenate([p[k] for p in parts]) if len(parts) > 1 else parts[0][k])
+                  if parts[0][k] is not None else None for k in (1, 2, 6))
+    return SpaceBatchSolution(plan, u, r, q, status, messages, np.concatenate([p[5] for p in parts]), cond)
 
 
 def _joined(parts: list[NDArray]) -> NDArray:
@@ -555,15 +575,15 @@ def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool, ext
     factor = plan.factor
     order = np.array(factor.order, dtype=int)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        Lf, D, _ = factor.function(Kr, PIVOT_TOL)
+        Lf, D, schur = factor.function(Kr, PIVOT_TOL)
     ratio = np.empty((m, n))
     ratio[order] = pivot_ratios_of(np.stack([Kr[(q, q)] for q in order]), D)      # master positions
     status, messages = (np.zeros(n, dtype=int), {}) if extended else _verdicts(plan, X, ratio)
     bad = status != OK
     fr = np.zeros((m, c, n), dtype=dtype)
-    touched = set()
+    touched, live = set(), set(np.flatnonzero(np.any(F, axis=0)).tolist())
     for (dof, col), t in Tk.items():
-        if np.any(F[:, dof]):
+        if dof in live:
             fr[col] += F[:, dof, None] * t
             touched.add(col)
     if plan.prescribed:
@@ -589,19 +609,22 @@ def _solve_chunk(plan: SpaceBatchPlan, X: NDArray, F: NDArray, forces: bool, ext
     U = U.transpose(2, 1, 0)                                            # (n, c, N), a view
     U[bad] = np.nan
     ratios = stiffness_ratio(ratio)
-    results = [U.reshape(n, c, n_r, 6)]
+    results = [U.reshape(n, c, n_r, 6), None, None]
     if forces:
         elements = _element_maps(plan, X, False)
         q = [_end_forces(B, k, U[:, :, dofs]) for dofs, B, k in elements]
-        results.append((_apply(elements, U, N, q) - F[None]).reshape(n, c, n_r, 6))
-        results.append(np.stack(q[:len(plan.segments)], axis=2))
+        results[1] = (_apply(elements, U, N, q) - F[None]).reshape(n, c, n_r, 6)
+        results[2] = np.stack(q[:len(plan.segments)], axis=2)
+    cond = None
+    if schur is not None:   # the trailing block of the factorization: the condense nodes' stiffness
+        cond = np.moveaxis(schur, 2, 0).copy()
+        cond[bad] = np.nan
     if not extended:
-        refine_in_long_double(status, ratios, results, lambda rows: _solve_chunk(
-            plan, X[rows].astype(np.longdouble), F.astype(np.longdouble), forces, extended=True)[:len(results)],
+        present = lambda out: [a for a in (*out[:3], out[6]) if a is not None]  # noqa: E731
+        refine_in_long_double(status, ratios, present((*results, None, None, None, cond)), lambda rows: present(
+            _solve_chunk(plan, X[rows].astype(np.longdouble), F.astype(np.longdouble), forces, extended=True)),
             REFINE_RATIO)
-    if not forces:
-        results += [None, None]
-    return (*results, status, messages, ratios)
+    return (*results, status, messages, ratios, cond)
 
 
 def _expand(Tk: dict, uM: NDArray, N: int) -> NDArray:
