@@ -128,3 +128,20 @@ def test_hexapod_rows_have_the_benchmark_keys_without_opensees():
     row = hexapod_rows([3], [2], repeat=1, sample=0, ops=None)[0]
     assert row["poses"] == 3 and row["elements_per_bar"] == 2 and row["us_per_pose"] > 0 and row["setup_s"] > 0
     assert row["opensees_us_per_pose"] is None and row["ratio"] is None and row["max_rel_diff"] is None
+
+
+def test_the_condensed_stiffness_at_p_inverts_the_unit_load_compliance():
+    """The Gough-Stewart frame: K at P from the factorization's trailing block (plan_batch's
+    condense) times the compliance of six unit-load solves of a plan without it is I to 1e-11."""
+    case = gough_case(3)
+    machine = machine_of(case).machine
+    config = solve_spatial_legs(machine, gough_poses(8), case.branch)
+    template = SpatialFemTemplate.build(machine, config, case.fem)
+    P = template.frame.nodes["P"]
+    X = template.coordinates(config)
+    K = solve_batch(template.plan, X, template.loads[:1]).condensed
+    plain = plan_batch(template.frame.model, loaded_nodes=[P])
+    assert plain.factor.stop is None
+    C = np.swapaxes(solve_batch(plain, X, template.loads).u[:, :, plain.node_position[P]], 1, 2)
+    assert np.abs(K @ C - np.eye(6)).max() <= 1e-11
+
