@@ -191,7 +191,8 @@ def hexapod_rows(sizes, elements, repeat: int, sample: int, ops=None) -> list[di
                 row["opensees_us_per_pose"] = 1e6 * opensees_best / m
                 row["ratio"] = row["opensees_us_per_pose"] / row["us_per_pose"]
                 ours = fem.compliance[:m]
-                row["max_rel_diff"] = float(np.max(np.abs(C_os - ours).max(axis=(1, 2)) / np.abs(ours).max(axis=(1, 2))))
+                scale = np.abs(ours).max(axis=(1, 2))
+                row["max_rel_diff"] = float(np.max(np.abs(C_os - ours).max(axis=(1, 2)) / scale))
             rows.append(row)
     return rows
 

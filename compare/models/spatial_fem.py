@@ -8,10 +8,14 @@ axes; deflection (dx, dy, dz, rx, ry, rz) of P, small rotations about the ground
 
 The batched path (:func:`analyze_spatial_fem_batch`, :class:`SpatialFemTemplate`) plans the
 frame of the first pose once (:func:`fem.space.batch.plan_batch`) and solves every pose from its
-retained nodes' coordinates; the wrench case is the superposition of the six unit cases (the
-batch takes one load set for all poses), the segments' end forces computed for it alone.  The batch keeps the template's joint axes: its universal joints' second axes stay those
-of the first pose -- the same results, since a universal joint off its singularity transmits no
-moment whatever direction it locks (only that the leg's spin is held).
+retained nodes' coordinates: K at P is the factorization's trailing block (P's DOFs eliminated
+last) and C its inverse; the wrench is the one load case where it is the same at every pose,
+else the superposition of the six unit cases (the batch takes one load set for all poses); the
+segments' end forces are computed for the wrench alone.  The batch keeps the template's joint
+axes: its universal joints' second axes stay those of the first pose -- the same results, since
+a universal joint off its singularity transmits no moment whatever direction it locks (only
+that the leg's spin is held).  The static solves build the frame with ``two_force_bars`` (see
+:mod:`compare.models.spatial_frame`): three DOFs fewer per leg, the same numbers.
 """
 from __future__ import annotations
 
