@@ -28,9 +28,14 @@ How (the plane batch's algorithm, with the space kernels):
    the same null space) is singular too, named by its free DOFs, else ill-conditioned with its
    stiffness ratio (the plane batch's verdicts and messages).  Models that are not OK get NaN;
    stable ones with a stiffness ratio above :data:`REFINE_RATIO` are solved again in long double
-   (:func:`fem.batch.refine_in_long_double`, shared with the plane).
+   (:func:`fem.batch.refine_in_long_double`, shared with the plane).  The DOFs of the nodes a
+   plan is asked to ``condense`` are eliminated last: the factorization's trailing block is
+   their stiffness with every other DOF condensed out (``condensed``, the plane's ``condense``).
+4. **Forces.**  With ``forces``, every load case's nodal reactions and segment end forces from
+   the element maps; :func:`segment_end_forces` gives one case's segment forces from its
+   displacements alone, component by component (a caller that needs one combination).
 
-Condensed interior nodes get no displacement in the batch results.
+Interior nodes of straight chains get no displacement in the batch results.
 """
 from __future__ import annotations
 
