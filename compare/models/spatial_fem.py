@@ -8,14 +8,15 @@ axes; deflection (dx, dy, dz, rx, ry, rz) of P, small rotations about the ground
 
 The batched path (:func:`analyze_spatial_fem_batch`, :class:`SpatialFemTemplate`) plans the
 frame of the first pose once (:func:`fem.space.batch.plan_batch`) and solves every pose from its
-retained nodes' coordinates: K at P is the factorization's trailing block (P's DOFs eliminated
-last) and C its inverse; the wrench is the one load case where it is the same at every pose,
-else the superposition of the six unit cases (the batch takes one load set for all poses); the
-segments' end forces are computed for the wrench alone.  The batch keeps the template's joint
+retained nodes' coordinates: C from the six unit cases, K at P the factorization's trailing block
+(P's DOFs eliminated last; no inverse); the wrench is the seventh load case where it is the
+same at every pose, else the superposition of the six unit cases (the batch takes one load set
+for all poses); the segments' end forces are computed for the wrench alone.  The batch keeps the template's joint
 axes: its universal joints' second axes stay those of the first pose -- the same results, since
 a universal joint off its singularity transmits no moment whatever direction it locks (only
-that the leg's spin is held).  The static solves build the frame with ``two_force_bars`` (see
-:mod:`compare.models.spatial_frame`): three DOFs fewer per leg, the same numbers.
+that the leg's spin is held).  The batch builds its frame with ``two_force_bars`` (see
+:mod:`compare.models.spatial_frame`): three DOFs fewer per leg, the same numbers to rounding; the
+single-model path keeps the spherical joints' free bar ends (its frames go to the VTK files).
 """
 from __future__ import annotations
 
@@ -111,7 +112,7 @@ def iter_spatial_solutions(machine: SpatialMachine, config: SpatialConfiguration
     the seven load cases (unit fx .. mz at P, then the wrench); one model in memory at a time."""
     W = wrench_at_p(wrench, len(config.poses))
     for index in range(len(config.poses)):
-        frame = build_spatial_frame(machine, config, options, index, two_force_bars=True)
+        frame = build_spatial_frame(machine, config, options, index)
         yield frame.model.solve(_loads(frame, W[index]), check=check)
 
 
@@ -145,7 +146,7 @@ def analyze_spatial_fem(machine: SpatialMachine, config: SpatialConfiguration, w
     out = {key: [] for key in ("d", "C", "F", "fN", "U", "R", "ratio")}
     frames, solutions = [], []
     for index in range(n):
-        frame = build_spatial_frame(machine, config, options, index, two_force_bars=True)
+        frame = build_spatial_frame(machine, config, options, index)
         sol = frame.model.solve(_loads(frame, W[index]), check=check)
         uP = sol.u[:, frame.nodes["P"]]
         out["C"].append(uP[:N_UNIT].T)
@@ -239,15 +240,16 @@ def _energies(frame: SpatialFrame, plan, handles: _BatchHandles, U: NDArray, Q: 
 
 def _batch_block(frame: SpatialFrame, plan, handles: _BatchHandles, sol, W: NDArray, X: NDArray,
                  w: NDArray) -> dict[str, NDArray]:
-    """The results of one chunk: K the condensed stiffness at P, C its inverse; the wrench case
-    solved as such (one load case, ``sol.u`` (n, 1, n_r, 6)) or by superposition of the six unit
-    cases (a wrench per pose, ``sol.u`` (n, 6, n_r, 6)); its segments' end forces from its
-    displacements alone (fem.space.batch.segment_end_forces)."""
+    """The results of one chunk: C from the six unit cases at P, K the condensed stiffness at P
+    (the factorization's trailing block: no inverse); the wrench case solved as the seventh load
+    case (``sol.u`` (n, 7, n_r, 6)) or by superposition of the six unit cases (a wrench per pose,
+    ``sol.u`` (n, 6, n_r, 6)); its segments' end forces from its displacements alone
+    (fem.space.batch.segment_end_forces)."""
     from fem.space.batch import segment_end_forces
 
     pos = plan.node_position
     p = pos[frame.nodes["P"]]
-    U = sol.u[:, 0] if sol.u.shape[1] == 1 else np.einsum("nj,njra->nra", W, sol.u)   # (n, n_r, 6), the wrench's
+    U = sol.u[:, N_UNIT] if sol.u.shape[1] > N_UNIT else np.einsum("nj,njra->nra", W, sol.u)   # (n, n_r, 6)
     Q = segment_end_forces(plan, X, U)                                      # (n, n_seg, 12)
     n, n_legs = len(W), len(handles.carriers)
     f = Q[:, handles.carriers[:, None], handles.carrier_columns]             # (n, legs, 6) at the carriers' ends
@@ -266,8 +268,7 @@ def _batch_block(frame: SpatialFrame, plan, handles: _BatchHandles, sol, W: NDAr
         kind, stiffness, d = frame.model.link_kinds[s]
         part = slice(0, 3) if kind == "spring" else slice(3, 6)
         nut[:, k] = stiffness * ((U[:, pos[j], part] - U[:, pos[i], part]) @ np.asarray(d))
-    K = sol.condensed
-    return {"C": _inverse(K), "K": K, "d": U[:, p], "F": F, "fN": nut, "U": _energies(frame, plan, handles, U, Q),
+    return {"C": np.swapaxes(sol.u[:, :N_UNIT, p], 1, 2), "K": sol.condensed, "d": U[:, p], "F": F, "fN": nut, "U": _energies(frame, plan, handles, U, Q),
             "R": R, "ratio": sol.stiffness_ratio, "status": sol.status}
 
 
@@ -284,8 +285,7 @@ class SpatialFemTemplate:
     plan : SpaceBatchPlan         its segments, constraints, generated assembly and LDL^T, P's
                                   six DOFs last: their trailing block is K at P
     handles : _BatchHandles       where each result is found in the plan
-    loads : (6, n_r, 6) ndarray   the unit wrenches fx .. mz at P, on the retained nodes (the load
-                                  cases of a wrench per pose)
+    loads : (6, n_r, 6) ndarray   the unit wrenches fx .. mz at P, on the retained nodes
     """
 
     frame: SpatialFrame
@@ -322,9 +322,9 @@ class SpatialFemTemplate:
         frame, plan, n = self.frame, self.plan, len(config.poses)
         W = wrench_at_p(wrench, n)
         loads = self.loads
-        if n and np.all(W == W[0]):   # one wrench for all: its own load case (K is the factor's)
-            loads = np.zeros((1,) + self.loads.shape[1:])
-            loads[0, plan.node_position[frame.nodes["P"]]] = W[0]
+        if n and np.all(W == W[0]):   # one wrench for all: its own load case after the six unit ones
+            loads = np.concatenate([self.loads, self.loads[:1] * 0.0])
+            loads[N_UNIT, plan.node_position[frame.nodes["P"]]] = W[0]
         step = default_chunk(plan) if chunk is None else chunk
         if chunk is None and n:   # equal chunks: 10000 poses as 2 x 5000, not 5718 + 4282
             step = -(-n // -(-n // step))

@@ -31,8 +31,8 @@ a loop the solver cannot eliminate; refused by key path).  Rods and bars carry n
 bending here (the universal joint transmits no moment off its singularity), so their G, Iy, Iz,
 J do not enter the results; G missing is E / (2 (1 + 0.3)).
 
-``two_force_bars=True`` (the static solves of :mod:`compare.models.spatial_fem`) adds what that
-implies as exact constraints: each bar's or rod's end at the spherical joint turns with its
+``two_force_bars=True`` (the batched static solves of :mod:`compare.models.spatial_fem`) adds
+what that implies as exact constraints: each bar's or rod's end at the spherical joint turns with its
 start (three MPCs per leg) -- a two-force member under loads at its joints stays straight and
 untwisted, so the constraint holds in the unconstrained solution and changes no result, while
 the reduced system loses three DOFs per leg (a 6-UPS: 54 -> 36).  Not for what loads a bar
