@@ -32,3 +32,16 @@ def random_reachable_poses(params: RobotParameters, n: int, seed: int = 0) -> np
         keep = np.all(conf.shortfall < -0.02, axis=1)
         out = np.vstack([out, poses[keep]])
     return out[:n]
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    """Close every matplotlib figure a test leaves open, so that the figures of one test never
+    count towards another's (pyplot warns past 20 open figures, and the suite turns warnings
+    into errors: a failure that would depend on the order the tests run in)."""
+    yield
+    import sys
+
+    pyplot = sys.modules.get("matplotlib.pyplot")
+    if pyplot is not None:
+        pyplot.close("all")
