@@ -63,8 +63,11 @@ def _case(tmp_path: Path) -> Path:
     return path
 
 
-def _env() -> dict:
+def _env(scratch: Path) -> dict:
+    """This environment, the project importable, Dask's scratch space (``temporary-directory``:
+    the scheduler's and the workers' lock files) in ``scratch``."""
     env = dict(os.environ)
+    env["DASK_TEMPORARY_DIRECTORY"] = str(scratch)
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT), *filter(None, [env.get("PYTHONPATH")])])
     env.pop("DASK_SCHEDULER_ADDRESS", None)
     return env
@@ -73,9 +76,10 @@ def _env() -> dict:
 def _start(args: list[str], log: Path, cwd: Path, stdout: Path | None = None) -> subprocess.Popen:
     """A process in a session (and process group) of its own, its output in ``log`` (its
     standard output in ``stdout`` where given)."""
+    (cwd / "scratch").mkdir(exist_ok=True)
     with open(log, "wb") as err, open(stdout or os.devnull, "wb") as out:
         return subprocess.Popen(args, cwd=cwd, stdout=out if stdout else err, stderr=err, stdin=subprocess.DEVNULL,
-                                env=_env(), start_new_session=True)
+                                env=_env(cwd / "scratch"), start_new_session=True)
 
 
 def _stop(proc: subprocess.Popen) -> None:
@@ -174,7 +178,7 @@ def test_a_study_on_dask_cli_workers_survives_a_killed_worker_every_design_once_
         client.wait_for_workers(2, timeout=START_S)
 
         study = _start([sys.executable, "-m", "compare", str(case), "--scheduler", address, "--out", str(out),
-                        "--quiet", "--format", "json"], tmp_path / "study.log", ROOT, stdout=tmp_path / "study.json")
+                        "--quiet", "--format", "json"], tmp_path / "study.log", tmp_path, stdout=tmp_path / "study.json")
         study_log = tmp_path / "study.log"
         # the first two designs run in the driver (calibration); then the cluster's rows arrive
         _until("the first rows from the cluster", lambda: len(_journal_designs(results)) > 2, STUDY_S,
