@@ -1,0 +1,107 @@
+"""The FE tangent stiffness at P of a described planar machine at its loaded state.
+
+The machine's frame (:func:`compare.models.described_fem.build_machine_frame`) under the case's
+wrench at P alone, solved to second order (``FrameModel.solve(geometric=True)``: (K + K_G(N)) u
+= f with N the converged axial forces, :mod:`fem.second_order`) -- or, ``second_order=False``,
+the linear solve's axial forces N(W) in K + K_G(N), the first-order tangent in the load that
+the analytic loaded model (:mod:`analytic.planar.loaded`) computes -- condensed at P.
+
+The fem solver gives rigid links no geometric stiffness (:mod:`fem.geometric`), but the
+platform's links carry the legs' forces and turn with the platform: the second-order term of a
+link from master m to slave s, u_s = u_m + (R(theta_m) - I)(x_s - x_m), under the force f the
+link exerts on s, is -f . (x_s - x_m) on theta_m theta_m (d^2 (R r) / dtheta^2 = -r).  It is
+added here from the FE's own link forces (its multipliers), on every rigid link of the frame,
+before the condensation: without it the FE's tangent would miss the lever-arm term of the
+rigid platform (and of a rigid crank).
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from analytic.planar import PlanarConfiguration, PlanarMachine
+from fem.constraints import reduction
+from fem.dimension import plane
+from fem.dofs import DOFS_PER_NODE
+from fem.lazy import sp
+
+from compare.casefiles.case import FemOptions
+from compare.models.described_fem import build_machine_frame, translational_stiffness, wrench_at_p
+
+
+def rigid_link_geometric(model, sol, case: int = 0) -> sp.csr_matrix:
+    """(n_dof, n_dof) the rigid links' geometric stiffness under the link forces of load case
+    ``case`` of ``sol`` (the module docstring): -f . (x_s - x_m) on each master's rotation."""
+    rows, values = [], []
+    for c in model.constraints:
+        if c.kind != "rigid_link":
+            continue
+        master, slave = c.nodes[0], c.nodes[-1]
+        f = sol.constraint_force(c.name, case)[:2]
+        r = np.subtract(model.nodes[slave], model.nodes[master])
+        rows.append(DOFS_PER_NODE * master + 2)
+        values.append(-float(f @ r))
+    n = model.n_dof
+    return sp.csr_matrix((values, (rows, rows)), shape=(n, n))
+
+
+def tangent_solution(model, loads: NDArray, second_order: bool = True):
+    """A solution of ``model`` under ``loads`` (n_dof,) whose ``reduced`` is the tangent
+    T^T (K + K_G(N) + K_links) T at the loaded state (the module docstring)."""
+    dim = plane()
+    F = np.asarray(loads, dtype=float).reshape(-1, 1)
+    if second_order:
+        sol = model.solve(F, geometric=True)
+        extra = rigid_link_geometric(model, sol)
+    else:
+        sol = model.solve(F)
+        K_G, _ = dim.geometric_matrix(model, sol.beams, *dim.axial_forces(sol, 0))
+        extra = K_G + rigid_link_geometric(model, sol)
+    equations, owners = dim.equations(model, sol)
+    T, _, masters = reduction(model.n_dof, equations, owners, dim.names)
+    if not np.array_equal(masters, sol.masters):
+        raise RuntimeError("the reduction's independent DOFs differ from the solve's")
+    return replace(sol, reduced=(sp.csc_matrix(sol.reduced) + T.T @ extra @ T).tocsc())
+
+
+def loaded_fem_stiffness(machine: PlanarMachine, config: PlanarConfiguration, wrench, options: FemOptions,
+                         second_order: bool = True) -> dict[str, NDArray]:
+    """The FE's loaded state at every pose of ``config`` under ``wrench`` (``machine.n_dof``
+    components at P).
+
+    Returns
+    -------
+    dict of arrays: ``stiffness`` (n, n_dof, n_dof) the tangent at P (N/m, N/rad, N m/rad);
+    ``joint_forces`` (n, n_legs) each leg's force at that state (N, tension positive: the bar's
+    axial force at the platform, or the drive spring's); ``displacement`` (n, n_dof) P's.
+    """
+    n, nd = len(config.poses), machine.n_dof
+    W = wrench_at_p(machine, wrench, n)
+    K = np.empty((n, nd, nd))
+    forces = np.empty((n, machine.n_legs))
+    d = np.empty((n, nd))
+    for index in range(n):
+        frame = build_machine_frame(machine, config, options, index)
+        P = frame.nodes["P"]
+        loads = np.zeros(frame.model.n_dof)
+        loads[DOFS_PER_NODE * P: DOFS_PER_NODE * P + 3] = W[index]
+        sol = tangent_solution(frame.model, loads, second_order)
+        K[index] = translational_stiffness(sol.condensed_stiffness(P)[None], nd)[0]
+        d[index] = sol.u[0, P, :nd]
+        forces[index] = _forces(machine, frame, sol)
+    return {"stiffness": K, "joint_forces": forces, "displacement": d}
+
+
+def _forces(machine: PlanarMachine, frame, sol) -> NDArray:
+    """(n_legs,) the legs' forces of load case 0 (as :func:`compare.models.described_fem._leg_forces`)."""
+    N = sol.section_forces(stations=2)[0][0] if frame.bar_elements else None
+    out = np.empty(machine.n_legs)
+    for k, leg in enumerate(machine.legs):
+        if leg.type in ("PRR", "RRR"):
+            out[k] = float(N[frame.bar_elements[k][-1], 1])
+        else:
+            spring = sol.spring_forces[0, frame.spring_groups[f"drive_{k + 1}"][0]]
+            out[k] = float(spring) if leg.type == "RPR" else -float(spring)
+    return out
