@@ -123,14 +123,15 @@ def test_loaded_stiffness_at_zero_load_is_the_linear_stiffness():
         assert relative(loaded_stiffness(an.config, np.zeros_like(an.joint_forces)), an.stiffness) < 1e-12
 
 
-@pytest.mark.parametrize("types", TWO_FORCE)
+@pytest.mark.parametrize("types", TWO_FORCE + [("RRR",) * 3, ("RRR", "PPR", "RPR")])
 def test_fe_tangent_at_the_loaded_state_equals_the_analytic_loaded_stiffness(types):
     """Two independent codes (the frame's consistent K_G of pinned bars and string stiffness of
     springs, with the rigid links' term; the leg Hessians of analytic.planar.loaded) with the same
     assumptions: 1e-9 relative, first-order tangent K + K_G(N(W)) for random machines, poses,
-    loads and meshes; the second-order state, each with its own leg forces, to 1e-6."""
+    loads and meshes; the second-order state, each with its own leg forces, to 1e-6.  RRR legs
+    with rigid cranks (a bending crank's own P-delta is in the FE only)."""
     rng = np.random.default_rng(sum(map(ord, "".join(types))))
-    machine, branch = random_machine(types, rng)
+    machine, branch = random_machine(types, rng, cranks=False)
     poses = random_poses(machine, branch, 2, rng)
     W = _wrench_for(None, rng, 3000.0)
     an = analyze_machine(machine, poses, W, branch)

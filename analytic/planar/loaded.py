@@ -48,12 +48,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ..loaded import bar_hessian, crank_leg_hessian, outer, slider_hessian
 from .kinematics import PlanarConfiguration
 from .model import force_directions
-
-
-def _outer(a: NDArray, b: NDArray) -> NDArray:
-    return a[..., :, None] * b[..., None, :]
 
 
 def _perp(v: NDArray) -> NDArray:
@@ -62,21 +59,6 @@ def _perp(v: NDArray) -> NDArray:
 
 def _compliance(part) -> float:
     return 0.0 if part is None else float(part.compliance)
-
-
-def bar_hessian(u: NDArray, s_bar: float, g: NDArray) -> NDArray:
-    """(n, 2, 2) u u^T / s_bar + g t t^T: a pin-ended bar along u (axial compliance s_bar > 0,
-    m/N; g = F / L its string stiffness, N/m) on the relative motion of its ends."""
-    t = _perp(u)
-    return _outer(u, u) / s_bar + g[:, None, None] * _outer(t, t)
-
-
-def condense(H_bar: NDArray, K_proximal: NDArray) -> NDArray:
-    """(n, 2, 2) H - H (K_p + H)^-1 H: the bar's Hessian in series with the stiffness K_p (n, 2, 2)
-    that holds its proximal end (the static condensation of that end's two coordinates)."""
-    X = np.linalg.solve(K_proximal + H_bar, H_bar)
-    out = H_bar - H_bar @ X
-    return 0.5 * (out + np.swapaxes(out, 1, 2))
 
 
 def leg_hessians(config: PlanarConfiguration, forces: NDArray) -> NDArray:
@@ -98,14 +80,9 @@ def leg_hessians(config: PlanarConfiguration, forces: NDArray) -> NDArray:
             H[:, k] = bar_hessian(uk, d, Fk / L)
         elif leg.type == "PPR":
             c = float(np.dot(leg.normal, leg.rail))
-            H[:, k] = _outer(uk, uk) / (s_drive * c * c)
+            H[:, k] = outer(uk, uk) / (s_drive * c * c)
         elif leg.type == "PRR":
-            t, rail = _perp(uk), np.asarray(leg.rail, dtype=float)
-            a, b, g = uk @ rail, t @ rail, Fk / leg.bar_length
-            D = s_bar + a * a * s_drive + g * b * b * s_bar * s_drive
-            H[:, k] = (((1 + g * b * b * s_drive) / D)[:, None, None] * _outer(uk, uk)
-                       + (g * (s_bar + a * a * s_drive) / D)[:, None, None] * _outer(t, t)
-                       - (g * a * b * s_drive / D)[:, None, None] * (_outer(uk, t) + _outer(t, uk)))
+            H[:, k] = slider_hessian(uk, np.asarray(leg.rail, dtype=float), s_bar, s_drive, Fk / leg.bar_length)
         else:  # RRR
             H[:, k] = _rrr_hessian(config, k, uk, Fk, s_bar, s_drive)
     return H
@@ -121,16 +98,9 @@ def _rrr_hessian(config: PlanarConfiguration, k: int, u: NDArray, F: NDArray, s_
     nc = _perp(tc)
     g_crank = -F * np.sum(u * tc, axis=1) / l1
     H_bar = bar_hessian(u, s_bar, F / leg.bar_length)
-    across = (0.0 if leg.crank is None else leg.crank.bending_compliance(l1)) + l1 * l1 * s_drive
-    if leg.crank is None:  # the crank rigid along itself: the elbow moves across it only
-        if across <= 0:
-            return H_bar
-        Hn = H_bar @ nc[:, :, None]
-        k_n = 1.0 / across + g_crank + (nc[:, None, :] @ Hn)[:, 0, 0]
-        return H_bar - Hn @ np.swapaxes(Hn, 1, 2) / k_n[:, None, None]
-    s_axial = leg.crank.axial_compliance(l1)
-    K_tip = _outer(tc, tc) / s_axial + (1.0 / across + g_crank)[:, None, None] * _outer(nc, nc)
-    return condense(H_bar, K_tip)
+    turn = (0.0 if leg.crank is None else leg.crank.bending_compliance(l1)) + l1 * l1 * s_drive
+    s_axial = None if leg.crank is None else leg.crank.axial_compliance(l1)
+    return crank_leg_hessian(H_bar, tc, nc, turn, g_crank, s_axial)
 
 
 def loaded_stiffness(config: PlanarConfiguration, forces: NDArray) -> NDArray[np.float64]:
