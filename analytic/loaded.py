@@ -21,9 +21,10 @@ def outer(a: NDArray, b: NDArray) -> NDArray:
 
 def bar_hessian(u: NDArray, s_bar, g: NDArray) -> NDArray:
     """(n, d, d) u u^T / s_bar + g (I - u u^T): a pin-ended bar along the unit vectors u (n, d)
-    (axial compliance s_bar > 0, m/N; g = F / L its string stiffness, N/m)."""
+    (axial compliance s_bar > 0, a number or (n,), m/N; g (n,) = F / L its string stiffness, N/m)."""
     d = u.shape[-1]
-    return outer(u, u) / s_bar + np.asarray(g)[:, None, None] * (np.eye(d) - outer(u, u))
+    s_bar = np.broadcast_to(np.asarray(s_bar, dtype=float), u.shape[:1])
+    return outer(u, u) / s_bar[:, None, None] + np.asarray(g)[:, None, None] * (np.eye(d) - outer(u, u))
 
 
 def slider_hessian(u: NDArray, rail: NDArray, s_bar: float, s_drive: float, g: NDArray) -> NDArray:
@@ -62,10 +63,32 @@ def condense_direction(H_bar: NDArray, n: NDArray, k_n: NDArray) -> NDArray:
     return H_bar - Hn @ np.swapaxes(Hn, 1, 2) / (k_n + (n[:, None, :] @ Hn)[:, 0, 0])[:, None, None]
 
 
-def crank_leg_hessian(H_bar: NDArray, t: NDArray, n_turn: NDArray, s_turn: float, g_crank: NDArray,
-                      s_axial: float | None, others: tuple = ()) -> NDArray:
-    """(n, d, d) a bar (Hessian H_bar) whose proximal end is the tip of a crank clamped in its
-    drive, that end condensed out.
+def perpendiculars(u: NDArray) -> NDArray:
+    """(n, d, d - 1) an orthonormal basis Q of the plane (line) normal to each unit u (n, d)."""
+    if u.shape[-1] == 2:
+        return np.stack([-u[:, 1], u[:, 0]], axis=1)[:, :, None]
+    seed = np.where(np.abs(u[:, :1]) < 0.6, np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
+    a = np.cross(u, seed)
+    a /= np.linalg.norm(a, axis=1, keepdims=True)
+    return np.stack([a, np.cross(u, a)], axis=2)
+
+
+def rigid_rod(K_proximal: NDArray, u: NDArray, g: NDArray) -> NDArray:
+    """(n, d, d) a bar rigid along u (string stiffness g (n,)) in series with the stiffness K_p
+    (n, d, d) at its proximal end: the limit s_bar -> 0 of :func:`condense`,
+    K_p - K_p Q (Q^T (K_p + g I) Q)^+ Q^T K_p (Q :func:`perpendiculars`; the pseudo-inverse where
+    the end is free across the bar at zero load)."""
+    Q = perpendiculars(u)
+    KQ = K_proximal @ Q
+    inner = np.swapaxes(Q, 1, 2) @ KQ + g[:, None, None] * np.eye(Q.shape[-1])
+    out = K_proximal - KQ @ np.linalg.pinv(inner, rcond=1e-12, hermitian=True) @ np.swapaxes(KQ, 1, 2)
+    return 0.5 * (out + np.swapaxes(out, 1, 2))
+
+
+def crank_leg_hessian(u: NDArray, s_bar: float, g: NDArray, t: NDArray, n_turn: NDArray, s_turn: float,
+                      g_crank: NDArray, s_axial: float | None, others: tuple = ()) -> NDArray:
+    """(n, d, d) a bar along u (compliance s_bar, 0: rigid; string stiffness g (n,)) whose
+    proximal end is the tip of a crank clamped in its drive, that end condensed out.
 
     Parameters
     ----------
@@ -78,10 +101,14 @@ def crank_leg_hessian(H_bar: NDArray, t: NDArray, n_turn: NDArray, s_turn: float
     """
     k_turn = (np.inf if s_turn <= 0 else 1.0 / s_turn) + g_crank
     if s_axial is None:
+        K_tip = k_turn[:, None, None] * outer(n_turn, n_turn)
+        if s_bar > 0:
+            H_bar = bar_hessian(u, s_bar, g)
+            return H_bar if not np.all(np.isfinite(k_turn)) else condense_direction(H_bar, n_turn, k_turn)
         if not np.all(np.isfinite(k_turn)):
-            return H_bar
-        return condense_direction(H_bar, n_turn, k_turn)
+            raise ValueError("a crank rigid in every direction on a rigid rod: the leg is rigid")
+        return rigid_rod(K_tip, u, g)
     K_tip = outer(t, t) / s_axial + k_turn[:, None, None] * outer(n_turn, n_turn)
     for direction, s in others:
         K_tip = K_tip + outer(direction, direction) / s
-    return condense(H_bar, K_tip)
+    return condense(bar_hessian(u, s_bar, g), K_tip) if s_bar > 0 else rigid_rod(K_tip, u, g)

@@ -115,10 +115,11 @@ def test_loaded_stiffness_is_the_derivative_of_the_equilibrium_under_the_fixed_w
 
 
 def test_loaded_stiffness_at_zero_load_is_the_linear_stiffness():
-    """Source: the linear model K = A diag(1/d) A^T (analytic.planar.model, its own code)."""
+    """Source: the linear model K = A diag(1/d) A^T (analytic.planar.model, its own code); rigid
+    bars and cranks included (the limits of the condensation)."""
     rng = np.random.default_rng(3)
-    for types in TWO_FORCE + [("RRR",) * 3]:
-        machine, branch = random_machine(types, rng)
+    for types, rigid in [(t, False) for t in TWO_FORCE + [("RRR",) * 3]] + [(("RRR", "PRR", "PPR"), True)]:
+        machine, branch = random_machine(types, rng, rigid_links=rigid)
         an = analyze_machine(machine, random_poses(machine, branch, 3, rng), [1.0, 2.0, 0.1], branch)
         assert relative(loaded_stiffness(an.config, np.zeros_like(an.joint_forces)), an.stiffness) < 1e-12
 

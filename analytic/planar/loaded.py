@@ -91,16 +91,13 @@ def leg_hessians(config: PlanarConfiguration, forces: NDArray) -> NDArray:
 def _rrr_hessian(config: PlanarConfiguration, k: int, u: NDArray, F: NDArray, s_bar: float, s_drive: float) -> NDArray:
     """(n, 2, 2) the RRR leg's Hessian at its platform point (the module docstring)."""
     leg, pts = config.machine.legs[k], config.points
-    if s_bar <= 0:
-        raise ValueError(f"legs[{k}]: the loaded model of an RRR leg needs its bar's compliance (legs[{k}].bar)")
     l1 = float(leg.crank_length)
     tc = (pts[f"leg{k}.joint"] - pts[f"leg{k}.base"]).astype(float) / l1
     nc = _perp(tc)
     g_crank = -F * np.sum(u * tc, axis=1) / l1
-    H_bar = bar_hessian(u, s_bar, F / leg.bar_length)
     turn = (0.0 if leg.crank is None else leg.crank.bending_compliance(l1)) + l1 * l1 * s_drive
     s_axial = None if leg.crank is None else leg.crank.axial_compliance(l1)
-    return crank_leg_hessian(H_bar, tc, nc, turn, g_crank, s_axial)
+    return crank_leg_hessian(u, s_bar, F / leg.bar_length, tc, nc, turn, g_crank, s_axial)
 
 
 def loaded_stiffness(config: PlanarConfiguration, forces: NDArray) -> NDArray[np.float64]:
