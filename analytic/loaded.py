@@ -85,6 +85,20 @@ def rigid_rod(K_proximal: NDArray, u: NDArray, g: NDArray) -> NDArray:
     return 0.5 * (out + np.swapaxes(out, 1, 2))
 
 
+def rigid_rod_on_line(u: NDArray, n: NDArray, k_n: NDArray, g: NDArray) -> NDArray:
+    """(n, d, d) a bar rigid along u (string stiffness g) whose proximal end moves along n only,
+    held there by k_n (n,) (a rigid crank turning on its drive): the end's travel is
+    delta = c . dA with c = u / (u . n), so with m = n - (u . n) u,
+    H = (k_n + g |m|^2) c c^T + g (I - u u^T - c m^T - m c^T)."""
+    un = np.sum(u * n, axis=1)
+    c = u / un[:, None]
+    m = n - un[:, None] * u
+    d = u.shape[-1]
+    m2 = np.sum(m * m, axis=1)
+    return ((k_n + g * m2)[:, None, None] * outer(c, c)
+            + g[:, None, None] * (np.eye(d) - outer(u, u) - outer(c, m) - outer(m, c)))
+
+
 def crank_leg_hessian(u: NDArray, s_bar: float, g: NDArray, t: NDArray, n_turn: NDArray, s_turn: float,
                       g_crank: NDArray, s_axial: float | None, others: tuple = ()) -> NDArray:
     """(n, d, d) a bar along u (compliance s_bar, 0: rigid; string stiffness g (n,)) whose
@@ -107,7 +121,7 @@ def crank_leg_hessian(u: NDArray, s_bar: float, g: NDArray, t: NDArray, n_turn: 
             return H_bar if not np.all(np.isfinite(k_turn)) else condense_direction(H_bar, n_turn, k_turn)
         if not np.all(np.isfinite(k_turn)):
             raise ValueError("a crank rigid in every direction on a rigid rod: the leg is rigid")
-        return rigid_rod(K_tip, u, g)
+        return rigid_rod_on_line(u, n_turn, k_turn, g)
     K_tip = outer(t, t) / s_axial + k_turn[:, None, None] * outer(n_turn, n_turn)
     for direction, s in others:
         K_tip = K_tip + outer(direction, direction) / s
