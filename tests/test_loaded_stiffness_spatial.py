@@ -103,3 +103,41 @@ def test_spatial_loaded_stiffness_at_zero_load_is_the_linear_stiffness(kind):
     config = reachable_config(rng, machine, kind, machine.branches[0], 3)
     an = analyze_spatial_machine(machine, config.poses, wrench(rng), machine.branches[0])
     assert relative(loaded_stiffness(an.config, np.zeros_like(an.joint_forces)), an.stiffness) < 1e-11
+
+
+def _rigid_cranks(machine):
+    """The RUS machine with rigid cranks on every leg (a rod on each): the FE's crank beams carry
+    their own P-delta, which the analytic model leaves out."""
+    from dataclasses import replace
+
+    from analytic.spatial import SpatialMachine
+
+    bar = next(leg.bar for leg in machine.legs if leg.bar is not None)
+    legs = tuple(replace(leg, crank=None, bar=leg.bar or bar) for leg in machine.legs)
+    return SpatialMachine(legs, machine.platform).check()
+
+
+@pytest.mark.parametrize("kind", ["UPS", "PUS", "RUS"])
+def test_spatial_fe_tangent_at_the_loaded_state_equals_the_analytic_loaded_stiffness(kind):
+    """Two independent codes (the space frame's consistent K_G of its bars, rods and drive beams,
+    with the rigid links' term from its link forces; analytic.spatial.loaded) with the same
+    assumptions: 1e-9 relative on the first-order tangent K + K_G(N(W)) for random machines (rigid
+    and compliant drives, bars, offsets), poses and loads; the second-order state with each its
+    own leg forces to 1e-4 (the links carry K_G u across the legs there; measured 1e-8 to 2e-6)."""
+    from compare.casefiles.case import FemOptions
+    from compare.models.loaded_fem import loaded_spatial_fem_stiffness
+
+    rng = np.random.default_rng(31)
+    machine = random_machine(rng, kind)
+    if kind == "RUS":
+        machine = _rigid_cranks(machine)
+    config = reachable_config(rng, machine, kind, machine.branches[0], 2)
+    W = 5 * wrench(rng)
+    an = analyze_spatial_machine(machine, config.poses, W, machine.branches[0])
+    options = FemOptions(2, "exact", int(rng.integers(1, 4)))
+    fe = loaded_spatial_fem_stiffness(machine, an.config, W, options, second_order=False)
+    K = loaded_stiffness(an.config, an.joint_forces)
+    assert relative(fe["stiffness"], K) < 1e-9
+    assert relative(K, an.stiffness) > 1e-6
+    second = loaded_spatial_fem_stiffness(machine, an.config, W, options, second_order=True)
+    assert relative(second["stiffness"], loaded_stiffness(an.config, second["joint_forces"])) < 1e-4

@@ -23,7 +23,6 @@ from numpy.typing import NDArray
 
 from analytic.planar import PlanarConfiguration, PlanarMachine
 from fem.constraints import reduction
-from fem.dimension import plane
 from fem.dofs import DOFS_PER_NODE
 from fem.lazy import sp
 
@@ -32,25 +31,38 @@ from compare.models.described_fem import build_machine_frame, translational_stif
 
 
 def rigid_link_geometric(model, sol, case: int = 0) -> sp.csr_matrix:
-    """(n_dof, n_dof) the rigid links' geometric stiffness under the link forces of load case
-    ``case`` of ``sol`` (the module docstring): -f . (x_s - x_m) on each master's rotation."""
-    rows, values = [], []
+    """(n_dof, n_dof) the rigid links' geometric stiffness under the link forces f of load case
+    ``case`` of ``sol`` (the module docstring), plane or space: on each master's rotations,
+    -f . r in the plane, (f r^T + r f^T) / 2 - (f . r) I in space (r = x_s - x_m; the Hessian of
+    f . (theta x (theta x r)) / 2)."""
+    nodes = np.asarray(model.nodes, dtype=float)
+    d = nodes.shape[1]
+    per_node = 3 if d == 2 else 6
+    rows, cols, values = [], [], []
     for c in model.constraints:
         if c.kind != "rigid_link":
             continue
         master, slave = c.nodes[0], c.nodes[-1]
-        f = sol.constraint_force(c.name, case)[:2]
-        r = np.subtract(model.nodes[slave], model.nodes[master])
-        rows.append(DOFS_PER_NODE * master + 2)
-        values.append(-float(f @ r))
+        f = sol.constraint_force(c.name, case)[:d]
+        r = nodes[slave] - nodes[master]
+        if d == 2:
+            block, dofs = np.array([[-float(f @ r)]]), [per_node * master + 2]
+        else:
+            block = 0.5 * (np.outer(f, r) + np.outer(r, f)) - float(f @ r) * np.eye(3)
+            dofs = list(per_node * master + np.arange(3, 6))
+        for a, i in enumerate(dofs):
+            for b, j in enumerate(dofs):
+                rows.append(i)
+                cols.append(j)
+                values.append(block[a, b])
     n = model.n_dof
-    return sp.csr_matrix((values, (rows, rows)), shape=(n, n))
+    return sp.csr_matrix((values, (rows, cols)), shape=(n, n))
 
 
 def tangent_solution(model, loads: NDArray, second_order: bool = True):
-    """A solution of ``model`` under ``loads`` (n_dof,) whose ``reduced`` is the tangent
-    T^T (K + K_G(N) + K_links) T at the loaded state (the module docstring)."""
-    dim = plane()
+    """A solution of ``model`` (plane or space) under ``loads`` (n_dof,) whose ``reduced`` is the
+    tangent T^T (K + K_G(N) + K_links) T at the loaded state (the module docstring)."""
+    dim = model.dimension()
     F = np.asarray(loads, dtype=float).reshape(-1, 1)
     if second_order:
         sol = model.solve(F, geometric=True)
@@ -64,6 +76,25 @@ def tangent_solution(model, loads: NDArray, second_order: bool = True):
     if not np.array_equal(masters, sol.masters):
         raise RuntimeError("the reduction's independent DOFs differ from the solve's")
     return replace(sol, reduced=(sp.csc_matrix(sol.reduced) + T.T @ extra @ T).tocsc())
+
+
+def condensed_at(sol, node: int, per_node: int) -> NDArray[np.float64]:
+    """(per_node, per_node) the reduced stiffness of ``sol`` condensed at ``node`` (every other
+    DOF free: K_nn - K_nr K_rr^-1 K_rn, as :meth:`fem.solve.Solution.condensed_stiffness`, for
+    the plane and the space solution alike); the node's DOFs must be independent."""
+    from fem.lazy import spla
+
+    dofs = per_node * int(node) + np.arange(per_node)
+    where = np.searchsorted(sol.masters, dofs)
+    if np.any(where >= len(sol.masters)) or np.any(sol.masters[np.minimum(where, len(sol.masters) - 1)] != dofs):
+        raise RuntimeError(f"node {node}: its DOFs are not all independent")
+    Kr = sp.csc_matrix(sol.reduced)
+    rest = np.setdiff1d(np.arange(Kr.shape[0]), where)
+    K_nn = Kr[where][:, where].toarray()
+    if rest.size:
+        K_rn = Kr[rest][:, where].toarray()
+        K_nn = K_nn - K_rn.T @ spla.splu(sp.csc_matrix(Kr[rest][:, rest])).solve(K_rn)
+    return 0.5 * (K_nn + K_nn.T)
 
 
 def loaded_fem_stiffness(machine: PlanarMachine, config: PlanarConfiguration, wrench, options: FemOptions,
@@ -88,7 +119,7 @@ def loaded_fem_stiffness(machine: PlanarMachine, config: PlanarConfiguration, wr
         loads = np.zeros(frame.model.n_dof)
         loads[DOFS_PER_NODE * P: DOFS_PER_NODE * P + 3] = W[index]
         sol = tangent_solution(frame.model, loads, second_order)
-        K[index] = translational_stiffness(sol.condensed_stiffness(P)[None], nd)[0]
+        K[index] = translational_stiffness(condensed_at(sol, P, DOFS_PER_NODE)[None], nd)[0]
         d[index] = sol.u[0, P, :nd]
         forces[index] = _forces(machine, frame, sol)
     return {"stiffness": K, "joint_forces": forces, "displacement": d}
@@ -104,4 +135,31 @@ def _forces(machine: PlanarMachine, frame, sol) -> NDArray:
         else:
             spring = sol.spring_forces[0, frame.spring_groups[f"drive_{k + 1}"][0]]
             out[k] = float(spring) if leg.type == "RPR" else -float(spring)
+    return out
+
+
+def loaded_spatial_fem_stiffness(machine, config, wrench, options: FemOptions,
+                                 second_order: bool = True) -> dict[str, NDArray]:
+    """As :func:`loaded_fem_stiffness` for a spatial machine (its frame
+    :func:`compare.models.spatial_frame.build_spatial_frame`): ``stiffness`` (n, 6, 6) the
+    tangent at P in (dx, dy, dz, rx, ry, rz), ``joint_forces`` (n, 6) each leg's force along its
+    line at its spherical joint (N, tension positive), ``displacement`` (n, 6)."""
+    from compare.models.spatial_frame import build_spatial_frame
+
+    n = len(config.poses)
+    W = np.broadcast_to(np.asarray(wrench, dtype=float), (n, 6))
+    v = config.leg_vectors().astype(float)
+    w = v / np.linalg.norm(v, axis=2, keepdims=True)
+    out = {"stiffness": np.empty((n, 6, 6)), "joint_forces": np.empty((n, machine.n_legs)),
+           "displacement": np.empty((n, 6))}
+    for index in range(n):
+        frame = build_spatial_frame(machine, config, options, index)
+        P = frame.nodes["P"]
+        loads = np.zeros(frame.model.n_dof)
+        loads[6 * P: 6 * P + 6] = W[index]
+        sol = tangent_solution(frame.model, loads, second_order)
+        out["stiffness"][index] = condensed_at(sol, P, 6)
+        out["displacement"][index] = sol.u[0, P]
+        out["joint_forces"][index] = [sol.constraint_force(f"leg {k + 1} spherical joint")[:3] @ w[index, k]
+                                      for k in range(machine.n_legs)]
     return out
