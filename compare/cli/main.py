@@ -80,6 +80,11 @@ def build_parser() -> argparse.ArgumentParser:
                         help="also the N lowest natural frequencies of both models (the case needs a masses block; "
                         "along a trajectory or over a map: the lowest one per point), and their mode shapes as VTK "
                         "with --out")
+    parser.add_argument("--loaded", action="store_true",
+                        help="also the stiffness under the case's wrench (loaded mode: the legs' forces turning "
+                        "with them; analytic and the FE's second-order tangent at P) beside the linear one, the "
+                        "FE's second-order deflection, and a verdict where they differ by more than 1 %% (a pose "
+                        "report; JSON key loaded; docs/loaded.md)")
     parser.add_argument("--convergence", action="store_true",
                         help="mesh convergence of the FE result (stepped and exact taper, paper-equivalent and "
                         "the case's detailed model) instead of the report (with --out: table and log-log plot); "
@@ -180,6 +185,9 @@ def _run(args) -> int:
             raise CaseError("--bar-model: applies to the 2PRR-PPR (robot:); a machine: case gives each leg's bar "
                             "itself (for the paper's mean-area bar, give the mean area as the bar's area)")
         case = dataclasses.replace(case, params=dataclasses.replace(case.params, bar_model=args.bar_model))
+    if args.loaded and (args.convergence or case.detail is not None or case.study.kind != "pose"):
+        raise CaseError("--loaded: applies to a pose report (study: pose, no detail:); trajectories, maps, "
+                        "assumptions and convergence studies do not take it yet")
     if args.convergence:
         job = _convergence(args, case)
     elif case.detail is not None:
@@ -218,6 +226,10 @@ def _pose(args, case) -> Job:
 
     result = run_case(case, views=bool(args.out))  # the element fields only for the files --out writes
     report = reports.build_report(result)
+    if args.loaded:
+        from compare.studies.loaded import pose_loaded
+
+        report["loaded"] = pose_loaded(result)
     if args.modes:
         from compare.studies.dynamics import pose_modes
 

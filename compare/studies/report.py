@@ -418,6 +418,10 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
         sections += mode_sections(report["modes"])
     elif report.get("self_weight"):
         sections.append(weight_section(report["self_weight"]))
+    if report.get("loaded"):  # --loaded: the stiffness under the case's wrench
+        from compare.studies.loaded import loaded_sections
+
+        sections += loaded_sections(report["loaded"], list(quantities(report)), matrix_rows)
     if report.get("indices"):
         from compare.studies import indices as stiffness_indices
 

@@ -1,0 +1,171 @@
+"""The pose report's loaded-mode stiffness (``--loaded``): the stiffness about the state the
+case's wrench loads, beside the linear one, from both models.
+
+- analytic: K(F) = A diag(1/d) A^T plus the geometric term of the legs' forces F = A^-1 W (their
+  directions and lever arms turning under them; :mod:`analytic.planar.loaded`,
+  :mod:`analytic.spatial.loaded`: the conservative congruence transformation of Chen & Kao 2000,
+  first order in the load);
+- FE: the machine's frame under the wrench alone, solved to second order (K + K_G(N) with N the
+  converged axial forces, fem's P-Delta), its tangent condensed at P with the rigid links'
+  geometric term (:mod:`compare.models.loaded_fem`); and its second-order deflection beside the
+  linear one.
+
+The relative change of a stiffness K_L from the linear K_0 is measured without units: the
+largest |lambda| of (K_L - K_0) x = lambda K_0 x, i.e. the largest relative change of the
+stiffness along any deflection (the strain energy of a deflection x changes by at most that
+fraction).  A change above the tolerance (:data:`TOLERANCE`, 1 %) gets a verdict: the linear
+answer is off by more than that at this load.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+TOLERANCE = 0.01
+"""The relative change of the stiffness (or of the FE deflection) above which the report says the
+linear answer is off at the case's load."""
+
+
+def relative_change(K_loaded: NDArray, K_linear: NDArray) -> float:
+    """The largest |lambda| of (K_L - K_0) x = lambda K_0 x (K_0 symmetric positive definite; the
+    symmetric part of K_L): the largest relative change of the stiffness along any deflection."""
+    import scipy.linalg as sla
+
+    K0 = 0.5 * (K_linear + K_linear.T)
+    D = 0.5 * (K_loaded + K_loaded.T) - K0
+    return float(np.max(np.abs(sla.eigh(D, K0, eigvals_only=True))))
+
+
+def _generic(result):
+    """(machine description, its configuration at the pose, analytic leg forces, loaded-model
+    module, FE function) of a case: the described machine, the spatial one, or the 2PRR-PPR as
+    its generic description (analytic.planar.paper)."""
+    from analytic.planar import analyze_machine
+    from compare.models import loaded_fem
+
+    case = result.case
+    if case.machine is None:
+        from analytic.planar.paper import machine_from_robot
+
+        machine = machine_from_robot(case.params)
+        an = analyze_machine(machine, case.pose, case.wrench, _paper_branch(machine, result))
+    else:
+        machine, an = case.machine, result.analytic
+    if machine.n_dof == 6:
+        from analytic.spatial import loaded as model
+
+        return machine, an, model, loaded_fem.loaded_spatial_fem_stiffness
+    from analytic.planar import loaded as model
+
+    return machine, an, model, loaded_fem.loaded_fem_stiffness
+
+
+def _paper_branch(machine, result) -> str:
+    """The generic description's branch whose sliders sit where the paper's solution has them."""
+    from analytic.planar import solve_legs
+
+    q = np.asarray(result.analytic.config.q, dtype=float)[0][:2]
+    return min(machine.branches, key=lambda b: float(np.nanmax(np.abs(
+        solve_legs(machine, result.case.pose, b, strict=False).q[0, :2] - q))))
+
+
+def _matrix(K: NDArray) -> list[list[float]]:
+    return [[float(v) for v in row] for row in K]
+
+
+def pose_loaded(result, tolerance: float = TOLERANCE) -> dict[str, Any]:
+    """JSON ``loaded`` of a pose report (the module docstring)."""
+    from fem.errors import SolveError
+
+    case = result.case
+    machine, an, model, fem_of = _generic(result)
+    K0 = {"analytic": np.asarray(result.analytic.stiffness[0], dtype=float),
+          "fem": np.asarray(result.fem.stiffness[0], dtype=float)}
+    K_an = model.loaded_stiffness(an.config.take(slice(0, 1)), an.joint_forces[:1])[0]
+    out: dict[str, Any] = {"tolerance": tolerance, "models": {}, "notes": []}
+    out["models"]["analytic"] = _entry(K_an, K0["analytic"], an.joint_forces[0])
+    try:
+        fe = fem_of(machine, an.config.take(slice(0, 1)), case.wrench, case.fem, second_order=True)
+    except SolveError as exc:
+        out["models"]["fem"] = None
+        out["notes"].append(f"FE: {exc}")
+    else:
+        entry = _entry(fe["stiffness"][0], K0["fem"], fe["joint_forces"][0])
+        linear = np.asarray(result.fem.displacement[0], dtype=float)
+        second = fe["displacement"][0]
+        entry["deflection"] = {"linear": [float(v) for v in linear], "second_order": [float(v) for v in second],
+                               "relative_change": _deflection_change(second, linear, machine)}
+        out["models"]["fem"] = entry
+        out["difference"] = {"stiffness": _matrix(fe["stiffness"][0] - K_an),
+                             "max_relative": relative_change(fe["stiffness"][0], K_an)}
+    out["verdict"] = _verdict(out, tolerance)
+    return out
+
+
+def _deflection_change(second: NDArray, linear: NDArray, machine) -> float:
+    """max |second - linear| over max |linear|, rotations as lengths (times the machine's size)."""
+    n = len(linear)
+    scale = np.ones(n)
+    rotations = {2: [], 3: [2], 6: [3, 4, 5]}[n]
+    size = _size(machine)
+    scale[rotations] = size
+    a, b = second * scale, linear * scale
+    return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), np.finfo(float).tiny))
+
+
+def _size(machine) -> float:
+    if machine.n_dof == 6:
+        from analytic.spatial.model import platform_size
+
+        return platform_size(machine)
+    from analytic.geometry import characteristic_length
+
+    return characteristic_length(machine)
+
+
+def _entry(K: NDArray, K0: NDArray, forces: NDArray) -> dict[str, Any]:
+    return {"stiffness": _matrix(K), "compliance": _matrix(np.linalg.inv(K)),
+            "stiffness_change": _matrix(K - K0), "relative_change": relative_change(K, K0),
+            "joint_forces": [float(v) for v in forces]}
+
+
+def _verdict(out: dict[str, Any], tolerance: float) -> str:
+    changes = {name: m["relative_change"] for name, m in out["models"].items() if m is not None}
+    worst = max(changes.values())
+    fe = out["models"].get("fem")
+    words = ", ".join(f"{name} {100 * v:.3g} %" for name, v in changes.items())
+    if fe is None:
+        return (f"the FE's second-order solve refused this load ({out['notes'][-1]}); the analytic loaded "
+                f"stiffness changes by {100 * changes['analytic']:.3g} %")
+    deflection = fe["deflection"]["relative_change"]
+    if worst > tolerance or deflection > tolerance:
+        return (f"the linear answer is off at this load: the loaded stiffness differs from the linear one by "
+                f"up to {100 * worst:.3g} % ({words}), the FE's second-order deflection from its linear one by "
+                f"{100 * deflection:.3g} % (tolerance {100 * tolerance:g} %)")
+    return (f"the linear answer holds at this load: the loaded stiffness differs from the linear one by at most "
+            f"{100 * worst:.3g} % ({words}), the FE's second-order deflection from its linear one by "
+            f"{100 * deflection:.3g} % (tolerance {100 * tolerance:g} %)")
+
+
+def loaded_sections(loaded: dict[str, Any], quantities: list[str], matrix_rows) -> list:
+    """Report sections (title, (header, rows)) of ``loaded`` for the text and Markdown reports
+    (``matrix_rows``: the report's table of a matrix)."""
+    from compare.outputs.table import num
+
+    models = {name: m for name, m in loaded["models"].items() if m is not None}
+    title = ("Stiffness under the case's wrench (loaded mode: K + the geometric term of the legs' forces; "
+             "--loaded)\n" + loaded["verdict"])
+    rows = [[name, num(m["relative_change"] * 100, ".4g"), " ".join(num(v, "+.4g") for v in m["joint_forces"])]
+            for name, m in models.items()]
+    out = [(title, (["model", "change of K (%)", "leg forces at the loaded state (N)"], rows))]
+    fe = models.get("fem")
+    if fe is not None:
+        d = fe["deflection"]
+        out.append(("FE deflection at P, linear and second order (m, rad)",
+                    (["solve", *quantities], [["linear", *(num(v, "+.6e") for v in d["linear"])],
+                                              ["second order", *(num(v, "+.6e") for v in d["second_order"])]])))
+    for name, m in models.items():
+        out.append((f"K loaded, {name}", matrix_rows("K", m["stiffness"])))
+    return out
