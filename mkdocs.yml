@@ -70,6 +70,7 @@ nav:
   - Legs as serial chains: spatial-chains.md
   - Machines of lower mobility: lower-mobility.md
   - Dynamics: dynamics.md
+  - Stiffness under load: loaded.md
   - Design studies: design-studies.md
   - What each assumption costs: assumptions.md
   - Verification: verification.md
