@@ -38,6 +38,10 @@ def test_loaded_report_gives_both_models_loaded_stiffness_beside_the_linear_one(
         assert 0 < m["relative_change"] < 0.01
     assert loaded["difference"]["max_relative"] < 1e-2 * loaded["models"]["analytic"]["relative_change"]
     assert loaded["verdict"].startswith("the linear answer holds at this load")
+    b = loaded["buckling"]  # each compressed bar's factor, the leg that goes first, the FE frame's
+    if b["analytic"]["first_leg"] is not None:
+        factors = [f for f in b["analytic"]["factors"] if f is not None]
+        assert b["analytic"]["factor"] == min(factors) > 1
 
 
 def test_loaded_report_says_the_linear_answer_is_off_above_one_percent(capsys, tmp_path):

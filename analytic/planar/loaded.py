@@ -130,3 +130,28 @@ def loaded_analysis(analysis) -> NDArray[np.float64]:
     """(n, n_dof, n_dof) the loaded stiffness under the wrench of a linear
     :class:`analytic.planar.PlanarAnalysis` (its leg forces)."""
     return loaded_stiffness(analysis.config, analysis.joint_forces)
+
+
+def bar_buckling_loads(machine) -> NDArray[np.float64]:
+    """(n_legs,) the Euler load (N) of each leg's bar (PRR, RRR: pinned at both ends, in the
+    machine's plane, its inertia law with its taper; :func:`analytic.euler.euler_load`); NaN for a
+    leg without a bar of fixed length (RPR, PPR)."""
+    from ..euler import euler_load, linear_law, square_law
+
+    out = np.full(machine.n_legs, np.nan)
+    for k, leg in enumerate(machine.legs):
+        bar = leg.bar
+        if bar is None or leg.type not in ("PRR", "RRR"):
+            continue
+        law = (square_law(bar.area.start, bar.area.end) if bar.inertia is None
+               else linear_law(bar.inertia.start, bar.inertia.end))
+        out[k] = euler_load(bar.E, law, leg.bar_length, bar.count)
+    return out
+
+
+def buckling_factors(loads: NDArray, forces: NDArray) -> NDArray[np.float64]:
+    """(n, n_legs) the load factor at which each compressed bar buckles, P_cr / -F_k; NaN for a bar
+    in tension (or none: ``loads`` NaN).  ``loads`` (n_legs,) or (n, n_legs), N."""
+    F = np.asarray(forces, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(F < 0, np.asarray(loads) / -F, np.nan)

@@ -106,3 +106,32 @@ def loaded_analysis(analysis) -> NDArray[np.float64]:
     """(n, 6, 6) the loaded stiffness under the wrench of a linear
     :class:`analytic.spatial.model.SpatialAnalysis` (its leg forces)."""
     return loaded_stiffness(analysis.config, analysis.joint_forces)
+
+
+def bar_buckling_loads(config: SpatialConfiguration) -> NDArray[np.float64]:
+    """(n, 6) the Euler load (N) of each leg's bar or rod at every pose (pinned at both ends: the
+    smaller of its two bending planes, each law with its taper; a UPS bar as long as the leg at
+    the pose; :func:`analytic.euler.euler_load`); NaN for a leg without one."""
+    from ..euler import euler_load, linear_law
+
+    machine = config.machine
+    out = np.full((len(config.poses), machine.n_legs), np.nan)
+    for k, leg in enumerate(machine.legs):
+        bar = leg.bar
+        if bar is None:
+            continue
+        Iy, Iz, _ = bar.inertias()
+        unit = min(euler_load(bar.E, linear_law(law.start, law.end), 1.0, bar.count) for law in (Iy, Iz))
+        if leg.type == "UPS":
+            L = np.linalg.norm((config.points[leg.platform_point] - config.points[f"leg{k}.joint"]).astype(float), axis=1)
+        else:
+            L = np.full(len(config.poses), float(leg.rod_length))
+        out[:, k] = unit / L**2
+    return out
+
+
+def buckling_factors(loads: NDArray, forces: NDArray) -> NDArray[np.float64]:
+    """(n, 6) P_cr / -F_k of each compressed bar (:func:`analytic.planar.loaded.buckling_factors`)."""
+    from ..planar.loaded import buckling_factors as planar
+
+    return planar(loads, forces)

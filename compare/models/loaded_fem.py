@@ -163,3 +163,32 @@ def loaded_spatial_fem_stiffness(machine, config, wrench, options: FemOptions,
         out["joint_forces"][index] = [sol.constraint_force(f"leg {k + 1} spherical joint")[:3] @ w[index, k]
                                       for k in range(machine.n_legs)]
     return out
+
+
+def frame_buckling_factor(model, node: int, wrench: NDArray) -> float | None:
+    """The lowest linearized buckling load factor of ``model`` (plane or space) under ``wrench``
+    at ``node`` alone (``model.buckling``: the whole frame, every member's K_G); None where the
+    wrench compresses nothing that can buckle.  Adds the load case to ``model``."""
+    from fem.errors import ModelError
+
+    model.add_load(int(node), *np.asarray(wrench, dtype=float), case=0)
+    try:
+        result = model.buckling(1, 0)
+    except ModelError:
+        return None
+    factor = float(result.load_factors[0])
+    return factor if factor > 0 else None
+
+
+def machine_buckling_factor(machine, config, wrench, options: FemOptions) -> float | None:
+    """:func:`frame_buckling_factor` of the machine's frame (planar or spatial) at the first pose
+    of ``config`` under ``wrench`` at P (``machine.n_dof`` components)."""
+    if machine.n_dof == 6:
+        from compare.models.spatial_frame import build_spatial_frame
+
+        frame = build_spatial_frame(machine, config, options, 0)
+        W = np.asarray(wrench, dtype=float)
+    else:
+        frame = build_machine_frame(machine, config, options, 0)
+        W = wrench_at_p(machine, wrench, 1)[0]
+    return frame_buckling_factor(frame.model, frame.nodes["P"], W)

@@ -101,7 +101,34 @@ def pose_loaded(result, tolerance: float = TOLERANCE) -> dict[str, Any]:
         out["difference"] = {"stiffness": _matrix(fe["stiffness"][0] - K_an),
                              "max_relative": relative_change(fe["stiffness"][0], K_an)}
     out["verdict"] = _verdict(out, tolerance)
+    out["buckling"] = _buckling(machine, an, model, case)
     return out
+
+
+def _buckling(machine, an, model, case) -> dict[str, Any]:
+    """JSON ``loaded.buckling``: each compressed bar's Euler load factor (analytic, taper
+    included) and the leg that goes first; the whole frame's lowest linearized buckling factor
+    (FE)."""
+    from compare.models.loaded_fem import machine_buckling_factor
+
+    config = an.config.take(slice(0, 1))
+    loads = model.bar_buckling_loads(config if machine.n_dof == 6 else machine)
+    loads = np.broadcast_to(loads, an.joint_forces[:1].shape)[0]
+    factors = model.buckling_factors(loads, an.joint_forces[0])
+    live = np.flatnonzero(np.isfinite(factors))
+    first = int(live[np.argmin(factors[live])]) if live.size else None
+    fe = machine_buckling_factor(machine, config, case.wrench, case.fem)
+    return {"analytic": {"euler_loads": [_number(v) for v in loads], "factors": [_number(v) for v in factors],
+                         "first_leg": None if first is None else first + 1,
+                         "factor": None if first is None else float(factors[first])},
+            "fem": {"factor": fe},
+            "note": "analytic: each compressed bar pinned at both ends, P_cr / |F| (null: in tension or no bar); "
+                    "FE: the lowest positive factor of the whole frame's linearized buckling (null: nothing "
+                    "compressed buckles)"}
+
+
+def _number(v) -> float | None:
+    return float(v) if np.isfinite(v) else None
 
 
 def _deflection_change(second: NDArray, linear: NDArray, machine) -> float:
@@ -166,6 +193,16 @@ def loaded_sections(loaded: dict[str, Any], quantities: list[str], matrix_rows) 
         out.append(("FE deflection at P, linear and second order (m, rad)",
                     (["solve", *quantities], [["linear", *(num(v, "+.6e") for v in d["linear"])],
                                               ["second order", *(num(v, "+.6e") for v in d["second_order"])]])))
+    b = loaded.get("buckling")
+    if b is not None:
+        a = b["analytic"]
+        first = "none compressed" if a["first_leg"] is None else f"leg {a['first_leg']} goes first"
+        rows = [[f"leg {k + 1}", num(P, ".6g") if P is not None else "-", num(f, ".6g") if f is not None else "-"]
+                for k, (P, f) in enumerate(zip(a["euler_loads"], a["factors"]))]
+        fe = b["fem"]["factor"]
+        rows.append(["FE frame", "-", num(fe, ".6g") if fe is not None else "-"])
+        out.append((f"Buckling under the case's wrench: load factors (analytic: {first}; FE: the whole frame)",
+                    (["part", "Euler load (N)", "load factor"], rows)))
     for name, m in models.items():
         out.append((f"K loaded, {name}", matrix_rows("K", m["stiffness"])))
     return out
