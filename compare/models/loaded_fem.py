@@ -192,3 +192,20 @@ def machine_buckling_factor(machine, config, wrench, options: FemOptions) -> flo
         frame = build_machine_frame(machine, config, options, 0)
         W = wrench_at_p(machine, wrench, 1)[0]
     return frame_buckling_factor(frame.model, frame.nodes["P"], W)
+
+
+def generic_description(case, analysis):
+    """(the machine's description, its analysis at the case's pose): the described planar or
+    spatial machine and ``analysis`` itself, or for the 2PRR-PPR (``robot:``) its generic
+    description (:func:`analytic.planar.paper.machine_from_robot`) analyzed on the branch whose
+    sliders sit where the paper's solution (``analysis.config``) has them."""
+    if case.machine is not None:
+        return case.machine, analysis
+    from analytic.planar import analyze_machine, solve_legs
+    from analytic.planar.paper import machine_from_robot
+
+    machine = machine_from_robot(case.params)
+    q = np.asarray(analysis.config.q, dtype=float)[0][:2]
+    branch = min(machine.branches, key=lambda b: float(np.nanmax(np.abs(
+        solve_legs(machine, case.pose, b, strict=False).q[0, :2] - q))))
+    return machine, analyze_machine(machine, case.pose, case.wrench, branch)

@@ -39,20 +39,11 @@ def relative_change(K_loaded: NDArray, K_linear: NDArray) -> float:
 
 
 def _generic(result):
-    """(machine description, its configuration at the pose, analytic leg forces, loaded-model
-    module, FE function) of a case: the described machine, the spatial one, or the 2PRR-PPR as
-    its generic description (analytic.planar.paper)."""
-    from analytic.planar import analyze_machine
+    """(machine description, its analysis at the pose, loaded-model module, FE function) of a
+    case (:func:`compare.models.loaded_fem.generic_description`)."""
     from compare.models import loaded_fem
 
-    case = result.case
-    if case.machine is None:
-        from analytic.planar.paper import machine_from_robot
-
-        machine = machine_from_robot(case.params)
-        an = analyze_machine(machine, case.pose, case.wrench, _paper_branch(machine, result))
-    else:
-        machine, an = case.machine, result.analytic
+    machine, an = loaded_fem.generic_description(result.case, result.analytic)
     if machine.n_dof == 6:
         from analytic.spatial import loaded as model
 
@@ -60,15 +51,6 @@ def _generic(result):
     from analytic.planar import loaded as model
 
     return machine, an, model, loaded_fem.loaded_fem_stiffness
-
-
-def _paper_branch(machine, result) -> str:
-    """The generic description's branch whose sliders sit where the paper's solution has them."""
-    from analytic.planar import solve_legs
-
-    q = np.asarray(result.analytic.config.q, dtype=float)[0][:2]
-    return min(machine.branches, key=lambda b: float(np.nanmax(np.abs(
-        solve_legs(machine, result.case.pose, b, strict=False).q[0, :2] - q))))
 
 
 def _matrix(K: NDArray) -> list[list[float]]:
