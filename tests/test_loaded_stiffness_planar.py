@@ -20,6 +20,7 @@ from compare.casefiles.case import FemOptions
 from compare.models.loaded_fem import loaded_fem_stiffness
 from fem import FrameModel, Section
 from planar_machines import random_machine, random_poses
+from slider_legs import slider_position
 
 TWO_FORCE = [("RPR",) * 3, ("PRR",) * 3, ("PPR", "PRR", "RPR"), ("RPR", "PPR", "PRR")]
 
@@ -67,18 +68,7 @@ def _leg_gradients(machine, config, F0):
 
 
 def _prr_gradient(A, J0, rail, L0, s_rest, s_bar, s_drive):
-    s = 0.0
-    for _ in range(50):
-        v = A - J0 - s * rail
-        L = np.hypot(*v)
-        e = v / L
-        g = (s - s_rest) / s_drive - (L - L0) / s_bar * (e @ rail)
-        h = 1 / s_drive + (e @ rail) ** 2 / s_bar + (L - L0) / s_bar / L * (1 - (e @ rail) ** 2)
-        step = g / h
-        s -= step
-        if abs(step) < 1e-16:
-            break
-    v = A - J0 - s * rail
+    v = A - J0 - slider_position(A, J0, rail, L0, s_rest, s_bar, s_drive) * rail
     L = np.hypot(*v)
     return (L - L0) / s_bar * v / L
 

@@ -13,6 +13,7 @@ from scipy.spatial.transform import Rotation
 from analytic.spatial import analyze_spatial_machine
 from analytic.spatial.loaded import loaded_stiffness
 from analytic.spatial.model import leg_compliances
+from slider_legs import slider_position
 from test_spatial_fem import random_machine, reachable_config, wrench
 
 
@@ -42,19 +43,9 @@ def _leg_energies(machine, config, F0, d):
 
 
 def _pus_energy(A, J0, rail, L0, s_rest, s_bar, s_drive):
-    if s_drive == 0:
-        return 0.5 * (np.linalg.norm(A - J0) - L0) ** 2 / s_bar
-    s = 0.0
-    for _ in range(60):
-        v = A - J0 - s * rail
-        L = np.linalg.norm(v)
-        e = v / L
-        g = (s - s_rest) / s_drive - (L - L0) / s_bar * (e @ rail)
-        h = 1 / s_drive + (e @ rail) ** 2 / s_bar + (L - L0) / s_bar / L * (1 - (e @ rail) ** 2)
-        s -= g / h
-        if abs(g / h) < 1e-17:
-            break
-    return 0.5 * (s - s_rest) ** 2 / s_drive + 0.5 * (np.linalg.norm(A - J0 - s * rail) - L0) ** 2 / s_bar
+    s = slider_position(A, J0, rail, L0, s_rest, s_bar, s_drive)
+    drive = 0.0 if s_drive == 0 else 0.5 * (s - s_rest) ** 2 / s_drive
+    return drive + 0.5 * (np.linalg.norm(A - J0 - s * rail) - L0) ** 2 / s_bar
 
 
 def _energy(machine, config, energies, W, X):

@@ -1,0 +1,23 @@
+"""A leg whose bar starts on a slider (PRR, PUS), written independently of analytic.loaded for the
+loaded-stiffness tests: the slider's position at equilibrium for a platform point A."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def slider_position(A, J0, rail, L0, s_rest, s_bar, s_drive) -> float:
+    """s minimizing (s - s_rest)^2 / (2 s_drive) + (|A - J0 - s rail| - L0)^2 / (2 s_bar) (Newton
+    to rounding; 0 for a rigid drive)."""
+    if s_drive == 0:
+        return 0.0
+    s = 0.0
+    for _ in range(60):
+        v = A - J0 - s * rail
+        L = np.linalg.norm(v)
+        e = v / L
+        g = (s - s_rest) / s_drive - (L - L0) / s_bar * (e @ rail)
+        h = 1 / s_drive + (e @ rail) ** 2 / s_bar + (L - L0) / s_bar / L * (1 - (e @ rail) ** 2)
+        s -= g / h
+        if abs(g / h) < 1e-17:
+            break
+    return s
