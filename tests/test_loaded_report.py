@@ -53,11 +53,13 @@ def test_loaded_report_says_the_linear_answer_is_off_above_one_percent(capsys, t
     path.write_text(yaml.safe_dump(doc))
     code, out = _report(capsys, path, "--loaded", "--format", "json")
     assert code == 0
-    loaded = json.loads(out)["loaded"]
+    report = json.loads(out)
+    loaded = report["loaded"]
     assert loaded["models"]["analytic"]["relative_change"] > 0.01
     assert loaded["verdict"].startswith("the linear answer is off at this load")
-    code, text = _report(capsys, path, "--loaded")
-    assert "the linear answer is off at this load" in text.replace("\n  ", " ")
+    from compare.studies.report import render_text
+
+    assert "the linear answer is off at this load" in render_text(report).replace("\n  ", " ")
 
 
 def test_without_loaded_the_report_has_no_loaded_key(capsys):
