@@ -21,3 +21,10 @@ def slider_position(A, J0, rail, L0, s_rest, s_bar, s_drive) -> float:
         if abs(g / h) < 1e-17:
             break
     return s
+
+
+def prestress(A0, J0, rail, length: float, F0: float, s_bar: float, s_drive: float) -> tuple[float, float]:
+    """(L0, s_rest): the bar's rest length and the drive's rest position that make the leg carry
+    the tension F0 with its slider at s = 0 (J0) and the platform point at A0."""
+    e0 = (A0 - J0) / np.linalg.norm(A0 - J0)
+    return length - F0 * s_bar, -F0 * (e0 @ rail) * s_drive

@@ -20,7 +20,7 @@ from compare.casefiles.case import FemOptions
 from compare.models.loaded_fem import loaded_fem_stiffness
 from fem import FrameModel, Section
 from planar_machines import random_machine, random_poses
-from slider_legs import slider_position
+from slider_legs import prestress, slider_position
 
 TWO_FORCE = [("RPR",) * 3, ("PRR",) * 3, ("PPR", "PRR", "RPR"), ("RPR", "PPR", "PRR")]
 
@@ -59,9 +59,7 @@ def _leg_gradients(machine, config, F0):
         else:  # PRR: the slider at J0 + s rail, minimized over s
             J0 = config.points[f"leg{k}.joint"][0].astype(float)
             rail = np.array(leg.rail)
-            e0 = (A0 - J0) / np.hypot(*(A0 - J0))
-            L0 = leg.bar_length - F0[k] * s_bar
-            s_rest = -F0[k] * (e0 @ rail) * s_drive
+            L0, s_rest = prestress(A0, J0, rail, leg.bar_length, F0[k], s_bar, s_drive)
             out.append(lambda A, J0=J0, rail=rail, L0=L0, s_rest=s_rest, sb=s_bar, sd=s_drive: _prr_gradient(
                 A, J0, rail, L0, s_rest, sb, sd))
     return out

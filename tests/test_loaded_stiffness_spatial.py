@@ -13,7 +13,7 @@ from scipy.spatial.transform import Rotation
 from analytic.spatial import analyze_spatial_machine
 from analytic.spatial.loaded import loaded_stiffness
 from analytic.spatial.model import leg_compliances
-from slider_legs import slider_position
+from slider_legs import prestress, slider_position
 from test_spatial_fem import random_machine, reachable_config, wrench
 
 
@@ -34,9 +34,7 @@ def _leg_energies(machine, config, F0, d):
         rail = np.array(leg.rail)
         s_drive = 1.0 / leg.drive.stiffness if leg.drive is not None else 0.0
         s_bar = leg.bar.axial_compliance(leg.rod_length)
-        e0 = (A0 - J0) / np.linalg.norm(A0 - J0)
-        L0 = leg.rod_length - F0[k] * s_bar
-        s_rest = -F0[k] * (e0 @ rail) * s_drive
+        L0, s_rest = prestress(A0, J0, rail, leg.rod_length, F0[k], s_bar, s_drive)
         out.append(lambda A, J0=J0, rail=rail, L0=L0, s_rest=s_rest, sb=s_bar, sd=s_drive: _pus_energy(
             A, J0, rail, L0, s_rest, sb, sd))
     return out
