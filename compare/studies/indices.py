@@ -472,15 +472,63 @@ def global_rows(indices: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     return header, rows
 
 
-def regular_rows(rw: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+def spatial_global_rows(indices: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """Table rows of a spatial study's global indices: index (unit) | mean | min | max | FE vs
+    analytic (the largest of the three); where the extremes lie: :func:`spatial_extreme_rows`
+    (two tables within 100 columns)."""
     from compare.outputs.table import num
 
-    header = ["shape (size)", "centre (y, z) m", "analytic (m)", "FE", "grid only", "bounded by"]
     rows = []
-    for name, key in (("circle", "radius"), ("square", "side")):
+    for name in (key[len("mean_"):] for key in indices if key.startswith("mean_")):
+        factor, unit = _unit_shown(name)
+        e = {stat: indices[f"{stat}_{name}"] for stat in STATS}
+        shown_ = [None if e[stat].get("analytic") is None else factor * e[stat]["analytic"] for stat in STATS]
+        rel = [e[s]["relative_difference"] for s in STATS if e[s].get("relative_difference") is not None]
+        rows.append([f"{name} ({unit})", *(num(v, ".4e") for v in shown_), num(max(rel) if rel else None, ".1e")])
+    frac = indices.get("fraction_within_spec")
+    if frac:
+        rows.append(["within spec (fraction)", num(frac["analytic"], ".3f"), "", "", num(frac.get("relative_difference"), ".1e")])
+    return ["index (unit)", "mean", "min", "max", "FE rel."], rows
+
+
+def spatial_extreme_rows(indices: dict[str, Any], shown: tuple[str, ...]) -> tuple[list[str], list[list[str]]]:
+    """Table rows: index | the point of its min | of its max (analytic model), by the pose
+    coordinates ``shown`` (names of x, y, z, rx, ry, rz; m, rotations in deg)."""
+    names = ("x", "y", "z", "rx", "ry", "rz")
+    picks = [names.index(n) for n in shown]
+    where = ", ".join(names[k] + (" deg" if k >= 3 else "") for k in picks)
+    where = f"({where})" + ("" if any(k >= 3 for k in picks) else " m")
+
+    def at(entry):
+        if not entry.get("at"):
+            return "-"
+        point = [round(math.degrees(entry["at"][k]) if k >= 3 else entry["at"][k], 6) + 0.0 for k in picks]
+        return "(" + ", ".join(f"{v:.4g}" for v in point) + ")"  # + 0.0 above: no "-0"
+
+    rows = [[key[len("mean_"):], at(indices[f"min_{key[len('mean_'):]}"]), at(indices[f"max_{key[len('mean_'):]}"])]
+            for key in indices if key.startswith("mean_")]
+    return ["index", f"min at {where}", f"max at {where}"], rows
+
+
+REGIONS = (("circle", "radius"), ("square", "side"), ("sphere", "radius"), ("cube", "side"))
+"""The shapes of a regular workspace and the name of their size: a planar map's or a spatial
+slice's circle and square, a 3D grid's sphere and cube."""
+
+
+def regular_rows(rw: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """Table rows of JSON ``regular_workspace``: shape (size) | centre | analytic | FE | grid only
+    | bounded by; the centre over the map's axes (``axes``: a spatial map's; else y, z), the FE
+    size "not computed" where the JSON leaves it None with a ``fem_note``."""
+    from compare.outputs.table import num
+
+    axes = rw.get("axes", ("y", "z"))
+    header = ["shape (size)", f"centre ({', '.join(axes)}) m", "analytic (m)", "FE", "grid only", "bounded by"]
+    rows = []
+    for name, key in ((n, k) for n, k in REGIONS if n in rw):
         r = rw[name]
-        centre = "-" if not r["centre"] else f"({r['centre'][0]:.4f}, {r['centre'][1]:.4f})"
-        rows.append([f"{name} ({key})", centre, num(r[key], ".5f"), num(r.get("fem"), ".5f"), num(r["grid_estimate"], ".4f"),
+        centre = "-" if not r["centre"] else "(" + ", ".join(f"{c:.4f}" for c in r["centre"]) + ")"
+        fem = "not computed" if r.get("fem") is None and "fem_note" in rw else num(r.get("fem"), ".5f")
+        rows.append([f"{name} ({key})", centre, num(r[key], ".5f"), fem, num(r["grid_estimate"], ".4f"),
                      r.get("bounded_by") or "-"])
     return header, rows
 

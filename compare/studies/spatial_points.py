@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 
 from compare.casefiles.axes import DEFLECTION_NAMES, POSE_NAMES, ROTATIONS
 from compare.models.machine import machine_of
+from compare.studies import indices as stiffness_indices
 from compare.studies import small_displacement
 from compare.studies.difference import study_differences, study_max_difference
 from compare.studies.sweep import SweepResult
@@ -87,10 +88,13 @@ def extreme(values: NDArray, poses: NDArray, pick) -> dict[str, Any] | None:
     return {"value": float(values[i]), "index": i, "pose": pose_dict(poses[i])}
 
 
-def model_summary(result: SweepResult) -> dict[str, Any]:
+def model_summary(result: SweepResult, local: dict[str, dict[str, NDArray]] | None = None) -> dict[str, Any]:
     """The entries of a spatial trajectory's or map's JSON summary that both share: counts, the
     conventions, the largest |deflection| of each model per component (m, rad), the largest
-    cond(A), the smallest serial margin, the FE - analytic differences, small displacements."""
+    cond(A), the smallest serial margin, the FE - analytic differences, small displacements, the
+    specification (``spec``) and the global stiffness indices over the valid points (``indices``:
+    :func:`compare.studies.indices.global_indices` of the local indices ``local``, computed here
+    when not given)."""
     case = result.case
     fields = point_fields(result)
     maxima = {}
@@ -120,4 +124,6 @@ def model_summary(result: SweepResult) -> dict[str, Any]:
     if result.fem is not None and result.valid.any():
         out["max_difference"] = study_max_difference(result, QS)
     out["small_displacement"] = small_displacement.study_entry(result)
+    out["spec"] = stiffness_indices.spec_dict(case)
+    out["indices"] = stiffness_indices.global_indices(result, local)
     return out

@@ -73,6 +73,11 @@ def grid_regular_workspace(case: Case, values: tuple[NDArray, NDArray, NDArray],
     return _entry(case, axes, base, found, SHAPES)
 
 
+FEM_NOTE = ("not computed for a spatial machine: the sizes are the analytic model's (the FE model agrees with it "
+            "point by point, see max_difference)")
+"""JSON ``regular_workspace.fem_note``: why each shape's ``fem`` size is None (never a 0)."""
+
+
 def _entry(case: Case, axes: tuple[int, ...], base: NDArray, found: dict, shapes) -> dict[str, Any]:
     names = POSE_NAMES[6]
     out: dict[str, Any] = {"model": "analytic", "axes": [names[a] for a in axes],
@@ -80,9 +85,23 @@ def _entry(case: Case, axes: tuple[int, ...], base: NDArray, found: dict, shapes
     for name, key in shapes:
         region = found[name]
         out[name] = {"centre": [float(c) for c in region.centre] if region.size > 0 else None, key: region.size,
-                     "grid_estimate": found["grid"][name], "bounded_by": region.bounded_by}
+                     "fem": None, "grid_estimate": found["grid"][name], "bounded_by": region.bounded_by}
+    out["fem_note"] = FEM_NOTE
     out["resolution"] = found["resolution"]
     return out
+
+
+def why_none(result) -> str | None:
+    """Why :func:`regular_workspace_of_map` gives None for this map (a slice over a rotation, no
+    valid point), or None where it gives a regular workspace."""
+    names = tuple(getattr(result.case.study, "grid_names", ()))
+    turned = [n for n in names if POSE_NAMES[6].index(n) in ROTATIONS[6]]
+    if turned:
+        return (f"no regular workspace: the slice is over {' and '.join(names)}, a circle or square over a rotation "
+                f"({', '.join(turned)}) would mix m and rad")
+    if not result.valid.any():
+        return "no regular workspace: no valid point"
+    return None
 
 
 def regular_workspace_of_map(result) -> dict[str, Any] | None:

@@ -12,6 +12,7 @@ import numpy as np
 
 from compare.outputs.figures import auto_scale, pyplot, save, scale_text
 from compare.outputs.table import csv_number, num, render_blocks_markdown, render_blocks_text, shown
+from compare.studies import indices as stiffness_indices
 from compare.studies import small_displacement
 from compare.studies.difference import verdict
 from compare.studies.spatial_points import (CONVENTIONS, QS, SI_UNITS, deflections, model_summary,
@@ -78,9 +79,27 @@ def maxima_table(s: dict[str, Any]) -> tuple:
     return ("table", "", header, rows)
 
 
+def index_blocks(s: dict[str, Any]) -> list:
+    """The global stiffness indices' table (none where no point is valid), each extreme's point by
+    the map's axes, or along a path by x, y, z and the rotations that differ between the extremes."""
+    if not s.get("indices"):
+        return []
+    if "grid" in s:
+        shown = tuple(s["grid"]["axes"])
+    else:
+        ats = np.array([e["at"] for e in s["indices"].values() if isinstance(e, dict) and e.get("at")])
+        shown = ("x", "y", "z", *(n for k, n in enumerate(("rx", "ry", "rz"), 3) if len(ats) and np.ptp(ats[:, k]) > 0))
+    return [("table", f"Global stiffness indices over the {s['valid']} valid points, analytic model, rotations in "
+                      f"deg\n(FE rel.: the largest |FE - analytic| of mean, min, max over the index's largest "
+                      f"value)\n{stiffness_indices.spec_line(s['spec'])}",
+             *stiffness_indices.spatial_global_rows(s["indices"])),
+            ("table", "Where the extremes lie (analytic model; the whole pose of each in the JSON)",
+             *stiffness_indices.spatial_extreme_rows(s["indices"], shown))]
+
+
 def blocks(s: dict[str, Any]) -> list:
     """The summary as text and table blocks (compare.outputs.table)."""
-    return [("text", head_lines(s, "along the path")), ("text", detail_lines(s)), maxima_table(s)]
+    return [("text", head_lines(s, "along the path")), ("text", detail_lines(s)), maxima_table(s), *index_blocks(s)]
 
 
 def render_text(s: dict[str, Any]) -> str:

@@ -14,9 +14,11 @@ from numpy.typing import NDArray
 from compare.casefiles.axes import ROTATIONS, TRANSLATIONS
 from compare.outputs.figures import pyplot, save
 from compare.outputs.table import csv_number, num, render_blocks_markdown, render_blocks_text
+from compare.studies import indices as stiffness_indices
+from compare.studies import spatial_regular
 from compare.studies.spatial_points import (QS, SI_UNITS, deflections, extreme, model_summary, point_fields,
                                             pose_columns, pose_row)
-from compare.studies.spatial_trajectory import detail_lines, head_lines, maxima_table
+from compare.studies.spatial_trajectory import detail_lines, head_lines, index_blocks, maxima_table
 from compare.studies.sweep import SweepResult
 
 
@@ -38,8 +40,12 @@ def near_singular(result: SweepResult) -> NDArray[np.bool_]:
 
 
 def summary(result: SweepResult) -> dict[str, Any]:
-    """The JSON summary of a spatial map: :func:`~compare.studies.spatial_points.model_summary`,
-    the grid (axes and fixed coordinates, m and rad), the counts and where the extremes lie."""
+    """The JSON summary of a spatial map: :func:`~compare.studies.spatial_points.model_summary`
+    (with ``spec`` and the global ``indices``), the grid (axes and fixed coordinates, m and rad),
+    the counts, where the extremes lie and the largest ``regular_workspace``
+    (:func:`compare.studies.spatial_regular.regular_workspace_of_map`: circle and square of a
+    slice over two of x, y, z, sphere and cube of a 3D grid; None with ``regular_workspace_note``
+    saying why where there is none)."""
     case, study = result.case, result.case.study
     fields = grid_fields(result)
     out = model_summary(result)
@@ -57,6 +63,9 @@ def summary(result: SweepResult) -> dict[str, Any]:
                 "largest_rotation_rad": extreme(fields["rotation_rad"], result.poses, np.nanargmax)})
     if "fem_vs_analytic_relative" in fields:
         out["max_difference_relative"] = extreme(fields["fem_vs_analytic_relative"], result.poses, np.nanargmax)
+    out["regular_workspace"] = spatial_regular.regular_workspace_of_map(result)
+    if out["regular_workspace"] is None:
+        out["regular_workspace_note"] = spatial_regular.why_none(result)
     return out
 
 
@@ -70,7 +79,20 @@ def blocks(s: dict[str, Any]) -> list:
         item = s.get(key)
         if item:
             lines.append(f"{label}: {num(factor * item['value'], '.4e')} {unit} at point {item['index']}")
-    return [("text", head_lines(s, "over the map")), ("text", lines), maxima_table(s)]
+    out = [("text", head_lines(s, "over the map")), ("text", lines), maxima_table(s), *index_blocks(s)]
+    rw = s.get("regular_workspace")
+    if rw:
+        res = rw["resolution"]
+        fixed = ", ".join(f"{k} = {np.degrees(v):g} deg" if k in ("rx", "ry", "rz") else f"{k} = {v:g} m"
+                          for k, v in rw["fixed"].items())
+        out.append(("table", f"Largest regular workspace over {', '.join(rw['axes'])} at {fixed}: every point "
+                             f"reachable, non-singular and within the spec\ngrid step "
+                             f"{' x '.join(f'{h:.3g}' for h in res['grid_step'])} m; refined: size to "
+                             f"{res['size_tolerance']:.2g} m, shapes sampled every {res['sampling']:.2g} m; FE: "
+                             f"{rw['fem_note']}", *stiffness_indices.regular_rows(rw)))
+    elif s.get("regular_workspace_note"):
+        out.append(("text", [s["regular_workspace_note"]]))
+    return out
 
 
 def render_text(s: dict[str, Any]) -> str:
