@@ -174,6 +174,13 @@ def figure_path(result, summary: dict):
 
 
 def plot_indices(path, result, summary: dict, fmt: str):
+    """The indices' figure of a study: a spatial machine's by
+    :func:`compare.studies.spatial_indices_figures.figure_indices` (never a planar figure of a
+    6 x 6 compliance)."""
+    if result.case.spatial:
+        from compare.studies.spatial_indices_figures import figure_indices
+
+        return save(figure_indices(result, summary), path, fmt)
     fig = figure_map(result, summary) if result.case.study.kind == "workspace" else figure_path(result, summary)
     return save(fig, path, fmt)
 
@@ -189,6 +196,10 @@ def write_indices_vtu(path: str | Path, result, field_data: dict | None = None) 
 
     from compare.studies.indices import sweep_local
 
+    if result.case.spatial:  # P's positions in space, the 3 x 3 ellipsoid tensors
+        from compare.studies.spatial_indices_figures import write_indices_vtu as spatial_vtu
+
+        return spatial_vtu(path, result, field_data)
     path = Path(path)
     index = np.flatnonzero(result.valid)
     points = np.column_stack([np.zeros(len(index)), result.poses[index, :2]])
