@@ -153,6 +153,10 @@ def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float 
                                         case.study.parameter, case.study.parameter_label)
     else:
         written.append(workspace.plot_maps(out / f"{stem}_maps.{plot_format}", sweep, plot_format))
+        if case.spatial and tuple(case.study.grid_names) == ("x", "y", "z"):  # a 3D grid: its fields for ParaView
+            from compare.studies.spatial_workspace import write_grid_vti
+
+            written.append(write_grid_vti(out / f"{stem}_grid.vti", sweep))
     if summary.get("modes") and sweep.valid.any():
         from compare.studies.dynamics import figure_modes
         from compare.outputs.figures import save

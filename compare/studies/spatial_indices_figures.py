@@ -77,6 +77,25 @@ def _draw_sections(ax, result, axes: tuple[int, int], a: NDArray, b: NDArray, va
             f"{scale:.3g} m drawn per m/N" + (f"; x: {off} off that scale" if off else ""))
 
 
+def _hold_extent(ax, a: NDArray, b: NDArray) -> None:
+    """The panel's extent: the grid's cells (glyphs and shapes beyond it are clipped)."""
+    def edges(v):
+        half = 0.5 * (v[1] - v[0]) if len(v) > 1 else 0.5
+        return v[0] - half, v[-1] + half
+
+    ax.set_xlim(*edges(np.asarray(a)))
+    ax.set_ylim(*edges(np.asarray(b)))
+
+
+def _colorbar(fig, mesh, ax, norm) -> None:
+    """A colour bar; a linear one's ticks with three significant digits (no offset text)."""
+    import matplotlib.colors as mcolors
+    from matplotlib.ticker import FormatStrFormatter
+
+    linear = not isinstance(norm, mcolors.LogNorm)
+    fig.colorbar(mesh, ax=ax, shrink=0.9, format=FormatStrFormatter("%.3g") if linear else None)
+
+
 def _draw_regular(ax, rw: dict | None, z: float | None = None) -> None:
     """The largest regular workspace on a panel: a slice's circle (red) and square (orange), or
     a 3D grid's sphere and cube cut at height ``z``."""
@@ -152,12 +171,13 @@ def figure_slice(result, summary: dict):
     for ax, (key, title, factor) in zip(axes.ravel(), PANELS):
         values = factor * local[key]
         norm = _norm(np.where(valid, values, np.nan), True)
-        fig.colorbar(_panel(ax, a, b, values, title, (la, lb), valid, norm, singular), ax=ax, shrink=0.9)
+        _colorbar(fig, _panel(ax, a, b, values, title, (la, lb), valid, norm, singular), ax, norm)
         if key in LIMITED:
             _spec_limit(ax, key, a, b, np.where(valid, local[key], np.nan), summary["spec"])
             _draw_regular(ax, summary.get("regular_workspace"))
         if key == "k_trans_min" and planar:
             notes.append(_draw_sections(ax, result, tuple(POSE_NAMES[6].index(n) for n in names), a, b, valid))
+        _hold_extent(ax, a, b)
     if not planar:
         notes.append(f"no ellipsoid sections: the slice over {', '.join(names)} is not a plane in space")
     notes.append(_regular_note(summary))
@@ -177,16 +197,28 @@ def _regular_note(summary: dict) -> str:
     return "largest regular workspace (analytic): " + (", ".join(parts) if parts else "none (no valid centre)")
 
 
+def _levels(z: NDArray, rw: dict | None, most: int = 4) -> NDArray:
+    """The z-levels drawn (indices into ``z``): up to ``most`` evenly picked, the one nearest to
+    the regular workspace's centre among them (its widest section)."""
+    levels = np.unique(np.linspace(0, len(z) - 1, min(most, len(z))).round().astype(int))
+    centre = next((rw[n]["centre"] for n in ("sphere", "cube") if rw and rw.get(n) and rw[n]["centre"]), None)
+    if centre is not None:
+        k = int(np.argmin(np.abs(z - centre[2])))
+        if k not in levels:
+            levels[np.argmin(np.abs(levels - k))] = k
+    return np.unique(levels)
+
+
 def figure_grid(result, summary: dict):
     """A 3D grid: k_trans_min (with ellipsoid sections by the z-planes), the worst-case
     deflection (with the spec's limit and the sections of the regular workspace's sphere and
-    cube) and the homogenized K's condition number at up to four z-levels."""
+    cube) and the homogenized K's condition number at up to four z-levels (:func:`_levels`)."""
     plt = pyplot()
     study = result.case.study
     valid, singular, shape, local = _context(result, summary)
     (a, la), (b, lb) = (axis_shown(n, g) for n, g in zip(study.grid_names[:2], study.grid[:2]))
     z = study.grid[2]
-    levels = np.unique(np.linspace(0, shape[2] - 1, min(4, shape[2])).round().astype(int))
+    levels = _levels(z, summary.get("regular_workspace"))
     rows = [PANELS[0], PANELS[3], PANELS[2]]
     fig, axes = plt.subplots(len(rows), len(levels), figsize=(3.6 * len(levels) + 1.8, 11), dpi=110,
                              layout="constrained", squeeze=False)
@@ -204,7 +236,8 @@ def figure_grid(result, summary: dict):
             if key == "k_trans_min":
                 text = _draw_sections(ax, result, (0, 1), a, b, valid, k)
                 notes.append(text if c == 0 else "")
-        fig.colorbar(mesh, ax=axes[r, :], shrink=0.9)
+            _hold_extent(ax, a, b)
+        _colorbar(fig, mesh, axes[r, :], norm)
     notes.append(_regular_note(summary) + " (their sections by each z-plane)")
     notes.append(f"grey: singular (cond(A) > {result.case.max_condition:.0e}, refused); blank: out of reach")
     _label(fig, result, summary, notes)

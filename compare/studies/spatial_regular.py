@@ -73,8 +73,7 @@ def grid_regular_workspace(case: Case, values: tuple[NDArray, NDArray, NDArray],
     return _entry(case, axes, base, found, SHAPES)
 
 
-FEM_NOTE = ("not computed for a spatial machine: the sizes are the analytic model's (the FE model agrees with it "
-            "point by point, see max_difference)")
+FEM_NOTE = "not computed for a spatial machine: the search runs the analytic model's predicate only"
 """JSON ``regular_workspace.fem_note``: why each shape's ``fem`` size is None (never a 0)."""
 
 
