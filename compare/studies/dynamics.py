@@ -244,6 +244,18 @@ def mode_lines(modes: dict) -> list[str]:
             + ("massless legs)" if modes["legs_massless"] else "the FE model adds the legs' masses)")]
 
 
+def _map_axes(study):
+    """A map's two drawn axes as (values, label) each -- y, z of a planar map; a spatial map's
+    ``grid_names`` (m, or deg for an angle) --, the index of the drawn slice (a 3D grid: its
+    middle z-level) and the grid's shape."""
+    from compare.studies.spatial_workspace import axis_shown
+
+    names = study.grid_names
+    shape = tuple(len(a) for a in study.grid)
+    level = (slice(None), slice(None)) + ((len(study.grid[2]) // 2,) if len(shape) == 3 else ())
+    return axis_shown(names[0], study.grid[0]), axis_shown(names[1], study.grid[1]), level, shape
+
+
 def figure_modes(sweep, modes: dict):
     """The lowest natural frequency per point, both models: two maps of a workspace, or two
     curves along a trajectory."""
@@ -262,16 +274,17 @@ def figure_modes(sweep, modes: dict):
     title = (f"{case.name}\nlowest natural frequency (Hz); masses: {', '.join(p for p in parts if p)}\n"
              "analytic: the rigid platform on its K, massless legs; FE: every mass given")
     if study.kind == "workspace":
-        y, z = study.grid
-        shape = (len(y), len(z))
+        (y, ly), (z, lz), level, shape = _map_axes(study)
         fig, axes = plt.subplots(1, 2, figsize=(12, 5.5), dpi=110, layout="constrained")
         for ax, values, label in zip(axes, (an, fe), ("analytic", "FE")):
-            mesh = ax.pcolormesh(y, z, values.reshape(shape).T, shading="nearest", cmap="viridis")
+            mesh = ax.pcolormesh(y, z, values.reshape(shape)[level].T, shading="nearest", cmap="viridis")
             fig.colorbar(mesh, ax=ax, label="f1 (Hz)", shrink=0.8)
-            ax.set_title(label + " (its own colour scale)", fontsize=10)
-            ax.set_xlabel("y (m)")
-            ax.set_ylabel("z (m)")
-            ax.set_aspect("equal")
+            ax.set_title(label + " (its own colour scale)" + (f" at z = {study.grid[2][level[2]]:g} m"
+                                                             if len(shape) == 3 else ""), fontsize=10)
+            ax.set_xlabel(ly)
+            ax.set_ylabel(lz)
+            if ly.endswith("(m)") and lz.endswith("(m)"):
+                ax.set_aspect("equal")
     else:
         fig, ax = plt.subplots(figsize=(8, 4.5), dpi=110, layout="constrained")
         ax.plot(study.parameter, an, "-", color="tab:blue", lw=2, label="analytic")

@@ -222,6 +222,9 @@ def largest_regions3(axes: tuple[NDArray, NDArray, NDArray], valid: NDArray, pre
         # the best grid sizes first; among equal ones the deepest by the other shape's measure
         order = np.lexsort((-other.ravel(), -sizes.ravel()))[:max(candidates, 1)]
         picks = [np.unravel_index(k, sizes.shape) for k in order if sizes.flat[k] > 0]
+        if not picks:  # every valid point on the map's edge (an axis of two points): no shape fits
+            out[shape], out["grid"][shape] = Region3(shape, (np.nan,) * 3, 0.0, MAP_EDGE), 0.0
+            continue
         # the grid alone certifies a bit less than the distance to the nearest invalid point
         full = radii if shape == "sphere" else sides  # the grid's own measure, the first layer beyond it invalid
         out["grid"][shape] = float(max(full[picks[0]] - (coarse if shape == "sphere" else 2 * coarse), 0.0))

@@ -15,6 +15,7 @@ from compare.outputs.table import csv_number, num, render_blocks_markdown, rende
 from compare.studies import indices as stiffness_indices
 from compare.studies import small_displacement
 from compare.studies.difference import verdict
+from compare.studies.dynamics import mode_lines
 from compare.studies.spatial_points import (CONVENTIONS, QS, SI_UNITS, deflections, model_summary,
                                             point_fields, pose_columns, pose_row)
 from compare.studies.sweep import SweepResult
@@ -79,6 +80,11 @@ def maxima_table(s: dict[str, Any]) -> tuple:
     return ("table", "", header, rows)
 
 
+def mode_blocks(s: dict[str, Any]) -> list:
+    """The lowest natural frequencies (``--modes``), where the study has them."""
+    return [("text", mode_lines(s["modes"]))] if s.get("modes") else []
+
+
 def index_blocks(s: dict[str, Any]) -> list:
     """The global stiffness indices' table (none where no point is valid), each extreme's point by
     the map's axes, or along a path by x, y, z and the rotations that differ between the extremes."""
@@ -99,7 +105,8 @@ def index_blocks(s: dict[str, Any]) -> list:
 
 def blocks(s: dict[str, Any]) -> list:
     """The summary as text and table blocks (compare.outputs.table)."""
-    return [("text", head_lines(s, "along the path")), ("text", detail_lines(s)), maxima_table(s), *index_blocks(s)]
+    return [("text", head_lines(s, "along the path")), ("text", detail_lines(s)), maxima_table(s), *mode_blocks(s),
+            *index_blocks(s)]
 
 
 def render_text(s: dict[str, Any]) -> str:

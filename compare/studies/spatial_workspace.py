@@ -18,7 +18,7 @@ from compare.studies import indices as stiffness_indices
 from compare.studies import spatial_regular
 from compare.studies.spatial_points import (QS, SI_UNITS, deflections, extreme, model_summary, point_fields,
                                             pose_columns, pose_row)
-from compare.studies.spatial_trajectory import detail_lines, head_lines, index_blocks, maxima_table
+from compare.studies.spatial_trajectory import detail_lines, head_lines, index_blocks, maxima_table, mode_blocks
 from compare.studies.sweep import SweepResult
 
 
@@ -79,7 +79,7 @@ def blocks(s: dict[str, Any]) -> list:
         item = s.get(key)
         if item:
             lines.append(f"{label}: {num(factor * item['value'], '.4e')} {unit} at point {item['index']}")
-    out = [("text", head_lines(s, "over the map")), ("text", lines), maxima_table(s), *index_blocks(s)]
+    out = [("text", head_lines(s, "over the map")), ("text", lines), maxima_table(s), *mode_blocks(s), *index_blocks(s)]
     rw = s.get("regular_workspace")
     if rw:
         res = rw["resolution"]
