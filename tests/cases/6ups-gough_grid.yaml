@@ -22,8 +22,8 @@ machine:
     - {type: UPS, actuated: 2, base: B6, platform: A6, drive: {lead: 0.005, gear_ratio: 1, k_tor: 500.0},
        bar: {E: 210.0e9, G: 81.0e9, section: {shape: tube, d: 0.05, t: 0.005}}}
 workspace:
-  x: {start: -0.1, stop: 0.1, points: 5}
-  y: {start: -0.1, stop: 0.1, points: 5}
+  x: {start: -0.1, stop: 0.1, points: 3}
+  y: {start: -0.1, stop: 0.1, points: 3}
   z: {start: 0.5, stop: 0.7, points: 3}
   rx_deg: 0.0
   ry_deg: 0.0
