@@ -4,6 +4,8 @@ text, the index figures and the files ``--out`` writes for a slice, a helix and 
 from __future__ import annotations
 
 import copy
+import csv
+import io
 import json
 import math
 import xml.etree.ElementTree as ET
@@ -57,7 +59,8 @@ def test_global_indices_of_a_map_are_min_max_mean_of_the_pose_by_pose_indices():
     """Every global index of a slice map, both models: the min, max and mean (a plain sum over
     the points) of the local indices computed pose by pose, each model on its own; ``at`` the
     pose of the extreme; the fraction within the spec the share of points with worst_deflection
-    <= 9.7 um; L_c the platform's largest distance between two points (0.5796 m, 6ups-gough)."""
+    <= 9.7 um; L_c the platform's largest distance between two points (0.5796 m, 6ups-gough);
+    the points CSV's index columns the pose-by-pose values."""
     case = parse_case(gough_slice())
     sweep = run_sweep(case, progress=False)
     assert sweep.valid.all()
@@ -78,6 +81,12 @@ def test_global_indices_of_a_map_are_min_max_mean_of_the_pose_by_pose_indices():
     assert 0 < inside.sum() < len(inside)  # the limit crosses the map
     assert s["indices"]["fraction_within_spec"]["analytic"] == pytest.approx(inside.mean(), rel=1e-15)
     assert s["spec"]["max_deflection"] == 9.7e-6 and s["spec"]["moment"] == 20.0
+    rows = list(csv.DictReader(io.StringIO(workspace.points_csv(sweep))))  # the local indices per point
+    for model in ("analytic", "fem"):
+        np.testing.assert_allclose([float(r[f"worst_deflection_m_{model}"]) for r in rows],
+                                   local[model]["worst_deflection"], rtol=1e-9)
+        np.testing.assert_allclose([float(r[f"k_rot_min_N_m_per_rad_{model}"]) for r in rows], local[model]["k_rot_min"],
+                                   rtol=1e-9)
 
 
 def test_global_indices_of_a_trajectory_and_the_rotation_labels():

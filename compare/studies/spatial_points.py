@@ -73,6 +73,14 @@ def point_fields(result: SweepResult) -> dict[str, NDArray[np.float64]]:
     return fields
 
 
+def with_index_columns(result: SweepResult, fields: dict[str, NDArray]) -> dict[str, NDArray[np.float64]]:
+    """``fields`` and, after them, every local stiffness index of both models per point
+    (``<index>_<unit>_<model>``, :func:`compare.studies.indices.csv_columns`; NaN where invalid):
+    the points CSV's columns."""
+    names, columns = stiffness_indices.csv_columns(stiffness_indices.sweep_local(result))
+    return {**fields, **dict(zip(names, columns))}
+
+
 def deflections(result: SweepResult, model: str = "analytic") -> NDArray[np.float64]:
     """(n, 6) the deflections of ``model`` ("analytic" or "fem") at every point, NaN where invalid."""
     analysis = result.analytic if model == "analytic" else result.fem

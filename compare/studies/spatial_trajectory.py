@@ -17,7 +17,7 @@ from compare.studies import small_displacement
 from compare.studies.difference import verdict
 from compare.studies.dynamics import mode_lines
 from compare.studies.spatial_points import (CONVENTIONS, QS, SI_UNITS, deflections, model_summary,
-                                            point_fields, pose_columns, pose_row)
+                                            point_fields, pose_columns, pose_row, with_index_columns)
 from compare.studies.sweep import SweepResult
 
 SHOWN_UNITS = {q: "deg" if u == "rad" else u for q, u in SI_UNITS.items()}
@@ -121,7 +121,7 @@ def points_csv(result: SweepResult) -> str:
     """One row per point, SI units (angles also in deg): index, the path parameter, the pose,
     status, then :func:`compare.studies.spatial_points.point_fields`."""
     study = result.case.study
-    fields = point_fields(result)
+    fields = with_index_columns(result, point_fields(result))
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["index", study.parameter_label, *pose_columns(), "status", *fields])

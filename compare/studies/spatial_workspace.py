@@ -17,7 +17,7 @@ from compare.outputs.table import csv_number, num, render_blocks_markdown, rende
 from compare.studies import indices as stiffness_indices
 from compare.studies import spatial_regular
 from compare.studies.spatial_points import (QS, SI_UNITS, deflections, extreme, model_summary, point_fields,
-                                            pose_columns, pose_row)
+                                            pose_columns, pose_row, with_index_columns)
 from compare.studies.spatial_trajectory import detail_lines, head_lines, index_blocks, maxima_table, mode_blocks
 from compare.studies.sweep import SweepResult
 
@@ -112,7 +112,7 @@ def status(result: SweepResult) -> list[str]:
 
 def points_csv(result: SweepResult) -> str:
     """One row per grid point (the last grid axis varying fastest), SI units (angles also in deg)."""
-    fields = grid_fields(result)
+    fields = with_index_columns(result, grid_fields(result))
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["index", *pose_columns(), "status", *fields])
