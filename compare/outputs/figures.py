@@ -54,3 +54,11 @@ def scale_text(scale: float) -> str:
     """'x 1e+05' as a power of ten where it is one, else the factor."""
     k = math.log10(scale)
     return f"x 10^{k:.0f}" if abs(k - round(k)) < 1e-9 else f"x {scale:.4g} (10^{k:.2f})"
+
+
+def axis_shown(name: str, axis: np.ndarray) -> tuple[np.ndarray, str]:
+    """A map's grid axis as the figures show it: (values, label) -- m, or deg for an angle (a
+    spatial map's rx, ry, rz, rad inside)."""
+    if name.startswith("r"):
+        return np.degrees(axis), f"{name} (deg)"
+    return np.asarray(axis), f"{name} (m)"

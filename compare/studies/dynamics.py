@@ -248,7 +248,7 @@ def _map_axes(study):
     """A map's two drawn axes as (values, label) each -- y, z of a planar map; a spatial map's
     ``grid_names`` (m, or deg for an angle) --, the index of the drawn slice (a 3D grid: its
     middle z-level) and the grid's shape."""
-    from compare.studies.spatial_workspace import axis_shown
+    from compare.outputs.figures import axis_shown
 
     names = study.grid_names
     shape = tuple(len(a) for a in study.grid)

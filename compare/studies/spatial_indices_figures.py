@@ -14,7 +14,8 @@ from numpy.typing import NDArray
 from compare.casefiles.axes import POSE_NAMES, TRANSLATIONS
 from compare.outputs.figures import pyplot
 from compare.studies.indices import sweep_local
-from compare.studies.spatial_workspace import _norm, _panel, axis_shown
+from compare.outputs.figures import axis_shown
+from compare.studies.spatial_workspace import _norm, _panel
 
 GLYPHS = 7
 """Ellipse glyphs per map side (a sub-grid of the map)."""
@@ -146,10 +147,10 @@ def _label(fig, result, summary: dict, notes: list[str], size: float = 9) -> Non
     """The figure's title (the case, the study, the spec on its own lines) and its notes (what
     the marks mean) as a footer."""
     from compare.studies.indices import spec_line
-    from compare.studies.indices_figures import _largest_rel
 
     case = result.case
-    rel = _largest_rel(summary)
+    rel = max((e["relative_difference"] for e in summary.get("indices", {}).values()
+               if e.get("relative_difference") is not None), default=math.nan)
     agree = f" (FE agrees to {rel:.1e})" if math.isfinite(rel) else ""
     fig.suptitle("\n".join([case.name, f"{case.study.description}; stiffness indices, analytic model{agree}",
                             spec_line(summary["spec"])]), fontsize=size)

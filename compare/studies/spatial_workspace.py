@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from compare.casefiles.axes import ROTATIONS, TRANSLATIONS
-from compare.outputs.figures import pyplot, save
+from compare.outputs.figures import axis_shown, pyplot, save
 from compare.outputs.table import csv_number, num, render_blocks_markdown, render_blocks_text
 from compare.studies import indices as stiffness_indices
 from compare.studies import spatial_regular
@@ -120,13 +120,6 @@ def points_csv(result: SweepResult) -> str:
     for i, (pose, state) in enumerate(zip(result.poses, status(result))):
         writer.writerow([i, *map(csv_number, pose_row(pose)), state, *map(csv_number, table[i])])
     return buffer.getvalue()
-
-
-def axis_shown(name: str, axis: NDArray) -> tuple[NDArray, str]:
-    """A grid axis as the figures show it: (values, label) -- m, or deg for an angle."""
-    if name.startswith("r"):
-        return np.degrees(axis), f"{name} (deg)"
-    return np.asarray(axis), f"{name} (m)"
 
 
 PANELS = [
