@@ -9,6 +9,7 @@ import io
 import json
 import math
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -228,10 +229,9 @@ def test_out_writes_every_file_of_a_spatial_study(name, study, extra, tmp_path, 
 
     def record(fig, path, **kwargs):
         figures.append(fig)
-        open(path, "wb").write(b"figure")
+        Path(path).write_bytes(b"figure")
 
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig", record)
-    monkeypatch.setattr("matplotlib.pyplot.close", lambda fig=None: None)
     path = _study_file(name, tmp_path, study)
     out = tmp_path / "out"
     modes = ["--modes", "1"] if "masses" in study else []
