@@ -162,8 +162,8 @@ def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float 
         from compare.outputs.figures import save
 
         written.append(save(figure_modes(sweep, summary["modes"]), out / f"{stem}_modes.{plot_format}", plot_format))
-    if sweep.valid.any() and not case.spatial:  # the stiffness indices: their figure and their VTK points
-        # (drawn over (y, z, phi): a planar machine's; a spatial map's indices are in its summary)
+    if sweep.valid.any():  # the stiffness indices: their figure and their VTK points (a spatial
+        # machine's by compare.studies.spatial_indices_figures: never the planar figure of a 6 x 6 C)
         from compare.studies.indices_figures import plot_indices, write_indices_vtu
 
         written.append(plot_indices(out / f"{stem}_indices.{plot_format}", sweep, summary, plot_format))
