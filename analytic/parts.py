@@ -57,3 +57,14 @@ def branch_strings(mode_legs: int) -> tuple[str, ...]:
     for _ in range(mode_legs):
         out = [b + s for b in out for s in "+-"]
     return tuple(out)
+
+
+def components(machine) -> tuple[tuple[str, int], ...]:
+    """(name, leg) of every compliant part of a described machine's legs -- bar_k, crank_k,
+    drive_k (k from 1) -- in leg order: the parts whose energies the models report."""
+    out = []
+    for k, leg in enumerate(machine.legs):
+        for part in ("bar", "crank", "drive"):
+            if getattr(leg, part) is not None:
+                out.append((f"{part}_{k + 1}", k))
+    return tuple(out)

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..parts import components
 from ..compliance import StiffnessAnalysis, compliance_matrix, stiffness_matrix
 from ..geometry import characteristic_length
 from ..linalg2 import inv_and_condition
@@ -69,16 +70,6 @@ def force_matrix(config: PlanarConfiguration, u: NDArray | None = None) -> NDArr
         if machine.n_dof == 3:
             A[:, 2, k] = -_cross(config.points[leg.platform_point] - P, u[:, k])
     return A
-
-
-def components(machine: PlanarMachine) -> tuple[tuple[str, int], ...]:
-    """(name, leg) of every compliant part: bar_k, crank_k, drive_k (k from 1), leg order."""
-    out = []
-    for k, leg in enumerate(machine.legs):
-        for part in ("bar", "crank", "drive"):
-            if getattr(leg, part) is not None:
-                out.append((f"{part}_{k + 1}", k))
-    return tuple(out)
 
 
 def part_terms(config: PlanarConfiguration, u: NDArray) -> list[tuple[str, int, list[tuple[float, NDArray]]]]:

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..parts import components
 from ..compliance import StiffnessAnalysis
 from ..errors import SingularPoseError
 from ..linalg6 import CHUNK, condition_numbers, gauss_jordan, gram, matvec
@@ -87,16 +88,6 @@ def force_matrix(config: SpatialConfiguration, u: NDArray | None = None) -> NDAr
     directions (n, 6, 3) of force_directions, computed when not given)."""
     U = _direction_entries(config) if u is None else np.ascontiguousarray(np.moveaxis(u, 0, -1).swapaxes(0, 1))
     return _force_entries(config, U).transpose(2, 0, 1)
-
-
-def components(machine: SpatialMachine) -> tuple[tuple[str, int], ...]:
-    """(name, leg) of every compliant part: bar_k, crank_k, drive_k (k from 1), leg order."""
-    out = []
-    for k, leg in enumerate(machine.legs):
-        for part in ("bar", "crank", "drive"):
-            if getattr(leg, part) is not None:
-                out.append((f"{part}_{k + 1}", k))
-    return tuple(out)
 
 
 def part_compliances(machine: SpatialMachine) -> dict[str, tuple[float, ...]]:

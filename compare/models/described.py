@@ -74,9 +74,6 @@ class DescribedMachine(LeggedMachine):
         case = self.case
         return analyze_machine(self.machine, poses, case.wrench, case.branch, case.max_condition)
 
-    def closed_form(self, detail) -> bool:
-        return not detail.relaxed
-
     def fem_batch(self, config, options: FemOptions | None = None, **kwargs):
         from compare.models.described_fem import analyze_machine_fem_batch
 

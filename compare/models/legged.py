@@ -19,6 +19,10 @@ class LeggedMachine:
     def _solve(self, pose: NDArray, branch: str):
         raise NotImplementedError
 
+    def closed_form(self, detail) -> bool:
+        """Whether the analytic model covers the FE model with ``detail``: only as described."""
+        return not detail.relaxed
+
     @property
     def has_beams(self) -> bool:
         return any(leg.bar is not None or leg.crank is not None for leg in self.machine.legs)

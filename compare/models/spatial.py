@@ -64,9 +64,6 @@ class SpatialMachineModel(LeggedMachine):
         case = self.case
         return analyze_spatial_machine(self.machine, poses, case.wrench, case.branch, case.max_condition)
 
-    def closed_form(self, detail) -> bool:
-        return not detail.relaxed
-
     def fem_batch(self, config, options: FemOptions | None = None, **kwargs):
         from compare.models.spatial_fem import analyze_spatial_fem_batch
 
