@@ -22,7 +22,7 @@ def euler_load(E: float, inertia: Callable[[np.ndarray], np.ndarray], L: float, 
     """The buckling load (N) of ``count`` parallel pin-ended bars of length ``L`` (m), modulus ``E``
     (Pa) and second moment ``inertia(xi)`` (m^4, xi = x / L from 0 to 1, per bar).
 
-    >>> round(euler_load(2e11, lambda xi: 1e-8 + 0 * xi, 1.0) / (np.pi**2 * 2e3), 12)
+    >>> round(float(euler_load(2e11, lambda xi: 1e-8 + 0 * xi, 1.0) / (np.pi**2 * 2e3)), 12)
     1.0
     """
     from scipy.integrate import solve_ivp

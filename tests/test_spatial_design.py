@@ -180,11 +180,14 @@ def test_the_shipped_spatial_design_case_parses():
     assert study.objectives == {"min_k_trans_min_fem": "max", "min_k_rot_min_fem": "max", "moving_mass_kg": "min"}
 
 
-def test_a_spatial_map_writes_its_files_without_the_planar_indices_figure(tmp_path, monkeypatch):
-    """The best design's folder (and ``--out`` of a spatial map): the summary, points and maps;
-    the indices figure and VTK points, drawn over (y, z, phi), are a planar machine's and never
-    run on a 6-DOF sweep (they raised KeyError 'spec' on it).  The maps' figure itself is
-    stubbed (drawing it costs seconds; tests/test_spatial_trajectories_and_maps.py draws it)."""
+def test_a_spatial_map_writes_its_files_with_the_spatial_indices_figure(tmp_path, monkeypatch):
+    """The best design's folder (and ``--out`` of a spatial map): the summary, points, maps, and
+    the indices figure and VTK points of the spatial module (compare.studies.spatial_indices_figures:
+    the planar ones, drawn over (y, z, phi), raised KeyError 'spec' on a 6-DOF sweep).  The
+    figures themselves are stubbed (drawing them costs seconds; tests/test_spatial_global_indices.py
+    and tests/test_spatial_trajectories_and_maps.py draw them)."""
+    from compare.outputs.figures import pyplot
+    from compare.studies import spatial_indices_figures
     import dataclasses
 
     from compare.cli.writes import write_study_outputs
@@ -192,7 +195,12 @@ def test_a_spatial_map_writes_its_files_without_the_planar_indices_figure(tmp_pa
     from compare.studies.sweep import run_sweep
 
     monkeypatch.setattr(workspace, "plot_maps", lambda path, sweep, fmt: path)
+    drawn = []
+    monkeypatch.setattr(spatial_indices_figures, "figure_indices",
+                        lambda result, summary: drawn.append(summary) or pyplot().figure())
     case = dataclasses.replace(parse_case(copy.deepcopy(BASE)), path=tmp_path / "best.yaml")
     sweep = run_sweep(case, with_fem=False, progress=False)
     written = write_study_outputs(tmp_path, sweep, workspace.summary(sweep), None, "png")
-    assert sorted(p.name for p in written) == ["best.json", "best.txt", "best_maps.png", "best_points.csv"]
+    names = sorted(p.name for p in written)
+    assert {"best.json", "best.txt", "best_maps.png", "best_points.csv"} <= set(names)
+    assert "best_indices.png" in names and len(drawn) == 1  # the spatial module's figure, not the planar one
