@@ -154,13 +154,7 @@ def modal(model, n_modes: int = 6, mass: str = "consistent", rotary_inertia: boo
         raise ModelError(f"modal: mass must be 'consistent' or 'lumped', got {str(mass)[:40]!r}")
     K, beams, _ = stiffness_matrix(model)
     M = mass_matrix(model, mass == "lumped", rotary_inertia, beams)
-    equations, owners = [], []
-    for c in model.constraints:
-        equations += c.equations
-        owners += [c.name] * len(c.equations)
-    for node in hinge_nodes(model):
-        equations.append(cons.Equation(DOFS_PER_NODE * node + 2, (), 0.0))
-        owners.append(f"hinge at {model.node_label(node)}")
+    equations, owners = cons.model_equations(model, hinge_nodes(model), DOFS_PER_NODE)
     omega, U, asked, note = constrained_modes(model, K, M, equations, owners, n_modes, clip)
     n_modes = len(omega)
     coords = np.asarray(model.nodes, dtype=float).reshape(-1, 2)

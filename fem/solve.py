@@ -388,13 +388,7 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> Solution:
     K, beams, springs = stiffness_matrix(model)
     F = model.load_matrix() if loads is None else _load_array(loads, model.n_dof)
     F, fixed_end, span = _add_span_loads(model, beams, F)
-    equations, owners = [], []
-    for c in model.constraints:
-        equations += c.equations
-        owners += [c.name] * len(c.equations)
-    for node in hinge_nodes(model, F):
-        equations.append(cons.Equation(DOFS_PER_NODE * node + 2, (), 0.0))
-        owners.append(f"hinge at {model.node_label(node)}")
+    equations, owners = cons.model_equations(model, hinge_nodes(model, F), DOFS_PER_NODE)
     U, G, lam, condition, residual, Kr, masters = constrained_solve(model, K, F, equations, owners, check)
     return Solution(model=model, u=U.T.reshape(F.shape[1], model.n_nodes, 3), loads=F, beams=beams,
                     springs=springs, G=G, multipliers=lam.T, condition=condition, residual=residual,

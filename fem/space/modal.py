@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 
 from ..assembly import assemble
 from ..checks import space_frame_model, whole
+from ..constraints import model_equations
 from ..dofs import element_dofs
 from ..errors import ModelError
 from ..modal import constrained_modes
@@ -86,10 +87,7 @@ def modal(model, n_modes: int = 6, mass: str = "consistent", rotary_inertia: boo
         raise ModelError(f"modal: mass must be 'consistent' or 'lumped', got {str(mass)[:40]!r}")
     K, beams, _ = stiffness_matrix(model)
     M = mass_matrix(model, mass == "lumped", rotary_inertia, beams)
-    equations, owners = [], []
-    for c in model.constraints:
-        equations += c.equations
-        owners += [c.name] * len(c.equations)
+    equations, owners = model_equations(model)
     omega, U, asked, note = constrained_modes(
         model, K, M, equations, owners, n_modes, clip, DOF_NAMES, balanced_stiffness_matrix,
         "modal: the model has no mass: give its sections a density (SpaceSection(rho=...)) or add point masses "

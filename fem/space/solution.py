@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..checks import node_index, space_frame_model, whole
+from ..constraints import model_equations
 from ..errors import ModelError
 from ..lazy import sp
 from ..solve import _load_array, constrained_solve
@@ -264,10 +265,7 @@ def solve(model, loads: NDArray | None = None, check: bool = True) -> SpaceSolut
         raise ModelError("the model has no nodes")
     K, beams, links = stiffness_matrix(model)
     F = model.load_matrix() if loads is None else _load_array(loads, model.n_dof, DOF_NAMES)
-    equations, owners = [], []
-    for c in model.constraints:
-        equations += c.equations
-        owners += [c.name] * len(c.equations)
+    equations, owners = model_equations(model)
     F, fixed_end, span = _add_span_loads(model, beams, F)
     U, G, lam, condition, residual, Kr, masters = constrained_solve(
         model, K, F, equations, owners, check, DOF_NAMES, balanced_stiffness_matrix)
