@@ -264,8 +264,19 @@ def test_long_double_near_a_singularity_gives_the_compliance_of_a_30_digit_refer
     assert r.condition[0] > 1e5
     mpmath.mp.dps = 30
     mp = mpmath.mpf
-    R = _mp_rotation(mpmath, [mp(v) for v in pose[3:]])
-    P = mpmath.matrix([mp(v) for v in pose[:3]])
+    B = mp_force_matrix(mpmath, machine, pose) ** -1
+    D = mpmath.diag([mp(1) / mp(leg.drive.stiffness) for leg in machine.legs])
+    C_ref = np.array((B.T * D * B).tolist(), dtype=float)
+    C = r.compliance[0].astype(float)
+    assert np.abs(C - C_ref).max() <= 1e-12 * np.abs(C_ref).max()
+
+
+def mp_force_matrix(mpmath, machine, pose):
+    """A of W = A F (columns -[u_k; r_k x u_k]) in mpmath at the working precision, from the
+    double-precision geometry and pose -- an independent 30-digit reference."""
+    mp = mpmath.mpf
+    R = _mp_rotation(mpmath, [mp(float(v)) for v in pose[3:]])
+    P = mpmath.matrix([mp(float(v)) for v in pose[:3]])
     A = mpmath.matrix(6, 6)
     for k, leg in enumerate(machine.legs):
         p = R * mpmath.matrix([mp(v) for v in machine.platform[leg.platform_point]])
@@ -274,11 +285,7 @@ def test_long_double_near_a_singularity_gives_the_compliance_of_a_30_digit_refer
         m = [p[1] * u[2] - p[2] * u[1], p[2] * u[0] - p[0] * u[2], p[0] * u[1] - p[1] * u[0]]
         for i in range(3):
             A[i, k], A[3 + i, k] = -u[i], -m[i]
-    B = A ** -1
-    D = mpmath.diag([mp(1) / mp(leg.drive.stiffness) for leg in machine.legs])
-    C_ref = np.array((B.T * D * B).tolist(), dtype=float)
-    C = r.compliance[0].astype(float)
-    assert np.abs(C - C_ref).max() <= 1e-12 * np.abs(C_ref).max()
+    return A
 
 
 def _mp_rotation(mpmath, angles):

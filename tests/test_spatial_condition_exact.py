@@ -11,6 +11,7 @@ from analytic.errors import SingularPoseError
 from analytic.precision import EXTENDED
 from analytic.spatial import SpatialLeg, SpatialMachine, analyze_spatial_machine, platform_size
 from benchmarks.spatial import WRENCH, gough_stewart, random_poses
+from test_spatial_analytic import mp_force_matrix
 
 mpmath = pytest.importorskip("mpmath")
 
@@ -27,22 +28,11 @@ def nearly_singular(offset: float) -> SpatialMachine:
 
 def mp_condition(machine: SpatialMachine, pose) -> float:
     with mpmath.workdps(30):
-        f = mpmath.mpf
-        rx, ry, rz = (f(float(v)) for v in pose[3:])
-        Rx = mpmath.matrix([[1, 0, 0], [0, mpmath.cos(rx), -mpmath.sin(rx)], [0, mpmath.sin(rx), mpmath.cos(rx)]])
-        Ry = mpmath.matrix([[mpmath.cos(ry), 0, mpmath.sin(ry)], [0, 1, 0], [-mpmath.sin(ry), 0, mpmath.cos(ry)]])
-        Rz = mpmath.matrix([[mpmath.cos(rz), -mpmath.sin(rz), 0], [mpmath.sin(rz), mpmath.cos(rz), 0], [0, 0, 1]])
-        R = Rz * Ry * Rx
-        P = mpmath.matrix([f(float(v)) for v in pose[:3]])
-        length = f(platform_size(machine))
-        A = mpmath.matrix(6, 6)
-        for k, leg in enumerate(machine.legs):
-            p = R * mpmath.matrix([f(v) for v in machine.platform[leg.platform_point]])
-            u = mpmath.matrix([f(v) for v in leg.base]) - (P + p)
-            u = u / mpmath.norm(u)
-            moment = [p[1] * u[2] - p[2] * u[1], p[2] * u[0] - p[0] * u[2], p[0] * u[1] - p[1] * u[0]]
-            for i in range(3):
-                A[i, k], A[3 + i, k] = -u[i], -moment[i] / length
+        A = mp_force_matrix(mpmath, machine, pose)
+        length = mpmath.mpf(platform_size(machine))
+        for k in range(6):
+            for i in range(3, 6):
+                A[i, k] = A[i, k] / length
         s = mpmath.svd_r(A, compute_uv=False)
         return float(max(s) / min(s))
 
