@@ -289,7 +289,7 @@ REFUSALS = [
     (poseless, "trajectory", {"poses": []}, "trajectory.poses", r"non-empty list of \{x, y, z, rx_deg, ry_deg, rz_deg\}"),
     (poseless, "workspace", {"y": {}}, "workspace", r"workspace\.x: missing"),
     (hexapod, "masses", {"platform": {"m": 1.0}}, "masses", r"the platform's mass matrix is singular"),
-    (hexapod, "reference", {"source": "x"}, "reference", r"not read for a spatial machine yet"),
+    (poseless, "reference", {"source": "x"}, "reference", r"reference values are compared in a pose report"),
     (hexapod, "detail", {"joints": True}, "detail", r"not read for a spatial machine yet"),
 ]
 

@@ -19,7 +19,7 @@ from analytic.statics import DEFAULT_MAX_CONDITION
 from analytic.structure import DEFAULT_JOINT_STIFFNESS, DEFAULT_SECTIONS, Detail, MemberSection
 
 from compare.casefiles import yaml12
-from compare.casefiles.axes import POSE_NAMES, WRENCH_NAMES
+from compare.casefiles.axes import DEFLECTION_NAMES, POSE_NAMES, WRENCH_NAMES
 from compare.casefiles.errors import CaseError
 from compare.casefiles.inputs import read_text
 from compare.casefiles.limits import Limits
@@ -614,8 +614,9 @@ def _phi(section: Section, n_dof: int = 3) -> float:
 SPATIAL_ONLY_POSE = ("x", "rx", "ry", "rz", "rx_deg", "ry_deg", "rz_deg")
 SPATIAL_ONLY_WRENCH = tuple(k for k in WRENCH_NAMES[6] if k not in WRENCH_NAMES[3])
 """Pose and wrench keys only a spatial machine has."""
-SPATIAL_STUDIES_LATER = ("reference", "detail")
-"""Keys a spatial case cannot give yet (a pose, a trajectory, a map and masses are read)."""
+SPATIAL_STUDIES_LATER = ("detail",)
+"""Keys a spatial case cannot give yet (a pose, a trajectory, a map, masses and reference values
+of a pose are read)."""
 
 
 def _foreign_keys(section: Section, keys, why: str) -> None:
@@ -626,13 +627,18 @@ def _foreign_keys(section: Section, keys, why: str) -> None:
 
 
 def _refuse_spatial_studies(root: Section) -> None:
-    """A spatial machine's case is read for a pose, a trajectory or a map: its reference values,
-    assumption study and masses are not read yet -- refused, named, never read as planar."""
+    """A spatial machine's case is read for a pose, a trajectory or a map: its assumption study
+    is not read yet, and its reference values only beside a pose -- refused, named, never read
+    as planar."""
     for key in SPATIAL_STUDIES_LATER:
         if key in root.data:
             raise CaseError(f"{key}: not read for a spatial machine yet (points [x, y, z]): give a pose "
                             "{x, y, z, rx_deg, ry_deg, rz_deg} (or a trajectory or workspace of them) and a wrench "
                             "{fx, fy, fz, mx, my, mz}", key, at_key=True)
+    if "reference" in root.data and "pose" not in root.data:
+        raise CaseError("reference: a spatial machine's reference values are compared in a pose report: give a pose "
+                        "{x, y, z, rx_deg, ry_deg, rz_deg}, or leave reference out of a trajectory or workspace",
+                        "reference", at_key=True)
 
 
 def _point(value: Any, path: str, reach: float = np.inf) -> NDArray[np.float64]:
@@ -802,7 +808,9 @@ REFERENCE_META = ("source", "note", "pose", "wrench")
 
 def _reference(reference: Section | None, n_dof: int = 3) -> dict[str, Any]:
     """``reference``: ``source`` and ``note`` (text), the ``pose`` and ``wrench`` the values
-    belong to (optional), and columns of reference deflections ``{dy, dz, dphi_deg or dphi}``."""
+    belong to (optional), and columns of reference deflections ``{dy, dz, dphi_deg or dphi}``
+    (a spatial machine's: ``{dx, dy, dz, rx_deg or rx, ry_deg or ry, rz_deg or rz}``, each
+    optional; rotations stored in rad)."""
     if reference is None:
         return {}
     out: dict[str, Any] = {}
@@ -812,10 +820,13 @@ def _reference(reference: Section | None, n_dof: int = 3) -> dict[str, Any]:
             out[key] = reference.string(key)
         elif key == "pose":
             pose = reference.section("pose")
-            out["pose"] = {"y": pose.number("y"), "z": pose.number("z"), "phi": _phi(pose, n_dof)}
+            if n_dof == 6:
+                out["pose"] = dict(zip(POSE_NAMES[6], _pose_values(pose, 6)))
+            else:
+                out["pose"] = {"y": pose.number("y"), "z": pose.number("z"), "phi": _phi(pose, n_dof)}
             pose.close()
         elif key == "wrench":
-            out["wrench"] = dict(zip(("fy", "fz", "mx"), map(float, _wrench(reference.section("wrench"), n_dof))))
+            out["wrench"] = dict(zip(WRENCH_NAMES[n_dof], map(float, _wrench(reference.section("wrench"), n_dof))))
         else:
             out[key] = _reference_column(reference.section(key), n_dof)
     reference.close()
@@ -824,6 +835,17 @@ def _reference(reference: Section | None, n_dof: int = 3) -> dict[str, Any]:
 
 def _reference_column(column: Section, n_dof: int = 3) -> dict[str, float]:
     values: dict[str, float] = {}
+    if n_dof == 6:
+        _foreign_keys(column, ("dphi", "dphi_deg"), "a spatial machine's deflection is dx, dy, dz (m) and the small "
+                      "rotations rx, ry, rz about the ground axes (rx_deg ... in deg)")
+        for q in DEFLECTION_NAMES[6][:3]:
+            if column.has(q):
+                values[q] = column.number(q)
+        for q in DEFLECTION_NAMES[6][3:]:
+            if column.has(q) or column.has(f"{q}_deg"):
+                values[q] = _either_angle(column, q)
+        column.close()
+        return values
     for key in ("dphi", "dphi_deg") if n_dof == 2 else ():
         if column.has(key):
             raise CaseError(f"{column.key_path(key)}: a machine of two legs has a point platform (y, z): it does not "
@@ -853,11 +875,20 @@ def reference_mismatch(case: "Case") -> str:
     out = []
     if "pose" in ref and case.pose is not None:
         p = ref["pose"]
-        if not np.allclose([p["y"], p["z"], p["phi"]], case.pose, rtol=1e-9, atol=1e-12):
+        if len(case.pose) == 6:
+            if not np.allclose([p[k] for k in POSE_NAMES[6]], case.pose, rtol=1e-9, atol=1e-12):
+                out.append("pose " + ", ".join([f"{k} = {p[k]:g} m" for k in POSE_NAMES[6][:3]]
+                                               + [f"{k} = {np.degrees(p[k]):g} deg" for k in POSE_NAMES[6][3:]]))
+        elif not np.allclose([p["y"], p["z"], p["phi"]], case.pose, rtol=1e-9, atol=1e-12):
             out.append(f"pose y = {p['y']:g} m, z = {p['z']:g} m, phi = {np.degrees(p['phi']):g} deg")
     if "wrench" in ref:
         w = ref["wrench"]
-        if not np.allclose([w[k] for k in ("fy", "fz", "mx")[:len(case.wrench)]], case.wrench, rtol=1e-9, atol=1e-12):
+        if len(case.wrench) == 6:
+            if not np.allclose([w[k] for k in WRENCH_NAMES[6]], case.wrench, rtol=1e-9, atol=1e-12):
+                out.append("wrench " + ", ".join(f"{k} = {w[k]:g} {'N' if k[0] == 'f' else 'N m'}"
+                                                 for k in WRENCH_NAMES[6]))
+        elif not np.allclose([w[k] for k in ("fy", "fz", "mx")[:len(case.wrench)]], case.wrench, rtol=1e-9,
+                             atol=1e-12):
             moment = f", mx = {w['mx']:g} N m" if "mx" in w else ""
             out.append(f"wrench fy = {w['fy']:g} N, fz = {w['fz']:g} N{moment}")
     return " and ".join(out)

@@ -148,6 +148,12 @@ def _paper_columns(report: dict[str, Any]) -> list[tuple[str, str]]:
     return out
 
 
+def _reference_word(report: dict[str, Any]) -> str:
+    """What the reference columns are called: the paper's (a planar case's, as the 2PRR-PPR's
+    reports always said), the reference's for a spatial machine."""
+    return "the reference" if len(quantities(report)) == 6 else "the paper"
+
+
 def _paper_name(report: dict[str, Any]) -> str:
     return report["reference"].get("source") or "the reference"
 
@@ -192,7 +198,7 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
             rel = [r for r in rel if math.isfinite(r)]
             if rel:
                 label = COLUMN_NAMES.get(column, column)
-                parts.append(f"{_side(min(rel), max(rel))} {'the paper' + chr(39) + 's' if not parts else 'its'} "
+                parts.append(f"{_side(min(rel), max(rel))} {_reference_word(report) + chr(39) + 's' if not parts else 'its'} "
                              f"{label} column")
         if parts:
             who = "Both are" if worst < 1e-6 else "The paired model is"
@@ -228,7 +234,7 @@ def paper_rows(report: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     compare = not report["reference_mismatch"]
     header = ["quantity"]
     for column, ours in _paper_columns(report):
-        header += [f"paper {column}"] + ([f"{ours} - {column}"] if compare else [])
+        header += [f"{_reference_word(report).split()[-1]} {column}"] + ([f"{ours} - {column}"] if compare else [])
     rows = []
     for i, q in enumerate(quantities(report)):
         row = [label(q, len(quantities(report)))]
@@ -395,7 +401,7 @@ def _sections(report: dict[str, Any]) -> list[tuple[str, tuple[list[str], list[l
     ]
     if _paper_columns(report):
         mismatch = report["reference_mismatch"]
-        title = f"Against the paper ({_paper_name(report)})"
+        title = f"Against {_reference_word(report)} ({_paper_name(report)})"
         if mismatch:
             title += f"\nat another {mismatch}: not compared"
         sections.append((title, paper_rows(report)))
@@ -503,5 +509,6 @@ def render_csv(report: dict[str, Any]) -> str:
             writer.writerow([report["case"], name, f"f{k + 1}", csv_number(f), "Hz"])
     for column, values in reference_columns(report["reference"]).items():
         for q, v in values.items():
-            writer.writerow([report["case"], f"paper_{column}", q, csv_number(v), units[q]])
+            writer.writerow([report["case"], f"{_reference_word(report).split()[-1]}_{column}", q, csv_number(v),
+                             units[q]])
     return buffer.getvalue()
