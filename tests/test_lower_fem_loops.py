@@ -65,7 +65,7 @@ def test_a_node_on_springs_and_rigid_struts_has_the_hand_compliance(directions, 
     m, P = strut_frame(directions)
     with pytest.raises(ModelError, match="constrained twice"):
         strut_frame(directions)[0].solve(np.zeros((m.n_dof, 1)))   # the loop as it stands
-    added = close_loops(m)
+    added = close_loops(m).added
     assert added == rows and m.constraints[-1].name == LOOP_NAME
     C, expected = _solve(m, P), hand_compliance(directions)
     np.testing.assert_allclose(C, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
@@ -88,4 +88,4 @@ def test_a_frame_without_loops_is_left_as_it_was():
     m.fix(a)
     m.rigid_link(a, b)
     before = list(m.constraints)
-    assert close_loops(m) == 0 and m.constraints == before
+    assert close_loops(m).added == 0 and m.constraints == before

@@ -42,15 +42,26 @@ class LowerFemAnalysis:
                                 (fx .. mz), m/N, rad/N, m/(N m), rad/(N m); NaN where not ok
     displacement : (n, 6)       P's deflection under the wrench, m and rad; NaN where not ok
     ok : (n,) bool              the pose was solved (False: refused by the inverse kinematics)
+    reactions : (n, k, 6)       under the wrench, the wrench (fx, fy, fz, mx, my, mz; N, N m,
+                                ground axes, the moment about the ground node) the ground exerts
+                                on each leg at its ground node -- the leg's force, its drive's
+                                included; k = 3 legs (a Tricept: 4, the central leg last)
+    ground_points : (n, k, 3)   those ground nodes, m
     stiffness_ratio : (n,)      the solver's stiffness ratio (conditioning); NaN where not ok
     loops : (n,) int            loop-closure MPCs of each frame (rigid parts in closed loops)
+    frames, solutions : tuple   with ``keep``: each solved pose's LowerFrame and SpaceSolution
+                                (load cases: unit fx .. mz at P, then the wrench), for VTK files
     """
 
     compliance: NDArray[np.float64]
     displacement: NDArray[np.float64]
     ok: NDArray[np.bool_]
+    reactions: NDArray[np.float64]
+    ground_points: NDArray[np.float64]
     stiffness_ratio: NDArray[np.float64]
     loops: NDArray[np.int_]
+    frames: tuple = ()
+    solutions: tuple = ()
 
 
 def _reached(machine, config) -> NDArray[np.bool_]:
@@ -90,11 +101,28 @@ def _solve(frame: LowerFrame, wrench: NDArray, pose: NDArray):
                                   err.stiffness_ratio, err.dof) from None
 
 
+def _grounds(frame: LowerFrame) -> list[int]:
+    keys = [f"leg{k}.ground" for k in range(3)] + ["central.ground"]
+    return [frame.nodes[key] for key in keys if key in frame.nodes]
+
+
+def _reactions(frame: LowerFrame, sol, grounds: list[int]) -> NDArray[np.float64]:
+    """(k, 6) the supports' forces on the ground nodes under the wrench: the solver's where no
+    loop was closed, else as the original joints carry them (a rigid loop's force reaches the
+    ground through its closure); NaN where they are statically indeterminate."""
+    if frame.loops == 0:
+        return sol.reactions(N_UNIT)[grounds]
+    forces = frame.closure.forces(frame.model, sol.G, sol.multipliers[N_UNIT:N_UNIT + 1])
+    if forces is None:
+        return np.full((len(grounds), 6), np.nan)
+    return forces[0].reshape(-1, 6)[grounds]
+
+
 def analyze_lower_fem(machine, config, wrench, elements: int = 1, cross_bars: str = "rigid", cross_section=None,
-                      single_bars: bool = False) -> LowerFemAnalysis:
+                      single_bars: bool = False, keep: bool = False) -> LowerFemAnalysis:
     """The FE model of ``machine`` built and solved at every pose of ``config`` (module
     docstring); ``wrench`` (6,) or (n, 6) at P, N and N m; the options of
-    :func:`build_lower_frame`."""
+    :func:`build_lower_frame`; ``keep``: keep the frames and solutions."""
     n = len(config.poses)
     W = np.asarray(wrench, dtype=float)
     if W.shape[-1:] != (N_UNIT,):
@@ -103,9 +131,16 @@ def analyze_lower_fem(machine, config, wrench, elements: int = 1, cross_bars: st
     ok = _reached(machine, config)
     C, d = np.full((n, 6, 6), np.nan), np.full((n, 6), np.nan)
     ratio, loops = np.full(n, np.nan), np.zeros(n, dtype=int)
+    legs = 4 if isinstance(machine, TriceptMachine) else 3
+    R, X = np.full((n, legs, 6), np.nan), np.full((n, legs, 3), np.nan)
+    frames, solutions = [], []
     for i in np.flatnonzero(ok):
         frame = build_lower_frame(machine, config, int(i), elements, cross_bars, cross_section, single_bars)
         sol = _solve(frame, W[i], config.poses[i])
-        u = sol.u[:, frame.platform]
+        u, grounds = sol.u[:, frame.platform], _grounds(frame)
         C[i], d[i], ratio[i], loops[i] = u[:N_UNIT].T, u[N_UNIT], sol.condition, frame.loops
-    return LowerFemAnalysis(C, d, ok, ratio, loops)
+        R[i], X[i] = _reactions(frame, sol, grounds), frame.coordinates[grounds]
+        if keep:
+            frames.append(frame)
+            solutions.append(sol)
+    return LowerFemAnalysis(C, d, ok, R, X, ratio, loops, tuple(frames), tuple(solutions))

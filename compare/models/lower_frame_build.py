@@ -43,7 +43,7 @@ from fem import SpaceFrameModel, SpaceSection
 from fem.errors import ModelError
 
 from compare.casefiles.case import FemOptions
-from compare.models.lower_frame_loops import close_loops
+from compare.models.lower_frame_loops import LoopClosure, close_loops
 from compare.models.spatial_frame import bar_section, build_spatial_frame
 
 CROSS_BARS = ("rigid", "beam")
@@ -64,7 +64,8 @@ class LowerFrame:
     groups : dict of str to list  beam elements of each compliant part ("bar_1", "crank_1",
                                   "rod_1a", "cross_1", "tube", "drive_1" of a Tricept UPS leg)
     spring_groups : dict          springs (``model.links``) of each drive ("drive_1", ...)
-    loops : int                   loop-closure MPCs added (rigid parts in closed loops)
+    closure : LoopClosure         how the loops of rigid parts were closed (``closure.added``
+                                  MPCs; ``closure.forces`` the supports' reactions)
     """
 
     model: SpaceFrameModel
@@ -72,7 +73,12 @@ class LowerFrame:
     nodes: dict[str, int] = field(default_factory=dict)
     groups: dict[str, list[int]] = field(default_factory=dict)
     spring_groups: dict[str, list[int]] = field(default_factory=dict)
-    loops: int = 0
+    closure: LoopClosure = field(default_factory=LoopClosure)
+
+    @property
+    def loops(self) -> int:
+        """The loop-closure MPCs added (rigid parts in closed loops)."""
+        return self.closure.added
 
     @property
     def coordinates(self) -> NDArray[np.float64]:
@@ -144,7 +150,7 @@ class _Builder:
 
     def done(self, size: float) -> LowerFrame:
         self.frame.platform = self.frame.nodes["P"]
-        self.frame.loops = close_loops(self.m, size)
+        self.frame.closure = close_loops(self.m, size)
         return self.frame
 
 

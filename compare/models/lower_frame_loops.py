@@ -18,8 +18,11 @@ constraint manifold, and its verdicts (a mechanism named by its free DOFs) are u
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.linalg
+import scipy.sparse.linalg
 from numpy.typing import NDArray
 
 from fem.builder import Constraint
@@ -56,13 +59,63 @@ def _scale(masters: NDArray, length: float) -> NDArray:
     return np.where(masters % len(DOF_NAMES) >= 3, length, 1.0)
 
 
-def close_loops(model, length: float | None = None) -> int:
+@dataclass(frozen=True)
+class LoopClosure:
+    """What :func:`close_loops` did: the ``kept`` constraints (model order, their equations
+    unchanged), the ``moved`` equations (G_l u = g_l), the ``added`` loop MPCs (the model's last
+    constraint, named LOOP_NAME)."""
+
+    kept: tuple[Constraint, ...] = ()
+    moved: tuple[Equation, ...] = ()
+    added: int = 0
+
+    def forces(self, model, G, multipliers: NDArray) -> NDArray | None:
+        """(n_cases, n_dof) the forces the supports exert on the nodes (their reactions) as the
+        original joints carry them, from a solution of the closed model (its constraint matrix ``G``,
+        ``multipliers`` (n_cases, n_eq)); None where the moved equations are dependent (rigid
+        parts overconstrained in a loop: their forces statically indeterminate).
+
+        The closed model's constraint forces G_k^T lam_k + G_n^T lam_n equal the original ones
+        G_k^T lam'_k + G_l^T mu: on the masters (times T^T) that is A^T mu = (G_n T)^T lam_n,
+        A = G_l T of full row rank; the rest, G_k^T (lam'_k - lam_k) = G_n^T lam_n - G_l^T mu,
+        on the kept equations' slave columns (a square, regular block: each equation its own
+        slave)."""
+        n_dof = model.n_dof
+        kept = [e for c in self.kept for e in c.equations]
+        T, _, _ = reduction(n_dof, kept, [""] * len(kept), DOF_NAMES)
+        Gk, Gl = constraint_matrix(n_dof, kept), constraint_matrix(n_dof, list(self.moved))
+        lam = np.asarray(multipliers, dtype=float)
+        lam_k, lam_n = lam[:, :len(kept)], lam[:, len(kept):]
+        Gn = G[len(kept):]
+        A = np.asarray((Gl @ T).todense())
+        if np.linalg.matrix_rank(A) < A.shape[0]:
+            return None
+        mu = np.linalg.lstsq(A.T, np.asarray((Gn @ T).todense()).T @ lam_n.T, rcond=None)[0]   # (n_l, cases)
+        delta = np.asarray(Gn.T @ lam_n.T) - np.asarray(Gl.T @ mu)                             # (n_dof, cases)
+        slaves = np.array([e.slave for e in kept])
+        square = Gk[:, slaves].T.tocsc()
+        dlam = scipy.sparse.linalg.splu(square).solve(np.ascontiguousarray(delta[slaves]))
+        lam_kept = lam_k.T + dlam
+        out, start = np.zeros((n_dof, lam.shape[0])), 0
+        for c in self.kept:
+            stop = start + len(c.equations)
+            if c.kind == "support":
+                out += np.asarray(constraint_matrix(n_dof, list(c.equations)).T @ lam_kept[start:stop])
+            start = stop
+        moved_support = [i for i, e in enumerate(self.moved) if not e.masters]
+        if moved_support:
+            out += np.asarray(Gl[moved_support].T @ mu[moved_support])
+        return out.T
+
+
+def close_loops(model, length: float | None = None) -> LoopClosure:
     """Replace (in place) the equations of ``model`` (a SpaceFrameModel) whose slave DOF is
     already a slave by exact MPCs on masters (module docstring); ``length`` m the scale of the
-    rotations (default: the model's size).  Returns the number of loop MPCs added."""
+    rotations (default: the model's size).  Returns the :class:`LoopClosure` (``added``: the
+    number of loop MPCs)."""
     kept, moved, _ = split_loops(model.constraints)
     if not moved:
-        return 0
+        return LoopClosure(tuple(model.constraints))
     length = model._size() if length is None else float(length)
     equations, owners = [], []
     for c in kept:
@@ -88,4 +141,5 @@ def close_loops(model, length: float | None = None) -> int:
         loop.append(Equation(int(masters[slaves[i]]), terms, float(h[i] / s[slaves[i]])))
     nodes = tuple(sorted({e.slave // len(DOF_NAMES) for e in loop}))
     model.constraints[:] = kept + [Constraint(LOOP_NAME, "mpc", nodes, tuple(loop))]
-    return r
+    return LoopClosure(tuple(kept), tuple(moved), r)
+
