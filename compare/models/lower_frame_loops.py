@@ -15,6 +15,11 @@ model's size; rows beyond its rank are dependent -- a redundant loop, as a rigid
 parallelogram's -- and dropped): u_s = -R11^-1 R12 u_o, one general MPC per new slave
 (:meth:`fem.space.model.SpaceFrameModel.mpc`).  Exact: the elimination then sees the same
 constraint manifold, and its verdicts (a mechanism named by its free DOFs) are unchanged.
+
+The closed model's multipliers of the loop MPCs are generalized forces on masters, not a
+joint's: :meth:`LoopClosure.forces` recovers the original joints' -- and so the supports'
+reactions -- from them where the moved rows are independent (else the rigid loop's forces are
+statically indeterminate).
 """
 from __future__ import annotations
 
@@ -36,22 +41,21 @@ DROP_RTOL = 1e-15
 LOOP_NAME = "loop closure"
 
 
-def split_loops(constraints) -> tuple[list[Constraint], list[Equation], list[str]]:
+def split_loops(constraints) -> tuple[list[Constraint], list[Equation]]:
     """(the constraints with every equation whose slave is already a slave removed, the removed
-    equations, their owners' names), in model order."""
-    kept, moved, owners, seen = [], [], [], set()
+    equations), in model order."""
+    kept, moved, seen = [], [], set()
     for c in constraints:
         mine = []
         for e in c.equations:
             if e.slave in seen:
                 moved.append(e)
-                owners.append(c.name)
             else:
                 seen.add(e.slave)
                 mine.append(e)
         if mine:
             kept.append(Constraint(c.name, c.kind, c.nodes, tuple(mine)))
-    return kept, moved, owners
+    return kept, moved
 
 
 def _scale(masters: NDArray, length: float) -> NDArray:
@@ -77,7 +81,7 @@ class LoopClosure:
 
         The closed model's constraint forces G_k^T lam_k + G_n^T lam_n equal the original ones
         G_k^T lam'_k + G_l^T mu: on the masters (times T^T) that is A^T mu = (G_n T)^T lam_n,
-        A = G_l T of full row rank; the rest, G_k^T (lam'_k - lam_k) = G_n^T lam_n - G_l^T mu,
+        A = G_l T of full row rank (as many loop MPCs as moved rows); the rest, G_k^T (lam'_k - lam_k) = G_n^T lam_n - G_l^T mu,
         on the kept equations' slave columns (a square, regular block: each equation its own
         slave)."""
         n_dof = model.n_dof
@@ -87,10 +91,10 @@ class LoopClosure:
         lam = np.asarray(multipliers, dtype=float)
         lam_k, lam_n = lam[:, :len(kept)], lam[:, len(kept):]
         Gn = G[len(kept):]
-        A = np.asarray((Gl @ T).todense())
-        if np.linalg.matrix_rank(A) < A.shape[0]:
+        if self.added < len(self.moved):   # dependent loop rows: mu is not unique
             return None
-        mu = np.linalg.lstsq(A.T, np.asarray((Gn @ T).todense()).T @ lam_n.T, rcond=None)[0]   # (n_l, cases)
+        A = (Gl @ T).toarray()
+        mu = np.linalg.lstsq(A.T, (Gn @ T).toarray().T @ lam_n.T, rcond=None)[0]   # (n_l, cases)
         delta = np.asarray(Gn.T @ lam_n.T) - np.asarray(Gl.T @ mu)                             # (n_dof, cases)
         slaves = np.array([e.slave for e in kept])
         square = Gk[:, slaves].T.tocsc()
@@ -113,7 +117,7 @@ def close_loops(model, length: float | None = None) -> LoopClosure:
     already a slave by exact MPCs on masters (module docstring); ``length`` m the scale of the
     rotations (default: the model's size).  Returns the :class:`LoopClosure` (``added``: the
     number of loop MPCs)."""
-    kept, moved, _ = split_loops(model.constraints)
+    kept, moved = split_loops(model.constraints)
     if not moved:
         return LoopClosure(tuple(model.constraints))
     length = model._size() if length is None else float(length)
@@ -123,7 +127,7 @@ def close_loops(model, length: float | None = None) -> LoopClosure:
         owners += [c.name] * len(c.equations)
     T, g, masters = reduction(model.n_dof, equations, owners, DOF_NAMES)
     G = constraint_matrix(model.n_dof, moved)
-    A = np.asarray((G @ T).todense()) if hasattr(G @ T, "todense") else np.asarray(G @ T)
+    A = (G @ T).toarray()
     b = np.array([e.g for e in moved]) - G @ g
     s = _scale(masters, length)
     Q, R, piv = scipy.linalg.qr(A / s, pivoting=True, mode="economic")
