@@ -57,7 +57,7 @@ def _solve(m: SpaceFrameModel, P: int) -> np.ndarray:
 @pytest.mark.parametrize("directions, rows", [([(1.0, 0.2, -0.3)], 3), ([(1.0, 0.2, -0.3), (-0.2, 1.0, 0.4)], 6),
                                               ([(1.0, 0.2, -0.3), (1.0, 0.2, -0.3)], 5)],
                          ids=["one strut", "two struts", "a redundant strut"])
-def test_a_node_on_springs_and_rigid_struts_has_the_hand_compliance(directions, rows):
+def test_a_node_on_springs_and_rigid_struts_has_the_hand_compliance_and_strut_forces(directions, rows):
     """The loop closed -- one MPC per independent loop row: each strut's three fix its two
     rotations and P's motion along it, a redundant strut's only its own rotations -- the
     compliance is the springs' restricted to the motions the struts allow, to 1e-12; 0 along
@@ -65,12 +65,26 @@ def test_a_node_on_springs_and_rigid_struts_has_the_hand_compliance(directions, 
     m, P = strut_frame(directions)
     with pytest.raises(ModelError, match="constrained twice"):
         strut_frame(directions)[0].solve(np.zeros((m.n_dof, 1)))   # the loop as it stands
-    added = close_loops(m).added
-    assert added == rows and m.constraints[-1].name == LOOP_NAME
+    closure = close_loops(m)
+    assert closure.added == rows and m.constraints[-1].name == LOOP_NAME
     C, expected = _solve(m, P), hand_compliance(directions)
     np.testing.assert_allclose(C, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
     for d in directions:
         assert abs(np.asarray(d) @ C @ np.asarray(d)) < 1e-14 * np.abs(expected).max()
+    # the struts' forces at their ground ends balance the load with the springs' (-k u); a
+    # redundant strut's share is statically indeterminate: None
+    F = np.zeros((m.n_dof, 1))
+    F[6 * P:6 * P + 3, 0] = (40.0, -70.0, 25.0)
+    sol = m.solve(F)
+    forces = closure.forces(m, sol.G, sol.multipliers)
+    if rows == 5:
+        assert forces is None
+        return
+    struts = forces[0].reshape(-1, 6)[[m.node_names.index(f"strut {n} ground") for n in range(len(directions))], :3]
+    balance = F[6 * P:6 * P + 3, 0] - K * sol.u[0, P, :3] + struts.sum(axis=0)
+    assert np.abs(balance).max() < 1e-9 * 70.0
+    for f, d in zip(struts, directions):   # each along its strut
+        assert np.linalg.norm(np.cross(f, d)) < 1e-9 * 70.0 * np.linalg.norm(d)
 
 
 def test_a_strut_whose_spin_is_free_stays_a_mechanism():

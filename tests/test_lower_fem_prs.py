@@ -4,15 +4,18 @@ machines, in all 36 entries of the compliance at P; and against the hand calcula
 legs' own compliances under their actuation and constraint wrenches (the rigid-link limit)."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from analytic.geometry import LinearLaw
-from analytic.parts import Drive
 from analytic.spatial.description import SpaceBar
 from analytic.spatial.links import uniform_bar
 from analytic.spatial.lower import PRSLeg, PRSMachine, direction_blocks, prs_chains, prs_wrenches, reduce_machine, solve_prs
 from compare.models.lower_frame import analyze_lower_fem, build_lower_frame
+
+from test_lower_mobility_prs import random_prs as tilted_prs
 
 E, G = 210e9, 80e9
 
@@ -45,21 +48,10 @@ def random_bar(rng, count: int | None = None, shear: bool | None = None) -> Spac
 
 
 def random_prs(rng, bars: bool = True) -> PRSMachine:
-    """Tilted rails at about 0.25 m, uneven legs, random sections and drives (rigid bars where
-    ``bars`` is False)."""
-    legs = []
-    for k in range(3):
-        al = 2 * np.pi * k / 3 + rng.uniform(-0.2, 0.2)
-        u, t = np.array([np.cos(al), np.sin(al), 0.0]), np.array([-np.sin(al), np.cos(al), 0.0])
-        e = np.array([0.0, 0.0, 1.0]) + rng.uniform(-0.2, 0.2) * u
-        e /= np.linalg.norm(e)
-        a = t - (t @ e) * e + rng.uniform(-0.1, 0.1) * np.cross(e, t)
-        a -= (a @ e) * e
-        a /= np.linalg.norm(a)
-        b = rng.uniform(0.12, 0.18) * u + rng.uniform(-0.02, 0.02, size=3)
-        legs.append(PRSLeg(tuple(rng.uniform(0.22, 0.28) * u), tuple(e), tuple(a), tuple(b), rng.uniform(0.38, 0.42),
-                           Drive("linear", rng.uniform(2e7, 8e7)), random_bar(rng) if bars else None))
-    return PRSMachine(tuple(legs)).check()
+    """test_lower_mobility_prs's random 3-PRS (tilted rails at about 0.25 m, uneven legs, random
+    drives) with random sections (rigid bars where ``bars`` is False)."""
+    machine = tilted_prs(rng, bar=False)
+    return PRSMachine(tuple(replace(leg, bar=random_bar(rng) if bars else None) for leg in machine.legs)).check()
 
 
 def random_poses(rng, n: int) -> np.ndarray:
@@ -123,8 +115,8 @@ def test_fe_blocks_are_each_legs_own_compliances_under_its_two_wrenches(bars):
 
 
 def test_a_refused_pose_is_nan_and_not_ok_and_the_frame_is_refused_by_name():
-    """A pose the inverse kinematics refuses (tilted 143 deg: no platform orientation meets the
-    legs' planes) is NaN with ok False; the frame of it is refused with the reason."""
+    """A pose the inverse kinematics refuses (tilted 143 deg: a leg out of reach) is NaN with ok
+    False; the frame of it is refused with the reason."""
     rng = np.random.default_rng(5)
     machine = random_prs(rng)
     config = solve_prs(machine, [[-0.3, 0.0, 0.0], [-0.3, 2.5, 0.0]], "---")
@@ -132,7 +124,7 @@ def test_a_refused_pose_is_nan_and_not_ok_and_the_frame_is_refused_by_name():
     assert fe.ok.tolist() == [True, False]
     assert np.isnan(fe.compliance[1]).all() and np.isnan(fe.displacement[1]).all()
     assert np.isfinite(fe.compliance[0]).all()
-    with pytest.raises(ValueError, match="pose #1 was refused.*no platform orientation"):
+    with pytest.raises(ValueError, match="pose #1 was refused.*leg 3: out of reach"):
         build_lower_frame(machine, config, 1)
 
 
