@@ -134,3 +134,21 @@ def test_beam_cross_bars_cost_stiffness_and_tend_to_the_rigid_ones():
             assert w.min() > -1e-12 * w.max() and w.max() > 1e-3 * np.abs(rigid[p]).max() / factor
         gaps.append(factor * np.abs(scaled(beam - rigid, machine.size)).max())
     assert abs(gaps[2] / gaps[1] - 1.0) < 1e-6
+
+
+def test_unknown_or_misplaced_parallelogram_options_are_refused_by_name():
+    """Bad input: an unknown cross_bars value, beam cross-bars without their section, and a
+    Delta option given for another machine are each a one-line error naming the option."""
+    from compare.models.lower_frame import build_lower_frame
+    from fem.errors import ModelError
+    from test_lower_fem_prs import random_prs
+    from analytic.spatial.lower import solve_prs
+
+    _, machine, config = _machine("P-Pa", 0)
+    with pytest.raises(ModelError, match="cross_bars: unknown 'bent'"):
+        build_lower_frame(machine, config, cross_bars="bent")
+    with pytest.raises(ModelError, match="cross_bars: 'beam' needs the cross-bars' section"):
+        build_lower_frame(machine, config, cross_bars="beam")
+    prs = random_prs(np.random.default_rng(1))
+    with pytest.raises(ValueError, match="single_bars are a Delta's parallelograms' options, not a PRSMachine's"):
+        build_lower_frame(prs, solve_prs(prs, [[-0.3, 0.0, 0.0]], "---"), single_bars=True)

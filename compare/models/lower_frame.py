@@ -76,6 +76,9 @@ def build_lower_frame(machine, config, index: int = 0, elements: int = 1, cross_
     (one rod per leg).  Raises ValueError where the pose was refused."""
     if not _reached(machine, config)[index]:
         raise ValueError(f"pose #{index} was refused by the inverse kinematics: {config.reasons()[index]}")
+    if not isinstance(machine, DeltaMachine) and (cross_bars != "rigid" or cross_section is not None or single_bars):
+        raise ValueError(f"cross_bars, cross_section and single_bars are a Delta's parallelograms' options, not a "
+                         f"{type(machine).__name__}'s")
     if isinstance(machine, PRSMachine):
         return prs_frame(machine, config, index, elements)
     if isinstance(machine, DeltaMachine):
