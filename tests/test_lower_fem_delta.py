@@ -10,12 +10,12 @@ import pytest
 from analytic.parts import Drive
 from analytic.spatial.lower import DeltaLeg, DeltaMachine, delta_chains, delta_wrenches, direction_blocks, reduce_machine
 from analytic.spatial.lower import MechanismError as AnalyticMechanismError
-from analytic.spatial.lower import solve_delta
+from analytic.spatial.lower import solve_delta, solve_prs
 from analytic.spatial.links import uniform_bar
-from compare.models.lower_frame import analyze_lower_fem
-from fem.errors import MechanismError
+from compare.models.lower_frame import analyze_lower_fem, build_lower_frame
+from fem.errors import MechanismError, ModelError
 
-from test_lower_fem_prs import assert_same_compliance, random_bar, scaled
+from test_lower_fem_prs import assert_same_compliance, random_bar, random_prs, scaled
 
 
 def _frame(rng, k: int):
@@ -139,11 +139,6 @@ def test_beam_cross_bars_cost_stiffness_and_tend_to_the_rigid_ones():
 def test_unknown_or_misplaced_parallelogram_options_are_refused_by_name():
     """Bad input: an unknown cross_bars value, beam cross-bars without their section, and a
     Delta option given for another machine are each a one-line error naming the option."""
-    from compare.models.lower_frame import build_lower_frame
-    from fem.errors import ModelError
-    from test_lower_fem_prs import random_prs
-    from analytic.spatial.lower import solve_prs
-
     _, machine, config = _machine("P-Pa", 0)
     with pytest.raises(ModelError, match="cross_bars: unknown 'bent'"):
         build_lower_frame(machine, config, cross_bars="bent")
