@@ -6,13 +6,14 @@ The kernels work on *entries*: a (k, k, n) array whose entry [i, j] is one conti
 over the n poses (the layout analytic/linalg3.py uses for 3x3), so that every step is a few wide
 numpy operations on vectors that stay in cache (call them on chunks of a few thousand poses):
 
-- :func:`gauss_jordan`: the inverse by Gauss-Jordan elimination with partial pivoting (the
-  pivot of each column the entry of largest magnitude on or below the diagonal, the first of
-  equal ones), in place, n^3 multiplications;
+- :func:`gauss_jordan`: the inverse by Gauss-Jordan elimination with threshold pivoting (the
+  pivot of each column the row that most matrices of the chunk would take by partial pivoting,
+  for every matrix where it is at least half the largest entry on or below the diagonal; the
+  others their largest), in place, n^3 multiplications, row by row;
 - :func:`largest_eigenvalue`: the largest eigenvalue of a symmetric positive semi-definite
   matrix -- Householder tridiagonalization, then Laguerre's iteration on the characteristic
-  polynomial of the tridiagonal matrix from an upper bound (Gershgorin's or the Frobenius norm)
-  down to the largest root (monotone for a polynomial with real roots, cubic for a simple
+  polynomial of the tridiagonal matrix (the three-term recurrence of its leading minors) from
+  an upper bound (Gershgorin's or the Frobenius norm) down to the largest root (monotone for a polynomial with real roots, cubic for a simple
   root), to the rounding of the matrix's largest eigenvalue;
 - :func:`condition_numbers`: ||M||_2 ||M^-1||_2 = sqrt(lambda_max(M^T M) lambda_max(B B^T)),
   B = M^-1: both largest eigenvalues are well determined (an eigenvalue moves by at most the
@@ -35,10 +36,22 @@ def entries(M: NDArray) -> NDArray:
     return np.ascontiguousarray(np.moveaxis(real_array(M), 0, -1))
 
 
+PIVOT_THRESHOLD = 0.5
+"""A row pivots a column for every matrix of a chunk where its entry is at least this fraction of
+the column's largest (below the diagonal) in each: multipliers at most 2 (partial pivoting's
+bound is 1), and no matrix's rows are exchanged one by one."""
+
+
 def gauss_jordan(m: NDArray) -> NDArray:
     """Inverses of the matrices whose entries are ``m`` (k, k, n), as entries (k, k, n), by
-    Gauss-Jordan elimination with partial pivoting, in the dtype of ``m``; inf/NaN where a
+    Gauss-Jordan elimination with threshold pivoting, in the dtype of ``m``; inf/NaN where a
     matrix is singular.  ``m`` is not changed.
+
+    The pivot of column j: the row that most of the matrices would take by partial pivoting
+    (the entry of largest magnitude on or below the diagonal), for every matrix whose entry in
+    that row is at least :data:`PIVOT_THRESHOLD` times its largest; the others take their
+    largest.  Multipliers stay below 2 (Higham 2002, 9.1: threshold pivoting), and the rows of
+    the whole chunk are exchanged together, not matrix by matrix.
 
     Examples
     --------
@@ -49,26 +62,34 @@ def gauss_jordan(m: NDArray) -> NDArray:
     k = m.shape[0]
     x = m.copy()
     pivots = []
+    scratch = np.empty_like(x[0])
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for j in range(k):
-            p = _pivot_rows(x[:, j], j)
-            pivots.append(p)
+            common, p = _pivot_rows(x[:, j], j)
+            pivots.append((common, p))
+            _exchange_all(x[j], x[common])
             _exchange(x, j, p)
-            pivot = x[j, j].copy()
-            x[j, j] = 1.0
-            x[j] /= pivot
-            factor = x[:, j].copy()
-            factor[j] = 0.0
-            x[:, j] = 0.0
-            x[j, j] = 1.0 / pivot
-            x -= factor[:, None] * x[j][None]
+            row = x[j]
+            pivot = 1.0 / row[j]
+            row[j] = 1.0
+            row *= pivot  # row j of the eliminated matrix; its entry j: 1 / pivot
+            for i in range(k):  # row by row: the temporaries are (k, n), not (k, k, n)
+                if i != j:
+                    factor = x[i, j].copy()
+                    x[i, j] = 0.0
+                    np.multiply(row, factor, out=scratch)
+                    x[i] -= scratch
     for j in reversed(range(k)):  # the row exchanges of A are column exchanges of A^-1
-        _exchange(x, j, pivots[j], axis=1)
+        common, p = pivots[j]
+        _exchange(x, j, p, axis=1)
+        _exchange_all(x[:, j], x[:, common])
     return x
 
 
-def _pivot_rows(column: NDArray, j: int) -> NDArray:
-    """(n,) the row i >= j of the largest |column[i]| (k, n), the first of equal ones (argmax)."""
+def _pivot_rows(column: NDArray, j: int) -> tuple[int, NDArray]:
+    """The pivot rows of column j, whose entries are ``column`` (k, n): (the row ``common`` >= j
+    taken by the whole chunk, (n,) the row each matrix takes after ``common`` and j are
+    exchanged, j where ``common`` is good enough for it) -- see :func:`gauss_jordan`."""
     best = np.abs(column[j])
     p = np.full(column.shape[1], j)
     for i in range(j + 1, len(column)):
@@ -77,22 +98,33 @@ def _pivot_rows(column: NDArray, j: int) -> NDArray:
         if larger.any():
             p[larger] = i
             np.maximum(best, size, out=best)
-    return p
+    common = int(np.argmax(np.bincount(p, minlength=len(column))))
+    good = ~(np.abs(column[common]) < PIVOT_THRESHOLD * best)  # NaN rows: as partial pivoting
+    p[good] = common
+    # the rows as they stand once ``common`` and j are exchanged for the whole chunk
+    p = np.where(p == common, j, np.where(p == j, common, p))
+    return common, p
+
+
+def _exchange_all(a: NDArray, b: NDArray) -> None:
+    """Exchange the entries ``a`` and ``b`` (rows or columns of the chunk) for every matrix."""
+    if a is not b and not np.shares_memory(a, b):
+        kept = a.copy()
+        a[...] = b
+        b[...] = kept
 
 
 def _exchange(x: NDArray, j: int, p: NDArray, axis: int = 0) -> None:
-    """Exchange, pose by pose, row (``axis`` 0) or column (1) j of the entries x (k, k, n) with
-    p (n,) >= j: one slice exchange per row that some poses take (most poses of a machine take
-    the same)."""
+    """Exchange, matrix by matrix, row (``axis`` 0) or column (1) j of the entries x (k, k, n)
+    with p (n,) >= j: one exchange per row that some matrices take (the few that threshold
+    pivoting leaves, see :func:`gauss_jordan`)."""
     for other in range(j + 1, x.shape[0]):
         take = p == other
         if not take.any():
             continue
         a, b = (x[j], x[other]) if axis == 0 else (x[:, j], x[:, other])
         if take.all():
-            kept = a.copy()
-            a[...] = b
-            b[...] = kept
+            _exchange_all(a, b)
         else:
             new_a, new_b = np.where(take, b, a), np.where(take, a, b)
             a[...] = new_a
@@ -143,9 +175,12 @@ def _tridiagonal(S: NDArray) -> tuple[NDArray, NDArray]:
             sub = S[c + 1:, c + 1:]
             p = beta * np.einsum("ijn,jn->in", sub, v)
             w = p - (0.5 * beta * np.einsum("in,in->n", v, p)) * v
-            outer = v[:, None] * w[None]
-            sub -= outer
-            sub -= outer.swapaxes(0, 1)                      # S - v w^T - w v^T
+            scratch = np.empty_like(v)
+            for i in range(len(v)):                           # S - v w^T - w v^T, row by row
+                np.multiply(w, v[i], out=scratch)
+                sub[i] -= scratch
+                np.multiply(v, w[i], out=scratch)
+                sub[i] -= scratch
         if k > 1:
             off[k - 2] = S[k - 1, k - 2]
     return np.einsum("iin->in", S).copy(), off
@@ -153,9 +188,10 @@ def _tridiagonal(S: NDArray) -> tuple[NDArray, NDArray]:
 
 def _laguerre_top(a: NDArray, b: NDArray) -> NDArray:
     """Largest eigenvalue of the symmetric tridiagonal matrices of diagonal a (k, n) and
-    off-diagonal b (k - 1, n): Laguerre's iteration on det(sigma I - T) from the least of
-    Gershgorin's bound and the Frobenius norm,
-    with p_i / p_(i-1) = (sigma - a_i) - b_(i-1)^2 / (p_(i-1) / p_(i-2)) and its derivatives."""
+    off-diagonal b (k - 1, n): Laguerre's iteration on p(sigma) = det(sigma I - T) from the least
+    of Gershgorin's bound and the Frobenius norm, p and its derivatives by the three-term
+    recurrence of the leading minors (:func:`_continuants`), each matrix scaled by the power of
+    two nearest its Gershgorin radius (exactly: no overflow of sigma^k)."""
     k, n = a.shape
     dtype = a.dtype
     eps = np.finfo(dtype).eps
@@ -166,19 +202,25 @@ def _laguerre_top(a: NDArray, b: NDArray) -> NDArray:
                      np.sqrt(np.sum(a * a, axis=0) + 2.0 * np.sum(b * b, axis=0)))  # ||T||_F >= |lambda|
     size = np.max(np.abs(a) + radius, axis=0)
     sigma = top + 4 * eps * size + np.finfo(dtype).tiny     # strictly above every eigenvalue
-    b2 = b * b
     active = np.flatnonzero(np.isfinite(sigma) & (size > 0))
     sigma[~np.isfinite(sigma)] = np.nan
     sigma[size == 0] = 0.0
-    # the problems still iterating, compacted whenever some of them are done
-    s, aa, bb, tolerance = sigma[active], a[:, active], b2[:, active], 2 * eps * size[active]
+    scale = np.ldexp(np.ones(active.size, dtype=dtype), -np.frexp(size[active])[1])  # 2^-e: size in [1/2, 1)
+    # the problems still iterating (scaled), compacted whenever some of them are done
+    s, aa = sigma[active] * scale, a[:, active] * scale
+    bb = b[:, active] * scale
+    bb *= bb
+    tolerance = 2 * eps * size[active] * scale
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for _ in range(80):
             if active.size == 0:
                 break
-            r, rp, rpp, q, g1, g2, t, tq, u, lowest = _pivot_derivatives(s, aa, bb)
-            # Laguerre: sigma - k / (G1 + sqrt((k - 1) (k G2 - G1^2))), G1, G2 of log det
+            p, d, e, lowest, u = _continuants(s, aa, bb)
+            # Laguerre: sigma - k / (G1 + sqrt((k - 1) (k G2 - G1^2))), G1 = p'/p, G2 = G1^2 - p''/p
+            g1 = np.divide(d, p, out=d)
+            g2 = np.divide(e, p, out=e)
             np.multiply(g1, g1, out=u)
+            np.subtract(u, g2, out=g2)
             np.multiply(g2, k, out=g2)
             np.subtract(g2, u, out=g2)
             np.maximum(g2, 0.0, out=g2)
@@ -191,65 +233,70 @@ def _laguerre_top(a: NDArray, b: NDArray) -> NDArray:
             np.subtract(s, step, out=s, where=above)
             going = above & (step > tolerance)
             if not going.all():
-                sigma[active] = s
-                active, s, aa, bb, tolerance = active[going], s[going], aa[:, going], bb[:, going], tolerance[going]
-        sigma[active] = s
+                sigma[active] = s / scale
+                active, s, aa, bb = active[going], s[going], aa[:, going], bb[:, going]
+                tolerance, scale = tolerance[going], scale[going]
+        sigma[active] = s / scale
     return sigma
 
 
-def _pivot_derivatives(s: NDArray, a: NDArray, b2: NDArray):
-    """At sigma = s (n,): the pivots r_i = (s - a_i) - b2_(i-1) / r_(i-1) of s I - T and the first
-    and second derivatives G1 = sum r_i' / r_i, G2 = sum (r_i'/r_i)^2 - r_i'' / r_i of log det
-    (s I - T); returns the buffers (r, r', r'', 1/r, G1, G2, three scratch, the least pivot)."""
-    r = s - a[0]
-    lowest = r.copy()
-    rp, rpp = np.ones_like(s), np.zeros_like(s)
-    q = 1.0 / r
-    g1, g2 = q.copy(), q * q
-    t, tq, u = np.empty_like(s), np.empty_like(s), np.empty_like(s)
+def _continuants(s: NDArray, a: NDArray, b2: NDArray):
+    """At sigma = s (n,): p = det(s I - T) of the tridiagonal T (diagonal a (k, n), squared
+    off-diagonal b2 (k - 1, n)) and its first and second derivatives, by the recurrence of the
+    leading minors p_i = (s - a_i) p_(i-1) - b2_(i-1) p_(i-2) differentiated twice, and the least
+    minor (> 0 exactly where s is above every eigenvalue, Sturm); returns (p, p', p'', least,
+    a scratch buffer)."""
+    sa = s - a[0]
+    p0, p1 = np.ones_like(s), sa.copy()
+    d0, d1 = np.zeros_like(s), np.ones_like(s)
+    e0, e1 = np.zeros_like(s), np.zeros_like(s)
+    p2, d2, e2, t = (np.empty_like(s) for _ in range(4))
+    lowest = p1.copy()
     for i in range(1, len(a)):
-        np.multiply(b2[i - 1], q, out=t)
-        np.multiply(t, q, out=tq)
-        np.subtract(s, a[i], out=r)
-        np.subtract(r, t, out=r)
-        np.minimum(lowest, r, out=lowest)
-        np.multiply(rp, rp, out=u)                     # r'' = t q (r''_prev - 2 r'_prev^2 q)
-        np.multiply(u, q, out=u)
-        np.multiply(u, 2.0, out=u)
-        np.subtract(rpp, u, out=rpp)
-        np.multiply(rpp, tq, out=rpp)
-        np.multiply(rp, tq, out=rp)                     # r' = 1 + t q r'_prev
-        np.add(rp, 1.0, out=rp)
-        np.divide(1.0, r, out=q)
-        np.multiply(rp, q, out=u)
-        np.add(g1, u, out=g1)
-        np.multiply(u, u, out=u)
-        np.add(g2, u, out=g2)
-        np.multiply(rpp, q, out=u)
-        np.subtract(g2, u, out=g2)
-    return r, rp, rpp, q, g1, g2, t, tq, u, lowest
+        c = b2[i - 1]
+        np.subtract(s, a[i], out=sa)
+        np.multiply(sa, p1, out=p2)                 # p_i = (s - a_i) p_(i-1) - c p_(i-2)
+        np.multiply(c, p0, out=t)
+        np.subtract(p2, t, out=p2)
+        np.multiply(sa, d1, out=d2)                 # p_i' = p_(i-1) + (s - a_i) p_(i-1)' - c p_(i-2)'
+        np.add(d2, p1, out=d2)
+        np.multiply(c, d0, out=t)
+        np.subtract(d2, t, out=d2)
+        np.multiply(sa, e1, out=e2)                 # p_i'' = 2 p_(i-1)' + (s - a_i) p_(i-1)'' - c p_(i-2)''
+        np.add(e2, d1, out=e2)
+        np.add(e2, d1, out=e2)
+        np.multiply(c, e0, out=t)
+        np.subtract(e2, t, out=e2)
+        np.minimum(lowest, p2, out=lowest)
+        p0, p1, p2 = p1, p2, p0
+        d0, d1, d2 = d1, d2, d0
+        e0, e1, e2 = e1, e2, e0
+    return p1, d1, e1, lowest, t
 
 
-def condition_numbers(m: NDArray, inverse_m: NDArray) -> NDArray:
-    """2-norm condition numbers (n,) of the matrices with entries ``m`` (k, k, n) from theirs and
-    their inverses' entries (in the working precision); inf where the inverse is not finite."""
+def condition_numbers(m: NDArray, inverse_m: NDArray, row_scale: NDArray | None = None) -> NDArray:
+    """2-norm condition numbers (n,) of the matrices M = diag(``row_scale`` (k,)) m with entries
+    ``m`` (k, k, n), from theirs and their inverses' entries (in the working precision; M^-1 =
+    ``inverse_m`` diag(1 / row_scale)); inf where the inverse is not finite."""
     n = m.shape[-1]
-    finite = np.all(np.isfinite(inverse_m), axis=(0, 1)) & np.all(np.isfinite(m), axis=(0, 1))
-    out = np.full(n, np.inf, dtype=m.dtype)
-    if not finite.all():
-        if finite.any():
-            out[finite] = condition_numbers(m[..., finite], inverse_m[..., finite])
-        return out
-    both = np.empty(m.shape[:2] + (2 * n,), dtype=np.result_type(m, inverse_m))  # M^T M, then B B^T
-    gram(m, out=both[..., :n])
-    gram(inverse_m, rows=True, out=both[..., n:])
-    top = _laguerre_top(*_tridiagonal(both))
-    out[:] = np.sqrt(top[:n] * top[n:])
+    both = np.empty(m.shape[:2] + (2 * n,), dtype=np.result_type(m, inverse_m))  # M^T M, then M^-1 M^-T
+    if row_scale is None:
+        gram(m, out=both[..., :n])
+        gram(inverse_m, rows=True, out=both[..., n:])
+    else:
+        squares = np.asarray(row_scale, dtype=both.dtype) ** 2
+        gram(m, weights=np.broadcast_to(squares[:, None], (len(squares), n)), out=both[..., :n])
+        gram(inverse_m, rows=True, weights=np.broadcast_to(1.0 / squares[:, None], (len(squares), n)),
+             out=both[..., n:])
+    with np.errstate(invalid="ignore", over="ignore"):
+        top = _laguerre_top(*_tridiagonal(both))  # NaN where an entry is not finite
+        out = np.sqrt(top[:n] * top[n:])
+    out[~np.isfinite(out)] = np.inf
     return out
 
 
 def inverse(M: NDArray, chunk: int = CHUNK) -> NDArray:
-    """Inverses of (n, k, k) matrices by Gauss-Jordan elimination with partial pivoting, in the
+    """Inverses of (n, k, k) matrices by Gauss-Jordan elimination with threshold pivoting, in the
     dtype of ``M`` (float64 or long double); inf/NaN rows where a matrix is singular.
 
     Examples

@@ -68,10 +68,11 @@ def force_directions(config: SpatialConfiguration) -> NDArray:
     return _direction_entries(config).transpose(2, 1, 0)
 
 
-def _force_entries(config: SpatialConfiguration, U: NDArray) -> NDArray:
-    """(6, 6, n) entries of A from the directions U (3, 6, n): column k = -[u_k; (A_k - P) x u_k]."""
+def _force_entries(config: SpatialConfiguration, U: NDArray, out: NDArray | None = None) -> NDArray:
+    """(6, 6, n) entries of A from the directions U (3, 6, n): column k = -[u_k; (A_k - P) x u_k]
+    (into ``out`` where given)."""
     P, pts = config.points["P"], config.points
-    a = np.empty((N_DOF,) + U.shape[1:], dtype=U.dtype)
+    a = np.empty((N_DOF,) + U.shape[1:], dtype=U.dtype) if out is None else out
     np.negative(U, out=a[:3])
     arm = np.empty_like(U)
     for k, leg in enumerate(config.machine.legs):
@@ -185,7 +186,7 @@ def _evaluate(config: SpatialConfiguration, W: NDArray, length: float) -> dict[s
     entries (k, k, n) chunk by chunk of CHUNK poses (analytic.linalg6); the (n, 6, 6) and (n, 6)
     arrays returned are views of those entries."""
     n, m, dtype = len(config.poses), config.machine.n_legs, config.poses.dtype
-    scale = np.ones(N_DOF, dtype=dtype)
+    scale = np.ones(N_DOF, dtype=dtype)  # cond of A with its moment rows divided by the platform size
     scale[3:] = 1.0 / dtype.type(length)
     w = np.ascontiguousarray(W.T.astype(dtype))
     a, C, K = (np.empty((N_DOF, m, n), dtype=dtype) for _ in range(3))
@@ -198,17 +199,16 @@ def _evaluate(config: SpatialConfiguration, W: NDArray, length: float) -> dict[s
         part = slice(start, start + CHUNK)
         piece = config.take(part)
         U = _direction_entries(piece)
-        A = _force_entries(piece, U)
+        A = _force_entries(piece, U, out=a[:, :, part])
         terms = part_terms(piece, U.transpose(2, 1, 0), compliances)
         d = _compliances(terms, len(piece.poses), m, dtype)
         if np.any(~(d > 0)):
             k = int(np.argwhere(~(d.T > 0))[0, 1])
             raise ValueError(f"legs[{k}]: the leg has no compliant part that carries its force: add a drive, a bar "
                              "or a crank")
-        a[:, :, part] = A
         with np.errstate(invalid="ignore", over="ignore"):  # a singular A (B infinite) is refused by the caller
             B = gauss_jordan(A)
-            condition[part] = condition_numbers(A * scale[:, None, None], B / scale[None, :, None])
+            condition[part] = condition_numbers(A, B, row_scale=scale)
             gram(B, weights=d, out=C[:, :, part])
             gram(A, rows=True, weights=1.0 / d, out=K[:, :, part])
             F[:, part] = f = matvec(B, w[:, part])
