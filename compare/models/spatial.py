@@ -5,12 +5,37 @@ solver (:mod:`compare.models.spatial_fem`).  Poses are (n, 6) (x, y, z, rx, ry, 
 wrenches (fx, fy, fz, mx, my, mz) at P."""
 from __future__ import annotations
 
+from collections import OrderedDict
 
 import numpy as np
 from numpy.typing import NDArray
 
 from compare.casefiles.case import Case, FemOptions
 from compare.models.legged import LeggedMachine
+
+
+TEMPLATES: OrderedDict = OrderedDict()
+"""The FE templates planned so far, (id(machine), options) -> (machine, template), the latest
+:data:`TEMPLATE_CACHE_SIZE`: a study calls ``fem_batch`` many times on one machine (trajectories in
+chunks, maps, design studies) through a new :class:`SpatialMachineModel` each time."""
+TEMPLATE_CACHE_SIZE = 8
+
+
+def fem_template(machine, config, options: FemOptions):
+    """The :class:`~compare.models.spatial_fem.SpatialFemTemplate` of ``machine`` with ``options``:
+    planned (at the first pose of ``config``) the first time, then the same -- the batch keeps a
+    template's joint axes for every pose (see compare.models.spatial_fem), so it serves any
+    poses of its machine."""
+    from compare.models.spatial_fem import SpatialFemTemplate
+
+    key = (id(machine), options)
+    entry = TEMPLATES.get(key)
+    if entry is None or entry[0] is not machine:  # an id reused by another machine is a miss
+        entry = TEMPLATES[key] = (machine, SpatialFemTemplate.build(machine, config, options))
+        while len(TEMPLATES) > TEMPLATE_CACHE_SIZE:
+            TEMPLATES.popitem(last=False)
+    TEMPLATES.move_to_end(key)
+    return entry[1]
 
 
 class SpatialMachineModel(LeggedMachine):
@@ -68,8 +93,11 @@ class SpatialMachineModel(LeggedMachine):
         from compare.models.spatial_fem import analyze_spatial_fem_batch
 
         case = self.case
-        return analyze_spatial_fem_batch(self.machine, config, case.wrench, case.fem if options is None else options,
-                                         **kwargs)
+        options = case.fem if options is None else options
+        if kwargs.get("detail") is None and len(config.poses):  # the template of machine and options, planned once
+            kwargs.pop("detail", None)
+            return fem_template(self.machine, config, options).analyze(config, case.wrench, **kwargs)
+        return analyze_spatial_fem_batch(self.machine, config, case.wrench, options, **kwargs)
 
     def fem_single(self, config, detail=None, check: bool = False):
         from compare.models.spatial_fem import analyze_spatial_fem

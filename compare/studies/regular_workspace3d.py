@@ -180,6 +180,27 @@ class _Refiner3:
         return lo, why
 
 
+def size_at(region: Region3, predicate: Predicate, axes: tuple[NDArray, NDArray, NDArray], spacing: float,
+            tolerance: float, beyond: float, names: tuple[str, ...] = ("invalid",)) -> float:
+    """The size (m) of ``region``'s shape at its centre under another ``predicate`` (another
+    model's), sampled as :func:`largest_regions3` sampled (``spacing``, ``tolerance``): the
+    region's size where that predicate holds the shape and not one tolerance beyond, else
+    bisected up to ``beyond`` (m) past it; 0 where the region has no size or its centre fails."""
+    if region.size <= 0:
+        return 0.0
+    bounds = (np.array([a[0] for a in axes]), np.array([a[-1] for a in axes]))
+    refiner = _Refiner3(region.shape, predicate, bounds, spacing, tolerance, names)
+    centre = np.array(region.centre, dtype=float)
+    verdict = verdict_of(predicate(centre[None, :]))
+    if verdict.reason[0] != 0:
+        return 0.0
+    side = int(verdict.side[0])
+    if refiner.limit(centre, 0.0, region.size, spacing, side) is None and \
+            refiner.limit(centre, region.size, region.size + tolerance, spacing, side) is not None:
+        return float(region.size)
+    return float(refiner.size_at(centre, region.size + beyond)[0])
+
+
 def largest_regions3(axes: tuple[NDArray, NDArray, NDArray], valid: NDArray, predicate: Predicate | None = None,
                      candidates: int = 2, tolerance: float | None = None, side: NDArray | None = None,
                      names: tuple[str, ...] = ("invalid",)) -> dict:
