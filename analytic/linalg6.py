@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 
 from .precision import real_array
 
-CHUNK = 4096
+CHUNK = 8192
 """Poses per chunk of the entry-wise kernels (their working set stays in the cache)."""
 
 

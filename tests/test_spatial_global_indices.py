@@ -125,7 +125,8 @@ def check_regular_workspace_point_by_point(case, rw: dict, text: str) -> None:
     lattice of the solid and 300 points of the sphere's surface, evaluated pose by pose (the
     certified worst case of each pose's own compliance) --, while a little beyond (2 size
     tolerances, plus the sphere's surface sag R (1 - cos(s / R)), s the sampling) some pose is
-    not; the FE sizes are None with a note (never 0) and the text says "not computed"."""
+    not; the FE sizes at the same centres are the analytic ones to the tolerance (the map ran the
+    FE model, whose assumptions are the analytic model's)."""
     limit, orientation = 1.2e-5, np.radians([0.0, 0.0, 10.0])
     tol, spacing = rw["resolution"]["size_tolerance"], rw["resolution"]["sampling"]
 
@@ -146,8 +147,10 @@ def check_regular_workspace_point_by_point(case, rw: dict, text: str) -> None:
     c, a = np.array(cube["centre"]), cube["side"]
     assert np.all(worst(c + 0.5 * a * lattice) <= limit)
     assert np.any(worst(c + (0.5 * a + 2 * tol) * lattice[np.abs(lattice).max(axis=1) == 1]) > limit)
-    assert sphere["fem"] is None and cube["fem"] is None and "not computed" in rw["fem_note"]
-    assert "sphere (radius)" in text and "cube (side)" in text and text.count("not computed") >= 2
+    # the FE sizes at the same centres: the FE model makes the analytic model's assumptions
+    assert abs(sphere["fem"] - sphere["radius"]) <= tol and abs(cube["fem"] - cube["side"]) <= tol
+    assert rw["fem_note"].startswith("the FE model's size")
+    assert "sphere (radius)" in text and "cube (side)" in text and "not computed" not in text
     assert "centre (x, y, z) m" in text
 
 
