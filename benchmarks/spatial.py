@@ -7,9 +7,13 @@ poses: ``poses`` random ones (seed 0) about the home pose z = 0.6 m (x, y within
 z within +/- 0.05 m, each angle within +/- 10 deg), a unit-ish wrench at P.  The row times
 :func:`analytic.spatial.analyze_spatial_machine` (inverse kinematics, the force matrix A, its
 condition number, the compliance C, the stiffness K, the leg forces, the displacement and the
-energies of every part), best of ``repeat``.
+energies of every part), best of ``repeat`` in wall and in CPU time, with the load average
+(the machine is shared).
 """
 from __future__ import annotations
+
+import os
+import time
 
 import numpy as np
 
@@ -18,7 +22,6 @@ from analytic.parts import Drive
 from analytic.spatial import SpaceBar, SpatialLeg, SpatialMachine, Universal, analyze_spatial_machine
 from analytic.spatial.description import default_universal_axis
 
-from .timing import best_time
 
 WRENCH = (120.0, -80.0, 300.0, 15.0, -10.0, 5.0)
 """(fx, fy, fz, mx, my, mz) at P, N and N m."""
@@ -52,24 +55,39 @@ def random_poses(n: int, seed: int = 0) -> np.ndarray:
     return out
 
 
-HEADER = f"{'model':>9} {'poses':>8} {'seconds':>9} {'us/pose':>9} {'max cond':>9}"
+HEADER = f"{'model':>9} {'poses':>8} {'seconds':>9} {'us/pose':>9} {'cpu s':>9} {'load':>5} {'max cond':>9}"
+
+
+def _best(job, repeat: int) -> tuple[float, float, object]:
+    """(the shortest wall time and the shortest CPU time of the process over ``repeat`` calls of
+    ``job``, s; the last call's result): on a shared machine the CPU time is the less disturbed."""
+    wall = cpu = np.inf
+    out = None
+    for _ in range(repeat):
+        start, start_cpu = time.perf_counter(), time.process_time()
+        out = job()
+        wall, cpu = min(wall, time.perf_counter() - start), min(cpu, time.process_time() - start_cpu)
+    return wall, cpu, out
 
 
 def spatial_rows(sizes, repeat: int) -> list[dict]:
-    """One row per number of poses: the best wall time of analyze_spatial_machine (s)."""
+    """One row per number of poses: the best wall time of analyze_spatial_machine (s), the best
+    CPU time (``cpu_seconds``) and the machine's 1-minute load average when it ran."""
     machine = gough_stewart()
     rows = []
     for n in sizes:
         poses = random_poses(n)
-        seconds, result = best_time(lambda: analyze_spatial_machine(machine, poses, WRENCH), repeat)
+        seconds, cpu, result = _best(lambda: analyze_spatial_machine(machine, poses, WRENCH), repeat)
         rows.append({"model": "analytic", "poses": n, "elements_per_bar": None, "seconds": seconds,
                      "us_per_pose": 1e6 * seconds / n, "opensees_us_per_pose": None, "ratio": None,
                      "peak_mb": None, "max_rel_diff": None, "opensees_variant": None,
                      "fields": "6-UPS: A, cond(A), C, K, F, dX, energies",
-                     "max_condition": float(np.max(result.condition))})
+                     "max_condition": float(np.max(result.condition)), "cpu_seconds": cpu,
+                     "load_average": os.getloadavg()[0] if hasattr(os, "getloadavg") else None})
     return rows
 
 
 def line(row) -> str:
+    load = "-" if row.get("load_average") is None else f"{row['load_average']:.1f}"
     return (f"{'an 6-UPS':>9} {row['poses']:>8} {row['seconds']:>9.4f} {row['us_per_pose']:>9.3f} "
-            f"{row['max_condition']:>9.3g}")
+            f"{row.get('cpu_seconds', float('nan')):>9.4f} {load:>5} {row['max_condition']:>9.3g}")
