@@ -12,8 +12,8 @@ numpy operations on vectors that stay in cache (call them on chunks of a few tho
   others their largest), in place, n^3 multiplications, row by row;
 - :func:`largest_eigenvalue`: the largest eigenvalue of a symmetric positive semi-definite
   matrix -- Householder tridiagonalization, then Laguerre's iteration on the characteristic
-  polynomial of the tridiagonal matrix (the three-term recurrence of its leading minors) from
-  an upper bound (Gershgorin's or the Frobenius norm) down to the largest root (monotone for a polynomial with real roots, cubic for a simple
+  polynomial of the tridiagonal matrix from an upper bound (Gershgorin's or the Frobenius norm)
+  down to the largest root (monotone for a polynomial with real roots, cubic for a simple
   root), to the rounding of the matrix's largest eigenvalue;
 - :func:`condition_numbers`: ||M||_2 ||M^-1||_2 = sqrt(lambda_max(M^T M) lambda_max(B B^T)),
   B = M^-1: both largest eigenvalues are well determined (an eigenvalue moves by at most the
@@ -175,12 +175,9 @@ def _tridiagonal(S: NDArray) -> tuple[NDArray, NDArray]:
             sub = S[c + 1:, c + 1:]
             p = beta * np.einsum("ijn,jn->in", sub, v)
             w = p - (0.5 * beta * np.einsum("in,in->n", v, p)) * v
-            scratch = np.empty_like(v)
-            for i in range(len(v)):                           # S - v w^T - w v^T, row by row
-                np.multiply(w, v[i], out=scratch)
-                sub[i] -= scratch
-                np.multiply(v, w[i], out=scratch)
-                sub[i] -= scratch
+            outer = v[:, None] * w[None]
+            sub -= outer
+            sub -= outer.swapaxes(0, 1)                      # S - v w^T - w v^T
         if k > 1:
             off[k - 2] = S[k - 1, k - 2]
     return np.einsum("iin->in", S).copy(), off
@@ -188,10 +185,9 @@ def _tridiagonal(S: NDArray) -> tuple[NDArray, NDArray]:
 
 def _laguerre_top(a: NDArray, b: NDArray) -> NDArray:
     """Largest eigenvalue of the symmetric tridiagonal matrices of diagonal a (k, n) and
-    off-diagonal b (k - 1, n): Laguerre's iteration on p(sigma) = det(sigma I - T) from the least
-    of Gershgorin's bound and the Frobenius norm, p and its derivatives by the three-term
-    recurrence of the leading minors (:func:`_continuants`), each matrix scaled by the power of
-    two nearest its Gershgorin radius (exactly: no overflow of sigma^k)."""
+    off-diagonal b (k - 1, n): Laguerre's iteration on det(sigma I - T) from the least of
+    Gershgorin's bound and the Frobenius norm,
+    with p_i / p_(i-1) = (sigma - a_i) - b_(i-1)^2 / (p_(i-1) / p_(i-2)) and its derivatives."""
     k, n = a.shape
     dtype = a.dtype
     eps = np.finfo(dtype).eps
@@ -202,25 +198,19 @@ def _laguerre_top(a: NDArray, b: NDArray) -> NDArray:
                      np.sqrt(np.sum(a * a, axis=0) + 2.0 * np.sum(b * b, axis=0)))  # ||T||_F >= |lambda|
     size = np.max(np.abs(a) + radius, axis=0)
     sigma = top + 4 * eps * size + np.finfo(dtype).tiny     # strictly above every eigenvalue
+    b2 = b * b
     active = np.flatnonzero(np.isfinite(sigma) & (size > 0))
     sigma[~np.isfinite(sigma)] = np.nan
     sigma[size == 0] = 0.0
-    scale = np.ldexp(np.ones(active.size, dtype=dtype), -np.frexp(size[active])[1])  # 2^-e: size in [1/2, 1)
-    # the problems still iterating (scaled), compacted whenever some of them are done
-    s, aa = sigma[active] * scale, a[:, active] * scale
-    bb = b[:, active] * scale
-    bb *= bb
-    tolerance = 2 * eps * size[active] * scale
+    # the problems still iterating, compacted whenever some of them are done
+    s, aa, bb, tolerance = sigma[active], a[:, active], b2[:, active], 2 * eps * size[active]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for _ in range(80):
             if active.size == 0:
                 break
-            p, d, e, lowest, u = _continuants(s, aa, bb)
-            # Laguerre: sigma - k / (G1 + sqrt((k - 1) (k G2 - G1^2))), G1 = p'/p, G2 = G1^2 - p''/p
-            g1 = np.divide(d, p, out=d)
-            g2 = np.divide(e, p, out=e)
+            r, rp, rpp, q, g1, g2, t, tq, u, lowest = _pivot_derivatives(s, aa, bb)
+            # Laguerre: sigma - k / (G1 + sqrt((k - 1) (k G2 - G1^2))), G1, G2 of log det
             np.multiply(g1, g1, out=u)
-            np.subtract(u, g2, out=g2)
             np.multiply(g2, k, out=g2)
             np.subtract(g2, u, out=g2)
             np.maximum(g2, 0.0, out=g2)
@@ -233,45 +223,46 @@ def _laguerre_top(a: NDArray, b: NDArray) -> NDArray:
             np.subtract(s, step, out=s, where=above)
             going = above & (step > tolerance)
             if not going.all():
-                sigma[active] = s / scale
-                active, s, aa, bb = active[going], s[going], aa[:, going], bb[:, going]
-                tolerance, scale = tolerance[going], scale[going]
-        sigma[active] = s / scale
+                sigma[active] = s
+                if not going.any():  # all done: nothing to compact
+                    active, s = active[:0], s[:0]
+                    break
+                active, s, aa, bb, tolerance = active[going], s[going], aa[:, going], bb[:, going], tolerance[going]
+        sigma[active] = s
     return sigma
 
 
-def _continuants(s: NDArray, a: NDArray, b2: NDArray):
-    """At sigma = s (n,): p = det(s I - T) of the tridiagonal T (diagonal a (k, n), squared
-    off-diagonal b2 (k - 1, n)) and its first and second derivatives, by the recurrence of the
-    leading minors p_i = (s - a_i) p_(i-1) - b2_(i-1) p_(i-2) differentiated twice, and the least
-    minor (> 0 exactly where s is above every eigenvalue, Sturm); returns (p, p', p'', least,
-    a scratch buffer)."""
-    sa = s - a[0]
-    p0, p1 = np.ones_like(s), sa.copy()
-    d0, d1 = np.zeros_like(s), np.ones_like(s)
-    e0, e1 = np.zeros_like(s), np.zeros_like(s)
-    p2, d2, e2, t = (np.empty_like(s) for _ in range(4))
-    lowest = p1.copy()
+def _pivot_derivatives(s: NDArray, a: NDArray, b2: NDArray):
+    """At sigma = s (n,): the pivots r_i = (s - a_i) - b2_(i-1) / r_(i-1) of s I - T and the first
+    and second derivatives G1 = sum r_i' / r_i, G2 = sum (r_i'/r_i)^2 - r_i'' / r_i of log det
+    (s I - T); returns the buffers (r, r', r'', 1/r, G1, G2, three scratch, the least pivot)."""
+    r = s - a[0]
+    lowest = r.copy()
+    rp, rpp = np.ones_like(s), np.zeros_like(s)
+    q = 1.0 / r
+    g1, g2 = q.copy(), q * q
+    t, tq, u = np.empty_like(s), np.empty_like(s), np.empty_like(s)
     for i in range(1, len(a)):
-        c = b2[i - 1]
-        np.subtract(s, a[i], out=sa)
-        np.multiply(sa, p1, out=p2)                 # p_i = (s - a_i) p_(i-1) - c p_(i-2)
-        np.multiply(c, p0, out=t)
-        np.subtract(p2, t, out=p2)
-        np.multiply(sa, d1, out=d2)                 # p_i' = p_(i-1) + (s - a_i) p_(i-1)' - c p_(i-2)'
-        np.add(d2, p1, out=d2)
-        np.multiply(c, d0, out=t)
-        np.subtract(d2, t, out=d2)
-        np.multiply(sa, e1, out=e2)                 # p_i'' = 2 p_(i-1)' + (s - a_i) p_(i-1)'' - c p_(i-2)''
-        np.add(e2, d1, out=e2)
-        np.add(e2, d1, out=e2)
-        np.multiply(c, e0, out=t)
-        np.subtract(e2, t, out=e2)
-        np.minimum(lowest, p2, out=lowest)
-        p0, p1, p2 = p1, p2, p0
-        d0, d1, d2 = d1, d2, d0
-        e0, e1, e2 = e1, e2, e0
-    return p1, d1, e1, lowest, t
+        np.multiply(b2[i - 1], q, out=t)
+        np.multiply(t, q, out=tq)
+        np.subtract(s, a[i], out=r)
+        np.subtract(r, t, out=r)
+        np.minimum(lowest, r, out=lowest)
+        np.multiply(rp, rp, out=u)                     # r'' = t q (r''_prev - 2 r'_prev^2 q)
+        np.multiply(u, q, out=u)
+        np.multiply(u, 2.0, out=u)
+        np.subtract(rpp, u, out=rpp)
+        np.multiply(rpp, tq, out=rpp)
+        np.multiply(rp, tq, out=rp)                     # r' = 1 + t q r'_prev
+        np.add(rp, 1.0, out=rp)
+        np.divide(1.0, r, out=q)
+        np.multiply(rp, q, out=u)
+        np.add(g1, u, out=g1)
+        np.multiply(u, u, out=u)
+        np.add(g2, u, out=g2)
+        np.multiply(rpp, q, out=u)
+        np.subtract(g2, u, out=g2)
+    return r, rp, rpp, q, g1, g2, t, tq, u, lowest
 
 
 def condition_numbers(m: NDArray, inverse_m: NDArray, row_scale: NDArray | None = None) -> NDArray:
@@ -289,8 +280,11 @@ def condition_numbers(m: NDArray, inverse_m: NDArray, row_scale: NDArray | None 
         gram(inverse_m, rows=True, weights=np.broadcast_to(1.0 / squares[:, None], (len(squares), n)),
              out=both[..., n:])
     with np.errstate(invalid="ignore", over="ignore"):
-        top = _laguerre_top(*_tridiagonal(both))  # NaN where an entry is not finite
-        out = np.sqrt(top[:n] * top[n:])
+        diagonal, off = _tridiagonal(both)
+        # each Gram matrix its own iteration: the poses' M^T M converge together, their B B^T too
+        # (one step later), so that neither waits for the other nor is compacted
+        top = [_laguerre_top(diagonal[:, part], off[:, part]) for part in (slice(0, n), slice(n, 2 * n))]
+        out = np.sqrt(top[0] * top[1])  # NaN where an entry is not finite
     out[~np.isfinite(out)] = np.inf
     return out
 

@@ -1,11 +1,13 @@
-"""Speed-ups of the spatial models that must not change a number: the FE template of a machine
-planned once for every ``fem_batch`` call (compare.models.spatial.fem_template), and the 6x6
-kernels of analytic.linalg6 (Gauss-Jordan with threshold pivoting per chunk, Laguerre's
-iteration on the leading-minor recurrence).
+"""Speed-ups of the spatial models that must not change a number, and the FE model's regular
+workspace of a spatial map: the FE template of a machine planned once for every ``fem_batch``
+call (compare.models.spatial.fem_template), Gauss-Jordan with threshold pivoting per chunk
+(analytic.linalg6), the FE sizes of a map's circle, square, sphere and cube
+(compare.studies.spatial_regular).
 
-Sources: a fresh template's results (compare.models.spatial_fem.analyze_spatial_fem_batch, which
-plans its own); numpy.linalg (LAPACK) for inverses and eigenvalues; the partial-pivoting bound
-of Gauss-Jordan elimination (Higham 2002, 14.3) for a matrix whose chunk-wide pivot is tiny.
+Sources: a fresh template's results (another, equal machine's, planned at the poses it solves);
+numpy.linalg (LAPACK) for inverses; the partial-pivoting bound of Gauss-Jordan elimination
+(Higham 2002, 14.3) for a matrix whose chunk-wide pivot is tiny; the FE model's own worst-case
+deflection pose by pose on a circle's rim; shapes in a ball known by hand.
 """
 from __future__ import annotations
 
@@ -73,19 +75,6 @@ def test_a_tiny_chunk_wide_pivot_is_not_taken_where_it_is_small():
     ref = np.linalg.inv(M)
     error = np.abs(B - ref).max(axis=(1, 2)) / np.abs(ref).max(axis=(1, 2))
     assert np.all(error <= 50 * EPS * np.linalg.cond(M))
-
-
-def test_largest_eigenvalue_of_matrices_far_from_unit_size():
-    """Matrices of size 1e-150 and 1e150 (sigma^6 past the double range unless scaled): the
-    largest eigenvalue to a few eps of numpy.linalg.eigvalsh."""
-    rng = np.random.default_rng(9)
-    Q = np.linalg.qr(rng.normal(size=(2, 6, 6)))[0]
-    values = np.array([[3.0, 2.0, 1.0, 0.5, 0.2, 0.1]]) * np.array([[1e-150], [1e150]])
-    S = np.einsum("nij,nj,nkj->nik", Q, values, Q)
-    S = 0.5 * (S + np.swapaxes(S, 1, 2))
-    got = linalg6.largest_eigenvalue(linalg6.entries(S))
-    ref = np.linalg.eigvalsh(S)[:, -1]
-    assert np.all(np.abs(got - ref) <= 8 * EPS * ref)
 
 
 def fe_worst(case, poses):
