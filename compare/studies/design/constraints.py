@@ -1,8 +1,14 @@
-"""Constraints between design parameters: ``"bar_length >= 1.5 * rail_distance"``.
+"""Constraints between design parameters, ``"bar_length >= 1.5 * rail_distance"``, and on a
+design's results, ``"moving_mass_kg <= 80"``.
 
-A tiny parser of arithmetic over the parameters' names and numbers (``+ - * /``, parentheses,
-unary minus) with one comparison (``<= >= < >``): the case text is never evaluated as Python.
-The result is evaluated on the whole sample at once, a design kept where the inequality holds.
+A tiny parser of arithmetic over the parameters' names, the result columns' names and numbers
+(``+ - * /``, parentheses, unary minus) with one comparison (``<= >= < >``): the case text is
+never evaluated as Python.  A constraint that names parameters only is evaluated on the whole
+sample at once, before any design runs, a design kept where the inequality holds.  One that names
+a result column (:attr:`Constraint.on_results`) is evaluated on the finished rows
+(:func:`breaches`): a design that breaks it is kept in the results, marked, and left out of the
+best designs and the Pareto front.  A value that is unknown (NaN: no valid pose, an index that
+does not exist) does not meet any inequality.
 """
 from __future__ import annotations
 
@@ -28,6 +34,13 @@ class Constraint:
     evaluate: Callable[[dict[str, NDArray]], NDArray[np.bool_]]
     names: tuple = ()
     """The parameters it names, in the parameters' order."""
+    results: tuple = ()
+    """The result columns it names, in the columns' order (none: a constraint on the sample)."""
+
+    @property
+    def on_results(self) -> bool:
+        """It names a result column: applied to the finished rows, not to the sample."""
+        return bool(self.results)
 
     def holds(self, columns: dict[str, NDArray]) -> NDArray[np.bool_]:
         with np.errstate(all="ignore"):
@@ -72,13 +85,17 @@ def _tokens(text: str, where: str) -> list[tuple[str, str]]:
     return out
 
 
-def parse_constraint(text: str, names: list[str], where: str) -> Constraint:
-    """Parse ``text`` over the parameter ``names``; :class:`CaseError` at ``where`` naming the
-    problem (an unknown name, a missing comparison, a stray token).
+def parse_constraint(text: str, names: list[str], where: str, results: list[str] = ()) -> Constraint:
+    """Parse ``text`` over the parameter ``names`` and the result columns ``results``;
+    :class:`CaseError` at ``where`` naming the problem (an unknown name, a missing comparison, a
+    stray token).
 
     >>> c = parse_constraint("b >= 2 * a - 0.1", ["a", "b"], "constraints[0]")
     >>> c.holds({"a": np.array([0.5, 1.0]), "b": np.array([1.0, 1.0])}).tolist()
     [True, False]
+    >>> m = parse_constraint("moving_mass_kg <= 80", ["a"], "constraints[1]", ["moving_mass_kg"])
+    >>> m.on_results, m.holds({"moving_mass_kg": np.array([79.0, 81.0, np.nan])}).tolist()
+    (True, [True, False, False])
     """
     if not isinstance(text, str) or not text.strip():
         raise CaseError(f"{where}: must be an inequality as text, e.g. \"bar_length >= 1.5 * rail_distance\"", where)
@@ -104,8 +121,8 @@ def parse_constraint(text: str, names: list[str], where: str) -> Constraint:
         if kind == "num":
             return _constant(np.float64(value))
         if kind == "name":
-            if value not in names:
-                raise CaseError(f"{where}: {value!r} is not a parameter (the parameters: {', '.join(names)})", where)
+            if value not in names and value not in results:
+                raise CaseError(f"{where}: {_unknown(value, names, results)}", where)
             used.append(value)
             return _Node(lambda cols: cols[value])
         if (kind, value) == ("op", "-"):
@@ -149,4 +166,37 @@ def parse_constraint(text: str, names: list[str], where: str) -> Constraint:
                         f"parameters: {', '.join(names)})", where)
     compare = OPERATORS[op]
     return Constraint(text.strip(), lambda cols: compare(lhs(cols), rhs(cols)),
-                      tuple(n for n in names if n in used))
+                      tuple(n for n in names if n in used), tuple(c for c in results if c in used and c not in names))
+
+
+def _unknown(name: str, names: list[str], results) -> str:
+    """Why ``name`` is refused: neither a parameter nor a result column, with the nearest one."""
+    import difflib
+
+    hint = difflib.get_close_matches(name, [*names, *results], n=1)
+    extra = f"; did you mean {hint[0]!r}?" if hint else ""
+    return (f"{name!r} is not a parameter or a result column (the parameters: {', '.join(names)}; a result "
+            f"column, e.g. moving_mass_kg or min_k_trans_min_fem{extra})") if results else \
+        f"{name!r} is not a parameter (the parameters: {', '.join(names)}{extra})"
+
+
+def breaches(constraints, rows: list[dict]) -> list[list[str]]:
+    """Per row, the texts of the result ``constraints`` it breaks (empty: it meets them all).
+
+    ``rows`` are design rows (column -> value); only the constraints with
+    :attr:`Constraint.on_results` are applied.  A NaN value breaks the constraint (it is not
+    known to hold).
+
+    >>> c = parse_constraint("m <= 80", ["a"], "constraints[0]", ["m"])
+    >>> breaches([c], [{"a": 1.0, "m": 70.0}, {"a": 2.0, "m": 90.0}])
+    [[], ['m <= 80']]
+    """
+    on_rows = [c for c in constraints if c.on_results]
+    out: list[list[str]] = [[] for _ in rows]
+    if not on_rows or not rows:
+        return out
+    for c in on_rows:
+        columns = {n: np.array([float(r[n]) for r in rows]) for n in (*c.names, *c.results)}
+        for k in np.flatnonzero(~c.holds(columns)):
+            out[k].append(c.text)
+    return out

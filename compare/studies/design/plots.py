@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from compare.outputs.figures import pyplot
-from compare.studies.design.summary import _ok
+from compare.studies.design.summary import _ok, broken
 
 _COLUMN_UNITS = {"moving_mass_kg": "kg", "bar_mass_kg": "kg", "fem_vs_analytic_max": "relative", "poses": "-",
                  "valid_poses": "-"}
@@ -64,14 +64,22 @@ def _log_ticks(axis, low: float, high: float) -> None:
 
 
 def figure_pareto(result, summary: dict):
-    """All designs with a valid pose in the plane of the two Pareto objectives, the front drawn
-    through its designs, the best of each objective marked."""
+    """All designs with a valid pose in the plane of the two Pareto objectives (those that break a
+    constraint on the results drawn apart, as crosses), the front drawn through its designs, the
+    best of each objective marked."""
     plt = pyplot()
     p = summary["pareto"]
     xc, yc = p["x"], p["y"]
     ok = [r for r in _ok(result.rows) if math.isfinite(r[xc]) and math.isfinite(r[yc])]
+    breaking = broken(result.study, result.rows)
+    meeting = [r for r in ok if r["design"] not in breaking]
     fig, ax = plt.subplots(figsize=(7.5, 5.2), constrained_layout=True)
-    ax.scatter([r[xc] for r in ok], [r[yc] for r in ok], s=14, color="0.65", label=f"{len(ok)} designs")
+    ax.scatter([r[xc] for r in meeting], [r[yc] for r in meeting], s=14, color="0.65",
+               label=f"{len(meeting)} designs")
+    if len(meeting) < len(ok):
+        out = [r for r in ok if r["design"] in breaking]
+        ax.scatter([r[xc] for r in out], [r[yc] for r in out], s=16, marker="x", color="0.35", lw=0.8,
+                   label=f"{len(out)} breaking a constraint on the results")
     front = p["front"]
     ax.plot([e[xc] for e in front], [e[yc] for e in front], "o-", color="tab:red", ms=5, lw=1.2,
             label=f"Pareto front ({len(front)} designs)", drawstyle="steps-post" if len(front) > 1 else "default")

@@ -1,5 +1,6 @@
 """The sample of designs: a full grid, or a Latin hypercube or scrambled Sobol' sequence
-(scipy.stats.qmc), reproducible from the seed.
+(scipy.stats.qmc), or a Saltelli design for Sobol' indices (:mod:`.sobol`: ``samples`` N gives
+N (n_parameters + 2) designs), reproducible from the seed.
 
 Each parameter is a range ``[min, max]`` (uniform, or uniform in log with ``log``) or a list of
 values.  A unit-cube coordinate u in [0, 1) maps to ``min + u (max - min)`` (``min (max/min)^u``
@@ -16,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-METHODS = ("grid", "latin", "sobol")
+METHODS = ("grid", "latin", "sobol", "saltelli")
 
 
 @dataclass(frozen=True)
@@ -77,12 +78,21 @@ def sample(parameters: list[Parameter], method: str, samples: int | None, seed: 
     d = len(parameters)
     if method == "latin":
         u = _engine(qmc.LatinHypercube, d, seed).random(samples)
+    elif method == "saltelli":
+        from compare.studies.design.sobol import saltelli_matrices
+
+        u = saltelli_matrices(_sobol(qmc, 2 * d, seed, samples), d)
     else:
-        engine = _engine(qmc.Sobol, d, seed, scramble=True)
-        with warnings.catch_warnings():  # not a power of 2: the balance is lost, the sample is still valid
-            warnings.simplefilter("ignore", UserWarning)
-            u = engine.random(samples)
+        u = _sobol(qmc, d, seed, samples)
     return np.column_stack([p.from_unit(u[:, k]) for k, p in enumerate(parameters)])
+
+
+def _sobol(qmc, d: int, seed: int, samples: int) -> NDArray[np.float64]:
+    """(samples, d) points of a scrambled Sobol' sequence seeded by ``seed``."""
+    engine = _engine(qmc.Sobol, d, seed, scramble=True)
+    with warnings.catch_warnings():  # not a power of 2: the balance is lost, the sample is still valid
+        warnings.simplefilter("ignore", UserWarning)
+        return engine.random(samples)
 
 
 def _engine(cls, d: int, seed: int, **options):

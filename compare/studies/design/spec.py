@@ -44,10 +44,13 @@ class DesignStudy:
     base_path : Path or None      where the base case's relative files are found from
     base_kind : str               "workspace", "trajectory" or "pose"
     parameters : tuple of Parameter
-    method : str                  "grid", "latin" or "sobol"
-    samples : int or None
+    method : str                  "grid", "latin", "sobol" or "saltelli"
+    samples : int or None         a saltelli design's base sample N (it runs N (n_parameters + 2) designs)
     seed : int
-    constraints : tuple of Constraint
+    constraints : tuple of Constraint   on the parameters: applied to the sample
+    result_constraints : tuple of Constraint   naming a result column: applied to the rows (a
+                                  design that breaks one is kept, marked, and left out of the best
+                                  and the Pareto front; compare.studies.design.constraints)
     models : tuple of str         ("analytic", "fem") or one of them
     regular_workspace : bool      the largest regular workspace per design (a workspace base)
     masses : bool                 the base case gives masses (a moving mass per design)
@@ -85,6 +88,12 @@ class DesignStudy:
     sampled: int = 0
     no_workers_s: float = 60.0
     spatial: bool = False
+    result_constraints: tuple = ()
+
+    @property
+    def saltelli(self) -> bool:
+        """The sample is a Saltelli design (Sobol' indices in the summary)."""
+        return self.method == "saltelli"
 
     @property
     def names(self) -> list[str]:
@@ -124,7 +133,6 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
     parameters = _parameters(root.section("parameters"), base)
     _refuse_result_names(parameters)
     method, samples, seed = _sampling(root.section("sampling", required=False), parameters)
-    constraints = _constraints(root.raw("constraints", []), [p.name for p in parameters])
     models = _models(root.raw("models", list(MODELS)))
     masses = base_case.masses is not None
     spatial = bool(base_case.spatial)
@@ -150,6 +158,14 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
     from compare.studies.design.columns import columns
 
     result_columns = columns([p.name for p in parameters], models, regular, masses, spatial)
+    every = _constraints(root.raw("constraints", []), [p.name for p in parameters], result_columns, masses)
+    constraints = [c for c in every if not c.on_results]
+    on_results = tuple(c for c in every if c.on_results)
+    if method == "saltelli" and constraints:
+        k = every.index(constraints[0])
+        raise CaseError(f"constraints[{k}]: a saltelli sample keeps every design (its estimators pair the rows of "
+                        f"its matrices): a constraint on the parameters ({constraints[0].text!r}) would take designs "
+                        "out; use latin or sobol sampling, or constrain results only", f"constraints[{k}]")
     objectives, pareto = _objectives(root, result_columns, models, masses)
     root.close()
 
@@ -158,9 +174,10 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
     values = sample(parameters, method, samples, seed)
     keep = np.ones(len(values), dtype=bool)
     columns_by_name = {p.name: values[:, k] for k, p in enumerate(parameters)}
-    for k, c in enumerate(constraints):
+    for c in constraints:
         keep &= c.holds(columns_by_name)
         if not keep.any():
+            k = every.index(c)
             raise CaseError(f"constraints[{k}]: no design of the sample meets {c.text!r} (with the constraints "
                             "before it)", f"constraints[{k}]")
     study = DesignStudy(name=name, path=path, base=base, base_path=base_path, base_kind=base_case.study.kind,
@@ -168,7 +185,7 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
                         constraints=tuple(constraints), models=models, regular_workspace=regular, masses=masses,
                         objectives=objectives, pareto=pareto, target_task_s=target, limits=case_limits,
                         values=values[keep], ids=np.flatnonzero(keep).astype(np.int64), sampled=len(values),
-                        no_workers_s=no_workers, spatial=spatial)
+                        no_workers_s=no_workers, spatial=spatial, result_constraints=on_results)
     _check_ends(study)
     return study
 
@@ -357,18 +374,33 @@ def _sampling(section: Section | None, parameters: list[Parameter]) -> tuple[str
 
 
 def _count(parameters: list[Parameter], method: str, samples: int | None) -> int:
+    if method == "saltelli":
+        return int(samples) * (len(parameters) + 2)
     if method != "grid":
         return int(samples)
     return math.prod(len(p.values) if p.values is not None else p.points for p in parameters)
 
 
-def _constraints(raw: Any, names: list[str]) -> list[Constraint]:
+def _constraints(raw: Any, names: list[str], columns: list[str], masses: bool) -> list[Constraint]:
+    """The constraints, each on the parameters or on the result ``columns`` (the numeric ones)."""
     if not isinstance(raw, list):
-        raise CaseError("constraints: a list of inequalities, e.g. - \"bar_length >= 1.5 * rail_distance\"",
-                        "constraints")
+        raise CaseError("constraints: a list of inequalities, e.g. - \"bar_length >= 1.5 * rail_distance\" or "
+                        "- \"moving_mass_kg <= 80\"", "constraints")
     if len(raw) > 100:
         raise CaseError("constraints: at most 100", "constraints")
-    return [parse_constraint(text, names, f"constraints[{k}]") for k, text in enumerate(raw)]
+    from compare.studies.design.columns import NOT_OBJECTIVES
+
+    results = [c for c in columns if c not in names and c not in NOT_OBJECTIVES]
+    out = []
+    for k, text in enumerate(raw):
+        where = f"constraints[{k}]"
+        try:
+            out.append(parse_constraint(text, names, where, results))
+        except CaseError as exc:
+            if masses or "mass" not in str(text):
+                raise
+            raise CaseError(f"{exc} (the base case has no masses block: no mass per design)", where) from None
+    return out
 
 
 def _models(raw: Any) -> tuple:

@@ -17,6 +17,22 @@ def _ok(rows: list[dict]) -> list[dict]:
     return [r for r in rows if r is not None and r["status"] == STATUS_OK]
 
 
+def broken(study, rows: list[dict]) -> dict[int, list[str]]:
+    """design -> the texts of the result constraints its row breaks, for the rows with a valid
+    pose that break one (compare.studies.design.constraints.breaches)."""
+    from compare.studies.design.constraints import breaches
+
+    ok = _ok(rows)
+    return {r["design"]: texts for r, texts in zip(ok, breaches(study.result_constraints, ok)) if texts}
+
+
+def eligible(study, rows: list[dict]) -> list[dict]:
+    """The rows with a valid pose that meet every result constraint: those the best designs and
+    the Pareto front are chosen from."""
+    out = broken(study, rows)
+    return [r for r in _ok(rows) if r["design"] not in out]
+
+
 def pareto_front(x: np.ndarray, y: np.ndarray, goals: tuple[str, str]) -> np.ndarray:
     """Indices of the non-dominated points of (x, y) under ``goals`` ("min"/"max" each), in
     increasing x.  A point is dominated when another is at least as good in both and better in
@@ -73,11 +89,15 @@ def spearman(a: np.ndarray, b: np.ndarray) -> float | None:
 def summarize(result) -> dict[str, Any]:
     study, rows = result.study, result.rows
     ok = _ok(rows)
+    breaking = broken(study, rows)
+    meeting = [r for r in ok if r["design"] not in breaking]
     names = study.names
     kinds = [status_kind(r["status"]) for r in rows if r is not None]  # the journal refuses any other
     counts = {"sampled": study.sampled, "after_constraints": len(study.ids), "ok": len(ok),
               "no_valid_pose": kinds.count("no valid pose"), "invalid": kinds.count("invalid"),
               "failed": kinds.count("failed")}
+    if study.result_constraints:
+        counts["breaking_result_constraints"] = len(breaking)
 
     def design(r: dict) -> dict:
         return {"design": r["design"], "parameters": {n: r[n] for n in names},
@@ -85,7 +105,7 @@ def summarize(result) -> dict[str, Any]:
 
     best = {}
     for column, goal in study.objectives.items():
-        finite = [r for r in ok if math.isfinite(r[column])]
+        finite = [r for r in meeting if math.isfinite(r[column])]
         if not finite:
             best[column] = None
             continue
@@ -103,9 +123,12 @@ def summarize(result) -> dict[str, Any]:
         "models": list(study.models), "regular_workspace": study.regular_workspace,
         "designs": counts, "objectives": dict(study.objectives), "best": best,
     }
+    if study.result_constraints:
+        out["result_constraints"] = [{"constraint": c.text, "broken_by": sum(c.text in t for t in breaking.values())}
+                                     for c in study.result_constraints]
     if study.pareto:
         xc, yc = study.pareto
-        pts = [r for r in ok if math.isfinite(r[xc]) and math.isfinite(r[yc])]
+        pts = [r for r in meeting if math.isfinite(r[xc]) and math.isfinite(r[yc])]
         x = np.array([r[xc] for r in pts])
         y = np.array([r[yc] for r in pts])
         front = pareto_front(x, y, (study.objectives[xc], study.objectives[yc])) if pts else np.zeros(0, int)
@@ -119,6 +142,10 @@ def summarize(result) -> dict[str, Any]:
     out["sensitivity"] = {"method": "Spearman rank correlation of each parameter with each objective over the "
                                     "designs with a valid pose (+1: the objective grows with the parameter)",
                           "values": sens, "coupled_by_constraints": coupled(study.constraints)}
+    if study.saltelli:
+        from compare.studies.design import sobol
+
+        out["sobol"] = sobol.summary(rows, names, numeric_columns(study))
     if "fem_vs_analytic_max" in (ok[0] if ok else {}):
         gaps = [(r["fem_vs_analytic_max"], r["design"]) for r in ok if math.isfinite(r["fem_vs_analytic_max"])]
         if gaps:
@@ -128,6 +155,15 @@ def summarize(result) -> dict[str, Any]:
     out["execution"] = result.execution.describe()
     out["results"] = str(result.journal) if result.journal else None
     return out
+
+
+def numeric_columns(study) -> list[str]:
+    """The result columns that are numbers a design computes (not its number, its parameters,
+    its status or its pose counts)."""
+    from compare.studies.design.evaluate import Evaluator
+
+    skip = {"design", "status", "poses", "valid_poses", *study.names}
+    return [c for c in Evaluator.of(study).columns if c not in skip]
 
 
 def coupled(constraints) -> list[dict[str, Any]]:
@@ -163,6 +199,10 @@ def blocks(s: dict[str, Any]) -> list:
             f"{s['sampling']['method']}, {d['sampled'] - d['after_constraints']} left out by the constraints; "
             f"{d['no_valid_pose']} reach no pose, {d['invalid']} invalid, {d['failed']} failed); each over "
             f"{s['base']['poses']} poses of the base {s['base']['kind']}, models: {', '.join(s['models'])}."]
+    if s.get("result_constraints"):
+        parts = ", ".join(f"{e['constraint']!r} ({e['broken_by']})" for e in s["result_constraints"])
+        head.append(f"{d['breaking_result_constraints']} of the {d['ok']} break a constraint on the results: {parts}; "
+                    "they are kept in the results, marked, and left out of the best designs and the Pareto front.")
     gap = s.get("fem_vs_analytic")
     if gap:
         head.append(f"FE = analytic to {num(gap['max'], '.1e')} over every design (largest relative difference, "
@@ -186,6 +226,12 @@ def blocks(s: dict[str, Any]) -> list:
     sens = s["sensitivity"]["values"]
     out.append(("table", "Sensitivity: Spearman rank correlation, parameter -> objective",
                 ["objective", *names], [[c, *(num(v, "+.2f") for v in sens[c].values())] for c in sens]))
+    if s.get("sobol"):
+        sob = s["sobol"]["values"]
+        out.append(("table", f"Sensitivity: Sobol' indices S1 / ST (first order / total, Saltelli design of "
+                             f"{s['sobol']['base_samples']} base points), parameter -> objective",
+                    ["objective", *names], [[c, *(f"{num(v['S1'], '.2f')} / {num(v['ST'], '.2f')}"
+                                                  for v in sob[c].values())] for c in s["objectives"]]))
     notes = [f"note: the constraint {e['constraint']!r} couples {', '.join(e['parameters'][:-1])} and "
              f"{e['parameters'][-1]} (only some combinations are sampled): their rank correlations are not "
              "independent, each carries part of the others' effect."
@@ -213,5 +259,10 @@ def render_csv(result) -> str:
     from compare.studies.design.evaluate import Evaluator
 
     columns = Evaluator.of(result.study).columns
+    rows = [r for r in result.rows if r is not None]
+    if result.study.result_constraints:  # the mark: which result constraints a design breaks
+        breaking = broken(result.study, rows)
+        columns = columns + ["broken_constraints"]
+        rows = [{**r, "broken_constraints": "; ".join(breaking.get(r["design"], []))} for r in rows]
     header = encode(columns, [dict(zip(columns, columns))])
-    return header + encode(columns, [r for r in result.rows if r is not None])
+    return header + encode(columns, rows)
