@@ -58,12 +58,17 @@ def run_design(args, path: Path, doc, limits) -> int:
     stdout = Stdout()
     stdout.write(text)
     interrupts.outputs["folder"] = str(out)
+    from compare.studies.design.datafiles import plan
+
+    data_files, notes = plan(study.outputs, study.base_kind, stem)
     with OutputSet(out, inputs=[path, *( [study.base_path] if study.base_path else [])]) as staged:
-        write_outputs(staged.folder, result, summary, stem, args.plot_format)
+        write_outputs(staged.folder, result, summary, stem, args.plot_format, data_files)
     interrupts.outputs["committed"] = staged.committed
     if not args.quiet:
         say(f"wrote {len(staged.committed)} files to {out}: " + ", ".join(p.name for p in staged.committed) +
             f" (and the results, {stem}_designs.csv)")
+    for note in notes:
+        say(note)
     if stdout.error:
         say(f"error: cannot write the report to standard output: {stdout.error}")
         return 2
@@ -100,9 +105,12 @@ def _kept(results: Path) -> int:
         return 0
 
 
-def write_outputs(folder: Path, result, summary: dict, stem: str, plot_format: str = "png") -> list[Path]:
+def write_outputs(folder: Path, result, summary: dict, stem: str, plot_format: str = "png",
+                  data_files: tuple = ()) -> list[Path]:
     """The summary (JSON, text, Markdown), the Pareto and scatter figures, and the best design's
-    workspace (or trajectory) outputs in ``<stem>_best/`` (the first objective's best design)."""
+    workspace (or trajectory) outputs in ``<stem>_best/`` (the first objective's best design);
+    ``data_files`` ("parquet", "netcdf"): the rows as ``<stem>.parquet`` and the best design's
+    maps as ``<stem>_best.nc`` (compare.studies.design.datafiles)."""
     from compare.outputs.figures import save
     from compare.outputs.jsonout import dumps
     from compare.cli.writes import _write_text, write_study_outputs
@@ -116,6 +124,10 @@ def write_outputs(folder: Path, result, summary: dict, stem: str, plot_format: s
     if summary.get("pareto") and summary["pareto"]["front"]:
         written.append(save(figure_pareto(result, summary), folder / f"{stem}_pareto.{plot_format}", plot_format))
     written.append(save(figure_scatter(result, summary), folder / f"{stem}_scatter.{plot_format}", plot_format))
+    if "parquet" in data_files:
+        from compare.studies.design.parquet import write_parquet
+
+        written.append(write_parquet(folder / f"{stem}.parquet", result, summary))
     first = next(iter(summary["best"].values()), None)
     if first is not None:
         import dataclasses
@@ -136,5 +148,9 @@ def write_outputs(folder: Path, result, summary: dict, stem: str, plot_format: s
         module_summary = trajectory_summary if case.study.kind == "trajectory" else workspace_summary
         if case.study.kind != "pose":
             write_study_outputs(best, sweep, module_summary(sweep), None, plot_format)
+            if "netcdf" in data_files and sweep.valid.any():
+                from compare.studies.design.netcdf import write_netcdf
+
+                written.append(write_netcdf(folder / f"{stem}_best.nc", sweep, case.name))
         written.append(best)
     return written

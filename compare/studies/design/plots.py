@@ -9,25 +9,11 @@ import numpy as np
 from compare.outputs.figures import pyplot
 from compare.studies.design.summary import _ok, broken
 
-_COLUMN_UNITS = {"moving_mass_kg": "kg", "bar_mass_kg": "kg", "fem_vs_analytic_max": "relative", "poses": "-",
-                 "valid_poses": "-"}
-
-
 def _label(column: str, parameters: dict | None = None) -> str:
     """``column (unit)`` for a result column or a parameter (``parameters``: name -> unit)."""
-    from compare.studies.indices import UNITS as INDEX_UNITS
+    from compare.studies.design.units import column_unit
 
-    if parameters and column in parameters:
-        return f"{column} ({parameters[column] or '?'})"
-    # the longest index name inside the column: rot_ellipsoid_major (rad/(N m)) holds ellipsoid_major (m/N)
-    found = [name for name in INDEX_UNITS if f"_{name}_" in f"_{column}_"]
-    if found:
-        return f"{column} ({INDEX_UNITS[max(found, key=len)]})"
-    if column.startswith(("circle_radius_m", "square_side_m")):
-        return f"{column} (m)"
-    if column.startswith("fraction_within_spec"):
-        return f"{column} (-)"
-    return f"{column} ({_COLUMN_UNITS.get(column, '?')})"
+    return f"{column} ({column_unit(column, parameters) or '?'})"
 
 
 def _short(value: float, _pos=None) -> str:

@@ -60,6 +60,8 @@ class DesignStudy:
     no_workers_s : float          how long a study waits with no Dask worker before it stops
     spatial : bool                the base case's machine is spatial (6 DOF): its global indices are the
                                   spatial ones (compare.studies.indices.SPATIAL_GLOBAL)
+    outputs : dict                "parquet", "netcdf" -> True (asked for), False (not wanted) or None (the
+                                  default: where installed; compare.studies.design.datafiles)
     limits : Limits
     values : (n_designs, n_parameters) ndarray   the sampled designs that meet the constraints
     ids : (n_designs,) int ndarray               their numbers in the full sample
@@ -89,6 +91,7 @@ class DesignStudy:
     no_workers_s: float = 60.0
     spatial: bool = False
     result_constraints: tuple = ()
+    outputs: dict = field(default_factory=dict)
 
     @property
     def saltelli(self) -> bool:
@@ -167,6 +170,7 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
                         f"its matrices): a constraint on the parameters ({constraints[0].text!r}) would take designs "
                         "out; use latin or sobol sampling, or constrain results only", f"constraints[{k}]")
     objectives, pareto = _objectives(root, result_columns, models, masses)
+    outputs = _outputs(root.section("outputs", required=False), base_case.study.kind)
     root.close()
 
     count = _count(parameters, method, samples)
@@ -185,7 +189,8 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
                         constraints=tuple(constraints), models=models, regular_workspace=regular, masses=masses,
                         objectives=objectives, pareto=pareto, target_task_s=target, limits=case_limits,
                         values=values[keep], ids=np.flatnonzero(keep).astype(np.int64), sampled=len(values),
-                        no_workers_s=no_workers, spatial=spatial, result_constraints=on_results)
+                        no_workers_s=no_workers, spatial=spatial, result_constraints=on_results,
+                        outputs=outputs)
     _check_ends(study)
     return study
 
@@ -452,6 +457,32 @@ def _objectives(root: Section, columns: list[str], models: tuple, masses: bool) 
         raise CaseError("pareto: two of the objectives, [x, y] (e.g. [moving_mass_kg, min_k_trans_min_fem])",
                         "pareto")
     return objectives, tuple(pareto)
+
+
+def _outputs(section: Section | None, base_kind: str) -> dict:
+    """``outputs: {parquet: true, netcdf: true}``: the data files asked for (True), refused here
+    where their libraries are missing (the optional extra ``data``), or not wanted (False)."""
+    from compare.studies.design import datafiles
+
+    out: dict = {kind: None for kind in datafiles.KINDS}
+    if section is None:
+        return out
+    for kind in datafiles.KINDS:
+        if not section.has(kind):
+            continue
+        where = section.key_path(kind)
+        value = section.raw(kind)
+        if not isinstance(value, bool):
+            raise CaseError(f"{where}: must be true or false", where)
+        if value and kind == "netcdf" and base_kind == "pose":
+            raise CaseError(f"{where}: the base case is one pose: there is no map to write (a workspace or "
+                            "trajectory base has one)", where)
+        gone = datafiles.missing(kind) if value else []
+        if gone:
+            raise CaseError(datafiles.refusal(kind, gone), where)
+        out[kind] = value
+    section.close()
+    return out
 
 
 def design_case_data(study: DesignStudy, values: NDArray) -> dict:

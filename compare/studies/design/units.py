@@ -1,5 +1,6 @@
 """The unit of a design parameter, read off the key paths it sets (docs/case-files.md: SI
-inside, degrees only in keys ending ``_deg``).  A figure labels each parameter axis with it."""
+inside, degrees only in keys ending ``_deg``), and of a result column.  A figure labels each
+axis with it; the Parquet file of a study carries them in its metadata."""
 from __future__ import annotations
 
 _BY_KEY = {
@@ -63,3 +64,31 @@ def parameter_unit(targets) -> str | None:
     ``(parts, spelled, times, plus)``), where they agree; None where unknown or mixed."""
     units = {unit_of(list(t[0])) for t in targets}
     return units.pop() if len(units) == 1 else None
+
+
+_COLUMN_UNITS = {"moving_mass_kg": "kg", "bar_mass_kg": "kg", "fem_vs_analytic_max": "relative", "poses": "-",
+                 "valid_poses": "-"}
+
+
+def column_unit(column: str, parameters: dict | None = None) -> str | None:
+    """The unit of a result column or (``parameters``: name -> unit) a parameter; None where
+    unknown (a text column, a parameter of mixed keys).
+
+    >>> column_unit("min_k_trans_min_fem"), column_unit("max_rot_ellipsoid_major_fem"), column_unit("square_side_m_fem")
+    ('N/m', 'rad/(N m)', 'm')
+    >>> column_unit("area", {"area": "m^2"}), column_unit("status")
+    ('m^2', None)
+    """
+    from compare.studies.indices import UNITS as INDEX_UNITS
+
+    if parameters and column in parameters:
+        return parameters[column]
+    # the longest index name inside the column: rot_ellipsoid_major (rad/(N m)) holds ellipsoid_major (m/N)
+    found = [name for name in INDEX_UNITS if f"_{name}_" in f"_{column}_"]
+    if found:
+        return INDEX_UNITS[max(found, key=len)]
+    if column.startswith(("circle_radius_m", "square_side_m")):
+        return "m"
+    if column.startswith("fraction_within_spec"):
+        return "-"
+    return _COLUMN_UNITS.get(column)
