@@ -72,6 +72,7 @@ nav:
   - Dynamics: dynamics.md
   - Stiffness under load: loaded.md
   - Design studies: design-studies.md
+  - Design studies as data: design-data.md
   - What each assumption costs: assumptions.md
   - Verification: verification.md
   - Speed: speed.md

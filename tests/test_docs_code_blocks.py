@@ -48,6 +48,7 @@ SET_UP = {
     'python -m pip install -e ".[test]" && python -m pytest -q':
         "the test suite itself: CI runs this exact command",
     'pip install -e ".[docs]"': "installs the docs extra (CI: .ci/run, then mkdocs build --strict)",
+    'pip install -e ".[data]"': "installs the data extra (CI: .ci/run, then the Parquet and NetCDF tests)",
 }
 # Commands that are not set-up but cannot run inside the test suite.
 NOT_RUN = {
@@ -152,7 +153,10 @@ def commands(block: Block) -> list[Command]:
 
 
 ALL = [b for path in doc_files() for b in blocks(path)]
-PYTHON = [b for b in ALL if b.lang == "python"]
+IN_ORDER = {"docs/design-data.md": "a notebook-style walk through a finished study: its blocks run one after the "
+                                   "other on a small study by tests/test_design_data_walkthrough.py"}
+# Pages whose ```python blocks are the cells of one session (each needs the ones before it).
+PYTHON = [b for b in ALL if b.lang == "python" and b.path.relative_to(ROOT).as_posix() not in IN_ORDER]
 SHELL_BLOCKS = [b for b in ALL if b.lang in SHELL]
 
 
