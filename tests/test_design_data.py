@@ -167,3 +167,32 @@ def test_outputs_is_checked():
     pose = {k: v for k, v in base.items() if k != "workspace"} | {"pose": {"y": 0.0, "z": 0.3, "phi_deg": 0.0}}
     with pytest.raises(CaseError, match=r"outputs\.netcdf: the base case is one pose"):
         parse_design(design(base=pose, outputs={"netcdf": True}, regular_workspace=False), None)
+
+
+@pytest.mark.slow
+def test_the_cli_writes_both_files_of_a_saltelli_study_with_a_result_constraint(tmp_path):
+    """End to end (``python -m compare design.yaml --out``, a local cluster of one worker): 16
+    Saltelli designs, a mass cap, outputs asked for -- the Parquet file holds every design of the
+    CSV journal, the NetCDF file the best design's 7 x 3 map, the JSON summary the Sobol' block."""
+    import subprocess
+
+    import pandas as pd
+
+    from conftest import ROOT
+    from test_design_sobol import saltelli_study
+
+    data = saltelli_study(4) | {"constraints": ["moving_mass_kg <= 90"], "outputs": {"parquet": True, "netcdf": True}}
+    path = tmp_path / "salt.yaml"
+    path.write_text(json.dumps(data))
+    out = tmp_path / "out"
+    proc = subprocess.run([sys.executable, "-m", "compare", str(path), "--out", str(out), "--workers", "1", "--quiet"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    frame = pd.read_parquet(out / "salt.parquet")
+    journal = pd.read_csv(out / "salt_designs.csv")
+    assert frame["design"].tolist() == sorted(journal["design"]) == list(range(16))
+    assert (frame["moving_mass_kg"] > 90).sum() == (~frame["meets_constraints"]).sum() > 0
+    with xr.open_dataset(out / "salt_best.nc") as ds:
+        assert ds.sizes == {"y": 7, "z": 3}
+    summary = json.loads((out / "salt.json").read_text())
+    assert summary["sobol"]["values"]["moving_mass_kg"]["E"] == {"S1": 0.0, "ST": 0.0}

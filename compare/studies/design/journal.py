@@ -9,7 +9,8 @@ which a reader must list and merge.  The numbers are written with ``repr`` (17 s
 digits), so reading back gives the same doubles bit for bit; the file opens in any tool (pandas,
 a spreadsheet, pyarrow.csv) without a new dependency.  At ~80 columns a row is ~1.5 kB: 10^6
 designs are ~1.5 GB, where one conversion to Parquet (pandas.read_csv(...).to_parquet) is
-cheap beside the study.
+cheap beside the study -- and the finished study is written as Parquet too, where pyarrow is
+installed (compare.studies.design.parquet).
 
 Beside it, ``<stem>_study.json`` names the study the rows belong to (a fingerprint of the base
 case, the parameters and the sample): a changed study in the same folder is refused, not mixed.
