@@ -126,6 +126,21 @@ def test_netcdf_maps_slice_by_coordinate(best_sweep, tmp_path):
         assert row.dims == ("y",) and len(row) == 7
 
 
+def test_netcdf_of_a_trajectory_runs_along_its_points(tmp_path):
+    """A trajectory base: the variables along ``point``, the pose coordinates beside it; the
+    circle of radius 0.15 m about (0, 0.3) m (cases/example2.yaml) at the points' y and z."""
+    from compare.casefiles.case import parse_case
+    from compare.studies.design.netcdf import write_netcdf
+    from compare.studies.sweep import run_sweep
+
+    base = {k: v for k, v in design()["base"].items() if k != "workspace"}
+    base["trajectory"] = {"circle": {"centre": [0.0, 0.3], "radius": 0.15, "points": 8}, "phi_deg": 0.0}
+    sweep = run_sweep(parse_case(base, None), progress=False)
+    with xr.open_dataset(write_netcdf(tmp_path / "t.nc", sweep)) as ds:
+        assert ds.sizes == {"point": 8} and ds.k_trans_min_fem.dims == ("point",)
+        assert np.allclose(np.hypot(ds.y, ds.z - 0.3), 0.15, rtol=1e-12) and ds.y.attrs["units"] == "m"
+
+
 def test_a_requested_file_without_its_library_is_refused_at_once(monkeypatch):
     """outputs.parquet: true where pyarrow does not import: one line naming the key, the missing
     module and the extra, before any design runs."""
