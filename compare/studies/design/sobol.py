@@ -90,11 +90,13 @@ def summary(rows: list[dict], names: list[str], columns: list[str]) -> dict:
     """The summary's ``sobol`` block: per result column, each parameter's ``S1`` and ``ST``
     (None where unknown) over ``rows`` (every design's row in design order, None for a design
     without a row: its point is left out)."""
+    from compare.studies.design.evaluate import STATUS_OK
+
     d = len(names)
     values: dict[str, dict] = {}
     used = {}
     for column in columns:
-        y = np.array([np.nan if r is None or r["status"] != "ok" else float(r[column]) for r in rows])
+        y = np.array([np.nan if r is None or r["status"] != STATUS_OK else float(r[column]) for r in rows])
         found = sobol_indices(y, d)
         used[column] = found["n"]
         values[column] = {name: {"S1": _clean(found["S1"][k]), "ST": _clean(found["ST"][k])}
