@@ -9,6 +9,7 @@ import numpy as np
 from compare.outputs.figures import pyplot
 from compare.studies.design.summary import _ok, broken
 
+
 def _label(column: str, parameters: dict | None = None) -> str:
     """``column (unit)`` for a result column or a parameter (``parameters``: name -> unit)."""
     from compare.studies.design.units import column_unit

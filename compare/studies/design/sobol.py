@@ -86,22 +86,22 @@ def sobol_indices(y: NDArray, d: int) -> dict:
     return {"S1": first, "ST": total, "n": n, "variance": variance}
 
 
-def summary(rows: list[dict], names: list[str], columns: list[str]) -> dict:
-    """The summary's ``sobol`` block: per result column, each parameter's ``S1`` and ``ST``
-    (None where unknown) over ``rows`` (every design's row in design order, None for a design
-    without a row: its point is left out)."""
-    from compare.studies.design.evaluate import STATUS_OK
-
+def summary(outputs: dict[str, NDArray], names: list[str]) -> dict:
+    """The summary's ``sobol`` block of a Saltelli design of the parameters ``names``:
+    ``outputs`` maps each result column to its values (N (d + 2),) in design order (NaN where a
+    design has no value: its point is left out); per column, each parameter's ``S1`` and ``ST``
+    (None where unknown)."""
     d = len(names)
     values: dict[str, dict] = {}
     used = {}
-    for column in columns:
-        y = np.array([np.nan if r is None or r["status"] != STATUS_OK else float(r[column]) for r in rows])
+    n_designs = 0
+    for column, y in outputs.items():
         found = sobol_indices(y, d)
+        n_designs = len(y)
         used[column] = found["n"]
         values[column] = {name: {"S1": _clean(found["S1"][k]), "ST": _clean(found["ST"][k])}
                           for k, name in enumerate(names)}
-    return {"method": METHOD, "base_samples": len(rows) // (d + 2), "points_used": used, "values": values}
+    return {"method": METHOD, "base_samples": n_designs // (d + 2), "points_used": used, "values": values}
 
 
 def _clean(value: float) -> float | None:

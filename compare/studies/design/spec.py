@@ -402,7 +402,7 @@ def _constraints(raw: Any, names: list[str], columns: list[str], masses: bool) -
         try:
             out.append(parse_constraint(text, names, where, results))
         except CaseError as exc:
-            if masses or "mass" not in str(text):
+            if masses or "mass" not in str(text) or "is not a parameter" not in str(exc):
                 raise
             raise CaseError(f"{exc} (the base case has no masses block: no mass per design)", where) from None
     return out

@@ -26,13 +26,6 @@ def broken(study, rows: list[dict]) -> dict[int, list[str]]:
     return {r["design"]: texts for r, texts in zip(ok, breaches(study.result_constraints, ok)) if texts}
 
 
-def eligible(study, rows: list[dict]) -> list[dict]:
-    """The rows with a valid pose that meet every result constraint: those the best designs and
-    the Pareto front are chosen from."""
-    out = broken(study, rows)
-    return [r for r in _ok(rows) if r["design"] not in out]
-
-
 def pareto_front(x: np.ndarray, y: np.ndarray, goals: tuple[str, str]) -> np.ndarray:
     """Indices of the non-dominated points of (x, y) under ``goals`` ("min"/"max" each), in
     increasing x.  A point is dominated when another is at least as good in both and better in
@@ -145,7 +138,10 @@ def summarize(result) -> dict[str, Any]:
     if study.saltelli:
         from compare.studies.design import sobol
 
-        out["sobol"] = sobol.summary(rows, names, numeric_columns(study))
+        valid = [r is not None and r["status"] == STATUS_OK for r in rows]
+        outputs = {c: np.array([float(r[c]) if good else np.nan for r, good in zip(rows, valid)])
+                   for c in numeric_columns(study)}
+        out["sobol"] = sobol.summary(outputs, names)
     if "fem_vs_analytic_max" in (ok[0] if ok else {}):
         gaps = [(r["fem_vs_analytic_max"], r["design"]) for r in ok if math.isfinite(r["fem_vs_analytic_max"])]
         if gaps:
