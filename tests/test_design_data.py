@@ -145,8 +145,8 @@ def test_a_requested_file_without_its_library_is_refused_at_once(monkeypatch):
     """outputs.parquet: true where pyarrow does not import: one line naming the key, the missing
     module and the extra, before any design runs."""
     monkeypatch.setitem(sys.modules, "pyarrow", None)
-    with pytest.raises(CaseError, match=r'outputs\.parquet: needs pyarrow, not installed here: pip install '
-                                        r'"pkm-stiffness\[data\]"') as info:
+    with pytest.raises(CaseError, match=r'outputs\.parquet: needs pyarrow, not installed here \(the extra "data": '
+                                        r'pip install -e "\.\[data\]" in the checkout') as info:
         parse_design(design(outputs={"parquet": True}), None)
     assert info.value.path == "outputs.parquet"
 
@@ -168,8 +168,8 @@ def test_by_default_a_missing_library_is_a_note_and_the_csv_still_written(monkey
     monkeypatch.setitem(sys.modules, "pyarrow", None)
     write, notes = datafiles.plan({"parquet": None, "netcdf": None}, "workspace", "st")
     assert write == ["netcdf"]
-    assert notes == ['note: no st.parquet: pyarrow not installed (pip install "pkm-stiffness[data]" adds it); the '
-                     'rows are in st_designs.csv']
+    assert notes == ['note: no st.parquet: pyarrow not installed (the extra "data": pip install -e ".[data]" in the '
+                     'checkout, or pip install pyarrow xarray); the rows are in st_designs.csv']
     assert datafiles.plan({"parquet": False, "netcdf": None}, "pose", "st") == ([], [])
 
 

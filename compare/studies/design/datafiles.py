@@ -2,7 +2,7 @@
 row, :mod:`.parquet`) and ``<stem>_best.nc`` (the best design's maps, :mod:`.netcdf`).
 
 They need the optional extra ``data`` (pyarrow; xarray, with pandas, writing NetCDF through
-scipy, a base dependency): ``pip install "pkm-stiffness[data]"``, about 270 MB that a plain
+scipy, a base dependency): ``pip install -e ".[data]"`` in a checkout, about 270 MB that a plain
 install does not carry.  The design file's ``outputs: {parquet: true, netcdf: true}`` asks for
 them: where the extra is missing such a study is refused before any design runs (exit 2).  Left
 out (the default), each is written where its libraries are installed, else a note says why it is
@@ -15,7 +15,7 @@ import importlib
 KINDS = ("parquet", "netcdf")
 NEEDS = {"parquet": ("pyarrow",), "netcdf": ("xarray",)}
 """The modules each file needs (xarray brings pandas; its NetCDF engine is scipy's netcdf3)."""
-EXTRA = 'pip install "pkm-stiffness[data]"'
+EXTRA = 'the extra "data": pip install -e ".[data]" in the checkout, or pip install pyarrow xarray'
 
 
 def missing(kind: str) -> list[str]:
@@ -31,8 +31,8 @@ def missing(kind: str) -> list[str]:
 
 def refusal(kind: str, modules: list[str]) -> str:
     """The one-line reason a requested file cannot be written."""
-    return (f"outputs.{kind}: needs {' and '.join(modules)}, not installed here: {EXTRA} (or leave outputs.{kind} "
-            f"out: the rows are in the CSV results file either way)")
+    return (f"outputs.{kind}: needs {' and '.join(modules)}, not installed here ({EXTRA}); or leave "
+            f"outputs.{kind} out: the rows are in the CSV results file either way")
 
 
 def file_name(kind: str, stem: str) -> str:
@@ -51,6 +51,6 @@ def plan(requested: dict, base_kind: str, stem: str) -> tuple[list[str], list[st
         if not gone:
             write.append(kind)
         elif asked is None:
-            notes.append(f"note: no {file_name(kind, stem)}: {' and '.join(gone)} not installed ({EXTRA} adds it); the "
+            notes.append(f"note: no {file_name(kind, stem)}: {' and '.join(gone)} not installed ({EXTRA}); the "
                          f"rows are in {stem}_designs.csv")
     return write, notes
