@@ -164,6 +164,8 @@ class Case:
     """``indices.length_scale`` (m): L_c of the homogenized K; None: the machine's size."""
     masses: Any = None
     """compare.studies.dynamics.Masses of the ``masses`` block, or None."""
+    loaded: bool = False
+    """``analysis.loaded``: also the stiffness under the case's wrench (as ``--loaded``)."""
 
     @property
     def spatial(self) -> bool:
@@ -455,8 +457,12 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
                                  case_size(params, machine))
     analysis = root.section("analysis", required=False)
     max_condition = DEFAULT_MAX_CONDITION
+    loaded = False
     if analysis is not None:
         max_condition = analysis.number("max_condition", DEFAULT_MAX_CONDITION, positive=True)
+        loaded = analysis.raw("loaded", False)
+        if not isinstance(loaded, bool):
+            raise CaseError(f"analysis.loaded: must be true or false, got {short(loaded)}", "analysis.loaded")
         analysis.close()
     if spec is not None and spec.max_condition is not None and spec.max_condition > max_condition:
         raise CaseError(f"spec.max_condition: {spec.max_condition:g} is beyond analysis.max_condition = {max_condition:g}, "
@@ -474,7 +480,7 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     return Case(name=name, params=params, pose=pose, branch=branch, wrench=wrench, reference=reference,
                 fem=fem, detail=detail, max_condition=max_condition, study=study, path=path, raw=data,
                 limits=case_limits, inputs=tuple(inputs), machine=machine, spec=spec, length_scale=length_scale,
-                masses=masses)
+                masses=masses, loaded=loaded)
 
 
 def _check_coordinates(study: Study, params: RobotParameters | None, machine=None) -> None:

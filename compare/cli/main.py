@@ -185,9 +185,13 @@ def _run(args) -> int:
             raise CaseError("--bar-model: applies to the 2PRR-PPR (robot:); a machine: case gives each leg's bar "
                             "itself (for the paper's mean-area bar, give the mean area as the bar's area)")
         case = dataclasses.replace(case, params=dataclasses.replace(case.params, bar_model=args.bar_model))
-    if args.loaded and (args.convergence or case.detail is not None or case.study.kind != "pose"):
-        raise CaseError("--loaded: applies to a pose report (study: pose, no detail:); trajectories, maps, "
-                        "assumptions and convergence studies do not take it yet")
+    if case.loaded and not args.loaded:  # analysis: {loaded: true} in the case: as --loaded
+        args.loaded, flag = True, "analysis.loaded"
+    else:
+        flag = "--loaded"
+    if args.loaded and (args.convergence or case.detail is not None):
+        raise CaseError(f"{flag}: applies to a pose report, a trajectory or a map (no detail:); the assumptions "
+                        "and convergence studies do not take it yet")
     if args.convergence:
         job = _convergence(args, case)
     elif case.detail is not None:
@@ -285,13 +289,30 @@ def _study(args, case) -> Job:
             summary["modes"] = sweep_lowest(sweep, bar.advance)
     from compare.studies.dynamics import with_mode_columns
 
+    loaded = None
+    if args.loaded and sweep.valid.any():  # the stiffness under the case's wrench, per point
+        from compare.studies.loaded_maps import study_loaded
+
+        summary["loaded"], *loaded = study_loaded(sweep)
+    from compare.studies.loaded_maps import with_loaded_columns
+
     text = _render(args.format, summary, module.render_text,
-                   lambda: with_mode_columns(module.points_csv(sweep), summary.get("modes")), module.render_markdown)
+                   lambda: with_loaded_columns(with_mode_columns(module.points_csv(sweep), summary.get("modes")),
+                                               summary.get("loaded")), module.render_markdown)
     worst = summary.get("max_difference", {}).get("relative")
     if worst is None and summary.get("max_difference_relative"):
         worst = summary["max_difference_relative"]["value"]
-    return Job(text, lambda folder: write_study_outputs(folder, sweep, summary, args.scale, args.plot_format),
-               worst, "no valid point to compare FE and analytic on (every point is out of reach or singular)")
+
+    def write(folder):
+        written = write_study_outputs(folder, sweep, summary, args.scale, args.plot_format)
+        if loaded:
+            from compare.studies.loaded_figure import write_loaded_figures
+
+            written += write_loaded_figures(folder, sweep, *loaded, args.plot_format)
+        return written
+
+    return Job(text, write, worst, "no valid point to compare FE and analytic on (every point is out of reach or "
+               "singular)")
 
 
 def _assumptions(args, case) -> Job:

@@ -123,6 +123,7 @@ def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float 
     from compare.studies import trajectory
     from compare.studies import workspace
     from compare.studies.dynamics import with_mode_columns
+    from compare.studies.loaded_maps import with_loaded_columns
 
     out = Path(out_dir)
     case = sweep.case
@@ -131,7 +132,9 @@ def write_study_outputs(out_dir: str | Path, sweep, summary: dict, scale: float 
     written = [
         _write_text(out / f"{stem}.json", dumps(summary)),
         _write_text(out / f"{stem}.txt", module.render_text(summary)),
-        _write_text(out / f"{stem}_points.csv", with_mode_columns(module.points_csv(sweep), summary.get("modes"))),
+        _write_text(out / f"{stem}_points.csv", with_loaded_columns(with_mode_columns(module.points_csv(sweep),
+                                                                                     summary.get("modes")),
+                                                                   summary.get("loaded"))),
     ]
     if case.study.kind == "trajectory":
         path, _ = trajectory.plot_path(out / f"{stem}_path.{plot_format}", sweep, scale or case.study.magnification,

@@ -23,6 +23,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from compare.casefiles.axes import ROTATIONS
+
 TOLERANCE = 0.01
 """The relative change of the stiffness (or of the FE deflection) above which the report says the
 linear answer is off at the case's load."""
@@ -31,11 +33,33 @@ linear answer is off at the case's load."""
 def relative_change(K_loaded: NDArray, K_linear: NDArray) -> float:
     """The largest |lambda| of (K_L - K_0) x = lambda K_0 x (K_0 symmetric positive definite; the
     symmetric part of K_L): the largest relative change of the stiffness along any deflection."""
-    import scipy.linalg as sla
+    return float(relative_changes(np.asarray(K_loaded)[None], np.asarray(K_linear)[None])[0])
 
-    K0 = 0.5 * (K_linear + K_linear.T)
-    D = 0.5 * (K_loaded + K_loaded.T) - K0
-    return float(np.max(np.abs(sla.eigh(D, K0, eigvals_only=True))))
+
+def relative_changes(K_loaded: NDArray, K_linear: NDArray) -> NDArray[np.float64]:
+    """(n,) :func:`relative_change` at each of n poses (K_L, K_0 (n, d, d); symmetric parts):
+    K_0 = L L^T, the largest |eigenvalue| of L^-1 (K_L - K_0) L^-T.  NaN where either matrix
+    holds a NaN."""
+    K_loaded, K_linear = np.asarray(K_loaded, dtype=float), np.asarray(K_linear, dtype=float)
+    out = np.full(len(K_linear), np.nan)
+    ok = np.all(np.isfinite(K_loaded), axis=(1, 2)) & np.all(np.isfinite(K_linear), axis=(1, 2))
+    if not ok.any():
+        return out
+    K0 = 0.5 * (K_linear[ok] + np.swapaxes(K_linear[ok], 1, 2))
+    D = 0.5 * (K_loaded[ok] + np.swapaxes(K_loaded[ok], 1, 2)) - K0
+    L = np.linalg.cholesky(K0)
+    X = np.linalg.solve(L, D)  # L^-1 D
+    M = np.linalg.solve(L, np.swapaxes(X, 1, 2))  # L^-1 D^T L^-T = L^-1 D L^-T
+    out[ok] = np.max(np.abs(np.linalg.eigvalsh(0.5 * (M + np.swapaxes(M, 1, 2)))), axis=1)
+    return out
+
+
+def fem_function(machine):
+    """The FE loaded-state function of a planar or spatial machine description
+    (:mod:`compare.models.loaded_fem`)."""
+    from compare.models import loaded_fem
+
+    return loaded_fem.loaded_spatial_fem_stiffness if machine.n_dof == 6 else loaded_fem.loaded_fem_stiffness
 
 
 def _generic(result):
@@ -46,11 +70,9 @@ def _generic(result):
     machine, an = loaded_fem.generic_description(result.case, result.analytic)
     if machine.n_dof == 6:
         from analytic.spatial import loaded as model
-
-        return machine, an, model, loaded_fem.loaded_spatial_fem_stiffness
-    from analytic.planar import loaded as model
-
-    return machine, an, model, loaded_fem.loaded_fem_stiffness
+    else:
+        from analytic.planar import loaded as model
+    return machine, an, model, fem_function(machine)
 
 
 def _matrix(K: NDArray) -> list[list[float]]:
@@ -94,19 +116,29 @@ def _buckling(machine, an, model, case) -> dict[str, Any]:
     from compare.models.loaded_fem import machine_buckling_factor
 
     config = an.config.take(slice(0, 1))
-    loads = model.bar_buckling_loads(config if machine.n_dof == 6 else machine)
-    loads = np.broadcast_to(loads, an.joint_forces[:1].shape)[0]
-    factors = model.buckling_factors(loads, an.joint_forces[0])
-    live = np.flatnonzero(np.isfinite(factors))
-    first = int(live[np.argmin(factors[live])]) if live.size else None
+    loads, factors, first, factor = bar_factors(machine, config, an.joint_forces[:1], model)
     fe = machine_buckling_factor(machine, config, case.wrench, case.fem)
-    return {"analytic": {"euler_loads": [_number(v) for v in loads], "factors": [_number(v) for v in factors],
-                         "first_leg": None if first is None else first + 1,
-                         "factor": None if first is None else float(factors[first])},
+    return {"analytic": {"euler_loads": [_number(v) for v in loads[0]], "factors": [_number(v) for v in factors[0]],
+                         "first_leg": None if first[0] < 0 else int(first[0]) + 1,
+                         "factor": None if first[0] < 0 else float(factor[0])},
             "fem": {"factor": fe},
             "note": "analytic: each compressed bar pinned at both ends, P_cr / |F| (null: in tension or no bar); "
                     "FE: the lowest positive factor of the whole frame's linearized buckling (null: nothing "
                     "compressed buckles)"}
+
+
+def bar_factors(machine, config, forces: NDArray, model) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """Each bar's Euler buckling at the n poses of ``config`` under the leg forces ``forces``
+    (n, n_legs), N: (Euler loads (n, n_legs) N, load factors P_cr / -F (n, n_legs; NaN in tension
+    or no bar), the leg that goes first (n,) from 0 (-1: none compressed), its factor (n,) NaN
+    where none).  ``model``: :mod:`analytic.planar.loaded` or :mod:`analytic.spatial.loaded`."""
+    F = np.asarray(forces, dtype=float)
+    loads = np.broadcast_to(model.bar_buckling_loads(config if machine.n_dof == 6 else machine), F.shape)
+    factors = model.buckling_factors(loads, F)
+    live = np.isfinite(factors)
+    first = np.where(live.any(axis=1), np.argmin(np.where(live, factors, np.inf), axis=1), -1)
+    factor = np.where(first >= 0, np.take_along_axis(factors, np.maximum(first, 0)[:, None], axis=1)[:, 0], np.nan)
+    return np.asarray(loads), factors, first, factor
 
 
 def _number(v) -> float | None:
@@ -115,16 +147,21 @@ def _number(v) -> float | None:
 
 def _deflection_change(second: NDArray, linear: NDArray, machine) -> float:
     """max |second - linear| over max |linear|, rotations as lengths (times the machine's size)."""
-    n = len(linear)
-    scale = np.ones(n)
-    rotations = {2: [], 3: [2], 6: [3, 4, 5]}[n]
-    size = _size(machine)
-    scale[rotations] = size
+    return float(deflection_changes(np.asarray(second)[None], np.asarray(linear)[None], machine_size(machine))[0])
+
+
+def deflection_changes(second: NDArray, linear: NDArray, size: float) -> NDArray[np.float64]:
+    """(n,) max |second - linear| over max |linear| per pose, rotations as lengths (times the
+    machine's ``size``, m); ``second``, ``linear`` (n, n_dof)."""
+    second, linear = np.asarray(second, dtype=float), np.asarray(linear, dtype=float)
+    scale = np.ones(linear.shape[1])
+    scale[list(ROTATIONS[linear.shape[1]])] = size
     a, b = second * scale, linear * scale
-    return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), np.finfo(float).tiny))
+    return np.max(np.abs(a - b), axis=1) / np.maximum(np.max(np.abs(b), axis=1), np.finfo(float).tiny)
 
 
-def _size(machine) -> float:
+def machine_size(machine) -> float:
+    """The machine's size (m) that turns its rotations into lengths."""
     if machine.n_dof == 6:
         from analytic.spatial.model import platform_size
 

@@ -16,6 +16,7 @@ from compare.studies import indices as stiffness_indices
 from compare.studies import small_displacement
 from compare.studies.difference import verdict
 from compare.studies.dynamics import mode_lines
+from compare.studies.loaded_maps import loaded_blocks
 from compare.studies.spatial_points import (CONVENTIONS, QS, SI_UNITS, deflections, model_summary,
                                             point_fields, pose_columns, pose_row, with_index_columns)
 from compare.studies.sweep import SweepResult
@@ -106,7 +107,7 @@ def index_blocks(s: dict[str, Any]) -> list:
 def blocks(s: dict[str, Any]) -> list:
     """The summary as text and table blocks (compare.outputs.table)."""
     return [("text", head_lines(s, "along the path")), ("text", detail_lines(s)), maxima_table(s), *mode_blocks(s),
-            *index_blocks(s)]
+            *index_blocks(s), *loaded_blocks(s)]
 
 
 def render_text(s: dict[str, Any]) -> str:

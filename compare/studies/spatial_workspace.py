@@ -16,6 +16,7 @@ from compare.outputs.figures import axis_shown, pyplot, save
 from compare.outputs.table import csv_number, num, render_blocks_markdown, render_blocks_text
 from compare.studies import indices as stiffness_indices
 from compare.studies import spatial_regular
+from compare.studies.loaded_maps import loaded_blocks
 from compare.studies.spatial_points import (QS, SI_UNITS, deflections, extreme, model_summary, point_fields,
                                             pose_columns, pose_row, with_index_columns)
 from compare.studies.spatial_trajectory import detail_lines, head_lines, index_blocks, maxima_table, mode_blocks
@@ -92,7 +93,7 @@ def blocks(s: dict[str, Any]) -> list:
                              f"{rw['fem_note']}", *stiffness_indices.regular_rows(rw)))
     elif s.get("regular_workspace_note"):
         out.append(("text", [s["regular_workspace_note"]]))
-    return out
+    return out + loaded_blocks(s)  # --loaded: none without it
 
 
 def render_text(s: dict[str, Any]) -> str:

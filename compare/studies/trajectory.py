@@ -12,6 +12,7 @@ from compare.casefiles.case import reference_mismatch
 from compare.studies import indices as stiffness_indices
 from compare.models.machine import machine_of
 from compare.studies.dynamics import mode_lines
+from compare.studies.loaded_maps import loaded_blocks
 from compare.studies.difference import study_differences, study_max_difference, verdict
 from compare.outputs.figures import pyplot, save
 from compare.studies.sweep import SweepResult
@@ -116,7 +117,7 @@ def blocks(summary_: dict[str, Any]) -> list:
                              f"(FE rel.:\nthe largest |FE - analytic| of mean, min, max over the index's largest "
                              f"value)\n{stiffness_indices.spec_line(summary_['spec'])}",
                     *stiffness_indices.global_rows(summary_["indices"])))
-    return out
+    return out + loaded_blocks(summary_)  # --loaded: none without it
 
 
 def render_text(summary_: dict[str, Any]) -> str:

@@ -11,6 +11,7 @@ import numpy as np
 from compare.studies import indices as stiffness_indices
 from compare.models.machine import machine_of
 from compare.studies.dynamics import mode_lines
+from compare.studies.loaded_maps import loaded_blocks
 from compare.studies.difference import study_differences
 from compare.outputs.figures import pyplot, save
 from compare.studies.sweep import SweepResult
@@ -167,7 +168,7 @@ def blocks(s: dict[str, Any]) -> list:
                              f"non-singular and within the spec\ngrid step {res['grid_step'][0]:.3g} x "
                              f"{res['grid_step'][1]:.3g} m; refined: size to {res['size_tolerance']:.2g} m, shapes "
                              f"sampled every {res['sampling']:.2g} m", *stiffness_indices.regular_rows(rw)))
-    return out
+    return out + loaded_blocks(s)  # --loaded: none without it
 
 
 def render_text(s: dict[str, Any]) -> str:
