@@ -67,7 +67,7 @@ def test_without_loaded_the_report_has_no_loaded_key(capsys):
     assert code == 0 and "loaded" not in json.loads(out)
 
 
-def test_loaded_refuses_a_study_other_than_a_pose(capsys):
-    code = main([str(CASES / "machines/3rpr_workspace.yaml"), "--loaded"])
+def test_loaded_refuses_the_assumption_study(capsys):
+    code = main([str(CASES / "assumptions.yaml"), "--loaded"])
     assert code == 2
-    assert "--loaded: applies to a pose report" in capsys.readouterr().err
+    assert "--loaded: applies to a pose report, a trajectory or a map" in capsys.readouterr().err
