@@ -214,3 +214,73 @@ def test_analysis_loaded_in_the_case_is_loaded_flag(capsys, tmp_path):
     code, out, err = _run(capsys, _write(tmp_path, doc, "bad.yaml"))
     assert code == 2 and out == ""
     assert "analysis.loaded: must be true or false" in err and "Traceback" not in err
+
+
+def test_design_column_is_the_smallest_buckling_factor_of_the_sweep(tmp_path):
+    """The design study's column ``buckling_factor_min_analytic``: the smallest analytic factor
+    over the design's poses where its case says analysis.loaded (the biglide pushed up: the
+    symmetric pose's hand value bounds it from above), NaN where it does not; the column is
+    registered (objectives may name it, a parameter may not)."""
+    from compare.casefiles.case import load_case
+    from compare.studies.design.columns import columns, result_columns
+    from compare.studies.loaded_buckling import design_values
+    from compare.studies.sweep import run_sweep
+
+    doc = _biglide_up(1000.0)
+    assert math.isnan(design_values(run_sweep(load_case(_write(tmp_path, doc)), False, False))
+                      ["buckling_factor_min_analytic"])
+    doc["analysis"] = {"loaded": True}
+    value = design_values(run_sweep(load_case(_write(tmp_path, doc, "on.yaml")), False, False))
+    sin = math.sqrt(BIGLIDE_L**2 - 0.2**2) / BIGLIDE_L
+    hand = math.pi**2 * BIGLIDE_E * BIGLIDE_I / BIGLIDE_L**2 / (1000.0 / (2 * sin))
+    assert 0.5 * hand < value["buckling_factor_min_analytic"] <= hand * (1 + 1e-12)
+    assert "buckling_factor_min_analytic" in columns([], ("analytic",), False, False)
+    assert "buckling_factor_min_analytic" in result_columns()
+
+
+def _small_map() -> dict:
+    doc = yaml.safe_load((CASES / "machines/3rpr_workspace.yaml").read_text())
+    doc["workspace"].update(y={"start": -0.05, "stop": 0.05, "points": 3}, z={"start": -0.05, "stop": 0.05, "points": 3})
+    return doc
+
+
+def test_loaded_figures_of_a_path_and_a_map(tmp_path):
+    """The figure at 1, 2, 5, 10 times the wrench: a trajectory's three panels (change of K, the
+    FE's second-order deflection change, the buckling factors), a map's two rows of one panel per
+    load level and its buckling map (built, not rendered: the slow test writes the files); the
+    higher loads' analytic change grows with the load (RPR legs: in proportion)."""
+    from compare.casefiles.case import load_case
+    from compare.outputs.figures import pyplot
+    from compare.studies.loaded_figure import figure_buckling_map, figure_maps, figure_path, load_levels
+    from compare.studies.loaded_maps import study_loaded
+    from compare.studies.sweep import run_sweep
+
+    figures = []
+    for doc, name in ((_rpr_path(1.0), "path"), (_small_map(), "map")):
+        sweep = run_sweep(load_case(_write(tmp_path, doc, f"{name}.yaml")), progress=False)
+        _, state, buckling = study_loaded(sweep)
+        levels = load_levels(sweep, state)
+        assert list(levels) == [1.0, 2.0, 5.0, 10.0] and levels[1.0] is state
+        assert np.allclose(levels[10.0].change["analytic"], 10 * state.change["analytic"], rtol=1e-9)
+        assert np.all(np.isfinite(levels[10.0].deflection_change))  # the FE at 10 W, every point
+        if name == "path":
+            figures.append(figure_path(sweep, levels, buckling, 0.01))
+        else:
+            figures += [figure_maps(sweep, levels, 0.01), figure_buckling_map(sweep, buckling)]
+    assert [len(f.axes) for f in figures][:1] == [3]
+    assert sum(1 for ax in figures[1].axes if ax.get_title()) == 8  # 2 rows x 4 load levels
+    for f in figures:
+        pyplot().close(f)
+
+
+@pytest.mark.slow
+def test_out_writes_the_loaded_figures_and_columns(capsys, tmp_path):
+    """--out with --loaded writes the figures (PNG signature) and the CSV with the loaded columns."""
+    code, _, _ = _run(capsys, _write(tmp_path, _rpr_path(1.0), "path.yaml"), "--loaded", "--out", str(tmp_path / "a"))
+    assert code == 0
+    code, _, _ = _run(capsys, _write(tmp_path, _small_map(), "map.yaml"), "--loaded", "--out", str(tmp_path / "b"))
+    assert code == 0
+    for f in (tmp_path / "a" / "path_loaded.png", tmp_path / "b" / "map_loaded.png", tmp_path / "b" / "map_buckling.png"):
+        assert f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    csv = (tmp_path / "b" / "map_points.csv").read_text().splitlines()
+    assert csv[0].endswith("buckling_factor_fem") and len(csv) == 10

@@ -78,3 +78,17 @@ def fem_factors(machine, config, wrench, options) -> NDArray[np.float64]:
         value = machine_buckling_factor(machine, config.take(slice(i, i + 1)), wrench, options)
         out[i] = np.nan if value is None else value
     return out
+
+
+def design_values(sweep) -> dict[str, float]:
+    """The design study's buckling column (:data:`compare.studies.design.columns.BUCKLING_COLUMNS`)
+    of a design's sweep: the smallest analytic factor over its valid poses, where its case says
+    ``analysis: {loaded: true}`` (the Euler load of a tapered bar is a shooting solve per bar:
+    asked for, not paid by every study); NaN otherwise, or where no bar is compressed."""
+    from compare.studies.design.columns import BUCKLING_COLUMNS
+
+    value = np.nan
+    if sweep.case.loaded and sweep.valid.any():
+        factor = sweep_buckling(sweep, with_fem=False).factor
+        value = float(np.nanmin(factor)) if np.any(np.isfinite(factor)) else np.nan
+    return dict(zip(BUCKLING_COLUMNS, [value]))

@@ -117,6 +117,10 @@ def measure(sweep, models, regular: bool, masses: bool) -> dict[str, float]:
     if sweep.fem is not None and len(models) == 2:
         rel = study_differences(sweep.analytic, sweep.fem, machine_of(sweep.case).length_scale)
         out["fem_vs_analytic_max"] = float(np.max(rel["worst"]))
+    from compare.studies.loaded_buckling import design_values
+
+    if "analytic" in models:
+        out.update(design_values(sweep))  # the buckling margin (analysis.loaded in the base case)
     if regular:
         rw = stiffness_indices.regular_workspace(sweep, local)
         for model in models:
