@@ -84,7 +84,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="also the stiffness under the case's wrench (loaded mode: the legs' forces turning "
                         "with them; analytic and the FE's second-order tangent at P) beside the linear one, the "
                         "FE's second-order deflection, and a verdict where they differ by more than 1 %% (a pose "
-                        "report; JSON key loaded; docs/loaded.md)")
+                        "report, a trajectory or a map: per point, with the buckling margins, the count of points "
+                        "that fail and, with --out, the figure at 1, 2, 5, 10 times the wrench; JSON key loaded; "
+                        "as analysis: {loaded: true}; docs/loaded.md)")
     parser.add_argument("--convergence", action="store_true",
                         help="mesh convergence of the FE result (stepped and exact taper, paper-equivalent and "
                         "the case's detailed model) instead of the report (with --out: table and log-log plot); "

@@ -37,20 +37,27 @@ def relative_change(K_loaded: NDArray, K_linear: NDArray) -> float:
 
 
 def relative_changes(K_loaded: NDArray, K_linear: NDArray) -> NDArray[np.float64]:
-    """(n,) :func:`relative_change` at each of n poses (K_L, K_0 (n, d, d); symmetric parts):
-    K_0 = L L^T, the largest |eigenvalue| of L^-1 (K_L - K_0) L^-T.  NaN where either matrix
-    holds a NaN."""
+    """(n,) :func:`relative_change` at each of n poses (K_L, K_0 (n, d, d); symmetric parts): with
+    S = diag(K_0)^-1/2 (the problem's eigenvalues do not change under S . S) and S K_0 S =
+    V diag(w) V^T, the largest |eigenvalue| of W^-1/2 V^T S (K_L - K_0) S V W^-1/2.  NaN where
+    either matrix holds a NaN or K_0 is not positive definite (a loaded K beyond buckling)."""
     K_loaded, K_linear = np.asarray(K_loaded, dtype=float), np.asarray(K_linear, dtype=float)
     out = np.full(len(K_linear), np.nan)
-    ok = np.all(np.isfinite(K_loaded), axis=(1, 2)) & np.all(np.isfinite(K_linear), axis=(1, 2))
+    diagonal = np.diagonal(K_linear, axis1=1, axis2=2)
+    ok = (np.all(np.isfinite(K_loaded), axis=(1, 2)) & np.all(np.isfinite(K_linear), axis=(1, 2))
+          & np.all(diagonal > 0, axis=1))
     if not ok.any():
         return out
-    K0 = 0.5 * (K_linear[ok] + np.swapaxes(K_linear[ok], 1, 2))
-    D = 0.5 * (K_loaded[ok] + np.swapaxes(K_loaded[ok], 1, 2)) - K0
-    L = np.linalg.cholesky(K0)
-    X = np.linalg.solve(L, D)  # L^-1 D
-    M = np.linalg.solve(L, np.swapaxes(X, 1, 2))  # L^-1 D^T L^-T = L^-1 D L^-T
-    out[ok] = np.max(np.abs(np.linalg.eigvalsh(0.5 * (M + np.swapaxes(M, 1, 2)))), axis=1)
+    s = 1.0 / np.sqrt(diagonal[ok])
+    scale = s[:, :, None] * s[:, None, :]
+    K0 = 0.5 * (K_linear[ok] + np.swapaxes(K_linear[ok], 1, 2)) * scale
+    D = 0.5 * (K_loaded[ok] + np.swapaxes(K_loaded[ok], 1, 2)) * scale - K0
+    w, V = np.linalg.eigh(K0)
+    positive = w[:, 0] > 1e-14 * w[:, -1]
+    root = V / np.sqrt(np.where(w > 0, w, np.nan))[:, None, :]  # V W^-1/2
+    M = np.swapaxes(root, 1, 2) @ D @ root
+    values = np.max(np.abs(np.linalg.eigvalsh(np.where(positive[:, None, None], M, 0.0))), axis=1)
+    out[np.flatnonzero(ok)] = np.where(positive, values, np.nan)
     return out
 
 

@@ -125,7 +125,7 @@ def figure_maps(sweep, levels: dict, tolerance: float):
         if mesh is not None:
             fig.colorbar(mesh, ax=axes[r], shrink=0.8, label=f"% (blue: the {100 * tolerance:g} % tolerance)")
     fig.suptitle(f"{sweep.case.name}: the linear answer under 1, 2, 5, 10 times the case's wrench "
-                 f"({SOLVE_LABEL})", fontsize=9)
+                 f"({SOLVE_LABEL}; white: invalid, or the FE solve refused the load)", fontsize=9)
     return fig
 
 
@@ -151,10 +151,13 @@ def figure_buckling_map(sweep, buckling):
         from compare.studies.dynamics import _map_axes
 
         (a, _), (b, _), _, _ = _map_axes(sweep.case.study)
+        if np.nanmin(grid) < 1.0 < np.nanmax(grid):  # where it buckles under the case's wrench itself
+            ax.contour(a, b, grid, levels=[1.0], colors="tab:blue", linewidths=1.5)
         j, i = np.unravel_index(np.nanargmin(grid), grid.shape)
         ax.plot(a[i], b[j], "*", color="tab:cyan", ms=14, mec="k")
         fig.colorbar(mesh, ax=ax, shrink=0.8, label="load factor (x the case's wrench)")
-    fig.suptitle(f"{sweep.case.name}: buckling margin over the map", fontsize=10)
+    fig.suptitle(f"{sweep.case.name}: buckling margin over the map (blue: factor 1, the machine buckles under "
+                 "the case's wrench; white: invalid or none)", fontsize=10)
     return fig
 
 

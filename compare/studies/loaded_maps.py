@@ -6,7 +6,8 @@ both models' loaded stiffness beside the linear one (``stiffness``: model -> ``l
 ``loaded``), the relative change of each (``relative_change``), the FE's second-order
 deflection against its linear one (``deflection_change_fem``), FE - analytic of the loaded K
 (``fem_vs_analytic``) and the verdict (``ok``: 1 where every change is within the tolerance, 0
-where one passes it, null where the FE refused the load and the analytic change holds); the
+where one passes it or the machine buckles at or below the case's load, null where the FE
+refused the load and the analytic change holds); the
 buckling margin (``loaded.buckling``: :mod:`compare.studies.loaded_buckling`).  The summary
 counts the points that fail the verdict and names the largest changes and the smallest margin
 with where they lie.
@@ -50,7 +51,8 @@ def study_loaded(sweep, tolerance: float = TOLERANCE) -> tuple[dict[str, Any], A
     described = generic(sweep)
     state = sweep_loaded(sweep, described=described)
     buckling = sweep_buckling(sweep, described=described)
-    ok = state.ok(tolerance)
+    buckled = (buckling.factor <= 1.0) | (buckling.fem_factor <= 1.0)  # at or beyond buckling: off
+    ok = np.where(buckled, 0.0, state.ok(tolerance))
     index = np.flatnonzero(sweep.valid)
     out: dict[str, Any] = {
         "tolerance": tolerance,
@@ -58,6 +60,7 @@ def study_loaded(sweep, tolerance: float = TOLERANCE) -> tuple[dict[str, Any], A
         "checked": int(len(ok)),
         "failing": int(np.sum(ok == 0.0)),
         "unknown": int(np.sum(np.isnan(ok))),
+        "buckled": int(np.sum(buckled)),
         "largest_change": {**{m: _where(sweep, state.change[m], np.nanargmax) for m in MODELS},
                            "deflection_fem": _where(sweep, state.deflection_change, np.nanargmax)},
         "fem_vs_analytic_max": _where(sweep, state.fem_vs_analytic, np.nanargmax),
@@ -102,8 +105,9 @@ def _verdict(out: dict[str, Any]) -> str:
     tail = f"; largest changes: {', '.join(worst)}" if worst else ""
     extra = f"; {unknown} without the FE's loaded state (refused: see the notes)" if unknown else ""
     if bad:
+        buckled = f", {out['buckled']} of them at or beyond buckling" if out["buckled"] else ""
         return (f"the linear answer is off at the case's load at {bad} of {n} points (a change above "
-                f"{tol:g} %){extra}{tail}")
+                f"{tol:g} %{buckled}){extra}{tail}")
     return f"the linear answer holds at the case's load at all {n - unknown} points checked (within {tol:g} %)" \
         f"{extra}{tail}"
 
