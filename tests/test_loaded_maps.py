@@ -110,6 +110,12 @@ def test_loaded_stiffness_of_two_force_legs_is_the_string_stiffness_by_hand(caps
     assert np.allclose(p["joint_forces"]["fem"][0], [625.0, 625.0], rtol=1e-3)
     change = np.diag(np.array(p["stiffness"]["fem"]["loaded"][0]) - np.array(p["stiffness"]["fem"]["linear"][0]))
     assert np.allclose(change, [1600.0, 900.0], rtol=1e-3)
+    from compare.studies.loaded_maps import with_loaded_columns
+
+    csv = with_loaded_columns("index\n0\n1\n", json.loads(out)["loaded"]).splitlines()  # a point platform's names
+    names = csv[0].split(",")
+    assert names[names.index("K_dy_dy_N_per_m_loaded_analytic")] and "K_dphi_dphi_N_m_per_rad_loaded_analytic" not in names
+    assert float(csv[1].split(",")[names.index("K_dy_dy_N_per_m_loaded_analytic")]) == pytest.approx(1441600.0, rel=1e-12)
 
 
 BIGLIDE_E, BIGLIDE_I, BIGLIDE_L = 200.0e9, 2.5e-9, 0.35
@@ -284,3 +290,27 @@ def test_out_writes_the_loaded_figures_and_columns(capsys, tmp_path):
         assert f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     csv = (tmp_path / "b" / "map_points.csv").read_text().splitlines()
     assert csv[0].endswith("buckling_factor_fem") and len(csv) == 10
+
+
+def test_relative_changes_of_many_poses_are_scipys_generalized_eigenvalues():
+    """The vectorized measure against scipy.linalg.eigh(K_L - K_0, K_0) pose by pose (an
+    independent code), on badly scaled random K_0 (N/m beside N m/rad); NaN, not an exception,
+    where K_0 is not positive definite (the figure's 10 x wrench past a buckling load raised
+    'Matrix is not positive definite' before)."""
+    import scipy.linalg as sla
+
+    from compare.studies.loaded import relative_changes
+
+    rng = np.random.default_rng(7)
+    A = rng.normal(size=(6, 3, 3))
+    scale = np.sqrt(np.array([1e8, 1e8, 1e3]))
+    K0 = (A @ np.swapaxes(A, 1, 2) + 0.1 * np.eye(3)) * scale[:, None] * scale[None, :]
+    D = rng.normal(size=(6, 3, 3)) * 1e-2
+    KL = K0 + (D + np.swapaxes(D, 1, 2)) * np.sqrt(np.abs(np.diagonal(K0, axis1=1, axis2=2)[:, :, None]
+                                                          * np.diagonal(K0, axis1=1, axis2=2)[:, None, :]))
+    expected = [np.max(np.abs(sla.eigh(KL[i] - K0[i], K0[i], eigvals_only=True))) for i in range(6)]
+    assert np.allclose(relative_changes(KL, K0), expected, rtol=1e-10)
+    K0[2] = -K0[2]
+    K0[4, 2, 2] = -1.0
+    got = relative_changes(KL, K0)
+    assert np.isnan(got[2]) and np.isnan(got[4]) and np.allclose(got[[0, 1, 3, 5]], np.array(expected)[[0, 1, 3, 5]])
