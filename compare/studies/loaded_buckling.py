@@ -20,6 +20,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+DESIGN_COLUMNS = ("buckling_factor_min_analytic",)
+"""The design study's buckling column (:mod:`compare.studies.design.columns`): the smallest
+analytic buckling load factor over a design's poses (:func:`design_values`)."""
+
 FE_POINTS = 500
 """The most valid points of a study whose FE extras (the frame's buckling, the figure's higher
 loads) are computed: each is one eigenproblem or second-order solve per pose."""
@@ -81,14 +85,11 @@ def fem_factors(machine, config, wrench, options) -> NDArray[np.float64]:
 
 
 def design_values(sweep) -> dict[str, float]:
-    """The design study's buckling column (:data:`compare.studies.design.columns.BUCKLING_COLUMNS`)
-    of a design's sweep: the smallest analytic factor over its valid poses, where its case says
+    """The design study's buckling column (:data:`DESIGN_COLUMNS`) of a design's sweep: the smallest analytic factor over its valid poses, where its case says
     ``analysis: {loaded: true}`` (the Euler load of a tapered bar is a shooting solve per bar:
     asked for, not paid by every study); NaN otherwise, or where no bar is compressed."""
-    from compare.studies.design.columns import BUCKLING_COLUMNS
-
     value = np.nan
     if sweep.case.loaded and sweep.valid.any():
         factor = sweep_buckling(sweep, with_fem=False).factor
         value = float(np.nanmin(factor)) if np.any(np.isfinite(factor)) else np.nan
-    return dict(zip(BUCKLING_COLUMNS, [value]))
+    return dict(zip(DESIGN_COLUMNS, [value]))

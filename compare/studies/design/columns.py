@@ -13,11 +13,6 @@ def index_columns(models, spatial: bool = False) -> list[str]:
         [f"fraction_within_spec_{model}" for model in models]
 
 
-BUCKLING_COLUMNS = ("buckling_factor_min_analytic",)
-"""The smallest analytic buckling load factor over a design's poses (the first compressed bar's
-Euler load over its force; :func:`compare.studies.loaded_buckling.design_values`): computed where
-the base case says ``analysis: {loaded: true}``, NaN otherwise and where no bar is compressed."""
-
 NOT_OBJECTIVES = {"design": "the design's number in the sample", "status": "text (ok, no valid pose: ..., invalid: "
                   "..., failed: ...)"}
 """Result columns that no objective may name, and why."""
@@ -42,6 +37,8 @@ def columns(names: list[str], models, regular: bool, masses: bool, spatial: bool
     if regular:
         for model in models:
             out += [f"circle_radius_m_{model}", f"square_side_m_{model}"]
-    if "analytic" in models:
-        out += list(BUCKLING_COLUMNS)
+    if "analytic" in models:  # the buckling margin (compare.studies.loaded_buckling.design_values)
+        from compare.studies.loaded_buckling import DESIGN_COLUMNS
+
+        out += list(DESIGN_COLUMNS)
     return out
