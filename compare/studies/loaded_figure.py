@@ -124,8 +124,8 @@ def figure_maps(sweep, levels: dict, tolerance: float):
                 ax.contour(a, b, grid, levels=[100 * tolerance], colors="tab:blue", linewidths=1)
         if mesh is not None:
             fig.colorbar(mesh, ax=axes[r], shrink=0.8, label=f"% (blue: the {100 * tolerance:g} % tolerance)")
-    fig.suptitle(f"{sweep.case.name}: the linear answer under 1, 2, 5, 10 times the case's wrench "
-                 f"({SOLVE_LABEL}; white: invalid, or the FE solve refused the load)", fontsize=9)
+    fig.suptitle(f"{sweep.case.name}: the linear answer under 1, 2, 5, 10 times the case's wrench\n"
+                 f"{SOLVE_LABEL}; white: invalid, or the FE solve refused the load", fontsize=9)
     return fig
 
 
@@ -156,7 +156,7 @@ def figure_buckling_map(sweep, buckling):
         j, i = np.unravel_index(np.nanargmin(grid), grid.shape)
         ax.plot(a[i], b[j], "*", color="tab:cyan", ms=14, mec="k")
         fig.colorbar(mesh, ax=ax, shrink=0.8, label="load factor (x the case's wrench)")
-    fig.suptitle(f"{sweep.case.name}: buckling margin over the map (blue: factor 1, the machine buckles under "
+    fig.suptitle(f"{sweep.case.name}: buckling margin over the map\n(blue: factor 1, the machine buckles under "
                  "the case's wrench; white: invalid or none)", fontsize=10)
     return fig
 
