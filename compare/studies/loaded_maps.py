@@ -42,6 +42,13 @@ def _where(sweep, values, pick) -> dict[str, Any] | None:
     return {"value": float(full[i]), "index": i, "pose": dict(zip(names, map(float, sweep.poses[i])))}
 
 
+def _varying(sweep) -> list[str]:
+    """The pose coordinates that vary over the study's points (the text report's pose column)."""
+    names = POSE_NAMES[sweep.poses.shape[1]]
+    varying = [n for n, spread in zip(names, np.ptp(sweep.poses, axis=0)) if spread > 0]
+    return varying or list(names)
+
+
 def study_loaded(sweep, tolerance: float = TOLERANCE) -> tuple[dict[str, Any], Any, Any]:
     """(JSON ``loaded`` of a trajectory or map summary, the :class:`SweepLoaded`, the
     :class:`SweepBuckling`) of ``sweep`` under the case's wrench."""
@@ -57,6 +64,7 @@ def study_loaded(sweep, tolerance: float = TOLERANCE) -> tuple[dict[str, Any], A
     out: dict[str, Any] = {
         "tolerance": tolerance,
         "quantities": list(DEFLECTION_NAMES[state.linear["analytic"].shape[1]]),
+        "axes_shown": _varying(sweep),
         "checked": int(len(ok)),
         "failing": int(np.sum(ok == 0.0)),
         "unknown": int(np.sum(np.isnan(ok))),
@@ -122,7 +130,7 @@ def loaded_blocks(s: dict[str, Any]) -> list:
     def at(e, spec=".4g", scale=1.0):
         if e is None:
             return ["-", "-", "-"]
-        pose = ", ".join(f"{k} = {v:.4g}" for k, v in e["pose"].items())
+        pose = ", ".join(f"{k} = {e['pose'][k]:.4g}" for k in loaded["axes_shown"])
         return [num(scale * e["value"], spec), str(e["index"]), pose]
 
     rows = [["change of K, analytic (%)", *at(loaded["largest_change"]["analytic"], scale=100)],
@@ -139,7 +147,8 @@ def loaded_blocks(s: dict[str, Any]) -> list:
         lines.append(f"... and {len(loaded['notes']) - 10} more points the FE refused")
     if b["fem_note"]:
         lines.append(f"buckling: {b['fem_note']}")
-    return [("table", "Stiffness under the case's wrench (loaded mode, --loaded; pose in m, rad)\n" + "\n".join(lines),
+    return [("table", "Stiffness under the case's wrench (loaded mode, --loaded; the pose's varying coordinates, m "
+                      "and rad)\n" + "\n".join(lines),
              ["quantity", "value", "at point", "pose"], rows)]
 
 
