@@ -295,7 +295,7 @@ def _study(args, case) -> Job:
     if args.loaded and sweep.valid.any():  # the stiffness under the case's wrench, per point
         from compare.studies.loaded_maps import study_loaded
 
-        summary["loaded"], *loaded = study_loaded(sweep)
+        summary["loaded"], *loaded = study_loaded(sweep, progress=False if args.quiet else None)
     from compare.studies.loaded_maps import with_loaded_columns
 
     text = _render(args.format, summary, module.render_text,

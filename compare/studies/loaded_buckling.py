@@ -51,9 +51,10 @@ class SweepBuckling:
     fem_note: str | None
 
 
-def sweep_buckling(sweep, described=None, with_fem: bool = True) -> SweepBuckling:
+def sweep_buckling(sweep, described=None, with_fem: bool = True, advance=None) -> SweepBuckling:
     """:class:`SweepBuckling` of ``sweep`` under the case's wrench (``described``:
-    :func:`compare.studies.loaded_sweep.generic` of the sweep)."""
+    :func:`compare.studies.loaded_sweep.generic` of the sweep; ``advance()``: called after each
+    pose's FE eigenproblem)."""
     from compare.studies.loaded import bar_factors
     from compare.studies.loaded_sweep import generic
 
@@ -68,11 +69,11 @@ def sweep_buckling(sweep, described=None, with_fem: bool = True) -> SweepBucklin
         note = (f"FE not computed: {n} valid points > {FE_POINTS} (the frame's buckling is one eigenproblem per "
                 "pose)")
     else:
-        fem = fem_factors(machine, an.config, sweep.case.wrench, sweep.case.fem)
+        fem = fem_factors(machine, an.config, sweep.case.wrench, sweep.case.fem, advance)
     return SweepBuckling(np.array(loads), factors, first + 1, factor, fem, note)
 
 
-def fem_factors(machine, config, wrench, options) -> NDArray[np.float64]:
+def fem_factors(machine, config, wrench, options, advance=None) -> NDArray[np.float64]:
     """(n,) the whole frame's lowest positive linearized buckling factor at each pose of
     ``config`` (NaN where nothing compressed buckles): one eigenproblem per pose."""
     from compare.models.loaded_fem import machine_buckling_factor
@@ -81,6 +82,8 @@ def fem_factors(machine, config, wrench, options) -> NDArray[np.float64]:
     for i in range(len(out)):  # one frame and one eigenproblem per pose
         value = machine_buckling_factor(machine, config.take(slice(i, i + 1)), wrench, options)
         out[i] = np.nan if value is None else value
+        if advance is not None:
+            advance()
     return out
 
 

@@ -49,15 +49,19 @@ def _varying(sweep) -> list[str]:
     return varying or list(names)
 
 
-def study_loaded(sweep, tolerance: float = TOLERANCE) -> tuple[dict[str, Any], Any, Any]:
+def study_loaded(sweep, tolerance: float = TOLERANCE, progress: bool | None = False) -> tuple[dict[str, Any], Any, Any]:
     """(JSON ``loaded`` of a trajectory or map summary, the :class:`SweepLoaded`, the
-    :class:`SweepBuckling`) of ``sweep`` under the case's wrench."""
-    from compare.studies.loaded_buckling import sweep_buckling
+    :class:`SweepBuckling`) of ``sweep`` under the case's wrench (``progress``: a progress bar
+    of the FE's poses, None: on a terminal)."""
+    from compare.outputs.progress import Progress
+    from compare.studies.loaded_buckling import FE_POINTS, sweep_buckling
     from compare.studies.loaded_sweep import generic, sweep_loaded
 
     described = generic(sweep)
-    state = sweep_loaded(sweep, described=described)
-    buckling = sweep_buckling(sweep, described=described)
+    n = int(sweep.valid.sum())
+    with Progress(n if n > FE_POINTS else 2 * n, "FE loaded state and buckling", enabled=progress) as bar:
+        state = sweep_loaded(sweep, described=described, advance=bar.advance)
+        buckling = sweep_buckling(sweep, described=described, advance=bar.advance)
     buckled = (buckling.factor <= 1.0) | (buckling.fem_factor <= 1.0)  # at or beyond buckling: off
     ok = np.where(buckled, 0.0, state.ok(tolerance))
     index = np.flatnonzero(sweep.valid)

@@ -82,9 +82,10 @@ def generic(sweep):
     return machine, analysis, model
 
 
-def sweep_loaded(sweep, factor: float = 1.0, with_fem: bool = True, described=None) -> SweepLoaded:
+def sweep_loaded(sweep, factor: float = 1.0, with_fem: bool = True, described=None, advance=None) -> SweepLoaded:
     """:class:`SweepLoaded` of ``sweep`` under ``factor`` times the case's wrench (``described``:
-    :func:`generic` of the sweep, to share it between load factors)."""
+    :func:`generic` of the sweep, to share it between load factors; ``advance()``: called after
+    each pose's FE solve, a progress bar's)."""
     machine, an, model = described or generic(sweep)
     n, nd = int(sweep.valid.sum()), machine.n_dof
     forces = factor * np.asarray(an.joint_forces, dtype=float)
@@ -98,7 +99,7 @@ def sweep_loaded(sweep, factor: float = 1.0, with_fem: bool = True, described=No
         linear["fem"] = np.asarray(sweep.fem.stiffness, dtype=float)
         d_lin = factor * np.asarray(sweep.fem.displacement, dtype=float)
         loaded["fem"], fe_forces, d_second, notes = fem_loaded(machine, an.config, factor * np.asarray(
-            sweep.case.wrench, dtype=float), sweep.case.fem)
+            sweep.case.wrench, dtype=float), sweep.case.fem, advance)
     else:
         linear["fem"] = loaded["fem"] = np.full((n, nd, nd), np.nan)
     change = {name: relative_changes(loaded[name], linear[name]) for name in ("analytic", "fem")}
@@ -109,7 +110,7 @@ def sweep_loaded(sweep, factor: float = 1.0, with_fem: bool = True, described=No
                        fem_vs_analytic=relative_changes(loaded["fem"], loaded["analytic"]), notes=notes)
 
 
-def fem_loaded(machine, config, wrench: NDArray, options) -> tuple:
+def fem_loaded(machine, config, wrench: NDArray, options, advance=None) -> tuple:
     """The FE's loaded state at every pose of ``config``, one frame per pose (fem has no batched
     second-order solve): (K (n, d, d), leg forces (n, legs), P's second-order deflection (n, d),
     {pose position: why the solve refused}); NaN where refused."""
@@ -126,6 +127,8 @@ def fem_loaded(machine, config, wrench: NDArray, options) -> tuple:
             fe = fem_of(machine, config.take(slice(i, i + 1)), wrench, options, second_order=True)
         except SolveError as exc:
             notes[i] = f"FE: {exc}"
-            continue
-        K[i], forces[i], d[i] = fe["stiffness"][0], fe["joint_forces"][0], fe["displacement"][0]
+        else:
+            K[i], forces[i], d[i] = fe["stiffness"][0], fe["joint_forces"][0], fe["displacement"][0]
+        if advance is not None:
+            advance()
     return K, forces, d, notes
