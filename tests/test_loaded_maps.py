@@ -314,3 +314,11 @@ def test_relative_changes_of_many_poses_are_scipys_generalized_eigenvalues():
     K0[4, 2, 2] = -1.0
     got = relative_changes(KL, K0)
     assert np.isnan(got[2]) and np.isnan(got[4]) and np.allclose(got[[0, 1, 3, 5]], np.array(expected)[[0, 1, 3, 5]])
+
+
+def test_loaded_on_a_design_study_is_refused_with_the_key_that_applies(capsys):
+    """A design study took --loaded silently (nothing loaded was computed): one line, exit 2,
+    naming what gives a design its buckling column."""
+    code, out, err = _run(capsys, CASES / "design_2prr-ppr.yaml", "--loaded")
+    assert code == 2 and out == ""
+    assert "--loaded: does not apply to a design study" in err and "buckling_factor_min_analytic" in err

@@ -29,6 +29,9 @@ def run_design(args, path: Path, doc, limits) -> int:
         if given:
             raise CaseError(f"{flag}: does not apply to a design study (it applies to one case; the base case can be "
                             "run on its own)")
+    if args.loaded:
+        raise CaseError("--loaded: does not apply to a design study (analysis: {loaded: true} in the base case gives "
+                        "each design the column buckling_factor_min_analytic)")
     if args.workers is not None:
         from compare.studies.design.execute import check_workers
 
