@@ -72,7 +72,7 @@ def generic(sweep):
 
         first = dataclasses.replace(case, pose=poses[0])
         machine, an = generic_description(first, sweep.analytic)
-        analysis = analyze_machine(machine, poses, case.wrench, an.config.branch)
+        analysis = analyze_machine(machine, poses, case.wrench, an.config.branch, case.max_condition)
     else:
         machine, analysis = case.machine, sweep.analytic
     if machine.n_dof == 6:
