@@ -75,11 +75,17 @@ def _generic(result):
     from compare.models import loaded_fem
 
     machine, an = loaded_fem.generic_description(result.case, result.analytic)
+    return machine, an, loaded_model(machine), fem_function(machine)
+
+
+def loaded_model(machine):
+    """The analytic loaded-mode module of a planar or spatial machine description
+    (:mod:`analytic.planar.loaded`, :mod:`analytic.spatial.loaded`)."""
     if machine.n_dof == 6:
         from analytic.spatial import loaded as model
     else:
         from analytic.planar import loaded as model
-    return machine, an, model, fem_function(machine)
+    return model
 
 
 def _matrix(K: NDArray) -> list[list[float]]:

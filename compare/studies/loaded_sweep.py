@@ -11,7 +11,7 @@ per pose and the count of poses where the linear answer is off.
   frame's buckling load -- is left out, its reason kept, never written as a number).
 
 The relative changes are the pose report's (the largest |lambda| of (K_L - K_0) x = lambda K_0 x),
-computed for all poses at once by a Cholesky factor of K_0.
+computed for all poses at once (:func:`compare.studies.loaded.relative_changes`).
 """
 from __future__ import annotations
 
@@ -21,7 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from compare.studies.loaded import TOLERANCE, deflection_changes, fem_function, machine_size, relative_changes
+from compare.studies.loaded import (TOLERANCE, deflection_changes, fem_function, loaded_model, machine_size,
+                                    relative_changes)
 
 
 @dataclass(frozen=True)
@@ -75,11 +76,7 @@ def generic(sweep):
         analysis = analyze_machine(machine, poses, case.wrench, an.config.branch, case.max_condition)
     else:
         machine, analysis = case.machine, sweep.analytic
-    if machine.n_dof == 6:
-        from analytic.spatial import loaded as model
-    else:
-        from analytic.planar import loaded as model
-    return machine, analysis, model
+    return machine, analysis, loaded_model(machine)
 
 
 def sweep_loaded(sweep, factor: float = 1.0, with_fem: bool = True, described=None, advance=None) -> SweepLoaded:
