@@ -68,14 +68,11 @@ def generic(sweep):
 
     case = sweep.case
     poses = sweep.poses[sweep.valid]
-    if case.machine is None:
+    machine, analysis = generic_description(dataclasses.replace(case, pose=poses[0]), sweep.analytic)
+    if analysis is not sweep.analytic:  # the 2PRR-PPR: its description analyzed at the first pose only
         from analytic.planar import analyze_machine
 
-        first = dataclasses.replace(case, pose=poses[0])
-        machine, an = generic_description(first, sweep.analytic)
-        analysis = analyze_machine(machine, poses, case.wrench, an.config.branch, case.max_condition)
-    else:
-        machine, analysis = case.machine, sweep.analytic
+        analysis = analyze_machine(machine, poses, case.wrench, analysis.config.branch, case.max_condition)
     return machine, analysis, loaded_model(machine)
 
 
