@@ -44,6 +44,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from analytic.eig_closed import eigvalsh3
+
 LOCAL = ("k_trans_min", "k_trans_max", "k_rot", "ellipse_major", "ellipse_minor",
          "ellipse_angle", "coupled_compliance", "worst_deflection", "worst_rotation", "kh_min", "kh_max",
          "kh_condition")
@@ -197,7 +199,7 @@ def homogenized_stiffness(K: ArrayLike, length: float) -> tuple[NDArray, NDArray
         raise ValueError(f"the characteristic length must be > 0 m, got {length}")
     s = np.array([1.0, 1.0, 1.0 / length])
     Kh = _sym2(K * s[None, :, None] * s[None, None, :])
-    w = np.linalg.eigvalsh(Kh) if len(K) else np.zeros((0, 3))
+    w = eigvalsh3(Kh) if len(K) else np.zeros((0, 3))  # closed form: 3x numpy's LAPACK loop on 10^4 poses
     with np.errstate(divide="ignore", invalid="ignore"):
         return w[:, 0], w[:, -1], w[:, -1] / w[:, 0]
 
