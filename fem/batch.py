@@ -151,12 +151,40 @@ def plan_batch(model, loaded_nodes=()) -> BatchPlan:
     lever_of = {(int(eq), int(col)): k for k, (eq, col, *_) in enumerate(link_terms)}
     rows, g_rows = reduce_constraints(DOFS_PER_NODE * len(retained), masters, slaves, terms, order, lever_of, g)
     elements = _element_specs(model, chains, position)
-    kernel = compile_kernel(rows, elements, len(masters), len(link_terms), tuple(not c.straight for c in chains))
+    kernel, kernels = compiled_kernels(rows, elements, len(masters), len(link_terms), tuple(not c.straight for c in chains))
     return BatchPlan(template=model, chains=chains, retained=retained, node_position=position, unit_flexibility=unit,
                      slaves=slaves, masters=masters, terms=terms, equation_order=order, link_terms=link_terms, g=g,
                      equation_owner=owners, rows=rows, g_rows=g_rows, elements=elements, kernel=kernel,
                      reference_length=_reference_length(model), prescribed=bool(np.any(g)),
-                     loaded_masters=_master_positions(masters, position, sorted(keep_loaded)))
+                     loaded_masters=_master_positions(masters, position, sorted(keep_loaded)), kernels=kernels)
+
+
+COMPILED_TOPOLOGIES = 32
+"""How many topologies' generated code a process keeps (:func:`compiled_kernels`)."""
+_COMPILED: dict[str, tuple[Kernel, dict]] = {}
+
+
+def compiled_kernels(rows: list, elements: list, n_master: int, n_levers: int,
+                     chain_full: tuple[bool, ...]) -> tuple[Kernel, dict]:
+    """The generated assembly of a topology and the dictionary of the code compiled on demand
+    for it (:attr:`BatchPlan.kernels`: factorizations, substitutions, bent-chain kernels), made
+    once per process and shared by every plan of that topology.
+
+    The key is everything the generated code reads -- the constraint polynomials ``rows``, the
+    element specs (kinds, DOFs, constant rows), the counts and ``chain_full`` -- and nothing it
+    does not (section constants, spring stiffnesses and coordinates arrive per model as
+    ``stiff``, ``geo`` and ``lev``): a plan of another topology never gets this code, and a
+    design study that rebuilds its frame for every design (new sections, new lengths, the same
+    topology) compiles it once.  The :data:`COMPILED_TOPOLOGIES` most recent are kept.
+    """
+    key = repr((rows, elements, n_master, n_levers, chain_full))
+    hit = _COMPILED.pop(key, None)
+    if hit is None:
+        hit = (compile_kernel(rows, elements, n_master, n_levers, chain_full), {})
+        while len(_COMPILED) >= COMPILED_TOPOLOGIES:
+            _COMPILED.pop(next(iter(_COMPILED)))
+    _COMPILED[key] = hit  # most recent last
+    return hit
 
 
 def _check_scales(model, unit: NDArray) -> None:
@@ -462,8 +490,12 @@ def _solve_chunk(plan: BatchPlan, chunk: _Chunk, forces: bool, condensed: NDArra
         solution = BatchSolution(plan=plan, u=u, chain_end_forces=[], chain_energy=none, spring_forces=none,
                                  spring_energy=none, nodal_reactions=np.zeros((n, n_cases, 0, 3), dtype=dtype),
                                  chain_directions=[], **verdict)
-    else:
+    elif forces is True:
         solution = BatchSolution(plan=plan, u=u, **_element_results(plan, chunk, geo, stiff, ur), **verdict)
+    else:  # the element results of the load cases ``forces`` only
+        cases = list(forces)
+        solution = BatchSolution(plan=plan, u=u, **_element_results(plan, _Chunk(chunk.X, chunk.x_full, chunk.f[:, cases]),
+                                                                    geo, stiff, ur[:, cases]), **verdict)
     return solution if extended else _refined(plan, chunk, forces, condensed, solution)
 
 
@@ -710,9 +742,11 @@ def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int | N
     chunk : int, optional
         Models solved together; bounds the memory (about 100 numbers per model and reduced
         stiffness entry).  Default :func:`default_chunk`.
-    forces : bool
+    forces : bool or sequence of int
         Also compute chain end forces and energies, spring forces and energies and the nodal
-        reactions; with False only ``u`` is filled (the others are empty arrays).
+        reactions; with False only ``u`` is filled (the others are empty arrays); with load-case
+        indices, those of these cases only (their case axis runs over them, in that order: a
+        study that reads the forces of one case does not pay for the others).
     on_failure : {"raise", "mask"}
         A model that is a mechanism or ill-conditioned (:mod:`fem.stability`): raise for the
         first one, or give it NaN results and record its verdict in ``status`` and ``messages``.
@@ -730,6 +764,8 @@ def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int | N
     if not isinstance(plan, BatchPlan):
         raise ModelError(f"plan must come from plan_batch, got {type(plan).__name__}")
     chunk = default_chunk(plan) if chunk is None else whole(chunk, "chunk", minimum=1)
+    if not isinstance(forces, bool):
+        forces = tuple(whole(c, "forces: load case", minimum=0) for c in forces)
     n_nodes, n_kept = plan.template.n_nodes, len(plan.retained)
     coords = _array(coords, "coords")
     shapes = f"(n_models >= 1, {n_nodes}, 2)" + (f" or (n_models >= 1, {n_kept}, 2)" if plan.all_straight else "")
@@ -758,6 +794,8 @@ def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int | N
     X = np.ascontiguousarray(np.moveaxis(kept, 0, -1))                 # (n_retained, 2, n)
     _check_chain_lengths(plan, X)
     n_cases = loads.shape[-3]
+    if not isinstance(forces, bool) and any(c >= n_cases for c in forces):
+        raise ModelError(f"forces: load case(s) {[c for c in forces if c >= n_cases]} beyond the {n_cases} given")
     if loads.ndim == 3:
         F = loads.reshape(n_cases, -1).T[:, :, None]                     # (n_r dof, c, 1)
     else:

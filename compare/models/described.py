@@ -74,6 +74,9 @@ class DescribedMachine(LeggedMachine):
         case = self.case
         return analyze_machine(self.machine, poses, case.wrench, case.branch, case.max_condition)
 
+    lean_fem_batch = True
+    """Whether :meth:`fem_batch` takes ``lean=True`` (compare.studies.sweep.run_sweep's lean sweep)."""
+
     def fem_batch(self, config, options: FemOptions | None = None, **kwargs):
         from compare.models.described_fem import analyze_machine_fem_batch
 

@@ -33,7 +33,8 @@ from fem import FrameModel, Section
 from fem.sections import SquaredLinear
 
 from compare.casefiles.case import FemOptions
-from compare.models.paper_fem import LOAD_CASES, FemAnalysis, _empty, _loads, _part_energies, chains_by_group
+from compare.models.paper_fem import (FemAnalysis, _empty, _loads, _part_energies, batch_loads,
+                                      chains_by_group)
 
 
 def bar_section(bar, name: str | None = None) -> Section:
@@ -306,14 +307,14 @@ def _leg_forces(machine: PlanarMachine, frame: MachineFrame, sol, config: Planar
 
 def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguration, wrench, options: FemOptions,
                               chunk: int | None = None, progress=None, on_failure: str = "raise",
-                              detail=None) -> FemAnalysis:
+                              detail=None, lean: bool = False) -> FemAnalysis:
     """The results of :func:`analyze_machine_fem` from the batched solver (:mod:`fem.batch`): one
     template frame, the retained nodes' coordinates at every pose, array operations over poses.
-    ``on_failure`` as in :func:`compare.models.paper_fem.analyze_fem_batch`."""
+    ``on_failure`` and ``lean`` as in :func:`compare.models.paper_fem.analyze_fem_batch`."""
     from analytic.planar.model import force_directions, part_terms
     from fem.batch import OK, default_chunk, plan_batch, solve_batch
 
-    from compare.models.paper_fem import _raise_at_pose
+    from compare.models.paper_fem import WRENCH_CASE, _raise_at_pose
 
     n = len(config.poses)
     W, nd = wrench_at_p(machine, wrench, n), machine.n_dof
@@ -336,31 +337,32 @@ def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguratio
     for start in range(0, n, step):
         stop = min(start + step, n)
         sub = config.take(slice(start, stop))
-        loads = np.zeros((stop - start, len(LOAD_CASES), len(plan.retained), 3))
-        loads[:, :3, p] = np.eye(3)
-        loads[:, 3, p] = W[start:stop]
+        loads = batch_loads(p, len(plan.retained), W[start:stop])
         sol = solve_batch(plan, frame.coordinates(sub, nodes), loads if plan.all_straight else _full_loads(plan, loads),
-                          chunk=step, on_failure="mask", condense=[P])
+                          chunk=step, on_failure="mask", condense=[P], forces=(WRENCH_CASE,) if lean else True)
         if on_failure == "raise" and np.any(sol.status != OK):
             _raise_at_pose(sol, sub.poses)
         uP = sol.displacement(P)
-        terms = {name: pairs for name, _, pairs in part_terms(sub, force_directions(sub))}
+        w = 0 if lean else WRENCH_CASE  # the wrench's case among those with element results
+        terms = {} if lean else {name: pairs for name, _, pairs in part_terms(sub, force_directions(sub))}
         F = np.empty((stop - start, machine.n_legs))
         actuator = np.full_like(F, np.nan)
         for k, leg in enumerate(machine.legs):
             if leg.type in ("PRR", "RRR"):
                 c, last = bar_chain[k]
-                F[:, k] = sol.chain_axial_force(c, -1 if last else 0)[:, 3]
+                F[:, k] = sol.chain_axial_force(c, -1 if last else 0)[:, w]
             else:
-                force = sol.spring_forces[:, 3, frame.spring_groups[f"drive_{k + 1}"][0]]
+                force = sol.spring_forces[:, w, frame.spring_groups[f"drive_{k + 1}"][0]]
                 F[:, k] = force if leg.type == "RPR" else -force
             if f"drive_{k + 1}" in terms:
                 actuator[:, k] = terms[f"drive_{k + 1}"][0][1] * F[:, k]
-        energy = [sol.chain_energy[:, 3, chain_of[comp]].sum(axis=1) if comp in frame.groups
-                  else sol.spring_energy[:, 3, frame.spring_groups[comp]].sum(axis=1) for comp in names]
-        block = {"C": np.swapaxes(uP[:, :nd, :nd], 1, 2), "d": uP[:, 3, :nd], "F": F, "fN": actuator,
-                 "U": np.stack(energy, axis=1), "K": translational_stiffness(sol.condensed, nd),
-                 "ratio": sol.stiffness_ratio, "status": sol.status}
+        block = {"C": np.swapaxes(uP[:, :nd, :nd], 1, 2), "d": uP[:, WRENCH_CASE, :nd], "F": F,
+                 "K": translational_stiffness(sol.condensed, nd), "ratio": sol.stiffness_ratio, "status": sol.status}
+        if not lean:
+            block["fN"] = actuator
+            block["U"] = np.stack([sol.chain_energy[:, WRENCH_CASE, chain_of[comp]].sum(axis=1) if comp in frame.groups
+                                   else sol.spring_energy[:, WRENCH_CASE, frame.spring_groups[comp]].sum(axis=1)
+                                   for comp in names], axis=1)
         messages.update({start + i: text for i, text in sol.messages.items()})
         for key, value in block.items():
             if key not in parts:
@@ -369,7 +371,7 @@ def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguratio
         if progress is not None:
             progress(stop - start)
     return FemAnalysis(displacement=parts["d"], compliance=parts["C"], stiffness=parts["K"], joint_forces=parts["F"],
-                       nut_forces=parts["fN"], energies=parts["U"], components=names, stiffness_ratio=parts["ratio"],
+                       nut_forces=parts.get("fN"), energies=parts.get("U"), components=names, stiffness_ratio=parts["ratio"],
                        status=parts["status"].astype(int), messages=messages)
 
 
@@ -395,6 +397,6 @@ def translational_stiffness(K: NDArray, n_dof: int) -> NDArray[np.float64]:
 
 def _full_loads(plan, loads: NDArray) -> NDArray:
     """Loads on the retained nodes spread to every node of the template (zeros elsewhere)."""
-    out = np.zeros(loads.shape[:2] + (plan.template.n_nodes, 3))
-    out[:, :, plan.retained] = loads
+    out = np.zeros(loads.shape[:-2] + (plan.template.n_nodes, 3))
+    out[..., plan.retained, :] = loads
     return out

@@ -83,7 +83,8 @@ class Machine(Protocol):
         """Whether the analytic model covers the FE model with ``detail`` (assumption study)."""
 
     def fem_batch(self, config, options: FemOptions | None = None, **kwargs):
-        """The batched FE model at the poses of ``config`` (keywords: progress, on_failure, detail)."""
+        """The batched FE model at the poses of ``config`` (keywords: progress, on_failure, detail;
+        ``lean`` where the machine has a true ``lean_fem_batch`` attribute)."""
 
     def fem_single(self, config, detail=None, check: bool = False):
         """The single-model FE path (frames and solutions kept, for VTK files and figures)."""

@@ -64,6 +64,9 @@ class PaperMachine:
     def closed_form(self, detail) -> bool:
         return detail.closed_form
 
+    lean_fem_batch = True
+    """Whether :meth:`fem_batch` takes ``lean=True`` (compare.studies.sweep.run_sweep's lean sweep)."""
+
     def fem_batch(self, config, options: FemOptions | None = None, **kwargs):
         from compare.models.paper_fem import analyze_fem_batch
 

@@ -32,6 +32,7 @@ from fem.solve import Solution
 from compare.casefiles.case import FemOptions
 
 LOAD_CASES = ("unit_fy", "unit_fz", "unit_mx", "wrench")
+WRENCH_CASE = LOAD_CASES.index("wrench")
 
 
 def chains_by_group(plan, groups: dict[str, list[int]]) -> dict[str, list[int]]:
@@ -310,8 +311,10 @@ class FemAnalysis:
     compliance : (n, 3, 3)      columns: P's displacement under unit f_y, f_z, m_x.
     stiffness : (n, 3, 3)       K = C^-1.
     joint_forces : (n, 3)       F_A, F_B (bar axial force at the platform end, tension +), F_Cy.
-    nut_forces : (n, 3)         force of each motor spring on its nut, along +z (1, 2) or +y (3).
-    energies : (n, k)           strain energy of each of ``components``, J.
+    nut_forces : (n, 3)         force of each motor spring on its nut, along +z (1, 2) or +y (3);
+                                None where not computed (the batched path's ``lean``).
+    energies : (n, k)           strain energy of each of ``components``, J; None where not
+                                computed (``lean``).
     components : tuple of str   bar_1, bar_2, motor_1..3, then the detailed model's parts.
     frames, solutions : lists   the models and their solutions, for VTK and plots (empty
                                 from the batched path, which keeps only the numbers).
@@ -326,8 +329,8 @@ class FemAnalysis:
     compliance: NDArray[np.float64]
     stiffness: NDArray[np.float64]
     joint_forces: NDArray[np.float64]
-    nut_forces: NDArray[np.float64]
-    energies: NDArray[np.float64]
+    nut_forces: NDArray[np.float64] | None
+    energies: NDArray[np.float64] | None
     components: tuple[str, ...] = COMPONENTS
     frames: list[RobotFrame] = field(default_factory=list)
     solutions: list[Solution] = field(default_factory=list)
@@ -345,7 +348,7 @@ class FemAnalysis:
         """The results at the poses where ``keep`` (n,) is True (numbers only)."""
         index = np.flatnonzero(keep)
         renumber = {int(old): new for new, old in enumerate(index)}
-        arrays = {name: getattr(self, name)[index] for name in
+        arrays = {name: None if getattr(self, name) is None else getattr(self, name)[index] for name in
                   ("displacement", "compliance", "stiffness", "joint_forces", "nut_forces", "energies")}
         return FemAnalysis(**arrays, components=self.components,
                            stiffness_ratio=None if self.stiffness_ratio is None else self.stiffness_ratio[index],
@@ -361,6 +364,18 @@ def _loads(frame, wrench: NDArray) -> NDArray[np.float64]:
     F[P:P + 3, :3] = np.eye(3)
     F[P:P + 3, 3] = wrench
     return F
+
+
+def batch_loads(position: int, n_retained: int, W: NDArray) -> NDArray[np.float64]:
+    """The loads of :data:`LOAD_CASES` for :func:`fem.batch.solve_batch`, P at retained
+    position ``position``: (4, n_retained, 3) shared by every model where the wrench rows ``W``
+    (n, 3) are all equal (a study's wrench: the batch then reads one load vector, not one per
+    model), else (n, 4, n_retained, 3)."""
+    shared = len(W) > 0 and bool(np.all(W == W[:1]))
+    loads = np.zeros(((len(LOAD_CASES),) if shared else (len(W), len(LOAD_CASES))) + (n_retained, 3))
+    loads[..., :3, position, :] = np.eye(3)
+    loads[..., 3, position, :] = W[0] if shared else W
+    return loads
 
 
 def _part_energies(frame, sol, components) -> list[float]:
@@ -489,13 +504,16 @@ class FemBatchTemplate:
 
 def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, options: FemOptions,
                       chunk: int | None = None, progress=None, detail: Detail | None = None,
-                      on_failure: str = "raise") -> FemAnalysis:
+                      on_failure: str = "raise", lean: bool = False) -> FemAnalysis:
     """The same results as :func:`analyze_fem` from the batched solver (:mod:`fem.batch`): one
     template frame per topology, node coordinates for every pose, array operations over poses.
 
     ``progress``, if given, is called with the number of poses solved after every chunk.
     ``on_failure``: "raise" for the first pose whose FE model is a mechanism or ill-conditioned,
     or "mask" to give such poses NaN results and their verdict in ``status`` and ``messages``.
+    ``lean``: what a design study's rows read and nothing else -- displacement, compliance,
+    stiffness and joint forces, the element results of the wrench's load case only, and
+    ``nut_forces`` and ``energies`` None (not computed).
     """
     from fem.batch import default_chunk, solve_batch
 
@@ -525,26 +543,23 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
         p = plan.node_position[P]
         for start in range(0, len(where), step):
             stop = min(start + step, len(where))
-            loads = np.zeros((stop - start, len(LOAD_CASES), len(plan.retained), 3))
-            loads[:, :3, p] = np.eye(3)
-            loads[:, 3, p] = W[where[start:stop]]
+            loads = batch_loads(p, len(plan.retained), W[where[start:stop]])
             sol = solve_batch(plan, template.coordinates(sub.take(slice(start, stop))), loads, chunk=step,
-                              on_failure="mask", condense=[P])
+                              on_failure="mask", condense=[P], forces=(WRENCH_CASE,) if lean else True)
             if on_failure == "raise" and np.any(sol.status != OK):
                 _raise_at_pose(sol, sub.poses[start:stop])
             uP = sol.displacement(P)
-            axial = [sol.chain_axial_force(c, -1 if last else 0)[:, 3] for c, last in bar_chain.values()]
+            w = 0 if lean else WRENCH_CASE  # the wrench's case among those with element results
+            axial = [sol.chain_axial_force(c, -1 if last else 0)[:, w] for c, last in bar_chain.values()]
             # K u - f at the carriage: the force of its constraints; in y only the revolute at C acts
-            F_Cy = -sol.reaction(N3)[:, 3, 0]
-            energy = []
-            for comp in components:
-                if comp in frame.groups:
-                    energy.append(sol.chain_energy[:, 3, chain_of[comp]].sum(axis=1))
-                else:
-                    energy.append(sol.spring_energy[:, 3, frame.spring_groups[comp]].sum(axis=1))
-            block = {"C": np.swapaxes(uP[:, :3], 1, 2), "d": uP[:, 3], "F": np.stack(axial + [F_Cy], axis=1),
-                     "fN": -sol.spring_forces[:, 3, springs], "U": np.stack(energy, axis=1),
+            F_Cy = -sol.reaction(N3)[:, w, 0]
+            block = {"C": np.swapaxes(uP[:, :3], 1, 2), "d": uP[:, WRENCH_CASE], "F": np.stack(axial + [F_Cy], axis=1),
                      "K": sol.condensed, "ratio": sol.stiffness_ratio, "status": sol.status}
+            if not lean:
+                block["fN"] = -sol.spring_forces[:, WRENCH_CASE, springs]
+                block["U"] = np.stack([sol.chain_energy[:, WRENCH_CASE, chain_of[comp]].sum(axis=1) if comp in frame.groups
+                                       else sol.spring_energy[:, WRENCH_CASE, frame.spring_groups[comp]].sum(axis=1)
+                                       for comp in components], axis=1)
             messages.update({int(where[start + i]): text for i, text in sol.messages.items()})
             for key, value in block.items():
                 if key not in parts:
@@ -553,7 +568,7 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
             if progress is not None:
                 progress(stop - start)
     return FemAnalysis(displacement=parts["d"], compliance=parts["C"], stiffness=parts["K"], joint_forces=parts["F"],
-                       nut_forces=parts["fN"], energies=parts["U"], components=components,
+                       nut_forces=parts.get("fN"), energies=parts.get("U"), components=components,
                        stiffness_ratio=parts["ratio"], status=parts["status"].astype(int), messages=messages)
 
 

@@ -48,7 +48,10 @@ def check_finite(analyses: dict) -> None:
         if analysis is None:
             continue
         for name, what in fields.items():
-            values = np.asarray(getattr(analysis, name))
+            values = getattr(analysis, name)
+            if values is None:  # not computed (a lean FE analysis: compare.models.paper_fem.analyze_fem_batch)
+                continue
+            values = np.asarray(values)
             if values.size and not np.all(np.isfinite(values)):
                 raise CaseError(f"the {model} {what} overflows double precision (beyond 1.8e308) for this "
                                 "wrench and machine: the models are linear, so scale the wrench down (or the "

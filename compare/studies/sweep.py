@@ -26,7 +26,7 @@ class SweepResult:
     case : Case
     poses : (n, 3) ndarray
     valid : (n,) bool ndarray        reachable and cond(A) <= case.max_condition
-    reasons : list of str            why a pose is invalid ("" where valid)
+    reasons : list of str or None    why a pose is invalid ("" where valid); None from a lean sweep
     condition : (n,) ndarray         cond(A); NaN where out of reach
     analytic : StiffnessAnalysis     at the valid poses, in order
     fem : FemAnalysis or None        at the valid poses, in order
@@ -48,32 +48,38 @@ class SweepResult:
         return out
 
 
-def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None) -> SweepResult:
+def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None, lean: bool = False) -> SweepResult:
     """Inverse kinematics, conditioning, analytic and FE models at every pose of ``case.study``.
 
     Every pose gets one verdict, decided here and used by every output: out of reach (which
     chain, by how much), singular (cond(A) above the case's limit), an FE model that is a
     mechanism or ill-conditioned (:mod:`fem.stability`), or valid.
+
+    ``lean``: what a design study's row reads and nothing else -- the verdicts without their
+    text (``reasons`` None) and, where the machine's batched FE offers it
+    (``Machine.lean_fem_batch``), its lean results (no energies, no nut forces).
     """
     poses = case.study.poses
-    config, condition, reasons = machine_of(case).conditions(poses)
+    machine = machine_of(case)
+    config, condition, reasons = machine.conditions(poses, reasons=not lean)
     reachable = config.reachable
     valid = reachable & (condition <= case.max_condition)
-    for i in np.flatnonzero(reachable & ~valid).tolist():  # the singular poses (few): their text
+    for i in [] if lean else np.flatnonzero(reachable & ~valid).tolist():  # the singular poses (few): their text
         reasons[i] = (f"singular: cond(A) = {condition[i]:.3e} > {case.max_condition:.1e}"
                       if np.isfinite(condition[i]) else "singular: A is exactly singular (cond(A) infinite)")
-    analytic = machine_of(case).analyze(poses[valid])
+    analytic = machine.analyze(poses[valid])
     fem = None
     if with_fem:
+        lean_fe = {"lean": True} if lean and getattr(machine, "lean_fem_batch", False) else {}
         with Progress(int(valid.sum()), "FE model (batched)", enabled=progress) as bar:
-            fem = machine_of(case).fem_batch(analytic.config, progress=bar.advance, on_failure="mask")
+            fem = machine.fem_batch(analytic.config, progress=bar.advance, on_failure="mask", **lean_fe)
         fe_ok = fem.status == OK
         if not fe_ok.all():
             index = np.flatnonzero(valid)
-            for k in np.flatnonzero(~fe_ok):
+            for k in [] if lean else np.flatnonzero(~fe_ok):
                 reasons[index[k]] = f"FE model {fem.messages.get(int(k), 'failed')}"
             valid[index[~fe_ok]] = False
             fem = fem.take(fe_ok)
-            analytic = machine_of(case).analyze(poses[valid])
+            analytic = machine.analyze(poses[valid])
     check_finite({"analytic": analytic, "FE": fem})
     return SweepResult(case, poses, valid, reasons, condition, analytic, fem)

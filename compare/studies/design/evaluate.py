@@ -70,6 +70,8 @@ class Evaluator:
 
     def _measured(self, row: dict[str, Any], case) -> dict[str, Any]:
         sweep = _sweep(case, "fem" in self.models)
+        if not sweep.valid.any():  # the lean sweep's verdicts have no text: the first pose's reason
+            sweep = _sweep(case, "fem" in self.models, lean=False)
         row.update(status=STATUS_OK if sweep.valid.any() else _status(STATUS_NO_POSE, sweep.reasons[0]),
                    poses=len(sweep.poses),
                    valid_poses=int(sweep.valid.sum()))
@@ -91,10 +93,12 @@ def _status(kind: str, what) -> str:
     return " ".join(f"{kind}: {what}".split())[:300]
 
 
-def _sweep(case, with_fem: bool):
+def _sweep(case, with_fem: bool, lean: bool = True):
+    """Both models over the design's poses; ``lean``: only what the row reads (no text for the
+    invalid poses, no FE energies or nut forces: compare.studies.sweep.run_sweep)."""
     from compare.studies.sweep import run_sweep
 
-    return run_sweep(case, with_fem=with_fem, progress=False)
+    return run_sweep(case, with_fem=with_fem, progress=False, lean=lean)
 
 
 def measure(sweep, models, regular: bool, masses: bool) -> dict[str, float]:
