@@ -65,8 +65,12 @@ def det3(M: NDArray) -> NDArray[np.float64]:
 def _largest_eigenvalue_gram(m: NDArray) -> NDArray[np.float64]:
     """Largest eigenvalue of m^T m for (3, 3, n) entries (trigonometric closed form, Smith 1961)."""
     c0, c1, c2 = m[:, 0], m[:, 1], m[:, 2]  # columns, each (3, n)
-    s00, s11, s22 = (c0 * c0).sum(0), (c1 * c1).sum(0), (c2 * c2).sum(0)
-    s01, s02, s12 = (c0 * c1).sum(0), (c0 * c2).sum(0), (c1 * c2).sum(0)
+
+    def dot(a, b):  # the three terms added in sum(0)'s order, without its reduction's overhead
+        return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+    s00, s11, s22 = dot(c0, c0), dot(c1, c1), dot(c2, c2)
+    s01, s02, s12 = dot(c0, c1), dot(c0, c2), dot(c1, c2)
     q = (s00 + s11 + s22) / 3.0
     d0, d1, d2 = s00 - q, s11 - q, s22 - q
     off = s01 * s01 + s02 * s02 + s12 * s12

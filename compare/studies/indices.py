@@ -269,17 +269,20 @@ def refusals(case: Case, poses: NDArray) -> tuple[object, NDArray, NDArray]:
     if reachable.any():
         from analytic.linalg2 import det
 
-        index = np.flatnonzero(reachable)
-        part = config if len(index) == len(poses) else config.take(index)
-        A = machine_of(case).force_matrix(part)
-        with np.errstate(invalid="ignore", over="ignore"):  # 6 x 6: LU's determinant, only its sign is used
-            side[index] = np.sign(np.linalg.det(A) if A.shape[-1] == 6 else det(A)).astype(np.int64)
-        if s.min_serial_margin is not None:
-            margin = machine_of(case).serial_margin(part)
-            smallest = np.where(np.isnan(margin), np.inf, margin).min(axis=1)
-            failed = np.zeros(len(poses), dtype=bool)
-            failed[index] = smallest < s.min_serial_margin
-            _mark(reason, failed, "serial singularity")
+        # over every pose, NaN out of reach (no copy of the configuration's reachable part: the
+        # regular workspace calls this for ~10^5-10^6 points), then read where reachable
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+            A = machine_of(case).force_matrix(config)
+            if A.shape[-1] == 6:  # LU's determinant, only its sign is used
+                sign = np.zeros(len(poses))
+                sign[reachable] = np.sign(np.linalg.det(A[reachable]))
+            else:
+                sign = np.sign(det(A))
+            side[reachable] = sign[reachable].astype(np.int64)
+            if s.min_serial_margin is not None:
+                margin = machine_of(case).serial_margin(config)
+                smallest = np.where(np.isnan(margin), np.inf, margin).min(axis=1)
+                _mark(reason, reachable & (smallest < s.min_serial_margin), "serial singularity")
     with np.errstate(invalid="ignore"):
         _mark(reason, ~(condition <= case.max_condition), "parallel singularity")
         if s.max_condition is not None:

@@ -102,6 +102,20 @@ def _square(centre: NDArray, a_in: float, a_out: float, spacing: float) -> NDArr
     return centre + np.concatenate(rings)
 
 
+def band_groups(ways: int) -> list[list[int]]:
+    """The bands 0 .. ``ways`` - 1 of a search step in groups of 1, 1, 2, 4, ... (inner first).
+
+    >>> band_groups(8)
+    [[0], [1], [2, 3], [4, 5, 6, 7]]
+    """
+    groups, start, size = [], 0, 1
+    while start < ways:
+        groups.append(list(range(start, min(start + size, ways))))
+        start += size
+        size = size if len(groups) == 1 else 2 * size
+    return groups
+
+
 class Refiner:
     """Bisection of the size at a centre, and the pattern search of the centre.
 
@@ -179,12 +193,20 @@ class Refiner:
         return out
 
     def narrow(self, centre: NDArray, lo: float, hi: float, ways: int = 8) -> float:
-        """The largest verified size in [lo, hi] (lo verified, hi not): ``ways``-ary search, one
-        predicate call per step (each step divides the interval by ``ways``)."""
+        """The largest verified size in [lo, hi] (lo verified, hi not): ``ways``-ary search, each
+        step dividing the interval by ``ways``.  A step needs the bands up to the first invalid
+        one only: they are judged inner ones first, in predicate calls of 1, 1, 2, 4, ... bands
+        (:func:`band_groups`), and the step stops at the call that finds it -- the same sizes as
+        judging all ``ways`` bands at once, at about half the samples."""
         while hi - lo > self.resolution:
             sizes = lo + (hi - lo) * np.arange(ways + 1) / ways
-            good = self.fits_many([(centre, a, b) for a, b in zip(sizes[:-1], sizes[1:])])
-            first_bad = good.index(False) if False in good else ways
+            bands = [(centre, a, b) for a, b in zip(sizes[:-1], sizes[1:])]
+            first_bad = ways
+            for group in band_groups(ways):
+                good = self.fits_many([bands[k] for k in group])
+                if False in good:
+                    first_bad = group[good.index(False)]
+                    break
             lo, hi = sizes[first_bad], sizes[min(first_bad + 1, ways)] if first_bad < ways else hi
             if first_bad == ways:  # every band valid: hi itself was (should not be, by the caller)
                 return hi
