@@ -226,13 +226,30 @@ CHUNK = 16384
 """Poses per block in :func:`analyze`: temporaries stay in cache and memory is reused."""
 
 
-def _analyze(params, poses, W, branch, max_condition, detail=None) -> StiffnessAnalysis:
+def _check_detail(detail) -> None:
     if detail is not None and not detail.closed_form:
         raise ValueError(f"no closed form for {detail.describe()}: the analytic model covers offsets, columns "
                          "or guide rods (columns and guide rods not together)")
+
+
+def _analyze(params, poses, W, branch, max_condition, detail=None) -> StiffnessAnalysis:
+    _check_detail(detail)
     config = inverse_kinematics(params, poses, branch)
     statics = force_analysis(params, config)
     check_conditioning(statics.condition, config.poses, max_condition)
+    return analyze_configuration(params, config, statics, W, detail)
+
+
+def analyze_configuration(params: RobotParameters, config, statics, wrench: ArrayLike,
+                          detail=None) -> StiffnessAnalysis:
+    """What :func:`analyze` gives after its inverse kinematics and its conditioning check, from
+    a ``config`` and its ``statics`` (:class:`analytic.statics.ForceAnalysis`) of the same poses,
+    each reachable and judged regular by the caller: one inverse kinematics and one force
+    analysis serve both the verdict of the poses and the model at them
+    (:func:`analytic.statics.pose_conditions` with ``statics=True``).  ``wrench`` (3,) or (n, 3).
+    """
+    _check_detail(detail)
+    W = np.array(np.broadcast_to(np.asarray(wrench, dtype=float), (len(config.poses), 3)))
     components, fields = _castigliano(params, config, statics.A, statics.B, W, detail)
     if statics.extended is not None:  # near a singularity: B, F and C again in extended precision
         index, config_x, A_x, B_x = statics.extended

@@ -76,6 +76,17 @@ class ForceAnalysis:
     condition: NDArray[np.float64]
     extended: tuple | None = None
 
+    def take(self, index: NDArray[np.int_]) -> "ForceAnalysis":
+        """The force analysis at the poses ``index`` (ascending indices into these poses)."""
+        index = np.asarray(index, dtype=int)
+        extended = None
+        if self.extended is not None:
+            near, config_x, A_x, B_x = self.extended
+            keep = np.isin(near, index)
+            if keep.any():
+                extended = (np.searchsorted(index, near[keep]), config_x.take(keep), A_x[keep], B_x[keep])
+        return ForceAnalysis(self.A[index], self.B[index], self.condition[index], extended)
+
 
 def force_analysis(params, config: Configuration) -> ForceAnalysis:
     """A, B = A^-1 and cond(A) at every pose of ``config``, in extended precision near a singularity.
@@ -103,15 +114,20 @@ def condition_numbers(A: NDArray[np.float64]) -> NDArray[np.float64]:
     return inv3_and_condition(A)[1]
 
 
-def pose_conditions(params, poses: ArrayLike, branch: str = "++") -> tuple[Configuration, NDArray[np.float64]]:
+def pose_conditions(params, poses: ArrayLike, branch: str = "++", statics: bool = False):
     """Inverse kinematics of every pose (out-of-reach poses kept, see ``shortfall``) and cond(A)
     per pose: NaN where out of reach, inf where exactly singular.  cond(A) is the value the
     analytic model judges a pose by (extended precision near a singularity), so a sweep and
-    :func:`analytic.analyze` give every pose the same verdict."""
+    :func:`analytic.analyze` give every pose the same verdict.
+
+    Returns (configuration, cond(A)), and with ``statics`` the :class:`ForceAnalysis` as well
+    (its ``condition`` is the cond(A) returned): :func:`analytic.compliance.analyze_configuration`
+    then gives the model at the regular poses without solving them again."""
     config = inverse_kinematics(params, poses, branch, strict=False)
-    condition = force_analysis(params, config).condition
+    analysis = force_analysis(params, config)
+    condition = analysis.condition
     condition[~config.reachable] = np.nan
-    return config, condition
+    return (config, condition, analysis) if statics else (config, condition)
 
 
 def check_conditioning(

@@ -55,6 +55,22 @@ class PaperMachine:
         config, condition = pose_conditions(case.params, poses, case.branch)
         return config, condition, unreachable_reasons(config.shortfall, case.params) if reasons else None
 
+    def fused_conditions(self, poses: NDArray):
+        """(configuration, cond(A) (n,), analyze): :meth:`conditions` without the reasons, and
+        ``analyze(index)`` -- :meth:`analyze` at the poses ``index`` (ascending; reachable and
+        within ``analysis.max_condition``) from the same inverse kinematics and force analysis,
+        not solved again (the regular workspace's predicate, a design study's sweep)."""
+        from analytic.compliance import analyze_configuration
+        from analytic.statics import pose_conditions
+
+        case = self.case
+        config, condition, statics = pose_conditions(case.params, poses, case.branch, statics=True)
+
+        def analyze(index: NDArray):
+            return analyze_configuration(case.params, config.take(index), statics.take(index), case.wrench)
+
+        return config, condition, analyze
+
     def analyze(self, poses: NDArray, detail=None):
         from analytic.compliance import analyze
 

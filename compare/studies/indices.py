@@ -259,8 +259,20 @@ def _spec_reasons(case: Case, analysis, reason: NDArray, index: NDArray) -> None
 def refusals(case: Case, poses: NDArray) -> tuple[object, NDArray, NDArray]:
     """(configuration, reason (n,) -- 0 or 1 + the index in :data:`LIMITS` of the first refusal
     or margin the pose fails, before the spec --, side (n,) -- the sign of det(A), 0 out of reach)."""
+    return _refusals(case, poses)[:3]
+
+
+def _refusals(case: Case, poses: NDArray):
+    """:func:`refusals` and ``analyze(index)``: the analytic model at poses of ``poses`` from the
+    same inverse kinematics and force analysis where the machine offers it
+    (``Machine.fused_conditions``), else :meth:`Machine.analyze` of those poses."""
     s = spec_of(case)
-    config, condition, _ = machine_of(case).conditions(poses, reasons=False)
+    machine = machine_of(case)
+    if hasattr(machine, "fused_conditions"):
+        config, condition, analyze = machine.fused_conditions(poses)
+    else:
+        config, condition, _ = machine.conditions(poses, reasons=False)
+        analyze = lambda index: machine.analyze(poses[index])  # noqa: E731
     reachable = config.reachable
     reason = np.zeros(len(poses), dtype=np.int64)
     _mark(reason, ~reachable & ~np.any(config.shortfall > 0.0, axis=1), "serial singularity")  # exactly at one
@@ -287,7 +299,7 @@ def refusals(case: Case, poses: NDArray) -> tuple[object, NDArray, NDArray]:
         _mark(reason, ~(condition <= case.max_condition), "parallel singularity")
         if s.max_condition is not None:
             _mark(reason, ~(condition <= s.max_condition), "condition")
-    return config, reason, side
+    return config, reason, side, analyze
 
 
 def predicate(case: Case, phi: float, model: str):
@@ -308,13 +320,13 @@ def pose_verdict(case: Case, poses: NDArray, model: str):
 
     from compare.studies.regular_workspace import Verdict
 
-    config, reason, side = refusals(case, poses)
+    config, reason, side, analyze = _refusals(case, poses)
     ok = reason == 0
     if not ok.any() or (model == "analytic" and not _limited(case)):
         return Verdict(reason, side)
     index = np.flatnonzero(ok)
-    if model == "analytic":
-        _spec_reasons(case, machine_of(case).analyze(poses[index]), reason, index)
+    if model == "analytic":  # one inverse kinematics and force analysis for the refusals and the model
+        _spec_reasons(case, analyze(index), reason, index)
         return Verdict(reason, side)
     fem = machine_of(case).fem_batch(config.take(index), on_failure="mask")
     failed = np.zeros(len(poses), dtype=bool)

@@ -61,13 +61,17 @@ def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None, l
     """
     poses = case.study.poses
     machine = machine_of(case)
-    config, condition, reasons = machine.conditions(poses, reasons=not lean)
+    if lean and hasattr(machine, "fused_conditions"):  # one inverse kinematics: the verdicts and the model
+        (config, condition, analyze_at), reasons = machine.fused_conditions(poses), None
+    else:
+        config, condition, reasons = machine.conditions(poses, reasons=not lean)
+        analyze_at = lambda index: machine.analyze(poses[index])  # noqa: E731
     reachable = config.reachable
     valid = reachable & (condition <= case.max_condition)
     for i in [] if lean else np.flatnonzero(reachable & ~valid).tolist():  # the singular poses (few): their text
         reasons[i] = (f"singular: cond(A) = {condition[i]:.3e} > {case.max_condition:.1e}"
                       if np.isfinite(condition[i]) else "singular: A is exactly singular (cond(A) infinite)")
-    analytic = machine.analyze(poses[valid])
+    analytic = analyze_at(np.flatnonzero(valid))
     fem = None
     if with_fem:
         lean_fe = {"lean": True} if lean and getattr(machine, "lean_fem_batch", False) else {}
@@ -80,6 +84,6 @@ def run_sweep(case: Case, with_fem: bool = True, progress: bool | None = None, l
                 reasons[index[k]] = f"FE model {fem.messages.get(int(k), 'failed')}"
             valid[index[~fe_ok]] = False
             fem = fem.take(fe_ok)
-            analytic = machine.analyze(poses[valid])
+            analytic = analyze_at(np.flatnonzero(valid))
     check_finite({"analytic": analytic, "FE": fem})
     return SweepResult(case, poses, valid, reasons, condition, analytic, fem)
