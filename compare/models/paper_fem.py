@@ -527,7 +527,7 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
     components = None
     for label in sorted(set(signature.tolist())):  # (np.unique would import numpy.ma: 10 ms)
         where = np.flatnonzero(signature == label)
-        sub = config.take(where)
+        sub = config if len(where) == n else config.take(where)  # one topology (the usual case): no copy
         template = FemBatchTemplate.build(params, sub, options, detail)
         frame, plan = template.frame, template.plan
         components = frame.components
