@@ -44,7 +44,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from analytic.eig_closed import eigvalsh3
+from analytic.eig_closed import eigvalsh2, eigvalsh3
 
 LOCAL = ("k_trans_min", "k_trans_max", "k_rot", "ellipse_major", "ellipse_minor",
          "ellipse_angle", "coupled_compliance", "worst_deflection", "worst_rotation", "kh_min", "kh_max",
@@ -74,10 +74,10 @@ def _eig2(S: NDArray) -> tuple[NDArray, NDArray, NDArray]:
     """Eigenvalues (larger, smaller) and the larger's direction angle in (-pi/2, pi/2] of
     symmetric 2 x 2 matrices (n, 2, 2), in closed form."""
     a, b, d = S[:, 0, 0], S[:, 0, 1], S[:, 1, 1]
-    mean, half = 0.5 * (a + d), np.hypot(0.5 * (a - d), b)
+    w = eigvalsh2(S)
     angle = 0.5 * np.arctan2(2.0 * b, a - d)
     angle = np.where(angle <= -0.5 * np.pi, angle + np.pi, angle)
-    return mean + half, mean - half, angle
+    return w[:, 1], w[:, 0], angle
 
 
 def compliance_ellipse(C: ArrayLike) -> dict[str, NDArray[np.float64]]:
