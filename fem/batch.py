@@ -302,7 +302,9 @@ def _kernel_for(plan: BatchPlan, full: tuple[bool, ...]) -> Kernel:
 def _factor_for(plan: BatchPlan, kernel: Kernel, condensed: NDArray | None) -> Factor:
     """The generated factorization for a kernel's pattern, condensed (or else loaded) DOFs last."""
     last = tuple(int(i) for i in condensed) if condensed is not None else plan.loaded_masters
-    key = ("factor", kernel.pattern, last)
+    # whether it condenses is part of the key: the loaded DOFs eliminated last without
+    # condensation are the same positions as those condensed, but that factor keeps no Schur block
+    key = ("factor", kernel.pattern, last, condensed is not None)
     if key not in plan.kernels:
         m = len(plan.masters)
         order = elimination_order(set(kernel.pattern), m, last)

@@ -247,3 +247,23 @@ def test_narrow_in_groups_finds_the_size_of_all_bands_at_once(monkeypatch):
     assert grouped == at_once
     assert n_grouped < n_at_once
     assert abs(grouped - (0.37 - np.hypot(0.05, 0.05))) < 0.01  # the sampling's resolution
+
+
+def test_shared_code_keeps_a_condensing_factor_apart_from_a_plain_one():
+    """The compliance path (no condensation) and the study's path (P condensed) of one topology
+    share the generated code but not the factorization: the stiffness after the compliance has
+    run equals the stiffness computed first (K = C^-1, both)."""
+    import fem.batch
+
+    from compare.models.paper_fem import FemBatchTemplate, analyze_fem_batch
+
+    machine, poses = _paper_case()
+    case = machine.case
+    config = machine.analyze(poses).config
+    fem.batch._COMPILED.clear()
+    first = analyze_fem_batch(case.params, config, case.wrench, case.fem).stiffness
+    fem.batch._COMPILED.clear()
+    compliance = FemBatchTemplate.build(case.params, config, case.fem).compliance(config)
+    after = analyze_fem_batch(case.params, config, case.wrench, case.fem).stiffness
+    np.testing.assert_array_equal(after, first)
+    np.testing.assert_allclose(after @ compliance, np.broadcast_to(np.eye(3), after.shape), atol=1e-9)
