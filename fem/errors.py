@@ -66,3 +66,19 @@ class StiffnessScaleError(ModelError):
         self.section = section
         self.quantity = quantity
         self.value = value
+
+
+class NonlinearSolveError(SolveError):
+    """A geometrically nonlinear solve (``solve_nonlinear``) that did not reach its full load: a
+    limit point (the tangent stiffness lost positive definiteness) or a failure to converge.
+
+    Attributes
+    ----------
+    result : NonlinearSolution
+        The state at the last converged load factor, its ``status`` ("limit point" or "not
+        converged"), ``load_factor`` and per-step convergence reports.
+    """
+
+    def __init__(self, message: str, result):
+        super().__init__(message)
+        self.result = result

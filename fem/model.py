@@ -301,6 +301,17 @@ class FrameModel(Builder):
 
         return solve(self, loads, check=check)
 
+    def solve_nonlinear(self, case: int = 0, steps: int = 10, tol: float = 1.0e-10, max_iter: int = 30,
+                        max_halvings: int = 12, on_failure: str = "raise", local: str = "arch"):
+        """The geometrically exact (co-rotational, large displacements) static solution of load
+        case ``case`` by Newton-Raphson in ``steps`` load increments, a
+        :class:`fem.nonlinear.NonlinearSolution` with the tangent stiffness at the loaded state;
+        a limit point or a failure to converge raises :class:`fem.errors.NonlinearSolveError`
+        (``on_failure="return"``: returned, marked).  See :mod:`fem.nonlinear`."""
+        from .nonlinear import solve_nonlinear
+
+        return solve_nonlinear(self, case, steps, tol, max_iter, max_halvings, on_failure, local)
+
     def dimension(self):
         """The plane solver's pieces for buckling and the second-order solve (:mod:`fem.dimension`)."""
         from .dimension import plane

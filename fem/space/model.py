@@ -406,6 +406,13 @@ class SpaceFrameModel(Builder):
 
         return solve(self, loads, check=check)
 
+    def solve_nonlinear(self, case: int = 0, steps: int = 10, tol: float = 1.0e-10, **options):
+        """Not in the space solver yet: the co-rotational large-displacement solve is the plane
+        solver's (:meth:`fem.FrameModel.solve_nonlinear`); refused by name (a ModelError)."""
+        raise ModelError("solve_nonlinear: the space solver has no large-displacement (co-rotational) solve yet; "
+                         "the plane solver's FrameModel.solve_nonlinear has one (a plane frame in space: model "
+                         "it in the plane), and solve(geometric=True) is the space solver's second-order solve")
+
     def dimension(self):
         """The space solver's pieces for buckling and the second-order solve (:mod:`fem.dimension`)."""
         from .buckling import space
