@@ -19,17 +19,22 @@ very stiff axially (EA L^2 / EI ~ 1e9 leaves ~1e-8 of the load there).
 Robustness and verdicts:
 
 - an increment whose Newton iteration does not converge in ``max_iter`` iterations, grows
-  without bound, or meets a tangent K_T that is not positive definite is retried from the last
-  converged state with half the increment (up to ``max_halvings`` times in a row; after a
-  success the increment doubles back towards 1 / steps);
+  without bound, converges to a state whose tangent K_T is not positive definite, or jumps (its
+  displacement more than :data:`JUMP` times its first Newton correction: a snap to another
+  branch) is retried from the last converged
+  state with half the increment (the iterates in between may meet indefinite tangents: a very
+  stiff axial member does, transiently) (up to ``max_halvings`` times in a row; after an
+  easy success -- no halving, at most max_iter / 4 iterations -- it doubles back towards
+  1 / steps); each increment starts from the last converged state;
 - K_T is judged by the pivots of its LDL^T (:mod:`fem.stability`): a pivot below
   :data:`fem.stability.PIVOT_TOL` of its diagonal, or negative, means the loaded frame has lost
   its stability -- a limit point or a bifurcation (buckling) lies between the last stable load
-  factor and the next.  Load control cannot pass it: that try fails, and after the halvings the
-  solve stops and says so, with the bracket of the load factor (2^-max_halvings / steps wide);
+  factor and the next.  Load control cannot pass it: that try fails (or jumps), and after the
+  halvings the solve stops and says so, with the bracket of the load factor (2^-max_halvings /
+  steps wide);
 - an increment that fails after all halvings ends the solve: with status ``"limit point"``
-  where one of its tries met a tangent that is not positive definite, ``"not converged"``
-  otherwise.
+  where one of its tries ended on a tangent that is not positive definite or jumped,
+  ``"not converged"`` otherwise.
 
 A solve that does not reach lambda = 1 raises :class:`fem.errors.NonlinearSolveError` (its
 ``result`` the :class:`NonlinearSolution` up to the last converged step) unless
@@ -62,6 +67,12 @@ MAX_ITERATIONS = 30
 """Newton iterations after which an increment is retried with half its size."""
 MAX_HALVINGS = 12
 """Halvings in a row after which the solve stops (the increment is then 2^-12 of 1 / steps)."""
+DENSE_LIMIT = 600
+"""Models of up to this many DOFs are iterated on dense matrices (Cholesky), larger ones sparse."""
+JUMP = 10.0
+"""An increment whose converged displacement exceeds this many times its first Newton correction
+(the tangent's prediction; 2-norms over the independent DOFs) has jumped to another branch: a
+snap-through past a limit point (tried again with half the increment)."""
 DIVERGENCE = 1.0e8
 """A residual grown by this factor over the increment's first is a diverging iteration."""
 
@@ -218,6 +229,11 @@ class PlaneInternal:
             np.add.at(f, self.chord_dofs.ravel(), f_c.ravel())
             groups.append((K_c, self.chord_dofs))
         f += self.K_springs @ u
+        if self.n_dof <= DENSE_LIMIT:       # small models: dense, no sparse bookkeeping per iteration
+            K = self.K_springs.toarray() if self.K_springs.nnz else np.zeros((self.n_dof, self.n_dof))
+            for Ke, dofs in groups:
+                np.add.at(K, (dofs[:, :, None], dofs[:, None, :]), Ke)
+            return f, K, q
         return f, self._assemble(self.n_dof, *groups) + self.K_springs, q
 
 
@@ -272,11 +288,50 @@ class _State:
     u: NDArray
 
 
+def tangent(J, K_t, H) -> NDArray | sp.csc_matrix:
+    """K_T = J^T K_t J + H on the independent DOFs: dense where K_t is, else sparse."""
+    if isinstance(K_t, np.ndarray):
+        Jt = sp.csr_matrix(J.T)
+        K_T = np.asarray(Jt @ np.asarray(Jt @ K_t).T).T     # sparse-dense products: no BLAS threads on tiny matrices
+        return K_T if H is None else K_T + H.toarray()
+    K_T = J.T @ K_t @ J
+    return sp.csc_matrix(K_T if H is None else K_T + H)
+
+
+def factor(K_T) -> tuple[object, NDArray]:
+    """(solve callable or None, pivot ratios) of a tangent: its LDL^T pivots over their diagonals
+    (:mod:`fem.stability`; dense: the squared Cholesky diagonal, 0 where it fails -- indefinite --
+    and then an LU solves)."""
+    from scipy import linalg
+
+    from .stability import sparse_factor
+
+    if sp.issparse(K_T):
+        lu, ratio = sparse_factor(K_T)
+        return (None if lu is None else lu.solve), ratio
+    if K_T.shape[0] == 0:
+        return None, np.ones(0)
+    diag = np.diag(K_T)
+    try:
+        c = linalg.cho_factor(K_T, lower=True, check_finite=False)
+    except linalg.LinAlgError:
+        try:
+            lu = linalg.lu_factor(K_T, check_finite=False)
+        except (linalg.LinAlgError, ValueError):
+            return None, np.zeros(len(diag))
+        return (lambda b: linalg.lu_solve(lu, b, check_finite=False)), np.zeros(len(diag))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(diag > 0, np.diag(c[0]) ** 2 / diag, 0.0)
+    return (lambda b: linalg.cho_solve(c, b, check_finite=False)), ratio
+
+
 def _newton(cmap, internal, f: NDArray, start: _State, lam: float, tol: float, max_iter: int):
-    """Newton iterations at load factor ``lam`` from ``start``: (state or None, residuals, why)."""
-    from .stability import PIVOT_TOL, sparse_factor
+    """Newton iterations at load factor ``lam`` from the converged ``start``: (state or None,
+    residuals, why)."""
+    from .stability import PIVOT_TOL
 
     u_M = start.u_M.copy()
+    first = None        # the first Newton correction: the tangent's prediction of the increment
     residuals: list[float] = []
     energy = np.inf
     for _ in range(max_iter + 1):
@@ -288,21 +343,22 @@ def _newton(cmap, internal, f: NDArray, start: _State, lam: float, tol: float, m
         residuals.append(float(np.linalg.norm(R)) / ref if ref > 0 else 0.0)
         if not np.isfinite(residuals[-1]) or residuals[-1] > DIVERGENCE * max(residuals[0], tol):
             return None, residuals, "the iteration diverged"
-        K_T = (J.T @ K_t @ J).tocsc()
-        H = cmap.hessian(data, r)
-        if H is not None:
-            K_T = (K_T + H).tocsc()
-        K_T = 0.5 * (K_T + K_T.T)
-        lu, ratio = sparse_factor(K_T)
-        stable = K_T.shape[0] == 0 or (lu is not None and float(ratio.min()) >= PIVOT_TOL)
-        if not stable:
-            return None, residuals, "indefinite"
+        K_T = tangent(J, K_t, cmap.hessian(data, r))
+        solver, ratio = factor(K_T)
         work = abs(float(lam * f @ u)) + abs(float(f_int @ u))
         if residuals[-1] <= tol or energy <= tol**2 * work:
+            if not (K_T.shape[0] == 0 or float(ratio.min()) >= PIVOT_TOL):
+                return None, residuals, "indefinite"
+            step = u_M - start.u_M
+            if first is not None and np.linalg.norm(step) > JUMP * np.linalg.norm(first):
+                return None, residuals, "jumped"
             return _State(u_M, lam, f_int, q, sp.csc_matrix(K_T), u), residuals, ""
         if K_T.shape[0] == 0:
             break
-        du = lu.solve(-np.asarray(R, dtype=float))
+        if solver is None:
+            return None, residuals, "singular"
+        du = solver(-np.asarray(R, dtype=float))
+        first = du if first is None else first
         energy = abs(float(du @ R))
         u_M = u_M + du
     return None, residuals, f"no convergence in {max_iter} iterations (residual {residuals[-1]:.3g})"
@@ -314,7 +370,7 @@ def newton_steps(model, case: int, f: NDArray, cmap, internal, steps: int, tol: 
     internal-force function."""
     u0, _, _ = cmap.evaluate(np.zeros(cmap.n_master), 0.0)
     f0, K0, q0 = internal(u0)
-    state = _State(np.zeros(cmap.n_master), 0.0, f0, q0, sp.csc_matrix((cmap.T.T @ K0 @ cmap.T).tocsc()), u0)
+    state = _State(np.zeros(cmap.n_master), 0.0, f0, q0, sp.csc_matrix(tangent(cmap.T, K0, None)), u0)
     full = 1.0 / steps
     increment, halvings, reports, indefinite = full, 0, [], False
     status, message = "converged", ""
@@ -323,11 +379,12 @@ def newton_steps(model, case: int, f: NDArray, cmap, internal, steps: int, tol: 
         new, residuals, why = _newton(cmap, internal, f, state, target, tol, max_iter)
         if new is not None:
             reports.append(StepReport(target, tuple(residuals), halvings))
+            if halvings == 0 and len(residuals) - 1 <= max_iter // 4:
+                increment = min(full, 2.0 * increment)
             state, halvings, indefinite = new, 0, False
-            increment = min(full, 2.0 * increment)
             continue
         halvings += 1
-        indefinite = indefinite or why == "indefinite"
+        indefinite = indefinite or why in ("indefinite", "jumped", "singular")
         if halvings > max_halvings:
             if indefinite:
                 status = "limit point"
