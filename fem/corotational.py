@@ -116,8 +116,8 @@ def corotational_beam(X_i: NDArray, X_j: NDArray, u: NDArray, k_n: NDArray, G: N
     Ln = np.linalg.norm(x, axis=1)
     stretch = (2.0 * np.einsum("ma,ma->m", X0, gap) + np.einsum("ma,ma->m", gap, gap)) / (Ln + L0)  # L_n - L_0, no cancellation
     c, s = x[:, 0] / Ln, x[:, 1] / Ln
-    c0, s0 = X0[:, 0] / L0, X0[:, 1] / L0
-    alpha = np.arctan2(c0 * s - s0 * c, c0 * c + s0 * s)       # the chord's rotation, (-pi, pi]
+    cross = X0[:, 0] * gap[:, 1] - X0[:, 1] * gap[:, 0]           # X_0 x x, free of cancellation
+    alpha = np.arctan2(cross, L0**2 + np.einsum("ma,ma->m", X0, gap))   # the chord's rotation, (-pi, pi]
     d = np.stack([stretch, wrap(u[:, 2] - alpha), wrap(u[:, 5] - alpha)], axis=1)
     if G is None:
         G = np.zeros((len(L0), 2, 2))

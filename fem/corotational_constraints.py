@@ -74,14 +74,15 @@ class ConstraintMap:
         master rotations ``theta``: its values (jacobian False) or its derivative (True)."""
         out = [cons.Equation(e.slave, e.masters, scale * e.g) for e in self.equations]
         ry, rz = self.links.offset[:, 0], self.links.offset[:, 1]
-        c, s = np.cos(theta), np.sin(theta)
-        turned = np.stack([c * ry - s * rz, s * ry + c * rz], axis=1)
+        s, cm1 = np.sin(theta), -2.0 * np.sin(0.5 * theta) ** 2          # sin, cos - 1 (no cancellation)
+        change = np.stack([cm1 * ry - s * rz, s * ry + cm1 * rz], axis=1)   # (R(theta) - I) r
+        turned = self.links.offset + change
         for k, at in enumerate(self.links.first):
             m, sl = int(self.links.master[k]), int(self.links.slave[k])
             if jacobian:
                 out[at: at + 3] = cons.rigid_link_equations(m, sl, turned[k])
             else:
-                dy, dz = turned[k] - self.links.offset[k]
+                dy, dz = change[k]
                 um, wm, tm = (DOFS_PER_NODE * m + q for q in range(3))
                 out[at: at + 3] = [cons.Equation(DOFS_PER_NODE * sl, ((um, 1.0),), float(dy)),
                                    cons.Equation(DOFS_PER_NODE * sl + 1, ((wm, 1.0),), float(dz)),
