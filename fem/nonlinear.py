@@ -23,18 +23,18 @@ Robustness and verdicts:
   displacement more than :data:`JUMP` times its first Newton correction: a snap to another
   branch) is retried from the last converged
   state with half the increment (the iterates in between may meet indefinite tangents: a very
-  stiff axial member does, transiently) (up to ``max_halvings`` times in a row; after an
-  easy success -- no halving, at most max_iter / 4 iterations -- it doubles back towards
-  1 / steps); each increment starts from the last converged state;
+  stiff axial member does, transiently), down to 2^-max_halvings / steps; after an easy
+  success -- no halving, at most max_iter / 4 iterations -- it doubles back towards 1 / steps;
+  each increment starts from the last converged state;
 - K_T is judged by the pivots of its LDL^T (:mod:`fem.stability`): a pivot below
   :data:`fem.stability.PIVOT_TOL` of its diagonal, or negative, means the loaded frame has lost
   its stability -- a limit point or a bifurcation (buckling) lies between the last stable load
   factor and the next.  Load control cannot pass it: that try fails (or jumps), and after the
   halvings the solve stops and says so, with the bracket of the load factor (2^-max_halvings /
   steps wide);
-- an increment that fails after all halvings ends the solve: with status ``"limit point"``
-  where one of its tries ended on a tangent that is not positive definite or jumped,
-  ``"not converged"`` otherwise.
+- an increment that fails at the smallest size ends the solve: with status ``"limit point"``
+  where a try since the path last ran freely (an increment that needed no halving) ended on
+  a tangent that is not positive definite or jumped, ``"not converged"`` otherwise.
 
 A solve that does not reach lambda = 1 raises :class:`fem.errors.NonlinearSolveError` (its
 ``result`` the :class:`NonlinearSolution` up to the last converged step) unless
@@ -69,7 +69,7 @@ MAX_HALVINGS = 12
 """Halvings in a row after which the solve stops (the increment is then 2^-12 of 1 / steps)."""
 DENSE_LIMIT = 600
 """Models of up to this many DOFs are iterated on dense matrices (Cholesky), larger ones sparse."""
-JUMP = 10.0
+JUMP = 2.0
 """An increment whose converged displacement exceeds this many times its first Newton correction
 (the tangent's prediction; 2-norms over the independent DOFs) has jumped to another branch: a
 snap-through past a limit point (tried again with half the increment)."""
@@ -372,6 +372,7 @@ def newton_steps(model, case: int, f: NDArray, cmap, internal, steps: int, tol: 
     f0, K0, q0 = internal(u0)
     state = _State(np.zeros(cmap.n_master), 0.0, f0, q0, sp.csc_matrix(tangent(cmap.T, K0, None)), u0)
     full = 1.0 / steps
+    smallest = full / 2**max_halvings * (1.0 + 1e-9)
     increment, halvings, reports, indefinite = full, 0, [], False
     status, message = "converged", ""
     while state.lam < 1.0:
@@ -379,13 +380,15 @@ def newton_steps(model, case: int, f: NDArray, cmap, internal, steps: int, tol: 
         new, residuals, why = _newton(cmap, internal, f, state, target, tol, max_iter)
         if new is not None:
             reports.append(StepReport(target, tuple(residuals), halvings))
-            if halvings == 0 and len(residuals) - 1 <= max_iter // 4:
-                increment = min(full, 2.0 * increment)
-            state, halvings, indefinite = new, 0, False
+            if halvings == 0:
+                indefinite = False       # a verdict holds until the path runs freely again
+                if len(residuals) - 1 <= max_iter // 4:
+                    increment = min(full, 2.0 * increment)
+            state, halvings = new, 0
             continue
         halvings += 1
         indefinite = indefinite or why in ("indefinite", "jumped", "singular")
-        if halvings > max_halvings:
+        if increment <= smallest:
             if indefinite:
                 status = "limit point"
                 message = (f"solve_nonlinear: load case {case}: the tangent stiffness loses positive definiteness "
@@ -394,7 +397,7 @@ def newton_steps(model, case: int, f: NDArray, cmap, internal, steps: int, tol: 
             else:
                 status = "not converged"
                 message = (f"solve_nonlinear: load case {case}: the increment to load factor {target:.6g} failed "
-                           f"after {max_halvings} halvings from {state.lam:.6g}: {why}")
+                           f"at 2^-{max_halvings} of its size from {state.lam:.6g}: {why}")
             break
         increment *= 0.5
     if status == "converged":
