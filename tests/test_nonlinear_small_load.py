@@ -89,7 +89,7 @@ def test_the_loaded_tangent_is_the_derivative_of_the_equilibrium():
     def solve(f):
         m.loads.clear()
         m.add_load(tool, *f)
-        return m.solve_nonlinear(steps=1, tol=1e-12)
+        return m.solve_nonlinear(steps=2, tol=1e-13)
 
     r = solve(base)
     C = np.linalg.inv(r.condensed_stiffness(tool))
