@@ -27,7 +27,7 @@ E, A, I = 70e9, 6e-4, 8e-7
 
 def random_frame(seed: int):
     """A portal frame of random span, heights and loads (fixed bases, 4 elements per member),
-    loaded to a drift of ~10 % of its height: nodes (n, 2), elements (m, 2), loads {node: f}."""
+    loaded to a sway of 6-11 % of its height: nodes (n, 2), elements (m, 2), loads {node: f}."""
     rng = np.random.default_rng(seed)
     span, h1, h2 = rng.uniform(0.8, 1.6), rng.uniform(0.8, 1.4), rng.uniform(0.8, 1.4)
     corners = [(0.0, 0.0), (0.0, h1), (span, h2), (span, 0.0)]
@@ -38,7 +38,7 @@ def random_frame(seed: int):
             elements.append((len(nodes) - 2, len(nodes) - 1))
     top_left, top_right = 4, 8
     stiffness = 3 * E * I / max(h1, h2) ** 3
-    loads = {top_left: (rng.uniform(0.5, 1.0) * 0.1 * stiffness * h1, -rng.uniform(0.0, 0.5) * 0.05 * stiffness * h1, 0.0),
+    loads = {top_left: (rng.uniform(0.5, 1.0) * 1.2 * stiffness * h1, -rng.uniform(0.0, 0.5) * 0.05 * stiffness * h1, 0.0),
              top_right: (0.0, -rng.uniform(0.0, 0.5) * 0.05 * stiffness * h2, rng.uniform(-1, 1) * 0.02 * stiffness * h2**2)}
     return np.array(nodes), np.array(elements), loads, (0, len(nodes) - 1)
 
@@ -86,9 +86,9 @@ def solve_opensees(nodes, elements, loads, supports, steps):
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_random_portal_frames_equal_opensees_corotational(seed):
-    """Sway of ~10 % of the height: our co-rotational solution (linear local element) equals
-    OpenSees' Corotational one to 1e-8 of the largest displacement, rotations included; the
-    answer differs from the linear solve by far more (> 1e-3), so the check has teeth."""
+    """Sway of 6-11 % of the height: our co-rotational solution (linear local element) equals
+    OpenSees' Corotational one to 1e-8 of the largest displacement, rotations included
+    (measured 1e-15); the linear solve is off by 4-8 % (asserted > 1 %), so the check has teeth."""
     nodes, elements, loads, supports = random_frame(seed)
     m = build_ours(nodes, elements, loads, supports)
     ours = m.solve_nonlinear(steps=4, tol=1e-12, local="linear").u
@@ -96,4 +96,4 @@ def test_random_portal_frames_equal_opensees_corotational(seed):
     scale = np.abs(ours[:, :2]).max()
     assert np.abs(ours[:, :2] - theirs[:, :2]).max() <= 1e-8 * scale
     assert np.abs(ours[:, 2] - theirs[:, 2]).max() <= 1e-8 * np.abs(ours[:, 2]).max()
-    assert np.abs(m.solve().u[0][:, :2] - ours[:, :2]).max() > 1e-3 * scale
+    assert np.abs(m.solve().u[0][:, :2] - ours[:, :2]).max() > 1e-2 * scale
