@@ -135,3 +135,21 @@ def test_circle_midpoint_converges_to_the_circle():
     polygon = (L / 8) * (1.0 - np.pi**2 / 384.0) / np.sin(np.pi / 8) - L / np.pi   # the 8-gon's diameter
     assert g8 == pytest.approx(abs(polygon), rel=1e-6)
     assert 15.0 < g8 / g16 < 17.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("alpha", [1.0, 2.0, 5.0, 10.0])
+def test_elastica_mesh_convergence_study(alpha):
+    """The study behind the 32 elements: from 4 to 64 elements the tip deflection's error falls
+    by 16x per halving (h^4, asserted > 12x while above the 1e-7 floor the beam's stretch at
+    EA L^2 / EI = 1e8 sets), and is below 1e-6 from 16 to 32 elements on (Bisshopp & Drucker 1945)."""
+    L, EI = 2.0, 3.0
+    _, dv, _ = elastica(alpha)
+    errors = []
+    for n in (4, 8, 16, 32, 64):
+        m, tip = cantilever(n, (0.0, -alpha * EI / L**2, 0.0), L=L, EI=EI)
+        errors.append(abs(-m.solve_nonlinear(steps=5).displacement(tip)[1] / L - dv) / dv)
+    for coarse, fine in zip(errors, errors[1:]):
+        if fine > 1e-7:
+            assert coarse / fine > 12.0
+    assert errors[3] < 1e-6 and errors[4] < 1e-6

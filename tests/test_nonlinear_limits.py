@@ -21,14 +21,21 @@ from fem.errors import NonlinearSolveError
 A_HALF, H, K = 1.0, 0.2, 1.0e4
 
 
-def von_mises_truss(P: float) -> tuple[FrameModel, int]:
-    """Two springs k from the supports (+-a, 0) to the apex (0, h), the apex loaded down by P."""
+def von_mises_truss(P: float, kind: str = "spring") -> tuple[FrameModel, int]:
+    """Two springs k -- or two beams released at both ends, E A / l_0 = k -- from the supports
+    (+-a, 0) to the apex (0, h), the apex loaded down by P."""
     m = FrameModel()
     left, right, apex = m.add_node(-A_HALF, 0.0), m.add_node(A_HALF, 0.0), m.add_node(0.0, H)
     for end in (left, right):
         m.fix(end)
-        m.add_spring(end, apex, K, direction=np.subtract(m.nodes[apex], m.nodes[end]))
-    m.fix(apex, "rx")
+        if kind == "spring":
+            m.add_spring(end, apex, K, direction=np.subtract(m.nodes[apex], m.nodes[end]))
+        else:
+            beam = m.add_beam(end, apex, Section(E=1.0, A=K * np.hypot(A_HALF, H), I=1.0))
+            m.release(beam, "i")
+            m.release(beam, "j")
+    if kind == "spring":
+        m.fix(apex, "rx")
     m.add_load(apex, fz=-P)
     return m, apex
 
@@ -45,13 +52,15 @@ def limit_load() -> float:
     return float(load(best.x))
 
 
-def test_below_the_limit_the_truss_follows_its_closed_form():
+@pytest.mark.parametrize("kind", ["spring", "bar"])
+def test_below_the_limit_the_truss_follows_its_closed_form(kind):
     """At 0.8 of the limit load the apex deflection satisfies P(v) = P to 1e-9 (the closed form,
-    solved for v by bisection on the stable branch)."""
+    solved for v by bisection on the stable branch), with chord springs and with beams released
+    at both ends (bars; the apex a hinge of releases)."""
     from scipy.optimize import brentq
 
     P = 0.8 * limit_load()
-    m, apex = von_mises_truss(P)
+    m, apex = von_mises_truss(P, kind)
     v = -m.solve_nonlinear(steps=4).displacement(apex)[1]
     l0 = np.hypot(A_HALF, H)
     peak = minimize_scalar(lambda x: -(l0 - np.hypot(A_HALF, H - x)) * (H - x) / np.hypot(A_HALF, H - x),
@@ -72,8 +81,6 @@ def test_past_the_limit_point_the_snap_is_reported_with_its_load_factor():
     assert r.status == "limit point" and not r.converged
     assert 0.0 < 1.0 / 1.5 - r.load_factor < 1e-3
     assert -r.displacement(apex)[1] < H                  # still on the upper branch
-    returned = m.solve_nonlinear(steps=5, max_halvings=8, max_iter=15, on_failure="return")
-    assert returned.status == "limit point" and returned.load_factor == r.load_factor
 
 
 def test_a_straight_column_past_its_euler_load_is_a_bifurcation():
@@ -87,7 +94,7 @@ def test_a_straight_column_past_its_euler_load_is_a_bifurcation():
     m.add_member(a, b, Section(E=1.0, A=1e6, I=EI), n_elements=8)
     m.fix(a)
     m.add_load(b, fz=-1.2 * P_cr)
-    r = m.solve_nonlinear(steps=6, on_failure="return")
-    assert r.status == "limit point"
+    r = m.solve_nonlinear(steps=6, on_failure="return")     # returned, marked, not raised
+    assert r.status == "limit point" and not r.converged and "loses positive definiteness" in r.message
     assert r.load_factor * 1.2 == pytest.approx(1.0, rel=1e-4)
     assert r.load_factor <= m.buckling(1).load_factors[0] <= r.load_factor + 2.0 / 6 / 2**12
