@@ -142,7 +142,7 @@ def test_circle_midpoint_converges_to_the_circle():
 def test_elastica_mesh_convergence_study(alpha):
     """The study behind the 32 elements: from 4 to 64 elements the tip deflection's error falls
     by 16x per halving (h^4, asserted > 12x while above the 1e-7 floor the beam's stretch at
-    EA L^2 / EI = 1e8 sets), and is below 1e-6 from 16 to 32 elements on (Bisshopp & Drucker 1945)."""
+    EA L^2 / EI = 1e8 sets), and is below 1e-6 at 32 and 64 elements (Bisshopp & Drucker 1945)."""
     L, EI = 2.0, 3.0
     _, dv, _ = elastica(alpha)
     errors = []
