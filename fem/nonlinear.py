@@ -160,15 +160,12 @@ def check_supported(model) -> None:
 
 
 def check_options(steps, tol, on_failure) -> tuple[int, float]:
+    """``steps`` and ``tol`` checked (a ModelError naming the option otherwise), and ``on_failure``."""
     from .checks import whole
+    from .second_order import check_tol
 
     steps = whole(steps, "solve_nonlinear: steps", minimum=1)
-    try:
-        tol = float(tol)
-    except (TypeError, ValueError):
-        raise ModelError(f"solve_nonlinear: tol must be a number in (0, 1), got {str(tol)[:40]!r}") from None
-    if not 0.0 < tol < 1.0:
-        raise ModelError(f"solve_nonlinear: tol must be a number in (0, 1), got {tol!r}")
+    tol = check_tol(tol, "solve_nonlinear", TOL)
     if on_failure not in ("raise", "return"):
         raise ModelError(f"solve_nonlinear: on_failure must be 'raise' or 'return', got {str(on_failure)[:40]!r}")
     return steps, tol

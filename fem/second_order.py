@@ -110,16 +110,17 @@ def second_order_solve(model, loads: NDArray | None, tol: float | None, dim, max
                         dim.balanced, tol, max_iter)
 
 
-def check_tol(tol) -> float:
-    """``tol`` (None: :data:`TOL`) as a float in (0, 1), or a ModelError naming it."""
+def check_tol(tol, what: str = "solve", default: float = TOL) -> float:
+    """``tol`` (None: ``default``) as a float in (0, 1), or a ModelError naming it (as an option
+    of ``what``: the second-order solve's, or ``solve_nonlinear``'s)."""
     from .errors import ModelError
 
     if tol is None:
-        return TOL
+        return default
     try:
         value = float(tol)
     except (TypeError, ValueError):
-        raise ModelError(f"solve: tol must be a number in (0, 1), got {str(tol)[:40]!r}") from None
+        raise ModelError(f"{what}: tol must be a number in (0, 1), got {str(tol)[:40]!r}") from None
     if not 0.0 < value < 1.0:
-        raise ModelError(f"solve: tol must be a number in (0, 1), got {value!r}")
+        raise ModelError(f"{what}: tol must be a number in (0, 1), got {value!r}")
     return value
