@@ -46,8 +46,8 @@ keep their linear local stiffness (small strains, large rotations); two-node tra
 springs between distinct nodes act along their current chord; rotational springs, springs to
 the ground and springs between coincident nodes stay linear (a ground spring keeps its global
 direction); constraints as in :mod:`fem.corotational_constraints` (rigid links exact).  Member
-loads and gravity (span loads, whose direction at large rotations is a modelling choice) are
-refused by name.
+loads and gravity (span loads, whose direction at large rotations is a modelling choice) in the
+case solved are refused by name.
 """
 from __future__ import annotations
 
@@ -150,13 +150,15 @@ class NonlinearSolution:
         return (self.internal - self.load_factor * self.loads).reshape(-1, 3)
 
 
-def check_supported(model) -> None:
-    """Refuse, by name, what the co-rotational solve does not model: member loads and gravity."""
-    if getattr(model, "member_loads", []):
-        raise ModelError("solve_nonlinear: member loads are not supported (nodal loads only): their direction "
-                         "at large rotations is a modelling choice; lump them to the nodes")
-    if getattr(model, "gravity", []):
-        raise ModelError("solve_nonlinear: gravity is not supported (nodal loads only); add the weights as nodal loads")
+def check_supported(model, case: int) -> None:
+    """Refuse, by name, what the co-rotational solve does not model in load case ``case``: member
+    loads and gravity (other cases may have them)."""
+    if any(c == case for *_, c in getattr(model, "member_loads", [])):
+        raise ModelError(f"solve_nonlinear: load case {case} has member loads, which are not supported (nodal "
+                         "loads only): their direction at large rotations is a modelling choice; lump them to the nodes")
+    if any(c == case for _, c in getattr(model, "gravity", [])):
+        raise ModelError(f"solve_nonlinear: load case {case} has gravity, which is not supported (nodal loads "
+                         "only); add the weights as nodal loads")
 
 
 def check_options(steps, tol, on_failure) -> tuple[int, float]:
@@ -260,7 +262,6 @@ def solve_nonlinear(model, case: int = 0, steps: int = STEPS, tol: float = TOL, 
     from .solve import hinge_nodes, solve
 
     frame_model(model)
-    check_supported(model)
     steps, tol = check_options(steps, tol, on_failure)
     if local not in ("arch", "linear"):
         raise ModelError(f"solve_nonlinear: local must be 'arch' or 'linear', got {str(local)[:40]!r}")
@@ -268,6 +269,7 @@ def solve_nonlinear(model, case: int = 0, steps: int = STEPS, tol: float = TOL, 
     case = whole(case, "solve_nonlinear: case")
     if case >= F_all.shape[1]:
         raise ModelError(f"solve_nonlinear: load case {case} does not exist (the model has {F_all.shape[1]}, numbered from 0)")
+    check_supported(model, case)
     f = F_all[:, case]
     solve(model, f[:, None])      # the linear verdicts: a mechanism or an ill-conditioned model is refused here
     cmap = ConstraintMap(model, *model_equations(model, hinge_nodes(model, f[:, None])))

@@ -119,15 +119,20 @@ def test_convergence_is_reported_per_step_and_the_state_is_in_equilibrium():
 
 
 @pytest.mark.parametrize("setup, words", [
-    (lambda m, n: m.add_member_load(0, 10.0), "member loads are not supported"),
-    (lambda m, n: m.add_gravity(), "gravity is not supported"),
+    (lambda m: m.add_member_load(0, 10.0), "load case 0 has member loads, which are not supported"),
+    (lambda m: m.add_gravity(case=0), "load case 0 has gravity, which is not supported"),
 ])
 def test_what_it_does_not_model_is_refused_by_name(setup, words):
-    """Member loads and gravity are refused (their direction at large rotations is a choice)."""
-    m, nodes = machine_like_frame()
-    setup(m, nodes)
+    """Member loads and gravity in the case solved are refused (their direction at large rotations
+    is a choice); in another case they do not stand in the way."""
+    m, _ = machine_like_frame(scale=1e-3)
+    setup(m)
     with pytest.raises(ModelError, match=words):
         m.solve_nonlinear()
+    other, _ = machine_like_frame(scale=1e-3)
+    other.add_member_load(0, 10.0, case=1)
+    other.add_gravity(case=2)
+    assert other.solve_nonlinear(case=0, steps=1).converged
 
 
 @pytest.mark.parametrize("options, words", [
