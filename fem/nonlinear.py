@@ -21,11 +21,10 @@ Robustness and verdicts:
 - an increment whose Newton iteration does not converge in ``max_iter`` iterations, grows
   without bound, converges to a state whose tangent K_T is not positive definite, or jumps (its
   displacement more than :data:`JUMP` times its first Newton correction: a snap to another
-  branch) is retried from the last converged
-  state with half the increment (the iterates in between may meet indefinite tangents: a very
-  stiff axial member does, transiently), down to 2^-max_halvings / steps; after an easy
-  success -- no halving, at most max_iter / 4 iterations -- it doubles back towards 1 / steps;
-  each increment starts from the last converged state;
+  branch) is retried from the last converged state with half the increment, down to
+  2^-max_halvings / steps (the iterates in between may meet indefinite tangents: a very stiff
+  axial member does, transiently); after an easy success -- no halving, at most max_iter / 4
+  iterations -- the increment doubles back towards 1 / steps;
 - K_T is judged by the pivots of its LDL^T (:mod:`fem.stability`): a pivot below
   :data:`fem.stability.PIVOT_TOL` of its diagonal, or negative, means the loaded frame has lost
   its stability -- a limit point or a bifurcation (buckling) lies between the last stable load
