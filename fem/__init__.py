@@ -6,7 +6,9 @@ constraints (rigid link, revolute, prismatic, general MPC) by master-slave elimi
 assembly and solve, reactions, joint forces, end forces, energies, stresses and VTK export; the
 geometric stiffness of the axial forces (:mod:`fem.geometric`), linearized buckling
 (:mod:`fem.buckling`, ``FrameModel.buckling``) and the second-order solve
-(:mod:`fem.second_order`, ``FrameModel.solve(geometric=True)``), plane and space.
+(:mod:`fem.second_order`, ``FrameModel.solve(geometric=True)``), plane and space; the plane
+frame's co-rotational large-displacement solve (:mod:`fem.nonlinear`,
+``FrameModel.solve_nonlinear``).
 """
 from .dofs import DOF_NAMES, dof_index
 from .errors import IllConditionedError, MechanismError, ModelError, SolveError
