@@ -267,6 +267,10 @@ def _masses(section: Section | None, machine, params):
 
     if section is None:
         return None
+    if getattr(machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept: the platform's bodies only
+        from compare.casefiles.lower_block import parse_lower_masses
+
+        return parse_lower_masses(section, machine)
     if machine is not None and machine.n_dof == 6:
         from compare.casefiles.spatial_masses import parse_spatial_masses
 
@@ -404,17 +408,21 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
         raise CaseError("name: must be one line of text (it heads every report)", "name")
     root.string("description", default="")
     case_limits = _limits(root.section("limits", required=False), limits)
-    machine = None
+    machine, lower = None, False
     if root.has("machine"):
         if root.has("robot"):
             raise CaseError("give robot (the 2PRR-PPR of the paper) or machine (any planar machine), not both",
                             "machine")
+        from compare.casefiles import lower_block
         from compare.casefiles.machine_block import parse_machine
 
         params, machine = None, parse_machine(root.section("machine"))
+        lower = isinstance(machine, lower_block.LowerMachine)
         branches, n_dof = machine.branches, machine.n_dof
         if n_dof == 6:
             _refuse_spatial_studies(root)
+        if lower:  # a 3-PRS, Delta, Tricept: its own pose keys
+            lower_block.refuse_lower_studies(root)
     else:
         params = _robot(root.section("robot"))
         branches, n_dof = BRANCHES, 3
@@ -428,7 +436,8 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     base = path.parent if path is not None else Path(".")
     inputs = [path] if path is not None else []
     if given[0] == "pose":
-        pose, branch = _pose(root.section("pose"), branches, n_dof)
+        pose, branch = (lower_block.parse_lower_pose(root.section("pose"), machine) if lower
+                        else _pose(root.section("pose"), branches, n_dof))
         study = Study("pose", pose[None, :], np.zeros(1), description="single pose")
     elif given[0] == "trajectory":
         pose, (study, branch) = None, _trajectory(root.section("trajectory"), base, case_limits, inputs, branches,
@@ -469,10 +478,12 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
                         "where the tool refuses a pose as singular: lower it or raise that one", "spec.max_condition")
     root.close()
     _check_coordinates(study, params, machine)
-    if n_dof == 6 and pose is not None:  # a trajectory's poses: the models name each point's legs
+    if n_dof == 6 and pose is not None and not lower:  # a trajectory's: the models name the legs
         check_spatial_pose(machine, pose, branch)
     bars = 2 if machine is None else 3  # bars and cranks per pose
-    if n_dof == 6:
+    if lower:
+        bars = machine.beam_count
+    elif n_dof == 6:
         bars = sum(1 + (leg.type == "RUS") for leg in machine.legs)
     elements = len(study.poses) * (bars * fem.elements_per_bar + (8 * fem.elements_per_member if detail else 0))
     case_limits.refuse("element_poses", elements, "points x beam elements per pose",
@@ -509,6 +520,8 @@ def machine_size(machine) -> float:
     """The largest distance of a platform or ground point, a leg base or a length from the origin, m."""
     if isinstance(machine, SpatialMachine):
         return spatial_machine_size(machine)
+    if getattr(machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept
+        return machine.size
     values = [float(np.hypot(*p)) for p in list(machine.platform.values()) + list(machine.ground.values())]
     for leg in machine.legs:
         values += [float(np.hypot(*leg.base)), leg.bar_length or 0.0, leg.crank_length or 0.0]

@@ -42,6 +42,7 @@ from analytic.spatial.kinematics import SINGULAR_LENGTH, UNIVERSAL, spatial_pose
 from compare.casefiles.block_parts import (actuated, article, checked, direction, drive, leg_list, platform_points,
                                            point_ref, points, vector)
 from compare.casefiles.errors import CaseError
+from compare.casefiles.lower_block import LOWER_LEG_TYPES, is_lower, parse_lower_machine
 from compare.casefiles.laws import space_section_laws
 from compare.casefiles.schema import Section
 
@@ -61,7 +62,7 @@ def machine_dimension(section: Section) -> int:
     and the points' coordinates before any key is parsed: the first leg type the tool knows
     decides, else the first point of two or three coordinates; a leg type or point of the other
     dimension is refused, naming it and what decided."""
-    evidence = [(path, kind in LEG_TYPES, f"{kind}") for path, kind in _leg_types(section)]
+    evidence = [(path, kind in LEG_TYPES or kind in LOWER_LEG_TYPES, f"{kind}") for path, kind in _leg_types(section)]
     evidence += [(path, n == 3, f"[{', '.join('xyz'[3 - n:])}]") for path, n in _point_sizes(section)]
     if not evidence:
         return 2
@@ -83,7 +84,7 @@ def _leg_types(section: Section):
     legs = section.data.get("legs")
     for k, leg in enumerate(legs if isinstance(legs, list) else []):
         kind = leg.get("type") if isinstance(leg, dict) else None
-        if isinstance(kind, str) and (kind in LEG_TYPES or kind in PLANAR_LEG_TYPES):
+        if isinstance(kind, str) and (kind in LEG_TYPES or kind in PLANAR_LEG_TYPES or kind in LOWER_LEG_TYPES):
             yield f"{section.key_path('legs')}[{k}].type", kind
 
 
@@ -98,7 +99,10 @@ def _point_sizes(section: Section):
 
 
 def parse_spatial_machine(section: Section) -> SpatialMachine:
-    """The spatial machine of a ``machine:`` block (see the module docstring)."""
+    """The spatial machine of a ``machine:`` block (see the module docstring); a machine of lower
+    mobility (PRS, P-Pa, R-Pa or UP legs) by :mod:`compare.casefiles.lower_block`."""
+    if is_lower(section):
+        return parse_lower_machine(section)
     name = section.name("name", "")
     legs_value, path = leg_list(section)
     if len(legs_value) != N_DOF:
@@ -165,8 +169,9 @@ def _link(block: Section, ends: tuple[str, str], has_length: bool) -> tuple[floa
     return length, SpaceBar(E, area, G, Iy, Iz, J, count, shear_areas)
 
 
-def _crank(block: Section) -> dict[str, Any]:
-    """An RUS leg's crank: length, axis, zero direction (normal to the axis) and its section."""
+def _crank(block: Section, ends: tuple[str, str] = ("crank-axis", "universal-joint")) -> dict[str, Any]:
+    """An RUS (or R-Pa) leg's crank: length, axis, zero direction (normal to the axis) and its
+    section, its laws from ``ends[0]`` to ``ends[1]``."""
     axis = direction(block.raw("axis"), block.key_path("axis"), 3)
     if block.has("zero"):
         zero = direction(block.raw("zero"), block.key_path("zero"), 3)
@@ -176,7 +181,7 @@ def _crank(block: Section) -> dict[str, Any]:
     if block.has("count"):
         path = block.key_path("count")
         raise CaseError(f"{path}: a crank is one link clamped in its drive: give its section, not a count", path)
-    length, crank = _link(block, ("crank-axis", "universal-joint"), True)
+    length, crank = _link(block, ends, True)
     return {"axis": axis, "crank_zero": zero, "crank_length": length, "crank": crank}
 
 

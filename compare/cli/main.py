@@ -230,6 +230,10 @@ def _pose(args, case) -> Job:
     from compare.casefiles.errors import CaseError
     from compare.studies.pose import run_case
 
+    if getattr(case.machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept: its own report
+        from compare.studies.lower_report import lower_pose_job
+
+        return lower_pose_job(args, case)
     result = run_case(case, views=bool(args.out))  # the element fields only for the files --out writes
     report = reports.build_report(result)
     if args.loaded:

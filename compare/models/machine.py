@@ -1,7 +1,8 @@
 """What a machine is to the studies: one interface, :class:`Machine`, over the 2PRR-PPR of the
 paper (``robot:``; :mod:`compare.models.paper`), every described planar machine
 (``machine:``; :mod:`compare.models.described`) and every described spatial one (``machine:``
-with 3D points; :mod:`compare.models.spatial`).  :func:`machine_of` is the only place that asks
+with 3D points; :mod:`compare.models.spatial`; of lower mobility, :mod:`compare.models.lower`).
+:func:`machine_of` is the only place that asks
 which one a case holds; the studies call the interface and never ask."""
 from __future__ import annotations
 
@@ -122,6 +123,10 @@ def machine_of(case: Case) -> Machine:
         from compare.models.paper import PaperMachine
 
         return PaperMachine(case)
+    if getattr(case.machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept (compare.casefiles.lower_block)
+        from compare.models.lower import LowerMobilityModel
+
+        return LowerMobilityModel(case)
     if getattr(case.machine, "n_dof", None) == 6:
         from compare.models.spatial import SpatialMachineModel
 
