@@ -86,6 +86,10 @@ class LowerMobilityModel:
     def joint_units(self) -> list[str]:
         return ["rad" if self.machine.leg_types[k] == "R-Pa" else "m" for k in self.machine.actuated_legs]
 
+    def joint_values(self, config) -> NDArray:
+        """(n, 3) the actuated joints' coordinates q (m or rad; NaN where refused)."""
+        return np.asarray(config.legs.q if self.machine.kind == "Tricept" else config.q, dtype=float)
+
     def solve(self, poses: NDArray, branch: str | None = None):
         """The configuration at ``poses`` (n, 3), refused poses marked, not raised."""
         solve = SOLVERS[self.machine.kind][0]

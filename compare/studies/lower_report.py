@@ -116,7 +116,7 @@ def build_lower_report(result: LowerResult) -> dict[str, Any]:
         "pose_solved": full,
         "parasitic": {k: full[k] for k in case.machine.dependent_names},
         "wrench": dict(zip(WRENCH_NAMES[6], map(float, case.wrench))),
-        "inverse_kinematics": {"branch": case.branch, "q": np.asarray(config.q[0], dtype=float).tolist(),
+        "inverse_kinematics": {"branch": case.branch, "q": machine.joint_values(config)[0].tolist(),
                                "units": machine.joint_units()},
         "margins": {"constraint": float(config.constraint_margin[0]), "parallel": float(config.parallel_margin[0])},
         "bar_model": machine.bar_model,
@@ -178,7 +178,8 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
                      "there and not reported; C is 0 along them.")
     parasitic = ", ".join(f"{k} = {shown(k, v) if k.startswith('r') else v:.6g}{' deg' if k.startswith('r') else ' m'}"
                           for k, v in report["parasitic"].items())
-    lines.append(f"A {m['kind']} of {m['dof']} DOF: the pose sets {', '.join(m['pose_keys'])}; its legs set {parasitic}.")
+    legs = f" ({m['legs'][0]} legs)" if m["kind"] == "Delta" else ""
+    lines.append(f"A {m['kind']}{legs} of {m['dof']} DOF: the pose sets {', '.join(m['pose_keys'])}; its legs set {parasitic}.")
     return lines
 
 
@@ -195,7 +196,7 @@ def report_blocks(report: dict[str, Any]) -> list:
     ik = report["inverse_kinematics"]
     blocks: list = [("text", report["summary"]),
                     ("text", [f"Pose (solved): {pose}",
-                              f"Actuated joints (branch {ik['branch'] or '-'}): " + ", ".join(
+                              f"Actuated joints (branch {ik['branch'] or '(one)'}): " + ", ".join(
                                   f"q{k + 1} = {v:.6g} {u}" for k, (v, u) in enumerate(zip(ik["q"], ik["units"]))),
                               f"Margins (s_min / s_max of the wrenches): constraint {report['margins']['constraint']:.3g}, "
                               f"parallel {report['margins']['parallel']:.3g}"])]
@@ -283,7 +284,7 @@ def lower_pose_job(args, case: Case):
     text = _render(args.format, report, render_text, lambda: render_csv(report), render_markdown)
 
     def write(folder):
-        from compare.outputs.outdir import atomic_path
+        from fem.files import atomic_path
         from pathlib import Path
 
         stem = case.path.stem if case.path else "case"
