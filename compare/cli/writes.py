@@ -50,11 +50,13 @@ def _machine_figure(n_dof: int):
     return plot_machine
 
 
-def write_load_cases(out: Path, stem: str, case, solution, n_dof: int) -> list[Path]:
+def write_load_cases(out: Path, stem: str, case, solution, n_dof: int, full_pose=None) -> list[Path]:
     """``<stem>.vtu`` (the wrench), one ``<stem>_<unit case>.vtu`` per unit wrench and the
-    ``<stem>.pvd`` that plays them (time k: unit case k), through the frame's writer."""
+    ``<stem>.pvd`` that plays them (time k: unit case k), through the frame's writer.
+    ``full_pose``: the pose's ``n_dof`` coordinates where the case sets fewer (a machine of
+    lower mobility), else the case's pose."""
     vtk = frame_vtk(n_dof)
-    pose = {pose_key(n_dof): [float(v) for v in case.pose][:n_dof]}
+    pose = {pose_key(n_dof): [float(v) for v in (case.pose if full_pose is None else full_pose)][:n_dof]}
     written = [vtk.write_vtu(out / f"{stem}.vtu", solution, case=vtk.wrench, field_data=wrench_fields(case, pose))]
     steps = []
     for k, name in enumerate(vtk.unit_cases):

@@ -62,9 +62,14 @@ def run_lower(case: Case) -> LowerResult:
     return LowerResult(case, analytic, fem)
 
 
-def _matrix(M) -> list[list[float]] | None:
-    M = np.asarray(M, dtype=float)
-    return None if not np.all(np.isfinite(M)) else M.tolist()
+def fem_solution(result: LowerResult, index: int = 0):
+    """The FE frame's solution at pose ``index`` (load cases unit fx .. mz, then the wrench:
+    compare.models.spatial_fem.LOAD_CASES), for the VTK files."""
+    from compare.models.lower_frame import _solve
+
+    machine = LowerMobilityModel(result.case)
+    frame = machine.frame(result.analytic.config, index)
+    return _solve(frame, result.case.wrench, result.analytic.poses[index])
 
 
 def model_entry(compliance, displacement, analytic: LowerAnalysis, length: float) -> dict[str, Any]:
@@ -294,6 +299,10 @@ def lower_pose_job(args, case: Case):
             with atomic_path(Path(folder) / f"{stem}{suffix}") as tmp:
                 tmp.write_text(body, encoding="utf-8")
             written.append(Path(folder) / f"{stem}{suffix}")
+        if result.fem is not None:
+            from compare.cli.writes import write_load_cases
+
+            written += write_load_cases(Path(folder), stem, case, fem_solution(result), 6, result.analytic.poses[0])
         return written
 
     worst = None if report["difference"] is None else report["difference"]["max_relative"]
