@@ -14,6 +14,7 @@ import pytest
 
 from compare.__main__ import main
 from conftest import CASES
+from test_spatial_indices import rotation  # R = Rz Ry Rx written out (docs/spatial-machines.md)
 
 MACHINES = ("3prs", "delta", "orthoglide", "tricept")
 
@@ -29,15 +30,6 @@ def run_json(path, *flags: str) -> dict:
 def reports() -> dict:
     """Each shipped machine's JSON report, run once for the tests of this file."""
     return {name: run_json(CASES / "machines" / f"{name}.yaml") for name in MACHINES}
-
-
-def rotation(rx: float, ry: float, rz: float) -> np.ndarray:
-    """R = Rz Ry Rx (the pose convention of docs/spatial-machines.md)."""
-    cx, sx, cy, sy, cz, sz = np.cos(rx), np.sin(rx), np.cos(ry), np.sin(ry), np.cos(rz), np.sin(rz)
-    Rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
-    Ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
-    Rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
-    return Rz @ Ry @ Rx
 
 
 @pytest.mark.parametrize("name", MACHINES)
