@@ -439,6 +439,10 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
         pose, branch = (lower_block.parse_lower_pose(root.section("pose"), machine) if lower
                         else _pose(root.section("pose"), branches, n_dof))
         study = Study("pose", pose[None, :], np.zeros(1), description="single pose")
+    elif lower:  # a 3-PRS, Delta, Tricept: its trajectory or slice in its own pose keys
+        parse = lower_block.parse_lower_trajectory if given[0] == "trajectory" else lower_block.parse_lower_workspace
+        pose, (study, branch) = None, parse(root.section(given[0]), machine, case_limits,
+                                            FAR * case_size(params, machine))
     elif given[0] == "trajectory":
         pose, (study, branch) = None, _trajectory(root.section("trajectory"), base, case_limits, inputs, branches,
                                                   FAR * case_size(params, machine), n_dof)
@@ -500,11 +504,15 @@ def _check_coordinates(study: Study, params: RobotParameters | None, machine=Non
     but double precision is not."""
     size = case_size(params, machine)
     n = 3 if isinstance(machine, SpatialMachine) else 2
-    far = np.abs(study.poses[:, :n]).max(axis=1) > FAR * size
+    names = "xyz"[3 - n:]
+    if getattr(machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept: the translations it sets
+        names = [k for k in machine.pose_names if not k.startswith("r")]
+    columns = [i for i, k in enumerate(getattr(machine, "pose_names", names)) if k in names]
+    far = np.abs(study.poses[:, columns]).max(axis=1) > FAR * size
     if far.any():
         i = int(np.flatnonzero(far)[0])
         key = "pose" if study.kind == "pose" else study.kind
-        at = ", ".join(f"{name} = {v:.3g} m" for name, v in zip("xyz"[3 - n:], study.poses[i, :n]))
+        at = ", ".join(f"{name} = {v:.3g} m" for name, v in zip(names, study.poses[i, columns]))
         where = "" if study.kind == "pose" else f" (point {i})"
         raise CaseError(f"{key}: the pose {at}{where} is more than {FAR:.0e} machine sizes "
                         f"({size:g} m) from the origin, where double precision loses the geometry's digits; move the "

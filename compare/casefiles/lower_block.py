@@ -311,41 +311,127 @@ def parse_lower_pose(pose: Section, machine: LowerMachine) -> tuple[np.ndarray, 
     return np.array(lower_pose_values(pose, machine)), _branch(pose, machine)
 
 
-def _branch(pose: Section, machine: LowerMachine) -> str:
+def _branch(section: Section, machine: LowerMachine) -> str:
+    """The section's ``branch`` (the Tricept has none); the section closed."""
     if machine.kind == "Tricept":
-        if pose.has("branch"):
-            where = pose.key_path("branch")
+        if section.has("branch"):
+            where = section.key_path("branch")
             raise CaseError(f"{where}: a Tricept's UPS legs have one assembly mode each: leave branch out", where)
         branch = ""
     else:
-        branch = pose.string("branch", "+++", choices=machine.branches)
-    pose.close()
+        branch = section.string("branch", "+++", choices=machine.branches)
+    section.close()
     return branch
 
 
 def lower_pose_values(pose: Section, machine: LowerMachine) -> list[float]:
     """The values of the machine's pose names (angles as ``rx`` rad or ``rx_deg`` deg), in order."""
+    refuse_dependent(pose, machine)
+    return [either_angle(pose, name) if name.startswith("r") else pose.number(name) for name in machine.pose_names]
+
+
+def refuse_dependent(section: Section, machine: LowerMachine) -> None:
+    """Refuse, by key, a coordinate the machine's legs set (or a planar phi) in ``section``."""
     sets = ", ".join(machine.pose_names)
     for key in machine.dependent_names + ("phi",):
         for given in (key, f"{key}_deg"):
-            if given in pose.data:
-                where = pose.key_path(given)
+            if given in section.data:
+                where = section.key_path(given)
                 why = "is parasitic (solved from the legs' constraints, reported)" if machine.kind == "3-PRS" else \
                     ("is held at 0 by the parallelograms" if machine.kind == "Delta" else
                      "follows from the central leg (solved, reported)")
                 raise CaseError(f"{where}: a {machine.kind} sets {sets}; {key} {why}", where, at_key=True)
-    return [either_angle(pose, name) if name.startswith("r") else pose.number(name) for name in machine.pose_names]
+
+
+def parse_lower_trajectory(traj: Section, machine: LowerMachine, limits, reach: float):
+    """(Study, branch) of a lower-mobility machine's ``trajectory``: ``poses`` (a list of its
+    pose keys) for every kind; a ``line``, ``circle`` or ``helix`` of P
+    (:func:`compare.casefiles.spatial_study.parametric`) where the pose keys are P's x, y, z
+    (Delta, Tricept); ``csv`` refused."""
+    from compare.casefiles.case import Study
+    from compare.casefiles import spatial_study
+
+    shapes = [k for k in spatial_study.SHAPES if k in traj.data]
+    if len(shapes) != 1:
+        raise CaseError(f"{traj.path}: give exactly one of line, circle, helix or poses (found "
+                        f"{', '.join(shapes) or 'none'})", traj.path)
+    shape = shapes[0]
+    refuse_dependent(traj, machine)
+    if shape == "csv" or (shape != "poses" and machine.pose_names != ("x", "y", "z")):
+        where = traj.key_path(shape)
+        raise CaseError(f"{where}: a {machine.kind}'s trajectory is a list of its poses "
+                        f"({{{', '.join(machine.pose_names)}}}: trajectory.poses)"
+                        + ("" if shape == "csv" else "; a line, circle or helix of P is a Delta's or a Tricept's"),
+                        where, at_key=True)
+    magnification = traj.number("magnification", positive=True) if traj.has("magnification") else None
+    if shape == "poses":
+        items, key = traj.raw("poses"), traj.key_path("poses")
+        if not isinstance(items, list) or not items:
+            raise CaseError(f"{key}: must be a non-empty list of {{{', '.join(machine.pose_names)}}}", key)
+        limits.refuse("points", len(items), "the number of poses", key)
+        rows = []
+        for i, item in enumerate(items):
+            pose = Section(item, f"{key}[{i}]")
+            rows.append(lower_pose_values(pose, machine))
+            pose.close()
+        poses, parameter, label = np.array(rows), np.arange(len(rows), dtype=float), "point"
+        text = f"{len(rows)} poses listed in the case"
+    else:
+        path3 = spatial_study.parametric(traj, shape, limits, reach)
+        poses, parameter, label = path3.poses[:, :3], path3.parameter, path3.label
+        text = path3.text.rsplit(", rx = ", 1)[0]
+    branch = _branch(traj, machine)
+    return Study("trajectory", poses, parameter, label, text, magnification), branch
+
+
+def parse_lower_workspace(ws: Section, machine: LowerMachine, limits, reach: float):
+    """(Study, branch) of a lower-mobility machine's ``workspace``: a slice of its pose space --
+    each pose key a number or a range ``{start, stop, points}`` (angles in ``*_deg`` keys, deg),
+    exactly two of them ranges -- flattened with the second range varying fastest."""
+    from compare.casefiles.case import Study
+    from compare.casefiles.study_values import grid_axis, length
+
+    refuse_dependent(ws, machine)
+    axes, names, fixed = [], [], {}
+    for name in machine.pose_names:
+        key = f"{name}_deg" if name.startswith("r") and f"{name}_deg" in ws.data else name
+        value = ws.raw(key)
+        if isinstance(value, dict):
+            spec = Section(value, ws.key_path(key))
+            start, stop = spec.number("start"), spec.number("stop")
+            n = spec.number("points", positive=True, integer=True)
+            spec.close()
+            if n < 2 or not stop > start:
+                raise CaseError(f"{spec.path}: a range needs points >= 2 and stop > start", spec.path)
+            limits.refuse("points", n, f"the points of {key}", spec.key_path("points"))
+            axis = grid_axis(start, stop, int(n))
+            axes.append(np.radians(axis) if key.endswith("_deg") else axis)
+            names.append(name)
+        else:
+            fixed[name] = either_angle(ws, name) if name.startswith("r") else length(ws.number(key), reach,
+                                                                                      ws.key_path(key))
+    if len(axes) != 2:
+        raise CaseError(f"{ws.path}: a {machine.kind}'s map is a slice: exactly two of {', '.join(machine.pose_names)} "
+                        f"are ranges {{start, stop, points}}, got {len(axes)}", ws.path)
+    limits.refuse("points", len(axes[0]) * len(axes[1]), "the points of the map", ws.path)
+    near = ws.number("near_singular_condition", 100.0, positive=True)
+    branch = _branch(ws, machine)
+    a, b = np.meshgrid(axes[0], axes[1], indexing="ij")
+    columns = {names[0]: a.ravel(), names[1]: b.ravel(), **{k: np.full(a.size, v) for k, v in fixed.items()}}
+    poses = np.column_stack([columns[name] for name in machine.pose_names])
+    shown = ", ".join(f"{k} = {np.degrees(v):g} deg" if k.startswith("r") else f"{k} = {v:g} m" for k, v in fixed.items())
+    text = (f"slice over {names[0]} ({len(axes[0])} points) and {names[1]} ({len(axes[1])} points) at {shown}")
+    return Study("workspace", poses, np.arange(len(poses), dtype=float), "point", text, None, tuple(axes), near,
+                 tuple(names)), branch
 
 
 def refuse_lower_studies(root: Section) -> None:
-    """What a lower-mobility machine's case cannot run yet, refused by key: trajectories, maps,
-    reference values, the assumption study, masses."""
-    for key, why in (("trajectory", "a trajectory"), ("workspace", "a workspace map"),
-                     ("reference", "reference values"), ("detail", "the assumption study")):
+    """What a lower-mobility machine's case cannot run yet, refused by key: reference values,
+    the assumption study."""
+    for key, why in (("reference", "reference values"), ("detail", "the assumption study")):
         if key in root.data:
             raise CaseError(f"{key}: not run for a machine of lower mobility (3-PRS, Delta, Tricept) yet -- {why} "
-                            "would need the studies' pose grids in its independent coordinates; give a pose",
-                            key, at_key=True)
+                            "belong to the planar and full-mobility machines", key, at_key=True)
 
 
 def parse_lower_masses(section: Section, machine: LowerMachine):

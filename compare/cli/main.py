@@ -277,6 +277,10 @@ def _study(args, case) -> Job:
     from compare.cli.writes import write_study_outputs
     from compare.studies.sweep import run_sweep
 
+    if getattr(case.machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept: its own study
+        from compare.studies.lower_sweep import lower_study_job
+
+        return lower_study_job(args, case)
     if args.out and case.study.kind == "trajectory":
         case.limits.refuse("vtk_frames", len(case.study.poses), "the VTK series --out writes (one frame per point)",
                            "trajectory")

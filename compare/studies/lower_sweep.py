@@ -1,0 +1,234 @@
+"""A trajectory or slice map of a spatial machine of lower mobility (3-PRS, Delta, Tricept): both
+models at every pose the machine reaches, every other pose reported with its reason (reach,
+serial, constraint, parallel), never dropped; the summary (JSON, text, Markdown), the per-point
+CSV and, for a map, the figure of the deflection over the slice.
+
+Poses are the machine's independent coordinates (m, rad); each point also reports the dependent
+ones its legs set.  The relative differences are those of the pose report
+(:mod:`compare.studies.lower_report`) over the study: the deflection against its largest
+translation (and rotation, or translation / L), C by its largest entry at each point.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from compare.casefiles.axes import DEFLECTION_NAMES, POSE_NAMES, WRENCH_NAMES
+from compare.casefiles.case import Case
+from compare.models.lower import LowerAnalysis, LowerMobilityModel
+from compare.outputs.table import csv_number, num, render_blocks_markdown, render_blocks_text, shown
+from compare.studies.difference import relative_displacement_difference, relative_matrix_difference
+from compare.studies.lower_report import FE_MISSING, LABELS
+
+
+@dataclass(frozen=True)
+class LowerSweep:
+    """Both models over a study's poses: ``poses`` (n, 3) independent coordinates, ``valid``
+    (n,), ``reasons`` (n,) ("" where valid), ``analytic`` at the valid poses, ``fem`` there (None
+    where the FE model is not on this branch)."""
+
+    case: Case
+    poses: NDArray
+    valid: NDArray
+    reasons: list[str]
+    analytic: LowerAnalysis | None
+    fem: Any
+
+
+def run_lower_sweep(case: Case) -> LowerSweep:
+    machine = LowerMobilityModel(case)
+    poses = case.study.poses
+    reasons = machine.reasons(machine.solve(poses))
+    valid = np.array([not why for why in reasons], dtype=bool)
+    analytic = machine.analyze(poses[valid]) if valid.any() else None
+    fem = machine.fem(analytic.config) if analytic is not None and machine.fem_available() else None
+    return LowerSweep(case, poses, valid, reasons, analytic, fem)
+
+
+def _pose_dict(names, values) -> dict[str, float]:
+    return dict(zip(names, map(float, values)))
+
+
+def differences(sweep: LowerSweep) -> dict[str, NDArray] | None:
+    """Per valid point: displacement (k, 6) and compliance (k,) relative differences, worst (k,)."""
+    if sweep.fem is None or sweep.analytic is None:
+        return None
+    length = LowerMobilityModel(sweep.case).length_scale
+    d = relative_displacement_difference(sweep.analytic.displacement, sweep.fem.displacement, length)
+    c = relative_matrix_difference(sweep.analytic.compliance, sweep.fem.compliance)
+    return {"displacement": d, "compliance": c, "worst": np.maximum(d.max(axis=1), c)}
+
+
+def summary(sweep: LowerSweep) -> dict[str, Any]:
+    """The JSON summary of the study (the module docstring)."""
+    case, machine = sweep.case, LowerMobilityModel(sweep.case)
+    names = case.machine.pose_names
+    out: dict[str, Any] = {
+        "case": case.name, "file": str(case.path) if case.path else None, "study": case.study.kind,
+        "description": case.study.description, "machine": machine.description(),
+        "wrench": _pose_dict(WRENCH_NAMES[6], case.wrench), "branch": case.branch,
+        "points": int(len(sweep.poses)), "valid": int(sweep.valid.sum()),
+        "invalid": [{"index": int(i), "pose": _pose_dict(names, sweep.poses[i]), "reason": sweep.reasons[i]}
+                    for i in np.flatnonzero(~sweep.valid)],
+        "fem_note": None if sweep.fem is not None else FE_MISSING,
+    }
+    if case.study.kind == "workspace":
+        out["grid"] = {"names": list(case.study.grid_names), "axes": [a.tolist() for a in case.study.grid]}
+    models = {"analytic": sweep.analytic, "fem": sweep.fem} if sweep.fem is not None else {"analytic": sweep.analytic}
+    if sweep.analytic is not None:
+        out["maxima"] = {k: _pose_dict(DEFLECTION_NAMES[6], np.abs(m.displacement).max(axis=0))
+                         for k, m in models.items()}
+        dep = sweep.analytic.poses[:, [POSE_NAMES[6].index(k) for k in case.machine.dependent_names]]
+        out["largest_parasitic"] = _pose_dict(case.machine.dependent_names, np.abs(dep).max(axis=0))
+    diff = differences(sweep)
+    if diff is not None:
+        k = int(np.argmax(diff["worst"]))
+        out["max_difference"] = {
+            "relative": float(diff["worst"].max()),
+            "absolute": _pose_dict(DEFLECTION_NAMES[6],
+                                   np.abs(sweep.fem.displacement - sweep.analytic.displacement).max(axis=0)),
+            "relative_by_quantity": {"displacement": float(diff["displacement"].max()),
+                                     "compliance": float(diff["compliance"].max())},
+            "at": int(np.flatnonzero(sweep.valid)[k])}
+    return out
+
+
+def _head(s: dict[str, Any]) -> list[str]:
+    where = "along the path" if s["study"] == "trajectory" else "over the map"
+    counts = f"{s['valid']} of {s['points']} points valid"
+    head = [s["case"] + (f"  ({s['file']})" if s.get("file") else "")]
+    if "max_difference" in s:
+        head.append(f"FE = analytic to {num(s['max_difference']['relative'], '.1e')} {where} (largest relative "
+                    f"difference over dx, dy, dz, rx, ry, rz and C, every direction); {counts}.")
+    else:
+        head.append(f"{counts}." + (f" Analytic model only: {s['fem_note']}." if s["fem_note"] else ""))
+    return head
+
+
+def _blocks(s: dict[str, Any]) -> list:
+    m = s["machine"]
+    w = s["wrench"]
+    lines = [f"{s['study']}: {s['description']}",
+             f"a {m['kind']} of {m['dof']} DOF: the poses set {', '.join(m['pose_keys'])}; its legs set "
+             f"{', '.join(m['dependent'])}",
+             "wrench: " + ", ".join(f"{k} = {v:g} {'N' if k[0] == 'f' else 'N m'}" for k, v in w.items()) + " at P"]
+    if "largest_parasitic" in s:
+        lines.append("largest |dependent coordinate|: " + ", ".join(
+            f"{k} = {math.degrees(v):.4g} deg" if k.startswith("r") else f"{k} = {v:.4g} m"
+            for k, v in s["largest_parasitic"].items()))
+    for bad in s["invalid"][:10]:
+        pose = ", ".join(f"{k} = {math.degrees(v):.4g} deg" if k.startswith("r") else f"{k} = {v:.4g} m"
+                         for k, v in bad["pose"].items())
+        lines.append(f"  point {bad['index']} ({pose}): {bad['reason']}")
+    if len(s["invalid"]) > 10:
+        lines.append(f"  ... and {len(s['invalid']) - 10} more invalid points")
+    blocks: list = [("text", _head(s)), ("text", lines)]
+    if "maxima" in s:
+        header = ["largest |deflection|", *s["maxima"]] + (["largest |FE - analytic|"] if "max_difference" in s else [])
+        rows = []
+        for q in DEFLECTION_NAMES[6]:
+            row = [LABELS[q]] + [num(shown(q, mx[q]), ".4e") for mx in s["maxima"].values()]
+            if "max_difference" in s:
+                row.append(num(shown(q, s["max_difference"]["absolute"][q]), ".3e"))
+            rows.append(row)
+        blocks.append(("table", "", header, rows))
+    return blocks
+
+
+def render_text(s: dict[str, Any]) -> str:
+    return render_blocks_text(_blocks(s))
+
+
+def render_markdown(s: dict[str, Any]) -> str:
+    head = _head(s)
+    return render_blocks_markdown([("text", head[1:])] + _blocks(s)[1:], head[0])
+
+
+def points_csv(sweep: LowerSweep) -> str:
+    """One row per point: index, parameter, the pose it sets and the dependent coordinates (SI),
+    valid, reason, each model's dx .. rz, the relative difference."""
+    case = sweep.case
+    names, dependent = case.machine.pose_names, case.machine.dependent_names
+    models = ["analytic"] + (["fem"] if sweep.fem is not None else [])
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["index", "parameter", *names, *dependent, "valid", "reason"]
+                    + [f"{m}_{q}" for m in models for q in DEFLECTION_NAMES[6]] + (["relative_difference"] if
+                                                                                   sweep.fem is not None else []))
+    index = np.cumsum(sweep.valid) - 1
+    diff = differences(sweep)
+    for i, pose in enumerate(sweep.poses):
+        row = [i, csv_number(case.study.parameter[i]), *map(csv_number, pose)]
+        if sweep.valid[i]:
+            k = int(index[i])
+            full = sweep.analytic.poses[k]
+            row += [csv_number(full[POSE_NAMES[6].index(d)]) for d in dependent] + [1, ""]
+            for m in models:
+                row += [csv_number(v) for v in getattr(sweep, m).displacement[k]]
+            if diff is not None:
+                row.append(csv_number(diff["worst"][k]))
+        else:
+            row += [""] * len(dependent) + [0, sweep.reasons[i]] + [""] * (6 * len(models) + (diff is not None))
+        writer.writerow(row)
+    return buffer.getvalue()
+
+
+def plot_map(path, sweep: LowerSweep, fmt: str = "png"):
+    """The slice map: |(dx, dy, dz)| of the analytic model under the wrench over the two ranges
+    (mm; rotations on an axis in deg), the invalid points blank."""
+    from compare.outputs.figures import pyplot, save
+
+    case = sweep.case
+    names, axes = case.study.grid_names, case.study.grid
+    value = np.full(len(sweep.poses), np.nan)
+    if sweep.analytic is not None:
+        value[sweep.valid] = 1e3 * np.linalg.norm(sweep.analytic.displacement[:, :3], axis=1)
+    shown_axes = [np.degrees(a) if n.startswith("r") else a for n, a in zip(names, axes)]
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(6.4, 5.0))
+    mesh = ax.pcolormesh(shown_axes[0], shown_axes[1], value.reshape(len(axes[0]), len(axes[1])).T, shading="nearest")
+    fig.colorbar(mesh, ax=ax, label="|(dx, dy, dz)| of P, analytic (mm)")
+    ax.set_xlabel(f"{names[0]} ({'deg' if names[0].startswith('r') else 'm'})")
+    ax.set_ylabel(f"{names[1]} ({'deg' if names[1].startswith('r') else 'm'})")
+    ax.set_title(f"{case.name}: {case.study.description}", fontsize=8)
+    return save(fig, path, fmt)
+
+
+def lower_study_job(args, case: Case):
+    """The CLI's job (compare.cli.console.Job) of a lower-mobility trajectory or map."""
+    from pathlib import Path
+
+    from compare.casefiles.errors import CaseError
+    from compare.cli.console import Job, _render
+    from compare.outputs.jsonout import dumps
+
+    if getattr(args, "modes", None):
+        raise CaseError("--modes: not run for a machine of lower mobility (3-PRS, Delta, Tricept) yet")
+    sweep = run_lower_sweep(case)
+    s = summary(sweep)
+    text = _render(args.format, s, render_text, lambda: points_csv(sweep), render_markdown)
+
+    def write(folder):
+        from fem.files import atomic_path
+
+        stem = case.path.stem if case.path else "case"
+        written = []
+        for suffix, body in ((".txt", render_text(s)), (".json", dumps(s)), (".csv", points_csv(sweep)),
+                             (".md", render_markdown(s))):
+            with atomic_path(Path(folder) / f"{stem}{suffix}") as tmp:
+                tmp.write_text(body, encoding="utf-8")
+            written.append(Path(folder) / f"{stem}{suffix}")
+        if case.study.kind == "workspace":
+            written.append(plot_map(Path(folder) / f"{stem}_map.{args.plot_format}", sweep, args.plot_format))
+        return written
+
+    worst = s.get("max_difference", {}).get("relative")
+    why = FE_MISSING if sweep.fem is None and sweep.analytic is not None else \
+        "no valid point to compare FE and analytic on (every point is out of reach or singular)"
+    return Job(text, write, worst, why)
