@@ -150,8 +150,8 @@ def test_every_format_renders_the_report(reports, render, needle):
 
 
 def test_out_writes_the_reports_and_the_fe_frames_vtk(capsys, tmp_path):
-    """--out: the four report files, the wrench's .vtu, one per unit wrench and the .pvd."""
+    """--out: the four report files, the wrench's .vtu, one per unit wrench, the .pvd and the figure."""
     assert main([str(CASES / "machines" / "orthoglide.yaml"), "--out", str(tmp_path / "out"), "--quiet"]) == 0
     names = {p.name for p in (tmp_path / "out").iterdir()}
-    assert {f"orthoglide.{s}" for s in ("txt", "json", "csv", "md", "vtu", "pvd")} <= names
+    assert {f"orthoglide.{s}" for s in ("txt", "json", "csv", "md", "vtu", "pvd", "png")} <= names
     assert {f"orthoglide_unit_{c}.vtu" for c in ("fx", "fy", "fz", "mx", "my", "mz")} <= names

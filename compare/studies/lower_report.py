@@ -63,13 +63,13 @@ def run_lower(case: Case) -> LowerResult:
 
 
 def fem_solution(result: LowerResult, index: int = 0):
-    """The FE frame's solution at pose ``index`` (load cases unit fx .. mz, then the wrench:
-    compare.models.spatial_fem.LOAD_CASES), for the VTK files."""
+    """(frame, solution) of the FE model at pose ``index``: its load cases unit fx .. mz, then
+    the wrench (compare.models.spatial_fem.LOAD_CASES), for the VTK files and the figure."""
     from compare.models.lower_frame import _solve
 
     machine = LowerMobilityModel(result.case)
     frame = machine.frame(result.analytic.config, index)
-    return _solve(frame, result.case.wrench, result.analytic.poses[index])
+    return frame, _solve(frame, result.case.wrench, result.analytic.poses[index])
 
 
 def model_entry(compliance, displacement, analytic: LowerAnalysis, length: float) -> dict[str, Any]:
@@ -301,8 +301,12 @@ def lower_pose_job(args, case: Case):
             written.append(Path(folder) / f"{stem}{suffix}")
         if result.fem is not None:
             from compare.cli.writes import write_load_cases
+            from compare.outputs.lower_figure import plot_lower_frame
 
-            written += write_load_cases(Path(folder), stem, case, fem_solution(result), 6, result.analytic.poses[0])
+            frame, solution = fem_solution(result)
+            written += write_load_cases(Path(folder), stem, case, solution, 6, result.analytic.poses[0])
+            written.append(plot_lower_frame(Path(folder) / f"{stem}.png", case, frame, solution,
+                                            result.fem.displacement[0], args.scale)[0])
         return written
 
     worst = None if report["difference"] is None else report["difference"]["max_relative"]
