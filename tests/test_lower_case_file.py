@@ -130,8 +130,8 @@ REFUSALS = {
     "a branch of the Tricept": ("tricept", lambda d: d["pose"].update(branch="+"),
                                 "pose.branch: a Tricept's UPS legs have one assembly mode each"),
     "an unknown branch": ("delta", lambda d: d["pose"].update(branch="++"), "pose.branch: '++' is not one of"),
-    "a trajectory": ("delta", lambda d: (d.pop("pose"), d.update(trajectory={"line": {}})),
-                     "trajectory: not run for a machine of lower mobility"),
+    "reference values": ("delta", lambda d: d.update(reference={"source": "a paper"}),
+                         "reference: not run for a machine of lower mobility"),
     "the legs' masses": ("3prs", lambda d: d["masses"].update(bar_density=7850.0),
                          "masses.bar_density: the legs of a 3-PRS are massless in both models yet"),
     "a negative tube end": ("tricept", lambda d: _legs(d)[3]["tube"].update(end=-0.1),
@@ -158,11 +158,18 @@ def test_cli_refuses_a_bad_lower_case_with_exit_2_one_line_and_nothing_written(t
     assert len(err.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
 
 
-def test_cli_names_a_pose_out_of_reach_with_exit_2(tmp_path, capsys):
-    """A Delta pose beyond its rods' reach: the leg and "out of reach", exit 2."""
-    text = (CASES / "machines" / "delta.yaml").read_text().replace("z: -0.55", "z: -1.5")
-    path = tmp_path / "far.yaml"
-    path.write_text(text)
+@pytest.mark.parametrize("name, old, new, text", [
+    ("delta", "z: -0.55", "z: -1.5", "pose #0 (x = 0.03 m, y = -0.02 m, z = -1.5 m): leg 1: out of reach"),
+    # leg 1's rod (0.31 m) normal to its rail x at y = 0.31 m: the slider's two roots meet
+    ("orthoglide", "pose: {x: 0.03, y: -0.02, z: 0.01", "pose: {x: 0.0, y: 0.31, z: 0.0",
+     "pose #0 (x = 0 m, y = 0.31 m, z = 0 m): leg 1: serial singularity: its rod is normal to its rail"),
+])
+def test_cli_names_a_pose_it_cannot_evaluate_with_exit_2(tmp_path, capsys, name, old, new, text):
+    """A pose out of reach or at a serial singularity: the leg and why, exit 2, no traceback."""
+    source = (CASES / "machines" / f"{name}.yaml").read_text()
+    assert old in source
+    path = tmp_path / "bad.yaml"
+    path.write_text(source.replace(old, new))
     assert main([str(path)]) == 2
     err = capsys.readouterr().err
-    assert "pose #0 (x = 0.03 m, y = -0.02 m, z = -1.5 m): leg 1: out of reach" in err
+    assert text in err and "Traceback" not in err

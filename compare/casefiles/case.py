@@ -419,10 +419,10 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
         params, machine = None, parse_machine(root.section("machine"))
         lower = isinstance(machine, lower_block.LowerMachine)
         branches, n_dof = machine.branches, machine.n_dof
-        if n_dof == 6:
-            _refuse_spatial_studies(root)
         if lower:  # a 3-PRS, Delta, Tricept: its own pose keys
             lower_block.refuse_lower_studies(root)
+        elif n_dof == 6:
+            _refuse_spatial_studies(root)
     else:
         params = _robot(root.section("robot"))
         branches, n_dof = BRANCHES, 3
