@@ -140,16 +140,17 @@ class LowerMobilityModel:
 
         return importlib.util.find_spec("compare.models.lower_frame") is not None
 
-    def fem(self, config, options: FemOptions | None = None):
-        """The FE model (compare.models.lower_frame.analyze_lower_fem) at the poses of ``config``;
-        refused, naming the missing module, where it is not on this branch."""
+    def fem(self, config, options: FemOptions | None = None, keep: bool = False):
+        """The FE model (compare.models.lower_frame.analyze_lower_fem) at the poses of ``config``
+        (``keep``: with its frames and solutions, for the VTK files and the figure); refused,
+        naming the missing module, where it is not on this branch."""
         try:
             from compare.models.lower_frame import analyze_lower_fem
         except ImportError:
             raise CaseError("the FE model of a machine of lower mobility (compare/models/lower_frame.py) is not on "
                             "this branch yet: the analytic model alone cannot be checked (--check)") from None
         options = self.case.fem if options is None else options
-        return analyze_lower_fem(self.model, config, self.case.wrench, elements=options.elements_per_bar)
+        return analyze_lower_fem(self.model, config, self.case.wrench, elements=options.elements_per_bar, keep=keep)
 
     def frame(self, config, index: int = 0):
         """The FE frame at pose ``index`` (for the VTK file)."""

@@ -51,25 +51,16 @@ class LowerResult:
     fem: Any
 
 
-def run_lower(case: Case) -> LowerResult:
-    """Both models of ``case`` at its pose (raises PoseError, MechanismError as the models do)."""
+def run_lower(case: Case, views: bool = False) -> LowerResult:
+    """Both models of ``case`` at its pose (raises PoseError, MechanismError as the models do);
+    ``views``: the FE frame and solution kept (for the VTK files and the figure)."""
     machine = LowerMobilityModel(case)
     analytic = machine.analyze(case.pose)
-    fem = machine.fem(analytic.config) if machine.fem_available() else None
+    fem = machine.fem(analytic.config, keep=views) if machine.fem_available() else None
     if fem is not None and not bool(np.all(fem.ok)):
         raise ValueError("the FE model of the machine is a mechanism or ill-conditioned at the pose: no number of it "
                          "is reported")
     return LowerResult(case, analytic, fem)
-
-
-def fem_solution(result: LowerResult, index: int = 0):
-    """(frame, solution) of the FE model at pose ``index``: its load cases unit fx .. mz, then
-    the wrench (compare.models.spatial_fem.LOAD_CASES), for the VTK files and the figure."""
-    from compare.models.lower_frame import _solve
-
-    machine = LowerMobilityModel(result.case)
-    frame = machine.frame(result.analytic.config, index)
-    return frame, _solve(frame, result.case.wrench, result.analytic.poses[index])
 
 
 def model_entry(compliance, displacement, analytic: LowerAnalysis, length: float) -> dict[str, Any]:
@@ -284,7 +275,7 @@ def lower_pose_job(args, case: Case):
     for flag in ("loaded", "modes"):
         if getattr(args, flag, None):
             raise CaseError(f"--{flag}: not run for a machine of lower mobility (3-PRS, Delta, Tricept) yet")
-    result = run_lower(case)
+    result = run_lower(case, views=bool(args.out))
     report = build_lower_report(result)
     text = _render(args.format, report, render_text, lambda: render_csv(report), render_markdown)
 
@@ -303,7 +294,7 @@ def lower_pose_job(args, case: Case):
             from compare.cli.writes import write_load_cases
             from compare.outputs.lower_figure import plot_lower_frame
 
-            frame, solution = fem_solution(result)
+            frame, solution = result.fem.frames[0], result.fem.solutions[0]
             written += write_load_cases(Path(folder), stem, case, solution, 6, result.analytic.poses[0])
             written.append(plot_lower_frame(Path(folder) / f"{stem}.png", case, frame, solution,
                                             result.fem.displacement[0], args.scale)[0])
