@@ -117,6 +117,7 @@ def build_lower_report(result: LowerResult) -> dict[str, Any]:
         "margins": {"constraint": float(config.constraint_margin[0]), "parallel": float(config.parallel_margin[0])},
         "bar_model": machine.bar_model,
         "fem_options": {"elements_per_bar": case.fem.elements_per_bar},
+        "fem_stiffness_ratio": None if result.fem is None else float(result.fem.stiffness_ratio[0]),
         "fem_note": None if result.fem is not None else FE_MISSING,
         "models": models,
         "difference": None if result.fem is None else difference(models["analytic"], models["fem"], L),
