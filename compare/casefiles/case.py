@@ -441,8 +441,8 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
         study = Study("pose", pose[None, :], np.zeros(1), description="single pose")
     elif lower:  # a 3-PRS, Delta, Tricept: its trajectory or slice in its own pose keys
         parse = lower_block.parse_lower_trajectory if given[0] == "trajectory" else lower_block.parse_lower_workspace
-        pose, (study, branch) = None, parse(root.section(given[0]), machine, case_limits,
-                                            FAR * case_size(params, machine))
+        fields, branch = parse(root.section(given[0]), machine, case_limits, FAR * case_size(params, machine))
+        pose, study = None, Study(**fields)
     elif given[0] == "trajectory":
         pose, (study, branch) = None, _trajectory(root.section("trajectory"), base, case_limits, inputs, branches,
                                                   FAR * case_size(params, machine), n_dof)

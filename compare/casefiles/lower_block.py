@@ -49,14 +49,14 @@ import numpy as np
 from analytic.spatial.lower import DeltaLeg, DeltaMachine, PRSLeg, PRSMachine, TriceptMachine
 
 from compare.casefiles.axes import MOBILITY_DEPENDENT_NAMES, MOBILITY_POSE_NAMES
+from compare.casefiles import spatial_study
 from compare.casefiles.block_parts import (actuated, direction, drive, leg_list, platform_points,
                                            point_ref, points, vector)
 from compare.casefiles.errors import CaseError
 from compare.casefiles.schema import Section
-from compare.casefiles.study_values import either_angle
+from compare.casefiles.spatial_block import LOWER_LEG_TYPES, _crank, _leg as ups_leg, _link, _normal
+from compare.casefiles.study_values import either_angle, grid_axis, length
 
-LOWER_LEG_TYPES = ("PRS", "P-Pa", "R-Pa", "UP")
-"""Leg types only a machine of lower mobility has (its Tricept's UPS legs are a hexapod's)."""
 KNOWN = "a 3-PRS has three PRS legs; a Delta three P-Pa (linear, Orthoglide) or three R-Pa (rotary) legs; a " \
         "Tricept three UPS legs and one passive UP leg"
 DRIVEN = {"PRS": "the slider (1)", "P-Pa": "the slider (1)", "R-Pa": "the crank's revolute (1)"}
@@ -169,8 +169,6 @@ def machine_kind(types: list, path: str) -> str:
 
 def parse_lower_machine(section: Section) -> LowerMachine:
     """The machine of a ``machine:`` block with lower-mobility legs (the module docstring)."""
-    from compare.casefiles.spatial_block import _leg as ups_leg
-
     name = section.name("name", "")
     legs_value, path = leg_list(section)
     types = [leg.get("type") if isinstance(leg, dict) else None for leg in legs_value]
@@ -239,8 +237,6 @@ def _rail(block: Section, ground: dict) -> tuple[tuple, tuple]:
 
 
 def _prs_leg(block: Section, ground: dict, platform: dict) -> PRSLeg:
-    from compare.casefiles.spatial_block import _link, _normal
-
     block.string("type")
     actuated(block, "PRS", {"PRS": 1}, DRIVEN)
     b = _platform_point(block, platform)
@@ -257,8 +253,6 @@ def _prs_leg(block: Section, ground: dict, platform: dict) -> PRSLeg:
 
 
 def _delta_leg(block: Section, ground: dict, platform: dict) -> DeltaLeg:
-    from compare.casefiles.spatial_block import _crank, _link
-
     kind = block.string("type")
     actuated(block, kind, {"P-Pa": 1, "R-Pa": 1}, DRIVEN)
     fields: dict[str, Any] = {"kind": kind, "platform_point": _platform_point(block, platform)}
@@ -291,8 +285,6 @@ def _drive(block: Section, joint: str, kind: str):
 
 def _central(block: Section, ground: dict):
     """The Tricept's passive leg: (O (3,), the tube's SpaceBar or None, tube end m)."""
-    from compare.casefiles.spatial_block import _link
-
     block.string("type")
     centre = point_ref(block.raw("base"), block.key_path("base"), ground, 3)
     tube = block.section("tube", required=False)
@@ -344,13 +336,10 @@ def refuse_dependent(section: Section, machine: LowerMachine) -> None:
 
 
 def parse_lower_trajectory(traj: Section, machine: LowerMachine, limits, reach: float):
-    """(Study, branch) of a lower-mobility machine's ``trajectory``: ``poses`` (a list of its
+    """(the fields of its compare.casefiles.case.Study, branch) of a lower-mobility machine's ``trajectory``: ``poses`` (a list of its
     pose keys) for every kind; a ``line``, ``circle`` or ``helix`` of P
     (:func:`compare.casefiles.spatial_study.parametric`) where the pose keys are P's x, y, z
     (Delta, Tricept); ``csv`` refused."""
-    from compare.casefiles.case import Study
-    from compare.casefiles import spatial_study
-
     shapes = [k for k in spatial_study.SHAPES if k in traj.data]
     if len(shapes) != 1:
         raise CaseError(f"{traj.path}: give exactly one of line, circle, helix or poses (found "
@@ -381,16 +370,14 @@ def parse_lower_trajectory(traj: Section, machine: LowerMachine, limits, reach: 
         poses, parameter, label = path3.poses[:, :3], path3.parameter, path3.label
         text = path3.text.rsplit(", rx = ", 1)[0]
     branch = _branch(traj, machine)
-    return Study("trajectory", poses, parameter, label, text, magnification), branch
+    return {"kind": "trajectory", "poses": poses, "parameter": parameter, "parameter_label": label,
+            "description": text, "magnification": magnification}, branch
 
 
 def parse_lower_workspace(ws: Section, machine: LowerMachine, limits, reach: float):
-    """(Study, branch) of a lower-mobility machine's ``workspace``: a slice of its pose space --
+    """(the fields of its compare.casefiles.case.Study, branch) of a lower-mobility machine's ``workspace``: a slice of its pose space --
     each pose key a number or a range ``{start, stop, points}`` (angles in ``*_deg`` keys, deg),
     exactly two of them ranges -- flattened with the second range varying fastest."""
-    from compare.casefiles.case import Study
-    from compare.casefiles.study_values import grid_axis, length
-
     refuse_dependent(ws, machine)
     axes, names, fixed = [], [], {}
     for name in machine.pose_names:
@@ -421,8 +408,8 @@ def parse_lower_workspace(ws: Section, machine: LowerMachine, limits, reach: flo
     poses = np.column_stack([columns[name] for name in machine.pose_names])
     shown = ", ".join(f"{k} = {np.degrees(v):g} deg" if k.startswith("r") else f"{k} = {v:g} m" for k, v in fixed.items())
     text = (f"slice over {names[0]} ({len(axes[0])} points) and {names[1]} ({len(axes[1])} points) at {shown}")
-    return Study("workspace", poses, np.arange(len(poses), dtype=float), "point", text, None, tuple(axes), near,
-                 tuple(names)), branch
+    return {"kind": "workspace", "poses": poses, "parameter": np.arange(len(poses), dtype=float),
+            "description": text, "grid": tuple(axes), "near_singular_condition": near, "grid_names": tuple(names)}, branch
 
 
 def refuse_lower_studies(root: Section) -> None:

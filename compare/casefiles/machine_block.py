@@ -1,7 +1,8 @@
 """The ``machine:`` block of a case file: any planar machine as a description (docs/machines.md,
 docs/case-files.md).  Builds an :class:`analytic.planar.PlanarMachine`; every error names its key
 path (``machine.legs[1].rail.direction``).  A block with points [x, y, z] or UPS, PUS, RUS legs
-is a spatial machine (:mod:`compare.casefiles.spatial_block`)."""
+is a spatial machine (:mod:`compare.casefiles.spatial_block`); one with PRS, P-Pa, R-Pa or UP legs a
+spatial machine of lower mobility (:mod:`compare.casefiles.lower_block`)."""
 from __future__ import annotations
 
 from typing import Any
@@ -15,6 +16,7 @@ from compare.casefiles.block_parts import direction as _direction, drive as _dri
 from compare.casefiles.block_parts import points as _points, vector as _pair
 from compare.casefiles.errors import CaseError
 from compare.casefiles.schema import Section
+from compare.casefiles.lower_block import is_lower, parse_lower_machine
 from compare.casefiles.spatial_block import machine_dimension, parse_spatial_machine
 from compare.casefiles.yaml12 import short
 from compare.casefiles.laws import section_laws
@@ -80,7 +82,7 @@ def parse_machine(section: Section) -> PlanarMachine | SpatialMachine:
     """The machine of a ``machine:`` block (see the module docstring): planar, or spatial where
     :func:`machine_dimension` says so."""
     if machine_dimension(section) == 3:
-        return parse_spatial_machine(section)
+        return parse_lower_machine(section) if is_lower(section) else parse_spatial_machine(section)
     name = section.name("name", "")
     legs_value, path = leg_list(section)
     if len(legs_value) not in (2, 3):

@@ -42,7 +42,6 @@ from analytic.spatial.kinematics import SINGULAR_LENGTH, UNIVERSAL, spatial_pose
 from compare.casefiles.block_parts import (actuated, article, checked, direction, drive, leg_list, platform_points,
                                            point_ref, points, vector)
 from compare.casefiles.errors import CaseError
-from compare.casefiles.lower_block import LOWER_LEG_TYPES, is_lower, parse_lower_machine
 from compare.casefiles.laws import space_section_laws
 from compare.casefiles.schema import Section
 
@@ -52,6 +51,9 @@ FOREIGN = {"UPS": ("rail", "offset", "crank"), "PUS": ("base", "crank"), "RUS": 
 WHY_FOREIGN = {"rail": "only a PUS leg runs on a rail", "offset": "only a PUS leg's slider carries an offset",
                "crank": "only an RUS leg has a crank", "base": "a PUS leg's base is its rail's origin (rail.origin)"}
 LINK_KEYS = ("E", "G", "area", "Iy", "Iz", "J", "section", "count")
+LOWER_LEG_TYPES = ("PRS", "P-Pa", "R-Pa", "UP")
+"""Leg types only a spatial machine of lower mobility has (:mod:`compare.casefiles.lower_block`;
+its Tricept's UPS legs are a hexapod's)."""
 NORMAL_TOLERANCE = 1e-9
 """|cos| between two unit vectors that must be normal (a crank's zero and its axis, a universal
 joint's neutral direction and its first axis) above which they are refused: the model's check."""
@@ -99,10 +101,7 @@ def _point_sizes(section: Section):
 
 
 def parse_spatial_machine(section: Section) -> SpatialMachine:
-    """The spatial machine of a ``machine:`` block (see the module docstring); a machine of lower
-    mobility (PRS, P-Pa, R-Pa or UP legs) by :mod:`compare.casefiles.lower_block`."""
-    if is_lower(section):
-        return parse_lower_machine(section)
+    """The spatial machine of a ``machine:`` block (see the module docstring)."""
     name = section.name("name", "")
     legs_value, path = leg_list(section)
     if len(legs_value) != N_DOF:

@@ -231,7 +231,7 @@ def _pose(args, case) -> Job:
     from compare.studies.pose import run_case
 
     if getattr(case.machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept: its own report
-        from compare.studies.lower_report import lower_pose_job
+        from compare.cli.lower import lower_pose_job
 
         return lower_pose_job(args, case)
     result = run_case(case, views=bool(args.out))  # the element fields only for the files --out writes
@@ -278,7 +278,7 @@ def _study(args, case) -> Job:
     from compare.studies.sweep import run_sweep
 
     if getattr(case.machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept: its own study
-        from compare.studies.lower_sweep import lower_study_job
+        from compare.cli.lower import lower_study_job
 
         return lower_study_job(args, case)
     if args.out and case.study.kind == "trajectory":

@@ -199,36 +199,3 @@ def plot_map(path, sweep: LowerSweep, fmt: str = "png"):
     ax.set_title(f"{case.name}: {case.study.description}", fontsize=8)
     return save(fig, path, fmt)
 
-
-def lower_study_job(args, case: Case):
-    """The CLI's job (compare.cli.console.Job) of a lower-mobility trajectory or map."""
-    from pathlib import Path
-
-    from compare.casefiles.errors import CaseError
-    from compare.cli.console import Job, _render
-    from compare.outputs.jsonout import dumps
-
-    if getattr(args, "modes", None):
-        raise CaseError("--modes: not run for a machine of lower mobility (3-PRS, Delta, Tricept) yet")
-    sweep = run_lower_sweep(case)
-    s = summary(sweep)
-    text = _render(args.format, s, render_text, lambda: points_csv(sweep), render_markdown)
-
-    def write(folder):
-        from fem.files import atomic_path
-
-        stem = case.path.stem if case.path else "case"
-        written = []
-        for suffix, body in ((".txt", render_text(s)), (".json", dumps(s)), (".csv", points_csv(sweep)),
-                             (".md", render_markdown(s))):
-            with atomic_path(Path(folder) / f"{stem}{suffix}") as tmp:
-                tmp.write_text(body, encoding="utf-8")
-            written.append(Path(folder) / f"{stem}{suffix}")
-        if case.study.kind == "workspace":
-            written.append(plot_map(Path(folder) / f"{stem}_map.{args.plot_format}", sweep, args.plot_format))
-        return written
-
-    worst = s.get("max_difference", {}).get("relative")
-    why = FE_MISSING if sweep.fem is None and sweep.analytic is not None else \
-        "no valid point to compare FE and analytic on (every point is out of reach or singular)"
-    return Job(text, write, worst, why)

@@ -1,0 +1,85 @@
+"""The command line's jobs for a spatial machine of lower mobility (3-PRS, Delta, Tricept): its
+pose report (:mod:`compare.studies.lower_report`) and its trajectories and maps
+(:mod:`compare.studies.lower_sweep`) -- each a :class:`~compare.cli.console.Job`: the text in
+``--format``, the ``--out`` files, the FE - analytic difference ``--check`` judges."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from compare.casefiles.case import Case
+from compare.casefiles.errors import CaseError
+from compare.cli.console import Job, _render
+
+NOT_YET = "not run for a machine of lower mobility (3-PRS, Delta, Tricept) yet"
+
+
+def _refuse_flags(args, flags) -> None:
+    for flag in flags:
+        if getattr(args, flag, None):
+            raise CaseError(f"--{flag}: {NOT_YET}")
+
+
+def write_texts(folder, stem: str, texts: dict[str, str]) -> list[Path]:
+    """``<stem><suffix>`` for each suffix and text, atomically; returns the paths."""
+    from fem.files import atomic_path
+
+    written = []
+    for suffix, body in texts.items():
+        with atomic_path(Path(folder) / f"{stem}{suffix}") as tmp:
+            tmp.write_text(body, encoding="utf-8")
+        written.append(Path(folder) / f"{stem}{suffix}")
+    return written
+
+
+def lower_pose_job(args, case: Case) -> Job:
+    """The pose report; ``--out``: its four files, the FE frame's VTK files (the wrench and the
+    six unit wrenches) and the figure of the deformed frame."""
+    from compare.outputs.jsonout import dumps
+    from compare.studies import lower_report as reports
+
+    _refuse_flags(args, ("loaded", "modes"))
+    result = reports.run_lower(case, views=bool(args.out))
+    report = reports.build_lower_report(result)
+    text = _render(args.format, report, reports.render_text, lambda: reports.render_csv(report),
+                   reports.render_markdown)
+
+    def write(folder):
+        from compare.cli.writes import write_load_cases
+        from compare.outputs.lower_figure import plot_lower_frame
+
+        stem = case.path.stem if case.path else "case"
+        written = write_texts(folder, stem, {".txt": reports.render_text(report), ".json": dumps(report),
+                                             ".csv": reports.render_csv(report), ".md": reports.render_markdown(report)})
+        if result.fem is not None:
+            frame, solution = result.fem.frames[0], result.fem.solutions[0]
+            written += write_load_cases(Path(folder), stem, case, solution, 6, result.analytic.poses[0])
+            written.append(plot_lower_frame(Path(folder) / f"{stem}.png", case, frame, solution,
+                                            result.fem.displacement[0], args.scale)[0])
+        return written
+
+    worst = None if report["difference"] is None else report["difference"]["max_relative"]
+    return Job(text, write, worst, reports.FE_MISSING)
+
+
+def lower_study_job(args, case: Case) -> Job:
+    """A trajectory or slice map; ``--out``: its summary, the per-point CSV and, for a map, its
+    figure."""
+    from compare.outputs.jsonout import dumps
+    from compare.studies import lower_sweep as sweeps
+
+    _refuse_flags(args, ("modes",))
+    sweep = sweeps.run_lower_sweep(case)
+    s = sweeps.summary(sweep)
+    text = _render(args.format, s, sweeps.render_text, lambda: sweeps.points_csv(sweep), sweeps.render_markdown)
+
+    def write(folder):
+        stem = case.path.stem if case.path else "case"
+        written = write_texts(folder, stem, {".txt": sweeps.render_text(s), ".json": dumps(s),
+                                             ".csv": sweeps.points_csv(sweep), ".md": sweeps.render_markdown(s)})
+        if case.study.kind == "workspace":
+            written.append(sweeps.plot_map(Path(folder) / f"{stem}_map.{args.plot_format}", sweep, args.plot_format))
+        return written
+
+    why = sweeps.FE_MISSING if sweep.fem is None and sweep.analytic is not None else \
+        "no valid point to compare FE and analytic on (every point is out of reach or singular)"
+    return Job(text, write, s.get("max_difference", {}).get("relative"), why)
