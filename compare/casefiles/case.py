@@ -27,6 +27,7 @@ from compare.casefiles.pose_csv import read_pose_csv
 from compare.casefiles.schema import Section, check_number
 from compare.casefiles.study_values import ANGLE_MAX_DEG, FAR, grid_axis  # noqa: F401 (ANGLE_MAX_DEG: re-exported)
 from compare.casefiles.study_values import angle as _angle, either_angle as _either_angle, length as _length
+from compare.casefiles.study_values import listed_poses
 from compare.casefiles.spatial_block import check_spatial_pose, spatial_machine_size
 from compare.casefiles.yaml12 import short
 from compare.casefiles.laws import section_laws
@@ -747,19 +748,8 @@ def _trajectory(traj: Section, base: Path, limits: Limits, inputs: list[Path], b
         if not np.all(np.isfinite(poses)):
             raise CaseError(f"{spec.path}: the {shape} leaves the range of double precision", spec.path)
     elif shape == "poses":
-        items = traj.raw("poses")
-        key = traj.key_path("poses")
-        if not isinstance(items, list) or not items:
-            each = "{x, y, z, rx_deg, ry_deg, rz_deg}" if n_dof == 6 else "{y, z, phi_deg}"
-            raise CaseError(f"{key}: must be a non-empty list of {each}", key)
-        limits.refuse("points", len(items), "the number of poses", key)
-        rows = []
-        for i, item in enumerate(items):
-            pose = Section(item, f"{key}[{i}]")
-            rows.append(_pose_values(pose, n_dof))
-            pose.close()
-        poses, parameter, label = np.array(rows), np.arange(len(rows), dtype=float), "point"
-        text = f"{len(rows)} poses listed in the case"
+        each = "{x, y, z, rx_deg, ry_deg, rz_deg}" if n_dof == 6 else "{y, z, phi_deg}"
+        poses, parameter, label, text = listed_poses(traj, limits, each, lambda pose: _pose_values(pose, n_dof))
     else:
         name = traj.string("csv")
         file = Path(name) if Path(name).is_absolute() else base / name

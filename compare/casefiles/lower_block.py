@@ -55,7 +55,7 @@ from compare.casefiles.block_parts import (actuated, direction, drive, leg_list,
 from compare.casefiles.errors import CaseError
 from compare.casefiles.schema import Section
 from compare.casefiles.spatial_block import LOWER_LEG_TYPES, _crank, _leg as ups_leg, _link, _normal
-from compare.casefiles.study_values import either_angle, grid_axis, length
+from compare.casefiles.study_values import either_angle, grid_axis, length, listed_poses
 
 KNOWN = "a 3-PRS has three PRS legs; a Delta three P-Pa (linear, Orthoglide) or three R-Pa (rotary) legs; a " \
         "Tricept three UPS legs and one passive UP leg"
@@ -354,17 +354,8 @@ def parse_lower_trajectory(traj: Section, machine: LowerMachine, limits, reach: 
                         where, at_key=True)
     magnification = traj.number("magnification", positive=True) if traj.has("magnification") else None
     if shape == "poses":
-        items, key = traj.raw("poses"), traj.key_path("poses")
-        if not isinstance(items, list) or not items:
-            raise CaseError(f"{key}: must be a non-empty list of {{{', '.join(machine.pose_names)}}}", key)
-        limits.refuse("points", len(items), "the number of poses", key)
-        rows = []
-        for i, item in enumerate(items):
-            pose = Section(item, f"{key}[{i}]")
-            rows.append(lower_pose_values(pose, machine))
-            pose.close()
-        poses, parameter, label = np.array(rows), np.arange(len(rows), dtype=float), "point"
-        text = f"{len(rows)} poses listed in the case"
+        poses, parameter, label, text = listed_poses(traj, limits, f"{{{', '.join(machine.pose_names)}}}",
+                                                     lambda pose: lower_pose_values(pose, machine))
     else:
         path3 = spatial_study.parametric(traj, shape, limits, reach)
         poses, parameter, label = path3.poses[:, :3], path3.parameter, path3.label

@@ -66,3 +66,19 @@ def grid_axis(start: float, stop: float, n: int) -> NDArray[np.float64]:
     a, b = Decimal(repr(float(start))), Decimal(repr(float(stop)))
     step = (b - a) / (n - 1)
     return np.array([float(a + step * k) for k in range(n - 1)] + [float(b)])
+
+
+def listed_poses(traj: Section, limits, each: str, read) -> tuple[NDArray[np.float64], NDArray[np.float64], str, str]:
+    """(poses (n, k), parameter (n,) the point index, its label, a line saying what they are) of
+    a trajectory's ``poses`` list, each read by ``read(section)`` (k values) and closed; ``each``
+    says what an item holds, in the message refusing an empty or non-list value."""
+    items, key = traj.raw("poses"), traj.key_path("poses")
+    if not isinstance(items, list) or not items:
+        raise CaseError(f"{key}: must be a non-empty list of {each}", key)
+    limits.refuse("points", len(items), "the number of poses", key)
+    rows = []
+    for i, item in enumerate(items):
+        pose = Section(item, f"{key}[{i}]")
+        rows.append(read(pose))
+        pose.close()
+    return np.array(rows), np.arange(len(rows), dtype=float), "point", f"{len(rows)} poses listed in the case"
