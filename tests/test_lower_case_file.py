@@ -173,3 +173,21 @@ def test_cli_names_a_pose_it_cannot_evaluate_with_exit_2(tmp_path, capsys, name,
     assert main([str(path)]) == 2
     err = capsys.readouterr().err
     assert text in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("flag, text", [(["--convergence"], "--convergence: not run for a machine of lower mobility"),
+                                        (["--loaded"], "--loaded: not run for a machine of lower mobility"),
+                                        (["--modes", "3"], "--modes: not run for a machine of lower mobility")])
+def test_cli_refuses_what_a_lower_mobility_case_cannot_run_by_flag(capsys, flag, text):
+    assert main([str(CASES / "machines" / "tricept.yaml"), *flag]) == 2
+    err = capsys.readouterr().err
+    assert text in err and "Traceback" not in err
+
+
+def test_a_design_study_of_a_lower_mobility_machine_is_refused_by_key_path():
+    from compare.studies.design.spec import parse_design
+
+    design = yaml12.load((CASES / "design_6ups.yaml").read_text()).data
+    design["base"] = shipped("orthoglide")
+    with pytest.raises(CaseError, match=r"base\.machine: a design study of a machine of lower mobility"):
+        parse_design(design, None)

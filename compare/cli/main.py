@@ -343,6 +343,12 @@ def _convergence(args, case) -> Job:
     from compare.studies import convergence
     from compare.cli.writes import write_convergence_outputs
 
+    if getattr(case.machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept
+        from compare.casefiles.errors import CaseError
+        from compare.cli.lower import NOT_YET
+
+        raise CaseError(f"--convergence: {NOT_YET} (its FE elements are exact: one per member gives the analytic C)")
+
     study = convergence.run_convergence(case)
     text = _render(args.format, study, convergence.render_text, lambda: convergence.render_csv(study),
                    convergence.render_markdown)
