@@ -404,12 +404,15 @@ def parse_lower_workspace(ws: Section, machine: LowerMachine, limits, reach: flo
 
 
 def refuse_lower_studies(root: Section) -> None:
-    """What a lower-mobility machine's case cannot run yet, refused by key: reference values,
-    the assumption study."""
-    for key, why in (("reference", "reference values"), ("detail", "the assumption study")):
+    """What a lower-mobility machine's case cannot run yet, refused by key (never read and
+    ignored): reference values, the assumption study, the stiffness indices' spec and scale,
+    cond(A)'s limit (its singular poses are refused by the margins of its wrenches, 1e-9)."""
+    for key, why in (("reference", "reference values"), ("detail", "the assumption study"),
+                     ("spec", "the stiffness indices' specification"), ("indices", "the stiffness indices"),
+                     ("analysis", "cond(A)'s limit (its singular poses are refused by its wrenches' margins)")):
         if key in root.data:
-            raise CaseError(f"{key}: not run for a machine of lower mobility (3-PRS, Delta, Tricept) yet -- {why} "
-                            "belong to the planar and full-mobility machines", key, at_key=True)
+            raise CaseError(f"{key}: not run for a machine of lower mobility (3-PRS, Delta, Tricept) yet -- {why}",
+                            key, at_key=True)
 
 
 def parse_lower_masses(section: Section, machine: LowerMachine):
