@@ -76,6 +76,21 @@ class LowerMobilityModel:
     def length_scale(self) -> float:
         return float(self.model.size)
 
+    @property
+    def mobility(self) -> int:
+        """The platform's DOF (3); its wrench and deflection keep six components (n_dof)."""
+        return self.machine.mobility
+
+    @property
+    def pose_names(self) -> tuple[str, ...]:
+        """The independent coordinates a pose sets (m, rad)."""
+        return self.machine.pose_names
+
+    @property
+    def dependent_names(self) -> tuple[str, ...]:
+        """The pose coordinates the legs set (solved, reported)."""
+        return self.machine.dependent_names
+
     def description(self) -> dict[str, Any]:
         machine = self.machine
         return {"name": machine.name or machine.kind, "kind": machine.kind, "legs": list(machine.leg_types),
@@ -128,8 +143,9 @@ class LowerMobilityModel:
         reduced = reduce_machine(chains_of(config), full[:, :3], self.length_scale)
         C = reduced.compliance
         K = np.full_like(C, np.nan)
-        if not reduced.is_rigid:
-            K = reduced.stiffness  # T = I: T^T K_f T is K itself
+        if not reduced.is_rigid:  # t = T s: K = T^-T (T^T K_f T) T^-1 (T = I where no leg has a rigid direction)
+            T_inv = np.linalg.inv(reduced.motion)
+            K = np.swapaxes(T_inv, 1, 2) @ reduced.stiffness @ T_inv
         Wa, Wc = wrenches_of(config)
         return LowerAnalysis(config, full, C, K, reduced.rigid, C @ self.case.wrench, Wa, Wc)
 

@@ -63,11 +63,18 @@ def run_lower(case: Case, views: bool = False) -> LowerResult:
     return LowerResult(case, analytic, fem)
 
 
-def model_entry(compliance, displacement, analytic: LowerAnalysis, length: float) -> dict[str, Any]:
-    """One model's keys at the pose (the module docstring)."""
+def model_entry(compliance, displacement, analytic: LowerAnalysis, length: float, own=None) -> dict[str, Any]:
+    """One model's keys at the pose (the module docstring).  ``own``: the model's own (K (6, 6),
+    rigid wrenches (6, k)) -- the analytic model's --, else the wrenches C maps to no motion and
+    K = C^-1 where there are none."""
     C = np.asarray(compliance, dtype=float)
-    rigid = _rigid_wrenches(C, length)
-    K = None if rigid else np.linalg.inv(C).tolist()
+    if own is None:
+        rigid = _rigid_wrenches(C, length)
+        K = None if rigid else np.linalg.inv(C).tolist()
+    else:
+        W = np.asarray(own[1], dtype=float)
+        rigid = [(w / np.linalg.norm(w)).tolist() for w in W.T]
+        K = None if rigid else np.asarray(own[0], dtype=float).tolist()
     b = analytic.blocks(C[None])
     s = b["C_s"][0]
     Wt = np.concatenate([analytic.actuation[0], analytic.constraint[0]], axis=1).T
@@ -100,7 +107,7 @@ def build_lower_report(result: LowerResult) -> dict[str, Any]:
     machine = LowerMobilityModel(case)
     L = machine.length_scale
     full = dict(zip(POSE_NAMES[6], map(float, an.poses[0])))
-    models = {"analytic": model_entry(an.compliance[0], an.displacement[0], an, L)}
+    models = {"analytic": model_entry(an.compliance[0], an.displacement[0], an, L, (an.stiffness[0], an.rigid[0]))}
     if result.fem is not None:
         models["fem"] = model_entry(result.fem.compliance[0], result.fem.displacement[0], an, L)
     config = an.config
@@ -108,9 +115,9 @@ def build_lower_report(result: LowerResult) -> dict[str, Any]:
         "case": case.name,
         "file": str(case.path) if case.path else None,
         "machine": machine.description(),
-        "pose": dict(zip(case.machine.pose_names, map(float, case.pose))),
+        "pose": dict(zip(machine.pose_names, map(float, case.pose))),
         "pose_solved": full,
-        "parasitic": {k: full[k] for k in case.machine.dependent_names},
+        "parasitic": {k: full[k] for k in machine.dependent_names},
         "wrench": dict(zip(WRENCH_NAMES[6], map(float, case.wrench))),
         "inverse_kinematics": {"branch": case.branch, "q": machine.joint_values(config)[0].tolist(),
                                "units": machine.joint_units()},

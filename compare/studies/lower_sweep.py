@@ -68,7 +68,7 @@ def differences(sweep: LowerSweep) -> dict[str, NDArray] | None:
 def summary(sweep: LowerSweep) -> dict[str, Any]:
     """The JSON summary of the study (the module docstring)."""
     case, machine = sweep.case, LowerMobilityModel(sweep.case)
-    names = case.machine.pose_names
+    names = machine.pose_names
     out: dict[str, Any] = {
         "case": case.name, "file": str(case.path) if case.path else None, "study": case.study.kind,
         "description": case.study.description, "machine": machine.description(),
@@ -84,8 +84,8 @@ def summary(sweep: LowerSweep) -> dict[str, Any]:
     if sweep.analytic is not None:
         out["maxima"] = {k: _pose_dict(DEFLECTION_NAMES[6], np.abs(m.displacement).max(axis=0))
                          for k, m in models.items()}
-        dep = sweep.analytic.poses[:, [POSE_NAMES[6].index(k) for k in case.machine.dependent_names]]
-        out["largest_parasitic"] = _pose_dict(case.machine.dependent_names, np.abs(dep).max(axis=0))
+        dep = sweep.analytic.poses[:, [POSE_NAMES[6].index(k) for k in machine.dependent_names]]
+        out["largest_parasitic"] = _pose_dict(machine.dependent_names, np.abs(dep).max(axis=0))
     diff = differences(sweep)
     if diff is not None:
         k = int(np.argmax(diff["worst"]))
@@ -154,7 +154,8 @@ def points_csv(sweep: LowerSweep) -> str:
     """One row per point: index, parameter, the pose it sets and the dependent coordinates (SI),
     valid, reason, each model's dx .. rz, the relative difference."""
     case = sweep.case
-    names, dependent = case.machine.pose_names, case.machine.dependent_names
+    machine = LowerMobilityModel(case)
+    names, dependent = machine.pose_names, machine.dependent_names
     models = ["analytic"] + (["fem"] if sweep.fem is not None else [])
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")

@@ -133,7 +133,9 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
     case_limits = _limits(root.section("limits", required=False), limits)
     base, base_path = _base(root, path, case_limits)
     base_case = _check_case(base, base_path, case_limits, "base")
-    if getattr(base_case.machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept (compare.casefiles.lower_block)
+    from compare.models.machine import machine_of
+
+    if getattr(machine_of(base_case), "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept (compare.models.lower)
         raise CaseError("base.machine: a design study of a machine of lower mobility (3-PRS, Delta, Tricept) is not "
                         "run yet: run its cases one by one", "base.machine")
     parameters = _parameters(root.section("parameters"), base)
