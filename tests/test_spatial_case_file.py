@@ -290,7 +290,7 @@ REFUSALS = [
     (poseless, "workspace", {"y": {}}, "workspace", r"workspace\.x: missing"),
     (hexapod, "masses", {"platform": {"m": 1.0}}, "masses", r"the platform's mass matrix is singular"),
     (poseless, "reference", {"source": "x"}, "reference", r"reference values are compared in a pose report"),
-    (hexapod, "detail", {"joints": True}, "detail", r"not read for a spatial machine yet"),
+    (hexapod, "detail", {"joints": True}, "detail.joints", r"expected a mapping of keys"),  # tests/test_spatial_detail.py
 ]
 
 

@@ -454,6 +454,10 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     reference = _reference(root.section("reference", required=False), n_dof)
     fem = _fem(root.section("fem", required=False), case_limits)
     detail_section = root.section("detail", required=False)
+    if detail_section is not None and n_dof == 6:  # joints and offsets relax the two-force legs
+        from compare.casefiles.spatial_detail import parse_spatial_detail
+
+        detail_section, detail = None, parse_spatial_detail(detail_section, machine)
     if detail_section is not None and machine is not None:
         for key in ("guide_rods", "columns", "column_base_z"):
             if detail_section.has(key):
@@ -464,7 +468,8 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
         path = detail_section.key_path("platform")
         raise CaseError(f"{path}: a machine of two legs has a point platform (its bars meet in a revolute at P): there "
                         "is no platform to make flexible; offsets and joints apply", path)
-    detail = _detail(detail_section)
+    if n_dof != 6:
+        detail = _detail(detail_section)
     masses = _masses(root.section("masses", required=False), machine, params)
     spec = _spec(root.section("spec", required=False), wrench)
     length_scale = _length_scale(root.section("indices", required=False),
@@ -642,9 +647,10 @@ def _phi(section: Section, n_dof: int = 3) -> float:
 SPATIAL_ONLY_POSE = ("x", "rx", "ry", "rz", "rx_deg", "ry_deg", "rz_deg")
 SPATIAL_ONLY_WRENCH = tuple(k for k in WRENCH_NAMES[6] if k not in WRENCH_NAMES[3])
 """Pose and wrench keys only a spatial machine has."""
-SPATIAL_STUDIES_LATER = ("detail",)
-"""Keys a spatial case cannot give yet (a pose, a trajectory, a map, masses and reference values
-of a pose are read)."""
+SPATIAL_STUDIES_LATER: tuple[str, ...] = ()
+"""Keys a spatial case cannot give yet: none (a pose, a trajectory, a map, masses, a detail -- the
+assumption study, :mod:`compare.casefiles.spatial_detail` -- and reference values of a pose are
+read)."""
 
 
 def _foreign_keys(section: Section, keys, why: str) -> None:
@@ -655,9 +661,9 @@ def _foreign_keys(section: Section, keys, why: str) -> None:
 
 
 def _refuse_spatial_studies(root: Section) -> None:
-    """A spatial machine's case is read for a pose, a trajectory or a map: its assumption study
-    is not read yet, and its reference values only beside a pose -- refused, named, never read
-    as planar."""
+    """A spatial machine's case is read for a pose, a trajectory or a map (with masses, a detail
+    and, beside a pose, reference values): the keys of :data:`SPATIAL_STUDIES_LATER` are refused,
+    named, never read as planar."""
     for key in SPATIAL_STUDIES_LATER:
         if key in root.data:
             raise CaseError(f"{key}: not read for a spatial machine yet (points [x, y, z]): give a pose "
@@ -667,6 +673,10 @@ def _refuse_spatial_studies(root: Section) -> None:
         raise CaseError("reference: a spatial machine's reference values are compared in a pose report: give a pose "
                         "{x, y, z, rx_deg, ry_deg, rz_deg}, or leave reference out of a trajectory or workspace",
                         "reference", at_key=True)
+    if "reference" in root.data and "detail" in root.data:
+        raise CaseError("reference: a spatial machine's reference values are compared in the pose report; a case with "
+                        "detail prints the assumption report, which does not read them: leave one out", "reference",
+                        at_key=True)
 
 
 def _point(value: Any, path: str, reach: float = np.inf) -> NDArray[np.float64]:

@@ -103,7 +103,7 @@ class SpatialMachineModel(LeggedMachine):
         from compare.models.spatial_fem import analyze_spatial_fem
 
         case = self.case
-        return analyze_spatial_fem(self.machine, config, case.wrench, case.fem, check=check)
+        return analyze_spatial_fem(self.machine, config, case.wrench, case.fem, check=check, detail=detail)
 
     def iter_solutions(self, config, check: bool = False):
         from compare.models.spatial_fem import iter_spatial_solutions

@@ -101,9 +101,16 @@ def _leg_directions(config: SpatialConfiguration) -> NDArray[np.float64]:
 
 
 def _check_detail(detail) -> None:
-    if detail is not None and detail.relaxed:
-        raise ModelError(f"detail: {', '.join(detail.relaxed)} not available for spatial machines yet (the FE model "
-                         "is built with the analytic model's assumptions)")
+    """A detail of a spatial machine is a SpatialDetail (compare.casefiles.spatial_detail)."""
+    if detail is not None and not hasattr(detail, "spherical"):
+        raise ModelError(f"detail: {', '.join(detail.relaxed)} are a planar machine's; a spatial machine's detail "
+                         "gives joints (bushings) and offsets")
+
+
+def _per_pose(detail) -> bool:
+    """True where the detail's frame is exact at its own pose only: an offset bends the bars (the
+    batch would keep the template's prismatic direction and bar axes; see spatial_frame)."""
+    return detail is not None and detail.offset is not None
 
 
 def iter_spatial_solutions(machine: SpatialMachine, config: SpatialConfiguration, wrench, options: FemOptions,
@@ -146,7 +153,7 @@ def analyze_spatial_fem(machine: SpatialMachine, config: SpatialConfiguration, w
     out = {key: [] for key in ("d", "C", "F", "fN", "U", "R", "ratio")}
     frames, solutions = [], []
     for index in range(n):
-        frame = build_spatial_frame(machine, config, options, index)
+        frame = build_spatial_frame(machine, config, options, index, detail=detail)
         sol = frame.model.solve(_loads(frame, W[index]), check=check)
         uP = sol.u[:, frame.nodes["P"]]
         out["C"].append(uP[:N_UNIT].T)
@@ -155,7 +162,7 @@ def analyze_spatial_fem(machine: SpatialMachine, config: SpatialConfiguration, w
                          for k in range(machine.n_legs)])
         nut = np.full(machine.n_legs, np.nan)
         for k, leg in enumerate(machine.legs):
-            if leg.drive is not None and leg.type == "UPS":
+            if leg.drive is not None and f"drive_{k + 1}" in frame.groups:   # a UPS drive beam
                 nut[k] = -sol.section_end_forces[N_UNIT, frame.groups[f"drive_{k + 1}"][0], 1, 0]  # -N: see nut_forces
             elif leg.drive is not None:
                 nut[k] = sol.spring_forces[N_UNIT, frame.spring_groups[f"drive_{k + 1}"][0]]
@@ -295,11 +302,15 @@ class SpatialFemTemplate:
 
     @classmethod
     def build(cls, machine: SpatialMachine, config: SpatialConfiguration, options: FemOptions,
-              pose: int = 0) -> "SpatialFemTemplate":
-        """The template of ``machine`` with ``options`` at pose ``pose`` of ``config``."""
+              pose: int = 0, detail=None) -> "SpatialFemTemplate":
+        """The template of ``machine`` with ``options`` (and the joints' bushings of ``detail``)
+        at pose ``pose`` of ``config``."""
         from fem.space.batch import plan_batch
 
-        frame = build_spatial_frame(machine, config, options, pose, two_force_bars=True)
+        if _per_pose(detail):
+            raise ModelError("detail.offsets: a frame with offset joints is exact at its own pose only; solve it "
+                             "with analyze_spatial_fem (pose by pose)")
+        frame = build_spatial_frame(machine, config, options, pose, two_force_bars=True, detail=detail)
         P = frame.nodes["P"]
         plan = plan_batch(frame.model, loaded_nodes=[P], condense=[P])
         loads = np.zeros((N_UNIT, len(plan.retained), 6))
@@ -363,4 +374,10 @@ def analyze_spatial_fem_batch(machine: SpatialMachine, config: SpatialConfigurat
     _check_detail(detail)
     if len(config.poses) == 0:
         return _empty(machine)
-    return SpatialFemTemplate.build(machine, config, options).analyze(config, wrench, chunk, progress, on_failure)
+    if _per_pose(detail):   # correct first: the offset frame pose by pose (see _per_pose)
+        result = analyze_spatial_fem(machine, config, wrench, options, check=True, detail=detail)
+        if progress is not None:
+            progress(len(config.poses))
+        return result
+    return SpatialFemTemplate.build(machine, config, options, detail=detail).analyze(config, wrench, chunk, progress,
+                                                                                     on_failure)

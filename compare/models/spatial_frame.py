@@ -37,6 +37,18 @@ start (three MPCs per leg) -- a two-force member under loads at its joints stays
 untwisted, so the constraint holds in the unconstrained solution and changes no result, while
 the reduced system loses three DOFs per leg (a 6-UPS: 54 -> 36).  Not for what loads a bar
 between its joints (its own inertia in a modal analysis, gravity): the default frame has none.
+
+``detail`` (a :class:`compare.casefiles.spatial_detail.SpatialDetail`, the assumption study)
+relaxes the two-force legs as :mod:`analytic.spatial.leg_detail` does: a bushing
+(``model.add_bushing``, spring group ``joint_U_k`` / ``joint_S_k``) between each universal or
+spherical joint and a joint body of its own; an offset spherical joint on a lever (a rigid link,
+or a beam member ``lever_k`` of ``elements_per_member`` elements, vecxz the bar's direction) from
+the bar's end at A to the joint's centre S = A + R e, the platform reaching S by a rigid link.
+An offset bends the bars, so with one the UPS drive is an exact prismatic joint along the leg
+with the drive a spring in it (the drive beam's bending would enter), and the bars keep their
+bending (no ``two_force_bars`` constraints): such a frame is exact at the pose it is built at
+only (the batch keeps joint directions), so :mod:`compare.models.spatial_fem` solves it pose by
+pose.
 """
 from __future__ import annotations
 
@@ -77,7 +89,8 @@ class SpatialFrame:
         slave).
     recipes : list of tuples
         How to place each node at any pose: ("at", point), ("behind", base, tip, l) (l metres
-        behind ``base`` on the line from ``tip``) or ("between", node i, node j, t).
+        behind ``base`` on the line from ``tip``), ("between", node i, node j, t) or
+        ("offset", point, e) (a platform point plus R e, e (3,) in the platform frame).
     groups : dict of str to list of int
         Beam elements of each compliant part (bar_k, crank_k, drive_k of a UPS; k from 1).
     spring_groups : dict of str to list of int
@@ -107,6 +120,10 @@ class SpatialFrame:
             recipe = self.recipes[k]
             if recipe[0] == "at":
                 value[k] = np.asarray(config.points[recipe[1]], dtype=float)
+            elif recipe[0] == "offset":
+                _, point, e = recipe
+                value[k] = np.asarray(config.points[point], dtype=float) + np.einsum(
+                    "nij,j->ni", np.asarray(config.rotation, dtype=float), e)
             elif recipe[0] == "behind":
                 _, base, tip, length = recipe
                 B = np.asarray(config.points[base], dtype=float)
@@ -158,8 +175,10 @@ def _unit(v: NDArray) -> NDArray:
 
 class _Builder:
     def __init__(self, machine: SpatialMachine, config: SpatialConfiguration, options: FemOptions, index: int,
-                 two_force_bars: bool = False):
+                 two_force_bars: bool = False, detail=None):
         self.machine, self.options, self.two_force_bars = machine, options, two_force_bars
+        self.detail = detail
+        self.R = np.asarray(config.rotation[index], dtype=float)
         self.pts = {name: np.asarray(x[index], dtype=float) for name, x in config.points.items()}
         self.q = np.asarray(config.q[index], dtype=float)
         self.m = SpaceFrameModel()
@@ -171,6 +190,25 @@ class _Builder:
         if key is not None:
             self.frame.nodes[key] = index
         return index
+
+    def offset(self, point: str, e: NDArray, name: str) -> int:
+        """A node at the platform point ``point`` plus R e (e in the platform frame)."""
+        self.frame.recipes.append(("offset", point, np.asarray(e, dtype=float)))
+        return self.m.add_node(*(self.pts[point] + self.R @ e), name=name)
+
+    def bushed(self, leg_node: int, joint: str, k: int) -> int:
+        """The node an ideal ``joint`` ("universal", "spherical") of leg k holds on the leg's side:
+        ``leg_node`` itself, or -- where the detail gives that joint a bushing -- a joint body
+        where ``leg_node`` is, joined to it by the bushing (its 6x6 on u_leg - u_body)."""
+        K = None if self.detail is None else getattr(self.detail, joint)
+        if K is None:
+            return leg_node
+        letter = joint[0].upper()
+        body = self.m.add_node(*self.m.nodes[leg_node], name=f"leg {k + 1} {joint} joint body")
+        self.frame.recipes.append(self.frame.recipes[leg_node])
+        self.frame.spring_groups[f"joint_{letter}_{k + 1}"] = [
+            self.m.add_bushing(body, leg_node, K, name=f"leg {k + 1} {joint} joint bushing")]
+        return body
 
     def behind(self, base: str, tip: str, length: float, name: str, key: str) -> int:
         self.frame.recipes.append(("behind", base, tip, length))
@@ -212,13 +250,15 @@ def _check_leg_chain(machine: SpatialMachine) -> None:
 
 
 def build_spatial_frame(machine: SpatialMachine, config: SpatialConfiguration, options: FemOptions,
-                        index: int = 0, two_force_bars: bool = False) -> SpatialFrame:
+                        index: int = 0, two_force_bars: bool = False, detail=None) -> SpatialFrame:
     """The frame model of pose ``index`` of ``config`` (see the module docstring; ``two_force_bars``:
-    the bars' ends turn with their starts, for static loads at the joints)."""
+    the bars' ends turn with their starts, for static loads at the joints; ``detail``: the
+    relaxed assumptions, None: the analytic model's)."""
     if options.taper not in ("exact", "stepped"):
         raise ModelError(f"fem.taper: unknown {options.taper!r}: use exact or stepped")
     _check_leg_chain(machine)
-    b = _Builder(machine, config, options, index, two_force_bars)
+    b = _Builder(machine, config, options, index, two_force_bars and (detail is None or detail.offset is None),
+                 detail)
     m, nodes = b.m, b.frame.nodes
     P = b.node("P", "platform P", "P")
     for leg in machine.legs:
@@ -231,7 +271,8 @@ def build_spatial_frame(machine: SpatialMachine, config: SpatialConfiguration, o
     length = DRIVE_LENGTH * platform_size(machine)
     for k, leg in enumerate(machine.legs):
         _leg(b, k, leg, length)
-    b.frame.components = tuple(name for name, _ in part_components(machine))
+    b.frame.components = tuple(name for name, _ in part_components(machine)) + tuple(
+        name for name in (*b.frame.spring_groups, *b.frame.groups) if name.startswith(("joint_", "lever_")))
     return b.frame
 
 
@@ -241,9 +282,16 @@ def _ups(b: _Builder, k: int, leg, G: int, first: NDArray, second: NDArray, driv
     ends on (None: the bar is a beam), the force carrier where the bar is rigid)."""
     m, key, label = b.m, f"leg{k}", f"leg {k + 1}"
     U = b.node(f"{key}.base", f"{label} lower body at the universal joint", f"{key}.base")
-    m.universal(G, U, first, second, name=f"{label} universal joint")
+    m.universal(G, b.bushed(U, "universal", k), first, second, name=f"{label} universal joint")
     if leg.drive is None:
         return U, None, None
+    if b.detail is not None and b.detail.offset is not None:   # the bar bends: an exact prismatic drive
+        piston = b.node(f"{key}.base", f"{label} bar start (piston)", f"{key}.bar_start")
+        u = _unit(b.pts[leg.platform_point] - b.pts[f"{key}.base"])
+        m.prismatic(U, piston, u, name=f"{label} actuated joint")
+        b.frame.spring_groups[f"drive_{k + 1}"] = [m.add_spring(U, piston, leg.drive.stiffness, u,
+                                                                name=f"{label} drive")]
+        return piston, None, None
     D = b.behind(f"{key}.base", leg.platform_point, drive_length, f"{label} drive end", f"{key}.drive")
     E = leg.bar.E if leg.bar is not None else 2.0e11
     section = drive_section(leg.drive.stiffness, drive_length, E, f"machine.legs[{k}].drive")
@@ -297,6 +345,27 @@ def _crank(b: _Builder, k: int, leg, G: int) -> int:
     return end
 
 
+def _spherical_sides(b: _Builder, k: int, leg, end: int) -> tuple[int, int]:
+    """(the platform's node, the leg's node) of leg k's spherical joint: the platform point and
+    the bar's end ``end``, or -- with an offset -- the platform reaching S = A + R e by a rigid
+    link and the lever (rigid, or a beam) from ``end`` to S; the leg's node behind a bushing
+    where the detail gives one (:meth:`_Builder.bushed`)."""
+    top, detail = leg.platform_point, b.detail
+    if detail is None or detail.offset is None:
+        return b.frame.nodes[top], b.bushed(end, "spherical", k)
+    label, e = f"leg {k + 1}", np.asarray(detail.offset, dtype=float)
+    platform = b.offset(top, e, f"{label} platform at the spherical joint")
+    b.m.rigid_link(b.frame.nodes["P"], platform, name=f"platform P-{label} spherical joint")
+    tip = b.offset(top, e, f"{label} lever end")
+    if detail.lever is None:
+        b.m.rigid_link(tip, end, name=f"{label} lever (rigid)")
+    else:
+        u = _unit(b.pts[top] - b.pts[f"leg{k}.joint"])
+        b.bar(detail.lever, end, tip, b.options.elements_per_member, u, f"{label} lever", f"lever_{k + 1}",
+              "detail.offsets.lever")
+    return platform, b.bushed(tip, "spherical", k)
+
+
 def _leg(b: _Builder, k: int, leg, drive_length: float) -> None:
     """Leg k from its ground node to the spherical joint at its platform point.  Constraints
     point away from the leg's beams (each node the slave of one joint), so that a rigid bar's or
@@ -317,9 +386,10 @@ def _leg(b: _Builder, k: int, leg, drive_length: float) -> None:
         start = b.node(f"{key}.joint", f"{label} rod start", f"{key}.bar_start")
         rigid, carrier = (start, (f"crank_{k + 1}", joint)) if leg.bar is None else (None, None)
         master, slave = (start, joint) if leg.bar is None else (joint, start)
-        m.universal(master, slave, first, second, name=f"{label} universal joint")
+        m.universal(master, b.bushed(slave, "universal", k), first, second,
+                    name=f"{label} universal joint")
     end = b.node(top, f"{label} bar end", f"{key}.bar_end")
-    m.spherical(nodes[top], end, name=f"{label} spherical joint")
+    m.spherical(*_spherical_sides(b, k, leg, end), name=f"{label} spherical joint")
     what = "bar" if leg.type == "UPS" else "rod"
     if rigid is not None:
         m.rigid_link(end, rigid, name=f"{label} {what} (rigid)")
