@@ -63,7 +63,12 @@ def _measure(case: Case, config, detail: Detail) -> dict[str, Any]:
 
 
 def run_assumptions(case: Case) -> dict[str, Any]:
-    """The assumption report of a case with a ``detail`` block (docs/assumptions.md)."""
+    """The assumption report of a case with a ``detail`` block (docs/assumptions.md; a spatial
+    machine's: :mod:`compare.studies.spatial_assumptions`)."""
+    if machine_of(case).n_dof == 6:
+        from compare.studies.spatial_assumptions import run_spatial_assumptions
+
+        return run_spatial_assumptions(case)
     detail = case.detail
     poses = case.study.poses
     if case.study.kind == "pose":
@@ -202,15 +207,28 @@ def blocks(report: dict[str, Any]) -> list:
     return out
 
 
+def _spatial(report: dict[str, Any]):
+    """The spatial report's module where ``report`` is one (its own tables), else None."""
+    from compare.studies import spatial_assumptions
+
+    return spatial_assumptions if spatial_assumptions.is_spatial(report) else None
+
+
 def render_text(report: dict[str, Any]) -> str:
+    if _spatial(report):
+        return _spatial(report).render_text(report)
     return render_blocks_text(blocks(report))
 
 
 def render_markdown(report: dict[str, Any]) -> str:
+    if _spatial(report):
+        return _spatial(report).render_markdown(report)
     return render_blocks_markdown(blocks(report), report["case"])
 
 
 def render_csv(report: dict[str, Any]) -> str:
+    if _spatial(report):
+        return _spatial(report).render_csv(report)
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     qs = _qs(report)
@@ -238,14 +256,14 @@ def figure_tornado(report: dict[str, Any]):
         [v for v in rows if v["kind"] == "cumulative"]
     fig, (ax, notes) = plt.subplots(1, 2, figsize=(11, 0.62 * len(rows) * 1.5 + 2.2), dpi=120,
                                     gridspec_kw={"width_ratios": [3, 1.05]}, layout="constrained")
-    height = 0.26
-    colors = {"dy": "tab:blue", "dz": "tab:orange", "dphi": "tab:green"}
     qs = _qs(report)
+    height = 0.26 if len(qs) <= 3 else 0.8 / len(qs)
+    colors = {"dy": "tab:blue", "dz": "tab:orange", "dphi": "tab:green"}
     values = np.array([[v["change_percent"][q] for q in qs] for v in rows], dtype=float)
     span = float(np.nanmax(np.abs(values))) if values.size else 1.0
     for k, q in enumerate(qs):  # dy on top in each group, as in the legend
-        y = np.arange(len(rows)) + (1 - k) * height
-        bars = ax.barh(y, values[:, k], height, color=colors[q], label=q)
+        y = np.arange(len(rows)) + ((1 - k) if len(qs) <= 3 else (len(qs) - 1) / 2 - k) * height
+        bars = ax.barh(y, values[:, k], height, color=colors[q] if len(qs) <= 3 else f"C{k}", label=q)
         for bar, value in zip(bars, values[:, k]):
             if np.isfinite(value):
                 text = "0" if abs(value) < 0.5 else f"{value:+.0f}"
@@ -270,11 +288,14 @@ def figure_tornado(report: dict[str, Any]):
     ax.legend(fontsize=8, loc="lower right", title="deflection", title_fontsize=8, reverse=False)
     notes.axis("off")
     caveat = ["measure: " + report["measure"], "", "Sections used -- assumed,", "not from the paper:"]
-    for name, s in report["sections"].items():
+    if _spatial(report):
+        caveat = ["measure: " + report["measure"], "", "Relaxed parts (every leg):", *_spatial(report).parts_text(report)]
+    for name, s in report.get("sections", {}).items():
         caveat.append(f"  {name}: E {s['E']:.3g} Pa, A {s['A']:.3g} m^2, I {s['I']:.3g} m^4")
-    if report["joints"] is not None:
+    if not _spatial(report) and report["joints"] is not None:
         caveat.append(f"  joints: {report['joints'] if report['joints'] == 'clamped' else format(report['joints'], '.3g') + ' N m/rad'}")
-    caveat += ["", "Each comes from", "docs/assumptions.md; override", "them in the case's detail block."]
+    caveat += ["", "Each comes from", "docs/assumptions.md; override", "them in the case's detail block."] \
+        if not _spatial(report) else ["", "Each from the case's", "detail block", "(docs/spatial-machines.md)."]
     import textwrap
 
     notes.text(0.0, 1.0, "\n".join(line if len(line) < 44 else "\n    ".join(textwrap.wrap(line, 42))
