@@ -66,7 +66,8 @@ def _measure(case: Case, config, detail) -> dict[str, Any]:
             "fem_solved": "pose by pose" if detail.offset is not None else "batched",
             "fem_vs_analytic": float(relative_displacement_difference(ana, fem.displacement,
                                                                       machine.length_scale).max()),
-            "energy_shares": dict(zip(fem.components, map(float, fem.energy_shares.mean(axis=0))))}
+            "energy_shares": dict(zip(fem.components, map(float, fem.energy_shares.mean(axis=0)))),
+            "components": list(fem.components)}
 
 
 def _matrix(K) -> list[list[float]] | None:
@@ -92,11 +93,12 @@ def run_spatial_assumptions(case: Case) -> dict[str, Any]:
     config = config.take(condition <= case.max_condition)  # NaN (out of reach) compares False
     if len(config.poses) == 0:
         raise ValueError("no reachable, non-singular pose to study")
-    rows, baseline = [], None
+    rows, baseline, base_components = [], None, None
     for v in variants(detail, machine.baseline_label):
         m = _measure(case, config, v.detail)
-        baseline = baseline or m["fem"]
+        baseline, base_components = baseline or m["fem"], base_components or m["components"]
         m["change_percent"] = {q: 100 * (m["fem"][q] / baseline[q] - 1) if baseline[q] else math.nan for q in NAMES}
+        m.pop("components")
         rows.append({"label": v.label, "kind": v.kind, "relaxed": list(v.detail.relaxed), **m})
     return {
         "case": case.name,
@@ -115,7 +117,7 @@ def run_spatial_assumptions(case: Case) -> dict[str, Any]:
         "offsets": None if detail.offset is None else {"spherical": [float(v) for v in detail.offset],
                                                          "lever": _lever(detail.lever)},
         "machine_case": True,
-        "base_components": list(machine.fem_batch(config.take(slice(0, 1))).components),
+        "base_components": base_components,
         "variants": rows,
     }
 
