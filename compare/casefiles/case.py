@@ -453,11 +453,11 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     wrench = _check_wrench_scale(_wrench(root.section("wrench"), n_dof))
     reference = _reference(root.section("reference", required=False), n_dof)
     fem = _fem(root.section("fem", required=False), case_limits)
-    detail_section = root.section("detail", required=False)
+    detail_section, spatial_detail = root.section("detail", required=False), None
     if detail_section is not None and n_dof == 6:  # joints and offsets relax the two-force legs
         from compare.casefiles.spatial_detail import parse_spatial_detail
 
-        detail_section, detail = None, parse_spatial_detail(detail_section, machine)
+        detail_section, spatial_detail = None, parse_spatial_detail(detail_section, machine)
     if detail_section is not None and machine is not None:
         for key in ("guide_rods", "columns", "column_base_z"):
             if detail_section.has(key):
@@ -468,8 +468,7 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
         path = detail_section.key_path("platform")
         raise CaseError(f"{path}: a machine of two legs has a point platform (its bars meet in a revolute at P): there "
                         "is no platform to make flexible; offsets and joints apply", path)
-    if n_dof != 6:
-        detail = _detail(detail_section)
+    detail = _detail(detail_section) or spatial_detail
     masses = _masses(root.section("masses", required=False), machine, params)
     spec = _spec(root.section("spec", required=False), wrench)
     length_scale = _length_scale(root.section("indices", required=False),

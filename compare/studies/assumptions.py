@@ -13,7 +13,6 @@ import csv
 import io
 import itertools
 import math
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -25,21 +24,8 @@ from compare.casefiles.case import Case, reference_mismatch
 from compare.studies.difference import relative_displacement_difference
 from compare.outputs.figures import pyplot, save
 from compare.outputs.table import QUANTITIES, csv_number, num, render_blocks_markdown, render_blocks_text, shown
+from compare.studies.variants import variants
 
-@dataclass(frozen=True)
-class Variant:
-    label: str
-    kind: str            # "baseline", "one at a time", "cumulative"
-    detail: Detail
-
-
-def variants(detail: Detail, baseline: str = "paper-equivalent") -> list[Variant]:
-    """Baseline, each relaxed assumption alone, then cumulatively in :data:`SWITCHES` order."""
-    on = detail.relaxed
-    out = [Variant(baseline, "baseline", detail.only(()))]
-    out += [Variant(name, "one at a time", detail.only((name,))) for name in on]
-    out += [Variant(" + ".join(on[:k]), "cumulative", detail.only(on[:k])) for k in range(2, len(on) + 1)]
-    return out
 
 
 def _measure(case: Case, config, detail: Detail) -> dict[str, Any]:

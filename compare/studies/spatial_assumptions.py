@@ -25,6 +25,7 @@ from compare.casefiles.case import Case
 from compare.models.machine import machine_of
 from compare.outputs.table import csv_number, num, render_blocks_markdown, render_blocks_text, shown
 from compare.studies.difference import relative_displacement_difference
+from compare.studies.variants import variants
 
 NAMES = DEFLECTION_NAMES[6]
 UNITS = {"dx": "m", "dy": "m", "dz": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
@@ -83,8 +84,6 @@ def _lever(bar) -> dict[str, Any] | str:
 
 def run_spatial_assumptions(case: Case) -> dict[str, Any]:
     """The assumption report of a spatial case with a ``detail`` block (docs/spatial-machines.md)."""
-    from compare.studies.assumptions import variants
-
     detail, machine = case.detail, machine_of(case)
     poses = case.study.poses
     if case.study.kind == "pose":
