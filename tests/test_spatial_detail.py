@@ -24,6 +24,7 @@ from compare.casefiles.spatial_detail import SpatialDetail
 from compare.models.spatial_fem import analyze_spatial_fem_batch
 from conftest import CASES
 from test_spatial_analytic import random_poses, random_pus_rus, random_ups
+from test_spatial_case_file import DELETE, _set
 
 DETAIL_CASE = CASES / "machines" / "6ups-gough_detail.yaml"
 
@@ -117,20 +118,6 @@ def gough() -> dict:
     return yaml12.load(DETAIL_CASE.read_text(encoding="utf-8")).data
 
 
-def _with(data: dict, path: str, value) -> dict:
-    data = copy.deepcopy(data)
-    *head, last = path.split(".")
-    node = data
-    for key in head:
-        node = node[int(key)] if isinstance(node, list) else node[key]
-    if value is DELETE:
-        del node[last]
-    else:
-        node[last] = value
-    return data
-
-
-DELETE = object()
 NOT_SYMMETRIC = (np.diag([1e8] * 3 + [1e4] * 3) + np.triu(np.ones((6, 6)), 1) * 10.0).tolist()
 NOT_DEFINITE = np.diag([1e8, 1e8, 1e8, 1e4, 1e4, -1e4]).tolist()
 REFUSALS = [
@@ -164,16 +151,30 @@ REFUSALS = [
 @pytest.mark.parametrize("change, value, key, pattern", REFUSALS, ids=[f"{r[0]}:{r[2]}" for r in REFUSALS])
 def test_spatial_detail_refusals_name_their_key_path(change, value, key, pattern):
     with pytest.raises(CaseError) as info:
-        parse_case(_with(gough(), change, value))
+        parse_case(_set(gough(), change, value))
     assert info.value.path == key, str(info.value)
     assert re.search(pattern, str(info.value)), str(info.value)
+
+
+def test_a_beam_lever_along_its_bar_is_refused_by_key_path():
+    """An offset along the leg's axis at the pose leaves a beam lever's section axes undefined:
+    refused naming detail.offsets.lever, never solved with arbitrary axes."""
+    from compare.models.spatial_frame import build_spatial_frame
+    from fem.errors import ModelError
+
+    case = parse_case(gough())
+    config = solve_spatial_legs(case.machine, case.study.poses)
+    u = config.leg_vectors()[0, 0] / np.linalg.norm(config.leg_vectors()[0, 0])
+    detail = replace(case.detail, offset=0.02 * config.rotation[0].T @ u)
+    with pytest.raises(ModelError, match=r"^detail\.offsets\.lever: leg 1's lever lies along its bar"):
+        build_spatial_frame(case.machine, config, case.fem, 0, detail=detail)
 
 
 def test_a_bad_detail_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys):
     import yaml
 
     case = tmp_path / "bad.yaml"
-    case.write_text(yaml.safe_dump(_with(gough(), "detail.joints.spherical", {"stiffness": NOT_SYMMETRIC})))
+    case.write_text(yaml.safe_dump(_set(gough(), "detail.joints.spherical", {"stiffness": NOT_SYMMETRIC})))
     assert main([str(case), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     assert "detail.joints.spherical.stiffness" in err and "Traceback" not in err
@@ -199,7 +200,7 @@ def test_a_spatial_trajectory_reports_the_largest_deflections_of_both_models(cap
 
     from compare.studies.spatial_assumptions import render_csv
 
-    data = _with(gough(), "pose", DELETE)
+    data = _set(gough(), "pose", DELETE)
     data["trajectory"] = {"line": {"points": 3, "start": [0.0, 0.0, 0.58], "end": [0.02, -0.01, 0.62]},
                           "rz_deg": 4.0}
     data["fem"] = {"elements_per_bar": 1, "elements_per_member": 1}   # exact elements: the same numbers

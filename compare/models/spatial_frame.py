@@ -361,6 +361,10 @@ def _spherical_sides(b: _Builder, k: int, leg, end: int) -> tuple[int, int]:
         b.m.rigid_link(tip, end, name=f"{label} lever (rigid)")
     else:
         u = _unit(b.pts[top] - b.pts[f"leg{k}.joint"])
+        if np.linalg.norm(np.cross(u, _unit(b.R @ e))) < 1e-6:
+            raise ModelError(f"detail.offsets.lever: leg {k + 1}'s lever lies along its bar (the offset e runs along "
+                             "the leg's axis at this pose), so its section's axes are undefined: give an offset "
+                             "across the leg, or a rigid lever")
         b.bar(detail.lever, end, tip, b.options.elements_per_member, u, f"{label} lever", f"lever_{k + 1}",
               "detail.offsets.lever")
     return platform, b.bushed(tip, "spherical", k)
