@@ -144,7 +144,8 @@ REFUSALS = [
     ("detail.offsets.lever", {"E": 2e11}, "detail.offsets.lever", r"lever\.area: missing"),
     ("machine.legs.2.bar", DELETE, "detail.offsets", r"bends leg 3's bar, which has no section"),
     ("detail", {}, "detail", r"switches nothing on"),
-    ("reference", {"source": "x"}, "reference", r"not read for a spatial machine yet"),
+    ("reference", {"source": "x"}, "reference", r"a case with detail prints the assumption report, which does not "
+     r"read them"),
 ]
 
 
