@@ -182,10 +182,12 @@ def test_a_bad_detail_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys)
     assert not (tmp_path / "out").exists()
 
 
-def test_the_shipped_detail_case_prints_its_variants_and_passes_its_check(capsys):
+def test_the_shipped_detail_case_prints_its_variants_and_passes_its_check(capsys, tmp_path):
     """cases/machines/6ups-gough_detail.yaml: the four variants, six components each, both
-    models within 1e-9 (--check)."""
-    assert main([str(DETAIL_CASE), "--check", "1e-9"]) == 0
+    models within 1e-9 (--check); --out writes the report, the tornado and the detailed frame."""
+    assert main([str(DETAIL_CASE), "--check", "1e-9", "--out", str(tmp_path)]) == 0
+    written = sorted(p.name for p in tmp_path.iterdir())
+    assert written == [f"6ups-gough_detail{end}" for end in (".csv", ".json", ".txt", "_detailed.vtu", "_tornado.png")]
     text = capsys.readouterr().out
     for row in ("as described", "offsets", "joints", "+ joints"):
         assert re.search(rf"^  {re.escape(row)} ", text, re.M), row
@@ -199,7 +201,7 @@ def test_a_spatial_trajectory_reports_the_largest_deflections_of_both_models(cap
     row per variant."""
     import yaml
 
-    from compare.studies.spatial_assumptions import render_csv
+    from compare.studies.spatial_assumptions import render_csv, render_markdown
 
     data = _set(gough(), "pose", DELETE)
     data["trajectory"] = {"line": {"points": 3, "start": [0.0, 0.0, 0.58], "end": [0.02, -0.01, 0.62]},
@@ -215,6 +217,8 @@ def test_a_spatial_trajectory_reports_the_largest_deflections_of_both_models(cap
                for v in report["variants"])
     assert [v["analytic_model"].split(" (")[0] for v in report["variants"]] == [
         "two-force legs", "leg chains with the detail", "leg chains with the detail", "leg chains with the detail"]
+    markdown = render_markdown(report)
+    assert "| variant | dx (m) | dy (m) | dz (m) | rx (deg) | ry (deg) | rz (deg) |" in markdown
     rows = render_csv(report).splitlines()
     assert rows[0].startswith("variant,kind,relaxed,model,dx_m,dy_m,dz_m,rx_rad,ry_rad,rz_rad,dx_change_percent")
     assert len(rows) == 1 + 4 * 2
