@@ -26,7 +26,7 @@ from conftest import CASES
 from test_spatial_analytic import random_poses, random_pus_rus, random_ups
 from test_spatial_case_file import DELETE, _set
 
-DETAIL_CASE = CASES / "machines" / "6ups-gough_detail.yaml"
+DETAIL_CASE = CASES / "machines" / "6ups-gough_assumptions.yaml"
 
 
 def relative_error(a, b) -> float:
@@ -183,11 +183,11 @@ def test_a_bad_detail_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys)
 
 
 def test_the_shipped_detail_case_prints_its_variants_and_passes_its_check(capsys, tmp_path):
-    """cases/machines/6ups-gough_detail.yaml: the four variants, six components each, both
+    """cases/machines/6ups-gough_assumptions.yaml: the four variants, six components each, both
     models within 1e-9 (--check); --out writes the report, the tornado and the detailed frame."""
     assert main([str(DETAIL_CASE), "--check", "1e-9", "--out", str(tmp_path)]) == 0
     written = sorted(p.name for p in tmp_path.iterdir())
-    assert written == [f"6ups-gough_detail{end}" for end in (".csv", ".json", ".txt", "_detailed.vtu", "_tornado.png")]
+    assert written == [f"6ups-gough_assumptions{end}" for end in (".csv", ".json", ".txt", "_detailed.vtu", "_tornado.png")]
     text = capsys.readouterr().out
     for row in ("as described", "offsets", "joints", "+ joints"):
         assert re.search(rf"^  {re.escape(row)} ", text, re.M), row

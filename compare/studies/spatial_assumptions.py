@@ -44,12 +44,10 @@ def is_spatial(report: dict[str, Any]) -> bool:
 
 def _analytic(case: Case, config, detail) -> tuple[np.ndarray, str]:
     """(n, 6) the analytic deflection of one variant, and which model gave it."""
-    from analytic.spatial import analyze_spatial_machine
     from analytic.spatial.leg_detail import detailed_stiffness
 
     if not detail.relaxed:
-        ana = analyze_spatial_machine(case.machine, config.poses, case.wrench, case.branch, case.max_condition)
-        return np.asarray(ana.displacement, dtype=float), TWO_FORCE
+        return np.asarray(machine_of(case).analyze(config.poses).displacement, dtype=float), TWO_FORCE
     K = detailed_stiffness(config, detail)
     W = np.broadcast_to(np.asarray(case.wrench, dtype=float), (len(K), 6))
     return np.linalg.solve(K, W[:, :, None])[:, :, 0], CHAINS
