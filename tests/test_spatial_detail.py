@@ -61,14 +61,16 @@ def machine_of_kind(rng, kind: str):
                                              ("RUS", ("offsets", "joints")), ("RUS", ("joints",))])
 def test_fe_with_bushings_and_offsets_equals_the_leg_chain_model_on_random_machines(kind, switches):
     """Random geometry, tapered bars and rods with Iy != Iz, coupled 6x6 bushings at every
-    universal and spherical joint, the spherical joints offset on a tapered beam lever: the FE
+    universal and spherical joint, the spherical (and, UPS and PUS, the universal) joints offset
+    on tapered beam levers: the FE
     frame's K at P (batched for bushings alone, pose by pose with offsets) equals the
     virtual-joint leg-chain model's (analytic.spatial.leg_detail; Pashkevich, Chablat, Wenger
     2009) to 1e-9 at two poses -- two independent codes with the same parts."""
-    rng = np.random.default_rng({"UPS": 1, "PUS": 2, "RUS": 3}[kind])
+    rng = np.random.default_rng({"UPS": 1, "PUS": 22, "RUS": 3}[kind])   # poses of cond(K) < 1e4
     machine, branch, poses = machine_of_kind(rng, kind)
     detail = SpatialDetail(universal=random_bushing(rng, 3e8, 4e4), spherical=random_bushing(rng, 2e8, 2e4),
-                           offset=rng.uniform(-0.03, 0.03, 3), lever=bending_bar(rng)).only(switches)
+                           offset=rng.uniform(-0.03, 0.03, 3), lever=bending_bar(rng),
+                           universal_offset=None if kind == "RUS" else rng.uniform(-0.03, 0.03, 3)).only(switches)
     config = solve_spatial_legs(machine, poses, branch)
     assert config.reachable.all()
     fem = analyze_spatial_fem_batch(machine, config, np.ones(6), FemOptions(elements_per_bar=2, elements_per_member=2),
@@ -138,6 +140,8 @@ REFUSALS = [
     ("detail.joints", {}, "detail.joints", r"give universal and/or spherical"),
     ("detail.offsets.spherical", [0.0, 0.02], "detail.offsets.spherical", r"an offset \[x, y, z\] in m"),
     ("detail.offsets.spherical", [0.0, 0.0, 0.0], "detail.offsets.spherical", r"relaxes nothing"),
+    ("detail.offsets.universal", [0.0, 0.0, 0.0], "detail.offsets.universal", r"relaxes nothing"),
+    ("detail.offsets.spherical", DELETE, "detail.offsets", r"give spherical .* and/or universal"),
     ("detail.offsets.lever", "bent", "detail.offsets.lever", r"expected a mapping"),
     ("detail.offsets.lever", {"E": 2e11, "area": 1e-4, "length": 0.1}, "detail.offsets.lever.length",
      r"its length is \|e\|"),
@@ -167,8 +171,17 @@ def test_a_beam_lever_along_its_bar_is_refused_by_key_path():
     config = solve_spatial_legs(case.machine, case.study.poses)
     u = config.leg_vectors()[0, 0] / np.linalg.norm(config.leg_vectors()[0, 0])
     detail = replace(case.detail, offset=0.02 * config.rotation[0].T @ u)
-    with pytest.raises(ModelError, match=r"^detail\.offsets\.lever: leg 1's lever lies along its bar"):
+    with pytest.raises(ModelError, match=r"^detail\.offsets\.lever: leg 1's spherical lever lies along its bar"):
         build_spatial_frame(case.machine, config, case.fem, 0, detail=detail)
+
+
+def test_an_rus_legs_universal_joint_offset_is_refused_by_key_path():
+    """An RUS leg's universal joint sits on its crank's end: its offset is not read, refused."""
+    data = yaml12.load((CASES / "machines" / "6rus.yaml").read_text(encoding="utf-8")).data
+    data["detail"] = {"offsets": {"universal": [0.01, 0.0, 0.0]}}
+    with pytest.raises(CaseError, match=r"leg 1 is an RUS leg, whose universal joint sits on its crank's end") as info:
+        parse_case(data)
+    assert info.value.path == "detail.offsets.universal"
 
 
 def test_a_bad_detail_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys):

@@ -12,12 +12,16 @@ A ``detail`` is any object with the attributes (every one optional, None: the id
 - ``offset`` (3,): the spherical joint's centre S = A + R e, m, e in the platform frame, A the
   leg's platform point (where its bar or rod ends on the leg's axis): a lever from A to S, so
   the leg's force runs along U -> S, off the bar's axis, and the bar bends;
-- ``lever`` (:class:`~analytic.spatial.SpaceBar`): that lever as a beam clamped in the bar's
-  end (local z from ``vecxz`` = the bar's direction); None: rigid.
+- ``universal_offset`` (3,): the universal joint's centre U' = U + e_u, m, ground frame (UPS,
+  PUS legs), U the leg's start on its axis (where its inverse kinematics puts the joint): a
+  lever from U' to U on the leg's lower body;
+- ``lever`` (:class:`~analytic.spatial.SpaceBar`): those levers as beams clamped in the body
+  before them (local z from ``vecxz`` = the bar's direction), their laws from the bar's end (A,
+  U) to the joint (S, U'); None: rigid.
 
 Per leg the chain of :func:`analytic.spatial.leg_chains.leg_chain` gains a :class:`Bushing` at
-the universal joint's centre U and one at S, the lever as a :class:`Link` from A to S, its
-spherical joint moved to S (the chain's end).  With an offset the bar bends, so its local axes
+the universal joint's centre (U or U') and one at S, the levers as :class:`Link` from U' to U
+and from A to S, its joints moved to U' and S (the chain's end).  With an offset the bar bends, so its local axes
 enter: its ``vecxz`` is then the universal joint's first axis (the FE model's).  Every beam is
 Euler-Bernoulli here (shear areas left out, as in the FE frame), the parts in series in any
 order (every part carries the end wrench).
@@ -29,6 +33,7 @@ from dataclasses import replace
 import numpy as np
 from numpy.typing import NDArray
 
+from ..geometry import LinearLaw
 from .chains import Bushing, Chain, Joint, Link, machine_stiffness
 from .kinematics import SpatialConfiguration
 from .leg_chains import leg_chain
@@ -51,6 +56,13 @@ def _euler_bernoulli(part):
     return part
 
 
+def _reversed(bar):
+    """The bar with its laws run from its other end."""
+    Iy, Iz, J = bar.inertias()
+    flip = (lambda law: LinearLaw(law.end, law.start))
+    return replace(bar, area=flip(bar.area), Iy=flip(Iy), Iz=flip(Iz), J=flip(J))
+
+
 def detailed_leg_chain(config: SpatialConfiguration, k: int, detail) -> Chain:
     """Leg ``k`` of ``config``'s machine as a chain with the bushings, offset and lever of
     ``detail`` (see the module docstring), its end the spherical joint's centre."""
@@ -59,16 +71,22 @@ def detailed_leg_chain(config: SpatialConfiguration, k: int, detail) -> Chain:
     A = config.points[leg.platform_point].astype(float)
     universal = chain.joints[0]
     parts = list(chain.parts)
-    S = A
-    if detail.offset is not None:
-        S = spherical_centres(config, detail.offset)[:, k]
+    S, centre = A, U
+    u = (A - U) / np.linalg.norm(A - U, axis=1, keepdims=True)
+    if detail.offset is not None or detail.universal_offset is not None:   # the bar bends: its axes enter
         first = np.asarray(universal.axes)[:, 0]
         parts = [replace(p, vecxz=first) if isinstance(p, Link) and leg.bar is not None and p.bar is leg.bar else p
                  for p in parts]
+    if detail.offset is not None:
+        S = spherical_centres(config, detail.offset)[:, k]
         if detail.lever is not None:
-            u = (A - U) / np.linalg.norm(A - U, axis=1, keepdims=True)
             parts.append(Link(detail.lever, A, S, u))
-    for K, at in ((detail.universal, U), (detail.spherical, S)):
+    if detail.universal_offset is not None:
+        centre = U + np.asarray(detail.universal_offset, dtype=float)
+        universal = replace(universal, point=centre)
+        if detail.lever is not None:   # clamped at U' (the joint's side), its laws from the bar's end U
+            parts.append(Link(_reversed(detail.lever), centre, U, u))
+    for K, at in ((detail.universal, centre), (detail.spherical, S)):
         if K is not None:
             parts.append(Bushing(np.linalg.inv(np.asarray(K, dtype=float)), at))
     parts = tuple(_euler_bernoulli(p) for p in parts)

@@ -6,15 +6,17 @@ detail:
   joints:                          # a bushing in series with each ideal joint, every leg
     universal: {k_trans: 2.0e8, k_rot: 5.0e4}     # N/m, N m/rad (isotropic shorthand)
     spherical: {stiffness: [[...6 rows of 6...]]} # a 6x6 on (dx, dy, dz, rx, ry, rz), ground axes
-  offsets:                         # the spherical joint's centre off the leg's axis
+  offsets:                         # a joint's centre off the leg's axis (spherical and/or universal)
     spherical: [0.0, 0.02, 0.0]    # e, m, platform frame: S = A + R e
+    universal: [0.015, 0.0, 0.0]   # m, ground frame (UPS, PUS legs): the universal joint at U + e
     lever: {E: 210.0e9, area: 4.0e-4, Iy: 1.0e-8, Iz: 1.0e-8, J: 2.0e-8}   # default: rigid
 ```
 
 A bushing's matrix is the stiffness of the leg's side relative to the joint's body at the joint's
 centre, N/m, N/rad, N m/rad, in ground axes (the same at every pose; the shorthand is the same
 in any axes): symmetric and positive definite, else refused.  Offsets bend the legs, so every
-leg needs its bar's (UPS) or rod's (PUS, RUS) section.
+leg needs its bar's (UPS) or rod's (PUS, RUS) section; the universal joint's offset is read for
+UPS and PUS legs (an RUS leg's universal joint sits on its crank's end: refused).
 """
 from __future__ import annotations
 
@@ -42,19 +44,22 @@ class SpatialDetail:
     """The relaxed assumptions of a spatial case (None: the ideal part).
 
     universal, spherical : (6, 6) ndarray or None   the bushings' stiffness (module docstring)
-    offset : (3,) ndarray or None                    e, m, platform frame
-    lever : SpaceBar or None                         the lever from A to S (None: rigid)
+    offset : (3,) ndarray or None                    e, m, platform frame (the spherical joint)
+    universal_offset : (3,) ndarray or None          m, ground frame (the universal joint)
+    lever : SpaceBar or None                         the levers from the bar's ends to the offset
+                                                     joints (None: rigid)
     """
 
     universal: Any = None
     spherical: Any = None
     offset: Any = None
+    universal_offset: Any = None
     lever: SpaceBar | None = None
 
     @property
     def relaxed(self) -> tuple[str, ...]:
         """The switches that are on, in :data:`SWITCHES` order."""
-        on = {"offsets": self.offset is not None,
+        on = {"offsets": self.offset is not None or self.universal_offset is not None,
               "joints": self.universal is not None or self.spherical is not None}
         return tuple(name for name in SWITCHES if on[name])
 
@@ -64,7 +69,8 @@ class SpatialDetail:
         keep_joints, keep_offsets = "joints" in names, "offsets" in names
         return replace(self, universal=self.universal if keep_joints else None,
                        spherical=self.spherical if keep_joints else None,
-                       offset=self.offset if keep_offsets else None, lever=self.lever if keep_offsets else None)
+                       offset=self.offset if keep_offsets else None, lever=self.lever if keep_offsets else None,
+                       universal_offset=self.universal_offset if keep_offsets else None)
 
     @property
     def closed_form(self) -> bool:
@@ -133,20 +139,36 @@ def _lever(raw: Any, path: str) -> SpaceBar | None:
     return bar
 
 
-def _offsets(section: Section, machine: SpatialMachine) -> dict[str, Any]:
-    where = section.key_path("spherical")
-    e = np.array(vector(section.raw("spherical"), where, 3, "an offset [x, y, z] in m (platform frame)"))
+def _offset(section: Section, joint: str, frame: str) -> np.ndarray | None:
+    """The offset of ``joint``'s centre, (3,) m, or None where not given; zero refused."""
+    if not section.has(joint):
+        return None
+    where = section.key_path(joint)
+    e = np.array(vector(section.raw(joint), where, 3, f"an offset [x, y, z] in m ({frame} frame)"))
     if not np.any(e):
-        raise CaseError(f"{where}: the offset [0, 0, 0] relaxes nothing: give the spherical joint's centre off the "
-                        "leg's axis, or leave offsets out", where)
+        raise CaseError(f"{where}: the offset [0, 0, 0] relaxes nothing: give the {joint} joint's centre off the "
+                        f"leg's axis, or leave {joint} out", where)
+    return e
+
+
+def _offsets(section: Section, machine: SpatialMachine) -> dict[str, Any]:
+    e, e_u = _offset(section, "spherical", "platform"), _offset(section, "universal", "ground")
+    if e is None and e_u is None:
+        raise CaseError(f"{section.path}: give spherical (an offset in the platform frame) and/or universal (in the "
+                        "ground frame), m", section.path)
     lever = _lever(section.raw("lever", "rigid"), section.key_path("lever"))
     section.close()
+    rotary = [k for k, leg in enumerate(machine.legs) if leg.type == "RUS"]
+    if e_u is not None and rotary:
+        where = section.key_path("universal")
+        raise CaseError(f"{where}: leg {rotary[0] + 1} is an RUS leg, whose universal joint sits on its crank's end "
+                        "(the crank is the lever there): offset its spherical joint instead", where)
     for k, leg in enumerate(machine.legs):
         if leg.bar is None:
             what = "bar" if leg.type == "UPS" else "rod"
             raise CaseError(f"{section.path}: an offset bends leg {k + 1}'s {what}, which has no section (rigid): give "
                             f"machine.legs[{k}].bar its E and section", section.path)
-    return {"offset": e, "lever": lever}
+    return {"offset": e, "universal_offset": e_u, "lever": lever}
 
 
 def parse_spatial_detail(detail: Section, machine: SpatialMachine) -> SpatialDetail:

@@ -110,7 +110,7 @@ def _check_detail(detail) -> None:
 def _per_pose(detail) -> bool:
     """True where the detail's frame is exact at its own pose only: an offset bends the bars (the
     batch would keep the template's prismatic direction and bar axes; see spatial_frame)."""
-    return detail is not None and detail.offset is not None
+    return detail is not None and (detail.offset is not None or detail.universal_offset is not None)
 
 
 def iter_spatial_solutions(machine: SpatialMachine, config: SpatialConfiguration, wrench, options: FemOptions,

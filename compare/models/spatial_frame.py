@@ -42,8 +42,10 @@ between its joints (its own inertia in a modal analysis, gravity): the default f
 relaxes the two-force legs as :mod:`analytic.spatial.leg_detail` does: a bushing
 (``model.add_bushing``, spring group ``joint_U_k`` / ``joint_S_k``) between each universal or
 spherical joint and a joint body of its own; an offset spherical joint on a lever (a rigid link,
-or a beam member ``lever_k`` of ``elements_per_member`` elements, vecxz the bar's direction) from
-the bar's end at A to the joint's centre S = A + R e, the platform reaching S by a rigid link.
+or a beam member ``lever_S_k`` of ``elements_per_member`` elements, vecxz the bar's direction)
+from the bar's end at A to the joint's centre S = A + R e, the platform reaching S by a rigid
+link; an offset universal joint (UPS, PUS) at U' = U + e_u, its ground node (UPS) or the
+slider's arm (PUS) there, and a lever (``lever_U_k``) from U' to the bar's start U on its axis.
 An offset bends the bars, so with one the UPS drive is an exact prismatic joint along the leg
 with the drive a spring in it (the drive beam's bending would enter), and the bars keep their
 bending (no ``two_force_bars`` constraints): such a frame is exact at the pose it is built at
@@ -90,7 +92,8 @@ class SpatialFrame:
     recipes : list of tuples
         How to place each node at any pose: ("at", point), ("behind", base, tip, l) (l metres
         behind ``base`` on the line from ``tip``), ("between", node i, node j, t) or
-        ("offset", point, e) (a platform point plus R e, e (3,) in the platform frame).
+        ("offset", point, e, turned) (a point plus R e, e (3,) in the platform frame, where
+        ``turned``, else plus e).
     groups : dict of str to list of int
         Beam elements of each compliant part (bar_k, crank_k, drive_k of a UPS; k from 1).
     spring_groups : dict of str to list of int
@@ -121,9 +124,9 @@ class SpatialFrame:
             if recipe[0] == "at":
                 value[k] = np.asarray(config.points[recipe[1]], dtype=float)
             elif recipe[0] == "offset":
-                _, point, e = recipe
-                value[k] = np.asarray(config.points[point], dtype=float) + np.einsum(
-                    "nij,j->ni", np.asarray(config.rotation, dtype=float), e)
+                _, point, e, turned = recipe
+                value[k] = np.asarray(config.points[point], dtype=float) + (np.einsum(
+                    "nij,j->ni", np.asarray(config.rotation, dtype=float), e) if turned else e)
             elif recipe[0] == "behind":
                 _, base, tip, length = recipe
                 B = np.asarray(config.points[base], dtype=float)
@@ -191,10 +194,36 @@ class _Builder:
             self.frame.nodes[key] = index
         return index
 
-    def offset(self, point: str, e: NDArray, name: str) -> int:
-        """A node at the platform point ``point`` plus R e (e in the platform frame)."""
-        self.frame.recipes.append(("offset", point, np.asarray(e, dtype=float)))
-        return self.m.add_node(*(self.pts[point] + self.R @ e), name=name)
+    @property
+    def bends(self) -> bool:
+        """True where the detail offsets a joint, so that the bars bend."""
+        return self.detail is not None and (self.detail.offset is not None or self.detail.universal_offset is not None)
+
+    def offset(self, point: str, e: NDArray, name: str, turned: bool = True, key: str | None = None) -> int:
+        """A node at ``point`` plus R e (``turned``: e in the platform frame) or plus e (ground)."""
+        e = np.asarray(e, dtype=float)
+        self.frame.recipes.append(("offset", point, e, turned))
+        index = self.m.add_node(*(self.pts[point] + (self.R @ e if turned else e)), name=name)
+        if key is not None:
+            self.frame.nodes[key] = index
+        return index
+
+    def lever(self, k: int, leg, joint_side: int, axis_node: int, which: str) -> None:
+        """Leg k's lever from the offset joint's node to the bar's end on its axis: a rigid link
+        (the joint's side its master), or the detail's lever as a beam member (vecxz the bar's
+        direction; refused where it lies along the bar)."""
+        label = f"leg {k + 1}"
+        if self.detail.lever is None:
+            self.m.rigid_link(joint_side, axis_node, name=f"{label} {which} lever (rigid)")
+            return
+        u = _unit(self.pts[leg.platform_point] - self.pts[f"leg{k}.joint"])
+        d = _unit(np.subtract(self.m.nodes[axis_node], self.m.nodes[joint_side]))
+        if np.linalg.norm(np.cross(u, d)) < 1e-6:
+            raise ModelError(f"detail.offsets.lever: leg {k + 1}'s {which} lever lies along its bar (the offset runs "
+                             "along the leg's axis at this pose), so its section's axes are undefined: give an offset "
+                             "across the leg, or a rigid lever")
+        self.bar(self.detail.lever, axis_node, joint_side, self.options.elements_per_member, u,
+                 f"{label} {which} lever", f"lever_{which[0].upper()}_{k + 1}", "detail.offsets.lever")
 
     def bushed(self, leg_node: int, joint: str, k: int) -> int:
         """The node an ideal ``joint`` ("universal", "spherical") of leg k holds on the leg's side:
@@ -257,8 +286,8 @@ def build_spatial_frame(machine: SpatialMachine, config: SpatialConfiguration, o
     if options.taper not in ("exact", "stepped"):
         raise ModelError(f"fem.taper: unknown {options.taper!r}: use exact or stepped")
     _check_leg_chain(machine)
-    b = _Builder(machine, config, options, index, two_force_bars and (detail is None or detail.offset is None),
-                 detail)
+    b = _Builder(machine, config, options, index, two_force_bars, detail)
+    b.two_force_bars = two_force_bars and not b.bends
     m, nodes = b.m, b.frame.nodes
     P = b.node("P", "platform P", "P")
     for leg in machine.legs:
@@ -281,11 +310,18 @@ def _ups(b: _Builder, k: int, leg, G: int, first: NDArray, second: NDArray, driv
     """A UPS leg's universal joint and drive: (the bar's proximal node, a node the rigid bar
     ends on (None: the bar is a beam), the force carrier where the bar is rigid)."""
     m, key, label = b.m, f"leg{k}", f"leg {k + 1}"
-    U = b.node(f"{key}.base", f"{label} lower body at the universal joint", f"{key}.base")
-    m.universal(G, b.bushed(U, "universal", k), first, second, name=f"{label} universal joint")
+    e_u = None if b.detail is None else b.detail.universal_offset
+    if e_u is None:
+        U = b.node(f"{key}.base", f"{label} lower body at the universal joint", f"{key}.base")
+        m.universal(G, b.bushed(U, "universal", k), first, second, name=f"{label} universal joint")
+    else:   # the joint at U' = U + e_u, a lever from it to the bar's axis at U
+        body = b.offset(f"{key}.base", e_u, f"{label} lower body at the universal joint", False, f"{key}.base")
+        m.universal(G, b.bushed(body, "universal", k), first, second, name=f"{label} universal joint")
+        U = b.node(f"{key}.base", f"{label} lower body on the leg's axis")
+        b.lever(k, leg, body, U, "universal")
     if leg.drive is None:
         return U, None, None
-    if b.detail is not None and b.detail.offset is not None:   # the bar bends: an exact prismatic drive
+    if b.bends:   # the bar bends: an exact prismatic drive
         piston = b.node(f"{key}.base", f"{label} bar start (piston)", f"{key}.bar_start")
         u = _unit(b.pts[leg.platform_point] - b.pts[f"{key}.base"])
         m.prismatic(U, piston, u, name=f"{label} actuated joint")
@@ -322,11 +358,15 @@ def _actuated(b: _Builder, k: int, leg, G: int, point: str, name: str, joint, sp
 
 def _slider(b: _Builder, k: int, leg, G: int) -> int:
     """A PUS leg's slider on its rail (its drive a spring along the rail) and rigid offset: the
-    universal joint's proximal node."""
+    universal joint's proximal node (at U + e_u where the detail offsets the joint)."""
     slider = _actuated(b, k, leg, G, f"leg{k}.slider", "slider", b.m.prismatic, b.m.add_spring, leg.rail)
-    if not np.any(leg.offset):
+    e_u = None if b.detail is None else b.detail.universal_offset
+    if e_u is not None:
+        joint = b.offset(f"leg{k}.joint", e_u, f"leg {k + 1} universal joint (slider side)", False)
+    elif not np.any(leg.offset):
         return slider
-    joint = b.node(f"leg{k}.joint", f"leg {k + 1} universal joint (slider side)")
+    else:
+        joint = b.node(f"leg{k}.joint", f"leg {k + 1} universal joint (slider side)")
     b.m.rigid_link(slider, joint, name=f"leg {k + 1} offset")
     return joint
 
@@ -357,16 +397,7 @@ def _spherical_sides(b: _Builder, k: int, leg, end: int) -> tuple[int, int]:
     platform = b.offset(top, e, f"{label} platform at the spherical joint")
     b.m.rigid_link(b.frame.nodes["P"], platform, name=f"platform P-{label} spherical joint")
     tip = b.offset(top, e, f"{label} lever end")
-    if detail.lever is None:
-        b.m.rigid_link(tip, end, name=f"{label} lever (rigid)")
-    else:
-        u = _unit(b.pts[top] - b.pts[f"leg{k}.joint"])
-        if np.linalg.norm(np.cross(u, _unit(b.R @ e))) < 1e-6:
-            raise ModelError(f"detail.offsets.lever: leg {k + 1}'s lever lies along its bar (the offset e runs along "
-                             "the leg's axis at this pose), so its section's axes are undefined: give an offset "
-                             "across the leg, or a rigid lever")
-        b.bar(detail.lever, end, tip, b.options.elements_per_member, u, f"{label} lever", f"lever_{k + 1}",
-              "detail.offsets.lever")
+    b.lever(k, leg, tip, end, "spherical")
     return platform, b.bushed(tip, "spherical", k)
 
 
@@ -380,7 +411,10 @@ def _leg(b: _Builder, k: int, leg, drive_length: float) -> None:
     if leg.type == "RUS":
         first = _turned(first, np.asarray(leg.axis, dtype=float), b.q[None, k])[0]
     second = _unit(np.cross(first, pts[top] - pts[f"{key}.joint"]))
-    G = b.node(f"{key}.slider" if leg.type == "PUS" else f"{key}.base", f"{label} ground", f"{key}.ground")
+    if leg.type == "UPS" and b.detail is not None and b.detail.universal_offset is not None:
+        G = b.offset(f"{key}.base", b.detail.universal_offset, f"{label} ground", False, f"{key}.ground")
+    else:
+        G = b.node(f"{key}.slider" if leg.type == "PUS" else f"{key}.base", f"{label} ground", f"{key}.ground")
     m.fix(G, name=f"{label} ground")
     if leg.type == "UPS":
         start, rigid, carrier = _ups(b, k, leg, G, first, second, drive_length)
@@ -390,6 +424,10 @@ def _leg(b: _Builder, k: int, leg, drive_length: float) -> None:
         start = b.node(f"{key}.joint", f"{label} rod start", f"{key}.bar_start")
         rigid, carrier = (start, (f"crank_{k + 1}", joint)) if leg.bar is None else (None, None)
         master, slave = (start, joint) if leg.bar is None else (joint, start)
+        if b.detail is not None and b.detail.universal_offset is not None:   # PUS: the rod's side at U'
+            slave = b.offset(f"{key}.joint", b.detail.universal_offset, f"{label} rod side of the universal joint",
+                             False)
+            b.lever(k, leg, slave, start, "universal")
         m.universal(master, b.bushed(slave, "universal", k), first, second,
                     name=f"{label} universal joint")
     end = b.node(top, f"{label} bar end", f"{key}.bar_end")

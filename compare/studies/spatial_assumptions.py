@@ -33,7 +33,7 @@ SHOWN_UNITS = {"dx": "(m)", "dy": "(m)", "dz": "(m)", "rx": "(deg)", "ry": "(deg
 TWO_FORCE = "two-force legs (analytic.spatial.model)"
 CHAINS = "leg chains with the detail (analytic.spatial.leg_detail)"
 PART_KINDS = {"bar": "bars/rods", "drive": "drives", "crank": "cranks", "joint_U": "U bushings",
-              "joint_S": "S bushings", "lever": "levers"}
+              "joint_S": "S bushings", "lever_U": "U levers", "lever_S": "S levers"}
 """Energy-share columns of the text report: each kind of part summed over the legs."""
 
 
@@ -62,7 +62,7 @@ def _measure(case: Case, config, detail) -> dict[str, Any]:
     return {"fem": dict(zip(NAMES, map(float, summary(fem.displacement)))),
             "analytic": dict(zip(NAMES, map(float, summary(ana)))),
             "analytic_model": model, "analytic_carries": True,
-            "fem_solved": "pose by pose" if detail.offset is not None else "batched",
+            "fem_solved": "pose by pose" if "offsets" in detail.relaxed else "batched",
             "fem_vs_analytic": float(relative_displacement_difference(ana, fem.displacement,
                                                                       machine.length_scale).max()),
             "energy_shares": dict(zip(fem.components, map(float, fem.energy_shares.mean(axis=0)))),
@@ -71,6 +71,10 @@ def _measure(case: Case, config, detail) -> dict[str, Any]:
 
 def _matrix(K) -> list[list[float]] | None:
     return None if K is None else [[float(v) for v in row] for row in np.asarray(K)]
+
+
+def _vector(v) -> list[float] | None:
+    return None if v is None else [float(x) for x in v]
 
 
 def _lever(bar) -> dict[str, Any] | str:
@@ -111,8 +115,9 @@ def run_spatial_assumptions(case: Case) -> dict[str, Any]:
         "order": list(detail.relaxed),
         "deflection": list(NAMES),
         "joints": {"universal": _matrix(detail.universal), "spherical": _matrix(detail.spherical)},
-        "offsets": None if detail.offset is None else {"spherical": [float(v) for v in detail.offset],
-                                                         "lever": _lever(detail.lever)},
+        "offsets": None if "offsets" not in detail.relaxed else {
+            "spherical": _vector(detail.offset), "universal": _vector(detail.universal_offset),
+            "lever": _lever(detail.lever)},
         "machine_case": True,
         "base_components": base_components,
         "variants": rows,
@@ -148,11 +153,13 @@ def parts_text(report: dict[str, Any]) -> list[str]:
             lines.append(f"  {joint} joints: a bushing in series, {_bushing_text(K)}")
     offsets = report["offsets"]
     if offsets is not None:
-        e = ", ".join(f"{v:g}" for v in offsets["spherical"])
         lever = offsets["lever"]
         lever = "rigid" if lever == "rigid" else (f"a beam E {lever['E']:.3g} Pa, A {lever['area']:.3g} m^2, "
                                                   f"Iy {lever['Iy']:.3g}, Iz {lever['Iz']:.3g}, J {lever['J']:.3g} m^4")
-        lines.append(f"  spherical joints offset by e = [{e}] m (platform frame) on a lever: {lever}")
+        for joint, frame in (("spherical", "platform"), ("universal", "ground")):
+            if offsets[joint] is not None:
+                e = ", ".join(f"{v:g}" for v in offsets[joint])
+                lines.append(f"  {joint} joints offset by [{e}] m ({frame} frame) on a lever: {lever}")
     return lines
 
 
