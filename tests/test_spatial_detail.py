@@ -144,7 +144,7 @@ REFUSALS = [
     ("detail.offsets.spherical", DELETE, "detail.offsets", r"give spherical .* and/or universal"),
     ("detail.offsets.lever", "bent", "detail.offsets.lever", r"expected a mapping"),
     ("detail.offsets.lever", {"E": 2e11, "area": 1e-4, "length": 0.1}, "detail.offsets.lever.length",
-     r"its length is \|e\|"),
+     r"its length is the offset's"),
     ("detail.offsets.lever", {"E": 2e11}, "detail.offsets.lever", r"lever\.area: missing"),
     ("machine.legs.2.bar", DELETE, "detail.offsets", r"bends leg 3's bar, which has no section"),
     ("detail", {}, "detail", r"switches nothing on"),

@@ -131,9 +131,9 @@ def _lever(raw: Any, path: str) -> SpaceBar | None:
 
     block = Section(raw, path)
     if block.has("length"):
-        raise CaseError(f"{block.key_path('length')}: the lever runs from the bar's end to the spherical joint: its "
-                        "length is |e| (offsets.spherical); leave length out", block.key_path("length"))
-    _, bar = _link(block, ("bar-end", "spherical-joint"), False)
+        raise CaseError(f"{block.key_path('length')}: a lever runs from the bar's end to its offset joint: its "
+                        "length is the offset's; leave length out", block.key_path("length"))
+    _, bar = _link(block, ("bar-end", "joint"), False)
     if bar is None:
         raise CaseError(f"{path}: rigid or a section {{E, area, Iy, Iz, J}} (or E and section: {{shape, ...}})", path)
     return bar
