@@ -59,7 +59,10 @@ def _euler_bernoulli(part):
 def _reversed(bar):
     """The bar with its laws run from its other end."""
     Iy, Iz, J = bar.inertias()
-    flip = (lambda law: LinearLaw(law.end, law.start))
+
+    def flip(law: LinearLaw) -> LinearLaw:
+        return LinearLaw(law.end, law.start)
+
     return replace(bar, area=flip(bar.area), Iy=flip(Iy), Iz=flip(Iz), J=flip(J))
 
 
