@@ -195,12 +195,19 @@ def test_a_bad_detail_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys)
     assert not (tmp_path / "out").exists()
 
 
-def test_the_shipped_detail_case_prints_its_variants_and_passes_its_check(capsys, tmp_path):
-    """cases/machines/6ups-gough_assumptions.yaml: the four variants, six components each, both
-    models within 1e-9 (--check); --out writes the report, the tornado and the detailed frame."""
-    assert main([str(DETAIL_CASE), "--check", "1e-9", "--out", str(tmp_path)]) == 0
+@pytest.mark.slow
+def test_the_shipped_detail_case_writes_its_report_tornado_and_detailed_frame(tmp_path):
+    """--out: the report (.txt, .json, .csv), the tornado of six components and the detailed frame
+    as VTK (slow: the figure)."""
+    assert main([str(DETAIL_CASE), "--quiet", "--out", str(tmp_path)]) == 0
     written = sorted(p.name for p in tmp_path.iterdir())
     assert written == [f"6ups-gough_assumptions{end}" for end in (".csv", ".json", ".txt", "_detailed.vtu", "_tornado.png")]
+
+
+def test_the_shipped_detail_case_prints_its_variants_and_passes_its_check(capsys):
+    """cases/machines/6ups-gough_assumptions.yaml: the four variants, six components each, both
+    models within 1e-9 (--check)."""
+    assert main([str(DETAIL_CASE), "--check", "1e-9"]) == 0
     text = capsys.readouterr().out
     for row in ("as described", "offsets", "joints", "+ joints"):
         assert re.search(rf"^  {re.escape(row)} ", text, re.M), row

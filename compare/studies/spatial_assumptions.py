@@ -56,7 +56,7 @@ def _analytic(case: Case, config, detail) -> tuple[np.ndarray, str]:
 def _measure(case: Case, config, detail) -> dict[str, Any]:
     """Both models' deflection of one variant: at the pose, or the largest |.| along a trajectory."""
     machine = machine_of(case)
-    fem = machine.fem_batch(config, detail=detail)
+    fem = machine.fem_batch(config, detail=detail if detail.relaxed else None)  # the baseline: the plain FE
     ana, model = _analytic(case, config, detail)
     summary = (lambda d: d[0]) if len(config.poses) == 1 else (lambda d: np.abs(d).max(axis=0))
     return {"fem": dict(zip(NAMES, map(float, summary(fem.displacement)))),
