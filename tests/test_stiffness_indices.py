@@ -182,6 +182,7 @@ def test_regions_and_global_indices_do_not_depend_on_the_point_order():
         np.mean(values["worst_deflection"][valid] <= 1.5))
 
 
+@pytest.mark.slow  # three workspace maps through the CLI, ~10 s: CI runs it with the slow tests
 def test_fem_and_analytic_indices_agree_on_the_bundled_maps():
     """Both models' global indices on the paper-equivalent maps: 1e-9 relative (to the index's
     scale over the map); the regular workspace the same for both."""
