@@ -51,7 +51,8 @@ FIGURES = (
     Figure("design_scatter.png", "cases/design_2prr-ppr.yaml", "design_2prr-ppr_scatter.png"),
     *(Figure(f"machines/{m}.png", f"cases/machines/{m}.yaml", f"{m}.png")
       for m in ("2prr-ppr", "3rpr", "3prr", "3rrr", "five-bar", "biglide",
-                "6ups-cubic", "6ups-gough", "6pus-hexaglide", "6rus")),
+                "6ups-cubic", "6ups-gough", "6pus-hexaglide", "6rus",
+                "3prs", "delta", "orthoglide", "tricept")),
     *(Figure(f"machines/{m}_workspace_{kind}.png", f"cases/machines/{m}_workspace.yaml", f"{m}_workspace_{kind}.png")
       for m in ("3rpr", "3prr", "3rrr", "five-bar", "biglide") for kind in ("maps", "indices")),
 )
