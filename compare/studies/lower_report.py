@@ -13,7 +13,10 @@ What it holds (SI throughout the dict; rotations in rad, degrees only on display
   coordinates (:func:`analytic.spatial.lower.direction_blocks`): C_s = W^T C W, its actuated and
   constrained 3x3 blocks and their inverses, and ``leg_deflection`` W^T (C w): the motions along
   the drives' and the constraints' unit wrenches under the load (the constrained ones are the
-  parasitic motions a Jacobian-only model does not see);
+  parasitic motions a Jacobian-only model does not see); ``indices``: the translational and
+  rotational blocks of C, their principal compliances and directions, and the worst-case
+  deflection and rotation over the force/moment spec of the case's wrench magnitudes
+  (:mod:`compare.studies.lower_indices`);
 - ``difference``: |FE - analytic| of the displacement (relative to the largest translation, and
   rotation or translation / L), of C and K (largest entry difference over the largest entry) and
   ``max_relative`` (``--check``).
@@ -33,6 +36,7 @@ from compare.casefiles.case import Case
 from compare.models.lower import LowerAnalysis, LowerMobilityModel
 from compare.outputs.table import csv_number, num, render_blocks_markdown, render_blocks_text, shown
 from compare.studies.difference import relative_displacement_difference, relative_matrix_difference
+from compare.studies.lower_indices import index_csv_rows, index_rows, pose_indices
 
 FE_MISSING = ("the FE model of a machine of lower mobility (compare/models/lower_frame.py) is not on this branch "
               "yet: only the analytic model is reported")
@@ -110,6 +114,8 @@ def build_lower_report(result: LowerResult) -> dict[str, Any]:
     models = {"analytic": model_entry(an.compliance[0], an.displacement[0], an, L, (an.stiffness[0], an.rigid[0]))}
     if result.fem is not None:
         models["fem"] = model_entry(result.fem.compliance[0], result.fem.displacement[0], an, L)
+    for entry in models.values():
+        entry["indices"] = pose_indices(entry["compliance"], case.wrench)
     config = an.config
     report: dict[str, Any] = {
         "case": case.name,
@@ -230,6 +236,12 @@ def report_blocks(report: dict[str, Any]) -> list:
         rows = [[f"C_actuated {k + 1}"] + [num(v, ".4e") for v in row] for k, row in enumerate(b["C_actuated"])]
         rows += [[f"C_constrained {k + 1}"] + [num(v, ".4e") for v in row] for k, row in enumerate(b["C_constrained"])]
         blocks.append(("table", f"Blocks in the leg coordinates, {name} (C_s = W^T C W)", ["block", "1", "2", "3"], rows))
+        if "indices" in m:
+            spec = m["indices"]["spec"]
+            blocks.append(("table", f"Stiffness indices, {name}: principal compliances (eigenvalues of C_tt, C_rr) and "
+                                    f"worst cases over |f| <= {spec['force']:.6g} N, |m| <= {spec['moment']:.6g} N m "
+                                    f"({spec['worst_case_method']}); directions in the ground axes",
+                           ["quantity", "value", "x", "y", "z"], index_rows(m["indices"], lambda v: num(v, ".4e"))))
     if report["difference"]:
         rel = report["difference"]["relative"]
         blocks.append(("table", "", ["matrix", "max |dM| / max |M|"],
@@ -268,6 +280,8 @@ def render_csv(report: dict[str, Any]) -> str:
             for i, f in enumerate(WRENCH_NAMES[6]):
                 for j, q in enumerate(DEFLECTION_NAMES[6]):
                     writer.writerow([report["case"], name, f"K_{f}_{q}", csv_number(m["stiffness"][i][j]), ""])
+        for q, v, unit in (index_csv_rows(m["indices"]) if "indices" in m else ()):
+            writer.writerow([report["case"], name, q, csv_number(v), unit])
     for k, v in report["parasitic"].items():
         writer.writerow([report["case"], "kinematics", k, csv_number(v), "rad" if k.startswith("r") else "m"])
     return buffer.getvalue()
