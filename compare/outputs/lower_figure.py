@@ -1,8 +1,9 @@
 """The deformed FE frame of a machine of lower mobility (3-PRS, Delta, Tricept) as a 3D figure:
 its beams by part (bars, rods, cranks, the tube, drives) as deformed Hermite curves over the
-undeformed frame (dashed), its rigid links and joints, magnified by the factor the title states
-(:func:`compare.outputs.spatial_figure`'s rule: the smaller of the displacements' and the
-rotations' factors)."""
+undeformed frame (dashed), its rigid links and joints, the rigid platform, the legs' ground nodes
+numbered, the sliders, the tool point P and the direction of the wrench's force, magnified by the
+factor the title states (:func:`compare.outputs.spatial_figure`'s rule: the smaller of the
+displacements' and the rotations' factors)."""
 from __future__ import annotations
 
 import math
@@ -15,11 +16,11 @@ from fem.vtk import KIND
 
 from compare.casefiles.axes import DEFLECTION_NAMES
 from compare.outputs.figures import auto_scale, pyplot, save, scale_text
-from compare.outputs.spatial_figure import PER_ELEMENT, UNDEFORMED, _beam_rows, _lines, equal_box
+from compare.outputs.spatial_figure import PER_ELEMENT, UNDEFORMED, _beam_rows, _lines, equal_box, platform_polygon
 from compare.outputs.table import wrench_text
 
 PARTS = {"bar": ("bar", "tab:red"), "rod": ("parallelogram rod", "tab:blue"), "crank": ("crank", "tab:orange"),
-         "cross": ("cross-bar", "tab:cyan"), "tube": ("central tube", "tab:purple"), "drive": ("drive", "tab:green")}
+         "cross": ("cross-bar", "tab:cyan"), "tube": ("central tube", "tab:brown"), "drive": ("drive", "tab:green")}
 """The colour and legend of each beam group's part (lower_frame_build's group names: bar_1, rod_1a ...)."""
 
 
@@ -50,6 +51,8 @@ def plot_lower_frame(path: str | Path, case, frame, solution, displacement, scal
     links = [deformed[cell] for block, kinds in zip(mesh.cells, mesh.cell_data["kind"])
              if block.type == "line" and int(kinds[0]) == KIND["constraint"] for cell in block.data]
     _lines(ax, links, "rigid links and joints, deformed", "k", lw=1.0, zorder=2)
+    _draw_platform(ax, frame, nodes, deformed[: len(nodes)])
+    _draw_markers(ax, case, frame, nodes, deformed[: len(nodes)], size)
     ax.plot([], [], **UNDEFORMED, label="undeformed")
     equal_box(ax, np.vstack([nodes, deformed]))
     for axis, name in zip((ax.xaxis, ax.yaxis, ax.zaxis), "xyz"):
@@ -63,3 +66,44 @@ def plot_lower_frame(path: str | Path, case, frame, solution, displacement, scal
                  f"W = {wrench_text(case.wrench)} at P\n{moves}\n{turns}", fontsize=9)
     fig.legend(loc="outside lower center", fontsize=8, ncol=2, frameon=False)
     return save(fig, path, fmt), scale
+
+
+def _draw_platform(ax, frame, nodes: np.ndarray, deformed: np.ndarray) -> None:
+    """The rigid platform through the legs' platform nodes (leg{k}.platform, the Tricept's A1 ..
+    A3): undeformed dashed, deformed filled."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    names = [n for n in frame.nodes if n.endswith(".platform") and n.startswith("leg")] or \
+        [n for n in frame.nodes if n[:1] == "A" and n[1:].isdigit()]
+    index = np.array(list(dict.fromkeys(frame.nodes[n] for n in names)), dtype=int)
+    if len(index) < 3:
+        return
+    index = index[platform_polygon(nodes[index])]
+    ax.plot(*np.vstack([nodes[index], nodes[index[:1]]]).T, **UNDEFORMED, zorder=1)
+    ax.add_collection3d(Poly3DCollection([deformed[index]], facecolor="0.75", edgecolor="k", lw=1.2, alpha=0.45,
+                                         zorder=2))
+    ax.plot([], [], color="0.75", lw=6, alpha=0.6, label="platform (rigid), deformed")
+
+
+def _draw_markers(ax, case, frame, nodes: np.ndarray, deformed: np.ndarray, size: float) -> None:
+    """The legs' ground nodes numbered 1 .. n (the Tricept's central leg's marked C), the sliders
+    (deformed), P (deformed) and the direction of the wrench's force at P."""
+    legs = sorted(n for n in frame.nodes if n.startswith("leg") and n.endswith(".ground"))
+    named = [(str(int(n[3:].split(".")[0]) + 1), frame.nodes[n]) for n in legs]
+    if "central.ground" in frame.nodes:
+        named.append(("C", frame.nodes["central.ground"]))
+    ground = nodes[[i for _, i in named]]
+    ax.scatter(*ground.T, marker="^", s=55, color="k", depthshade=False, zorder=4,
+               label=f"legs' ground nodes (fixed), leg 1-{len(legs)}" + (", C central" if len(named) > len(legs) else ""))
+    for (text, _), x in zip(named, ground):
+        ax.text(*(x + np.array([0.0, 0.0, -0.045 * size])), text, fontsize=9, ha="center", va="top")
+    sliders = [i for n, i in frame.nodes.items() if n.endswith(".slider")]
+    if sliders:
+        ax.scatter(*deformed[sliders].T, marker="s", s=40, color="tab:green", depthshade=False, zorder=4,
+                   label="sliders on their drive springs, deformed")
+    P = deformed[frame.nodes["P"]]
+    ax.scatter(*P, marker="*", s=140, color="tab:purple", depthshade=False, label="tool point P, deformed", zorder=5)
+    force = np.asarray(case.wrench[:3], dtype=float)
+    if np.linalg.norm(force) > 0:
+        ax.quiver(*P, *(0.18 * size * force / np.linalg.norm(force)), color="tab:purple", lw=2, arrow_length_ratio=0.25)
+        ax.plot([], [], color="tab:purple", lw=2, label="force of the wrench at P (direction)")
