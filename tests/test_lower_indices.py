@@ -111,3 +111,30 @@ def test_the_indices_appear_in_text_markdown_and_csv(delta_report):
     assert worst["unit"] == "m"
     assert float(worst["value"]) == delta_report["models"]["fem"]["indices"]["worst_deflection"]
     assert rows[("analytic", "compliance_rotational_1")]["unit"] == "rad/(N m)"
+
+
+def test_orthoglide_at_its_isotropic_pose_has_the_hand_block_diagonal_indices(tmp_path):
+    """The Orthoglide at P = 0: every parallelogram's bars lie along its rail (u_j = e_j), so its
+    leg carries the force along e_j through P with compliance 1 / k + 1 / (2 k_b) (drive k =
+    (2 pi / lead)^2 k_tor, two bars of k_b = E A / L) and the couple about the normal of its
+    parallelogram with 2 / (k_b D^2), D = 0.08 m the bars' distance (Pashkevich, Chablat, Wenger,
+    Mech. Mach. Theory 44 (2009) 966-982): C = diag(c_t I, c_r I), block diagonal and isotropic,
+    so max |dP| = F c_t and max |rot| = M c_r, both models (hand calculation)."""
+    text = (ROOT / "cases" / "machines" / "orthoglide.yaml").read_text()
+    path = tmp_path / "iso.yaml"
+    path.write_text(text.replace('pose: {x: 0.03, y: -0.02, z: 0.01, branch: "---"}', 'pose: {x: 0, y: 0, z: 0, branch: "---"}'))
+    case = load_case(path)
+    report = lower_report.build_lower_report(lower_report.run_lower(case))
+    E, L, d, t = 70e9, 0.31, 0.025, 0.002
+    kb = E * math.pi * (d**2 - (d - 2 * t) ** 2) / 4 / L
+    c_t, c_r = 1 / ((2 * math.pi / 0.02) ** 2 * 2.0e3) + 1 / (2 * kb), 2 / (kb * 0.08**2)
+    F, M = math.hypot(300.0, 200.0, 400.0), math.hypot(10.0, 8.0, 5.0)
+    for model in ("analytic", "fem"):
+        ix = report["models"][model]["indices"]
+        assert ix["spec"]["force"] == pytest.approx(F, rel=1e-15) and ix["spec"]["moment"] == pytest.approx(M, rel=1e-15)
+        np.testing.assert_allclose(ix["C_translational"], c_t * np.eye(3), rtol=0, atol=1e-9 * c_t)
+        np.testing.assert_allclose(ix["C_rotational"], c_r * np.eye(3), rtol=0, atol=1e-9 * c_r)
+        assert ix["principal_compliances"]["translational"]["values"] == pytest.approx([c_t] * 3, rel=1e-9)
+        assert ix["principal_compliances"]["rotational"]["values"] == pytest.approx([c_r] * 3, rel=1e-9)
+        assert ix["worst_deflection"] == pytest.approx(F * c_t, rel=1e-8)
+        assert ix["worst_rotation"] == pytest.approx(M * c_r, rel=1e-8)
