@@ -16,7 +16,8 @@ from fem.vtk import KIND
 
 from compare.casefiles.axes import DEFLECTION_NAMES
 from compare.outputs.figures import auto_scale, pyplot, save, scale_text
-from compare.outputs.spatial_figure import PER_ELEMENT, UNDEFORMED, _beam_rows, _lines, equal_box, platform_polygon
+from compare.outputs.spatial_figure import (PER_ELEMENT, UNDEFORMED, _beam_rows, _lines, draw_platform_nodes,
+                                            draw_tool_point, equal_box)
 from compare.outputs.table import wrench_text
 
 PARTS = {"bar": ("bar", "tab:red"), "rod": ("parallelogram rod", "tab:blue"), "crank": ("crank", "tab:orange"),
@@ -71,18 +72,9 @@ def plot_lower_frame(path: str | Path, case, frame, solution, displacement, scal
 def _draw_platform(ax, frame, nodes: np.ndarray, deformed: np.ndarray) -> None:
     """The rigid platform through the legs' platform nodes (leg{k}.platform, the Tricept's A1 ..
     A3): undeformed dashed, deformed filled."""
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-
     names = [n for n in frame.nodes if n.endswith(".platform") and n.startswith("leg")] or \
         [n for n in frame.nodes if n[:1] == "A" and n[1:].isdigit()]
-    index = np.array(list(dict.fromkeys(frame.nodes[n] for n in names)), dtype=int)
-    if len(index) < 3:
-        return
-    index = index[platform_polygon(nodes[index])]
-    ax.plot(*np.vstack([nodes[index], nodes[index[:1]]]).T, **UNDEFORMED, zorder=1)
-    ax.add_collection3d(Poly3DCollection([deformed[index]], facecolor="0.75", edgecolor="k", lw=1.2, alpha=0.45,
-                                         zorder=2))
-    ax.plot([], [], color="0.75", lw=6, alpha=0.6, label="platform (rigid), deformed")
+    draw_platform_nodes(ax, np.array(list(dict.fromkeys(frame.nodes[n] for n in names)), dtype=int), nodes, deformed)
 
 
 def _draw_markers(ax, case, frame, nodes: np.ndarray, deformed: np.ndarray, size: float) -> None:
@@ -101,9 +93,4 @@ def _draw_markers(ax, case, frame, nodes: np.ndarray, deformed: np.ndarray, size
     if sliders:
         ax.scatter(*deformed[sliders].T, marker="s", s=40, color="tab:green", depthshade=False, zorder=4,
                    label="sliders on their drive springs, deformed")
-    P = deformed[frame.nodes["P"]]
-    ax.scatter(*P, marker="*", s=140, color="tab:purple", depthshade=False, label="tool point P, deformed", zorder=5)
-    force = np.asarray(case.wrench[:3], dtype=float)
-    if np.linalg.norm(force) > 0:
-        ax.quiver(*P, *(0.18 * size * force / np.linalg.norm(force)), color="tab:purple", lw=2, arrow_length_ratio=0.25)
-        ax.plot([], [], color="tab:purple", lw=2, label="force of the wrench at P (direction)")
+    draw_tool_point(ax, deformed[frame.nodes["P"]], case.wrench, size)

@@ -127,9 +127,15 @@ def _title(case, fem, scale: float) -> str:
 
 def _draw_platform(ax, machine, frame, nodes: np.ndarray, deformed: np.ndarray) -> None:
     """The platform polygon through the legs' platform points: undeformed dashed, deformed filled."""
+    index = np.array([frame.nodes[name] for name in dict.fromkeys(leg.platform_point for leg in machine.legs)])
+    draw_platform_nodes(ax, index, nodes, deformed)
+
+
+def draw_platform_nodes(ax, index: np.ndarray, nodes: np.ndarray, deformed: np.ndarray) -> None:
+    """The rigid platform polygon through the nodes ``index`` (k,) (nothing for k < 3) of
+    ``nodes`` and ``deformed`` (n, 3): undeformed dashed, deformed filled."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    index = np.array([frame.nodes[name] for name in dict.fromkeys(leg.platform_point for leg in machine.legs)])
     if len(index) < 3:
         return
     index = index[platform_polygon(nodes[index])]
@@ -152,14 +158,19 @@ def _draw_markers(ax, case, frame, nodes: np.ndarray, deformed: np.ndarray, size
     if sliders:
         ax.scatter(*deformed[sliders].T, marker="s", s=40, color="tab:green", depthshade=False, zorder=4,
                    label="sliders on their drive springs, deformed")
-    P = deformed[frame.nodes["P"]]
+    draw_tool_point(ax, deformed[frame.nodes["P"]], case.wrench, size)
+    return ground
+
+
+def draw_tool_point(ax, P: np.ndarray, wrench, size: float) -> None:
+    """The tool point P (3,) as a star and the direction of the force of ``wrench`` (6,) at it,
+    an arrow of 0.18 ``size`` (m)."""
     ax.scatter(*P, marker="*", s=140, color="tab:purple", depthshade=False, label="tool point P, deformed", zorder=5)
-    force = np.asarray(case.wrench[:3], dtype=float)
+    force = np.asarray(wrench[:3], dtype=float)
     if np.linalg.norm(force) > 0:
         arrow = 0.18 * size * force / np.linalg.norm(force)
         ax.quiver(*P, *arrow, color="tab:purple", lw=2, arrow_length_ratio=0.25)
         ax.plot([], [], color="tab:purple", lw=2, label="force of the wrench at P (direction)")
-    return ground
 
 
 def figure_spatial_machine(result, scale: float | None = None):
