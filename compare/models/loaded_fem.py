@@ -125,6 +125,51 @@ def loaded_fem_stiffness(machine: PlanarMachine, config: PlanarConfiguration, wr
     return {"stiffness": K, "joint_forces": forces, "displacement": d}
 
 
+NONLINEAR_STEPS = 10
+"""Load increments of the FE's nonlinear solve of a machine's frame (fem's default)."""
+
+
+def nonlinear_fem_deflection(machine: PlanarMachine, config: PlanarConfiguration, wrench, options: FemOptions,
+                             steps: int = NONLINEAR_STEPS) -> dict:
+    """The FE's geometrically exact deflection at P of a planar machine under ``wrench``
+    (``machine.n_dof`` components at P): the machine's frame solved by fem's co-rotational
+    Newton (``FrameModel.solve_nonlinear``, :mod:`fem.nonlinear`), one frame per pose -- fem has
+    no batched nonlinear solve.  A spatial machine is refused (fem's space solver has no
+    co-rotational solve).
+
+    Returns
+    -------
+    dict: ``displacement`` (n, n_dof) P's deflection (m, rad; NaN where the solve did not reach
+    the full load); ``status`` list of n str, fem's "converged", "limit point" or "not
+    converged" (or "refused": the model, e.g. a mechanism); ``message`` list of n str, what
+    happened in words; ``load_factor`` (n,) the load factor reached (NaN: refused).
+    """
+    from fem.errors import SolveError
+
+    if machine.n_dof == 6:
+        raise ValueError("nonlinear_fem_deflection: fem's space solver has no co-rotational solve")
+    n, nd = len(config.poses), machine.n_dof
+    W = wrench_at_p(machine, wrench, n)
+    out = {"displacement": np.full((n, nd), np.nan), "status": [], "message": [],
+           "load_factor": np.full(n, np.nan)}
+    for index in range(n):  # one co-rotational solve per pose: not batched
+        frame = build_machine_frame(machine, config, options, index)
+        P = frame.nodes["P"]
+        frame.model.add_load(int(P), *W[index], case=0)
+        try:
+            sol = frame.model.solve_nonlinear(0, steps=steps, on_failure="return")
+        except SolveError as exc:
+            out["status"].append("refused")
+            out["message"].append(str(exc))
+            continue
+        out["status"].append(sol.status)
+        out["message"].append(sol.message)
+        out["load_factor"][index] = sol.load_factor
+        if sol.converged:
+            out["displacement"][index] = sol.u[P, :nd]
+    return out
+
+
 def _forces(machine: PlanarMachine, frame, sol) -> NDArray:
     """(n_legs,) the legs' forces of load case 0 (as :func:`compare.models.described_fem._leg_forces`)."""
     N = sol.section_forces(stations=2)[0][0] if frame.bar_elements else None

@@ -114,12 +114,30 @@ def pose_loaded(result, tolerance: float = TOLERANCE) -> dict[str, Any]:
         second = fe["displacement"][0]
         entry["deflection"] = {"linear": [float(v) for v in linear], "second_order": [float(v) for v in second],
                                "relative_change": _deflection_change(second, linear, machine)}
+        if machine.n_dof != 6:
+            entry["deflection"].update(_nonlinear(machine, an.config.take(slice(0, 1)), case, linear))
         out["models"]["fem"] = entry
         out["difference"] = {"stiffness": _matrix(fe["stiffness"][0] - K_an),
                              "max_relative": relative_change(fe["stiffness"][0], K_an)}
     out["verdict"] = _verdict(out, tolerance)
     out["buckling"] = _buckling(machine, an, model, case)
     return out
+
+
+def _nonlinear(machine, config, case, linear: NDArray) -> dict[str, Any]:
+    """JSON keys of ``loaded.models.fem.deflection`` from the FE's co-rotational solve of a
+    planar machine's frame (:func:`compare.models.loaded_fem.nonlinear_fem_deflection`):
+    ``nonlinear`` P's deflection (null where the solve did not reach the full load),
+    ``nonlinear_status`` fem's status, ``nonlinear_message``, ``nonlinear_load_factor`` the load
+    factor reached, ``nonlinear_relative_change`` its change from the linear one (null: none)."""
+    from compare.models.loaded_fem import nonlinear_fem_deflection
+
+    nl = nonlinear_fem_deflection(machine, config, case.wrench, case.fem)
+    d, status = nl["displacement"][0], nl["status"][0]
+    converged = status == "converged"
+    return {"nonlinear": [float(v) for v in d] if converged else None, "nonlinear_status": status,
+            "nonlinear_message": nl["message"][0], "nonlinear_load_factor": _number(nl["load_factor"][0]),
+            "nonlinear_relative_change": _deflection_change(d, linear, machine) if converged else None}
 
 
 def _buckling(machine, an, model, case) -> dict[str, Any]:
@@ -198,13 +216,20 @@ def _verdict(out: dict[str, Any], tolerance: float) -> str:
     if fe is None:
         return (f"the FE's second-order solve refused this load ({out['notes'][-1]}); the analytic loaded "
                 f"stiffness changes by {100 * changes['analytic']:.3g} %")
-    deflection = fe["deflection"]["relative_change"]
+    d = fe["deflection"]
+    solve, deflection = "second-order", d["relative_change"]
+    if "nonlinear_status" in d:  # a planar machine: the verdict is the co-rotational solve's
+        if d["nonlinear"] is None:
+            return (f"the linear answer is off at this load: the FE's nonlinear (co-rotational) solve did not "
+                    f"reach the case's load ({d['nonlinear_status']}: {d['nonlinear_message']}); the loaded "
+                    f"stiffness differs from the linear one by up to {100 * worst:.3g} % ({words})")
+        solve, deflection = "nonlinear (co-rotational)", d["nonlinear_relative_change"]
     if worst > tolerance or deflection > tolerance:
         return (f"the linear answer is off at this load: the loaded stiffness differs from the linear one by "
-                f"up to {100 * worst:.3g} % ({words}), the FE's second-order deflection from its linear one by "
+                f"up to {100 * worst:.3g} % ({words}), the FE's {solve} deflection from its linear one by "
                 f"{100 * deflection:.3g} % (tolerance {100 * tolerance:g} %)")
     return (f"the linear answer holds at this load: the loaded stiffness differs from the linear one by at most "
-            f"{100 * worst:.3g} % ({words}), the FE's second-order deflection from its linear one by "
+            f"{100 * worst:.3g} % ({words}), the FE's {solve} deflection from its linear one by "
             f"{100 * deflection:.3g} % (tolerance {100 * tolerance:g} %)")
 
 
@@ -222,9 +247,15 @@ def loaded_sections(loaded: dict[str, Any], quantities: list[str], matrix_rows) 
     fe = models.get("fem")
     if fe is not None:
         d = fe["deflection"]
-        out.append(("FE deflection at P, linear and second order (m, rad)",
-                    (["solve", *quantities], [["linear", *(num(v, "+.6e") for v in d["linear"])],
-                                              ["second order", *(num(v, "+.6e") for v in d["second_order"])]])))
+        rows = [["linear", *(num(v, "+.6e") for v in d["linear"])],
+                ["second order", *(num(v, "+.6e") for v in d["second_order"])]]
+        title = "FE deflection at P, linear and second order (m, rad)"
+        if "nonlinear_status" in d:
+            title = "FE deflection at P, linear, second order and nonlinear (co-rotational) (m, rad)"
+            rows.append(["nonlinear (co-rotational)", *(num(v, "+.6e") for v in d["nonlinear"])] if d["nonlinear"]
+                        else ["nonlinear (co-rotational)", f"{d['nonlinear_status']}: {d['nonlinear_message']}",
+                              *["-"] * (len(quantities) - 1)])
+        out.append((title, (["solve", *quantities], rows)))
     b = loaded.get("buckling")
     if b is not None:
         a = b["analytic"]
