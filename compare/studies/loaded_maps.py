@@ -7,7 +7,12 @@ both models' loaded stiffness beside the linear one (``stiffness``: model -> ``l
 deflection against its linear one (``deflection_change_fem``), FE - analytic of the loaded K
 (``fem_vs_analytic``) and the verdict (``ok``: 1 where every change is within the tolerance, 0
 where one passes it or the machine buckles at or below the case's load, null where the FE
-refused the load and the analytic change holds); the
+refused the load and the analytic change holds); for a planar machine also the FE's nonlinear
+(co-rotational, ``solve_nonlinear``) deflection against its linear one
+(``deflection_change_fem_nonlinear``, null where that solve stopped short of the load) and its
+status per point (``nonlinear_status``: fem's "converged", "limit point", "not converged", or
+"refused"), which the verdict then uses in place of the second-order one (a solve stopped short
+fails it); the
 buckling margin (``loaded.buckling``: :mod:`compare.studies.loaded_buckling`).  The summary
 counts the points that fail the verdict and names the largest changes and the smallest margin
 with where they lie.
@@ -76,7 +81,8 @@ def study_loaded(sweep, tolerance: float = TOLERANCE, progress: bool | None = Fa
         "largest_change": {**{m: _where(sweep, state.change[m], np.nanargmax) for m in MODELS},
                            "deflection_fem": _where(sweep, state.deflection_change, np.nanargmax)},
         "fem_vs_analytic_max": _where(sweep, state.fem_vs_analytic, np.nanargmax),
-        "notes": [f"point {int(index[k])}: {text}" for k, text in sorted(state.notes.items())],
+        "notes": [f"point {int(index[k])}: {text}" for k, text in sorted({**state.nonlinear_notes,
+                                                                          **state.notes}.items())],
         "points": {
             "relative_change": {m: _list(sweep.full(state.change[m])) for m in MODELS},
             "deflection_change_fem": _list(sweep.full(state.deflection_change)),
@@ -87,6 +93,12 @@ def study_loaded(sweep, tolerance: float = TOLERANCE, progress: bool | None = Fa
             "joint_forces": {m: _list(sweep.full(state.forces[m])) for m in MODELS},
         },
     }
+    if state.nonlinear_change is not None:  # a planar machine: the co-rotational solve's, per point
+        out["largest_change"]["deflection_fem_nonlinear"] = _where(sweep, state.nonlinear_change, np.nanargmax)
+        out["points"]["deflection_change_fem_nonlinear"] = _list(sweep.full(state.nonlinear_change))
+        status = np.full(len(sweep.valid), None, dtype=object)
+        status[index] = state.nonlinear_status
+        out["points"]["nonlinear_status"] = list(status)
     out["verdict"] = _verdict(out)
     out["buckling"] = buckling_entry(sweep, buckling)
     return out, state, buckling
@@ -111,7 +123,8 @@ def buckling_entry(sweep, b) -> dict[str, Any]:
 def _verdict(out: dict[str, Any]) -> str:
     n, bad, unknown = out["checked"], out["failing"], out["unknown"]
     tol = 100 * out["tolerance"]
-    labels = {"analytic": "K analytic", "fem": "K FE", "deflection_fem": "FE deflection"}
+    labels = {"analytic": "K analytic", "fem": "K FE", "deflection_fem": "FE deflection",
+              "deflection_fem_nonlinear": "FE nonlinear deflection"}
     worst = [f"{labels[name]} {100 * e['value']:.3g} % at point {e['index']}"
              for name, e in out["largest_change"].items() if e is not None]
     tail = f"; largest changes: {', '.join(worst)}" if worst else ""
@@ -141,6 +154,9 @@ def loaded_blocks(s: dict[str, Any]) -> list:
             ["change of K, FE (%)", *at(loaded["largest_change"]["fem"], scale=100)],
             ["FE second-order deflection vs linear (%)", *at(loaded["largest_change"]["deflection_fem"], scale=100)],
             ["loaded K, FE vs analytic (relative)", *at(loaded["fem_vs_analytic_max"], ".3e")]]
+    if "deflection_fem_nonlinear" in loaded["largest_change"]:
+        rows.insert(3, ["FE nonlinear (co-rotational) deflection vs linear (%)",
+                        *at(loaded["largest_change"]["deflection_fem_nonlinear"], scale=100)])
     b = loaded["buckling"]
     small = b["smallest"]
     leg = "" if small["analytic"] is None else f" (leg {small['analytic']['leg']} first)"
@@ -177,6 +193,9 @@ def csv_columns(loaded: dict[str, Any]) -> tuple[list[str], list[list]]:
     b = loaded["buckling"]["points"]
     columns += [p["deflection_change_fem"], p["fem_vs_analytic"], p["ok"], b["factor"]["analytic"], b["first_leg"],
                 b["factor"]["fem"]]
+    if "deflection_change_fem_nonlinear" in p:  # a planar machine's co-rotational solve (new columns, last)
+        names += ["loaded_deflection_change_fem_nonlinear", "loaded_nonlinear_status"]
+        columns += [p["deflection_change_fem_nonlinear"], p["nonlinear_status"]]
     return names, columns
 
 
@@ -191,5 +210,5 @@ def with_loaded_columns(csv_text: str, loaded: dict[str, Any] | None) -> str:
     lines = csv_text.rstrip("\n").split("\n")
     out = [lines[0] + "," + ",".join(names)]
     for i, line in enumerate(lines[1:]):
-        out.append(line + "," + ",".join(csv_number(c[i]) for c in columns))
+        out.append(line + "," + ",".join(c[i] if isinstance(c[i], str) else csv_number(c[i]) for c in columns))
     return "\n".join(out) + "\n"

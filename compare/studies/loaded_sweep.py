@@ -35,10 +35,17 @@ class SweepLoaded:
     linear, loaded : dict           model -> (n, n_dof, n_dof) K_0 and K_L (NaN: FE refused)
     change : dict                   model -> (n,) relative change of K_L from K_0
     forces : dict                   model -> (n, n_legs) leg forces at the loaded state, N
-    deflection : dict               ``linear``, ``second_order`` (n, n_dof) the FE's at P
+    deflection : dict               ``linear``, ``second_order`` (n, n_dof) the FE's at P; a
+                                    planar machine's also ``nonlinear`` (co-rotational, NaN where
+                                    it did not reach the load)
     deflection_change : (n,)        the FE's second-order deflection from its linear one
     fem_vs_analytic : (n,)          relative difference of the FE's K_L from the analytic's
     notes : dict                    valid-pose position -> why the FE gave no loaded state
+    nonlinear_change : (n,) or None the FE's nonlinear deflection from its linear one (NaN where
+                                    the solve did not reach the load; None: not computed -- a
+                                    spatial machine, or no FE)
+    nonlinear_status : list or None fem's status of each pose's nonlinear solve
+    nonlinear_notes : dict          valid-pose position -> why the nonlinear solve stopped short
     """
 
     factor: float
@@ -50,11 +57,24 @@ class SweepLoaded:
     deflection_change: NDArray[np.float64]
     fem_vs_analytic: NDArray[np.float64]
     notes: dict
+    nonlinear_change: NDArray[np.float64] | None = None
+    nonlinear_status: list | None = None
+    nonlinear_notes: dict = dataclasses.field(default_factory=dict)
+
+    @property
+    def verdict_deflection_change(self) -> NDArray[np.float64]:
+        """(n,) the FE deflection change the verdict uses: the nonlinear (co-rotational) one where
+        it was computed (infinite where that solve stopped short of the load: off), else the
+        second-order one."""
+        if self.nonlinear_change is None:
+            return self.deflection_change
+        stopped = np.array([s not in ("converged", "refused") for s in self.nonlinear_status])
+        return np.where(stopped, np.inf, self.nonlinear_change)
 
     def ok(self, tolerance: float = TOLERANCE) -> NDArray[np.float64]:
         """(n,) 1.0 where the linear answer holds (every change within ``tolerance``), 0.0 where a
         change passes it, NaN where the FE gave no loaded state and the analytic change holds."""
-        worst = np.fmax(np.fmax(self.change["analytic"], self.change["fem"]), self.deflection_change)
+        worst = np.fmax(np.fmax(self.change["analytic"], self.change["fem"]), self.verdict_deflection_change)
         out = np.where(worst > tolerance, 0.0, 1.0)
         return np.where(np.isnan(self.change["fem"]) & (out == 1.0), np.nan, out)
 
@@ -89,19 +109,42 @@ def sweep_loaded(sweep, factor: float = 1.0, with_fem: bool = True, described=No
     d_lin = np.full((n, nd), np.nan)
     d_second = np.full((n, nd), np.nan)
     notes: dict[int, str] = {}
+    nonlinear: dict = {}
     if with_fem and sweep.fem is not None:
         linear["fem"] = np.asarray(sweep.fem.stiffness, dtype=float)
         d_lin = factor * np.asarray(sweep.fem.displacement, dtype=float)
         loaded["fem"], fe_forces, d_second, notes = fem_loaded(machine, an.config, factor * np.asarray(
             sweep.case.wrench, dtype=float), sweep.case.fem, advance)
+        if nd != 6:
+            nonlinear = fem_nonlinear(machine, an.config, factor * np.asarray(sweep.case.wrench, dtype=float),
+                                      sweep.case.fem, d_lin)
     else:
         linear["fem"] = loaded["fem"] = np.full((n, nd, nd), np.nan)
     change = {name: relative_changes(loaded[name], linear[name]) for name in ("analytic", "fem")}
+    deflection = {"linear": d_lin, "second_order": d_second}
+    if nonlinear:
+        deflection["nonlinear"] = nonlinear.pop("nonlinear_deflection")
     return SweepLoaded(factor=float(factor), linear=linear, loaded=loaded, change=change,
                        forces={"analytic": forces, "fem": fe_forces},
-                       deflection={"linear": d_lin, "second_order": d_second},
+                       deflection=deflection,
                        deflection_change=deflection_changes(d_second, d_lin, machine_size(machine)),
-                       fem_vs_analytic=relative_changes(loaded["fem"], loaded["analytic"]), notes=notes)
+                       fem_vs_analytic=relative_changes(loaded["fem"], loaded["analytic"]), notes=notes,
+                       **nonlinear)
+
+
+def fem_nonlinear(machine, config, wrench: NDArray, options, linear: NDArray) -> dict:
+    """The :class:`SweepLoaded` fields of the FE's co-rotational solve of a planar machine's
+    frame at every pose of ``config`` (:func:`compare.models.loaded_fem.nonlinear_fem_deflection`:
+    one frame per pose, fem has no batched nonlinear solve), against the linear deflection
+    ``linear`` (n, n_dof), and the deflection itself (n, n_dof) as ``nonlinear_deflection``."""
+    from compare.models.loaded_fem import nonlinear_fem_deflection
+
+    nl = nonlinear_fem_deflection(machine, config, wrench, options)
+    notes = {i: f"FE nonlinear (co-rotational): {status}: {message}"
+             for i, (status, message) in enumerate(zip(nl["status"], nl["message"])) if status != "converged"}
+    return {"nonlinear_change": deflection_changes(nl["displacement"], linear, machine_size(machine)),
+            "nonlinear_status": nl["status"], "nonlinear_notes": notes,
+            "nonlinear_deflection": nl["displacement"]}
 
 
 def fem_loaded(machine, config, wrench: NDArray, options, advance=None) -> tuple:
