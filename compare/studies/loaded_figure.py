@@ -3,9 +3,12 @@ answer is from the loaded one as the load grows to 1, 2, 5 and 10 times the case
 
 - the loaded stiffness: the relative change of K(lambda W) from the linear K, analytic
   (:mod:`analytic.planar.loaded`, :mod:`analytic.spatial.loaded`) and the FE tangent;
-- the FE's deflection under lambda W solved to second order (fem's ``solve(geometric=True)``:
-  K + K_G(N) with N the converged axial forces, P-Delta; not a co-rotational large-displacement
-  solve, which fem does not have yet) against lambda times its linear deflection;
+- the FE's deflection under lambda W against lambda times its linear deflection: for a planar
+  machine the geometrically exact one (fem's co-rotational ``solve_nonlinear``, labelled
+  :data:`NONLINEAR_LABEL`; a pose where it stops short of the load -- a limit point, no
+  convergence -- is a gap, named in the report's notes); for a spatial machine, whose fem space
+  solver has no co-rotational solve, the second-order one (``solve(geometric=True)``: K +
+  K_G(N) with N the converged axial forces, P-Delta; labelled :data:`SOLVE_LABEL`);
 - the buckling load factor (analytic: the first compressed bar's Euler load; FE: the frame's
   linearized buckling): a load level above it is beyond buckling, where the FE's second-order
   solve refuses the load (a gap, never a number).
@@ -25,7 +28,24 @@ LOAD_FACTORS = (1.0, 2.0, 5.0, 10.0)
 """The load levels of the figure, times the case's wrench."""
 
 SOLVE_LABEL = "FE second order (solve(geometric=True), P-Delta)"
-"""What the figure's FE deflection is."""
+"""What the figure's FE deflection is for a spatial machine."""
+
+NONLINEAR_LABEL = "FE nonlinear (co-rotational)"
+"""What the figure's FE deflection is for a planar machine (fem's ``solve_nonlinear``)."""
+
+
+def deflection_of(state):
+    """(label, (n,) the FE deflection change drawn) of a :class:`SweepLoaded`: the co-rotational
+    one where computed (a planar machine), else the second-order one."""
+    if state.nonlinear_change is not None:
+        return NONLINEAR_LABEL, state.nonlinear_change
+    return SOLVE_LABEL, state.deflection_change
+
+
+def _label(levels: dict) -> str:
+    """The FE deflection's label of the figure's levels (the nonlinear one where any has it)."""
+    labels = {deflection_of(s)[0] for s in levels.values() if np.any(np.isfinite(deflection_of(s)[1]))}
+    return NONLINEAR_LABEL if NONLINEAR_LABEL in labels else SOLVE_LABEL
 
 
 def load_levels(sweep, state) -> dict[float, object]:
@@ -57,14 +77,20 @@ def figure_path(sweep, levels: dict, buckling, tolerance: float):
     for c, (f, s) in zip(colours, levels.items()):
         axes[0].plot(x, _positive(sweep.full(s.change["analytic"])), "-", color=c, lw=2, label=f"{f:g} W, analytic")
         axes[0].plot(x, _positive(sweep.full(s.change["fem"])), "o", color=c, mfc="none", ms=4, label=f"{f:g} W, FE")
-        axes[1].plot(x, _positive(sweep.full(s.deflection_change)), "o-", color=c, ms=3, lw=1, label=f"{f:g} W")
+        axes[1].plot(x, _positive(sweep.full(deflection_of(s)[1])), "o-", color=c, ms=3, lw=1, label=f"{f:g} W")
+        if s.nonlinear_change is not None:  # the second-order one beside the nonlinear (dotted)
+            axes[1].plot(x, _positive(sweep.full(s.deflection_change)), ":", color=c, lw=1,
+                         label=f"{f:g} W, second order")
     for ax in axes[:2]:
         ax.axhline(100 * tolerance, color="tab:red", ls="--", lw=1, label=f"tolerance {100 * tolerance:g} %")
     axes[0].set_ylabel("change of K from linear (%)")
     axes[0].set_title("loaded stiffness K(lambda W) against the linear K: analytic (lines), FE tangent (circles)",
                       fontsize=9)
-    axes[1].set_ylabel("|d_2nd - lambda d_lin| / |lambda d_lin| (%)")
-    axes[1].set_title(f"{SOLVE_LABEL} against the linear deflection (gaps: the solve refused the load)", fontsize=9)
+    label = _label(levels)
+    axes[1].set_ylabel(("|d_nl" if label == NONLINEAR_LABEL else "|d_2nd") + " - lambda d_lin| / |lambda d_lin| (%)")
+    beside = " (dotted: second order)" if label == NONLINEAR_LABEL else ""
+    axes[1].set_title(f"{label}{beside} against the linear deflection (gaps: the solve refused the load or "
+                      "stopped short)", fontsize=9)
     axes[2].plot(x, sweep.full(buckling.factor), "-", color="tab:blue", lw=2, label="analytic (first bar's Euler load)")
     axes[2].plot(x, sweep.full(buckling.fem_factor), "o", color="tab:orange", mfc="none", ms=4,
                  label="FE frame (linearized buckling)")
@@ -102,8 +128,10 @@ def figure_maps(sweep, levels: dict, tolerance: float):
     from compare.outputs.figures import pyplot
 
     plt = pyplot()
+    label = _label(levels)
     rows = (("change of K, analytic", lambda s: 100 * s.change["analytic"]),
-            ("FE 2nd-order deflection change", lambda s: 100 * s.deflection_change))
+            ("FE nonlinear deflection change" if label == NONLINEAR_LABEL else "FE 2nd-order deflection change",
+             lambda s: 100 * deflection_of(s)[1]))
     fig, axes = plt.subplots(2, len(levels), figsize=(3.4 * len(levels), 6.6), dpi=110, layout="constrained",
                              squeeze=False)
     for r, (label, of) in enumerate(rows):
@@ -125,7 +153,7 @@ def figure_maps(sweep, levels: dict, tolerance: float):
         if mesh is not None:
             fig.colorbar(mesh, ax=axes[r], shrink=0.8, label=f"% (blue: the {100 * tolerance:g} % tolerance)")
     fig.suptitle(f"{sweep.case.name}: the linear answer under 1, 2, 5, 10 times the case's wrench\n"
-                 f"{SOLVE_LABEL}; white: invalid, or the FE solve refused the load", fontsize=9)
+                 f"{label}; white: invalid, or the FE solve refused the load or stopped short", fontsize=9)
     return fig
 
 
