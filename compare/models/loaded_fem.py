@@ -130,12 +130,13 @@ NONLINEAR_STEPS = 10
 
 
 def nonlinear_fem_deflection(machine: PlanarMachine, config: PlanarConfiguration, wrench, options: FemOptions,
-                             steps: int = NONLINEAR_STEPS) -> dict:
+                             steps: int = NONLINEAR_STEPS, max_halvings: int = 12) -> dict:
     """The FE's geometrically exact deflection at P of a planar machine under ``wrench``
     (``machine.n_dof`` components at P): the machine's frame solved by fem's co-rotational
     Newton (``FrameModel.solve_nonlinear``, :mod:`fem.nonlinear`), one frame per pose -- fem has
     no batched nonlinear solve.  A spatial machine is refused (fem's space solver has no
-    co-rotational solve).
+    co-rotational solve).  ``steps``, ``max_halvings``: fem's (a limit point is bracketed to
+    2^-max_halvings / steps of the load).
 
     Returns
     -------
@@ -157,7 +158,7 @@ def nonlinear_fem_deflection(machine: PlanarMachine, config: PlanarConfiguration
         P = frame.nodes["P"]
         frame.model.add_load(int(P), *W[index], case=0)
         try:
-            sol = frame.model.solve_nonlinear(0, steps=steps, on_failure="return")
+            sol = frame.model.solve_nonlinear(0, steps=steps, max_halvings=max_halvings, on_failure="return")
         except SolveError as exc:
             out["status"].append("refused")
             out["message"].append(str(exc))
