@@ -2,7 +2,10 @@
 
 The linear solve gives u_0 and its axial forces N_0; then u_(k+1) solves (K + K_G(N(u_k))) u = f
 on the constrained system, until the axial forces stop changing (max |N_(k+1) - N_k| at most
-``tol`` of the largest |N|).  This is the elastic second-order analysis "with P-Delta and
+``tol`` of the largest |N|, or -- the rounding floor -- when the change, already below
+:data:`FLOOR` of the largest |N|, stops falling: a contracting fixed point shrinks its change
+every iteration, so a change that no longer shrinks at that level is the solve's own rounding,
+and iterating on cannot lower it).  This is the elastic second-order analysis "with P-Delta and
 P-delta" of AISC 360 Chapter C (the member's own curvature is in K_G's consistent
 interpolation, so a member needs a few elements: the error falls as h^4), and what Frame3DD
 computes with "geometric stiffness on" (it iterates the same fixed point, stopping on the
@@ -24,6 +27,10 @@ from .errors import SolveError
 
 TOL = 1.0e-12
 """Default relative change of the axial forces at which the iteration stops."""
+FLOOR = 1.0e-9
+"""Relative change of the axial forces below which one that no longer falls is the rounding floor
+(converged): the floor of a stiff frame (a condition number ~1e7) lies near 1e-11, above the
+default ``tol``, where the iteration would otherwise run to :data:`MAX_ITERATIONS` and be refused."""
 MAX_ITERATIONS = 100
 """Iterations after which a case that has not converged is refused (:class:`fem.SolveError`)."""
 
@@ -68,6 +75,7 @@ def second_order(model, linear, K, equations: list, owners: list[str], axial_of,
     for c in range(n_cases):
         state = linear
         N = np.concatenate(axial_of(state, c))
+        previous = np.inf
         for k in range(1, max_iter + 1):
             K_G, K_G_local = geometric_of(*axial_of(state, c))
             u, _, lam_c, _, res, Kr, _ = constrained_solve(model, K + K_G, F[:, [c]], equations, owners, False, names,
@@ -84,8 +92,10 @@ def second_order(model, linear, K, equations: list, owners: list[str], axial_of,
             N_new = np.concatenate(axial_of(state, c))
             change = float(np.max(np.abs(N_new - N))) if N.size else 0.0
             N = N_new
-            if change <= tol * max(float(np.max(np.abs(N))) if N.size else 0.0, np.finfo(float).tiny):
+            size = max(float(np.max(np.abs(N))) if N.size else 0.0, np.finfo(float).tiny)
+            if change <= tol * size or (change <= FLOOR * size and change >= previous):
                 break
+            previous = change
         else:
             raise SolveError(f"second-order solve: load case {c} did not converge in {max_iter} iterations (last "
                              f"change of the axial forces {change:.3g} N): it is close to its buckling load")

@@ -140,3 +140,32 @@ def test_a_limit_point_is_reported_per_pose_never_a_last_iterate():
     w = brentq(lambda x: F_of(x) - 0.5 * F_max, 0.0, w_limit)
     assert under["status"] == ["converged"]
     assert under["displacement"][0] == pytest.approx([0.0, -w], abs=1e-9 * w)
+
+
+def test_second_order_solve_stops_at_its_rounding_floor_not_at_the_iteration_limit():
+    """The 6-RUS helix (cases/machines/6rus_helix.yaml) at point 40 under 2 times its wrench:
+    the second-order fixed point contracts to the solve's rounding floor (changes of the axial
+    forces ~7e-9 N in ~900 N, above the 1e-12 tolerance) and stalls there; it used to run to 100
+    iterations and be refused as "close to its buckling load" (its buckling factor is ~18).  Now
+    it stops, and its u is the fixed point: (K + K_G(N(u))) u = f solved once more from its own
+    axial forces gives u back to 1e-8 (fem's own pieces, but no stopping rule).  The stall is
+    rounding, so the point is taken as the study takes it (its analysis over all 49 points)."""
+    from analytic.spatial.model import analyze_spatial_machine
+    from compare.models.spatial_frame import build_spatial_frame
+
+    case = load_case(CASES / "machines/6rus_helix.yaml")
+    an = analyze_spatial_machine(case.machine, case.study.poses, case.wrench, case.branch)  # as the study
+    frame = build_spatial_frame(case.machine, an.config.take(slice(40, 41)), case.fem, 0)
+    model, P = frame.model, frame.nodes["P"]
+    F = np.zeros((model.n_dof, 1))
+    F[6 * P: 6 * P + 6, 0] = 2 * np.asarray(case.wrench)
+    sol = model.solve(F, geometric=True)
+    assert sol.iterations[0] < 30
+    dim = model.dimension()
+    K, _, _ = dim.stiffness(model)
+    K_G, _ = dim.geometric_matrix(model, sol.beams, *dim.axial_forces(sol, 0))
+    from fem.solve import constrained_solve
+
+    equations, owners = dim.equations(model, sol)
+    u, *_ = constrained_solve(model, K + K_G, F, equations, owners, False, dim.names, dim.balanced)
+    assert np.max(np.abs(u[:, 0] - sol.u[0].ravel())) <= 1e-8 * np.max(np.abs(sol.u[0]))
