@@ -169,3 +169,28 @@ def test_second_order_solve_stops_at_its_rounding_floor_not_at_the_iteration_lim
     equations, owners = dim.equations(model, sol)
     u, *_ = constrained_solve(model, K + K_G, F, equations, owners, False, dim.names, dim.balanced)
     assert np.max(np.abs(u[:, 0] - sol.u[0].ravel())) <= 1e-8 * np.max(np.abs(sol.u[0]))
+
+
+def _state(second, nonlinear=None, status=None):
+    from compare.studies.loaded_sweep import SweepLoaded
+
+    n = len(second)
+    zero = {"analytic": np.zeros(n), "fem": np.zeros(n)}
+    return SweepLoaded(factor=1.0, linear={}, loaded={}, change=zero, forces={}, deflection={},
+                       deflection_change=np.asarray(second, dtype=float), fem_vs_analytic=np.zeros(n), notes={},
+                       nonlinear_change=None if nonlinear is None else np.asarray(nonlinear, dtype=float),
+                       nonlinear_status=status)
+
+
+def test_sweep_verdict_and_figure_use_the_nonlinear_deflection_where_it_exists():
+    """Per point: a nonlinear change above 1 % fails the verdict even where the second-order one
+    holds, a solve stopped short of the load (a limit point) fails it, a spatial machine's
+    (no nonlinear solve) keeps the second-order one; the figure labels which it drew."""
+    from compare.studies.loaded_figure import NONLINEAR_LABEL, SOLVE_LABEL, deflection_of
+
+    planar = _state([0.001, 0.001, 0.001], [0.02, 0.001, np.nan], ["converged", "converged", "limit point"])
+    assert list(planar.ok(0.01)) == [0.0, 1.0, 0.0]
+    assert deflection_of(planar)[0] == NONLINEAR_LABEL
+    spatial = _state([0.02, 0.001])
+    assert list(spatial.ok(0.01)) == [0.0, 1.0]
+    assert deflection_of(spatial)[0] == SOLVE_LABEL
