@@ -213,16 +213,29 @@ def loaded_spatial_fem_stiffness(machine, config, wrench, options: FemOptions,
 
 def frame_buckling_factor(model, node: int, wrench: NDArray) -> float | None:
     """The lowest linearized buckling load factor of ``model`` (plane or space) under ``wrench``
-    at ``node`` alone (``model.buckling``: the whole frame, every member's K_G); None where the
-    wrench compresses nothing that can buckle.  Adds the load case to ``model``."""
+    at ``node`` alone: K phi = -lambda (K_G(N) + K_links) phi, every member's K_G (as
+    ``model.buckling``) plus the rigid links' geometric stiffness from their forces
+    (:func:`rigid_link_geometric`: the platform's lever arms turning under the legs' forces,
+    which ``model.buckling`` leaves out); None where the wrench compresses nothing that can
+    buckle.  Adds the load case to ``model``."""
+    from fem.buckling import buckle, check_compression
     from fem.errors import ModelError
 
     model.add_load(int(node), *np.asarray(wrench, dtype=float), case=0)
+    dim = model.dimension()
     try:
-        result = model.buckling(1, 0)
+        dim.check(model)
+        linear = dim.solve(model, None, True)
+        N, N_links = dim.axial_forces(linear, 0)
+        check_compression(N, N_links[[k for k, *_ in dim.chords(model)]], 0)
+        K_G, _ = dim.geometric_matrix(model, linear.beams, N, N_links)
+        K, _, _ = dim.stiffness(model)
+        equations, owners = dim.equations(model, linear)
+        factors, _, _ = buckle(model, K, K_G + rigid_link_geometric(model, linear, 0), equations, owners, 1,
+                               dim.names, 0)
     except ModelError:
         return None
-    factor = float(result.load_factors[0])
+    factor = float(factors[0])
     return factor if factor > 0 else None
 
 
