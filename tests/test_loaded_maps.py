@@ -289,7 +289,9 @@ def test_out_writes_the_loaded_figures_and_columns(capsys, tmp_path):
     for f in (tmp_path / "a" / "path_loaded.png", tmp_path / "b" / "map_loaded.png", tmp_path / "b" / "map_buckling.png"):
         assert f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     csv = (tmp_path / "b" / "map_points.csv").read_text().splitlines()
-    assert csv[0].endswith("buckling_factor_fem") and len(csv) == 10
+    header = csv[0].split(",")
+    assert header[-4:] == ["buckling_first_leg", "buckling_factor_fem", "loaded_deflection_change_fem_nonlinear",
+                           "loaded_nonlinear_status"] and len(csv) == 10
 
 
 def test_relative_changes_of_many_poses_are_scipys_generalized_eigenvalues():
