@@ -171,9 +171,12 @@ def _eigen(Kr: sp.csc_matrix, Gr: sp.csc_matrix, n_modes: int) -> tuple[NDArray,
     return mu, phi
 
 
-def buckling(model, n_modes: int, load_case: int, dim) -> BucklingSolution:
+def buckling(model, n_modes: int, load_case: int, dim, extra_geometric=None) -> BucklingSolution:
     """Linearized buckling of ``model`` under load case ``load_case`` (the module docstring),
     for the plane and the space solver alike (``dim``: its :class:`fem.dimension.Dimension`).
+    ``extra_geometric`` (optional): a function of the linear solution giving an (n_dof, n_dof)
+    geometric stiffness added to the members' K_G (a caller's term the solver has not, e.g. the
+    rigid links' from their forces).
 
     Raises
     ------
@@ -191,6 +194,8 @@ def buckling(model, n_modes: int, load_case: int, dim) -> BucklingSolution:
     N, N_links = dim.axial_forces(linear, case)
     check_compression(N, N_links[[k for k, *_ in dim.chords(model)]], case)
     K_G, _ = dim.geometric_matrix(model, linear.beams, N, N_links)
+    if extra_geometric is not None:
+        K_G = K_G + extra_geometric(linear)
     K, _, _ = dim.stiffness(model)
     equations, owners = dim.equations(model, linear)
     factors, U, note = buckle(model, K, K_G, equations, owners, n_modes, dim.names, case)

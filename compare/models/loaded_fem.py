@@ -218,21 +218,13 @@ def frame_buckling_factor(model, node: int, wrench: NDArray) -> float | None:
     (:func:`rigid_link_geometric`: the platform's lever arms turning under the legs' forces,
     which ``model.buckling`` leaves out); None where the wrench compresses nothing that can
     buckle.  Adds the load case to ``model``."""
-    from fem.buckling import buckle, check_compression
+    from fem.buckling import buckling
     from fem.errors import ModelError
 
     model.add_load(int(node), *np.asarray(wrench, dtype=float), case=0)
-    dim = model.dimension()
     try:
-        dim.check(model)
-        linear = dim.solve(model, None, True)
-        N, N_links = dim.axial_forces(linear, 0)
-        check_compression(N, N_links[[k for k, *_ in dim.chords(model)]], 0)
-        K_G, _ = dim.geometric_matrix(model, linear.beams, N, N_links)
-        K, _, _ = dim.stiffness(model)
-        equations, owners = dim.equations(model, linear)
-        factors, _, _ = buckle(model, K, K_G + rigid_link_geometric(model, linear, 0), equations, owners, 1,
-                               dim.names, 0)
+        factors = buckling(model, 1, 0, model.dimension(),
+                           extra_geometric=lambda linear: rigid_link_geometric(model, linear, 0)).load_factors
     except ModelError:
         return None
     factor = float(factors[0])
