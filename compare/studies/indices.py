@@ -376,18 +376,13 @@ def regular_workspace(result, local: dict[str, dict[str, NDArray]] | None = None
                 out[name]["fem"] = 0.0
                 continue
             refiner.shape = name
-            centre, tol = np.array(region.centre), refiner.tolerance
             # the FE model's size at the same centre.  Where its grid verdict is the analytic
             # one's, the interior is settled on the grid: check the band of the last grid step
             # below the analytic size and one tolerance above it -- valid and invalid, the two
             # sizes agree to the tolerance; else bisect with the FE model over the whole shape
             step = (1.0 if name == "circle" else 2.0) * min(res["grid_step"])
             inner = max(region.size - step, 0.0) if out["fem_grid_agrees"] else 0.0
-            if refiner.anchor(centre) and refiner.fits(centre, inner, region.size) and \
-                    not refiner.fits(centre, region.size, region.size + tol):
-                out[name]["fem"] = region.size
-            else:
-                out[name]["fem"] = refiner.size_at(centre, region.size)
+            out[name]["fem"] = refiner.size_near(np.array(region.centre), region.size, inner)
     return out
 
 

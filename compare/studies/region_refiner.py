@@ -224,6 +224,15 @@ class Refiner:
             lo, hi = hi, 2.0 * hi
         return self.narrow(centre, lo, hi)
 
+    def size_near(self, centre: NDArray, size: float, inner: float = 0.0) -> float:
+        """This predicate's size at ``centre`` where another model found ``size``: ``size``
+        itself where the shape holds from ``inner`` (the caller has verified it below) up to
+        ``size`` and not one tolerance beyond, else :meth:`size_at` bisected afresh."""
+        if self.anchor(centre) and self.fits(centre, inner, size) and \
+                not self.fits(centre, size, size + self.tolerance):
+            return float(size)
+        return float(self.size_at(centre, size))
+
     def finalize(self, centre: NDArray, size: float, factor: int = 8) -> float:
         """Check the outer band of the found shape (one sampling step deep) at ``factor`` times
         the sampling density -- an invalid corner poking in between the sampled points is found

@@ -75,11 +75,7 @@ def fem_slice_size(predicate, region, bounds: tuple[NDArray, NDArray], resolutio
         return 0.0
     refiner = Refiner(region.shape, predicate, bounds, resolution["sampling"], resolution["size_tolerance"],
                       names=LIMITS)
-    centre = np.array(region.centre)
-    if refiner.anchor(centre) and refiner.fits(centre, 0.0, region.size) and \
-            not refiner.fits(centre, region.size, region.size + refiner.tolerance):
-        return float(region.size)
-    return float(refiner.size_at(centre, region.size))
+    return refiner.size_near(np.array(region.centre), region.size)
 
 
 def grid_regular_workspace(case: Case, values: tuple[NDArray, NDArray, NDArray], orientation: NDArray,
