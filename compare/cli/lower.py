@@ -37,19 +37,27 @@ def lower_pose_job(args, case: Case) -> Job:
     from compare.outputs.jsonout import dumps
     from compare.studies import lower_report as reports
 
-    _refuse_flags(args, ("loaded", "modes"))
+    from compare.studies import lower_dynamics as dynamics
+
+    _refuse_flags(args, ("loaded",))
+    if args.modes:
+        dynamics.require_masses(case)
     result = reports.run_lower(case, views=bool(args.out))
     report = reports.build_lower_report(result)
-    text = _render(args.format, report, reports.render_text, lambda: reports.render_csv(report),
-                   reports.render_markdown)
+    if args.modes:
+        report["modes"] = dynamics.pose_modes(result, args.modes)
+    render_text, render_csv, render_markdown = dynamics.pose_renderers(reports)
+    text = _render(args.format, report, render_text, lambda: render_csv(report), render_markdown)
 
     def write(folder):
         from compare.cli.writes import write_load_cases
         from compare.outputs.lower_figure import plot_lower_frame
 
         stem = case.path.stem if case.path else "case"
-        written = write_texts(folder, stem, {".txt": reports.render_text(report), ".json": dumps(report),
-                                             ".csv": reports.render_csv(report), ".md": reports.render_markdown(report)})
+        written = write_texts(folder, stem, {".txt": render_text(report), ".json": dumps(report),
+                                             ".csv": render_csv(report), ".md": render_markdown(report)})
+        if args.modes:
+            written += dynamics.write_pose_modes(folder, result, args.modes, stem)
         if result.fem is not None:
             frame, solution = result.fem.frames[0], result.fem.solutions[0]
             written += write_load_cases(Path(folder), stem, case, solution, 6, result.analytic.poses[0])
@@ -67,17 +75,32 @@ def lower_study_job(args, case: Case) -> Job:
     from compare.outputs.jsonout import dumps
     from compare.studies import lower_sweep as sweeps
 
-    _refuse_flags(args, ("modes",))
+    from compare.studies import lower_dynamics as dynamics
+
+    if args.modes:
+        dynamics.require_masses(case)
     sweep = sweeps.run_lower_sweep(case)
     s = sweeps.summary(sweep)
-    text = _render(args.format, s, sweeps.render_text, lambda: sweeps.points_csv(sweep), sweeps.render_markdown)
+    if args.modes:
+        from compare.outputs.progress import Progress
+
+        with Progress(int(sweep.valid.sum()), "FE modes", enabled=False if args.quiet else None) as bar:
+            s["modes"] = dynamics.sweep_lowest(sweep, bar.advance)
+    render_text, render_csv, render_markdown = dynamics.sweep_renderers(sweeps, sweep)
+    text = _render(args.format, s, render_text, lambda: render_csv(s), render_markdown)
 
     def write(folder):
         stem = case.path.stem if case.path else "case"
-        written = write_texts(folder, stem, {".txt": sweeps.render_text(s), ".json": dumps(s),
-                                             ".csv": sweeps.points_csv(sweep), ".md": sweeps.render_markdown(s)})
+        written = write_texts(folder, stem, {".txt": render_text(s), ".json": dumps(s),
+                                             ".csv": render_csv(s), ".md": render_markdown(s)})
         if case.study.kind == "workspace":
             written.append(sweeps.plot_map(Path(folder) / f"{stem}_map.{args.plot_format}", sweep, args.plot_format))
+        if s.get("modes") and sweep.valid.any():
+            from compare.outputs.figures import save
+            from compare.studies.dynamics import figure_modes
+
+            written.append(save(figure_modes(sweep, s["modes"]), Path(folder) / f"{stem}_modes.{args.plot_format}",
+                                args.plot_format))
         return written
 
     why = sweeps.FE_MISSING if sweep.fem is None and sweep.analytic is not None else \
