@@ -106,3 +106,23 @@ def lower_study_job(args, case: Case) -> Job:
     why = sweeps.FE_MISSING if sweep.fem is None and sweep.analytic is not None else \
         "no valid point to compare FE and analytic on (every point is out of reach or singular)"
     return Job(text, write, s.get("max_difference", {}).get("relative"), why)
+
+
+def lower_convergence_job(args, case: Case) -> Job:
+    """``--convergence``: the FE deflection and C against elements per member, the analytic model
+    the reference (:mod:`compare.studies.lower_convergence`); ``--out``: its four files and figure."""
+    from compare.outputs.jsonout import dumps
+    from compare.studies import lower_convergence as study_of
+    from compare.studies.convergence import plot_convergence
+
+    study = study_of.run_lower_convergence(case)
+    text = _render(args.format, study, study_of.render_text, lambda: study_of.render_csv(study),
+                   study_of.render_markdown)
+
+    def write(folder):
+        stem = (case.path.stem if case.path else "case") + "_convergence"
+        written = write_texts(folder, stem, {".json": dumps(study), ".txt": study_of.render_text(study),
+                                             ".csv": study_of.render_csv(study), ".md": study_of.render_markdown(study)})
+        return written + [plot_convergence(Path(folder) / f"{stem}.{args.plot_format}", study, args.plot_format)]
+
+    return Job(text, write, study["worst_error"])

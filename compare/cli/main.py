@@ -343,11 +343,10 @@ def _convergence(args, case) -> Job:
     from compare.studies import convergence
     from compare.cli.writes import write_convergence_outputs
 
-    if getattr(case.machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept
-        from compare.casefiles.errors import CaseError
-        from compare.cli.lower import NOT_YET
+    if getattr(case.machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept: the analytic model the reference
+        from compare.cli.lower import lower_convergence_job
 
-        raise CaseError(f"--convergence: {NOT_YET} (its FE elements are exact: one per member gives the analytic C)")
+        return lower_convergence_job(args, case)
 
     study = convergence.run_convergence(case)
     text = _render(args.format, study, convergence.render_text, lambda: convergence.render_csv(study),
