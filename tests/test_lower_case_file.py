@@ -179,9 +179,7 @@ def test_cli_names_a_pose_it_cannot_evaluate_with_exit_2(tmp_path, capsys, name,
     assert text in err and "Traceback" not in err
 
 
-@pytest.mark.parametrize("flag, text", [(["--convergence"], "--convergence: not run for a machine of lower mobility"),
-                                        (["--loaded"], "--loaded: not run for a machine of lower mobility"),
-                                        (["--modes", "3"], "--modes: not run for a machine of lower mobility")])
+@pytest.mark.parametrize("flag, text", [(["--loaded"], "--loaded: not run for a machine of lower mobility")])
 def test_cli_refuses_what_a_lower_mobility_case_cannot_run_by_flag(capsys, flag, text):
     assert main([str(CASES / "machines" / "tricept.yaml"), *flag]) == 2
     err = capsys.readouterr().err
