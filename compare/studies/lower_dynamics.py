@@ -164,9 +164,8 @@ def mode_blocks(modes: dict[str, Any]) -> list:
     """The report blocks (compare.outputs.table) of a pose's ``modes``."""
     header = ["mode", "analytic (Hz)", "fem (Hz)", "relative", "eff. x (kg)", "y (kg)", "z (kg)", "rx (kg m2)",
               "ry (kg m2)", "rz (kg m2)"]
-    title = ("Natural frequencies (Hz): the rigid platform on the machine's K at P, the legs massless (both models)"
-             + "\n" + modes["note"])
-    return [("table", title, header, mode_rows(modes))]
+    title = "Natural frequencies (Hz): the rigid platform on the machine's K at P, massless legs (both models)"
+    return [("text", modes["note"].split("\n")), ("table", title, header, mode_rows(modes))]
 
 
 def mode_csv(report: dict[str, Any]) -> str:
