@@ -35,9 +35,8 @@ def lower_pose_job(args, case: Case) -> Job:
     """The pose report; ``--out``: its four files, the FE frame's VTK files (the wrench and the
     six unit wrenches) and the figure of the deformed frame."""
     from compare.outputs.jsonout import dumps
-    from compare.studies import lower_report as reports
-
     from compare.studies import lower_dynamics as dynamics
+    from compare.studies import lower_report as reports
 
     _refuse_flags(args, ("loaded",))
     if args.modes:
@@ -73,9 +72,8 @@ def lower_study_job(args, case: Case) -> Job:
     """A trajectory or slice map; ``--out``: its summary, the per-point CSV and, for a map, its
     figure."""
     from compare.outputs.jsonout import dumps
-    from compare.studies import lower_sweep as sweeps
-
     from compare.studies import lower_dynamics as dynamics
+    from compare.studies import lower_sweep as sweeps
 
     if args.modes:
         dynamics.require_masses(case)
