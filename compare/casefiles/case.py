@@ -451,7 +451,7 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
         pose, (study, branch) = None, _workspace(root.section("workspace"), case_limits, branches,
                                                  FAR * case_size(params, machine), n_dof)
     wrench = _check_wrench_scale(_wrench(root.section("wrench"), n_dof))
-    reference = _reference(root.section("reference", required=False), n_dof)
+    reference = _reference(root.section("reference", required=False), n_dof, machine if lower else None)
     fem = _fem(root.section("fem", required=False), case_limits)
     detail_section, spatial_detail = root.section("detail", required=False), None
     if detail_section is not None and n_dof == 6:  # joints and offsets relax the two-force legs
@@ -832,11 +832,12 @@ REFERENCE_META = ("source", "note", "pose", "wrench")
 """Keys of a ``reference`` block that are not columns of reference values."""
 
 
-def _reference(reference: Section | None, n_dof: int = 3) -> dict[str, Any]:
+def _reference(reference: Section | None, n_dof: int = 3, lower=None) -> dict[str, Any]:
     """``reference``: ``source`` and ``note`` (text), the ``pose`` and ``wrench`` the values
     belong to (optional), and columns of reference deflections ``{dy, dz, dphi_deg or dphi}``
     (a spatial machine's: ``{dx, dy, dz, rx_deg or rx, ry_deg or ry, rz_deg or rz}``, each
-    optional; rotations stored in rad)."""
+    optional; rotations stored in rad).  ``lower``: a machine of lower mobility, whose ``pose``
+    is its own independent coordinates (:func:`compare.casefiles.lower_block.lower_pose_values`)."""
     if reference is None:
         return {}
     out: dict[str, Any] = {}
@@ -846,7 +847,11 @@ def _reference(reference: Section | None, n_dof: int = 3) -> dict[str, Any]:
             out[key] = reference.string(key)
         elif key == "pose":
             pose = reference.section("pose")
-            if n_dof == 6:
+            if lower is not None:
+                from compare.casefiles.lower_block import lower_pose_values
+
+                out["pose"] = dict(zip(lower.pose_names, lower_pose_values(pose, lower)))
+            elif n_dof == 6:
                 out["pose"] = dict(zip(POSE_NAMES[6], _pose_values(pose, 6)))
             else:
                 out["pose"] = {"y": pose.number("y"), "z": pose.number("z"), "phi": _phi(pose, n_dof)}
@@ -901,7 +906,11 @@ def reference_mismatch(case: "Case") -> str:
     out = []
     if "pose" in ref and case.pose is not None:
         p = ref["pose"]
-        if len(case.pose) == 6:
+        if getattr(case.machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept: its own pose keys
+            if not np.allclose(list(p.values()), case.pose, rtol=1e-9, atol=1e-12):
+                out.append("pose " + ", ".join(f"{k} = {np.degrees(v):g} deg" if k.startswith("r") else f"{k} = {v:g} m"
+                                               for k, v in p.items()))
+        elif len(case.pose) == 6:
             if not np.allclose([p[k] for k in POSE_NAMES[6]], case.pose, rtol=1e-9, atol=1e-12):
                 out.append("pose " + ", ".join([f"{k} = {p[k]:g} m" for k in POSE_NAMES[6][:3]]
                                                + [f"{k} = {np.degrees(p[k]):g} deg" for k in POSE_NAMES[6][3:]]))

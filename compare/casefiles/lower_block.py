@@ -405,10 +405,23 @@ def parse_lower_workspace(ws: Section, machine: LowerMachine, limits, reach: flo
 
 def refuse_lower_studies(root: Section) -> None:
     """What a lower-mobility machine's case cannot run yet, refused by key (never read and
-    ignored): reference values, the assumption study, the stiffness indices' spec and scale,
-    cond(A)'s limit (its singular poses are refused by the margins of its wrenches, 1e-9)."""
-    for key, why in (("reference", "reference values"), ("detail", "the assumption study"),
-                     ("spec", "the stiffness indices' specification"), ("indices", "the stiffness indices"),
+    ignored): the assumption study, cond(A)'s limit (its singular poses are refused by the
+    margins of its wrenches, 1e-9); reference values away from a pose report (as a spatial
+    machine's); a spec's margins the machine has no quantity for (cond(A), serial margins)."""
+    if "reference" in root.data and "pose" not in root.data:
+        raise CaseError("reference: reference values are compared in a pose report: give a pose of the machine's own "
+                        "coordinates, or leave reference out of a trajectory or workspace", "reference", at_key=True)
+    if "reference" in root.data and "detail" in root.data:
+        raise CaseError("reference: reference values are compared in the pose report; a case with detail prints the "
+                        "assumption report, which does not read them: leave one out", "reference", at_key=True)
+    spec = root.data.get("spec")
+    for key, why in (("max_condition", "its singular poses are refused by its wrenches' margins (s_min / s_max "
+                                       "below 1e-9), not by cond(A)"),
+                     ("min_serial_margin_deg", "no serial margin in degrees is defined for its legs")):
+        if isinstance(spec, dict) and key in spec:
+            raise CaseError(f"spec.{key}: not a margin of a machine of lower mobility (3-PRS, Delta, Tricept): {why}",
+                            f"spec.{key}", at_key=True)
+    for key, why in (("detail", "the assumption study"),
                      ("analysis", "cond(A)'s limit (its singular poses are refused by its wrenches' margins)")):
         if key in root.data:
             raise CaseError(f"{key}: not run for a machine of lower mobility (3-PRS, Delta, Tricept) yet -- {why}",

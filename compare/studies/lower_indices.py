@@ -33,14 +33,15 @@ def spec_of(wrench: ArrayLike) -> tuple[float, float]:
     return float(np.linalg.norm(w[:3])), float(np.linalg.norm(w[3:]))
 
 
-def pose_indices(compliance: ArrayLike, wrench: ArrayLike) -> dict[str, Any]:
+def pose_indices(compliance: ArrayLike, wrench: ArrayLike, spec: tuple[float, float] | None = None) -> dict[str, Any]:
     """The JSON-ready indices of the module docstring for C ``compliance`` (6, 6) and the spec of
-    ``wrench`` (6,) (:func:`spec_of`)."""
+    ``wrench`` (6,) (:func:`spec_of`) -- or ``spec`` (F N, M N m), the case's ``spec:`` where it
+    gives one."""
     C = np.asarray(compliance, dtype=float)
     if C.shape != (6, 6):
         raise ValueError(f"the compliance must be (6, 6), got {C.shape}")
     S = 0.5 * (C + C.T)
-    force, moment = spec_of(wrench)
+    force, moment = spec_of(wrench) if spec is None else (float(spec[0]), float(spec[1]))
     principal = {name: {"values": w[0].tolist(), "directions": V[0].T.tolist(), "unit": UNITS[name]}
                  for name, (w, V) in ellipsoids(S[None]).items()}
     deflection, rotation = worst_deflection_rotation(S[None], force, moment)

@@ -32,16 +32,16 @@ from typing import Any
 import numpy as np
 
 from compare.casefiles.axes import DEFLECTION_NAMES, POSE_NAMES, WRENCH_NAMES
-from compare.casefiles.case import Case
+from compare.casefiles.case import Case, reference_mismatch
 from compare.models.lower import LowerAnalysis, LowerMobilityModel
 from compare.outputs.table import csv_number, num, render_blocks_markdown, render_blocks_text, shown
 from compare.studies.difference import relative_displacement_difference, relative_matrix_difference
+from compare.studies import lower_reference
 from compare.studies.lower_indices import index_csv_rows, index_rows, pose_indices
+from compare.studies.lower_spec import RIGID_RTOL
 
 FE_MISSING = ("the FE model of a machine of lower mobility (compare/models/lower_frame.py) is not on this branch "
               "yet: only the analytic model is reported")
-RIGID_RTOL = 1e-12
-"""An eigenvalue of the scaled C below this times its largest: a wrench carried rigidly."""
 LABELS = {"dx": "dx (m)", "dy": "dy (m)", "dz": "dz (m)", "rx": "rx (deg)", "ry": "ry (deg)", "rz": "rz (deg)"}
 
 
@@ -114,8 +114,12 @@ def build_lower_report(result: LowerResult) -> dict[str, Any]:
     models = {"analytic": model_entry(an.compliance[0], an.displacement[0], an, L, (an.stiffness[0], an.rigid[0]))}
     if result.fem is not None:
         models["fem"] = model_entry(result.fem.compliance[0], result.fem.displacement[0], an, L)
+    from compare.studies.indices import spec_dict
+    from compare.studies.lower_spec import local_at_pose
+
+    spec = spec_dict(case)
     for entry in models.values():
-        entry["indices"] = pose_indices(entry["compliance"], case.wrench)
+        entry["indices"] = pose_indices(entry["compliance"], case.wrench, (spec["force"], spec["moment"]))
     config = an.config
     report: dict[str, Any] = {
         "case": case.name,
@@ -135,6 +139,13 @@ def build_lower_report(result: LowerResult) -> dict[str, Any]:
         "models": models,
         "difference": None if result.fem is None else difference(models["analytic"], models["fem"], L),
     }
+    report["reference"] = case.reference
+    report["reference_mismatch"] = reference_mismatch(case)
+    report["spec"] = spec
+    own = {"analytic": (an.compliance[:1], an.stiffness[:1])}
+    if result.fem is not None:
+        own["fem"] = (np.asarray(result.fem.compliance[:1], dtype=float), None)
+    report["indices"] = local_at_pose(case, own)
     if case.masses is not None:
         report["self_weight"] = self_weight(case, an, result.fem)
     report["summary"] = summary_lines(report)
@@ -186,6 +197,7 @@ def summary_lines(report: dict[str, Any]) -> list[str]:
     if rigid:
         lines.append(f"The analytic model carries {len(rigid)} wrench direction(s) rigidly (rigid parts): K is infinite "
                      "there and not reported; C is 0 along them.")
+    lines += lower_reference.summary_lines(report)
     parasitic = ", ".join(f"{k} = {shown(k, v) if k.startswith('r') else v:.6g}{' deg' if k.startswith('r') else ' m'}"
                           for k, v in report["parasitic"].items())
     legs = f" ({m['legs'][0]} legs)" if m["kind"] == "Delta" else ""
@@ -219,6 +231,9 @@ def report_blocks(report: dict[str, Any]) -> list:
             row += [num(shown(q, d["absolute"]["displacement"][i]), ".2e"), num(d["relative"]["displacement"][i], ".2e")]
         rows.append(row)
     blocks.append(("table", "Deflection of P under the wrench (rotations about the ground axes)", header, rows))
+    against = lower_reference.reference_block(report)
+    if against is not None:
+        blocks.append(against)
     legs = [f"actuated {k + 1}" for k in range(3)] + [f"constrained {k + 1}" for k in range(3)]
     blocks.append(("table", "Deflection along the legs' unit wrenches, W^T d (m; rad for a couple)", ["direction", *models],
                    [[n] + [num(m["leg_deflection"]["actuated" if i < 3 else "constrained"][i % 3], ".6e")
@@ -242,6 +257,12 @@ def report_blocks(report: dict[str, Any]) -> list:
                                     f"worst cases over |f| <= {spec['force']:.6g} N, |m| <= {spec['moment']:.6g} N m "
                                     f"({spec['worst_case_method']}); directions in the ground axes",
                            ["quantity", "value", "x", "y", "z"], index_rows(m["indices"], lambda v: num(v, ".4e"))))
+    if "indices" in report:
+        from compare.studies.indices import spec_line
+        from compare.studies.lower_spec import index_table
+
+        blocks.append(("table", "Local stiffness indices (as a spatial machine's; " + spec_line(report["spec"]).replace(
+            "\n", " ") + ")", *index_table(report["indices"], lambda v: num(v, ".4e"))))
     if report["difference"]:
         rel = report["difference"]["relative"]
         blocks.append(("table", "", ["matrix", "max |dM| / max |M|"],
@@ -282,7 +303,15 @@ def render_csv(report: dict[str, Any]) -> str:
                     writer.writerow([report["case"], name, f"K_{f}_{q}", csv_number(m["stiffness"][i][j]), ""])
         for q, v, unit in (index_csv_rows(m["indices"]) if "indices" in m else ()):
             writer.writerow([report["case"], name, q, csv_number(v), unit])
+    for name in report["models"]:  # the local indices as a spatial machine's report writes them
+        for q, entry in report.get("indices", {}).items():
+            if q == "within_spec":
+                writer.writerow([report["case"], name, "within_spec", int(entry[name]), "1"])
+            elif q not in ("rigid", "undefined") and entry[name] is not None:
+                writer.writerow([report["case"], name, q, csv_number(entry[name]), entry["unit"]])
     for k, v in report["parasitic"].items():
         writer.writerow([report["case"], "kinematics", k, csv_number(v), "rad" if k.startswith("r") else "m"])
+    for row in lower_reference.csv_rows(report):
+        writer.writerow(row)
     return buffer.getvalue()
 
