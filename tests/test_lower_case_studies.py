@@ -88,7 +88,8 @@ def test_a_3prs_map_gives_each_points_parasitic_motion(tmp_path):
 
 def test_a_delta_helix_is_its_pose_path_and_writes_its_files(tmp_path):
     """A rotary Delta along a helix of P: its points on the helix (radius 0.04 m about the axis,
-    rising 0.01 m per turn), FE = analytic; --out writes the summary and the CSV."""
+    rising 0.01 m per turn), FE = analytic; --out writes the summary, the CSV and the FE frame's
+    VTK series (one .vtu per point in case_series/, played by case.pvd, as a spatial trajectory's)."""
     data = with_study("delta", "trajectory", {"helix": {"centre": [0.0, 0.0, -0.55], "radius": 0.04,
                                                         "pitch": 0.01, "turns": 1, "points": 4}, "branch": "---"})
     case = parse_case(data)
@@ -97,7 +98,10 @@ def test_a_delta_helix_is_its_pose_path_and_writes_its_files(tmp_path):
     np.testing.assert_allclose(P[:, 2], -0.55 + 0.01 * np.arange(4) / 3, rtol=1e-14)
     code, text = run(tmp_path, data, "--check", "1e-9", "--out", str(tmp_path / "out"))
     assert code == 0 and "FE = analytic to" in text and "4 of 4 points valid" in text
-    assert {p.suffix for p in (tmp_path / "out").iterdir()} == {".txt", ".json", ".csv", ".md"}
+    assert {p.suffix for p in (tmp_path / "out").iterdir()} == {".txt", ".json", ".csv", ".md", ".pvd", ""}
+    assert sorted(p.name for p in (tmp_path / "out" / "case_series").iterdir()) == [
+        f"case_{k:05d}.vtu" for k in range(4)]
+    assert (tmp_path / "out" / "case.pvd").read_text().count("case_series/case_") == 4
 
 
 @pytest.mark.parametrize("name, key, study, text", [
@@ -126,5 +130,6 @@ def test_the_map_figure_is_written_with_out(tmp_path):
     data["fem"] = {"elements_per_bar": 1}
     code, _ = run(tmp_path, data, "--out", str(tmp_path / "out"))
     assert code == 0 and (tmp_path / "out" / "case_map.png").stat().st_size > 1000
+    assert (tmp_path / "out" / "case_indices.png").stat().st_size > 1000  # the stiffness indices over the slice
     assert re.search(r"slice over x \(2 points\) and z \(2 points\) at y = 0 m",
                      (tmp_path / "out" / "case.txt").read_text())

@@ -71,12 +71,16 @@ def lower_pose_job(args, case: Case) -> Job:
 def lower_study_job(args, case: Case) -> Job:
     """A trajectory or slice map; ``--out``: its summary, the per-point CSV and, for a map, its
     figure."""
+    from compare.cli.lower_writes import write_lower_extras
     from compare.outputs.jsonout import dumps
     from compare.studies import lower_dynamics as dynamics
     from compare.studies import lower_sweep as sweeps
 
     if args.modes:
         dynamics.require_masses(case)
+    if args.out and case.study.kind == "trajectory":
+        case.limits.refuse("vtk_frames", len(case.study.poses), "the VTK series --out writes (one frame per point)",
+                           "trajectory")
     sweep = sweeps.run_lower_sweep(case)
     s = sweeps.summary(sweep)
     if args.modes:
@@ -93,6 +97,7 @@ def lower_study_job(args, case: Case) -> Job:
                                              ".csv": render_csv(s), ".md": render_markdown(s)})
         if case.study.kind == "workspace":
             written.append(sweeps.plot_map(Path(folder) / f"{stem}_map.{args.plot_format}", sweep, args.plot_format))
+        written += write_lower_extras(Path(folder), stem, sweep, s, args.plot_format)
         if s.get("modes") and sweep.valid.any():
             from compare.outputs.figures import save
             from compare.studies.dynamics import figure_modes

@@ -72,13 +72,15 @@ def write_load_cases(out: Path, stem: str, case, solution, n_dof: int, full_pose
 
 
 def write_series(out_dir: Path, stem: str, solutions, labels: list[int], case=None, parameter=None,
-                 parameter_label: str = "point") -> list[Path]:
+                 parameter_label: str = "point", poses=None) -> list[Path]:
     """One .vtu per FE pose (the wrench load case) in ``<stem>_series/`` and the ``<stem>.pvd``
     that plays them, its time the path parameter (``parameter[label]``, else the point index);
     each file's field data names the point, its pose, the wrench and the units.  ``solutions``
     is an iterable of :class:`fem.Solution` or, for a spatial machine, of
     :class:`fem.space.solution.SpaceSolution` (consumed one by one; the case's machine picks the
-    writer).  The folder is filled under a temporary name and renamed when complete."""
+    writer).  ``poses``: each point's full pose (n, n_dof) where the case sets fewer coordinates
+    (a machine of lower mobility), else the case's.  The folder is filled under a temporary name
+    and renamed when complete."""
     import shutil
     import tempfile
 
@@ -96,7 +98,7 @@ def write_series(out_dir: Path, stem: str, solutions, labels: list[int], case=No
             time = float(parameter[label]) if parameter is not None else float(label)
             fields = {"point_index": int(label), parameter_label: time}
             if case is not None:
-                pose = [float(v) for v in case.study.poses[label][:n_dof]]
+                pose = [float(v) for v in (case.study.poses if poses is None else poses)[label][:n_dof]]
                 fields = wrench_fields(case, {**fields, pose_key(n_dof): pose})
             vtk.write_vtu(tmp / name, solution, case=vtk.wrench, field_data=fields)
             steps.append((time, f"{final.name}/{name}"))

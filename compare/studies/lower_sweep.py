@@ -86,6 +86,21 @@ def summary(sweep: LowerSweep) -> dict[str, Any]:
                          for k, m in models.items()}
         dep = sweep.analytic.poses[:, [POSE_NAMES[6].index(k) for k in machine.dependent_names]]
         out["largest_parasitic"] = _pose_dict(machine.dependent_names, np.abs(dep).max(axis=0))
+    from compare.studies.indices import spec_dict
+    from compare.studies.lower_points import global_indices
+
+    out["spec"] = spec_dict(case)
+    out["indices"] = global_indices(sweep)
+    if case.study.kind == "workspace":
+        from compare.studies import lower_regular
+
+        out["regular_workspace"], out["regular_workspace_note"] = None, lower_regular.why_none(sweep)
+        if out["regular_workspace_note"] is None and case.spec is None:
+            out["regular_workspace_note"] = ("no regular workspace searched: give spec: (the force and moment, "
+                                             "max_deflection, max_rotation_deg) to find the largest circle and square "
+                                             "of the slice where it holds")
+        if out["regular_workspace_note"] is None:
+            out["regular_workspace"] = lower_regular.regular_workspace_of_map(sweep)
     diff = differences(sweep)
     if diff is not None:
         k = int(np.argmax(diff["worst"]))
@@ -138,7 +153,32 @@ def _blocks(s: dict[str, Any]) -> list:
                 row.append(num(shown(q, s["max_difference"]["absolute"][q]), ".3e"))
             rows.append(row)
         blocks.append(("table", "", header, rows))
+    blocks += _index_blocks(s)
     return blocks
+
+
+def _index_blocks(s: dict[str, Any]) -> list:
+    """The global indices under the spec and the largest regular workspace (a map's)."""
+    from compare.studies.indices import regular_rows, spec_line
+    from compare.studies.lower_points import index_rows
+
+    out: list = []
+    if s.get("indices"):
+        out.append(("table", "Stiffness indices over the valid points (" + spec_line(s["spec"]).replace("\n", " ")
+                    + ")", *index_rows(s["indices"])))
+    rw = s.get("regular_workspace")
+    if rw:
+        res = rw["resolution"]
+        fixed = ", ".join(f"{k} = {np.degrees(v):g} deg" if k.startswith("r") else f"{k} = {v:g} m"
+                          for k, v in rw["fixed"].items())
+        out.append(("table", f"Largest regular workspace over {', '.join(rw['axes'])} at {fixed}: every point "
+                             f"reachable, non-singular and within the spec\ngrid step "
+                             f"{' x '.join(f'{h:.3g}' for h in res['grid_step'])} m; refined: size to "
+                             f"{res['size_tolerance']:.2g} m, shapes sampled every {res['sampling']:.2g} m; FE: "
+                             f"{rw['fem_note']}", *regular_rows(rw)))
+    elif s.get("regular_workspace_note"):
+        out.append(("text", [s["regular_workspace_note"]]))
+    return out
 
 
 def render_text(s: dict[str, Any]) -> str:
@@ -152,16 +192,22 @@ def render_markdown(s: dict[str, Any]) -> str:
 
 def points_csv(sweep: LowerSweep) -> str:
     """One row per point: index, parameter, the pose it sets and the dependent coordinates (SI),
-    valid, reason, each model's dx .. rz, the relative difference."""
+    valid, reason, each model's dx .. rz, the relative difference, then every local stiffness
+    index of each model (``<index>_<unit>_<model>``, :mod:`compare.studies.lower_points`; empty
+    where invalid, infinite or undefined)."""
     case = sweep.case
     machine = LowerMobilityModel(case)
     names, dependent = machine.pose_names, machine.dependent_names
     models = ["analytic"] + (["fem"] if sweep.fem is not None else [])
+    from compare.studies.lower_points import csv_columns, sweep_local
+
+    index_names, index_values = csv_columns(sweep_local(sweep))
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["index", "parameter", *names, *dependent, "valid", "reason"]
                     + [f"{m}_{q}" for m in models for q in DEFLECTION_NAMES[6]] + (["relative_difference"] if
-                                                                                   sweep.fem is not None else []))
+                                                                                   sweep.fem is not None else [])
+                    + index_names)
     index = np.cumsum(sweep.valid) - 1
     diff = differences(sweep)
     for i, pose in enumerate(sweep.poses):
@@ -176,7 +222,7 @@ def points_csv(sweep: LowerSweep) -> str:
                 row.append(csv_number(diff["worst"][k]))
         else:
             row += [""] * len(dependent) + [0, sweep.reasons[i]] + [""] * (6 * len(models) + (diff is not None))
-        writer.writerow(row)
+        writer.writerow(row + [csv_number(v[i]) for v in index_values])
     return buffer.getvalue()
 
 
@@ -199,4 +245,13 @@ def plot_map(path, sweep: LowerSweep, fmt: str = "png"):
     ax.set_ylabel(f"{names[1]} ({'deg' if names[1].startswith('r') else 'm'})")
     ax.set_title(f"{case.name}: {case.study.description}", fontsize=8)
     return save(fig, path, fmt)
+
+
+
+def fem_solutions(sweep: LowerSweep):
+    """Each valid point's FE solution under the case's wrench, one at a time (the sweep keeps
+    numbers only: each pose's frame is rebuilt and solved again for its VTK file)."""
+    machine = LowerMobilityModel(sweep.case)
+    for pose in sweep.poses[sweep.valid]:
+        yield machine.fem(machine.analyze(pose[None]).config, keep=True).solutions[0]
 
