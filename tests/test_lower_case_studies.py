@@ -102,6 +102,9 @@ def test_a_delta_helix_is_its_pose_path_and_writes_its_files(tmp_path):
     assert sorted(p.name for p in (tmp_path / "out" / "case_series").iterdir()) == [
         f"case_{k:05d}.vtu" for k in range(4)]
     assert (tmp_path / "out" / "case.pvd").read_text().count("case_series/case_") == 4
+    vtu = (tmp_path / "out" / "case_series" / "case_00002.vtu").read_text()
+    pose = re.search(r'Name="pose_x_y_z_rx_ry_rz"[^>]*>([^<]*)<', vtu).group(1).split()
+    np.testing.assert_allclose([float(v) for v in pose], [*P[2], 0.0, 0.0, 0.0], rtol=1e-12, atol=1e-15)
 
 
 @pytest.mark.parametrize("name, key, study, text", [

@@ -122,3 +122,24 @@ def test_the_regular_workspace_meets_a_brute_force_scan_and_the_fe_model_agrees(
     assert square["side"] / 2 >= best_square - 0.005
     assert circle["fem"] == pytest.approx(circle["radius"], rel=1e-6)
     assert square["fem"] == pytest.approx(square["side"], rel=1e-6)
+
+
+def test_a_trajectory_beyond_the_vtk_frames_limit_is_refused_before_it_runs(tmp_path):
+    """--out with more points than limits.vtk_frames: exit 2 naming the limit (case.limits.refuse)."""
+    import contextlib
+    import json
+
+    from compare.__main__ import main
+
+    data = yaml12.load((CASES / "machines" / "delta.yaml").read_text()).data
+    data.pop("pose")
+    data["trajectory"] = {"poses": [{"x": 0.0, "y": 0.0, "z": -0.55}, {"x": 0.01, "y": 0.0, "z": -0.55},
+                                    {"x": 0.02, "y": 0.0, "z": -0.55}], "branch": "---"}
+    data["limits"] = {"vtk_frames": 2}
+    path = tmp_path / "case.yaml"
+    path.write_text(json.dumps(data))
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        code = main([str(path), "--quiet", "--out", str(tmp_path / "out")])
+    assert code == 2 and "above the limit of 2 (vtk_frames)" in err.getvalue()
+    assert not (tmp_path / "out").exists()
