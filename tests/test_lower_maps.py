@@ -143,3 +143,27 @@ def test_a_trajectory_beyond_the_vtk_frames_limit_is_refused_before_it_runs(tmp_
         code = main([str(path), "--quiet", "--out", str(tmp_path / "out")])
     assert code == 2 and "above the limit of 2 (vtk_frames)" in err.getvalue()
     assert not (tmp_path / "out").exists()
+
+
+def test_a_frame_that_fails_to_solve_fails_its_point_not_the_search(monkeypatch):
+    """The FE predicate of the regular workspace: where a pose's frame is a mechanism (here made
+    one for x > 0 by a stand-in FE model), that point fails as "fem" and the others keep the FE
+    model's verdict (a pose the analytic model refuses keeps its own reason)."""
+    from fem.errors import MechanismError
+
+    from compare.studies import lower_regular
+
+    case = parse_case(orthoglide_map({"x": {"start": -0.02, "stop": 0.02, "points": 2},
+                                      "z": {"start": 0.0, "stop": 0.02, "points": 2}}, spec={"max_deflection": 1.0}))
+    real = LowerMobilityModel.fem
+
+    def fem(self, config, options=None, keep=False):
+        if np.any(np.asarray(config.poses)[:, 0] > 0):
+            raise MechanismError("a stand-in mechanism", [], 0.0)
+        return real(self, config, options, keep)
+
+    monkeypatch.setattr(LowerMobilityModel, "fem", fem)
+    poses = np.array([[-0.01, 0.0, 0.0], [0.01, 0.0, 0.0], [-0.01, 0.0, 5.0]])
+    verdict = lower_regular.pose_verdict(case, poses, "fem")
+    names = [None if r == 0 else lower_regular.LIMITS[r - 1] for r in verdict.reason]
+    assert names == [None, "fem", "reach"]

@@ -72,10 +72,8 @@ def pose_verdict(case: Case, poses: NDArray, model: str = "analytic"):
     side[index] = np.sign(np.linalg.det(W)).astype(np.int64)
     C = analysis.compliance
     if model == "fem":
-        fem = machine.fem(analysis.config)
-        failed = ~np.asarray(fem.ok, dtype=bool) | ~np.all(np.isfinite(fem.compliance), axis=(1, 2))
+        C, failed = _fem_compliance(machine, analysis, poses[index])
         reason[index[failed]] = _code("fem")
-        C = np.where(failed[:, None, None], 0.0, np.asarray(fem.compliance, dtype=float))
     if limited(case):
         s = spec_of(case)
         deflection, rotation = spatial.within(C, s.force, s.moment, s.max_deflection, s.max_rotation)
@@ -84,6 +82,27 @@ def pose_verdict(case: Case, poses: NDArray, model: str = "analytic"):
         sub[(sub == 0) & ~rotation] = _code("spec rotation")
         reason[index] = sub
     return Verdict(reason, side)
+
+
+def _fem_compliance(machine: LowerMobilityModel, analysis, poses: NDArray) -> tuple[NDArray, NDArray[np.bool_]]:
+    """(C (k, 6, 6), failed (k,)) of the FE model at the analysed poses: a frame that is a
+    mechanism or ill-conditioned fails its pose (solved one by one once a batch meets one), its C
+    set to 0 (never read: the pose is refused)."""
+    from fem.errors import IllConditionedError, MechanismError
+
+    try:
+        fem = machine.fem(analysis.config)
+        C = np.asarray(fem.compliance, dtype=float)
+        failed = ~np.asarray(fem.ok, dtype=bool) | ~np.all(np.isfinite(C), axis=(1, 2))
+    except (MechanismError, IllConditionedError):
+        C, failed = np.zeros((len(poses), 6, 6)), np.zeros(len(poses), dtype=bool)
+        for k, pose in enumerate(poses):
+            try:
+                C[k] = machine.fem(machine.analyze(pose[None]).config).compliance[0]
+            except (MechanismError, IllConditionedError):
+                failed[k] = True
+        failed |= ~np.all(np.isfinite(C), axis=(1, 2))
+    return np.where(failed[:, None, None], 0.0, C), failed
 
 
 def _predicate(case: Case, base: NDArray, axes: tuple[int, int], model: str = "analytic"):

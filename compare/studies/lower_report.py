@@ -15,8 +15,13 @@ What it holds (SI throughout the dict; rotations in rad, degrees only on display
   the drives' and the constraints' unit wrenches under the load (the constrained ones are the
   parasitic motions a Jacobian-only model does not see); ``indices``: the translational and
   rotational blocks of C, their principal compliances and directions, and the worst-case
-  deflection and rotation over the force/moment spec of the case's wrench magnitudes
+  deflection and rotation over the force/moment spec (``spec:``, else the case's wrench magnitudes)
   (:mod:`compare.studies.lower_indices`);
+- ``reference`` and ``reference_mismatch``: the case's reference columns against both models
+  (:mod:`compare.studies.lower_reference`: "shown, not compared" at another pose or wrench);
+- ``spec`` and ``indices``: the specification and every local index of a spatial machine
+  (:mod:`compare.studies.lower_spec`: {analytic, fem, relative_difference, unit} per index,
+  ``within_spec``, the ``rigid`` and ``undefined`` ones named where a wrench is carried rigidly);
 - ``difference``: |FE - analytic| of the displacement (relative to the largest translation, and
   rotation or translation / L), of C and K (largest entry difference over the largest entry) and
   ``max_relative`` (``--check``).

@@ -5,12 +5,13 @@ under the case's ``spec:`` and ``indices:`` -- the spatial machines' indices
 rigidly (rigid bars, parallelograms, tube: C singular, K not defined).
 
 Defined on the compliance, so kept where K is not: the compliance ellipsoids (eigenvalues of
-C_tt and C_rr), the worst-case deflection and rotation over the spec, the coupled compliance
-(where C_rr is positive definite: NaN where a rotation is rigid), and k_trans_min/max, k_rot_min/max (the inverses of the
-ellipsoids' semi-axes): infinite where that block is rigid (an eigenvalue below
-:data:`RIGID_RTOL` of C's largest, forces scaled by L), JSON null
-and named in ``rigid``.  Defined on K, so NaN (null) where a direction is rigid: the held
-stiffnesses k_trans_held_*, k_rot_held_* and the homogenized K's kh_min, kh_max, kh_condition.
+C_tt and C_rr; 0 where below :data:`RIGID_RTOL` of C's largest, forces scaled by L), the
+worst-case deflection and rotation over the spec, and k_trans_min/max, k_rot_min/max (the
+inverses of the ellipsoids' semi-axes): infinite where that semi-axis is 0 (a rigid block),
+JSON null and named in ``rigid``.  Not defined, so NaN (null, named in ``undefined``) where a
+direction is rigid: the indices of K -- the held stiffnesses k_trans_held_*, k_rot_held_* and
+the homogenized K's kh_min, kh_max, kh_condition -- and, where C_rr is singular, the coupled
+compliance (it needs C_rr^-1).
 """
 from __future__ import annotations
 
