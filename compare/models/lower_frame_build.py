@@ -34,6 +34,7 @@ parts is closed by :func:`~compare.models.lower_frame_loops.close_loops`.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from types import SimpleNamespace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -102,10 +103,24 @@ def _unit(v: NDArray) -> NDArray:
 class _Builder:
     """Nodes, parts and joints of a frame under construction (on ``model``, new or given)."""
 
-    def __init__(self, model: SpaceFrameModel | None = None, nodes: dict | None = None, elements: int = 1):
+    def __init__(self, model: SpaceFrameModel | None = None, nodes: dict | None = None, elements: int = 1,
+                 bushings: dict | None = None):
         self.m = SpaceFrameModel() if model is None else model
         self.frame = LowerFrame(self.m, -1, {} if nodes is None else nodes)
         self.elements = elements
+        self.bushings = bushings or {}
+
+    def bushed(self, node: int, joint: str, label: str) -> int:
+        """The node an ideal ``joint`` ("revolute", "universal", "spherical") holds on ``node``'s
+        side: ``node`` itself, or -- where ``bushings`` gives that joint a 6x6 -- a joint body at
+        ``node`` joined to it by the bushing (spring group ``joint_<R|U|S>_<label>``)."""
+        K = self.bushings.get(joint)
+        if K is None:
+            return node
+        body = self.m.add_node(*self.m.nodes[node], name=f"{label} {joint} joint body")
+        self.frame.spring_groups.setdefault(f"joint_{joint[0].upper()}_{label.replace('leg ', '').replace(' rod ', '')}", []).append(
+            self.m.add_bushing(node, body, K, name=f"{label} {joint} joint bushing"))
+        return body
 
     def node(self, x, name: str, key: str | None = None) -> int:
         index = self.m.add_node(*np.asarray(x, dtype=float), name=name)
@@ -158,19 +173,20 @@ def _points(config, index: int) -> dict[str, NDArray]:
     return {name: np.asarray(x[index], dtype=float) for name, x in config.points.items()}
 
 
-def prs_frame(machine: PRSMachine, config, index: int, elements: int) -> LowerFrame:
-    """The 3-PRS at pose ``index`` of ``config`` (module docstring)."""
-    b, pts = _Builder(elements=elements), _points(config, index)
+def prs_frame(machine: PRSMachine, config, index: int, elements: int, bushings: dict | None = None) -> LowerFrame:
+    """The 3-PRS at pose ``index`` of ``config`` (module docstring); ``bushings`` {"revolute",
+    "spherical": (6, 6)} in series with those joints."""
+    b, pts = _Builder(elements=elements, bushings=bushings), _points(config, index)
     P = b.node(pts["P"], "platform P", "P")
     for k, leg in enumerate(machine.legs):
         label, a = f"leg {k + 1}", np.asarray(leg.axis, dtype=float)
         A = b.attached(P, pts[f"leg{k}.platform"], f"{label} platform point", f"leg{k}.platform")
         slider = b.actuated(k, leg.drive, pts[f"leg{k}.slider"], "prismatic", leg.rail, "slider")
         start = b.node(pts[f"leg{k}.slider"], f"{label} bar start", f"leg{k}.bar_start")
-        b.m.revolute(slider, start, a, name=f"{label} revolute")
+        b.m.revolute(b.bushed(slider, "revolute", label), start, a, name=f"{label} revolute")
         end = b.node(pts[f"leg{k}.platform"], f"{label} bar end", f"leg{k}.bar_end")
         b.part(leg.bar, start, end, a, f"bar_{k + 1}", f"machine.legs[{k}].bar", f"{label} bar")
-        b.m.spherical(A, end, name=f"{label} spherical joint")
+        b.m.spherical(b.bushed(A, "spherical", label), end, name=f"{label} spherical joint")
     return b.done(machine.size)
 
 
@@ -184,13 +200,14 @@ def _cross_bar(b: _Builder, body: int, x, u, cross_bars: str, cross_section, k: 
 
 
 def delta_frame(machine: DeltaMachine, config, index: int, elements: int, cross_bars: str = "rigid",
-                cross_section=None, single_bars: bool = False) -> LowerFrame:
-    """The Delta at pose ``index`` of ``config`` (module docstring)."""
+                cross_section=None, single_bars: bool = False, bushings: dict | None = None) -> LowerFrame:
+    """The Delta at pose ``index`` of ``config`` (module docstring); ``bushings`` {"universal",
+    "spherical": (6, 6)} in series with every rod's joints of that kind."""
     if cross_bars not in CROSS_BARS:
         raise ModelError(f"cross_bars: unknown {cross_bars!r}: use one of {', '.join(CROSS_BARS)}")
     if cross_bars == "beam" and cross_section is None:
         raise ModelError("cross_bars: 'beam' needs the cross-bars' section (cross_section, a SpaceBar)")
-    b, pts = _Builder(elements=elements), _points(config, index)
+    b, pts = _Builder(elements=elements, bushings=bushings), _points(config, index)
     P = b.node(pts["P"], "platform P", "P")
     for k, leg in enumerate(machine.legs):
         label = f"leg {k + 1}"
@@ -214,22 +231,27 @@ def delta_frame(machine: DeltaMachine, config, index: int, elements: int, cross_
                      M + s * h, Ax + s * h) for s, c in ((-1.0, "a"), (1.0, "b"))]
         for (Q, D, x0, x1), bar, c in zip(ends, bars, "ab"):
             start = b.node(x0, f"{label} rod {c} start", f"leg{k}.rod_{c}.start")
-            b.m.universal(Q, start, normal, np.cross(u, normal), name=f"{label} rod {c} universal joint")
+            b.m.universal(b.bushed(Q, "universal", f"{label} rod {c}"), start, normal, np.cross(u, normal),
+                          name=f"{label} rod {c} universal joint")
             end = b.node(x1, f"{label} rod {c} end", f"leg{k}.rod_{c}.end")
             b.part(bar, start, end, normal, f"rod_{k + 1}{c}", f"machine.legs[{k}].bars", f"{label} rod {c}")
-            b.m.spherical(D, end, name=f"{label} rod {c} spherical joint")
+            b.m.spherical(b.bushed(D, "spherical", f"{label} rod {c}"), end, name=f"{label} rod {c} spherical joint")
     return b.done(machine.size)
 
 
-def tricept_frame(machine: TriceptMachine, config, index: int, elements: int) -> LowerFrame:
-    """The Tricept at pose ``index`` of ``config`` (module docstring)."""
+def tricept_frame(machine: TriceptMachine, config, index: int, elements: int, bushings: dict | None = None) -> LowerFrame:
+    """The Tricept at pose ``index`` of ``config`` (module docstring); ``bushings`` {"universal",
+    "spherical": (6, 6)} in series with every joint of that kind (the central one's included)."""
     for k, leg in enumerate(machine.legs):
         if leg.drive is None and leg.bar is None:
             raise ModelError(f"legs[{k}]: the FE model needs the drive's or the bar's stiffness (a UPS leg with "
                              "neither is a rigid strut the full-mobility builder cannot make)")
     options = FemOptions(elements_per_bar=elements, elements_per_member=elements)
-    spatial = build_spatial_frame(machine.legs_machine, config.legs, options, index)
-    b = _Builder(spatial.model, spatial.nodes, elements)
+    bushings = bushings or {}
+    legs = None if not bushings else SimpleNamespace(universal=bushings.get("universal"), offset=None, lever=None,
+                                                     spherical=bushings.get("spherical"), universal_offset=None)
+    spatial = build_spatial_frame(machine.legs_machine, config.legs, options, index, detail=legs)
+    b = _Builder(spatial.model, spatial.nodes, elements, bushings)
     b.frame.groups.update(spatial.groups)
     b.frame.spring_groups.update(spatial.spring_groups)
     P = b.frame.nodes["P"]
@@ -239,7 +261,7 @@ def tricept_frame(machine: TriceptMachine, config, index: int, elements: int) ->
     ground = b.node(O, "central ground", "central.ground")
     b.m.fix(ground, name="central ground")
     joint = b.node(O, "central universal joint (tube side)", "central.joint")
-    b.m.universal(ground, joint, FIRST_AXIS, second, name="central universal joint")
+    b.m.universal(b.bushed(ground, "universal", "central"), joint, FIRST_AXIS, second, name="central universal joint")
     C = Px - machine.tube_end * w
     attach = b.attached(P, C, "platform tube attachment", "central.platform")
     end = b.node(C, "tube end", "central.tube_end")
