@@ -454,7 +454,11 @@ def parse_case(data: Any, path: Path | None = None, limits: Limits | None = None
     reference = _reference(root.section("reference", required=False), n_dof, machine if lower else None)
     fem = _fem(root.section("fem", required=False), case_limits)
     detail_section, spatial_detail = root.section("detail", required=False), None
-    if detail_section is not None and n_dof == 6:  # joints and offsets relax the two-force legs
+    if detail_section is not None and lower:  # joints and a Delta's cross-bars relax the ideal parts
+        from compare.casefiles.lower_detail import parse_lower_detail
+
+        detail_section, spatial_detail = None, parse_lower_detail(detail_section, machine)
+    elif detail_section is not None and n_dof == 6:  # joints and offsets relax the two-force legs
         from compare.casefiles.spatial_detail import parse_spatial_detail
 
         detail_section, spatial_detail = None, parse_spatial_detail(detail_section, machine)

@@ -405,8 +405,8 @@ def parse_lower_workspace(ws: Section, machine: LowerMachine, limits, reach: flo
 
 def refuse_lower_studies(root: Section) -> None:
     """What a lower-mobility machine's case cannot run yet, refused by key (never read and
-    ignored): the assumption study, cond(A)'s limit (its singular poses are refused by the
-    margins of its wrenches, 1e-9); reference values away from a pose report (as a spatial
+    ignored): cond(A)'s limit (its singular poses are refused by the margins of its wrenches,
+    1e-9); reference values away from a pose report (as a spatial
     machine's); a spec's margins the machine has no quantity for (cond(A), serial margins)."""
     if "reference" in root.data and "pose" not in root.data:
         raise CaseError("reference: reference values are compared in a pose report: give a pose of the machine's own "
@@ -421,8 +421,7 @@ def refuse_lower_studies(root: Section) -> None:
         if isinstance(spec, dict) and key in spec:
             raise CaseError(f"spec.{key}: not a margin of a machine of lower mobility (3-PRS, Delta, Tricept): {why}",
                             f"spec.{key}", at_key=True)
-    for key, why in (("detail", "the assumption study"),
-                     ("analysis", "cond(A)'s limit (its singular poses are refused by its wrenches' margins)")):
+    for key, why in (("analysis", "cond(A)'s limit (its singular poses are refused by its wrenches' margins)"),):
         if key in root.data:
             raise CaseError(f"{key}: not run for a machine of lower mobility (3-PRS, Delta, Tricept) yet -- {why}",
                             key, at_key=True)

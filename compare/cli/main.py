@@ -330,11 +330,16 @@ def _assumptions(args, case) -> Job:
     from compare.studies import assumptions
     from compare.cli.writes import write_assumption_outputs
 
-    report = assumptions.run_assumptions(case)
+    if getattr(case.machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept
+        from compare.studies import lower_assumptions as module
+
+        report, write = module.run_lower_assumptions(case), module.write_outputs
+    else:
+        report, write = assumptions.run_assumptions(case), write_assumption_outputs
     text = _render(args.format, report, assumptions.render_text, lambda: assumptions.render_csv(report),
                    assumptions.render_markdown)
     gaps = [v["fem_vs_analytic"] for v in report["variants"] if v["fem_vs_analytic"] is not None]
-    return Job(text, lambda folder: write_assumption_outputs(folder, case, report, args.plot_format),
+    return Job(text, lambda folder: write(folder, case, report, args.plot_format),
                max(gaps) if gaps else None, "no variant of the assumption report has an analytic counterpart")
 
 

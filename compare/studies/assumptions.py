@@ -195,8 +195,10 @@ def blocks(report: dict[str, Any]) -> list:
 
 def _spatial(report: dict[str, Any]):
     """The spatial report's module where ``report`` is one (its own tables), else None."""
-    from compare.studies import spatial_assumptions
+    from compare.studies import lower_assumptions, spatial_assumptions
 
+    if lower_assumptions.is_lower(report):  # a 3-PRS, Delta, Tricept: its own tables and parts
+        return lower_assumptions
     return spatial_assumptions if spatial_assumptions.is_spatial(report) else None
 
 
@@ -281,7 +283,8 @@ def figure_tornado(report: dict[str, Any]):
     if not _spatial(report) and report["joints"] is not None:
         caveat.append(f"  joints: {report['joints'] if report['joints'] == 'clamped' else format(report['joints'], '.3g') + ' N m/rad'}")
     caveat += ["", "Each comes from", "docs/assumptions.md; override", "them in the case's detail block."] \
-        if not _spatial(report) else ["", "Each from the case's", "detail block", "(docs/spatial-machines.md)."]
+        if not _spatial(report) else ["", "Each from the case's", "detail block",
+                                      f"({getattr(_spatial(report), 'DOC', 'docs/spatial-machines.md')})."]
     import textwrap
 
     notes.text(0.0, 1.0, "\n".join(line if len(line) < 44 else "\n    ".join(textwrap.wrap(line, 42))

@@ -1,0 +1,225 @@
+"""The assumption report of a machine of lower mobility (3-PRS, Delta / Orthoglide, Tricept): what
+the analytic model's ideal joints and a Delta's rigid cross-bars leave out -- the case's
+``detail`` (:mod:`compare.casefiles.lower_detail`) relaxed one at a time and cumulatively, against
+the machine as described, in both models.
+
+Each variant gives the six components of P's deflection (dx, dy, dz in m; rx, ry, rz small
+rotations about the ground axes, rad, shown in deg) at the pose, or their largest magnitudes over
+a trajectory or a map (its reachable points), from the FE model with the detail
+(:func:`compare.models.lower_frame.analyze_lower_fem`: bushings, beam cross-bars) and from the
+virtual-joint model of the same detailed legs (:mod:`analytic.spatial.lower.detail`; the
+baseline's: :func:`analytic.spatial.lower.reduce_machine` of the ideal legs), their gap in the
+deflection and in all 36 entries of the compliance.  Its entries and keys are those of
+:mod:`compare.studies.spatial_assumptions` (a full-mobility machine's), less the energy shares
+(the lower-mobility FE model does not split its energy by part).
+"""
+from __future__ import annotations
+
+import csv
+import io
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from analytic.spatial.lower import reduce_machine
+from analytic.spatial.lower.detail import DETAILED
+
+from compare.casefiles.case import Case
+from compare.models.machine import machine_of
+from compare.outputs.table import csv_number, num, render_blocks_markdown, render_blocks_text, shown
+from compare.studies.difference import relative_displacement_difference
+from compare.studies.spatial_assumptions import NAMES, SHOWN_UNITS, UNITS, _bushing_text, _matrix
+from compare.studies.variants import variants
+
+IDEAL = "ideal legs (analytic.spatial.lower.reduce_machine)"
+DETAILED_MODEL = "legs with the detail (analytic.spatial.lower.detail)"
+DOC = "docs/lower-mobility.md"
+"""The page the figure's notes name for the detail block."""
+
+
+def is_lower(report: dict[str, Any]) -> bool:
+    """True for a report of :func:`run_lower_assumptions`."""
+    return report.get("study") == "assumptions" and report.get("mobility") == 3
+
+
+def _analytic(model, config, detail) -> tuple[np.ndarray, str]:
+    """(n, 6, 6) the analytic compliance of one variant at P, and which model gave it."""
+    from compare.models.lower import SOLVERS
+
+    kind = model.machine.kind
+    chains = SOLVERS[kind][1](config) if not detail.relaxed else DETAILED[kind](config, detail)
+    C = reduce_machine(chains, np.asarray(config.poses, dtype=float)[:, :3], model.length_scale).compliance
+    return C, IDEAL if not detail.relaxed else DETAILED_MODEL
+
+
+def _fem(model, config, detail, keep: bool = False):
+    from compare.models.lower_frame import analyze_lower_fem
+
+    beam = detail.cross_bars is not None
+    return analyze_lower_fem(model.model, config, model.case.wrench, elements=model.case.fem.elements_per_bar,
+                             cross_bars="beam" if beam else "rigid", cross_section=detail.cross_bars,
+                             bushings=detail.bushings or None, keep=keep)
+
+
+def _measure(model, config, detail) -> dict[str, Any]:
+    """Both models' deflection of one variant: at the pose, or the largest |.| over the points."""
+    fem = _fem(model, config, detail)
+    C, which = _analytic(model, config, detail)
+    ana = C @ np.asarray(model.case.wrench, dtype=float)
+    summary = (lambda d: d[0]) if len(config.poses) == 1 else (lambda d: np.abs(d).max(axis=0))
+    top = np.abs(C).max(axis=(1, 2))
+    return {"fem": dict(zip(NAMES, map(float, summary(fem.displacement)))),
+            "analytic": dict(zip(NAMES, map(float, summary(ana)))),
+            "analytic_model": which, "analytic_carries": True, "fem_solved": "pose by pose",
+            "fem_vs_analytic": float(relative_displacement_difference(ana, fem.displacement,
+                                                                      model.length_scale).max()),
+            "compliance_fem_vs_analytic": float((np.abs(fem.compliance - C).max(axis=(1, 2)) / top).max())}
+
+
+def _section(bar) -> dict[str, Any] | None:
+    if bar is None:
+        return None
+    Iy, Iz, J = bar.inertias()
+    return {"E": bar.E, "G": bar.G, "area": bar.area.start, "Iy": Iy.start, "Iz": Iz.start, "J": J.start}
+
+
+def reachable(model, poses: np.ndarray, study_kind: str):
+    """The configuration at the points the models can evaluate (a pose: it must be one, else the
+    analytic model's PoseError names why)."""
+    if study_kind == "pose":
+        model.analyze(poses)
+    config = model.solve(poses)
+    keep = np.array([not why for why in model.reasons(config)])
+    if not keep.any():
+        raise ValueError("no reachable, non-singular pose to study")
+    return model.solve(poses[keep])
+
+
+def run_lower_assumptions(case: Case) -> dict[str, Any]:
+    """The assumption report of a lower-mobility case with a ``detail`` block (docs/lower-mobility.md)."""
+    detail, model = case.detail, machine_of(case)
+    config = reachable(model, np.asarray(case.study.poses, dtype=float), case.study.kind)
+    rows, baseline = [], None
+    for v in variants(detail, model.baseline_label):
+        m = _measure(model, config, v.detail)
+        baseline = baseline or m["fem"]
+        m["change_percent"] = {q: 100 * (m["fem"][q] / baseline[q] - 1) if baseline[q] else math.nan for q in NAMES}
+        rows.append({"label": v.label, "kind": v.kind, "relaxed": list(v.detail.relaxed), **m})
+    return {
+        "case": case.name,
+        "file": str(case.path) if case.path else None,
+        "study": "assumptions",
+        "dimension": 3,
+        "mobility": 3,
+        "machine": model.machine.kind,
+        "over": "pose" if case.study.kind == "pose" else f"{case.study.kind}: {case.study.description}",
+        "points": int(len(config.poses)),
+        "measure": "deflection at the pose" if case.study.kind == "pose"
+        else f"largest |deflection| over the {case.study.kind} (reachable points)",
+        "conventions": "deflection (dx, dy, dz, rx, ry, rz) of P: m and small rotations about the ground axes "
+                       "(rad; deg in the text); wrench (fx, fy, fz, mx, my, mz) at P, ground axes",
+        "bar_model": model.bar_model,
+        "order": list(detail.relaxed),
+        "deflection": list(NAMES),
+        "joints": {name: _matrix(getattr(detail, name)) for name in ("revolute", "universal", "spherical")},
+        "cross_bars": _section(detail.cross_bars),
+        "offsets": None,
+        "machine_case": True,
+        "variants": rows,
+    }
+
+
+def _label(variant: dict[str, Any]) -> str:
+    return "+ " + variant["label"].split(" + ")[-1] if variant["kind"] == "cumulative" else variant["label"]
+
+
+def parts_text(report: dict[str, Any]) -> list[str]:
+    """The relaxed parts, one line each (the text report and the figure's notes)."""
+    lines = [f"  {joint} joints: a bushing in series, {_bushing_text(K)}"
+             for joint, K in report["joints"].items() if K is not None]
+    s = report["cross_bars"]
+    if s is not None:
+        lines.append(f"  cross-bars: beams E {s['E']:.3g} Pa, A {s['area']:.3g} m^2, Iy {s['Iy']:.3g}, "
+                     f"Iz {s['Iz']:.3g}, J {s['J']:.3g} m^4 (each half a cantilever from its midpoint)")
+    return lines
+
+
+def blocks(report: dict[str, Any]) -> list:
+    """The report as text and table blocks (compare.outputs.table)."""
+    head = [report["case"] + (f"  ({report['file']})" if report.get("file") else ""),
+            f"assumption report of a {report['machine']} over the {report['over']}",
+            f"{report['measure']} (rotations in deg); change against the machine as described (ideal joints, "
+            "rigid cross-bars)",
+            "a row without + relaxes one part alone; a row '+ part' adds that part to the rows above it, in "
+            "this order: " + " + ".join(report["order"]),
+            "conventions: " + report["conventions"]]
+    rows = report["variants"]
+    deflection = [[_label(v), *(num(shown(q, v["fem"][q]), ".4e") for q in NAMES)] for v in rows]
+    change = [[_label(v), *(num(v["change_percent"][q], "+.1f") for q in NAMES),
+               "detailed" if v["analytic_model"] == DETAILED_MODEL else "ideal", num(v["fem_vs_analytic"], ".1e"),
+               num(v["compliance_fem_vs_analytic"], ".1e")] for v in rows]
+    notes = ["Relaxed parts (the same at every leg):", *parts_text(report),
+             "analytic: the virtual-joint model the FE is compared with (ideal: the legs as described; detailed: "
+             "with the relaxed parts, analytic.spatial.lower.detail); FE-an.: largest relative difference of the "
+             "deflection; C FE-an.: of the 6x6 compliance's 36 entries (per point, over its largest entry)"]
+    return [("text", head),
+            ("table", "FE deflection of P per variant", ["variant", *(f"{q} {SHOWN_UNITS[q]}" for q in NAMES)],
+             deflection),
+            ("table", "Change against the machine as described (%), and the analytic counterpart",
+             ["variant", *(f"{q} %" for q in NAMES), "analytic", "FE-an.", "C FE-an."], change),
+            ("text", notes)]
+
+
+def render_text(report: dict[str, Any]) -> str:
+    return render_blocks_text(blocks(report))
+
+
+def render_markdown(report: dict[str, Any]) -> str:
+    return render_blocks_markdown(blocks(report), report["case"])
+
+
+def render_csv(report: dict[str, Any]) -> str:
+    """One row per variant and model: the six components (m, rad) and, for the FE, their change."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["variant", "kind", "relaxed", "model", *(f"{q}_{UNITS[q]}" for q in NAMES),
+                     *(f"{q}_change_percent" for q in NAMES)])
+    for v in report["variants"]:
+        for which in ("fem", "analytic"):
+            change = [csv_number(v["change_percent"][q]) if which == "fem" else "" for q in NAMES]
+            writer.writerow([v["label"], v["kind"], "+".join(v["relaxed"]), which,
+                             *(csv_number(v[which][q]) for q in NAMES), *change])
+    return buffer.getvalue()
+
+
+def write_outputs(out_dir, case: Case, report: dict[str, Any], plot_format: str = "png") -> list[Path]:
+    """``<stem>.json/.txt/.csv/.md``, the tornado chart ``<stem>_tornado.<fmt>``
+    (:func:`compare.studies.assumptions.plot_tornado`) and, for a pose, the detailed FE frame
+    under the wrench ``<stem>_detailed.vtu``."""
+    from compare.outputs.frame_vtk import frame_vtk
+    from compare.outputs.jsonout import dumps
+    from compare.outputs.vtk_fields import wrench_fields
+    from compare.studies.assumptions import plot_tornado
+
+    out = Path(out_dir)
+    stem = case.path.stem if case.path else "assumptions"
+    written = []
+    for suffix, text in ((".json", dumps(report)), (".txt", render_text(report)), (".csv", render_csv(report)),
+                         (".md", render_markdown(report))):
+        path = out / f"{stem}{suffix}"
+        path.write_text(text, encoding="utf-8")
+        written.append(path)
+    written.append(plot_tornado(out / f"{stem}_tornado.{plot_format}", report, plot_format))
+    if case.study.kind == "pose":
+        model = machine_of(case)
+        fem = _fem(model, reachable(model, np.asarray(case.study.poses, dtype=float), "pose"), case.detail, keep=True)
+        vtk = frame_vtk(6)
+        written.append(vtk.write_vtu(out / f"{stem}_detailed.vtu", fem.solutions[0], case=vtk.wrench,
+                                     field_data=wrench_fields(case, {"model": case.detail.describe()})))
+    return written
+
+
+__all__ = ["is_lower", "parts_text", "render_csv", "render_markdown", "render_text", "run_lower_assumptions",
+           "write_outputs"]
