@@ -38,6 +38,7 @@ machine:
       platform: A3
 pose: {x: 0.03, y: -0.02, z: -0.55, branch: "---"}
 wrench: {fx: 20.0, fy: -15.0, fz: -50.0, mx: 1.0, my: -0.5, mz: 0.8}
+fem: {elements_per_bar: 1}
 detail:
   joints:
     universal: {k_trans: 2.0e7, k_rot: 50.0}
