@@ -331,9 +331,10 @@ def _assumptions(args, case) -> Job:
     from compare.cli.writes import write_assumption_outputs
 
     if getattr(case.machine, "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept
-        from compare.studies import lower_assumptions as module
+        from compare.cli.lower_detail_writes import write_lower_assumption_outputs
+        from compare.studies.lower_assumptions import run_lower_assumptions
 
-        report, write = module.run_lower_assumptions(case), module.write_outputs
+        report, write = run_lower_assumptions(case), write_lower_assumption_outputs
     else:
         report, write = assumptions.run_assumptions(case), write_assumption_outputs
     text = _render(args.format, report, assumptions.render_text, lambda: assumptions.render_csv(report),

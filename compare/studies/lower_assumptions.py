@@ -18,7 +18,6 @@ from __future__ import annotations
 import csv
 import io
 import math
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -54,7 +53,9 @@ def _analytic(model, config, detail) -> tuple[np.ndarray, str]:
     return C, IDEAL if not detail.relaxed else DETAILED_MODEL
 
 
-def _fem(model, config, detail, keep: bool = False):
+def fem_of(model, config, detail, keep: bool = False):
+    """The FE model of ``model`` (a LowerMobilityModel) at ``config`` with ``detail`` (its
+    bushings; its cross-bars as beams where given)."""
     from compare.models.lower_frame import analyze_lower_fem
 
     beam = detail.cross_bars is not None
@@ -65,7 +66,7 @@ def _fem(model, config, detail, keep: bool = False):
 
 def _measure(model, config, detail) -> dict[str, Any]:
     """Both models' deflection of one variant: at the pose, or the largest |.| over the points."""
-    fem = _fem(model, config, detail)
+    fem = fem_of(model, config, detail)
     C, which = _analytic(model, config, detail)
     ana = C @ np.asarray(model.case.wrench, dtype=float)
     summary = (lambda d: d[0]) if len(config.poses) == 1 else (lambda d: np.abs(d).max(axis=0))
@@ -194,32 +195,5 @@ def render_csv(report: dict[str, Any]) -> str:
     return buffer.getvalue()
 
 
-def write_outputs(out_dir, case: Case, report: dict[str, Any], plot_format: str = "png") -> list[Path]:
-    """``<stem>.json/.txt/.csv/.md``, the tornado chart ``<stem>_tornado.<fmt>``
-    (:func:`compare.studies.assumptions.plot_tornado`) and, for a pose, the detailed FE frame
-    under the wrench ``<stem>_detailed.vtu``."""
-    from compare.outputs.frame_vtk import frame_vtk
-    from compare.outputs.jsonout import dumps
-    from compare.outputs.vtk_fields import wrench_fields
-    from compare.studies.assumptions import plot_tornado
-
-    out = Path(out_dir)
-    stem = case.path.stem if case.path else "assumptions"
-    written = []
-    for suffix, text in ((".json", dumps(report)), (".txt", render_text(report)), (".csv", render_csv(report)),
-                         (".md", render_markdown(report))):
-        path = out / f"{stem}{suffix}"
-        path.write_text(text, encoding="utf-8")
-        written.append(path)
-    written.append(plot_tornado(out / f"{stem}_tornado.{plot_format}", report, plot_format))
-    if case.study.kind == "pose":
-        model = machine_of(case)
-        fem = _fem(model, reachable(model, np.asarray(case.study.poses, dtype=float), "pose"), case.detail, keep=True)
-        vtk = frame_vtk(6)
-        written.append(vtk.write_vtu(out / f"{stem}_detailed.vtu", fem.solutions[0], case=vtk.wrench,
-                                     field_data=wrench_fields(case, {"model": case.detail.describe()})))
-    return written
-
-
-__all__ = ["is_lower", "parts_text", "render_csv", "render_markdown", "render_text", "run_lower_assumptions",
-           "write_outputs"]
+__all__ = ["fem_of", "is_lower", "parts_text", "reachable", "render_csv", "render_markdown", "render_text",
+           "run_lower_assumptions"]
