@@ -8,7 +8,7 @@ detail:
     revolute: {k_trans: 2.0e8, k_rot: 5.0e4}      # N/m, N m/rad (3-PRS: the revolute on the slider)
     universal: {k_trans: 1.0e8, k_rot: 2.0e4}     # Delta: the rods' proximal joints; Tricept: every one
     spherical: {stiffness: [[...6 rows of 6...]]} # a 6x6 on (dx, dy, dz, rx, ry, rz), ground axes
-  cross_bars: {E: 70.0e9, G: 26.0e9, section: {shape: rectangle, b: 0.02, h: 0.01}}   # Delta only
+  cross_bars: {E: 70.0e9, G: 26.0e9, section: {shape: rectangle, b: 0.01, h: 0.02}}   # Delta only
 ```
 
 A bushing is the stiffness of the joint's leg side relative to its other body at the joint's
