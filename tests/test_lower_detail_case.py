@@ -37,8 +37,9 @@ def refused(data: dict, path: str, text: str) -> None:
 def test_a_detail_is_read_for_each_kind_with_the_joints_it_has():
     prs = parse_case(case("3prs", {"joints": {"revolute": BUSHING, "spherical": BUSHING}})).detail
     assert prs.relaxed == ("joints",) and prs.revolute[0, 0] == 2.0e7 and prs.revolute[5, 5] == 50.0
-    delta = parse_case(case("delta", {"joints": {"universal": BUSHING}, "cross_bars": SECTION})).detail
-    assert delta.relaxed == ("cross_bars", "joints") and delta.spherical is None
+    delta = parse_case(case("delta", {"joints": {"universal": BUSHING}, "cross_bars": SECTION,
+                                      "platform": SECTION})).detail
+    assert delta.relaxed == ("platform", "cross_bars", "joints") and delta.spherical is None
     assert delta.cross_bars.E == 70.0e9 and delta.only(("joints",)).cross_bars is None
     tricept = parse_case(case("tricept", {"joints": {"universal": BUSHING, "spherical": BUSHING}})).detail
     assert set(tricept.bushings) == {"universal", "spherical"}
@@ -60,6 +61,8 @@ def test_bad_details_are_refused_by_key_path():
     refused(case("delta", {"cross_bars": {"E": 7e10, "length": 0.03, "area": 1e-4}}), "detail.cross_bars.length",
             "leave length out")
     refused(case("delta", {}), "detail", "switches nothing on")
+    refused(case("tricept", {"platform": SECTION}), "detail.platform", "platform stays rigid")
+    refused(case("3prs", {"platform": "rigid"}), "detail.platform", "leave platform out")
     refused(case("delta", {"joints": {}}), "detail.joints", "give universal and/or spherical")
     refused(case("delta", {"offsets": {"spherical": [0, 0.02, 0]}}), "detail.offsets", "not an assumption study")
     asymmetric = [[1e7 if i == j else 0.0 for j in range(6)] for i in range(6)]

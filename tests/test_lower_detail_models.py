@@ -34,7 +34,7 @@ def coupled_bushing(rng) -> np.ndarray:
 
 
 def detail(**parts) -> SimpleNamespace:
-    values = {"revolute": None, "universal": None, "spherical": None, "cross_bars": None}
+    values = {"revolute": None, "universal": None, "spherical": None, "cross_bars": None, "platform": None}
     values.update(parts)
     return SimpleNamespace(**values)
 
@@ -45,7 +45,8 @@ def compliances(kind, machine, config, d):
     bushings = {k: getattr(d, k) for k in ("revolute", "universal", "spherical") if getattr(d, k) is not None}
     beam = d.cross_bars is not None
     F = analyze_lower_fem(machine, config, np.zeros(6), bushings=bushings or None,
-                          cross_bars="beam" if beam else "rigid", cross_section=d.cross_bars).compliance
+                          cross_bars="beam" if beam else "rigid", cross_section=d.cross_bars,
+                          platform=d.platform).compliance
     return C, F
 
 
@@ -63,7 +64,8 @@ def test_bushings_on_a_random_3prs_fe_equals_the_detailed_chains(seed):
     machine = random_prs(rng, bars=bool(seed))   # rigid bars: the bushings alone yield across the legs
     config = solve_prs(machine, prs_poses(rng, 2), "---")
     ideal = analyze_lower_fem(machine, config, np.zeros(6)).compliance if seed else None
-    C, F = compliances("3-PRS", machine, config, detail(revolute=coupled_bushing(rng), spherical=coupled_bushing(rng)))
+    d = detail(revolute=coupled_bushing(rng), spherical=coupled_bushing(rng), platform=random_bar(rng) if seed else None)
+    C, F = compliances("3-PRS", machine, config, d)
     if ideal is None:  # rigid bars: the ideal machine holds its constraint directions rigidly (C = 0 there)
         ideal = np.zeros_like(F)
     assert_equal_and_changed(C, F, ideal)
@@ -85,15 +87,16 @@ def test_bushings_with_beam_cross_bars_on_a_random_linear_delta_fe_equals_the_de
 @pytest.mark.slow
 @pytest.mark.parametrize("kind", DELTAS)
 def test_bushings_and_beam_cross_bars_on_a_random_delta_fe_equals_the_detailed_parallelograms(kind):
-    """Bushings alone, beam cross-bars alone (random tapered, shear-flexible sections), both; and
-    rigid rods with bushings (the joints alone yield along the rods)."""
+    """Bushings alone, beam cross-bars alone (random tapered, shear-flexible sections), both, the
+    platform's spokes with them; and rigid rods with bushings (the joints alone yield along the rods)."""
     make, centre = DELTAS[kind]
     rng = np.random.default_rng(8)
     machine = make(rng)
     config = solve_delta(machine, random_poses(rng, centre, 2), "+++")
     ideal = analyze_lower_fem(machine, config, np.zeros(6)).compliance
     U, S, section = coupled_bushing(rng), coupled_bushing(rng), random_bar(rng)
-    for d in (detail(universal=U, spherical=S), detail(cross_bars=section), detail(universal=U, cross_bars=section)):
+    for d in (detail(universal=U, spherical=S), detail(cross_bars=section), detail(universal=U, cross_bars=section),
+              detail(platform=random_bar(rng), spherical=S, cross_bars=section)):
         assert_equal_and_changed(*compliances("Delta", machine, config, d), ideal)
     rigid = make(np.random.default_rng(7), bars=False)
     config = solve_delta(rigid, random_poses(rng, centre, 2), "+++")
@@ -161,4 +164,32 @@ def test_a_linear_deltas_beam_cross_bars_and_bushings_soften_each_rod_by_its_ser
                 D = np.linalg.norm(np.cross(2 * np.asarray(leg.half_bar), u))
                 expected[j] = u[2] ** 2 / leg.drive.stiffness + c_rod / 2
                 expected[3 + j] = 2 * c_rod / D**2
+            np.testing.assert_allclose(Cs[p], np.diag(expected), rtol=0, atol=1e-9 * expected.max())
+
+
+def test_a_3prs_platform_of_spokes_adds_each_spokes_cantilever_to_its_legs_directions():
+    """Hand calculation (the blocks above): at (z, 0, 0) the symmetric 3-PRS's platform is level and
+    each spoke from P to A_k (length r = 0.15 m, local z the platform's normal) is radial; the
+    leg's bar force along u = cos(b) radial + sin(b) vertical stretches it by cos^2(b) r / (E A)
+    and bends it out of the plane by sin^2(b) r^3 / (3 E Iy); its constraint force along the
+    tangent a bends it in the plane by r^3 / (3 E Iz) (Gere & Timoshenko's cantilever); no
+    coupling (principal axes).  Both models."""
+    machine = symmetric_prs(stiffness=(3e7, 5e7, 7e7))
+    config = solve_prs(machine, [[-0.3, 0.0, 0.0], [-0.34, 0.0, 0.0]], "+++")
+    A_s, Iy_s, Iz_s, r = 6e-4, 2e-9, 5e-9, 0.15
+    d = detail(platform=uniform_bar(E, A_s, Iy_s, Iz_s, 4e-9))
+    L = 0.4
+    for C in compliances("3-PRS", machine, config, d):
+        Cs = direction_blocks(C, *prs_wrenches(config))["C_s"]
+        for p in range(2):
+            expected = np.zeros(6)
+            for k, leg in enumerate(machine.legs):
+                u = config.points[f"leg{k}.platform"][p] - config.points[f"leg{k}.slider"][p]
+                u /= np.linalg.norm(u)
+                radial = np.asarray(leg.platform_point) / r
+                cos_b, sin_b = u @ radial, u[2]
+                assert abs(cos_b**2 + sin_b**2 - 1) < 1e-12
+                expected[k] = (u[2] ** 2 / leg.drive.stiffness + L / (E * AREA) + cos_b**2 * r / (E * A_s)
+                               + sin_b**2 * r**3 / (3 * E * Iy_s))
+                expected[3 + k] = L**3 / (3 * E * IY) + r**3 / (3 * E * Iz_s)
             np.testing.assert_allclose(Cs[p], np.diag(expected), rtol=0, atol=1e-9 * expected.max())

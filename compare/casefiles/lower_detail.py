@@ -9,6 +9,7 @@ detail:
     universal: {k_trans: 1.0e8, k_rot: 2.0e4}     # Delta: the rods' proximal joints; Tricept: every one
     spherical: {stiffness: [[...6 rows of 6...]]} # a 6x6 on (dx, dy, dz, rx, ry, rz), ground axes
   cross_bars: {E: 70.0e9, G: 26.0e9, section: {shape: rectangle, b: 0.01, h: 0.02}}   # Delta only
+  platform: {E: 70.0e9, G: 26.0e9, section: {shape: rectangle, b: 0.03, h: 0.01}}     # 3-PRS, Delta
 ```
 
 A bushing is the stiffness of the joint's leg side relative to its other body at the joint's
@@ -18,7 +19,9 @@ and spherical; a Delta universal (a rod's proximal end) and spherical (its dista
 universal (its UPS legs' and its central leg's) and spherical; any other is refused by key path.
 ``cross_bars`` makes a Delta's cross-bars beams of that section (E, G, area, Iy, Iz, J or
 section; local z in the parallelogram's plane), each half a cantilever from its cross-bar's
-midpoint; the analytic model carries both switches (:mod:`analytic.spatial.lower.detail`).
+midpoint.  ``platform`` (3-PRS, Delta) makes the platform a star of spokes of that section from P
+to each leg's platform point, local z the platform's normal (Iy: bending out of its plane).  The
+analytic model carries every switch (:mod:`analytic.spatial.lower.detail`).
 """
 from __future__ import annotations
 
@@ -33,7 +36,7 @@ from compare.casefiles.errors import CaseError
 from compare.casefiles.schema import Section
 from compare.casefiles.spatial_detail import _bushing
 
-SWITCHES = ("cross_bars", "joints")
+SWITCHES = ("platform", "cross_bars", "joints")
 """The switches in the order the assumption report relaxes them cumulatively."""
 JOINT_NAMES = ("revolute", "universal", "spherical")
 HAS = {"3-PRS": ("revolute", "spherical"), "Delta": ("universal", "spherical"), "Tricept": ("universal", "spherical")}
@@ -50,17 +53,19 @@ class LowerDetail:
 
     revolute, universal, spherical : (6, 6) ndarray or None   the bushings' stiffness
     cross_bars : SpaceBar or None                              a Delta's cross-bars as beams
+    platform : SpaceBar or None                                the platform's spokes from P
     """
 
     revolute: Any = None
     universal: Any = None
     spherical: Any = None
     cross_bars: SpaceBar | None = None
+    platform: SpaceBar | None = None
 
     @property
     def relaxed(self) -> tuple[str, ...]:
         """The switches that are on, in :data:`SWITCHES` order."""
-        on = {"cross_bars": self.cross_bars is not None,
+        on = {"platform": self.platform is not None, "cross_bars": self.cross_bars is not None,
               "joints": any(getattr(self, name) is not None for name in JOINT_NAMES)}
         return tuple(name for name in SWITCHES if on[name])
 
@@ -68,7 +73,8 @@ class LowerDetail:
         """This detail with only ``names`` switched on."""
         names = set(names)
         joints = {name: getattr(self, name) if "joints" in names else None for name in JOINT_NAMES}
-        return replace(self, cross_bars=self.cross_bars if "cross_bars" in names else None, **joints)
+        return replace(self, cross_bars=self.cross_bars if "cross_bars" in names else None,
+                       platform=self.platform if "platform" in names else None, **joints)
 
     @property
     def bushings(self) -> dict[str, np.ndarray]:
@@ -98,26 +104,47 @@ def _joints(section: Section, kind: str) -> dict[str, Any]:
     return out
 
 
-def _cross_bars(detail: Section, kind: str) -> SpaceBar:
+def _beam(detail: Section, key: str, what: str, ends: tuple[str, str], length_is: str) -> SpaceBar:
+    """The section of ``key`` (cross_bars, platform): a SpaceBar; rigid, a length, no E refused."""
     from compare.casefiles.spatial_block import _link
 
+    where = detail.key_path(key)
+    raw = detail.raw(key)
+    if not isinstance(raw, dict):
+        raise CaseError(f"{where}: the {what}' section {{E, G, area, Iy, Iz, J}} (or E, G and section: "
+                        f"{{shape, ...}}); rigid is the model as described: leave {key} out", where)
+    block = Section(raw, where)
+    if block.has("length"):
+        raise CaseError(f"{block.key_path('length')}: {length_is}: leave length out", block.key_path("length"))
+    _, bar = _link(block, ends, False)
+    if bar is None:
+        raise CaseError(f"{where}: give the {what}' E and section (E, G, area, Iy, Iz, J or section: {{shape, ...}})",
+                        where)
+    return bar
+
+
+def _cross_bars(detail: Section, kind: str) -> SpaceBar:
     where = detail.key_path("cross_bars")
     if kind != "Delta":
         raise CaseError(f"{where}: only a Delta's (or Orthoglide's) parallelograms have cross-bars; a {kind} has none",
                         where, at_key=True)
-    raw = detail.raw("cross_bars")
-    if not isinstance(raw, dict):
-        raise CaseError(f"{where}: the cross-bars' section {{E, G, area, Iy, Iz, J}} (or E, G and section: "
-                        "{shape, ...}); rigid is the model as described: leave cross_bars out", where)
-    block = Section(raw, where)
-    if block.has("length"):
-        raise CaseError(f"{block.key_path('length')}: a cross-bar is as long as the parallelogram's cross_bar "
-                        "vector (machine.legs[k].parallelogram.cross_bar): leave length out", block.key_path("length"))
-    _, bar = _link(block, ("midpoint", "joint"), False)
-    if bar is None:
-        raise CaseError(f"{where}: give the cross-bars' E and section (E, G, area, Iy, Iz, J or section: "
-                        "{shape, ...})", where)
-    return bar
+    return _beam(detail, "cross_bars", "cross-bars", ("midpoint", "joint"), "a cross-bar is as long as the "
+                 "parallelogram's cross_bar vector (machine.legs[k].parallelogram.cross_bar)")
+
+
+def _platform(detail: Section, machine) -> SpaceBar:
+    where = detail.key_path("platform")
+    if machine.kind == "Tricept":
+        raise CaseError(f"{where}: a Tricept's platform stays rigid (its UPS legs are the full-mobility machine's); "
+                        "relax its joints", where, at_key=True)
+    for k, leg in enumerate(machine.model.legs):
+        b = np.asarray(leg.platform_point, dtype=float)
+        if not np.linalg.norm(np.cross(b, [0.0, 0.0, 1.0])) > 1e-9 * max(np.linalg.norm(b), 1e-300):
+            raise CaseError(f"{where}: leg {k + 1}'s platform point {tuple(float(v) for v in b)} is at P or on the "
+                            "platform's z axis through it: a spoke from P there has no length or no section axes",
+                            where)
+    return _beam(detail, "platform", "platform spokes", ("P", "platform-point"),
+                 "a spoke runs from P to a leg's platform point")
 
 
 def parse_lower_detail(detail: Section, machine) -> LowerDetail:
@@ -130,11 +157,13 @@ def parse_lower_detail(detail: Section, machine) -> LowerDetail:
         values.update(_joints(detail.section("joints"), machine.kind))
     if detail.has("cross_bars"):
         values["cross_bars"] = _cross_bars(detail, machine.kind)
-    for key in ("offsets", "platform"):
+    if detail.has("platform"):
+        values["platform"] = _platform(detail, machine)
+    for key in ("offsets",):
         if detail.has(key):
             where = detail.key_path(key)
             raise CaseError(f"{where}: not an assumption study of a machine of lower mobility (its switches: joints, "
-                            "and a Delta's cross_bars)", where, at_key=True)
+                            "platform, and a Delta's cross_bars)", where, at_key=True)
     detail.close()
     if not values:
         raise CaseError(f"{detail.path}: switches nothing on; give joints (bushings at {WHERE[machine.kind]})"

@@ -69,13 +69,15 @@ def _reached(machine, config) -> NDArray[np.bool_]:
 
 
 def build_lower_frame(machine, config, index: int = 0, elements: int = 1, cross_bars: str = "rigid",
-                      cross_section=None, single_bars: bool = False, bushings: dict | None = None) -> LowerFrame:
+                      cross_section=None, single_bars: bool = False, bushings: dict | None = None,
+                      platform=None) -> LowerFrame:
     """The frame of ``machine`` (PRSMachine, DeltaMachine or TriceptMachine) at pose ``index``
     of ``config`` (its configuration), ``elements`` beam elements per member.  Delta only:
     ``cross_bars`` "rigid" or "beam" (members of ``cross_section``, a SpaceBar), ``single_bars``
     (one rod per leg).  ``bushings``: {"revolute" | "universal" | "spherical": (6, 6)} in series
-    with every joint of that kind (:mod:`analytic.spatial.lower.detail`).  Raises ValueError
-    where the pose was refused."""
+    with every joint of that kind (:mod:`analytic.spatial.lower.detail`); ``platform`` (a
+    SpaceBar; 3-PRS, Delta): each leg's platform point on a spoke of that section from P instead
+    of rigidly.  Raises ValueError where the pose was refused."""
     if not _reached(machine, config)[index]:
         raise ValueError(f"pose #{index} was refused by the inverse kinematics: {config.reasons()[index]}")
     if not isinstance(machine, DeltaMachine) and (cross_bars != "rigid" or cross_section is not None or single_bars):
@@ -85,10 +87,13 @@ def build_lower_frame(machine, config, index: int = 0, elements: int = 1, cross_
     if set(bushings or {}) - set(joints):
         raise ValueError(f"bushings: a {type(machine).__name__}'s passive joints that take one are {', '.join(joints)}, "
                          f"got {', '.join(sorted(bushings))}")
+    if platform is not None and isinstance(machine, TriceptMachine):
+        raise ValueError("platform: a Tricept's platform is the full-mobility builder's (rigid)")
     if isinstance(machine, PRSMachine):
-        return prs_frame(machine, config, index, elements, bushings)
+        return prs_frame(machine, config, index, elements, bushings, platform)
     if isinstance(machine, DeltaMachine):
-        return delta_frame(machine, config, index, elements, cross_bars, cross_section, single_bars, bushings)
+        return delta_frame(machine, config, index, elements, cross_bars, cross_section, single_bars, bushings,
+                           platform)
     if isinstance(machine, TriceptMachine):
         return tricept_frame(machine, config, index, elements, bushings)
     raise TypeError(f"a lower-mobility machine is a PRSMachine, DeltaMachine or TriceptMachine, got "
@@ -128,7 +133,8 @@ def _reactions(frame: LowerFrame, sol, grounds: list[int]) -> NDArray[np.float64
 
 
 def analyze_lower_fem(machine, config, wrench, elements: int = 1, cross_bars: str = "rigid", cross_section=None,
-                      single_bars: bool = False, keep: bool = False, bushings: dict | None = None) -> LowerFemAnalysis:
+                      single_bars: bool = False, keep: bool = False, bushings: dict | None = None,
+                      platform=None) -> LowerFemAnalysis:
     """The FE model of ``machine`` built and solved at every pose of ``config`` (module
     docstring); ``wrench`` (6,) or (n, 6) at P, N and N m; the options of
     :func:`build_lower_frame`; ``keep``: keep the frames and solutions."""
@@ -144,7 +150,8 @@ def analyze_lower_fem(machine, config, wrench, elements: int = 1, cross_bars: st
     R, X = np.full((n, legs, 6), np.nan), np.full((n, legs, 3), np.nan)
     frames, solutions = [], []
     for i in np.flatnonzero(ok):
-        frame = build_lower_frame(machine, config, int(i), elements, cross_bars, cross_section, single_bars, bushings)
+        frame = build_lower_frame(machine, config, int(i), elements, cross_bars, cross_section, single_bars, bushings,
+                                  platform)
         sol = _solve(frame, W[i], config.poses[i])
         u, grounds = sol.u[:, frame.platform], _grounds(frame)
         C[i], d[i], ratio[i], loops[i] = u[:N_UNIT].T, u[N_UNIT], sol.condition, frame.loops

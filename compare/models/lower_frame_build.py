@@ -104,11 +104,23 @@ class _Builder:
     """Nodes, parts and joints of a frame under construction (on ``model``, new or given)."""
 
     def __init__(self, model: SpaceFrameModel | None = None, nodes: dict | None = None, elements: int = 1,
-                 bushings: dict | None = None):
+                 bushings: dict | None = None, platform=None):
         self.m = SpaceFrameModel() if model is None else model
         self.frame = LowerFrame(self.m, -1, {} if nodes is None else nodes)
         self.elements = elements
         self.bushings = bushings or {}
+        self.platform = platform
+
+    def on_platform(self, P: int, x, normal, k: int) -> int:
+        """Leg k's platform point at ``x`` on the platform's node P: rigidly (``attached``), or --
+        with a ``platform`` section -- at the end of a spoke, a member of that section from P
+        (local z the platform's ``normal``, group ``platform_<k+1>``)."""
+        label = f"leg {k + 1} platform point"
+        if self.platform is None:
+            return self.attached(P, x, label, f"leg{k}.platform")
+        node = self.node(x, label, f"leg{k}.platform")
+        self.part(self.platform, P, node, normal, f"platform_{k + 1}", "detail.platform", f"leg {k + 1} platform spoke")
+        return node
 
     def bushed(self, node: int, joint: str, label: str) -> int:
         """The node an ideal ``joint`` ("revolute", "universal", "spherical") holds on ``node``'s
@@ -173,14 +185,16 @@ def _points(config, index: int) -> dict[str, NDArray]:
     return {name: np.asarray(x[index], dtype=float) for name, x in config.points.items()}
 
 
-def prs_frame(machine: PRSMachine, config, index: int, elements: int, bushings: dict | None = None) -> LowerFrame:
+def prs_frame(machine: PRSMachine, config, index: int, elements: int, bushings: dict | None = None,
+              platform=None) -> LowerFrame:
     """The 3-PRS at pose ``index`` of ``config`` (module docstring); ``bushings`` {"revolute",
-    "spherical": (6, 6)} in series with those joints."""
-    b, pts = _Builder(elements=elements, bushings=bushings), _points(config, index)
+    "spherical": (6, 6)} in series with those joints; ``platform`` (a SpaceBar): spokes from P."""
+    b, pts = _Builder(elements=elements, bushings=bushings, platform=platform), _points(config, index)
     P = b.node(pts["P"], "platform P", "P")
+    normal = np.asarray(config.rotation[index], dtype=float)[:, 2]
     for k, leg in enumerate(machine.legs):
         label, a = f"leg {k + 1}", np.asarray(leg.axis, dtype=float)
-        A = b.attached(P, pts[f"leg{k}.platform"], f"{label} platform point", f"leg{k}.platform")
+        A = b.on_platform(P, pts[f"leg{k}.platform"], normal, k)
         slider = b.actuated(k, leg.drive, pts[f"leg{k}.slider"], "prismatic", leg.rail, "slider")
         start = b.node(pts[f"leg{k}.slider"], f"{label} bar start", f"leg{k}.bar_start")
         b.m.revolute(b.bushed(slider, "revolute", label), start, a, name=f"{label} revolute")
@@ -200,19 +214,20 @@ def _cross_bar(b: _Builder, body: int, x, u, cross_bars: str, cross_section, k: 
 
 
 def delta_frame(machine: DeltaMachine, config, index: int, elements: int, cross_bars: str = "rigid",
-                cross_section=None, single_bars: bool = False, bushings: dict | None = None) -> LowerFrame:
+                cross_section=None, single_bars: bool = False, bushings: dict | None = None,
+                platform=None) -> LowerFrame:
     """The Delta at pose ``index`` of ``config`` (module docstring); ``bushings`` {"universal",
     "spherical": (6, 6)} in series with every rod's joints of that kind."""
     if cross_bars not in CROSS_BARS:
         raise ModelError(f"cross_bars: unknown {cross_bars!r}: use one of {', '.join(CROSS_BARS)}")
     if cross_bars == "beam" and cross_section is None:
         raise ModelError("cross_bars: 'beam' needs the cross-bars' section (cross_section, a SpaceBar)")
-    b, pts = _Builder(elements=elements, bushings=bushings), _points(config, index)
+    b, pts = _Builder(elements=elements, bushings=bushings, platform=platform), _points(config, index)
     P = b.node(pts["P"], "platform P", "P")
     for k, leg in enumerate(machine.legs):
         label = f"leg {k + 1}"
         Ax, M = pts[f"leg{k}.platform"], pts[f"leg{k}.proximal"]
-        A = b.attached(P, Ax, f"{label} platform point", f"leg{k}.platform")
+        A = b.on_platform(P, Ax, np.array([0.0, 0.0, 1.0]), k)
         if leg.kind == "P-Pa":
             body = b.actuated(k, leg.drive, M, "prismatic", leg.rail, "slider")
         else:

@@ -61,7 +61,7 @@ def fem_of(model, config, detail, keep: bool = False):
     beam = detail.cross_bars is not None
     return analyze_lower_fem(model.model, config, model.case.wrench, elements=model.case.fem.elements_per_bar,
                              cross_bars="beam" if beam else "rigid", cross_section=detail.cross_bars,
-                             bushings=detail.bushings or None, keep=keep)
+                             bushings=detail.bushings or None, platform=detail.platform, keep=keep)
 
 
 def _measure(model, config, detail) -> dict[str, Any]:
@@ -126,6 +126,7 @@ def run_lower_assumptions(case: Case) -> dict[str, Any]:
         "deflection": list(NAMES),
         "joints": {name: _matrix(getattr(detail, name)) for name in ("revolute", "universal", "spherical")},
         "cross_bars": _section(detail.cross_bars),
+        "platform": _section(detail.platform),
         "offsets": None,
         "machine_case": True,
         "variants": rows,
@@ -140,6 +141,10 @@ def parts_text(report: dict[str, Any]) -> list[str]:
     """The relaxed parts, one line each (the text report and the figure's notes)."""
     lines = [f"  {joint} joints: a bushing in series, {_bushing_text(K)}"
              for joint, K in report["joints"].items() if K is not None]
+    s = report.get("platform")
+    if s is not None:
+        lines.append(f"  platform: spokes from P, E {s['E']:.3g} Pa, A {s['area']:.3g} m^2, Iy {s['Iy']:.3g}, "
+                     f"Iz {s['Iz']:.3g}, J {s['J']:.3g} m^4 (local z the platform's normal)")
     s = report["cross_bars"]
     if s is not None:
         lines.append(f"  cross-bars: beams E {s['E']:.3g} Pa, A {s['area']:.3g} m^2, Iy {s['Iy']:.3g}, "
@@ -152,7 +157,7 @@ def blocks(report: dict[str, Any]) -> list:
     head = [report["case"] + (f"  ({report['file']})" if report.get("file") else ""),
             f"assumption report of a {report['machine']} over the {report['over']}",
             f"{report['measure']} (rotations in deg); change against the machine as described (ideal joints, "
-            "rigid cross-bars)",
+            "rigid cross-bars and platform)",
             "a row without + relaxes one part alone; a row '+ part' adds that part to the rows above it, in "
             "this order: " + " + ".join(report["order"]),
             "conventions: " + report["conventions"]]

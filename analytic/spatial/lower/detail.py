@@ -12,6 +12,10 @@ A ``detail`` is any object with the attributes (each optional, None: the ideal p
   revolute (at the slider S_k) and spherical (at A_k) joints; a Delta's rods' universal
   (proximal) and spherical (distal) joints; a Tricept's UPS legs' universal and spherical joints
   and its central universal joint (at O);
+- ``platform`` (:class:`~analytic.spatial.SpaceBar`; 3-PRS, Delta): the platform as spokes of
+  that section, one from P (clamped in the platform's hub) to each leg's platform point, local z
+  the platform's normal (its z axis) -- a star, so each spoke is one more link in series at the
+  end of its own leg's chain;
 - ``cross_bars`` (:class:`~analytic.spatial.SpaceBar`): a Delta's cross-bars as beams of that
   section, each half a cantilever clamped in its cross-bar's midpoint (M_k on the actuated body,
   A_k on the platform) with its joint at the end (M_k -/+ h_k, A_k -/+ h_k), local z in the
@@ -39,7 +43,7 @@ from types import SimpleNamespace
 import numpy as np
 from numpy.typing import NDArray
 
-from ..chains import Bushing, Chain
+from ..chains import Bushing, Chain, Link
 from ..leg_detail import detailed_leg_chain
 from ..links import link_compliance
 from ..parallelograms import Parallelogram
@@ -82,6 +86,14 @@ class DetailedParallelogram(Parallelogram):
                 "k_n": k1 * k2 * D**2 / (k1 + k2)}
 
 
+def _spoke(config, k: int, detail, normal) -> tuple:
+    """() or (the spoke of leg k as a Link from P to its platform point,)."""
+    bar = getattr(detail, "platform", None)
+    if bar is None:
+        return ()
+    return (Link(bar, config.points["P"], config.points[f"leg{k}.platform"], normal),)
+
+
 def _along(C: NDArray, u: NDArray) -> NDArray:
     """(n,) u^T C_tt u: a compliance (n, 6, 6) at a point of a force's line, under the unit force u (n, 3)."""
     return np.einsum("ni,nij,nj->n", u, C[:, :3, :3], u)
@@ -108,7 +120,8 @@ def _rod_extras(config: DeltaConfiguration, k: int, detail) -> tuple[NDArray, ND
 
 def detailed_delta_chains(config: DeltaConfiguration, detail) -> list[Chain]:
     """The Delta's legs (:func:`~analytic.spatial.lower.delta_chains`) with each parallelogram a
-    :class:`DetailedParallelogram` of the ``detail``'s bushings and cross-bars."""
+    :class:`DetailedParallelogram` of the ``detail``'s bushings and cross-bars, and the
+    platform's spoke to A_k."""
     out = []
     for k, chain in enumerate(delta_chains(config)):
         leg = config.machine.legs[k]
@@ -122,26 +135,29 @@ def detailed_delta_chains(config: DeltaConfiguration, detail) -> list[Chain]:
                     continue
                 part = DetailedParallelogram(bars, part.first, part.second, part.rod, extra)
             parts.append(part)
-        out.append(replace(chain, parts=tuple(parts)))
+        out.append(replace(chain, parts=tuple(parts) + _spoke(config, k, detail, (0.0, 0.0, 1.0))))
     return out
 
 
 def detailed_prs_chains(config: PRSConfiguration, detail) -> list[Chain]:
     """The 3-PRS's legs (:func:`~analytic.spatial.lower.prs_chains`) with a bushing at each
-    revolute's centre S_k and each spherical joint's A_k."""
+    revolute's centre S_k and each spherical joint's A_k, and the platform's spoke to A_k."""
     out = []
     for k, chain in enumerate(prs_chains(config)):
         extra = [Bushing(C, config.points[at]) for C, at in ((_compliance(detail.revolute), f"leg{k}.slider"),
                                                             (_compliance(detail.spherical), f"leg{k}.platform"))
                  if C is not None]
-        out.append(replace(chain, parts=tuple(chain.parts) + tuple(extra)))
+        spoke = _spoke(config, k, detail, np.asarray(config.rotation, dtype=float)[:, :, 2])
+        out.append(replace(chain, parts=tuple(chain.parts) + tuple(extra) + spoke))
     return out
 
 
 def detailed_tricept_chains(config: TriceptConfiguration, detail) -> list[Chain]:
     """The Tricept's UPS legs as :func:`analytic.spatial.leg_detail.detailed_leg_chain` makes
     them (bushings at their universal and spherical joints), then the central leg with a bushing
-    at its universal joint's centre O."""
+    at its universal joint's centre O.  (Its platform stays rigid: ``platform`` is refused.)"""
+    if getattr(detail, "platform", None) is not None:
+        raise ValueError("platform: a Tricept's platform is rigid in both models (its UPS legs' full-mobility chains)")
     legs = SimpleNamespace(universal=detail.universal, spherical=detail.spherical, offset=None,
                            universal_offset=None, lever=None)
     chains = [detailed_leg_chain(config.legs, k, legs) for k in range(3)]
