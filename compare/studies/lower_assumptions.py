@@ -47,7 +47,7 @@ def _analytic(model, config, detail) -> tuple[np.ndarray, str]:
     """(n, 6, 6) the analytic compliance of one variant at P, and which model gave it."""
     from compare.models.lower import SOLVERS
 
-    kind = model.machine.kind
+    kind = model.description()["kind"]
     chains = SOLVERS[kind][1](config) if not detail.relaxed else DETAILED[kind](config, detail)
     C = reduce_machine(chains, np.asarray(config.poses, dtype=float)[:, :3], model.length_scale).compliance
     return C, IDEAL if not detail.relaxed else DETAILED_MODEL
@@ -114,7 +114,7 @@ def run_lower_assumptions(case: Case) -> dict[str, Any]:
         "study": "assumptions",
         "dimension": 3,
         "mobility": 3,
-        "machine": model.machine.kind,
+        "machine": model.description()["kind"],
         "over": "pose" if case.study.kind == "pose" else f"{case.study.kind}: {case.study.description}",
         "points": int(len(config.poses)),
         "measure": "deflection at the pose" if case.study.kind == "pose"
