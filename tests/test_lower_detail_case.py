@@ -63,6 +63,9 @@ def test_bad_details_are_refused_by_key_path():
     refused(case("delta", {}), "detail", "switches nothing on")
     refused(case("tricept", {"platform": SECTION}), "detail.platform", "platform stays rigid")
     refused(case("3prs", {"platform": "rigid"}), "detail.platform", "leave platform out")
+    centred = case("delta", {"platform": SECTION})
+    centred["machine"]["platform"]["points"]["A1"] = [0.0, 0.0, 0.0]
+    refused(centred, "detail.platform", r"leg 1's platform point \(0.0, 0.0, 0.0\) is at P")
     refused(case("delta", {"joints": {}}), "detail.joints", "give universal and/or spherical")
     refused(case("delta", {"offsets": {"spherical": [0, 0.02, 0]}}), "detail.offsets", "not an assumption study")
     asymmetric = [[1e7 if i == j else 0.0 for j in range(6)] for i in range(6)]
