@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from analytic.spatial import SpaceBar
+from analytic.spatial.lower.detail import JOINTS
 
 from compare.casefiles.errors import CaseError
 from compare.casefiles.schema import Section
@@ -39,8 +40,8 @@ from compare.casefiles.spatial_detail import _bushing
 SWITCHES = ("platform", "cross_bars", "joints")
 """The switches in the order the assumption report relaxes them cumulatively."""
 JOINT_NAMES = ("revolute", "universal", "spherical")
-HAS = {"3-PRS": ("revolute", "spherical"), "Delta": ("universal", "spherical"), "Tricept": ("universal", "spherical")}
-"""The joints of each machine kind a bushing may sit in series with."""
+HAS = JOINTS
+"""The joints of each machine kind a bushing may sit in series with (its passive joints)."""
 WHERE = {"3-PRS": "its legs' revolute (on the slider) and spherical (on the platform) joints",
          "Delta": "its rods' universal (proximal) and spherical (distal) joints; the actuated joint's yield is its "
                   "drive (machine.legs[k].drive)",

@@ -55,7 +55,7 @@ def _analytic(model, config, detail) -> tuple[np.ndarray, str]:
 
 def fem_of(model, config, detail, keep: bool = False):
     """The FE model of ``model`` (a LowerMobilityModel) at ``config`` with ``detail`` (its
-    bushings; its cross-bars as beams where given)."""
+    bushings; its cross-bars and platform spokes as beams where given)."""
     from compare.models.lower_frame import analyze_lower_fem
 
     beam = detail.cross_bars is not None

@@ -110,7 +110,7 @@ def _rod_extras(config: DeltaConfiguration, k: int, detail) -> tuple[NDArray, ND
         c = np.zeros(len(A))
         for K in (detail.universal, detail.spherical):
             if K is not None:
-                c = c + np.einsum("ni,ij,nj->n", u, np.linalg.inv(np.asarray(K, dtype=float))[:3, :3], u)
+                c = c + np.einsum("ni,ij,nj->n", u, _compliance(K)[:3, :3], u)
         if detail.cross_bars is not None:
             c = c + _along(link_compliance(detail.cross_bars, M, start, u, start), u)
             c = c + _along(link_compliance(detail.cross_bars, A, end, u, end), u)
