@@ -37,9 +37,14 @@ def lower_pose_job(args, case: Case) -> Job:
     from compare.outputs.jsonout import dumps
     from compare.studies import lower_report as reports
 
-    _refuse_flags(args, ("loaded", "modes"))
+    _refuse_flags(args, ("modes",))
     result = reports.run_lower(case, views=bool(args.out))
     report = reports.build_lower_report(result)
+    if args.loaded:  # the stiffness under the case's wrench (compare.studies.lower_loaded)
+        from compare.studies.lower_loaded import pose_lower_loaded, with_loaded_text
+
+        report["loaded"] = pose_lower_loaded(result)
+        reports = with_loaded_text(reports)
     text = _render(args.format, report, reports.render_text, lambda: reports.render_csv(report),
                    reports.render_markdown)
 
