@@ -135,7 +135,7 @@ REFUSALS = {
     "a stiffness spec": ("tricept", lambda d: d.update(spec={"force": 100.0}),
                          "spec: not run for a machine of lower mobility (3-PRS, Delta, Tricept) yet -- the stiffness"),
     "a cond(A) limit": ("3prs", lambda d: d.update(analysis={"max_condition": 1e4}),
-                        "analysis: not run for a machine of lower mobility"),
+                        "analysis.max_condition: not used by a machine of lower mobility"),
     "the legs' masses": ("3prs", lambda d: d["masses"].update(bar_density=7850.0),
                          "masses.bar_density: the legs of a 3-PRS are massless in both models yet"),
     "a negative tube end": ("tricept", lambda d: _legs(d)[3]["tube"].update(end=-0.1),
@@ -180,10 +180,11 @@ def test_cli_names_a_pose_it_cannot_evaluate_with_exit_2(tmp_path, capsys, name,
 
 
 @pytest.mark.parametrize("flag, text", [(["--convergence"], "--convergence: not run for a machine of lower mobility"),
-                                        (["--loaded"], "--loaded: not run for a machine of lower mobility"),
+                                        (["--loaded"], "--loaded: the loaded model of a Delta (its parallelograms)"),
                                         (["--modes", "3"], "--modes: not run for a machine of lower mobility")])
 def test_cli_refuses_what_a_lower_mobility_case_cannot_run_by_flag(capsys, flag, text):
-    assert main([str(CASES / "machines" / "tricept.yaml"), *flag]) == 2
+    name = "delta" if flag == ["--loaded"] else "tricept"
+    assert main([str(CASES / "machines" / f"{name}.yaml"), *flag]) == 2
     err = capsys.readouterr().err
     assert text in err and "Traceback" not in err
 

@@ -406,13 +406,17 @@ def parse_lower_workspace(ws: Section, machine: LowerMachine, limits, reach: flo
 def refuse_lower_studies(root: Section) -> None:
     """What a lower-mobility machine's case cannot run yet, refused by key (never read and
     ignored): reference values, the assumption study, the stiffness indices' spec and scale,
-    cond(A)'s limit (its singular poses are refused by the margins of its wrenches, 1e-9)."""
+    cond(A)'s limit ``analysis.max_condition`` (its singular poses are refused by the margins of
+    its wrenches, 1e-9); ``analysis.loaded`` is read as for any machine."""
     for key, why in (("reference", "reference values"), ("detail", "the assumption study"),
-                     ("spec", "the stiffness indices' specification"), ("indices", "the stiffness indices"),
-                     ("analysis", "cond(A)'s limit (its singular poses are refused by its wrenches' margins)")):
+                     ("spec", "the stiffness indices' specification"), ("indices", "the stiffness indices")):
         if key in root.data:
             raise CaseError(f"{key}: not run for a machine of lower mobility (3-PRS, Delta, Tricept) yet -- {why}",
                             key, at_key=True)
+    analysis = root.data.get("analysis")
+    if isinstance(analysis, dict) and "max_condition" in analysis:
+        raise CaseError("analysis.max_condition: not used by a machine of lower mobility (3-PRS, Delta, Tricept) -- "
+                        "its singular poses are refused by its wrenches' margins", "analysis.max_condition", at_key=True)
 
 
 def parse_lower_masses(section: Section, machine: LowerMachine):

@@ -46,8 +46,8 @@ def check_loaded(case, flag: str = "--loaded") -> None:
                 raise CaseError(f"machine.legs[{k}].bar: {flag} needs the bar's section (a rigid bar holds its "
                                 "platform point rigidly along the revolute axis)", f"machine.legs[{k}].bar")
     elif model.tube is None:
-        raise CaseError(f"machine.central.tube: {flag} needs the tube's section (a rigid tube holds the platform "
-                        "rigidly in the central leg's directions)", "machine.central.tube")
+        raise CaseError(f"machine.legs[3].tube: {flag} needs the tube's section (a rigid tube holds the platform "
+                        "rigidly in the central leg's directions)", "machine.legs[3].tube")
 
 
 def analytic_loaded(case, analysis) -> tuple[NDArray, NDArray]:
