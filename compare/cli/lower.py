@@ -75,6 +75,11 @@ def lower_study_job(args, case: Case) -> Job:
     _refuse_flags(args, ("modes",))
     sweep = sweeps.run_lower_sweep(case)
     s = sweeps.summary(sweep)
+    if args.loaded and sweep.valid.any():  # the stiffness under the case's wrench, per point
+        from compare.studies.lower_loaded_maps import study_lower_loaded, with_loaded_outputs
+
+        s["loaded"] = study_lower_loaded(sweep, progress=False if args.quiet else None)
+        sweeps = with_loaded_outputs(sweeps, s["loaded"])
     text = _render(args.format, s, sweeps.render_text, lambda: sweeps.points_csv(sweep), sweeps.render_markdown)
 
     def write(folder):
