@@ -21,13 +21,15 @@ spring, the revolute's turn phi about a_k, the bar's tip (d, omega) -- condensed
 bar's tip stiffness K_t = C_t^-1 (the closed-form tip compliance of the linear model,
 :func:`analytic.spatial.links.link_compliance`, clamped in the revolute's body) on its
 deformation (d, omega) - Gamma (s e_k, phi a_k), plus the bar's geometric stiffness under its
-axial force N = -g_k . u_k on both its ends' motions (the consistent K_G of one beam element
-from its axial force, Przemieniecki 1968 ch. 15: :func:`fem.space.geometric.beam_geometric_local`,
-phi = 0 -- the Euler-Bernoulli one).  So the leg's geometric terms are its bar's turning about
-the revolute under N (the string stiffness N / L in the bar's plane, exact) and the bar's own
-P-delta in the revolute's (clamped) direction, to first order in N exact for a prismatic bar
-(the cubic of one element is the bar's linear deflected shape); the drive's spring and the
-joints carry none.  At N = 0, H_k is the linear leg's stiffness at A_k.
+axial force N = -g_k . u_k on its nodes' motions (the consistent K_G of a beam element from
+its axial force, Przemieniecki 1968 ch. 15: :func:`fem.space.geometric.beam_geometric_local`,
+shear-deformable with the FE's phi where the bar has shear areas), the bar in ``elements``
+equal segments (:func:`segments`; their inner nodes condensed with the rest -- the FE's mesh
+of it).  So the leg's geometric terms are its bar's turning about the revolute under N (the
+string stiffness N / L in the bar's plane, exact) and the bar's own P-delta in the revolute's
+(clamped) direction, to first order in N exact for a prismatic Euler-Bernoulli bar (the cubic
+is its linear deflected shape); the drive's spring and the joints carry none.  At N = 0, H_k is
+the linear leg's stiffness at A_k.
 
 **Tricept.**  The UPS legs as in :mod:`analytic.spatial.loaded` (H = u u^T / d + F / q (I -
 u u^T)); the passive central leg carries no axial force (its prismatic is free), so its tube
