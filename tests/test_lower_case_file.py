@@ -180,11 +180,9 @@ def test_cli_names_a_pose_it_cannot_evaluate_with_exit_2(tmp_path, capsys, name,
 
 
 @pytest.mark.parametrize("flag, text", [(["--convergence"], "--convergence: not run for a machine of lower mobility"),
-                                        (["--loaded"], "--loaded: the loaded model of a Delta (its parallelograms)"),
                                         (["--modes", "3"], "--modes: not run for a machine of lower mobility")])
 def test_cli_refuses_what_a_lower_mobility_case_cannot_run_by_flag(capsys, flag, text):
-    name = "delta" if flag == ["--loaded"] else "tricept"
-    assert main([str(CASES / "machines" / f"{name}.yaml"), *flag]) == 2
+    assert main([str(CASES / "machines" / "tricept.yaml"), *flag]) == 2
     err = capsys.readouterr().err
     assert text in err and "Traceback" not in err
 

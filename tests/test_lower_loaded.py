@@ -21,6 +21,10 @@ from analytic.spatial.lower.tricept import central_chain
 from compare.__main__ import main
 from compare.models.lower_loaded_fem import lower_fem_buckling, lower_fem_loaded
 
+from analytic.spatial.lower import delta_chains
+from analytic.spatial.lower.loaded_delta import delta_loaded_stiffness
+
+from test_lower_fem_delta import _machine as random_delta
 from test_lower_fem_prs import random_poses as prs_poses
 from test_lower_fem_prs import random_prs
 from test_lower_fem_tricept import random_poses as tricept_poses
@@ -66,6 +70,23 @@ def test_loaded_tricept_equals_the_fe_tangent_on_a_random_machine():
     K = tricept_loaded_stiffness(config, W, leg_stiffness(central_chain(config), P, machine.size))["stiffness"]
     K0 = np.linalg.inv(reduce_machine(tricept_chains(config), P, machine.size).compliance)
     fe = lower_fem_loaded(machine, config, W, elements=2, second_order=False)["stiffness"]
+    of_K, of_change = _gaps(K, fe, K0)
+    assert of_K < 1e-9 and of_change < 1e-7, (of_K, of_change)
+
+
+@pytest.mark.parametrize("kind, parts, elements", [("P-Pa", {}, 1), ("R-Pa", {}, 1),
+                                                   pytest.param("R-Pa", {"crank": False}, 1, marks=pytest.mark.slow)])
+def test_loaded_delta_equals_the_fe_tangent_on_random_machines(kind, parts, elements):
+    """Random linear and rotary Deltas (two different rods per leg, tilted rails and axes; cranks
+    tapered, shear-deformable, or rigid), 2 poses, 2e3 N wrenches: the analytic K(F) = the FE's
+    tangent to 1e-9 of K and 1e-7 of the change (measured ~1e-13 and ~1e-10); K(0) the linear
+    reduction to 1e-12."""
+    rng, machine, config = random_delta(kind, 4)
+    W = rng.normal(size=6) * SCALE * 2e3
+    K = delta_loaded_stiffness(config, W, elements)["stiffness"]
+    K0 = np.linalg.inv(reduce_machine(delta_chains(config), config.points["P"], machine.size).compliance)
+    assert np.abs(delta_loaded_stiffness(config, 0 * W)["stiffness"] - K0).max() < 1e-12 * np.abs(K0).max()
+    fe = lower_fem_loaded(machine, config, W, elements=elements, second_order=False)["stiffness"]
     of_K, of_change = _gaps(K, fe, K0)
     assert of_K < 1e-9 and of_change < 1e-7, (of_K, of_change)
 
@@ -145,7 +166,8 @@ def test_the_frame_buckling_factor_halves_when_the_load_doubles():
     assert np.isfinite(one[0]) and two[0] == pytest.approx(one[0] / 2, rel=1e-9)
 
 
-@pytest.mark.parametrize("name", ["3prs", pytest.param("tricept", marks=pytest.mark.slow)])
+@pytest.mark.parametrize("name", ["3prs", pytest.param("tricept", marks=pytest.mark.slow),
+                                  pytest.param("delta", marks=pytest.mark.slow)])
 def test_cli_loaded_pose_report_of_the_shipped_machines(name, capsys):
     """--loaded --format json: the full-mobility keys, FE = analytic in the loaded K to 1e-6
     (the FE's second-order forces against the statics': a second-order gap), a verdict."""
@@ -195,3 +217,16 @@ def test_cli_loaded_map_of_the_shipped_3prs(tmp_path, capsys):
     assert main([str(CASES / "3prs_workspace.yaml"), "--loaded", "--format", "csv", "--quiet"]) == 0
     header = capsys.readouterr().out.splitlines()[0].split(",")
     assert {"loaded_change_analytic", "loaded_fem_vs_analytic", "loaded_ok", "buckling_factor_fem"} <= set(header)
+
+
+def test_cli_refuses_loaded_with_rigid_rods_by_key_path(tmp_path, capsys):
+    """A Delta leg whose parallelogram has no section (rigid rods: a rigid loop): exit 2, the
+    key path, no traceback."""
+    text = (CASES / "delta.yaml").read_text()
+    section = ", E: 70.0e9, G: 26.0e9, section: {shape: tube, d: 0.016, t: 0.0015}"
+    assert section in text
+    path = tmp_path / "rigid.yaml"
+    path.write_text(text.replace(section, "", 1))
+    assert main([str(path), "--loaded"]) == 2
+    err = capsys.readouterr().err
+    assert "machine.legs[0].parallelogram: --loaded needs the part's section" in err and "Traceback" not in err

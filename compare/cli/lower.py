@@ -38,6 +38,10 @@ def lower_pose_job(args, case: Case) -> Job:
     from compare.studies import lower_report as reports
 
     _refuse_flags(args, ("modes",))
+    if args.loaded:
+        from compare.studies.lower_loaded import check_loaded
+
+        check_loaded(case)
     result = reports.run_lower(case, views=bool(args.out))
     report = reports.build_lower_report(result)
     if args.loaded:  # the stiffness under the case's wrench (compare.studies.lower_loaded)
@@ -73,6 +77,10 @@ def lower_study_job(args, case: Case) -> Job:
     from compare.studies import lower_sweep as sweeps
 
     _refuse_flags(args, ("modes",))
+    if args.loaded:
+        from compare.studies.lower_loaded import check_loaded
+
+        check_loaded(case)
     sweep = sweeps.run_lower_sweep(case)
     s = sweeps.summary(sweep)
     if args.loaded and sweep.valid.any():  # the stiffness under the case's wrench, per point

@@ -1,21 +1,20 @@
-"""``--loaded`` for a machine of lower mobility (3-PRS, Tricept): the stiffness about the state
+"""``--loaded`` for a machine of lower mobility (3-PRS, Delta, Tricept): the stiffness about the state
 the case's wrench loads, beside the linear one, from both models, with the buckling factors --
 the JSON keys, text and verdict of the full-mobility ``loaded`` section
 (:mod:`compare.studies.loaded`).
 
-- analytic: :mod:`analytic.spatial.lower.loaded` (the legs' Hessians at their platform points
-  under the statics' forces, the 3-PRS bars' consistent geometric stiffness in as many
-  beam-column segments as the FE's elements per bar, the platform's lever arms);
+- analytic: :mod:`analytic.spatial.lower.loaded` and :mod:`~analytic.spatial.lower.loaded_delta`
+  (the legs' Hessians at their platform points under the statics' forces, the bars', rods' and
+  cranks' consistent geometric stiffness in as many beam-column segments as the FE's elements
+  per bar, the rigid cross-bars' and the platform's lever arms);
 - FE: the machine's frame (:mod:`compare.models.lower_frame`) under the wrench alone, solved to
   second order, its tangent at P with the rigid links' geometric term
   (:mod:`compare.models.lower_loaded_fem`); its second-order deflection beside the linear one
   (fem's space solver has no co-rotational solve: no nonlinear deflection, as for the
   full-mobility spatial machines);
 - buckling: analytic, each compressed bar's Euler load (pinned at both ends, the smaller of its
-  two bending planes, taper included; the Tricept's tube carries no axial force); FE, the lowest
-  linearized buckling factor of the whole frame.
-
-A Delta (its parallelograms) has no loaded model yet: refused by name.
+  two bending planes, taper included; a Delta leg's first rod to go; the Tricept's tube carries no
+  axial force); FE, the lowest linearized buckling factor of the whole frame.
 """
 from __future__ import annotations
 
@@ -28,36 +27,42 @@ from numpy.typing import NDArray
 from compare.casefiles.errors import CaseError
 from compare.studies.loaded import TOLERANCE, _entry, _matrix, _number, _verdict, relative_change, relative_changes
 
-KINDS = ("3-PRS", "Tricept")
 NOTE = ("analytic: each compressed bar pinned at both ends, P_cr / |F| (null: in tension or no bar); FE: the lowest "
         "positive factor of the whole frame's linearized buckling (null: nothing compressed buckles)")
 
 
 def check_loaded(case, flag: str = "--loaded") -> None:
-    """Refuse ``--loaded`` where no loaded model of the machine exists, naming the key path."""
-    machine = case.machine
-    if machine.kind not in KINDS:
-        raise CaseError(f"{flag}: the loaded model of a {machine.kind} (its parallelograms) is not built yet: it runs "
-                        f"for a {' and a '.join(KINDS)}", "machine")
-    model = machine.model
+    """Refuse ``--loaded`` where a rigid part makes a constrained direction infinitely stiff (a
+    3-PRS bar, a Tricept tube, a Delta's rods), naming its key path."""
+    machine, model = case.machine, case.machine.model
     if machine.kind == "3-PRS":
-        for k, leg in enumerate(model.legs):
-            if leg.bar is None:
-                raise CaseError(f"machine.legs[{k}].bar: {flag} needs the bar's section (a rigid bar holds its "
-                                "platform point rigidly along the revolute axis)", f"machine.legs[{k}].bar")
-    elif model.tube is None:
-        raise CaseError(f"machine.legs[3].tube: {flag} needs the tube's section (a rigid tube holds the platform "
-                        "rigidly in the central leg's directions)", "machine.legs[3].tube")
+        parts = [(f"machine.legs[{k}].bar", leg.bar, "a rigid bar holds its platform point rigidly along the "
+                  "revolute axis") for k, leg in enumerate(model.legs)]
+    elif machine.kind == "Tricept":
+        parts = [("machine.legs[3].tube", model.tube, "a rigid tube holds the platform rigidly in the central "
+                  "leg's directions")]
+    else:
+        parts = [(f"machine.legs[{k}].parallelogram", leg.bars, "rigid rods close a rigid loop, which the FE's "
+                  "loop closure carries without geometric stiffness") for k, leg in enumerate(model.legs)]
+    for path, part, why in parts:
+        if part is None:
+            raise CaseError(f"{path}: {flag} needs the part's section ({why})", path)
 
 
 def analytic_loaded(case, analysis) -> tuple[NDArray, NDArray]:
-    """((k, 6, 6) K(F), (k, n_legs) the legs' axial forces, N, tension positive) of the analytic
-    model at the poses of ``analysis`` (a LowerAnalysis) under the case's wrench."""
+    """((k, 6, 6) K(F), (k, n_legs) the legs' axial forces, N, tension positive -- a Delta leg's
+    its two rods' together) of the analytic model at the poses of ``analysis`` (a LowerAnalysis)
+    under the case's wrench."""
     from analytic.spatial.lower.loaded import prs_loaded_stiffness, tricept_loaded_stiffness
 
     config = analysis.config
     if case.machine.kind == "3-PRS":
         out = prs_loaded_stiffness(config, case.wrench, case.fem.elements_per_bar)
+    elif case.machine.kind == "Delta":
+        from analytic.spatial.lower.loaded_delta import delta_loaded_stiffness
+
+        out = delta_loaded_stiffness(config, case.wrench, case.fem.elements_per_bar)
+        out["axial"] = out["axial"][:, 0::2] + out["axial"][:, 1::2]  # each leg's pull: its two rods'
     else:
         from analytic.spatial.chains import leg_stiffness
         from analytic.spatial.lower.tricept import central_chain
@@ -69,39 +74,54 @@ def analytic_loaded(case, analysis) -> tuple[NDArray, NDArray]:
 
 
 def bar_buckling(case, config, axial: NDArray) -> tuple[NDArray, NDArray]:
-    """((k, n_legs) Euler loads, N, NaN without a bar; (k, n_legs) P_cr / -N, NaN in tension)."""
+    """((k, n_legs) Euler loads, N, NaN without a bar; (k, n_legs) P_cr / -N, NaN in tension) --
+    a Delta leg's the first of its two rods to buckle, under the rods' own forces."""
+    from analytic.euler import euler_load, linear_law
     from analytic.spatial import loaded as spatial
 
     model = case.machine.model
+
+    def euler(bar, length):
+        Iy, Iz, _ = bar.inertias()
+        return min(euler_load(bar.E, linear_law(law.start, law.end), length, bar.count) for law in (Iy, Iz))
+
     if case.machine.kind == "Tricept":
         loads = np.concatenate([spatial.bar_buckling_loads(config.legs), np.full((len(axial), 1), np.nan)], axis=1)
-    else:
-        from analytic.euler import euler_load, linear_law
+    elif case.machine.kind == "Delta":
+        from analytic.spatial.lower.loaded_delta import rod_tensions
 
-        loads = np.full(axial.shape, np.nan)
-        for k, leg in enumerate(model.legs):
-            Iy, Iz, _ = leg.bar.inertias()
-            loads[:, k] = min(euler_load(leg.bar.E, linear_law(law.start, law.end), leg.bar_length, leg.bar.count)
-                              for law in (Iy, Iz))
-    return loads, spatial.buckling_factors(loads, axial)
+        rods = rod_tensions(config, case.wrench)
+        each = np.array([euler(bar, leg.rod_length) for leg in model.legs for bar in leg.bars])
+        factors = spatial.buckling_factors(np.broadcast_to(each, rods.shape), rods).reshape(len(rods), 3, 2)
+        first = np.argmin(np.where(np.isfinite(factors), factors, np.inf), axis=2)
+        loads = np.take_along_axis(np.broadcast_to(each.reshape(3, 2), factors.shape), first[:, :, None], 2)[:, :, 0]
+        return loads, np.take_along_axis(factors, first[:, :, None], 2)[:, :, 0]
+    else:
+        loads = np.broadcast_to(np.array([euler(leg.bar, leg.bar_length) for leg in model.legs]), axial.shape)
+    return np.array(loads), spatial.buckling_factors(loads, axial)
 
 
 def fem_joint_forces(case, frame, sol, config, index: int) -> NDArray:
     """(n_legs,) the legs' axial forces in the FE's loaded state (N, tension positive): the force
-    the spherical joint passes to the platform along the leg (the tube's: along its prismatic)."""
-    kind = case.machine.kind
+    each spherical joint passes to the platform along its bar or rod (a Delta leg: its two rods'
+    together; the Tricept's tube: along its prismatic)."""
+    kind, model = case.machine.kind, case.machine.model
     out = []
     for k in range(3):
+        if kind == "Delta":
+            A, M = config.points[f"leg{k}.platform"][index], config.points[f"leg{k}.proximal"][index]
+            u = (A - M) / np.linalg.norm(A - M)
+            out.append(sum(float(sol.constraint_force(f"leg {k + 1} rod {c} spherical joint")[:3] @ u) for c in "ab"))
+            continue
         if kind == "3-PRS":
             A, S = config.points[f"leg{k}.platform"][index], config.points[f"leg{k}.slider"][index]
         else:
-            leg = case.machine.model.legs[k]
-            A, S = config.legs.points[leg.platform_point][index], config.legs.points[f"leg{k}.joint"][index]
+            A, S = config.legs.points[model.legs[k].platform_point][index], config.legs.points[f"leg{k}.joint"][index]
         u = (A - S) / np.linalg.norm(A - S)
         out.append(float(sol.constraint_force(f"leg {k + 1} spherical joint")[:3] @ u))
     if kind == "Tricept":
         P = config.legs.points["P"][index]
-        w = (P - np.asarray(case.machine.model.centre)) / np.linalg.norm(P - np.asarray(case.machine.model.centre))
+        w = (P - np.asarray(model.centre)) / np.linalg.norm(P - np.asarray(model.centre))
         out.append(float(sol.constraint_force("central prismatic")[:3] @ w))
     return np.array(out)
 
