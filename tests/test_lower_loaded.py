@@ -207,7 +207,8 @@ def test_loaded_machines_equal_the_fe_tangent_on_more_random_machines(seed):
 @pytest.mark.slow
 def test_cli_loaded_map_of_the_shipped_3prs(tmp_path, capsys):
     """The shipped 5 x 5 slice map with --loaded: every point checked, the full-mobility JSON
-    keys, the --loaded CSV columns, FE = analytic (second-order gap) below 1e-6 everywhere."""
+    keys, the --loaded CSV columns, FE = analytic (second-order gap) below 1e-6 everywhere; --out
+    writes the loaded and buckling figures."""
     assert main([str(CASES / "3prs_workspace.yaml"), "--loaded", "--format", "json", "--quiet"]) == 0
     loaded = json.loads(capsys.readouterr().out)["loaded"]
     assert loaded["checked"] == 25 and loaded["failing"] == 0
@@ -217,6 +218,8 @@ def test_cli_loaded_map_of_the_shipped_3prs(tmp_path, capsys):
     assert main([str(CASES / "3prs_workspace.yaml"), "--loaded", "--format", "csv", "--quiet"]) == 0
     header = capsys.readouterr().out.splitlines()[0].split(",")
     assert {"loaded_change_analytic", "loaded_fem_vs_analytic", "loaded_ok", "buckling_factor_fem"} <= set(header)
+    assert main([str(CASES / "3prs_workspace.yaml"), "--loaded", "--quiet", "--out", str(tmp_path / "out")]) == 0
+    assert {"3prs_workspace_loaded.png", "3prs_workspace_buckling.png"} <= {p.name for p in (tmp_path / "out").iterdir()}
 
 
 def test_cli_refuses_loaded_with_rigid_rods_by_key_path(tmp_path, capsys):

@@ -86,8 +86,8 @@ def lower_study_job(args, case: Case) -> Job:
     if args.loaded and sweep.valid.any():  # the stiffness under the case's wrench, per point
         from compare.studies.lower_loaded_maps import study_lower_loaded, with_loaded_outputs
 
-        s["loaded"] = study_lower_loaded(sweep, progress=False if args.quiet else None)
-        sweeps = with_loaded_outputs(sweeps, s["loaded"])
+        s["loaded"], loaded = study_lower_loaded(sweep, progress=False if args.quiet else None)
+        sweeps = with_loaded_outputs(sweeps, sweep, s["loaded"], loaded, args)
     text = _render(args.format, s, sweeps.render_text, lambda: sweeps.points_csv(sweep), sweeps.render_markdown)
 
     def write(folder):
@@ -96,6 +96,8 @@ def lower_study_job(args, case: Case) -> Job:
                                              ".csv": sweeps.points_csv(sweep), ".md": sweeps.render_markdown(s)})
         if case.study.kind == "workspace":
             written.append(sweeps.plot_map(Path(folder) / f"{stem}_map.{args.plot_format}", sweep, args.plot_format))
+        if "loaded" in s:  # --loaded: the figure at 1, 2, 5, 10 times the wrench
+            written += sweeps.loaded_figures(folder)
         return written
 
     why = sweeps.FE_MISSING if sweep.fem is None and sweep.analytic is not None else \

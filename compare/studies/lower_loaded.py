@@ -141,6 +141,8 @@ class LowerLoaded:
     factors: NDArray
     fem_factor: NDArray
     notes: dict[int, str] = field(default_factory=dict)
+    nonlinear_change = None  # fem's space solver has no co-rotational solve (loaded_figure reads it)
+    fem_note = None
 
     @property
     def first_leg(self) -> NDArray:
@@ -162,9 +164,11 @@ class LowerLoaded:
         return np.where(np.isnan(self.change["fem"]) & (out == 1.0), np.nan, out)
 
 
-def lower_loaded_state(case, analysis, fem, advance=None) -> LowerLoaded:
+def lower_loaded_state(case, analysis, fem, advance=None, buckling: bool = True, scale: float = 1.0) -> LowerLoaded:
     """Both models' loaded state at the poses of ``analysis`` (LowerAnalysis) and ``fem`` (its
-    LowerFemAnalysis, linear); ``advance`` called once per FE pose (a progress bar)."""
+    LowerFemAnalysis, linear, under the case's wrench) under ``scale`` times the case's wrench
+    (the linear deflection scaled with it); ``advance`` called once per FE pose (a progress
+    bar); ``buckling`` False: no FE buckling (NaN factors)."""
     from fem.errors import SolveError
 
     from compare.models.loaded_fem import condensed_at, frame_buckling_factor, tangent_solution
@@ -172,6 +176,11 @@ def lower_loaded_state(case, analysis, fem, advance=None) -> LowerLoaded:
     from compare.studies.loaded import deflection_changes
 
     check_loaded(case)
+    linear = scale * np.asarray(fem.displacement, dtype=float)
+    if scale != 1.0:
+        from dataclasses import replace
+
+        case = replace(case, wrench=scale * np.asarray(case.wrench, dtype=float))
     config, n = analysis.config, len(analysis.poses)
     K_an, axial = analytic_loaded(case, analysis)
     loads, factors = bar_buckling(case, config, axial)
@@ -189,17 +198,18 @@ def lower_loaded_state(case, analysis, fem, advance=None) -> LowerLoaded:
         else:
             K_fe[i], d2[i] = condensed_at(sol, frame.platform, 6), sol.u[0, frame.platform]
             f_fe[i] = fem_joint_forces(case, frame, sol, config, i)
-        factor = frame_buckling_factor(build_lower_frame(case.machine.model, config, i, elements).model,
-                                       frame.platform, case.wrench)
-        fem_factor[i] = np.nan if factor is None else factor
+        if buckling:
+            factor = frame_buckling_factor(build_lower_frame(case.machine.model, config, i, elements).model,
+                                           frame.platform, case.wrench)
+            fem_factor[i] = np.nan if factor is None else factor
         if advance is not None:
             advance()
     K0 = {"analytic": analysis.stiffness, "fem": np.linalg.inv(fem.compliance)}
     K1 = {"analytic": K_an, "fem": K_fe}
     return LowerLoaded(K0, K1, {"analytic": axial, "fem": f_fe},
                        {m: relative_changes(K1[m], K0[m]) for m in K0},
-                       {"linear": np.asarray(fem.displacement), "second_order": d2},
-                       deflection_changes(d2, fem.displacement, float(case.machine.model.size)),
+                       {"linear": linear, "second_order": d2},
+                       deflection_changes(d2, linear, float(case.machine.model.size)),
                        relative_changes(K_fe, K_an), loads, factors, fem_factor, notes)
 
 

@@ -34,8 +34,9 @@ def _where(sweep, names, values, pick) -> dict[str, Any] | None:
     return {"value": float(full[i]), "index": i, "pose": dict(zip(names, map(float, sweep.poses[i])))}
 
 
-def study_lower_loaded(sweep, tolerance: float = TOLERANCE, progress: bool | None = False) -> dict[str, Any]:
-    """JSON ``loaded`` of a lower-mobility trajectory or map summary (module docstring)."""
+def study_lower_loaded(sweep, tolerance: float = TOLERANCE, progress: bool | None = False):
+    """(JSON ``loaded`` of a lower-mobility trajectory or map summary (module docstring), the
+    :class:`~compare.studies.lower_loaded.LowerLoaded` of the valid points)."""
     from compare.models.lower import LowerMobilityModel
     from compare.outputs.progress import Progress
 
@@ -75,13 +76,15 @@ def study_lower_loaded(sweep, tolerance: float = TOLERANCE, progress: bool | Non
                                   "first_leg": [None if not np.isfinite(v) or v == 0 else int(v) for v in first]},
                        "smallest": {"analytic": smallest, "fem": _where(sweep, names, s.fem_factor, np.nanargmin)},
                        "fem_note": None, "note": NOTE}
-    return out
+    return out, s
 
 
-def with_loaded_outputs(sweeps, loaded: dict[str, Any]):
+def with_loaded_outputs(sweeps, sweep, loaded: dict[str, Any], state, args):
     """The study's renderers (:mod:`compare.studies.lower_sweep`'s render_text, render_markdown,
-    points_csv, plot_map) with the ``loaded`` blocks appended to the text and Markdown and the
-    ``--loaded`` columns to the points CSV (:func:`compare.studies.loaded_maps.with_loaded_columns`)."""
+    points_csv, plot_map) with the ``loaded`` blocks appended to the text and Markdown, the
+    ``--loaded`` columns to the points CSV (:func:`compare.studies.loaded_maps.with_loaded_columns`)
+    and ``loaded_figures(folder)`` (:func:`write_lower_loaded_figures` of ``sweep`` and ``state``;
+    ``args``: the command line's plot format and quiet)."""
     from types import SimpleNamespace
 
     from compare.outputs.table import render_blocks_markdown, render_blocks_text
@@ -94,6 +97,43 @@ def with_loaded_outputs(sweeps, loaded: dict[str, Any]):
         return (sweeps.render_markdown(s).rstrip("\n") + "\n\n"
                 + render_blocks_markdown(loaded_blocks(s), "Stiffness under the case's wrench"))
 
+    def figures(folder):
+        return write_lower_loaded_figures(folder, sweep, state, args.plot_format, progress=False if args.quiet else None)
+
     return SimpleNamespace(render_text=text, render_markdown=markdown, plot_map=sweeps.plot_map,
-                           points_csv=lambda sweep: with_loaded_columns(sweeps.points_csv(sweep), loaded),
-                           FE_MISSING=sweeps.FE_MISSING)
+                           points_csv=lambda swept: with_loaded_columns(sweeps.points_csv(swept), loaded),
+                           loaded_figures=figures, FE_MISSING=sweeps.FE_MISSING)
+
+
+class _Sweep:
+    """A LowerSweep as :mod:`compare.studies.loaded_figure` reads a sweep (``full``)."""
+
+    def __init__(self, sweep):
+        self.case, self.valid, self.poses = sweep.case, sweep.valid, sweep.poses
+
+    def full(self, values):
+        return _full(self, values)
+
+
+def write_lower_loaded_figures(folder, sweep, state, plot_format: str = "png", tolerance: float = TOLERANCE,
+                               progress: bool | None = False):
+    """``<stem>_loaded.<fmt>`` (a map's also ``<stem>_buckling.<fmt>``) of
+    :mod:`compare.studies.loaded_figure`: the loaded state at 1, 2, 5, 10 times the wrench (the
+    higher levels without the FE's buckling, which scales as 1 / lambda)."""
+    from pathlib import Path
+
+    from compare.outputs.figures import save
+    from compare.outputs.progress import Progress
+    from compare.studies.loaded_figure import LOAD_FACTORS, figure_buckling_map, figure_maps, figure_path
+
+    levels = {1.0: state}
+    with Progress(int(sweep.valid.sum()) * (len(LOAD_FACTORS) - 1), "FE loaded state, the figure's load levels",
+                  enabled=progress) as bar:
+        for f in LOAD_FACTORS[1:]:
+            levels[f] = lower_loaded_state(sweep.case, sweep.analytic, sweep.fem, bar.advance, False, f)
+    view, stem = _Sweep(sweep), sweep.case.path.stem if sweep.case.path else "study"
+    out = Path(folder)
+    if sweep.case.study.kind == "trajectory":
+        return [save(figure_path(view, levels, state, tolerance), out / f"{stem}_loaded.{plot_format}", plot_format)]
+    return [save(figure_maps(view, levels, tolerance), out / f"{stem}_loaded.{plot_format}", plot_format),
+            save(figure_buckling_map(view, state), out / f"{stem}_buckling.{plot_format}", plot_format)]
