@@ -31,14 +31,26 @@ NOTE = ("analytic: each compressed bar pinned at both ends, P_cr / |F| (null: in
         "positive factor of the whole frame's linearized buckling (null: nothing compressed buckles)")
 
 
+def machine_kind(case) -> tuple[str, Any]:
+    """("3-PRS", "Delta" or "Tricept", the analytic machine) of a lower-mobility case (through
+    :class:`compare.models.lower.LowerMobilityModel`)."""
+    from analytic.spatial.lower import DeltaMachine, PRSMachine
+
+    from compare.models.lower import LowerMobilityModel
+
+    model = LowerMobilityModel(case).model
+    return ("3-PRS" if isinstance(model, PRSMachine) else "Delta" if isinstance(model, DeltaMachine)
+            else "Tricept"), model
+
+
 def check_loaded(case, flag: str = "--loaded") -> None:
     """Refuse ``--loaded`` where a rigid part makes a constrained direction infinitely stiff (a
     3-PRS bar, a Tricept tube, a Delta's rods), naming its key path."""
-    machine, model = case.machine, case.machine.model
-    if machine.kind == "3-PRS":
+    kind, model = machine_kind(case)
+    if kind == "3-PRS":
         parts = [(f"machine.legs[{k}].bar", leg.bar, "a rigid bar holds its platform point rigidly along the "
                   "revolute axis") for k, leg in enumerate(model.legs)]
-    elif machine.kind == "Tricept":
+    elif kind == "Tricept":
         parts = [("machine.legs[3].tube", model.tube, "a rigid tube holds the platform rigidly in the central "
                   "leg's directions")]
     else:
@@ -56,9 +68,10 @@ def analytic_loaded(case, analysis) -> tuple[NDArray, NDArray]:
     from analytic.spatial.lower.loaded import prs_loaded_stiffness, tricept_loaded_stiffness
 
     config = analysis.config
-    if case.machine.kind == "3-PRS":
+    kind, model = machine_kind(case)
+    if kind == "3-PRS":
         out = prs_loaded_stiffness(config, case.wrench, case.fem.elements_per_bar)
-    elif case.machine.kind == "Delta":
+    elif kind == "Delta":
         from analytic.spatial.lower.loaded_delta import delta_loaded_stiffness
 
         out = delta_loaded_stiffness(config, case.wrench, case.fem.elements_per_bar)
@@ -67,7 +80,6 @@ def analytic_loaded(case, analysis) -> tuple[NDArray, NDArray]:
         from analytic.spatial.chains import leg_stiffness
         from analytic.spatial.lower.tricept import central_chain
 
-        model = case.machine.model
         K_central = leg_stiffness(central_chain(config), config.legs.points["P"], model.size)
         out = tricept_loaded_stiffness(config, case.wrench, K_central)
     return out["stiffness"], out["axial"]
@@ -79,15 +91,15 @@ def bar_buckling(case, config, axial: NDArray) -> tuple[NDArray, NDArray]:
     from analytic.euler import euler_load, linear_law
     from analytic.spatial import loaded as spatial
 
-    model = case.machine.model
+    kind, model = machine_kind(case)
 
     def euler(bar, length):
         Iy, Iz, _ = bar.inertias()
         return min(euler_load(bar.E, linear_law(law.start, law.end), length, bar.count) for law in (Iy, Iz))
 
-    if case.machine.kind == "Tricept":
+    if kind == "Tricept":
         loads = np.concatenate([spatial.bar_buckling_loads(config.legs), np.full((len(axial), 1), np.nan)], axis=1)
-    elif case.machine.kind == "Delta":
+    elif kind == "Delta":
         from analytic.spatial.lower.loaded_delta import rod_tensions
 
         rods = rod_tensions(config, case.wrench)
@@ -105,7 +117,7 @@ def fem_joint_forces(case, frame, sol, config, index: int) -> NDArray:
     """(n_legs,) the legs' axial forces in the FE's loaded state (N, tension positive): the force
     each spherical joint passes to the platform along its bar or rod (a Delta leg: its two rods'
     together; the Tricept's tube: along its prismatic)."""
-    kind, model = case.machine.kind, case.machine.model
+    kind, model = machine_kind(case)
     out = []
     for k in range(3):
         if kind == "Delta":
@@ -182,13 +194,14 @@ def lower_loaded_state(case, analysis, fem, advance=None, buckling: bool = True,
 
         case = replace(case, wrench=scale * np.asarray(case.wrench, dtype=float))
     config, n = analysis.config, len(analysis.poses)
+    model = machine_kind(case)[1]
     K_an, axial = analytic_loaded(case, analysis)
     loads, factors = bar_buckling(case, config, axial)
     K_fe, d2 = np.full((n, 6, 6), np.nan), np.full((n, 6), np.nan)
     f_fe, fem_factor, notes = np.full(axial.shape, np.nan), np.full(n, np.nan), {}
     elements = case.fem.elements_per_bar
     for i in range(n):  # one frame per pose
-        frame = build_lower_frame(case.machine.model, config, i, elements)
+        frame = build_lower_frame(model, config, i, elements)
         loads_i = np.zeros(frame.model.n_dof)
         loads_i[6 * frame.platform: 6 * frame.platform + 6] = case.wrench
         try:
@@ -199,7 +212,7 @@ def lower_loaded_state(case, analysis, fem, advance=None, buckling: bool = True,
             K_fe[i], d2[i] = condensed_at(sol, frame.platform, 6), sol.u[0, frame.platform]
             f_fe[i] = fem_joint_forces(case, frame, sol, config, i)
         if buckling:
-            factor = frame_buckling_factor(build_lower_frame(case.machine.model, config, i, elements).model,
+            factor = frame_buckling_factor(build_lower_frame(model, config, i, elements).model,
                                            frame.platform, case.wrench)
             fem_factor[i] = np.nan if factor is None else factor
         if advance is not None:
@@ -209,7 +222,7 @@ def lower_loaded_state(case, analysis, fem, advance=None, buckling: bool = True,
     return LowerLoaded(K0, K1, {"analytic": axial, "fem": f_fe},
                        {m: relative_changes(K1[m], K0[m]) for m in K0},
                        {"linear": linear, "second_order": d2},
-                       deflection_changes(d2, linear, float(case.machine.model.size)),
+                       deflection_changes(d2, linear, float(model.size)),
                        relative_changes(K_fe, K_an), loads, factors, fem_factor, notes)
 
 
