@@ -38,13 +38,21 @@ def lower_pose_job(args, case: Case) -> Job:
     from compare.studies import lower_dynamics as dynamics
     from compare.studies import lower_report as reports
 
-    _refuse_flags(args, ("loaded",))
     if args.modes:
         dynamics.require_masses(case)
+    if args.loaded:
+        from compare.studies.lower_loaded import check_loaded
+
+        check_loaded(case)
     result = reports.run_lower(case, views=bool(args.out))
     report = reports.build_lower_report(result)
     if args.modes:
         report["modes"] = dynamics.pose_modes(result, args.modes)
+    if args.loaded:  # the stiffness under the case's wrench (compare.studies.lower_loaded)
+        from compare.studies.lower_loaded import pose_lower_loaded, with_loaded_text
+
+        report["loaded"] = pose_lower_loaded(result)
+        reports = with_loaded_text(reports)
     render_text, render_csv, render_markdown = dynamics.pose_renderers(reports)
     text = _render(args.format, report, render_text, lambda: render_csv(report), render_markdown)
 
@@ -78,6 +86,10 @@ def lower_study_job(args, case: Case) -> Job:
 
     if args.modes:
         dynamics.require_masses(case)
+    if args.loaded:
+        from compare.studies.lower_loaded import check_loaded
+
+        check_loaded(case)
     if args.out and case.study.kind == "trajectory":
         case.limits.refuse("vtk_frames", len(case.study.poses), "the VTK series --out writes (one frame per point)",
                            "trajectory")
@@ -88,6 +100,11 @@ def lower_study_job(args, case: Case) -> Job:
 
         with Progress(int(sweep.valid.sum()), "FE modes", enabled=False if args.quiet else None) as bar:
             s["modes"] = dynamics.sweep_lowest(sweep, bar.advance)
+    if args.loaded and sweep.valid.any():  # the stiffness under the case's wrench, per point
+        from compare.studies.lower_loaded_maps import study_lower_loaded, with_loaded_outputs
+
+        s["loaded"], loaded = study_lower_loaded(sweep, progress=False if args.quiet else None)
+        sweeps = with_loaded_outputs(sweeps, sweep, s["loaded"], loaded, args)
     render_text, render_csv, render_markdown = dynamics.sweep_renderers(sweeps, sweep)
     text = _render(args.format, s, render_text, lambda: render_csv(s), render_markdown)
 
@@ -104,6 +121,8 @@ def lower_study_job(args, case: Case) -> Job:
 
             written.append(save(figure_modes(sweep, s["modes"]), Path(folder) / f"{stem}_modes.{args.plot_format}",
                                 args.plot_format))
+        if "loaded" in s:  # --loaded: the figure at 1, 2, 5, 10 times the wrench
+            written += sweeps.loaded_figures(folder)
         return written
 
     why = sweeps.FE_MISSING if sweep.fem is None and sweep.analytic is not None else \
