@@ -1,7 +1,8 @@
 """Linearized buckling of a frame model: load factors and mode shapes, plane and space alike.
 
-The axial forces N of one load case's linear solve give the geometric stiffness K_G(N)
-(:mod:`fem.geometric`, :mod:`fem.space.geometric`); the load factors lambda and the mode shapes
+The forces of one load case's linear solve -- the members' axial forces N, the chord springs'
+and the rigid links' forces -- give the geometric stiffness K_G (:mod:`fem.geometric`,
+:mod:`fem.space.geometric`; :func:`geometric_stiffness`); the load factors lambda and the mode shapes
 phi solve K_r phi = -lambda K_Gr phi on the constrained system (K_r = T^T K T, K_Gr = T^T K_G T,
 :mod:`fem.constraints`): the loads times lambda make K + lambda K_G singular.  As the modes
 (:mod:`fem.modal`), it is solved in its inverse form, -K_Gr phi = mu K_r phi with mu = 1 / lambda
@@ -101,7 +102,8 @@ class BucklingSolution:
 
 
 def check_compression(N: NDArray, N_springs: NDArray, case: int) -> None:
-    """A ModelError naming load case ``case`` when no beam and no spring is in compression."""
+    """A ModelError naming load case ``case`` when no beam and no spring (nor rigid link: their
+    axial forces with the springs', tension positive) is in compression."""
     forces = np.concatenate([np.ravel(N), np.ravel(N_springs)])
     scale = float(np.max(np.abs(forces))) if forces.size else 0.0
     if not (scale > 0 and np.any(forces < -COMPRESSION_TOL * scale)):
@@ -171,12 +173,29 @@ def _eigen(Kr: sp.csc_matrix, Gr: sp.csc_matrix, n_modes: int) -> tuple[NDArray,
     return mu, phi
 
 
-def buckling(model, n_modes: int, load_case: int, dim, extra_geometric=None) -> BucklingSolution:
+def geometric_stiffness(model, solution, case: int, dim, rigid_links: bool = True) -> tuple[sp.spmatrix, NDArray]:
+    """The global geometric stiffness (n_dof, n_dof) of ``model`` under the forces of load case
+    ``case`` of ``solution``: the beams' and chord springs' K_G of their axial forces
+    (``dim.geometric_matrix``) plus, with ``rigid_links`` (the default), the rigid links' from
+    their link forces (:func:`fem.geometric.rigid_link_geometric`); and the beams' local K_G
+    (m, p, p)."""
+    from .geometric import rigid_link_geometric
+
+    K_G, local = dim.geometric_matrix(model, solution.beams, *dim.axial_forces(solution, case))
+    if rigid_links:
+        K_G = K_G + rigid_link_geometric(model, solution, case)
+    return K_G, local
+
+
+def buckling(model, n_modes: int, load_case: int, dim, extra_geometric=None,
+             rigid_links: bool = True) -> BucklingSolution:
     """Linearized buckling of ``model`` under load case ``load_case`` (the module docstring),
     for the plane and the space solver alike (``dim``: its :class:`fem.dimension.Dimension`).
+    K_G is :func:`geometric_stiffness`'s: the members', the chord springs' and (``rigid_links``
+    True, the default) the rigid links'; ``rigid_links=False`` leaves the links' out (the
+    solver's factors before it had them: a compressed rigid lever then buckles nothing).
     ``extra_geometric`` (optional): a function of the linear solution giving an (n_dof, n_dof)
-    geometric stiffness added to the members' K_G (a caller's term the solver has not, e.g. the
-    rigid links' from their forces).
+    geometric stiffness added to it (a caller's term the solver has not).
 
     Raises
     ------
@@ -192,8 +211,13 @@ def buckling(model, n_modes: int, load_case: int, dim, extra_geometric=None) -> 
     case = check_case(load_case, model.n_cases())
     linear = dim.solve(model, None, True)
     N, N_links = dim.axial_forces(linear, case)
-    check_compression(N, N_links[[k for k, *_ in dim.chords(model)]], case)
-    K_G, _ = dim.geometric_matrix(model, linear.beams, N, N_links)
+    others = N_links[[k for k, *_ in dim.chords(model)]]
+    if rigid_links:
+        from .geometric import rigid_link_axial_forces
+
+        others = np.concatenate([others, rigid_link_axial_forces(model, linear, case)])
+    check_compression(N, others, case)
+    K_G, _ = geometric_stiffness(model, linear, case, dim, rigid_links)
     if extra_geometric is not None:
         K_G = K_G + extra_geometric(linear)
     K, _, _ = dim.stiffness(model)

@@ -114,23 +114,25 @@ class Builder:
         return self._add(label, "mpc", nodes, [cons.Equation(s, ms, g)])
 
     def solve(self, loads: np.ndarray | None = None, check: bool = True, geometric: bool = False,
-              tol: float | None = None):
+              tol: float | None = None, rigid_links: bool = True):
         """Assemble and solve all load cases on one factorization (:func:`fem.solve.solve`; in space
         :func:`fem.space.solution.solve`).  ``geometric=True``: the second-order solve
         (K + K_G(N)) u = f with each case's converged axial forces N, its end forces including
-        K_G u (:mod:`fem.second_order`; ``tol``: the relative change of N at which it stops)."""
+        K_G u (:mod:`fem.second_order`; ``tol``: the relative change of N at which it stops;
+        ``rigid_links=False``: without the rigid links' geometric stiffness)."""
         if geometric:
             from .second_order import second_order_solve
 
-            return second_order_solve(self, loads, tol, self.dimension())
+            return second_order_solve(self, loads, tol, self.dimension(), rigid_links=rigid_links)
         return self._solve(loads, check)
 
-    def buckling(self, n_modes: int = 6, load_case: int = 0):
+    def buckling(self, n_modes: int = 6, load_case: int = 0, rigid_links: bool = True):
         """The lowest ``n_modes`` linearized buckling load factors and mode shapes of load case
-        ``load_case``, a :class:`fem.buckling.BucklingSolution`; see :mod:`fem.buckling`."""
+        ``load_case``, a :class:`fem.buckling.BucklingSolution`; see :mod:`fem.buckling`
+        (``rigid_links=False``: without the rigid links' geometric stiffness)."""
         from .buckling import buckling
 
-        return buckling(self, n_modes, load_case, self.dimension())
+        return buckling(self, n_modes, load_case, self.dimension(), rigid_links=rigid_links)
 
     def load_matrix(self) -> np.ndarray:
         """(n_dof, n_cases) nodal loads; cases 0..max of the subclass's ``n_cases()`` (a missing

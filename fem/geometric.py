@@ -30,12 +30,21 @@ loads along it).  A beam with released ends gets T^T K_G T, T the static shape o
 string stiffness N / L (I - e e^T) of its chord.
 
 Springs: a translational spring between two distinct nodes, along the line that joins them,
-carrying N (k times its elongation), has the string stiffness N / L (I - e e^T) of its chord on
+carrying N (k times its elongation, tension positive whichever way the spring's direction
+points: :func:`chord_tension`), has the string stiffness N / L (I - e e^T) of its chord on
 the nodes' translations (:func:`chord_geometric`).  A rotational spring, a spring to the ground
 or one between coincident nodes has no chord: no K_G.
 
-Rigid links, revolutes and prismatic joints carry forces but get no geometric stiffness here: a
-compressed leg modelled as a rigid link shows no P-Delta (model it as a stiff beam to see it).
+Rigid links (:func:`rigid_link_geometric`): the slave s of a link from master m follows
+u_s = u_m + (R(theta_m) - I) r, r = x_s - x_m, whose second-order part turns the force f the link
+exerts on s into a stiffness on the master's rotations, the Hessian of -f . (R(theta) - I) r:
+-(f . r) in the plane (d^2 (R r) / dtheta^2 = -r), (f r^T + r f^T) / 2 - (f . r) I in space (the
+rotation vector's second-order part theta x (theta x r) / 2, symmetrized).  It is the term the
+co-rotational solve's exact constraint map carries (:mod:`fem.corotational_constraints`) at its
+first step: a compressed rigid lever (f . r > 0) softens the master's rotation by f . r, so a
+column with a rigid extension buckles at tan(k L) = 1 / (k a), not at the bare column's load.
+Revolutes, sphericals, prismatic and cylindrical joints join coincident nodes (no arm): no K_G
+(a prismatic joint's direction keeps its initial global one, as in the co-rotational solve).
 """
 from __future__ import annotations
 
@@ -136,12 +145,28 @@ def shear_ratio(model, beams) -> NDArray[np.float64]:
 def axial_forces(solution, case: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The axial forces of load case ``case`` of a plane solution: per beam the mean of its end
     values (N, tension positive; the elastic end forces, span loads included) (m,), and per
-    spring its force (n_springs,)."""
+    spring its force (n_springs,), a chord spring's tension positive whichever way its
+    direction points (:func:`chord_tension`)."""
     u_local = np.einsum("mab,mb->ma", solution.beams.R, solution.element_displacements[case])
     q = np.einsum("mab,mb->ma", solution.beams.K_local, u_local)
     if solution.fixed_end is not None:
         q = q + solution.fixed_end[case]
-    return 0.5 * (q[:, 3] - q[:, 0]), solution.spring_forces[case]
+    model = solution.model
+    found = chords(model)
+    return 0.5 * (q[:, 3] - q[:, 0]), chord_tension(model, found, [model.springs[k][3] for k, _, _ in found],
+                                                    solution.spring_forces[case])
+
+
+def chord_tension(model, found: list[tuple[int, int, int]], directions: list, forces: NDArray) -> NDArray[np.float64]:
+    """``forces`` (n_links,) -- k times the elongation along each spring's own direction -- with the
+    chords ``found`` ((link, i, j), ``directions`` theirs) made tension positive: negated where the
+    direction points from j to i (the force is then positive when the spring is shortened)."""
+    out = np.array(forces, dtype=float, copy=True)
+    coords = np.asarray(model.nodes, dtype=float)
+    for (k, i, j), d in zip(found, directions):
+        if float(np.dot(d, coords[j] - coords[i])) < 0.0:
+            out[k] = -out[k]
+    return out
 
 
 def chords(model) -> list[tuple[int, int, int]]:
@@ -178,3 +203,59 @@ def chord_group(nodes, found: list[tuple[int, int, int]], N_links: NDArray, dofs
     d = coords.shape[1]
     dofs = np.concatenate([dofs_per_node * i[:, None] + np.arange(d), dofs_per_node * j[:, None] + np.arange(d)], axis=1)
     return chord_geometric(np.asarray(N_links)[k], coords[j] - coords[i]), dofs
+
+
+# ------------------------------------------------------------------------- rigid links (plane and space)
+def rigid_links(model) -> list[tuple[str, int, int]]:
+    """(name, master, slave) of the rigid links of a plane or space model."""
+    return [(c.name, c.nodes[0], c.nodes[-1]) for c in model.constraints if c.kind == "rigid_link"]
+
+
+def rigid_link_forces(model, solution, case: int = 0) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The forces f (k, d) the rigid links of ``model`` exert on their slaves in load case ``case``
+    of ``solution`` (its multipliers, N) and their offsets r = x_s - x_m (k, d), m; d = 2 in the
+    plane, 3 in space (the order of :func:`rigid_links`)."""
+    nodes = np.asarray(model.nodes, dtype=float)
+    d = nodes.shape[1]
+    found = rigid_links(model)
+    f = np.array([solution.constraint_force(name, case)[:d] for name, _, _ in found]).reshape(-1, d)
+    r = np.array([nodes[s] - nodes[m] for _, m, s in found]).reshape(-1, d)
+    return f, r
+
+
+def rigid_link_axial_forces(model, solution, case: int = 0) -> NDArray[np.float64]:
+    """(k,) each rigid link's force along its offset, tension positive (-f . r / |r|, N; 0 for a
+    link between coincident nodes): what :func:`fem.buckling.check_compression` counts."""
+    f, r = rigid_link_forces(model, solution, case)
+    length = np.linalg.norm(r, axis=1)
+    return np.where(length > 0, -np.einsum("kd,kd->k", f, r) / np.where(length > 0, length, 1.0), 0.0)
+
+
+def rigid_link_geometric(model, solution, case: int = 0) -> sp.csr_matrix:
+    """(n_dof, n_dof) the rigid links' geometric stiffness under the link forces of load case
+    ``case`` of ``solution`` (the module docstring), on each master's rotations: -(f . r) in the
+    plane, (f r^T + r f^T) / 2 - (f . r) I in space (f the force on the slave, r = x_s - x_m).
+
+    >>> from fem import FrameModel
+    >>> m = FrameModel(); a, b = m.add_node(0.0, 0.0), m.add_node(0.0, 2.0)
+    >>> _ = m.fix(a, ("uy", "uz")); _ = m.add_ground_spring(a, 1e3); _ = m.rigid_link(a, b)
+    >>> m.add_load(b, 0.0, -5.0)
+    >>> float(rigid_link_geometric(m, m.solve())[2, 2])      # -(f . r) = -(5 * 2): the lever pushed down
+    -10.0
+    """
+    n = model.n_dof
+    f, r = rigid_link_forces(model, solution, case)
+    if len(f) == 0:
+        return sp.csr_matrix((n, n))
+    d = f.shape[1]
+    masters = np.array([m for _, m, _ in rigid_links(model)], dtype=int)
+    fr = np.einsum("kd,kd->k", f, r)
+    if d == 2:
+        blocks, dofs = -fr[:, None, None], (3 * masters + 2)[:, None]
+    else:
+        blocks = 0.5 * (f[:, :, None] * r[:, None, :] + r[:, :, None] * f[:, None, :]) - fr[:, None, None] * np.eye(3)
+        dofs = 6 * masters[:, None] + np.arange(3, 6)
+    p = dofs.shape[1]
+    rows = np.repeat(dofs, p, axis=1).ravel()
+    cols = np.tile(dofs, (1, p)).ravel()
+    return sp.csr_matrix((blocks.ravel(), (rows, cols)), shape=(n, n))

@@ -1,7 +1,10 @@
 """The second-order static solve: (K + K_G(N)) u = f with N the axial forces of u itself.
 
-The linear solve gives u_0 and its axial forces N_0; then u_(k+1) solves (K + K_G(N(u_k))) u = f
-on the constrained system, until the axial forces stop changing (max |N_(k+1) - N_k| at most
+K_G is :func:`fem.buckling.geometric_stiffness`'s: the members' and chord springs' from their
+axial forces and, by default, the rigid links' from their link forces (the multipliers of the
+same solve; ``rigid_links=False`` leaves them out).  The linear solve gives u_0 and its forces
+N_0; then u_(k+1) solves (K + K_G(N(u_k))) u = f on the constrained system, until the axial
+forces (the links' among them) stop changing (max |N_(k+1) - N_k| at most
 ``tol`` of the largest |N|, or -- the rounding floor -- when the change, already below
 :data:`FLOOR` of the largest |N|, stops falling: a contracting fixed point shrinks its change
 every iteration, so a change that no longer shrinks at that level is the solve's own rounding,
@@ -44,8 +47,10 @@ def second_order(model, linear, K, equations: list, owners: list[str], axial_of,
     ----------
     linear : Solution or SpaceSolution     the linear solve (its loads, element arrays, span loads)
     K : (n_dof, n_dof) sparse              the elastic stiffness
-    axial_of : callable (solution, case) -> (N (m,), N_springs (n,))
-    geometric_of : callable (N, N_springs) -> (K_G (n_dof, n_dof) sparse, K_G local (m, p, p))
+    axial_of : callable (solution, case) -> tuple of arrays, the forces whose change stops the
+        iteration (N (m,), N_springs (n,), ...)
+    geometric_of : callable (solution, case) -> (K_G (n_dof, n_dof) sparse, K_G local (m, p, p)),
+        the solution an iterate (its u and multipliers)
     names, balanced : the DOF names and balanced stiffness (:func:`fem.solve.constrained_solve`)
 
     Returns
@@ -77,18 +82,20 @@ def second_order(model, linear, K, equations: list, owners: list[str], axial_of,
         N = np.concatenate(axial_of(state, c))
         previous = np.inf
         for k in range(1, max_iter + 1):
-            K_G, K_G_local = geometric_of(*axial_of(state, c))
+            K_G, K_G_local = geometric_of(state, c)
             u, _, lam_c, _, res, Kr, _ = constrained_solve(model, K + K_G, F[:, [c]], equations, owners, False, names,
                                                            balanced)
             _, ratio = sparse_factor(Kr)
             if Kr.shape[0] and not ratio.min() >= PIVOT_TOL:
                 raise SolveError(f"second-order solve: load case {c} is at or beyond a buckling load (K + K_G is not "
-                                 "positive definite under its axial forces): buckling(load_case="
-                                 f"{c}) gives the factor; reduce the loads below it")
+                                 f"positive definite under the axial forces of iteration {k}): buckling(load_case="
+                                 f"{c}) gives the factor of its linear forces (the forces that grow with the "
+                                 "deflection can reach the limit below it); reduce the loads")
             if res.max() > RESIDUAL_TOL:
                 raise SolveError(f"second-order solve: load case {c}: backward error {res.max():.3g} > {RESIDUAL_TOL:g}")
             u_c = np.broadcast_to(u.T.reshape(1, *linear.u.shape[1:]), linear.u.shape)
-            state = replace(linear, u=np.ascontiguousarray(u_c))
+            lam_all = np.broadcast_to(lam_c[:, 0], linear.multipliers.shape)
+            state = replace(linear, u=np.ascontiguousarray(u_c), multipliers=np.ascontiguousarray(lam_all))
             N_new = np.concatenate(axial_of(state, c))
             change = float(np.max(np.abs(N_new - N))) if N.size else 0.0
             N = N_new
@@ -106,17 +113,27 @@ def second_order(model, linear, K, equations: list, owners: list[str], axial_of,
                    geometric=np.stack(local), iterations=iterations)
 
 
-def second_order_solve(model, loads: NDArray | None, tol: float | None, dim, max_iter: int = MAX_ITERATIONS):
+def second_order_solve(model, loads: NDArray | None, tol: float | None, dim, max_iter: int = MAX_ITERATIONS,
+                       rigid_links: bool = True):
     """The second-order solve of ``model`` (the module docstring), plane or space (``dim``: its
     :class:`fem.dimension.Dimension`): a solution of the model's kind whose end forces include
-    K_G u."""
+    K_G u.  ``rigid_links`` (default True): the rigid links' geometric stiffness in K_G (False:
+    the members' and springs' alone, the solve before it had them)."""
+    from .buckling import geometric_stiffness
+    from .geometric import rigid_link_forces
+
     dim.check(model)
     tol = check_tol(tol)
     linear = dim.solve(model, loads, True)
     K, _, _ = dim.stiffness(model)
     equations, owners = dim.equations(model, linear)
-    return second_order(model, linear, K, equations, owners, dim.axial_forces,
-                        lambda N, N_links: dim.geometric_matrix(model, linear.beams, N, N_links), dim.names,
+
+    def forces(state, case):
+        out = dim.axial_forces(state, case)
+        return out + (rigid_link_forces(model, state, case)[0].ravel(),) if rigid_links else out
+
+    return second_order(model, linear, K, equations, owners, forces,
+                        lambda state, case: geometric_stiffness(model, state, case, dim, rigid_links), dim.names,
                         dim.balanced, tol, max_iter)
 
 

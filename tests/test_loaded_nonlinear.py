@@ -149,7 +149,11 @@ def test_second_order_solve_stops_at_its_rounding_floor_not_at_the_iteration_lim
     iterations and be refused as "close to its buckling load" (its buckling factor is ~18).  Now
     it stops, and its u is the fixed point: (K + K_G(N(u))) u = f solved once more from its own
     axial forces gives u back to 1e-8 (fem's own pieces, but no stopping rule).  The stall is
-    rounding, so the point is taken as the study takes it (its analysis over all 49 points)."""
+    rounding, so the point is taken as the study takes it (its analysis over all 49 points).
+    Solved without the rigid links' geometric stiffness (``rigid_links=False``, the solve this
+    was measured on): with the platform's lever term the frame buckles at 5.0 times the wrench,
+    not 18, and at 2 times it the second-order solve refuses the point (its iterates turn K + K_G
+    indefinite, under-relaxed ones too)."""
     from analytic.spatial.model import analyze_spatial_machine
     from compare.models.spatial_frame import build_spatial_frame
 
@@ -159,7 +163,7 @@ def test_second_order_solve_stops_at_its_rounding_floor_not_at_the_iteration_lim
     model, P = frame.model, frame.nodes["P"]
     F = np.zeros((model.n_dof, 1))
     F[6 * P: 6 * P + 6, 0] = 2 * np.asarray(case.wrench)
-    sol = model.solve(F, geometric=True)
+    sol = model.solve(F, geometric=True, rigid_links=False)
     assert sol.iterations[0] < 30
     dim = model.dimension()
     K, _, _ = dim.stiffness(model)

@@ -6,13 +6,10 @@ wrench at P alone, solved to second order (``FrameModel.solve(geometric=True)``:
 the linear solve's axial forces N(W) in K + K_G(N), the first-order tangent in the load that
 the analytic loaded model (:mod:`analytic.planar.loaded`) computes -- condensed at P.
 
-The fem solver gives rigid links no geometric stiffness (:mod:`fem.geometric`), but the
-platform's links carry the legs' forces and turn with the platform: the second-order term of a
-link from master m to slave s, u_s = u_m + (R(theta_m) - I)(x_s - x_m), under the force f the
-link exerts on s, is -f . (x_s - x_m) on theta_m theta_m (d^2 (R r) / dtheta^2 = -r).  It is
-added here from the FE's own link forces (its multipliers), on every rigid link of the frame,
-before the condensation: without it the FE's tangent would miss the lever-arm term of the
-rigid platform (and of a rigid crank).
+The rigid links' geometric stiffness -- the platform's links carry the legs' forces and turn
+with the platform, the lever-arm term of the rigid platform and of a rigid crank -- is fem's
+own (:func:`fem.geometric.rigid_link_geometric`, in ``model.buckling`` and the second-order
+solve by default): it is not added again here.
 """
 from __future__ import annotations
 
@@ -32,50 +29,32 @@ from compare.models.described_fem import build_machine_frame, translational_stif
 
 def rigid_link_geometric(model, sol, case: int = 0) -> sp.csr_matrix:
     """(n_dof, n_dof) the rigid links' geometric stiffness under the link forces f of load case
-    ``case`` of ``sol`` (the module docstring), plane or space: on each master's rotations,
-    -f . r in the plane, (f r^T + r f^T) / 2 - (f . r) I in space (r = x_s - x_m; the Hessian of
-    f . (theta x (theta x r)) / 2)."""
-    nodes = np.asarray(model.nodes, dtype=float)
-    d = nodes.shape[1]
-    per_node = 3 if d == 2 else 6
-    rows, cols, values = [], [], []
-    for c in model.constraints:
-        if c.kind != "rigid_link":
-            continue
-        master, slave = c.nodes[0], c.nodes[-1]
-        f = sol.constraint_force(c.name, case)[:d]
-        r = nodes[slave] - nodes[master]
-        if d == 2:
-            block, dofs = np.array([[-float(f @ r)]]), [per_node * master + 2]
-        else:
-            block = 0.5 * (np.outer(f, r) + np.outer(r, f)) - float(f @ r) * np.eye(3)
-            dofs = list(per_node * master + np.arange(3, 6))
-        for a, i in enumerate(dofs):
-            for b, j in enumerate(dofs):
-                rows.append(i)
-                cols.append(j)
-                values.append(block[a, b])
-    n = model.n_dof
-    return sp.csr_matrix((values, (rows, cols)), shape=(n, n))
+    ``case`` of ``sol``, plane or space: fem's :func:`fem.geometric.rigid_link_geometric` (on each
+    master's rotations, -f . r in the plane, (f r^T + r f^T) / 2 - (f . r) I in space, r = x_s -
+    x_m), which fem's buckling and second-order solve already include."""
+    from fem.geometric import rigid_link_geometric as links
+
+    return links(model, sol, case)
 
 
 def tangent_solution(model, loads: NDArray, second_order: bool = True):
     """A solution of ``model`` (plane or space) under ``loads`` (n_dof,) whose ``reduced`` is the
-    tangent T^T (K + K_G(N) + K_links) T at the loaded state (the module docstring)."""
-    dim = model.dimension()
+    tangent T^T (K + K_G) T at the loaded state, K_G fem's with the rigid links' term (the module
+    docstring): the second-order solve's own (``second_order``), else the linear solve's forces
+    in :func:`fem.buckling.geometric_stiffness`."""
+    from fem.buckling import geometric_stiffness
+
     F = np.asarray(loads, dtype=float).reshape(-1, 1)
     if second_order:
-        sol = model.solve(F, geometric=True)
-        extra = rigid_link_geometric(model, sol)
-    else:
-        sol = model.solve(F)
-        K_G, _ = dim.geometric_matrix(model, sol.beams, *dim.axial_forces(sol, 0))
-        extra = K_G + rigid_link_geometric(model, sol)
+        return model.solve(F, geometric=True)
+    dim = model.dimension()
+    sol = model.solve(F)
+    K_G, _ = geometric_stiffness(model, sol, 0, dim)
     equations, owners = dim.equations(model, sol)
     T, _, masters = reduction(model.n_dof, equations, owners, dim.names)
     if not np.array_equal(masters, sol.masters):
         raise RuntimeError("the reduction's independent DOFs differ from the solve's")
-    return replace(sol, reduced=(sp.csc_matrix(sol.reduced) + T.T @ extra @ T).tocsc())
+    return replace(sol, reduced=(sp.csc_matrix(sol.reduced) + T.T @ K_G @ T).tocsc())
 
 
 def condensed_at(sol, node: int, per_node: int) -> NDArray[np.float64]:
@@ -213,18 +192,14 @@ def loaded_spatial_fem_stiffness(machine, config, wrench, options: FemOptions,
 
 def frame_buckling_factor(model, node: int, wrench: NDArray) -> float | None:
     """The lowest linearized buckling load factor of ``model`` (plane or space) under ``wrench``
-    at ``node`` alone: K phi = -lambda (K_G(N) + K_links) phi, every member's K_G (as
-    ``model.buckling``) plus the rigid links' geometric stiffness from their forces
-    (:func:`rigid_link_geometric`: the platform's lever arms turning under the legs' forces,
-    which ``model.buckling`` leaves out); None where the wrench compresses nothing that can
-    buckle.  Adds the load case to ``model``."""
-    from fem.buckling import buckling
+    at ``node`` alone: ``model.buckling``'s, every member's K_G and the rigid links' from their
+    forces (fem's: the platform's lever arms turning under the legs' forces); None where the
+    wrench compresses nothing that can buckle.  Adds the load case to ``model``."""
     from fem.errors import ModelError
 
     model.add_load(int(node), *np.asarray(wrench, dtype=float), case=0)
     try:
-        factors = buckling(model, 1, 0, model.dimension(),
-                           extra_geometric=lambda linear: rigid_link_geometric(model, linear, 0)).load_factors
+        factors = model.buckling(1, 0).load_factors
     except ModelError:
         return None
     factor = float(factors[0])

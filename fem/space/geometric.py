@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..geometric import bending_geometric, chord_group, released_geometric
+from ..geometric import bending_geometric, chord_group, chord_tension, released_geometric
 from ..lazy import sp
 
 XY_PLANE = np.array([1, 5, 7, 11])
@@ -47,12 +47,16 @@ def beam_geometric_local(L: NDArray, N: NDArray, phi_y: NDArray | float = 0.0,
 def axial_forces(solution, case: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The axial forces of load case ``case`` of a space solution: per beam the mean of its end
     values (N, tension positive; elastic end forces, span loads included) (m,), and per link its
-    spring force (NaN for bushings and rotational springs, which get no K_G) (n_links,)."""
+    spring force (NaN for bushings; rotational springs get no K_G) (n_links,), a chord spring's
+    tension positive whichever way its direction points (:func:`fem.geometric.chord_tension`)."""
     u_local = solution.element_local_displacements[case]
     q = np.einsum("mab,mb->ma", solution.beams.K_local, u_local)
     if solution.fixed_end is not None:
         q = q + solution.fixed_end[case]
-    return 0.5 * (q[:, 6] - q[:, 0]), solution.spring_forces[case]
+    model = solution.model
+    found = chords(model)
+    return 0.5 * (q[:, 6] - q[:, 0]), chord_tension(model, found, [model.link_kinds[k][2] for k, _, _ in found],
+                                                    solution.spring_forces[case])
 
 
 def chords(model) -> list[tuple[int, int, int]]:
