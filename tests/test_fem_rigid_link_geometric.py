@@ -145,7 +145,7 @@ def second_order_tip(axial: float, lateral: float) -> tuple[float, float]:
 def test_second_order_solve_of_a_column_with_a_rigid_extension_is_the_closed_form(space):
     """The closed form of :func:`second_order_tip` at half the buckling load: the tip's
     amplified deflection and the base moment P D + H (L + a) to 1e-6 (16 elements); without
-    the links' term (``rigid_links=False``) the deflection is 25 % short of it."""
+    the links' term (``rigid_links=False``) the deflection is 35 % short of it."""
     axial, lateral = 0.5 * extension_factor() * P, 200.0
     D, M = second_order_tip(axial, lateral)
     model, tip = extension_column(space)
