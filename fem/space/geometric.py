@@ -10,8 +10,10 @@ Wagner term N I_p / (A L) of a thin-walled bar, in Frame3DD as N J / (A L)) is l
 torsional and flexural-torsional buckling are not modelled -- only flexural buckling in both
 planes.  Tapered members, end releases (T^T K_G T of the release's static shape), and
 translational springs between distinct nodes (the chord's N / L (I - e e^T)) as in the plane;
-rotational springs, bushings, springs to the ground and the joints (rigid links and the rest)
-carry no geometric stiffness.
+rotational springs, bushings, springs to the ground and the joints between coincident nodes
+carry no geometric stiffness.  The rigid links' term, (f r^T + r f^T) / 2 - (f . r) I on the
+master's rotations from the link forces, is :func:`fem.geometric.rigid_link_geometric` (plane
+and space alike), added by :func:`fem.buckling.geometric_stiffness`.
 """
 from __future__ import annotations
 
