@@ -10,15 +10,17 @@ Wagner term N I_p / (A L) of a thin-walled bar, in Frame3DD as N J / (A L)) is l
 torsional and flexural-torsional buckling are not modelled -- only flexural buckling in both
 planes.  Tapered members, end releases (T^T K_G T of the release's static shape), and
 translational springs between distinct nodes (the chord's N / L (I - e e^T)) as in the plane;
-rotational springs, bushings, springs to the ground and the joints (rigid links and the rest)
-carry no geometric stiffness.
+rotational springs, bushings, springs to the ground and the joints between coincident nodes
+carry no geometric stiffness.  The rigid links' term, (f r^T + r f^T) / 2 - (f . r) I on the
+master's rotations from the link forces, is :func:`fem.geometric.rigid_link_geometric` (plane
+and space alike), added by :func:`fem.buckling.geometric_stiffness`.
 """
 from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..geometric import bending_geometric, chord_group, released_geometric
+from ..geometric import bending_geometric, chord_group, chord_tension, released_geometric
 from ..lazy import sp
 
 XY_PLANE = np.array([1, 5, 7, 11])
@@ -47,12 +49,16 @@ def beam_geometric_local(L: NDArray, N: NDArray, phi_y: NDArray | float = 0.0,
 def axial_forces(solution, case: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The axial forces of load case ``case`` of a space solution: per beam the mean of its end
     values (N, tension positive; elastic end forces, span loads included) (m,), and per link its
-    spring force (NaN for bushings and rotational springs, which get no K_G) (n_links,)."""
+    spring force (NaN for bushings; rotational springs get no K_G) (n_links,), a chord spring's
+    tension positive whichever way its direction points (:func:`fem.geometric.chord_tension`)."""
     u_local = solution.element_local_displacements[case]
     q = np.einsum("mab,mb->ma", solution.beams.K_local, u_local)
     if solution.fixed_end is not None:
         q = q + solution.fixed_end[case]
-    return 0.5 * (q[:, 6] - q[:, 0]), solution.spring_forces[case]
+    model = solution.model
+    found = chords(model)
+    return 0.5 * (q[:, 6] - q[:, 0]), chord_tension(model, found, [model.link_kinds[k][2] for k, _, _ in found],
+                                                    solution.spring_forces[case])
 
 
 def chords(model) -> list[tuple[int, int, int]]:
