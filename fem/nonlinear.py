@@ -284,6 +284,8 @@ class _State:
     forces: NDArray
     tangent: object
     u: NDArray
+    stiffness: float = 1.0
+    """The smallest LDL^T pivot ratio of the state's tangent (1 with no independent DOF)."""
 
 
 def tangent(J, K_t, H) -> NDArray | sp.csc_matrix:
@@ -350,7 +352,8 @@ def _newton(cmap, internal, f: NDArray, start: _State, lam: float, tol: float, m
             step = u_M - start.u_M
             if first is not None and np.linalg.norm(step) > JUMP * np.linalg.norm(first):
                 return None, residuals, "jumped"
-            return _State(u_M, lam, f_int, q, sp.csc_matrix(K_T), u), residuals, ""
+            return (_State(u_M, lam, f_int, q, sp.csc_matrix(K_T), u, float(ratio.min()) if ratio.size else 1.0),
+                    residuals, "")
         if K_T.shape[0] == 0:
             break
         if solver is None:
@@ -368,14 +371,70 @@ def newton_steps(model, case: int, f: NDArray, cmap, internal, steps: int, tol: 
     internal-force function."""
     u0, _, _ = cmap.evaluate(np.zeros(cmap.n_master), 0.0)
     f0, K0, q0 = internal(u0)
-    state = _State(np.zeros(cmap.n_master), 0.0, f0, q0, sp.csc_matrix(tangent(cmap.T, K0, None)), u0)
+    K_T0 = tangent(cmap.T, K0, None)
+    ratio0 = factor(K_T0)[1]
+    state = _State(np.zeros(cmap.n_master), 0.0, f0, q0, sp.csc_matrix(K_T0), u0,
+                   float(ratio0.min()) if ratio0.size else 1.0)
+    state, reports, status, message = load_steps(
+        lambda start, target: _newton(cmap, internal, f, start, target, tol, max_iter),
+        state, steps, max_halvings, max_iter, case)
+    result = NonlinearSolution(model=model, case=case, u=state.u.reshape(-1, 3), load_factor=float(state.lam),
+                               converged=status == "converged", status=status, message=message,
+                               steps=tuple(reports), reduced=state.tangent, masters=cmap.masters,
+                               forces=state.forces, internal=state.internal, loads=f)
+    if status != "converged" and on_failure == "raise":
+        raise NonlinearSolveError(message, result)
+    return result
+
+
+def limit_ahead(history: list[tuple[float, float]], increment: float) -> float | None:
+    """The load factor at which the tangent's stiffness extrapolates to zero, where that lies
+    within twice ``increment`` beyond the last converged state; None otherwise.
+
+    ``history`` holds (lambda, rho) of the converged states in order, rho the smallest LDL^T
+    pivot ratio of the state's tangent (:func:`factor`): it falls to zero at a limit point
+    (the tangent turns singular there).  The last two states' rho are extrapolated linearly in
+    lambda; near a limit point lambda_c rho falls as sqrt(lambda_c - lambda), and the linear
+    extrapolation then lands at lambda_n + 2 (lambda_c - lambda_n): a zero within
+    2 ``increment`` (the increment first tried from the last state) brackets the limit point
+    inside the increment that failed.
+
+    >>> limit_ahead([(0.0, 1.0), (0.8, 0.4), (0.9, 0.25)], 0.1)      # zero at 1.067
+    1.0666666666666667
+    >>> limit_ahead([(0.0, 1.0), (0.8, 0.4), (0.9, 0.38)], 0.1) is None   # far beyond
+    True
+    """
+    if len(history) < 2:
+        return None
+    (lam_a, rho_a), (lam_b, rho_b) = history[-2], history[-1]
+    if not (rho_b < rho_a and lam_b > lam_a):
+        return None
+    zero = lam_b + rho_b * (lam_b - lam_a) / (rho_a - rho_b)
+    return zero if zero <= lam_b + 2.0 * increment * (1.0 + 1e-12) else None
+
+
+def load_steps(attempt, state, steps: int, max_halvings: int, max_iter: int, case: int) -> tuple:
+    """The load-stepping loop shared by the plane and the space solver: (last converged state,
+    step reports, status, message).
+
+    ``attempt(state, target)`` -> (new state or None, residuals, why) runs Newton from a
+    converged state (``.lam``, ``.stiffness``) to the load factor ``target``; ``why`` is
+    "indefinite", "jumped" or "singular" for a try that ended on a tangent that is not
+    positive definite or on another branch.  The status is "limit point" where such a try
+    happened since the path last ran freely, or where the converged states' stiffness trend
+    brackets a limit inside the failed increment (:func:`limit_ahead`); "not converged" otherwise.
+    """
     full = 1.0 / steps
     smallest = full / 2**max_halvings * (1.0 + 1e-9)
     increment, halvings, reports, indefinite = full, 0, [], False
+    history = [(float(state.lam), float(state.stiffness))]
+    first_try = increment
     status, message = "converged", ""
     while state.lam < 1.0:
         target = 1.0 if state.lam + increment > 1.0 - 1e-12 else state.lam + increment
-        new, residuals, why = _newton(cmap, internal, f, state, target, tol, max_iter)
+        if halvings == 0:
+            first_try = target - state.lam
+        new, residuals, why = attempt(state, target)
         if new is not None:
             reports.append(StepReport(target, tuple(residuals), halvings))
             if halvings == 0:
@@ -383,15 +442,25 @@ def newton_steps(model, case: int, f: NDArray, cmap, internal, steps: int, tol: 
                 if len(residuals) - 1 <= max_iter // 4:
                     increment = min(full, 2.0 * increment)
             state, halvings = new, 0
+            history.append((float(state.lam), float(state.stiffness)))
             continue
         halvings += 1
         indefinite = indefinite or why in ("indefinite", "jumped", "singular")
         if increment <= smallest:
+            ahead = None if indefinite else limit_ahead(history, first_try)
             if indefinite:
                 status = "limit point"
                 message = (f"solve_nonlinear: load case {case}: the tangent stiffness loses positive definiteness "
                            f"between load factors {state.lam:.6g} and {target:.6g} (a limit point or a bifurcation: "
                            "the frame buckles or snaps there; load control cannot pass it)")
+            elif ahead is not None:
+                status = "limit point"
+                (lam_a, rho_a), (lam_b, rho_b) = history[-2], history[-1]
+                message = (f"solve_nonlinear: load case {case}: Newton stalls beyond load factor {state.lam:.6g}, "
+                           f"and the tangent's smallest pivot ratio, falling from {rho_a:.3g} at {lam_a:.6g} to "
+                           f"{rho_b:.3g} at {lam_b:.6g}, extrapolates to zero at {ahead:.6g}, inside the increment "
+                           f"that failed (to {state.lam + first_try:.6g}): a limit point lies there (load control "
+                           f"cannot pass it; last failure: {why})")
             else:
                 status = "not converged"
                 message = (f"solve_nonlinear: load case {case}: the increment to load factor {target:.6g} failed "
@@ -400,10 +469,4 @@ def newton_steps(model, case: int, f: NDArray, cmap, internal, steps: int, tol: 
         increment *= 0.5
     if status == "converged":
         message = f"converged in {len(reports)} increments, {sum(r.iterations for r in reports)} Newton solves"
-    result = NonlinearSolution(model=model, case=case, u=state.u.reshape(-1, 3), load_factor=float(state.lam),
-                               converged=status == "converged", status=status, message=message,
-                               steps=tuple(reports), reduced=state.tangent, masters=cmap.masters,
-                               forces=state.forces, internal=state.internal, loads=f)
-    if status != "converged" and on_failure == "raise":
-        raise NonlinearSolveError(message, result)
-    return result
+    return state, reports, status, message

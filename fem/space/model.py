@@ -407,11 +407,13 @@ class SpaceFrameModel(Builder):
         return solve(self, loads, check=check)
 
     def solve_nonlinear(self, case: int = 0, steps: int = 10, tol: float = 1.0e-10, **options):
-        """Not in the space solver yet: the co-rotational large-displacement solve is the plane
-        solver's (:meth:`fem.FrameModel.solve_nonlinear`); refused by name (a ModelError)."""
-        raise ModelError("solve_nonlinear: the space solver has no large-displacement (co-rotational) solve yet; "
-                         "the plane solver's FrameModel.solve_nonlinear has one (a plane frame in space: model "
-                         "it in the plane), and solve(geometric=True) is the space solver's second-order solve")
+        """The geometrically exact static solution of load case ``case`` (co-rotational beams,
+        finite rotations, Newton with ``steps`` load increments); see
+        :func:`fem.space.nonlinear.solve_nonlinear` (options ``max_iter``, ``max_halvings``,
+        ``on_failure``, ``local``)."""
+        from .nonlinear import solve_nonlinear
+
+        return solve_nonlinear(self, case, steps, tol, **options)
 
     def dimension(self):
         """The space solver's pieces for buckling and the second-order solve (:mod:`fem.dimension`)."""

@@ -1,0 +1,321 @@
+"""Geometrically exact static solve of a space frame: co-rotational beams, finite rotations,
+Newton with load steps.
+
+``SpaceFrameModel.solve_nonlinear(case, steps, tol)`` is the plane solver's
+(:mod:`fem.nonlinear`: the same load stepping, halving, verdicts, result and errors) on the
+space kernels of :mod:`fem.space.corotational`.  The state is each node's displacement and
+rotation matrix R; Newton's corrections are (du, dw), dw the spatial spin, applied as
+R <- exp(skew(dw)) R (Rodrigues: rotations compose, they are never added).  On the independent
+DOFs,
+
+    R_M = T^T (f_int - lambda f),   K_T = T^T K_t T + H,
+
+T the constraint reduction of :mod:`fem.constraints` at the current state and H the rigid links'
+term below.  K_T is the exact derivative of R_M (complex step, :mod:`fem.space.corotational`), not
+symmetric where nodes carry moments: Newton solves with it (LU), and the stability verdict
+(:mod:`fem.stability`'s pivots) is that of its symmetric part.
+
+Constraints: supports (prescribed values grow with lambda; a prescribed rotation is a turn
+about its fixed global axis, exact when the node's other rotations are held), spherical joints
+(translations shared: exact) and rigid links, exact: the slave keeps x_s = x_m + R_m r_0 and
+R_s = R_m (set after each correction), linearized with the turned offset r' = R_m r_0 for the
+correction, whose derivative adds H = sum over links of J_w^T (r' w^T - (w . r') I) J_w (J_w the
+rows of T of the master's spins, w the residual force at the slave).  Other joints (revolute,
+prismatic, universal, cylindrical, general MPCs) and a rigid link whose master is a slave are
+refused by name.
+
+What it models: nodal forces are dead loads; a nodal moment keeps its global axis (an "axial"
+moment: not conservative in space, Argyris et al., CMAME 14 (1978) 401-451, so the tangent is
+not symmetric); beams of every kind keep their linear local stiffness (small strains, large
+rotations), with the shallow-arch shortening of :mod:`fem.corotational` in both planes
+(``local="arch"``, Euler-Bernoulli shapes) or without (``"linear"``, OpenSees' ``Corotational``
+transformation); springs and bushings as in :mod:`fem.space.corotational`.  Member loads and
+gravity are refused by name (as in the plane).  ``u`` of the result holds the translations and
+the rotation vectors log R (|theta| <= pi) of the nodes.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .. import constraints as cons
+from ..errors import ModelError
+from ..lazy import sp
+from ..nonlinear import DIVERGENCE, JUMP, MAX_HALVINGS, MAX_ITERATIONS, STEPS, TOL, NonlinearSolution
+from . import corotational as cr
+from .constraints import rigid_link_equations
+from .dofs import DOF_NAMES
+
+SUPPORTED = ("support", "spherical", "rigid_link")
+"""Constraint kinds the space co-rotational solve models exactly."""
+
+
+@dataclass(frozen=True)
+class SpaceNonlinearSolution(NonlinearSolution):
+    """:class:`fem.nonlinear.NonlinearSolution` of a space frame: ``u`` (n_nodes, 6) the
+    translations (m) and rotation vectors (rad), ``rotations`` (n_nodes, 3, 3) the nodes'
+    rotation matrices, ``forces`` (m, 7) each beam's natural forces (N, M_1, M_2: axial force,
+    tension positive, and the end moments in its co-rotated frame, N m)."""
+
+    rotations: NDArray[np.float64] | None = None
+
+    def displacement(self, node: int) -> NDArray[np.float64]:
+        """(u_x, u_y, u_z, theta_x, theta_y, theta_z) of ``node``: translation and rotation vector."""
+        from ..checks import node_index
+
+        return self.u[node_index(node, self.u.shape[0])]
+
+    def condensed_stiffness(self, node: int) -> NDArray[np.float64]:
+        """(6, 6) tangent stiffness at ``node`` at the loaded state (symmetric part), every other
+        DOF free: static condensation of K_T, as :meth:`fem.SpaceSolution.condensed_stiffness`."""
+        from ..lazy import spla
+
+        dofs = 6 * int(node) + np.arange(6)
+        where = np.searchsorted(self.masters, dofs)
+        if np.any(where >= len(self.masters)) or np.any(self.masters[np.minimum(where, len(self.masters) - 1)] != dofs):
+            raise ModelError(f"{self.model.node_label(int(node))}: its DOFs are not all independent, "
+                             "so there is no condensed stiffness at it")
+        Kr = sp.csc_matrix(self.reduced)
+        Kr = sp.csc_matrix(0.5 * (Kr + Kr.T))
+        rest = np.setdiff1d(np.arange(Kr.shape[0]), where)
+        K_nn = Kr[where][:, where].toarray()
+        if rest.size == 0:
+            return K_nn
+        K_rn = Kr[rest][:, where].toarray()
+        out = K_nn - K_rn.T @ spla.splu(sp.csc_matrix(Kr[rest][:, rest])).solve(K_rn)
+        return 0.5 * (out + out.T)
+
+    @property
+    def constraint_forces(self) -> NDArray[np.float64]:
+        """(n_nodes, 6) forces and moments the constraints exert on each node, f_int - lambda f."""
+        return (self.internal - self.load_factor * self.loads).reshape(-1, 6)
+
+
+class SpaceInternal:
+    """f_int and K_t of a space model at a state (u (n, 3), R (n, 3, 3)) (:mod:`fem.space.corotational`)."""
+
+    def __init__(self, model, local: str = "arch"):
+        from ..corotational import bowing_matrix
+        from ..dofs import element_dofs
+        from .assembly import beam_arrays
+
+        b = beam_arrays(model)
+        self.n_dof, self.n_nodes = model.n_dof, model.n_nodes
+        X = np.asarray(model.nodes, dtype=float).reshape(-1, 3)
+        self.conn, self.dofs = b.connectivity, b.dofs
+        G = bowing_matrix(b.L) * (0.0 if local == "linear" else 1.0)
+        Gz, Gy = G.copy(), G.copy()
+        if b.released is not None:
+            Gz[b.released[:, 2] > 0] = 0.0
+            Gy[b.released[:, 1] > 0] = 0.0
+        self.beam_data = (X[self.conn[:, 1]] - X[self.conn[:, 0]], np.swapaxes(b.axes, 1, 2),
+                          cr.natural_stiffness(b.K_local), Gz, Gy)
+        chord, pair, ground = [], [], []
+        for k, ((i, j, K6), kind) in enumerate(zip(model.links, model.link_kinds)):
+            if j < 0:
+                ground.append(k)
+            elif kind[0] == "spring" and np.linalg.norm(X[j] - X[i]) > 1e-12 * max(1.0, float(np.ptp(X))):
+                chord.append(k)
+            else:
+                pair.append(k)
+        pairs = lambda ks: np.array([model.links[k][:2] for k in ks], dtype=int).reshape(-1, 2)  # noqa: E731
+        K6 = lambda ks: np.array([model.links[k][2] for k in ks], dtype=float).reshape(-1, 6, 6)  # noqa: E731
+        self.groups = []
+        if chord:
+            c = pairs(chord)
+            self.groups.append((cr.chord_forces, (X[c[:, 1]] - X[c[:, 0]], np.array([model.link_kinds[k][1] for k in chord])),
+                                c))
+        if pair:
+            self.groups.append((cr.link_forces, (K6(pair),), pairs(pair)))
+        if ground:
+            self.groups.append((cr.ground_forces, (K6(ground),), pairs(ground)[:, :1]))
+        self._element_dofs = element_dofs
+
+    def __call__(self, u: NDArray, R: NDArray):
+        """(f_int (n_dof,), K_t (n_dof, n_dof) dense or sparse, natural forces (m, 7))."""
+        from ..assembly import assemble
+
+        f = np.zeros(self.n_dof)
+        groups = []
+        f_b, K_b, (q,) = cr.with_tangent(cr.beam_forces, self.beam_data, u[self.conn], R[self.conn])
+        groups.append((K_b, self.dofs))
+        np.add.at(f, self.dofs.ravel(), f_b.ravel())
+        for kernel, data, nodes in self.groups:
+            dofs = self._element_dofs(nodes, 6)
+            fe, Ke, _ = cr.with_tangent(kernel, data, u[nodes], R[nodes])
+            np.add.at(f, dofs.ravel(), fe.ravel())
+            groups.append((Ke, dofs))
+        return f, assemble(self.n_dof, *groups), q      # sparse at every size: dense LAPACK calls on
+                                                        # matrices of a few hundred rows wait on BLAS threads
+
+
+def check_constraints(model) -> None:
+    """Refuse, by name, the joints the space co-rotational solve does not model exactly."""
+    slaves = {c.nodes[1] for c in model.constraints if c.kind == "rigid_link"}
+    for c in model.constraints:
+        if c.kind not in SUPPORTED:
+            raise ModelError(f"solve_nonlinear: {c.name} is a {c.kind} joint, which the space co-rotational solve "
+                             f"does not model at large rotations (supported: {', '.join(SUPPORTED)})")
+        if c.kind == "rigid_link" and c.nodes[0] in slaves:
+            raise ModelError(f"solve_nonlinear: {c.name}: its master {model.node_label(c.nodes[0])} is the slave of "
+                             "another rigid link (chains of rigid links are not supported: join both to one master)")
+
+
+@dataclass
+class _State:
+    lam: float
+    u: NDArray            # (n, 3) translations
+    R: NDArray            # (n, 3, 3) rotations
+    internal: NDArray
+    forces: NDArray
+    tangent: object
+    stiffness: float = 1.0
+
+    def vector(self) -> NDArray:
+        """(n_dof,) translations and rotation vectors."""
+        return np.concatenate([self.u, cr.log_rotation(self.R)], axis=1).ravel()
+
+
+class SpaceNewton:
+    """The Newton iteration of one load increment (the module docstring)."""
+
+    def __init__(self, model, f: NDArray, internal: SpaceInternal, tol: float, max_iter: int):
+        self.f, self.internal, self.tol, self.max_iter = f, internal, tol, max_iter
+        self.n_dof = model.n_dof
+        self.equations, self.owners, self.links = [], [], []
+        X = np.asarray(model.nodes, dtype=float).reshape(-1, 3)
+        for c in model.constraints:
+            if c.kind == "rigid_link":
+                m, s = c.nodes
+                self.links.append((len(self.equations), m, s, X[s] - X[m]))
+            self.equations += list(c.equations)
+            self.owners += [c.name] * len(c.equations)
+        self.T, self.g, self.masters = cons.reduction(self.n_dof, self.equations, self.owners, DOF_NAMES)
+
+    def reduce(self, R: NDArray, scale: float):
+        """(T, g) of the constraint equations linearized at rotations R, prescribed values scaled."""
+        if not self.links:
+            return self.T, scale * self.g
+        eqs = [cons.Equation(e.slave, e.masters, scale * e.g) for e in self.equations]
+        for at, m, s, r0 in self.links:
+            eqs[at: at + 6] = rigid_link_equations(m, s, R[m] @ r0)
+        T, g, masters = cons.reduction(self.n_dof, eqs, self.owners, DOF_NAMES)
+        return T, g
+
+    def update(self, u: NDArray, R: NDArray, delta: NDArray) -> tuple[NDArray, NDArray]:
+        """The state moved by the correction ``delta`` (n_dof,): u + du, exp(dw) R; rigid-link slaves set exactly."""
+        d = delta.reshape(-1, 6)
+        u, R = u + d[:, :3], cr.exp_rotation(d[:, 3:]) @ R
+        for _, m, s, r0 in self.links:
+            u[s] = u[m] + R[m] @ r0 - r0
+            R[s] = R[m]
+        return u, R
+
+    def evaluate(self, u, R, lam):
+        """(state parts, residual R_M, K_T, T) at a state."""
+        f_int, K_t, q = self.internal(u, R)
+        r = f_int - lam * self.f
+        T, _ = self.reduce(R, 0.0)
+        K_T = sp.csc_matrix(T.T @ K_t @ T)
+        if self.links:
+            K_T = sp.csc_matrix(K_T + self.link_term(T, R, r))
+        return f_int, q, r, T.T @ r, K_T, T
+
+    def link_term(self, T, R, r):
+        """H = sum J_w^T (r' w^T - (w . r') I) J_w of the rigid links (the module docstring)."""
+        H = sp.csr_matrix((T.shape[1], T.shape[1]))
+        for _, m, s, r0 in self.links:
+            turned = R[m] @ r0
+            w = r[6 * s: 6 * s + 3]
+            block = np.outer(turned, w) - float(w @ turned) * np.eye(3)
+            J_w = T[6 * m + 3: 6 * m + 6]
+            H = H + J_w.T @ sp.csr_matrix(block) @ J_w
+        return H
+
+    def __call__(self, start: _State, lam: float):
+        """Newton from the converged ``start`` to load factor ``lam``: (state or None, residuals, why)."""
+        from ..nonlinear import factor
+        from ..stability import PIVOT_TOL
+
+        T0, g0 = self.reduce(start.R, lam - start.lam)
+        u, R = self.update(start.u, start.R, np.asarray(g0, dtype=float))   # the prescribed values' increment
+        first, residuals, energy = None, [], np.inf
+        x0 = start.vector()
+        for _ in range(self.max_iter + 1):
+            f_int, q, r, R_M, K_T, T = self.evaluate(u, R, lam)
+            ref = float(np.linalg.norm(lam * self.f) + np.linalg.norm(f_int))
+            residuals.append(float(np.linalg.norm(R_M)) / ref if ref > 0 else 0.0)
+            if not np.isfinite(residuals[-1]) or residuals[-1] > DIVERGENCE * max(residuals[0], self.tol):
+                return None, residuals, "the iteration diverged"
+            x = np.concatenate([u, cr.log_rotation(R)], axis=1).ravel()
+            work = abs(float(lam * self.f @ x)) + abs(float(f_int @ x))
+            sym = 0.5 * (K_T + K_T.T)
+            if residuals[-1] <= self.tol or energy <= self.tol**2 * work:
+                ratio = factor(sp.csc_matrix(sym))[1]
+                if not (K_T.shape[0] == 0 or float(ratio.min()) >= PIVOT_TOL):
+                    return None, residuals, "indefinite"
+                if first is not None and np.linalg.norm(x - x0) > JUMP * np.linalg.norm(first):
+                    return None, residuals, "jumped"
+                stiffness = float(ratio.min()) if ratio.size else 1.0
+                return _State(lam, u, R, f_int, q, sp.csc_matrix(K_T), stiffness), residuals, ""
+            if K_T.shape[0] == 0:
+                break
+            du = solve_tangent(K_T, -np.asarray(R_M, dtype=float))
+            if du is None:
+                return None, residuals, "singular"
+            first = T @ du if first is None else first
+            energy = abs(float(du @ R_M))
+            u, R = self.update(u, R, T @ du)
+        return None, residuals, f"no convergence in {self.max_iter} iterations (residual {residuals[-1]:.3g})"
+
+
+def solve_tangent(K_T, b: NDArray) -> NDArray | None:
+    """K_T^-1 b by sparse LU; None where K_T is singular."""
+    from ..lazy import spla
+
+    try:
+        x = spla.splu(sp.csc_matrix(K_T)).solve(b)
+    except RuntimeError:
+        return None
+    return x if np.all(np.isfinite(x)) else None
+
+
+def solve_nonlinear(model, case: int = 0, steps: int = STEPS, tol: float = TOL, max_iter: int = MAX_ITERATIONS,
+                    max_halvings: int = MAX_HALVINGS, on_failure: str = "raise", local: str = "arch"
+                    ) -> SpaceNonlinearSolution:
+    """The geometrically exact static solution of load case ``case`` of a space ``model`` (the
+    module docstring; options and errors as :func:`fem.nonlinear.solve_nonlinear`)."""
+    from ..checks import whole
+    from ..errors import NonlinearSolveError
+    from ..nonlinear import check_options, check_supported, factor, load_steps
+    from .solution import solve
+
+    steps, tol = check_options(steps, tol, on_failure)
+    if local not in ("arch", "linear"):
+        raise ModelError(f"solve_nonlinear: local must be 'arch' or 'linear', got {str(local)[:40]!r}")
+    F_all = model.load_matrix()
+    case = whole(case, "solve_nonlinear: case")
+    if case >= F_all.shape[1]:
+        raise ModelError(f"solve_nonlinear: load case {case} does not exist (the model has {F_all.shape[1]}, numbered from 0)")
+    check_supported(model, case)
+    check_constraints(model)
+    f = np.asarray(F_all[:, case], dtype=float)
+    solve(model, f[:, None])      # the linear verdicts: a mechanism or an ill-conditioned model is refused here
+    internal = SpaceInternal(model, local)
+    newton = SpaceNewton(model, f, internal, tol, max_iter)
+    n = model.n_nodes
+    u0, R0 = np.zeros((n, 3)), np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+    f0, q0, _, _, K0, _ = newton.evaluate(u0, R0, 0.0)
+    ratio = factor(sp.csc_matrix(0.5 * (K0 + K0.T)))[1]
+    state = _State(0.0, u0, R0, f0, q0, sp.csc_matrix(K0), float(ratio.min()) if ratio.size else 1.0)
+    state, reports, status, message = load_steps(newton, state, steps, max_halvings, max_iter, case)
+    result = SpaceNonlinearSolution(model=model, case=case, u=state.vector().reshape(-1, 6),
+                                    load_factor=float(state.lam), converged=status == "converged", status=status,
+                                    message=message, steps=tuple(reports), reduced=state.tangent,
+                                    masters=newton.masters, forces=state.forces, internal=state.internal, loads=f,
+                                    rotations=state.R)
+    if status != "converged" and on_failure == "raise":
+        raise NonlinearSolveError(message, result)
+    return result
