@@ -33,7 +33,13 @@ Robustness and verdicts:
   steps wide);
 - an increment that fails at the smallest size ends the solve: with status ``"limit point"``
   where a try since the path last ran freely (an increment that needed no halving) ended on
-  a tangent that is not positive definite or jumped, ``"not converged"`` otherwise.
+  a tangent that is not positive definite or jumped, or -- Newton stalling near a limit point
+  without meeting an indefinite tangent -- where the converged states' stiffness brackets a
+  limit: rho = min_k d_k / d_k(0) (d the LDL^T pivots of K_T, d(0) those at lambda = 0) of the
+  last two converged states, extrapolated linearly in lambda, reaches zero within twice the
+  larger of the failed increment and the last converged one (:func:`limit_ahead`; near a
+  limit lambda_c rho falls as sqrt(lambda_c - lambda), so the extrapolated zero lies at
+  lambda_n + 2 (lambda_c - lambda_n)); ``"not converged"`` otherwise.
 
 A solve that does not reach lambda = 1 raises :class:`fem.errors.NonlinearSolveError` (its
 ``result`` the :class:`NonlinearSolution` up to the last converged step) unless
@@ -284,8 +290,8 @@ class _State:
     forces: NDArray
     tangent: object
     u: NDArray
-    stiffness: float = 1.0
-    """The smallest LDL^T pivot ratio of the state's tangent (1 with no independent DOF)."""
+    pivots: NDArray | None = None
+    """(n_master,) the LDL^T pivots of the state's tangent, in its DOFs' order (:func:`pivots`)."""
 
 
 def tangent(J, K_t, H) -> NDArray | sp.csc_matrix:
@@ -352,8 +358,7 @@ def _newton(cmap, internal, f: NDArray, start: _State, lam: float, tol: float, m
             step = u_M - start.u_M
             if first is not None and np.linalg.norm(step) > JUMP * np.linalg.norm(first):
                 return None, residuals, "jumped"
-            return (_State(u_M, lam, f_int, q, sp.csc_matrix(K_T), u, float(ratio.min()) if ratio.size else 1.0),
-                    residuals, "")
+            return _State(u_M, lam, f_int, q, sp.csc_matrix(K_T), u, pivots(K_T, ratio)), residuals, ""
         if K_T.shape[0] == 0:
             break
         if solver is None:
@@ -372,9 +377,7 @@ def newton_steps(model, case: int, f: NDArray, cmap, internal, steps: int, tol: 
     u0, _, _ = cmap.evaluate(np.zeros(cmap.n_master), 0.0)
     f0, K0, q0 = internal(u0)
     K_T0 = tangent(cmap.T, K0, None)
-    ratio0 = factor(K_T0)[1]
-    state = _State(np.zeros(cmap.n_master), 0.0, f0, q0, sp.csc_matrix(K_T0), u0,
-                   float(ratio0.min()) if ratio0.size else 1.0)
+    state = _State(np.zeros(cmap.n_master), 0.0, f0, q0, sp.csc_matrix(K_T0), u0, pivots(K_T0, factor(K_T0)[1]))
     state, reports, status, message = load_steps(
         lambda start, target: _newton(cmap, internal, f, start, target, tol, max_iter),
         state, steps, max_halvings, max_iter, case)
@@ -387,17 +390,32 @@ def newton_steps(model, case: int, f: NDArray, cmap, internal, steps: int, tol: 
     return result
 
 
+def pivots(K_T, ratio: NDArray) -> NDArray[np.float64]:
+    """(n,) the LDL^T pivots of a tangent from its pivot ratios (:func:`factor`): ratio times the diagonal."""
+    diag = K_T.diagonal() if sp.issparse(K_T) else np.diag(K_T)
+    return np.asarray(ratio, dtype=float) * np.asarray(diag, dtype=float)
+
+
+def stiffness_trend(state, first) -> float:
+    """min_k d_k / d_k(0) of a converged state's LDL^T pivots d over those of the unloaded state
+    (1 where there is no independent DOF): it falls to 0 where the tangent turns singular."""
+    d, d0 = state.pivots, first.pivots
+    if d is None or d0 is None or d.size == 0:
+        return 1.0
+    live = d0 > 0
+    return float(np.min(d[live] / d0[live])) if np.any(live) else 1.0
+
+
 def limit_ahead(history: list[tuple[float, float]], increment: float) -> float | None:
     """The load factor at which the tangent's stiffness extrapolates to zero, where that lies
     within twice ``increment`` beyond the last converged state; None otherwise.
 
-    ``history`` holds (lambda, rho) of the converged states in order, rho the smallest LDL^T
-    pivot ratio of the state's tangent (:func:`factor`): it falls to zero at a limit point
-    (the tangent turns singular there).  The last two states' rho are extrapolated linearly in
+    ``history`` holds (lambda, rho) of the converged states in order, rho the tangent's
+    :func:`stiffness_trend`: it falls to zero at a limit point (the tangent turns singular there).  The last two states' rho are extrapolated linearly in
     lambda; near a limit point lambda_c rho falls as sqrt(lambda_c - lambda), and the linear
-    extrapolation then lands at lambda_n + 2 (lambda_c - lambda_n): a zero within
-    2 ``increment`` (the increment first tried from the last state) brackets the limit point
-    inside the increment that failed.
+    extrapolation then lands at lambda_n + 2 (lambda_c - lambda_n): a zero within twice the
+    larger of ``increment`` (the increment first tried from the last state) and the last
+    converged increment puts the limit point within one such increment ahead.
 
     >>> limit_ahead([(0.0, 1.0), (0.8, 0.4), (0.9, 0.25)], 0.1)      # zero at 1.067
     1.0666666666666667
@@ -410,7 +428,7 @@ def limit_ahead(history: list[tuple[float, float]], increment: float) -> float |
     if not (rho_b < rho_a and lam_b > lam_a):
         return None
     zero = lam_b + rho_b * (lam_b - lam_a) / (rho_a - rho_b)
-    return zero if zero <= lam_b + 2.0 * increment * (1.0 + 1e-12) else None
+    return zero if zero <= lam_b + 2.0 * max(increment, lam_b - lam_a) * (1.0 + 1e-12) else None
 
 
 def load_steps(attempt, state, steps: int, max_halvings: int, max_iter: int, case: int) -> tuple:
@@ -418,7 +436,7 @@ def load_steps(attempt, state, steps: int, max_halvings: int, max_iter: int, cas
     step reports, status, message).
 
     ``attempt(state, target)`` -> (new state or None, residuals, why) runs Newton from a
-    converged state (``.lam``, ``.stiffness``) to the load factor ``target``; ``why`` is
+    converged state (``.lam``, ``.pivots``) to the load factor ``target``; ``why`` is
     "indefinite", "jumped" or "singular" for a try that ended on a tangent that is not
     positive definite or on another branch.  The status is "limit point" where such a try
     happened since the path last ran freely, or where the converged states' stiffness trend
@@ -427,7 +445,8 @@ def load_steps(attempt, state, steps: int, max_halvings: int, max_iter: int, cas
     full = 1.0 / steps
     smallest = full / 2**max_halvings * (1.0 + 1e-9)
     increment, halvings, reports, indefinite = full, 0, [], False
-    history = [(float(state.lam), float(state.stiffness))]
+    first = state
+    history = [(float(state.lam), 1.0)]
     first_try = increment
     status, message = "converged", ""
     while state.lam < 1.0:
@@ -442,7 +461,7 @@ def load_steps(attempt, state, steps: int, max_halvings: int, max_iter: int, cas
                 if len(residuals) - 1 <= max_iter // 4:
                     increment = min(full, 2.0 * increment)
             state, halvings = new, 0
-            history.append((float(state.lam), float(state.stiffness)))
+            history.append((float(state.lam), stiffness_trend(state, first)))
             continue
         halvings += 1
         indefinite = indefinite or why in ("indefinite", "jumped", "singular")
@@ -457,9 +476,9 @@ def load_steps(attempt, state, steps: int, max_halvings: int, max_iter: int, cas
                 status = "limit point"
                 (lam_a, rho_a), (lam_b, rho_b) = history[-2], history[-1]
                 message = (f"solve_nonlinear: load case {case}: Newton stalls beyond load factor {state.lam:.6g}, "
-                           f"and the tangent's smallest pivot ratio, falling from {rho_a:.3g} at {lam_a:.6g} to "
-                           f"{rho_b:.3g} at {lam_b:.6g}, extrapolates to zero at {ahead:.6g}, inside the increment "
-                           f"that failed (to {state.lam + first_try:.6g}): a limit point lies there (load control "
+                           f"and the tangent's smallest LDL^T pivot (over its unloaded value), falling from {rho_a:.3g} at {lam_a:.6g} to "
+                           f"{rho_b:.3g} at {lam_b:.6g}, extrapolates to zero at {ahead:.6g}, within an "
+                           f"increment of it (the one that failed went to {state.lam + first_try:.6g}): a limit point lies there (load control "
                            f"cannot pass it; last failure: {why})")
             else:
                 status = "not converged"

@@ -157,8 +157,18 @@ def test_a_mechanism_is_refused_as_in_the_linear_solve():
         m.solve_nonlinear()
 
 
-def test_the_space_solver_refuses_it_by_name():
-    from fem import SpaceFrameModel
+def test_the_space_solver_refuses_a_joint_it_does_not_model_by_name():
+    """The space solver has its own co-rotational solve (tests/test_space_nonlinear_*.py); a joint
+    it does not model at large rotations is refused by name."""
+    from fem import SpaceFrameModel, SpaceSection
 
-    with pytest.raises(ModelError, match="space solver has no large-displacement"):
-        SpaceFrameModel().solve_nonlinear()
+    m = SpaceFrameModel()
+    a, b = m.add_node(0.0, 0.0, 0.0), m.add_node(1.0, 0.0, 0.0)
+    m.add_beam(a, b, SpaceSection(E=1.0, G=0.4, A=1.0, Iy=1.0, Iz=1.0, J=1.0))
+    c = m.add_node(1.0, 0.0, 0.0)
+    m.revolute(b, c, (0.0, 0.0, 1.0), name="the hinge")
+    m.fix(a)
+    m.fix(c)
+    m.add_load(b, fy=1.0)
+    with pytest.raises(ModelError, match="the hinge is a revolute joint"):
+        m.solve_nonlinear()

@@ -2,7 +2,8 @@
 rotations, their consistent tangents by complex-step differentiation.
 
 A node's state is its displacement u (3,) and its rotation matrix R (3, 3) (the turn of its
-triad from the initial one); a variation of the state is (du, dw), dw the spatial spin
+triad from the initial one), carried as A = R - I (:func:`turn`) so that small rotations keep
+their relative accuracy (a tiny load gives the linear solution to 1e-9); a variation of the state is (du, dw), dw the spatial spin
 (R + dR = exp(skew(dw)) R), and every force vector here is conjugate to (du, dw).
 
 The beam (Battini & Pacoste, "Co-rotational beam elements with warping effects in instability
@@ -75,6 +76,12 @@ def exp_rotation(w: NDArray) -> NDArray[np.float64]:
     >>> np.round(exp_rotation(np.array([0.0, 0.0, np.pi / 2])), 12).tolist()
     [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
     """
+    return np.eye(3) + turn(w)
+
+
+def turn(w: NDArray) -> NDArray[np.float64]:
+    """(..., 3, 3) exp(skew(w)) - I of real rotation vectors w (..., 3): a W + b W^2, accurate to
+    rounding relative to |w| however small (the state keeps its rotations in this form)."""
     w = np.asarray(w, dtype=float)
     t2 = np.sum(w * w, axis=-1)
     t = np.sqrt(t2)
@@ -83,28 +90,40 @@ def exp_rotation(w: NDArray) -> NDArray[np.float64]:
         a = np.where(small, 1.0 - t2 / 6.0, np.sin(t) / np.where(small, 1.0, t))
         b = np.where(small, 0.5 - t2 / 24.0, 2.0 * np.sin(0.5 * t) ** 2 / np.where(small, 1.0, t2))
     W = skew(w)
-    return np.eye(3) + a[..., None, None] * W + b[..., None, None] * (W @ W)
+    return a[..., None, None] * W + b[..., None, None] * (W @ W)
 
 
 def log_rotation(R: NDArray) -> NDArray:
-    """(..., 3) rotation vectors of rotation matrices (..., 3, 3), |theta| <= pi, through the unit
-    quaternion (Spurrier's choice of the largest of its four components, by real parts); analytic,
-    so complex-step safe.
+    """(..., 3) rotation vectors of rotation matrices (..., 3, 3), |theta| <= pi.
 
     >>> np.round(log_rotation(exp_rotation(np.array([0.3, -1.2, 2.0]))), 12).tolist()
     [0.3, -1.2, 2.0]
     """
-    R = np.asarray(R)
-    tr = R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2]
+    return log_turn(np.asarray(R) - np.eye(3))
+
+
+def log_turn(A: NDArray) -> NDArray:
+    """(..., 3) rotation vectors theta of rotations given as A = R - I (..., 3, 3), |theta| <= pi,
+    through the unit quaternion (Spurrier's choice of the largest of its four components, by real
+    parts): small rotations keep their relative accuracy (w = sqrt(4 + tr A) / 2, v from the
+    skew part of A); analytic, so complex-step safe.
+
+    >>> float(log_turn(turn(np.array([1e-12, 0.0, 0.0])))[0])
+    1e-12
+    """
+    A = np.asarray(A)
+    R = A + np.eye(3)
+    trA = A[..., 0, 0] + A[..., 1, 1] + A[..., 2, 2]
+    tr = 3.0 + trA
     d = [R[..., 0, 0], R[..., 1, 1], R[..., 2, 2]]
     choice = np.argmax(np.stack([tr.real, d[0].real, d[1].real, d[2].real], -1), axis=-1)
-    dtype = np.result_type(R.dtype, np.float64)
-    quat = np.empty(R.shape[:-2] + (4,), dtype=dtype)
+    dtype = np.result_type(A.dtype, np.float64)
+    quat = np.empty(A.shape[:-2] + (4,), dtype=dtype)
     with np.errstate(divide="ignore", invalid="ignore"):
         cases = []
-        w = 0.5 * np.sqrt(1.0 + tr + 0j if dtype.kind == "c" else 1.0 + tr)
-        cases.append((w, (R[..., 2, 1] - R[..., 1, 2]) / (4 * w), (R[..., 0, 2] - R[..., 2, 0]) / (4 * w),
-                      (R[..., 1, 0] - R[..., 0, 1]) / (4 * w)))
+        w = 0.5 * np.sqrt(4.0 + trA + 0j if dtype.kind == "c" else 4.0 + trA)
+        cases.append((w, (A[..., 2, 1] - A[..., 1, 2]) / (4 * w), (A[..., 0, 2] - A[..., 2, 0]) / (4 * w),
+                      (A[..., 1, 0] - A[..., 0, 1]) / (4 * w)))
         for k in range(3):
             i, j = (k + 1) % 3, (k + 2) % 3
             arg = 1.0 + d[k] - d[i] - d[j]
@@ -144,32 +163,47 @@ def inverse_tangent(theta: NDArray) -> NDArray:
             - 0.5 * skew(theta))
 
 
-def beam_deformations(X21: NDArray, R0: NDArray, u: NDArray, R: NDArray) -> tuple:
+def beam_deformations(X21: NDArray, R0: NDArray, u: NDArray, A: NDArray) -> tuple:
     """(d (m, 7), R_r (m, 3, 3), l_n (m,), r_1 (m, 3), (q, q_1, q_2)): the natural deformations
     (u_bar, theta_1, theta_2) of beams (arguments as :func:`beam_forces`), the co-rotated frame
-    (columns r_1, r_2, r_3), the chord's length and direction, and the mean and end y axes."""
+    (columns r_1, r_2, r_3), the chord's length and direction, and the mean and end y axes.
+
+    Every rotation is carried as its difference from a reference (R_k - I, R_r - R_0), so the
+    local rotations theta_k = log(R_r^T R_k R_0) keep their relative accuracy at any size: with
+    R_r = R_0 + D, R_r^T R_k R_0 - I = R_0^T A_k R_0 + D^T R_0 + D^T A_k R_0."""
     L0 = np.sqrt(_dot(X21, X21))
     gap = u[:, 1] - u[:, 0]
     x = X21 + gap
     ln = np.sqrt(_dot(x, x))
     stretch = (2.0 * _dot(X21, gap) + _dot(gap, gap)) / (ln + L0)
     r1 = x / ln[:, None]
-    q1 = R[:, 0] @ R0[:, :, 1][..., None]
-    q2 = R[:, 1] @ R0[:, :, 1][..., None]
-    q1, q2 = q1[..., 0], q2[..., 0]
-    q = 0.5 * (q1 + q2)
-    r3 = _cross(r1, q)
-    r3 = r3 / np.sqrt(_dot(r3, r3))[:, None]
-    r2 = _cross(r3, r1)
-    Rr = np.stack([r1, r2, r3], axis=-1)
-    RrT = np.swapaxes(Rr, 1, 2)
-    t1 = log_rotation(RrT @ R[:, 0] @ R0)
-    t2 = log_rotation(RrT @ R[:, 1] @ R0)
+    e1, e2, e3 = R0[:, :, 0], R0[:, :, 1], R0[:, :, 2]
+    d1 = (gap * L0[:, None] - X21 * stretch[:, None]) / (ln * L0)[:, None]      # r_1 - e_1
+    a1 = np.einsum("mab,mb->ma", A[:, 0], e2)
+    a2 = np.einsum("mab,mb->ma", A[:, 1], e2)
+    q1, q2 = e2 + a1, e2 + a2
+    dq = 0.5 * (a1 + a2)
+    q = e2 + dq
+    dc = _cross(e1, dq) + _cross(d1, e2) + _cross(d1, dq)                       # r_1 x q - e_3
+    c2 = 1.0 + 2.0 * _dot(e3, dc) + _dot(dc, dc)
+    c = np.sqrt(c2)
+    inv_m1 = -(c2 - 1.0) / (c * (1.0 + c))                                       # 1 / |c| - 1
+    d3 = dc / c[:, None] + e3 * inv_m1[:, None]                                  # r_3 - e_3
+    d2 = _cross(e3, d1) + _cross(d3, e1) + _cross(d3, d1)                        # r_2 - e_2 (e_3 x e_1 = e_2)
+    D = np.stack([d1, d2, d3], axis=-1)
+    Rr = R0 + D
+    DT = np.swapaxes(D, 1, 2)
+    R0T = np.swapaxes(R0, 1, 2)
+
+    def local(Ak):
+        return R0T @ Ak @ R0 + DT @ R0 + DT @ Ak @ R0
+
+    t1, t2 = log_turn(local(A[:, 0])), log_turn(local(A[:, 1]))
     d = np.concatenate([stretch[:, None], t1, t2], axis=1)
     return d, Rr, ln, r1, (q, q1, q2)
 
 
-def beam_forces(X21: NDArray, R0: NDArray, k_n: NDArray, Gz: NDArray, Gy: NDArray, u: NDArray, R: NDArray
+def beam_forces(X21: NDArray, R0: NDArray, k_n: NDArray, Gz: NDArray, Gy: NDArray, u: NDArray, A: NDArray
                 ) -> tuple[NDArray, NDArray]:
     """Internal forces and natural forces of space co-rotational beams (the module docstring).
 
@@ -180,7 +214,7 @@ def beam_forces(X21: NDArray, R0: NDArray, k_n: NDArray, Gz: NDArray, Gy: NDArra
     k_n : (m, 7, 7)       natural stiffness (:func:`natural_stiffness`), axial row uncoupled
     Gz, Gy : (m, 2, 2)    bowing matrices of the x-y and x-z planes (zero: the linear local element)
     u : (m, 2, 3)         end displacements, m (real or complex)
-    R : (m, 2, 3, 3)      end rotation matrices
+    A : (m, 2, 3, 3)      end rotations as R - I (:func:`turn`)
 
     Returns
     -------
@@ -188,7 +222,7 @@ def beam_forces(X21: NDArray, R0: NDArray, k_n: NDArray, Gz: NDArray, Gy: NDArra
     q : (m, 7)    natural forces (N, M_1 (3), M_2 (3)): axial force (tension positive) and the
                   end moments in the co-rotated frame
     """
-    d, Rr, ln, r1, (q, q1, q2) = beam_deformations(X21, R0, u, R)
+    d, Rr, ln, r1, (q, q1, q2) = beam_deformations(X21, R0, u, A)
     t1, t2 = d[:, 1:4], d[:, 4:7]
     qn = np.einsum("mab,mb->ma", k_n, d)
     tz, ty = np.stack([t1[:, 2], t2[:, 2]], 1), np.stack([t1[:, 1], t2[:, 1]], 1)
@@ -212,25 +246,27 @@ def beam_forces(X21: NDArray, R0: NDArray, k_n: NDArray, Gz: NDArray, Gy: NDArra
     return f, qn
 
 
-def link_forces(K6: NDArray, u: NDArray, R: NDArray) -> NDArray:
-    """(m, 12) forces of joint stiffnesses K6 (m, 6, 6) between two nodes, on (u (m, 2, 3), R (m, 2,
-    3, 3)): E = x^T K6 x / 2, x = (u_j - u_i, log(R_j R_i^T)); conjugate to (du, dw) of both."""
-    Rrel = R[:, 1] @ np.swapaxes(R[:, 0], 1, 2)
-    theta = log_rotation(Rrel)
+def link_forces(K6: NDArray, u: NDArray, A: NDArray) -> NDArray:
+    """(m, 12) forces of joint stiffnesses K6 (m, 6, 6) between two nodes, on (u (m, 2, 3), A = R - I
+    (m, 2, 3, 3)): E = x^T K6 x / 2, x = (u_j - u_i, log(R_j R_i^T)); conjugate to (du, dw) of both."""
+    AiT = np.swapaxes(A[:, 0], 1, 2)
+    Arel = A[:, 1] + AiT + A[:, 1] @ AiT                   # R_j R_i^T - I
+    Rrel = Arel + np.eye(3)
+    theta = log_turn(Arel)
     F = np.einsum("mab,mb->ma", K6, np.concatenate([u[:, 1] - u[:, 0], theta], axis=1))
     mj = np.einsum("mba,mb->ma", inverse_tangent(theta), F[:, 3:])
     mi = -np.einsum("mba,mb->ma", Rrel, mj)
     return np.concatenate([-F[:, :3], mi, F[:, :3], mj], axis=1)
 
 
-def ground_forces(K6: NDArray, u: NDArray, R: NDArray) -> NDArray:
-    """(m, 6) forces of joint stiffnesses K6 (m, 6, 6) from nodes to the ground: x = (u, log R)."""
-    theta = log_rotation(R[:, 0])
+def ground_forces(K6: NDArray, u: NDArray, A: NDArray) -> NDArray:
+    """(m, 6) forces of joint stiffnesses K6 (m, 6, 6) from nodes to the ground: x = (u, log R), A = R - I."""
+    theta = log_turn(A[:, 0])
     F = np.einsum("mab,mb->ma", K6, np.concatenate([u[:, 0], theta], axis=1))
     return np.concatenate([F[:, :3], np.einsum("mba,mb->ma", inverse_tangent(theta), F[:, 3:])], axis=1)
 
 
-def chord_forces(X21: NDArray, k: NDArray, u: NDArray, R: NDArray) -> NDArray:
+def chord_forces(X21: NDArray, k: NDArray, u: NDArray, A: NDArray) -> NDArray:
     """(m, 12) forces of translational springs k (m,) N/m along the current chord between nodes
     first X21 (m, 3) apart: N = k (l_n - l_0) along it."""
     L0 = np.sqrt(_dot(X21, X21))
@@ -243,20 +279,21 @@ def chord_forces(X21: NDArray, k: NDArray, u: NDArray, R: NDArray) -> NDArray:
     return np.concatenate([-N[:, None] * e, z, N[:, None] * e, z], axis=1)
 
 
-def with_tangent(kernel, data: tuple, u: NDArray, R: NDArray) -> tuple[NDArray, NDArray, object]:
+def with_tangent(kernel, data: tuple, u: NDArray, A: NDArray) -> tuple[NDArray, NDArray, object]:
     """(f (m, 6n), K_t (m, 6n, 6n), the rest of the kernel's output or None) of
-    ``kernel(*data, u, R)`` (a kernel above, the forces its output or its first one; ``data`` its
-    element arrays, leading axis m) at end states u (m, n, 3), R (m, n, 3, 3):
+    ``kernel(*data, u, A)`` (a kernel above, the forces its output or its first one; ``data`` its
+    element arrays, leading axis m) at end states u (m, n, 3), A = R - I (m, n, 3, 3):
     K_t[:, :, k] = Im f(state + i h e_k) / h, the translation DOFs perturbed additively and the
-    rotation DOFs by a spin, R -> (I + i h skew(e)) R (exp's first order: exact in the complex step)."""
+    rotation DOFs by a spin, R -> (I + i h skew(e)) R, i.e. A -> A + i h skew(e) (I + A) (exp's
+    first order: exact in the complex step)."""
     m, n = u.shape[:2]
-    out = kernel(*data, u, R)
+    out = kernel(*data, u, A)
     f, rest = (out[0], out[1:]) if isinstance(out, tuple) else (out, None)
     nk = 6 * n
     if m == 0:
         return f, np.zeros((0, nk, nk)), rest
     uc = np.array(np.broadcast_to(u, (nk,) + u.shape), dtype=complex)
-    Rc = np.array(np.broadcast_to(R, (nk,) + R.shape), dtype=complex)
+    Ac = np.array(np.broadcast_to(A, (nk,) + A.shape), dtype=complex)
     for k in range(nk):
         node, c = divmod(k, 6)
         if c < 3:
@@ -264,9 +301,9 @@ def with_tangent(kernel, data: tuple, u: NDArray, R: NDArray) -> tuple[NDArray, 
         else:
             e = np.zeros(3)
             e[c - 3] = 1.0
-            Rc[k, :, node] = (np.eye(3) + 1j * STEP * skew(e)) @ Rc[k, :, node]
+            Ac[k, :, node] = Ac[k, :, node] + 1j * STEP * skew(e) @ (np.eye(3) + Ac[k, :, node])
     tiled = tuple(np.concatenate([np.asarray(a)] * nk, axis=0) for a in data)
-    fc = kernel(*tiled, uc.reshape((nk * m,) + u.shape[1:]), Rc.reshape((nk * m,) + R.shape[1:]))
+    fc = kernel(*tiled, uc.reshape((nk * m,) + u.shape[1:]), Ac.reshape((nk * m,) + A.shape[1:]))
     fc = fc[0] if isinstance(fc, tuple) else fc
     K = np.moveaxis(fc.reshape(nk, m, nk).imag / STEP, 0, 2)
     return f, K, rest

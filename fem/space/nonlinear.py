@@ -133,18 +133,19 @@ class SpaceInternal:
             self.groups.append((cr.ground_forces, (K6(ground),), pairs(ground)[:, :1]))
         self._element_dofs = element_dofs
 
-    def __call__(self, u: NDArray, R: NDArray):
-        """(f_int (n_dof,), K_t (n_dof, n_dof) dense or sparse, natural forces (m, 7))."""
+    def __call__(self, u: NDArray, A: NDArray):
+        """(f_int (n_dof,), K_t (n_dof, n_dof) sparse, natural forces (m, 7)) at displacements u
+        (n, 3) and rotations A = R - I (n, 3, 3)."""
         from ..assembly import assemble
 
         f = np.zeros(self.n_dof)
         groups = []
-        f_b, K_b, (q,) = cr.with_tangent(cr.beam_forces, self.beam_data, u[self.conn], R[self.conn])
+        f_b, K_b, (q,) = cr.with_tangent(cr.beam_forces, self.beam_data, u[self.conn], A[self.conn])
         groups.append((K_b, self.dofs))
         np.add.at(f, self.dofs.ravel(), f_b.ravel())
         for kernel, data, nodes in self.groups:
             dofs = self._element_dofs(nodes, 6)
-            fe, Ke, _ = cr.with_tangent(kernel, data, u[nodes], R[nodes])
+            fe, Ke, _ = cr.with_tangent(kernel, data, u[nodes], A[nodes])
             np.add.at(f, dofs.ravel(), fe.ravel())
             groups.append((Ke, dofs))
         return f, assemble(self.n_dof, *groups), q      # sparse at every size: dense LAPACK calls on
@@ -167,15 +168,15 @@ def check_constraints(model) -> None:
 class _State:
     lam: float
     u: NDArray            # (n, 3) translations
-    R: NDArray            # (n, 3, 3) rotations
+    A: NDArray            # (n, 3, 3) rotations, R - I
     internal: NDArray
     forces: NDArray
     tangent: object
-    stiffness: float = 1.0
+    pivots: NDArray | None = None
 
     def vector(self) -> NDArray:
         """(n_dof,) translations and rotation vectors."""
-        return np.concatenate([self.u, cr.log_rotation(self.R)], axis=1).ravel()
+        return np.concatenate([self.u, cr.log_turn(self.A)], axis=1).ravel()
 
 
 class SpaceNewton:
@@ -194,40 +195,42 @@ class SpaceNewton:
             self.owners += [c.name] * len(c.equations)
         self.T, self.g, self.masters = cons.reduction(self.n_dof, self.equations, self.owners, DOF_NAMES)
 
-    def reduce(self, R: NDArray, scale: float):
-        """(T, g) of the constraint equations linearized at rotations R, prescribed values scaled."""
+    def reduce(self, A: NDArray, scale: float):
+        """(T, g) of the constraint equations linearized at rotations A = R - I, prescribed values scaled."""
         if not self.links:
             return self.T, scale * self.g
         eqs = [cons.Equation(e.slave, e.masters, scale * e.g) for e in self.equations]
         for at, m, s, r0 in self.links:
-            eqs[at: at + 6] = rigid_link_equations(m, s, R[m] @ r0)
+            eqs[at: at + 6] = rigid_link_equations(m, s, r0 + A[m] @ r0)
         T, g, masters = cons.reduction(self.n_dof, eqs, self.owners, DOF_NAMES)
         return T, g
 
-    def update(self, u: NDArray, R: NDArray, delta: NDArray) -> tuple[NDArray, NDArray]:
-        """The state moved by the correction ``delta`` (n_dof,): u + du, exp(dw) R; rigid-link slaves set exactly."""
+    def update(self, u: NDArray, A: NDArray, delta: NDArray) -> tuple[NDArray, NDArray]:
+        """The state moved by the correction ``delta`` (n_dof,): u + du, R -> exp(dw) R (in A = R - I:
+        A + E + E A, E = exp(dw) - I); rigid-link slaves set exactly (u_s = u_m + A_m r_0, A_s = A_m)."""
         d = delta.reshape(-1, 6)
-        u, R = u + d[:, :3], cr.exp_rotation(d[:, 3:]) @ R
+        E = cr.turn(d[:, 3:])
+        u, A = u + d[:, :3], A + E + E @ A
         for _, m, s, r0 in self.links:
-            u[s] = u[m] + R[m] @ r0 - r0
-            R[s] = R[m]
-        return u, R
+            u[s] = u[m] + A[m] @ r0
+            A[s] = A[m]
+        return u, A
 
-    def evaluate(self, u, R, lam):
-        """(state parts, residual R_M, K_T, T) at a state."""
-        f_int, K_t, q = self.internal(u, R)
+    def evaluate(self, u, A, lam):
+        """(f_int, natural forces, residual r, reduced residual R_M, K_T, T) at a state (u, A = R - I)."""
+        f_int, K_t, q = self.internal(u, A)
         r = f_int - lam * self.f
-        T, _ = self.reduce(R, 0.0)
+        T, _ = self.reduce(A, 0.0)
         K_T = sp.csc_matrix(T.T @ K_t @ T)
         if self.links:
-            K_T = sp.csc_matrix(K_T + self.link_term(T, R, r))
+            K_T = sp.csc_matrix(K_T + self.link_term(T, A, r))
         return f_int, q, r, T.T @ r, K_T, T
 
-    def link_term(self, T, R, r):
+    def link_term(self, T, A, r):
         """H = sum J_w^T (r' w^T - (w . r') I) J_w of the rigid links (the module docstring)."""
         H = sp.csr_matrix((T.shape[1], T.shape[1]))
         for _, m, s, r0 in self.links:
-            turned = R[m] @ r0
+            turned = r0 + A[m] @ r0
             w = r[6 * s: 6 * s + 3]
             block = np.outer(turned, w) - float(w @ turned) * np.eye(3)
             J_w = T[6 * m + 3: 6 * m + 6]
@@ -236,20 +239,20 @@ class SpaceNewton:
 
     def __call__(self, start: _State, lam: float):
         """Newton from the converged ``start`` to load factor ``lam``: (state or None, residuals, why)."""
-        from ..nonlinear import factor
+        from ..nonlinear import factor, pivots
         from ..stability import PIVOT_TOL
 
-        T0, g0 = self.reduce(start.R, lam - start.lam)
-        u, R = self.update(start.u, start.R, np.asarray(g0, dtype=float))   # the prescribed values' increment
+        T0, g0 = self.reduce(start.A, lam - start.lam)
+        u, A = self.update(start.u, start.A, np.asarray(g0, dtype=float))   # the prescribed values' increment
         first, residuals, energy = None, [], np.inf
         x0 = start.vector()
         for _ in range(self.max_iter + 1):
-            f_int, q, r, R_M, K_T, T = self.evaluate(u, R, lam)
+            f_int, q, r, R_M, K_T, T = self.evaluate(u, A, lam)
             ref = float(np.linalg.norm(lam * self.f) + np.linalg.norm(f_int))
             residuals.append(float(np.linalg.norm(R_M)) / ref if ref > 0 else 0.0)
             if not np.isfinite(residuals[-1]) or residuals[-1] > DIVERGENCE * max(residuals[0], self.tol):
                 return None, residuals, "the iteration diverged"
-            x = np.concatenate([u, cr.log_rotation(R)], axis=1).ravel()
+            x = np.concatenate([u, cr.log_turn(A)], axis=1).ravel()
             work = abs(float(lam * self.f @ x)) + abs(float(f_int @ x))
             sym = 0.5 * (K_T + K_T.T)
             if residuals[-1] <= self.tol or energy <= self.tol**2 * work:
@@ -258,8 +261,7 @@ class SpaceNewton:
                     return None, residuals, "indefinite"
                 if first is not None and np.linalg.norm(x - x0) > JUMP * np.linalg.norm(first):
                     return None, residuals, "jumped"
-                stiffness = float(ratio.min()) if ratio.size else 1.0
-                return _State(lam, u, R, f_int, q, sp.csc_matrix(K_T), stiffness), residuals, ""
+                return _State(lam, u, A, f_int, q, sp.csc_matrix(K_T), pivots(sym, ratio)), residuals, ""
             if K_T.shape[0] == 0:
                 break
             du = solve_tangent(K_T, -np.asarray(R_M, dtype=float))
@@ -267,7 +269,7 @@ class SpaceNewton:
                 return None, residuals, "singular"
             first = T @ du if first is None else first
             energy = abs(float(du @ R_M))
-            u, R = self.update(u, R, T @ du)
+            u, A = self.update(u, A, T @ du)
         return None, residuals, f"no convergence in {self.max_iter} iterations (residual {residuals[-1]:.3g})"
 
 
@@ -289,7 +291,7 @@ def solve_nonlinear(model, case: int = 0, steps: int = STEPS, tol: float = TOL, 
     module docstring; options and errors as :func:`fem.nonlinear.solve_nonlinear`)."""
     from ..checks import whole
     from ..errors import NonlinearSolveError
-    from ..nonlinear import check_options, check_supported, factor, load_steps
+    from ..nonlinear import check_options, check_supported, factor, load_steps, pivots
     from .solution import solve
 
     steps, tol = check_options(steps, tol, on_failure)
@@ -306,16 +308,16 @@ def solve_nonlinear(model, case: int = 0, steps: int = STEPS, tol: float = TOL, 
     internal = SpaceInternal(model, local)
     newton = SpaceNewton(model, f, internal, tol, max_iter)
     n = model.n_nodes
-    u0, R0 = np.zeros((n, 3)), np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
-    f0, q0, _, _, K0, _ = newton.evaluate(u0, R0, 0.0)
-    ratio = factor(sp.csc_matrix(0.5 * (K0 + K0.T)))[1]
-    state = _State(0.0, u0, R0, f0, q0, sp.csc_matrix(K0), float(ratio.min()) if ratio.size else 1.0)
+    u0, A0 = np.zeros((n, 3)), np.zeros((n, 3, 3))
+    f0, q0, _, _, K0, _ = newton.evaluate(u0, A0, 0.0)
+    sym = sp.csc_matrix(0.5 * (K0 + K0.T))
+    state = _State(0.0, u0, A0, f0, q0, sp.csc_matrix(K0), pivots(sym, factor(sym)[1]))
     state, reports, status, message = load_steps(newton, state, steps, max_halvings, max_iter, case)
     result = SpaceNonlinearSolution(model=model, case=case, u=state.vector().reshape(-1, 6),
                                     load_factor=float(state.lam), converged=status == "converged", status=status,
                                     message=message, steps=tuple(reports), reduced=state.tangent,
                                     masters=newton.masters, forces=state.forces, internal=state.internal, loads=f,
-                                    rotations=state.R)
+                                    rotations=state.A + np.eye(3))
     if status != "converged" and on_failure == "raise":
         raise NonlinearSolveError(message, result)
     return result
