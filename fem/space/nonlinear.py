@@ -12,8 +12,9 @@ DOFs,
 
 T the constraint reduction of :mod:`fem.constraints` at the current state and H the rigid links'
 term below.  K_T is the exact derivative of R_M (complex step, :mod:`fem.space.corotational`), not
-symmetric where nodes carry moments: Newton solves with it (LU), and the stability verdict
-(:mod:`fem.stability`'s pivots) is that of its symmetric part.
+symmetric where nodes carry moments: Newton solves with it (LU); the stability verdict is
+:func:`verdict`'s (the LDL^T pivots of :mod:`fem.stability` where K_T is symmetric, the sign of
+det K_T where it is not).
 
 Constraints: supports (prescribed values grow with lambda; a prescribed rotation is a turn
 about its fixed global axis, exact when the node's other rotations are held), spherical joints
@@ -239,13 +240,10 @@ class SpaceNewton:
 
     def __call__(self, start: _State, lam: float):
         """Newton from the converged ``start`` to load factor ``lam``: (state or None, residuals, why)."""
-        from ..nonlinear import factor, pivots
-        from ..stability import PIVOT_TOL
-
         T0, g0 = self.reduce(start.A, lam - start.lam)
         u, A = self.update(start.u, start.A, np.asarray(g0, dtype=float))   # the prescribed values' increment
         first, residuals, energy = None, [], np.inf
-        x0 = start.vector()
+        moved = np.zeros(self.n_dof)      # the corrections summed (spins, not rotation vectors: these jump at pi)
         for _ in range(self.max_iter + 1):
             f_int, q, r, R_M, K_T, T = self.evaluate(u, A, lam)
             ref = float(np.linalg.norm(lam * self.f) + np.linalg.norm(f_int))
@@ -254,23 +252,76 @@ class SpaceNewton:
                 return None, residuals, "the iteration diverged"
             x = np.concatenate([u, cr.log_turn(A)], axis=1).ravel()
             work = abs(float(lam * self.f @ x)) + abs(float(f_int @ x))
-            sym = 0.5 * (K_T + K_T.T)
             if residuals[-1] <= self.tol or energy <= self.tol**2 * work:
-                ratio = factor(sp.csc_matrix(sym))[1]
-                if not (K_T.shape[0] == 0 or float(ratio.min()) >= PIVOT_TOL):
+                stable, d = verdict(K_T)
+                if not stable:
                     return None, residuals, "indefinite"
-                if first is not None and np.linalg.norm(x - x0) > JUMP * np.linalg.norm(first):
+                if first is not None and np.linalg.norm(moved) > JUMP * np.linalg.norm(first):
                     return None, residuals, "jumped"
-                return _State(lam, u, A, f_int, q, sp.csc_matrix(K_T), pivots(sym, ratio)), residuals, ""
+                return _State(lam, u, A, f_int, q, sp.csc_matrix(K_T), d), residuals, ""
             if K_T.shape[0] == 0:
                 break
             du = solve_tangent(K_T, -np.asarray(R_M, dtype=float))
             if du is None:
                 return None, residuals, "singular"
-            first = T @ du if first is None else first
+            step = T @ du
+            first = step if first is None else first
+            moved += step
             energy = abs(float(du @ R_M))
-            u, A = self.update(u, A, T @ du)
+            u, A = self.update(u, A, step)
         return None, residuals, f"no convergence in {self.max_iter} iterations (residual {residuals[-1]:.3g})"
+
+
+SYMMETRY_TOL = 1.0e-9
+"""A tangent whose skew part is below this fraction of its largest entry is judged as symmetric."""
+
+
+def verdict(K_T) -> tuple[bool, NDArray | None]:
+    """(stable, pivots) of a tangent.  Symmetric (no moments on the nodes, to
+    :data:`SYMMETRY_TOL`): stable where its LDL^T pivots pass :data:`fem.stability.PIVOT_TOL`
+    (the plane's verdict), the pivots returned for the stiffness trend.  Not symmetric (nodal
+    moments of fixed axis, a non-conservative load): stable where det K_T > 0, i.e. no real
+    eigenvalue has crossed zero (divergence; a complex pair -- flutter of a non-conservative
+    load -- does not stop a static solve), no pivots (the symmetric part's would be wrong: it
+    turns indefinite where the frame is not unstable, the circle of
+    tests/test_space_nonlinear_elastica.py at half its moment)."""
+    from ..lazy import spla
+    from ..nonlinear import factor, pivots
+    from ..stability import PIVOT_TOL
+
+    K_T = sp.csc_matrix(K_T)
+    if K_T.shape[0] == 0:
+        return True, np.ones(0)
+    top = float(abs(K_T).max())
+    if float(abs(K_T - K_T.T).max()) <= SYMMETRY_TOL * top:
+        sym = sp.csc_matrix(0.5 * (K_T + K_T.T))
+        ratio = factor(sym)[1]
+        return bool(ratio.min() >= PIVOT_TOL), pivots(sym, ratio)
+    try:
+        lu = spla.splu(K_T)
+    except RuntimeError:
+        return False, None
+    diag = lu.U.diagonal()
+    sign = np.prod(np.sign(diag)) * _parity(lu.perm_r) * _parity(lu.perm_c)
+    return bool(sign > 0 and np.all(np.abs(diag) > 0)), None
+
+
+def _parity(perm: NDArray) -> int:
+    """+1 or -1: the sign of a permutation (by its cycles)."""
+    perm = np.asarray(perm)
+    seen = np.zeros(len(perm), dtype=bool)
+    sign = 1
+    for start in range(len(perm)):
+        if seen[start]:
+            continue
+        length, k = 0, start
+        while not seen[k]:
+            seen[k] = True
+            k = perm[k]
+            length += 1
+        if length % 2 == 0:
+            sign = -sign
+    return sign
 
 
 def solve_tangent(K_T, b: NDArray) -> NDArray | None:
@@ -291,7 +342,7 @@ def solve_nonlinear(model, case: int = 0, steps: int = STEPS, tol: float = TOL, 
     module docstring; options and errors as :func:`fem.nonlinear.solve_nonlinear`)."""
     from ..checks import whole
     from ..errors import NonlinearSolveError
-    from ..nonlinear import check_options, check_supported, factor, load_steps, pivots
+    from ..nonlinear import check_options, check_supported, load_steps
     from .solution import solve
 
     steps, tol = check_options(steps, tol, on_failure)
@@ -310,8 +361,7 @@ def solve_nonlinear(model, case: int = 0, steps: int = STEPS, tol: float = TOL, 
     n = model.n_nodes
     u0, A0 = np.zeros((n, 3)), np.zeros((n, 3, 3))
     f0, q0, _, _, K0, _ = newton.evaluate(u0, A0, 0.0)
-    sym = sp.csc_matrix(0.5 * (K0 + K0.T))
-    state = _State(0.0, u0, A0, f0, q0, sp.csc_matrix(K0), pivots(sym, factor(sym)[1]))
+    state = _State(0.0, u0, A0, f0, q0, sp.csc_matrix(K0), verdict(K0)[1])
     state, reports, status, message = load_steps(newton, state, steps, max_halvings, max_iter, case)
     result = SpaceNonlinearSolution(model=model, case=case, u=state.vector().reshape(-1, 6),
                                     load_factor=float(state.lam), converged=status == "converged", status=status,

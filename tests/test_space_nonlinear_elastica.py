@@ -1,0 +1,98 @@
+"""The space co-rotational solve at large rotations against closed forms and a published 3D
+benchmark (``SpaceFrameModel.solve_nonlinear``, :mod:`fem.space.nonlinear`).
+
+Sources: the elastica of a cantilever under a tip load (Bisshopp & Drucker, Q. Appl. Math. 3
+(1945) 272-275; 30-digit mpmath values from tests/test_nonlinear_elastica.py's closed form), here
+in a plane that is no coordinate plane; a tip moment M = 2 pi EI / L rolling a cantilever into a
+full circle (Timoshenko & Gere, *Theory of Elastic Stability*, 1961, sec. 2.7) about an axis that
+is no coordinate axis; the 45-degree bend cantilever under an out-of-plane tip load of Bathe &
+Bolourchi, "Large displacement analysis of three-dimensional beam structures", IJNME 14 (1979)
+961-986 (R = 100 in, 1 in x 1 in section, E = 1e7 psi, G J = 8.333e5 lb in^2 as listed with the
+problem in OpenFAST's r-test bd_curved_beam; tip displacement at P = 600 lb printed there as
+(-13.4, 53.4, -23.5) in (curving direction, load direction, along the root tangent)).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fem import SpaceFrameModel, SpaceSection
+from test_nonlinear_elastica import elastica
+
+AXIS = np.array([1.0, 2.0, -0.5]) / np.linalg.norm([1.0, 2.0, -0.5])
+"""The cantilever's axis: along no coordinate axis."""
+
+
+def skew_cantilever(n: int, L: float = 2.0, EI: float = 3.0, slenderness: float = 1e8):
+    """A cantilever of ``n`` elements from the origin along :data:`AXIS`, bending stiffness EI about
+    its local z (local y along ``across``, a direction across it in no coordinate plane), EI_y =
+    3 EI, GJ = EI; returns (model, tip, across)."""
+    across = np.cross(AXIS, [0.3, 0.1, 1.0])
+    across /= np.linalg.norm(across)
+    m = SpaceFrameModel()
+    a, b = m.add_node(0.0, 0.0, 0.0), m.add_node(*(L * AXIS))
+    m.add_member(a, b, SpaceSection(E=1.0, G=0.4, A=slenderness * EI / L**2, Iy=3.0 * EI, Iz=EI, J=2.5 * EI),
+                 n_elements=n, vecxz=np.cross(AXIS, across))
+    m.fix(a)
+    return m, b, across
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("alpha", [1.0, 2.0, 5.0, 10.0])
+def test_tip_load_elastica_in_a_skew_plane_to_1e_6(alpha):
+    """P L^2 / EI = 1, 2, 5, 10 across the skew cantilever (32 elements): the tip's displacement
+    along and across the axis and its rotation to <= 1e-6 relative (measured <= 1.3e-7), the
+    rotation about the plane's normal (the out-of-plane motion stays below 1e-9 L)."""
+    L, EI = 2.0, 3.0
+    m, tip, across = skew_cantilever(32, L, EI)
+    m.add_load(tip, *(-alpha * EI / L**2 * across))
+    r = m.solve_nonlinear(steps=5)
+    dh, dv, theta = elastica(alpha)
+    u = r.displacement(tip)
+    normal = np.cross(AXIS, across)
+    assert r.status == "converged"
+    np.testing.assert_allclose([-(u[:3] @ AXIS) / L, -(u[:3] @ across) / L, -(u[3:] @ normal)], [dh, dv, theta],
+                               rtol=1e-6)
+    assert abs(u[:3] @ normal) < 1e-9 * L and np.linalg.norm(np.cross(u[3:], normal)) < 1e-9
+
+
+@pytest.mark.parametrize("n", [4, pytest.param(7, marks=pytest.mark.slow)])
+def test_tip_moment_rolls_a_skew_cantilever_into_a_circle(n):
+    """M = 2 pi EI / L about the skew normal brings the tip back to the root turned by a full turn
+    (rotation matrix I again), every element's end moments EI 2 pi / L, no axial force (exact for
+    any mesh: the chords are the sides of a regular polygon; Timoshenko & Gere sec. 2.7)."""
+    L, EI = 2.0, 3.0
+    m, tip, across = skew_cantilever(n, L, EI, slenderness=1e4)
+    normal = np.cross(AXIS, across)
+    m.add_load(tip, *np.zeros(3), *(2.0 * np.pi * EI / L * normal))
+    r = m.solve_nonlinear(steps=8)
+    assert r.status == "converged"
+    np.testing.assert_allclose(r.u[tip, :3], -L * AXIS, atol=1e-9 * L)
+    np.testing.assert_allclose(r.rotations[tip], np.eye(3), atol=1e-9)
+    np.testing.assert_allclose(r.forces[:, 6], 2.0 * np.pi * EI / L, rtol=1e-9)   # M_z at end j of every element
+    assert np.all(np.abs(r.forces[:, 0]) < 1e-6 * 2.0 * np.pi * EI / L**2)
+
+
+def bend_cantilever(n: int, P: float) -> tuple[SpaceFrameModel, int]:
+    """Bathe & Bolourchi's 45-degree bend: the arc x = R sin(phi), z = R (1 - cos(phi)), phi to pi/4,
+    in ``n`` straight elements, fixed at phi = 0, the tip loaded by P along +y."""
+    m = SpaceFrameModel()
+    s = SpaceSection(E=1e7, G=5e6, A=1.0, Iy=1.0 / 12.0, Iz=1.0 / 12.0, J=1.0 / 6.0)
+    nodes = [m.add_node(100.0 * np.sin(p), 0.0, 100.0 * (1.0 - np.cos(p))) for p in np.linspace(0.0, np.pi / 4, n + 1)]
+    for i, j in zip(nodes[:-1], nodes[1:]):
+        m.add_beam(i, j, s, vecxz=(0.0, 1.0, 0.0))
+    m.fix(nodes[0])
+    m.add_load(nodes[-1], fy=P)
+    return m, nodes[-1]
+
+
+@pytest.mark.slow
+def test_the_45_degree_bend_meets_bathe_and_bolourchi():
+    """At P = 600 lb, 8 elements: the tip displacement (-23.5 along the root tangent, 53.4 along
+    the load, -13.4 in the curving direction, Bathe & Bolourchi 1979) to 0.2 in (0.4 % of the
+    deflection; the published digits are 0.05 apart, formulations differ by ~0.2: Wang et al.
+    2015 print -23.7 and -13.5; measured here -23.56, 53.43, -13.55)."""
+    m, tip = bend_cantilever(8, 600.0)
+    r = m.solve_nonlinear(steps=6)
+    assert r.status == "converged"
+    np.testing.assert_allclose(r.displacement(tip)[:3], [-23.5, 53.4, -13.4], atol=0.2)
