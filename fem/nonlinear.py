@@ -37,9 +37,9 @@ Robustness and verdicts:
   without meeting an indefinite tangent -- where the converged states' stiffness brackets a
   limit: rho = min_k d_k / d_k(0) (d the LDL^T pivots of K_T, d(0) those at lambda = 0) of the
   last two converged states, extrapolated linearly in lambda, reaches zero within twice the
-  larger of the failed increment and the last converged one (:func:`limit_ahead`; near a
-  limit lambda_c rho falls as sqrt(lambda_c - lambda), so the extrapolated zero lies at
-  lambda_n + 2 (lambda_c - lambda_n)); ``"not converged"`` otherwise.
+  larger of the failed increment and the last converged one (:func:`limit_ahead`: near a
+  limit rho falls as sqrt(lambda_c - lambda), and the rule brackets a limit up to 0.8 of that
+  increment ahead); ``"not converged"`` otherwise.
 
 A solve that does not reach lambda = 1 raises :class:`fem.errors.NonlinearSolveError` (its
 ``result`` the :class:`NonlinearSolution` up to the last converged step) unless
@@ -411,11 +411,13 @@ def limit_ahead(history: list[tuple[float, float]], increment: float) -> float |
     within twice ``increment`` beyond the last converged state; None otherwise.
 
     ``history`` holds (lambda, rho) of the converged states in order, rho the tangent's
-    :func:`stiffness_trend`: it falls to zero at a limit point (the tangent turns singular there).  The last two states' rho are extrapolated linearly in
-    lambda; near a limit point lambda_c rho falls as sqrt(lambda_c - lambda), and the linear
-    extrapolation then lands at lambda_n + 2 (lambda_c - lambda_n): a zero within twice the
-    larger of ``increment`` (the increment first tried from the last state) and the last
-    converged increment puts the limit point within one such increment ahead.
+    :func:`stiffness_trend`: it falls to zero at a limit point (the tangent turns singular there).
+    The last two states' rho are extrapolated linearly (their secant) in lambda; the zero counts
+    when it lies within 2 Delta beyond the last state, Delta the larger of ``increment`` (the
+    increment first tried from the last state) and the last converged increment.  Near a limit
+    lambda_c rho falls as sqrt(lambda_c - lambda): with delta = lambda_c - lambda_n the secant
+    over the last step Delta reaches zero at lambda_n + delta + sqrt(delta (delta + Delta)),
+    so a limit up to 0.8 Delta ahead is bracketed, one further ahead is not claimed.
 
     >>> limit_ahead([(0.0, 1.0), (0.8, 0.4), (0.9, 0.25)], 0.1)      # zero at 1.067
     1.0666666666666667
