@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fem import SpaceFrameModel, SpaceSection
+from fem import ModelError, SpaceFrameModel, SpaceSection
 from test_nonlinear_elastica import elastica
 
 AXIS = np.array([1.0, 2.0, -0.5]) / np.linalg.norm([1.0, 2.0, -0.5])
@@ -96,3 +96,42 @@ def test_the_45_degree_bend_meets_bathe_and_bolourchi():
     r = m.solve_nonlinear(steps=6)
     assert r.status == "converged"
     np.testing.assert_allclose(r.displacement(tip)[:3], [-23.5, 53.4, -13.4], atol=0.2)
+
+
+def test_a_bar_on_a_grounded_revolute_turns_as_its_closed_form():
+    """A stiff bar on a revolute joint about a skew axis a (its master fixed), held by a rotational
+    spring k about a, loaded at its tip by a dead load P across bar and axis: k phi = P L cos(phi)
+    (statics of the rigid bar; the bar's own bending, EI = 1e8 k L, moves it by ~1e-8), phi ~ 1
+    rad here, to 1e-6; the revolute's master may not turn (the axis stays fixed): a revolute on a
+    free node is refused by name."""
+    from scipy.optimize import brentq
+
+    a = np.array([0.2, -0.4, 1.0]) / np.linalg.norm([0.2, -0.4, 1.0])
+    e = np.cross(a, [1.0, 0.3, 0.1])
+    e /= np.linalg.norm(e)
+    L, k, P = 1.5, 4.0, 2.0 * 4.0 / 1.5
+    m = SpaceFrameModel()
+    ground, hub = m.add_node(0.0, 0.0, 0.0), m.add_node(0.0, 0.0, 0.0)
+    tip = m.add_node(*(L * e))
+    EI = 1e8 * k * L
+    m.add_member(hub, tip, SpaceSection(E=1.0, G=0.4, A=1e4 * EI / L**2, Iy=EI, Iz=EI, J=EI), n_elements=2, vecxz=a)
+    m.fix(ground)
+    m.revolute(ground, hub, a, name="hinge")
+    m.add_rotational_spring(ground, hub, k, axis=a)
+    m.add_load(tip, *(P * np.cross(a, e)))
+    r = m.solve_nonlinear(steps=4)
+    phi = brentq(lambda x: k * x - P * L * np.cos(x), 0.0, np.pi / 2)
+    np.testing.assert_allclose(r.displacement(hub)[3:], phi * a, rtol=1e-6, atol=1e-9)
+    free = SpaceFrameModel()
+    n0, n1 = free.add_node(0.0, 0.0, 0.0), free.add_node(0.0, 0.0, 0.0)
+    n2 = free.add_node(*(L * e))
+    free.add_beam(n1, n2, SpaceSection(E=1.0, G=0.4, A=1.0, Iy=1.0, Iz=1.0, J=1.0), vecxz=a)
+    free.fix(n0, ["ux", "uy", "uz"])
+    free.add_rotational_spring(n0, None, 1.0, axis=(1.0, 0.0, 0.0))
+    free.add_rotational_spring(n0, None, 1.0, axis=(0.0, 1.0, 0.0))
+    free.add_rotational_spring(n0, None, 1.0, axis=(0.0, 0.0, 1.0))
+    free.revolute(n0, n1, a, name="loose hinge")
+    free.add_rotational_spring(n0, n1, 1.0, axis=a)
+    free.add_load(n2, fx=1e-3)
+    with pytest.raises(ModelError, match="loose hinge is a revolute joint whose master"):
+        free.solve_nonlinear()

@@ -18,12 +18,14 @@ det K_T where it is not).
 
 Constraints: supports (prescribed values grow with lambda; a prescribed rotation is a turn
 about its fixed global axis, exact when the node's other rotations are held), spherical joints
-(translations shared: exact) and rigid links, exact: the slave keeps x_s = x_m + R_m r_0 and
+(translations shared: exact); revolute, prismatic and cylindrical joints whose master's
+rotations a support holds (their axes stay fixed in space, so their linear equations are exact:
+a revolute's spins stay along its axis and compose to exp(phi a)); rigid links, exact: the slave keeps x_s = x_m + R_m r_0 and
 R_s = R_m (set after each correction), linearized with the turned offset r' = R_m r_0 for the
 correction, whose derivative adds H = sum over links of J_w^T (r' w^T - (w . r') I) J_w (J_w the
-rows of T of the master's spins, w the residual force at the slave).  Other joints (revolute,
-prismatic, universal, cylindrical, general MPCs) and a rigid link whose master is a slave are
-refused by name.
+rows of T of the master's spins, w the residual force at the slave).  Other joints (those
+on a master that may turn, universal joints, general MPCs) and a rigid link whose master is a
+slave are refused by name.
 
 What it models: nodal forces are dead loads; a nodal moment keeps its global axis (an "axial"
 moment: not conservative in space, Argyris et al., CMAME 14 (1978) 401-451, so the tangent is
@@ -153,13 +155,38 @@ class SpaceInternal:
                                                         # matrices of a few hundred rows wait on BLAS threads
 
 
+GROUNDED = ("revolute", "prismatic", "cylindrical")
+"""Joint kinds modelled exactly where their master does not turn (its rotations held at zero by
+a support): their axes are then fixed in space, so their linear equations hold at any motion."""
+
+
+def held_nodes(model) -> set[int]:
+    """Nodes whose three rotations a support holds at zero."""
+    held: dict[int, set[int]] = {}
+    for c in model.constraints:
+        if c.kind == "support":
+            for e in c.equations:
+                node, k = divmod(e.slave, 6)
+                if k >= 3 and not e.masters and e.g == 0.0:
+                    held.setdefault(node, set()).add(k)
+    return {node for node, ks in held.items() if len(ks) == 3}
+
+
 def check_constraints(model) -> None:
     """Refuse, by name, the joints the space co-rotational solve does not model exactly."""
     slaves = {c.nodes[1] for c in model.constraints if c.kind == "rigid_link"}
+    held = held_nodes(model)
     for c in model.constraints:
+        if c.kind in GROUNDED and c.nodes[0] in held:
+            continue
+        if c.kind in GROUNDED:
+            raise ModelError(f"solve_nonlinear: {c.name} is a {c.kind} joint whose master "
+                             f"{model.node_label(c.nodes[0])} may turn: the space co-rotational solve models it only "
+                             "on a master whose rotations a support holds (its axis then stays fixed in space)")
         if c.kind not in SUPPORTED:
             raise ModelError(f"solve_nonlinear: {c.name} is a {c.kind} joint, which the space co-rotational solve "
-                             f"does not model at large rotations (supported: {', '.join(SUPPORTED)})")
+                             f"does not model at large rotations (supported: {', '.join(SUPPORTED)}; "
+                             f"{', '.join(GROUNDED)} on a master whose rotations are held)")
         if c.kind == "rigid_link" and c.nodes[0] in slaves:
             raise ModelError(f"solve_nonlinear: {c.name}: its master {model.node_label(c.nodes[0])} is the slave of "
                              "another rigid link (chains of rigid links are not supported: join both to one master)")
