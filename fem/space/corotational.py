@@ -56,9 +56,14 @@ def natural_stiffness(K_local: NDArray) -> NDArray[np.float64]:
 def skew(v: NDArray) -> NDArray:
     """(..., 3, 3) skew matrices of vectors (..., 3): skew(a) b = a x b."""
     v = np.asarray(v)
-    z = np.zeros_like(v[..., 0])
-    return np.stack([np.stack([z, -v[..., 2], v[..., 1]], -1), np.stack([v[..., 2], z, -v[..., 0]], -1),
-                     np.stack([-v[..., 1], v[..., 0], z], -1)], -2)
+    out = np.zeros(v.shape + (3,), dtype=v.dtype)
+    out[..., 0, 1], out[..., 0, 2], out[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
+    out[..., 1, 0], out[..., 2, 0], out[..., 2, 1] = v[..., 2], -v[..., 1], v[..., 0]
+    return out
+
+
+_SPINS = skew(np.eye(3))
+"""skew(e_k), k = x, y, z."""
 
 
 def _dot(a, b):
@@ -112,12 +117,16 @@ def log_turn(A: NDArray) -> NDArray:
     1e-12
     """
     A = np.asarray(A)
-    R = A + np.eye(3)
     trA = A[..., 0, 0] + A[..., 1, 1] + A[..., 2, 2]
     tr = 3.0 + trA
+    dtype = np.result_type(A.dtype, np.float64)
+    if np.all(tr.real > 0.0):       # every angle below 2 pi / 3 (local rotations): w >= 1/2, the trace branch
+        w = 0.5 * np.sqrt(4.0 + trA)
+        v = np.stack([A[..., 2, 1] - A[..., 1, 2], A[..., 0, 2] - A[..., 2, 0], A[..., 1, 0] - A[..., 0, 1]], -1)
+        return _from_quaternion(w, v / (4 * w)[..., None], dtype)
+    R = A + np.eye(3)
     d = [R[..., 0, 0], R[..., 1, 1], R[..., 2, 2]]
     choice = np.argmax(np.stack([tr.real, d[0].real, d[1].real, d[2].real], -1), axis=-1)
-    dtype = np.result_type(A.dtype, np.float64)
     quat = np.empty(A.shape[:-2] + (4,), dtype=dtype)
     with np.errstate(divide="ignore", invalid="ignore"):
         cases = []
@@ -137,7 +146,11 @@ def log_turn(A: NDArray) -> NDArray:
         pick = choice == c
         quat[pick] = np.stack([w, x, y, z], -1)[pick]
     quat = np.where((quat[..., :1].real < 0), -quat, quat)
-    w, v = quat[..., 0], quat[..., 1:]
+    return _from_quaternion(quat[..., 0], quat[..., 1:], dtype)
+
+
+def _from_quaternion(w: NDArray, v: NDArray, dtype) -> NDArray:
+    """The rotation vector of the unit quaternion (w >= 0, v): 2 atan(|v| / w) v / |v|."""
     s = np.sqrt(_dot(v, v) + (0j if dtype.kind == "c" else 0.0))
     small = np.abs(s.real) < 1e-6 * np.maximum(np.abs(w.real), 1e-300)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -299,9 +312,7 @@ def with_tangent(kernel, data: tuple, u: NDArray, A: NDArray) -> tuple[NDArray, 
         if c < 3:
             uc[k, :, node, c] += 1j * STEP
         else:
-            e = np.zeros(3)
-            e[c - 3] = 1.0
-            Ac[k, :, node] = Ac[k, :, node] + 1j * STEP * skew(e) @ (np.eye(3) + Ac[k, :, node])
+            Ac[k, :, node] = Ac[k, :, node] + 1j * STEP * _SPINS[c - 3] @ (np.eye(3) + Ac[k, :, node])
     tiled = tuple(np.concatenate([np.asarray(a)] * nk, axis=0) for a in data)
     fc = kernel(*tiled, uc.reshape((nk * m,) + u.shape[1:]), Ac.reshape((nk * m,) + A.shape[1:]))
     fc = fc[0] if isinstance(fc, tuple) else fc
