@@ -23,7 +23,8 @@ def space_frame(scale: float = 1.0) -> tuple[SpaceFrameModel, dict[str, int]]:
     """A space frame with every element and joint kind the co-rotational solve takes: two
     columns (one tapered, one Timoshenko), a beam with a released end, a rigid link to an offset
     tool point, a spherical joint to a hanging link, a chord spring between distinct nodes, a
-    spring and a bushing to the ground, a rotational spring between coincident nodes; loads
+    spring and a bushing to the ground, rotational springs between coincident nodes, a general MPC
+    among translations; loads
     (forces and moments) times ``scale``."""
     m = SpaceFrameModel()
     s = SpaceSection(E=210e9, G=80e9, A=4e-4, Iy=3e-7, Iz=2e-7, J=4e-7, Asy=3e-4, Asz=3e-4)
@@ -48,6 +49,9 @@ def space_frame(scale: float = 1.0) -> tuple[SpaceFrameModel, dict[str, int]]:
     m.add_rotational_spring(pin, c, 3e3, axis=(0.3, 1.0, 0.2))
     m.add_rotational_spring(pin, c, 2e3, axis=(1.0, -0.3, 0.0))
     m.add_rotational_spring(pin, c, 1e3, axis=(0.0, 0.0, 1.0))
+    far = m.add_node(1.6, 0.3, 1.1)
+    m.add_beam(d, far, s, vecxz=(0.0, 0.0, 1.0))
+    m.mpc((far, "uz"), [((d, "uz"), 1.0)], name="level tie")   # among translations: exact
     m.add_load(tool, fx=120.0 * scale, fy=300.0 * scale, fz=-500.0 * scale, mx=40.0 * scale, mz=-25.0 * scale)
     m.add_load(hang, fz=-200.0 * scale, fy=80.0 * scale)
     m.add_load(d, fx=-150.0 * scale, my=30.0 * scale)
@@ -192,6 +196,7 @@ def test_the_loaded_state_is_in_equilibrium_and_reported_per_step():
 @pytest.mark.parametrize("setup, words", [
     (lambda m: m.universal(0, m.add_node(0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (1.0, 0.0, 0.0)), "is a universal joint"),
     (lambda m: m.revolute(2, m.add_node(0.0, 0.0, 1.0), (0.0, 0.0, 1.0)), "revolute joint whose master node 2"),
+    (lambda m: m.mpc((3, "rx"), [((2, "rx"), 1.0)], name="twist tie"), "twist tie is a mpc joint"),
     (lambda m: m.add_member_load(0, 10.0), "load case 0 has member loads"),
     (lambda m: m.add_gravity(case=0), "load case 0 has gravity"),
 ])

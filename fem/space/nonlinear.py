@@ -20,12 +20,13 @@ Constraints: supports (prescribed values grow with lambda; a prescribed rotation
 about its fixed global axis, exact when the node's other rotations are held), spherical joints
 (translations shared: exact); revolute, prismatic and cylindrical joints whose master's
 rotations a support holds (their axes stay fixed in space, so their linear equations are exact:
-a revolute's spins stay along its axis and compose to exp(phi a)); rigid links, exact: the slave keeps x_s = x_m + R_m r_0 and
-R_s = R_m (set after each correction), linearized with the turned offset r' = R_m r_0 for the
+a revolute's spins stay along its axis and compose to exp(phi a)); general MPCs among
+translations only (linear in the displacements: exact); rigid links, exact: the slave keeps
+x_s = x_m + R_m r_0 and R_s = R_m (set after each correction), linearized with the turned offset r' = R_m r_0 for the
 correction, whose derivative adds H = sum over links of J_w^T (r' w^T - (w . r') I) J_w (J_w the
 rows of T of the master's spins, w the residual force at the slave).  Other joints (those
-on a master that may turn, universal joints, general MPCs) and a rigid link whose master is a
-slave are refused by name.
+on a master that may turn, universal joints, MPCs on rotations) and a rigid link whose master
+is a slave are refused by name.
 
 What it models: nodal forces are dead loads; a nodal moment keeps its global axis (an "axial"
 moment: not conservative in space, Argyris et al., CMAME 14 (1978) 401-451, so the tangent is
@@ -141,6 +142,8 @@ def check_constraints(model) -> None:
     for c in model.constraints:
         if c.kind in GROUNDED and c.nodes[0] in held:
             continue
+        if c.kind == "mpc" and all(e.slave % 6 < 3 and all(d % 6 < 3 for d, _ in e.masters) for e in c.equations):
+            continue                    # among translations: linear in the displacements, exact
         if c.kind in GROUNDED:
             raise ModelError(f"solve_nonlinear: {c.name} is a {c.kind} joint whose master "
                              f"{model.node_label(c.nodes[0])} may turn: the space co-rotational solve models it only "
@@ -148,7 +151,8 @@ def check_constraints(model) -> None:
         if c.kind not in SUPPORTED:
             raise ModelError(f"solve_nonlinear: {c.name} is a {c.kind} joint, which the space co-rotational solve "
                              f"does not model at large rotations (supported: {', '.join(SUPPORTED)}; "
-                             f"{', '.join(GROUNDED)} on a master whose rotations are held)")
+                             f"{', '.join(GROUNDED)} on a master whose rotations are held; MPCs among "
+                             "translations)")
         if c.kind == "rigid_link" and c.nodes[0] in slaves:
             raise ModelError(f"solve_nonlinear: {c.name}: its master {model.node_label(c.nodes[0])} is the slave of "
                              "another rigid link (chains of rigid links are not supported: join both to one master)")
