@@ -135,3 +135,21 @@ def test_a_bar_on_a_grounded_revolute_turns_as_its_closed_form():
     free.add_load(n2, fx=1e-3)
     with pytest.raises(ModelError, match="loose hinge is a revolute joint whose master"):
         free.solve_nonlinear()
+
+
+def test_a_prescribed_tip_rotation_of_a_half_turn_rolls_a_semicircle():
+    """The tip's rotation prescribed to pi about the skew normal n (a support with values, grown
+    with the load factor as a turn about its fixed axis): constant curvature, the tip's reaction
+    the moment pi EI / L about n (Timoshenko & Gere sec. 2.7), and -- with the linear local
+    element, whose chords keep their length at N = 0 -- the nodes a regular polygon inscribed in
+    the semicircle: chord k of length h = L / n along (k + 1/2) pi / n from the root's axis."""
+    L, EI, n = 2.0, 3.0, 4
+    m, tip, across = skew_cantilever(n, L, EI, slenderness=1e4)
+    normal = np.cross(AXIS, across)
+    m.fix(tip, ["rx", "ry", "rz"], values=list(np.pi * normal))
+    r = m.solve_nonlinear(steps=4, local="linear")
+    assert r.status == "converged"
+    angles = (np.arange(n) + 0.5) * np.pi / n
+    polygon = L / n * (np.cos(angles).sum() * AXIS + np.sin(angles).sum() * across)
+    np.testing.assert_allclose(r.u[tip, :3], polygon - L * AXIS, atol=1e-9 * L)
+    np.testing.assert_allclose(r.constraint_forces[tip, 3:], np.pi * EI / L * normal, rtol=1e-8, atol=1e-9 * EI / L)
