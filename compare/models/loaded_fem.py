@@ -134,8 +134,8 @@ def nonlinear_fem_deflection(machine: PlanarMachine, config: PlanarConfiguration
     """The FE's geometrically exact deflection at P of a planar machine under ``wrench``
     (``machine.n_dof`` components at P): the machine's frame solved by fem's co-rotational
     Newton (``FrameModel.solve_nonlinear``, :mod:`fem.nonlinear`), one frame per pose -- fem has
-    no batched nonlinear solve.  A spatial machine is refused (fem's space solver has no
-    co-rotational solve).  ``steps``, ``max_halvings``: fem's (a limit point is bracketed to
+    no batched nonlinear solve.  A spatial machine is refused (its frame's universal joints and sliders
+    on turning legs are joints the space co-rotational solve does not model).  ``steps``, ``max_halvings``: fem's (a limit point is bracketed to
     2^-max_halvings / steps of the load).
 
     Returns
@@ -148,7 +148,8 @@ def nonlinear_fem_deflection(machine: PlanarMachine, config: PlanarConfiguration
     from fem.errors import SolveError
 
     if machine.n_dof == 6:
-        raise ValueError("nonlinear_fem_deflection: fem's space solver has no co-rotational solve")
+        raise ValueError("nonlinear_fem_deflection: a spatial machine's frame has joints (universal, sliders on "
+                         "turning legs) that fem's space co-rotational solve does not model")
     n, nd = len(config.poses), machine.n_dof
     W = wrench_at_p(machine, wrench, n)
     out = {"displacement": np.full((n, nd), np.nan), "status": [], "message": [],

@@ -6,8 +6,8 @@ answer is from the loaded one as the load grows to 1, 2, 5 and 10 times the case
 - the FE's deflection under lambda W against lambda times its linear deflection: for a planar
   machine the geometrically exact one (fem's co-rotational ``solve_nonlinear``, labelled
   :data:`NONLINEAR_LABEL`; a pose where it stops short of the load -- a limit point, no
-  convergence -- is a gap, named in the report's notes); for a spatial machine, whose fem space
-  solver has no co-rotational solve, the second-order one (``solve(geometric=True)``: K +
+  convergence -- is a gap, named in the report's notes); for a spatial machine, whose frame's
+  joints (universal, sliders on turning legs) the space co-rotational solve does not model, the second-order one (``solve(geometric=True)``: K +
   K_G(N) with N the converged axial forces, P-Delta; labelled :data:`SOLVE_LABEL`);
 - the buckling load factor (analytic: the first compressed bar's Euler load; FE: the frame's
   linearized buckling): a load level above it is beyond buckling, where the FE's second-order
