@@ -33,7 +33,13 @@ Robustness and verdicts:
   steps wide);
 - an increment that fails at the smallest size ends the solve: with status ``"limit point"``
   where a try since the path last ran freely (an increment that needed no halving) ended on
-  a tangent that is not positive definite or jumped, ``"not converged"`` otherwise.
+  a tangent that is not positive definite or jumped, or -- Newton stalling near a limit point
+  without meeting an indefinite tangent -- where the converged states' stiffness brackets a
+  limit: rho = min_k d_k / d_k(0) (d the LDL^T pivots of K_T, d(0) those at lambda = 0) of the
+  last two converged states, extrapolated linearly in lambda, reaches zero within twice the
+  larger of the failed increment and the last converged one (:func:`limit_ahead`: near a
+  limit rho falls as sqrt(lambda_c - lambda), and the rule brackets a limit up to 0.8 of that
+  increment ahead); ``"not converged"`` otherwise.
 
 A solve that does not reach lambda = 1 raises :class:`fem.errors.NonlinearSolveError` (its
 ``result`` the :class:`NonlinearSolution` up to the last converged step) unless
@@ -284,6 +290,8 @@ class _State:
     forces: NDArray
     tangent: object
     u: NDArray
+    pivots: NDArray | None = None
+    """(n_master,) the LDL^T pivots of the state's tangent, in its DOFs' order (:func:`pivots`)."""
 
 
 def tangent(J, K_t, H) -> NDArray | sp.csc_matrix:
@@ -350,7 +358,7 @@ def _newton(cmap, internal, f: NDArray, start: _State, lam: float, tol: float, m
             step = u_M - start.u_M
             if first is not None and np.linalg.norm(step) > JUMP * np.linalg.norm(first):
                 return None, residuals, "jumped"
-            return _State(u_M, lam, f_int, q, sp.csc_matrix(K_T), u), residuals, ""
+            return _State(u_M, lam, f_int, q, sp.csc_matrix(K_T), u, pivots(K_T, ratio)), residuals, ""
         if K_T.shape[0] == 0:
             break
         if solver is None:
@@ -368,14 +376,86 @@ def newton_steps(model, case: int, f: NDArray, cmap, internal, steps: int, tol: 
     internal-force function."""
     u0, _, _ = cmap.evaluate(np.zeros(cmap.n_master), 0.0)
     f0, K0, q0 = internal(u0)
-    state = _State(np.zeros(cmap.n_master), 0.0, f0, q0, sp.csc_matrix(tangent(cmap.T, K0, None)), u0)
+    K_T0 = tangent(cmap.T, K0, None)
+    state = _State(np.zeros(cmap.n_master), 0.0, f0, q0, sp.csc_matrix(K_T0), u0, pivots(K_T0, factor(K_T0)[1]))
+    state, reports, status, message = load_steps(
+        lambda start, target: _newton(cmap, internal, f, start, target, tol, max_iter),
+        state, steps, max_halvings, max_iter, case)
+    result = NonlinearSolution(model=model, case=case, u=state.u.reshape(-1, 3), load_factor=float(state.lam),
+                               converged=status == "converged", status=status, message=message,
+                               steps=tuple(reports), reduced=state.tangent, masters=cmap.masters,
+                               forces=state.forces, internal=state.internal, loads=f)
+    if status != "converged" and on_failure == "raise":
+        raise NonlinearSolveError(message, result)
+    return result
+
+
+def pivots(K_T, ratio: NDArray) -> NDArray[np.float64]:
+    """(n,) the LDL^T pivots of a tangent from its pivot ratios (:func:`factor`): ratio times the diagonal."""
+    diag = K_T.diagonal() if sp.issparse(K_T) else np.diag(K_T)
+    return np.asarray(ratio, dtype=float) * np.asarray(diag, dtype=float)
+
+
+def stiffness_trend(state, first) -> float:
+    """min_k d_k / d_k(0) of a converged state's LDL^T pivots d over those of the unloaded state
+    (1 where there is no independent DOF): it falls to 0 where the tangent turns singular."""
+    d, d0 = state.pivots, first.pivots
+    if d is None or d0 is None or d.size == 0:
+        return 1.0
+    live = d0 > 0
+    return float(np.min(d[live] / d0[live])) if np.any(live) else 1.0
+
+
+def limit_ahead(history: list[tuple[float, float]], increment: float) -> float | None:
+    """The load factor at which the tangent's stiffness extrapolates to zero, where that lies
+    within twice ``increment`` beyond the last converged state; None otherwise.
+
+    ``history`` holds (lambda, rho) of the converged states in order, rho the tangent's
+    :func:`stiffness_trend`: it falls to zero at a limit point (the tangent turns singular there).
+    The last two states' rho are extrapolated linearly (their secant) in lambda; the zero counts
+    when it lies within 2 Delta beyond the last state, Delta the larger of ``increment`` (the
+    increment first tried from the last state) and the last converged increment.  Near a limit
+    lambda_c rho falls as sqrt(lambda_c - lambda): with delta = lambda_c - lambda_n the secant
+    over the last step Delta reaches zero at lambda_n + delta + sqrt(delta (delta + Delta)),
+    so a limit up to 0.8 Delta ahead is bracketed, one further ahead is not claimed.
+
+    >>> limit_ahead([(0.0, 1.0), (0.8, 0.4), (0.9, 0.25)], 0.1)      # zero at 1.067
+    1.0666666666666667
+    >>> limit_ahead([(0.0, 1.0), (0.8, 0.4), (0.9, 0.38)], 0.1) is None   # far beyond
+    True
+    """
+    if len(history) < 2:
+        return None
+    (lam_a, rho_a), (lam_b, rho_b) = history[-2], history[-1]
+    if not (rho_b < rho_a and lam_b > lam_a):
+        return None
+    zero = lam_b + rho_b * (lam_b - lam_a) / (rho_a - rho_b)
+    return zero if zero <= lam_b + 2.0 * max(increment, lam_b - lam_a) * (1.0 + 1e-12) else None
+
+
+def load_steps(attempt, state, steps: int, max_halvings: int, max_iter: int, case: int) -> tuple:
+    """The load-stepping loop shared by the plane and the space solver: (last converged state,
+    step reports, status, message).
+
+    ``attempt(state, target)`` -> (new state or None, residuals, why) runs Newton from a
+    converged state (``.lam``, ``.pivots``) to the load factor ``target``; ``why`` is
+    "indefinite", "jumped" or "singular" for a try that ended on a tangent that is not
+    positive definite or on another branch.  The status is "limit point" where such a try
+    happened since the path last ran freely, or where the converged states' stiffness trend
+    brackets a limit inside the failed increment (:func:`limit_ahead`); "not converged" otherwise.
+    """
     full = 1.0 / steps
     smallest = full / 2**max_halvings * (1.0 + 1e-9)
     increment, halvings, reports, indefinite = full, 0, [], False
+    first = state
+    history = [(float(state.lam), 1.0)]
+    first_try = increment
     status, message = "converged", ""
     while state.lam < 1.0:
         target = 1.0 if state.lam + increment > 1.0 - 1e-12 else state.lam + increment
-        new, residuals, why = _newton(cmap, internal, f, state, target, tol, max_iter)
+        if halvings == 0:
+            first_try = target - state.lam
+        new, residuals, why = attempt(state, target)
         if new is not None:
             reports.append(StepReport(target, tuple(residuals), halvings))
             if halvings == 0:
@@ -383,15 +463,25 @@ def newton_steps(model, case: int, f: NDArray, cmap, internal, steps: int, tol: 
                 if len(residuals) - 1 <= max_iter // 4:
                     increment = min(full, 2.0 * increment)
             state, halvings = new, 0
+            history.append((float(state.lam), stiffness_trend(state, first)))
             continue
         halvings += 1
         indefinite = indefinite or why in ("indefinite", "jumped", "singular")
         if increment <= smallest:
+            ahead = None if indefinite else limit_ahead(history, first_try)
             if indefinite:
                 status = "limit point"
                 message = (f"solve_nonlinear: load case {case}: the tangent stiffness loses positive definiteness "
                            f"between load factors {state.lam:.6g} and {target:.6g} (a limit point or a bifurcation: "
                            "the frame buckles or snaps there; load control cannot pass it)")
+            elif ahead is not None:
+                status = "limit point"
+                (lam_a, rho_a), (lam_b, rho_b) = history[-2], history[-1]
+                message = (f"solve_nonlinear: load case {case}: Newton stalls beyond load factor {state.lam:.6g}, "
+                           f"and the tangent's smallest LDL^T pivot (over its unloaded value), falling from {rho_a:.3g} at {lam_a:.6g} to "
+                           f"{rho_b:.3g} at {lam_b:.6g}, extrapolates to zero at {ahead:.6g}, within an "
+                           f"increment of it (the one that failed went to {state.lam + first_try:.6g}): a limit point lies there (load control "
+                           f"cannot pass it; last failure: {why})")
             else:
                 status = "not converged"
                 message = (f"solve_nonlinear: load case {case}: the increment to load factor {target:.6g} failed "
@@ -400,10 +490,4 @@ def newton_steps(model, case: int, f: NDArray, cmap, internal, steps: int, tol: 
         increment *= 0.5
     if status == "converged":
         message = f"converged in {len(reports)} increments, {sum(r.iterations for r in reports)} Newton solves"
-    result = NonlinearSolution(model=model, case=case, u=state.u.reshape(-1, 3), load_factor=float(state.lam),
-                               converged=status == "converged", status=status, message=message,
-                               steps=tuple(reports), reduced=state.tangent, masters=cmap.masters,
-                               forces=state.forces, internal=state.internal, loads=f)
-    if status != "converged" and on_failure == "raise":
-        raise NonlinearSolveError(message, result)
-    return result
+    return state, reports, status, message
