@@ -145,6 +145,10 @@ def write_outputs(folder: Path, result, summary: dict, stem: str, plot_format: s
         case = Evaluator.of(study).case(values)
         case = dataclasses.replace(case, name=f"{case.name} -- best design {first['design']} of {study.name}",
                                    path=folder / f"{stem}_best" / f"{stem}_best.yaml")
+        if study.lower is not None:  # a 3-PRS, Delta, Tricept: its own sweep and files
+            from compare.studies.design.lower_outputs import write_best
+
+            return written + write_best(folder, stem, case, study.models, data_files, plot_format)
         sweep = run_sweep(case, with_fem="fem" in study.models, progress=False)
         best = folder / f"{stem}_best"
         best.mkdir()

@@ -21,14 +21,23 @@ NOT_OBJECTIVES = {"design": "the design's number in the sample", "status": "text
 def result_columns() -> list[str]:
     """Every column a study can compute besides its parameters (any models, masses, regular
     workspace, a planar or a spatial machine): the names a parameter may not take."""
+    from compare.studies.design.lower import every_column
+
     planar = columns([], ("analytic", "fem"), True, True)
-    return planar + [c for c in columns([], ("analytic", "fem"), False, True, True) if c not in planar]
+    out = planar + [c for c in columns([], ("analytic", "fem"), False, True, True) if c not in planar]
+    return out + [c for c in every_column() if c not in out]
 
 
-def columns(names: list[str], models, regular: bool, masses: bool, spatial: bool = False) -> list[str]:
+def columns(names: list[str], models, regular: bool, masses: bool, spatial: bool = False,
+            lower: str | None = None) -> list[str]:
     """The results' columns, in file order (``spatial``: the base case's machine is spatial, its
-    global indices are those of :mod:`analytic.spatial.indices`)."""
+    global indices are those of :mod:`analytic.spatial.indices`; ``lower``: it is of lower
+    mobility, of that kind, its indices those of :mod:`compare.studies.design.lower`)."""
     out = ["design", *names, "status", "poses", "valid_poses"]
+    if lower is not None:
+        from compare.studies.design.lower import lower_columns
+
+        return out + lower_columns(lower, models)
     if masses:
         out += ["bar_mass_kg", "moving_mass_kg"]
     if len(models) == 2:

@@ -34,16 +34,17 @@ class Evaluator:
     regular_workspace: bool
     masses: bool
     spatial: bool = False
+    lower: str | None = None
 
     @classmethod
     def of(cls, study) -> "Evaluator":
         return cls(study.base, study.base_path, study.limits, study.parameters, study.models,
-                   study.regular_workspace, study.masses, study.spatial)
+                   study.regular_workspace, study.masses, study.spatial, getattr(study, "lower", None))
 
     @property
     def columns(self) -> list[str]:
         return columns([p.name for p in self.parameters], self.models, self.regular_workspace, self.masses,
-                       self.spatial)
+                       self.spatial, self.lower)
 
     def case(self, values: NDArray):
         """The design's :class:`compare.casefiles.case.Case`."""
@@ -69,6 +70,10 @@ class Evaluator:
             return row
 
     def _measured(self, row: dict[str, Any], case) -> dict[str, Any]:
+        if self.lower is not None:  # a 3-PRS, Delta, Tricept: its own sweep and indices
+            from compare.studies.design.lower import measured_row
+
+            return measured_row(row, case, self.models, _status)
         sweep = _sweep(case, "fem" in self.models)
         if not sweep.valid.any():  # the lean sweep's verdicts have no text: the first pose's reason
             sweep = _sweep(case, "fem" in self.models, lean=False)

@@ -60,6 +60,8 @@ class DesignStudy:
     no_workers_s : float          how long a study waits with no Dask worker before it stops
     spatial : bool                the base case's machine is spatial (6 DOF): its global indices are the
                                   spatial ones (compare.studies.indices.SPATIAL_GLOBAL)
+    lower : str or None           the base case's machine is of lower mobility: its kind ("3-PRS", "Delta",
+                                  "Tricept"; its columns: compare.studies.design.lower); None otherwise
     outputs : dict                "parquet", "netcdf" -> True (asked for), False (not wanted) or None (the
                                   default: where installed; compare.studies.design.datafiles)
     limits : Limits
@@ -92,6 +94,7 @@ class DesignStudy:
     spatial: bool = False
     result_constraints: tuple = ()
     outputs: dict = field(default_factory=dict)
+    lower: str | None = None
 
     @property
     def saltelli(self) -> bool:
@@ -133,20 +136,19 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
     case_limits = _limits(root.section("limits", required=False), limits)
     base, base_path = _base(root, path, case_limits)
     base_case = _check_case(base, base_path, case_limits, "base")
-    from compare.models.machine import machine_of
-
-    if getattr(machine_of(base_case), "mobility", 6) < 6:  # a 3-PRS, Delta, Tricept (compare.models.lower)
-        raise CaseError("base.machine: a design study of a machine of lower mobility (3-PRS, Delta, Tricept) is not "
-                        "run yet: run its cases one by one", "base.machine")
+    lower = _lower_kind(base_case)
     parameters = _parameters(root.section("parameters"), base)
     _refuse_result_names(parameters)
     method, samples, seed = _sampling(root.section("sampling", required=False), parameters)
     models = _models(root.raw("models", list(MODELS)))
-    masses = base_case.masses is not None
+    masses = base_case.masses is not None and lower is None  # a lower machine's legs are massless: no mass per design
     spatial = bool(base_case.spatial)
-    regular = root.raw("regular_workspace", base_case.study.kind == "workspace" and not spatial)
+    regular = root.raw("regular_workspace", base_case.study.kind == "workspace" and not spatial and lower is None)
     if not isinstance(regular, bool):
         raise CaseError("regular_workspace: must be true or false", "regular_workspace")
+    if regular and lower is not None:
+        raise CaseError(f"regular_workspace: the largest regular workspace per design is not built for a machine of "
+                        f"lower mobility (a {lower}) yet (leave it out or set it false)", "regular_workspace")
     if regular and spatial:
         raise CaseError("regular_workspace: the largest regular workspace per design is not built for a spatial "
                         "machine yet (leave it out or set it false)", "regular_workspace")
@@ -165,7 +167,7 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
         execution.close()
     from compare.studies.design.columns import columns
 
-    result_columns = columns([p.name for p in parameters], models, regular, masses, spatial)
+    result_columns = columns([p.name for p in parameters], models, regular, masses, spatial, lower)
     every = _constraints(root.raw("constraints", []), [p.name for p in parameters], result_columns, masses)
     constraints = [c for c in every if not c.on_results]
     on_results = tuple(c for c in every if c.on_results)
@@ -195,9 +197,15 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
                         objectives=objectives, pareto=pareto, target_task_s=target, limits=case_limits,
                         values=values[keep], ids=np.flatnonzero(keep).astype(np.int64), sampled=len(values),
                         no_workers_s=no_workers, spatial=spatial, result_constraints=on_results,
-                        outputs=outputs)
+                        outputs=outputs, lower=lower)
     _check_ends(study)
     return study
+
+
+def _lower_kind(case) -> str | None:
+    """The kind of the case's machine where it is of lower mobility (compare.models.lower), else None."""
+    machine = getattr(case, "machine", None)
+    return machine.kind if getattr(machine, "mobility", 6) < 6 else None
 
 
 def _base(root: Section, path: Path | None, limits: Limits) -> tuple[dict, Path | None]:

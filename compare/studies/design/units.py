@@ -17,6 +17,8 @@ _BY_KEY = {
     "x": "m", "rx": "rad", "ry": "rad", "rz": "rad", "fx": "N", "my": "N m", "mz": "N m",
     "G": "Pa", "Iy": "m^4", "Iz": "m^4", "com": "m", "rod_length": "m",
     "axis": "-", "normal": "-", "zero": "-", "direction": "-",
+    # a machine of lower mobility (docs/lower-mobility.md): rails, parallelograms, the Tricept's tube
+    "cross_bar": "m", "rail_origin": "m", "rail": "-", "tube_end": "m",
 }
 _SECTION = {"d": "m", "t": "m", "b": "m", "h": "m", "tf": "m", "tw": "m"}
 """The dimensions of a shape (``section: {shape: tube, d, t}``; fem.shapes.DIMENSIONS), m."""
@@ -79,8 +81,10 @@ def column_unit(column: str, parameters: dict | None = None) -> str | None:
     >>> column_unit("area", {"area": "m^2"}), column_unit("status")
     ('m^2', None)
     """
+    from compare.studies.design.lower import UNITS as LOWER_UNITS
     from compare.studies.indices import UNITS as INDEX_UNITS
 
+    INDEX_UNITS = {**INDEX_UNITS, **LOWER_UNITS}
     if parameters and column in parameters:
         return parameters[column]
     # the longest index name inside the column: rot_ellipsoid_major (rad/(N m)) holds ellipsoid_major (m/N)
@@ -89,6 +93,8 @@ def column_unit(column: str, parameters: dict | None = None) -> str | None:
         return INDEX_UNITS[max(found, key=len)]
     if column.startswith(("circle_radius_m", "square_side_m")):
         return "m"
+    if column.startswith("largest_parasitic_"):  # a lower machine's dependent coordinate
+        return "rad" if column.removeprefix("largest_parasitic_").startswith("r") else "m"
     if column.startswith("fraction_within_spec"):
         return "-"
     return _COLUMN_UNITS.get(column)
