@@ -228,6 +228,7 @@ def main(argv=None) -> int:
     rows += hexapod_benchmark(args.quick, args.repeat, args.sample, with_opensees)
     rows += analytic_rows(params, analytic_sizes, args.repeat)
     rows += spatial_benchmark(args.quick, args.repeat)
+    rows += lower_benchmark(args.quick, args.repeat)
     cli = cli_seconds(args.repeat)
     rows.append({"model": "cli", "poses": 1, "elements_per_bar": None, "seconds": cli, "us_per_pose": 1e6 * cli,
                  "opensees_us_per_pose": None, "ratio": None, "peak_mb": None, "max_rel_diff": None,
@@ -244,7 +245,7 @@ def main(argv=None) -> int:
 EXTRA_KEYS = ("fields", "setup_s", "opensees_setup_s", "opensees_poses", "machine", "models", "elements_per_member",
               "us_per_model", "plane_us_per_model", "independent_dofs", "plane_independent_dofs", "us_per_dof",
               "plane_us_per_dof", "space_over_plane_per_dof", "opensees_us_per_model", "opensees_ratio",
-              "max_condition")
+              "max_condition", "before_us_per_pose", "speed_up")
 """Keys added to the rows since the first version (KEYS stay as they were, plus opensees_variant)."""
 
 
@@ -284,6 +285,20 @@ def spatial_benchmark(quick: bool, repeat: int) -> list[dict]:
     for n in ([10**4] if quick else [10**5, 10**6]):
         rows += spatial_rows([n], repeat)
         print(line(rows[-1]), file=sys.stderr)
+    return rows
+
+
+def lower_benchmark(quick: bool, repeat: int) -> list[dict]:
+    """The FE of the machines of lower mobility on the shipped maps (benchmarks.lower_fem): the
+    members' sections shared by the poses against made per pose, interleaved in one run."""
+    from .lower_fem import HEADER, MACHINES, line, lower_rows
+
+    print("lower-mobility FE (benchmarks.lower_fem: the shipped maps, one frame per pose; before: sections made "
+          "per pose):", file=sys.stderr)
+    print(HEADER, file=sys.stderr)
+    rows = lower_rows(min(repeat, 3), MACHINES[:2] if quick else MACHINES)
+    for row in rows:
+        print(line(row), file=sys.stderr)
     return rows
 
 

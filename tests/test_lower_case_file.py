@@ -188,10 +188,17 @@ def test_cli_refuses_what_a_lower_mobility_case_cannot_run_by_flag(capsys, flag,
     assert text in err and "Traceback" not in err
 
 
-def test_a_design_study_of_a_lower_mobility_machine_is_refused_by_key_path():
+def test_a_design_study_of_a_lower_mobility_machine_parses_and_names_a_missing_key_path():
+    """A design over the Orthoglide (tests/test_lower_design.py runs them): its rods' diameter is
+    a parameter; the hexapod's tube key path, which it lacks, is refused by its key path."""
     from compare.studies.design.spec import parse_design
 
     design = yaml12.load((CASES / "design_6ups.yaml").read_text()).data
     design["base"] = shipped("orthoglide")
-    with pytest.raises(CaseError, match=r"base\.machine: a design study of a machine of lower mobility"):
-        parse_design(design, None)
+    with pytest.raises(CaseError, match=r"^parameters\.tube_d\.keys\[0\]: machine\.legs\[0\]\.bar\.section\.d: "):
+        parse_design(copy.deepcopy(design), None)
+    design["parameters"] = {"rod_d": {"key": "machine.legs[*].parallelogram.section.d", "values": [0.02, 0.03]}}
+    design["objectives"] = {"min_k_trans_min_fem": "max"}
+    design.pop("pareto")
+    study = parse_design(design, None)
+    assert (study.lower, len(study.ids), study.masses) == ("Delta", 2, False)

@@ -29,6 +29,9 @@ from fem.errors import IllConditionedError, MechanismError
 from compare.models.lower_frame_build import LowerFrame, delta_frame, lower_section, prs_frame, tricept_frame
 
 N_UNIT = 6
+_REUSE_SECTIONS = True
+"""The poses of one call share their members' sections (benchmarks/lower_fem.py sets it False to
+time the path that made them per pose; the results are the same, bit for bit)."""
 __all__ = ["LowerFemAnalysis", "LowerFrame", "analyze_lower_fem", "build_lower_frame", "lower_section"]
 
 
@@ -69,22 +72,24 @@ def _reached(machine, config) -> NDArray[np.bool_]:
 
 
 def build_lower_frame(machine, config, index: int = 0, elements: int = 1, cross_bars: str = "rigid",
-                      cross_section=None, single_bars: bool = False) -> LowerFrame:
+                      cross_section=None, single_bars: bool = False, sections: dict | None = None) -> LowerFrame:
     """The frame of ``machine`` (PRSMachine, DeltaMachine or TriceptMachine) at pose ``index``
     of ``config`` (its configuration), ``elements`` beam elements per member.  Delta only:
     ``cross_bars`` "rigid" or "beam" (members of ``cross_section``, a SpaceBar), ``single_bars``
-    (one rod per leg).  Raises ValueError where the pose was refused."""
+    (one rod per leg).  ``sections``: a dict the frames of one machine share, its members'
+    sections made once (a section does not depend on the pose).  Raises ValueError where the
+    pose was refused."""
     if not _reached(machine, config)[index]:
         raise ValueError(f"pose #{index} was refused by the inverse kinematics: {config.reasons()[index]}")
     if not isinstance(machine, DeltaMachine) and (cross_bars != "rigid" or cross_section is not None or single_bars):
         raise ValueError(f"cross_bars, cross_section and single_bars are a Delta's parallelograms' options, not a "
                          f"{type(machine).__name__}'s")
     if isinstance(machine, PRSMachine):
-        return prs_frame(machine, config, index, elements)
+        return prs_frame(machine, config, index, elements, sections)
     if isinstance(machine, DeltaMachine):
-        return delta_frame(machine, config, index, elements, cross_bars, cross_section, single_bars)
+        return delta_frame(machine, config, index, elements, cross_bars, cross_section, single_bars, sections)
     if isinstance(machine, TriceptMachine):
-        return tricept_frame(machine, config, index, elements)
+        return tricept_frame(machine, config, index, elements, sections)
     raise TypeError(f"a lower-mobility machine is a PRSMachine, DeltaMachine or TriceptMachine, got "
                     f"{type(machine).__name__}")
 
@@ -137,8 +142,10 @@ def analyze_lower_fem(machine, config, wrench, elements: int = 1, cross_bars: st
     legs = 4 if isinstance(machine, TriceptMachine) else 3
     R, X = np.full((n, legs, 6), np.nan), np.full((n, legs, 3), np.nan)
     frames, solutions = [], []
+    sections: dict | None = {} if _REUSE_SECTIONS else None  # every pose's frame shares its members' sections
     for i in np.flatnonzero(ok):
-        frame = build_lower_frame(machine, config, int(i), elements, cross_bars, cross_section, single_bars)
+        frame = build_lower_frame(machine, config, int(i), elements, cross_bars, cross_section, single_bars,
+                                  sections)
         sol = _solve(frame, W[i], config.poses[i])
         u, grounds = sol.u[:, frame.platform], _grounds(frame)
         C[i], d[i], ratio[i], loops[i] = u[:N_UNIT].T, u[N_UNIT], sol.condition, frame.loops

@@ -102,10 +102,22 @@ def _unit(v: NDArray) -> NDArray:
 class _Builder:
     """Nodes, parts and joints of a frame under construction (on ``model``, new or given)."""
 
-    def __init__(self, model: SpaceFrameModel | None = None, nodes: dict | None = None, elements: int = 1):
+    def __init__(self, model: SpaceFrameModel | None = None, nodes: dict | None = None, elements: int = 1,
+                 sections: dict | None = None):
         self.m = SpaceFrameModel() if model is None else model
         self.frame = LowerFrame(self.m, -1, {} if nodes is None else nodes)
         self.elements = elements
+        self.sections = {} if sections is None else sections
+
+    def section(self, bar, path: str) -> SpaceSection:
+        """:func:`lower_section` of ``bar``, made once per bar and path for every frame that shares
+        this builder's ``sections`` (the poses of one machine: a section does not depend on the
+        pose).  The entry holds the bar itself, so its id is not reused while the cache lives."""
+        key = (id(bar), path)
+        entry = self.sections.get(key)
+        if entry is None or entry[0] is not bar:
+            entry = self.sections[key] = (bar, lower_section(bar, path))
+        return entry[1]
 
     def node(self, x, name: str, key: str | None = None) -> int:
         index = self.m.add_node(*np.asarray(x, dtype=float), name=name)
@@ -128,7 +140,7 @@ class _Builder:
             self.m.rigid_link(i, j, name=f"{name} (rigid)")
             return
         first = len(self.m.beams)
-        self.m.add_member(i, j, lower_section(bar, path), self.elements, vecxz, name=name)
+        self.m.add_member(i, j, self.section(bar, path), self.elements, vecxz, name=name)
         self.frame.groups.setdefault(group, []).extend(range(first, len(self.m.beams)))
 
     def actuated(self, k: int, drive, x, kind: str, direction, name: str) -> int:
@@ -158,9 +170,10 @@ def _points(config, index: int) -> dict[str, NDArray]:
     return {name: np.asarray(x[index], dtype=float) for name, x in config.points.items()}
 
 
-def prs_frame(machine: PRSMachine, config, index: int, elements: int) -> LowerFrame:
-    """The 3-PRS at pose ``index`` of ``config`` (module docstring)."""
-    b, pts = _Builder(elements=elements), _points(config, index)
+def prs_frame(machine: PRSMachine, config, index: int, elements: int, sections: dict | None = None) -> LowerFrame:
+    """The 3-PRS at pose ``index`` of ``config`` (module docstring); ``sections`` a cache of the
+    members' sections shared by the poses of one machine (:meth:`_Builder.section`)."""
+    b, pts = _Builder(elements=elements, sections=sections), _points(config, index)
     P = b.node(pts["P"], "platform P", "P")
     for k, leg in enumerate(machine.legs):
         label, a = f"leg {k + 1}", np.asarray(leg.axis, dtype=float)
@@ -184,13 +197,14 @@ def _cross_bar(b: _Builder, body: int, x, u, cross_bars: str, cross_section, k: 
 
 
 def delta_frame(machine: DeltaMachine, config, index: int, elements: int, cross_bars: str = "rigid",
-                cross_section=None, single_bars: bool = False) -> LowerFrame:
-    """The Delta at pose ``index`` of ``config`` (module docstring)."""
+                cross_section=None, single_bars: bool = False, sections: dict | None = None) -> LowerFrame:
+    """The Delta at pose ``index`` of ``config`` (module docstring); ``sections`` as
+    :func:`prs_frame`'s."""
     if cross_bars not in CROSS_BARS:
         raise ModelError(f"cross_bars: unknown {cross_bars!r}: use one of {', '.join(CROSS_BARS)}")
     if cross_bars == "beam" and cross_section is None:
         raise ModelError("cross_bars: 'beam' needs the cross-bars' section (cross_section, a SpaceBar)")
-    b, pts = _Builder(elements=elements), _points(config, index)
+    b, pts = _Builder(elements=elements, sections=sections), _points(config, index)
     P = b.node(pts["P"], "platform P", "P")
     for k, leg in enumerate(machine.legs):
         label = f"leg {k + 1}"
@@ -221,15 +235,17 @@ def delta_frame(machine: DeltaMachine, config, index: int, elements: int, cross_
     return b.done(machine.size)
 
 
-def tricept_frame(machine: TriceptMachine, config, index: int, elements: int) -> LowerFrame:
-    """The Tricept at pose ``index`` of ``config`` (module docstring)."""
+def tricept_frame(machine: TriceptMachine, config, index: int, elements: int,
+                  sections: dict | None = None) -> LowerFrame:
+    """The Tricept at pose ``index`` of ``config`` (module docstring); ``sections`` as
+    :func:`prs_frame`'s (the tube's: the UPS legs are the full-mobility builder's)."""
     for k, leg in enumerate(machine.legs):
         if leg.drive is None and leg.bar is None:
             raise ModelError(f"legs[{k}]: the FE model needs the drive's or the bar's stiffness (a UPS leg with "
                              "neither is a rigid strut the full-mobility builder cannot make)")
     options = FemOptions(elements_per_bar=elements, elements_per_member=elements)
     spatial = build_spatial_frame(machine.legs_machine, config.legs, options, index)
-    b = _Builder(spatial.model, spatial.nodes, elements)
+    b = _Builder(spatial.model, spatial.nodes, elements, sections)
     b.frame.groups.update(spatial.groups)
     b.frame.spring_groups.update(spatial.spring_groups)
     P = b.frame.nodes["P"]
