@@ -29,7 +29,7 @@ Both models use the analytic model's unit wrenches (the geometry at the pose is 
 block that is rigid (C = 0 along it) gives an infinite stiffness, as the spatial machines' ``k``
 indices do.  The columns of a machine that has no constraint force (a Delta) or couple (a 3-PRS)
 are not in its study.  ``largest_parasitic_<name>`` (m or rad): the largest |dependent
-coordinate| over the valid poses (the legs set it: 3-PRS x, y, rz).
+coordinate| over the valid poses (the legs set it: 3-PRS x, y, rz; Delta and Tricept rx, ry, rz).
 """
 from __future__ import annotations
 
@@ -39,12 +39,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from compare.casefiles.axes import MOBILITY_DEPENDENT_NAMES
 from compare.studies.indices import STATS
 
 CONSTRAINTS = {"3-PRS": ("force",), "Delta": ("couple",), "Tricept": ("force", "couple")}
 """The kinds of constraint wrench each machine kind's legs exert (their W_c columns)."""
-DEPENDENT = {"3-PRS": ("x", "y", "rz"), "Delta": ("rx", "ry", "rz"), "Tricept": ("x", "y", "rz")}
-"""The coordinates the legs set (:data:`compare.casefiles.lower_block.MOBILITY_DEPENDENT_NAMES`)."""
+DEPENDENT = MOBILITY_DEPENDENT_NAMES
+"""The coordinates the legs set, per machine kind (3-PRS: x, y, rz; Delta, Tricept: rx, ry, rz)."""
 BASE_INDICES = ("k_trans_min", "k_trans_max", "k_rot_min", "k_rot_max", "ellipsoid_major", "ellipsoid_middle",
                 "ellipsoid_minor", "rot_ellipsoid_major", "rot_ellipsoid_middle", "rot_ellipsoid_minor",
                 "worst_deflection", "worst_rotation", "k_actuated_min", "k_actuated_max")

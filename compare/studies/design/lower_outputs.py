@@ -81,7 +81,7 @@ def write_best(folder: Path, stem: str, case, models, data_files, plot_format: s
     """The best design's files (module docstring) under ``folder``; ``case`` the design's case
     (its path inside ``<stem>_best/``), ``models`` the study's, ``data_files`` the data files
     to write ("netcdf")."""
-    from compare.cli.lower import write_texts
+    from fem.files import atomic_path
     from compare.outputs.jsonout import dumps
     from compare.studies import lower_sweep as sweeps
     from compare.studies.design.lower import lower_sweep
@@ -95,8 +95,10 @@ def write_best(folder: Path, stem: str, case, models, data_files, plot_format: s
     sweep = lower_sweep(case, "fem" in models)
     s = sweeps.summary(sweep)
     name = case.path.stem if case.path else "study"
-    write_texts(best, name, {".txt": sweeps.render_text(s), ".json": dumps(s), ".csv": sweeps.points_csv(sweep),
-                             ".md": sweeps.render_markdown(s)})
+    for suffix, text in {".txt": sweeps.render_text(s), ".json": dumps(s), ".csv": sweeps.points_csv(sweep),
+                         ".md": sweeps.render_markdown(s)}.items():
+        with atomic_path(best / f"{name}{suffix}") as tmp:
+            tmp.write_text(text, encoding="utf-8")
     if case.study.kind == "workspace":
         sweeps.plot_map(best / f"{name}_map.{plot_format}", sweep, plot_format)
     if "netcdf" in data_files and sweep.valid.any():
