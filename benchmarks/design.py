@@ -13,6 +13,9 @@
    indices), CPU seconds, one process.  Goal: at most 20 %.
 4. A spatial design study (cases/design_6ups.yaml): seconds per design and per pose, and the
    same ratio as 1 against its machine's batched FE and analytic model.
+4b. A design study of a machine of lower mobility (cases/design_delta.yaml, the rotary Delta):
+   the same, against its FE (compare.models.lower_frame.analyze_lower_fem: one frame per pose)
+   and analytic model on the design's valid poses.
 5. The speed-up: a 100-design study of the same kind on 1 and then 2 workers.
 6. The scheduler's overhead: 1,000 empty tasks on a 4-worker local cluster (ms per task), set
    against the mean task time of the studies.
@@ -180,6 +183,40 @@ def spatial_design(designs: int = 3, repeat: int = 3) -> dict:
             "ratio_cpu": round(cpu["row"] / (cpu["fe"] + cpu["analytic"]), 2)}
 
 
+LOWER = Path(__file__).resolve().parent.parent / "cases" / "design_delta.yaml"
+
+
+def lower_design(repeat: int = 3) -> dict:
+    """The designs of cases/design_delta.yaml, one process (module docstring, 4b)."""
+    import numpy as np
+
+    from compare.casefiles import yaml12
+    from compare.models.lower import LowerMobilityModel
+    from compare.studies.design.evaluate import Evaluator
+    from compare.studies.design.spec import parse_design
+
+    study = parse_design(yaml12.load(LOWER.read_text()).data, LOWER)
+    evaluator = Evaluator.of(study)
+    values = np.asarray(study.values)
+    case = evaluator.case(values[0])
+    machine = LowerMobilityModel(case)
+    poses = case.study.poses
+    valid = poses[[not why for why in machine.reasons(machine.solve(poses))]]
+    config = machine.analyze(valid).config
+    jobs = {"fe": lambda: machine.fem(config), "analytic": lambda: machine.analyze(valid),
+            "row": lambda: evaluator.rows(np.arange(1), values[:1])}
+    jobs["row"]()  # warm: imports
+    cpu, wall = _interleaved(jobs, repeat)
+    c = time.process_time()
+    rows = evaluator.rows(np.arange(len(values)), values)
+    each = (time.process_time() - c) / len(values)
+    return {"case": "cases/design_delta.yaml", "designs": len(values), "poses": int(rows[0]["poses"]),
+            "valid_poses": len(valid), "cpu_s_per_design": round(each, 3),
+            "cpu_us_per_pose": round(1e6 * each / max(int(rows[0]["poses"]), 1), 1),
+            "cpu_ms": {k: round(1e3 * v, 2) for k, v in cpu.items()},
+            "ratio_cpu": round(cpu["row"] / (cpu["fe"] + cpu["analytic"]), 2)}
+
+
 def scheduler_overhead(workers: int = 4, tasks: int = 1000) -> dict:
     from dask.distributed import Client, wait
 
@@ -234,8 +271,16 @@ def goals(rows: dict) -> str:
             f"<= 20 %: {_goal(rm['fraction_cpu'], 0.2)})\n"
             f"spatial design ({sp['case']}, {sp['poses']} poses): {sp['cpu_s_per_design']:.3f} s CPU per design, "
             f"{sp['cpu_us_per_pose']:.0f} us per pose; row = {sp['ratio_cpu']:.2f}x its FE + analytic\n"
+            + _lower_line(rows.get("lower")) +
             f"load average (1 min) before / after: {rows['load'][0]:.2f} / {rows['load'][1]:.2f} on {rows['cpu_count']} "
             f"cores\n")
+
+
+def _lower_line(lo: dict | None) -> str:
+    if lo is None:
+        return ""
+    return (f"lower-mobility design ({lo['case']}, {lo['poses']} poses): {lo['cpu_s_per_design']:.3f} s CPU per design, "
+            f"{lo['cpu_us_per_pose']:.0f} us per pose; row = {lo['ratio_cpu']:.2f}x its FE + analytic\n")
 
 
 def summary(rows: dict) -> str:
@@ -274,6 +319,7 @@ def main(argv=None) -> int:
     rows["per_design"] = per_design(args.points, args.repeat)
     rows["regular_map"] = regular_map(args.regular_points)
     rows["spatial"] = spatial_design()
+    rows["lower"] = lower_design()
     print(HEADER, file=sys.stderr)
     rows["speedup"] = []
     for workers in (1, 2):

@@ -38,6 +38,9 @@ def fixed_studies(monkeypatch):
     monkeypatch.setattr(design, "spatial_design", lambda: {
         "case": "cases/design_6ups.yaml", "designs": 3, "poses": 25, "valid_poses": 25, "cpu_s_per_design": 0.2,
         "cpu_us_per_pose": 8000.0, "cpu_ms": {"fe": 120.0, "analytic": 4.0, "row": 170.0}, "ratio_cpu": 1.37})
+    monkeypatch.setattr(design, "lower_design", lambda: {
+        "case": "cases/design_delta.yaml", "designs": 4, "poses": 4, "valid_poses": 4, "cpu_s_per_design": 0.1,
+        "cpu_us_per_pose": 25000.0, "cpu_ms": {"fe": 60.0, "analytic": 10.0, "row": 100.0}, "ratio_cpu": 1.43})
 
 
 def test_design_benchmark_prints_a_table_not_json(fixed_studies, capsys):
@@ -59,6 +62,7 @@ def test_design_benchmark_prints_a_table_not_json(fixed_studies, capsys):
     assert "goal <= 2x: goal missed" in out and "(goal <= 1.5x: goal met)" in out
     assert "= 150 % (500000 predicate points; goal <= 20 %: goal missed)" in out
     assert "load average (1 min) before / after:" in out
+    assert "lower-mobility design (cases/design_delta.yaml, 4 poses): 0.100 s CPU per design" in out
 
 
 def test_design_benchmark_json_is_json_with_the_flags_passed_on(fixed_studies, capsys):
