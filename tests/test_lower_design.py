@@ -160,3 +160,14 @@ def test_the_shipped_delta_design_runs_end_to_end_with_its_data_files(tmp_path):
     best = out / "design_delta_best"
     assert {"design_delta_best.json", "design_delta_best.csv", "design_delta_best_map.png"} <= \
         {p.name for p in best.iterdir()}
+
+
+def test_a_design_that_reaches_no_pose_is_a_row_that_says_why(study):
+    """Cranks of 2 mm reach no pose of the map: the crank's end M_k is within 2 mm of B_k, so
+    the rod's |A_k - M_k| is within 2 mm of |A_k - B_k| (the triangle inequality), and at each of
+    the four poses some leg has | |A_k - B_k| - 0.6 m | >= 4.2 mm (by hand from the case's points).
+    The row names the first pose's reason, its counts are 0 and every number is NaN (never 0)."""
+    row = Evaluator.of(study).row(99, np.array([0.02, 0.002]))
+    assert row["status"].startswith("no valid pose: ") and (row["poses"], row["valid_poses"]) == (4, 0)
+    assert "reach" in row["status"]
+    assert all(math.isnan(row[c]) for c in lower_columns("Delta", ("analytic", "fem")))

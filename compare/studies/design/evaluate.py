@@ -73,7 +73,7 @@ class Evaluator:
         if self.lower is not None:  # a 3-PRS, Delta, Tricept: its own sweep and indices
             from compare.studies.design.lower import measured_row
 
-            return measured_row(row, case, self.models, _status)
+            return measured_row(row, case, self.models, STATUS_OK, lambda why: _status(STATUS_NO_POSE, why))
         sweep = _sweep(case, "fem" in self.models)
         if not sweep.valid.any():  # the lean sweep's verdicts have no text: the first pose's reason
             sweep = _sweep(case, "fem" in self.models, lean=False)

@@ -171,12 +171,13 @@ def measure(sweep, models) -> dict[str, float]:
     return out
 
 
-def measured_row(row: dict[str, Any], case, models, status) -> dict[str, Any]:
-    """Fill ``row`` (the design's, its columns NaN) from the design's ``case``; ``status``
-    (kind, text) -> the status text."""
+def measured_row(row: dict[str, Any], case, models, ok_text: str, no_pose) -> dict[str, Any]:
+    """Fill ``row`` (the design's, its columns NaN) from the design's ``case``; its status
+    ``ok_text`` where a pose is valid, else ``no_pose(the first pose's reason)`` (the
+    evaluator's texts: compare.studies.design.evaluate)."""
     sweep = lower_sweep(case, "fem" in models)
     ok = bool(sweep.valid.any())
-    row.update(status="ok" if ok else status("no valid pose", sweep.reasons[0]), poses=len(sweep.poses),
+    row.update(status=ok_text if ok else no_pose(sweep.reasons[0]), poses=len(sweep.poses),
                valid_poses=int(sweep.valid.sum()))
     if ok:
         row.update(measure(sweep, models))
