@@ -56,6 +56,14 @@ UNITS = {"k_actuated_min": "N/m", "k_actuated_max": "N/m", "k_constrained_min": 
 """The units of the indices only machines of lower mobility have (the others: compare.studies.indices.UNITS)."""
 
 
+def kind_of(case) -> str:
+    """The kind ("3-PRS", "Delta", "Tricept") of a case's machine of lower mobility, through the
+    machine interface (compare.models.machine.machine_of)."""
+    from compare.models.machine import machine_of
+
+    return machine_of(case).description()["kind"]
+
+
 def index_names(kind: str) -> tuple[str, ...]:
     """The local indices of a machine ``kind`` ("3-PRS", "Delta", "Tricept"), in column order."""
     return BASE_INDICES + tuple(n for k in CONSTRAINTS[kind] for n in BY_KIND[k])
@@ -137,7 +145,7 @@ def lower_sweep(case, with_fem: bool):
 
 def sweep_local(sweep) -> dict[str, dict[str, NDArray]]:
     """{model: {index: (n_valid,)}} of a lower sweep with a valid pose."""
-    a, kind = sweep.analytic, sweep.case.machine.kind
+    a, kind = sweep.analytic, kind_of(sweep.case)
     models = {"analytic": a.compliance, **({"fem": sweep.fem.compliance} if sweep.fem is not None else {})}
     return {m: local_indices(C, a.actuation, a.constraint, sweep.case.wrench, kind) for m, C in models.items()}
 
@@ -166,7 +174,7 @@ def measure(sweep, models) -> dict[str, float]:
     if len(models) == 2:
         diff = differences(sweep)
         out["fem_vs_analytic_max"] = math.nan if diff is None else float(diff["worst"].max())
-    for name in DEPENDENT[sweep.case.machine.kind]:
+    for name in DEPENDENT[kind_of(sweep.case)]:
         out[f"largest_parasitic_{name}"] = float(np.abs(sweep.analytic.poses[:, POSE_NAMES[6].index(name)]).max())
     return out
 

@@ -30,9 +30,12 @@ def lower_dataset(sweep, title: str = ""):
     from compare.studies.indices import UNITS as INDEX_UNITS
     from compare.studies.lower_sweep import differences
 
+    from compare.models.machine import machine_of
+
     case, study = sweep.case, sweep.case.study
     poses, valid = np.asarray(sweep.poses, dtype=float), sweep.valid
-    names = case.machine.pose_names
+    machine = machine_of(case)
+    names = machine.pose_names
     coords: dict = {}
     if study.kind == "workspace":
         dims, shape = tuple(study.grid_names), tuple(len(axis) for axis in study.grid)
@@ -55,7 +58,7 @@ def lower_dataset(sweep, title: str = ""):
 
     data = {"valid": (dims, valid.astype(np.int8).reshape(shape),
                       {"units": "-", "long_name": "1: a valid pose (reachable, not singular)"})}
-    for name in case.machine.dependent_names:
+    for name in machine.dependent_names:
         data[name] = var(sweep.analytic.poses[:, POSE_NAMES[6].index(name)], _unit(name),
                          f"{name} of the platform, set by the legs")
     models = {"analytic": sweep.analytic, **({"fem": sweep.fem} if sweep.fem is not None else {})}
@@ -71,7 +74,7 @@ def lower_dataset(sweep, title: str = ""):
     if diff is not None:
         data["fem_vs_analytic"] = var(diff["worst"], "-", "largest relative FE - analytic difference")
     attrs = {"title": title or case.name, "source": "pkm-stiffness (python -m compare)", "study": study.kind,
-             "machine": case.machine.kind,
+             "machine": machine.description()["kind"],
              "wrench": " ".join(f"{v:.6g}" for v in np.asarray(case.wrench, dtype=float)),
              "wrench_units": "N and N m, in ground axes"}
     return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -204,8 +204,10 @@ def parse_design(data: Any, path: Path | None, limits: Limits | None = None) -> 
 
 def _lower_kind(case) -> str | None:
     """The kind of the case's machine where it is of lower mobility (compare.models.lower), else None."""
-    machine = getattr(case, "machine", None)
-    return machine.kind if getattr(machine, "mobility", 6) < 6 else None
+    from compare.models.machine import machine_of
+
+    model = machine_of(case)
+    return model.description()["kind"] if getattr(model, "mobility", 6) < 6 else None
 
 
 def _base(root: Section, path: Path | None, limits: Limits) -> tuple[dict, Path | None]:
