@@ -29,6 +29,9 @@ from fem.errors import IllConditionedError, MechanismError
 from compare.models.lower_frame_build import LowerFrame, delta_frame, lower_section, prs_frame, tricept_frame
 
 N_UNIT = 6
+_REUSE_SECTIONS = True
+"""The poses of one call share their members' sections (benchmarks/lower_fem.py sets it False to
+time the path that made them per pose; the results are the same, bit for bit)."""
 __all__ = ["LowerFemAnalysis", "LowerFrame", "analyze_lower_fem", "build_lower_frame", "lower_section"]
 
 
@@ -70,14 +73,15 @@ def _reached(machine, config) -> NDArray[np.bool_]:
 
 def build_lower_frame(machine, config, index: int = 0, elements: int = 1, cross_bars: str = "rigid",
                       cross_section=None, single_bars: bool = False, bushings: dict | None = None,
-                      platform=None) -> LowerFrame:
+                      platform=None, sections: dict | None = None) -> LowerFrame:
     """The frame of ``machine`` (PRSMachine, DeltaMachine or TriceptMachine) at pose ``index``
     of ``config`` (its configuration), ``elements`` beam elements per member.  Delta only:
     ``cross_bars`` "rigid" or "beam" (members of ``cross_section``, a SpaceBar), ``single_bars``
     (one rod per leg).  ``bushings``: {"revolute" | "universal" | "spherical": (6, 6)} in series
     with every joint of that kind (:mod:`analytic.spatial.lower.detail`); ``platform`` (a
     SpaceBar; 3-PRS, Delta): each leg's platform point on a spoke of that section from P instead
-    of rigidly.  Raises ValueError where the pose was refused."""
+    of rigidly.  ``sections``: a dict the frames of one machine share, its members' sections made
+    once (a section does not depend on the pose).  Raises ValueError where the pose was refused."""
     if not _reached(machine, config)[index]:
         raise ValueError(f"pose #{index} was refused by the inverse kinematics: {config.reasons()[index]}")
     if not isinstance(machine, DeltaMachine) and (cross_bars != "rigid" or cross_section is not None or single_bars):
@@ -90,12 +94,12 @@ def build_lower_frame(machine, config, index: int = 0, elements: int = 1, cross_
     if platform is not None and isinstance(machine, TriceptMachine):
         raise ValueError("platform: a Tricept's platform is the full-mobility builder's (rigid)")
     if isinstance(machine, PRSMachine):
-        return prs_frame(machine, config, index, elements, bushings, platform)
+        return prs_frame(machine, config, index, elements, bushings, platform, sections)
     if isinstance(machine, DeltaMachine):
         return delta_frame(machine, config, index, elements, cross_bars, cross_section, single_bars, bushings,
-                           platform)
+                           platform, sections)
     if isinstance(machine, TriceptMachine):
-        return tricept_frame(machine, config, index, elements, bushings)
+        return tricept_frame(machine, config, index, elements, bushings, sections)
     raise TypeError(f"a lower-mobility machine is a PRSMachine, DeltaMachine or TriceptMachine, got "
                     f"{type(machine).__name__}")
 
@@ -149,9 +153,10 @@ def analyze_lower_fem(machine, config, wrench, elements: int = 1, cross_bars: st
     legs = 4 if isinstance(machine, TriceptMachine) else 3
     R, X = np.full((n, legs, 6), np.nan), np.full((n, legs, 3), np.nan)
     frames, solutions = [], []
+    sections: dict | None = {} if _REUSE_SECTIONS else None  # every pose's frame shares its members' sections
     for i in np.flatnonzero(ok):
         frame = build_lower_frame(machine, config, int(i), elements, cross_bars, cross_section, single_bars, bushings,
-                                  platform)
+                                  platform, sections)
         sol = _solve(frame, W[i], config.poses[i])
         u, grounds = sol.u[:, frame.platform], _grounds(frame)
         C[i], d[i], ratio[i], loops[i] = u[:N_UNIT].T, u[N_UNIT], sol.condition, frame.loops

@@ -104,12 +104,23 @@ class _Builder:
     """Nodes, parts and joints of a frame under construction (on ``model``, new or given)."""
 
     def __init__(self, model: SpaceFrameModel | None = None, nodes: dict | None = None, elements: int = 1,
-                 bushings: dict | None = None, platform=None):
+                 bushings: dict | None = None, platform=None, sections: dict | None = None):
         self.m = SpaceFrameModel() if model is None else model
         self.frame = LowerFrame(self.m, -1, {} if nodes is None else nodes)
         self.elements = elements
         self.bushings = bushings or {}
         self.platform = platform
+        self.sections = {} if sections is None else sections
+
+    def section(self, bar, path: str) -> SpaceSection:
+        """:func:`lower_section` of ``bar``, made once per bar and path for every frame that shares
+        this builder's ``sections`` (the poses of one machine: a section does not depend on the
+        pose).  The entry holds the bar itself, so its id is not reused while the cache lives."""
+        key = (id(bar), path)
+        entry = self.sections.get(key)
+        if entry is None or entry[0] is not bar:
+            entry = self.sections[key] = (bar, lower_section(bar, path))
+        return entry[1]
 
     def on_platform(self, P: int, x, normal, k: int) -> int:
         """Leg k's platform point at ``x`` on the platform's node P: rigidly (``attached``), or --
@@ -155,7 +166,7 @@ class _Builder:
             self.m.rigid_link(i, j, name=f"{name} (rigid)")
             return
         first = len(self.m.beams)
-        self.m.add_member(i, j, lower_section(bar, path), self.elements, vecxz, name=name)
+        self.m.add_member(i, j, self.section(bar, path), self.elements, vecxz, name=name)
         self.frame.groups.setdefault(group, []).extend(range(first, len(self.m.beams)))
 
     def actuated(self, k: int, drive, x, kind: str, direction, name: str) -> int:
@@ -186,10 +197,12 @@ def _points(config, index: int) -> dict[str, NDArray]:
 
 
 def prs_frame(machine: PRSMachine, config, index: int, elements: int, bushings: dict | None = None,
-              platform=None) -> LowerFrame:
+              platform=None, sections: dict | None = None) -> LowerFrame:
     """The 3-PRS at pose ``index`` of ``config`` (module docstring); ``bushings`` {"revolute",
-    "spherical": (6, 6)} in series with those joints; ``platform`` (a SpaceBar): spokes from P."""
-    b, pts = _Builder(elements=elements, bushings=bushings, platform=platform), _points(config, index)
+    "spherical": (6, 6)} in series with those joints; ``platform`` (a SpaceBar): spokes from P;
+    ``sections`` a cache of the members' sections shared by the poses of one machine
+    (:meth:`_Builder.section`)."""
+    b, pts = _Builder(elements=elements, bushings=bushings, platform=platform, sections=sections), _points(config, index)
     P = b.node(pts["P"], "platform P", "P")
     normal = np.asarray(config.rotation[index], dtype=float)[:, 2]
     for k, leg in enumerate(machine.legs):
@@ -215,14 +228,15 @@ def _cross_bar(b: _Builder, body: int, x, u, cross_bars: str, cross_section, k: 
 
 def delta_frame(machine: DeltaMachine, config, index: int, elements: int, cross_bars: str = "rigid",
                 cross_section=None, single_bars: bool = False, bushings: dict | None = None,
-                platform=None) -> LowerFrame:
+                platform=None, sections: dict | None = None) -> LowerFrame:
     """The Delta at pose ``index`` of ``config`` (module docstring); ``bushings`` {"universal",
-    "spherical": (6, 6)} in series with every rod's joints of that kind."""
+    "spherical": (6, 6)} in series with every rod's joints of that kind; ``sections`` as
+    :func:`prs_frame`'s."""
     if cross_bars not in CROSS_BARS:
         raise ModelError(f"cross_bars: unknown {cross_bars!r}: use one of {', '.join(CROSS_BARS)}")
     if cross_bars == "beam" and cross_section is None:
         raise ModelError("cross_bars: 'beam' needs the cross-bars' section (cross_section, a SpaceBar)")
-    b, pts = _Builder(elements=elements, bushings=bushings, platform=platform), _points(config, index)
+    b, pts = _Builder(elements=elements, bushings=bushings, platform=platform, sections=sections), _points(config, index)
     P = b.node(pts["P"], "platform P", "P")
     for k, leg in enumerate(machine.legs):
         label = f"leg {k + 1}"
@@ -254,9 +268,11 @@ def delta_frame(machine: DeltaMachine, config, index: int, elements: int, cross_
     return b.done(machine.size)
 
 
-def tricept_frame(machine: TriceptMachine, config, index: int, elements: int, bushings: dict | None = None) -> LowerFrame:
+def tricept_frame(machine: TriceptMachine, config, index: int, elements: int, bushings: dict | None = None,
+                  sections: dict | None = None) -> LowerFrame:
     """The Tricept at pose ``index`` of ``config`` (module docstring); ``bushings`` {"universal",
-    "spherical": (6, 6)} in series with every joint of that kind (the central one's included)."""
+    "spherical": (6, 6)} in series with every joint of that kind (the central one's included);
+    ``sections`` as :func:`prs_frame`'s (the tube's: the UPS legs are the full-mobility builder's)."""
     for k, leg in enumerate(machine.legs):
         if leg.drive is None and leg.bar is None:
             raise ModelError(f"legs[{k}]: the FE model needs the drive's or the bar's stiffness (a UPS leg with "
@@ -266,7 +282,7 @@ def tricept_frame(machine: TriceptMachine, config, index: int, elements: int, bu
     legs = None if not bushings else SimpleNamespace(universal=bushings.get("universal"), offset=None, lever=None,
                                                      spherical=bushings.get("spherical"), universal_offset=None)
     spatial = build_spatial_frame(machine.legs_machine, config.legs, options, index, detail=legs)
-    b = _Builder(spatial.model, spatial.nodes, elements, bushings)
+    b = _Builder(spatial.model, spatial.nodes, elements, bushings, sections=sections)
     b.frame.groups.update(spatial.groups)
     b.frame.spring_groups.update(spatial.spring_groups)
     P = b.frame.nodes["P"]
