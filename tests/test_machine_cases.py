@@ -15,12 +15,19 @@ from compare.casefiles import yaml12
 from compare.casefiles.case import parse_case
 from compare.casefiles.errors import CaseError
 from conftest import CASES, ROOT
+from inprocess import run_main
 
 MACHINES = ["2prr-ppr", "3rpr", "3prr", "3rrr"]
 
 
-def run_cli(*args: str) -> subprocess.CompletedProcess:
+def run_process(*args: str) -> subprocess.CompletedProcess:
+    """``python -m compare ARGS`` in a subprocess: for the refusals (exit 2, one line, no traceback)."""
     return subprocess.run([sys.executable, "-m", "compare", *args], cwd=ROOT, capture_output=True, text=True)
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    """The same run in process (tests/inprocess.py): the reports and files, without the interpreter's start."""
+    return run_main(*args)
 
 
 def machine_data(name: str) -> dict:
@@ -191,7 +198,7 @@ def test_bad_description_exits_2_without_traceback(tmp_path):
     data["machine"]["legs"][0]["actuated"] = [1, 3]
     path = tmp_path / "bad.yaml"
     path.write_text(json.dumps(data))
-    proc = run_cli(str(path))
+    proc = run_process(str(path))
     assert proc.returncode == 2
     assert "machine.legs[0].actuated" in proc.stderr and "Traceback" not in proc.stderr
 
@@ -221,7 +228,7 @@ def test_numeric_point_names_are_refused_with_the_key():
 
 
 def test_bar_model_flag_refused_for_a_machine():
-    proc = run_cli("cases/machines/3prr.yaml", "--bar-model", "mean")
+    proc = run_process("cases/machines/3prr.yaml", "--bar-model", "mean")
     assert proc.returncode == 2 and "--bar-model: applies to the 2PRR-PPR" in proc.stderr
     assert "Traceback" not in proc.stderr
 

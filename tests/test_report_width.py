@@ -40,10 +40,21 @@ def _wide(text: str) -> list[str]:
     return [f"{len(line)}: {line}" for line in text.splitlines() if len(line) > WIDTH]
 
 
+def is_map(name: str) -> bool:
+    """Whether the shipped case is a workspace map (the cases :func:`_thinned` thins)."""
+    return bool(yaml12.load((CASES / name).read_text(encoding="utf-8")).data.get("workspace"))
+
+
 @pytest.mark.parametrize("name", CASE_FILES)
 def test_every_report_line_of_every_shipped_case_fits(name, tmp_path, capsys):
+    """Within 100 columns, and the answer in the first lines (FE = analytic to ...; an
+    assumption report opens with its own table).  The same on the maps at their shipped size:
+    tests/test_markdown_reports.py::test_text_report_fits_100_columns_and_answers_first (slow)."""
     assert main([_thinned(name, tmp_path), "--quiet"]) == 0
-    assert _wide(capsys.readouterr().out) == []
+    lines = capsys.readouterr().out.splitlines()
+    assert _wide("\n".join(lines)) == []
+    if "assumptions" not in name:
+        assert any(line.startswith(("FE = analytic to", "FE = analytic")) for line in lines[:4]), lines[:4]
 
 
 def test_csv_trajectory_report_fits(tmp_path, capsys):

@@ -16,7 +16,7 @@ from compare.casefiles.case import load_case, parse_case
 from compare.casefiles.errors import CaseError
 from compare.studies.sweep import run_sweep
 from conftest import CASES
-from test_cli import run_cli
+from inprocess import run_main
 
 CASE_FILES = sorted(p.relative_to(CASES).as_posix() for p in CASES.rglob("*.yaml")
                     if not p.name.startswith("design_"))  # a design study: tests/test_design_studies.py
@@ -24,7 +24,9 @@ CASE_FILES = sorted(p.relative_to(CASES).as_posix() for p in CASES.rglob("*.yaml
 
 @pytest.mark.parametrize("name", CASE_FILES)
 def test_every_case_file_runs_and_the_models_agree(name):
-    proc = run_cli(f"cases/{name}", "--format", "json", "--quiet", "--check", "1e-9")
+    """Each shipped case as shipped (its full map), ``--check 1e-9``: in process (the command
+    line's own start and exit are tests/test_cli.py's and tests/test_hostile_inputs.py's)."""
+    proc = run_main(f"cases/{name}", "--format", "json", "--quiet", "--check", "1e-9")
     assert proc.returncode == 0, proc.stderr
     assert json.loads(proc.stdout)["case"]
 
@@ -110,7 +112,7 @@ def test_pose_and_trajectory_together_are_refused():
 
 def test_trajectory_outputs_plots_csv_and_vtk_series(tmp_path):
     out = tmp_path / "out"
-    proc = run_cli("cases/example2.yaml", "--out", str(out), "--quiet", "--plot-format", "svg")
+    proc = run_main("cases/example2.yaml", "--out", str(out), "--quiet", "--plot-format", "svg")
     assert proc.returncode == 0, proc.stderr
     assert (out / "example2_path.svg").read_text().lstrip().startswith("<?xml")
     assert (out / "example2_deflections.svg").exists()
@@ -128,7 +130,7 @@ def test_trajectory_outputs_plots_csv_and_vtk_series(tmp_path):
 
 def test_workspace_map_fields_and_outputs(tmp_path):
     out = tmp_path / "ws"
-    proc = run_cli("cases/workspace_singular.yaml", "--out", str(out), "--quiet", "--format", "json")
+    proc = run_main("cases/workspace_singular.yaml", "--out", str(out), "--quiet", "--format", "json")
     assert proc.returncode == 0, proc.stderr
     s = json.loads(proc.stdout)
     assert s["points"] == 61 * 7 and 0 < s["reachable"] < s["points"]
@@ -154,7 +156,7 @@ def test_mean_bar_model_reproduces_example3_maxima():
     """Section 6.3 prints max dy = 6.9223e-7 m and |dphi| = 1.9336e-4 deg for f_y = 500 N.  On our
     circle (centre (0, 0.30) m, radius 0.15 m -- the paper gives none) the mean-area bar model
     (--bar-model mean) comes within 1 % of both; the bars as printed (tapered) give 36-42 % less."""
-    proc = run_cli("cases/example3.yaml", "--bar-model", "mean", "--format", "json", "--quiet")
+    proc = run_main("cases/example3.yaml", "--bar-model", "mean", "--format", "json", "--quiet")
     s = json.loads(proc.stdout)
     paper = s["reference"]["maxima"]
     assert s["bar_model"] == "mean"
