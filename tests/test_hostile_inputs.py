@@ -24,7 +24,7 @@ from compare.casefiles.case import load_case
 from compare.casefiles.errors import CaseError
 from compare.casefiles.limits import Limits
 from conftest import CASES, ROOT
-from tracebacks import project_frames, wait_for_sigint_handler
+from tracebacks import stopped_before_the_program, wait_for_sigint_handler
 
 CASE1 = (CASES / "case1.yaml").read_text()
 EXAMPLE2 = (CASES / "example2.yaml").read_text()
@@ -426,23 +426,55 @@ def test_a_failed_rerun_keeps_the_old_set(tmp_path):
     assert len(list((out / "long_series").iterdir())) == 12
 
 
-def test_ctrl_c_at_any_moment_of_a_run():
-    """During the imports, the run, the report and the interpreter's exit (where CPython puts
-    the default handler back: a run this fast ended by SIGINT, -2, when the signal came late)."""
-    for delay in (0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.45, 0.6):
-        proc = subprocess.Popen([sys.executable, "-m", "compare", "cases/case1.yaml"], cwd=ROOT,
-                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-        wait_for_sigint_handler(proc.pid)  # the delays count from CPython's handler, not from the fork
+def _timed_run(out: Path, delay: float | None) -> tuple[subprocess.Popen, str, float]:
+    """``python -m compare case1 --out OUT``, sent SIGINT ``delay`` seconds after CPython caught
+    SIGINT (None: never); the process, its stderr and its time from that moment to its exit."""
+    proc = subprocess.Popen([sys.executable, "-m", "compare", "cases/case1.yaml", "--out", str(out)], cwd=ROOT,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    wait_for_sigint_handler(proc.pid)  # the delays count from CPython's handler, not from the fork
+    started = time.monotonic()
+    if delay is not None:
         time.sleep(delay)
         proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=60)
-        if proc.returncode in (1, -2) and "Traceback" in err and not project_frames(err, ROOT):
-            # the signal came while CPython itself was still starting (its site module and the
-            # editable install's finder, runpy: no frame in a package of this project, before a
-            # line of ours ran -- a loaded machine starts slowly): nothing of ours to judge
+    _, err = proc.communicate(timeout=120)
+    return proc, err, time.monotonic() - started
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {p.relative_to(folder).as_posix(): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def test_ctrl_c_at_any_moment_of_a_run(tmp_path):
+    """Ctrl-C during the imports, the run, the writing of the --out files, the report and the
+    interpreter's exit: exit 0 with the whole set, or 130 with one line and the set whole or
+    absent (the folder, made by the run, gone again); never a traceback, a file cut short or a
+    staging folder left.  The moments are fractions of an uninterrupted run's time, measured
+    first on the same machine: a loaded machine stretches every phase alike.
+
+    A signal before the program's first handler (CPython still starting: ``site``, the editable
+    install's finder, runpy importing ``compare/__init__.py``) is CPython's own KeyboardInterrupt,
+    before a line of the program could catch it: nothing of ours to judge, and nothing written
+    (tests/tracebacks.py, stopped_before_the_program; tests/test_signal_during_startup.py makes
+    the program's first moments deterministic)."""
+    proc, err, whole_time = _timed_run(tmp_path / "whole", None)
+    assert proc.returncode == 0, err
+    whole = _files(tmp_path / "whole")
+    assert {"case1.json", "case1.vtu", "case1.png"} <= set(whole)
+    judged = []
+    for k, fraction in enumerate((0.05, 0.15, 0.3, 0.5, 0.7, 0.9)):
+        out = tmp_path / f"out{k}"
+        proc, err, _ = _timed_run(out, fraction * whole_time)
+        if proc.returncode in (1, -2) and stopped_before_the_program(err, ROOT):
+            assert not out.exists()
             continue
+        judged.append(fraction)
         assert proc.returncode in (0, 130), err
         assert "Traceback" not in err
+        if proc.returncode == 130:
+            assert err.strip().splitlines()[-1].startswith("interrupted (Ctrl-C)"), err
+        assert (_files(out) if out.exists() else {}) in ((whole,) if proc.returncode == 0 else (whole, {})), k
+    assert judged, "every signal came before the program's first handler"
+    assert not [p.name for p in tmp_path.iterdir() if p.name != "whole" and not p.name.startswith("out")]
 
 
 def test_outputs_never_replace_an_input(tmp_path):

@@ -41,6 +41,41 @@ def project_frames(text: str, cwd: Path | None = None) -> list[str]:
     return found
 
 
+_FRAME_LINE = re.compile(r'^\s*File "(?P<file>[^"\n]+)", line (?P<line>\d+)', re.MULTILINE)
+_FIRST_HANDLER = "_signal.signal(_sig, _early_handler)"
+
+
+def stopped_before_the_program(text: str, cwd: Path | None = None) -> bool:
+    """Whether ``text`` is CPython's own report of a KeyboardInterrupt that came before the
+    program's first signal handler (``python -m compare``): every frame of the project in it lies
+    in ``compare/__init__.py`` (runpy imports the package before its ``__main__``) or in
+    ``compare/__main__.py`` above the line that installs the early handler.
+
+    Until that line runs, SIGINT is CPython's default handler: a KeyboardInterrupt where the
+    program is -- in ``site``, the editable install's finder, runpy, or the few lines of ours
+    that run first (a loaded machine can stop a process for milliseconds anywhere there).  Past
+    it, the program's ``__main__`` frame stands at or below that line in every traceback, so
+    a traceback from the program's own run is never taken for one of these.
+    """
+    if "KeyboardInterrupt" not in text:
+        return False
+    package = PACKAGE_FOLDERS[2]  # compare
+    source = (package / "__main__.py").read_text(encoding="utf-8").splitlines()
+    first = next((n for n, line in enumerate(source, 1) if _FIRST_HANDLER in line), 0)
+    for match in _FRAME_LINE.finditer(text):
+        name, line = match.group("file"), int(match.group("line"))
+        if name.startswith("<"):
+            continue
+        path = Path(name)
+        path = (cwd / path if cwd is not None and not path.is_absolute() else path).resolve()
+        if not any(path.is_relative_to(folder) for folder in PACKAGE_FOLDERS):
+            continue
+        if path == package / "__init__.py" or (path == package / "__main__.py" and line < first):
+            continue
+        return False
+    return True
+
+
 def wait_for_sigint_handler(pid: int, timeout: float = 30.0) -> None:
     """Return once process ``pid`` catches SIGINT: CPython installs its handler early in its start,
     before ``site`` and any import; a SIGINT sent before that ends the process by the signal's
