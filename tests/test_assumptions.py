@@ -15,7 +15,7 @@ from compare.casefiles.case import FemOptions, load_case
 from compare.studies.convergence import run_convergence
 from compare.models.paper_fem import analyze_fem, analyze_fem_batch
 from conftest import CASES, random_reachable_poses
-from test_cli import run_cli
+from inprocess import run_main
 
 P1 = RobotParameters()
 POSE = (0.15, 0.30, np.radians(20.0))
@@ -143,7 +143,7 @@ def test_assumption_report_of_example1():
 
 
 def test_assumption_cli_json_and_files(tmp_path):
-    proc = run_cli("cases/assumptions.yaml", "--format", "json", "--out", str(tmp_path))
+    proc = run_main("cases/assumptions.yaml", "--format", "json", "--out", str(tmp_path))
     assert proc.returncode == 0, proc.stderr
     report = json.loads(proc.stdout)
     assert report["order"] == list(SWITCHES)

@@ -9,9 +9,13 @@ import numpy as np
 import pytest
 
 from conftest import CASES, ROOT
+from inprocess import run_main
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess:
+    """``python -m compare ARGS`` in a subprocess, as a user runs it: the tests of what the
+    process shows (its stdout through the file descriptor, stderr, exit code, no traceback);
+    the tests of what a run computes or writes call it in process (tests/inprocess.py)."""
     return subprocess.run([sys.executable, "-m", "compare", *args], cwd=ROOT, capture_output=True, text=True)
 
 
@@ -45,7 +49,7 @@ def test_case1_text_report_shows_tables():
 
 @pytest.mark.parametrize("fmt", ["markdown", "csv"])
 def test_other_formats(fmt):
-    proc = run_cli("cases/case1.yaml", "--format", fmt)
+    proc = run_main("cases/case1.yaml", "--format", fmt)
     assert proc.returncode == 0, proc.stderr
     assert ("4.799392e-07" if fmt == "markdown" else "4.79939") in proc.stdout
 
@@ -73,7 +77,7 @@ def test_unreachable_pose_exit_2(tmp_path):
 
 def test_case1_fem_beside_analytic_in_json():
     """models.fem has the analytic keys and agrees to 1e-6; the difference object says so."""
-    report = json.loads(run_cli("cases/case1.yaml", "--format", "json").stdout)
+    report = json.loads(run_main("cases/case1.yaml", "--format", "json").stdout)
     fem, analytic = report["models"]["fem"], report["models"]["analytic"]
     assert set(fem) == set(analytic)
     assert fem["displacement"] == pytest.approx([4.799392e-7, 4.157188e-7, 2.170508e-6], rel=1e-6)
@@ -86,7 +90,7 @@ def test_case1_fem_beside_analytic_in_json():
 
 def test_paper_table3_case_within_half_a_percent():
     """cases/paper_table3.yaml (mean-area bars) against Rezaei & Akbarzadeh 2013, Table 3, theoretical."""
-    proc = run_cli("cases/paper_table3.yaml", "--format", "json", "--check", "1e-6")
+    proc = run_main("cases/paper_table3.yaml", "--format", "json", "--check", "1e-6")
     assert proc.returncode == 0, proc.stderr
     report = json.loads(proc.stdout)
     paper = report["reference"]["theoretical"]
@@ -99,10 +103,10 @@ def test_check_fails_when_the_models_differ(tmp_path):
     """One stepped element per bar is 3-4 % off the exact bar: --check 1e-6 exits 1, --check 0.1 exits 0."""
     case = tmp_path / "coarse.yaml"
     case.write_text((CASES / "case1.yaml").read_text() + "fem: {elements_per_bar: 1, taper: stepped}\n")
-    failed = run_cli(str(case), "--check", "1e-6")
+    failed = run_main(str(case), "--check", "1e-6")
     assert failed.returncode == 1
     assert "check failed: FE and analytic differ by" in failed.stderr
-    assert run_cli(str(case), "--check", "0.1").returncode == 0
+    assert run_main(str(case), "--check", "0.1").returncode == 0
 
 
 def test_out_writes_vtk_png_and_reports(tmp_path):
@@ -133,12 +137,12 @@ def test_vtk_outputs_of_a_pose_and_a_trajectory(tmp_path):
     from fem.vtk import read_field_data
 
     out = tmp_path / "out"
-    assert run_cli("cases/case1.yaml", "--out", str(out)).returncode == 0
+    assert run_main("cases/case1.yaml", "--out", str(out)).returncode == 0
     assert read_field_data(out / "case1.vtu")["load_case"].startswith("wrench fy = 500 N")
     steps = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(out / "case1.pvd").getroot().iter("DataSet")]
     assert steps == [(0.0, "case1_unit_fy.vtu"), (1.0, "case1_unit_fz.vtu"), (2.0, "case1_unit_mx.vtu")]
     assert read_field_data(out / "case1_unit_mx.vtu")["load_case"] == "unit moment m_x = 1 N m at P"
-    assert run_cli("cases/example2.yaml", "--out", str(out), "--quiet").returncode == 0
+    assert run_main("cases/example2.yaml", "--out", str(out), "--quiet").returncode == 0
     steps = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(out / "example2.pvd").getroot().iter("DataSet")]
     assert [t for t, _ in steps][:3] == [0.0, 5.0, 10.0]  # the angle on the circle, deg
     fields = read_field_data(out / steps[2][1])

@@ -12,6 +12,7 @@ import pytest
 
 from compare import load_case, machine_of
 from conftest import ROOT
+from inprocess import run_main
 
 SPATIAL = ["6ups-cubic.yaml", "6ups-gough.yaml", "6pus-hexaglide.yaml", "6rus.yaml"]
 
@@ -20,9 +21,15 @@ SPATIAL = ["6ups-cubic.yaml", "6ups-gough.yaml", "6pus-hexaglide.yaml", "6rus.ya
 def test_each_spatial_machine_runs_with_both_models_to_1e_9(name):
     """`python -m compare cases/machines/<name> --check 1e-9 --format json`: exit 0, the FE model
     (fem.space, generated from the description) equal to the analytic one (analytic.spatial) to
-    1e-9 over the six deflections, the six leg forces, C and K; the JSON keys of six."""
-    run = subprocess.run([sys.executable, "-m", "compare", str(ROOT / "cases" / "machines" / name), "--check", "1e-9",
-                          "--format", "json"], capture_output=True, text=True, timeout=120, cwd=ROOT)
+    1e-9 over the six deflections, the six leg forces, C and K; the JSON keys of six.  The 6-RUS
+    in a subprocess (a spatial machine from a fresh interpreter), the others in process
+    (tests/inprocess.py: the same main(), without the interpreter's start)."""
+    args = [str(ROOT / "cases" / "machines" / name), "--check", "1e-9", "--format", "json"]
+    if name == "6rus.yaml":
+        run = subprocess.run([sys.executable, "-m", "compare", *args], capture_output=True, text=True, timeout=120,
+                             cwd=ROOT)
+    else:
+        run = run_main(*args)
     assert run.returncode == 0, run.stderr
     report = json.loads(run.stdout)
     assert list(report["pose"]) == ["x", "y", "z", "rx", "ry", "rz"]

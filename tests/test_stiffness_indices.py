@@ -18,6 +18,7 @@ from compare.studies.indices import global_indices
 from compare.studies.regular_workspace import grid_of, largest_regions
 from compare.studies.sweep import run_sweep
 from conftest import CASES
+from inprocess import run_main
 from test_cli import run_cli
 
 
@@ -266,7 +267,7 @@ def test_corner_limited_regions_and_a_reflex_corner():
 
 
 def test_pose_csv_carries_the_local_indices_of_both_models():
-    rows = run_cli("cases/case1.yaml", "--format", "csv").stdout.splitlines()
+    rows = run_main("cases/case1.yaml", "--format", "csv").stdout.splitlines()
     assert rows[0] == "case,model,quantity,value,unit"
     found = {tuple(r.split(",")[1:3]) for r in rows[1:]}
     for model in ("analytic", "fem"):
