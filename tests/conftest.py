@@ -45,22 +45,3 @@ def _close_figures():
     pyplot = sys.modules.get("matplotlib.pyplot")
     if pyplot is not None:
         pyplot.close("all")
-
-
-HEAVY_FIRST = (
-    "test_trajectories_and_workspace.py", "test_design_cluster_failures.py", "test_hostile_inputs.py",
-    "test_machine_cases.py", "test_loaded_maps.py", "test_spatial_global_indices.py", "test_wheel_install.py",
-    "test_vtk_field_data.py", "test_spatial_outputs.py", "test_spatial_machines.py", "test_two_dof_machines.py",
-    "test_machine_dynamics.py", "test_report_width.py", "test_markdown_reports.py", "test_cli.py",
-)
-"""The files whose tests run for seconds each (--durations on this project's 2-core VM), longest first."""
-
-
-def pytest_collection_modifyitems(items):
-    """The long files first, the rest in their usual order: pytest-xdist hands the tests out in
-    collection order, and long tests at its end (test_trajectories_and_workspace.py,
-    test_vtk_field_data.py, test_wheel_install.py sort late) left one worker running them alone
-    while the other had finished.  A stable sort: each file's tests keep their order (and their
-    module fixtures); the same order in every worker, as pytest-xdist requires."""
-    rank = {name: k for k, name in enumerate(HEAVY_FIRST)}
-    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))
