@@ -113,12 +113,15 @@ def pose_modes(result, n_modes: int) -> dict[str, Any]:
     full-mobility report (:func:`compare.studies.dynamics.pose_modes`) -- ``analytic``, ``fem``
     (Hz), ``relative_difference``, ``requested``, ``fem_note``, ``fem_effective_mass``,
     ``masses``, ``legs_massless``, ``note``, ``paired`` -- and ``rigid_directions`` (k: the
-    last k analytic entries are null, rigid) with ``rigid_wrenches`` (k, 6)."""
+    analytic entries past the 6 - k free ones are null, rigid) with ``rigid_wrenches`` (k, 6).
+    Both models list the lowest ``n_modes`` (at most 6 analytic: the platform's), and ``paired``
+    pairs only those analytic modes (a mode above the FE's N has no FE twin to be paired with)."""
     case = result.case
     require_masses(case)
     length = LowerMobilityModel(case).length_scale
     f, phi, M, k = analytic_modes(result.analytic, case.masses, length)
-    an = f[0]
+    shown = min(int(n_modes), 6)  # the lowest N asked, as the FE's: no analytic mode without its FE twin
+    an = f[0][:shown]
     modal, frame = fem_modes(case, result.analytic, n_modes)
     fe = modal.frequencies
     n = min(len(an), len(fe))
@@ -134,8 +137,8 @@ def pose_modes(result, n_modes: int) -> dict[str, Any]:
         out["note"] += "\n" + RIGID_NOTE.format(k=k, r=6 - k)
     elif modal.note:
         out["note"] += f"\nFE: {modal.note}"
-    best, mac = paired_modes(phi[0], modal.shapes[:, frame.nodes["P"]], M[0])
-    r = 6 - k
+    r = min(6 - k, shown)  # the free modes shown, each paired with one of the FE's
+    best, mac = paired_modes(phi[0][:, :r], modal.shapes[:, frame.nodes["P"]], M[0])
     out["paired"] = {"fem_mode": [int(b) + 1 for b in best], "fem": [float(fe[b]) for b in best],
                      "mac": [float(v) for v in mac],
                      "relative_difference": [float((fe[b] - a) / a) for a, b in zip(f[0][:r], best)],
@@ -150,7 +153,7 @@ def mode_rows(modes: dict[str, Any]) -> list[list[str]]:
     from compare.outputs.table import num
 
     an, fe, rel, eff = modes["analytic"], modes["fem"], modes["relative_difference"], modes["fem_effective_mass"]
-    free = len(an) - modes["rigid_directions"]
+    free = min(len(an), 6 - modes["rigid_directions"])
     rows = []
     for i in range(max(free, len(fe))):
         rows.append([str(i + 1), num(an[i] if i < free else None, ".6g"), num(fe[i] if i < len(fe) else None, ".6g"),

@@ -44,8 +44,12 @@ def machine_kind(case) -> tuple[str, Any]:
 
 
 def check_loaded(case, flag: str = "--loaded") -> None:
-    """Refuse ``--loaded`` where a rigid part makes a constrained direction infinitely stiff (a
-    3-PRS bar, a Tricept tube, a Delta's rods), naming its key path."""
+    """Refuse ``--loaded`` under a zero wrench (no load to be stiffer or softer under: its
+    changes would read 0 % where they are 0 / 0) and where a rigid part makes a constrained
+    direction infinitely stiff (a 3-PRS bar, a Tricept tube, a Delta's rods), naming its key path."""
+    if not np.any(case.wrench):
+        raise CaseError(f"wrench: {flag} gives the stiffness under the case's wrench, and this one is zero: "
+                        "give the load (fx .. mz) the machine carries", "wrench")
     kind, model = machine_kind(case)
     if kind == "3-PRS":
         parts = [(f"machine.legs[{k}].bar", leg.bar, "a rigid bar holds its platform point rigidly along the "

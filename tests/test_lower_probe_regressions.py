@@ -1,0 +1,65 @@
+"""Regressions found by probing the lower-mobility studies (3-PRS, Delta, Orthoglide, Tricept) as a
+user would: each test failed before its fix."""
+from __future__ import annotations
+
+import json
+
+from compare.__main__ import main
+from compare.casefiles import yaml12
+from conftest import CASES
+
+
+def _case(tmp_path, name: str, change) -> str:
+    data = yaml12.load((CASES / "machines" / name).read_text()).data
+    change(data)
+    path = tmp_path / name
+    path.write_text(json.dumps(data))
+    return str(path)
+
+
+def test_modes_n_lists_n_modes_in_both_models_and_pairs_only_those(capsys):
+    """``--modes 3`` on the shipped 3-PRS: both models list the three lowest modes, and each analytic
+    mode is paired with an FE mode of the same motion.  With massless legs the FE model and the
+    analytic one are the same rigid platform on the same K (docs/lower-mobility.md, "Natural
+    frequencies"), so the pairing is one to one with a mass-weighted MAC of 1 (a MAC of a mode with
+    itself, by its definition) and the frequencies agree to rounding.  Before the fix the analytic
+    side listed all six, and its modes 4-6 were "paired" with FE modes 1-2 at a MAC of 1e-30, a
+    relative difference of -89 % printed as a result."""
+    assert main([str(CASES / "machines" / "3prs.yaml"), "--modes", "3", "--format", "json", "--quiet"]) == 0
+    modes = json.loads(capsys.readouterr().out)["modes"]
+    assert modes["requested"] == 3 and len(modes["analytic"]) == len(modes["fem"]) == 3
+    assert sorted(modes["paired"]["fem_mode"]) == [1, 2, 3]
+    assert min(modes["paired"]["mac"]) > 1 - 1e-9
+    assert max(abs(v) for v in modes["paired"]["relative_difference"]) < 1e-9
+
+
+def _listing(folder):
+    return sorted(p.name for p in folder.iterdir())
+
+
+def test_loaded_with_a_zero_wrench_is_refused_naming_the_wrench(tmp_path, capsys):
+    """``--loaded`` asks for the stiffness under the case's wrench; under a zero wrench every change
+    it reports is 0 / 0 (the report printed "0 %" for the FE deflection's change).  Exit 2 naming
+    ``wrench``, before any model runs, and the --out folder left as it was."""
+    zero = {k: 0.0 for k in ("fx", "fy", "fz", "mx", "my", "mz")}
+    path = _case(tmp_path, "3prs.yaml", lambda d: d.update(wrench=zero))
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("mine")
+    assert main([path, "--loaded", "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "wrench" in err and "--loaded" in err and "Traceback" not in err
+    assert _listing(out) == ["keep.txt"] and (out / "keep.txt").read_text() == "mine"
+
+
+def test_modes_on_the_assumption_study_is_refused_not_dropped(tmp_path, capsys):
+    """``--modes 3`` on a case with ``detail:`` (the shipped Delta assumption study, with masses
+    added): the assumption report has no frequencies, and before the fix the flag was silently
+    ignored (exit 0, no modes).  Exit 2 naming ``--modes``, nothing written under --out."""
+    path = _case(tmp_path, "delta_assumptions.yaml",
+                 lambda d: d.update(masses={"platform": {"m": 2.0, "J": [0.01, 0.01, 0.02]}}))
+    out = tmp_path / "out"
+    assert main([path, "--modes", "3", "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "--modes" in err and "detail" in err and "Traceback" not in err
+    assert not out.exists() or _listing(out) == []
