@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from compare.__main__ import main
 from compare.casefiles import yaml12
 from conftest import CASES
@@ -63,3 +65,19 @@ def test_modes_on_the_assumption_study_is_refused_not_dropped(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "--modes" in err and "detail" in err and "Traceback" not in err
     assert not out.exists() or _listing(out) == []
+
+
+@pytest.mark.slow
+def test_full_mobility_pairs_no_fe_mode_unlike_the_analytic_one(capsys):
+    """``--modes 3`` on the shipped Gough-Stewart (leg masses on): the rigid platform has six
+    modes, the FE three.  The mass-weighted MAC is in [0, 1] (1: the same motion of P); before the
+    fix analytic modes 4-6 were "paired" with FE mode 3 at a MAC of 1e-4 and printed a relative
+    difference of -63 % to -74 %.  Now a pair needs a MAC of at least 0.5 (more like than unlike);
+    below it the FE mode, frequency and difference are null, the MAC itself kept."""
+    assert main([str(CASES / "machines" / "6ups-gough.yaml"), "--modes", "3", "--format", "json", "--quiet"]) == 0
+    paired = json.loads(capsys.readouterr().out)["modes"]["paired"]
+    assert len(paired["mac"]) == 6
+    for mode, fem, rel, mac in zip(paired["fem_mode"], paired["fem"], paired["relative_difference"], paired["mac"]):
+        assert 0.0 <= mac <= 1.0 + 1e-12
+        assert (mode is None) == (fem is None) == (rel is None) == (mac < 0.5)
+    assert paired["fem_mode"][3:] == [None] * 3 and "null where" in paired["note"]

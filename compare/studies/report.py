@@ -334,7 +334,7 @@ def mode_sections(modes: dict[str, Any]) -> list:
         out.append(("Each analytic mode beside the FE mode most like it, by the mass-weighted MAC of P's motion\n"
                     "(with leg masses the FE's other modes are the legs' own)",
                     (["analytic mode", "analytic (Hz)", "FE mode", "fem (Hz)", "relative", "MAC"],
-                     [[str(k + 1), num(a, ".6g"), str(b), num(f, ".6g"), num(r, ".2e"), num(c, ".4f")]
+                     [[str(k + 1), num(a, ".6g"), "-" if b is None else str(b), num(f, ".6g"), num(r, ".2e"), num(c, ".4f")]
                       for k, (a, b, f, r, c) in enumerate(zip(an, p["fem_mode"], p["fem"], p["relative_difference"],
                                                               p["mac"]))])))
     out.append(weight_section(modes["self_weight"]))

@@ -73,6 +73,9 @@ def self_weight(config, analytic_compliance: NDArray, masses, d_fe: NDArray, ind
             "names": list(DEFLECTION_NAMES[6])}
 
 
+PAIR_MAC_MIN = 0.5  # a pair is an FE mode more like the analytic one than unlike it (MAC in [0, 1])
+
+
 def paired_frequencies(analysis, masses, modal, frame) -> tuple[NDArray[np.float64], dict[str, Any]]:
     """The rigid platform's six frequencies at the first pose of ``analysis`` and, for the JSON
     ``modes.paired``, per analytic mode the FE mode (of ``modal`` on ``frame``) whose motion of
@@ -80,11 +83,17 @@ def paired_frequencies(analysis, masses, modal, frame) -> tuple[NDArray[np.float
     f_an, phi, M = analytic_modes(analysis, masses)
     an, fe = f_an[0], modal.frequencies
     best, mac = paired_modes(phi[0], modal.shapes[:, frame.nodes["P"]], M[0])
-    return an, {"fem_mode": [int(b) + 1 for b in best], "fem": [float(fe[b]) for b in best],
+    twin = mac >= PAIR_MAC_MIN  # else none of the FE modes asked moves P like it: no pair, not a number
+    note = ("per analytic mode the FE mode of the most similar motion of P (the mass-weighted MAC on "
+            "the platform's M); with leg masses the FE's other modes are the legs' own")
+    if not twin.all():
+        note += (f"; null where no FE mode of the {len(fe)} asked has a MAC of {PAIR_MAC_MIN} or more with it "
+                 "(ask more with --modes)")
+    return an, {"fem_mode": [int(b) + 1 if t else None for b, t in zip(best, twin)],
+                "fem": [float(fe[b]) if t else None for b, t in zip(best, twin)],
                 "mac": [float(v) for v in mac],
-                "relative_difference": [float((fe[b] - a) / a) for a, b in zip(an, best)],
-                "note": "per analytic mode the FE mode of the most similar motion of P (the mass-weighted MAC on "
-                        "the platform's M); with leg masses the FE's other modes are the legs' own"}
+                "relative_difference": [float((fe[b] - a) / a) if t else None for a, b, t in zip(an, best, twin)],
+                "note": note}
 
 
 def write_mode_shapes(folder, modal, frame, stem: str, fields: dict) -> list:
