@@ -81,3 +81,29 @@ def test_full_mobility_pairs_no_fe_mode_unlike_the_analytic_one(capsys):
         assert 0.0 <= mac <= 1.0 + 1e-12
         assert (mode is None) == (fem is None) == (rel is None) == (mac < 0.5)
     assert paired["fem_mode"][3:] == [None] * 3 and "null where" in paired["note"]
+
+
+@pytest.mark.slow
+def test_lower_map_summary_has_the_full_mobility_map_keys(tmp_path):
+    """A lower-mobility map's JSON names the quantities a full-mobility map's does
+    (compare/studies/spatial_workspace.py): ``grid.kind``, ``grid.fixed``, ``largest_translation_m``,
+    ``largest_rotation_rad``, ``max_difference_relative`` as ``{value, index, pose}``.  Expected values
+    from the case file (y = 0 fixed) and from the per-point CSV of the same run (the largest analytic
+    |(dx, dy, dz)|, |(rx, ry, rz)| and relative difference over its rows), by hand here."""
+    import csv
+    import math
+
+    out = tmp_path / "out"
+    assert main([str(CASES / "machines" / "delta_workspace.yaml"), "--out", str(out), "--quiet"]) == 0
+    s = json.loads((out / "delta_workspace.json").read_text())
+    assert s["grid"]["kind"] == "slice" and s["grid"]["fixed"] == {"y": 0.0}
+    with (out / "delta_workspace.csv").open() as f:  # one row per point
+        rows = [r for r in csv.DictReader(f) if r["valid"] == "1"]
+    for key, cols in (("largest_translation_m", ("dx", "dy", "dz")), ("largest_rotation_rad", ("rx", "ry", "rz"))):
+        norms = [math.hypot(*(float(r[f"analytic_{c}"]) for c in cols)) for r in rows]
+        best = max(range(len(rows)), key=norms.__getitem__)
+        assert s[key]["value"] == pytest.approx(norms[best], rel=1e-12)
+        assert s[key]["index"] == int(rows[best]["index"])
+        assert s[key]["pose"]["x"] == pytest.approx(float(rows[best]["x"]), abs=1e-15)
+    assert s["max_difference_relative"]["value"] == pytest.approx(s["max_difference"]["relative"], rel=1e-15)
+    assert s["max_difference_relative"]["index"] == s["max_difference"]["at"]

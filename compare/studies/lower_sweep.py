@@ -78,8 +78,10 @@ def summary(sweep: LowerSweep) -> dict[str, Any]:
                     for i in np.flatnonzero(~sweep.valid)],
         "fem_note": None if sweep.fem is not None else FE_MISSING,
     }
-    if case.study.kind == "workspace":
-        out["grid"] = {"names": list(case.study.grid_names), "axes": [a.tolist() for a in case.study.grid]}
+    if case.study.kind == "workspace":  # "kind", "fixed" as a full-mobility map's grid (the pose keys' units)
+        out["grid"] = {"names": list(case.study.grid_names), "axes": [a.tolist() for a in case.study.grid],
+                       "kind": "slice", "fixed": {n: float(sweep.poses[0, k]) for k, n in enumerate(names)
+                                                  if n not in case.study.grid_names}}
     models = {"analytic": sweep.analytic, "fem": sweep.fem} if sweep.fem is not None else {"analytic": sweep.analytic}
     if sweep.analytic is not None:
         out["maxima"] = {k: _pose_dict(DEFLECTION_NAMES[6], np.abs(m.displacement).max(axis=0))
@@ -111,6 +113,28 @@ def summary(sweep: LowerSweep) -> dict[str, Any]:
             "relative_by_quantity": {"displacement": float(diff["displacement"].max()),
                                      "compliance": float(diff["compliance"].max())},
             "at": int(np.flatnonzero(sweep.valid)[k])}
+    if case.study.kind == "workspace" and sweep.analytic is not None:
+        out.update(_extremes(sweep, diff))
+    return out
+
+
+def _extremes(sweep: LowerSweep, diff) -> dict[str, Any]:
+    """The full-mobility map's keys for the same quantities (compare.studies.spatial_workspace):
+    ``largest_translation_m``, ``largest_rotation_rad`` (the analytic model's |(dx, dy, dz)|,
+    |(rx, ry, rz)|) and ``max_difference_relative``, each ``{value, index, pose}`` (the point's
+    index in the study, its full solved pose x, y, z m, rx_deg .. rz_deg)."""
+    from compare.studies.spatial_points import pose_dict
+
+    at, poses, d = np.flatnonzero(sweep.valid), sweep.analytic.poses, sweep.analytic.displacement
+
+    def extreme(values):
+        i = int(np.argmax(values))
+        return {"value": float(values[i]), "index": int(at[i]), "pose": pose_dict(poses[i])}
+
+    out = {"largest_translation_m": extreme(np.linalg.norm(d[:, :3], axis=1)),
+           "largest_rotation_rad": extreme(np.linalg.norm(d[:, 3:], axis=1))}
+    if diff is not None:
+        out["max_difference_relative"] = extreme(diff["worst"])
     return out
 
 
