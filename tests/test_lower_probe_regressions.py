@@ -107,3 +107,41 @@ def test_lower_map_summary_has_the_full_mobility_map_keys(tmp_path):
         assert s[key]["pose"]["x"] == pytest.approx(float(rows[best]["x"]), abs=1e-15)
     assert s["max_difference_relative"]["value"] == pytest.approx(s["max_difference"]["relative"], rel=1e-15)
     assert s["max_difference_relative"]["index"] == s["max_difference"]["at"]
+
+
+@pytest.mark.slow
+def test_lower_pose_report_has_the_full_mobility_compliance_ellipsoids(capsys):
+    """The pose report of the shipped Tricept names its compliance ellipsoids as a full-mobility
+    report does (``compliance_ellipsoids.<model>.<translational|rotational>.{semi_axes, axes,
+    unit}``).  Expected: the ellipsoid's semi-axes are the eigenvalues of the 3x3 blocks C_tt, C_rr
+    of the report's own C (numpy's eigh here, largest first) and its axes their unit eigenvectors."""
+    import numpy as np
+
+    assert main([str(CASES / "machines" / "tricept.yaml"), "--format", "json", "--quiet"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    for model in ("analytic", "fem"):
+        C = np.asarray(report["models"][model]["compliance"], dtype=float)
+        for kind, block, unit in (("translational", C[:3, :3], "m/N"), ("rotational", C[3:, 3:], "rad/(N m)")):
+            e = report["compliance_ellipsoids"][model][kind]
+            values, vectors = np.linalg.eigh(0.5 * (block + block.T))
+            assert e["unit"] == unit
+            assert np.allclose(e["semi_axes"], values[::-1], rtol=1e-9, atol=0)
+            for axis, v in zip(e["axes"], vectors.T[::-1]):
+                assert abs(abs(np.dot(axis, v)) - 1.0) < 1e-9
+
+
+def test_a_study_without_a_valid_point_says_so_not_that_the_fe_model_is_missing(tmp_path, capsys):
+    """A Delta trajectory whose only point is out of reach (x = 9 m, the legs ~0.85 m long): no model
+    runs.  Before the fix the summary said the FE model of these machines "is not on this branch
+    yet: only the analytic model is reported" -- neither is true.  Now ``fem_note`` and the text say
+    there is no valid point."""
+    def one_far_point(d):
+        d.pop("pose")
+        d["trajectory"] = {"poses": [{"x": 9.0, "y": 0.0, "z": -0.55}]}
+    path = _case(tmp_path, "delta.yaml", one_far_point)
+    assert main([path, "--format", "json", "--quiet"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["valid"] == 0 and s["fem_note"].startswith("no valid point")
+    assert main([path, "--quiet"]) == 0
+    text = capsys.readouterr().out
+    assert "No valid point" in text and "not on this branch" not in text and "Analytic model only" not in text

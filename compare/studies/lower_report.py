@@ -110,6 +110,22 @@ def _rigid_wrenches(C, length: float) -> list[list[float]]:
     return [(v / np.linalg.norm(v)).tolist() for v in (D[:, None] * V[:, null]).T]
 
 
+def _ellipsoids(compliance: dict[str, np.ndarray]) -> dict[str, Any]:
+    """JSON ``compliance_ellipsoids`` as a full-mobility pose report's
+    (:func:`compare.studies.indices.ellipsoids_at_pose`): per model (1, 6, 6) C, the translational
+    and rotational ``semi_axes`` (largest first; m/N, rad/(N m)), their unit ``axes`` (ground axes,
+    largest component positive) and ``unit``; a rigid direction's semi-axis is 0 (C is 0 there)."""
+    from analytic.spatial import indices as spatial
+
+    out: dict[str, Any] = {}
+    for model, C in compliance.items():
+        found = spatial.ellipsoids(np.asarray(C, dtype=float))
+        out[model] = {kind: {"semi_axes": axes[0].tolist(), "axes": np.swapaxes(vectors, 1, 2)[0].tolist(),
+                             "unit": "m/N" if kind == "translational" else "rad/(N m)"}
+                      for kind, (axes, vectors) in found.items()}
+    return out
+
+
 def build_lower_report(result: LowerResult) -> dict[str, Any]:
     """The JSON object of a lower-mobility case's pose (the module docstring)."""
     case, an = result.case, result.analytic
@@ -151,6 +167,7 @@ def build_lower_report(result: LowerResult) -> dict[str, Any]:
     if result.fem is not None:
         own["fem"] = (np.asarray(result.fem.compliance[:1], dtype=float), None)
     report["indices"] = local_at_pose(case, own)
+    report["compliance_ellipsoids"] = _ellipsoids({k: c for k, (c, _) in own.items()})
     if case.masses is not None:
         report["self_weight"] = self_weight(case, an, result.fem)
     report["summary"] = summary_lines(report)

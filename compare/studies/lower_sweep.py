@@ -55,6 +55,9 @@ def _pose_dict(names, values) -> dict[str, float]:
     return dict(zip(names, map(float, values)))
 
 
+NO_VALID = "no valid point: neither model ran (each point's reason is listed)"
+
+
 def differences(sweep: LowerSweep) -> dict[str, NDArray] | None:
     """Per valid point: displacement (k, 6) and compliance (k,) relative differences, worst (k,)."""
     if sweep.fem is None or sweep.analytic is None:
@@ -76,7 +79,7 @@ def summary(sweep: LowerSweep) -> dict[str, Any]:
         "points": int(len(sweep.poses)), "valid": int(sweep.valid.sum()),
         "invalid": [{"index": int(i), "pose": _pose_dict(names, sweep.poses[i]), "reason": sweep.reasons[i]}
                     for i in np.flatnonzero(~sweep.valid)],
-        "fem_note": None if sweep.fem is not None else FE_MISSING,
+        "fem_note": None if sweep.fem is not None else FE_MISSING if sweep.analytic is not None else NO_VALID,
     }
     if case.study.kind == "workspace":  # "kind", "fixed" as a full-mobility map's grid (the pose keys' units)
         out["grid"] = {"names": list(case.study.grid_names), "axes": [a.tolist() for a in case.study.grid],
@@ -146,7 +149,8 @@ def _head(s: dict[str, Any]) -> list[str]:
         head.append(f"FE = analytic to {num(s['max_difference']['relative'], '.1e')} {where} (largest relative "
                     f"difference over dx, dy, dz, rx, ry, rz and C, every direction); {counts}.")
     else:
-        head.append(f"{counts}." + (f" Analytic model only: {s['fem_note']}." if s["fem_note"] else ""))
+        note = s["fem_note"] if s["fem_note"] in (None, NO_VALID) else f"Analytic model only: {s['fem_note']}"
+        head.append(f"{counts}." + (f" {note[0].upper()}{note[1:]}." if note else ""))
     return head
 
 
