@@ -55,6 +55,9 @@ def _pose_dict(names, values) -> dict[str, float]:
     return dict(zip(names, map(float, values)))
 
 
+NO_VALID = "no valid point: neither model ran (each point's reason is listed)"
+
+
 def differences(sweep: LowerSweep) -> dict[str, NDArray] | None:
     """Per valid point: displacement (k, 6) and compliance (k,) relative differences, worst (k,)."""
     if sweep.fem is None or sweep.analytic is None:
@@ -76,10 +79,12 @@ def summary(sweep: LowerSweep) -> dict[str, Any]:
         "points": int(len(sweep.poses)), "valid": int(sweep.valid.sum()),
         "invalid": [{"index": int(i), "pose": _pose_dict(names, sweep.poses[i]), "reason": sweep.reasons[i]}
                     for i in np.flatnonzero(~sweep.valid)],
-        "fem_note": None if sweep.fem is not None else FE_MISSING,
+        "fem_note": None if sweep.fem is not None else FE_MISSING if sweep.analytic is not None else NO_VALID,
     }
-    if case.study.kind == "workspace":
-        out["grid"] = {"names": list(case.study.grid_names), "axes": [a.tolist() for a in case.study.grid]}
+    if case.study.kind == "workspace":  # "kind", "fixed" as a full-mobility map's grid (the pose keys' units)
+        out["grid"] = {"names": list(case.study.grid_names), "axes": [a.tolist() for a in case.study.grid],
+                       "kind": "slice", "fixed": {n: float(sweep.poses[0, k]) for k, n in enumerate(names)
+                                                  if n not in case.study.grid_names}}
     models = {"analytic": sweep.analytic, "fem": sweep.fem} if sweep.fem is not None else {"analytic": sweep.analytic}
     if sweep.analytic is not None:
         out["maxima"] = {k: _pose_dict(DEFLECTION_NAMES[6], np.abs(m.displacement).max(axis=0))
@@ -111,6 +116,28 @@ def summary(sweep: LowerSweep) -> dict[str, Any]:
             "relative_by_quantity": {"displacement": float(diff["displacement"].max()),
                                      "compliance": float(diff["compliance"].max())},
             "at": int(np.flatnonzero(sweep.valid)[k])}
+    if case.study.kind == "workspace" and sweep.analytic is not None:
+        out.update(_extremes(sweep, diff))
+    return out
+
+
+def _extremes(sweep: LowerSweep, diff) -> dict[str, Any]:
+    """The full-mobility map's keys for the same quantities (compare.studies.spatial_workspace):
+    ``largest_translation_m``, ``largest_rotation_rad`` (the analytic model's |(dx, dy, dz)|,
+    |(rx, ry, rz)|) and ``max_difference_relative``, each ``{value, index, pose}`` (the point's
+    index in the study, its full solved pose x, y, z m, rx_deg .. rz_deg)."""
+    from compare.studies.spatial_points import pose_dict
+
+    at, poses, d = np.flatnonzero(sweep.valid), sweep.analytic.poses, sweep.analytic.displacement
+
+    def extreme(values):
+        i = int(np.argmax(values))
+        return {"value": float(values[i]), "index": int(at[i]), "pose": pose_dict(poses[i])}
+
+    out = {"largest_translation_m": extreme(np.linalg.norm(d[:, :3], axis=1)),
+           "largest_rotation_rad": extreme(np.linalg.norm(d[:, 3:], axis=1))}
+    if diff is not None:
+        out["max_difference_relative"] = extreme(diff["worst"])
     return out
 
 
@@ -122,7 +149,8 @@ def _head(s: dict[str, Any]) -> list[str]:
         head.append(f"FE = analytic to {num(s['max_difference']['relative'], '.1e')} {where} (largest relative "
                     f"difference over dx, dy, dz, rx, ry, rz and C, every direction); {counts}.")
     else:
-        head.append(f"{counts}." + (f" Analytic model only: {s['fem_note']}." if s["fem_note"] else ""))
+        note = s["fem_note"] if s["fem_note"] in (None, NO_VALID) else f"Analytic model only: {s['fem_note']}"
+        head.append(f"{counts}." + (f" {note[0].upper()}{note[1:]}." if note else ""))
     return head
 
 
