@@ -72,6 +72,9 @@ class SpaceFrameModel(Builder):
     """(member, q start, q end, direction, case) per member load."""
     gravity: list[tuple[tuple[float, float, float], int]] = field(default_factory=list)
     """(g, case) per self-weight load case."""
+    joint_axes: dict[str, tuple[NDArray[np.float64], ...]] = field(default_factory=dict)
+    """joint name -> its unit axes at the undeformed state (revolute, prismatic, cylindrical: (a,);
+    universal: (axis1, axis2)), for the large-rotation solve."""
     _members: int = 0
 
     # ----------------------------------------------------------------- nodes and elements
@@ -278,7 +281,9 @@ class SpaceFrameModel(Builder):
         a = vector3(axis, f"{label}: axis")
         eqs = cons.shared_equations(master, slave, range(3)) + cons.along_axis_equations(
             master, slave, a / np.linalg.norm(a), 3)
-        return self._add(label, "revolute", [master, slave], eqs)
+        name = self._add(label, "revolute", [master, slave], eqs)
+        self.joint_axes[label] = (a / np.linalg.norm(a),)
+        return name
 
     def prismatic(self, master: int, slave: int, direction: ArrayLike, name: str | None = None) -> str:
         """A slider between coincident nodes: free to translate along ``direction``, the other
@@ -289,7 +294,9 @@ class SpaceFrameModel(Builder):
         d = vector3(direction, f"{label}: direction")
         eqs = cons.along_axis_equations(master, slave, d / np.linalg.norm(d), 0) + cons.shared_equations(
             master, slave, range(3, 6))
-        return self._add(label, "prismatic", [master, slave], eqs)
+        name = self._add(label, "prismatic", [master, slave], eqs)
+        self.joint_axes[label] = (d / np.linalg.norm(d),)
+        return name
 
     def cylindrical(self, master: int, slave: int, axis: ArrayLike, name: str | None = None) -> str:
         """A cylindrical joint between coincident nodes: free to slide along and turn about
@@ -300,7 +307,9 @@ class SpaceFrameModel(Builder):
         a = vector3(axis, f"{label}: axis")
         a = a / np.linalg.norm(a)
         eqs = cons.along_axis_equations(master, slave, a, 0) + cons.along_axis_equations(master, slave, a, 3)
-        return self._add(label, "cylindrical", [master, slave], eqs)
+        name = self._add(label, "cylindrical", [master, slave], eqs)
+        self.joint_axes[label] = (a,)
+        return name
 
     def universal(self, master: int, slave: int, axis1: ArrayLike, axis2: ArrayLike, name: str | None = None) -> str:
         """A universal (Cardan) joint between coincident nodes: translations shared, free to turn
@@ -317,7 +326,9 @@ class SpaceFrameModel(Builder):
                              "universal joint's two axes cross at a right angle")
         eqs = cons.shared_equations(master, slave, range(3)) + cons.across_normal_equations(
             master, slave, np.cross(a1, a2), 3)
-        return self._add(label, "universal", [master, slave], eqs)
+        name = self._add(label, "universal", [master, slave], eqs)
+        self.joint_axes[label] = (a1, a2)
+        return name
 
     # --------------------------------------------------------------------------- loads
     def add_load(self, node: int, fx: float = 0.0, fy: float = 0.0, fz: float = 0.0, mx: float = 0.0,

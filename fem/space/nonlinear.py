@@ -51,6 +51,7 @@ from ..nonlinear import DIVERGENCE, JUMP, MAX_HALVINGS, MAX_ITERATIONS, STEPS, T
 from . import corotational as cr
 from .constraints import rigid_link_equations
 from .dofs import DOF_NAMES
+from .nonlinear_joints import TURNING, TurningJoint, pulled_back
 from .nonlinear_result import SpaceNonlinearSolution, solve_tangent, verdict
 
 __all__ = ["SpaceInternal", "SpaceNewton", "SpaceNonlinearSolution", "solve_nonlinear", "verdict"]
@@ -138,21 +139,15 @@ def held_nodes(model) -> set[int]:
 def check_constraints(model) -> None:
     """Refuse, by name, the joints the space co-rotational solve does not model exactly."""
     slaves = {c.nodes[1] for c in model.constraints if c.kind == "rigid_link"}
-    held = held_nodes(model)
     for c in model.constraints:
-        if c.kind in GROUNDED and c.nodes[0] in held:
-            continue
+        if c.kind in TURNING and c.name in getattr(model, "joint_axes", {}):
+            continue                    # exact at any rotation (fem.space.nonlinear_joints)
         if c.kind == "mpc" and all(e.slave % 6 < 3 and all(d % 6 < 3 for d, _ in e.masters) for e in c.equations):
             continue                    # among translations: linear in the displacements, exact
-        if c.kind in GROUNDED:
-            raise ModelError(f"solve_nonlinear: {c.name} is a {c.kind} joint whose master "
-                             f"{model.node_label(c.nodes[0])} may turn: the space co-rotational solve models it only "
-                             "on a master whose rotations a support holds (its axis then stays fixed in space)")
         if c.kind not in SUPPORTED:
             raise ModelError(f"solve_nonlinear: {c.name} is a {c.kind} joint, which the space co-rotational solve "
-                             f"does not model at large rotations (supported: {', '.join(SUPPORTED)}; "
-                             f"{', '.join(GROUNDED)} on a master whose rotations are held; MPCs among "
-                             "translations)")
+                             f"does not model at large rotations (supported: {', '.join(SUPPORTED + TURNING)} "
+                             "built by the SpaceFrameModel methods; MPCs among translations)")
         if c.kind == "rigid_link" and c.nodes[0] in slaves:
             raise ModelError(f"solve_nonlinear: {c.name}: its master {model.node_label(c.nodes[0])} is the slave of "
                              "another rigid link (chains of rigid links are not supported: join both to one master)")
@@ -179,24 +174,33 @@ class SpaceNewton:
     def __init__(self, model, f: NDArray, internal: SpaceInternal, tol: float, max_iter: int):
         self.f, self.internal, self.tol, self.max_iter = f, internal, tol, max_iter
         self.n_dof = model.n_dof
-        self.equations, self.owners, self.links = [], [], []
+        self.equations, self.owners, self.links, self.joints = [], [], [], []
         X = np.asarray(model.nodes, dtype=float).reshape(-1, 3)
+        held = held_nodes(model)
         for c in model.constraints:
             if c.kind == "rigid_link":
                 m, s = c.nodes
                 self.links.append((len(self.equations), m, s, X[s] - X[m]))
+            if c.kind == "universal" or (c.kind in GROUNDED and c.nodes[0] not in held):
+                self.joints.append((len(self.equations), TurningJoint(c, *model.joint_axes[c.name])))
             self.equations += list(c.equations)
             self.owners += [c.name] * len(c.equations)
         self.T, self.g, self.masters = cons.reduction(self.n_dof, self.equations, self.owners, DOF_NAMES)
 
-    def reduce(self, A: NDArray, scale: float):
-        """(T, g) of the constraint equations linearized at rotations A = R - I, prescribed values scaled."""
-        if not self.links:
-            return self.T, scale * self.g
+    def linearized(self, u: NDArray, A: NDArray, scale: float) -> list:
+        """The constraint equations linearized at the state (u, A = R - I), prescribed values scaled."""
         eqs = [cons.Equation(e.slave, e.masters, scale * e.g) for e in self.equations]
         for at, m, s, r0 in self.links:
             eqs[at: at + 6] = rigid_link_equations(m, s, r0 + A[m] @ r0)
-        T, g, masters = cons.reduction(self.n_dof, eqs, self.owners, DOF_NAMES)
+        for at, joint in self.joints:
+            eqs[at: at + joint.n_eq] = joint.equations(u, A)
+        return eqs
+
+    def reduce(self, u: NDArray, A: NDArray, scale: float):
+        """(T, g) of the constraint equations linearized at the state (u, A = R - I), prescribed values scaled."""
+        if not self.links and not self.joints:
+            return self.T, scale * self.g
+        T, g, masters = cons.reduction(self.n_dof, self.linearized(u, A, scale), self.owners, DOF_NAMES)
         return T, g
 
     def update(self, u: NDArray, A: NDArray, delta: NDArray) -> tuple[NDArray, NDArray]:
@@ -205,20 +209,41 @@ class SpaceNewton:
         d = delta.reshape(-1, 6)
         E = cr.turn(d[:, 3:])
         u, A = u + d[:, :3], A + E + E @ A
+        self.place(u, A)
+        if self.joints:
+            for _ in range(2 if len(self.joints) > 1 else 1):     # a joint on another's slave: in any order
+                for _, joint in self.joints:
+                    joint.project(u, A)
+            self.place(u, A)
+        return u, A
+
+    def place(self, u: NDArray, A: NDArray) -> None:
+        """Set the rigid-link slaves from their masters, in place."""
         for _, m, s, r0 in self.links:
             u[s] = u[m] + A[m] @ r0
             A[s] = A[m]
-        return u, A
 
     def evaluate(self, u, A, lam):
         """(f_int, natural forces, residual r, reduced residual R_M, K_T, T) at a state (u, A = R - I)."""
         f_int, K_t, q = self.internal(u, A)
         r = f_int - lam * self.f
-        T, _ = self.reduce(A, 0.0)
+        T, _ = self.reduce(u, A, 0.0)
         K_T = sp.csc_matrix(T.T @ K_t @ T)
         if self.links:
             K_T = sp.csc_matrix(K_T + self.link_term(T, A, r))
+        if self.joints:
+            K_T = sp.csc_matrix(K_T + self.joint_term(T, u, A, r))
         return f_int, q, r, T.T @ r, K_T, T
+
+    def joint_term(self, T, u, A, r):
+        """H = sum J^T M J of the joints whose axes turn (:mod:`fem.space.nonlinear_joints`)."""
+        rho = pulled_back(self.n_dof, self.linearized(u, A, 0.0), r)
+        H = sp.csr_matrix((T.shape[1], T.shape[1]))
+        for _, joint in self.joints:
+            dofs = np.r_[6 * joint.m + np.arange(6), 6 * joint.s + np.arange(6)]
+            J = T[dofs]
+            H = H + J.T @ sp.csr_matrix(joint.sensitivity(u, A, rho)) @ J
+        return H
 
     def link_term(self, T, A, r):
         """H = sum J_w^T (r' w^T - (w . r') I) J_w of the rigid links (the module docstring)."""
@@ -233,7 +258,7 @@ class SpaceNewton:
 
     def __call__(self, start: _State, lam: float):
         """Newton from the converged ``start`` to load factor ``lam``: (state or None, residuals, why)."""
-        T0, g0 = self.reduce(start.A, lam - start.lam)
+        T0, g0 = self.reduce(start.u, start.A, lam - start.lam)
         u, A = self.update(start.u, start.A, np.asarray(g0, dtype=float))   # the prescribed values' increment
         first, residuals, energy = None, [], np.inf
         moved = np.zeros(self.n_dof)      # the corrections summed (spins, not rotation vectors: these jump at pi)
