@@ -70,8 +70,8 @@ class TurningJoint:
                 ratio = axis[c] / axis[k]
                 row[6 + offset + k] += ratio
                 row[offset + k] -= ratio
-                if tilt is not None:        # u_s - u_m - w_m x g = -skew(g)... : w_m x g = -skew(g) w_m
-                    row[3:6] += -tilt[c] + ratio * tilt[k]
+                if tilt is not None:        # the master's rigid motion at the slave, w_m x g = tilt @ w_m
+                    row[3:6] += tilt[c] - ratio * tilt[k]
                 out.append((6 + offset + c, row))
 
         def shared(offset):
