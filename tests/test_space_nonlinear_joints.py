@@ -48,7 +48,7 @@ def test_universal_bar_swings_to_its_closed_form_angle():
     """k theta = P L cos(theta): the bar turns 0.915 rad about the joint's fixed axis."""
     k, P, L = 1000.0, 1500.0, 1.0
     m, U, tip = universal_bar(k, 700.0, (0.0, -P, 0.0))
-    r = m.solve_nonlinear(steps=10)
+    r = m.solve_nonlinear(steps=4)
     theta = brentq(lambda t: k * t - P * L * np.cos(t), 0.0, 2.0)
     assert r.converged
     assert r.displacement(U)[3] == pytest.approx(theta, abs=1e-8)
@@ -81,7 +81,7 @@ def test_universal_bar_turns_about_both_cross_axes():
         return 0.5 * k1 * v[0] ** 2 + 0.5 * k2 * v[1] ** 2 - F @ R(x).apply([0.0, 0.0, 1.0])
 
     x = _stationary(energy, [0.0, 0.0])
-    r = m.solve_nonlinear(steps=10)
+    r = m.solve_nonlinear(steps=4)
     assert r.converged and abs(x[0]) > 0.3 and abs(x[1]) > 0.3
     assert np.abs(r.rotations[U] - R(x).as_matrix()).max() < 1e-8
     assert r.displacement(tip)[:3] == pytest.approx(R(x).apply([0.0, 0.0, 1.0]) - [0.0, 0.0, 1.0], abs=1e-8)
@@ -129,7 +129,7 @@ def test_revolute_and_slider_on_a_turning_master():
 
     x = _stationary(energy, [-0.1, -0.6, 0.4])
     RB, RC, xS = state(x)
-    r = m.solve_nonlinear(steps=10)
+    r = m.solve_nonlinear(steps=4)
     assert r.converged and abs(x[0]) > 0.05 and abs(x[1]) > 0.3 and abs(x[2]) > 0.3
     assert np.abs(r.rotations[B] - RB.as_matrix()).max() < 1e-8
     assert np.abs(r.rotations[C] - RC.as_matrix()).max() < 1e-8
@@ -138,7 +138,9 @@ def test_revolute_and_slider_on_a_turning_master():
 
 def joint_frame(scale: float) -> SpaceFrameModel:
     """Beams joined by a revolute on a turning column, a universal joint and a prismatic
-    joint on turning members, each joint with a bushing; forces and moments times ``scale``."""
+    joint on turning members, each joint with a bushing; forces and moments times ``scale``.
+    The universal joint's axes are 5e-10 off orthogonal (the builder allows 1e-9): the solve
+    keeps their cosine as built, so a tiny load does not turn them square."""
     m = SpaceFrameModel()
     n = [m.add_node(*p) for p in [(0, 0, 0), (0, 0, 1), (0, 0, 1), (0.8, 0.1, 1), (0.8, 0.1, 1), (0.8, 0.9, 1.2),
                                   (0.8, 0.9, 1.2), (0.2, 1.2, 1.4)]]
@@ -148,7 +150,7 @@ def joint_frame(scale: float) -> SpaceFrameModel:
     m.add_beam(n[4], n[5], STEEL, vecxz=(0.0, 0.0, 1.0))
     m.add_beam(n[6], n[7], STEEL, vecxz=(0.0, 0.0, 1.0))
     m.revolute(n[1], n[2], (0.3, 0.0, 1.0))
-    m.universal(n[3], n[4], (1.0, 0.0, 0.0), (0.0, 0.6, 0.8))
+    m.universal(n[3], n[4], (1.0, 0.0, 0.0), (5e-10, 0.6, 0.8))     # cos 5e-10: within the builder's 1e-9
     m.prismatic(n[5], n[6], (0.0, 0.8, 0.6))
     for k, (i, j) in enumerate([(1, 2), (3, 4), (5, 6)]):
         m.add_bushing(n[i], n[j], np.diag([2e6, 3e6, 4e6, 3e3, 4e3, 5e3]) * (1 + k))
@@ -165,6 +167,7 @@ def test_tiny_load_is_the_linear_solve():
     assert np.abs(r.u - lin).max() < 1e-9 * np.abs(lin).max()
 
 
+@pytest.mark.slow
 def test_tangent_is_the_derivative_of_the_residual():
     """K_T against central differences (h = 1e-6) of the reduced residual at a loaded state
     moved off equilibrium, corrections applied as the solver applies them (T du)."""

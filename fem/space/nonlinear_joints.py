@@ -19,8 +19,9 @@ step), J the rows of T of the joint's twelve DOFs and rho = (I - B)^-T r the res
 through the equations (B their coefficients), which is r at a slave that no equation reads.
 After each correction the state is put back on the constraint exactly (second order, so
 Newton's rate is kept): the slave's relative rotation projected onto a rotation about a^0
-(revolute), the gap onto a (prismatic), the slave turned by -asin(a_1 . a_2) about
-a_2 x a_1 / |a_2 x a_1| (universal).  The eliminated slave components stay those chosen at the
+(revolute), the gap onto a (prismatic), the slave turned about a_2 x a_1 / |a_2 x a_1| until
+a_1 . a_2 is its value as built (universal; the builder allows |cos| <= 1e-9), the change
+summed without cancellation so that tiny motions keep their relative accuracy.  The eliminated slave components stay those chosen at the
 undeformed state: an axis that turns until that component vanishes makes the tangent singular.
 """
 from __future__ import annotations
@@ -135,11 +136,16 @@ class TurningJoint:
         m, s = self.m, self.s
         if self.kind == "universal":
             u[s] = u[m]
-            a1, a2 = self.a0 + A[m] @ self.a0, self.b0 + A[s] @ self.b0
-            c = float(a1 @ a2)
-            if c != 0.0:
+            Am, As = A[m] @ self.a0, A[s] @ self.b0
+            a1, a2 = self.a0 + Am, self.b0 + As
+            c0 = float(self.a0 @ self.b0)                 # the axes' cosine as built (|c0| <= 1e-9)
+            delta = float(self.a0 @ As + Am @ self.b0 + Am @ As)     # c - c0, without cancellation
+            if delta != 0.0:
+                c = c0 + delta
+                root0, root = np.sqrt(1.0 - c0 * c0), np.sqrt(1.0 - c * c)
+                turn = delta * root0 + c0 * delta * (2.0 * c0 + delta) / (root + root0)   # sin(asin c - asin c0)
                 k = np.cross(a2, a1)
-                E = cr.turn(-np.arcsin(c) * k / np.linalg.norm(k))
+                E = cr.turn(-np.arcsin(turn) * k / np.linalg.norm(k))
                 A[s] = E + A[s] + E @ A[s]
             return
         a = self.a0 + A[m] @ self.a0
