@@ -136,10 +136,28 @@ def held_nodes(model) -> set[int]:
     return {node for node, ks in held.items() if len(ks) == 3}
 
 
+def rotation_copies(model) -> dict[int, int]:
+    """slave node -> master node of the MPCs that copy all three rotations of one node to another
+    (u[s, k] = u[m, k], k = rx, ry, rz, each its own MPC): R_s = R_m, exact at any rotation (the
+    same spins compose the same rotations).  Two DOFs of three are not (rotations do not add)."""
+    seen: dict[tuple[int, int], set[int]] = {}
+    for c in model.constraints:
+        if c.kind == "mpc":
+            for e in c.equations:
+                if e.slave % 6 >= 3 and len(e.masters) == 1 and e.masters[0][1] == 1.0 and e.g == 0.0 \
+                        and e.masters[0][0] % 6 == e.slave % 6:
+                    seen.setdefault((e.slave // 6, e.masters[0][0] // 6), set()).add(e.slave % 6)
+    return {s: m for (s, m), ks in seen.items() if len(ks) == 3}
+
+
 def check_constraints(model) -> None:
     """Refuse, by name, the joints the space co-rotational solve does not model exactly."""
     slaves = {c.nodes[1] for c in model.constraints if c.kind == "rigid_link"}
+    copies = rotation_copies(model)
     for c in model.constraints:
+        if c.kind == "mpc" and all(e.slave % 6 < 3 or copies.get(e.slave // 6) == e.masters[0][0] // 6
+                                   for e in c.equations):
+            continue                    # translations, or one of a node's three rotations copied: exact
         if c.kind in TURNING and c.name in getattr(model, "joint_axes", {}):
             continue                    # exact at any rotation (fem.space.nonlinear_joints)
         if c.kind == "mpc" and all(e.slave % 6 < 3 and all(d % 6 < 3 for d, _ in e.masters) for e in c.equations):
@@ -177,6 +195,7 @@ class SpaceNewton:
         self.equations, self.owners, self.links, self.joints = [], [], [], []
         X = np.asarray(model.nodes, dtype=float).reshape(-1, 3)
         held = held_nodes(model)
+        self.copies = rotation_copies(model)
         for c in model.constraints:
             if c.kind == "rigid_link":
                 m, s = c.nodes
@@ -218,7 +237,9 @@ class SpaceNewton:
         return u, A
 
     def place(self, u: NDArray, A: NDArray) -> None:
-        """Set the rigid-link slaves from their masters, in place."""
+        """Set the rigid-link slaves from their masters and the copied rotations, in place."""
+        for s, m in self.copies.items():
+            A[s] = A[m]
         for _, m, s, r0 in self.links:
             u[s] = u[m] + A[m] @ r0
             A[s] = A[m]
