@@ -113,28 +113,28 @@ def nonlinear_fem_deflection(machine: PlanarMachine, config: PlanarConfiguration
     """The FE's geometrically exact deflection at P of a planar machine under ``wrench``
     (``machine.n_dof`` components at P): the machine's frame solved by fem's co-rotational
     Newton (``FrameModel.solve_nonlinear``, :mod:`fem.nonlinear`), one frame per pose -- fem has
-    no batched nonlinear solve.  A spatial machine is refused (its frame's universal joints and sliders
-    on turning legs are joints the space co-rotational solve does not model).  ``steps``, ``max_halvings``: fem's (a limit point is bracketed to
-    2^-max_halvings / steps of the load).
+    no batched nonlinear solve.  A spatial machine's frame (:func:`compare.models.spatial_frame.build_spatial_frame`)
+    goes to ``SpaceFrameModel.solve_nonlinear`` (:mod:`fem.space.nonlinear`); where it has a joint
+    that solve does not model (a ModelError naming it) the pose's status is "unsupported".
+    ``steps``, ``max_halvings``: fem's (a limit point is bracketed to 2^-max_halvings / steps of
+    the load).
 
     Returns
     -------
     dict: ``displacement`` (n, n_dof) P's deflection (m, rad; NaN where the solve did not reach
     the full load); ``status`` list of n str, fem's "converged", "limit point" or "not
-    converged" (or "refused": the model, e.g. a mechanism); ``message`` list of n str, what
+    converged" (or "refused": the model, e.g. a mechanism; "unsupported": a spatial frame's joint
+    the space solve does not model); ``message`` list of n str, what
     happened in words; ``load_factor`` (n,) the load factor reached (NaN: refused).
     """
-    from fem.errors import SolveError
+    from fem.errors import ModelError, SolveError
 
-    if machine.n_dof == 6:
-        raise ValueError("nonlinear_fem_deflection: a spatial machine's frame has joints (universal, sliders on "
-                         "turning legs) that fem's space co-rotational solve does not model")
     n, nd = len(config.poses), machine.n_dof
-    W = wrench_at_p(machine, wrench, n)
+    W = np.broadcast_to(np.asarray(wrench, dtype=float), (n, 6)) if nd == 6 else wrench_at_p(machine, wrench, n)
     out = {"displacement": np.full((n, nd), np.nan), "status": [], "message": [],
            "load_factor": np.full(n, np.nan)}
     for index in range(n):  # one co-rotational solve per pose: not batched
-        frame = build_machine_frame(machine, config, options, index)
+        frame = _frame(machine, config, options, index)
         P = frame.nodes["P"]
         frame.model.add_load(int(P), *W[index], case=0)
         try:
@@ -143,12 +143,27 @@ def nonlinear_fem_deflection(machine: PlanarMachine, config: PlanarConfiguration
             out["status"].append("refused")
             out["message"].append(str(exc))
             continue
+        except ModelError as exc:
+            if nd != 6:
+                raise
+            out["status"].append("unsupported")
+            out["message"].append(str(exc))
+            continue
         out["status"].append(sol.status)
         out["message"].append(sol.message)
         out["load_factor"][index] = sol.load_factor
         if sol.converged:
             out["displacement"][index] = sol.u[P, :nd]
     return out
+
+
+def _frame(machine, config, options: FemOptions, index: int):
+    """The FE frame of pose ``index``: planar (:func:`build_machine_frame`) or spatial."""
+    if machine.n_dof == 6:
+        from compare.models.spatial_frame import build_spatial_frame
+
+        return build_spatial_frame(machine, config, options, index)
+    return build_machine_frame(machine, config, options, index)
 
 
 def _forces(machine: PlanarMachine, frame, sol) -> NDArray:

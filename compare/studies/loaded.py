@@ -114,8 +114,12 @@ def pose_loaded(result, tolerance: float = TOLERANCE) -> dict[str, Any]:
         second = fe["displacement"][0]
         entry["deflection"] = {"linear": [float(v) for v in linear], "second_order": [float(v) for v in second],
                                "relative_change": _deflection_change(second, linear, machine)}
-        if machine.n_dof != 6:
-            entry["deflection"].update(_nonlinear(machine, an.config.take(slice(0, 1)), case, linear))
+        nonlinear = _nonlinear(machine, an.config.take(slice(0, 1)), case, linear)
+        if nonlinear["nonlinear_status"] == "unsupported":    # a spatial frame's joint: the second order stays
+            out["notes"].append(f"FE: the deflection's verdict is the second-order solve's: the co-rotational "
+                                f"solve does not model this frame ({nonlinear['nonlinear_message']})")
+        else:
+            entry["deflection"].update(nonlinear)
         out["models"]["fem"] = entry
         out["difference"] = {"stiffness": _matrix(fe["stiffness"][0] - K_an),
                              "max_relative": relative_change(fe["stiffness"][0], K_an)}
@@ -126,7 +130,9 @@ def pose_loaded(result, tolerance: float = TOLERANCE) -> dict[str, Any]:
 
 def _nonlinear(machine, config, case, linear: NDArray) -> dict[str, Any]:
     """JSON keys of ``loaded.models.fem.deflection`` from the FE's co-rotational solve of a
-    planar machine's frame (:func:`compare.models.loaded_fem.nonlinear_fem_deflection`):
+    machine's frame, planar or spatial (:func:`compare.models.loaded_fem.nonlinear_fem_deflection`;
+    a spatial frame with a joint that solve does not model: status "unsupported", and the caller
+    keeps the second-order deflection as the verdict's):
     ``nonlinear`` P's deflection (null where the solve did not reach the full load),
     ``nonlinear_status`` fem's status, ``nonlinear_message``, ``nonlinear_load_factor`` the load
     factor reached, ``nonlinear_relative_change`` its change from the linear one (null: none)."""
@@ -218,7 +224,7 @@ def _verdict(out: dict[str, Any], tolerance: float) -> str:
                 f"stiffness changes by {100 * changes['analytic']:.3g} %")
     d = fe["deflection"]
     solve, deflection = "second-order", d["relative_change"]
-    if "nonlinear_status" in d:  # a planar machine: the verdict is the co-rotational solve's
+    if "nonlinear_status" in d:  # the verdict is the co-rotational solve's
         if d["nonlinear"] is None:
             return (f"the linear answer is off at this load: the FE's nonlinear (co-rotational) solve did not "
                     f"reach the case's load ({d['nonlinear_status']}: {d['nonlinear_message']}); the loaded "

@@ -1,0 +1,74 @@
+"""The FE's co-rotational deflection of a spatial machine's frame in ``--loaded`` (issue 25):
+the 6-UPS Gough-Stewart platform of cases/machines/6ups-gough.yaml, whose frame (universal
+joints at the base, drive beams turning with them, spherical joints, the platform's rigid links)
+the space co-rotational solve models exactly.
+
+Sources: at 1e-6 of the case's wrench the deflection is the linear one (the nonlinear terms go
+as the load squared); at 1000 times it, the exact equilibrium differs from the second-order
+state (a real nonlinear effect) and the ground's reactions balance the wrench in the deformed
+configuration (statics of the whole machine: forces, and moments about the origin with each
+node at its displaced position)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from compare.casefiles.case import load_case
+
+GOUGH = Path(__file__).resolve().parents[1] / "cases/machines/6ups-gough.yaml"
+
+
+def _gough():
+    from analytic.spatial.model import analyze_spatial_machine
+
+    case = load_case(GOUGH)
+    an = analyze_spatial_machine(case.machine, case.study.poses[:1], case.wrench, case.branch)
+    return case, an.config.take(slice(0, 1))
+
+
+def test_tiny_wrench_gives_the_linear_deflection():
+    """1e-6 of the wrench: P's co-rotational deflection is the linear FE one to 1e-9 of it."""
+    from compare.models.loaded_fem import loaded_spatial_fem_stiffness, nonlinear_fem_deflection
+
+    case, config = _gough()
+    W = 1e-6 * np.asarray(case.wrench)
+    nl = nonlinear_fem_deflection(case.machine, config, W, case.fem, steps=1)
+    linear = loaded_spatial_fem_stiffness(case.machine, config, W, case.fem, second_order=False)["displacement"][0]
+    assert nl["status"] == ["converged"]
+    assert np.abs(nl["displacement"][0] - linear).max() < 1e-9 * np.abs(linear).max()
+
+
+@pytest.mark.slow
+def test_large_wrench_is_nonlinear_and_the_machine_is_in_equilibrium():
+    """1000 times the wrench: the co-rotational deflection differs from the second-order one by
+    more than 1e-3 of it, and the supports' reactions (the residual pulled back through the
+    constraint equations at the state, the forces the supports exert on the machine) balance the
+    wrench at P: the forces to 1e-9, the moments about the origin to 1e-6 (measured 1.3e-7 on this
+    frame, 0.017 N m of 1.3e5 N m, not from the solve's tolerance; the same check on small frames
+    with each of its joints, a rotation copy and a rigid link holds to 1e-14)."""
+    from compare.models.loaded_fem import loaded_spatial_fem_stiffness
+    from compare.models.spatial_frame import build_spatial_frame
+    from fem.space.nonlinear import SpaceInternal, SpaceNewton
+    from fem.space.nonlinear_joints import pulled_back
+
+    case, config = _gough()
+    W = 1000.0 * np.asarray(case.wrench)
+    frame = build_spatial_frame(case.machine, config, case.fem, 0)
+    model, P = frame.model, frame.nodes["P"]
+    model.add_load(int(P), *W)
+    sol = model.solve_nonlinear(steps=10, tol=1e-13)
+    second = loaded_spatial_fem_stiffness(case.machine, config, W, case.fem, second_order=True)["displacement"][0]
+    assert np.abs(sol.u[P] - second).max() > 1e-3 * np.abs(second).max()
+    newton = SpaceNewton(model, model.load_matrix()[:, 0], SpaceInternal(model), 1e-10, 20)
+    u, A = sol.u[:, :3], sol.rotations - np.eye(3)
+    r = sol.internal - sol.loads
+    rho = pulled_back(model.n_dof, newton.linearized(u, A, 0.0), r).reshape(-1, 6)
+    supports = sorted({c.nodes[0] for c in model.constraints if c.kind == "support"})
+    x = np.asarray(model.nodes, dtype=float) + u
+    force = rho[supports, :3].sum(axis=0)
+    moment = (np.cross(x[supports], rho[supports, :3]) + rho[supports, 3:]).sum(axis=0)
+    applied_moment = np.cross(x[P], W[:3]) + W[3:]
+    assert np.abs(force + W[:3]).max() < 1e-9 * np.abs(W[:3]).max()       # sum R + F = 0
+    assert np.abs(moment + applied_moment).max() < 1e-6 * np.abs(applied_moment).max()
