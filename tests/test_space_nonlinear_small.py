@@ -194,8 +194,6 @@ def test_the_loaded_state_is_in_equilibrium_and_reported_per_step():
 
 
 @pytest.mark.parametrize("setup, words", [
-    (lambda m: m.universal(0, m.add_node(0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (1.0, 0.0, 0.0)), "is a universal joint"),
-    (lambda m: m.revolute(2, m.add_node(0.0, 0.0, 1.0), (0.0, 0.0, 1.0)), "revolute joint whose master node 2"),
     (lambda m: m.mpc((3, "rx"), [((2, "rx"), 1.0)], name="twist tie"), "twist tie is a mpc joint"),
     (lambda m: m.add_member_load(0, 10.0), "load case 0 has member loads"),
     (lambda m: m.add_gravity(case=0), "load case 0 has gravity"),

@@ -20,13 +20,16 @@ Constraints: supports (prescribed values grow with lambda; a prescribed rotation
 about its fixed global axis, exact when the node's other rotations are held), spherical joints
 (translations shared: exact); revolute, prismatic and cylindrical joints whose master's
 rotations a support holds (their axes stay fixed in space, so their linear equations are exact:
-a revolute's spins stay along its axis and compose to exp(phi a)); general MPCs among
-translations only (linear in the displacements: exact); rigid links, exact: the slave keeps
+a revolute's spins stay along its axis and compose to exp(phi a)); universal joints and
+revolute, prismatic and cylindrical joints on a master that turns, exact by
+:mod:`fem.space.nonlinear_joints` (equations at the iterate, their coefficients' derivative in
+the tangent, the slave put back on the joint after each correction); general MPCs among
+translations only (linear in the displacements: exact), and MPCs copying all three rotations
+of a node (R_s = R_m: exact); rigid links, exact: the slave keeps
 x_s = x_m + R_m r_0 and R_s = R_m (set after each correction), linearized with the turned offset r' = R_m r_0 for the
 correction, whose derivative adds H = sum over links of J_w^T (r' w^T - (w . r') I) J_w (J_w the
-rows of T of the master's spins, w the residual force at the slave).  Other joints (those
-on a master that may turn, universal joints, MPCs on rotations) and a rigid link whose master
-is a slave are refused by name.
+rows of T of the master's spins, w the residual force at the slave).  Other MPCs on rotations
+and a rigid link whose master is a slave are refused by name.
 
 What it models: nodal forces are dead loads; a nodal moment keeps its global axis (an "axial"
 moment: not conservative in space, Argyris et al., CMAME 14 (1978) 401-451, so the tangent is
@@ -215,10 +218,15 @@ class SpaceNewton:
             eqs[at: at + joint.n_eq] = joint.equations(u, A)
         return eqs
 
-    def reduce(self, u: NDArray, A: NDArray, scale: float):
-        """(T, g) of the constraint equations linearized at the state (u, A = R - I), prescribed values scaled."""
+    def reduce(self, A: NDArray, scale: float, u: NDArray | None = None):
+        """(T, g) of the constraint equations linearized at the state (u, A = R - I), prescribed
+        values scaled; ``u`` (n, 3) may be left out where no prismatic or cylindrical joint's master turns."""
         if not self.links and not self.joints:
             return self.T, scale * self.g
+        if u is None:
+            if any(j.kind in ("prismatic", "cylindrical") for _, j in self.joints):
+                raise ModelError("SpaceNewton.reduce: the translations u are needed (a slider's gap moves with its master)")
+            u = np.zeros((self.n_dof // 6, 3))
         T, g, masters = cons.reduction(self.n_dof, self.linearized(u, A, scale), self.owners, DOF_NAMES)
         return T, g
 
@@ -248,7 +256,7 @@ class SpaceNewton:
         """(f_int, natural forces, residual r, reduced residual R_M, K_T, T) at a state (u, A = R - I)."""
         f_int, K_t, q = self.internal(u, A)
         r = f_int - lam * self.f
-        T, _ = self.reduce(u, A, 0.0)
+        T, _ = self.reduce(A, 0.0, u)
         K_T = sp.csc_matrix(T.T @ K_t @ T)
         if self.links:
             K_T = sp.csc_matrix(K_T + self.link_term(T, A, r))
@@ -279,7 +287,7 @@ class SpaceNewton:
 
     def __call__(self, start: _State, lam: float):
         """Newton from the converged ``start`` to load factor ``lam``: (state or None, residuals, why)."""
-        T0, g0 = self.reduce(start.u, start.A, lam - start.lam)
+        T0, g0 = self.reduce(start.A, lam - start.lam, start.u)
         u, A = self.update(start.u, start.A, np.asarray(g0, dtype=float))   # the prescribed values' increment
         first, residuals, energy = None, [], np.inf
         moved = np.zeros(self.n_dof)      # the corrections summed (spins, not rotation vectors: these jump at pi)
