@@ -28,6 +28,7 @@ def _gough():
     return case, an.config.take(slice(0, 1))
 
 
+@pytest.mark.slow
 def test_tiny_wrench_gives_the_linear_deflection():
     """1e-6 of the wrench: P's co-rotational deflection is the linear FE one to 1e-9 of it."""
     from compare.models.loaded_fem import loaded_spatial_fem_stiffness, nonlinear_fem_deflection
@@ -72,3 +73,26 @@ def test_large_wrench_is_nonlinear_and_the_machine_is_in_equilibrium():
     applied_moment = np.cross(x[P], W[:3]) + W[3:]
     assert np.abs(force + W[:3]).max() < 1e-9 * np.abs(W[:3]).max()       # sum R + F = 0
     assert np.abs(moment + applied_moment).max() < 1e-6 * np.abs(applied_moment).max()
+
+
+def test_a_frame_the_space_solve_does_not_model_is_unsupported_by_name():
+    """A PUS slider with a rigid offset (a rigid link on the slider's rigid link, which the space
+    co-rotational solve refuses): status "unsupported" with fem's reason, no deflection (the
+    report keeps the second-order one)."""
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from test_spatial_fem import random_machine, reachable_config, wrench
+
+    from analytic.spatial import analyze_spatial_machine
+    from compare.casefiles.case import FemOptions
+    from compare.models.loaded_fem import nonlinear_fem_deflection
+
+    rng = np.random.default_rng(31)
+    machine = random_machine(rng, "PUS")
+    config = reachable_config(rng, machine, "PUS", machine.branches[0], 1)
+    W = wrench(rng)
+    an = analyze_spatial_machine(machine, config.poses, W, machine.branches[0])
+    nl = nonlinear_fem_deflection(machine, an.config, W, FemOptions(2, "exact", 1))
+    assert nl["status"] == ["unsupported"] and "chains of rigid links" in nl["message"][0]
+    assert np.all(np.isnan(nl["displacement"]))

@@ -67,6 +67,7 @@ def _stationary(energy, x0):
     return sol.x
 
 
+@pytest.mark.slow
 def test_universal_bar_turns_about_both_cross_axes():
     """R = exp(alpha x) exp(beta y) (the second axis turned by the first): the potential
     1/2 k1 v_x^2 + 1/2 k2 v_y^2 - F . R (0, 0, L), v = rotvec(R), is stationary there."""
@@ -160,7 +161,8 @@ def joint_frame(scale: float) -> SpaceFrameModel:
 
 
 def test_tiny_load_is_the_linear_solve():
-    """1e-8 of the load (displacements ~2e-10 m): the co-rotational displacements are the linear ones to 1e-9 of them."""
+    """1e-8 of the load (displacements ~2e-10 m): the co-rotational displacements are the linear
+    ones to 1e-9 of them."""
     m = joint_frame(1e-8)
     lin = m.solve().u.reshape(-1, 6)
     r = m.solve_nonlinear(steps=1)

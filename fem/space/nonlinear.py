@@ -225,7 +225,8 @@ class SpaceNewton:
             return self.T, scale * self.g
         if u is None:
             if any(j.kind in ("prismatic", "cylindrical") for _, j in self.joints):
-                raise ModelError("SpaceNewton.reduce: the translations u are needed (a slider's gap moves with its master)")
+                raise ModelError("SpaceNewton.reduce: the translations u are needed (a slider's gap moves "
+                                 "with its master)")
             u = np.zeros((self.n_dof // 6, 3))
         T, g, masters = cons.reduction(self.n_dof, self.linearized(u, A, scale), self.owners, DOF_NAMES)
         return T, g

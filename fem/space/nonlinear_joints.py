@@ -21,7 +21,8 @@ After each correction the state is put back on the constraint exactly (second or
 Newton's rate is kept): the slave's relative rotation projected onto a rotation about a^0
 (revolute), the gap onto a (prismatic), the slave turned about a_2 x a_1 / |a_2 x a_1| until
 a_1 . a_2 is its value as built (universal; the builder allows |cos| <= 1e-9), the change
-summed without cancellation so that tiny motions keep their relative accuracy.  The eliminated slave components stay those chosen at the
+summed without cancellation so that tiny motions keep their relative accuracy.  The
+eliminated slave components stay those chosen at the
 undeformed state: an axis that turns until that component vanishes makes the tangent singular.
 """
 from __future__ import annotations
