@@ -165,10 +165,10 @@ def test_the_space_solver_refuses_a_joint_it_does_not_model_by_name():
     m = SpaceFrameModel()
     a, b = m.add_node(0.0, 0.0, 0.0), m.add_node(1.0, 0.0, 0.0)
     m.add_beam(a, b, SpaceSection(E=1.0, G=0.4, A=1.0, Iy=1.0, Iz=1.0, J=1.0))
-    c = m.add_node(1.0, 0.0, 0.0)
-    m.universal(b, c, (0.0, 0.0, 1.0), (0.0, 1.0, 0.0), name="the hinge")
+    c = m.add_node(2.0, 0.0, 0.0)
+    m.add_beam(b, c, SpaceSection(E=1.0, G=0.4, A=1.0, Iy=1.0, Iz=1.0, J=1.0))
+    m.mpc((c, "rx"), [((b, "rx"), 1.0)], name="the hinge")    # one rotation of three: not exact
     m.fix(a)
-    m.fix(c)
     m.add_load(b, fy=1.0)
-    with pytest.raises(ModelError, match="the hinge is a universal joint"):
+    with pytest.raises(ModelError, match="the hinge is a mpc joint"):
         m.solve_nonlinear()

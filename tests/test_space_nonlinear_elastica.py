@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fem import ModelError, SpaceFrameModel, SpaceSection
+from fem import SpaceFrameModel, SpaceSection
 from test_nonlinear_elastica import elastica
 
 AXIS = np.array([1.0, 2.0, -0.5]) / np.linalg.norm([1.0, 2.0, -0.5])
@@ -102,8 +102,8 @@ def test_a_bar_on_a_grounded_revolute_turns_as_its_closed_form():
     """A stiff bar on a revolute joint about a skew axis a (its master fixed), held by a rotational
     spring k about a, loaded at its tip by a dead load P across bar and axis: k phi = P L cos(phi)
     (statics of the rigid bar; the bar's own bending, EI = 1e8 k L, moves it by ~1e-8), phi ~ 1
-    rad here, to 1e-6; the revolute's master may not turn (the axis stays fixed): a revolute on a
-    free node is refused by name."""
+    rad here, to 1e-6; a revolute on a master that may turn solves too (its axis turning with the
+    master, :mod:`fem.space.nonlinear_joints`)."""
     from scipy.optimize import brentq
 
     a = np.array([0.2, -0.4, 1.0]) / np.linalg.norm([0.2, -0.4, 1.0])
@@ -133,8 +133,7 @@ def test_a_bar_on_a_grounded_revolute_turns_as_its_closed_form():
     free.revolute(n0, n1, a, name="loose hinge")
     free.add_rotational_spring(n0, n1, 1.0, axis=a)
     free.add_load(n2, fx=1e-3)
-    with pytest.raises(ModelError, match="loose hinge is a revolute joint whose master"):
-        free.solve_nonlinear()
+    assert free.solve_nonlinear(steps=2).converged     # modelled (tests/test_space_nonlinear_joints.py)
 
 
 def test_a_prescribed_tip_rotation_of_a_half_turn_rolls_a_semicircle():
