@@ -106,10 +106,14 @@ def loaded_fem_stiffness(machine: PlanarMachine, config: PlanarConfiguration, wr
 
 NONLINEAR_STEPS = 10
 """Load increments of the FE's nonlinear solve of a machine's frame (fem's default)."""
+SPATIAL_NONLINEAR_STEPS = 4
+"""Load increments of a spatial machine's frame: each Newton solve costs some 0.15 s there (the
+constraint reduction rebuilt at every iterate), so fewer increments (the equilibrium reached is
+the same; a limit point is still bracketed by halving)."""
 
 
 def nonlinear_fem_deflection(machine: PlanarMachine, config: PlanarConfiguration, wrench, options: FemOptions,
-                             steps: int = NONLINEAR_STEPS, max_halvings: int = 12) -> dict:
+                             steps: int | None = None, max_halvings: int = 12) -> dict:
     """The FE's geometrically exact deflection at P of a planar machine under ``wrench``
     (``machine.n_dof`` components at P): the machine's frame solved by fem's co-rotational
     Newton (``FrameModel.solve_nonlinear``, :mod:`fem.nonlinear`), one frame per pose -- fem has
@@ -117,7 +121,7 @@ def nonlinear_fem_deflection(machine: PlanarMachine, config: PlanarConfiguration
     goes to ``SpaceFrameModel.solve_nonlinear`` (:mod:`fem.space.nonlinear`); where it has a joint
     that solve does not model (a ModelError naming it) the pose's status is "unsupported".
     ``steps``, ``max_halvings``: fem's (a limit point is bracketed to 2^-max_halvings / steps of
-    the load).
+    the load; ``steps`` None: :data:`NONLINEAR_STEPS`, spatial :data:`SPATIAL_NONLINEAR_STEPS`).
 
     Returns
     -------
@@ -130,6 +134,8 @@ def nonlinear_fem_deflection(machine: PlanarMachine, config: PlanarConfiguration
     from fem.errors import ModelError, SolveError
 
     n, nd = len(config.poses), machine.n_dof
+    if steps is None:
+        steps = SPATIAL_NONLINEAR_STEPS if nd == 6 else NONLINEAR_STEPS
     W = np.broadcast_to(np.asarray(wrench, dtype=float), (n, 6)) if nd == 6 else wrench_at_p(machine, wrench, n)
     out = {"displacement": np.full((n, nd), np.nan), "status": [], "message": [],
            "load_factor": np.full(n, np.nan)}
