@@ -15,8 +15,6 @@ deflection and in all 36 entries of the compliance.  Its entries and keys are th
 """
 from __future__ import annotations
 
-import csv
-import io
 import math
 from typing import Any
 
@@ -27,9 +25,10 @@ from analytic.spatial.lower.detail import DETAILED
 
 from compare.casefiles.case import Case
 from compare.models.machine import machine_of
-from compare.outputs.table import csv_number, num, render_blocks_markdown, render_blocks_text, shown
+from compare.outputs.table import num, render_blocks_markdown, render_blocks_text, shown
 from compare.studies.difference import relative_displacement_difference
 from compare.studies.spatial_assumptions import NAMES, SHOWN_UNITS, UNITS, _bushing_text, _matrix
+from compare.studies.spatial_assumptions import render_csv  # the same rows: one per variant and model
 from compare.studies.variants import variants
 
 IDEAL = "ideal legs (analytic.spatial.lower.reduce_machine)"
@@ -184,20 +183,6 @@ def render_text(report: dict[str, Any]) -> str:
 
 def render_markdown(report: dict[str, Any]) -> str:
     return render_blocks_markdown(blocks(report), report["case"])
-
-
-def render_csv(report: dict[str, Any]) -> str:
-    """One row per variant and model: the six components (m, rad) and, for the FE, their change."""
-    buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["variant", "kind", "relaxed", "model", *(f"{q}_{UNITS[q]}" for q in NAMES),
-                     *(f"{q}_change_percent" for q in NAMES)])
-    for v in report["variants"]:
-        for which in ("fem", "analytic"):
-            change = [csv_number(v["change_percent"][q]) if which == "fem" else "" for q in NAMES]
-            writer.writerow([v["label"], v["kind"], "+".join(v["relaxed"]), which,
-                             *(csv_number(v[which][q]) for q in NAMES), *change])
-    return buffer.getvalue()
 
 
 __all__ = ["fem_of", "is_lower", "parts_text", "reachable", "render_csv", "render_markdown", "render_text",
