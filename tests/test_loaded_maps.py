@@ -47,8 +47,9 @@ SECOND = {"machines/3rpr.yaml": {"y": 0.0, "z": 0.01, "phi_deg": 0.0},
 def test_loaded_trajectory_first_point_equals_the_pose_report(capsys, tmp_path, name):
     """The loaded trajectory's first point (a 3-RPR, the 2PRR-PPR of the paper through its
     generic description, a 6-UPS) carries the pose report's --loaded numbers at that pose: both
-    models' loaded K, their changes from the linear K, FE vs analytic, the FE's deflection
-    change and the buckling factors (the same models; source: the pose report)."""
+    models' loaded K, their changes from the linear K, FE vs analytic, the FE's second-order and
+    co-rotational deflection changes with the latter's status, and the buckling factors (the
+    same models; source: the pose report)."""
     doc = yaml.safe_load((CASES / name).read_text())
     code, out, _ = _run(capsys, CASES / name, "--loaded", "--format", "json")
     assert code == 0
@@ -76,6 +77,9 @@ def test_loaded_trajectory_first_point_equals_the_pose_report(capsys, tmp_path, 
     fe = pose["buckling"]["fem"]["factor"]
     assert (b["factor"]["fem"][0] is None) if fe is None else b["factor"]["fem"][0] == pytest.approx(fe, rel=1e-9)
     assert p["ok"][0] == (1 if pose["verdict"].startswith("the linear answer holds") else 0)
+    d = pose["models"]["fem"]["deflection"]  # the co-rotational solve, planar or spatial (6-UPS)
+    assert p["nonlinear_status"][0] == d["nonlinear_status"] == "converged"
+    assert p["deflection_change_fem_nonlinear"][0] == pytest.approx(d["nonlinear_relative_change"], rel=1e-9)
 
 
 BAR = {"length": 0.5, "E": 2.0e11, "area": 5.0e-6, "inertia": 1.0e-10}  # EA / l = 2e6 N/m

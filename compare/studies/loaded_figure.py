@@ -28,16 +28,17 @@ LOAD_FACTORS = (1.0, 2.0, 5.0, 10.0)
 """The load levels of the figure, times the case's wrench."""
 
 SOLVE_LABEL = "FE second order (solve(geometric=True), P-Delta)"
-"""What the figure's FE deflection is for a spatial machine."""
+"""What the figure's FE deflection is where the co-rotational solve was not run or does not model the frame."""
 
 NONLINEAR_LABEL = "FE nonlinear (co-rotational)"
-"""What the figure's FE deflection is for a planar machine (fem's ``solve_nonlinear``)."""
+"""What the figure's FE deflection is with the FE (fem's ``solve_nonlinear``, planar or spatial)."""
 
 
 def deflection_of(state):
     """(label, (n,) the FE deflection change drawn) of a :class:`SweepLoaded`: the co-rotational
-    one where computed (a planar machine), else the second-order one."""
-    if state.nonlinear_change is not None:
+    one where computed, else (no FE, or a spatial frame the space solve does not model at any
+    point: "unsupported") the second-order one."""
+    if state.nonlinear_change is not None and any(s != "unsupported" for s in state.nonlinear_status):
         return NONLINEAR_LABEL, state.nonlinear_change
     return SOLVE_LABEL, state.deflection_change
 

@@ -7,12 +7,13 @@ both models' loaded stiffness beside the linear one (``stiffness``: model -> ``l
 deflection against its linear one (``deflection_change_fem``), FE - analytic of the loaded K
 (``fem_vs_analytic``) and the verdict (``ok``: 1 where every change is within the tolerance, 0
 where one passes it or the machine buckles at or below the case's load, null where the FE
-refused the load and the analytic change holds); for a planar machine also the FE's nonlinear
-(co-rotational, ``solve_nonlinear``) deflection against its linear one
-(``deflection_change_fem_nonlinear``, null where that solve stopped short of the load) and its
-status per point (``nonlinear_status``: fem's "converged", "limit point", "not converged", or
-"refused"), which the verdict then uses in place of the second-order one (a solve stopped short
-fails it); the
+refused the load and the analytic change holds); with the FE also its nonlinear
+(co-rotational, ``solve_nonlinear``, planar or spatial) deflection against its linear one
+(``deflection_change_fem_nonlinear``, null where that solve stopped short of the load or does
+not model the frame) and its status per point (``nonlinear_status``: fem's "converged", "limit
+point", "not converged", or "refused"; "unsupported": a spatial frame's joint the space solve
+does not model), which the verdict then uses in place of the second-order one (a solve stopped
+short fails it; an "unsupported" point keeps the second-order one); the
 buckling margin (``loaded.buckling``: :mod:`compare.studies.loaded_buckling`).  The summary
 counts the points that fail the verdict and names the largest changes and the smallest margin
 with where they lie.
@@ -93,7 +94,7 @@ def study_loaded(sweep, tolerance: float = TOLERANCE, progress: bool | None = Fa
             "joint_forces": {m: _list(sweep.full(state.forces[m])) for m in MODELS},
         },
     }
-    if state.nonlinear_change is not None:  # a planar machine: the co-rotational solve's, per point
+    if state.nonlinear_change is not None:  # with the FE: the co-rotational solve's, per point
         out["largest_change"]["deflection_fem_nonlinear"] = _where(sweep, state.nonlinear_change, np.nanargmax)
         out["points"]["deflection_change_fem_nonlinear"] = _list(sweep.full(state.nonlinear_change))
         status = np.full(len(sweep.valid), None, dtype=object)
@@ -193,7 +194,7 @@ def csv_columns(loaded: dict[str, Any]) -> tuple[list[str], list[list]]:
     b = loaded["buckling"]["points"]
     columns += [p["deflection_change_fem"], p["fem_vs_analytic"], p["ok"], b["factor"]["analytic"], b["first_leg"],
                 b["factor"]["fem"]]
-    if "deflection_change_fem_nonlinear" in p:  # a planar machine's co-rotational solve (new columns, last)
+    if "deflection_change_fem_nonlinear" in p:  # the FE's co-rotational solve (new columns, last)
         names += ["loaded_deflection_change_fem_nonlinear", "loaded_nonlinear_status"]
         columns += [p["deflection_change_fem_nonlinear"], p["nonlinear_status"]]
     return names, columns

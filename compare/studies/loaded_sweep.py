@@ -9,6 +9,9 @@ per pose and the count of poses where the linear answer is off.
   (:mod:`compare.models.loaded_fem`).  There is no batched second-order path in fem: the FE
   tangent is one frame per pose (a pose the second-order solve refuses -- at or beyond the
   frame's buckling load -- is left out, its reason kept, never written as a number).
+- FE deflection: also the frame's co-rotational (geometrically exact) solve at every pose,
+  planar or spatial, which the verdict uses; a spatial pose whose frame that solve does not
+  model (status "unsupported") keeps the second-order deflection for the verdict.
 
 The relative changes are the pose report's (the largest |lambda| of (K_L - K_0) x = lambda K_0 x),
 computed for all poses at once (:func:`compare.studies.loaded.relative_changes`).
@@ -35,15 +38,15 @@ class SweepLoaded:
     linear, loaded : dict           model -> (n, n_dof, n_dof) K_0 and K_L (NaN: FE refused)
     change : dict                   model -> (n,) relative change of K_L from K_0
     forces : dict                   model -> (n, n_legs) leg forces at the loaded state, N
-    deflection : dict               ``linear``, ``second_order`` (n, n_dof) the FE's at P; a
-                                    planar machine's also ``nonlinear`` (co-rotational, NaN where
-                                    it did not reach the load)
+    deflection : dict               ``linear``, ``second_order`` (n, n_dof) the FE's at P; with
+                                    the FE also ``nonlinear`` (co-rotational, NaN where it did
+                                    not reach the load or does not model the frame)
     deflection_change : (n,)        the FE's second-order deflection from its linear one
     fem_vs_analytic : (n,)          relative difference of the FE's K_L from the analytic's
     notes : dict                    valid-pose position -> why the FE gave no loaded state
     nonlinear_change : (n,) or None the FE's nonlinear deflection from its linear one (NaN where
-                                    the solve did not reach the load; None: not computed -- a
-                                    spatial machine, or no FE)
+                                    the solve did not reach the load or was "unsupported"; None:
+                                    not computed -- no FE)
     nonlinear_status : list or None fem's status of each pose's nonlinear solve
     nonlinear_notes : dict          valid-pose position -> why the nonlinear solve stopped short
     """
@@ -65,11 +68,14 @@ class SweepLoaded:
     def verdict_deflection_change(self) -> NDArray[np.float64]:
         """(n,) the FE deflection change the verdict uses: the nonlinear (co-rotational) one where
         it was computed (infinite where that solve stopped short of the load: off), else the
-        second-order one."""
+        second-order one (also per pose where the solve does not model a spatial frame:
+        "unsupported")."""
         if self.nonlinear_change is None:
             return self.deflection_change
-        stopped = np.array([s not in ("converged", "refused") for s in self.nonlinear_status])
-        return np.where(stopped, np.inf, self.nonlinear_change)
+        status = np.array(self.nonlinear_status, dtype=object)
+        stopped = np.array([s not in ("converged", "refused", "unsupported") for s in status], dtype=bool)
+        change = np.where(stopped, np.inf, self.nonlinear_change)
+        return np.where(status == "unsupported", self.deflection_change, change)
 
     def ok(self, tolerance: float = TOLERANCE) -> NDArray[np.float64]:
         """(n,) 1.0 where the linear answer holds (every change within ``tolerance``), 0.0 where a
@@ -115,9 +121,8 @@ def sweep_loaded(sweep, factor: float = 1.0, with_fem: bool = True, described=No
         d_lin = factor * np.asarray(sweep.fem.displacement, dtype=float)
         loaded["fem"], fe_forces, d_second, notes = fem_loaded(machine, an.config, factor * np.asarray(
             sweep.case.wrench, dtype=float), sweep.case.fem, advance)
-        if nd != 6:
-            nonlinear = fem_nonlinear(machine, an.config, factor * np.asarray(sweep.case.wrench, dtype=float),
-                                      sweep.case.fem, d_lin)
+        nonlinear = fem_nonlinear(machine, an.config, factor * np.asarray(sweep.case.wrench, dtype=float),
+                                  sweep.case.fem, d_lin)
     else:
         linear["fem"] = loaded["fem"] = np.full((n, nd, nd), np.nan)
     change = {name: relative_changes(loaded[name], linear[name]) for name in ("analytic", "fem")}
@@ -133,14 +138,15 @@ def sweep_loaded(sweep, factor: float = 1.0, with_fem: bool = True, described=No
 
 
 def fem_nonlinear(machine, config, wrench: NDArray, options, linear: NDArray) -> dict:
-    """The :class:`SweepLoaded` fields of the FE's co-rotational solve of a planar machine's
-    frame at every pose of ``config`` (:func:`compare.models.loaded_fem.nonlinear_fem_deflection`:
+    """The :class:`SweepLoaded` fields of the FE's co-rotational solve of a machine's frame
+    (planar or spatial) at every pose of ``config`` (:func:`compare.models.loaded_fem.nonlinear_fem_deflection`:
     one frame per pose, fem has no batched nonlinear solve), against the linear deflection
     ``linear`` (n, n_dof), and the deflection itself (n, n_dof) as ``nonlinear_deflection``."""
     from compare.models.loaded_fem import nonlinear_fem_deflection
 
     nl = nonlinear_fem_deflection(machine, config, wrench, options)
     notes = {i: f"FE nonlinear (co-rotational): {status}: {message}"
+                + ("; the deflection's verdict is the second-order solve's" if status == "unsupported" else "")
              for i, (status, message) in enumerate(zip(nl["status"], nl["message"])) if status != "converged"}
     return {"nonlinear_change": deflection_changes(nl["displacement"], linear, machine_size(machine)),
             "nonlinear_status": nl["status"], "nonlinear_notes": notes,
