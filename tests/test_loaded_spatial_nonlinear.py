@@ -96,3 +96,35 @@ def test_a_frame_the_space_solve_does_not_model_is_unsupported_by_name():
     nl = nonlinear_fem_deflection(machine, an.config, W, FemOptions(2, "exact", 1))
     assert nl["status"] == ["unsupported"] and "chains of rigid links" in nl["message"][0]
     assert np.all(np.isnan(nl["displacement"]))
+
+
+def test_an_unsupported_point_keeps_the_second_order_deflection_for_the_verdict():
+    """Per point of a sweep: a converged co-rotational change is the verdict's, a solve stopped
+    short of the load fails it (infinite), a mechanism ("refused") leaves it out (NaN), and an
+    "unsupported" spatial frame (the PUS slider with a rigid offset of the test above, fem's
+    refusal) keeps that point's second-order change (hand-set changes: the rule of
+    docs/loaded.md)."""
+    import sys
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from test_spatial_fem import random_machine, reachable_config, wrench
+
+    from analytic.spatial import analyze_spatial_machine
+    from compare.casefiles.case import FemOptions
+    from compare.studies.loaded_sweep import SweepLoaded, fem_nonlinear
+
+    rng = np.random.default_rng(31)
+    machine = random_machine(rng, "PUS")
+    config = reachable_config(rng, machine, "PUS", machine.branches[0], 1)
+    W = wrench(rng)
+    an = analyze_spatial_machine(machine, config.poses, W, machine.branches[0])
+    nl = fem_nonlinear(machine, an.config, W, FemOptions(2, "exact", 1), np.ones((1, 6)))
+    assert nl["nonlinear_status"] == ["unsupported"] and np.isnan(nl["nonlinear_change"][0])
+    assert "second-order" in nl["nonlinear_notes"][0]
+    status = ["converged", "limit point", "refused", nl["nonlinear_status"][0]]
+    state = SweepLoaded(factor=1.0, linear={}, loaded={}, change={}, forces={}, deflection={},
+                        deflection_change=np.array([0.5, 0.5, 0.5, 0.02]), fem_vs_analytic=np.zeros(4), notes={},
+                        nonlinear_change=np.array([0.03, np.nan, np.nan, nl["nonlinear_change"][0]]),
+                        nonlinear_status=status)
+    got = state.verdict_deflection_change
+    assert got[0] == 0.03 and got[1] == np.inf and np.isnan(got[2]) and got[3] == 0.02
