@@ -46,9 +46,10 @@ def test_large_wrench_is_nonlinear_and_the_machine_is_in_equilibrium():
     """1000 times the wrench: the co-rotational deflection differs from the second-order one by
     more than 1e-3 of it, and the supports' reactions (the residual pulled back through the
     constraint equations at the state, the forces the supports exert on the machine) balance the
-    wrench at P: the forces to 1e-9, the moments about the origin to 1e-6 (measured 1.3e-7 on this
-    frame, 0.017 N m of 1.3e5 N m, not from the solve's tolerance; the same check on small frames
-    with each of its joints, a rotation copy and a rigid link holds to 1e-14)."""
+    wrench at P: the forces and the moments about the origin to 1e-12 (measured 1.1e-16 and
+    3.2e-15; the moments were off by 7.8e-8 while the spherical joints on the platform's
+    rigid-link slaves opened by 5e-8 to 8e-8 m, the slaves placed exactly and the joints' other
+    nodes moved by the linearized increments)."""
     from compare.models.loaded_fem import loaded_spatial_fem_stiffness
     from compare.models.spatial_frame import build_spatial_frame
     from fem.space.nonlinear import SpaceInternal, SpaceNewton
@@ -71,8 +72,11 @@ def test_large_wrench_is_nonlinear_and_the_machine_is_in_equilibrium():
     force = rho[supports, :3].sum(axis=0)
     moment = (np.cross(x[supports], rho[supports, :3]) + rho[supports, 3:]).sum(axis=0)
     applied_moment = np.cross(x[P], W[:3]) + W[3:]
-    assert np.abs(force + W[:3]).max() < 1e-9 * np.abs(W[:3]).max()       # sum R + F = 0
-    assert np.abs(moment + applied_moment).max() < 1e-6 * np.abs(applied_moment).max()
+    assert np.abs(force + W[:3]).max() < 1e-12 * np.abs(W[:3]).max()       # sum R + F = 0
+    assert np.abs(moment + applied_moment).max() < 1e-12 * np.abs(applied_moment).max()
+    for c in model.constraints:   # every joint closed: the spherical ones on the platform's links too
+        if c.kind in ("spherical", "universal"):
+            assert np.abs(x[c.nodes[1]] - x[c.nodes[0]]).max() < 1e-15
 
 
 def test_a_frame_the_space_solve_does_not_model_is_unsupported_by_name():

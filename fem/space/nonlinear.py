@@ -18,7 +18,8 @@ det K_T where it is not).
 
 Constraints: supports (prescribed values grow with lambda; a prescribed rotation is a turn
 about its fixed global axis, exact when the node's other rotations are held), spherical joints
-(translations shared: exact); revolute, prismatic and cylindrical joints whose master's
+(translations shared: exact, the slave's set from the master's after each correction, so a
+joint on a rigid link's slave stays closed); revolute, prismatic and cylindrical joints whose master's
 rotations a support holds (their axes stay fixed in space, so their linear equations are exact:
 a revolute's spins stay along its axis and compose to exp(phi a)); universal joints and
 revolute, prismatic and cylindrical joints on a master that turns, exact by
@@ -28,7 +29,8 @@ translations only (linear in the displacements: exact), and MPCs copying all thr
 of a node (R_s = R_m: exact); rigid links, exact: the slave keeps
 x_s = x_m + R_m r_0 and R_s = R_m (set after each correction), linearized with the turned offset r' = R_m r_0 for the
 correction, whose derivative adds H = sum over links of J_w^T (r' w^T - (w . r') I) J_w (J_w the
-rows of T of the master's spins, w the residual force at the slave).  Other MPCs on rotations
+rows of T of the master's spins, w the force at the slave: the residual there with what the
+equations reading the slave pass on, e.g. a spherical joint's).  Other MPCs on rotations
 and a rigid link whose master is a slave are refused by name.
 
 What it models: nodal forces are dead loads; a nodal moment keeps its global axis (an "axial"
@@ -199,6 +201,9 @@ class SpaceNewton:
         X = np.asarray(model.nodes, dtype=float).reshape(-1, 3)
         held = held_nodes(model)
         self.copies = rotation_copies(model)
+        self.shared = [(e.slave // 6, e.slave % 6, e.masters[0][0] // 6, e.masters[0][0] % 6)
+                       for c in model.constraints if c.kind == "spherical" for e in c.equations
+                       if len(e.masters) == 1 and e.masters[0][1] == 1.0 and e.g == 0.0 and e.slave % 6 < 3]
         for c in model.constraints:
             if c.kind == "rigid_link":
                 m, s = c.nodes
@@ -246,12 +251,18 @@ class SpaceNewton:
         return u, A
 
     def place(self, u: NDArray, A: NDArray) -> None:
-        """Set the rigid-link slaves from their masters and the copied rotations, in place."""
+        """Set the rigid-link slaves from their masters, the copied rotations and the spherical
+        joints' shared translations, in place (a spherical joint on a rigid link's slave, placed
+        exactly, would otherwise open by the link's second-order motion: 5e-8 to 8e-8 m on the
+        Gough frame at 1000 times its wrench, a moment of 1e-2 N m its reactions missed)."""
         for s, m in self.copies.items():
             A[s] = A[m]
-        for _, m, s, r0 in self.links:
-            u[s] = u[m] + A[m] @ r0
-            A[s] = A[m]
+        for _ in range(2 if self.links and self.shared else 1):     # a link on a joint's slave: in any order
+            for _, m, s, r0 in self.links:
+                u[s] = u[m] + A[m] @ r0
+                A[s] = A[m]
+            for s, c, m, k in self.shared:
+                u[s, c] = u[m, k]
 
     def evaluate(self, u, A, lam):
         """(f_int, natural forces, residual r, reduced residual R_M, K_T, T) at a state (u, A = R - I)."""
@@ -259,15 +270,16 @@ class SpaceNewton:
         r = f_int - lam * self.f
         T, _ = self.reduce(A, 0.0, u)
         K_T = sp.csc_matrix(T.T @ K_t @ T)
+        rho = pulled_back(self.n_dof, self.linearized(u, A, 0.0), r) if self.links or self.joints else r
         if self.links:
-            K_T = sp.csc_matrix(K_T + self.link_term(T, A, r))
+            K_T = sp.csc_matrix(K_T + self.link_term(T, A, rho))
         if self.joints:
-            K_T = sp.csc_matrix(K_T + self.joint_term(T, u, A, r))
+            K_T = sp.csc_matrix(K_T + self.joint_term(T, u, A, rho))
         return f_int, q, r, T.T @ r, K_T, T
 
-    def joint_term(self, T, u, A, r):
-        """H = sum J^T M J of the joints whose axes turn (:mod:`fem.space.nonlinear_joints`)."""
-        rho = pulled_back(self.n_dof, self.linearized(u, A, 0.0), r)
+    def joint_term(self, T, u, A, rho):
+        """H = sum J^T M J of the joints whose axes turn (:mod:`fem.space.nonlinear_joints`), rho
+        the residual pulled back through the constraint equations."""
         H = sp.csr_matrix((T.shape[1], T.shape[1]))
         for _, joint in self.joints:
             dofs = np.r_[6 * joint.m + np.arange(6), 6 * joint.s + np.arange(6)]
@@ -275,12 +287,14 @@ class SpaceNewton:
             H = H + J.T @ sp.csr_matrix(joint.sensitivity(u, A, rho)) @ J
         return H
 
-    def link_term(self, T, A, r):
-        """H = sum J_w^T (r' w^T - (w . r') I) J_w of the rigid links (the module docstring)."""
+    def link_term(self, T, A, rho):
+        """H = sum J_w^T (r' w^T - (w . r') I) J_w of the rigid links (the module docstring), w the
+        force at the slave with what the equations reading it pass on (rho, the residual pulled
+        back: a spherical joint's on the slave, placed with it)."""
         H = sp.csr_matrix((T.shape[1], T.shape[1]))
         for _, m, s, r0 in self.links:
             turned = r0 + A[m] @ r0
-            w = r[6 * s: 6 * s + 3]
+            w = rho[6 * s: 6 * s + 3]
             block = np.outer(turned, w) - float(w @ turned) * np.eye(3)
             J_w = T[6 * m + 3: 6 * m + 6]
             H = H + J_w.T @ sp.csr_matrix(block) @ J_w
