@@ -194,6 +194,9 @@ def _run(args) -> int:
     if args.loaded and (args.convergence or case.detail is not None):
         raise CaseError(f"{flag}: applies to a pose report, a trajectory or a map (no detail:); the assumptions "
                         "and convergence studies do not take it yet")
+    if args.loaded and not any(float(v) != 0.0 for v in case.wrench):  # nothing to be stiffer or softer under: 0 / 0
+        raise CaseError(f"wrench: {flag} gives the stiffness under the case's wrench, and this one is zero: "
+                        "give the load the machine carries", "wrench")
     if args.modes and case.detail is not None:  # the assumption report has no frequencies: said, not dropped
         raise CaseError("--modes: applies to a pose report, a trajectory or a map; the assumption study (a case "
                         "with detail:) does not take it")
