@@ -178,6 +178,23 @@ def check_options(steps, tol, on_failure) -> tuple[int, float]:
     return steps, tol
 
 
+def check_request(model, case, steps, tol, on_failure, local) -> tuple[int, float, int, NDArray[np.float64]]:
+    """The options of a ``solve_nonlinear`` call checked (:func:`check_options`, ``local``), load
+    case ``case`` checked to exist and to hold nodal loads only (:func:`check_supported`):
+    (steps, tol, case, f) with f (n_dof,) that case's load vector.  Plane and space alike."""
+    from .checks import whole
+
+    steps, tol = check_options(steps, tol, on_failure)
+    if local not in ("arch", "linear"):
+        raise ModelError(f"solve_nonlinear: local must be 'arch' or 'linear', got {str(local)[:40]!r}")
+    F_all = model.load_matrix()
+    case = whole(case, "solve_nonlinear: case")
+    if case >= F_all.shape[1]:
+        raise ModelError(f"solve_nonlinear: load case {case} does not exist (the model has {F_all.shape[1]}, numbered from 0)")
+    check_supported(model, case)
+    return steps, tol, case, np.asarray(F_all[:, case], dtype=float)
+
+
 class PlaneInternal:
     """f_int(u) and K_t(u) of a plane model: co-rotational beams and chord springs, the other
     springs linear (:mod:`fem.corotational`)."""
@@ -261,21 +278,13 @@ def solve_nonlinear(model, case: int = 0, steps: int = STEPS, tol: float = TOL, 
     NonlinearSolveError
         A limit point or a failure to converge before lambda = 1 (``on_failure="raise"``).
     """
-    from .checks import frame_model, whole
+    from .checks import frame_model
     from .constraints import model_equations
     from .corotational_constraints import ConstraintMap
     from .solve import hinge_nodes, solve
 
     frame_model(model)
-    steps, tol = check_options(steps, tol, on_failure)
-    if local not in ("arch", "linear"):
-        raise ModelError(f"solve_nonlinear: local must be 'arch' or 'linear', got {str(local)[:40]!r}")
-    F_all = model.load_matrix()
-    case = whole(case, "solve_nonlinear: case")
-    if case >= F_all.shape[1]:
-        raise ModelError(f"solve_nonlinear: load case {case} does not exist (the model has {F_all.shape[1]}, numbered from 0)")
-    check_supported(model, case)
-    f = F_all[:, case]
+    steps, tol, case, f = check_request(model, case, steps, tol, on_failure, local)
     solve(model, f[:, None])      # the linear verdicts: a mechanism or an ill-conditioned model is refused here
     cmap = ConstraintMap(model, *model_equations(model, hinge_nodes(model, f[:, None])))
     internal = PlaneInternal(model, local)

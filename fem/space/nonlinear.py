@@ -339,21 +339,12 @@ def solve_nonlinear(model, case: int = 0, steps: int = STEPS, tol: float = TOL, 
                     ) -> SpaceNonlinearSolution:
     """The geometrically exact static solution of load case ``case`` of a space ``model`` (the
     module docstring; options and errors as :func:`fem.nonlinear.solve_nonlinear`)."""
-    from ..checks import whole
     from ..errors import NonlinearSolveError
-    from ..nonlinear import check_options, check_supported, load_steps
+    from ..nonlinear import check_request, load_steps
     from .solution import solve
 
-    steps, tol = check_options(steps, tol, on_failure)
-    if local not in ("arch", "linear"):
-        raise ModelError(f"solve_nonlinear: local must be 'arch' or 'linear', got {str(local)[:40]!r}")
-    F_all = model.load_matrix()
-    case = whole(case, "solve_nonlinear: case")
-    if case >= F_all.shape[1]:
-        raise ModelError(f"solve_nonlinear: load case {case} does not exist (the model has {F_all.shape[1]}, numbered from 0)")
-    check_supported(model, case)
+    steps, tol, case, f = check_request(model, case, steps, tol, on_failure, local)
     check_constraints(model)
-    f = np.asarray(F_all[:, case], dtype=float)
     solve(model, f[:, None])      # the linear verdicts: a mechanism or an ill-conditioned model is refused here
     internal = SpaceInternal(model, local)
     newton = SpaceNewton(model, f, internal, tol, max_iter)
