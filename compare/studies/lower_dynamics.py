@@ -83,16 +83,9 @@ def analytic_modes(analysis: LowerAnalysis, masses, length: float):
 def add_masses(frame, masses, R: NDArray) -> None:
     """Put the rigid bodies of ``masses`` on ``frame`` (a LowerFrame) at platform rotation ``R``
     (3, 3), in place: a body centred at P on P, else on a node at its centre rigidly linked to P."""
-    m, P = frame.model, frame.nodes["P"]
-    origin = np.asarray(m.nodes[P], dtype=float)
-    for label, body in (("platform", masses.platform), ("spindle", masses.spindle)):
-        if body is None:
-            continue
-        node = P
-        if np.any(body.at):
-            node = m.add_node(*(origin + R @ np.asarray(body.at, dtype=float)), name=f"{label} centre of mass")
-            m.rigid_link(P, node, name=f"{label} on P")
-        m.add_mass(node, body.m, R @ np.asarray(body.J, dtype=float) @ R.T)
+    from compare.studies.spatial_dynamics import add_platform_bodies
+
+    add_platform_bodies(frame.model, frame.nodes["P"], masses, R)
 
 
 def fem_modes(case, analysis: LowerAnalysis, n_modes: int, index: int = 0):

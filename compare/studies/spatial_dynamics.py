@@ -36,21 +36,27 @@ def analytic_modes(analysis, masses):
     return (*natural_modes(analysis.compliance, M), M)
 
 
-def add_masses(case, frame, masses, config, index: int = 0) -> None:
-    """Put ``masses`` (a SpatialMasses) on a spatial frame built for pose ``index`` (in place)."""
-    from compare.models.machine import machine_of
-
-    m, P = frame.model, frame.nodes["P"]
-    R = np.asarray(config.rotation[index], dtype=float)
-    origin = np.asarray(m.nodes[P], dtype=float)
+def add_platform_bodies(model, P: int, masses, R: NDArray) -> None:
+    """Put the platform's and spindle's rigid bodies of ``masses`` on node ``P`` of a space
+    ``model`` at platform rotation ``R`` (3, 3), in place: a body centred at P on P, else on a node
+    at its centre rigidly linked to P (inertia turned into ground axes, R J R^T)."""
+    origin = np.asarray(model.nodes[P], dtype=float)
     for label, body in (("platform", masses.platform), ("spindle", masses.spindle)):
         if body is None:
             continue
         node = P
         if np.any(body.at):
-            node = m.add_node(*(origin + R @ body.at), name=f"{label} centre of mass")
-            m.rigid_link(P, node, name=f"{label} on P")
-        m.add_mass(node, body.m, R @ body.J @ R.T)
+            node = model.add_node(*(origin + R @ np.asarray(body.at, dtype=float)), name=f"{label} centre of mass")
+            model.rigid_link(P, node, name=f"{label} on P")
+        model.add_mass(node, body.m, R @ np.asarray(body.J, dtype=float) @ R.T)
+
+
+def add_masses(case, frame, masses, config, index: int = 0) -> None:
+    """Put ``masses`` (a SpatialMasses) on a spatial frame built for pose ``index`` (in place)."""
+    from compare.models.machine import machine_of
+
+    m = frame.model
+    add_platform_bodies(m, frame.nodes["P"], masses, np.asarray(config.rotation[index], dtype=float))
     if masses.carriage is not None:
         for node, _, factor in machine_of(case).carriage_nodes(frame):
             m.add_mass(node, masses.carriage * factor)   # held on its rail: only the rail's component moves
