@@ -58,11 +58,15 @@ class Parallelogram:
         if np.any(~(D > 1e-9 * length)):
             raise ValueError("a parallelogram's two bars lie on one line (their distance is 0): it holds no "
                              "rotation -- give the cross-bars a length across the bars")
-        k1, k2 = (1.0 / bar.axial_compliance(length) for bar in self.bars)
+        k1, k2 = (1.0 / c for c in self.bar_compliances(length))
         normal = normal / D[:, None]
         centre = (k1[:, None] * A1 + k2[:, None] * A2) / (k1 + k2)[:, None] + rod
         return {"u": u, "n": normal, "m": np.cross(u, normal), "c": centre, "k_u": k1 + k2,
                 "k_n": k1 * k2 * D**2 / (k1 + k2)}
+
+    def bar_compliances(self, length: NDArray) -> tuple[NDArray, NDArray]:
+        """The two bars' axial compliances (n,) m/N at rod lengths ``length`` (n,) m."""
+        return tuple(bar.axial_compliance(length) for bar in self.bars)
 
     def compliance(self, at: NDArray) -> NDArray:
         """(n, 6, 6) C_pa at ``at`` (n, 3) (the module docstring)."""

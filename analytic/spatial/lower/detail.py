@@ -68,22 +68,13 @@ class DetailedParallelogram(Parallelogram):
 
     extra: tuple = (0.0, 0.0)
 
-    def geometry(self, n: int) -> dict[str, NDArray]:
-        A1, A2, rod = (np.broadcast_to(np.asarray(v, dtype=float), (n, 3)) for v in (self.first, self.second,
-                                                                                      self.rod))
-        length = np.linalg.norm(rod, axis=1)
-        u = rod / length[:, None]
-        normal = np.cross(A2 - A1, u)
-        D = np.linalg.norm(normal, axis=1)
-        if np.any(~(D > 1e-9 * length)):
-            raise ValueError("a parallelogram's two bars lie on one line (their distance is 0): it holds no rotation")
+    def bar_compliances(self, length: NDArray) -> tuple[NDArray, NDArray]:
+        """The two bars' axial compliances (n,) m/N with the parts in series with each (``extra``);
+        a rigid rod (``bars`` None) yields by ``extra`` only."""
+        n = len(length)
         bars = (None, None) if self.bars is None else self.bars
-        k1, k2 = (1.0 / ((0.0 if bar is None else bar.axial_compliance(length)) + np.broadcast_to(c, (n,)))
-                  for bar, c in zip(bars, self.extra))
-        normal = normal / D[:, None]
-        centre = (k1[:, None] * A1 + k2[:, None] * A2) / (k1 + k2)[:, None] + rod
-        return {"u": u, "n": normal, "m": np.cross(u, normal), "c": centre, "k_u": k1 + k2,
-                "k_n": k1 * k2 * D**2 / (k1 + k2)}
+        return tuple((0.0 if bar is None else bar.axial_compliance(length)) + np.broadcast_to(c, (n,))
+                     for bar, c in zip(bars, self.extra))
 
 
 def _spoke(config, k: int, detail, normal) -> tuple:
