@@ -371,19 +371,20 @@ def _geometry(plan: BatchPlan, chunk: _Chunk, balanced: bool = False):
 def _deformations(plan: BatchPlan, geo: dict, value) -> list[NDArray]:
     """M_e u_e of every element (chains: (3, ...) axial, shear, rotation in the chain's axes;
     springs: (1, ...)) from ``value(dof)``, the displacement of a retained DOF."""
-    out = []
-    for el in plan.elements:
-        v = [value(dof) for dof in el.dofs]
-        if el.kind == "chain":
-            e0, e1, L = geo[f"e0_{el.index}"], geo[f"e1_{el.index}"], geo[f"L_{el.index}"]
-            dy, dz = v[3] - v[0], v[4] - v[1]
-            out.append(np.stack(np.broadcast_arrays(e0 * dy + e1 * dz, e0 * dz - e1 * dy - L * v[2], v[5] - v[2])))
-        elif el.kind == "axial":
-            e0, e1 = geo[f"e0_s{el.index}"], geo[f"e1_s{el.index}"]
-            out.append(np.asarray(e0 * (v[3] - v[0]) + e1 * (v[4] - v[1]))[None])
-        else:
-            out.append(np.asarray(sum(c * x for c, x in zip(el.row, v) if c))[None])
-    return out
+    return [element_deformation(el, geo, value) for el in plan.elements]
+
+
+def element_deformation(el: ElementSpec, geo: dict, value) -> NDArray:
+    """M_e u_e of one element of :attr:`BatchPlan.elements` (:func:`_deformations`)."""
+    v = [value(dof) for dof in el.dofs]
+    if el.kind == "chain":
+        e0, e1, L = geo[f"e0_{el.index}"], geo[f"e1_{el.index}"], geo[f"L_{el.index}"]
+        dy, dz = v[3] - v[0], v[4] - v[1]
+        return np.stack(np.broadcast_arrays(e0 * dy + e1 * dz, e0 * dz - e1 * dy - L * v[2], v[5] - v[2]))
+    if el.kind == "axial":
+        e0, e1 = geo[f"e0_s{el.index}"], geo[f"e1_s{el.index}"]
+        return np.asarray(e0 * (v[3] - v[0]) + e1 * (v[4] - v[1]))[None]
+    return np.asarray(sum(c * x for c, x in zip(el.row, v) if c))[None]
 
 
 def _element_stiffness(plan: BatchPlan, stiff: dict, e: int) -> list[list]:
@@ -511,18 +512,12 @@ def _element_results(plan: BatchPlan, chunk: _Chunk, geo: dict, stiff: dict, ur:
         q = _times(_element_stiffness(plan, stiff, e), delta)           # (3 or 1, c, n)
         if el.kind in ("spring", "axial"):
             spring_force.append(q[0])
-            if el.kind == "axial":
-                e0, e1 = geo[f"e0_s{el.index}"], geo[f"e1_s{el.index}"]
-                row = (-e0, -e1, 0.0, e0, e1, 0.0)
-            else:
-                row = el.row
-            for dof, c in zip(el.dofs, row):
+            for dof, c in zip(el.dofs, spring_row(el, geo)):
                 if np.any(c):
                     reactions[dof] += c * q[0]
             continue
-        e0, e1, L = geo[f"e0_{el.index}"], geo[f"e1_{el.index}"], geo[f"L_{el.index}"]
-        Fy, Fz = e0 * q[0] - e1 * q[1], e1 * q[0] + e0 * q[1]           # at the last node, global
-        fe = np.stack([-Fy, -Fz, -q[2] - L * q[1], Fy, Fz, q[2]])      # (6, c, n)
+        e0, e1 = geo[f"e0_{el.index}"], geo[f"e1_{el.index}"]
+        fe = chain_end_force(geo, el.index, q)                         # (6, c, n)
         for dof, value in zip(el.dofs, fe):
             reactions[dof] += value
         end_forces.append(np.moveaxis(fe, (0, 1, 2), (2, 1, 0)))
@@ -536,6 +531,23 @@ def _element_results(plan: BatchPlan, chunk: _Chunk, geo: dict, stiff: dict, ur:
             "spring_forces": springs, "spring_energy": 0.5 * springs**2 / k if len(k) else springs.copy(),
             "nodal_reactions": np.moveaxis(reactions, (0, 1, 2), (2, 1, 0)).reshape(n, n_cases, -1, 3),
             "chain_directions": directions}
+
+
+def spring_row(el: ElementSpec, geo: dict) -> tuple:
+    """A spring's row of M_e: the force it exerts on each of its DOFs per unit spring force
+    (along the line of its nodes in each model's coordinates for an "axial" spring)."""
+    if el.kind == "axial":
+        e0, e1 = geo[f"e0_s{el.index}"], geo[f"e1_s{el.index}"]
+        return (-e0, -e1, 0.0, e0, e1, 0.0)
+    return el.row
+
+
+def chain_end_force(geo: dict, chain: int, q: NDArray) -> NDArray:
+    """(6, ...) forces of the end nodes on chain ``chain`` in global axes (first node, then last)
+    from its end forces ``q`` (3, ...) in its own axes (axial, shear, moment at the last node)."""
+    e0, e1, L = geo[f"e0_{chain}"], geo[f"e1_{chain}"], geo[f"L_{chain}"]
+    Fy, Fz = e0 * q[0] - e1 * q[1], e1 * q[0] + e0 * q[1]           # at the last node, global
+    return np.stack([-Fy, -Fz, -q[2] - L * q[1], Fy, Fz, q[2]])
 
 
 def _chain_directions(plan: BatchPlan, chain: Chain, chunk: _Chunk, e0: NDArray, e1: NDArray) -> NDArray:
@@ -724,6 +736,14 @@ def default_chunk(plan: BatchPlan) -> int:
     return int(np.clip(DEFAULT_CHUNK_ENTRIES // (m * m), 64, 8192))
 
 
+def chunk_bounds(n: int, chunk: int) -> list[tuple[int, int]]:
+    """(start, stop) of ceil(n / chunk) chunks of n models, of equal sizes (within one): no
+    small last chunk paying the per-chunk overhead for a few models."""
+    count = max(-(-n // max(int(chunk), 1)), 1)
+    edges = [(n * k) // count for k in range(count + 1)]
+    return [(a, b) for a, b in zip(edges[:-1], edges[1:]) if b > a]
+
+
 def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int | None = None,
                 forces: bool = True, on_failure: str = "raise", condense=()) -> BatchSolution:
     """Solve every model of a batch for every load case.
@@ -802,13 +822,13 @@ def solve_batch(plan: BatchPlan, coords: NDArray, loads: NDArray, chunk: int | N
         F = loads.reshape(n_cases, -1).T[:, :, None]                     # (n_r dof, c, 1)
     else:
         F = np.moveaxis(loads.reshape(n, n_cases, -1), 0, -1).transpose(1, 0, 2)
-    parts = []
-    for k in range(0, n, chunk):
-        part = _Chunk(X[..., k:k + chunk], coords[k:k + chunk] if full else None,
-                      F if F.shape[-1] == 1 else np.ascontiguousarray(F[..., k:k + chunk]))
+    parts, bounds = [], chunk_bounds(n, chunk)
+    for k, stop in bounds:
+        part = _Chunk(X[..., k:stop], coords[k:stop] if full else None,
+                      F if F.shape[-1] == 1 else np.ascontiguousarray(F[..., k:stop]))
         parts.append(_solve_chunk(plan, part, forces, condensed))
     status = np.concatenate([p.status for p in parts])
-    messages = {k + i: text for k, p in zip(range(0, n, chunk), parts) for i, text in p.messages.items()}
+    messages = {k + i: text for (k, _), p in zip(bounds, parts) for i, text in p.messages.items()}
     if on_failure == "raise":
         _raise_first(status, messages)
     if len(parts) == 1:

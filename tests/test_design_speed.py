@@ -112,9 +112,12 @@ def _paper_case():
                                   "cases/machines/3rrr_workspace.yaml"])
 def test_lean_fem_batch_equals_the_full_results(path):
     """The lean FE path (a design study's) gives the displacement, compliance, stiffness and
-    joint forces of the full one, bit for bit, and leaves nut forces and energies out (None):
-    described machines (RPR, PRR/RRR legs, a point platform) here, the paper's machine in
-    test_design_rows_equal_the_unoptimized_path."""
+    joint forces of the full one and leaves nut forces and energies out (None): described
+    machines (RPR, PRR/RRR legs, a point platform) here, the paper's machine in
+    test_design_rows_equal_the_unoptimized_path.  The compliance, stiffness and verdicts bit for
+    bit (the same solve of the unit cases); the deflection and joint forces to rounding (1e-13 of
+    each quantity's largest value): the lean path has them from the unit cases by linearity, the
+    full one from a fourth load case, the wrench."""
     case = load_case(path)
     machine = machine_of(case)
     config, condition, _ = machine.conditions(case.study.poses, reasons=False)
@@ -122,8 +125,12 @@ def test_lean_fem_batch_equals_the_full_results(path):
     analysis = machine.analyze(poses)
     full = machine.fem_batch(analysis.config, on_failure="mask")
     lean = machine.fem_batch(analysis.config, on_failure="mask", lean=True)
-    for name in ("displacement", "compliance", "stiffness", "joint_forces", "stiffness_ratio", "status"):
+    for name in ("compliance", "stiffness", "stiffness_ratio", "status"):
         np.testing.assert_array_equal(getattr(lean, name), getattr(full, name), err_msg=name)
+    for name in ("displacement", "joint_forces"):
+        expected = getattr(full, name)
+        np.testing.assert_allclose(getattr(lean, name), expected, rtol=0, atol=1e-13 * np.abs(expected).max(),
+                                   err_msg=name)
     assert lean.energies is None and lean.nut_forces is None
     assert lean.take(np.ones(len(poses), dtype=bool)).energies is None
 

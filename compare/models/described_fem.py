@@ -312,7 +312,8 @@ def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguratio
     template frame, the retained nodes' coordinates at every pose, array operations over poses.
     ``on_failure`` and ``lean`` as in :func:`compare.models.paper_fem.analyze_fem_batch`."""
     from analytic.planar.model import force_directions, part_terms
-    from fem.batch import OK, default_chunk, plan_batch, solve_batch
+    from fem.batch import OK, chunk_bounds, default_chunk, plan_batch, solve_batch
+    from fem.batch_results import ElementResults
 
     from compare.models.paper_fem import WRENCH_CASE, _raise_at_pose
 
@@ -334,29 +335,31 @@ def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguratio
     p = plan.node_position[P]
     parts: dict[str, NDArray] = {}
     messages: dict[int, str] = {}
-    for start in range(0, n, step):
-        stop = min(start + step, n)
+    for start, stop in chunk_bounds(n, step):
         sub = config.take(slice(start, stop))
-        loads = batch_loads(p, len(plan.retained), W[start:stop])
-        sol = solve_batch(plan, frame.coordinates(sub, nodes), loads if plan.all_straight else _full_loads(plan, loads),
-                          chunk=step, on_failure="mask", condense=[P], forces=(WRENCH_CASE,) if lean else True)
+        coords = frame.coordinates(sub, nodes)
+        if lean:  # the unit cases only; the wrench's results by linearity (see leg_forces)
+            loads = np.zeros((3, len(plan.retained), 3))
+            loads[:, p] = np.eye(3)
+            sol = solve_batch(plan, coords, loads if plan.all_straight else _full_loads(plan, loads), chunk=step,
+                              on_failure="mask", condense=[P], forces=False)
+            F = leg_forces(machine, frame, bar_chain, ElementResults(sol, coords), W[start:stop])
+            C3 = np.swapaxes(sol.displacement(P), 1, 2)
+            d = np.einsum("nij,nj->ni", C3, W[start:stop])[:, :nd]
+        else:
+            loads = batch_loads(p, len(plan.retained), W[start:stop])
+            sol = solve_batch(plan, coords, loads if plan.all_straight else _full_loads(plan, loads),
+                              chunk=step, on_failure="mask", condense=[P])
+            F = leg_forces(machine, frame, bar_chain, sol, None)
+            C3, d = np.swapaxes(sol.displacement(P)[:, :3], 1, 2), sol.displacement(P)[:, WRENCH_CASE, :nd]
         if on_failure == "raise" and np.any(sol.status != OK):
             _raise_at_pose(sol, sub.poses)
-        uP = sol.displacement(P)
-        w = 0 if lean else WRENCH_CASE  # the wrench's case among those with element results
         terms = {} if lean else {name: pairs for name, _, pairs in part_terms(sub, force_directions(sub))}
-        F = np.empty((stop - start, machine.n_legs))
         actuator = np.full_like(F, np.nan)
-        for k, leg in enumerate(machine.legs):
-            if leg.type in ("PRR", "RRR"):
-                c, last = bar_chain[k]
-                F[:, k] = sol.chain_axial_force(c, -1 if last else 0)[:, w]
-            else:
-                force = sol.spring_forces[:, w, frame.spring_groups[f"drive_{k + 1}"][0]]
-                F[:, k] = force if leg.type == "RPR" else -force
+        for k in range(machine.n_legs):
             if f"drive_{k + 1}" in terms:
                 actuator[:, k] = terms[f"drive_{k + 1}"][0][1] * F[:, k]
-        block = {"C": np.swapaxes(uP[:, :nd, :nd], 1, 2), "d": uP[:, WRENCH_CASE, :nd], "F": F,
+        block = {"C": C3[:, :nd, :nd], "d": d, "F": F,
                  "K": translational_stiffness(sol.condensed, nd), "ratio": sol.stiffness_ratio, "status": sol.status}
         if not lean:
             block["fN"] = actuator
@@ -373,6 +376,27 @@ def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguratio
     return FemAnalysis(displacement=parts["d"], compliance=parts["C"], stiffness=parts["K"], joint_forces=parts["F"],
                        nut_forces=parts.get("fN"), energies=parts.get("U"), components=names, stiffness_ratio=parts["ratio"],
                        status=parts["status"].astype(int), messages=messages)
+
+
+def leg_forces(machine: PlanarMachine, frame, bar_chain: dict, results, W: NDArray | None) -> NDArray[np.float64]:
+    """(n, n_legs) the force of each leg: a PRR/RRR leg's bar's axial force at its platform end, an
+    RPR's drive spring force (a PRP's with the opposite sign); ``results`` a
+    :class:`fem.batch.BatchSolution` with the wrench's element results (``W`` None: its
+    :data:`compare.models.paper_fem.WRENCH_CASE`) or the :class:`fem.batch_results.ElementResults`
+    of the three unit cases, then combined with the wrench rows ``W`` (n, 3) by linearity."""
+    from compare.models.paper_fem import WRENCH_CASE
+
+    columns = []
+    for k, leg in enumerate(machine.legs):
+        if leg.type in ("PRR", "RRR"):
+            c, last = bar_chain[k]
+            force = results.chain_axial_force(c, -1 if last else 0)
+        else:
+            spring = frame.spring_groups[f"drive_{k + 1}"][0]
+            force = results.spring_forces[:, :, spring] if W is None else results.spring_force(spring)
+            force = force if leg.type == "RPR" else -force
+        columns.append(force[:, WRENCH_CASE] if W is None else np.einsum("nj,nj->n", force, W))
+    return np.stack(columns, axis=1)
 
 
 def wrench_at_p(machine: PlanarMachine, wrench, n: int) -> NDArray[np.float64]:

@@ -488,17 +488,17 @@ class FemBatchTemplate:
 
     def compliance(self, config: Configuration, chunk: int | None = None) -> NDArray[np.float64]:
         """(n, 3, 3) compliance at P, columns the displacement under unit f_y, f_z, m_x."""
-        from fem.batch import default_chunk, solve_batch
+        from fem.batch import chunk_bounds, default_chunk, solve_batch
 
         P = self.frame.nodes["P"]
         loads = np.zeros((3, len(self.plan.retained), 3))
         loads[:, self.plan.node_position[P]] = np.eye(3)
         step = default_chunk(self.plan) if chunk is None else chunk
         C = np.empty((len(config.poses), 3, 3))
-        for start in range(0, len(config.poses), step):  # coordinates chunk by chunk: bounded memory
-            sub = config.take(slice(start, start + step))
+        for start, stop in chunk_bounds(len(config.poses), step):  # coordinates chunk by chunk: bounded memory
+            sub = config.take(slice(start, stop))
             sol = solve_batch(self.plan, self.coordinates(sub), loads, chunk=step, forces=False)
-            C[start:start + step] = np.swapaxes(sol.displacement(P), 1, 2)
+            C[start:stop] = np.swapaxes(sol.displacement(P), 1, 2)
         return C
 
 
@@ -515,7 +515,7 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
     stiffness and joint forces, the element results of the wrench's load case only, and
     ``nut_forces`` and ``energies`` None (not computed).
     """
-    from fem.batch import default_chunk, solve_batch
+    from fem.batch import chunk_bounds, default_chunk, solve_batch
 
     n = len(config.poses)
     W = np.broadcast_to(np.asarray(wrench, dtype=float), (n, 3))
@@ -541,20 +541,23 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
         springs = [frame.springs[f"motor_{k}"] for k in (1, 2, 3)]
         step = default_chunk(plan) if chunk is None else chunk
         p = plan.node_position[P]
-        for start in range(0, len(where), step):
-            stop = min(start + step, len(where))
-            loads = batch_loads(p, len(plan.retained), W[where[start:stop]])
-            sol = solve_batch(plan, template.coordinates(sub.take(slice(start, stop))), loads, chunk=step,
-                              on_failure="mask", condense=[P], forces=(WRENCH_CASE,) if lean else True)
+        for start, stop in chunk_bounds(len(where), step):
+            if lean:  # the unit cases only; the wrench's results by linearity (lean_block)
+                block = lean_block(plan, template.coordinates(sub.take(slice(start, stop))), P, W[where[start:stop]],
+                                   [(c, -1 if last else 0) for c, last in bar_chain.values()], N3, step)
+                sol = block.pop("solution")
+            else:
+                loads = batch_loads(p, len(plan.retained), W[where[start:stop]])
+                sol = solve_batch(plan, template.coordinates(sub.take(slice(start, stop))), loads, chunk=step,
+                                  on_failure="mask", condense=[P])
+                uP = sol.displacement(P)
+                axial = [sol.chain_axial_force(c, -1 if last else 0)[:, WRENCH_CASE] for c, last in bar_chain.values()]
+                # K u - f at the carriage: the force of its constraints; in y only the revolute at C acts
+                F_Cy = -sol.reaction(N3)[:, WRENCH_CASE, 0]
+                block = {"C": np.swapaxes(uP[:, :3], 1, 2), "d": uP[:, WRENCH_CASE], "F": np.stack(axial + [F_Cy], axis=1),
+                         "K": sol.condensed, "ratio": sol.stiffness_ratio, "status": sol.status}
             if on_failure == "raise" and np.any(sol.status != OK):
                 _raise_at_pose(sol, sub.poses[start:stop])
-            uP = sol.displacement(P)
-            w = 0 if lean else WRENCH_CASE  # the wrench's case among those with element results
-            axial = [sol.chain_axial_force(c, -1 if last else 0)[:, w] for c, last in bar_chain.values()]
-            # K u - f at the carriage: the force of its constraints; in y only the revolute at C acts
-            F_Cy = -sol.reaction(N3)[:, w, 0]
-            block = {"C": np.swapaxes(uP[:, :3], 1, 2), "d": uP[:, WRENCH_CASE], "F": np.stack(axial + [F_Cy], axis=1),
-                     "K": sol.condensed, "ratio": sol.stiffness_ratio, "status": sol.status}
             if not lean:
                 block["fN"] = -sol.spring_forces[:, WRENCH_CASE, springs]
                 block["U"] = np.stack([sol.chain_energy[:, WRENCH_CASE, chain_of[comp]].sum(axis=1) if comp in frame.groups
@@ -570,6 +573,29 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
     return FemAnalysis(displacement=parts["d"], compliance=parts["C"], stiffness=parts["K"], joint_forces=parts["F"],
                        nut_forces=parts.get("fN"), energies=parts.get("U"), components=components,
                        stiffness_ratio=parts["ratio"], status=parts["status"].astype(int), messages=messages)
+
+
+def lean_block(plan, coords: NDArray, P: int, W: NDArray, bar_ends: list[tuple[int, int]], carriage: int | None,
+               chunk: int) -> dict[str, NDArray]:
+    """What a design study's row reads of the FE model at a chunk of poses (``lean``): the three
+    unit cases at P solved with P condensed -- the compliance C (n, 3, 3) and the stiffness K --, the
+    deflection C W, the axial forces of the bars at ``bar_ends`` ((chain, end) of
+    :attr:`fem.batch.BatchPlan.chains`) and the y force of the carriage's revolute (node
+    ``carriage``; None: no such column) under W (n, 3), by linearity from the unit cases' element
+    results of those elements only (:class:`fem.batch_results.ElementResults`), and the verdicts."""
+    from fem.batch import solve_batch
+    from fem.batch_results import ElementResults
+
+    loads = np.zeros((3, len(plan.retained), 3))
+    loads[:, plan.node_position[P]] = np.eye(3)
+    sol = solve_batch(plan, coords, loads, chunk=chunk, on_failure="mask", condense=[P], forces=False)
+    C = np.swapaxes(sol.displacement(P), 1, 2)                                  # (n, 3, 3): columns unit f_y, f_z, m_x
+    results = ElementResults(sol, coords, loads)
+    unit = [results.chain_axial_force(c, end) for c, end in bar_ends]       # (n, 3) each: per unit case
+    if carriage is not None:
+        unit.append(-results.reaction(carriage)[:, :, 0])
+    return {"C": C, "d": np.einsum("nij,nj->ni", C, W), "F": np.einsum("nkj,nj->nk", np.stack(unit, axis=1), W),
+            "K": sol.condensed, "ratio": sol.stiffness_ratio, "status": sol.status, "solution": sol}
 
 
 def _raise_at_pose(sol, poses) -> None:

@@ -1,0 +1,119 @@
+"""The results of chosen elements of a batch, from its displacements: the end forces of a few
+chains, the force of a spring, the reaction at a node -- what a study reads, without the element
+results of every element and load case (:func:`fem.batch.solve_batch` with ``forces=False``).
+
+The numbers are those of ``solve_batch(..., forces=True)`` (the same element stiffnesses and
+deformations, :mod:`fem.batch`), for the elements asked for only; the cost is per element asked
+for, not per element of the frame.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .batch import (BatchPlan, BatchSolution, _Chunk, _chain_directions, _element_stiffness, _geometry, _times,
+                    chain_end_force, element_deformation, spring_row)
+from .errors import ModelError
+
+
+class ElementResults:
+    """Element results of a solved batch, computed on demand for the elements asked for.
+
+    Parameters
+    ----------
+    solution : BatchSolution
+        From :func:`fem.batch.solve_batch` (any ``forces``): its displacements ``u`` are read.
+    coords : (n, n_nodes, 2) or (n, n_retained, 2) ndarray
+        The node coordinates the batch was solved at (the same array), m.
+    loads : (c, n_r, 3) or (n, c, n_r, 3) ndarray, optional
+        The retained nodes' loads of the solve (``plan.retained`` order), for :meth:`reaction`.
+    """
+
+    def __init__(self, solution: BatchSolution, coords: NDArray, loads: NDArray | None = None):
+        plan: BatchPlan = solution.plan
+        coords = np.asarray(coords, dtype=float)
+        n_nodes, n_kept = plan.template.n_nodes, len(plan.retained)
+        n = solution.u.shape[0]
+        if coords.ndim != 3 or coords.shape[0] != n or coords.shape[1] not in (n_nodes, n_kept):
+            raise ModelError(f"coords must have shape ({n}, {n_nodes} or {n_kept}, 2), got {coords.shape}")
+        full = coords.shape[1] == n_nodes and n_nodes != n_kept
+        kept = coords[:, plan.retained] if full else coords
+        self.plan, self.solution, self.loads = plan, solution, loads
+        self._chunk = _Chunk(np.moveaxis(kept, 0, -1), coords if full else None, np.zeros((0, 1, 1)))
+        self._lev, self._geo, self._stiff, _ = _geometry(plan, self._chunk)
+        self._q: dict[int, NDArray] = {}
+
+    def _value(self, dof: int) -> NDArray:
+        """(c, n) displacement of retained DOF ``dof`` over the load cases and models."""
+        node, k = divmod(dof, 3)
+        return self.solution.u[:, :, node, k].T
+
+    def _element_force(self, e: int) -> NDArray:
+        """(3 or 1, c, n) force of element ``e`` of plan.elements in its own axes."""
+        if e not in self._q:
+            el = self.plan.elements[e]
+            delta = element_deformation(el, self._geo, self._value)
+            self._q[e] = _times(_element_stiffness(self.plan, self._stiff, e), delta)
+        return self._q[e]
+
+    def _chain_element(self, chain: int) -> int:
+        if not 0 <= int(chain) < len(self.plan.chains):
+            raise ModelError(f"chain {chain} is not one of the plan's {len(self.plan.chains)} chains")
+        return int(chain)  # the chains come first in plan.elements, in chain order
+
+    def chain_end_forces(self, chain: int) -> NDArray[np.float64]:
+        """(n, c, 6) forces of the end nodes on ``chain`` (global axes, first node then last),
+        as :attr:`fem.batch.BatchSolution.chain_end_forces`."""
+        e = self._chain_element(chain)
+        return np.moveaxis(chain_end_force(self._geo, chain, self._element_force(e)), (0, 1, 2), (2, 1, 0))
+
+    def chain_axial_force(self, chain: int, end: int = -1) -> NDArray[np.float64]:
+        """(n, c) axial force (tension positive) at the first (0) or last (-1) end of ``chain``,
+        as :meth:`fem.batch.BatchSolution.chain_axial_force`."""
+        e = self._chain_element(chain)
+        geo = self._geo
+        d = _chain_directions(self.plan, self.plan.chains[chain], self._chunk, geo[f"e0_{chain}"], geo[f"e1_{chain}"])
+        f = self.chain_end_forces(e)
+        if end == 0:
+            return -np.einsum("ncj,nj->nc", f[..., :2], d[:, 0])
+        return np.einsum("ncj,nj->nc", f[..., 3:5], d[:, 1])
+
+    def spring_force(self, spring: int) -> NDArray[np.float64]:
+        """(n, c) force of spring ``spring`` (model.springs index), as
+        :attr:`fem.batch.BatchSolution.spring_forces`."""
+        e = self._spring_element(spring)
+        return self._element_force(e)[0].T
+
+    def _spring_element(self, spring: int) -> int:
+        for e, el in enumerate(self.plan.elements):
+            if el.kind != "chain" and el.index == spring:
+                return e
+        raise ModelError(f"spring {spring} is not one of the model's {len(self.plan.template.springs)} springs")
+
+    def reaction(self, node: int) -> NDArray[np.float64]:
+        """(n, c, 3) K u - f at retained template node ``node``: the force of all constraints on
+        it, as :meth:`fem.batch.BatchSolution.reaction` -- from the elements at the node only."""
+        if self.loads is None:
+            raise ModelError("reaction: the ElementResults were made without the loads")
+        position = int(self.plan.node_position[node])
+        if position < 0:
+            raise ModelError(f"{self.plan.template.node_label(node)} is condensed inside a chain")
+        dofs = range(3 * position, 3 * position + 3)
+        n, c = self.solution.u.shape[:2]
+        total = [np.zeros((c, n)) for _ in range(3)]
+        for e, el in enumerate(self.plan.elements):
+            hits = [(i, dof - 3 * position) for i, dof in enumerate(el.dofs) if dof in dofs]
+            if not hits:
+                continue
+            q = self._element_force(e)
+            if el.kind == "chain":
+                fe = chain_end_force(self._geo, el.index, q)
+                for i, k in hits:
+                    total[k] = total[k] + fe[i]
+            else:
+                row = spring_row(el, self._geo)
+                for i, k in hits:
+                    if np.any(row[i]):
+                        total[k] = total[k] + row[i] * q[0]
+        f = np.asarray(self.loads, dtype=float)[..., position, :]        # (c, 3) or (n, c, 3)
+        return np.stack(total, axis=-1).transpose(1, 0, 2) - f
