@@ -71,6 +71,9 @@ class ElementResults:
         """(n, c) axial force (tension positive) at the first (0) or last (-1) end of ``chain``,
         as :meth:`fem.batch.BatchSolution.chain_axial_force`."""
         e = self._chain_element(chain)
+        if self._chunk.x_full is None or len(self.plan.chains[chain].nodes) == 2:
+            # a straight chain's end elements run along its chord: the axial force is the chord's
+            return self._element_force(e)[0].T
         geo = self._geo
         d = _chain_directions(self.plan, self.plan.chains[chain], self._chunk, geo[f"e0_{chain}"], geo[f"e1_{chain}"])
         f = self.chain_end_forces(e)
