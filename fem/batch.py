@@ -487,7 +487,8 @@ def _solve_chunk(plan: BatchPlan, chunk: _Chunk, forces: bool, condensed: NDArra
                 ur[dof] += value
     ur[..., failed] = np.nan
     u = ur.reshape(-1, 3, n_cases, n).transpose(3, 2, 0, 1)         # (n, c, n_r, 3), a view
-    verdict = {"status": status, "messages": messages, "stiffness_ratio": stiffness_ratio, "condensed": cond}
+    verdict = {"status": status, "messages": messages, "stiffness_ratio": stiffness_ratio, "condensed": cond,
+               "geometry": (lev, geo, stiff)}
     if not forces:
         none = np.zeros((n, n_cases, 0), dtype=dtype)
         solution = BatchSolution(plan=plan, u=u, chain_end_forces=[], chain_energy=none, spring_forces=none,
@@ -691,6 +692,9 @@ class BatchSolution(RetainedNodeResults):
                                          the stiffness at the ``condense`` nodes with every other DOF
                                          free (static condensation: the trailing block of the
                                          factorization that solves), without inverting a compliance
+    geometry : tuple or None             the levers, chain geometry and element stiffnesses of a
+                                         batch solved in one chunk (for
+                                         :class:`fem.batch_results.ElementResults`); None otherwise
     """
 
     plan: BatchPlan
@@ -705,6 +709,7 @@ class BatchSolution(RetainedNodeResults):
     messages: dict[int, str] | None = None
     stiffness_ratio: NDArray[np.float64] | None = None
     condensed: NDArray[np.float64] | None = None
+    geometry: tuple | None = field(default=None, repr=False, compare=False)
 
     def chain_axial_force(self, chain: int, end: int = -1) -> NDArray[np.float64]:
         """(n, c) axial force (tension positive) at the first (0) or last (-1) end of a chain."""

@@ -17,7 +17,9 @@ from .errors import ModelError
 
 
 class ElementResults:
-    """Element results of a solved batch, computed on demand for the elements asked for.
+    """Element results of a solved batch, computed on demand for the elements asked for (with
+    the solve's own chain geometry and element stiffnesses where it kept them, a batch of one
+    chunk: :attr:`fem.batch.BatchSolution.geometry`).
 
     Parameters
     ----------
@@ -40,7 +42,10 @@ class ElementResults:
         kept = coords[:, plan.retained] if full else coords
         self.plan, self.solution, self.loads = plan, solution, loads
         self._chunk = _Chunk(np.moveaxis(kept, 0, -1), coords if full else None, np.zeros((0, 1, 1)))
-        self._lev, self._geo, self._stiff, _ = _geometry(plan, self._chunk)
+        if solution.geometry is not None:  # a batch solved in one chunk: its own geometry, not made again
+            self._lev, self._geo, self._stiff = solution.geometry
+        else:
+            self._lev, self._geo, self._stiff, _ = _geometry(plan, self._chunk)
         self._q: dict[int, NDArray] = {}
 
     def _value(self, dof: int) -> NDArray:

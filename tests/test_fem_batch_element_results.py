@@ -13,16 +13,18 @@ from fem.batch_results import ElementResults
 from test_fem_batch import frame, shifts
 
 
-@pytest.mark.parametrize("settle", [0.0, 1e-4])
-def test_chosen_element_results_equal_the_single_model_solver(settle):
+@pytest.mark.parametrize("settle, chunk", [(0.0, None), (1e-4, None), (1e-4, 2)])
+def test_chosen_element_results_equal_the_single_model_solver(settle, chunk):
     """Reference: FrameModel.solve of each model (section forces, spring forces, the clamp's
-    constraint force): the batch's displacements and one chain's stiffness give the same forces."""
+    constraint force): the batch's displacements and one chain's stiffness give the same forces
+    -- with the solve's own geometry (one chunk) and with it made again (three chunks)."""
     models = [frame(s, False, settle) for s in shifts(5, seed=3)]
     plan = plan_batch(models[0], loaded_nodes=[1])
     coords = np.stack([np.asarray(m.nodes) for m in models])
     loads = np.moveaxis(models[0].load_matrix().reshape(-1, 3, 2), 2, 0)
-    lean = solve_batch(plan, coords, loads, forces=False)
+    lean = solve_batch(plan, coords, loads, forces=False, chunk=chunk)
     assert lean.chain_end_forces == []  # nothing per element was computed by the solve
+    assert (lean.geometry is None) == (chunk is not None)
     results = ElementResults(lean, coords, loads[:, plan.retained])
     for k, model in enumerate(models):
         single = model.solve()

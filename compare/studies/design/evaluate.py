@@ -86,8 +86,13 @@ class Evaluator:
         return row
 
     def rows(self, designs: NDArray, values: NDArray) -> list[dict[str, Any]]:
-        """:meth:`row` of each design of a chunk (the unit of work of one Dask task)."""
+        """:meth:`row` of each design of a chunk (the unit of work of one Dask task), in a process
+        whose allocator keeps the arrays a design frees for the next (:mod:`.allocator`)."""
         import warnings
+
+        from compare.studies.design.allocator import keep_freed_memory
+
+        keep_freed_memory()
 
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore", RuntimeWarning)
