@@ -40,7 +40,7 @@ from .batch_chains import STRAIGHT_TOL  # noqa: F401  (a name of fem.batch since
 from .batch_chains import (Chain, find_chains, general_stiffness, on_line, straight_stiffness, straighten,
                            unit_flexibilities)
 from .batch_kernel import (ElementSpec, Factor, Kernel, compile_factor, compile_kernel, compile_solve, dense,
-                           elimination_order, reduce_constraints)
+                           elimination_order, parametrize, reduce_constraints)
 from .checks import frame_model, node_index, whole
 from .dofs import DOF_NAMES, DOFS_PER_NODE
 from .errors import IllConditionedError, MechanismError, ModelError
@@ -82,6 +82,11 @@ class BatchPlan:
                                              (eliminated last: the forward substitution skips the rest)
     kernels : dict                           generated code compiled on demand (kernels for batches
                                              that bend straight chains, factorizations, solves)
+    kernel_rows, coefficients                ``rows`` with their coefficients other than +-1 as
+                                             parameters, and their values
+                                             (:func:`fem.batch_kernel.parametrize`): the generated
+                                             code is the topology's, shared by plans whose
+                                             constraints differ in values only
     """
 
     template: object
@@ -104,6 +109,8 @@ class BatchPlan:
     prescribed: bool = False
     loaded_masters: tuple = ()
     kernels: dict = field(default_factory=dict, repr=False, compare=False)
+    kernel_rows: list = None
+    coefficients: tuple = ()
 
     @property
     def n_retained_dof(self) -> int:
@@ -151,10 +158,12 @@ def plan_batch(model, loaded_nodes=()) -> BatchPlan:
     lever_of = {(int(eq), int(col)): k for k, (eq, col, *_) in enumerate(link_terms)}
     rows, g_rows = reduce_constraints(DOFS_PER_NODE * len(retained), masters, slaves, terms, order, lever_of, g)
     elements = _element_specs(model, chains, position)
-    kernel, kernels = compiled_kernels(rows, elements, len(masters), len(link_terms), tuple(not c.straight for c in chains))
+    shape, coefficients = parametrize(rows)
+    kernel, kernels = compiled_kernels(shape, elements, len(masters), len(link_terms), tuple(not c.straight for c in chains))
     return BatchPlan(template=model, chains=chains, retained=retained, node_position=position, unit_flexibility=unit,
                      slaves=slaves, masters=masters, terms=terms, equation_order=order, link_terms=link_terms, g=g,
                      equation_owner=owners, rows=rows, g_rows=g_rows, elements=elements, kernel=kernel,
+                     kernel_rows=shape, coefficients=coefficients,
                      reference_length=_reference_length(model), prescribed=bool(np.any(g)),
                      loaded_masters=_master_positions(masters, position, sorted(keep_loaded)), kernels=kernels)
 
@@ -295,7 +304,7 @@ def _kernel_for(plan: BatchPlan, full: tuple[bool, ...]) -> Kernel:
     if full == plan.kernel.chain_full:
         return plan.kernel
     if full not in plan.kernels:
-        plan.kernels[full] = compile_kernel(plan.rows, plan.elements, len(plan.masters), len(plan.link_terms), full)
+        plan.kernels[full] = compile_kernel(plan.kernel_rows, plan.elements, len(plan.masters), len(plan.link_terms), full)
     return plan.kernels[full]
 
 
@@ -341,7 +350,7 @@ def _geometry(plan: BatchPlan, chunk: _Chunk, balanced: bool = False):
     """Levers, chain geometry and element stiffnesses of a chunk, and the kernel they need."""
     X, pos = chunk.X, plan.node_position
     lev = [sign * (X[pos[slave], comp] - X[pos[master], comp]) for _, _, master, slave, comp, sign in plan.link_terms]
-    geo, stiff, full = {}, {}, []
+    geo, stiff, full = {"cf": plan.coefficients}, {}, []
     for c, chain in enumerate(plan.chains):
         span = X[pos[chain.nodes[-1]]] - X[pos[chain.nodes[0]]]
         L = np.hypot(span[0], span[1])

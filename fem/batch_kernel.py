@@ -88,6 +88,45 @@ def reduce_constraints(n_dof: int, masters, slaves, terms, order, lever_of, g0) 
     return rows, g
 
 
+@dataclass(frozen=True)
+class Coefficient:
+    """A constraint coefficient the generated code reads at run time (``geo["cf"][index]``)
+    instead of folding it in as a literal (:func:`parametrize`)."""
+
+    index: int
+
+    def __repr__(self) -> str:
+        return f"cf{self.index}"
+
+
+def parametrize(rows: list[dict]) -> tuple[list[dict], tuple[float, ...]]:
+    """The rows of T (:func:`reduce_constraints`) with every coefficient other than 1 and -1
+    replaced by a :class:`Coefficient`, and the values replaced, in order.
+
+    The code generated from such rows depends on the constraints' structure only: two plans whose
+    constraints differ in their values alone -- the axes of a universal joint or of a prismatic
+    joint in another design of the same machine -- share one generated kernel, each passing its
+    own values (``geo["cf"]``).  Exact 1 and -1 (a DOF copied, a sign flipped) stay folded into
+    the code, and exact zeros are absent (the polynomials hold none), so the structural zeros
+    and ones are skipped as before.
+    """
+    values: list[float] = []
+    out = []
+    for row in rows:
+        shaped = {}
+        for col, poly in row.items():
+            entry = {}
+            for mono, c in poly.items():
+                if c == 1.0 or c == -1.0:
+                    entry[mono] = float(c)
+                else:
+                    entry[mono] = Coefficient(len(values))
+                    values.append(float(c))
+            shaped[col] = entry
+        out.append(shaped)
+    return out, tuple(values)
+
+
 # ------------------------------------------------------------------------------ code generation
 class _Expr:
     """A value in the generated code: a constant (``const``), an array expression (``text``), or zero."""
@@ -170,7 +209,7 @@ def _chain_map(c: int) -> list[list[_Expr]]:
 def _poly_expr(poly: Poly, lever_names) -> _Expr:
     items = []
     for mono, c in poly.items():
-        expr = _Expr(c)
+        expr = _Expr(text=f"cf[{c.index}]") if isinstance(c, Coefficient) else _Expr(c)
         for lever in mono:
             expr = _mul(expr, _Expr(text=lever_names[lever]))
         items.append(expr)
@@ -206,6 +245,8 @@ def compile_kernel(rows: list[dict], elements: list[ElementSpec], n_master: int,
     of another dimension, kind -> function(ElementSpec) -> (M, k), the deformation map (rows of
     _Expr over the element's DOFs) and its stiffness (a square of _Expr); such an element names
     the per-model geometry values its map reads in ``ElementSpec.geo`` (fem.space.batch_kernel).
+    ``rows`` may hold :class:`Coefficient` s (:func:`parametrize`): the code then reads their
+    values from ``geo["cf"]`` at each call.
     """
     code = _Code()
     lever_names = [f"lev[{i}]" for i in range(n_levers)]
@@ -269,7 +310,9 @@ def compile_kernel(rows: list[dict], elements: list[ElementSpec], n_master: int,
         value = expr.text if expr.text else f"np.full(n, {expr.const!r}, dtype=dtype)"
         code.lines.append(f"    Kr[({i}, {j})] = {value}")
     code.lines.append("    return Kr, T, G")
-    source = "def kernel(lev, geo, stiff, n, dtype):\n" + _unpack_geo(elements) + "\n".join(code.lines) + "\n"
+    parametrized = any(isinstance(c, Coefficient) for row in rows for poly in row.values() for c in poly.values())
+    unpack = _unpack_geo(elements) + ('    cf = geo["cf"]\n' if parametrized else "")
+    source = "def kernel(lev, geo, stiff, n, dtype):\n" + unpack + "\n".join(code.lines) + "\n"
     namespace: dict = {"np": np}
     exec(compile(source, "<fem.batch kernel>", "exec"), namespace)
     pattern = frozenset(kr) | frozenset((j, i) for i, j in kr)

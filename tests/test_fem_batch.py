@@ -119,3 +119,38 @@ def test_conflicting_constraints_are_named_by_the_plan():
     template.fix(8, ("uz",), name="arm support")     # the arm's uz is the rigid link's slave: twice
     with pytest.raises(ModelError, match=r"node 8 \(arm\) DOF uz is constrained twice \(by arm and arm support\)"):
         plan_batch(template)
+
+
+def inclined_cantilever(angle: float, shift: np.ndarray) -> FrameModel:
+    """A clamped two-element member whose tip rides a roller on a rail inclined at ``angle`` (rad)
+    and carries a ground spring: the roller's equation has the rail's direction cosines as its
+    coefficients."""
+    m = FrameModel()
+    root = m.add_node(*(np.array([0.0, 0.0]) + shift[0]))
+    tip = m.add_node(*(np.array([1.0, 0.1]) + shift[1]))
+    m.add_member(root, tip, SECTION, 2)
+    m.fix(root, ("uy", "uz", "rx"))
+    m.roller(tip, (np.cos(angle), np.sin(angle)))
+    m.add_ground_spring(tip, 2e6, (0.3, 1.0))
+    m.add_load(tip, 100.0, -300.0, 20.0)
+    return m
+
+
+def test_plans_whose_rails_differ_share_one_generated_kernel():
+    """Two frames whose rollers ride rails at other angles (the same constraint structure, other
+    coefficients, fem.batch_kernel.parametrize) share one generated kernel, and each batch equals
+    FrameModel.solve of its own models (reference: the single-model solver) to 1e-10."""
+    kernels = []
+    for angle in (0.2, 0.5):  # both rails nearer y than z: the same slave DOF
+        models = [inclined_cantilever(angle, s) for s in shifts(3, seed=4)[:, :2]]
+        plan = plan_batch(models[0])
+        coords = np.stack([np.asarray(m.nodes) for m in models])
+        loads = np.moveaxis(models[0].load_matrix().reshape(-1, 3, 1), 2, 0)
+        batch = solve_batch(plan, coords, loads)
+        for k, model in enumerate(models):
+            single = model.solve()
+            np.testing.assert_allclose(batch.displacement(1)[k], single.u[:, 1], rtol=1e-10,
+                                       atol=1e-12 * np.abs(single.u).max())
+        assert plan.coefficients  # the rail's direction cosines are parameters of the code
+        kernels.append(plan.kernel)
+    assert kernels[0] is kernels[1]

@@ -15,10 +15,11 @@ from fem.space.batch import ILL_CONDITIONED, MECHANISM, OK, plan_batch, solve_ba
 STEEL = dict(E=210e9, G=81e9)
 
 
-def tripod(p: dict, n_elements: int = 3, settle: float = 0.0) -> SpaceFrameModel:
+def tripod(p: dict, n_elements: int = 3, settle: float = 0.0, turn: float = 0.0) -> SpaceFrameModel:
     """Three clamped legs (members of n_elements), a platform node rigidly linked to one leg top,
-    to the second through a ball joint, to the third through a universal joint; a cross member,
-    a bent two-element bar, springs, a rotational spring and a bushing to the ground."""
+    to the second through a ball joint, to the third through a universal joint (its axes x and
+    y, the second tilted by ``turn`` rad about x); a cross member, a bent two-element bar, springs, a rotational
+    spring and a bushing to the ground."""
     leg = SpaceSection(A=4e-4, Iy=2e-8, Iz=3e-8, J=4e-8, Asy=3e-4, Asz=3e-4, **STEEL)
     taper = SpaceSection(A=(5e-4, 3e-4), Iy=(3e-8, 1e-8), Iz=(2e-8, 2e-8), J=(4e-8, 2e-8), **STEEL)
     m = SpaceFrameModel()
@@ -39,7 +40,7 @@ def tripod(p: dict, n_elements: int = 3, settle: float = 0.0) -> SpaceFrameModel
     m.rigid_link(c, ball)
     m.spherical(ball, top[1])
     m.rigid_link(c, cross)
-    m.universal(cross, top[2], (1.0, 0.0, 0.0), (0.0, 1.0, 0.0))
+    m.universal(cross, top[2], (1.0, 0.0, 0.0), (0.0, np.cos(turn), np.sin(turn)))
     m.add_spring(c, None, 3e5, direction=(0.2, 0.1, 1.0))
     m.add_spring(c, bend, 2e6, direction=np.subtract(p["bend"], p["c"]))
     m.add_rotational_spring(c, None, 4e3, axis=(0.0, 0.0, 1.0))
@@ -85,6 +86,29 @@ def test_batch_equals_single_model_solves_on_random_tripods(n_elements):
     # the retained coordinates alone give the same numbers
     again = solve_batch(plan, coords[:, plan.retained], F[:, plan.retained])
     assert np.array_equal(again.u, batch.u)
+
+
+def test_plans_whose_joint_axes_differ_share_one_generated_kernel():
+    """Two tripods whose universal joints turn about different axes (constraint coefficients
+    that are direction cosines: other values, the same structure) get one generated kernel and
+    factorization (compiled once per process, fem.batch_kernel.parametrize), and each batch still
+    equals fem.space.solve of its own models to 1e-12 -- the values are the plan's, not the
+    first plan's."""
+    points = random_points(3, seed=11)
+    plans, batches = [], []
+    for turn in (0.3, 0.6):  # both tilts leave z the largest component of the held normal
+        models = [tripod(p, 1, turn=turn) for p in points]
+        plan = plan_batch(models[0], loaded_nodes=[6])
+        F = loads_for(models[0])
+        batch = solve_batch(plan, np.array([m.nodes for m in models]), F)
+        for k, m in enumerate(models):
+            ref = m.solve(loads=F.reshape(2, -1).T).u[:, plan.retained]
+            assert np.abs(batch.u[k] - ref).max() <= 1e-12 * np.abs(ref).max()
+        plans.append(plan)
+        batches.append(batch)
+    assert plans[0].coefficients != plans[1].coefficients
+    assert plans[0].kernel is plans[1].kernel and plans[0].factor is plans[1].factor
+    assert np.abs(batches[0].u - batches[1].u).max() > 1e-3 * np.abs(batches[0].u).max()  # other axes, other answer
 
 
 def test_straight_chains_are_condensed_whatever_their_elements():

@@ -47,7 +47,7 @@ from numpy.typing import NDArray
 from ..batch import ILL_CONDITIONED, MECHANISM, OK, RetainedNodeResults, _dependency_order, refine_in_long_double
 from ..batch_chains import STRAIGHT_TOL, Chain, find_chains
 from ..batch_kernel import (ElementSpec, Factor, Kernel, compile_factor, compile_kernel, compile_solve, dense,
-                            elimination_order, reduce_constraints)
+                            elimination_order, parametrize, reduce_constraints)
 from ..checks import node_index, space_frame_model, whole
 from ..errors import IllConditionedError, MechanismError, ModelError
 from ..stability import (MODE_WEIGHT, PIVOT_TOL, ldl_soa, matvec_soa, pivot_ratios_of, pivot_ratios_soa,
@@ -166,6 +166,8 @@ class SpaceBatchPlan:
                                         ``condense`` nodes' at the very end: its trailing block is their
                                         static condensation)
     condense : tuple of int             nodes whose condensed stiffness :func:`solve_batch` returns
+    coefficients : tuple of float       the constraint coefficients the shared generated kernel reads
+                                        (:func:`fem.batch_kernel.parametrize`, ``geo["cf"]``)
     """
 
     template: object
@@ -183,6 +185,7 @@ class SpaceBatchPlan:
     factor: Factor = None
     solvers: dict = field(default_factory=dict, repr=False, compare=False)
     condense: tuple = ()
+    coefficients: tuple = ()
 
     @property
     def n_retained_dof(self) -> int:
@@ -243,7 +246,6 @@ def plan_batch(model, loaded_nodes=(), condense=()) -> SpaceBatchPlan:
             live = (K6 != 0) | (balanced_joint(K6, reference) != 0)
             specs.append(ElementSpec("link6", s, dofs, pattern=tuple((r, q) for r in range(6) for q in range(r, 6)
                                                                      if live[r, q])))
-    kernel = compile_kernel(rows, specs, len(masters), len(levers[0]), (), maps=MAPS)
     where = {int(d): k for k, d in enumerate(masters)}
     last = tuple(where[int(d)] for n in sorted(loaded) for d in _dofs(position, n) if int(d) in where)
     tail = [int(d) for n in condense for d in _dofs(position, n)]
@@ -252,11 +254,35 @@ def plan_batch(model, loaded_nodes=(), condense=()) -> SpaceBatchPlan:
         raise ModelError(f"plan_batch: condense: {', '.join(bad)} must have all six DOFs independent (not slaves of "
                          "a constraint)")
     last += tuple(where[d] for d in tail)
-    order = elimination_order(set(kernel.pattern), len(masters), last)
-    factor = compile_factor(set(kernel.pattern), order, len(masters) - len(tail) if tail else None)
+    shape, coefficients = parametrize(rows)
+    kernel, factor, solvers = compiled_topology(shape, specs, len(masters), len(levers[0]), last, len(tail))
     return SpaceBatchPlan(model, segments, retained, position, masters, rows, g_rows,
                           np.array(levers[0], dtype=int).reshape(-1, 3), links, reference, bool(np.any(g)), kernel,
-                          factor, condense=condense)
+                          factor, solvers, condense=condense, coefficients=coefficients)
+
+
+COMPILED_TOPOLOGIES = 32
+"""How many topologies' generated code a process keeps (:func:`compiled_topology`)."""
+_COMPILED: dict[str, tuple] = {}
+
+
+def compiled_topology(shape: list, specs: list, n_master: int, n_levers: int, last: tuple, n_tail: int):
+    """The generated assembly, factorization and (compiled on demand) substitutions of a space
+    topology, made once per process and shared by every plan of that topology: the key is all the
+    generated code reads -- the constraints' structure (``shape``, their values parametrized,
+    :func:`fem.batch_kernel.parametrize`), the element specs, the counts, the DOFs eliminated last
+    -- so a design study whose designs move the joints and change the sections compiles it once.
+    The :data:`COMPILED_TOPOLOGIES` most recent are kept (as fem.batch.compiled_kernels)."""
+    key = repr((shape, specs, n_master, n_levers, last, n_tail))
+    hit = _COMPILED.pop(key, None)
+    if hit is None:
+        kernel = compile_kernel(shape, specs, n_master, n_levers, (), maps=MAPS)
+        order = elimination_order(set(kernel.pattern), n_master, last)
+        hit = (kernel, compile_factor(set(kernel.pattern), order, n_master - n_tail if n_tail else None), {})
+        while len(_COMPILED) >= COMPILED_TOPOLOGIES:
+            _COMPILED.pop(next(iter(_COMPILED)))
+    _COMPILED[key] = hit  # most recent last
+    return hit
 
 
 def _constraint_terms(model, position: NDArray):
@@ -360,7 +386,7 @@ def _kernel_inputs(plan: SpaceBatchPlan, X: NDArray, balanced: bool):
     segments at once ((n_seg, n) arrays, one contiguous row per segment)."""
     pos, n = plan.node_position, X.shape[0]
     lev = [X[:, pos[s], c] - X[:, pos[m], c] for m, s, c in plan.levers]
-    geo, stiff = {}, {}
+    geo, stiff = {"cf": plan.coefficients}, {}
     if plan.segments:
         L, axes = segment_axes(plan, X)
         if balanced:
