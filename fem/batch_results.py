@@ -61,6 +61,17 @@ class ElementResults:
             self._q[e] = _times(_element_stiffness(self.plan, self._stiff, e), delta)
         return self._q[e]
 
+    def _axial_end_force(self, e: int) -> NDArray:
+        """(c, n) the axial component of chain element ``e``'s force: k00 times the axial
+        deformation where the axial part is uncoupled (a straight chain, k01 = k02 = 0), without
+        the shear and rotation rows; else the first row of :meth:`_element_force`."""
+        k = _element_stiffness(self.plan, self._stiff, e)[0]
+        if e in self._q or np.any(k[1]) or np.any(k[2]):
+            return self._element_force(e)[0]
+        el, geo = self.plan.elements[e], self._geo
+        v = [self._value(el.dofs[i]) for i in (0, 1, 3, 4)]
+        return k[0] * (geo[f"e0_{el.index}"] * (v[2] - v[0]) + geo[f"e1_{el.index}"] * (v[3] - v[1]))
+
     def _chain_element(self, chain: int) -> int:
         if not 0 <= int(chain) < len(self.plan.chains):
             raise ModelError(f"chain {chain} is not one of the plan's {len(self.plan.chains)} chains")
@@ -78,7 +89,7 @@ class ElementResults:
         e = self._chain_element(chain)
         if self._chunk.x_full is None or len(self.plan.chains[chain].nodes) == 2:
             # a straight chain's end elements run along its chord: the axial force is the chord's
-            return self._element_force(e)[0].T
+            return self._axial_end_force(e).T
         geo = self._geo
         d = _chain_directions(self.plan, self.plan.chains[chain], self._chunk, geo[f"e0_{chain}"], geo[f"e1_{chain}"])
         f = self.chain_end_forces(e)
