@@ -58,8 +58,22 @@ def eigvalsh3(S: ArrayLike) -> NDArray[np.float64]:
     S = np.asarray(S, dtype=float)
     if S.ndim != 3 or S.shape[1:] != (3, 3):
         raise ValueError(f"eigvalsh3 takes (n, 3, 3) matrices, got {S.shape}")
-    a, b, c = S[:, 0, 0], S[:, 1, 1], S[:, 2, 2]
-    d, e, f = S[:, 0, 1], S[:, 0, 2], S[:, 1, 2]
+    return np.stack(eigvalsh3_entries(S[:, 0, 0], S[:, 1, 1], S[:, 2, 2], S[:, 0, 1], S[:, 0, 2], S[:, 1, 2]), axis=1)
+
+
+def eigvalsh3_entries(a: ArrayLike, b: ArrayLike, c: ArrayLike, d: ArrayLike, e: ArrayLike,
+                      f: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """:func:`eigvalsh3` of the matrices [[a, d, e], [d, b, f], [e, f, c]] given entry by entry
+    (each (n,)): their eigenvalues (smallest, middle, largest), each (n,) -- without a (n, 3, 3)
+    array in or out.
+
+    Examples
+    --------
+    >>> [float(w[0]) for w in eigvalsh3_entries(*np.array([[2.0], [2], [5], [1], [0], [0]]))]
+    [1.0, 3.0, 5.0]
+    """
+    a, b, c, d, e, f = (np.asarray(x, dtype=float) for x in (a, b, c, d, e, f))
+    entries = (a, b, c, d, e, f)
     q = (a + b + c) / 3.0
     a0, b0, c0 = a - q, b - q, c - q
     p = np.sqrt((a0 * a0 + b0 * b0 + c0 * c0 + 2.0 * (d * d + e * e + f * f)) / 6.0)
@@ -72,17 +86,15 @@ def eigvalsh3(S: ArrayLike) -> NDArray[np.float64]:
         iso = q + sign * 2.0 * p * np.cos(phi)               # the isolated eigenvalue
         v = _null_vector(a - iso, b - iso, c - iso, d, e, f)
         u, w = _complement(v)
-        m00, m01, m11 = _quadratic(S, u, u), _quadratic(S, u, w), _quadratic(S, w, w)
+        m00, m01, m11 = _quadratic(entries, u, u), _quadratic(entries, u, w), _quadratic(entries, w, w)
         mean, half = 0.5 * (m00 + m11), np.hypot(0.5 * (m00 - m11), m01)
     low, high = mean - half, mean + half
     up = sign > 0
-    out = np.empty((len(S), 3))
-    out[:, 0] = np.where(up, low, iso)
-    out[:, 1] = np.where(up, high, low)
-    out[:, 2] = np.where(up, iso, high)
+    out = (np.where(up, low, iso), np.where(up, high, low), np.where(up, iso, high))
     flat = ~(p > 0)                                          # a multiple of the identity (or zero)
     if flat.any():
-        out[flat] = q[flat, None]
+        for column in out:
+            column[flat] = q[flat]
     return out
 
 
@@ -122,9 +134,9 @@ def _complement(v):
     return u, _cross(v, u)
 
 
-def _quadratic(S: NDArray, x, y) -> NDArray[np.float64]:
-    """x^T S y for each matrix (upper triangle of S read), x and y as component arrays."""
-    a, b, c = S[:, 0, 0], S[:, 1, 1], S[:, 2, 2]
-    d, e, f = S[:, 0, 1], S[:, 0, 2], S[:, 1, 2]
+def _quadratic(entries, x, y) -> NDArray[np.float64]:
+    """x^T S y for each matrix S given by its entries (a, b, c, d, e, f) (:func:`eigvalsh3_entries`),
+    x and y as component arrays."""
+    a, b, c, d, e, f = entries
     return (a * x[0] * y[0] + b * x[1] * y[1] + c * x[2] * y[2] + d * (x[0] * y[1] + x[1] * y[0])
             + e * (x[0] * y[2] + x[2] * y[0]) + f * (x[1] * y[2] + x[2] * y[1]))

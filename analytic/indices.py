@@ -44,7 +44,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from analytic.eig_closed import eigvalsh2, eigvalsh3
+from analytic.eig_closed import eigvalsh2, eigvalsh3, eigvalsh3_entries
 
 LOCAL = ("k_trans_min", "k_trans_max", "k_rot", "ellipse_major", "ellipse_minor",
          "ellipse_angle", "coupled_compliance", "worst_deflection", "worst_rotation", "kh_min", "kh_max",
@@ -208,7 +208,12 @@ def local_indices(C: ArrayLike, K: ArrayLike, force: float, moment: float, lengt
     """Every index of :data:`LOCAL`, each (n,), from C and K (n, 3, 3) under the specification
     (|f| <= force N, |m_x| <= moment N m) and the characteristic length (m); for a point
     platform, C and K (n, 2, 2), the indices of :data:`POINT_PLATFORM` only (a spatial machine's
-    6 x 6 are refused: :mod:`analytic.spatial.indices` has its indices)."""
+    6 x 6 are refused: :mod:`analytic.spatial.indices` has its indices).
+
+    Computed entry by entry on contiguous (n,) vectors -- the same operations, in the same
+    order, as :func:`compliance_ellipse`, :func:`worst_case` and :func:`homogenized_stiffness`
+    (so the same values, bit for bit), without their (n, 3, 3) temporaries or the
+    rotation-held ellipse no index reads."""
     for name, M in (("C", C), ("K", K)):
         if np.ndim(M) < 2 or np.shape(M)[-2:] not in ((2, 2), (3, 3)) or np.shape(M) != np.shape(C):
             raise ValueError(f"{name} must be (n, 3, 3) (y, z, phi) or (n, 2, 2) (y, z) like C, got {np.shape(M)}: "
@@ -217,16 +222,48 @@ def local_indices(C: ArrayLike, K: ArrayLike, force: float, moment: float, lengt
         return point_platform_indices(C, K, force)
     C = np.asarray(C, dtype=float).reshape(-1, 3, 3)
     K = np.asarray(K, dtype=float).reshape(-1, 3, 3)
-    e = compliance_ellipse(C)
-    with np.errstate(divide="ignore"):
-        k_min, k_max = 1.0 / e["major"], 1.0 / e["minor"]
-        k_rot = 1.0 / C[:, 2, 2]
-    dP, dphi = worst_case(C, force, moment)
-    kh_min, kh_max, kh_cond = homogenized_stiffness(K, length)
+    F, M = float(force), float(moment)
+    if F < 0 or M < 0:
+        raise ValueError("the specification's force and moment are magnitudes (>= 0)")
+    if not length > 0:
+        raise ValueError(f"the characteristic length must be > 0 m, got {length}")
+    a, d = _entry(C, 0, 0), _entry(C, 1, 1)
+    b = 0.5 * (C[:, 0, 1] + C[:, 1, 0])                  # C_tt, symmetrized as _sym2 does
+    c0, c1, C_pp = 0.5 * (C[:, 0, 2] + C[:, 2, 0]), 0.5 * (C[:, 1, 2] + C[:, 2, 1]), _entry(C, 2, 2)
+    mean, half = 0.5 * (a + d), np.hypot(0.5 * (a - d), b)
+    major, minor = mean + half, mean - half
+    angle = 0.5 * np.arctan2(2.0 * b, a - d)
+    angle = np.where(angle <= -0.5 * np.pi, angle + np.pi, angle)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        k_min, k_max, k_rot = 1.0 / major, 1.0 / minor, 1.0 / C_pp
+        coupled = (c0 * c0 + c1 * c1) / C_pp
+        c_norm = np.hypot(c0, c1)
+        rotation = F * c_norm + M * np.abs(C_pp)
+        if F == 0.0:
+            deflection = M * c_norm
+        elif M == 0.0:  # the largest singular value of C_tt (symmetric positive definite)
+            deflection = F * np.abs(major)
+        else:
+            deflection = worst_case(C, F, M)[0]
+        kh_min, kh_max, kh_cond = _homogenized(K, length)
     return {"k_trans_min": k_min, "k_trans_max": k_max, "k_rot": k_rot,
-            "ellipse_major": e["major"], "ellipse_minor": e["minor"], "ellipse_angle": e["angle"],
-            "coupled_compliance": e["coupled"], "worst_deflection": dP, "worst_rotation": dphi,
+            "ellipse_major": major, "ellipse_minor": minor, "ellipse_angle": angle,
+            "coupled_compliance": coupled, "worst_deflection": deflection, "worst_rotation": rotation,
             "kh_min": kh_min, "kh_max": kh_max, "kh_condition": kh_cond}
+
+
+def _entry(M: NDArray, i: int, j: int) -> NDArray[np.float64]:
+    """Entry (i, j) of (n, k, k) matrices as a contiguous (n,) vector."""
+    return np.ascontiguousarray(M[:, i, j])
+
+
+def _homogenized(K: NDArray, length: float) -> tuple[NDArray, NDArray, NDArray]:
+    """:func:`homogenized_stiffness` of (n, 3, 3) K entry by entry: K_h's entries are
+    (K_ij s_i) s_j symmetrized, s = (1, 1, 1/length), as the matrix product forms them."""
+    s = 1.0 / length
+    w = eigvalsh3_entries(_entry(K, 0, 0), _entry(K, 1, 1), (K[:, 2, 2] * s) * s, 0.5 * (K[:, 0, 1] + K[:, 1, 0]),
+                          0.5 * (K[:, 0, 2] * s + K[:, 2, 0] * s), 0.5 * (K[:, 1, 2] * s + K[:, 2, 1] * s))
+    return w[0], w[2], w[2] / w[0]
 
 
 def point_platform_indices(C: ArrayLike, K: ArrayLike, force: float) -> dict[str, NDArray]:

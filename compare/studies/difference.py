@@ -78,16 +78,50 @@ def relative_matrix_difference(analytic: NDArray, fem: NDArray) -> NDArray[np.fl
 def study_differences(analytic, fem, length: float) -> dict[str, NDArray[np.float64]]:
     """Every relative difference at every pose of two analyses (StiffnessAnalysis and
     FemAnalysis of the same poses): displacement (n, 3), joint_forces (n, 3), compliance (n,),
-    stiffness (n,), and their largest per pose, worst (n,)."""
-    out = {
-        "displacement": relative_displacement_difference(analytic.displacement, fem.displacement, length),
-        "joint_forces": relative_force_difference(analytic.joint_forces, fem.joint_forces),
-        "compliance": relative_matrix_difference(analytic.compliance, fem.compliance),
-        "stiffness": relative_matrix_difference(analytic.stiffness, fem.stiffness),
-    }
-    out["worst"] = np.max(np.column_stack([out["displacement"], out["joint_forces"], out["compliance"],
-                                           out["stiffness"]]), axis=1) if len(out["compliance"]) else np.zeros(0)
+    stiffness (n,), and their largest per pose, worst (n,) -- the values of
+    :func:`relative_displacement_difference`, :func:`relative_force_difference` and
+    :func:`relative_matrix_difference`, computed a column (an entry) at a time on (n,) vectors."""
+    a, f = np.atleast_2d(analytic.displacement), np.atleast_2d(fem.displacement)
+    out = {"displacement": _by_column(a, f, displacement_scales(a, length))}
+    a, f = np.atleast_2d(analytic.joint_forces), np.atleast_2d(fem.joint_forces)
+    largest = np.maximum(np.max(a), -np.min(a)) if a.size else 0.0   # max |F| (NaN where one is)
+    out["joint_forces"] = _by_column(a, f, np.full(a.shape[1], largest))
+    out["compliance"] = _matrix_difference(analytic.compliance, fem.compliance)
+    out["stiffness"] = _matrix_difference(analytic.stiffness, fem.stiffness)
+    if not len(out["compliance"]):
+        out["worst"] = np.zeros(0)
+        return out
+    worst = out["compliance"].copy()
+    for column in (*out["displacement"].T, *out["joint_forces"].T, out["stiffness"]):
+        np.maximum(worst, column, out=worst)             # NaN where any is: as np.max
+    out["worst"] = worst
     return out
+
+
+def _by_column(analytic: NDArray, fem: NDArray, scales: NDArray) -> NDArray[np.float64]:
+    """(n, m) |FE - analytic| of each column over its scale (:func:`_divide`'s rule)."""
+    out = np.empty(np.broadcast_shapes(np.shape(analytic), np.shape(fem)))
+    for j, scale in enumerate(np.asarray(scales, dtype=float).tolist()):
+        delta = np.abs(fem[:, j] - analytic[:, j])
+        out[:, j] = delta / scale if scale > 0 else np.where(delta == 0, 0.0, np.inf)
+    return out
+
+
+def _matrix_difference(analytic: NDArray, fem: NDArray) -> NDArray[np.float64]:
+    """:func:`relative_matrix_difference` of (n, k, k) matrices, k <= 3 entry by entry."""
+    a, f = np.asarray(analytic, dtype=float), np.asarray(fem, dtype=float)
+    if a.ndim != 3 or a.shape != f.shape or a.shape[-1] > 3 or not len(a):
+        return relative_matrix_difference(a, f)
+    delta, scale = None, None
+    for i in range(a.shape[1]):
+        for j in range(a.shape[2]):
+            d, s = np.abs(f[:, i, j] - a[:, i, j]), np.abs(a[:, i, j])
+            if delta is None:
+                delta, scale = d, s
+            else:
+                np.maximum(delta, d, out=delta)
+                np.maximum(scale, s, out=scale)
+    return _divide(delta, scale)
 
 
 def difference(analytic: dict[str, Any], fem: dict[str, Any], length: float) -> dict[str, Any]:

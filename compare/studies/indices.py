@@ -7,12 +7,14 @@ planar workspace map, the largest regular workspace (:mod:`compare.studies.regul
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from analytic import indices as planar
+from analytic.exact_sum import exact_sum
 from analytic.indices import DIRECTIONS, LOCAL
 from analytic.spatial import indices as spatial
 
@@ -123,13 +125,43 @@ def within_spec(case: Case, values: dict[str, NDArray]) -> NDArray[np.bool_]:
     return ok
 
 
-def sweep_local(result) -> dict[str, dict[str, NDArray]]:
+def sweep_local(result) -> dict[str, Mapping[str, NDArray]]:
     """{"analytic": {index: (n_points,)}, "fem": {...}} over every point of a sweep (NaN where
-    the point is invalid); "fem" only where the sweep ran the FE model."""
-    out = {"analytic": {k: result.full(v) for k, v in of_analysis(result.case, result.analytic).items()}}
+    the point is invalid); "fem" only where the sweep ran the FE model.  Each model's indices
+    are computed at the valid points only and spread to every point where they are read
+    (:class:`SpreadIndices`): :func:`global_indices` reads the valid points' as they are."""
+    out = {"analytic": SpreadIndices(of_analysis(result.case, result.analytic), result.valid)}
     if result.fem is not None:
-        out["fem"] = {k: result.full(v) for k, v in of_analysis(result.case, result.fem).items()}
+        out["fem"] = SpreadIndices(of_analysis(result.case, result.fem), result.valid)
     return out
+
+
+class SpreadIndices(Mapping):
+    """One model's local indices, index -> (n_points,) (NaN where the point is invalid), held as
+    their values at the valid points, ``compact`` (index -> (n_valid,), in point order): each
+    index is spread to every point the first time it is read, so a caller that needs only the
+    valid points (:func:`global_indices`) copies nothing."""
+
+    def __init__(self, compact: dict[str, NDArray], valid: NDArray[np.bool_]):
+        self.compact, self.valid = compact, valid
+        self._spread: dict[str, NDArray] = {}
+
+    def __getitem__(self, name: str) -> NDArray[np.float64]:
+        if name not in self._spread:
+            values = np.asarray(self.compact[name], dtype=float)
+            out = np.full((len(self.valid),) + values.shape[1:], np.nan)
+            out[self.valid] = values
+            self._spread[name] = out
+        return self._spread[name]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.compact
+
+    def __iter__(self):
+        return iter(self.compact)
+
+    def __len__(self) -> int:
+        return len(self.compact)
 
 
 def _clean(value: float) -> float:
@@ -138,7 +170,9 @@ def _clean(value: float) -> float:
 
 
 def _fsum_mean(values: NDArray) -> float:
-    return math.fsum(values.tolist()) / len(values)  # exactly rounded: the same in any point order
+    """The mean of the values, their sum correctly rounded (:func:`analytic.exact_sum.exact_sum`,
+    ``math.fsum``'s value): the same in any point order."""
+    return exact_sum(values) / len(values)
 
 
 def _extreme(values: NDArray, poses: NDArray, pick: str) -> tuple[float, int]:
@@ -146,10 +180,37 @@ def _extreme(values: NDArray, poses: NDArray, pick: str) -> tuple[float, int]:
     (x, y, z, rx, ry, rz for a spatial machine) among equal values, so that the point order of
     the study does not matter."""
     finite = np.flatnonzero(np.isfinite(values))
-    target = values[finite].min() if pick == "min" else values[finite].max()
-    ties = finite[values[finite] == target]
-    order = np.lexsort(poses[ties].T[::-1])
-    return float(target), int(ties[order[0]])
+    i = _first(values[finite], poses[finite], pick)
+    return float(values[finite[i]]), int(finite[i])
+
+
+def _first(values: NDArray, poses: NDArray, pick: str, ordered: bool = False) -> int:
+    """The position of the min or max of finite ``values`` (n,), the first in the order of its
+    ``poses`` (n, k) -- lexicographic, by the first column first -- among equal values
+    (``ordered``: the poses are in that order already, so the first is numpy's)."""
+    i = int(np.argmin(values) if pick == "min" else np.argmax(values))
+    if ordered:
+        return i
+    ties = values == values[i]
+    if np.count_nonzero(ties) > 1:  # equal values (a symmetric map): the order of the points decides
+        ties = np.flatnonzero(ties)
+        i = int(ties[np.lexsort(poses[ties].T[::-1])[0]])
+    return i
+
+
+def _in_order(poses: NDArray) -> bool:
+    """Whether the rows of ``poses`` (n, k) are in lexicographic order (first column first; a
+    grid's points are): each row not before the one above it."""
+    if len(poses) < 2:
+        return True
+    after = np.zeros(len(poses) - 1, dtype=bool)         # decided: strictly after the row above
+    tied = np.ones(len(poses) - 1, dtype=bool)           # equal so far
+    for k in range(poses.shape[1]):
+        column = poses[:, k]
+        step = column[1:] - column[:-1]
+        after |= tied & (step > 0)
+        tied &= step == 0
+    return bool(np.all(after | tied))
 
 
 def _at(pose: NDArray, spatial_: bool) -> list[float]:
@@ -158,51 +219,97 @@ def _at(pose: NDArray, spatial_: bool) -> list[float]:
     return [_clean(v) for v in (pose[:6] if spatial_ else pose[:2])]
 
 
+def _valid_values(values: Mapping[str, NDArray], valid: NDArray[np.bool_]) -> Mapping[str, NDArray]:
+    """A model's local indices at the valid points: a :class:`SpreadIndices`' own of the same
+    points as they are, else each index read at ``valid``."""
+    if isinstance(values, SpreadIndices) and (values.valid is valid or np.array_equal(values.valid, valid)):
+        return values.compact
+    return _Masked(values, valid)
+
+
+class _Masked(Mapping):
+    """``values[name][valid]`` read on demand."""
+
+    def __init__(self, values: Mapping[str, NDArray], valid: NDArray[np.bool_]):
+        self.values, self.valid = values, valid
+
+    def __getitem__(self, name: str) -> NDArray:
+        return np.asarray(self.values[name])[self.valid]
+
+    def __iter__(self):
+        return iter(self.values)
+
+    def __len__(self) -> int:
+        return len(self.values)
+
+
+def _statistics(v: NDArray, poses: NDArray, ordered: bool) -> dict[str, tuple[float, int | None]] | None:
+    """{"mean": (value, None), "min": (value, point), "max": (value, point)} of the finite
+    values of ``v`` (n_valid,) at ``poses`` (n_valid, k) -- their positions in ``v`` --, or None
+    where none is finite (``ordered``: :func:`_first`)."""
+    finite = np.isfinite(v)
+    if finite.all():
+        where, w = None, v
+    else:
+        where = np.flatnonzero(finite)
+        if not where.size:
+            return None
+        w = v[where]
+    p = poses if where is None else poses[where]
+    out: dict[str, tuple[float, int | None]] = {}
+    for pick in ("min", "max"):
+        i = _first(w, p, pick, ordered)
+        out[pick] = (float(w[i]), i if where is None else int(where[i]))
+    out["mean"] = (exact_sum(w, bounds=(out["min"][0], out["max"][0])) / len(w), None)
+    return out
+
+
 def global_indices(result, local: dict[str, dict[str, NDArray]] | None = None) -> dict[str, Any]:
     """JSON ``indices``: ``{"<stat>_<index>": {"analytic", "fem", "relative_difference", "unit",
     "at": [y, z], "fem_at": [y, z]}}`` over the valid points, and ``fraction_within_spec``
     (``at``: [x, y, z, rx, ry, rz] for a spatial machine).
     ``relative_difference``: |FE - analytic| over the largest |analytic value| of the index in
     the study; ``at``: the point of the extreme (None for a mean), the first in (y, z, phi) order
-    among equal values."""
+    among equal values.  Each index of each model in one pass over its valid points: the mean's
+    sum correctly rounded (the same in any point order), the extremes by argmin/argmax with the
+    poses' order deciding among equal values."""
     local = sweep_local(result) if local is None else local
-    poses = result.poses
     out: dict[str, Any] = {}
-    valid = result.valid
+    valid = np.asarray(result.valid, dtype=bool)
     if not valid.any():
         return out
+    points = np.flatnonzero(valid)
+    poses = np.asarray(result.poses)[points]
     spatial_ = is_spatial(result.case)
+    at_valid = {model: _valid_values(values, valid) for model, values in local.items()}
+    ordered = _in_order(poses)  # a grid's points: numpy's first extreme is the first in (y, z, phi) order
     for name in (name for name in global_names(result.case) if name in local["analytic"]):
+        found = {model: _statistics(np.asarray(values[name], dtype=float), poses, ordered)
+                 for model, values in at_valid.items()}
         # the scale of the index over the study: a difference relative to it (as for the
         # deflections, docs/cli.md, "JSON output"), so that an index zero by symmetry somewhere does
         # not divide rounding by almost nothing
-        a_all = local["analytic"][name][valid]
-        a_all = a_all[np.isfinite(a_all)]
-        scale = float(np.max(np.abs(a_all))) if a_all.size else math.nan
+        a_found = found["analytic"]
+        scale = max(a_found["max"][0], -a_found["min"][0]) if a_found else math.nan
         for stat in STATS:
             entry: dict[str, Any] = {"unit": UNITS[name]}
-            for model, values in local.items():
-                v = values[name]
-                finite = valid & np.isfinite(v)
-                if not finite.any():
+            for model, stats in found.items():
+                if stats is None:
                     entry[model] = None
                     continue
-                if stat == "mean":
-                    entry[model] = _fsum_mean(v[finite])
-                    entry["at" if model == "analytic" else "fem_at"] = None
-                else:
-                    value, i = _extreme(np.where(finite, v, np.nan), poses, stat)
-                    entry[model] = value
-                    entry["at" if model == "analytic" else "fem_at"] = _at(poses[i], spatial_)
+                value, i = stats[stat]
+                entry[model] = value
+                entry["at" if model == "analytic" else "fem_at"] = None if i is None else _at(poses[i], spatial_)
             a, f = entry.get("analytic"), entry.get("fem")
             entry["relative_difference"] = (abs(f - a) / scale if a is not None and f is not None and scale > 0
                                             and math.isfinite(a) and math.isfinite(f) else None)
             out[f"{stat}_{name}"] = entry
     entry = {"unit": "-"}
-    for model, values in local.items():
-        meets = valid & within_spec(result.case, values)
-        entry[model] = float(meets.sum() / valid.sum())
-        entry[f"{model}_of_all_points"] = float(meets.sum() / len(valid))
+    n_valid = len(points)
+    for model, values in at_valid.items():
+        meets = int(np.count_nonzero(within_spec(result.case, values)))
+        entry[model] = meets / n_valid
+        entry[f"{model}_of_all_points"] = meets / len(valid)
     entry["at"] = None
     entry["relative_difference"] = (abs(entry["fem"] - entry["analytic"]) / entry["analytic"]
                                     if "fem" in entry and entry["analytic"] else None)
