@@ -1,27 +1,29 @@
 """Correctly rounded sums of many floats, vectorized over the floats: the value ``math.fsum``
-gives, bit for bit, so that a mean does not depend on the order of its points -- at ~25 us for
+gives, bit for bit, so that a mean does not depend on the order of its points -- ~25 us for
 8,200 points where ``math.fsum`` of ``tolist()`` takes ~300 us.
 
-The rows are split without error into slices of fixed precision (Rump, Ogita & Oishi,
-"Accurate floating-point summation part I: faithful rounding", SIAM J. Sci. Comput. 31 (2008)
-189, Algorithm 3.2, ExtractVector): with sigma = 2^M ufp(max |p|), 2^M >= 2 (n + 1) (ufp: the
-largest power of 2 not above its argument),
+The values are split without error into slices of fixed precision, the extraction step of Rump,
+Ogita & Oishi ("Accurate floating-point summation part I: faithful rounding", SIAM J. Sci.
+Comput. 31 (2008) 189): with sigma = 2^M ufp(max |p|) and 2^M >= 2 (n + 1) (ufp: the largest
+power of 2 not above its argument),
 
     q = (sigma + p) - sigma,    p <- p - q,
 
 both exact in round-to-nearest: every q is a multiple of eps sigma (eps = 2^-53) and every
 partial sum of the n values q stays within sigma, so ``sum(q)`` is exact in whatever order numpy
 adds them; the remainders p are the rounding errors of sigma + p, at most eps sigma.  Each pass
-takes 53 - M bits of every value (39 for 8,200 points); the passes stop where no remainder is
-left, and the row's exact sum is then the few partial sums' exact total, rounded once by
-``math.fsum``.  Most rows -- one sign, their exponents within 53 - 2M of each other -- take one
-pass: their remainders then add without error as they are, and the two exact sums are rounded
-once by their addition.
+takes 53 - M bits of every value (38 for 8,200 points); the passes stop where no remainder is
+left, and the exact sum is then the few partial sums' total, rounded once by ``math.fsum``.
+Values of one sign whose exponents lie within 53 - 2M of each other (23 for 8,200 points: a
+spread of up to ~4e6) take one pass: their remainders, multiples of the smallest value's unit,
+then add without error as they are, and the two exact sums are rounded once by their addition.
+Values near the largest float (sigma would overflow), or not finite, go to ``math.fsum`` as they
+are (which raises on an overflow or inf - inf, as before).
 
-A row at a time: each pass's temporaries are then one row long (8,200 points: 64 KiB, reused by
-the allocator), where a (k, n) block of them is fresh memory each time (1.4 MiB for 22 rows: its
-page faults cost 4x the arithmetic on this project's 2-core AMD EPYC VM).  A row whose sigma would overflow (values near the largest float) is summed by
-``math.fsum`` directly.
+:func:`exact_sums` takes (k, n) rows a row at a time: a pass's temporaries are then one row long
+(8,200 points: 64 KiB, reused by the allocator), where a (k, n) block of them is fresh memory
+each time -- 22 rows of 8,200 points at once took 2.1 ms, a row at a time 0.55 ms, on this
+project's 2-core AMD EPYC VM (the page faults of fresh memory cost more than the arithmetic).
 
 Examples
 --------

@@ -169,21 +169,6 @@ def _clean(value: float) -> float:
     return float(f"{float(value):.12g}") + 0.0
 
 
-def _fsum_mean(values: NDArray) -> float:
-    """The mean of the values, their sum correctly rounded (:func:`analytic.exact_sum.exact_sum`,
-    ``math.fsum``'s value): the same in any point order."""
-    return exact_sum(values) / len(values)
-
-
-def _extreme(values: NDArray, poses: NDArray, pick: str) -> tuple[float, int]:
-    """The min or max of the finite values and its point -- the first in (y, z, phi) order
-    (x, y, z, rx, ry, rz for a spatial machine) among equal values, so that the point order of
-    the study does not matter."""
-    finite = np.flatnonzero(np.isfinite(values))
-    i = _first(values[finite], poses[finite], pick)
-    return float(values[finite[i]]), int(finite[i])
-
-
 def _first(values: NDArray, poses: NDArray, pick: str, ordered: bool = False) -> int:
     """The position of the min or max of finite ``values`` (n,), the first in the order of its
     ``poses`` (n, k) -- lexicographic, by the first column first -- among equal values
@@ -260,6 +245,7 @@ def _statistics(v: NDArray, poses: NDArray, ordered: bool) -> dict[str, tuple[fl
     for pick in ("min", "max"):
         i = _first(w, p, pick, ordered)
         out[pick] = (float(w[i]), i if where is None else int(where[i]))
+    # correctly rounded (math.fsum's value): the same float in any point order
     out["mean"] = (exact_sum(w, bounds=(out["min"][0], out["max"][0])) / len(w), None)
     return out
 
