@@ -192,7 +192,8 @@ def _in_order(poses: NDArray) -> bool:
     tied = np.ones(len(poses) - 1, dtype=bool)           # equal so far
     for k in range(poses.shape[1]):
         column = poses[:, k]
-        step = column[1:] - column[:-1]
+        with np.errstate(invalid="ignore"):  # a NaN coordinate: neither after nor tied, so not in order
+            step = column[1:] - column[:-1]
         after |= tied & (step > 0)
         tied &= step == 0
     return bool(np.all(after | tied))
