@@ -72,9 +72,10 @@ def exact_sum(values: ArrayLike, bounds: tuple[float, float] | None = None) -> f
         e_high = math.frexp(max(abs(high), abs(low)))[1]
         e_low = math.frexp(min(abs(high), abs(low)))[1]
         if e_high - e_low <= 53 - 2 * bits:  # one pass; the remainders' sum is exact as it is
-            q = x + math.ldexp(0.5, bits + e_high)       # sigma = 2^M ufp(largest)
-            q -= math.ldexp(0.5, bits + e_high)          # exact: a multiple of eps sigma
-            return float(np.sum(q) + np.sum(x - q))      # |partial sums| <= 2^52 units: exact
+            sigma = math.ldexp(0.5, bits + e_high)       # 2^M ufp(largest)
+            q = x + sigma
+            q -= sigma                                   # exact: a multiple of eps sigma
+            return float(q.sum() + (x - q).sum())        # |partial sums| <= 2^52 units: exact
     parts: list[float] = []
     p = x.copy()
     while largest >= _FLOOR:
@@ -82,7 +83,7 @@ def exact_sum(values: ArrayLike, bounds: tuple[float, float] | None = None) -> f
         q = p + sigma
         q -= sigma                                       # exact: a multiple of eps sigma
         p -= q                                           # exact: the rounding error of sigma + p
-        parts.append(float(np.sum(q)))                   # exact in any order: |partial sums| <= sigma
+        parts.append(float(q.sum()))                     # exact in any order: |partial sums| <= sigma
         largest = max(float(p.max()), -float(p.min()))
     return math.fsum(parts + (p.tolist() if largest > 0.0 else []))
 

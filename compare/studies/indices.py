@@ -173,7 +173,7 @@ def _first(values: NDArray, poses: NDArray, pick: str, ordered: bool = False) ->
     """The position of the min or max of finite ``values`` (n,), the first in the order of its
     ``poses`` (n, k) -- lexicographic, by the first column first -- among equal values
     (``ordered``: the poses are in that order already, so the first is numpy's)."""
-    i = int(np.argmin(values) if pick == "min" else np.argmax(values))
+    i = int(values.argmin() if pick == "min" else values.argmax())
     if ordered:
         return i
     ties = values == values[i]
