@@ -567,7 +567,7 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
             for key, value in block.items():
                 if key not in parts:
                     parts[key] = np.empty((n,) + value.shape[1:])
-                parts[key][where[start:stop]] = value
+                parts[key][slice(start, stop) if len(where) == n else where[start:stop]] = value  # one topology: a slice
             if progress is not None:
                 progress(stop - start)
     return FemAnalysis(displacement=parts["d"], compliance=parts["C"], stiffness=parts["K"], joint_forces=parts["F"],
