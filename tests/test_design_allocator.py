@@ -24,3 +24,14 @@ def test_the_users_malloc_variables_win(monkeypatch, name):
     monkeypatch.setenv(name, "1048576")
     monkeypatch.setattr(allocator, "_state", {})
     assert allocator.keep_freed_memory() is False
+
+
+@pytest.mark.skipif(platform.system() != "Linux" or platform.libc_ver()[0] != "glibc", reason="glibc only")
+def test_dasks_nanny_default_is_not_the_users_choice(monkeypatch):
+    """Dask's nanny puts MALLOC_TRIM_THRESHOLD_=65536 in every worker's environment by default
+    (distributed.yaml, nanny.pre-spawn-environ): that worker is tuned all the same."""
+    for name in allocator.USER_VARIABLES:
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setenv("MALLOC_TRIM_THRESHOLD_", "65536")
+    monkeypatch.setattr(allocator, "_state", {})
+    assert allocator.keep_freed_memory() is True

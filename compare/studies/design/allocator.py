@@ -13,7 +13,10 @@ the heap and its freed memory is reused.  The process's peak memory does not gro
 holds no more than the largest design needed); arrays above 64 MB are mapped as before.
 
 Only on glibc (Linux); nowhere else, and never where the user set glibc's own ``MALLOC_*_``
-variables for the process (those win).
+variables for the process (those win) -- except Dask's nanny's own default,
+``MALLOC_TRIM_THRESHOLD_=65536`` (distributed.nanny.pre-spawn-environ), which every worker it
+spawns gets unless told otherwise: that is overridden (a worker started with another value
+keeps it).
 """
 from __future__ import annotations
 
@@ -23,6 +26,8 @@ MMAP_THRESHOLD_MB, TRIM_THRESHOLD_MB, TOP_PAD_MB = 64, 128, 16
 """The settings (MB) :func:`keep_freed_memory` gives glibc's allocator."""
 _M_TRIM_THRESHOLD, _M_TOP_PAD, _M_MMAP_THRESHOLD = -1, -2, -3  # glibc's mallopt parameters (malloc.h)
 USER_VARIABLES = ("MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_TOP_PAD_")
+DASK_DEFAULTS = {"MALLOC_TRIM_THRESHOLD_": "65536"}
+"""What Dask's nanny sets in its workers' environment by default (not a choice of the user's)."""
 _state: dict[str, bool] = {}
 
 
@@ -35,7 +40,7 @@ def keep_freed_memory() -> bool:
 
 
 def _tune() -> bool:
-    if any(name in os.environ for name in USER_VARIABLES):
+    if any(name in os.environ and os.environ[name] != DASK_DEFAULTS.get(name) for name in USER_VARIABLES):
         return False
     import platform
 
