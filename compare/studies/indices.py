@@ -341,7 +341,7 @@ def regular_workspace(result, local: dict[str, dict[str, NDArray]] | None = None
     square (refined with its predicate, certified against every refusal of the tool, the
     margins and the spec; ``bounded_by``: the limit met just beyond), the FE model's sizes at the
     same centres, the grid estimates and the resolution."""
-    from compare.studies.regular_workspace import Hole, Refiner, largest_regions
+    from compare.studies.regular_workspace import Hole, Refiner, largest_regions, sizes_confirmed, verdict_in_chunks
 
     case = result.case
     if is_spatial(case):  # the planar search runs on (y, z) at one phi: never on a spatial map
@@ -352,7 +352,7 @@ def regular_workspace(result, local: dict[str, dict[str, NDArray]] | None = None
     shape = (len(y), len(z))
     holes = tuple(Hole(centre, radius, "serial singularity") for centre, radius in machine_of(case).serial_holes(phi))
     analytic = predicate(case, phi, "analytic")
-    grid = analytic(result.poses[:, :2])
+    grid = verdict_in_chunks(analytic, result.poses[:, :2])
     ok = grid.reason == 0
     found = largest_regions(y, z, ok.reshape(shape), analytic, side=grid.side.reshape(shape), holes=holes,
                             names=LIMITS)
@@ -368,21 +368,28 @@ def regular_workspace(result, local: dict[str, dict[str, NDArray]] | None = None
         fe_ok = result.valid & margins & within_spec(case, local["fem"])
         out["fem_grid_agrees"] = bool(np.array_equal(fe_ok, ok))
         res = found["resolution"]
-        refiner = Refiner("circle", predicate(case, phi, "fem"), (np.array([y[0], z[0]]), np.array([y[-1], z[-1]])),
-                          res["sampling"], res["size_tolerance"], holes, LIMITS)
-        for name, key in (("circle", "radius"), ("square", "side")):
-            region = found[name]
-            if region.size <= 0:
-                out[name]["fem"] = 0.0
-                continue
-            refiner.shape = name
-            # the FE model's size at the same centre.  Where its grid verdict is the analytic
-            # one's, the interior is settled on the grid: check the band of the last grid step
-            # below the analytic size and one tolerance above it -- valid and invalid, the two
-            # sizes agree to the tolerance; else bisect with the FE model over the whole shape
+        bounds = (np.array([y[0], z[0]]), np.array([y[-1], z[-1]]))
+        fem = predicate(case, phi, "fem")
+        # the FE model's size at the same centre.  Where its grid verdict is the analytic one's,
+        # the interior is settled on the grid: check the band of the last grid step below the
+        # analytic size and one tolerance above it -- valid and invalid, the two sizes agree to
+        # the tolerance; else bisect with the FE model over the whole shape.  Both shapes' checks
+        # in one FE call (sizes_confirmed)
+        shapes = [name for name in ("circle", "square") if found[name].size > 0]
+        regions = []
+        for name in shapes:
             step = (1.0 if name == "circle" else 2.0) * min(res["grid_step"])
-            inner = max(region.size - step, 0.0) if out["fem_grid_agrees"] else 0.0
-            out[name]["fem"] = refiner.size_near(np.array(region.centre), region.size, inner)
+            inner = max(found[name].size - step, 0.0) if out["fem_grid_agrees"] else 0.0
+            regions.append((found[name], inner))
+        confirmed = sizes_confirmed(fem, regions, bounds, res["sampling"], res["size_tolerance"], holes, LIMITS) \
+            if regions else []
+        for name in ("circle", "square"):
+            out[name]["fem"] = 0.0
+        for name, size in zip(shapes, confirmed):
+            if size is None:
+                refiner = Refiner(name, fem, bounds, res["sampling"], res["size_tolerance"], holes, LIMITS)
+                size = refiner.size_at(np.array(found[name].centre), found[name].size)
+            out[name]["fem"] = float(size)
     return out
 
 

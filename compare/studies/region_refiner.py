@@ -192,6 +192,19 @@ class Refiner:
             start += len(g)
         return out
 
+    def fits_coarse_first(self, bands: list[tuple[NDArray, float, float]], factor: int = 4) -> list[bool]:
+        """:meth:`fits_many`, the bands sampled ``factor`` times more coarsely first: a band
+        with an invalid coarse sample does not fit (most trials of a search); only the others are
+        sampled at the spacing (two predicate calls at most)."""
+        coarse = self.like(factor * self.spacing)
+        first = coarse.fits_many(bands)
+        self.evaluations += coarse.evaluations
+        again = [k for k, ok in enumerate(first) if ok]
+        out = [False] * len(bands)
+        for k, ok in zip(again, self.fits_many([bands[k] for k in again]) if again else []):
+            out[k] = ok
+        return out
+
     def narrow(self, centre: NDArray, lo: float, hi: float, ways: int = 8) -> float:
         """The largest verified size in [lo, hi] (lo verified, hi not): ``ways``-ary search, each
         step dividing the interval by ``ways``.  A step needs the bands up to the first invalid
@@ -234,13 +247,13 @@ class Refiner:
         return float(self.size_at(centre, size))
 
     def finalize(self, centre: NDArray, size: float, factor: int = 8) -> float:
-        """Check the outer band of the found shape (one sampling step deep) at ``factor`` times
-        the sampling density -- an invalid corner poking in between the sampled points is found
-        there -- and bisect the size down where it fails."""
+        """Check the outer ring of the found shape at ``factor`` times the sampling density -- an
+        invalid corner poking in between the sampled points from beyond crosses it -- and where
+        it fails bisect the size down in the band one sampling step deep, at that density."""
         fine = self.like(self.spacing / factor)
         depth = self.spacing if self.shape == "circle" else 2.0 * self.spacing
         lo = max(size - depth, 0.0)
-        if size <= 0 or fine.fits(centre, lo, size):
+        if size <= 0 or fine.fits(centre, size * (1.0 - 1e-12), size):  # its outer ring
             self.evaluations += fine.evaluations
             return size
         # the violation lies in the outer band; inside it the coarse sampling verified
@@ -257,15 +270,15 @@ class Refiner:
                                                     (diagonal, diagonal), (diagonal, -diagonal),
                                                     (-diagonal, diagonal), (-diagonal, -diagonal))]
             # the shape of size - shift about a trial centre lies inside the verified one about the
-            # current centre: only the band beyond it needs checking; all trials in one call
-            inner = max(size - (step if self.shape == "circle" else 2.0 * np.sqrt(2.0) * step), 0.0)
-            fits = self.fits_many([(t, inner if size > 0 else 0.0, size) for t in trials])
+            # current centre: only the band beyond it needs checking.  All trials in one call, to
+            # the size one resolution larger: a trial gains only where that fits
+            # (a square moved by at most ``step`` along each axis: its side less 2 step inside)
+            inner = max(size - (step if self.shape == "circle" else 2.0 * step), 0.0)
+            larger = size + self.resolution
+            fits = self.fits_coarse_first([(t, inner if size > 0 else 0.0, larger) for t in trials])
             for trial, fit in zip(trials, fits):
-                if not fit:
-                    continue  # the current size does not fit there: no gain
-                grown = self.size_at(trial, size + 2 * step, lo=size)
-                if grown > size + self.resolution:
-                    centre, size, moved = trial, grown, True
+                if fit:  # the first that gains: the size there, from the one verified
+                    centre, size, moved = trial, self.size_at(trial, size + 2 * step, lo=larger), True
                     break
             if not moved:
                 step *= 0.5

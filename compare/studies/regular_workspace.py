@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from compare.studies.region_refiner import Hole, Predicate, Refiner, Verdict, ring_sagitta
+from compare.studies.region_refiner import Hole, Predicate, Refiner, Verdict, ring_sagitta, verdict_of
 
 __all__ = ["Hole", "Predicate", "Region", "Verdict", "grid_of", "largest_regions"]
 
@@ -204,19 +204,26 @@ def largest_regions(y: NDArray, z: NDArray, valid: NDArray, predicate: Predicate
             out[shape] = Region(shape, (float(y[i]), float(z[j])), out["grid"][shape])
             continue
         refiner = Refiner(shape, predicate, bounds, spacing, tolerance, holes, names)
-        out[shape] = _refine(refiner, [np.array([y[i], z[j]]) for i, j in picks], [float(sizes[i, j]) for i, j in picks], h)
+        step = coarse if shape == "circle" else 2.0 * coarse  # the grid's certainty, in sizes
+        starts = [(np.array([y[i], z[j]]), float(sizes[i, j]), None if side is None else int(side[i, j])) for i, j in picks]
+        out[shape] = _refine(refiner, starts, step, h)
         out["resolution"].setdefault("evaluations", 0)
         out["resolution"]["evaluations"] += refiner.evaluations
     return out
 
 
-def _refine(refiner: Refiner, centres: list[NDArray], sizes: list[float], h: float) -> Region:
-    """The best region from candidate centres (grid sizes ``sizes``): the size at each, the
-    pattern search from the best, the fine check of its outer band, a guard against a
-    half-plane cutting a circle between two samples of its outer ring, the limit just beyond."""
+def _refine(refiner: Refiner, starts: list[tuple[NDArray, float, int | None]], step: float, h: float) -> Region:
+    """The best region from candidate centres (centre, grid size, side there -- None where the
+    grid has no sides): the size at each, bisected with the predicate between the grid's
+    certified size (``step`` less than its grid size) and its upper bound (``step`` more), a
+    candidate whose upper bound cannot beat the best found skipped; the pattern search from the
+    best; the fine check of its outer ring, a guard against a half-plane cutting a circle
+    between two samples of its outer ring, the limit just beyond."""
     best = None
-    for centre, grid_size in zip(centres, sizes):
-        size = refiner.size_at(centre, grid_size)
+    for centre, grid_size, side in starts:
+        if best is not None and grid_size + step <= best[1]:
+            continue  # nearest uncertified grid point + one step: no larger shape about it
+        size = _size_from_grid(refiner, centre, grid_size, side, step)
         if best is None or size > best[1]:
             best = (centre, size, refiner.side)
     centre, size, refiner.side = best
@@ -228,6 +235,60 @@ def _refine(refiner: Refiner, centres: list[NDArray], sizes: list[float], h: flo
         centre, final = fine.search(centre, final, min(refiner.spacing, max(4.0 * (size - final), refiner.tolerance)))
     if refiner.shape == "circle":
         final = max(final - 2.0 * ring_sagitta(final, fine.spacing), 0.0)
-    bounded_by = fine.limit_at(centre, final, fine.spacing) if final > 0 else None
+    bounded_by = None
+    if final > 0:  # named from rings at the sampling spacing first, finer only where they find nothing
+        bounded_by = refiner.limit_at(centre, final, refiner.spacing) or fine.limit_at(centre, final, fine.spacing)
     refiner.evaluations += fine.evaluations
     return Region(refiner.shape, (float(centre[0]), float(centre[1])), float(final), bounded_by)
+
+
+def _size_from_grid(refiner: Refiner, centre: NDArray, grid_size: float, side: int | None, step: float) -> float:
+    """The size at a grid centre: every grid point of the shape of ``grid_size`` - ``step`` is
+    certified valid, on one side (:func:`certified_grid`): that shape counts as verified at the
+    grid step, and only the band beyond it, up to ``grid_size`` + ``step``, is bisected with the
+    predicate (:meth:`Refiner.size_at`).  Without the grid's sides, or where the grid certifies
+    nothing, the centre anchors the side (the whole shape sampled)."""
+    inner = grid_size - step
+    if side is None or inner <= 0:
+        return refiner.size_at(centre, grid_size + step)
+    refiner.side = side
+    return refiner.size_at(centre, grid_size + step, lo=inner)
+
+
+def sizes_confirmed(predicate: Predicate, regions: list[tuple[Region, float]], bounds: tuple[NDArray, NDArray],
+                    spacing: float, tolerance: float, holes: tuple[Hole, ...] = (),
+                    names: tuple[str, ...] = ("invalid",)) -> list[float | None]:
+    """Another model's sizes of ``regions`` at their centres where it confirms them, all in one
+    predicate call (:meth:`Refiner.size_near` for many): per (region, inner size), the region's
+    own size where the other model holds the centre and the band inner < size <= the region's
+    (sampled at ``spacing``, on the centre's side) and not the band one ``tolerance`` beyond
+    (an invalid sample, another side or an exact limit there), else None (bisect afresh)."""
+    refiners, groups, parts = [], [], []
+    for region, inner in regions:
+        refiner = Refiner(region.shape, predicate, bounds, spacing, tolerance, holes, names)
+        centre, size = np.asarray(region.centre, dtype=float), float(region.size)
+        held = refiner.band(centre, inner, size) if size > inner else np.zeros((0, 2))
+        beyond = refiner.band(centre, size, size + tolerance)
+        refiners.append(refiner)
+        parts.append((len(held), len(beyond)))
+        groups += [centre[None, :], held, beyond]
+    verdict = verdict_of(predicate(np.concatenate(groups)))
+    out, start = [], 0
+    for (region, _), refiner, (n_held, n_beyond) in zip(regions, refiners, parts):
+        reason = verdict.reason[start:start + 1 + n_held + n_beyond]
+        side = verdict.side[start:start + 1 + n_held + n_beyond]
+        start += 1 + n_held + n_beyond
+        good = (reason == 0) & (side == side[0])
+        centre, size = np.asarray(region.centre, dtype=float), float(region.size)
+        held = bool(np.all(good[:1 + n_held])) and refiner.geometry(centre, size) is None
+        refused = refiner.geometry(centre, size + tolerance) is not None or not np.all(good[1 + n_held:])
+        out.append(size if held and refused else None)
+    return out
+
+
+def verdict_in_chunks(predicate: Predicate, points: NDArray, chunk: int = 8192) -> Verdict:
+    """``predicate(points)`` (points (n, 2)) as one :class:`Verdict`, judged ``chunk`` points at a
+    time: the fused analysis of this project's paper machine costs 0.5 us a point on 10^4 points
+    and 0.9 us on 4 x 10^4 (arrays out of cache), on this project's 2-core AMD EPYC VM."""
+    parts = [verdict_of(predicate(points[k:k + chunk])) for k in range(0, len(points), chunk)]
+    return Verdict(np.concatenate([p.reason for p in parts]), np.concatenate([p.side for p in parts]))
