@@ -246,12 +246,17 @@ def _size_from_grid(refiner: Refiner, centre: NDArray, grid_size: float, side: i
     """The size at a grid centre: every grid point of the shape of ``grid_size`` - ``step`` is
     certified valid, on one side (:func:`certified_grid`): that shape counts as verified at the
     grid step, and only the band beyond it, up to ``grid_size`` + ``step``, is bisected with the
-    predicate (:meth:`Refiner.size_at`).  Without the grid's sides, or where the grid certifies
-    nothing, the centre anchors the side (the whole shape sampled)."""
+    predicate (:meth:`Refiner.size_at`).  Without the grid's sides the centre anchors the side
+    (one point: the grid then certifies validity only, so a predicate with sides needs them);
+    where the grid certifies nothing, the whole shape is sampled."""
     inner = grid_size - step
-    if side is None or inner <= 0:
+    if inner <= 0:
         return refiner.size_at(centre, grid_size + step)
-    refiner.side = side
+    if side is None:
+        if not refiner.anchor(centre):
+            return 0.0
+    else:
+        refiner.side = side
     return refiner.size_at(centre, grid_size + step, lo=inner)
 
 
