@@ -305,16 +305,20 @@ class Refiner:
 
     def _first_sample_limit(self, centre: NDArray, size: float, sizes: NDArray, spacing: float) -> str | None:
         """The most frequent reason on the first band (size, sizes[0]], (sizes[0], sizes[1]], ...
-        (one ring each) with an invalid sample; None where none has one."""
-        points = [self.band(centre, a, b, spacing) for a, b in zip(np.r_[size, sizes[:-1]], sizes)]
-        verdict = self.evaluate(np.concatenate(points))
-        start = 0
-        for group in points:
-            reason = verdict.reason[start:start + len(group)]
-            other_side = (reason == 0) & (verdict.side[start:start + len(group)] != self.side)
-            start += len(group)
-            if reason.any() or other_side.any():
-                names = [self.names[k - 1] for k in reason[reason > 0]] + [SIDE_CHANGE] * int(other_side.sum())
-                values, counts = np.unique(names, return_counts=True)
-                return str(values[np.argmax(counts)])
+        (one ring each) with an invalid sample; None where none has one.  The rings are judged
+        inner ones first, in predicate calls of 1, 1, 2, 4, ... rings (:func:`band_groups`),
+        up to the call that finds one."""
+        inners = np.r_[size, sizes[:-1]]
+        for group in band_groups(len(sizes)):
+            points = [self.band(centre, inners[k], sizes[k], spacing) for k in group]
+            verdict = self.evaluate(np.concatenate(points))
+            start = 0
+            for ring in points:
+                reason = verdict.reason[start:start + len(ring)]
+                other_side = (reason == 0) & (verdict.side[start:start + len(ring)] != self.side)
+                start += len(ring)
+                if reason.any() or other_side.any():
+                    names = [self.names[k - 1] for k in reason[reason > 0]] + [SIDE_CHANGE] * int(other_side.sum())
+                    values, counts = np.unique(names, return_counts=True)
+                    return str(values[np.argmax(counts)])
         return None
