@@ -9,20 +9,28 @@ Found in two steps:
    distance transform), the largest half-side whose closed square holds no invalid point for
    the square (prefix sums of the invalid points, bisection per point).  The best few grid
    points are the candidate centres.
-2. Refined with the validity predicate itself, evaluated at new points: for a candidate centre,
-   bisection on the size between a size whose shape is verified valid and one that holds an
-   invalid point, the shape sampled at ``sampling`` (half the grid step, or 1/200 of the map's
-   extent on grids finer than 100 steps) -- the disc or
-   square band between the verified size and the tried one; then the centre moved by a pattern
-   search in eight directions (steps from half a grid step down to ``tolerance``) while the size
-   grows; the sizes by an 8-ary search, one predicate call per step.
+2. Refined with the validity predicate itself, evaluated at new points.  At a candidate centre
+   the grid has judged every grid point already: the shape of its grid size less one (coarser)
+   grid step holds only grid points certified valid and on one side, and counts as verified at
+   the grid step; the size is bisected between it and the grid size plus one step (no larger
+   shape holds no uncertified grid point -- an invalid one, or one at a side change or near a
+   hole, whose invalid neighbour lies within the step), the band between the verified size and
+   the tried one sampled at ``sampling`` (half the grid step, or 1/200 of the map's extent on
+   grids finer than 100 steps).  A candidate whose upper bound cannot beat the best size found
+   is skipped.  Then the centre is moved by a pattern search in eight directions (steps from
+   half a grid step down to ``tolerance``) while the size grows: a step judges its eight trial
+   shapes one resolution beyond the current size, four times more coarsely sampled first (a
+   trial with an invalid coarse sample cannot gain); the sizes by an 8-ary search.
 
-Last, the outer band of the shape (one sampling step deep) is checked at 8 times the density,
-and the size bisected down where an invalid corner pokes in between the sampled points.  The
-result is certified at the sampling spacing inside and an eighth of it in the outer band (every
-sampled point of the shape is valid); its size is within ``tolerance`` of the largest the
-predicate allows at that centre, except where the invalid set pokes in by less than the fine
-spacing.  The shape stays within the map's extent.
+Last, the outer ring of the shape is checked at 8 times the sampling density -- an invalid
+corner poking in between the sampled points from beyond crosses it -- and where it holds an
+invalid point the size is bisected down in the band one sampling step deep at that density.
+The result is certified at the grid step inside the grid-certified size of the candidate it
+started from, at the sampling spacing in the band beyond it, and at an eighth of it on its outer
+ring (every sampled point valid, on one side); its size is within ``tolerance`` of the largest
+the predicate allows at that centre, except where the invalid set pokes in by less than the fine
+spacing, or, inside the grid-certified size, by less than a grid step between grid points.  The
+shape stays within the map's extent.
 
 What sampling cannot see is certified otherwise (:mod:`compare.studies.region_refiner`): a singular curve
 (zero width) by the side of every sample (:attr:`Verdict.side`, the sign of det(A)) -- a shape
