@@ -213,7 +213,8 @@ def largest_regions(y: NDArray, z: NDArray, valid: NDArray, predicate: Predicate
             continue
         refiner = Refiner(shape, predicate, bounds, spacing, tolerance, holes, names)
         step = coarse if shape == "circle" else 2.0 * coarse  # the grid's certainty, in sizes
-        starts = [(np.array([y[i], z[j]]), float(sizes[i, j]), None if side is None else int(side[i, j])) for i, j in picks]
+        starts = [(np.array([y[i], z[j]]), float(sizes[i, j]), None if side is None else int(side[i, j]))
+                  for i, j in picks]
         out[shape] = _refine(refiner, starts, step, h)
         out["resolution"].setdefault("evaluations", 0)
         out["resolution"]["evaluations"] += refiner.evaluations
