@@ -264,7 +264,7 @@ def goals(rows: dict) -> str:
             f"FE {cpu['fe']:.1f} ms + analytic {cpu['analytic']:.1f} ms = {d['ratio_cpu']:.2f}x (wall "
             f"{d['ratio_wall']:.2f}x; goal <= 2x: {_goal(d['ratio_cpu'], 2.0)})\n"
             f"scale: {scale['designs']} designs in {scale['wall_s']:.2f} s (goal <= 25 s for 1,000 x 10^4 on 2 workers: "
-            f"{_goal(scale['wall_s'] * 1000 / scale['designs'], 25.0)}, scaled to 1,000 designs); regular workspace on: "
+            f"{_scale_goal(scale)}); regular workspace on: "
             f"{regular['wall_s']:.2f} s = {ratio:.2f}x off (goal <= 1.5x: {_goal(ratio, 1.5)})\n"
             f"regular workspace of a {rm['points']}-point map: {rm['regular_cpu_s']:.3f} s CPU against the map's "
             f"{rm['map_cpu_s']:.3f} s = {100 * rm['fraction_cpu']:.0f} % ({rm['evaluations']} predicate points; goal "
@@ -274,6 +274,14 @@ def goals(rows: dict) -> str:
             + _lower_line(rows.get("lower")) +
             f"load average (1 min) before / after: {rows['load'][0]:.2f} / {rows['load'][1]:.2f} on {rows['cpu_count']} "
             f"cores\n")
+
+
+def _scale_goal(scale: dict) -> str:
+    """The 1,000 x 10^4 goal judged where the run is of designs of 10^4 poses on 2 workers
+    (scaled to 1,000 designs); "not judged" for another size (its time says nothing of it)."""
+    if scale["poses_per_design"] != 10_000 or scale["workers"] != 2:
+        return f"not judged at {scale['poses_per_design']} poses per design on {scale['workers']} workers"
+    return f"{_goal(scale['wall_s'] * 1000 / scale['designs'], 25.0)}, scaled to 1,000 designs"
 
 
 def _lower_line(lo: dict | None) -> str:

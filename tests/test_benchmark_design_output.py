@@ -61,6 +61,7 @@ def test_design_benchmark_prints_a_table_not_json(fixed_studies, capsys):
     assert "row 50.0 ms CPU against the bare FE 10.0 ms + analytic 10.0 ms = 2.50x" in out
     assert "goal <= 2x: goal missed" in out and "(goal <= 1.5x: goal met)" in out
     assert "= 150 % (500000 predicate points; goal <= 20 %: goal missed)" in out
+    assert "on 2 workers: goal missed, scaled to 1,000 designs)" in out  # 80.4 s > 25 s
     assert "load average (1 min) before / after:" in out
     assert "lower-mobility design (cases/design_delta.yaml, 4 poses): 0.100 s CPU per design" in out
 
@@ -76,3 +77,10 @@ def test_an_unknown_flag_of_the_plain_benchmark_is_refused(capsys):
     with pytest.raises(SystemExit) as stop:
         main(["--designs", "3"])
     assert stop.value.code == 2 and "unrecognized arguments: --designs 3" in capsys.readouterr().err
+
+
+def test_the_scale_goal_is_not_judged_on_smaller_maps(fixed_studies, capsys):
+    """The 1,000 x 10^4 goal says nothing of designs of 2,500 poses: not judged, not "met"."""
+    assert main(["--design", "--points", "50"]) == 0
+    out = capsys.readouterr().out
+    assert "on 2 workers: not judged at 2500 poses per design on 2 workers)" in out
