@@ -65,8 +65,14 @@ class Configuration:
 
     def take(self, index) -> "Configuration":
         """The configuration of a subset of the poses (a slice, an index array or a mask)."""
-        return Configuration(self.branch, self.poses[index], self.q[index],
-                             {k: v[index] for k, v in self.points.items()}, self.shortfall[index], self.bar_lengths)
+        from analytic.rows import take_rows
+
+        if not isinstance(index, slice):  # the indices once, np.take for every array (analytic.rows)
+            index = np.asarray(index)
+            index = np.flatnonzero(index) if index.dtype == bool and index.shape == self.poses.shape[:1] else index
+        return Configuration(self.branch, take_rows(self.poses, index), take_rows(self.q, index),
+                             {k: take_rows(v, index) for k, v in self.points.items()}, take_rows(self.shortfall, index),
+                             self.bar_lengths)
 
     @property
     def reachable(self) -> NDArray[np.bool_]:

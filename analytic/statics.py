@@ -78,6 +78,8 @@ class ForceAnalysis:
 
     def take(self, index: NDArray[np.int_]) -> "ForceAnalysis":
         """The force analysis at the poses ``index`` (ascending indices into these poses)."""
+        from analytic.rows import take_rows
+
         index = np.asarray(index, dtype=int)
         extended = None
         if self.extended is not None:
@@ -85,7 +87,8 @@ class ForceAnalysis:
             keep = np.isin(near, index)
             if keep.any():
                 extended = (np.searchsorted(index, near[keep]), config_x.take(keep), A_x[keep], B_x[keep])
-        return ForceAnalysis(self.A[index], self.B[index], self.condition[index], extended)
+        return ForceAnalysis(take_rows(self.A, index), take_rows(self.B, index), take_rows(self.condition, index),
+                             extended)
 
 
 def force_analysis(params, config: Configuration) -> ForceAnalysis:

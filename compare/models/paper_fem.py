@@ -346,9 +346,11 @@ class FemAnalysis:
 
     def take(self, keep: NDArray[np.bool_]) -> "FemAnalysis":
         """The results at the poses where ``keep`` (n,) is True (numbers only)."""
+        from analytic.rows import take_rows
+
         index = np.flatnonzero(keep)
         renumber = {int(old): new for new, old in enumerate(index)}
-        arrays = {name: None if getattr(self, name) is None else getattr(self, name)[index] for name in
+        arrays = {name: None if getattr(self, name) is None else take_rows(getattr(self, name), index) for name in
                   ("displacement", "compliance", "stiffness", "joint_forces", "nut_forces", "energies")}
         return FemAnalysis(**arrays, components=self.components,
                            stiffness_ratio=None if self.stiffness_ratio is None else self.stiffness_ratio[index],
