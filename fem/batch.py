@@ -497,7 +497,7 @@ def _solve_chunk(plan: BatchPlan, chunk: _Chunk, forces: bool, condensed: NDArra
     ur[..., failed] = np.nan
     u = ur.reshape(-1, 3, n_cases, n).transpose(3, 2, 0, 1)         # (n, c, n_r, 3), a view
     verdict = {"status": status, "messages": messages, "stiffness_ratio": stiffness_ratio, "condensed": cond,
-               "geometry": (lev, geo, stiff)}
+               "geometry": (lev, geo, stiff, chunk.x_full is not None)}
     if not forces:
         none = np.zeros((n, n_cases, 0), dtype=dtype)
         solution = BatchSolution(plan=plan, u=u, chain_end_forces=[], chain_energy=none, spring_forces=none,
@@ -702,7 +702,8 @@ class BatchSolution(RetainedNodeResults):
                                          free (static condensation: the trailing block of the
                                          factorization that solves), without inverting a compliance
     geometry : tuple or None             the levers, chain geometry and element stiffnesses of a
-                                         batch solved in one chunk (for
+                                         batch solved in one chunk, and whether every node's
+                                         coordinates were given (for
                                          :class:`fem.batch_results.ElementResults`); None otherwise
     """
 

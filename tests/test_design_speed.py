@@ -121,7 +121,7 @@ def test_lean_fem_batch_equals_the_full_results(path):
     case = load_case(path)
     machine = machine_of(case)
     config, condition, _ = machine.conditions(case.study.poses, reasons=False)
-    poses = case.study.poses[config.reachable & (condition <= case.max_condition)][::7]
+    poses = case.study.poses[config.reachable & (condition <= case.max_condition)]  # all: the refined ones too
     analysis = machine.analyze(poses)
     full = machine.fem_batch(analysis.config, on_failure="mask")
     lean = machine.fem_batch(analysis.config, on_failure="mask", lean=True)

@@ -60,12 +60,12 @@ def test_bad_requests_are_named():
     coords = np.stack([np.asarray(m.nodes) for m in models])
     loads = np.moveaxis(models[0].load_matrix().reshape(-1, 3, 2), 2, 0)
     sol = solve_batch(plan, coords, loads, forces=False)
-    results = ElementResults(sol, coords)
+    results = ElementResults(sol, coords, loads)
     with pytest.raises(ModelError, match="chain 7"):
         results.chain_axial_force(7)
     with pytest.raises(ModelError, match="spring 3"):
         results.spring_force(3)
-    with pytest.raises(ModelError, match="without the loads"):
-        results.reaction(0)
+    with pytest.raises(ModelError, match="loads must be the solve's"):
+        ElementResults(sol, coords, loads[:, :, :2])
     with pytest.raises(ModelError, match="coords must have shape"):
-        ElementResults(sol, coords[:1])
+        ElementResults(sol, coords[:1], loads)

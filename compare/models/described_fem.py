@@ -338,12 +338,13 @@ def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguratio
     for start, stop in chunk_bounds(n, step):
         sub = config.take(slice(start, stop))
         coords = frame.coordinates(sub, nodes)
-        if lean:  # the unit cases only; the wrench's results by linearity (see leg_forces)
+        if lean and not plan.prescribed:  # the unit cases only; the wrench's by linearity (see leg_forces;
+            # not where a constraint prescribes a value: the response is then affine, not linear)
             loads = np.zeros((3, len(plan.retained), 3))
             loads[:, p] = np.eye(3)
-            sol = solve_batch(plan, coords, loads if plan.all_straight else _full_loads(plan, loads), chunk=step,
-                              on_failure="mask", condense=[P], forces=False)
-            F = leg_forces(machine, frame, bar_chain, ElementResults(sol, coords), W[start:stop])
+            loads = loads if plan.all_straight else _full_loads(plan, loads)
+            sol = solve_batch(plan, coords, loads, chunk=step, on_failure="mask", condense=[P], forces=False)
+            F = leg_forces(machine, frame, bar_chain, ElementResults(sol, coords, loads), W[start:stop])
             C3 = np.swapaxes(sol.displacement(P), 1, 2)
             d = np.einsum("nij,nj->ni", C3, W[start:stop])[:, :nd]
         else:

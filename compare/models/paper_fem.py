@@ -544,7 +544,8 @@ def analyze_fem_batch(params: RobotParameters, config: Configuration, wrench, op
         step = default_chunk(plan) if chunk is None else chunk
         p = plan.node_position[P]
         for start, stop in chunk_bounds(len(where), step):
-            if lean:  # the unit cases only; the wrench's results by linearity (lean_block)
+            if lean and not plan.prescribed:  # the unit cases only; the wrench's by linearity (lean_block):
+                # not where a constraint prescribes a value (the response is then affine, not linear)
                 block = lean_block(plan, template.coordinates(sub.take(slice(start, stop))), P, W[where[start:stop]],
                                    [(c, -1 if last else 0) for c, last in bar_chain.values()], N3, step)
                 sol = block.pop("solution")
