@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 
 MAP_EDGE = "map edge"
 SIDE_CHANGE = "parallel singularity"
+AMBIGUOUS = "more than one limit"  # Refiner.limit_at(unanimous=True): a finer sampling decides
 """The limits a shape leaving the map, and a shape whose samples lie on both sides of a singular
 curve, are bounded by (:attr:`compare.studies.regular_workspace.Region.bounded_by`)."""
 
@@ -284,18 +285,21 @@ class Refiner:
                 step *= 0.5
         return centre, size
 
-    def limit_at(self, centre: NDArray, size: float, spacing: float, rounds: int = 4, rings: int = 8) -> str | None:
+    def limit_at(self, centre: NDArray, size: float, spacing: float, rounds: int = 4, rings: int = 8,
+                 unanimous: bool = False) -> str | None:
         """The limit the shape of ``size`` meets first as it grows: the exact geometry (map edge,
         hole) or, on the ``rings`` sizes before it in size < s <= size + depth (depth 4
         tolerances, four times deeper each round; each ring sampled at ``spacing``), the most
         frequent reason of the innermost ring holding an invalid sample.  None where nothing is
-        met within the deepest band."""
+        met within the deepest band; with ``unanimous``, :data:`AMBIGUOUS` where that ring holds
+        more than one reason (two limits meet within a ring: a finer sampling tells which is met
+        first)."""
         depth = 4.0 * self.tolerance
         for _ in range(rounds):
             sizes = size + depth * np.arange(1, rings + 1) / rings
             geometric = next((s for s in sizes if self.geometry(centre, s) is not None), None)
             before = sizes if geometric is None else sizes[sizes < geometric]
-            found = self._first_sample_limit(centre, size, before, spacing) if len(before) else None
+            found = self._first_sample_limit(centre, size, before, spacing, unanimous) if len(before) else None
             if found is not None:
                 return found
             if geometric is not None:
@@ -303,7 +307,8 @@ class Refiner:
             depth *= 4.0
         return None
 
-    def _first_sample_limit(self, centre: NDArray, size: float, sizes: NDArray, spacing: float) -> str | None:
+    def _first_sample_limit(self, centre: NDArray, size: float, sizes: NDArray, spacing: float,
+                            unanimous: bool = False) -> str | None:
         """The most frequent reason on the first band (size, sizes[0]], (sizes[0], sizes[1]], ...
         (one ring each) with an invalid sample; None where none has one.  The rings are judged
         inner ones first, in predicate calls of 1, 1, 2, 4, ... rings (:func:`band_groups`),
@@ -320,5 +325,5 @@ class Refiner:
                 if reason.any() or other_side.any():
                     names = [self.names[k - 1] for k in reason[reason > 0]] + [SIDE_CHANGE] * int(other_side.sum())
                     values, counts = np.unique(names, return_counts=True)
-                    return str(values[np.argmax(counts)])
+                    return AMBIGUOUS if unanimous and len(values) > 1 else str(values[np.argmax(counts)])
         return None

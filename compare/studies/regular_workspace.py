@@ -38,7 +38,9 @@ with samples on two sides is invalid, and on the grid both ends of an edge whose
 invalid (:func:`certified_grid`); isolated refused points and small discs (:class:`Hole`) by exact
 geometry, as the map's edge; and a circle is shrunk by twice the sagitta of its outer ring's
 fine sampling, the deepest a straight boundary can cut in between two of its samples.  Each
-region names the limit met just beyond it (:attr:`Region.bounded_by`).
+region names the limit met just beyond it (:attr:`Region.bounded_by`): the most frequent on
+the innermost ring beyond it that meets one, at the sampling spacing, or at an eighth of it
+where that ring meets none or more than one.
 """
 from __future__ import annotations
 
@@ -47,7 +49,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from compare.studies.region_refiner import Hole, Predicate, Refiner, Verdict, ring_sagitta, verdict_of
+from compare.studies.region_refiner import AMBIGUOUS, Hole, Predicate, Refiner, Verdict, ring_sagitta, verdict_of
 
 __all__ = ["Hole", "Predicate", "Region", "Verdict", "grid_of", "largest_regions"]
 
@@ -245,8 +247,11 @@ def _refine(refiner: Refiner, starts: list[tuple[NDArray, float, int | None]], s
     if refiner.shape == "circle":
         final = max(final - 2.0 * ring_sagitta(final, fine.spacing), 0.0)
     bounded_by = None
-    if final > 0:  # named from rings at the sampling spacing first, finer only where they find nothing
-        bounded_by = refiner.limit_at(centre, final, refiner.spacing) or fine.limit_at(centre, final, fine.spacing)
+    if final > 0:  # named from rings at the sampling spacing first; finer where they find nothing, or
+        # more than one limit on the ring that meets one (which is met first lies between its samples)
+        bounded_by = refiner.limit_at(centre, final, refiner.spacing, unanimous=True)
+        if bounded_by in (None, AMBIGUOUS):
+            bounded_by = fine.limit_at(centre, final, fine.spacing)
     refiner.evaluations += fine.evaluations
     return Region(refiner.shape, (float(centre[0]), float(centre[1])), float(final), bounded_by)
 
