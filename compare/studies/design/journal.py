@@ -84,8 +84,11 @@ class Journal:
     with an exclusive lock (a second run on the same folder is refused, not interleaved).
     """
 
-    def __init__(self, folder: Path, stem: str, columns: list[str], fingerprint: str, designs: int):
+    def __init__(self, folder: Path, stem: str, columns: list[str], fingerprint: str, designs: int,
+                 older: tuple[str, ...] = ()):
         self.folder, self.columns, self.fingerprint, self.designs = Path(folder), list(columns), fingerprint, designs
+        self.older = tuple(older)  # fingerprints of the same study as an older version made them
+        self._renew = False
         self.path = self.folder / f"{stem}_designs.csv"
         self.manifest = self.folder / f"{stem}_study.json"
         self.done: dict[int, dict] = {}
@@ -104,7 +107,8 @@ class Journal:
             meta = json.loads(self.manifest.read_text())
         except (OSError, ValueError):
             meta = None
-        if not isinstance(meta, dict) or meta.get("fingerprint") != self.fingerprint or meta.get("columns") != self.columns:
+        known = (self.fingerprint,) + self.older
+        if not isinstance(meta, dict) or meta.get("fingerprint") not in known or meta.get("columns") != self.columns:
             raise CaseError(f"--out {self.folder}: {self.path.name} holds the results of another study (its base case, "
                             "parameters, sample or options differ from this file's): write to another folder, or "
                             f"remove {self.path.name} to start this study afresh")
@@ -133,6 +137,7 @@ class Journal:
                 raise CaseError(f"{self.path}:{number}: design {row['design']} appears twice (the file was edited?)")
             self.done[row["design"]] = row
         self._torn = len(data) - keep
+        self._renew = meta.get("fingerprint") != self.fingerprint  # an older fingerprint: the manifest gets today's
 
     # -- appending ---------------------------------------------------------------------------
     def _open(self) -> None:
@@ -143,7 +148,7 @@ class Journal:
             self.created_folder = True
         fresh = not self.path.exists()
         try:
-            if fresh:
+            if fresh or self._renew:
                 tmp = self.manifest.with_name(self.manifest.name + ".tmp")
                 try:
                     tmp.write_text(json.dumps({"fingerprint": self.fingerprint, "designs": self.designs,

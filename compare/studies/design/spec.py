@@ -13,6 +13,7 @@ import copy
 import hashlib
 import json
 import math
+import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -105,11 +106,16 @@ class DesignStudy:
     def names(self) -> list[str]:
         return [p.name for p in self.parameters]
 
-    def fingerprint(self) -> str:
+    def fingerprint(self, typed: bool = False) -> str:
         """sha256 of everything that decides the rows: the base case, the parameters, the
         sample's values (so a changed seed, method or scipy sequence is a different study) and
-        the per-design options."""
-        text = json.dumps({"base": self.base, "base_path": str(self.base_path) if self.base_path else None,
+        the per-design options.  The base case's file by its real path (the folder its relative
+        files are read from), not as it was typed: ``cases/x.yaml``, ``./cases/x.yaml``, its
+        absolute path or the bundled name are one study.  ``typed``: the fingerprint as it was
+        made before 2026-12-18, from the path as given (a journal written then still continues,
+        from the same spelling: :attr:`fingerprints`)."""
+        path = None if not self.base_path else str(self.base_path) if typed else os.path.realpath(self.base_path)
+        text = json.dumps({"base": self.base, "base_path": path,
                            "parameters": [[p.name, [t[1:] for t in p.targets]] for p in self.parameters],
                            "models": self.models, "regular_workspace": self.regular_workspace},
                           sort_keys=True, default=str)
@@ -117,6 +123,13 @@ class DesignStudy:
         digest.update(np.ascontiguousarray(self.values, dtype="<f8").tobytes())
         digest.update(np.ascontiguousarray(self.ids, dtype="<i8").tobytes())
         return digest.hexdigest()
+
+    @property
+    def fingerprints(self) -> tuple[str, ...]:
+        """The fingerprint, then the one an older journal of this study may hold (the path as
+        typed, :meth:`fingerprint`) where it differs."""
+        now, typed = self.fingerprint(), self.fingerprint(typed=True)
+        return (now,) if typed == now else (now, typed)
 
 
 def is_design(data: Any) -> bool:

@@ -36,7 +36,8 @@ def pending(study: DesignStudy, done: dict) -> tuple[np.ndarray, np.ndarray]:
 def run_study(study: DesignStudy, folder: Path, stem: str, *, scheduler: str | None = None,
               workers: int | None = None, progress: bool = True) -> StudyResult:
     evaluator = Evaluator.of(study)
-    journal = Journal(folder, stem, evaluator.columns, study.fingerprint(), len(study.ids))
+    now, *older = study.fingerprints
+    journal = Journal(folder, stem, evaluator.columns, now, len(study.ids), tuple(older))
     extra = set(journal.done) - set(int(d) for d in study.ids)
     if extra:
         raise CaseError(f"{journal.path}: holds design {min(extra)}, which this study's sample does not have")
