@@ -265,7 +265,7 @@ def goals(rows: dict) -> str:
             f"{d['ratio_wall']:.2f}x; goal <= 2x: {_goal(d['ratio_cpu'], 2.0)})\n"
             f"scale: {scale['designs']} designs in {scale['wall_s']:.2f} s (goal <= 25 s for 1,000 x 10^4 on 2 workers: "
             f"{_scale_goal(scale)}); regular workspace on: "
-            f"{regular['wall_s']:.2f} s = {ratio:.2f}x off (goal <= 1.5x: {_goal(ratio, 1.5)})\n"
+            f"{regular['wall_s']:.2f} s = {ratio:.2f}x off (goal <= 1.5x: {_regular_goal(scale, ratio)})\n"
             f"regular workspace of a {rm['points']}-point map: {rm['regular_cpu_s']:.3f} s CPU against the map's "
             f"{rm['map_cpu_s']:.3f} s = {100 * rm['fraction_cpu']:.0f} % ({rm['evaluations']} predicate points; goal "
             f"<= 20 %: {_goal(rm['fraction_cpu'], 0.2)})\n"
@@ -282,6 +282,14 @@ def _scale_goal(scale: dict) -> str:
     if scale["poses_per_design"] != 10_000 or scale["workers"] != 2:
         return f"not judged at {scale['poses_per_design']} poses per design on {scale['workers']} workers"
     return f"{_goal(scale['wall_s'] * 1000 / scale['designs'], 25.0)}, scaled to 1,000 designs"
+
+
+def _regular_goal(scale: dict, ratio: float) -> str:
+    """The regular workspace's goal (within 1.5x of the study without it) judged on the goal's
+    study only, as :func:`_scale_goal`."""
+    if scale["poses_per_design"] != 10_000 or scale["workers"] != 2:
+        return f"not judged at {scale['poses_per_design']} poses per design"
+    return _goal(ratio, 1.5)
 
 
 def _lower_line(lo: dict | None) -> str:

@@ -84,3 +84,4 @@ def test_the_scale_goal_is_not_judged_on_smaller_maps(fixed_studies, capsys):
     assert main(["--design", "--points", "50"]) == 0
     out = capsys.readouterr().out
     assert "on 2 workers: not judged at 2500 poses per design on 2 workers)" in out
+    assert "x off (goal <= 1.5x: not judged at 2500 poses per design)" in out
