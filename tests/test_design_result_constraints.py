@@ -79,7 +79,7 @@ def test_without_result_constraints_the_outputs_have_no_mark():
 @pytest.mark.parametrize("text, pattern", [
     ("moving_mass_kgg <= 80", r"constraints\[0\]: 'moving_mass_kgg' is not a parameter or a result column.*"
                               r"did you mean 'moving_mass_kg'"),
-    ("status <= 1", r"constraints\[0\]: 'status' is not a parameter or a result column"),
+    ("status <= 1", r"constraints\[0\]: 'status' is a result column of text, not a number to constrain"),
     ("min_k_trans_min_fem >= 1e6 +", r"constraints\[0\]: expected a name, a number"),
 ])
 def test_an_unknown_or_bad_result_column_is_refused_by_key_path(text, pattern):

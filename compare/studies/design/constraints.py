@@ -169,10 +169,16 @@ def parse_constraint(text: str, names: list[str], where: str, results: list[str]
                       tuple(n for n in names if n in used), tuple(c for c in results if c in used and c not in names))
 
 
+TEXT_COLUMNS = ("status",)
+"""The result columns that hold text (a constraint compares numbers)."""
+
+
 def _unknown(name: str, names: list[str], results) -> str:
     """Why ``name`` is refused: neither a parameter nor a result column, with the nearest one."""
     import difflib
 
+    if name in TEXT_COLUMNS:
+        return f"{name!r} is a result column of text, not a number to constrain"
     hint = difflib.get_close_matches(name, [*names, *results], n=1)
     extra = f"; did you mean {hint[0]!r}?" if hint else ""
     return (f"{name!r} is not a parameter or a result column (the parameters: {', '.join(names)}; a result "

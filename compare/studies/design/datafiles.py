@@ -31,8 +31,10 @@ def missing(kind: str) -> list[str]:
 
 def refusal(kind: str, modules: list[str]) -> str:
     """The one-line reason a requested file cannot be written."""
+    keeps = "the rows are in the CSV results file" if kind == "parquet" else \
+        "the best design's maps are in its <stem>_best/ files"
     return (f"outputs.{kind}: needs {' and '.join(modules)}, not installed here ({EXTRA}); or leave "
-            f"outputs.{kind} out: the rows are in the CSV results file either way")
+            f"outputs.{kind} out: {keeps} either way")
 
 
 def file_name(kind: str, stem: str) -> str:
@@ -51,6 +53,7 @@ def plan(requested: dict, base_kind: str, stem: str) -> tuple[list[str], list[st
         if not gone:
             write.append(kind)
         elif asked is None:
-            notes.append(f"note: no {file_name(kind, stem)}: {' and '.join(gone)} not installed ({EXTRA}); the "
-                         f"rows are in {stem}_designs.csv")
+            keeps = f"the rows are in {stem}_designs.csv" if kind == "parquet" else \
+                f"the best design's maps are in {stem}_best/"
+            notes.append(f"note: no {file_name(kind, stem)}: {' and '.join(gone)} not installed ({EXTRA}); {keeps}")
     return write, notes

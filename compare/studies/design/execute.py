@@ -195,7 +195,8 @@ def _distributed(evaluator, designs, values, on_rows, info: Execution, bar: Prog
         if address is None:
             cluster = local_cluster(local_workers(workers, info.calibration_peak_mb or 0.0))
             client = _local_client(cluster)
-            info.scheduler = f"LocalCluster ({len(cluster.workers)} worker processes, 1 thread each)"
+            count = len(cluster.workers)
+            info.scheduler = f"LocalCluster ({count} worker process{'' if count == 1 else 'es'}, 1 thread each)"
             what = "the local cluster"
         else:
             client = clusters.connect(address)

@@ -237,9 +237,15 @@ def blocks(s: dict[str, Any]) -> list:
     e = s["execution"]
     rate = f", {e['designs_per_s']:.3g} designs/s" if e.get("designs_per_s") else ""
     out.append(("text", [f"ran: {e['designs_computed']} designs computed, {e['designs_read_back']} read back from "
-                         f"{s['results']}; {e['scheduler']}, {e['tasks']} tasks of {e['designs_per_task']} designs, "
+                         f"{s['results']}; {e['scheduler']}, {_count(e['tasks'], 'task')} of "
+                         f"{'up to ' if e['tasks'] > 1 else ''}{_count(e['designs_per_task'], 'design')}, "
                          f"{e['wall_s']:.1f} s{rate}."]))
     return out
+
+
+def _count(n: int, word: str) -> str:
+    """``n`` and ``word``, plural but for one (1 task, 2 tasks, 0 tasks)."""
+    return f"{n} {word}{'' if n == 1 else 's'}"
 
 
 def render_text(s: dict[str, Any]) -> str:
