@@ -107,6 +107,21 @@ def test_a_small_saltelli_study_end_to_end():
     assert stiffness["E"]["ST"] > 0.05 and stiffness["area"]["ST"] > 0.05
     text = render_text(s)
     assert "Sobol' indices S1 / ST" in text and "Spearman rank correlation" in text
+    # an index outside [0, 1] (impossible: estimation noise at a small N) is said; an objective that
+    # is itself a parameter gets no sensitivity row (its correlation with itself is 1 by definition)
+    import copy
+
+    noisy = copy.deepcopy(s)
+    noisy["sobol"]["values"]["moving_mass_kg"]["area"]["S1"] = 1.19
+    assert "note: Sobol' indices from 4 base points: some fall outside [0, 1]" in render_text(noisy)
+    assert "outside [0, 1]" not in text or any(not -1e-9 <= v[k] <= 1 + 1e-9 for c in s["objectives"]
+                                                for v in sobol["values"][c].values() for k in ("S1", "ST"))
+    itself = copy.deepcopy(s)
+    itself["objectives"]["area"] = "min"
+    itself["sensitivity"]["values"]["area"] = {"area": 1.0, "E": 0.0}
+    shown = render_text(itself)
+    assert "note: the objective area is a parameter: no sensitivity row" in shown
+    assert not [line for line in shown.splitlines() if line.split()[:2] == ["area", "+1.00"]]
 
 
 def test_a_parameter_constraint_is_refused_with_saltelli():

@@ -215,23 +215,38 @@ def blocks(s: dict[str, Any]) -> list:
     out.append(("table", "Best design per objective", ["objective", "value", "design", *names], rows))
     if s.get("pareto"):
         p = s["pareto"]
+        shown = [n for n in names if n not in (p["x"], p["y"])]  # a parameter on an axis is shown once
         front = [[str(e["design"]), num(e[p["x"]], ".4g"), num(e[p["y"]], ".4g")] +
-                 [num(e["parameters"][n], ".4g") for n in names] for e in p["front"]]
+                 [num(e["parameters"][n], ".4g") for n in shown] for e in p["front"]]
         out.append(("table", f"Pareto front: {p['x']} ({p['goals'][0]}) against {p['y']} ({p['goals'][1]}), "
-                             f"{len(front)} designs", ["design", p["x"], p["y"], *names], front))
+                             f"{len(front)} designs", ["design", p["x"], p["y"], *shown], front))
     sens = s["sensitivity"]["values"]
+    judged = [c for c in sens if c not in names]  # an objective that is a parameter has no sensitivity to it
     out.append(("table", "Sensitivity: Spearman rank correlation, parameter -> objective",
-                ["objective", *names], [[c, *(num(v, "+.2f") for v in sens[c].values())] for c in sens]))
+                ["objective", *names], [[c, *(num(v, "+.2f") for v in sens[c].values())] for c in judged]))
+    noisy = False
     if s.get("sobol"):
         sob = s["sobol"]["values"]
+        rows_sobol = [c for c in s["objectives"] if c not in names]
         out.append(("table", f"Sensitivity: Sobol' indices S1 / ST (first order / total, Saltelli design of "
                              f"{s['sobol']['base_samples']} base points), parameter -> objective",
                     ["objective", *names], [[c, *(f"{num(v['S1'], '.2f')} / {num(v['ST'], '.2f')}"
-                                                  for v in sob[c].values())] for c in s["objectives"]]))
+                                                  for v in sob[c].values())] for c in rows_sobol]))
+        noisy = any(v[k] is not None and not -1e-9 <= v[k] <= 1.0 + 1e-9
+                    for c in rows_sobol for v in sob[c].values() for k in ("S1", "ST"))
     notes = [f"note: the constraint {e['constraint']!r} couples {', '.join(e['parameters'][:-1])} and "
              f"{e['parameters'][-1]} (only some combinations are sampled): their rank correlations are not "
              "independent, each carries part of the others' effect."
              for e in s["sensitivity"].get("coupled_by_constraints", [])]
+    itself = [c for c in sens if c in names]
+    if itself:
+        notes.append(f"note: the objective{'s' if len(itself) > 1 else ''} {', '.join(itself)} "
+                     f"{'are parameters' if len(itself) > 1 else 'is a parameter'}: no sensitivity row (a parameter's "
+                     "rank correlation with itself is 1).")
+    if noisy:
+        notes.append(f"note: Sobol' indices from {s['sobol']['base_samples']} base points: some fall outside [0, 1] "
+                     "-- estimation noise at this sample size (the estimators' error shrinks as 1 / sqrt(N)); more "
+                     "samples narrow them.")
     if notes:
         out.append(("text", notes))
     e = s["execution"]
