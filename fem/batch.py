@@ -39,8 +39,8 @@ from numpy.typing import NDArray
 from .batch_chains import STRAIGHT_TOL  # noqa: F401  (a name of fem.batch since its first version)
 from .batch_chains import (Chain, find_chains, general_stiffness, on_line, straight_stiffness, straighten,
                            unit_flexibilities)
-from .batch_kernel import (ElementSpec, Factor, Kernel, compile_factor, compile_kernel, compile_solve, dense,
-                           elimination_order, parametrize, reduce_constraints)
+from .batch_kernel import (ElementSpec, Factor, Kernel, TopologyCache, compile_factor, compile_kernel, compile_solve,
+                           dense, elimination_order, parametrize, reduce_constraints)
 from .checks import frame_model, node_index, whole
 from .dofs import DOF_NAMES, DOFS_PER_NODE
 from .errors import IllConditionedError, MechanismError, ModelError
@@ -170,7 +170,7 @@ def plan_batch(model, loaded_nodes=()) -> BatchPlan:
 
 COMPILED_TOPOLOGIES = 32
 """How many topologies' generated code a process keeps (:func:`compiled_kernels`)."""
-_COMPILED: dict[str, tuple[Kernel, dict]] = {}
+_COMPILED = TopologyCache(COMPILED_TOPOLOGIES)
 
 
 def compiled_kernels(rows: list, elements: list, n_master: int, n_levers: int,
@@ -186,14 +186,8 @@ def compiled_kernels(rows: list, elements: list, n_master: int, n_levers: int,
     design study that rebuilds its frame for every design (new sections, new lengths, the same
     topology) compiles it once.  The :data:`COMPILED_TOPOLOGIES` most recent are kept.
     """
-    key = repr((rows, elements, n_master, n_levers, chain_full))
-    hit = _COMPILED.pop(key, None)
-    if hit is None:
-        hit = (compile_kernel(rows, elements, n_master, n_levers, chain_full), {})
-        while len(_COMPILED) >= COMPILED_TOPOLOGIES:
-            _COMPILED.pop(next(iter(_COMPILED)))
-    _COMPILED[key] = hit  # most recent last
-    return hit
+    return _COMPILED.get(repr((rows, elements, n_master, n_levers, chain_full)),
+                         lambda: (compile_kernel(rows, elements, n_master, n_levers, chain_full), {}))
 
 
 def _check_scales(model, unit: NDArray) -> None:

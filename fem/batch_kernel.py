@@ -127,6 +127,28 @@ def parametrize(rows: list[dict]) -> tuple[list[dict], tuple[float, ...]]:
     return out, tuple(values)
 
 
+class TopologyCache:
+    """The generated code of the ``size`` topologies a process planned most recently, by key
+    (everything the code reads): the plane and the space batch keep theirs in one each."""
+
+    def __init__(self, size: int):
+        self.size, self._store = size, {}
+
+    def get(self, key: str, make):
+        """The entry of ``key``, made by ``make()`` where there is none (the oldest dropped
+        beyond :attr:`size`); it becomes the most recent."""
+        hit = self._store.pop(key, None)
+        if hit is None:
+            hit = make()
+            while len(self._store) >= self.size:
+                self._store.pop(next(iter(self._store)))
+        self._store[key] = hit
+        return hit
+
+    def clear(self) -> None:
+        self._store.clear()
+
+
 # ------------------------------------------------------------------------------ code generation
 class _Expr:
     """A value in the generated code: a constant (``const``), an array expression (``text``), or zero."""

@@ -46,8 +46,8 @@ from numpy.typing import NDArray
 
 from ..batch import ILL_CONDITIONED, MECHANISM, OK, RetainedNodeResults, _dependency_order, refine_in_long_double
 from ..batch_chains import STRAIGHT_TOL, Chain, find_chains
-from ..batch_kernel import (ElementSpec, Factor, Kernel, compile_factor, compile_kernel, compile_solve, dense,
-                            elimination_order, parametrize, reduce_constraints)
+from ..batch_kernel import (ElementSpec, Factor, Kernel, TopologyCache, compile_factor, compile_kernel, compile_solve,
+                            dense, elimination_order, parametrize, reduce_constraints)
 from ..checks import node_index, space_frame_model, whole
 from ..errors import IllConditionedError, MechanismError, ModelError
 from ..stability import (MODE_WEIGHT, PIVOT_TOL, ldl_soa, matvec_soa, pivot_ratios_of, pivot_ratios_soa,
@@ -263,7 +263,7 @@ def plan_batch(model, loaded_nodes=(), condense=()) -> SpaceBatchPlan:
 
 COMPILED_TOPOLOGIES = 32
 """How many topologies' generated code a process keeps (:func:`compiled_topology`)."""
-_COMPILED: dict[str, tuple] = {}
+_COMPILED = TopologyCache(COMPILED_TOPOLOGIES)
 
 
 def compiled_topology(shape: list, specs: list, n_master: int, n_levers: int, last: tuple, n_tail: int):
@@ -273,16 +273,12 @@ def compiled_topology(shape: list, specs: list, n_master: int, n_levers: int, la
     :func:`fem.batch_kernel.parametrize`), the element specs, the counts, the DOFs eliminated last
     -- so a design study whose designs move the joints and change the sections compiles it once.
     The :data:`COMPILED_TOPOLOGIES` most recent are kept (as fem.batch.compiled_kernels)."""
-    key = repr((shape, specs, n_master, n_levers, last, n_tail))
-    hit = _COMPILED.pop(key, None)
-    if hit is None:
+    def make():
         kernel = compile_kernel(shape, specs, n_master, n_levers, (), maps=MAPS)
         order = elimination_order(set(kernel.pattern), n_master, last)
-        hit = (kernel, compile_factor(set(kernel.pattern), order, n_master - n_tail if n_tail else None), {})
-        while len(_COMPILED) >= COMPILED_TOPOLOGIES:
-            _COMPILED.pop(next(iter(_COMPILED)))
-    _COMPILED[key] = hit  # most recent last
-    return hit
+        return kernel, compile_factor(set(kernel.pattern), order, n_master - n_tail if n_tail else None), {}
+
+    return _COMPILED.get(repr((shape, specs, n_master, n_levers, last, n_tail)), make)
 
 
 def _constraint_terms(model, position: NDArray):
