@@ -745,6 +745,15 @@ def default_chunk(plan: BatchPlan) -> int:
     return int(np.clip(DEFAULT_CHUNK_ENTRIES // (m * m), 64, 8192))
 
 
+def unit_loads(plan: BatchPlan, node: int) -> NDArray[np.float64]:
+    """(3, n_retained, 3) the unit loads f_y, f_z, m_x at retained template node ``node``, one
+    load case each (the columns of the compliance there)."""
+    position = int(plan.retained_dofs(np.array([node]))[0, 0]) // DOFS_PER_NODE  # refuses a condensed node
+    loads = np.zeros((3, len(plan.retained), 3))
+    loads[:, position] = np.eye(3)
+    return loads
+
+
 def chunk_bounds(n: int, chunk: int) -> list[tuple[int, int]]:
     """(start, stop) of ceil(n / chunk) chunks of n models, of equal sizes (within one): no
     small last chunk paying the per-chunk overhead for a few models."""

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .batch import (OK, REFINE_RATIO, BatchPlan, BatchSolution, _Chunk, _chain_directions, _element_stiffness,
-                    _geometry, _times, chain_end_force, element_deformation, solve_batch, spring_row)
+                    _geometry, _times, chain_end_force, element_deformation, solve_batch, spring_row, unit_loads)
 from .errors import ModelError
 from .stability import EXTENDED
 
@@ -161,3 +161,15 @@ class ElementResults:
                         total[k] = total[k] + row[i] * q[0]
         f = self.loads[..., position, :]                                  # (c, 3) or (n, c, 3)
         return self._patch(np.stack(total, axis=-1).transpose(1, 0, 2) - f, lambda sol: sol.reaction(node))
+
+
+def solve_unit_cases(plan: BatchPlan, coords: NDArray, node: int, chunk: int | None = None,
+                     ) -> tuple[BatchSolution, NDArray[np.float64], ElementResults]:
+    """The three unit loads f_y, f_z, m_x at retained node ``node`` (:func:`fem.batch.unit_loads`),
+    that node condensed, no element results in the solve: the solution (its ``condensed``: the
+    stiffness at the node), the compliance there (n, 3, 3), column k the displacement under unit
+    load k, and the :class:`ElementResults` of the chosen elements a caller reads then -- what a
+    linear study needs for any wrench at the node (the results times the wrench)."""
+    loads = unit_loads(plan, node)
+    sol = solve_batch(plan, coords, loads, chunk=chunk, on_failure="mask", condense=[node], forces=False)
+    return sol, np.swapaxes(sol.displacement(node), 1, 2), ElementResults(sol, coords, loads)

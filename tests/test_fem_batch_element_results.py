@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from fem import ModelError
-from fem.batch import plan_batch, solve_batch
+from fem.batch import plan_batch, solve_batch, unit_loads
 from fem.batch_results import ElementResults
 from test_fem_batch import frame, shifts
 
@@ -69,3 +69,6 @@ def test_bad_requests_are_named():
         ElementResults(sol, coords, loads[:, :, :2])
     with pytest.raises(ModelError, match="coords must have shape"):
         ElementResults(sol, coords[:1], loads)
+    interior = int(np.flatnonzero(plan.node_position < 0)[0])
+    with pytest.raises(ModelError, match="condensed inside a chain"):
+        unit_loads(plan, interior)

@@ -313,7 +313,7 @@ def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguratio
     ``on_failure`` and ``lean`` as in :func:`compare.models.paper_fem.analyze_fem_batch`."""
     from analytic.planar.model import force_directions, part_terms
     from fem.batch import OK, chunk_bounds, default_chunk, plan_batch, solve_batch
-    from fem.batch_results import ElementResults
+    from fem.batch_results import solve_unit_cases
 
     from compare.models.paper_fem import WRENCH_CASE, _raise_at_pose
 
@@ -340,12 +340,8 @@ def analyze_machine_fem_batch(machine: PlanarMachine, config: PlanarConfiguratio
         coords = frame.coordinates(sub, nodes)
         if lean and not plan.prescribed:  # the unit cases only; the wrench's by linearity (see leg_forces;
             # not where a constraint prescribes a value: the response is then affine, not linear)
-            loads = np.zeros((3, len(plan.retained), 3))
-            loads[:, p] = np.eye(3)
-            loads = loads if plan.all_straight else _full_loads(plan, loads)
-            sol = solve_batch(plan, coords, loads, chunk=step, on_failure="mask", condense=[P], forces=False)
-            F = leg_forces(machine, frame, bar_chain, ElementResults(sol, coords, loads), W[start:stop])
-            C3 = np.swapaxes(sol.displacement(P), 1, 2)
+            sol, C3, results = solve_unit_cases(plan, coords, P, step)
+            F = leg_forces(machine, frame, bar_chain, results, W[start:stop])
             d = np.einsum("nij,nj->ni", C3, W[start:stop])[:, :nd]
         else:
             loads = batch_loads(p, len(plan.retained), W[start:stop])

@@ -490,11 +490,10 @@ class FemBatchTemplate:
 
     def compliance(self, config: Configuration, chunk: int | None = None) -> NDArray[np.float64]:
         """(n, 3, 3) compliance at P, columns the displacement under unit f_y, f_z, m_x."""
-        from fem.batch import chunk_bounds, default_chunk, solve_batch
+        from fem.batch import chunk_bounds, default_chunk, solve_batch, unit_loads
 
         P = self.frame.nodes["P"]
-        loads = np.zeros((3, len(self.plan.retained), 3))
-        loads[:, self.plan.node_position[P]] = np.eye(3)
+        loads = unit_loads(self.plan, P)
         step = default_chunk(self.plan) if chunk is None else chunk
         C = np.empty((len(config.poses), 3, 3))
         for start, stop in chunk_bounds(len(config.poses), step):  # coordinates chunk by chunk: bounded memory
@@ -586,14 +585,9 @@ def lean_block(plan, coords: NDArray, P: int, W: NDArray, bar_ends: list[tuple[i
     :attr:`fem.batch.BatchPlan.chains`) and the y force of the carriage's revolute (node
     ``carriage``; None: no such column) under W (n, 3), by linearity from the unit cases' element
     results of those elements only (:class:`fem.batch_results.ElementResults`), and the verdicts."""
-    from fem.batch import solve_batch
-    from fem.batch_results import ElementResults
+    from fem.batch_results import solve_unit_cases
 
-    loads = np.zeros((3, len(plan.retained), 3))
-    loads[:, plan.node_position[P]] = np.eye(3)
-    sol = solve_batch(plan, coords, loads, chunk=chunk, on_failure="mask", condense=[P], forces=False)
-    C = np.swapaxes(sol.displacement(P), 1, 2)                                  # (n, 3, 3): columns unit f_y, f_z, m_x
-    results = ElementResults(sol, coords, loads)
+    sol, C, results = solve_unit_cases(plan, coords, P, chunk)              # C: columns unit f_y, f_z, m_x
     unit = [results.chain_axial_force(c, end) for c, end in bar_ends]       # (n, 3) each: per unit case
     if carriage is not None:
         unit.append(-results.reaction(carriage)[:, :, 0])
