@@ -82,11 +82,11 @@ class BatchPlan:
                                              (eliminated last: the forward substitution skips the rest)
     kernels : dict                           generated code compiled on demand (kernels for batches
                                              that bend straight chains, factorizations, solves)
-    kernel_rows, coefficients                ``rows`` with their coefficients other than +-1 as
-                                             parameters, and their values
-                                             (:func:`fem.batch_kernel.parametrize`): the generated
-                                             code is the topology's, shared by plans whose
-                                             constraints differ in values only
+    coefficients : tuple of float            the values of ``rows``' coefficients other than +-1,
+                                             parameters of the generated code
+                                             (:func:`fem.batch_kernel.parametrize`): the code is the
+                                             topology's, shared by plans whose constraints differ in
+                                             values only
     """
 
     template: object
@@ -109,7 +109,6 @@ class BatchPlan:
     prescribed: bool = False
     loaded_masters: tuple = ()
     kernels: dict = field(default_factory=dict, repr=False, compare=False)
-    kernel_rows: list = None
     coefficients: tuple = ()
 
     @property
@@ -163,7 +162,7 @@ def plan_batch(model, loaded_nodes=()) -> BatchPlan:
     return BatchPlan(template=model, chains=chains, retained=retained, node_position=position, unit_flexibility=unit,
                      slaves=slaves, masters=masters, terms=terms, equation_order=order, link_terms=link_terms, g=g,
                      equation_owner=owners, rows=rows, g_rows=g_rows, elements=elements, kernel=kernel,
-                     kernel_rows=shape, coefficients=coefficients,
+                     coefficients=coefficients,
                      reference_length=_reference_length(model), prescribed=bool(np.any(g)),
                      loaded_masters=_master_positions(masters, position, sorted(keep_loaded)), kernels=kernels)
 
@@ -298,7 +297,8 @@ def _kernel_for(plan: BatchPlan, full: tuple[bool, ...]) -> Kernel:
     if full == plan.kernel.chain_full:
         return plan.kernel
     if full not in plan.kernels:
-        plan.kernels[full] = compile_kernel(plan.kernel_rows, plan.elements, len(plan.masters), len(plan.link_terms), full)
+        plan.kernels[full] = compile_kernel(parametrize(plan.rows)[0], plan.elements, len(plan.masters),
+                                            len(plan.link_terms), full)
     return plan.kernels[full]
 
 

@@ -104,9 +104,12 @@ class ElementResults:
     def chain_end_forces(self, chain: int) -> NDArray[np.float64]:
         """(n, c, 6) forces of the end nodes on ``chain`` (global axes, first node then last),
         as :attr:`fem.batch.BatchSolution.chain_end_forces`."""
+        return self._patch(self._end_forces(chain), lambda sol: sol.chain_end_forces[chain])
+
+    def _end_forces(self, chain: int) -> NDArray:
+        """(n, c, 6) :meth:`chain_end_forces` from the displacements, the refined models not patched."""
         e = self._chain_element(chain)
-        out = np.moveaxis(chain_end_force(self._geo, chain, self._element_force(e)), (0, 1, 2), (2, 1, 0)).copy()
-        return self._patch(out, lambda sol: sol.chain_end_forces[chain])
+        return np.moveaxis(chain_end_force(self._geo, chain, self._element_force(e)), (0, 1, 2), (2, 1, 0)).copy()
 
     def chain_axial_force(self, chain: int, end: int = -1) -> NDArray[np.float64]:
         """(n, c) axial force (tension positive) at the first (0) or last (-1) end of ``chain``,
@@ -119,7 +122,7 @@ class ElementResults:
             geo = self._geo
             d = _chain_directions(self.plan, self.plan.chains[chain], self._chunk, geo[f"e0_{chain}"],
                                   geo[f"e1_{chain}"])
-            f = self.chain_end_forces(e)
+            f = self._end_forces(e)  # the refined models' rows are patched once, below
             out = -np.einsum("ncj,nj->nc", f[..., :2], d[:, 0]) if end == 0 else np.einsum("ncj,nj->nc", f[..., 3:5],
                                                                                              d[:, 1])
         return self._patch(out, lambda sol: sol.chain_axial_force(chain, end))
