@@ -25,9 +25,10 @@ from analytic.spatial.lower.detail import DETAILED
 
 from compare.casefiles.case import Case
 from compare.models.machine import machine_of
-from compare.outputs.table import num, render_blocks_markdown, render_blocks_text, shown
+from compare.outputs.table import num, render_blocks_markdown, render_blocks_text
 from compare.studies.difference import relative_displacement_difference
-from compare.studies.spatial_assumptions import NAMES, SHOWN_UNITS, UNITS, _bushing_text, _matrix
+from compare.studies.spatial_assumptions import (NAMES, UNITS, _bushing_text, _label, _matrix, deflection_block,
+                                                 report_head)
 from compare.studies.spatial_assumptions import render_csv  # the same rows: one per variant and model
 from compare.studies.variants import variants
 
@@ -132,10 +133,6 @@ def run_lower_assumptions(case: Case) -> dict[str, Any]:
     }
 
 
-def _label(variant: dict[str, Any]) -> str:
-    return "+ " + variant["label"].split(" + ")[-1] if variant["kind"] == "cumulative" else variant["label"]
-
-
 def parts_text(report: dict[str, Any]) -> list[str]:
     """The relaxed parts, one line each (the text report and the figure's notes)."""
     lines = [f"  {joint} joints: a bushing in series, {_bushing_text(K)}"
@@ -153,15 +150,9 @@ def parts_text(report: dict[str, Any]) -> list[str]:
 
 def blocks(report: dict[str, Any]) -> list:
     """The report as text and table blocks (compare.outputs.table)."""
-    head = [report["case"] + (f"  ({report['file']})" if report.get("file") else ""),
-            f"assumption report of a {report['machine']} over the {report['over']}",
-            f"{report['measure']} (rotations in deg); change against the machine as described (ideal joints, "
-            "rigid cross-bars and platform)",
-            "a row without + relaxes one part alone; a row '+ part' adds that part to the rows above it, in "
-            "this order: " + " + ".join(report["order"]),
-            "conventions: " + report["conventions"]]
+    head = report_head(report, f"assumption report of a {report['machine']} over the {report['over']}",
+                       "ideal joints, rigid cross-bars and platform")
     rows = report["variants"]
-    deflection = [[_label(v), *(num(shown(q, v["fem"][q]), ".4e") for q in NAMES)] for v in rows]
     change = [[_label(v), *(num(v["change_percent"][q], "+.1f") for q in NAMES),
                "detailed" if v["analytic_model"] == DETAILED_MODEL else "ideal", num(v["fem_vs_analytic"], ".1e"),
                num(v["compliance_fem_vs_analytic"], ".1e")] for v in rows]
@@ -169,9 +160,7 @@ def blocks(report: dict[str, Any]) -> list:
              "analytic: the virtual-joint model the FE is compared with (ideal: the legs as described; detailed: "
              "with the relaxed parts, analytic.spatial.lower.detail); FE-an.: largest relative difference of the "
              "deflection; C FE-an.: of the 6x6 compliance's 36 entries (per point, over its largest entry)"]
-    return [("text", head),
-            ("table", "FE deflection of P per variant", ["variant", *(f"{q} {SHOWN_UNITS[q]}" for q in NAMES)],
-             deflection),
+    return [("text", head), deflection_block(rows),
             ("table", "Change against the machine as described (%), and the analytic counterpart",
              ["variant", *(f"{q} %" for q in NAMES), "analytic", "FE-an.", "C FE-an."], change),
             ("text", notes)]

@@ -163,17 +163,28 @@ def parts_text(report: dict[str, Any]) -> list[str]:
     return lines
 
 
-def blocks(report: dict[str, Any]) -> list:
-    """The spatial assumption report as text and table blocks (compare.outputs.table)."""
-    head = [report["case"] + (f"  ({report['file']})" if report.get("file") else ""),
-            f"assumption report over the {report['over']}; bars: {report['bar_model']}",
-            f"{report['measure']} (rotations in deg); change against the machine as described (the two-force "
-            "legs of the closed form)",
+def report_head(report: dict[str, Any], title: str, baseline: str) -> list[str]:
+    """The head lines of an assumption report (full or lower mobility): the case, ``title``, the
+    measure against the machine as described (``baseline``: what that means for the machine), how
+    its rows read, the conventions."""
+    return [report["case"] + (f"  ({report['file']})" if report.get("file") else ""), title,
+            f"{report['measure']} (rotations in deg); change against the machine as described ({baseline})",
             "a row without + relaxes one part alone; a row '+ part' adds that part to the rows above it, in "
             "this order: " + " + ".join(report["order"]),
             "conventions: " + report["conventions"]]
+
+
+def deflection_block(rows: list[dict[str, Any]]) -> tuple:
+    """The table of the FE deflection of P per variant (full or lower mobility)."""
+    return ("table", "FE deflection of P per variant", ["variant", *(f"{q} {SHOWN_UNITS[q]}" for q in NAMES)],
+            [[_label(v), *(num(shown(q, v["fem"][q]), ".4e") for q in NAMES)] for v in rows])
+
+
+def blocks(report: dict[str, Any]) -> list:
+    """The spatial assumption report as text and table blocks (compare.outputs.table)."""
+    head = report_head(report, f"assumption report over the {report['over']}; bars: {report['bar_model']}",
+                       "the two-force legs of the closed form")
     rows = report["variants"]
-    deflection = [[_label(v), *(num(shown(q, v["fem"][q]), ".4e") for q in NAMES)] for v in rows]
     change = [[_label(v), *(num(v["change_percent"][q], "+.1f") for q in NAMES),
                "chains" if v["analytic_model"] == CHAINS else "two-force", num(v["fem_vs_analytic"], ".1e"),
                v["fem_solved"]] for v in rows]
@@ -185,9 +196,7 @@ def blocks(report: dict[str, Any]) -> list:
     notes = ["Relaxed parts (the same at every leg):", *parts_text(report),
              "analytic: the model the FE is compared with (two-force: analytic.spatial.model; chains: the leg-chain "
              "model with the relaxed parts, analytic.spatial.leg_detail); FE-an.: largest relative difference"]
-    return [("text", head),
-            ("table", "FE deflection of P per variant", ["variant", *(f"{q} {SHOWN_UNITS[q]}" for q in NAMES)],
-             deflection),
+    return [("text", head), deflection_block(rows),
             ("table", "Change against the machine as described (%), and the analytic counterpart",
              ["variant", *(f"{q} %" for q in NAMES), "analytic", "FE-an.", "FE"], change),
             ("table", "Strain-energy shares (%) per variant, summed over the legs", ["variant", *kinds], shares),
