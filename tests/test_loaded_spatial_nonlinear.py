@@ -79,24 +79,31 @@ def test_large_wrench_is_nonlinear_and_the_machine_is_in_equilibrium():
             assert np.abs(x[c.nodes[1]] - x[c.nodes[0]]).max() < 1e-15
 
 
-def test_a_frame_the_space_solve_does_not_model_is_unsupported_by_name():
-    """A PUS slider with a rigid offset (a rigid link on the slider's rigid link, which the space
-    co-rotational solve refuses): status "unsupported" with fem's reason, no deflection (the
-    report keeps the second-order one)."""
+def _pus_with_a_rigid_offset():
+    """(machine, analytic analysis at one pose, wrench): a random PUS machine (tests/test_spatial_fem,
+    seed 31), whose slider carries a rigid offset -- a frame the space co-rotational solve refuses."""
     import sys
 
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     from test_spatial_fem import random_machine, reachable_config, wrench
 
     from analytic.spatial import analyze_spatial_machine
-    from compare.casefiles.case import FemOptions
-    from compare.models.loaded_fem import nonlinear_fem_deflection
 
     rng = np.random.default_rng(31)
     machine = random_machine(rng, "PUS")
     config = reachable_config(rng, machine, "PUS", machine.branches[0], 1)
     W = wrench(rng)
-    an = analyze_spatial_machine(machine, config.poses, W, machine.branches[0])
+    return machine, analyze_spatial_machine(machine, config.poses, W, machine.branches[0]), W
+
+
+def test_a_frame_the_space_solve_does_not_model_is_unsupported_by_name():
+    """A PUS slider with a rigid offset (a rigid link on the slider's rigid link, which the space
+    co-rotational solve refuses): status "unsupported" with fem's reason, no deflection (the
+    report keeps the second-order one)."""
+    from compare.casefiles.case import FemOptions
+    from compare.models.loaded_fem import nonlinear_fem_deflection
+
+    machine, an, W = _pus_with_a_rigid_offset()
     nl = nonlinear_fem_deflection(machine, an.config, W, FemOptions(2, "exact", 1))
     assert nl["status"] == ["unsupported"] and "chains of rigid links" in nl["message"][0]
     assert np.all(np.isnan(nl["displacement"]))
@@ -108,20 +115,10 @@ def test_an_unsupported_point_keeps_the_second_order_deflection_for_the_verdict(
     "unsupported" spatial frame (the PUS slider with a rigid offset of the test above, fem's
     refusal) keeps that point's second-order change (hand-set changes: the rule of
     docs/loaded.md)."""
-    import sys
-
-    sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from test_spatial_fem import random_machine, reachable_config, wrench
-
-    from analytic.spatial import analyze_spatial_machine
     from compare.casefiles.case import FemOptions
     from compare.studies.loaded_sweep import SweepLoaded, fem_nonlinear
 
-    rng = np.random.default_rng(31)
-    machine = random_machine(rng, "PUS")
-    config = reachable_config(rng, machine, "PUS", machine.branches[0], 1)
-    W = wrench(rng)
-    an = analyze_spatial_machine(machine, config.poses, W, machine.branches[0])
+    machine, an, W = _pus_with_a_rigid_offset()
     nl = fem_nonlinear(machine, an.config, W, FemOptions(2, "exact", 1), np.ones((1, 6)))
     assert nl["nonlinear_status"] == ["unsupported"] and np.isnan(nl["nonlinear_change"][0])
     assert "second-order" in nl["nonlinear_notes"][0]
