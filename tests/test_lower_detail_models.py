@@ -58,6 +58,21 @@ def assert_equal_and_changed(C, F, ideal):
     assert (np.abs(F - ideal).max(axis=(1, 2)) / top).min() > 1e-3
 
 
+def assert_diagonal_blocks(kind, machine, config, d, wrenches, tail, per_leg):
+    """Both models' C_s (direction_blocks of the leg wrenches) at each of the two points is
+    diag(drive compliances, constraint compliances), leg k's pair from ``per_leg(p, k, leg, u)``
+    with u the unit vector from the leg's ``tail`` point to its platform point (to 1e-9 of the
+    largest)."""
+    for C in compliances(kind, machine, config, d):
+        Cs = direction_blocks(C, *wrenches)["C_s"]
+        for p in range(2):
+            expected = np.zeros(6)
+            for k, leg in enumerate(machine.legs):
+                u = config.points[f"leg{k}.platform"][p] - config.points[f"leg{k}.{tail}"][p]
+                expected[k], expected[3 + k] = per_leg(p, k, leg, u / np.linalg.norm(u))
+            np.testing.assert_allclose(Cs[p], np.diag(expected), rtol=0, atol=1e-9 * expected.max())
+
+
 @pytest.mark.parametrize("seed", [0, pytest.param(1, marks=pytest.mark.slow)])
 def test_bushings_on_a_random_3prs_fe_equals_the_detailed_chains(seed):
     rng = np.random.default_rng(40 + seed)
@@ -128,16 +143,11 @@ def test_a_3prs_legs_bushings_add_their_compliance_to_its_drive_and_constraint_d
     kt_r, kr_r, kt_s, kr_s = 4e7, 3e4, 9e7, 1e3
     d = detail(revolute=np.diag([kt_r] * 3 + [kr_r] * 3), spherical=np.diag([kt_s] * 3 + [kr_s] * 3))
     L = 0.4
-    for C in compliances("3-PRS", machine, config, d):
-        Cs = direction_blocks(C, *prs_wrenches(config))["C_s"]
-        for p in range(2):
-            expected = np.zeros(6)
-            for k, leg in enumerate(machine.legs):
-                u = config.points[f"leg{k}.platform"][p] - config.points[f"leg{k}.slider"][p]
-                u /= np.linalg.norm(u)
-                expected[k] = u[2] ** 2 / leg.drive.stiffness + L / (E * AREA) + 1 / kt_s + 1 / kt_r
-                expected[3 + k] = L**3 / (3 * E * IY) + 1 / kt_s + 1 / kt_r + L**2 / kr_r
-            np.testing.assert_allclose(Cs[p], np.diag(expected), rtol=0, atol=1e-9 * expected.max())
+    def per_leg(p, k, leg, u):
+        return (u[2] ** 2 / leg.drive.stiffness + L / (E * AREA) + 1 / kt_s + 1 / kt_r,
+                L**3 / (3 * E * IY) + 1 / kt_s + 1 / kt_r + L**2 / kr_r)
+
+    assert_diagonal_blocks("3-PRS", machine, config, d, prs_wrenches(config), "slider", per_leg)
 
 
 def test_a_linear_deltas_beam_cross_bars_and_bushings_soften_each_rod_by_its_series_parts():
@@ -153,18 +163,12 @@ def test_a_linear_deltas_beam_cross_bars_and_bushings_soften_each_rod_by_its_ser
     kt_u, kt_s = 5e7, 8e7
     d = detail(universal=np.diag([kt_u] * 3 + [1e3] * 3), spherical=np.diag([kt_s] * 3 + [2e2] * 3), cross_bars=cross)
     c_rod = BAR.axial_compliance(0.4) + 2 * 0.04**3 / (3 * 210e9 * 4e-9) + 1 / kt_u + 1 / kt_s
-    for C in compliances("Delta", machine, config, d):
-        Cs = direction_blocks(C, *delta_wrenches(config))["C_s"]
-        for p in range(2):
-            expected = np.zeros(6)
-            for j, leg in enumerate(machine.legs):
-                u = config.points[f"leg{j}.platform"][p] - config.points[f"leg{j}.proximal"][p]
-                u /= np.linalg.norm(u)
-                assert abs(u @ np.asarray(leg.half_bar)) < 1e-15
-                D = np.linalg.norm(np.cross(2 * np.asarray(leg.half_bar), u))
-                expected[j] = u[2] ** 2 / leg.drive.stiffness + c_rod / 2
-                expected[3 + j] = 2 * c_rod / D**2
-            np.testing.assert_allclose(Cs[p], np.diag(expected), rtol=0, atol=1e-9 * expected.max())
+    def per_leg(p, j, leg, u):
+        assert abs(u @ np.asarray(leg.half_bar)) < 1e-15
+        D = np.linalg.norm(np.cross(2 * np.asarray(leg.half_bar), u))
+        return u[2] ** 2 / leg.drive.stiffness + c_rod / 2, 2 * c_rod / D**2
+
+    assert_diagonal_blocks("Delta", machine, config, d, delta_wrenches(config), "proximal", per_leg)
 
 
 def test_a_3prs_platform_of_spokes_adds_each_spokes_cantilever_to_its_legs_directions():
@@ -179,17 +183,11 @@ def test_a_3prs_platform_of_spokes_adds_each_spokes_cantilever_to_its_legs_direc
     A_s, Iy_s, Iz_s, r = 6e-4, 2e-9, 5e-9, 0.15
     d = detail(platform=uniform_bar(E, A_s, Iy_s, Iz_s, 4e-9))
     L = 0.4
-    for C in compliances("3-PRS", machine, config, d):
-        Cs = direction_blocks(C, *prs_wrenches(config))["C_s"]
-        for p in range(2):
-            expected = np.zeros(6)
-            for k, leg in enumerate(machine.legs):
-                u = config.points[f"leg{k}.platform"][p] - config.points[f"leg{k}.slider"][p]
-                u /= np.linalg.norm(u)
-                radial = np.asarray(leg.platform_point) / r
-                cos_b, sin_b = u @ radial, u[2]
-                assert abs(cos_b**2 + sin_b**2 - 1) < 1e-12
-                expected[k] = (u[2] ** 2 / leg.drive.stiffness + L / (E * AREA) + cos_b**2 * r / (E * A_s)
-                               + sin_b**2 * r**3 / (3 * E * Iy_s))
-                expected[3 + k] = L**3 / (3 * E * IY) + r**3 / (3 * E * Iz_s)
-            np.testing.assert_allclose(Cs[p], np.diag(expected), rtol=0, atol=1e-9 * expected.max())
+    def per_leg(p, k, leg, u):
+        radial = np.asarray(leg.platform_point) / r
+        cos_b, sin_b = u @ radial, u[2]
+        assert abs(cos_b**2 + sin_b**2 - 1) < 1e-12
+        return (u[2] ** 2 / leg.drive.stiffness + L / (E * AREA) + cos_b**2 * r / (E * A_s)
+                + sin_b**2 * r**3 / (3 * E * Iy_s), L**3 / (3 * E * IY) + r**3 / (3 * E * Iz_s))
+
+    assert_diagonal_blocks("3-PRS", machine, config, d, prs_wrenches(config), "slider", per_leg)
